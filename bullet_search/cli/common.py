@@ -1,0 +1,60 @@
+"""Small helpers shared by CLI commands: parsing KEY=VALUE options, tables, progress bars."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Callable
+from typing import Any
+
+from bullet_search.errors import InputError
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    return value
+
+
+def parse_params(items: list[str] | None) -> dict[str, Any]:
+    """``["a=1", "b=x"]`` -> {"a": 1, "b": "x"} (values parsed as JSON when they can be)."""
+    out: dict[str, Any] = {}
+    for item in items or []:
+        key, sep, raw = item.partition("=")
+        if not sep or not key:
+            raise InputError(f"--param {item!r}: expected KEY=VALUE")
+        try:
+            out[key] = json.loads(raw)
+        except json.JSONDecodeError:
+            out[key] = raw
+    return out
+
+
+def format_table(headers: list[str], rows: list[list[Any]]) -> str:
+    """A plain aligned text table."""
+    cells = [[str(h) for h in headers]] + [[str(c) for c in row] for row in rows]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
+    lines = ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in cells]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+def progress_callback(total_desc: str, quiet: bool) -> tuple[Callable[[int, int], None], Any]:
+    """A tqdm-backed ``on_step(t, T)`` and the bar (to close), or a no-op when quiet."""
+    if quiet:
+        return (lambda t, total: None), None
+    from tqdm import tqdm
+
+    bar = tqdm(total=None, desc=total_desc, unit="step", file=sys.stderr, dynamic_ncols=True,
+               leave=False)
+
+    def on_step(t: int, total: int) -> None:
+        if bar.total != total:
+            bar.total = total
+            bar.refresh()
+        bar.update(t - bar.n)
+
+    return on_step, bar

@@ -1,0 +1,111 @@
+"""``bullet-search run``: one simulation, a progress bar, a results table and a run folder."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from bullet_search.cli.common import format_table, parse_params, progress_callback
+from bullet_search.config import RunConfig
+from bullet_search.errors import InputError
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "run",
+        help="run one search and write a run folder",
+        description="Run one multi-robot search, print per-robot and team results, and write "
+        "config.json, result.json, series.csv and PNG plots to a run folder.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("--world", default="world2",
+                   help="world name (see `bullet-search worlds list`) or path to a world YAML file")
+    p.add_argument("--strategy", default="frontier",
+                   help="strategy name (frontier, ars, sos, prs, or a registered plug-in)")
+    p.add_argument("--robots", type=int, default=3, help="number of robots N")
+    p.add_argument("--seed", type=int, default=0, help="seed of the run's random generator")
+    p.add_argument("--k", type=float, default=0.6,
+                   help="fraction of the world the time budget allows, in (0, 1] (paper: 0.6)")
+    p.add_argument("--backend", default="bullet", choices=["bullet", "grid"],
+                   help="bullet: PyBullet physics, wheels and lidar; grid: the paper's gridworld")
+    p.add_argument("--out", type=Path, default=None,
+                   help="run folder to write (default: a new folder under runs/)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no table")
+    p.add_argument("--steps", type=int, default=None,
+                   help="stop after this many steps instead of at tau (metrics stay % of A(tau))")
+    p.add_argument("--range", dest="range_cells", type=float, default=20.0,
+                   help="sensing range r in cells")
+    p.add_argument("--comm-range", type=float, default=None,
+                   help="communication range in cells (default: the sensing range r)")
+    p.add_argument("--meeting-steps", type=int, default=10,
+                   help="duration ΔT of one coordination, in steps")
+    p.add_argument("--physics-substeps", type=int, default=6,
+                   help="bullet physics steps per 0.1 s control step (6 = 60 Hz)")
+    p.add_argument("--lidar-beams", type=int, default=144, help="bullet lidar beams per robot")
+    p.add_argument("--param", action="append", metavar="KEY=VALUE",
+                   help="strategy parameter (repeatable), e.g. --param replan_steps=20")
+    p.add_argument("--gui", action="store_true",
+                   help="open PyBullet's own window (needs a display; bullet backend only)")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    p.set_defaults(func=handle)
+
+
+def config_from_args(args: argparse.Namespace) -> RunConfig:
+    return RunConfig(
+        world=str(args.world),
+        strategy=args.strategy,
+        robots=args.robots,
+        seed=args.seed,
+        k=args.k,
+        backend=args.backend,
+        sensing_range_cells=args.range_cells,
+        comm_range_cells=args.comm_range,
+        meeting_steps=args.meeting_steps,
+        physics_substeps=args.physics_substeps,
+        lidar_beams=args.lidar_beams,
+        steps=args.steps,
+        strategy_params=parse_params(args.param),
+    )
+
+
+def results_table(result: Any) -> str:
+    rows = [[f"R{r['id']}", f"{r['coverage_pct']:.2f}", f"{r['sensed_pct']:.2f}",
+             f"{r['interrupted_pct']:.2f}", f"{r['distance_m']:.1f}"] for r in result.robots]
+    t = result.team
+    rows.append(["team", f"{t['coverage_mean_pct']:.2f} ± {t['coverage_std_pct']:.2f}", "",
+                 f"{t['interrupted_mean_pct']:.2f}", f"{t['distance_total_m']:.1f}"])
+    head = (f"{result.strategy} on {result.world} ({result.backend}), N = {len(result.robots)}, "
+            f"seed {result.config['seed']}: tau = {result.tau} steps, A(tau) = "
+            f"{result.area_max_cells} cells, union = {t['union_cells']} cells "
+            f"({t['union_pct_of_free']:.1f} % of free), wall {result.timing['wall_s']:.2f} s")
+    return head + "\n" + format_table(
+        ["robot", "coverage %", "sensed %", "interrupted %", "distance m"], rows)
+
+
+def handle(args: argparse.Namespace) -> int:
+    from bullet_search.simulation.outputs import default_run_dir, prepare_out_dir, write_run_folder
+    from bullet_search.simulation.run import run
+    from bullet_search.strategies.registry import default_registry
+    from bullet_search.world import load_world, rasterize_obstacles
+
+    config = config_from_args(args)
+    if args.gui and config.backend != "bullet":
+        raise InputError("--gui needs the bullet backend")
+    world = load_world(config.world)
+    default_registry().get(config.strategy)
+    from bullet_search.world import start_poses
+
+    start_poses(world, config.robots)  # too many robots for the start area -> error now
+    out = prepare_out_dir(args.out if args.out is not None else default_run_dir(config.to_dict()))
+    on_step, bar = progress_callback(f"{config.strategy}/{config.backend}", args.quiet)
+    try:
+        result = run(config, world=world, on_step=on_step, gui=args.gui)
+    finally:
+        if bar is not None:
+            bar.close()
+    write_run_folder(result, out, rasterize_obstacles(world), world.cell_m, plots=not args.no_plots)
+    if not args.quiet:
+        print(results_table(result))
+        print(f"run folder: {out}")
+    return 0

@@ -1,0 +1,100 @@
+"""Run configuration: one validated, frozen dataclass holding everything needed to repeat a run.
+
+Unknown keys are rejected with a "did you mean" hint (SPEC section 3). Strategy-specific
+parameters live in ``strategy_params`` and are validated by the strategy itself.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from bullet_search.errors import InputError
+
+BACKENDS = ("bullet", "grid")
+
+
+def did_you_mean(key: str, choices: list[str] | tuple[str, ...]) -> str:
+    """A ' (did you mean 'x'?)' suffix, or '' when nothing is close."""
+    close = difflib.get_close_matches(key, list(choices), n=1)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """One run. Defaults are the paper's parameters with the project's units (SPEC section 2)."""
+
+    world: str = "world2"
+    strategy: str = "frontier"
+    robots: int = 3
+    seed: int = 0
+    k: float = 0.6
+    backend: str = "bullet"
+    sensing_range_cells: float = 20.0
+    motion_scale: float = 1.0
+    dt_s: float = 0.1
+    physics_substeps: int = 6
+    lidar_beams: int = 144
+    robot_radius_m: float = 0.15
+    max_turn_rps: float = 2.0
+    comm_range_cells: float | None = None
+    meeting_steps: int = 10
+    steps: int | None = None
+    strategy_params: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.validate()
+
+    def validate(self) -> None:
+        """Raise InputError for any out-of-range value."""
+        if not isinstance(self.robots, int) or self.robots < 1:
+            raise InputError(f"--robots must be an integer >= 1, got {self.robots!r}")
+        if not isinstance(self.seed, int) or self.seed < 0:
+            raise InputError(f"--seed must be an integer >= 0, got {self.seed!r}")
+        if not (isinstance(self.k, int | float) and math.isfinite(self.k) and 0 < self.k <= 1):
+            raise InputError(f"--k must be in (0, 1], got {self.k!r}")
+        if self.backend not in BACKENDS:
+            raise InputError(
+                f"unknown backend '{self.backend}'{did_you_mean(self.backend, BACKENDS)}; "
+                f"choose from {', '.join(BACKENDS)}"
+            )
+        for name in ("sensing_range_cells", "motion_scale", "dt_s", "robot_radius_m",
+                     "max_turn_rps"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+                raise InputError(f"{name} must be a positive number, got {value!r}")
+        if not isinstance(self.physics_substeps, int) or self.physics_substeps < 1:
+            raise InputError(f"physics_substeps must be an integer >= 1, got {self.physics_substeps!r}")
+        if not isinstance(self.lidar_beams, int) or self.lidar_beams < 8:
+            raise InputError(f"lidar_beams must be an integer >= 8, got {self.lidar_beams!r}")
+        if self.comm_range_cells is not None and not self.comm_range_cells > 0:
+            raise InputError(f"--comm-range must be positive, got {self.comm_range_cells!r}")
+        if not isinstance(self.meeting_steps, int) or self.meeting_steps < 0:
+            raise InputError(f"meeting_steps must be an integer >= 0, got {self.meeting_steps!r}")
+        if self.steps is not None and (not isinstance(self.steps, int) or self.steps < 1):
+            raise InputError(f"--steps must be an integer >= 1, got {self.steps!r}")
+        if not isinstance(self.strategy_params, dict):
+            raise InputError("strategy_params must be a mapping")
+
+    @property
+    def comm_range(self) -> float:
+        """Communication range in cells (defaults to the sensing range r)."""
+        return self.comm_range_cells if self.comm_range_cells is not None else self.sensing_range_cells
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> RunConfig:
+        """Build from a mapping, rejecting unknown keys with a hint."""
+        names = [f.name for f in dataclasses.fields(cls)]
+        for key in data:
+            if key not in names:
+                raise InputError(f"unknown config key '{key}'{did_you_mean(key, names)}")
+        return cls(**data)
+
+    def replace(self, **changes: Any) -> RunConfig:
+        return dataclasses.replace(self, **changes)

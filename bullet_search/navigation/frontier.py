@@ -1,0 +1,77 @@
+"""Frontier detection and selection (Yamauchi 1997), on the coarse planning grid.
+
+A frontier block is a reachable, known-free block (mostly known cells, not blocked) that
+touches a mostly-unknown block (4-neighbourhood). Frontier blocks are grouped into regions
+with OpenCV's connected components; tiny regions (sensor speckle) are ignored. The best
+frontier is the one nearest by path distance on the robot's own map, optionally restricted
+to a preferred area (ARS sectors) with a fall-back to any frontier.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from bullet_search.navigation.planner import NavGrid, ShortestPaths
+
+UNKNOWN_BLOCK = 0.5  # a block is "unknown" when more than half its cells are unknown
+
+
+def frontier_mask(grid: NavGrid, min_region_blocks: int = 2) -> np.ndarray:
+    """Bool (R, C): frontier blocks."""
+    unknown = grid.unknown_share > UNKNOWN_BLOCK
+    known_free = (~unknown) & (~grid.blocked)
+    touch = np.zeros_like(unknown)
+    touch[1:, :] |= unknown[:-1, :]
+    touch[:-1, :] |= unknown[1:, :]
+    touch[:, 1:] |= unknown[:, :-1]
+    touch[:, :-1] |= unknown[:, 1:]
+    mask = known_free & touch
+    if min_region_blocks > 1 and mask.any():
+        n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+        small = stats[:, cv2.CC_STAT_AREA] < min_region_blocks
+        small[0] = True
+        mask = ~small[labels] & mask
+    return mask
+
+
+@dataclass(frozen=True)
+class FrontierChoice:
+    """The selected frontier: its block index, metres, path distance and path."""
+
+    node: int
+    goal_m: np.ndarray
+    distance_m: float
+    path_m: np.ndarray
+    preferred: bool
+
+
+def choose_frontier(
+    paths: ShortestPaths,
+    frontiers: np.ndarray,
+    min_distance_m: float = 0.0,
+    preferred: np.ndarray | None = None,
+) -> FrontierChoice | None:
+    """Nearest reachable frontier by path distance (farther than ``min_distance_m`` if any).
+
+    ``preferred`` (bool (R, C)) restricts the choice to those blocks when any is reachable.
+    """
+    dist = paths.dist.reshape(paths.grid.shape)
+    candidates = frontiers & np.isfinite(dist)
+    if not candidates.any():
+        return None
+    chosen_pref = False
+    if preferred is not None and (candidates & preferred).any():
+        candidates = candidates & preferred
+        chosen_pref = True
+    far = candidates & (dist >= min_distance_m)
+    if far.any():
+        candidates = far
+    flat = np.flatnonzero(candidates.ravel())
+    d = paths.dist[flat]
+    node = int(flat[int(np.argmin(d))])  # argmin takes the lowest index on ties: deterministic
+    r, c = divmod(node, paths.grid.shape[1])
+    goal = paths.grid.centre_m(np.array([r]), np.array([c]))[0]
+    return FrontierChoice(node, goal, float(paths.dist[node]), paths.path_m(node), chosen_pref)

@@ -1,0 +1,189 @@
+"""One run's tick loop, in explicit phases (SPEC section 3).
+
+Each control step: (1) agents decide from what they know, (2) actions become waypoints,
+(3) the backend drives every robot one control step, (4) every robot senses, (5) maps and
+ground-truth metrics update, (6) meetings are detected and coordinations run. Nothing here
+knows which backend it drives.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from bullet_search.backends.base import Backend, BackendParams
+from bullet_search.config import RunConfig
+from bullet_search.errors import InputError
+from bullet_search.maps.occupancy import OccupancyMap
+from bullet_search.metrics.budget import max_area_cells, search_time_steps
+from bullet_search.metrics.coverage import CoverageTracker
+from bullet_search.simulation.state import RobotState
+from bullet_search.strategies.base import FollowPath, Idle, RobotView, StrategyContext
+from bullet_search.strategies.registry import StrategyRegistry
+from bullet_search.world.raster import rasterize_obstacles
+from bullet_search.world.start import start_poses
+from bullet_search.world.model import World
+
+PHASES = ("decide", "drive", "sense", "update", "coordinate")
+
+
+class Simulation:
+    """Owns one run's state; ``step()`` advances one control step."""
+
+    def __init__(self, config: RunConfig, world: World, backend: Backend,
+                 registry: StrategyRegistry) -> None:
+        self.config = config
+        self.world = world
+        self.backend = backend
+        n = config.robots
+        self.truth_occupied = rasterize_obstacles(world)
+        self.truth_free = ~self.truth_occupied
+        self.free_cells = int(np.count_nonzero(self.truth_free))
+        starts = start_poses(world, n)
+        r_cells = config.sensing_range_cells
+        gamma = config.motion_scale
+        self.tau = search_time_steps(world.cols, world.rows, r_cells, gamma, n, config.k)
+        if self.tau < 1:
+            raise InputError(
+                f"the time budget is empty: tau = {self.tau} steps for {n} robots with k = {config.k}"
+            )
+        self.area_max = max_area_cells(r_cells, gamma, self.tau)
+        self.steps_total = self.tau if config.steps is None else min(config.steps, self.tau)
+        self.rng = np.random.default_rng(config.seed)
+        cell_m = world.cell_m
+        max_speed = gamma * cell_m / config.dt_s
+        inflate_cells = (
+            int(math.ceil(config.robot_radius_m / cell_m)) + 1 if backend.name == "bullet" else 0
+        )
+        self.ctx = StrategyContext(
+            n_robots=n,
+            cell_m=cell_m,
+            grid_shape=world.shape,
+            r_cells=r_cells,
+            gamma=gamma,
+            tau_steps=self.tau,
+            area_max_cells=self.area_max,
+            dt_s=config.dt_s,
+            max_speed_mps=max_speed,
+            robot_radius_m=config.robot_radius_m,
+            inflate_cells=inflate_cells,
+            waypoint_tolerance_m=(0.5 * max_speed * config.dt_s if backend.name == "grid"
+                                  else max(config.robot_radius_m * 0.5, 0.06)),
+            meeting_steps=config.meeting_steps,
+            comm_range_m=config.comm_range * cell_m,
+            params=dict(config.strategy_params),
+        )
+        self.strategy = registry.get(config.strategy)(self.ctx, self.rng)
+        self.agents = {i: self.strategy.make_agent(i) for i in range(n)}
+        self.robots = [RobotState(i, starts[i].copy(), OccupancyMap(world.shape, cell_m))
+                       for i in range(n)]
+        self.breakdown: list[dict[str, int]] = [{} for _ in range(n)]
+        self.params = BackendParams(
+            dt_s=config.dt_s,
+            max_speed_mps=max_speed,
+            max_turn_rps=config.max_turn_rps,
+            sensing_range_m=r_cells * cell_m,
+            robot_radius_m=config.robot_radius_m,
+            physics_substeps=config.physics_substeps,
+            lidar_beams=config.lidar_beams,
+        )
+        self.coordinator = None
+        if self.strategy.coordinates:
+            from bullet_search.coordination.coordinator import Coordinator
+
+            self.coordinator = Coordinator(self)
+        self.tracker = CoverageTracker(self.truth_free, n)
+        self.phase_s = dict.fromkeys(PHASES, 0.0)
+        self.step_index = 0
+        T = self.steps_total
+        self.coverage_series = np.zeros((T + 1, n), dtype=np.int64)
+        self.sensed_series = np.zeros((T + 1, n), dtype=np.int64)
+        self.union_series = np.zeros(T + 1, dtype=np.int64)
+        self.pose_series = np.zeros((T + 1, n, 3))
+        self.interrupted_series = np.zeros((T + 1, n), dtype=bool)
+        self.last_actions: dict[int, Any] = {}
+        t0 = time.perf_counter()
+        self.backend.reset(world, self.truth_occupied, starts, self.params)
+        self.setup_s = time.perf_counter() - t0
+        self._sense_and_update()
+        self._record(0)
+
+    # --- phases -----------------------------------------------------------------------------
+    def _views(self) -> dict[int, RobotView]:
+        return {r.robot_id: RobotView(r.robot_id, self.step_index, r.pose.copy(), r.map)
+                for r in self.robots}
+
+    def _decide(self) -> dict[int, Any]:
+        actions: dict[int, Any] = {}
+        views = self._views()
+        for robot in self.robots:
+            i = robot.robot_id
+            if robot.frozen(self.step_index):
+                actions[i] = Idle(interrupted=True)
+            else:
+                actions[i] = self.agents[i].act(views[i])
+        return actions
+
+    def _sense_and_update(self) -> None:
+        t0 = time.perf_counter()
+        footprints = self.backend.sense()
+        t1 = time.perf_counter()
+        for robot, fp in zip(self.robots, footprints, strict=True):
+            robot.map.integrate(fp)
+        self.tracker.update(footprints)
+        self.phase_s["sense"] += t1 - t0
+        self.phase_s["update"] += time.perf_counter() - t1
+
+    def _record(self, t: int) -> None:
+        self.coverage_series[t] = self.tracker.coverage_cells
+        self.sensed_series[t] = self.tracker.sensed_cells
+        self.union_series[t] = self.tracker.union_cells
+        self.pose_series[t] = np.stack([r.pose for r in self.robots])
+
+    def count_interruption(self, robot_id: int, reason: str) -> None:
+        """Count the current step as interrupted for ``reason`` (coordination, rendezvous...)."""
+        robot = self.robots[robot_id]
+        robot.interrupted_steps += 1
+        b = self.breakdown[robot_id]
+        b[reason] = b.get(reason, 0) + 1
+        self.interrupted_series[self.step_index + 1, robot_id] = True
+
+    def step(self) -> None:
+        """Advance one control step through the phases."""
+        t0 = time.perf_counter()
+        actions = self._decide()
+        self.last_actions = actions
+        paths = [a.waypoints_m if isinstance(a, FollowPath) else None
+                 for a in (actions[i] for i in range(len(self.robots)))]
+        t1 = time.perf_counter()
+        self.backend.drive(paths)
+        poses = self.backend.poses()
+        t2 = time.perf_counter()
+        self.phase_s["decide"] += t1 - t0
+        self.phase_s["drive"] += t2 - t1
+        for robot, pose in zip(self.robots, poses, strict=True):
+            robot.distance_m += float(np.hypot(*(pose[:2] - robot.pose[:2])))
+            robot.pose = pose.copy()
+        for i, action in actions.items():
+            if getattr(action, "interrupted", False):
+                reason = "meeting" if self.robots[i].frozen(self.step_index) else getattr(
+                    action, "reason", "strategy")
+                self.count_interruption(i, reason)
+        self._sense_and_update()
+        t3 = time.perf_counter()
+        if self.coordinator is not None:
+            self.coordinator.after_step(self.step_index)
+        self.phase_s["coordinate"] += time.perf_counter() - t3
+        self.step_index += 1
+        self._record(self.step_index)
+
+    def run(self, on_step: Callable[[int, int], None] | None = None) -> None:
+        """Step until τ (or the configured step cap)."""
+        while self.step_index < self.steps_total:
+            self.step()
+            if on_step is not None:
+                on_step(self.step_index, self.steps_total)

@@ -1,0 +1,101 @@
+"""``run(config) -> Result``: the entry point that the CLI, sweeps and tests all call."""
+
+from __future__ import annotations
+
+import platform
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from bullet_search import __version__
+from bullet_search.backends import make_backend
+from bullet_search.config import RunConfig
+from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.result import Result, Series, robot_metrics, team_metrics
+from bullet_search.strategies.registry import StrategyRegistry, default_registry
+from bullet_search.world.loader import load_world
+from bullet_search.world.model import World
+
+
+def run(
+    config: RunConfig,
+    world: World | None = None,
+    on_step: Callable[[int, int], None] | None = None,
+    registry: StrategyRegistry | None = None,
+    gui: bool = False,
+    observer: Callable[[Simulation], None] | None = None,
+) -> Result:
+    """Simulate one run and return its result.
+
+    ``world`` overrides ``config.world`` (tests build tiny worlds in code); ``on_step(t, T)``
+    reports progress; ``observer(sim)`` is called after setup and after every step (video).
+    """
+    t_start = time.perf_counter()
+    world = world if world is not None else load_world(config.world)
+    registry = registry or default_registry()
+    registry.get(config.strategy)  # fail fast on an unknown strategy
+    backend = make_backend(config.backend, gui=gui)
+    try:
+        sim = Simulation(config, world, backend, registry)
+        if observer is not None:
+            observer(sim)
+
+        def _on_step(t: int, total: int) -> None:
+            if observer is not None:
+                observer(sim)
+            if on_step is not None:
+                on_step(t, total)
+
+        t_loop = time.perf_counter()
+        sim.run(_on_step)
+        loop_s = time.perf_counter() - t_loop
+    finally:
+        backend.close()
+    return collect_result(sim, world, time.perf_counter() - t_start, loop_s)
+
+
+def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) -> Result:
+    """Turn a finished simulation into a Result (metrics exactly as SPEC section 5)."""
+    config = sim.config
+    robots = [
+        robot_metrics(r.robot_id, int(sim.tracker.coverage_cells[r.robot_id]),
+                      int(sim.tracker.sensed_cells[r.robot_id]), r.interrupted_steps,
+                      r.distance_m, sim.area_max, sim.tau, sim.breakdown[r.robot_id])
+        for r in sim.robots
+    ]
+    team = team_metrics(robots, sim.tracker.union_cells, sim.free_cells, sim.area_max)
+    series = Series(sim.coverage_series, sim.sensed_series, sim.pose_series,
+                    sim.interrupted_series, sim.union_series)
+    steps = sim.steps_total
+    phase = {k: round(v, 4) for k, v in sim.phase_s.items()}
+    timing = {
+        "wall_s": round(wall_s, 4),
+        "setup_s": round(sim.setup_s, 4),
+        "loop_s": round(loop_s, 4),
+        "phases_s": phase,
+        "steps_per_s": round(steps / loop_s, 2) if loop_s > 0 else None,
+        "real_time_factor": round(steps * config.dt_s / loop_s, 2) if loop_s > 0 else None,
+        "python": platform.python_version(),
+        "bullet_search": __version__,
+        "numpy": np.__version__,
+    }
+    meetings = sim.coordinator.meetings_dicts() if sim.coordinator is not None else []
+    outputs = sim.strategy.outputs(sim.agents)
+    return Result(
+        config=config.to_dict(),
+        world=world.name,
+        backend=config.backend,
+        strategy=config.strategy,
+        tau=sim.tau,
+        steps_run=steps,
+        area_max_cells=sim.area_max,
+        free_cells=sim.free_cells,
+        robots=robots,
+        team=team,
+        meetings=meetings,
+        strategy_outputs=outputs,
+        timing=timing,
+        series=series,
+        coverage_owner=sim.tracker.first_by.copy(),
+    )

@@ -1,0 +1,118 @@
+"""The strategy interface: one Agent (a robot's mind) per robot, one Strategy per run.
+
+Per-agent dict API in the style of PettingZoo: each step the simulation asks every active
+robot's agent for an action from a ``RobotView`` holding only what that robot knows (its pose,
+its own map, the step). A strategy that coordinates implements ``coordinate``, called by the
+simulation for each meeting after the shared machinery has elected the leader and fused the
+maps (SPEC section 6). Agents never see the simulator's ground truth.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+
+from bullet_search.maps.occupancy import OccupancyMap
+
+
+@dataclass(frozen=True)
+class StrategyContext:
+    """Run-wide constants every robot knows (the paper's model; SPEC section 2)."""
+
+    n_robots: int
+    cell_m: float
+    grid_shape: tuple[int, int]
+    r_cells: float
+    gamma: float
+    tau_steps: int
+    area_max_cells: int
+    dt_s: float
+    max_speed_mps: float
+    robot_radius_m: float
+    inflate_cells: int
+    waypoint_tolerance_m: float
+    meeting_steps: int
+    comm_range_m: float
+    params: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def r_m(self) -> float:
+        return self.r_cells * self.cell_m
+
+
+@dataclass
+class RobotView:
+    """What one robot knows when it decides."""
+
+    robot_id: int
+    step: int
+    pose: np.ndarray  # x_m, y_m, yaw_rad
+    map: OccupancyMap
+
+    @property
+    def xy_m(self) -> np.ndarray:
+        return self.pose[:2]
+
+
+@dataclass(frozen=True)
+class Idle:
+    """Stand still this step; ``interrupted`` counts the step as coordination time."""
+
+    interrupted: bool = False
+
+
+@dataclass(frozen=True)
+class FollowPath:
+    """Drive along these waypoints (metres, world frame)."""
+
+    waypoints_m: np.ndarray
+    interrupted: bool = False
+
+
+Action = Idle | FollowPath
+
+
+class Agent(ABC):
+    """One robot's decision making; holds that robot's own memory only."""
+
+    def __init__(self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator) -> None:
+        self.robot_id = robot_id
+        self.ctx = ctx
+        self.rng = rng
+
+    @abstractmethod
+    def act(self, view: RobotView) -> Action:
+        """Choose this step's action."""
+
+    def on_map_replaced(self) -> None:  # noqa: B027 - optional hook
+        """Called after a meeting replaced this robot's map with the fused one."""
+
+    def snapshot(self) -> dict[str, Any]:
+        """Strategy state worth drawing or saving (e.g. the current sector or region)."""
+        return {}
+
+
+class Strategy(ABC):
+    """A coordination strategy: makes agents and, if it coordinates, plans at meetings."""
+
+    name: ClassVar[str] = ""
+    coordinates: ClassVar[bool] = False
+    description: ClassVar[str] = ""
+
+    def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
+        self.ctx = ctx
+        self.rng = rng
+
+    @abstractmethod
+    def make_agent(self, robot_id: int) -> Agent:
+        """A fresh agent for robot ``robot_id``."""
+
+    def coordinate(self, meeting: Any, agents: dict[int, Agent], views: dict[int, RobotView]) -> None:  # noqa: B027
+        """Plan for a meeting's members (leader's decisions, Algorithm 2). Default: nothing."""
+
+    def outputs(self, agents: dict[int, Agent]) -> dict[str, Any]:
+        """Strategy-specific entries for result.json."""
+        return {}

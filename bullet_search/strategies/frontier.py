@@ -1,0 +1,124 @@
+"""Frontier-based exploration without coordination (Yamauchi 1997): the no-coordination baseline.
+
+Each robot explores alone: it goes to the nearest frontier of its own map by path distance,
+re-planning when it reaches it, when a newly seen obstacle blocks its path, or every
+``replan_steps`` steps. ARS and PRS build on ``FrontierAgent`` by overriding
+``preferred_blocks`` (frontiers inside the robot's sector).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from bullet_search.navigation.follower import PathFollower
+from bullet_search.navigation.frontier import choose_frontier, frontier_mask
+from bullet_search.navigation.planner import NavGrid, path_blocked, shortest_paths
+from bullet_search.strategies.base import (
+    Action,
+    Agent,
+    FollowPath,
+    Idle,
+    RobotView,
+    Strategy,
+    StrategyContext,
+)
+
+DEFAULTS: dict[str, Any] = {"replan_steps": 30, "block_cells": 4, "min_frontier_m": 0.0}
+
+
+def frontier_params(ctx: StrategyContext, defaults: dict[str, Any] = DEFAULTS) -> dict[str, Any]:
+    """The strategy's parameters: defaults overridden by ``ctx.params`` (unknown keys rejected)."""
+    from bullet_search.config import did_you_mean
+    from bullet_search.errors import InputError
+
+    params = dict(defaults)
+    for key, value in ctx.params.items():
+        if key not in defaults:
+            raise InputError(f"unknown strategy parameter '{key}'{did_you_mean(key, list(defaults))}")
+        params[key] = value
+    return params
+
+
+class FrontierAgent(Agent):
+    """A robot that always heads for its nearest frontier."""
+
+    def __init__(self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator,
+                 params: dict[str, Any]) -> None:
+        super().__init__(robot_id, ctx, rng)
+        self.params = params
+        self.follower = PathFollower(ctx.waypoint_tolerance_m)
+        self.last_plan_step = -(10**9)
+        self.planned_obstacle_revision = -1
+        self.goal_m: np.ndarray | None = None
+        self.exhausted = False
+
+    # --- hooks for derived strategies -------------------------------------------------------
+    def preferred_blocks(self, view: RobotView, grid: NavGrid) -> np.ndarray | None:
+        """Blocks whose frontiers are preferred (None: no preference)."""
+        return None
+
+    def nav_grid(self, view: RobotView) -> NavGrid:
+        return NavGrid.from_map(view.map.cells, self.ctx.cell_m, int(self.params["block_cells"]),
+                                self.ctx.inflate_cells)
+
+    # --- decision ---------------------------------------------------------------------------
+    def needs_plan(self, view: RobotView) -> bool:
+        if self.follower.done:
+            return True
+        if view.step - self.last_plan_step >= int(self.params["replan_steps"]):
+            return True
+        if view.map.obstacle_revision != self.planned_obstacle_revision:
+            self.planned_obstacle_revision = view.map.obstacle_revision
+            return path_blocked(self.nav_grid(view), self.follower.path_m)
+        return False
+
+    def plan(self, view: RobotView) -> None:
+        grid = self.nav_grid(view)
+        paths = shortest_paths(grid, view.xy_m)
+        choice = choose_frontier(paths, frontier_mask(grid), float(self.params["min_frontier_m"]),
+                                 self.preferred_blocks(view, grid))
+        self.last_plan_step = view.step
+        self.planned_obstacle_revision = view.map.obstacle_revision
+        if choice is None or len(choice.path_m) == 0:
+            self.follower.clear()
+            self.goal_m = None
+            self.exhausted = choice is None
+            return
+        self.exhausted = False
+        self.goal_m = choice.goal_m
+        self.follower.set(choice.path_m)
+
+    def explore(self, view: RobotView) -> Action:
+        """One step of frontier exploration."""
+        self.follower.advance(view.xy_m)
+        if self.needs_plan(view):
+            self.plan(view)
+        if self.follower.done:
+            return Idle()
+        return FollowPath(self.follower.path_m)
+
+    def act(self, view: RobotView) -> Action:
+        return self.explore(view)
+
+    def on_map_replaced(self) -> None:
+        self.follower.clear()
+
+    def snapshot(self) -> dict[str, Any]:
+        return {"goal_m": None if self.goal_m is None else [float(v) for v in self.goal_m]}
+
+
+class FrontierStrategy(Strategy):
+    """No coordination: every robot explores its own frontiers."""
+
+    name = "frontier"
+    coordinates = False
+    description = "frontier-based exploration, no coordination (Yamauchi 1997)"
+
+    def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
+        super().__init__(ctx, rng)
+        self.params = frontier_params(ctx)
+
+    def make_agent(self, robot_id: int) -> Agent:
+        return FrontierAgent(robot_id, self.ctx, self.rng, self.params)

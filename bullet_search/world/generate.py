@@ -1,0 +1,253 @@
+"""Random worlds with the character of the paper's "unstructured worlds" (SPEC section 4).
+
+A generated world is 24 m x 30 m with 0.05 m cells: a 2 m x 2 m start area, 2-4 interior
+walls (some running in from a boundary wall), 1-3 cylinders and 12-25 boxes of 0.5-3 m at
+random yaw, until obstacles cover a drawn target of 9-13% of the area (accepted between 8%
+and 15%). Obstacles keep ``GAP_M`` from each other and from the boundary (walls anchored on
+the boundary excepted), so every gap is wide enough for a robot and the free space is
+connected; they keep ``START_CLEARANCE_M`` from the start area. Every world is re-validated by
+the loader and its free space checked with ``cv2.connectedComponents``. All randomness comes
+from ``np.random.default_rng(seed)``: the same seed gives the same world.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import TypeVar
+
+import cv2
+import numpy as np
+import yaml
+from shapely.geometry import Polygon
+from shapely.geometry import box as shapely_box
+
+from bullet_search.errors import InputError
+from bullet_search.world.geometry import (
+    box_polygon,
+    cylinder_polygon,
+    obstacle_area_fraction,
+    wall_polygon,
+)
+from bullet_search.world.loader import world_from_dict, world_to_dict
+from bullet_search.world.model import Box, Cylinder, StartArea, Wall, World
+from bullet_search.world.raster import rasterize_obstacles
+
+WIDTH_M, HEIGHT_M, CELL_M = 24.0, 30.0, 0.05
+START_SIZE_M = (2.0, 2.0)
+START_CLEARANCE_M = 0.5
+GAP_M = 0.8
+SNAP_M = 0.05
+WALL_THICKNESS_M = 0.15
+BOX_COUNT = (12, 25)
+BOX_SIDE_M = (0.5, 3.0)
+COVER_TARGET = (0.09, 0.13)
+COVER_ACCEPTED = (0.08, 0.15)
+MAX_POCKET_CELLS = 4
+"""Free cells allowed outside the main free component (cv2 slivers at touching corners)."""
+PLACEMENT_TRIES = 300
+T = TypeVar("T")
+WORLD_TRIES = 50
+
+
+def _snap(value: float, step: float = SNAP_M) -> float:
+    """Round to the grid of ``step`` and to 3 decimals, so the YAML reads cleanly."""
+    return round(round(value / step) * step, 3)
+
+
+def sealed_free_cells(world: World) -> int:
+    """Free cells that are not in the largest 4-connected free component (0 = all connected)."""
+    free = (~rasterize_obstacles(world)).astype(np.uint8)
+    count, labels = cv2.connectedComponents(free, connectivity=4)
+    if count <= 2:
+        return 0
+    sizes = np.bincount(labels.ravel())[1:]
+    return int(sizes.sum() - sizes.max())
+
+
+@dataclass
+class _Layout:
+    """Obstacles placed so far, as model objects and polygons, with the start keep-out."""
+
+    keep_out: Polygon
+    placed: list[Polygon]
+
+    def fits(self, polygon: Polygon, anchored: bool = False) -> bool:
+        """Inside the world (GAP_M from its edges unless anchored), clear of start and others."""
+        xmin, ymin, xmax, ymax = polygon.bounds
+        margin = 0.0 if anchored else GAP_M
+        inside = (
+            xmin >= margin
+            and ymin >= margin
+            and xmax <= WIDTH_M - margin
+            and ymax <= HEIGHT_M - margin
+        )
+        if not inside or polygon.intersects(self.keep_out):
+            return False
+        return all(polygon.distance(other) >= GAP_M for other in self.placed)
+
+
+def _random_start(rng: np.random.Generator) -> tuple[float, float]:
+    sx, sy = START_SIZE_M
+    x = rng.uniform(sx / 2 + 0.5, WIDTH_M - sx / 2 - 0.5)
+    y = rng.uniform(sy / 2 + 0.5, HEIGHT_M - sy / 2 - 0.5)
+    return (_snap(x), _snap(y))
+
+
+def _random_wall(rng: np.random.Generator) -> tuple[Wall, Polygon, bool]:
+    """An axis-aligned wall 3-8 m long; half of them run in from a boundary wall."""
+    length = _snap(rng.uniform(3.0, 8.0))
+    horizontal = bool(rng.integers(2))  # runs along x
+    anchored = bool(rng.integers(2))
+    along_max, across_max = (WIDTH_M, HEIGHT_M) if horizontal else (HEIGHT_M, WIDTH_M)
+    if anchored:  # starts on a boundary wall and runs inwards, perpendicular to it
+        a0, a1 = (0.0, length) if rng.integers(2) else (along_max, along_max - length)
+    else:
+        a0 = _snap(rng.uniform(GAP_M, along_max - GAP_M - length))
+        a1 = a0 + length
+    across = _snap(rng.uniform(GAP_M + 0.5, across_max - GAP_M - 0.5))
+    if horizontal:
+        start, end = (a0, across), (a1, across)
+    else:
+        start, end = (across, a0), (across, a1)
+    wall = Wall(start_m=start, end_m=end, thickness_m=WALL_THICKNESS_M)
+    return wall, wall_polygon(wall), anchored
+
+
+def _random_cylinder(rng: np.random.Generator) -> tuple[Cylinder, Polygon, bool]:
+    radius = _snap(rng.uniform(0.3, 0.8))
+    x, y = rng.uniform(0.0, WIDTH_M), rng.uniform(0.0, HEIGHT_M)
+    cylinder = Cylinder(center_m=(_snap(x), _snap(y)), radius_m=radius)
+    return cylinder, cylinder_polygon(cylinder), False
+
+
+def _random_box(rng: np.random.Generator) -> tuple[Box, Polygon, bool]:
+    sx, sy = (_snap(rng.uniform(*BOX_SIDE_M)) for _ in range(2))
+    x, y = rng.uniform(0.0, WIDTH_M), rng.uniform(0.0, HEIGHT_M)
+    yaw_deg = int(rng.integers(0, 180))
+    box = Box(center_m=(_snap(x), _snap(y)), size_m=(sx, sy), yaw_rad=math.radians(yaw_deg))
+    return box, box_polygon(box), False
+
+
+def _place(layout: _Layout, make: Callable[[], tuple[T, Polygon, bool]]) -> T | None:
+    """Draw ``make()`` until its polygon fits; record and return it, or None after many tries."""
+    for _ in range(PLACEMENT_TRIES):
+        item, polygon, anchored = make()
+        if layout.fits(polygon, anchored):
+            layout.placed.append(polygon)
+            return item
+    return None
+
+
+def _attempt(rng: np.random.Generator, base: World) -> World | None:
+    """One try at a world around ``base``'s start area; None when it misses the targets."""
+    keep_out = shapely_box(*base.start_area.bounds_m).buffer(START_CLEARANCE_M)
+    layout = _Layout(keep_out=keep_out, placed=[])
+    walls = [_place(layout, lambda: _random_wall(rng)) for _ in range(rng.integers(2, 5))]
+    cylinders = [_place(layout, lambda: _random_cylinder(rng)) for _ in range(rng.integers(1, 4))]
+    world = replace(
+        base,
+        walls=tuple(w for w in walls if w is not None),
+        cylinders=tuple(c for c in cylinders if c is not None),
+    )
+    if not world.cylinders:
+        return None
+    target = rng.uniform(*COVER_TARGET)
+    boxes: list[Box] = []
+    while len(boxes) < BOX_COUNT[1]:
+        if len(boxes) >= BOX_COUNT[0] and obstacle_area_fraction(world) >= target:
+            break
+        box = _place(layout, lambda: _random_box(rng))
+        if box is None:
+            break
+        boxes.append(box)
+        world = replace(world, boxes=tuple(boxes))
+    cover = obstacle_area_fraction(world)
+    if len(boxes) < BOX_COUNT[0] or not COVER_ACCEPTED[0] <= cover <= COVER_ACCEPTED[1]:
+        return None
+    if sealed_free_cells(world) > MAX_POCKET_CELLS:
+        return None
+    return world
+
+
+def generate_world(
+    seed: int,
+    name: str | None = None,
+    *,
+    start_center_m: tuple[float, float] | None = None,
+    description: str | None = None,
+) -> World:
+    """A random valid world drawn from ``np.random.default_rng(seed)`` (see module doc).
+
+    ``name`` defaults to ``random-SEED``; ``start_center_m`` fixes the start area's centre
+    (otherwise it is drawn too).
+    """
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise InputError(f"--seed {seed}: must be a whole number >= 0")
+    name = f"random-{seed}" if name is None else name
+    rng = np.random.default_rng(seed)
+    center = start_center_m if start_center_m is not None else _random_start(rng)
+    base = World(
+        name=name,
+        description=description
+        if description is not None
+        else f"random unstructured world, generate_world(seed={seed})",
+        width_m=WIDTH_M,
+        height_m=HEIGHT_M,
+        cell_m=CELL_M,
+        start_area=StartArea(center_m=(float(center[0]), float(center[1])), size_m=START_SIZE_M),
+    )
+    world_from_dict(world_to_dict(base), name)  # a bad name or start area fails here, clearly
+    for _ in range(WORLD_TRIES):
+        world = _attempt(rng, base)
+        if world is not None:
+            return world_from_dict(world_to_dict(world), name, source=f"generated world {name}")
+    raise InputError(
+        f"generate: no valid world found for seed {seed} in {WORLD_TRIES} tries "
+        "(is the start area too close to the middle of everything?)"
+    )
+
+
+def _flow(item: dict) -> str:
+    """One list item as a single flow-style YAML line."""
+    return yaml.safe_dump(item, default_flow_style=True, width=10_000, sort_keys=False).strip()
+
+
+def world_yaml_text(world: World, header: str = "") -> str:
+    """The world file's text: the schema's keys in order, one obstacle per line."""
+    data = world_to_dict(world)
+    lines = [f"# {line}".rstrip() for line in header.splitlines()] if header else []
+    for key, value in data.items():
+        if key in ("boxes", "cylinders", "walls"):
+            if not value:
+                lines.append(f"{key}: []")
+                continue
+            lines.append(f"{key}:")
+            lines += [f"  - {_flow(item)}" for item in value]
+        elif isinstance(value, dict | list):
+            lines.append(f"{key}: {_flow(value)}")
+        else:
+            lines.append(yaml.safe_dump({key: value}, width=10_000, sort_keys=False).strip())
+    return "\n".join(lines) + "\n"
+
+
+def write_world_yaml(world: World, path: str | Path, header: str = "") -> Path:
+    """Write the world as a YAML file (atomically: a temp file renamed into place)."""
+    path = Path(path)
+    text = world_yaml_text(world, header)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    except OSError as exc:
+        raise InputError(f"--out {path}: cannot write there ({exc.strerror or exc})") from None
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(text)
+        os.replace(tmp, path)
+    except OSError as exc:
+        Path(tmp).unlink(missing_ok=True)
+        raise InputError(f"--out {path}: cannot write there ({exc.strerror or exc})") from None
+    return path

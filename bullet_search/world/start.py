@@ -1,0 +1,53 @@
+"""Start poses: robots begin close together in the world's start area (SPEC section 4).
+
+The start area holds a square lattice with spacing ``START_SPACING_M`` (0.45 m between robot
+centres), centred in the area and kept ``START_MARGIN_M`` (0.2 m) inside its border. ``n``
+robots take the ``n`` lattice points nearest the area's centre (ties: lower y, then lower x),
+so a small team starts as a tight cluster. Every robot faces +x (yaw 0); the layout is
+deterministic, the same for every run and both backends.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from bullet_search.errors import InputError
+from bullet_search.world.model import World
+from bullet_search.world.robot import START_MARGIN_M, START_SPACING_M
+
+
+def _lattice_count(side_m: float) -> int:
+    """Lattice points along one side: as many as fit with the margin at both ends."""
+    usable_m = side_m - 2.0 * START_MARGIN_M
+    if usable_m < -1e-9:
+        return 0
+    return int(math.floor(usable_m / START_SPACING_M + 1e-9)) + 1
+
+
+def start_capacity(world: World) -> int:
+    """How many robots the start area holds."""
+    sx, sy = world.start_area.size_m
+    return _lattice_count(sx) * _lattice_count(sy)
+
+
+def start_poses(world: World, n: int) -> np.ndarray:
+    """``(n, 3)`` array of start poses ``x, y, yaw`` (metres, radians) for ``n`` robots."""
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
+        raise InputError(f"--robots {n}: need at least 1 robot")
+    sx, sy = world.start_area.size_m
+    nx, ny = _lattice_count(sx), _lattice_count(sy)
+    if n > nx * ny:
+        raise InputError(
+            f"--robots {n}: the start area of {world.name} holds at most {nx * ny} robots"
+        )
+    cx, cy = world.start_area.center_m
+    xs = cx + (np.arange(nx) - (nx - 1) / 2.0) * START_SPACING_M
+    ys = cy + (np.arange(ny) - (ny - 1) / 2.0) * START_SPACING_M
+    grid_x, grid_y = np.meshgrid(xs, ys)  # row-major: y outer, x inner
+    points = np.column_stack([grid_x.ravel(), grid_y.ravel()])
+    distance = np.hypot(points[:, 0] - cx, points[:, 1] - cy)
+    order = np.lexsort((points[:, 0], points[:, 1], np.round(distance, 9)))
+    chosen = points[order[:n]]
+    return np.column_stack([chosen, np.zeros(n)])
