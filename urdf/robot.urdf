@@ -7,9 +7,12 @@
   - chassis: cylinder r = 0.15 m, length 0.08 m, 2 kg, from 0.03 m to 0.11 m above the ground;
   - two continuous wheel joints about y, track 0.32 m; wheels r = 0.04 m, 0.2 kg, SPHERE collision
     shapes (URDF cylinders become convex hulls that bump), friction 1.0;
-  - two caster spheres (front and back) whose lowest point is 3 mm above the wheels' contact
-    plane, and the whole base link is frictionless, so the casters never carry the weight that the
-    wheels need for traction;
+  - two caster spheres (front and back) whose lowest point is 2 mm above the wheels' contact
+    plane, and the whole base link is frictionless, so the casters never carry the weight that
+    the wheels need for traction; the robot rests on one caster, tilted under 1 degree (the
+    notes' 3 mm tilts it 1.4 degrees and drives no truer);
+  - inertia as written here: load with URDF_USE_INERTIA_FROM_FILE (otherwise PyBullet
+    recomputes it from the collision shapes' bounding boxes);
   - the lidar head (visual only, no collision) at 0.25 m above the ground, above every robot body,
     so lidar rays never start inside or hit a robot.
 -->
@@ -55,13 +58,13 @@
       <origin xyz="0 0 0.03" rpy="0 0 0"/>
       <geometry><cylinder radius="0.15" length="0.08"/></geometry>
     </collision>
-    <!-- casters: sphere r = 0.015 m, centre 0.018 m above the ground (lowest point 3 mm up) -->
+    <!-- casters: sphere r = 0.015 m, centre 0.017 m above the ground (lowest point 2 mm up) -->
     <collision>
-      <origin xyz="0.12 0 -0.022" rpy="0 0 0"/>
+      <origin xyz="0.12 0 -0.023" rpy="0 0 0"/>
       <geometry><sphere radius="0.015"/></geometry>
     </collision>
     <collision>
-      <origin xyz="-0.12 0 -0.022" rpy="0 0 0"/>
+      <origin xyz="-0.12 0 -0.023" rpy="0 0 0"/>
       <geometry><sphere radius="0.015"/></geometry>
     </collision>
   </link>

@@ -6,7 +6,6 @@ import argparse
 from pathlib import Path
 
 from bullet_search.errors import InputError
-from bullet_search.world.draw import draw_world_png
 from bullet_search.world.generate import generate_world, write_world_yaml
 from bullet_search.world.loader import list_worlds, load_world
 from bullet_search.world.model import World
@@ -43,6 +42,8 @@ def _list(args: argparse.Namespace) -> int:
 
 
 def _show(args: argparse.Namespace) -> int:
+    from bullet_search.world.draw import draw_world_png  # matplotlib: only when drawing
+
     out = _check_out(args.out, (".png",))
     world = load_world(args.world)
     draw_world_png(world, out, dpi=args.dpi)

@@ -30,7 +30,9 @@ def frontier_mask(grid: NavGrid, min_region_blocks: int = 2) -> np.ndarray:
     touch[:, :-1] |= unknown[:, 1:]
     mask = known_free & touch
     if min_region_blocks > 1 and mask.any():
-        n, labels, stats, _ = cv2.connectedComponentsWithStats(mask.astype(np.uint8), connectivity=8)
+        n, labels, stats, _ = cv2.connectedComponentsWithStats(
+            mask.astype(np.uint8), connectivity=8
+        )
         small = stats[:, cv2.CC_STAT_AREA] < min_region_blocks
         small[0] = True
         mask = ~small[labels] & mask

@@ -52,9 +52,7 @@ def inflate(mask: np.ndarray, radius_cells: int) -> np.ndarray:
     return cv2.dilate(mask.astype(np.uint8), kernel).astype(bool)
 
 
-def window(
-    mask: np.ndarray, row0: int, col0: int, rows: int, cols: int, fill: bool
-) -> np.ndarray:
+def window(mask: np.ndarray, row0: int, col0: int, rows: int, cols: int, fill: bool) -> np.ndarray:
     """The ``rows x cols`` window of ``mask`` whose first cell is [row0, col0].
 
     Cells of the window that fall outside ``mask`` take the value ``fill``.

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
-from scipy.sparse import coo_matrix
+from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
@@ -29,16 +29,29 @@ def _disk_kernel(radius_cells: int) -> np.ndarray:
 
 
 def _pool_any(mask: np.ndarray, block: int) -> np.ndarray:
+    """Bool (ceil(rows/block), ceil(cols/block)): True where any cell of the block is True."""
     rows, cols = mask.shape
     pr, pc = -rows % block, -cols % block
+    m = mask.astype(np.uint8)
     if pr or pc:
-        mask = np.pad(mask, ((0, pr), (0, pc)), constant_values=False)
-    r, c = mask.shape
-    return mask.reshape(r // block, block, c // block, block).any(axis=(1, 3))
+        m = np.pad(m, ((0, pr), (0, pc)), constant_values=0)
+    # a block-sized max filter anchored at its top-left corner, sampled at block corners
+    grown = cv2.dilate(
+        m,
+        np.ones((block, block), np.uint8),
+        anchor=(0, 0),
+        borderType=cv2.BORDER_CONSTANT,
+        borderValue=0,
+    )
+    return grown[::block, ::block] > 0
 
 
 def _pool_mean(mask: np.ndarray, block: int) -> np.ndarray:
     rows, cols = mask.shape
+    if rows % block == 0 and cols % block == 0:
+        return cv2.resize(
+            mask.astype(np.float32), (cols // block, rows // block), interpolation=cv2.INTER_AREA
+        )
     pr, pc = -rows % block, -cols % block
     m = mask.astype(np.float32)
     if pr or pc:
@@ -56,6 +69,7 @@ class NavGrid:
     block: int
     cell_m: float
     extra_cost: np.ndarray | None = None  # float (R, C) added per metre through a block
+    origin: tuple[int, int] = (0, 0)  # (row, col) of this grid's block [0, 0] in the full grid
 
     @classmethod
     def from_map(
@@ -87,15 +101,49 @@ class NavGrid:
         return self.block * self.cell_m
 
     def node_of(self, xy_m: np.ndarray) -> tuple[int, int]:
-        """(row, col) block of a point, clipped to the grid."""
+        """(row, col) block of a point in this grid, clipped to the grid."""
         rows, cols = self.shape
-        col = int(np.clip(np.floor(xy_m[0] / self.block_m), 0, cols - 1))
-        row = int(np.clip(np.floor(xy_m[1] / self.block_m), 0, rows - 1))
+        col = int(np.clip(np.floor(xy_m[0] / self.block_m) - self.origin[1], 0, cols - 1))
+        row = int(np.clip(np.floor(xy_m[1] / self.block_m) - self.origin[0], 0, rows - 1))
         return row, col
 
     def centre_m(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
-        """(k, 2) metres of block centres."""
-        return np.stack([(cols + 0.5) * self.block_m, (rows + 0.5) * self.block_m], axis=1)
+        """(k, 2) metres of block centres (rows, cols in this grid)."""
+        return np.stack([(cols + self.origin[1] + 0.5) * self.block_m,
+                         (rows + self.origin[0] + 0.5) * self.block_m], axis=1)
+
+    def window(self, xy_m: np.ndarray, half_blocks: int) -> tuple[NavGrid, tuple[slice, slice]]:
+        """A (2h+1)-square sub-grid centred on a point's block, padded with blocked blocks.
+
+        Returns the window and the slices of the full grid it holds (for cropping masks with
+        ``crop``). The fixed size lets one Lattice serve every window.
+        """
+        size = 2 * half_blocks + 1
+        r, c = self.node_of(xy_m)
+        r0, c0 = r - half_blocks, c - half_blocks
+        blocked = np.ones((size, size), dtype=bool)
+        unknown = np.zeros((size, size), dtype=np.float32)
+        extra = None if self.extra_cost is None else np.zeros((size, size), np.float32)
+        rows, cols = self.shape
+        sr = slice(max(r0, 0), min(r0 + size, rows))
+        sc = slice(max(c0, 0), min(c0 + size, cols))
+        dr = slice(sr.start - r0, sr.stop - r0)
+        dc = slice(sc.start - c0, sc.stop - c0)
+        blocked[dr, dc] = self.blocked[sr, sc]
+        unknown[dr, dc] = self.unknown_share[sr, sc]
+        if extra is not None:
+            extra[dr, dc] = self.extra_cost[sr, sc]
+        win = NavGrid(blocked, unknown, self.block, self.cell_m, extra,
+                      (self.origin[0] + r0, self.origin[1] + c0))
+        return win, (sr, sc, dr, dc)  # type: ignore[return-value]
+
+
+def crop(mask: np.ndarray, slices: tuple, size: int, fill: bool = False) -> np.ndarray:
+    """Cut a full-grid mask to a window made by ``NavGrid.window``."""
+    sr, sc, dr, dc = slices
+    out = np.full((size, size), fill, dtype=mask.dtype)
+    out[dr, dc] = mask[sr, sc]
+    return out
 
 
 @dataclass
@@ -148,45 +196,65 @@ def _nearest_free(grid: NavGrid, node: tuple[int, int]) -> tuple[int, int]:
     return int(r), int(c)
 
 
-def shortest_paths(grid: NavGrid, start_xy_m: np.ndarray) -> ShortestPaths:
-    """Dijkstra from the robot's block (or the nearest unblocked one when it stands in one)."""
-    rows, cols = grid.shape
+class Lattice:
+    """All 8-neighbour edges of an (R, C) block grid, both directions, sorted by source.
+
+    Built once per grid shape (an agent keeps one) so that each plan only masks edges.
+    Diagonal edges carry the two orthogonal blocks they pass so corners are never cut.
+    """
+
+    def __init__(self, shape: tuple[int, int]) -> None:
+        rows, cols = shape
+        self.shape = shape
+        idx = np.arange(rows * cols).reshape(rows, cols)
+        src, dst, length, c1, c2 = [], [], [], [], []
+        for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1)):
+            r0, r1 = max(0, -dr), rows - max(0, dr)
+            k0, k1 = max(0, -dc), cols - max(0, dc)
+            a = idx[r0:r1, k0:k1]
+            b = idx[r0 + dr : r1 + dr, k0 + dc : k1 + dc]
+            src.append(a.ravel())
+            dst.append(b.ravel())
+            diag = dr != 0 and dc != 0
+            length.append(np.full(a.size, SQRT2 if diag else 1.0))
+            # orthogonal neighbours passed by a diagonal move (self-loops for straight moves)
+            c1.append((idx[r0 + dr : r1 + dr, k0:k1] if diag else a).ravel())
+            c2.append((idx[r0:r1, k0 + dc : k1 + dc] if diag else a).ravel())
+        order = np.argsort(np.concatenate(src), kind="stable")
+        self.src = np.concatenate(src)[order]
+        self.dst = np.concatenate(dst)[order]
+        self.length = np.concatenate(length)[order]
+        self.c1 = np.concatenate(c1)[order]
+        self.c2 = np.concatenate(c2)[order]
+        self.n = rows * cols
+
+
+def shortest_paths(
+    grid: NavGrid, start_xy_m: np.ndarray, lattice: Lattice | None = None, limit_m: float = np.inf
+) -> ShortestPaths:
+    """Dijkstra from the robot's block (or the nearest unblocked one when it stands in one).
+
+    ``limit_m`` stops the search at that path length (blocks beyond stay unreachable).
+    """
+    if lattice is None or lattice.shape != grid.shape:
+        lattice = Lattice(grid.shape)
     start = _nearest_free(grid, grid.node_of(start_xy_m))
     free = ~grid.blocked
     free[start] = True
-    idx = np.arange(rows * cols).reshape(rows, cols)
-    extra = grid.extra_cost
-    src_l: list[np.ndarray] = []
-    dst_l: list[np.ndarray] = []
-    w_l: list[np.ndarray] = []
-    step = grid.block_m
-
-    def add(a_sl, b_sl, length: float, ok: np.ndarray) -> None:
-        a = idx[a_sl][ok]
-        b = idx[b_sl][ok]
-        w = np.full(a.shape, length * step)
-        if extra is not None:
-            w = w + 0.5 * (extra[a_sl][ok] + extra[b_sl][ok]) * length * step
-        src_l.append(a)
-        dst_l.append(b)
-        w_l.append(w)
-
-    # right and up
-    add((slice(None), slice(0, -1)), (slice(None), slice(1, None)), 1.0,
-        free[:, :-1] & free[:, 1:])
-    add((slice(0, -1), slice(None)), (slice(1, None), slice(None)), 1.0,
-        free[:-1, :] & free[1:, :])
-    # diagonals without corner cutting
-    diag = free[:-1, :-1] & free[1:, 1:] & free[:-1, 1:] & free[1:, :-1]
-    add((slice(0, -1), slice(0, -1)), (slice(1, None), slice(1, None)), SQRT2, diag)
-    add((slice(0, -1), slice(1, None)), (slice(1, None), slice(0, -1)), SQRT2, diag)
-    src = np.concatenate(src_l)
-    dst = np.concatenate(dst_l)
-    w = np.concatenate(w_l)
-    n = rows * cols
-    graph = coo_matrix((w, (src, dst)), shape=(n, n)).tocsr()
-    source = int(idx[start])
-    dist, pred = dijkstra(graph, directed=False, indices=source, return_predecessors=True)
+    f = free.ravel()
+    ok = f[lattice.src] & f[lattice.dst] & f[lattice.c1] & f[lattice.c2]
+    src = lattice.src[ok]
+    w = lattice.length[ok] * grid.block_m
+    if grid.extra_cost is not None:
+        e = grid.extra_cost.ravel()
+        w = w + 0.5 * (e[src] + e[lattice.dst[ok]]) * w
+    indptr = np.zeros(lattice.n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(src, minlength=lattice.n), out=indptr[1:])
+    graph = csr_matrix((w, lattice.dst[ok], indptr), shape=(lattice.n, lattice.n))
+    source = int(start[0] * grid.shape[1] + start[1])
+    dist, pred = dijkstra(
+        graph, directed=True, indices=source, return_predecessors=True, limit=limit_m
+    )
     return ShortestPaths(grid, source, dist, pred)
 
 

@@ -15,6 +15,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from bullet_search.coordination.fusion import History
 from bullet_search.maps.occupancy import OccupancyMap
 
 
@@ -62,6 +63,7 @@ class Idle:
     """Stand still this step; ``interrupted`` counts the step as coordination time."""
 
     interrupted: bool = False
+    reason: str = "strategy"  # the interruptibility breakdown key when interrupted
 
 
 @dataclass(frozen=True)
@@ -70,6 +72,7 @@ class FollowPath:
 
     waypoints_m: np.ndarray
     interrupted: bool = False
+    reason: str = "strategy"  # e.g. "rendezvous_travel" (PRS); used when interrupted
 
 
 Action = Idle | FollowPath
@@ -82,6 +85,7 @@ class Agent(ABC):
         self.robot_id = robot_id
         self.ctx = ctx
         self.rng = rng
+        self.history = History()  # H_i: what this robot knows of others' assignments (eq. 8)
 
     @abstractmethod
     def act(self, view: RobotView) -> Action:
@@ -110,8 +114,19 @@ class Strategy(ABC):
     def make_agent(self, robot_id: int) -> Agent:
         """A fresh agent for robot ``robot_id``."""
 
-    def coordinate(self, meeting: Any, agents: dict[int, Agent], views: dict[int, RobotView]) -> None:  # noqa: B027
-        """Plan for a meeting's members (leader's decisions, Algorithm 2). Default: nothing."""
+    def coordinate(  # noqa: B027 - optional hook
+        self,
+        meeting: Any,
+        agents: dict[int, Agent],
+        views: dict[int, RobotView],
+        fused_map: np.ndarray,
+        fused_history: History,
+    ) -> None:
+        """The leader's planning at a meeting (Algorithm 2), on the group's fused knowledge.
+
+        Write each member's new assignment into ``fused_history`` (it is then replied to every
+        member) and set the members' agents' plans. Default: nothing.
+        """
 
     def outputs(self, agents: dict[int, Agent]) -> dict[str, Any]:
         """Strategy-specific entries for result.json."""

@@ -14,7 +14,13 @@ import numpy as np
 
 from bullet_search.navigation.follower import PathFollower
 from bullet_search.navigation.frontier import choose_frontier, frontier_mask
-from bullet_search.navigation.planner import NavGrid, path_blocked, shortest_paths
+from bullet_search.navigation.planner import (
+    Lattice,
+    NavGrid,
+    crop,
+    path_blocked,
+    shortest_paths,
+)
 from bullet_search.strategies.base import (
     Action,
     Agent,
@@ -25,7 +31,12 @@ from bullet_search.strategies.base import (
     StrategyContext,
 )
 
-DEFAULTS: dict[str, Any] = {"replan_steps": 30, "block_cells": 4, "min_frontier_m": 0.0}
+DEFAULTS: dict[str, Any] = {
+    "replan_steps": 30,  # re-plan at least this often
+    "block_cells": 4,  # planning-grid block, in map cells (4 x 5 cm = 0.2 m)
+    "min_frontier_m": 0.0,  # ignore frontiers nearer than this when farther ones exist
+    "near_m": 6.0,  # first search radius for the nearest frontier (speed only)
+}
 
 
 def frontier_params(ctx: StrategyContext, defaults: dict[str, Any] = DEFAULTS) -> dict[str, Any]:
@@ -53,6 +64,8 @@ class FrontierAgent(Agent):
         self.planned_obstacle_revision = -1
         self.goal_m: np.ndarray | None = None
         self.exhausted = False
+        self.lattice: Lattice | None = None
+        self.window_lattice: Lattice | None = None
 
     # --- hooks for derived strategies -------------------------------------------------------
     def preferred_blocks(self, view: RobotView, grid: NavGrid) -> np.ndarray | None:
@@ -76,9 +89,26 @@ class FrontierAgent(Agent):
 
     def plan(self, view: RobotView) -> None:
         grid = self.nav_grid(view)
-        paths = shortest_paths(grid, view.xy_m)
-        choice = choose_frontier(paths, frontier_mask(grid), float(self.params["min_frontier_m"]),
-                                 self.preferred_blocks(view, grid))
+        if self.lattice is None or self.lattice.shape != grid.shape:
+            self.lattice = Lattice(grid.shape)
+        frontiers = frontier_mask(grid)
+        preferred = self.preferred_blocks(view, grid)
+        min_m = float(self.params["min_frontier_m"])
+        # search a window around the robot first (cheap); the whole map only if that fails
+        half = max(int(float(self.params["near_m"]) / grid.block_m), 2)
+        size = 2 * half + 1
+        win, sl = grid.window(view.xy_m, half)
+        if self.window_lattice is None or self.window_lattice.shape != win.shape:
+            self.window_lattice = Lattice(win.shape)
+        near = shortest_paths(win, view.xy_m, self.window_lattice)
+        choice = choose_frontier(near, crop(frontiers, sl, size), min_m,
+                                 None if preferred is None else crop(preferred, sl, size))
+        # a window path may be a long detour that the whole map would shorten: accept it only
+        # when it is clearly inside the window's radius
+        if (choice is None or (preferred is not None and not choice.preferred)
+                or choice.distance_m > 0.8 * half * grid.block_m):
+            paths = shortest_paths(grid, view.xy_m, self.lattice)
+            choice = choose_frontier(paths, frontiers, min_m, preferred)
         self.last_plan_step = view.step
         self.planned_obstacle_revision = view.map.obstacle_revision
         if choice is None or len(choice.path_m) == 0:

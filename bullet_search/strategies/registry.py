@@ -15,6 +15,7 @@ from bullet_search.strategies.base import Strategy
 
 BUILTIN = {
     "frontier": "bullet_search.strategies.frontier:FrontierStrategy",
+    "ars": "bullet_search.strategies.ars:ARSStrategy",
 }
 
 

@@ -118,9 +118,12 @@ class _Fields:
         """A finite real number (booleans are not numbers), optionally > 0."""
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.fail(where, f"must be a number, got {_kind(value)}")
-        number = float(value)
+        try:
+            number = float(value)
+        except OverflowError:
+            number = math.inf
         if not math.isfinite(number):
-            raise self.fail(where, f"must be a finite number, got {value!r}")
+            raise self.fail(where, f"must be a finite number, got {_kind(value)}")
         if positive and number <= 0.0:
             raise self.fail(where, f"must be positive, got {_fmt(number)}")
         return number
@@ -162,6 +165,8 @@ def _kind(value: Any) -> str:
         return f"a list of {len(value)} item{'s' if len(value) != 1 else ''}"
     if isinstance(value, Mapping):
         return "a mapping"
+    if isinstance(value, int) and abs(value) > 10**15:
+        return "a very large number"
     if isinstance(value, int | float):
         return f"the number {_fmt(float(value))}"
     return f"a {type(value).__name__}"

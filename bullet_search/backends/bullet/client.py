@@ -43,9 +43,7 @@ class PhysicsClient:
         self.id: int = client_id
         self._connected = True
         if gui:
-            pybullet.configureDebugVisualizer(
-                pybullet.COV_ENABLE_GUI, 0, physicsClientId=self.id
-            )
+            pybullet.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0, physicsClientId=self.id)
 
     @property
     def connected(self) -> bool:

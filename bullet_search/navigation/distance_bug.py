@@ -1,0 +1,439 @@
+"""Distance Bug (DistBug, Kamon & Rivlin) on an occupancy grid -- the paper's section III-B.
+
+The robot moves on the straight line to the goal. When the line is blocked it stops at the
+hit point and follows the obstacle boundary (8-connected Moore tracing over free cells, no
+corner cutting between diagonal obstacle cells), keeping the obstacle on one side. At every
+boundary cell x it measures the free range F towards the goal (ray-marched on the grid, capped
+at ``sensor_range_m`` when given) and leaves the boundary when
+
+    d(x, goal) - F <= d_min - step     (d_min: least distance to the goal seen so far;
+                                        step: one cell)
+
+or when the goal is visible (F >= d(x, goal)). Each leave makes strict progress, so the path
+is finite. Failure: the boundary tracer comes back to a state (cell, heading) it has been in
+during the same boundary following -- it went all the way round without a leave point, so the
+goal is unreachable -- or the tracer is enclosed, or ``max_steps`` runs out.
+
+Following direction: ``side="left"`` keeps the obstacle on the robot's left, ``"right"`` on its
+right; ``"auto"`` (default) traces both ways for ``lookahead_m`` (what a range sensor of about
+that reach sees) and takes the side that leaves soonest, else the one ending nearer the goal.
+
+Cells outside the grid count as free unless ``outside_blocked`` (robots do not know the
+world's extent). A start inside a blocked cell (e.g. in an inflated clearance zone) first
+moves along the line to the goal until it reaches a free cell.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import Literal
+
+import cv2
+import numpy as np
+import shapely.geometry
+
+from bullet_search.errors import InputError
+from bullet_search.navigation.grid import xy_to_cells
+
+_EPS = 1e-9
+_SAMPLE = 0.25  # ray-march step, in cells
+# (d_row, d_col) for headings k * 45 degrees counter-clockwise from +x
+_DIRS = ((0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1))
+# turn preference relative to the heading: obstacle on the left -> try left first
+_ORDER = {
+    "left": (2, 1, 0, -1, -2, -3, 4, 3),
+    "right": (-2, -1, 0, 1, 2, 3, 4, -3),
+}
+
+Side = Literal["left", "right", "auto"]
+
+
+@dataclass(frozen=True)
+class BugResult:
+    """A Distance Bug run: the path (metres), whether it reached the goal, and how."""
+
+    path_m: np.ndarray
+    reached: bool
+    hits: int
+    length_m: float
+    crossed_soft: bool = False
+    reason: str = ""
+
+
+class _Grid:
+    """Blocked-cell lookups and ray marching, in cell units (x = col, y = row, continuous)."""
+
+    def __init__(self, blocked: np.ndarray, outside_blocked: bool) -> None:
+        self.blocked = np.asarray(blocked, dtype=bool)
+        self.rows, self.cols = self.blocked.shape
+        self.outside_blocked = outside_blocked
+
+    def cell_blocked(self, row: int, col: int) -> bool:
+        if 0 <= row < self.rows and 0 <= col < self.cols:
+            return bool(self.blocked[row, col])
+        return self.outside_blocked
+
+    def points_blocked(self, pts: np.ndarray) -> np.ndarray:
+        rows = np.floor(pts[:, 1]).astype(np.int64)
+        cols = np.floor(pts[:, 0]).astype(np.int64)
+        inside = (rows >= 0) & (rows < self.rows) & (cols >= 0) & (cols < self.cols)
+        out = np.full(len(pts), self.outside_blocked)
+        out[inside] = self.blocked[rows[inside], cols[inside]]
+        return out
+
+    def free_range(self, p: np.ndarray, g: np.ndarray, max_len: float) -> float:
+        """Distance one can move from p straight towards g before a blocked cell (<= max_len)."""
+        dist = float(np.hypot(*(g - p)))
+        length = min(max_len, dist)
+        if length <= _EPS:
+            return 0.0
+        u = (g - p) / dist
+        t = np.append(np.arange(_SAMPLE, length, _SAMPLE), length)
+        hit = np.flatnonzero(self.points_blocked(p + t[:, None] * u))
+        if hit.size == 0:
+            return length
+        i = int(hit[0])
+        return float(t[i - 1]) if i > 0 else 0.0
+
+
+def _center(cell: tuple[int, int]) -> np.ndarray:
+    return np.array([cell[1] + 0.5, cell[0] + 0.5])
+
+
+def _cell_of(p: np.ndarray) -> tuple[int, int]:
+    return (math.floor(p[1]), math.floor(p[0]))
+
+
+@dataclass
+class _Trace:
+    """Outcome of one boundary following."""
+
+    points: list[np.ndarray]
+    leave: np.ndarray | None
+    reason: str
+    d_min: float
+    steps: int
+
+
+class _DistanceBug:
+    def __init__(
+        self,
+        grid: _Grid,
+        goal: np.ndarray,
+        sensor_range: float,
+        goal_tol: float,
+        lookahead: int,
+        side: Side,
+    ) -> None:
+        self.grid = grid
+        self.goal = goal
+        self.sensor_range = sensor_range
+        self.goal_tol = goal_tol
+        self.lookahead = lookahead
+        self.side = side
+
+    # boundary following ----------------------------------------------------------------
+    def _next_heading(self, cell: tuple[int, int], heading: int, side: str) -> int | None:
+        g = self.grid
+        for rel in _ORDER[side]:
+            k = (heading + rel) % 8
+            dr, dc = _DIRS[k]
+            if g.cell_blocked(cell[0] + dr, cell[1] + dc):
+                continue
+            if (
+                dr
+                and dc
+                and (g.cell_blocked(cell[0] + dr, cell[1]) or g.cell_blocked(cell[0], cell[1] + dc))
+            ):
+                continue
+            return k
+        return None
+
+    def _initial_heading(self, cell: tuple[int, int], side: str) -> int:
+        """Heading that puts the blocked neighbour nearest the goal direction on ``side``."""
+        c = _center(cell)
+        ang = math.atan2(self.goal[1] - c[1], self.goal[0] - c[0])
+        kg = round(ang / (math.pi / 4)) % 8
+        kb = kg
+        for off in (0, 1, -1, 2, -2, 3, -3, 4):
+            k = (kg + off) % 8
+            dr, dc = _DIRS[k]
+            if self.grid.cell_blocked(cell[0] + dr, cell[1] + dc):
+                kb = k
+                break
+        return (kb - 2) % 8 if side == "left" else (kb + 2) % 8
+
+    def _trace(self, cell: tuple[int, int], side: str, d_min: float, limit: int) -> _Trace:
+        heading = self._initial_heading(cell, side)
+        seen: set[tuple[int, int, int]] = set()
+        points: list[np.ndarray] = []
+        for step in range(1, limit + 1):
+            k = self._next_heading(cell, heading, side)
+            if k is None:
+                return _Trace(points, None, "enclosed", d_min, step)
+            cell = (cell[0] + _DIRS[k][0], cell[1] + _DIRS[k][1])
+            heading = k
+            state = (cell[0], cell[1], heading)
+            if state in seen:
+                return _Trace(points, None, "unreachable", d_min, step)
+            seen.add(state)
+            x = _center(cell)
+            points.append(x)
+            d = float(np.hypot(*(self.goal - x)))
+            d_min = min(d_min, d)
+            free = self.grid.free_range(x, self.goal, min(self.sensor_range, d))
+            if free >= d - _EPS or d - free <= d_min - 1.0:
+                return _Trace(points, x, "leave", d_min, step)
+        return _Trace(points, None, "limit", d_min, limit)
+
+    def _choose_side(self, cell: tuple[int, int], d_min: float) -> str:
+        if self.side != "auto":
+            return self.side
+        trials = {s: self._trace(cell, s, d_min, self.lookahead) for s in ("left", "right")}
+
+        def score(tr: _Trace) -> tuple[int, float]:
+            end = tr.points[-1] if tr.points else _center(cell)
+            dist = float(np.hypot(*(self.goal - end)))
+            if tr.reason == "leave":
+                return (0, tr.steps + dist)
+            if tr.reason in ("unreachable", "enclosed"):
+                return (2, dist)
+            return (1, dist)
+
+        return min(("left", "right"), key=lambda s: score(trials[s]))
+
+    # main loop -------------------------------------------------------------------------
+    def run(self, start: np.ndarray, max_steps: int) -> tuple[list[np.ndarray], bool, int, str]:
+        p = start.copy()
+        path = [p.copy()]
+        g = self.goal
+        grid = self.grid
+        # leave a blocked start cell along the line to the goal
+        if grid.cell_blocked(*_cell_of(p)):
+            dist = float(np.hypot(*(g - p)))
+            if dist > _EPS:
+                t = np.arange(_SAMPLE, dist + _SAMPLE, _SAMPLE)
+                pts = p + np.minimum(t, dist)[:, None] * (g - p) / dist
+                free = np.flatnonzero(~grid.points_blocked(pts))
+                if free.size == 0:
+                    return path, False, 0, "start blocked"
+                p = pts[int(free[0])]
+                path.append(p.copy())
+        hits = 0
+        steps = 0
+        d_min = float(np.hypot(*(g - p)))
+        while steps < max_steps:
+            d = float(np.hypot(*(g - p)))
+            d_min = min(d_min, d)
+            if d <= self.goal_tol:
+                path.append(g.copy())
+                return path, True, hits, "reached"
+            free = grid.free_range(p, g, d)
+            if free >= d - _EPS:
+                path.append(g.copy())
+                return path, True, hits, "reached"
+            if free > 0:
+                p = p + free * (g - p) / d
+                path.append(p.copy())
+                steps += math.ceil(free)
+            d_min = min(d_min, float(np.hypot(*(g - p))))
+            hits += 1
+            cell = _cell_of(p)
+            side = self._choose_side(cell, d_min)
+            trace = self._trace(cell, side, d_min, max(1, max_steps - steps))
+            path.append(_center(cell))
+            path.extend(trace.points)
+            steps += trace.steps
+            d_min = trace.d_min
+            if trace.leave is None:
+                return path, False, hits, trace.reason if trace.reason != "limit" else "max_steps"
+            p = trace.leave.copy()
+        return path, False, hits, "max_steps"
+
+
+def _simplify(path: np.ndarray) -> np.ndarray:
+    """Drop repeated points and interior points of straight runs."""
+    if len(path) <= 2:
+        return path
+    keep = [path[0]]
+    for i in range(1, len(path)):
+        if np.hypot(*(path[i] - keep[-1])) > _EPS:
+            keep.append(path[i])
+    if len(keep) <= 2:
+        return np.array(keep)
+    out = [keep[0]]
+    for i in range(1, len(keep) - 1):
+        a, b, c = out[-1], keep[i], keep[i + 1]
+        ab, bc = b - a, c - b
+        cross = ab[0] * bc[1] - ab[1] * bc[0]
+        if abs(cross) > 1e-9 or float(ab @ bc) < 0:
+            out.append(b)
+    out.append(keep[-1])
+    return np.array(out)
+
+
+def path_length_m(path_m: np.ndarray) -> float:
+    """Total length of a polyline."""
+    path_m = np.asarray(path_m, dtype=float).reshape(-1, 2)
+    if len(path_m) < 2:
+        return 0.0
+    return float(np.hypot(*np.diff(path_m, axis=0).T).sum())
+
+
+def distance_bug_path(
+    start_xy_m: Sequence[float] | np.ndarray,
+    goal_xy_m: Sequence[float] | np.ndarray,
+    blocked: np.ndarray,
+    cell_m: float,
+    max_steps: int = 50_000,
+    *,
+    side: Side = "auto",
+    sensor_range_m: float | None = None,
+    goal_tol_m: float | None = None,
+    lookahead_m: float = 2.0,
+    outside_blocked: bool = False,
+) -> BugResult:
+    """Distance Bug from start to goal on a bool ``blocked`` grid (see module docstring).
+
+    ``sensor_range_m`` caps the free range F used by the leave condition (None: the whole
+    known line); ``goal_tol_m`` defaults to half a cell. ``max_steps`` bounds the number of
+    cell moves. The path is in metres, simplified (straight runs collapsed).
+    """
+    if side not in ("left", "right", "auto"):
+        raise InputError(f"side must be 'left', 'right' or 'auto', got {side!r}")
+    if cell_m <= 0:
+        raise InputError(f"cell_m must be positive, got {cell_m!r}")
+    start = np.asarray(start_xy_m, dtype=float).reshape(2) / cell_m
+    goal = np.asarray(goal_xy_m, dtype=float).reshape(2) / cell_m
+    bug = _DistanceBug(
+        _Grid(blocked, outside_blocked),
+        goal,
+        math.inf if sensor_range_m is None else sensor_range_m / cell_m,
+        0.5 if goal_tol_m is None else goal_tol_m / cell_m,
+        max(1, math.ceil(lookahead_m / cell_m)),
+        side,
+    )
+    points, reached, hits, reason = bug.run(start, int(max_steps))
+    path = _simplify(np.array(points)) * cell_m
+    if reached:
+        path[-1] = np.asarray(goal_xy_m, dtype=float).reshape(2)
+    return BugResult(path, reached, hits, path_length_m(path), False, reason)
+
+
+def _release_components(
+    soft: np.ndarray, points_m: Sequence[np.ndarray], cell_m: float
+) -> np.ndarray:
+    """Soft mask without the 8-connected soft components that contain any of the points."""
+    soft = np.asarray(soft, dtype=bool)
+    n, labels = cv2.connectedComponents(soft.astype(np.uint8), connectivity=8)
+    if n <= 1:
+        return soft.copy()
+    drop = []
+    for p in points_m:
+        rows, cols = xy_to_cells(np.asarray(p, dtype=float).reshape(1, 2), cell_m)
+        r, c = int(rows[0]), int(cols[0])
+        if 0 <= r < soft.shape[0] and 0 <= c < soft.shape[1] and labels[r, c] > 0:
+            drop.append(labels[r, c])
+    return soft & ~np.isin(labels, drop) if drop else soft.copy()
+
+
+def path_crosses(path_m: np.ndarray, mask: np.ndarray, cell_m: float) -> bool:
+    """True when the polyline passes through a True cell of ``mask`` (sampled at cell/4)."""
+    path_m = np.asarray(path_m, dtype=float).reshape(-1, 2)
+    for a, b in zip(path_m[:-1], path_m[1:], strict=False):
+        n = max(2, math.ceil(float(np.hypot(*(b - a))) / (_SAMPLE * cell_m)) + 1)
+        pts = a + np.linspace(0.0, 1.0, n)[:, None] * (b - a)
+        rows, cols = xy_to_cells(pts, cell_m)
+        inside = (rows >= 0) & (rows < mask.shape[0]) & (cols >= 0) & (cols < mask.shape[1])
+        if mask[rows[inside], cols[inside]].any():
+            return True
+    return False
+
+
+def soft_aware_path(
+    start_xy_m: Sequence[float] | np.ndarray,
+    goal_xy_m: Sequence[float] | np.ndarray,
+    hard_blocked: np.ndarray,
+    soft_blocked: np.ndarray,
+    cell_m: float,
+    max_steps: int = 50_000,
+    **kwargs,
+) -> BugResult:
+    """Distance Bug that avoids soft obstacles unless trapped (SPEC section 6).
+
+    First attempt: hard and soft obstacles both block -- except the soft components that
+    contain the start or the goal, which the robot must be able to leave or enter (a robot
+    stands in its own explored area). If that does not reach the goal, retry with hard
+    obstacles only; the result then says ``crossed_soft=True`` when its path goes through a
+    soft cell. Extra keyword arguments go to ``distance_bug_path``.
+    """
+    hard = np.asarray(hard_blocked, dtype=bool)
+    soft = np.asarray(soft_blocked, dtype=bool)
+    if hard.shape != soft.shape:
+        raise InputError(f"hard mask shape {hard.shape} differs from soft mask {soft.shape}")
+    start = np.asarray(start_xy_m, dtype=float).reshape(2)
+    goal = np.asarray(goal_xy_m, dtype=float).reshape(2)
+    soft_here = _release_components(soft, [start, goal], cell_m)
+    first = distance_bug_path(start, goal, hard | soft_here, cell_m, max_steps, **kwargs)
+    if first.reached:
+        return first
+    second = distance_bug_path(start, goal, hard, cell_m, max_steps, **kwargs)
+    return replace(second, crossed_soft=path_crosses(second.path_m, soft_here, cell_m))
+
+
+# ----------------------------------------------------------------------------- bounds
+
+
+def _delta(start: Sequence[float], goal: Sequence[float]) -> float:
+    return float(math.hypot(goal[0] - start[0], goal[1] - start[1]))
+
+
+def bug1_bound_m(
+    start_xy_m: Sequence[float], goal_xy_m: Sequence[float], obstacle_perimeters_m: Sequence[float]
+) -> float:
+    """Bug 1 worst case, eq. 2: delta + 3/2 sum p_j."""
+    return _delta(start_xy_m, goal_xy_m) + 1.5 * float(sum(obstacle_perimeters_m))
+
+
+def bug2_bound_m(
+    start_xy_m: Sequence[float],
+    goal_xy_m: Sequence[float],
+    obstacle_perimeters_m: Sequence[float],
+    crossings: Sequence[int],
+) -> float:
+    """Bug 2 worst case, eq. 3: delta + 1/2 sum n_j p_j."""
+    return _delta(start_xy_m, goal_xy_m) + 0.5 * _weighted(obstacle_perimeters_m, crossings)
+
+
+def distance_bug_bound_m(
+    start_xy_m: Sequence[float],
+    goal_xy_m: Sequence[float],
+    obstacle_perimeters_m: Sequence[float],
+    crossings: Sequence[int],
+) -> float:
+    """The paper's Distance Bug bound, eq. 4: delta + 1/3 sum n_j p_j.
+
+    n_j: times obstacle j's boundary crosses the start-goal segment (``line_crossings``).
+    """
+    return _delta(start_xy_m, goal_xy_m) + _weighted(obstacle_perimeters_m, crossings) / 3.0
+
+
+def _weighted(perimeters: Sequence[float], crossings: Sequence[int]) -> float:
+    if len(perimeters) != len(crossings):
+        raise InputError(f"{len(perimeters)} perimeters but {len(crossings)} crossing counts")
+    return float(sum(n * p for n, p in zip(crossings, perimeters, strict=True)))
+
+
+def line_crossings(
+    start_xy_m: Sequence[float], goal_xy_m: Sequence[float], obstacle: shapely.geometry.Polygon
+) -> int:
+    """Number of points where the start-goal segment crosses the obstacle's boundary."""
+    seg = shapely.geometry.LineString([tuple(start_xy_m), tuple(goal_xy_m)])
+    inter = seg.intersection(obstacle.exterior)
+    if inter.is_empty:
+        return 0
+    if inter.geom_type == "Point":
+        return 1
+    return len(getattr(inter, "geoms", [inter]))

@@ -1,0 +1,138 @@
+"""The accidental rendezvous strategy, ARS (after Wellman et al. 2011; SPEC section 6).
+
+Frontier exploration (``FrontierAgent``, Yamauchi 1997) plus sectors: robots meet only by
+accident; at each meeting the leader divides the plane around the meeting point into P
+unbounded angular sectors of width 2π/P, one per member (``coordination.sectors.plan_sectors``:
+boundaries put between the robots, then the Hungarian algorithm keeps each robot in the sector
+nearest its bearing from the apex, or its heading when it stands at the apex). The leader
+writes each member's sector into the fused history H (a ``HistoryEntry`` of kind "sector",
+equation 8), which the reply (Algorithm 2) copies to every member. Afterwards a robot prefers
+the frontiers whose coarse-grid block centre lies in its own, latest sector, and takes a
+frontier elsewhere only when none is left reachable in its sector. Sectors ignore walls and
+the world's boundary — robots do not know them — which is what makes the assignment uneven
+near a wall (the paper's Figure 2b).
+
+The meeting point (the sectors' apex) is the centroid of the members' positions; the
+recorded meeting marker is the leader's position (at most the communication range away).
+
+Meetings (shared machinery, ``coordination.meetings.MeetingDetector``; see docs/coordination.md):
+robots meet when within communication range (default r); the connected component of the
+proximity graph of robots not already in a meeting coordinates together. A pair that has
+coordinated may coordinate again only after (a) one of them coordinated without the other,
+(b) they were farther apart than 1.2 x the communication range, or (c) 100 steps passed since
+their last meeting; a component meets when at least one of its direct links is such an
+eligible pair. A meeting lasts ΔT = ``meeting_steps`` steps, during which members stand still
+(counted as interrupted "meeting" time).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from bullet_search.coordination.fusion import History
+from bullet_search.coordination.meetings import Meeting
+from bullet_search.coordination.sectors import Sector, plan_sectors
+from bullet_search.navigation.planner import NavGrid
+from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
+from bullet_search.strategies.frontier import DEFAULTS, FrontierAgent, frontier_params
+
+
+def sector_of(history: History, robot_id: int) -> Sector | None:
+    """The robot's latest sector as recorded in a history (None if it has none)."""
+    entry = history.get(robot_id)
+    if entry is None or entry.kind != "sector":
+        return None
+    d = entry.data
+    apex = (float(d["apex"][0]), float(d["apex"][1]))
+    return Sector(apex, float(d["start_angle"]), float(d["end_angle"]), entry.robot_id, entry.step)
+
+
+def sector_blocks(sector: Sector, grid: NavGrid) -> np.ndarray:
+    """Bool (R, C): blocks of the coarse planning grid whose centre lies in the sector."""
+    rows, cols = np.indices(grid.shape)
+    centres = grid.centre_m(rows.ravel(), cols.ravel())
+    return sector.contains(centres).reshape(grid.shape)
+
+
+class ARSAgent(FrontierAgent):
+    """A frontier robot that prefers the frontiers of its own sector (from its history)."""
+
+    def __init__(self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator,
+                 params: dict[str, Any]) -> None:
+        super().__init__(robot_id, ctx, rng, params)
+        self._mask_key: tuple | None = None
+        self._mask: np.ndarray | None = None
+
+    @property
+    def sector(self) -> Sector | None:
+        """This robot's current sector: its own entry of its history H_i."""
+        return sector_of(self.history, self.robot_id)
+
+    def preferred_blocks(self, view: RobotView, grid: NavGrid) -> np.ndarray | None:
+        sector = self.sector
+        if sector is None:
+            return None
+        key = (sector, grid.shape, grid.block_m)
+        if key != self._mask_key:
+            self._mask_key = key
+            self._mask = sector_blocks(sector, grid)
+        return self._mask
+
+    def snapshot(self) -> dict[str, Any]:
+        out = super().snapshot()
+        sector = self.sector
+        out["sector"] = None if sector is None else sector.to_dict()
+        return out
+
+
+def sector_output(sector: Sector) -> dict[str, Any]:
+    """The ``outputs["sectors"]`` entry that ``render.plots.draw_overlays`` draws."""
+    return {
+        "owner": sector.owner,
+        "apex_m": [round(float(sector.apex[0]), 6), round(float(sector.apex[1]), 6)],
+        "start_rad": round(float(sector.start_angle), 9),
+        "end_rad": round(float(sector.end_angle), 9),
+        "step": int(sector.step),
+    }
+
+
+class ARSStrategy(Strategy):
+    """ARS: frontier exploration; sectors around the meeting point at each accidental meeting."""
+
+    name = "ars"
+    coordinates = True
+    description = "accidental rendezvous: frontiers, sectors assigned at meetings (Wellman 2011)"
+
+    def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
+        super().__init__(ctx, rng)
+        self.params = frontier_params(ctx, DEFAULTS)
+
+    def make_agent(self, robot_id: int) -> Agent:
+        return ARSAgent(robot_id, self.ctx, self.rng, self.params)
+
+    def coordinate(
+        self,
+        meeting: Meeting,
+        agents: dict[int, Agent],
+        views: dict[int, RobotView],
+        fused_map: np.ndarray,
+        fused_history: History,
+    ) -> None:
+        """The leader's plan (Algorithm 2): one sector per member, written into H."""
+        ids = sorted(int(i) for i in meeting.members)
+        positions = np.stack([views[i].pose[:2] for i in ids])
+        headings = np.array([float(views[i].pose[2]) for i in ids])
+        apex = positions.mean(axis=0)
+        sectors = plan_sectors(apex, ids, positions, headings, int(meeting.step))
+        for i in ids:
+            fused_history.set(sectors[i].history_entry())
+
+    def outputs(self, agents: dict[int, Agent]) -> dict[str, Any]:
+        sectors = []
+        for i in sorted(agents):
+            sector = sector_of(agents[i].history, i)
+            if sector is not None:
+                sectors.append(sector_output(sector))
+        return {"sectors": sectors}

@@ -1,0 +1,761 @@
+"""Exploration regions of the soft obstacle strategy: formulas and rectangle geometry.
+
+Paper section III: a robot's exploration region X_i is an axis-aligned rectangle (lower-left
+corner, width, height). Its area is what the robot can still sense in the time left (eq. 6
+evaluated at tau - t - Delta T); the leader separates fresh regions by margins of width m
+(eq. 9 gives the time to explore a margin, eq. 10 the area of the augmented region M_i U X_i).
+
+Formulas work in the paper's units (cells and steps); geometry works in metres of the world
+frame. Soft-obstacle and obstacle masks are bool grids indexed [row, col] like the maps.
+
+Placement (``candidate_regions`` and ``fresh_region``) scores a candidate rectangle by an
+*equivalent driving cost in metres*::
+
+    cost = distance from the anchor to the rectangle + bad_fraction * area / lane_width
+
+where ``bad_fraction`` is the fraction of the rectangle's cells that are soft obstacles or known
+obstacles and ``lane_width = 2 r``: zigzagging over a wasted area A_w with lanes 2r apart costs
+A_w / (2r) metres of driving (eq. 6), so both terms are metres a robot spends without sensing new
+cells. Robots do not know the world's extent: a cell outside the grid counts as unknown (not
+bad), unless a ``known_mask`` is given, in which case an outside cell counts as bad when the
+grid edge cell next to it is known -- the robot has been close enough to sense the boundary wall
+there ("boundaries can be detected when encountered").
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import NamedTuple
+
+import numpy as np
+import shapely.geometry
+from scipy.ndimage import distance_transform_edt
+from scipy.optimize import linear_sum_assignment
+
+from bullet_search.errors import InputError
+
+_EPS = 1e-9
+
+# ----------------------------------------------------------------------------- formulas
+
+
+def _check_positive(**values: float) -> None:
+    for name, value in values.items():
+        if not (math.isfinite(value) and value > 0):
+            raise InputError(f"{name} must be a positive number, got {value!r}")
+
+
+def time_left_steps(tau: float, t: float, delta_t: float = 0.0) -> float:
+    """tau - t - Delta T, clamped at 0: the search time a robot still has after coordinating."""
+    return max(0.0, float(tau) - float(t) - float(delta_t))
+
+
+def region_area_cells(
+    r_cells: float, gamma: float, tau: float, t: float, delta_t: float = 0.0
+) -> float:
+    """Area of an exploration region, eq. 6 with the time left: pi r^2 + 2 gamma r (tau - t - dT).
+
+    The time left is clamped at 0, so the area is never below one sensor disk.
+    """
+    _check_positive(r_cells=r_cells, gamma=gamma)
+    return math.pi * r_cells**2 + 2.0 * gamma * r_cells * time_left_steps(tau, t, delta_t)
+
+
+def margin_time_steps(
+    m_cells: float, r_cells: float, gamma: float, tau: float, t: float, delta_t: float = 0.0
+) -> float:
+    """Time to explore a margin of width m, eq. 9.
+
+    tau0 = 2 / (r gamma) * (m^2 + m sqrt(pi r^2 + 2 gamma r (tau - t - dT))). It is the time to
+    sweep (lane width 2r) the ring of width m around a square of the region's area.
+    """
+    _check_positive(r_cells=r_cells, gamma=gamma)
+    if not (math.isfinite(m_cells) and m_cells >= 0):
+        raise InputError(f"m_cells must be a non-negative number, got {m_cells!r}")
+    side = math.sqrt(region_area_cells(r_cells, gamma, tau, t, delta_t))
+    return 2.0 / (r_cells * gamma) * (m_cells**2 + m_cells * side)
+
+
+def augmented_area_cells(
+    m_cells: float, r_cells: float, gamma: float, tau: float, t: float, delta_t: float = 0.0
+) -> float:
+    """Area of the augmented region M_i U X_i, eq. 10: pi r^2 + 2 gamma r (tau + tau0 - t - dT).
+
+    Equals (sqrt(A) + 2m)^2 with A the region area: a square region grown by m on every side.
+    """
+    tau0 = margin_time_steps(m_cells, r_cells, gamma, tau, t, delta_t)
+    return math.pi * r_cells**2 + 2.0 * gamma * r_cells * (time_left_steps(tau, t, delta_t) + tau0)
+
+
+# ----------------------------------------------------------------------------- Region
+
+
+class HistoryEntry(NamedTuple):
+    """One element of the interaction history H, eq. 8: (R_j, l_j, h_j, a_j)."""
+
+    owner: int | None
+    length_m: float
+    height_m: float
+    centroid_m: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class Region:
+    """An axis-aligned exploration region: lower-left corner, width (x), height (y), in metres.
+
+    ``owner`` is the robot id it is assigned to (None while unassigned) and ``assigned_step``
+    the step at which it was assigned.
+    """
+
+    x_m: float
+    y_m: float
+    width_m: float
+    height_m: float
+    owner: int | None = None
+    assigned_step: int | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("x_m", "y_m"):
+            if not math.isfinite(getattr(self, name)):
+                raise InputError(f"region {name} must be finite, got {getattr(self, name)!r}")
+        for name in ("width_m", "height_m"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise InputError(f"region {name} must be positive, got {value!r}")
+
+    # geometry -------------------------------------------------------------
+    @property
+    def x2_m(self) -> float:
+        return self.x_m + self.width_m
+
+    @property
+    def y2_m(self) -> float:
+        return self.y_m + self.height_m
+
+    @property
+    def bounds_m(self) -> tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax)."""
+        return (self.x_m, self.y_m, self.x2_m, self.y2_m)
+
+    @property
+    def area_m2(self) -> float:
+        return self.width_m * self.height_m
+
+    @property
+    def area(self) -> float:
+        """Alias of ``area_m2``."""
+        return self.area_m2
+
+    @property
+    def centroid(self) -> tuple[float, float]:
+        """Centre (x, y) in metres."""
+        return (self.x_m + self.width_m / 2.0, self.y_m + self.height_m / 2.0)
+
+    @property
+    def long_side_m(self) -> float:
+        return max(self.width_m, self.height_m)
+
+    @property
+    def short_side_m(self) -> float:
+        return min(self.width_m, self.height_m)
+
+    @property
+    def polygon(self) -> shapely.geometry.Polygon:
+        """The rectangle as a shapely polygon."""
+        return shapely.geometry.box(self.x_m, self.y_m, self.x2_m, self.y2_m)
+
+    def corners_m(self) -> np.ndarray:
+        """(4, 2) corners, counter-clockwise from the lower-left one."""
+        return np.array(
+            [
+                [self.x_m, self.y_m],
+                [self.x2_m, self.y_m],
+                [self.x2_m, self.y2_m],
+                [self.x_m, self.y2_m],
+            ]
+        )
+
+    def contains(self, point_m: Sequence[float] | np.ndarray, tol_m: float = 1e-9) -> bool:
+        """True when the point lies in the closed rectangle (within ``tol_m``)."""
+        x, y = float(point_m[0]), float(point_m[1])
+        return (
+            self.x_m - tol_m <= x <= self.x2_m + tol_m
+            and self.y_m - tol_m <= y <= self.y2_m + tol_m
+        )
+
+    def distance_to_m(self, point_m: Sequence[float] | np.ndarray) -> float:
+        """Euclidean distance from a point to the rectangle (0 inside)."""
+        x, y = float(point_m[0]), float(point_m[1])
+        dx = max(self.x_m - x, 0.0, x - self.x2_m)
+        dy = max(self.y_m - y, 0.0, y - self.y2_m)
+        return math.hypot(dx, dy)
+
+    def separation_m(self, other: Region) -> float:
+        """Chebyshev separation: how far ``other`` is outside this rectangle along x or y.
+
+        Negative when the interiors overlap. ``separation_m(o) >= m`` means that ``o`` does not
+        enter this region grown by m on every side (its augmented region, eq. 10).
+        """
+        sx = max(other.x_m - self.x2_m, self.x_m - other.x2_m)
+        sy = max(other.y_m - self.y2_m, self.y_m - other.y2_m)
+        return max(sx, sy)
+
+    def overlaps(self, other: Region, margin_m: float = 0.0) -> bool:
+        """True when ``other``'s interior meets this region grown by ``margin_m`` on every side.
+
+        With ``margin_m = 0`` that is interior overlap (touching edges do not overlap); with the
+        margin width m it means the two regions are closer than the margin.
+        """
+        return self.separation_m(other) < margin_m - _EPS
+
+    def expanded(self, margin_m: float) -> Region:
+        """The region grown by ``margin_m`` on every side (M_i U X_i for margin_m = m)."""
+        return replace(
+            self,
+            x_m=self.x_m - margin_m,
+            y_m=self.y_m - margin_m,
+            width_m=self.width_m + 2 * margin_m,
+            height_m=self.height_m + 2 * margin_m,
+        )
+
+    def assigned(self, owner: int, step: int) -> Region:
+        """A copy owned by ``owner`` from ``step``."""
+        return replace(self, owner=owner, assigned_step=step)
+
+    def mask(self, shape: tuple[int, int], cell_m: float) -> np.ndarray:
+        """Bool grid of the cells whose centres lie in the rectangle (clipped to the grid)."""
+        out = np.zeros(shape, dtype=bool)
+        r0, r1, c0, c1 = _cell_span(self.x_m, self.y_m, self.x2_m, self.y2_m, cell_m)
+        r0, c0 = max(r0, 0), max(c0, 0)
+        r1, c1 = min(r1, shape[0]), min(c1, shape[1])
+        if r0 < r1 and c0 < c1:
+            out[r0:r1, c0:c1] = True
+        return out
+
+    # records ---------------------------------------------------------------
+    def history_entry(self) -> HistoryEntry:
+        """Eq. 8's record (R_j, l_j, h_j, a_j): owner, length (x), height (y), centroid."""
+        return HistoryEntry(self.owner, self.width_m, self.height_m, self.centroid)
+
+    @classmethod
+    def from_history_entry(cls, entry: HistoryEntry, assigned_step: int | None = None) -> Region:
+        """Rebuild the rectangle from an eq. 8 record."""
+        cx, cy = entry.centroid_m
+        return cls(
+            cx - entry.length_m / 2.0,
+            cy - entry.height_m / 2.0,
+            entry.length_m,
+            entry.height_m,
+            entry.owner,
+            assigned_step,
+        )
+
+    def to_dict(self) -> dict[str, float | int | None]:
+        return {
+            "x_m": self.x_m,
+            "y_m": self.y_m,
+            "width_m": self.width_m,
+            "height_m": self.height_m,
+            "owner": self.owner,
+            "assigned_step": self.assigned_step,
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Region:
+        return cls(
+            float(data["x_m"]),
+            float(data["y_m"]),
+            float(data["width_m"]),
+            float(data["height_m"]),
+            data.get("owner"),
+            data.get("assigned_step"),
+        )
+
+
+def regions_mask(regions: Sequence[Region], shape: tuple[int, int], cell_m: float) -> np.ndarray:
+    """Union of the regions' cell masks (e.g. the interference region Z, eq. 6)."""
+    out = np.zeros(shape, dtype=bool)
+    for region in regions:
+        out |= region.mask(shape, cell_m)
+    return out
+
+
+def _cell_span(
+    x1: float, y1: float, x2: float, y2: float, cell_m: float
+) -> tuple[int, int, int, int]:
+    """Half-open (row0, row1, col0, col1) of the cells whose centres lie in the rectangle."""
+    c0 = math.ceil(x1 / cell_m - 0.5 - _EPS)
+    c1 = math.floor(x2 / cell_m - 0.5 + _EPS) + 1
+    r0 = math.ceil(y1 / cell_m - 0.5 - _EPS)
+    r1 = math.floor(y2 / cell_m - 0.5 + _EPS) + 1
+    return r0, r1, c0, c1
+
+
+# ----------------------------------------------------------------------------- shapes
+
+
+def region_dims_m(
+    area_m2: float, aspect: float = 1.0, lane_spacing_m: float | None = None
+) -> tuple[float, float]:
+    """(long_m, short_m) of a rectangle of the given area and aspect = long / short >= 1.
+
+    With ``lane_spacing_m`` the short side is rounded *down* to a whole number of lanes (at
+    least one), so a zigzag covers it with no partial lane; the long side keeps the area.
+    """
+    _check_positive(area_m2=area_m2, aspect=aspect)
+    if aspect < 1.0:
+        raise InputError(f"aspect must be >= 1 (long / short), got {aspect!r}")
+    short = math.sqrt(area_m2 / aspect)
+    if lane_spacing_m is not None:
+        _check_positive(lane_spacing_m=lane_spacing_m)
+        short = max(1, math.floor(short / lane_spacing_m + _EPS)) * lane_spacing_m
+    long = area_m2 / short
+    return (max(long, short), min(long, short))
+
+
+def initial_region(
+    start_xy_m: Sequence[float] | np.ndarray,
+    area_m2: float,
+    heading_rad: float | None = None,
+    *,
+    aspect: float = 1.0,
+    lane_spacing_m: float | None = None,
+    start_inset_m: float = 0.0,
+    owner: int | None = None,
+    assigned_step: int | None = 0,
+) -> Region:
+    """A robot's first exploration region (Algorithm 3, line 4): area A(tau - t), contains start.
+
+    Shape: ``aspect`` = long / short (default 1, a square), the short side rounded down to a
+    whole number of lanes when ``lane_spacing_m`` is given (see ``region_dims_m``). The long side
+    runs along x, or along y when the heading points more along y than x.
+
+    Where the start sits: without a heading the region is centred on the start. With a heading
+    the region lies *ahead* of the robot: the start is where the ray from the centre backwards
+    (-heading) leaves the rectangle, moved ``start_inset_m`` inwards -- the middle of the rear
+    edge for an axis heading, the rear corner for a diagonal heading of a square. Robots that
+    start close together with different headings thus get regions that fan out.
+    """
+    long, short = region_dims_m(area_m2, aspect, lane_spacing_m)
+    sx, sy = float(start_xy_m[0]), float(start_xy_m[1])
+    if heading_rad is None:
+        width, height = long, short
+        cx, cy = sx, sy
+    else:
+        ux, uy = math.cos(heading_rad), math.sin(heading_rad)
+        width, height = (short, long) if abs(uy) > abs(ux) else (long, short)
+        hx, hy = width / 2.0, height / 2.0
+        reach = min(
+            hx / abs(ux) if abs(ux) > _EPS else math.inf,
+            hy / abs(uy) if abs(uy) > _EPS else math.inf,
+        )
+        back = reach - min(max(start_inset_m, 0.0), reach)
+        cx, cy = sx + back * ux, sy + back * uy
+    return Region(cx - width / 2.0, cy - height / 2.0, width, height, owner, assigned_step)
+
+
+# ----------------------------------------------------------------------------- placement
+
+
+def _extended_window(
+    bad: np.ndarray, known: np.ndarray | None, row0: int, col0: int, rows: int, cols: int
+) -> np.ndarray:
+    """The ``rows x cols`` window of ``bad`` from [row0, col0], extended beyond the grid.
+
+    Outside the grid a cell is bad only when ``known`` is given and the nearest edge cell is
+    known (the robot sensed the boundary there); otherwise outside cells are unknown, not bad.
+    """
+    grid_rows, grid_cols = bad.shape
+    rr = np.arange(row0, row0 + rows)
+    cc = np.arange(col0, col0 + cols)
+    rcl = np.clip(rr, 0, grid_rows - 1)
+    ccl = np.clip(cc, 0, grid_cols - 1)
+    inside = ((rr >= 0) & (rr < grid_rows))[:, None] & ((cc >= 0) & (cc < grid_cols))[None, :]
+    ext = bad[np.ix_(rcl, ccl)] & inside
+    if known is not None:
+        ext |= known[np.ix_(rcl, ccl)] & ~inside
+    return ext
+
+
+class _BadCells:
+    """Summed-area table of an extended bad window (see ``_extended_window``)."""
+
+    def __init__(self, ext: np.ndarray, row0: int, col0: int) -> None:
+        rows, cols = ext.shape
+        self.table = np.zeros((rows + 1, cols + 1), dtype=np.int64)
+        self.table[1:, 1:] = ext.astype(np.int64).cumsum(0).cumsum(1)
+        self.row0, self.col0 = row0, col0
+        self.rows, self.cols = rows, cols
+
+    def fractions(self, boxes: np.ndarray, cell_m: float) -> np.ndarray:
+        """Bad fraction of each (x1, y1, x2, y2) box (cells whose centres lie inside)."""
+        c0 = np.ceil(boxes[:, 0] / cell_m - 0.5 - _EPS).astype(np.int64)
+        c1 = np.floor(boxes[:, 2] / cell_m - 0.5 + _EPS).astype(np.int64) + 1
+        r0 = np.ceil(boxes[:, 1] / cell_m - 0.5 - _EPS).astype(np.int64)
+        r1 = np.floor(boxes[:, 3] / cell_m - 0.5 + _EPS).astype(np.int64) + 1
+        total = np.maximum(r1 - r0, 0) * np.maximum(c1 - c0, 0)
+        a0 = np.clip(r0 - self.row0, 0, self.rows)
+        a1 = np.clip(r1 - self.row0, 0, self.rows)
+        b0 = np.clip(c0 - self.col0, 0, self.cols)
+        b1 = np.clip(c1 - self.col0, 0, self.cols)
+        t = self.table
+        count = t[a1, b1] - t[a0, b1] - t[a1, b0] + t[a0, b0]
+        return np.where(total > 0, count / np.maximum(total, 1), 0.0)
+
+
+def _shapes(
+    area_m2: float, aspects: Sequence[float], lane_spacing_m: float | None
+) -> list[tuple[float, float]]:
+    """Distinct (width, height) pairs: every aspect in both orientations."""
+    out: list[tuple[float, float]] = []
+    for aspect in aspects:
+        long, short = region_dims_m(area_m2, aspect, lane_spacing_m)
+        for wh in ((long, short), (short, long)):
+            if all(abs(wh[0] - w) > 1e-9 or abs(wh[1] - h) > 1e-9 for w, h in out):
+                out.append(wh)
+    return out
+
+
+def _ring_centres(
+    anchor: np.ndarray,
+    radius_m: float,
+    step_m: float,
+    min_angles: int,
+    direction: np.ndarray | None,
+    cone_rad: float,
+) -> np.ndarray:
+    """Points on rings of radius 0, step, 2 step, ... <= radius_m around the anchor.
+
+    Each ring has enough angles that neighbours are at most ``step_m`` apart along the arc;
+    with a ``direction`` only angles within ``cone_rad`` of it are kept.
+    """
+    pts = [anchor.reshape(1, 2)] if direction is None else []
+    base = 0.0 if direction is None else math.atan2(direction[1], direction[0])
+    k = 1
+    while k * step_m <= radius_m + _EPS:
+        rho = k * step_m
+        n = max(min_angles, math.ceil(2 * math.pi * rho / step_m))
+        ang = base + 2 * math.pi * np.arange(n) / n
+        if direction is not None:
+            dev = np.angle(np.exp(1j * (ang - base)))
+            ang = ang[np.abs(dev) <= cone_rad + _EPS]
+        if ang.size:
+            pts.append(anchor + rho * np.stack([np.cos(ang), np.sin(ang)], axis=1))
+        k += 1
+    return np.concatenate(pts, axis=0) if pts else np.zeros((0, 2))
+
+
+def _box_separation(boxes: np.ndarray, region: Region) -> np.ndarray:
+    """Vectorised ``region.separation_m`` against (k, 4) boxes."""
+    sx = np.maximum(boxes[:, 0] - region.x2_m, region.x_m - boxes[:, 2])
+    sy = np.maximum(boxes[:, 1] - region.y2_m, region.y_m - boxes[:, 3])
+    return np.maximum(sx, sy)
+
+
+def _box_distance(boxes: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """Distance from a point to each (x1, y1, x2, y2) box (0 inside)."""
+    dx = np.maximum(np.maximum(boxes[:, 0] - point[0], 0.0), point[0] - boxes[:, 2])
+    dy = np.maximum(np.maximum(boxes[:, 1] - point[1], 0.0), point[1] - boxes[:, 3])
+    return np.hypot(dx, dy)
+
+
+@dataclass(frozen=True)
+class _Placement:
+    """Everything the greedy placement needs; shared by meetings and fresh regions."""
+
+    anchor: np.ndarray
+    area_m2: float
+    margin_m: float
+    lane_width_m: float
+    bad: np.ndarray
+    known: np.ndarray | None
+    forbidden: tuple[Region, ...]
+    cell_m: float
+    aspects: tuple[float, ...]
+    lane_spacing_m: float | None
+    ring_step_m: float | None
+    n_angles: int
+    bounds_m: tuple[float, float, float, float] | None
+    direction: np.ndarray | None = None
+    cone_rad: float = math.pi
+    min_distance_m: float = 0.0
+
+    def place(self, count: int, max_radius_m: float | None) -> list[Region]:
+        shapes = _shapes(self.area_m2, self.aspects, self.lane_spacing_m)
+        long = max(max(s) for s in shapes)
+        short = min(min(s) for s in shapes)
+        step = self.ring_step_m or max(short / 4.0, self.cell_m)
+        radius = max_radius_m or (long + self.margin_m) * (1 + math.ceil(math.sqrt(count)))
+        for _ in range(6):
+            chosen = self._place_within(count, radius, step, shapes)
+            if len(chosen) == count or max_radius_m is not None:
+                break
+            radius *= 2.0
+        if len(chosen) < count:
+            raise InputError(
+                f"cannot place {count} regions of {self.area_m2:.1f} m^2 with margin "
+                f"{self.margin_m:.2f} m (placed {len(chosen)})"
+            )
+        return chosen
+
+    def _place_within(
+        self, count: int, radius: float, step: float, shapes: list[tuple[float, float]]
+    ) -> list[Region]:
+        centres = _ring_centres(
+            self.anchor, radius, step, self.n_angles, self.direction, self.cone_rad
+        )
+        wh = np.array(shapes)
+        cxy = np.repeat(centres, len(shapes), axis=0)
+        whr = np.tile(wh, (len(centres), 1))
+        boxes = np.concatenate([cxy - whr / 2.0, cxy + whr / 2.0], axis=1)
+        ok = np.ones(len(boxes), dtype=bool)
+        if self.bounds_m is not None:
+            bx1, by1, bx2, by2 = self.bounds_m
+            ok &= (boxes[:, 0] >= bx1 - _EPS) & (boxes[:, 1] >= by1 - _EPS)
+            ok &= (boxes[:, 2] <= bx2 + _EPS) & (boxes[:, 3] <= by2 + _EPS)
+        for region in self.forbidden:
+            ok &= _box_separation(boxes, region) >= self.margin_m - _EPS
+        dist = _box_distance(boxes, self.anchor)
+        ok &= dist >= self.min_distance_m - _EPS
+        if not ok.any():
+            return []
+        boxes, dist = boxes[ok], dist[ok]
+        cm = self.cell_m
+        row0 = math.floor(boxes[:, 1].min() / cm) - 1
+        col0 = math.floor(boxes[:, 0].min() / cm) - 1
+        rows = math.ceil(boxes[:, 3].max() / cm) + 2 - row0
+        cols = math.ceil(boxes[:, 2].max() / cm) + 2 - col0
+        ext = _extended_window(self.bad, self.known, row0, col0, rows, cols)
+        table = _BadCells(ext, row0, col0)
+        cost = dist + table.fractions(boxes, cm) * self.area_m2 / self.lane_width_m
+        order = np.argsort(cost, kind="stable")
+        alive = np.ones(len(boxes), dtype=bool)
+        chosen: list[Region] = []
+        for idx in order:
+            if not alive[idx]:
+                continue
+            x1, y1, x2, y2 = boxes[idx]
+            region = Region(float(x1), float(y1), float(x2 - x1), float(y2 - y1))
+            chosen.append(region)
+            if len(chosen) == count:
+                break
+            alive &= _box_separation(boxes, region) >= self.margin_m - _EPS
+        return chosen
+
+
+def _check_margin(margin_m: float, r_m: float) -> None:
+    _check_positive(r_m=r_m)
+    if not (math.isfinite(margin_m) and margin_m >= 2.0 * r_m - _EPS):
+        raise InputError(f"margin m must be >= 2r = {2 * r_m:g} m, got {margin_m!r}")
+
+
+def _bad_mask(soft_mask: np.ndarray, obstacle_mask: np.ndarray | None) -> np.ndarray:
+    bad = np.asarray(soft_mask, dtype=bool)
+    if obstacle_mask is not None:
+        obstacle_mask = np.asarray(obstacle_mask, dtype=bool)
+        if obstacle_mask.shape != bad.shape:
+            raise InputError(
+                f"obstacle mask shape {obstacle_mask.shape} differs from soft mask {bad.shape}"
+            )
+        bad = bad | obstacle_mask
+    return bad
+
+
+def candidate_regions(
+    meeting_xy_m: Sequence[float] | np.ndarray,
+    count: int,
+    area_m2: float,
+    margin_m: float,
+    r_m: float,
+    soft_mask: np.ndarray,
+    obstacle_mask: np.ndarray | None,
+    forbidden: Sequence[Region],
+    cell_m: float,
+    *,
+    known_mask: np.ndarray | None = None,
+    aspects: Sequence[float] = (1.0, 2.0),
+    lane_spacing_m: float | None = None,
+    ring_step_m: float | None = None,
+    n_angles: int = 16,
+    bounds_m: tuple[float, float, float, float] | None = None,
+    max_radius_m: float | None = None,
+) -> list[Region]:
+    """The leader's P fresh regions at a meeting (SPEC section 6), unowned.
+
+    Method: candidate rectangles of the required area, in every shape of ``aspects`` (long /
+    short) and both orientations, are centred on rings of radius 0, s, 2s, ... around the
+    meeting point (s = ``ring_step_m``, default a quarter of the short side; each ring has
+    enough angles that centres are at most s apart). A candidate is rejected if it comes
+    within the margin m of a ``forbidden`` region (the history: regions assigned to others);
+    the rest are ranked by the module's driving cost (distance from the meeting point + bad
+    fraction * area / 2r, see the module docstring) and picked greedily, each pick rejecting
+    the candidates within m of it. The search radius starts at
+    (long side + m) * (1 + ceil(sqrt(P))) and doubles (up to 5 times) until P regions fit;
+    ``max_radius_m`` fixes it. Deterministic: ties keep the generation order.
+
+    ``bounds_m`` (xmin, ymin, xmax, ymax) optionally confines regions to a known box; robots
+    normally do not know the world's extent, so it defaults to None and regions may extend
+    outside the world. Raises InputError when m < 2r or the regions cannot be placed.
+    """
+    _check_margin(margin_m, r_m)
+    if count < 1:
+        raise InputError(f"count must be >= 1, got {count!r}")
+    placement = _Placement(
+        anchor=np.asarray(meeting_xy_m, dtype=float).reshape(2),
+        area_m2=float(area_m2),
+        margin_m=float(margin_m),
+        lane_width_m=2.0 * r_m,
+        bad=_bad_mask(soft_mask, obstacle_mask),
+        known=None if known_mask is None else np.asarray(known_mask, dtype=bool),
+        forbidden=tuple(forbidden),
+        cell_m=float(cell_m),
+        aspects=tuple(aspects),
+        lane_spacing_m=lane_spacing_m,
+        ring_step_m=ring_step_m,
+        n_angles=int(n_angles),
+        bounds_m=bounds_m,
+    )
+    return placement.place(int(count), max_radius_m)
+
+
+def assign_regions(
+    robot_xy_m: np.ndarray | Sequence[Sequence[float]], regions: Sequence[Region]
+) -> list[int]:
+    """Hungarian assignment of regions to robots (``linear_sum_assignment``).
+
+    Minimises the total straight-line distance from each robot to the *nearest corner* of its
+    region -- the corner where its zigzag starts (``zigzag_lanes`` starts at the corner nearest
+    the robot). Returns, per robot, the index of its region. Needs at least as many regions as
+    robots; extra regions stay unassigned.
+    """
+    pts = np.asarray(robot_xy_m, dtype=float).reshape(-1, 2)
+    if len(regions) < len(pts):
+        raise InputError(f"{len(pts)} robots but only {len(regions)} regions to assign")
+    corners = np.stack([r.corners_m() for r in regions])  # (R, 4, 2)
+    diff = pts[:, None, None, :] - corners[None, :, :, :]
+    cost = np.linalg.norm(diff, axis=-1).min(axis=-1)  # (P, R)
+    rows, cols = linear_sum_assignment(cost)
+    out = [-1] * len(pts)
+    for i, j in zip(rows, cols, strict=True):
+        out[int(i)] = int(j)
+    return out
+
+
+def fresh_region_direction(
+    position_m: Sequence[float] | np.ndarray,
+    soft_mask: np.ndarray,
+    obstacle_mask: np.ndarray | None,
+    cell_m: float,
+    *,
+    known_mask: np.ndarray | None = None,
+    min_clearance_m: float = 1.0,
+    max_range_m: float = 30.0,
+) -> np.ndarray:
+    """Unit vector towards the complement of the robot's soft obstacles (paper Fig. 1, R_3).
+
+    Method: in a window of half-size ``max_range_m`` around the robot, 'open' cells are those
+    neither soft nor known obstacle (outside the grid: open, unless ``known_mask`` shows the
+    robot sensed the grid edge there). A Euclidean distance transform gives each open cell its
+    clearance (distance to the nearest non-open cell); the direction points at the nearest
+    cell whose clearance is at least ``min_clearance_m`` -- the nearest *large* open area, so a
+    thin sliver between soft obstacles does not attract the robot.
+
+    Fallbacks: if no cell qualifies, the cell of largest clearance; if the robot itself stands
+    in a qualifying cell (no soft obstacle near), the direction away from the centroid of the
+    bad cells in the window; with no bad cell at all, +x.
+    """
+    pos = np.asarray(position_m, dtype=float).reshape(2)
+    bad = _bad_mask(soft_mask, obstacle_mask)
+    half = max(1, math.ceil(max_range_m / cell_m))
+    rc = (math.floor(pos[1] / cell_m), math.floor(pos[0] / cell_m))
+    row0, col0 = rc[0] - half, rc[1] - half
+    size = 2 * half + 1
+    known = None if known_mask is None else np.asarray(known_mask, dtype=bool)
+    ext_bad = _extended_window(bad, known, row0, col0, size, size)
+    if not ext_bad.any():
+        return np.array([1.0, 0.0])
+    clearance = distance_transform_edt(~ext_bad) * cell_m
+    yy, xx = np.mgrid[0:size, 0:size]
+    cx = (col0 + xx + 0.5) * cell_m
+    cy = (row0 + yy + 0.5) * cell_m
+    dist = np.hypot(cx - pos[0], cy - pos[1])
+    good = clearance >= min_clearance_m - _EPS
+    if not good.any():
+        good = clearance >= clearance.max() - _EPS
+    dist_good = np.where(good, dist, np.inf)
+    idx = np.unravel_index(int(np.argmin(dist_good)), dist_good.shape)
+    vec = np.array([cx[idx] - pos[0], cy[idx] - pos[1]])
+    if np.hypot(*vec) < cell_m:
+        by, bx = np.nonzero(ext_bad)
+        vec = pos - np.array([cx[by, bx].mean(), cy[by, bx].mean()])
+        if np.hypot(*vec) < _EPS:
+            return np.array([1.0, 0.0])
+    return vec / np.hypot(*vec)
+
+
+def fresh_region(
+    position_m: Sequence[float] | np.ndarray,
+    area_m2: float,
+    margin_m: float,
+    r_m: float,
+    soft_mask: np.ndarray,
+    obstacle_mask: np.ndarray | None,
+    forbidden: Sequence[Region],
+    cell_m: float,
+    *,
+    direction: np.ndarray | None = None,
+    known_mask: np.ndarray | None = None,
+    cone_deg: float = 45.0,
+    min_clearance_m: float | None = None,
+    aspects: Sequence[float] = (1.0, 2.0),
+    lane_spacing_m: float | None = None,
+    ring_step_m: float | None = None,
+    owner: int | None = None,
+    assigned_step: int | None = None,
+) -> Region:
+    """A fresh region for a robot whose region is done (paper section III-A, Fig. 1's arrow).
+
+    The direction is ``fresh_region_direction`` (``min_clearance_m`` defaults to m/2) unless
+    given. Candidates are placed like ``candidate_regions`` but only on rays within
+    ``cone_deg`` of that direction, at least the margin m away from the robot (the margin is
+    the path to the new region, explored on the way) and not within m of any ``forbidden``
+    region (pass the robot's own old region and every region in its history). The cheapest
+    candidate by the module's driving cost wins. Raises InputError if m < 2r.
+    """
+    _check_margin(margin_m, r_m)
+    pos = np.asarray(position_m, dtype=float).reshape(2)
+    if direction is None:
+        direction = fresh_region_direction(
+            pos,
+            soft_mask,
+            obstacle_mask,
+            cell_m,
+            known_mask=known_mask,
+            min_clearance_m=margin_m / 2.0 if min_clearance_m is None else min_clearance_m,
+        )
+    direction = np.asarray(direction, dtype=float).reshape(2)
+    norm = float(np.hypot(*direction))
+    if norm < _EPS:
+        raise InputError("fresh region direction must be a non-zero vector")
+    placement = _Placement(
+        anchor=pos,
+        area_m2=float(area_m2),
+        margin_m=float(margin_m),
+        lane_width_m=2.0 * r_m,
+        bad=_bad_mask(soft_mask, obstacle_mask),
+        known=None if known_mask is None else np.asarray(known_mask, dtype=bool),
+        forbidden=tuple(forbidden),
+        cell_m=float(cell_m),
+        aspects=tuple(aspects),
+        lane_spacing_m=lane_spacing_m,
+        ring_step_m=ring_step_m,
+        n_angles=16,
+        bounds_m=None,
+        direction=direction / norm,
+        cone_rad=math.radians(cone_deg),
+        min_distance_m=float(margin_m),
+    )
+    region = placement.place(1, None)[0]
+    return replace(region, owner=owner, assigned_step=assigned_step)

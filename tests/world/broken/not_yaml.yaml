@@ -1,0 +1,3 @@
+# expect: not valid YAML
+size_m: [24.0, 30.0
+cell_m: 0.05

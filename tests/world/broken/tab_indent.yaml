@@ -1,0 +1,3 @@
+# expect: not valid YAML
+start_area:
+	center_m: [1, 2]
