@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Callable
 from typing import Any
 
 from bullet_search.errors import InputError
@@ -42,19 +41,24 @@ def format_table(headers: list[str], rows: list[list[Any]]) -> str:
     return "\n".join(lines)
 
 
-def progress_callback(total_desc: str, quiet: bool) -> tuple[Callable[[int, int], None], Any]:
-    """A tqdm-backed ``on_step(t, T)`` and the bar (to close), or a no-op when quiet."""
-    if quiet:
-        return (lambda t, total: None), None
-    from tqdm import tqdm
+class StepProgress:
+    """A tqdm bar over a run's steps, created at the first step (when the total is known)."""
 
-    bar = tqdm(total=None, desc=total_desc, unit="step", file=sys.stderr, dynamic_ncols=True,
-               leave=False)
+    def __init__(self, desc: str, quiet: bool) -> None:
+        self.desc = desc
+        self.quiet = quiet
+        self.bar: Any = None
 
-    def on_step(t: int, total: int) -> None:
-        if bar.total != total:
-            bar.total = total
-            bar.refresh()
-        bar.update(t - bar.n)
+    def __call__(self, t: int, total: int) -> None:
+        if self.quiet:
+            return
+        if self.bar is None:
+            from tqdm import tqdm
 
-    return on_step, bar
+            self.bar = tqdm(total=total, desc=self.desc, unit="step", file=sys.stderr,
+                            dynamic_ncols=True, leave=False)
+        self.bar.update(t - self.bar.n)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()

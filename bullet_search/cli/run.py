@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import format_table, parse_params, progress_callback
+from bullet_search.cli.common import StepProgress, format_table, parse_params
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 
@@ -33,7 +33,7 @@ def register(sub: Any) -> None:
                    help="run folder to write (default: a new folder under runs/)")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no table")
     p.add_argument("--steps", type=int, default=None,
-                   help="stop after this many steps instead of at tau (metrics stay % of A(tau))")
+                   help="stop after this many steps instead of at tau (metrics stay %% of A(tau))")
     p.add_argument("--range", dest="range_cells", type=float, default=20.0,
                    help="sensing range r in cells")
     p.add_argument("--comm-range", type=float, default=None,
@@ -98,12 +98,11 @@ def handle(args: argparse.Namespace) -> int:
 
     start_poses(world, config.robots)  # too many robots for the start area -> error now
     out = prepare_out_dir(args.out if args.out is not None else default_run_dir(config.to_dict()))
-    on_step, bar = progress_callback(f"{config.strategy}/{config.backend}", args.quiet)
+    progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)
     try:
-        result = run(config, world=world, on_step=on_step, gui=args.gui)
+        result = run(config, world=world, on_step=progress, gui=args.gui)
     finally:
-        if bar is not None:
-            bar.close()
+        progress.close()
     write_run_folder(result, out, rasterize_obstacles(world), world.cell_m, plots=not args.no_plots)
     if not args.quiet:
         print(results_table(result))

@@ -16,7 +16,9 @@ goal is unreachable -- or the tracer is enclosed, or ``max_steps`` runs out.
 
 Following direction: ``side="left"`` keeps the obstacle on the robot's left, ``"right"`` on its
 right; ``"auto"`` (default) traces both ways for ``lookahead_m`` (what a range sensor of about
-that reach sees) and takes the side that leaves soonest, else the one ending nearer the goal.
+that reach sees) and takes the side that leaves soonest, else the one ending nearer the goal;
+the choice is made at the first hit of each obstacle (8-connected blocked component) and kept
+for later hits of the same obstacle, so the robot does not dither between sides.
 
 Cells outside the grid count as free unless ``outside_blocked`` (robots do not know the
 world's extent). A start inside a blocked cell (e.g. in an inflated clearance zone) first
@@ -133,6 +135,8 @@ class _DistanceBug:
         self.goal_tol = goal_tol
         self.lookahead = lookahead
         self.side = side
+        self._labels: np.ndarray | None = None
+        self._side_of: dict[int, str] = {}
 
     # boundary following ----------------------------------------------------------------
     def _next_heading(self, cell: tuple[int, int], heading: int, side: str) -> int | None:
@@ -188,9 +192,31 @@ class _DistanceBug:
                 return _Trace(points, x, "leave", d_min, step)
         return _Trace(points, None, "limit", d_min, limit)
 
+    def _obstacle_label(self, cell: tuple[int, int]) -> int:
+        """Label of the obstacle component next to ``cell`` (0 when none is in the grid)."""
+        if self._labels is None:
+            _, self._labels = cv2.connectedComponents(
+                self.grid.blocked.astype(np.uint8), connectivity=8
+            )
+        for dr, dc in _DIRS:
+            r, c = cell[0] + dr, cell[1] + dc
+            if 0 <= r < self.grid.rows and 0 <= c < self.grid.cols and self._labels[r, c]:
+                return int(self._labels[r, c])
+        return 0
+
     def _choose_side(self, cell: tuple[int, int], d_min: float) -> str:
+        """The following side; in auto mode chosen once per obstacle, at its first hit."""
         if self.side != "auto":
             return self.side
+        label = self._obstacle_label(cell)
+        if label and label in self._side_of:
+            return self._side_of[label]
+        side = self._lookahead_side(cell, d_min)
+        if label:
+            self._side_of[label] = side
+        return side
+
+    def _lookahead_side(self, cell: tuple[int, int], d_min: float) -> str:
         trials = {s: self._trace(cell, s, d_min, self.lookahead) for s in ("left", "right")}
 
         def score(tr: _Trace) -> tuple[int, float]:

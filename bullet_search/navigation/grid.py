@@ -1,9 +1,10 @@
-"""Occupancy-grid conventions shared by the navigation modules (SPEC section 5).
+"""Grid helpers for the zigzag and Distance Bug modules (SPEC section 5).
 
-A map is a uint8 array ``(rows, cols)`` with ``UNKNOWN = 0``, ``FREE = 1``, ``OCCUPIED = 2``,
-indexed ``[row, col]`` with ``row = floor(y / cell_m)`` and ``col = floor(x / cell_m)``; positions
-are metres in the world frame (origin lower-left). The grid is the world's extent: a cell
-outside it is outside the search area.
+A map is a uint8 array ``(rows, cols)`` with ``UNKNOWN = 0``, ``FREE = 1``, ``OCCUPIED = 2``
+(``bullet_search.maps.cells``, re-exported here), indexed ``[row, col]`` with
+``row = floor(y / cell_m)`` and ``col = floor(x / cell_m)``; positions are metres in the world
+frame (origin lower-left). The grid is the world's extent: a cell outside it is outside the
+search area.
 """
 
 from __future__ import annotations
@@ -13,9 +14,16 @@ import math
 import cv2
 import numpy as np
 
-UNKNOWN = 0
-FREE = 1
-OCCUPIED = 2
+from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
+
+__all__ = [
+    "FREE",
+    "OCCUPIED",
+    "UNKNOWN",
+    "inflate",
+    "xy_to_cell",
+    "xy_to_cells",
+]
 
 
 def xy_to_cell(xy_m: np.ndarray | tuple[float, float], cell_m: float) -> tuple[int, int]:
@@ -32,16 +40,6 @@ def xy_to_cells(points_m: np.ndarray, cell_m: float) -> tuple[np.ndarray, np.nda
     )
 
 
-def cell_center_m(row: int, col: int, cell_m: float) -> np.ndarray:
-    """Centre of a cell in metres, as (x, y)."""
-    return np.array([(col + 0.5) * cell_m, (row + 0.5) * cell_m])
-
-
-def in_grid(shape: tuple[int, ...], row: int, col: int) -> bool:
-    """True when (row, col) is a cell of a grid of this shape."""
-    return 0 <= row < shape[0] and 0 <= col < shape[1]
-
-
 def inflate(mask: np.ndarray, radius_cells: int) -> np.ndarray:
     """Dilate a bool mask by a disk of ``radius_cells`` (0 returns a copy)."""
     mask = np.asarray(mask, dtype=bool)
@@ -50,16 +48,3 @@ def inflate(mask: np.ndarray, radius_cells: int) -> np.ndarray:
     yy, xx = np.mgrid[-radius_cells : radius_cells + 1, -radius_cells : radius_cells + 1]
     kernel = ((xx * xx + yy * yy) <= radius_cells * radius_cells).astype(np.uint8)
     return cv2.dilate(mask.astype(np.uint8), kernel).astype(bool)
-
-
-def window(mask: np.ndarray, row0: int, col0: int, rows: int, cols: int, fill: bool) -> np.ndarray:
-    """The ``rows x cols`` window of ``mask`` whose first cell is [row0, col0].
-
-    Cells of the window that fall outside ``mask`` take the value ``fill``.
-    """
-    out = np.full((rows, cols), fill, dtype=bool)
-    r_lo, c_lo = max(row0, 0), max(col0, 0)
-    r_hi, c_hi = min(row0 + rows, mask.shape[0]), min(col0 + cols, mask.shape[1])
-    if r_lo < r_hi and c_lo < c_hi:
-        out[r_lo - row0 : r_hi - row0, c_lo - col0 : c_hi - col0] = mask[r_lo:r_hi, c_lo:c_hi]
-    return out

@@ -109,8 +109,13 @@ class NavGrid:
 
     def centre_m(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
         """(k, 2) metres of block centres (rows, cols in this grid)."""
-        return np.stack([(cols + self.origin[1] + 0.5) * self.block_m,
-                         (rows + self.origin[0] + 0.5) * self.block_m], axis=1)
+        return np.stack(
+            [
+                (cols + self.origin[1] + 0.5) * self.block_m,
+                (rows + self.origin[0] + 0.5) * self.block_m,
+            ],
+            axis=1,
+        )
 
     def window(self, xy_m: np.ndarray, half_blocks: int) -> tuple[NavGrid, tuple[slice, slice]]:
         """A (2h+1)-square sub-grid centred on a point's block, padded with blocked blocks.
@@ -133,8 +138,14 @@ class NavGrid:
         unknown[dr, dc] = self.unknown_share[sr, sc]
         if extra is not None:
             extra[dr, dc] = self.extra_cost[sr, sc]
-        win = NavGrid(blocked, unknown, self.block, self.cell_m, extra,
-                      (self.origin[0] + r0, self.origin[1] + c0))
+        win = NavGrid(
+            blocked,
+            unknown,
+            self.block,
+            self.cell_m,
+            extra,
+            (self.origin[0] + r0, self.origin[1] + c0),
+        )
         return win, (sr, sc, dr, dc)  # type: ignore[return-value]
 
 

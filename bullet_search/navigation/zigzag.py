@@ -3,9 +3,10 @@
 Lanes run along the region's longer side, ``lane_spacing_m`` apart (the sensor footprint's
 width, 2r); the first lane is half a spacing (r) in from the edge and the last lane is clamped
 to half a spacing in from the opposite edge, so ``ceil(short / spacing)`` lanes cover the short
-side. Lanes stop ``end_inset_m`` short of the region's ends (default 0: the robot drives to the
-edge, so the disk it sweeps reaches the region's corners). The pattern starts at the corner
-nearest the robot.
+side. Lanes stop ``end_inset_m`` short of the region's ends; the default (1 - 1/sqrt 2) r
+(0.29 m for r = 1 m) keeps the swept disks covering 99.9 % of the region while keeping lane ends
+off a wall that may run along the region's edge (0 reaches the corners exactly). The pattern
+starts at the corner nearest the robot.
 
 Around obstacles (section III-B, "keeps the pattern to the extent possible"): each lane is
 sampled into points ``point_step_m`` apart. ``ZigzagCoverer`` walks them in order, on the
@@ -34,10 +35,11 @@ import numpy as np
 
 from bullet_search.errors import InputError
 from bullet_search.navigation.distance_bug import distance_bug_path
-from bullet_search.navigation.grid import OCCUPIED, UNKNOWN, inflate, xy_to_cell, xy_to_cells
+from bullet_search.navigation.grid import FREE, OCCUPIED, UNKNOWN, inflate, xy_to_cell, xy_to_cells
 from bullet_search.strategies.sos.regions import Region
 
 _EPS = 1e-9
+DEFAULT_END_INSET = 1.0 - 1.0 / math.sqrt(2.0)  # times r = lane_spacing / 2
 
 
 def lane_offsets_m(short_m: float, lane_spacing_m: float) -> np.ndarray:
@@ -60,9 +62,11 @@ def _lane_segments(
     region: Region,
     lane_spacing_m: float,
     start_xy_m: np.ndarray | None,
-    end_inset_m: float,
+    end_inset_m: float | None,
 ) -> list[np.ndarray]:
     """Each lane as a (2, 2) array [begin, end] in travel order, from the nearest corner."""
+    if end_inset_m is None:
+        end_inset_m = DEFAULT_END_INSET * lane_spacing_m / 2.0
     along_x = region.width_m >= region.height_m
     if along_x:
         lo, hi, cross0, short = region.x_m, region.x2_m, region.y_m, region.height_m
@@ -94,7 +98,7 @@ def zigzag_lanes(
     lane_spacing_m: float,
     start_xy_m: np.ndarray | tuple[float, float] | None = None,
     *,
-    end_inset_m: float = 0.0,
+    end_inset_m: float | None = None,
 ) -> np.ndarray:
     """(2k, 2) waypoints of the boustrophedon over ``region``: begin and end of each lane.
 
@@ -141,7 +145,7 @@ class ZigzagCoverer:
         point_step_m: float | None = None,
         reach_tol_m: float | None = None,
         clearance_m: float = 0.0,
-        end_inset_m: float = 0.0,
+        end_inset_m: float | None = None,
         bug_max_steps: int = 20_000,
     ) -> None:
         self.region = region
@@ -360,7 +364,7 @@ def unexplored_estimate(
             else:
                 good = seed_labels > 0
         else:
-            free_labels = np.unique(labels[known_map == 1])
+            free_labels = np.unique(labels[known_map == FREE])
             good = np.isin(seed_labels, free_labels[free_labels > 0])
         cand[cand] = good
     return float(cand.sum()) / len(seeds), seeds[cand]

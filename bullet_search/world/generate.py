@@ -71,7 +71,7 @@ def sealed_free_cells(world: World) -> int:
 
 @dataclass
 class _Layout:
-    """Obstacles placed so far, as model objects and polygons, with the start keep-out."""
+    """Polygons of the obstacles placed so far, and the start area's keep-out zone."""
 
     keep_out: Polygon
     placed: list[Polygon]
@@ -108,7 +108,7 @@ def _random_wall(rng: np.random.Generator) -> tuple[Wall, Polygon, bool]:
         a0, a1 = (0.0, length) if rng.integers(2) else (along_max, along_max - length)
     else:
         a0 = _snap(rng.uniform(GAP_M, along_max - GAP_M - length))
-        a1 = a0 + length
+        a1 = round(a0 + length, 3)
     across = _snap(rng.uniform(GAP_M + 0.5, across_max - GAP_M - 0.5))
     if horizontal:
         start, end = (a0, across), (a1, across)

@@ -14,7 +14,7 @@ import numpy as np
 
 from bullet_search.backends.base import BackendParams, Footprint
 from bullet_search.backends.bullet.client import PhysicsClient
-from bullet_search.backends.bullet.footprint import scan_footprint
+from bullet_search.backends.bullet.footprint import scan_footprints
 from bullet_search.backends.bullet.lidar import BatchedLidar, min_beams
 from bullet_search.backends.bullet.pursuit import PursuitParams, pursuit_command
 from bullet_search.backends.bullet.robot import DiffDriveGeometry, DiffDriveRobot
@@ -141,20 +141,17 @@ class BulletBackend:
 
     def sense(self) -> list[Footprint]:
         """Every robot's lidar footprint at the current poses (one batched ray call)."""
-        poses = self.poses()
-        scan = self.lidar.scan(poses)
-        shape = self.world.shape
-        return [
-            scan_footprint(
-                poses[i, :2],
-                scan.ends_xy_m[i],
-                scan.hits[i],
-                self.params.sensing_range_m,
-                self.world.cell_m,
-                shape,
-            )
-            for i in range(len(self.robots))
-        ]
+        scan = self.lidar.scan(self.poses())
+        return scan_footprints(
+            scan.centers_xy_m,
+            scan.cos_dir,
+            scan.sin_dir,
+            scan.reach_m,
+            scan.hits,
+            self.params.sensing_range_m,
+            self.world.cell_m,
+            self.world.shape,
+        )
 
     def close(self) -> None:
         """Disconnect the physics client and delete the instantiated URDFs; idempotent."""

@@ -35,15 +35,13 @@ def footprint_window(
 ) -> tuple[int, int, int, int]:
     """(row0, row1, col0, col1): the cells within ``reach_m`` of the centre, clipped to the grid.
 
-    The window may be empty (row1 <= row0 or col1 <= col0) when the centre is off the grid.
+    The window is empty (row1 == row0 or col1 == col0) when the centre is far off the grid.
     """
     rows, cols = grid_shape
-    cx, cy = center_xy_m
-    row0 = max(0, math.floor((cy - reach_m) / cell_m))
-    row1 = min(rows, math.floor((cy + reach_m) / cell_m) + 1)
-    col0 = max(0, math.floor((cx - reach_m) / cell_m))
-    col1 = min(cols, math.floor((cx + reach_m) / cell_m) + 1)
-    return row0, max(row0, row1), col0, max(col0, col1)
+    return (
+        *_window(float(center_xy_m[1]), reach_m, cell_m, rows),
+        *_window(float(center_xy_m[0]), reach_m, cell_m, cols),
+    )
 
 
 def polygon_mask(
@@ -51,18 +49,90 @@ def polygon_mask(
 ) -> np.ndarray:
     """Bool window mask of cells whose centre is inside ``polygon_m`` ((k, 2), metres).
 
-    Fills at ``SUPERSAMPLE`` x resolution and keeps the fine pixel at each cell's centre.
+    The bare fill at ``SUPERSAMPLE`` x resolution, sampled at the cell centres (without the
+    pull-in that ``scan_footprints`` applies to cancel OpenCV's edge pixels).
+    """
+    s = SUPERSAMPLE
+    scale = s * (1 << SHIFT_BITS) / cell_m
+    points = np.asarray(polygon_m, dtype=float)
+    fixed = np.empty((len(points), 2), dtype=np.int32)
+    fixed[:, 0] = np.rint(points[:, 0] * scale - (s * col0 + 0.5) * (1 << SHIFT_BITS))
+    fixed[:, 1] = np.rint(points[:, 1] * scale - (s * row0 + 0.5) * (1 << SHIFT_BITS))
+    return _fill_window(fixed, shape)
+
+
+def _fill_window(fixed: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """Fill one fixed-point polygon (k, 2) on a fine window and sample it at cell centres.
+
+    OpenCV puts pixel j's centre at coordinate j; fine pixel j covers [j, j + 1) / s cells,
+    so fine pixel s*j + s//2 is centred on cell j's centre.
     """
     h, w = shape
-    if h == 0 or w == 0 or len(polygon_m) < 3:
-        return np.zeros((h, w), dtype=bool)
+    if h <= 0 or w <= 0 or len(fixed) < 3:
+        return np.zeros((max(h, 0), max(w, 0)), dtype=bool)
     s = SUPERSAMPLE
     fine = np.zeros((h * s, w * s), dtype=np.uint8)
-    # OpenCV puts pixel j's centre at coordinate j; fine pixel j covers [j, j + 1) / s cells.
-    uv = (np.asarray(polygon_m, dtype=float) / cell_m - (col0, row0)) * s - 0.5
-    fixed = np.round(uv * (1 << SHIFT_BITS)).astype(np.int32)
     cv2.fillPoly(fine, [fixed], 1, lineType=cv2.LINE_8, shift=SHIFT_BITS)
     return fine[s // 2 :: s, s // 2 :: s].astype(bool)
+
+
+def _window(center: float, reach_m: float, cell_m: float, cells: int) -> tuple[int, int]:
+    """[lo, hi) cell indices within ``reach_m`` of ``center`` along one axis, clipped."""
+    lo = min(max(math.floor((center - reach_m) / cell_m), 0), cells)
+    hi = min(max(math.floor((center + reach_m) / cell_m) + 1, lo), cells)
+    return lo, hi
+
+
+def scan_footprints(
+    centers_xy_m: np.ndarray,
+    cos_dir: np.ndarray,
+    sin_dir: np.ndarray,
+    reach_m: np.ndarray,
+    hits: np.ndarray,
+    range_m: float,
+    cell_m: float,
+    grid_shape: tuple[int, int],
+) -> list[Footprint]:
+    """Footprints of N scans in polar form; beam k of robot i ends at
+    ``center_i + reach_m[i, k] * (cos_dir[i, k], sin_dir[i, k])``.
+
+    ``hits[i, k]`` tells whether that beam ended on an obstacle (else at full range). All
+    arithmetic runs on the N robots together; only the fill is per robot.
+    """
+    centers = np.asarray(centers_xy_m, dtype=float).reshape(-1, 2)
+    rows, cols = grid_shape
+    window_reach = range_m + HIT_NUDGE_M
+    windows = [
+        (*_window(y, window_reach, cell_m, rows), *_window(x, window_reach, cell_m, cols))
+        for x, y in centers.tolist()
+    ]
+    origin = np.array([(w[0], w[2]) for w in windows], dtype=float).reshape(-1, 2)
+    cx, cy = centers[:, 0:1], centers[:, 1:2]
+    # polygon, pulled towards the sensor by half a fine pixel, in fine fixed-point coordinates
+    s, one = SUPERSAMPLE, 1 << SHIFT_BITS
+    pulled = np.maximum(reach_m - _PULL_CELLS * cell_m, 0.0)
+    fixed = np.empty((*pulled.shape, 2), dtype=np.int32)
+    scale = s * one / cell_m
+    fixed[..., 0] = np.rint((cx + pulled * cos_dir) * scale - (s * origin[:, 1:2] + 0.5) * one)
+    fixed[..., 1] = np.rint((cy + pulled * sin_dir) * scale - (s * origin[:, 0:1] + 0.5) * one)
+    # hit points, pushed 1 mm into the obstacle, as grid cells
+    hit = np.asarray(hits, dtype=bool)
+    if hit.any():
+        pushed = reach_m + HIT_NUDGE_M
+        hit_rows = np.floor((cy + pushed * sin_dir) / cell_m).astype(np.int64)
+        hit_cols = np.floor((cx + pushed * cos_dir) / cell_m).astype(np.int64)
+        hit = hit & (hit_rows >= 0) & (hit_rows < rows) & (hit_cols >= 0) & (hit_cols < cols)
+    footprints = []
+    for i, (row0, row1, col0, col1) in enumerate(windows):
+        shape = (row1 - row0, col1 - col0)
+        free = _fill_window(fixed[i], shape)
+        occupied = np.zeros(shape, dtype=bool)
+        if hit[i].any():
+            mask = hit[i]
+            occupied[hit_rows[i, mask] - row0, hit_cols[i, mask] - col0] = True
+            free &= ~occupied
+        footprints.append(Footprint(row0, col0, free, occupied))
+    return footprints
 
 
 def scan_footprint(
@@ -73,26 +143,18 @@ def scan_footprint(
     cell_m: float,
     grid_shape: tuple[int, int],
 ) -> Footprint:
-    """The footprint of one scan: beam end points ``ends_xy_m`` (B, 2) seen from the centre.
-
-    ``hits[k]`` tells whether beam k ended on an obstacle (else it ended at full range).
-    """
-    cx, cy = float(center_xy_m[0]), float(center_xy_m[1])
-    row0, row1, col0, col1 = footprint_window((cx, cy), range_m + HIT_NUDGE_M, cell_m, grid_shape)
-    shape = (row1 - row0, col1 - col0)
-    ends = np.asarray(ends_xy_m, dtype=float)
-    rel = ends - (cx, cy)
-    dist = np.hypot(rel[:, 0], rel[:, 1])
-    safe = np.maximum(dist, 1e-12)
-    pull = np.maximum(dist - _PULL_CELLS * cell_m, 0.0) / safe
-    free = polygon_mask((cx, cy) + rel * pull[:, None], cell_m, row0, col0, shape)
-    occupied = np.zeros(shape, dtype=bool)
-    hit = np.asarray(hits, dtype=bool)
-    if hit.any() and shape[0] and shape[1]:
-        nudged = ends[hit] + rel[hit] * (HIT_NUDGE_M / safe[hit])[:, None]
-        rr = np.floor(nudged[:, 1] / cell_m).astype(np.int64) - row0
-        cc = np.floor(nudged[:, 0] / cell_m).astype(np.int64) - col0
-        inside = (rr >= 0) & (rr < shape[0]) & (cc >= 0) & (cc < shape[1])
-        occupied[rr[inside], cc[inside]] = True
-        free &= ~occupied
-    return Footprint(row0=row0, col0=col0, free=free, occupied=occupied)
+    """The footprint of one scan given its beam end points ``ends_xy_m`` (B, 2) in metres."""
+    center = np.asarray(center_xy_m, dtype=float).reshape(1, 2)
+    rel = np.asarray(ends_xy_m, dtype=float).reshape(1, -1, 2) - center[:, None, :]
+    reach = np.hypot(rel[..., 0], rel[..., 1])
+    safe = np.maximum(reach, 1e-12)
+    return scan_footprints(
+        center,
+        rel[..., 0] / safe,
+        rel[..., 1] / safe,
+        reach,
+        np.asarray(hits, dtype=bool).reshape(1, -1),
+        range_m,
+        cell_m,
+        grid_shape,
+    )[0]

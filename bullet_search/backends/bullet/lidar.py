@@ -29,10 +29,21 @@ def min_beams(range_m: float, cell_m: float) -> int:
 
 @dataclass(frozen=True)
 class LidarScan:
-    """Beam end points and hit flags of every robot: ends (N, B, 2) metres, hits (N, B)."""
+    """Every robot's beams in polar form, each (N, B): beam k of robot i ends at
+    ``center_i + reach_m[i, k] * (cos_dir[i, k], sin_dir[i, k])``; ``hits`` where it hit."""
 
-    ends_xy_m: np.ndarray
+    centers_xy_m: np.ndarray
+    cos_dir: np.ndarray
+    sin_dir: np.ndarray
+    reach_m: np.ndarray
     hits: np.ndarray
+
+    @property
+    def ends_xy_m(self) -> np.ndarray:
+        """(N, B, 2) beam end points (hit point, or full range), metres."""
+        x = self.centers_xy_m[:, 0:1] + self.reach_m * self.cos_dir
+        y = self.centers_xy_m[:, 1:2] + self.reach_m * self.sin_dir
+        return np.stack([x, y], axis=-1)
 
 
 class BatchedLidar:
@@ -82,8 +93,7 @@ class BatchedLidar:
         ends[:, 2] = self.height_m
         fraction = self._cast(starts, ends).reshape(n, b)
         reach = self.start_radius_m + fraction * (self.range_m - self.start_radius_m)
-        end_xy = np.stack([x + reach * dx, y + reach * dy], axis=-1)
-        return LidarScan(ends_xy_m=end_xy, hits=fraction < 1.0)
+        return LidarScan(poses[:, :2].copy(), dx, dy, reach, fraction < 1.0)
 
     def _cast(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
         """Hit fraction of every ray (1.0 where it hits nothing), in batches of <= 16383."""

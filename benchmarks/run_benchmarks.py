@@ -1,0 +1,169 @@
+"""Benchmark harness (SPEC section 9): `python benchmarks/run_benchmarks.py [--quick]`.
+
+Times, each in a fresh process as a user would run it:
+  * the default run (`bullet-search run --world world2 --strategy S`, 3 robots) on both backends,
+    for every built-in strategy that is registered, split by phase (from result.json timing);
+  * runs with N = 2, 4, 8, 16 robots (τ from the paper's formula) on both backends;
+  * a bare loop of the same scene (physics + one batched ray call + rasterisation, no strategy)
+    for N = 2, 4, 8, 16 (benchmarks/bare_loop.py);
+and writes benchmarks/results.md and benchmarks/results.json. Peak memory is the child's
+maximum resident set size.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+
+def timed_run(args: list[str]) -> dict:
+    """Run `bullet-search run ARGS --quiet --no-plots` in a child; wall time, RSS, phases."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, "-m", "bullet_search.cli.main", "run", *args, "--quiet",
+               "--no-plots", "--out", tmp]
+        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        t0 = time.perf_counter()
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        rss_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        if proc.returncode != 0:
+            return {"args": args, "error": proc.stderr.strip()[-300:]}
+        res = json.loads((Path(tmp) / "result.json").read_text())
+    t = res["timing"]
+    return {
+        "args": args,
+        "wall_s": round(wall, 3),
+        "loop_s": t["loop_s"],
+        "phases_s": t["phases_s"],
+        "tau": res["tau"],
+        "robots": res["n_robots"],
+        "coverage_mean_pct": res["team"]["coverage_mean_pct"],
+        "peak_rss_mb": round(max(rss_kb, before) / 1024, 1),
+    }
+
+
+def registered_strategies() -> list[str]:
+    from bullet_search.strategies.registry import default_registry
+
+    names = default_registry().names()
+    return [s for s in ("sos", "ars", "prs", "frontier") if s in names]
+
+
+def outside_share(r: dict) -> float | None:
+    """Share of the loop spent outside PyBullet (decide + update + coordinate)."""
+    p = r.get("phases_s")
+    if not p:
+        return None
+    total = sum(p.values())
+    return (p["decide"] + p["update"] + p["coordinate"]) / total if total else None
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer configurations (smoke test)")
+    ap.add_argument("--out", type=Path, default=HERE / "results.md")
+    args = ap.parse_args()
+    sys.path.insert(0, str(HERE))  # benchmarks/ is a folder of scripts, not a package
+    from bare_loop import bare_loop  # noqa: E402
+
+    strategies = registered_strategies()
+    counts = [2, 4] if args.quick else [2, 4, 8, 16]
+    default_runs = []
+    for strat in strategies[:1] if args.quick else strategies:
+        for backend in ("bullet", "grid"):
+            r = timed_run(["--world", "world2", "--strategy", strat, "--backend", backend])
+            r.update(strategy=strat, backend=backend)
+            default_runs.append(r)
+            print(json.dumps(r), flush=True)
+    scaling = []
+    strat = strategies[0]
+    for n in counts:
+        for backend in ("bullet", "grid"):
+            r = timed_run(["--world", "world2", "--strategy", strat, "--backend", backend,
+                           "--robots", str(n)])
+            r.update(strategy=strat, backend=backend)
+            scaling.append(r)
+            print(json.dumps(r), flush=True)
+    bare = []
+    for n in counts:
+        from bullet_search.metrics.budget import search_time_steps
+
+        steps = search_time_steps(480, 600, 20, 1, n, 0.6)
+        b = bare_loop("world2", n, steps)
+        b.update(robots=n, steps=steps)
+        bare.append(b)
+        print(json.dumps(b), flush=True)
+    report = {"machine": {"python": platform.python_version(), "cpus": os.cpu_count(),
+                          "platform": platform.platform()},
+              "default_runs": default_runs, "scaling": scaling, "bare_loop": bare}
+    args.out.with_suffix(".json").write_text(json.dumps(report, indent=2) + "\n")
+    args.out.write_text(render_md(report))
+    print(f"wrote {args.out}")
+    return 0
+
+
+def render_md(rep: dict) -> str:
+    lines = ["# Benchmark results", "",
+             f"Machine: {rep['machine']['cpus']} CPUs, Python {rep['machine']['python']}, "
+             f"{rep['machine']['platform']}. Command: `python benchmarks/run_benchmarks.py`.", "",
+             "Each run is a fresh `bullet-search run ... --quiet --no-plots` process (whole-process "
+             "wall time, import and setup included). Phases are the loop's own timers: decide "
+             "(strategies and planning), drive (backend motion: physics substeps on bullet), sense "
+             "(rays + rasterisation on bullet, disk masks on grid), update (maps + ground truth), "
+             "coordinate (meetings).", "",
+             "## Default run (world2, 3 robots, τ = 1421)", "",
+             "| strategy | backend | wall s | loop s | decide | drive | sense | update | coordinate "
+             "| outside PyBullet | peak MB | coverage % |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+
+    def row(r: dict) -> str:
+        if "error" in r:
+            return f"| {r.get('strategy')} | {r.get('backend')} | error: {r['error'][:80]} |"
+        p = r["phases_s"]
+        share = outside_share(r)
+        share_txt = f"{100 * share:.0f} %" if share is not None and r["backend"] == "bullet" else "-"
+        return (f"| {r['strategy']} | {r['backend']} | {r['wall_s']:.2f} | {r['loop_s']:.2f} | "
+                f"{p['decide']:.2f} | {p['drive']:.2f} | {p['sense']:.2f} | {p['update']:.2f} | "
+                f"{p['coordinate']:.2f} | {share_txt} | {r['peak_rss_mb']} | "
+                f"{r['coverage_mean_pct']:.1f} |")
+
+    lines += [row(r) for r in rep["default_runs"]]
+    lines += ["", "## Robots (world2, τ from the paper's formula)", "",
+              "| strategy | backend | N | τ | wall s | loop s | decide | drive | sense | update "
+              "| coordinate | outside PyBullet | peak MB | coverage % |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rep["scaling"]:
+        if "error" in r:
+            lines.append(row(r))
+            continue
+        p = r["phases_s"]
+        share = outside_share(r)
+        share_txt = f"{100 * share:.0f} %" if share is not None and r["backend"] == "bullet" else "-"
+        lines.append(f"| {r['strategy']} | {r['backend']} | {r['robots']} | {r['tau']} | "
+                     f"{r['wall_s']:.2f} | {r['loop_s']:.2f} | {p['decide']:.2f} | "
+                     f"{p['drive']:.2f} | {p['sense']:.2f} | {p['update']:.2f} | "
+                     f"{p['coordinate']:.2f} | {share_txt} | {r['peak_rss_mb']} | "
+                     f"{r['coverage_mean_pct']:.1f} |")
+    lines += ["", "## Bare loop (bullet scene: physics + rays + raster, no strategy)", "",
+              "| N | steps | " + " | ".join(k for k in rep["bare_loop"][0] if k.endswith("_s"))
+              + " |",
+              "|---|---|" + "---|" * len([k for k in rep["bare_loop"][0] if k.endswith("_s")])]
+    for b in rep["bare_loop"]:
+        keys = [k for k in b if k.endswith("_s")]
+        lines.append(f"| {b['robots']} | {b['steps']} | "
+                     + " | ".join(f"{b[k]:.3f}" for k in keys) + " |")
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,98 @@
+"""How a run is named and packed for the result store: config hash, series and map blobs.
+
+A run is keyed by ``config_hash``: the sha256 of the canonical JSON of its resolved
+``RunConfig`` (every field, defaults filled in, keys sorted, no whitespace, float fields as
+floats so ``k=1`` and ``k=1.0`` are one run). The code version is *not* part of the key: it is
+stored beside the run, so a store resumes across code edits (start a new database to re-run).
+
+The series blob is ``numpy.savez_compressed`` of ``coverage_cells``, ``sensed_cells``
+(int32, shape (T+1, N)), ``union_cells`` (int32, (T+1,)), ``interrupted`` (bool, (T+1, N)) and
+``poses`` (float32, (T+1, N, 3): x_m, y_m, yaw_rad). The explored blob has the same layout as a
+run folder's ``explored.npz``: ``coverage_owner`` (int16, first robot to sense each cell, -1
+none), ``obstacles`` (bool) and ``cell_m``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import io
+import json
+from typing import Any
+
+import numpy as np
+
+from bullet_search.config import RunConfig
+from bullet_search.simulation.result import Series
+
+FLOAT_FIELDS = frozenset(
+    f.name for f in dataclasses.fields(RunConfig) if "float" in str(f.type)
+)
+
+
+def canonical_config(config: RunConfig | dict[str, Any]) -> dict[str, Any]:
+    """The resolved config as a plain dict with float fields normalised to float."""
+    data = config.to_dict() if isinstance(config, RunConfig) else RunConfig.from_dict(
+        dict(config)).to_dict()
+    for name in FLOAT_FIELDS:
+        value = data.get(name)
+        if isinstance(value, int) and not isinstance(value, bool):
+            data[name] = float(value)
+    return data
+
+
+def canonical_json(data: Any) -> str:
+    """Deterministic JSON: sorted keys, no whitespace, ASCII only."""
+    return json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=True,
+                      allow_nan=False)
+
+
+def config_hash(config: RunConfig | dict[str, Any]) -> str:
+    """sha256 (hex) of the canonical JSON of the resolved config: the run's key in the store."""
+    return hashlib.sha256(canonical_json(canonical_config(config)).encode("ascii")).hexdigest()
+
+
+def _npz(**arrays: np.ndarray) -> bytes:
+    buf = io.BytesIO()
+    np.savez_compressed(buf, **arrays)
+    return buf.getvalue()
+
+
+def _load_npz(blob: bytes) -> dict[str, np.ndarray]:
+    with np.load(io.BytesIO(blob), allow_pickle=False) as data:
+        return {name: data[name] for name in data.files}
+
+
+def encode_series(series: Series) -> bytes:
+    """Pack a run's per-step series (coverage, sensed, union, interrupted, poses)."""
+    return _npz(
+        coverage_cells=np.asarray(series.coverage_cells, dtype=np.int32),
+        sensed_cells=np.asarray(series.sensed_cells, dtype=np.int32),
+        union_cells=np.asarray(series.union_cells, dtype=np.int32),
+        interrupted=np.asarray(series.interrupted, dtype=bool),
+        poses=np.asarray(series.poses, dtype=np.float32),
+    )
+
+
+def decode_series(blob: bytes) -> Series:
+    """Unpack ``encode_series`` (integers back to int64, poses to float64)."""
+    d = _load_npz(blob)
+    return Series(
+        coverage_cells=d["coverage_cells"].astype(np.int64),
+        sensed_cells=d["sensed_cells"].astype(np.int64),
+        poses=d["poses"].astype(np.float64),
+        interrupted=d["interrupted"].astype(bool),
+        union_cells=d["union_cells"].astype(np.int64),
+    )
+
+
+def encode_explored(coverage_owner: np.ndarray, obstacles: np.ndarray, cell_m: float) -> bytes:
+    """Pack who explored each cell and the world's obstacles (for the trajectory plot)."""
+    return _npz(coverage_owner=np.asarray(coverage_owner, dtype=np.int16),
+                obstacles=np.asarray(obstacles, dtype=bool), cell_m=np.float64(cell_m))
+
+
+def decode_explored(blob: bytes) -> tuple[np.ndarray, np.ndarray, float]:
+    """``(coverage_owner, obstacles, cell_m)`` from ``encode_explored``."""
+    d = _load_npz(blob)
+    return d["coverage_owner"], d["obstacles"].astype(bool), float(d["cell_m"])
