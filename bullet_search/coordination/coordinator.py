@@ -33,6 +33,8 @@ class Coordinator:
         """Called once the robots moved and sensed in ``step``; meetings start at ``step + 1``."""
         sim = self.sim
         now = step + 1
+        if now >= sim.steps_total:  # a meeting starting after the last step would never happen
+            return
         positions = np.stack([r.pose[:2] for r in sim.robots])
         active = np.array([not r.frozen(now) for r in sim.robots])
         for meeting in self.detector.detect(now, positions, active):
@@ -55,7 +57,7 @@ class Coordinator:
             robot = sim.robots[i]
             robot.map.replace(robot.map.cells)
             robot.frozen_until_step = now + sim.ctx.meeting_steps
-            robot.meeting_steps += 1
+            robot.meeting_steps += min(sim.ctx.meeting_steps, sim.steps_total - now)
             sim.agents[i].on_map_replaced()
         self.meetings.append((meeting, sim.robots[leader].pose[:2].copy()))
 

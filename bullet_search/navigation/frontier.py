@@ -55,10 +55,15 @@ def choose_frontier(
     frontiers: np.ndarray,
     min_distance_m: float = 0.0,
     preferred: np.ndarray | None = None,
+    pose: np.ndarray | None = None,
+    turn_cost_m: float = 0.0,
 ) -> FrontierChoice | None:
     """Nearest reachable frontier by path distance (farther than ``min_distance_m`` if any).
 
     ``preferred`` (bool (R, C)) restricts the choice to those blocks when any is reachable.
+    With a ``pose`` and ``turn_cost_m`` > 0 the cost is path distance plus ``turn_cost_m``
+    times the turn (in units of π) from the robot's heading to the frontier's bearing: robots
+    keep going the way they face instead of dithering between equally near frontiers.
     """
     dist = paths.dist.reshape(paths.grid.shape)
     candidates = frontiers & np.isfinite(dist)
@@ -73,7 +78,14 @@ def choose_frontier(
         candidates = far
     flat = np.flatnonzero(candidates.ravel())
     d = paths.dist[flat]
-    node = int(flat[int(np.argmin(d))])  # argmin takes the lowest index on ties: deterministic
+    cost = d
+    if pose is not None and turn_cost_m > 0:
+        rr, cc = np.divmod(flat, paths.grid.shape[1])
+        centres = paths.grid.centre_m(rr, cc)
+        bearing = np.arctan2(centres[:, 1] - pose[1], centres[:, 0] - pose[0])
+        turn = np.abs((bearing - pose[2] + np.pi) % (2 * np.pi) - np.pi) / np.pi
+        cost = d + turn_cost_m * turn
+    node = int(flat[int(np.argmin(cost))])  # argmin takes the lowest index on ties: deterministic
     r, c = divmod(node, paths.grid.shape[1])
     goal = paths.grid.centre_m(np.array([r]), np.array([c]))[0]
     return FrontierChoice(node, goal, float(paths.dist[node]), paths.path_m(node), chosen_pref)

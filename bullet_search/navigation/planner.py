@@ -83,8 +83,12 @@ class NavGrid:
     ) -> NavGrid:
         """Pool a fine map; ``soft_mask`` (fine bool) adds ``soft_cost`` per metre inside it."""
         occ = (cells == OCCUPIED).astype(np.uint8)
-        if inflate_cells > 0 and occ.any():
-            occ = cv2.dilate(occ, _disk_kernel(inflate_cells))
+        if inflate_cells > 0:
+            # the map's edge is the world's edge (boundary walls stand just outside it), so a
+            # body of radius > 0 keeps clear of it as of any obstacle
+            k = inflate_cells
+            padded = cv2.copyMakeBorder(occ, k, k, k, k, cv2.BORDER_CONSTANT, value=1)
+            occ = cv2.dilate(padded, _disk_kernel(k))[k:-k, k:-k]
         blocked = _pool_any(occ.astype(bool), block)
         unknown_share = _pool_mean(cells == UNKNOWN, block)
         extra = None

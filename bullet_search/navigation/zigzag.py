@@ -266,20 +266,25 @@ class ZigzagCoverer:
         return None
 
     def _lane_run(self, target: np.ndarray, blocked: np.ndarray) -> np.ndarray:
-        lane = self.lanes[self.lane_index]
-        last = self.point_index
-        rows, cols = blocked.shape
-        while last + 1 < len(lane):
-            nxt = lane[last + 1]
-            row, col = xy_to_cell(nxt, self.cell_m)
-            if not (0 <= row < rows and 0 <= col < cols):
-                break
-            if _segment_blocked(lane[last], nxt, blocked, self.cell_m):
-                break
-            last += 1
-        if last == self.point_index:
+        """[target, farthest point of the lane reachable along the lane without a block]."""
+        pts = self.lanes[self.lane_index][self.point_index :]
+        rows, cols = xy_to_cells(pts, self.cell_m)
+        inside = (rows >= 0) & (rows < blocked.shape[0]) & (cols >= 0) & (cols < blocked.shape[1])
+        n_in = len(pts) if inside.all() else int(np.argmin(inside))
+        if n_in <= 1:
             return target.reshape(1, 2)
-        return np.stack([target, lane[last]])
+        end = pts[n_in - 1]
+        length = float(np.hypot(*(end - pts[0])))
+        t = np.arange(0.0, length + 0.25 * self.cell_m, 0.25 * self.cell_m)
+        samples = pts[0] + np.minimum(t, length)[:, None] * (end - pts[0]) / max(length, _EPS)
+        srows, scols = xy_to_cells(samples, self.cell_m)
+        hit = np.flatnonzero(blocked[srows, scols])
+        reach = length if hit.size == 0 else float(t[hit[0]]) - _EPS
+        along = np.hypot(*(pts[:n_in] - pts[0]).T)
+        last = int(np.flatnonzero(along <= reach)[-1])
+        if last == 0:
+            return target.reshape(1, 2)
+        return np.stack([target, pts[last]])
 
     def _detour_path(
         self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray

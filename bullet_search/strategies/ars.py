@@ -59,8 +59,9 @@ def sector_blocks(sector: Sector, grid: NavGrid) -> np.ndarray:
 class ARSAgent(FrontierAgent):
     """A frontier robot that prefers the frontiers of its own sector (from its history)."""
 
-    def __init__(self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator,
-                 params: dict[str, Any]) -> None:
+    def __init__(
+        self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator, params: dict[str, Any]
+    ) -> None:
         super().__init__(robot_id, ctx, rng, params)
         self._mask_key: tuple | None = None
         self._mask: np.ndarray | None = None

@@ -36,6 +36,7 @@ DEFAULTS: dict[str, Any] = {
     "block_cells": 4,  # planning-grid block, in map cells (4 x 5 cm = 0.2 m)
     "min_frontier_m": 0.0,  # ignore frontiers nearer than this when farther ones exist
     "near_m": 6.0,  # first search radius for the nearest frontier (speed only)
+    "turn_cost_m": 1.5,  # metres of path a half-turn is worth when choosing a frontier
 }
 
 
@@ -100,15 +101,17 @@ class FrontierAgent(Agent):
         win, sl = grid.window(view.xy_m, half)
         if self.window_lattice is None or self.window_lattice.shape != win.shape:
             self.window_lattice = Lattice(win.shape)
+        turn = float(self.params["turn_cost_m"])
         near = shortest_paths(win, view.xy_m, self.window_lattice)
         choice = choose_frontier(near, crop(frontiers, sl, size), min_m,
-                                 None if preferred is None else crop(preferred, sl, size))
+                                 None if preferred is None else crop(preferred, sl, size),
+                                 view.pose, turn)
         # a window path may be a long detour that the whole map would shorten: accept it only
-        # when it is clearly inside the window's radius
+        # when it is clearly inside the window's radius (exact there, turn cost included)
         if (choice is None or (preferred is not None and not choice.preferred)
-                or choice.distance_m > 0.8 * half * grid.block_m):
+                or choice.distance_m + turn > 0.8 * half * grid.block_m):
             paths = shortest_paths(grid, view.xy_m, self.lattice)
-            choice = choose_frontier(paths, frontiers, min_m, preferred)
+            choice = choose_frontier(paths, frontiers, min_m, preferred, view.pose, turn)
         self.last_plan_step = view.step
         self.planned_obstacle_revision = view.map.obstacle_revision
         if choice is None or len(choice.path_m) == 0:

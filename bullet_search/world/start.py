@@ -3,8 +3,9 @@
 The start area holds a square lattice with spacing ``START_SPACING_M`` (0.45 m between robot
 centres), centred in the area and kept ``START_MARGIN_M`` (0.2 m) inside its border. ``n``
 robots take the ``n`` lattice points nearest the area's centre (ties: lower y, then lower x),
-so a small team starts as a tight cluster. Every robot faces +x (yaw 0); the layout is
-deterministic, the same for every run and both backends.
+so a small team starts as a tight cluster. Each robot faces away from the area's centre (a
+robot exactly at the centre faces +x), so that robots which start together do not all leave in
+the same direction; the layout is deterministic, the same for every run and both backends.
 """
 
 from __future__ import annotations
@@ -50,4 +51,7 @@ def start_poses(world: World, n: int) -> np.ndarray:
     distance = np.hypot(points[:, 0] - cx, points[:, 1] - cy)
     order = np.lexsort((points[:, 0], points[:, 1], np.round(distance, 9)))
     chosen = points[order[:n]]
-    return np.column_stack([chosen, np.zeros(n)])
+    dx, dy = chosen[:, 0] - cx, chosen[:, 1] - cy
+    at_centre = np.hypot(dx, dy) < 1e-9
+    yaw = np.where(at_centre, 0.0, np.arctan2(dy, dx))
+    return np.column_stack([chosen, yaw])

@@ -6,8 +6,8 @@ from bullet_search.navigation.planner import NavGrid, path_blocked, shortest_pat
 
 
 def wall_map():
-    cells = np.full((40, 40), FREE, np.uint8)  # 2 m x 2 m at 5 cm
-    cells[:30, 18:22] = OCCUPIED  # a wall from the bottom, gap at the top
+    cells = np.full((60, 40), FREE, np.uint8)  # 2 m wide, 3 m tall at 5 cm
+    cells[:30, 18:22] = OCCUPIED  # a wall from the bottom, gap above it
     return cells
 
 

@@ -23,7 +23,7 @@ def _world(size_m: tuple[float, float], center_m=(5.0, 5.0)) -> World:
 
 
 @pytest.mark.parametrize("n", [1, 2, 3, 7, 10, 16])
-def test_poses_are_spaced_inside_the_area_facing_plus_x(n):
+def test_poses_are_spaced_inside_the_area_facing_outward(n):
     world = load_world("world2")
     poses = start_poses(world, n)
     assert poses.shape == (n, 3)
@@ -32,7 +32,10 @@ def test_poses_are_spaced_inside_the_area_facing_plus_x(n):
     assert (poses[:, 1] >= ymin + 0.2 - 1e-9).all() and (poses[:, 1] <= ymax - 0.2 + 1e-9).all()
     if n > 1:
         assert pdist(poses[:, :2]).min() >= 0.45 - 1e-9
-    assert (poses[:, 2] == 0.0).all()
+    cx, cy = world.start_area.center_m
+    off = np.hypot(poses[:, 0] - cx, poses[:, 1] - cy) > 1e-9
+    outward = np.arctan2(poses[:, 1] - cy, poses[:, 0] - cx)
+    assert np.allclose(poses[off, 2], outward[off]) and (poses[~off, 2] == 0.0).all()
 
 
 def test_one_robot_starts_at_the_centre_of_an_odd_lattice():

@@ -144,8 +144,7 @@ class BulletBackend:
         scan = self.lidar.scan(self.poses())
         return scan_footprints(
             scan.centers_xy_m,
-            scan.cos_dir,
-            scan.sin_dir,
+            scan.directions,
             scan.reach_m,
             scan.hits,
             self.params.sensing_range_m,

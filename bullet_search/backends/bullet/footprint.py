@@ -85,19 +85,19 @@ def _window(center: float, reach_m: float, cell_m: float, cells: int) -> tuple[i
 
 def scan_footprints(
     centers_xy_m: np.ndarray,
-    cos_dir: np.ndarray,
-    sin_dir: np.ndarray,
+    directions: np.ndarray,
     reach_m: np.ndarray,
     hits: np.ndarray,
     range_m: float,
     cell_m: float,
     grid_shape: tuple[int, int],
 ) -> list[Footprint]:
-    """Footprints of N scans in polar form; beam k of robot i ends at
-    ``center_i + reach_m[i, k] * (cos_dir[i, k], sin_dir[i, k])``.
+    """Footprints of N scans: beam k of robot i ends at ``center_i + reach_m[i, k] * dir``.
 
-    ``hits[i, k]`` tells whether that beam ended on an obstacle (else at full range). All
-    arithmetic runs on the N robots together; only the fill is per robot.
+    ``centers_xy_m`` (N, 2) metres; ``directions`` (N, B) complex unit vectors x + iy;
+    ``reach_m`` and ``hits`` (N, B): ``hits[i, k]`` tells whether the beam ended on an obstacle
+    (else at full range). All the arithmetic runs on the N robots together (complex numbers
+    keep numpy's inner loops B long); only the fill is per robot.
     """
     centers = np.asarray(centers_xy_m, dtype=float).reshape(-1, 2)
     rows, cols = grid_shape
@@ -106,22 +106,20 @@ def scan_footprints(
         (*_window(y, window_reach, cell_m, rows), *_window(x, window_reach, cell_m, cols))
         for x, y in centers.tolist()
     ]
-    origin = np.array([(w[0], w[2]) for w in windows], dtype=float).reshape(-1, 2)
-    cx, cy = centers[:, 0:1], centers[:, 1:2]
-    # polygon, pulled towards the sensor by half a fine pixel, in fine fixed-point coordinates
     s, one = SUPERSAMPLE, 1 << SHIFT_BITS
+    center_z = (centers[:, 0] + 1j * centers[:, 1])[:, None]
+    # polygon, pulled towards the sensor by half a fine pixel, in fine fixed-point coordinates
+    offset = np.array([complex(s * w[2] + 0.5, s * w[0] + 0.5) for w in windows]) * one
     pulled = np.maximum(reach_m - _PULL_CELLS * cell_m, 0.0)
-    fixed = np.empty((*pulled.shape, 2), dtype=np.int32)
-    scale = s * one / cell_m
-    fixed[..., 0] = np.rint((cx + pulled * cos_dir) * scale - (s * origin[:, 1:2] + 0.5) * one)
-    fixed[..., 1] = np.rint((cy + pulled * sin_dir) * scale - (s * origin[:, 0:1] + 0.5) * one)
+    fine = (center_z + pulled * directions) * (s * one / cell_m) - offset[:, None]
+    fixed = np.rint(fine.view(np.float64)).astype(np.int32).reshape(*fine.shape, 2)
     # hit points, pushed 1 mm into the obstacle, as grid cells
     hit = np.asarray(hits, dtype=bool)
     if hit.any():
-        pushed = reach_m + HIT_NUDGE_M
-        hit_rows = np.floor((cy + pushed * sin_dir) / cell_m).astype(np.int64)
-        hit_cols = np.floor((cx + pushed * cos_dir) / cell_m).astype(np.int64)
-        hit = hit & (hit_rows >= 0) & (hit_rows < rows) & (hit_cols >= 0) & (hit_cols < cols)
+        pushed = (center_z + (reach_m + HIT_NUDGE_M) * directions) / cell_m
+        hit_cols = np.floor(pushed.real).astype(np.int64)
+        hit_rows = np.floor(pushed.imag).astype(np.int64)
+        hit = hit & (hit_cols >= 0) & (hit_cols < cols) & (hit_rows >= 0) & (hit_rows < rows)
     footprints = []
     for i, (row0, row1, col0, col1) in enumerate(windows):
         shape = (row1 - row0, col1 - col0)
@@ -145,16 +143,11 @@ def scan_footprint(
 ) -> Footprint:
     """The footprint of one scan given its beam end points ``ends_xy_m`` (B, 2) in metres."""
     center = np.asarray(center_xy_m, dtype=float).reshape(1, 2)
-    rel = np.asarray(ends_xy_m, dtype=float).reshape(1, -1, 2) - center[:, None, :]
-    reach = np.hypot(rel[..., 0], rel[..., 1])
-    safe = np.maximum(reach, 1e-12)
-    return scan_footprints(
-        center,
-        rel[..., 0] / safe,
-        rel[..., 1] / safe,
-        reach,
-        np.asarray(hits, dtype=bool).reshape(1, -1),
-        range_m,
-        cell_m,
-        grid_shape,
-    )[0]
+    ends = np.asarray(ends_xy_m, dtype=float).reshape(-1, 2)
+    rel = (ends[:, 0] - center[0, 0]) + 1j * (ends[:, 1] - center[0, 1])
+    reach = np.abs(rel)
+    directions = np.where(reach > 0.0, rel / np.maximum(reach, 1e-12), 1.0)
+    hit = np.asarray(hits, dtype=bool).reshape(1, -1)
+    return scan_footprints(center, directions[None], reach[None], hit, range_m, cell_m, grid_shape)[
+        0
+    ]

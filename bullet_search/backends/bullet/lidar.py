@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from operator import itemgetter
 
 import numpy as np
 
@@ -20,6 +21,8 @@ from bullet_search.errors import InputError
 
 MAX_RAYS_PER_CALL = 16383
 """rayTestBatch takes at most 16384 rays and then returns one short (PYBULLET-NOTES.md)."""
+_FRACTION = itemgetter(2)
+"""Hit fraction in a rayTestBatch result (id, link, fraction, position, normal)."""
 
 
 def min_beams(range_m: float, cell_m: float) -> int:
@@ -29,21 +32,24 @@ def min_beams(range_m: float, cell_m: float) -> int:
 
 @dataclass(frozen=True)
 class LidarScan:
-    """Every robot's beams in polar form, each (N, B): beam k of robot i ends at
-    ``center_i + reach_m[i, k] * (cos_dir[i, k], sin_dir[i, k])``; ``hits`` where it hit."""
+    """Every robot's beams: beam k of robot i ends at
+    ``centers_xy_m[i] + reach_m[i, k] * directions[i, k]``; ``hits[i, k]`` where it hit.
+
+    Shapes: centers (N, 2) metres; directions (N, B) complex unit vectors x + iy; reach_m and
+    hits (N, B).
+    """
 
     centers_xy_m: np.ndarray
-    cos_dir: np.ndarray
-    sin_dir: np.ndarray
+    directions: np.ndarray
     reach_m: np.ndarray
     hits: np.ndarray
 
     @property
     def ends_xy_m(self) -> np.ndarray:
         """(N, B, 2) beam end points (hit point, or full range), metres."""
-        x = self.centers_xy_m[:, 0:1] + self.reach_m * self.cos_dir
-        y = self.centers_xy_m[:, 1:2] + self.reach_m * self.sin_dir
-        return np.stack([x, y], axis=-1)
+        c = self.centers_xy_m
+        ends = (c[:, 0] + 1j * c[:, 1])[:, None] + self.reach_m * self.directions
+        return np.stack([ends.real, ends.imag], axis=-1)
 
 
 class BatchedLidar:
@@ -66,34 +72,29 @@ class BatchedLidar:
         self.range_m = float(range_m)
         self.start_radius_m = float(start_radius_m)
         self.height_m = float(height_m)
-        angles = 2.0 * np.pi * np.arange(self.beams) / self.beams
-        self._cos = np.cos(angles)
-        self._sin = np.sin(angles)
+        self._beam_unit = np.exp(2j * np.pi * np.arange(self.beams) / self.beams)
+        self._rays = np.zeros((2, 0, 3))  # from/to buffer, rebuilt when N changes
 
-    def directions(self, yaw_rad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(cos, sin) of every beam's world direction, each (N, B)."""
-        c = np.cos(yaw_rad)[:, None]
-        s = np.sin(yaw_rad)[:, None]
-        return c * self._cos - s * self._sin, s * self._cos + c * self._sin
+    def directions(self, yaw_rad: np.ndarray) -> np.ndarray:
+        """(N, B) complex unit vector of every beam in the world frame (beam k: yaw + 2πk/B)."""
+        return np.exp(1j * np.asarray(yaw_rad, dtype=float))[:, None] * self._beam_unit
 
     def scan(self, poses: np.ndarray) -> LidarScan:
-        """Cast every robot's beams at ``poses`` (N, 3) and return their end points."""
+        """Cast every robot's beams at ``poses`` (N, 3) and return where they ended."""
         poses = np.asarray(poses, dtype=float).reshape(-1, 3)
         n, b = len(poses), self.beams
-        dx, dy = self.directions(poses[:, 2])
-        x = poses[:, 0:1]
-        y = poses[:, 1:2]
-        starts = np.empty((n * b, 3))
-        ends = np.empty((n * b, 3))
-        starts[:, 0] = (x + self.start_radius_m * dx).ravel()
-        starts[:, 1] = (y + self.start_radius_m * dy).ravel()
-        ends[:, 0] = (x + self.range_m * dx).ravel()
-        ends[:, 1] = (y + self.range_m * dy).ravel()
-        starts[:, 2] = self.height_m
-        ends[:, 2] = self.height_m
-        fraction = self._cast(starts, ends).reshape(n, b)
+        if self._rays.shape[1] != n * b:
+            self._rays = np.empty((2, n * b, 3))
+            self._rays[:, :, 2] = self.height_m
+        centers = (poses[:, 0] + 1j * poses[:, 1])[:, None]
+        dirs = self.directions(poses[:, 2])
+        self._rays[0, :, :2] = (
+            (centers + self.start_radius_m * dirs).view(np.float64).reshape(-1, 2)
+        )
+        self._rays[1, :, :2] = (centers + self.range_m * dirs).view(np.float64).reshape(-1, 2)
+        fraction = self._cast(self._rays[0], self._rays[1]).reshape(n, b)
         reach = self.start_radius_m + fraction * (self.range_m - self.start_radius_m)
-        return LidarScan(poses[:, :2].copy(), dx, dy, reach, fraction < 1.0)
+        return LidarScan(poses[:, :2].copy(), dirs, reach, fraction < 1.0)
 
     def _cast(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
         """Hit fraction of every ray (1.0 where it hits nothing), in batches of <= 16383."""
@@ -104,5 +105,5 @@ class BatchedLidar:
             results = pb.rayTestBatch(
                 starts[lo:hi], ends[lo:hi], numThreads=1, physicsClientId=self.client.id
             )
-            out[lo:hi] = [r[2] for r in results]
+            out[lo:hi] = np.fromiter(map(_FRACTION, results), dtype=float, count=hi - lo)
         return out

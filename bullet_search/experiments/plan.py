@@ -1,0 +1,269 @@
+"""What a sweep runs: the cross product of worlds x strategies x N x seeds x backends.
+
+A ``Cross`` is one product; a plan is a list of crosses (the paper preset is two: the 150-run
+statistics and the one-shot runs), expanded to ``RunConfig``s without duplicates, in order.
+Everything is validated here, before anything is written: empty axes, unknown worlds and
+strategies, robot counts the start area cannot hold, an empty time budget.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from bullet_search.config import BACKENDS, RunConfig, did_you_mean
+from bullet_search.errors import InputError
+from bullet_search.experiments.codec import config_hash
+
+PAPER_STRATEGIES = ("sos", "ars", "prs")
+PAPER_WORLDS = ("world1", "world2", "world3")
+PAPER_STATS_ROBOTS = (8, 10)
+PAPER_ONE_SHOT_ROBOTS = (2, 3, 4, 7)
+PAPER_SEEDS = tuple(range(50))
+PAPER_K = 0.6
+PRESETS = ("paper",)
+
+
+@dataclass(frozen=True)
+class Cross:
+    """One cross product; ``base`` holds the other RunConfig fields (k, steps, ...)."""
+
+    worlds: tuple[str, ...]
+    strategies: tuple[str, ...]
+    robots: tuple[int, ...]
+    seeds: tuple[int, ...]
+    backends: tuple[str, ...]
+    base: dict[str, Any] = field(default_factory=dict)
+
+    def configs(self) -> list[RunConfig]:
+        """Every combination, in the order backend, world, N, strategy, seed."""
+        return [
+            RunConfig.from_dict({**self.base, "world": w, "strategy": s, "robots": n,
+                                 "seed": seed, "backend": b})
+            for b in self.backends
+            for w in self.worlds
+            for n in self.robots
+            for s in self.strategies
+            for seed in self.seeds
+        ]
+
+
+def expand(crosses: Iterable[Cross]) -> list[RunConfig]:
+    """All configs of all crosses, each once (by config hash), in order."""
+    seen: set[str] = set()
+    out: list[RunConfig] = []
+    for cross in crosses:
+        for config in cross.configs():
+            h = config_hash(config)
+            if h not in seen:
+                seen.add(h)
+                out.append(config)
+    return out
+
+
+# --- parsing the command line's axes ---------------------------------------------------------
+def _int(text: str, option: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise InputError(f"{option} {text!r}: expected an integer") from None
+    if value < 0:
+        raise InputError(f"{option} {text!r}: must not be negative")
+    return value
+
+
+def _items(text: str, option: str) -> list[str]:
+    items = [part.strip() for part in str(text).split(",")]
+    if not any(items):
+        raise InputError(f"{option} is empty: give at least one value")
+    if not all(items):
+        raise InputError(f"{option} {text!r}: empty item in the list")
+    return items
+
+
+def parse_int_ranges(text: str, option: str) -> list[int]:
+    """Comma-separated integers and ranges: ``a-b`` inclusive, ``a:b`` half open (Python)."""
+    out: list[int] = []
+    for item in _items(text, option):
+        if ":" in item or (item.count("-") == 1 and not item.startswith("-")):
+            sep = ":" if ":" in item else "-"
+            lo_text, hi_text = item.split(sep, 1)
+            lo, hi = _int(lo_text, option), _int(hi_text, option)
+            values = list(range(lo, hi + 1 if sep == "-" else hi))
+            if not values:
+                raise InputError(f"{option} {item!r}: empty range")
+            out += values
+        else:
+            out.append(_int(item, option))
+    return out
+
+
+def parse_seeds(text: str) -> tuple[int, ...]:
+    """``10`` = ten seeds 0..9; ``0-49`` (inclusive); ``5:10`` = 5..9; ``3,7,11`` those seeds."""
+    items = _items(text, "--seeds")
+    if len(items) == 1 and items[0].isdigit():
+        count = int(items[0])
+        if count == 0:
+            raise InputError("--seeds 0: no seeds to run (a count; for seed 0 alone use 0-0)")
+        return tuple(range(count))
+    return tuple(sorted(set(parse_int_ranges(text, "--seeds"))))
+
+
+def parse_robots(text: str) -> tuple[int, ...]:
+    """``8,10`` or ``2-4``: team sizes, each >= 1."""
+    values = parse_int_ranges(text, "--robots")
+    if any(v < 1 for v in values):
+        raise InputError(f"--robots {text!r}: a team needs at least 1 robot")
+    return tuple(dict.fromkeys(values))
+
+
+def parse_names(text: str, option: str) -> tuple[str, ...]:
+    return tuple(dict.fromkeys(_items(text, option)))
+
+
+def parse_backends(text: str) -> tuple[str, ...]:
+    """``grid``, ``bullet``, ``grid,bullet`` or ``both``."""
+    names = parse_names(text, "--backend")
+    if names == ("both",):
+        return ("grid", "bullet")
+    for name in names:
+        if name not in BACKENDS:
+            raise InputError(f"--backend: unknown backend '{name}'{did_you_mean(name, BACKENDS)}; "
+                             f"choose from {', '.join(BACKENDS)} or both")
+    return names
+
+
+# --- the preset and the plain cross -----------------------------------------------------------
+@dataclass(frozen=True)
+class Axes:
+    """What the user gave on the command line (None: not given)."""
+
+    worlds: tuple[str, ...] | None = None
+    strategies: tuple[str, ...] | None = None
+    robots: tuple[int, ...] | None = None
+    seeds: tuple[int, ...] | None = None
+    backends: tuple[str, ...] | None = None
+    base: dict[str, Any] = field(default_factory=dict)
+
+
+DEFAULTS = Axes(worlds=("world2",), strategies=PAPER_STRATEGIES, robots=(3,),
+                seeds=tuple(range(10)), backends=("grid",))
+
+
+def plain_plan(axes: Axes) -> list[Cross]:
+    """One cross of the given axes (defaults: world2 x sos,ars,prs x N=3 x 10 seeds x grid)."""
+    return [Cross(worlds=axes.worlds or DEFAULTS.worlds,
+                  strategies=axes.strategies or DEFAULTS.strategies,
+                  robots=axes.robots or DEFAULTS.robots,
+                  seeds=axes.seeds or DEFAULTS.seeds,
+                  backends=axes.backends or DEFAULTS.backends,
+                  base=dict(axes.base))]
+
+
+def paper_plan(axes: Axes) -> list[Cross]:
+    """The paper's protocol (section IV), narrowed by whatever axes were given.
+
+    Statistics: world1-3 x sos, ars, prs x N = 8, 10 x seeds 0-49 (150 runs per strategy and
+    N). One-shot: the first world x the strategies x N = 2, 3, 4, 7 x the first seed. Given
+    worlds, strategies and seeds replace the preset's; given robot counts keep only those
+    team sizes (each must be one of the paper's). k defaults to 0.6.
+    """
+    all_n = PAPER_ONE_SHOT_ROBOTS + PAPER_STATS_ROBOTS
+    if axes.robots is not None:
+        foreign = [n for n in axes.robots if n not in all_n]
+        if foreign:
+            raise InputError(f"--robots {','.join(map(str, foreign))}: the paper preset has "
+                             f"N = {', '.join(map(str, sorted(all_n)))}")
+    keep = set(axes.robots or all_n)
+    worlds = axes.worlds or PAPER_WORLDS
+    strategies = axes.strategies or PAPER_STRATEGIES
+    seeds = axes.seeds or PAPER_SEEDS
+    backends = axes.backends or DEFAULTS.backends
+    base = {"k": PAPER_K, **axes.base}
+    crosses = []
+    stats_n = tuple(n for n in PAPER_STATS_ROBOTS if n in keep)
+    if stats_n:
+        crosses.append(Cross(worlds, strategies, stats_n, seeds, backends, base))
+    one_n = tuple(n for n in PAPER_ONE_SHOT_ROBOTS if n in keep)
+    if one_n:
+        crosses.append(Cross(worlds[:1], strategies, one_n, seeds[:1], backends, base))
+    return crosses
+
+
+def build_plan(preset: str | None, axes: Axes) -> list[Cross]:
+    if preset is None:
+        return plain_plan(axes)
+    if preset == "paper":
+        return paper_plan(axes)
+    raise InputError(f"unknown preset '{preset}'{did_you_mean(preset, PRESETS)}; "
+                     f"choose from {', '.join(PRESETS)}")
+
+
+# --- validation ------------------------------------------------------------------------------
+def resolve_world(name: str) -> str:
+    """A shipped world's name as is; a world file as its absolute path (a stable key)."""
+    from bullet_search.world.loader import list_worlds
+
+    if name in list_worlds():
+        return name
+    return str(Path(name).expanduser().resolve())
+
+
+def validate(crosses: Sequence[Cross], registry: Any | None = None) -> list[Cross]:
+    """Check every axis before anything runs; return the crosses with world files resolved.
+
+    Unknown strategies are named together (the paper preset needs sos, ars and prs).
+    """
+    from bullet_search.metrics.budget import search_time_steps
+    from bullet_search.strategies.registry import default_registry
+    from bullet_search.world import load_world, start_poses
+
+    registry = registry or default_registry()
+    known = registry.names()
+    wanted = list(dict.fromkeys(s for c in crosses for s in c.strategies))
+    missing = [s for s in wanted if s not in known]
+    if missing:
+        hint = "".join(did_you_mean(s, known) for s in missing[:1]) if len(missing) == 1 else ""
+        raise InputError(f"strategy not registered: {', '.join(missing)}{hint}; registered: "
+                         f"{', '.join(known)} (choose with --strategies)")
+    for name in wanted:
+        registry.get(name)
+    worlds: dict[str, Any] = {}
+    out = []
+    for cross in crosses:
+        for part in (cross.worlds, cross.strategies, cross.robots, cross.seeds, cross.backends):
+            if not part:
+                raise InputError("the sweep is empty: an axis has no values")
+        resolved = []
+        for name in cross.worlds:
+            if name not in worlds:
+                worlds[name] = load_world(name)
+            resolved.append(resolve_world(name))
+        probe = RunConfig.from_dict({**cross.base, "world": resolved[0],
+                                     "strategy": cross.strategies[0],
+                                     "robots": cross.robots[0], "seed": cross.seeds[0],
+                                     "backend": cross.backends[0]})
+        for name in cross.worlds:
+            world = worlds[name]
+            for n in cross.robots:
+                start_poses(world, n)
+                tau = search_time_steps(world.cols, world.rows, probe.sensing_range_cells,
+                                        probe.motion_scale, n, probe.k)
+                if tau < 1:
+                    raise InputError(f"the time budget is empty: tau = {tau} steps for {n} "
+                                     f"robots with k = {probe.k} in {world.name}")
+        out.append(Cross(tuple(resolved), cross.strategies, cross.robots, cross.seeds,
+                         cross.backends, dict(cross.base)))
+    return out
+
+
+def check_backends_available(backends: Iterable[str]) -> None:
+    """The bullet backend must import (PyBullet and the backend module) before runs start."""
+    if "bullet" in set(backends):
+        try:
+            from bullet_search.backends.bullet import BulletBackend  # noqa: F401
+        except ImportError as exc:
+            raise InputError(f"the bullet backend is not available here ({exc}); "
+                             f"use --backend grid") from None

@@ -1,0 +1,430 @@
+"""The sweep result store: one SQLite file, one row per run keyed by its config hash.
+
+Tables (schema version 1):
+
+- ``meta(key, value)``: ``magic = bullet-search-sweep-store``, ``schema_version``, ``created_at``;
+  the file also carries ``PRAGMA application_id`` = 0x42535357 ("BSSW"). A file without both
+  (another application's database, or not a database) is refused with an InputError and never
+  written.
+- ``runs``: ``hash`` (sha256 of the canonical config JSON, primary key), ``config_json``, the
+  cross axes (world, strategy, n_robots, seed, backend, k, variant), ``status`` (ok / failed),
+  ``error`` (traceback text), result.json scalars (tau, area_max_cells, free_cells, steps_run)
+  and team metrics, the whole ``result_json``, ``series`` and ``explored`` blobs
+  (see ``codec``), ``timing_json``, ``versions_json`` (bullet_search, python, numpy, pybullet),
+  ``started_at`` / ``finished_at`` (UTC, from the worker), ``wall_s``, ``host``, ``pid``,
+  ``attempts``.
+- ``robots``: one row per robot of an ok run (``hash``, ``robot_id`` and result.json's
+  per-robot metrics).
+
+Only a sweep's parent process writes. Each run is one ``BEGIN IMMEDIATE`` ... ``COMMIT``
+(WAL journal, ``synchronous = FULL``, 30 s busy timeout), so a killed sweep loses at most the
+runs still in flight and two sweeps on one file serialise their writes. An ``ok`` row is never
+overwritten: if two sweeps finish the same run, the first one stored wins.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from collections.abc import Iterator
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from bullet_search.config import RunConfig
+from bullet_search.errors import InputError
+from bullet_search.experiments.codec import (
+    canonical_config,
+    canonical_json,
+    decode_explored,
+    decode_series,
+)
+from bullet_search.simulation.result import Result
+
+APPLICATION_ID = 0x42535357  # "BSSW": bullet-search sweep
+MAGIC = "bullet-search-sweep-store"
+SCHEMA_VERSION = 1
+BUSY_TIMEOUT_S = 30.0
+DEFAULT_DB = Path("runs/sweep.db")
+AXES = ("world", "strategy", "robots", "seed", "backend")
+
+SCHEMA = """
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE runs (
+    hash TEXT PRIMARY KEY,
+    config_json TEXT NOT NULL,
+    world TEXT NOT NULL,
+    strategy TEXT NOT NULL,
+    n_robots INTEGER NOT NULL,
+    seed INTEGER NOT NULL,
+    backend TEXT NOT NULL,
+    k REAL NOT NULL,
+    variant TEXT NOT NULL,
+    status TEXT NOT NULL CHECK (status IN ('ok', 'failed')),
+    error TEXT,
+    tau INTEGER,
+    area_max_cells INTEGER,
+    free_cells INTEGER,
+    steps_run INTEGER,
+    coverage_mean_pct REAL,
+    coverage_std_pct REAL,
+    interrupted_mean_pct REAL,
+    union_cells INTEGER,
+    union_pct_of_free REAL,
+    distance_total_m REAL,
+    result_json TEXT,
+    series BLOB,
+    explored BLOB,
+    timing_json TEXT,
+    versions_json TEXT,
+    started_at TEXT,
+    finished_at TEXT,
+    wall_s REAL,
+    host TEXT,
+    pid INTEGER,
+    attempts INTEGER NOT NULL DEFAULT 1
+);
+CREATE INDEX runs_cell ON runs (world, strategy, n_robots, backend, variant);
+CREATE TABLE robots (
+    hash TEXT NOT NULL REFERENCES runs (hash) ON DELETE CASCADE,
+    robot_id INTEGER NOT NULL,
+    coverage_pct REAL NOT NULL,
+    coverage_cells INTEGER NOT NULL,
+    sensed_pct REAL NOT NULL,
+    sensed_cells INTEGER NOT NULL,
+    interrupted_pct REAL NOT NULL,
+    interrupted_steps INTEGER NOT NULL,
+    distance_m REAL NOT NULL,
+    interrupted_breakdown_json TEXT,
+    PRIMARY KEY (hash, robot_id)
+);
+"""
+
+RUN_COLUMNS = (
+    "hash", "config_json", "world", "strategy", "n_robots", "seed", "backend", "k", "variant",
+    "status", "error", "tau", "area_max_cells", "free_cells", "steps_run", "coverage_mean_pct",
+    "coverage_std_pct", "interrupted_mean_pct", "union_cells", "union_pct_of_free",
+    "distance_total_m", "result_json", "series", "explored", "timing_json", "versions_json",
+    "started_at", "finished_at", "wall_s", "host", "pid",
+)
+
+
+def variant_of(config: dict[str, Any]) -> str:
+    """The config's settings other than the cross axes that differ from RunConfig's defaults.
+
+    ``""`` means the defaults (the paper's parameters); otherwise e.g. ``"k=0.05, steps=40"``.
+    Report and compare group runs by it, so runs with different settings never pool.
+    """
+    defaults = canonical_config(RunConfig())
+    parts = []
+    for key in sorted(config):
+        if key in AXES:
+            continue
+        if config[key] != defaults.get(key):
+            value = config[key]
+            parts.append(f"{key}={canonical_json(value) if isinstance(value, dict) else value}")
+    return ", ".join(parts)
+
+
+@dataclass(frozen=True)
+class RunRow:
+    """One stored run, without its blobs."""
+
+    hash: str
+    config: dict[str, Any]
+    world: str
+    strategy: str
+    n_robots: int
+    seed: int
+    backend: str
+    k: float
+    variant: str
+    status: str
+    error: str | None
+    result: dict[str, Any] | None
+    started_at: str | None
+    finished_at: str | None
+    wall_s: float | None
+    attempts: int
+
+
+def _describe(path: Path) -> str:
+    return f"--db {path}"
+
+
+class Store:
+    """An open result store. Use ``Store.open(path)``; close with ``close()`` or ``with``."""
+
+    def __init__(self, conn: sqlite3.Connection, path: Path, readonly: bool) -> None:
+        self.conn = conn
+        self.path = path
+        self.readonly = readonly
+
+    # --- opening ----------------------------------------------------------------------------
+    @classmethod
+    def check(cls, path: Path) -> bool:
+        """Validate ``path`` without writing: True if it is a store, False if it is to be made.
+
+        Raises InputError for a foreign, corrupt or unreadable file, or an unwritable place.
+        """
+        path = Path(path)
+        if path.exists() and not path.is_file():
+            raise InputError(f"{_describe(path)}: not a file")
+        if path.exists() and path.stat().st_size > 0:
+            conn = cls._connect(path, readonly=True)
+            try:
+                cls._validate(conn, path)
+            finally:
+                conn.close()
+            return True
+        parent = path.parent if str(path.parent) else Path(".")
+        probe = parent
+        while not probe.exists() and probe != probe.parent:
+            probe = probe.parent
+        if not probe.is_dir() or not _writable(probe):
+            raise InputError(f"{_describe(path)}: cannot create the database there")
+        return False
+
+    @classmethod
+    def open(cls, path: Path, readonly: bool = False) -> Store:
+        """Open (or, unless ``readonly``, create) a store; refuse anything that is not one."""
+        path = Path(path)
+        exists = cls.check(path) if not readonly else cls._check_existing(path)
+        if not exists:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        conn = cls._connect(path, readonly=readonly)
+        try:
+            if exists:
+                cls._validate(conn, path)
+            else:
+                cls._create(conn)
+            if not readonly:
+                conn.execute("PRAGMA journal_mode = WAL")
+                conn.execute("PRAGMA synchronous = FULL")
+            conn.execute("PRAGMA foreign_keys = ON")
+        except BaseException:
+            conn.close()
+            raise
+        return cls(conn, path, readonly)
+
+    @classmethod
+    def _check_existing(cls, path: Path) -> bool:
+        if not path.is_file():
+            raise InputError(f"{_describe(path)}: no such database (run `bullet-search sweep`)")
+        if path.stat().st_size == 0:
+            raise InputError(f"{_describe(path)}: empty file, not a sweep database")
+        return True
+
+    @staticmethod
+    def _connect(path: Path, readonly: bool) -> sqlite3.Connection:
+        mode = "ro" if readonly else "rwc"
+        try:
+            conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode={mode}", uri=True,
+                                   timeout=BUSY_TIMEOUT_S, isolation_level=None)
+        except sqlite3.Error as exc:
+            raise InputError(f"{_describe(path)}: cannot open ({exc})") from None
+        conn.execute(f"PRAGMA busy_timeout = {int(BUSY_TIMEOUT_S * 1000)}")
+        return conn
+
+    @staticmethod
+    def _validate(conn: sqlite3.Connection, path: Path) -> None:
+        try:
+            app_id = conn.execute("PRAGMA application_id").fetchone()[0]
+            if app_id != APPLICATION_ID:
+                raise InputError(f"{_describe(path)}: not a bullet-search sweep database "
+                                 f"(application id {app_id:#x}); refusing to touch it")
+            check = conn.execute("PRAGMA quick_check").fetchone()[0]
+            if check != "ok":
+                raise InputError(f"{_describe(path)}: database is corrupt ({check})")
+            meta = dict(conn.execute("SELECT key, value FROM meta").fetchall())
+        except sqlite3.DatabaseError as exc:
+            raise InputError(f"{_describe(path)}: not a usable SQLite database ({exc})") from None
+        if meta.get("magic") != MAGIC:
+            raise InputError(f"{_describe(path)}: not a bullet-search sweep database")
+        version = int(meta.get("schema_version", "0"))
+        if version != SCHEMA_VERSION:
+            raise InputError(f"{_describe(path)}: schema version {version}, this bullet-search "
+                             f"reads version {SCHEMA_VERSION}")
+
+    @staticmethod
+    def _create(conn: sqlite3.Connection) -> None:
+        conn.execute("BEGIN IMMEDIATE")
+        try:
+            if conn.execute("PRAGMA application_id").fetchone()[0] == APPLICATION_ID:
+                conn.execute("ROLLBACK")  # another process made it a moment ago
+                return
+            for statement in SCHEMA.strip().split(";"):
+                if statement.strip():
+                    conn.execute(statement)
+            conn.executemany("INSERT INTO meta (key, value) VALUES (?, ?)", [
+                ("magic", MAGIC), ("schema_version", str(SCHEMA_VERSION)),
+                ("created_at", datetime.now(UTC).isoformat(timespec="seconds")),
+            ])
+            conn.execute(f"PRAGMA application_id = {APPLICATION_ID}")
+            conn.execute("COMMIT")
+        except BaseException:
+            conn.execute("ROLLBACK")
+            raise
+
+    def close(self) -> None:
+        self.conn.close()
+
+    def __enter__(self) -> Store:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # --- writing ----------------------------------------------------------------------------
+    def record(self, run_hash: str, payload: dict[str, Any]) -> bool:
+        """Commit one finished run (ok or failed) at once. False if an ok row already existed."""
+        config = canonical_config(payload["config"]) if payload.get("config") else None
+        if config is None:
+            raise ValueError("payload without config")
+        result = payload.get("result")
+        team = (result or {}).get("team", {})
+        values: dict[str, Any] = {
+            "hash": run_hash,
+            "config_json": canonical_json(config),
+            "world": config["world"], "strategy": config["strategy"],
+            "n_robots": config["robots"], "seed": config["seed"], "backend": config["backend"],
+            "k": config["k"], "variant": variant_of(config),
+            "status": payload["status"], "error": payload.get("error"),
+            "tau": (result or {}).get("tau"),
+            "area_max_cells": (result or {}).get("area_max_cells"),
+            "free_cells": (result or {}).get("free_cells"),
+            "steps_run": (result or {}).get("steps_run"),
+            "coverage_mean_pct": team.get("coverage_mean_pct"),
+            "coverage_std_pct": team.get("coverage_std_pct"),
+            "interrupted_mean_pct": team.get("interrupted_mean_pct"),
+            "union_cells": team.get("union_cells"),
+            "union_pct_of_free": team.get("union_pct_of_free"),
+            "distance_total_m": team.get("distance_total_m"),
+            "result_json": json.dumps(result) if result is not None else None,
+            "series": payload.get("series"), "explored": payload.get("explored"),
+            "timing_json": json.dumps(result["timing"]) if result else None,
+            "versions_json": json.dumps(payload.get("versions")),
+            "started_at": payload.get("started_at"), "finished_at": payload.get("finished_at"),
+            "wall_s": payload.get("wall_s"), "host": payload.get("host"),
+            "pid": payload.get("pid"),
+        }
+        cols = ", ".join(RUN_COLUMNS)
+        marks = ", ".join(f":{c}" for c in RUN_COLUMNS)
+        updates = ", ".join(f"{c} = excluded.{c}" for c in RUN_COLUMNS if c != "hash")
+        conn = self.conn
+        conn.execute("BEGIN IMMEDIATE")
+        try:
+            cur = conn.execute(
+                f"INSERT INTO runs ({cols}) VALUES ({marks}) ON CONFLICT (hash) DO UPDATE SET "
+                f"{updates}, attempts = runs.attempts + 1 WHERE runs.status != 'ok'", values)
+            stored = cur.rowcount > 0
+            if stored:
+                conn.execute("DELETE FROM robots WHERE hash = ?", (run_hash,))
+                for r in (result or {}).get("robots", []):
+                    breakdown = r.get("interrupted_breakdown_steps")
+                    conn.execute(
+                        "INSERT INTO robots VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                        (run_hash, r["id"], r["coverage_pct"], r["coverage_cells"],
+                         r["sensed_pct"], r["sensed_cells"], r["interrupted_pct"],
+                         r["interrupted_steps"], r["distance_m"],
+                         json.dumps(breakdown) if breakdown is not None else None))
+            conn.execute("COMMIT")
+        except BaseException:
+            conn.execute("ROLLBACK")
+            raise
+        return stored
+
+    # --- reading ----------------------------------------------------------------------------
+    def statuses(self) -> dict[str, str]:
+        """hash -> status of every stored run."""
+        return dict(self.conn.execute("SELECT hash, status FROM runs").fetchall())
+
+    def status_of(self, run_hash: str) -> str | None:
+        row = self.conn.execute("SELECT status FROM runs WHERE hash = ?", (run_hash,)).fetchone()
+        return row[0] if row else None
+
+    def rows(self, status: str | None = None, where: str = "",
+             params: tuple[Any, ...] = ()) -> Iterator[RunRow]:
+        """Stored runs (without blobs), ordered by the cross axes."""
+        clauses = [c for c in (where, "status = ?" if status else "") if c]
+        sql = ("SELECT hash, config_json, world, strategy, n_robots, seed, backend, k, variant, "
+               "status, error, result_json, started_at, finished_at, wall_s, attempts FROM runs")
+        if clauses:
+            sql += " WHERE " + " AND ".join(f"({c})" for c in clauses)
+        sql += " ORDER BY backend, variant, n_robots, strategy, world, seed"
+        args = params + ((status,) if status else ())
+        for row in self.conn.execute(sql, args):
+            yield RunRow(row[0], json.loads(row[1]), row[2], row[3], row[4], row[5], row[6],
+                         row[7], row[8], row[9], row[10],
+                         json.loads(row[11]) if row[11] else None, row[12], row[13], row[14],
+                         row[15])
+
+    def robot_coverages(self, hashes: list[str]) -> list[tuple[str, int, float, float]]:
+        """(hash, robot_id, coverage_pct, interrupted_pct) for the robots of these runs."""
+        out: list[tuple[str, int, float, float]] = []
+        for i in range(0, len(hashes), 500):
+            chunk = hashes[i:i + 500]
+            marks = ",".join("?" * len(chunk))
+            out += self.conn.execute(
+                f"SELECT hash, robot_id, coverage_pct, interrupted_pct FROM robots "
+                f"WHERE hash IN ({marks}) ORDER BY hash, robot_id", chunk).fetchall()
+        return out
+
+    def resolve_hash(self, prefix: str) -> str:
+        """The full hash of the run whose hash starts with ``prefix`` (at least 6 characters)."""
+        prefix = prefix.strip().lower()
+        if len(prefix) < 6 or any(c not in "0123456789abcdef" for c in prefix):
+            raise InputError(f"--run {prefix!r}: give at least 6 hex digits of a run hash")
+        found = [r[0] for r in self.conn.execute(
+            "SELECT hash FROM runs WHERE hash LIKE ? LIMIT 2", (prefix + "%",))]
+        if not found:
+            raise InputError(f"--run {prefix}: no such run in {self.path}")
+        if len(found) > 1:
+            raise InputError(f"--run {prefix}: ambiguous, give more digits")
+        return found[0]
+
+    def load_result(self, run_hash: str) -> Result:
+        """Rebuild the full Result of an ok run (metrics, series with poses, explored map)."""
+        row = self.conn.execute(
+            "SELECT config_json, result_json, series, explored, status FROM runs WHERE hash = ?",
+            (run_hash,)).fetchone()
+        if row is None:
+            raise InputError(f"run {run_hash}: not in {self.path}")
+        if row[4] != "ok":
+            raise InputError(f"run {run_hash[:12]}: failed, it has no result")
+        config, data = json.loads(row[0]), json.loads(row[1])
+        owner = decode_explored(row[3])[0] if row[3] is not None else None
+        known = {"world", "backend", "strategy", "n_robots", "seed", "tau", "steps_run",
+                 "area_max_cells", "free_cells", "robots", "team", "meetings",
+                 "strategy_outputs", "timing"}
+        return Result(
+            config=config, world=data["world"], backend=data["backend"],
+            strategy=data["strategy"], tau=data["tau"], steps_run=data["steps_run"],
+            area_max_cells=data["area_max_cells"], free_cells=data["free_cells"],
+            robots=data["robots"], team=data["team"], meetings=data["meetings"],
+            strategy_outputs=data["strategy_outputs"], timing=data["timing"],
+            series=decode_series(row[2]),
+            extras={k: v for k, v in data.items() if k not in known},
+            coverage_owner=owner,
+        )
+
+    def explored(self, run_hash: str) -> tuple[Any, Any, float] | None:
+        """(coverage_owner, obstacles, cell_m) of a run, or None when not stored."""
+        row = self.conn.execute("SELECT explored FROM runs WHERE hash = ?",
+                                (run_hash,)).fetchone()
+        return decode_explored(row[0]) if row and row[0] is not None else None
+
+    def cell_counts(self) -> list[tuple[str, str, int, str, str, int, int]]:
+        """(world, strategy, N, backend, variant, ok, failed) per cell of the cross."""
+        return self.conn.execute(
+            "SELECT world, strategy, n_robots, backend, variant, "
+            "SUM(status = 'ok'), SUM(status = 'failed') FROM runs "
+            "GROUP BY world, strategy, n_robots, backend, variant "
+            "ORDER BY backend, variant, n_robots, strategy, world").fetchall()
+
+
+def _writable(directory: Path) -> bool:
+    import os
+
+    return os.access(directory, os.W_OK | os.X_OK)

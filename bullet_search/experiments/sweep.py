@@ -1,0 +1,238 @@
+"""Running a plan into a store: locally in worker processes or on a Dask cluster.
+
+The parent keeps at most a few runs in flight per worker, takes each finished run as it
+completes and commits it to the store before taking the next (``Store.record``), so killing
+the sweep loses only the runs in flight. Before submitting a run the parent looks in the store
+again, so runs finished meanwhile by another sweep on the same file are not repeated.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import sys
+import time
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
+from typing import Any
+
+from bullet_search.config import RunConfig
+from bullet_search.errors import InputError
+from bullet_search.experiments.codec import config_hash
+from bullet_search.experiments.store import Store
+from bullet_search.experiments.worker import execute_run, failed_payload
+
+IN_FLIGHT_PER_WORKER = 2
+
+
+@dataclass
+class Todo:
+    """What a sweep has to do: runs missing from the store (and failed ones on retry)."""
+
+    configs: list[RunConfig]
+    hashes: list[str]
+    ok: int = 0
+    failed_skipped: int = 0
+    retry: int = 0
+
+    @property
+    def total(self) -> int:
+        return len(self.configs)
+
+
+def missing_runs(configs: Sequence[RunConfig], store: Store, retry_failed: bool) -> Todo:
+    """Split the plan into runs to do and runs already stored."""
+    statuses = store.statuses()
+    todo = Todo([], [])
+    for config in configs:
+        h = config_hash(config)
+        status = statuses.get(h)
+        if status == "ok":
+            todo.ok += 1
+            continue
+        if status == "failed" and not retry_failed:
+            todo.failed_skipped += 1
+            continue
+        if status == "failed":
+            todo.retry += 1
+        todo.configs.append(config)
+        todo.hashes.append(h)
+    return todo
+
+
+@dataclass
+class Outcome:
+    """Counts of a finished (or interrupted) sweep."""
+
+    ran: int = 0
+    ok: int = 0
+    failed: int = 0
+    skipped_meanwhile: int = 0
+    duplicates: int = 0
+    wall_s: float = 0.0
+    failures: list[tuple[str, str]] = field(default_factory=list)  # (hash, first error line)
+
+
+Submit = Callable[[dict[str, Any]], Any]
+
+
+def _first_line(error: str | None) -> str:
+    return (error or "").strip().splitlines()[0] if error else ""
+
+
+class Runner:
+    """Drives one sweep: submission, collection, commits, progress."""
+
+    def __init__(self, store: Store, todo: Todo, progress: Any | None = None) -> None:
+        self.store = store
+        self.todo = todo
+        self.progress = progress
+        self.outcome = Outcome()
+        statuses = store.statuses()
+        self.retry = {h for h in todo.hashes if statuses.get(h) == "failed"}
+
+    def _pending(self) -> Iterator[tuple[str, dict[str, Any]]]:
+        """The runs still to submit; one stored meanwhile (by another sweep) is skipped."""
+        for config, h in zip(self.todo.configs, self.todo.hashes, strict=True):
+            status = self.store.status_of(h)
+            if status == "ok" or (status == "failed" and h not in self.retry):
+                self.outcome.skipped_meanwhile += 1
+                self._tick()
+                continue
+            yield h, config.to_dict()
+
+    def _tick(self) -> None:
+        if self.progress is not None:
+            self.progress.set_postfix(ok=self.outcome.ok, failed=self.outcome.failed,
+                                      refresh=False)
+            self.progress.update(1)
+
+    def commit(self, run_hash: str, payload: dict[str, Any]) -> None:
+        """Store one finished run now, then count it."""
+        stored = self.store.record(run_hash, payload)
+        self.outcome.ran += 1
+        if not stored:
+            self.outcome.duplicates += 1
+        if payload["status"] == "ok":
+            self.outcome.ok += 1
+        else:
+            self.outcome.failed += 1
+            self.outcome.failures.append((run_hash, _first_line(payload.get("error"))))
+        self._tick()
+
+    # --- local worker processes --------------------------------------------------------------
+    def run_local(self, jobs: int) -> Outcome:
+        t0 = time.perf_counter()
+        pending = self._pending()
+        context = multiprocessing.get_context("spawn")
+        limit = max(1, jobs) * IN_FLIGHT_PER_WORKER
+        pool = ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=context)
+        in_flight: dict[Future, tuple[str, dict[str, Any]]] = {}
+        exhausted = False
+        try:
+            while True:
+                while not exhausted and len(in_flight) < limit:
+                    item = next(pending, None)
+                    if item is None:
+                        exhausted = True
+                        break
+                    in_flight[pool.submit(execute_run, item[1])] = item
+                if not in_flight:
+                    break
+                done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
+                broken = False
+                for future in done:
+                    h, config = in_flight.pop(future)
+                    try:
+                        payload = future.result()
+                    except BrokenProcessPool as exc:
+                        broken = True
+                        payload = failed_payload(
+                            config, f"BrokenProcessPool: a worker process died while this run "
+                                    f"was in flight ({exc})")
+                    except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
+                        payload = failed_payload(config, f"{type(exc).__name__}: {exc}")
+                    self.commit(h, payload)
+                if broken:
+                    for future, (h, config) in list(in_flight.items()):
+                        self.commit(h, failed_payload(
+                            config, "BrokenProcessPool: a worker process died while this run "
+                                    "was in flight"))
+                    in_flight.clear()
+                    pool.shutdown(wait=False, cancel_futures=True)
+                    pool = ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=context)
+        finally:
+            pool.shutdown(wait=not in_flight, cancel_futures=True)
+        self.outcome.wall_s = time.perf_counter() - t0
+        return self.outcome
+
+    # --- Dask --------------------------------------------------------------------------------
+    def run_dask(self, client: Any) -> Outcome:
+        from distributed import as_completed
+
+        t0 = time.perf_counter()
+        pending = self._pending()
+        threads = sum(client.nthreads().values()) or 1
+        limit = max(4, IN_FLIGHT_PER_WORKER * threads)
+        futures: dict[Any, tuple[str, dict[str, Any]]] = {}
+        queue = as_completed()
+        stamp = f"{os.getpid()}-{time.time_ns()}"
+
+        def submit_next() -> bool:
+            item = next(pending, None)
+            if item is None:
+                return False
+            future = client.submit(execute_run, item[1], key=f"bullet-search-run-{item[0]}-"
+                                   f"{stamp}", pure=False, retries=0)
+            futures[future] = item
+            queue.add(future)
+            return True
+
+        for _ in range(limit):
+            if not submit_next():
+                break
+        try:
+            for future in queue:
+                h, config = futures.pop(future)
+                try:
+                    payload = future.result()
+                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker
+                    payload = failed_payload(config, f"{type(exc).__name__}: {exc}")
+                future.release()
+                self.commit(h, payload)
+                submit_next()
+        finally:
+            for future in futures:
+                future.cancel()
+        self.outcome.wall_s = time.perf_counter() - t0
+        return self.outcome
+
+
+def connect_dask(address: str, timeout_s: float = 10.0) -> Any:
+    """A ``distributed.Client`` for ``address``, or an InputError naming why not."""
+    try:
+        from distributed import Client
+    except ImportError as exc:
+        raise InputError(f"--scheduler needs dask[distributed] ({exc})") from None
+    try:
+        client = Client(address, timeout=timeout_s, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise InputError(f"--scheduler {address}: cannot connect ({type(exc).__name__}: "
+                         f"{exc})") from None
+    return client
+
+
+def make_progress(total: int, quiet: bool, desc: str = "sweep") -> Any | None:
+    """A tqdm bar over runs (done, ok, failed, ETA) on stderr, or None when quiet."""
+    if quiet:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, unit="run", file=sys.stderr, dynamic_ncols=True,
+                smoothing=0.05)
+
+
+def default_jobs() -> int:
+    return os.cpu_count() or 1

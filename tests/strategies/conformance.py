@@ -1,0 +1,387 @@
+"""Strategy conformance kit (SPEC sections 3 and 10), modelled on PettingZoo's ``api_test``.
+
+``check_strategy(name, backend)`` runs one registered strategy on a small world built in code,
+stepping a ``Simulation`` exactly as ``simulation.run.run`` builds it, and raises
+``ConformanceError`` (an AssertionError) naming the first broken rule, the step and the robot:
+
+1. Actions: every robot gets exactly one action per step, an ``Idle`` or a ``FollowPath``
+   (nothing else); a FollowPath holds a non-empty, finite (k, 2) array of waypoints, every one
+   inside the world rectangle [0, width] x [0, height].
+2. Meetings: a robot standing in a meeting (frozen) is commanded ``Idle(interrupted=True)``,
+   its step is counted as interrupted "meeting" time, and it does not move: displacement
+   <= ``frozen_step_m`` per frozen step, except the first step of a frozen stretch on bullet,
+   where the wheels brake from full speed (<= ``brake_m``).
+3. Determinism: a second run of the same config through ``run()`` gives the identical result
+   dict (``timing`` aside) and identical pose series.
+4. SPEC section 10 invariants, every step: no robot leaves the world or enters an obstacle —
+   grid: the robot's cell and the cells along its last move are free in ground truth
+   (``sim.truth_occupied``); bullet: the body circle (radius ``robot_radius_m``) stays inside
+   the world and clear of the exact obstacle polygons, within ``penetration_m`` (contact
+   slop). Each robot's sensed cells after t steps <= A(t) (1 + ``sensed_rel``) +
+   ``sensed_disks`` π r², A(t) = π r² + 2 γ r t (equation 3; A(τ) at the end). Team union <=
+   the free cells; coverage credits partition the union. The run ends exactly at τ (or the
+   step cap), with one recorded state per step.
+
+Slack of the sensed bound, stated: grid 2.5 % + 0 disks — a disk of radius r cells is 2r + 1
+cells wide, so a one-cell move can reveal 2r + 1 (not 2 r) cells: (2r+1)/(2r) = 1.025 at
+r = 20; bullet the same 2.5 % plus half a disk, for the lidar polygon's rasterisation (cells
+the rim touches) at the start. Measured on the conformance world: grid <= 1.008 A(t)
+(early steps), bullet <= 0.99 A(t). Bullet motion slack, measured: braking into a meeting
+moves a robot <= 15 mm, later frozen steps <= 0.4 mm; bodies touch obstacles within 1 mm.
+
+A new strategy passes by being registered (``strategies/registry.py`` BUILTIN or an entry
+point): ``test_conformance.py`` parametrises over ``default_registry().names()``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, Point
+
+from bullet_search.backends import make_backend
+from bullet_search.config import RunConfig
+from bullet_search.metrics.budget import max_area_cells
+from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.run import collect_result, run
+from bullet_search.strategies.base import FollowPath, Idle
+from bullet_search.strategies.registry import StrategyRegistry, default_registry
+from bullet_search.world.geometry import obstacle_union
+from bullet_search.world.model import Box, Cylinder, StartArea, Wall, World
+
+
+class ConformanceError(AssertionError):
+    """A strategy broke a rule of the conformance kit."""
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    """Per-backend slack of the kit's checks (metres; sensed slack relative and in disks)."""
+
+    frozen_step_m: float
+    brake_m: float
+    penetration_m: float
+    sensed_rel: float
+    sensed_disks: float
+
+
+TOLERANCES = {
+    "grid": Tolerances(
+        frozen_step_m=1e-6, brake_m=1e-6, penetration_m=0.0, sensed_rel=0.025, sensed_disks=0.0
+    ),
+    "bullet": Tolerances(
+        frozen_step_m=0.002, brake_m=0.03, penetration_m=0.01, sensed_rel=0.025, sensed_disks=0.5
+    ),
+}
+
+
+@dataclass
+class ConformanceReport:
+    """What a passing run showed (for tests that want more than "no error")."""
+
+    strategy: str
+    backend: str
+    tau: int
+    steps: int
+    meetings: int
+    frozen_robot_steps: int
+    follow_path_actions: int
+    idle_actions: int
+    max_sensed_ratio: float  # max over robots and steps of sensed / bound
+    result: dict[str, Any] = field(repr=False, default_factory=dict)
+
+
+def conformance_world(name: str = "conformance") -> World:
+    """12 m x 8 m, start area in the middle; a box, a yawed box, a cylinder and a wall.
+
+    With 3 robots and k = 0.6, τ = 173 steps (equation 1).
+    """
+    return World(
+        name=name,
+        width_m=12.0,
+        height_m=8.0,
+        cell_m=0.05,
+        start_area=StartArea((6.0, 4.0), (1.5, 1.5)),
+        boxes=(Box((3.0, 5.8), (1.4, 0.8), 0.0), Box((8.8, 2.4), (1.0, 1.6), 0.5)),
+        cylinders=(Cylinder((9.5, 6.0), 0.45),),
+        walls=(Wall((2.0, 2.5), (4.5, 2.5), 0.1),),
+    )
+
+
+def conformance_config(
+    name: str, backend: str, robots: int = 3, k: float = 0.6, seed: int = 0, **overrides: Any
+) -> RunConfig:
+    """The run the kit checks (defaults otherwise, e.g. ΔT = 10 steps)."""
+    return RunConfig(
+        world="conformance",
+        strategy=name,
+        robots=robots,
+        k=k,
+        seed=seed,
+        backend=backend,
+        **overrides,
+    )
+
+
+def _fail(rule: str, step: int, robot: int | None, detail: str) -> ConformanceError:
+    who = "" if robot is None else f" robot {robot}"
+    return ConformanceError(f"[{rule}] step {step}{who}: {detail}")
+
+
+class _Checker:
+    """Per-step checks, called after construction and after every step of ``sim.run``."""
+
+    def __init__(self, sim: Simulation, tol: Tolerances) -> None:
+        self.sim = sim
+        self.tol = tol
+        self.backend = sim.backend.name
+        w = sim.world
+        self.width_m, self.height_m, self.cell_m = w.width_m, w.height_m, w.cell_m
+        self.obstacles = obstacle_union(w)
+        shapely.prepare(self.obstacles)
+        self.radius_m = sim.config.robot_radius_m
+        self.r_cells = sim.config.sensing_range_cells
+        self.gamma = sim.config.motion_scale
+        n = len(sim.robots)
+        self.prev_pose = np.stack([r.pose.copy() for r in sim.robots])
+        self.frozen_next = [r.frozen(sim.step_index) for r in sim.robots]
+        self.was_frozen = [False] * n
+        self.prev_meeting_count = [0] * n
+        self.callbacks = 0
+        self.frozen_robot_steps = 0
+        self.follow = 0
+        self.idle = 0
+        self.max_ratio = 0.0
+        self.check_state(0)
+
+    # --- actions ------------------------------------------------------------------------------
+    def check_actions(self, step: int) -> None:
+        actions = self.sim.last_actions
+        n = len(self.sim.robots)
+        if sorted(actions) != list(range(n)):
+            raise _fail(
+                "actions", step, None, f"actions for robots {sorted(actions)}, need 0..{n - 1}"
+            )
+        for i in range(n):
+            a = actions[i]
+            if type(a) not in (Idle, FollowPath):
+                raise _fail("actions", step, i, f"action {a!r} is neither Idle nor FollowPath")
+            if isinstance(a, Idle):
+                self.idle += 1
+                continue
+            self.follow += 1
+            wp = a.waypoints_m
+            if not isinstance(wp, np.ndarray) or wp.ndim != 2 or wp.shape[1] != 2 or len(wp) == 0:
+                raise _fail(
+                    "actions",
+                    step,
+                    i,
+                    f"waypoints must be a non-empty (k, 2) array, "
+                    f"got {getattr(wp, 'shape', type(wp))}",
+                )
+            if not np.all(np.isfinite(wp)):
+                raise _fail("actions", step, i, "waypoints are not finite")
+            outside = (
+                (wp[:, 0] < 0)
+                | (wp[:, 0] > self.width_m)
+                | (wp[:, 1] < 0)
+                | (wp[:, 1] > self.height_m)
+            )
+            if outside.any():
+                raise _fail(
+                    "actions", step, i, f"waypoint {wp[outside][0].tolist()} outside the world"
+                )
+
+    # --- meetings -----------------------------------------------------------------------------
+    def check_frozen(self, step: int, poses: np.ndarray) -> None:
+        sim = self.sim
+        for i, frozen in enumerate(self.frozen_next):
+            meeting_count = sim.breakdown[i].get("meeting", 0)
+            if not frozen:
+                if meeting_count != self.prev_meeting_count[i]:
+                    raise _fail("meeting", step, i, "counted as meeting time while not frozen")
+                self.was_frozen[i] = False
+                continue
+            self.frozen_robot_steps += 1
+            a = sim.last_actions[i]
+            if not (isinstance(a, Idle) and a.interrupted):
+                raise _fail("meeting", step, i, f"frozen in a meeting but commanded {a!r}")
+            if meeting_count != self.prev_meeting_count[i] + 1:
+                raise _fail("meeting", step, i, "a frozen step was not counted as meeting time")
+            if not sim.interrupted_series[step + 1, i]:
+                raise _fail("meeting", step, i, "a frozen step is not flagged interrupted")
+            moved = float(np.hypot(*(poses[i, :2] - self.prev_pose[i, :2])))
+            limit = self.tol.frozen_step_m if self.was_frozen[i] else self.tol.brake_m
+            if moved > limit:
+                raise _fail(
+                    "meeting", step, i, f"moved {moved:.6f} m while frozen (limit {limit} m)"
+                )
+            self.was_frozen[i] = True
+        self.prev_meeting_count = [b.get("meeting", 0) for b in sim.breakdown]
+
+    # --- invariants ---------------------------------------------------------------------------
+    def _cell_free(self, xy: np.ndarray) -> bool:
+        rows, cols = self.sim.truth_occupied.shape
+        col, row = int(math.floor(xy[0] / self.cell_m)), int(math.floor(xy[1] / self.cell_m))
+        return 0 <= row < rows and 0 <= col < cols and not self.sim.truth_occupied[row, col]
+
+    def check_bodies(self, step: int, poses: np.ndarray) -> None:
+        for i, pose in enumerate(poses):
+            xy = pose[:2]
+            if not np.all(np.isfinite(pose)):
+                raise _fail("world", step, i, f"pose {pose.tolist()} is not finite")
+            if self.backend == "grid":
+                prev = self.prev_pose[i, :2]
+                n_sub = max(2, int(math.ceil(np.hypot(*(xy - prev)) / (0.25 * self.cell_m))) + 1)
+                for s in np.linspace(0.0, 1.0, n_sub):
+                    p = prev + s * (xy - prev)
+                    if not self._cell_free(p):
+                        raise _fail(
+                            "world",
+                            step,
+                            i,
+                            f"at/through {p.tolist()}: outside the world or in an obstacle",
+                        )
+                continue
+            slack = self.tol.penetration_m
+            r = self.radius_m - slack
+            if (
+                xy[0] - r < 0
+                or xy[1] - r < 0
+                or xy[0] + r > self.width_m
+                or xy[1] + r > self.height_m
+            ):
+                raise _fail("world", step, i, f"body at {xy.tolist()} leaves the world")
+            move = LineString([self.prev_pose[i, :2], xy]) if step > 0 else Point(xy)
+            if move.length == 0:
+                move = Point(xy)
+            clearance = float(self.obstacles.distance(move)) if not self.obstacles.is_empty else 1e9
+            if clearance < r:
+                raise _fail(
+                    "world",
+                    step,
+                    i,
+                    f"body passes {clearance:.4f} m from an obstacle (radius "
+                    f"{self.radius_m} m, slack {slack} m)",
+                )
+
+    def check_state(self, step: int) -> None:
+        sim = self.sim
+        poses = np.stack([r.pose for r in sim.robots])
+        self.check_bodies(step, poses)
+        r = self.r_cells
+        bound = (
+            max_area_cells(r, self.gamma, step) * (1.0 + self.tol.sensed_rel)
+            + self.tol.sensed_disks * math.pi * r * r
+        )
+        sensed = sim.tracker.sensed_cells
+        self.max_ratio = max(self.max_ratio, float(sensed.max()) / bound)
+        worst = int(np.argmax(sensed))
+        if sensed[worst] > bound:
+            raise _fail(
+                "sensed",
+                step,
+                worst,
+                f"sensed {int(sensed[worst])} cells > bound {bound:.0f} (A(t) = "
+                f"{max_area_cells(r, self.gamma, step)})",
+            )
+        union = sim.tracker.union_cells
+        if union > sim.free_cells:
+            raise _fail("union", step, None, f"union {union} > free cells {sim.free_cells}")
+        if int(sim.tracker.coverage_cells.sum()) != union:
+            raise _fail("union", step, None, "coverage credits do not add up to the union")
+        if np.any(sim.tracker.coverage_cells > sensed):
+            raise _fail("union", step, None, "a robot is credited more cells than it sensed")
+
+    def after_step(self, t: int, total: int) -> None:
+        """``on_step`` callback: the step with index t - 1 has just run."""
+        sim = self.sim
+        step = t - 1
+        self.callbacks += 1
+        if t != sim.step_index or total != sim.steps_total:
+            raise _fail(
+                "loop",
+                step,
+                None,
+                f"progress {t}/{total} but the simulation is at {sim.step_index}/{sim.steps_total}",
+            )
+        poses = np.stack([r.pose for r in sim.robots])
+        self.check_actions(step)
+        self.check_frozen(step, poses)
+        self.check_state(t)
+        self.prev_pose = poses.copy()
+        self.frozen_next = [r.frozen(sim.step_index) for r in sim.robots]
+
+
+def _comparable(result_dict: dict[str, Any]) -> dict[str, Any]:
+    out = dict(result_dict)
+    out.pop("timing", None)
+    return out
+
+
+def check_strategy(
+    name: str,
+    backend: str,
+    world: World | None = None,
+    robots: int = 3,
+    k: float = 0.6,
+    seed: int = 0,
+    steps: int | None = None,
+    registry: StrategyRegistry | None = None,
+    tolerances: Tolerances | None = None,
+    **config_overrides: Any,
+) -> ConformanceReport:
+    """Run strategy ``name`` on ``backend`` and check every rule above; return what was seen.
+
+    ``world`` defaults to ``conformance_world()``; ``steps`` caps the run (None: run to τ).
+    """
+    world = world if world is not None else conformance_world()
+    registry = registry or default_registry()
+    tol = tolerances or TOLERANCES[backend]
+    config = conformance_config(name, backend, robots, k, seed, steps=steps, **config_overrides)
+    be = make_backend(backend)
+    try:
+        sim = Simulation(config, world, be, registry)  # exactly as run() builds it
+        checker = _Checker(sim, tol)
+        sim.run(checker.after_step)
+    finally:
+        be.close()
+    expected = sim.tau if steps is None else min(steps, sim.tau)
+    if sim.step_index != expected or sim.steps_total != expected or checker.callbacks != expected:
+        raise _fail(
+            "end",
+            sim.step_index,
+            None,
+            f"ran {sim.step_index} steps "
+            f"({checker.callbacks} callbacks), expected exactly {expected} (tau {sim.tau})",
+        )
+    first = collect_result(sim, world, 0.0, 0.0)
+    if first.series.poses.shape[0] != expected + 1:
+        raise _fail("end", expected, None, "pose series does not hold one state per step")
+    first_dict = first.to_dict()
+    try:
+        json.dumps(first_dict, allow_nan=False)
+    except (TypeError, ValueError) as exc:
+        raise _fail("result", expected, None, f"result.json is not strict JSON: {exc}") from exc
+    again = run(config, world=world, registry=registry)
+    if _comparable(again.to_dict()) != _comparable(first_dict):
+        raise _fail("determinism", expected, None, "a second run with the same seed differs")
+    if not np.array_equal(again.series.poses, first.series.poses):
+        raise _fail("determinism", expected, None, "a second run's trajectories differ")
+    return ConformanceReport(
+        strategy=name,
+        backend=backend,
+        tau=sim.tau,
+        steps=sim.step_index,
+        meetings=len(first.meetings),
+        frozen_robot_steps=checker.frozen_robot_steps,
+        follow_path_actions=checker.follow,
+        idle_actions=checker.idle,
+        max_sensed_ratio=checker.max_ratio,
+        result=first_dict,
+    )

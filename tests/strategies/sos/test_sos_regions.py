@@ -1,0 +1,239 @@
+"""SOS region formulas (eqs. 6, 9, 10) and region geometry/placement."""
+
+import math
+
+import numpy as np
+import pytest
+
+from bullet_search.errors import InputError
+from bullet_search.strategies.sos.regions import (
+    Region,
+    assign_regions,
+    augmented_area_cells,
+    candidate_regions,
+    fresh_region,
+    fresh_region_direction,
+    initial_region,
+    margin_time_steps,
+    region_area_cells,
+    region_dims_m,
+    regions_mask,
+)
+
+CELL = 0.05
+R_CELLS, GAMMA, TAU_N8 = 20, 1, 521  # paper: r = 20 cells, gamma = 1, N = 8 -> tau = 521
+
+
+# ----------------------------------------------------------------------------- formulas
+
+
+def test_region_area_paper_numbers():
+    # t = 0, dT = 0: A(tau) of Table II, pi*400 + 2*1*20*521 = 1256.637 + 20840 = 22096.637
+    assert region_area_cells(R_CELLS, GAMMA, TAU_N8, 0, 0) == pytest.approx(22096.637, abs=1e-3)
+    # t = 0, dT = 10: pi*400 + 40*511 = 1256.637 + 20440 = 21696.637
+    assert region_area_cells(R_CELLS, GAMMA, TAU_N8, 0, 10) == pytest.approx(21696.637, abs=1e-3)
+    # t = 200, dT = 10: 1256.637 + 40*311 = 13696.637
+    assert region_area_cells(R_CELLS, GAMMA, TAU_N8, 200, 10) == pytest.approx(
+        13696.637, abs=1e-3
+    )
+    # no time left: one sensor disk, never less
+    assert region_area_cells(R_CELLS, GAMMA, TAU_N8, 600, 10) == pytest.approx(400 * math.pi)
+
+
+def test_margin_time_and_augmented_area_paper_numbers():
+    # m = 40 cells (2r), t = 0, dT = 10: sqrt(21696.637) = 147.29778
+    # tau0 = 2/(20*1) * (40^2 + 40*147.29778) = 0.1 * (1600 + 5891.9113) = 749.19113
+    tau0 = margin_time_steps(40, R_CELLS, GAMMA, TAU_N8, 0, 10)
+    assert tau0 == pytest.approx(749.19113, abs=1e-4)
+    # eq. 10: 1256.637 + 40 * (511 + 749.19113) = 51664.282
+    aug = augmented_area_cells(40, R_CELLS, GAMMA, TAU_N8, 0, 10)
+    assert aug == pytest.approx(51664.282, abs=1e-2)
+    # and that is the region's square grown by m on every side: (147.29778 + 80)^2
+    assert aug == pytest.approx((147.29778 + 80) ** 2, abs=1e-2)
+    assert margin_time_steps(0, R_CELLS, GAMMA, TAU_N8, 0, 10) == 0.0
+
+
+def test_formulas_reject_bad_parameters():
+    with pytest.raises(InputError):
+        region_area_cells(0, GAMMA, TAU_N8, 0, 10)
+    with pytest.raises(InputError):
+        margin_time_steps(-1, R_CELLS, GAMMA, TAU_N8, 0, 10)
+
+
+# ----------------------------------------------------------------------------- Region
+
+
+def test_region_geometry():
+    reg = Region(1.0, 2.0, 4.0, 3.0, owner=3, assigned_step=7)
+    assert reg.area == 12.0
+    assert reg.centroid == (3.0, 3.5)
+    assert reg.polygon.area == pytest.approx(12.0)
+    assert reg.polygon.bounds == (1.0, 2.0, 5.0, 5.0)
+    assert reg.contains((1.0, 2.0)) and reg.contains((5.0, 5.0)) and reg.contains((3, 3))
+    assert not reg.contains((5.01, 3.0))
+    assert reg.history_entry() == (3, 4.0, 3.0, (3.0, 3.5))
+    assert Region.from_history_entry(reg.history_entry(), 7) == reg
+    assert Region.from_dict(reg.to_dict()) == reg
+    assert reg.distance_to_m((8.0, 9.0)) == pytest.approx(5.0)  # (3, 4) from corner (5, 5)
+
+
+def test_region_overlap_and_margins():
+    a = Region(0, 0, 2, 2)
+    touching = Region(2, 0, 2, 2)
+    assert not a.overlaps(touching)
+    assert a.overlaps(Region(1.9, 0, 2, 2))
+    gap = Region(4, 0, 2, 2)  # 2 m gap along x
+    assert not a.overlaps(gap, margin_m=2.0)
+    assert a.overlaps(gap, margin_m=2.01)
+    diagonal = Region(3, 3, 1, 1)  # 1 m away along both axes: inside a 2 m square margin
+    assert a.overlaps(diagonal, margin_m=2.0)
+    assert a.separation_m(diagonal) == pytest.approx(1.0)
+    assert a.expanded(1.0).bounds_m == (-1, -1, 3, 3)
+
+
+def test_region_mask_counts_cells_whose_centres_are_inside():
+    reg = Region(0.0, 0.0, 1.0, 0.5)
+    mask = reg.mask((40, 40), CELL)
+    assert mask.sum() == 20 * 10
+    assert mask[:10, :20].all()
+    outside = Region(-1.0, -1.0, 1.5, 1.5).mask((40, 40), CELL)  # clipped to the grid
+    assert outside.sum() == 10 * 10
+    both = regions_mask([reg, Region(1.5, 1.5, 0.25, 0.25)], (40, 40), CELL)
+    assert both.sum() == 200 + 25
+
+
+def test_bad_region_rejected():
+    with pytest.raises(InputError):
+        Region(0, 0, 0.0, 1.0)
+    with pytest.raises(InputError):
+        Region(float("nan"), 0, 1.0, 1.0)
+
+
+# ----------------------------------------------------------------------------- shapes
+
+
+def test_region_dims_snap_short_side_to_lanes():
+    area = region_area_cells(R_CELLS, GAMMA, TAU_N8, 0, 10) * CELL**2  # 54.2416 m^2
+    assert region_dims_m(area) == pytest.approx((math.sqrt(area),) * 2)
+    long, short = region_dims_m(area, 1.0, 2.0)
+    assert short == 6.0  # floor(7.365 / 2) = 3 lanes of 2 m
+    assert long * short == pytest.approx(area)
+    with pytest.raises(InputError):
+        region_dims_m(area, 0.5)
+
+
+@pytest.mark.parametrize("heading", [None, 0.0, math.pi / 2, math.pi, -2.3, math.pi / 4])
+def test_initial_region_contains_start_with_required_area(heading):
+    start = (3.0, 4.0)
+    area = 54.2416
+    reg = initial_region(start, area, heading, lane_spacing_m=2.0, start_inset_m=0.5)
+    assert reg.contains(start)
+    assert reg.area_m2 == pytest.approx(area)
+    if heading is None:
+        assert reg.centroid == pytest.approx(start)
+    else:
+        # the region lies ahead of the robot: its centre is along the heading
+        c = np.array(reg.centroid) - start
+        assert c @ np.array([math.cos(heading), math.sin(heading)]) > 0.9 * np.hypot(*c)
+
+
+def test_initial_region_heading_east_puts_start_on_rear_edge():
+    reg = initial_region((3.0, 4.0), 36.0, 0.0)
+    assert reg.bounds_m == pytest.approx((3.0, 1.0, 9.0, 7.0))
+
+
+# ----------------------------------------------------------------------------- placement
+
+
+def _random_setting(seed):
+    rng = np.random.default_rng(seed)
+    shape = (600, 480)
+    soft = np.zeros(shape, bool)
+    obstacles = np.zeros(shape, bool)
+    for _ in range(6):
+        r0, c0 = rng.integers(0, 560), rng.integers(0, 440)
+        soft[r0 : r0 + rng.integers(20, 120), c0 : c0 + rng.integers(20, 120)] = True
+        r0, c0 = rng.integers(0, 580), rng.integers(0, 460)
+        obstacles[r0 : r0 + 20, c0 : c0 + 20] = True
+    forbidden = []
+    for _ in range(int(rng.integers(1, 5))):
+        x, y = rng.uniform(0, 24), rng.uniform(0, 30)
+        forbidden.append(Region(x, y, rng.uniform(3, 8), rng.uniform(3, 8), owner=9))
+    soft |= regions_mask(forbidden, shape, CELL)
+    meeting = rng.uniform([2, 2], [22, 28])
+    return meeting, soft, obstacles, forbidden
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4])
+def test_candidate_regions_never_overlap_each_other_or_history(seed):
+    meeting, soft, obstacles, forbidden = _random_setting(seed)
+    area = 21696.637 * CELL**2
+    margin = 2.0
+    regions = candidate_regions(meeting, 8, area, margin, 1.0, soft, obstacles, forbidden, CELL)
+    assert len(regions) == 8
+    for i, a in enumerate(regions):
+        assert a.area_m2 == pytest.approx(area)
+        assert a.owner is None
+        for b in regions[i + 1 :] + forbidden:
+            assert not a.overlaps(b, margin_m=margin)
+            assert a.separation_m(b) >= margin - 1e-9
+
+
+def test_candidate_regions_avoid_soft_obstacles():
+    shape = (200, 200)  # 10 m x 10 m
+    soft = np.zeros(shape, bool)
+    soft[:, :100] = True  # the west half is explored
+    regions = candidate_regions((5.0, 5.0), 1, 4.0, 2.0, 1.0, soft, None, [], CELL)
+    assert regions[0].x_m >= 5.0 - 1e-9  # lies entirely in the unexplored east half
+    assert regions[0].x_m <= 5.0 + 2 * CELL  # and as near as it can be
+    assert soft[regions[0].mask(shape, CELL)].sum() == 0
+
+
+def test_candidate_regions_margin_must_be_at_least_2r():
+    soft = np.zeros((10, 10), bool)
+    with pytest.raises(ValueError, match="2r"):
+        candidate_regions((0, 0), 2, 4.0, 1.9, 1.0, soft, None, [], CELL)
+
+
+def test_assignment_beats_greedy_on_a_known_case():
+    # 1 m squares A=[0,1]x[0,1], B=[3,4]x[0,1], C=[100,101]x[0,1]; robots on y = 0.
+    regions = [Region(0, 0, 1, 1), Region(3, 0, 1, 1), Region(100, 0, 1, 1)]
+    robots = np.array([[1.5, 0.0], [-1.0, 0.0], [50.0, 0.0]])
+    # nearest-corner distances: R0: A 0.5, B 1.5, C 98.5; R1: A 1, B 4, C 101;
+    # R2: A 49, B 46, C 50. Greedy by robot order: R0-A, R1-B, R2-C = 0.5 + 4 + 50 = 54.5.
+    # Optimum: R0-B, R1-A, R2-C = 1.5 + 1 + 50 = 52.5.
+    assert assign_regions(robots, regions) == [1, 0, 2]
+
+
+def test_assignment_needs_enough_regions():
+    with pytest.raises(InputError):
+        assign_regions(np.zeros((2, 2)), [Region(0, 0, 1, 1)])
+
+
+def test_fresh_region_direction_points_to_the_unexplored_side():
+    shape = (400, 400)  # 20 m x 20 m
+    soft = np.zeros(shape, bool)
+    soft[:, :240] = True  # explored up to x = 12 m; robot at x = 10 m
+    d = fresh_region_direction((10.0, 10.0), soft, None, CELL, max_range_m=8.0)
+    assert d == pytest.approx([1.0, 0.0], abs=0.02)
+    # the robot has sensed the world's east edge: the outside is not open
+    soft[:, :] = True
+    soft[:80, :] = False  # the unexplored part is the south strip y < 4 m
+    known = np.ones(shape, bool)
+    d = fresh_region_direction((10.0, 10.0), soft, None, CELL, known_mask=known, max_range_m=8.0)
+    assert d == pytest.approx([0.0, -1.0], abs=0.02)
+
+
+def test_fresh_region_is_beyond_the_margin_and_off_forbidden_regions():
+    shape = (400, 400)
+    own = Region(4.0, 4.0, 6.0, 6.0, owner=0)
+    other = Region(12.0, 2.0, 6.0, 6.0, owner=1)
+    soft = regions_mask([own, other], shape, CELL)
+    robot = (9.5, 9.5)
+    reg = fresh_region(robot, 36.0, 2.0, 1.0, soft, None, [own, other], CELL, owner=0)
+    assert reg.area_m2 == pytest.approx(36.0)
+    assert reg.owner == 0
+    assert reg.distance_to_m(robot) >= 2.0 - 1e-9
+    for f in (own, other):
+        assert reg.separation_m(f) >= 2.0 - 1e-9
+    assert soft[reg.mask(shape, CELL)].mean() < 0.05

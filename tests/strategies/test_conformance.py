@@ -1,0 +1,127 @@
+"""Every registered strategy passes the conformance kit on both backends (SPEC sections 3, 10).
+
+The kit itself is checked too: strategies broken on purpose must be caught, each by its rule.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from bullet_search.strategies.base import Agent, FollowPath, Idle, RobotView, Strategy
+from bullet_search.strategies.registry import StrategyRegistry, default_registry
+from bullet_search.world.model import Box
+
+from .conformance import ConformanceError, check_strategy, conformance_world
+
+BACKENDS = ["grid", "bullet"]
+
+
+@pytest.mark.parametrize(
+    ("name", "backend"), list(itertools.product(default_registry().names(), BACKENDS))
+)
+def test_registered_strategy_conforms(name: str, backend: str) -> None:
+    if backend == "bullet":
+        pytest.importorskip("pybullet")
+    report = check_strategy(name, backend)
+    assert report.steps == report.tau == 173  # 12 m x 8 m, 3 robots, k = 0.6 (equation 1)
+    assert report.follow_path_actions > 0  # the robots did drive
+    assert report.max_sensed_ratio <= 1.0
+    if default_registry().get(name).coordinates:
+        # the robots start 0.45 m apart, within range r = 1 m: they meet at step 1
+        assert report.meetings >= 1
+        assert report.frozen_robot_steps >= 3 * 10  # 3 members x ΔT = 10 steps
+
+
+# --- the kit catches what it claims to catch ------------------------------------------------
+
+
+class _Agent(Agent):
+    def __init__(self, robot_id, ctx, rng, behaviour):
+        super().__init__(robot_id, ctx, rng)
+        self.behaviour = behaviour
+
+    def act(self, view: RobotView):
+        return self.behaviour(self, view)
+
+
+def _strategy(name: str, behaviour, coordinates: bool = False) -> type[Strategy]:
+    class _S(Strategy):
+        def make_agent(self, robot_id: int) -> Agent:
+            return _Agent(robot_id, self.ctx, self.rng, behaviour)
+
+    _S.name = name
+    _S.coordinates = coordinates
+    return _S
+
+
+def _registry(cls: type[Strategy]) -> StrategyRegistry:
+    reg = StrategyRegistry()
+    reg.register(cls)
+    return reg
+
+
+def _east(agent, view):
+    return FollowPath(np.array([[view.xy_m[0] + 1.0, view.xy_m[1]]]))
+
+
+def test_kit_accepts_a_trivial_conforming_strategy():
+    report = check_strategy("east", "grid", steps=30, registry=_registry(_strategy("east", _east)))
+    assert report.steps == 30 and report.follow_path_actions == 90 and report.meetings == 0
+
+
+def test_kit_rejects_a_waypoint_outside_the_world():
+    def out(agent, view):
+        return FollowPath(np.array([[-0.5, view.xy_m[1]]]))
+
+    with pytest.raises(ConformanceError, match=r"\[actions\] step 0 robot 0: waypoint"):
+        check_strategy("out", "grid", steps=5, registry=_registry(_strategy("out", out)))
+
+
+def test_kit_rejects_an_action_of_another_type():
+    with pytest.raises(ConformanceError, match=r"\[actions\].*neither Idle nor FollowPath"):
+        check_strategy(
+            "bad", "grid", steps=5, registry=_registry(_strategy("bad", lambda a, v: (1.0, 2.0)))
+        )
+
+
+def test_kit_rejects_an_empty_path():
+    def empty(agent, view):
+        return FollowPath(np.zeros((0, 2)))
+
+    with pytest.raises(ConformanceError, match=r"\[actions\].*non-empty"):
+        check_strategy("empty", "grid", steps=5, registry=_registry(_strategy("empty", empty)))
+
+
+def test_kit_rejects_state_shared_between_runs():
+    counter = {"agents": 0}  # state outliving a run: the second run behaves differently
+
+    def drifting(agent, view):
+        if view.step == 0 and agent.robot_id == 0:
+            counter["agents"] += 1
+        return Idle() if counter["agents"] > 1 else _east(agent, view)
+
+    with pytest.raises(ConformanceError, match=r"\[determinism\]"):
+        check_strategy("drift", "grid", steps=20, registry=_registry(_strategy("drift", drifting)))
+
+
+def test_kit_rejects_meeting_time_counted_outside_a_meeting():
+    def fake_meeting(agent, view):
+        return Idle(interrupted=True, reason="meeting")
+
+    with pytest.raises(ConformanceError, match=r"\[meeting\] step 0 robot 0"):
+        check_strategy("fake", "grid", steps=5, registry=_registry(_strategy("fake", fake_meeting)))
+
+
+def test_kit_rejects_a_body_in_an_obstacle():
+    # A box under the start lattice's centre (robots at 6 +- 0.225, 4 +- 0.225 for 3 robots):
+    # ground truth says a robot stands in it from step 0.
+    world = conformance_world()
+    world = replace(world, boxes=(*world.boxes, Box((6.0, 4.0), (1.0, 1.0), 0.0)))
+    with pytest.raises(ConformanceError, match=r"\[world\] step 0"):
+        check_strategy(
+            "east", "grid", world=world, steps=5, registry=_registry(_strategy("east", _east))
+        )
