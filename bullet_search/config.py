@@ -41,6 +41,7 @@ class RunConfig:
     robot_radius_m: float = 0.15
     max_turn_rps: float = 2.0
     comm_range_cells: float | None = None
+    # ΔT = 10 steps = 1 s ≈ a 2-bit 480x600 map (72 kB) at ~1 Mbit/s; <= 2.5 % of τ (N <= 10)
     meeting_steps: int = 10
     steps: int | None = None
     strategy_params: dict[str, Any] = field(default_factory=dict)

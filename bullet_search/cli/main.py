@@ -16,11 +16,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"bullet-search {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    from bullet_search.cli import compare as compare_cmd
+    from bullet_search.cli import render as render_cmd
+    from bullet_search.cli import report as report_cmd
     from bullet_search.cli import run as run_cmd
+    from bullet_search.cli import sweep as sweep_cmd
     from bullet_search.cli import worlds as worlds_cmd
 
     run_cmd.register(sub)
     worlds_cmd.register(sub)
+    sweep_cmd.register(sub)
+    report_cmd.register(sub)
+    compare_cmd.register(sub)
+    render_cmd.register(sub)
     return parser
 
 

@@ -48,7 +48,34 @@ def register(sub: Any) -> None:
     p.add_argument("--gui", action="store_true",
                    help="open PyBullet's own window (needs a display; bullet backend only)")
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    add_video_options(p)
     p.set_defaults(func=handle)
+
+
+def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> None:
+    """--video FILE and its knobs (shared with `bullet-search render`)."""
+    from bullet_search.render.video import DEFAULT_FPS, DEFAULT_PANEL_PX, TARGET_FRAMES
+
+    if with_file:
+        p.add_argument("--video", type=Path, default=None, metavar="FILE",
+                       help="also write a video of the run, headless: .mp4 (mp4v) or .webm "
+                       "(VP8); bullet: top-down PyBullet camera beside the map panel, grid: the "
+                       "map panel alone")
+    p.add_argument("--video-stride", type=int, default=None, metavar="STEPS",
+                   help=f"steps per video frame (default: the whole run in about "
+                   f"{TARGET_FRAMES} frames, e.g. 10 for 1421 steps)")
+    p.add_argument("--video-size", type=int, default=DEFAULT_PANEL_PX, metavar="PX",
+                   help="height of the video's panels in pixels")
+    p.add_argument("--video-fps", type=float, default=DEFAULT_FPS, metavar="FPS",
+                   help="video frames per second of playback")
+
+
+def video_options_from_args(args: argparse.Namespace) -> Any:
+    from bullet_search.render.video import VideoOptions
+
+    options = VideoOptions(stride=args.video_stride, size_px=args.video_size, fps=args.video_fps)
+    options.validate()
+    return options
 
 
 def config_from_args(args: argparse.Namespace) -> RunConfig:
@@ -97,14 +124,37 @@ def handle(args: argparse.Namespace) -> int:
     from bullet_search.world import start_poses
 
     start_poses(world, config.robots)  # too many robots for the start area -> error now
-    out = prepare_out_dir(args.out if args.out is not None else default_run_dir(config.to_dict()))
-    progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)
+    recorder = open_recorder(args, config, world)  # video encoder checked before simulating
     try:
-        result = run(config, world=world, on_step=progress, gui=args.gui)
-    finally:
-        progress.close()
-    write_run_folder(result, out, rasterize_obstacles(world), world.cell_m, plots=not args.no_plots)
+        out = prepare_out_dir(args.out if args.out is not None
+                              else default_run_dir(config.to_dict()))
+        progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)
+        try:
+            result = run(config, world=world, on_step=progress, gui=args.gui, observer=recorder)
+        finally:
+            progress.close()
+        write_run_folder(result, out, rasterize_obstacles(world), world.cell_m,
+                         plots=not args.no_plots)
+        video = recorder.finish() if recorder is not None else None
+    except BaseException:
+        if recorder is not None:
+            recorder.abort()  # no half-written video under the requested name
+        raise
     if not args.quiet:
         print(results_table(result))
         print(f"run folder: {out}")
+        if video is not None:
+            print(recorder.summary())
     return 0
+
+
+def open_recorder(args: argparse.Namespace, config: RunConfig, world: Any) -> Any:
+    """The video observer for --video (None without it); fails before any simulation."""
+    if args.video is None:
+        return None
+    from bullet_search.render.recorder import VideoRecorder, run_title
+
+    options = video_options_from_args(args)
+    title = run_title(config.strategy, world.name, config.backend, config.robots, config.seed)
+    return VideoRecorder(args.video, options, world, config.backend, config.robots,
+                         config.robot_radius_m, title)

@@ -25,6 +25,7 @@ overwritten: if two sweeps finish the same run, the first one stored wins.
 from __future__ import annotations
 
 import json
+import os
 import sqlite3
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -172,11 +173,7 @@ class Store:
         if path.exists() and not path.is_file():
             raise InputError(f"{_describe(path)}: not a file")
         if path.exists() and path.stat().st_size > 0:
-            conn = cls._connect(path, readonly=True)
-            try:
-                cls._validate(conn, path)
-            finally:
-                conn.close()
+            cls._validate_file(path)
             return True
         parent = path.parent if str(path.parent) else Path(".")
         probe = parent
@@ -190,13 +187,19 @@ class Store:
     def open(cls, path: Path, readonly: bool = False) -> Store:
         """Open (or, unless ``readonly``, create) a store; refuse anything that is not one."""
         path = Path(path)
-        exists = cls.check(path) if not readonly else cls._check_existing(path)
+        if readonly:
+            if not path.is_file():
+                raise InputError(f"{_describe(path)}: no such database "
+                                 f"(run `bullet-search sweep`)")
+            if path.stat().st_size == 0:
+                raise InputError(f"{_describe(path)}: empty file, not a sweep database")
+        exists = cls.check(path)
         if not exists:
             path.parent.mkdir(parents=True, exist_ok=True)
         conn = cls._connect(path, readonly=readonly)
         try:
             if exists:
-                cls._validate(conn, path)
+                cls._validate(conn, path, thorough=False)  # check() ran the integrity check
             else:
                 cls._create(conn)
             if not readonly:
@@ -209,12 +212,24 @@ class Store:
         return cls(conn, path, readonly)
 
     @classmethod
-    def _check_existing(cls, path: Path) -> bool:
-        if not path.is_file():
-            raise InputError(f"{_describe(path)}: no such database (run `bullet-search sweep`)")
-        if path.stat().st_size == 0:
-            raise InputError(f"{_describe(path)}: empty file, not a sweep database")
-        return True
+    def _validate_file(cls, path: Path) -> None:
+        """Read the SQLite header (no connection, nothing written), then check the content."""
+        try:
+            with path.open("rb") as fh:
+                header = fh.read(100)
+        except OSError as exc:
+            raise InputError(f"{_describe(path)}: cannot read ({exc.strerror or exc})") from None
+        if len(header) < 100 or not header.startswith(b"SQLite format 3\x00"):
+            raise InputError(f"{_describe(path)}: not an SQLite database; refusing to touch it")
+        app_id = int.from_bytes(header[68:72], "big")
+        if app_id != APPLICATION_ID:
+            raise InputError(f"{_describe(path)}: not a bullet-search sweep database "
+                             f"(SQLite application id {app_id:#x}); refusing to touch it")
+        conn = cls._connect(path, readonly=not _writable(path))
+        try:
+            cls._validate(conn, path)
+        finally:
+            conn.close()
 
     @staticmethod
     def _connect(path: Path, readonly: bool) -> sqlite3.Connection:
@@ -228,13 +243,13 @@ class Store:
         return conn
 
     @staticmethod
-    def _validate(conn: sqlite3.Connection, path: Path) -> None:
+    def _validate(conn: sqlite3.Connection, path: Path, thorough: bool = True) -> None:
         try:
             app_id = conn.execute("PRAGMA application_id").fetchone()[0]
             if app_id != APPLICATION_ID:
                 raise InputError(f"{_describe(path)}: not a bullet-search sweep database "
                                  f"(application id {app_id:#x}); refusing to touch it")
-            check = conn.execute("PRAGMA quick_check").fetchone()[0]
+            check = conn.execute("PRAGMA quick_check").fetchone()[0] if thorough else "ok"
             if check != "ok":
                 raise InputError(f"{_describe(path)}: database is corrupt ({check})")
             meta = dict(conn.execute("SELECT key, value FROM meta").fetchall())
@@ -424,7 +439,6 @@ class Store:
             "ORDER BY backend, variant, n_robots, strategy, world").fetchall()
 
 
-def _writable(directory: Path) -> bool:
-    import os
-
-    return os.access(directory, os.W_OK | os.X_OK)
+def _writable(path: Path) -> bool:
+    """A directory we can create files in, or a file we can write."""
+    return os.access(path, os.W_OK | os.X_OK if path.is_dir() else os.W_OK)

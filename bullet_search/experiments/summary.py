@@ -57,29 +57,34 @@ class GroupStats:
     interrupted_mean_pct: float
     run_mean_min_pct: float
     run_mean_max_pct: float
+    taus: tuple[int, ...] = ()
+    area_max_cells: tuple[int, ...] = ()
 
     @property
     def paper(self) -> tuple[float, float] | None:
         return PAPER_COVERAGE.get((self.key.n_robots, self.key.strategy))
 
 
-def group_stats(store: Store, where: str = "", params: tuple = ()) -> dict[GroupKey, GroupStats]:
-    """Pooled statistics per (backend, variant, N, strategy) of the ok runs."""
-    sql = ("SELECT r.hash, r.backend, r.variant, r.n_robots, r.strategy, r.world, "
-           "b.coverage_pct, b.interrupted_pct FROM robots b JOIN runs r ON r.hash = b.hash "
-           "WHERE r.status = 'ok'")
-    if where:
-        sql += f" AND ({where})"
+def group_stats(store: Store, hashes: set[str] | None = None) -> dict[GroupKey, GroupStats]:
+    """Pooled statistics per (backend, variant, N, strategy) of the ok runs (of ``hashes``)."""
+    sql = ("SELECT r.hash, r.backend, r.variant, r.n_robots, r.strategy, r.world, r.tau, "
+           "r.area_max_cells, b.coverage_pct, b.interrupted_pct "
+           "FROM robots b JOIN runs r ON r.hash = b.hash WHERE r.status = 'ok'")
     cov: dict[GroupKey, list[float]] = defaultdict(list)
     inter: dict[GroupKey, list[float]] = defaultdict(list)
     per_run: dict[GroupKey, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     worlds: dict[GroupKey, set[str]] = defaultdict(set)
-    for h, backend, variant, n, strategy, world, c, i in store.conn.execute(sql, params):
+    budgets: dict[GroupKey, set[tuple[int, int]]] = defaultdict(set)
+    for h, backend, variant, n, strategy, world, tau, area, c, i in store.conn.execute(
+            sql):
+        if hashes is not None and h not in hashes:
+            continue
         key = GroupKey(backend, variant, n, strategy)
         cov[key].append(c)
         inter[key].append(i)
         per_run[key][h].append(c)
         worlds[key].add(world)
+        budgets[key].add((tau, area))
     out = {}
     for key in sorted(cov, key=GroupKey.sort_key):
         c = np.asarray(cov[key], dtype=float)
@@ -90,6 +95,8 @@ def group_stats(store: Store, where: str = "", params: tuple = ()) -> dict[Group
             coverage_mean_pct=_r(c.mean(), 3), coverage_std_pct=_r(c.std(), 3),
             interrupted_mean_pct=_r(np.mean(inter[key]), 3),
             run_mean_min_pct=_r(min(run_means), 3), run_mean_max_pct=_r(max(run_means), 3),
+            taus=tuple(sorted({t for t, _ in budgets[key]})),
+            area_max_cells=tuple(sorted({a for _, a in budgets[key]})),
         )
     return out
 
@@ -132,11 +139,13 @@ def ranking(stats: dict[GroupKey, GroupStats], backend: str, variant: str,
 def representative_runs(store: Store) -> dict[GroupKey, str]:
     """Per group, the run shown as its one-shot: first world by name, then lowest seed."""
     best: dict[GroupKey, tuple[tuple[str, int], str]] = {}
-    for row in store.rows(status="ok"):
-        key = GroupKey(row.backend, row.variant, row.n_robots, row.strategy)
-        rank = (row.world, row.seed)
+    for h, backend, variant, n, strategy, world, seed in store.conn.execute(
+            "SELECT hash, backend, variant, n_robots, strategy, world, seed FROM runs "
+            "WHERE status = 'ok'"):
+        key = GroupKey(backend, variant, n, strategy)
+        rank = (world, seed)
         if key not in best or rank < best[key][0]:
-            best[key] = (rank, row.hash)
+            best[key] = (rank, h)
     return {key: h for key, (_, h) in best.items()}
 
 

@@ -156,7 +156,7 @@ class Runner:
                         payload = failed_payload(config, f"{type(exc).__name__}: {exc}")
                     self.commit(h, payload)
                 if broken:
-                    for future, (h, config) in list(in_flight.items()):
+                    for h, config in list(in_flight.values()):
                         self.commit(h, failed_payload(
                             config, "BrokenProcessPool: a worker process died while this run "
                                     "was in flight"))

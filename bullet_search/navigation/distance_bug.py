@@ -16,9 +16,10 @@ goal is unreachable -- or the tracer is enclosed, or ``max_steps`` runs out.
 
 Following direction: ``side="left"`` keeps the obstacle on the robot's left, ``"right"`` on its
 right; ``"auto"`` (default) traces both ways for ``lookahead_m`` (what a range sensor of about
-that reach sees) and takes the side that leaves soonest, else the one ending nearer the goal;
-the choice is made at the first hit of each obstacle (8-connected blocked component) and kept
-for later hits of the same obstacle, so the robot does not dither between sides.
+that reach sees) and takes the side that leaves soonest, else the one ending nearer the goal.
+A quick re-hit -- the same obstacle (8-connected blocked component) hit again within
+``lookahead_m / 2`` of the point where the robot just left it -- keeps the previous side, so the
+robot does not dither along a curved boundary.
 
 Cells outside the grid count as free unless ``outside_blocked`` (robots do not know the
 world's extent). A start inside a blocked cell (e.g. in an inflated clearance zone) first
@@ -37,10 +38,11 @@ import numpy as np
 import shapely.geometry
 
 from bullet_search.errors import InputError
-from bullet_search.navigation.grid import xy_to_cells
+from bullet_search.navigation.grid import segment_blocked_m, traverse_cells, xy_to_cells
 
 _EPS = 1e-9
 _SAMPLE = 0.25  # ray-march step, in cells
+_NEAR = np.array([0.35, 0.7, 1.0])  # sample distances (cells) of the quick F < 1 test
 # (d_row, d_col) for headings k * 45 degrees counter-clockwise from +x
 _DIRS = ((0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1))
 # turn preference relative to the heading: obstacle on the left -> try left first
@@ -86,18 +88,23 @@ class _Grid:
         return out
 
     def free_range(self, p: np.ndarray, g: np.ndarray, max_len: float) -> float:
-        """Distance one can move from p straight towards g before a blocked cell (<= max_len)."""
+        """Distance one can move from p straight towards g before a blocked cell (<= max_len).
+
+        Exact grid traversal; stops a hair short of the blocked cell's edge.
+        """
         dist = float(np.hypot(*(g - p)))
         length = min(max_len, dist)
         if length <= _EPS:
             return 0.0
-        u = (g - p) / dist
-        t = np.append(np.arange(_SAMPLE, length, _SAMPLE), length)
-        hit = np.flatnonzero(self.points_blocked(p + t[:, None] * u))
-        if hit.size == 0:
+        q = p + (g - p) * (length / dist)
+        rows, cols, t_enter, _ = traverse_cells(p, q)
+        inside = (rows >= 0) & (rows < self.rows) & (cols >= 0) & (cols < self.cols)
+        hit = np.full(len(rows), self.outside_blocked)
+        hit[inside] = self.blocked[rows[inside], cols[inside]]
+        idx = np.flatnonzero(hit)
+        if idx.size == 0:
             return length
-        i = int(hit[0])
-        return float(t[i - 1]) if i > 0 else 0.0
+        return max(0.0, float(t_enter[idx[0]]) - 1e-6)
 
 
 def _center(cell: tuple[int, int]) -> np.ndarray:
@@ -136,7 +143,7 @@ class _DistanceBug:
         self.lookahead = lookahead
         self.side = side
         self._labels: np.ndarray | None = None
-        self._side_of: dict[int, str] = {}
+        self._last: tuple[int, str, tuple[float, float]] | None = None
 
     # boundary following ----------------------------------------------------------------
     def _next_heading(self, cell: tuple[int, int], heading: int, side: str) -> int | None:
@@ -169,6 +176,11 @@ class _DistanceBug:
                 break
         return (kb - 2) % 8 if side == "left" else (kb + 2) % 8
 
+    def _blocked_within_one_cell(self, x: np.ndarray, d: float) -> bool:
+        """Cheap filter: a sample within one cell towards the goal is blocked (so F < 1)."""
+        u = (self.goal - x) / d
+        return bool(self.grid.points_blocked(x + _NEAR[:, None] * u).any())
+
     def _trace(self, cell: tuple[int, int], side: str, d_min: float, limit: int) -> _Trace:
         heading = self._initial_heading(cell, side)
         seen: set[tuple[int, int, int]] = set()
@@ -187,6 +199,8 @@ class _DistanceBug:
             points.append(x)
             d = float(np.hypot(*(self.goal - x)))
             d_min = min(d_min, d)
+            if d > 1.0 and self._blocked_within_one_cell(x, d):
+                continue  # F < 1: no leave condition can hold (it needs F >= 1)
             free = self.grid.free_range(x, self.goal, min(self.sensor_range, d))
             if free >= d - _EPS or d - free <= d_min - 1.0:
                 return _Trace(points, x, "leave", d_min, step)
@@ -205,16 +219,24 @@ class _DistanceBug:
         return 0
 
     def _choose_side(self, cell: tuple[int, int], d_min: float) -> str:
-        """The following side; in auto mode chosen once per obstacle, at its first hit."""
+        """The following side; in auto mode by lookahead, kept for a quick re-hit."""
         if self.side != "auto":
             return self.side
         label = self._obstacle_label(cell)
-        if label and label in self._side_of:
-            return self._side_of[label]
-        side = self._lookahead_side(cell, d_min)
-        if label:
-            self._side_of[label] = side
-        return side
+        last = self._last
+        if (
+            last is not None
+            and label
+            and last[0] == label
+            and math.dist(last[2], _center(cell)) <= self.lookahead / 2.0
+        ):
+            return last[1]
+        return self._lookahead_side(cell, d_min)
+
+    def _remember(self, cell: tuple[int, int], side: str, leave: np.ndarray) -> None:
+        """Note the obstacle, side and leave point of the boundary following just done."""
+        if self.side == "auto":
+            self._last = (self._obstacle_label(cell), side, (float(leave[0]), float(leave[1])))
 
     def _lookahead_side(self, cell: tuple[int, int], d_min: float) -> str:
         trials = {s: self._trace(cell, s, d_min, self.lookahead) for s in ("left", "right")}
@@ -275,6 +297,7 @@ class _DistanceBug:
             d_min = trace.d_min
             if trace.leave is None:
                 return path, False, hits, trace.reason if trace.reason != "limit" else "max_steps"
+            self._remember(cell, side, trace.leave)
             p = trace.leave.copy()
         return path, False, hits, "max_steps"
 
@@ -366,16 +389,12 @@ def _release_components(
 
 
 def path_crosses(path_m: np.ndarray, mask: np.ndarray, cell_m: float) -> bool:
-    """True when the polyline passes through a True cell of ``mask`` (sampled at cell/4)."""
+    """True when the polyline passes through a True cell of ``mask`` (exact traversal)."""
     path_m = np.asarray(path_m, dtype=float).reshape(-1, 2)
-    for a, b in zip(path_m[:-1], path_m[1:], strict=False):
-        n = max(2, math.ceil(float(np.hypot(*(b - a))) / (_SAMPLE * cell_m)) + 1)
-        pts = a + np.linspace(0.0, 1.0, n)[:, None] * (b - a)
-        rows, cols = xy_to_cells(pts, cell_m)
-        inside = (rows >= 0) & (rows < mask.shape[0]) & (cols >= 0) & (cols < mask.shape[1])
-        if mask[rows[inside], cols[inside]].any():
-            return True
-    return False
+    mask = np.asarray(mask, dtype=bool)
+    return any(
+        segment_blocked_m(a, b, mask, cell_m) for a, b in zip(path_m[:-1], path_m[1:], strict=False)
+    )
 
 
 def soft_aware_path(

@@ -21,6 +21,8 @@ __all__ = [
     "OCCUPIED",
     "UNKNOWN",
     "inflate",
+    "segment_blocked_m",
+    "traverse_cells",
     "xy_to_cell",
     "xy_to_cells",
 ]
@@ -48,3 +50,47 @@ def inflate(mask: np.ndarray, radius_cells: int) -> np.ndarray:
     yy, xx = np.mgrid[-radius_cells : radius_cells + 1, -radius_cells : radius_cells + 1]
     kernel = ((xx * xx + yy * yy) <= radius_cells * radius_cells).astype(np.uint8)
     return cv2.dilate(mask.astype(np.uint8), kernel).astype(bool)
+
+
+def traverse_cells(
+    p: np.ndarray, q: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """Every cell the segment p-q passes through, in order (coordinates in cell units).
+
+    Points are (x, y) with x = col and y = row as reals. Returns (rows, cols, t_enter,
+    length): ``t_enter[i]`` is the distance from p at which the segment enters cell i. Exact
+    (crossings with the grid lines, vectorised); a segment that only touches a cell at a
+    corner does not pass through it.
+    """
+    p = np.asarray(p, dtype=float)
+    q = np.asarray(q, dtype=float)
+    d = q - p
+    length = float(math.hypot(d[0], d[1]))
+    if length <= 1e-12:
+        row, col = math.floor(p[1]), math.floor(p[0])
+        return np.array([row]), np.array([col]), np.zeros(1), 0.0
+    u = d / length
+    ts = [np.array([0.0, length])]
+    for axis in (0, 1):
+        if abs(u[axis]) > 1e-12:
+            lo, hi = sorted((p[axis], q[axis]))
+            lines = np.arange(math.floor(lo) + 1, math.ceil(hi))
+            ts.append((lines - p[axis]) / u[axis])
+    t = np.sort(np.clip(np.concatenate(ts), 0.0, length))
+    t0, t1 = t[:-1], t[1:]
+    keep = t1 - t0 > 1e-9  # drops repeated crossings (grid corners) and zero-length ends
+    t0, t1 = t0[keep], t1[keep]
+    mid = p + ((t0 + t1) / 2.0)[:, None] * u
+    return (
+        np.floor(mid[:, 1]).astype(np.int64),
+        np.floor(mid[:, 0]).astype(np.int64),
+        t0,
+        length,
+    )
+
+
+def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
+    """True when the segment a-b (metres) passes through a blocked cell of the grid."""
+    rows, cols, _, _ = traverse_cells(np.asarray(a_m) / cell_m, np.asarray(b_m) / cell_m)
+    inside = (rows >= 0) & (rows < blocked.shape[0]) & (cols >= 0) & (cols < blocked.shape[1])
+    return bool(blocked[rows[inside], cols[inside]].any())

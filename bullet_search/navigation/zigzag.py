@@ -35,7 +35,16 @@ import numpy as np
 
 from bullet_search.errors import InputError
 from bullet_search.navigation.distance_bug import distance_bug_path
-from bullet_search.navigation.grid import FREE, OCCUPIED, UNKNOWN, inflate, xy_to_cell, xy_to_cells
+from bullet_search.navigation.grid import (
+    FREE,
+    OCCUPIED,
+    UNKNOWN,
+    inflate,
+    segment_blocked_m,
+    traverse_cells,
+    xy_to_cell,
+    xy_to_cells,
+)
 from bullet_search.strategies.sos.regions import Region
 
 _EPS = 1e-9
@@ -117,16 +126,6 @@ def _sample_lane(seg: np.ndarray, step_m: float) -> np.ndarray:
     return seg[0] + t * (seg[1] - seg[0])
 
 
-def _segment_blocked(a: np.ndarray, b: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
-    """True when the straight segment a-b passes through a blocked cell inside the grid."""
-    length = float(np.hypot(*(b - a)))
-    n = max(2, math.ceil(length / (0.25 * cell_m)) + 1)
-    pts = a + np.linspace(0.0, 1.0, n)[:, None] * (b - a)
-    rows, cols = xy_to_cells(pts, cell_m)
-    inside = (rows >= 0) & (rows < blocked.shape[0]) & (cols >= 0) & (cols < blocked.shape[1])
-    return bool(blocked[rows[inside], cols[inside]].any())
-
-
 class ZigzagCoverer:
     """Stateful zigzag over one region that keeps the pattern around obstacles.
 
@@ -163,6 +162,7 @@ class ZigzagCoverer:
         self.skipped: list[np.ndarray] = []
         self._detour: np.ndarray | None = None
         self._detour_target: tuple[int, int] | None = None
+        self._detour_from = 0
 
     # state ---------------------------------------------------------------------------
     @property
@@ -219,7 +219,11 @@ class ZigzagCoverer:
     ) -> np.ndarray | None:
         """The lane point to head for now, or None when the pattern is finished."""
         pos = np.asarray(position_m, dtype=float).reshape(2)
-        blocked = self._blocked(known_map)
+        return self._next_target(pos, known_map, self._blocked(known_map))
+
+    def _next_target(
+        self, pos: np.ndarray, known_map: np.ndarray, blocked: np.ndarray
+    ) -> np.ndarray | None:
         while not self.done:
             point = self.lanes[self.lane_index][self.point_index]
             if float(np.hypot(*(point - pos))) <= self.reach_tol_m:
@@ -234,8 +238,11 @@ class ZigzagCoverer:
                 if blocked[row, col]:
                     self.skip_current()
                     continue
-                if _segment_blocked(pos, point, blocked, self.cell_m) and not self._reachable(
-                    pos, point, blocked
+                detouring = self._detour_target == (self.lane_index, self.point_index)
+                if (
+                    not detouring
+                    and segment_blocked_m(pos, point, blocked, self.cell_m)
+                    and not self._reachable(pos, point, blocked)
                 ):
                     self.skip_current()
                     continue
@@ -252,12 +259,12 @@ class ZigzagCoverer:
         sample). Otherwise a Distance Bug detour to the target, cached while it stays clear.
         """
         pos = np.asarray(position_m, dtype=float).reshape(2)
+        blocked = self._blocked(known_map)
         for _ in range(4 * sum(len(lane) for lane in self.lanes) + 1):
-            target = self.next_target(pos, known_map)
+            target = self._next_target(pos, known_map, blocked)
             if target is None:
                 return None
-            blocked = self._blocked(known_map)
-            if not _segment_blocked(pos, target, blocked, self.cell_m):
+            if not segment_blocked_m(pos, target, blocked, self.cell_m):
                 return self._lane_run(target, blocked)
             path = self._detour_path(pos, target, blocked)
             if path is not None:
@@ -274,12 +281,10 @@ class ZigzagCoverer:
         if n_in <= 1:
             return target.reshape(1, 2)
         end = pts[n_in - 1]
-        length = float(np.hypot(*(end - pts[0])))
-        t = np.arange(0.0, length + 0.25 * self.cell_m, 0.25 * self.cell_m)
-        samples = pts[0] + np.minimum(t, length)[:, None] * (end - pts[0]) / max(length, _EPS)
-        srows, scols = xy_to_cells(samples, self.cell_m)
-        hit = np.flatnonzero(blocked[srows, scols])
-        reach = length if hit.size == 0 else float(t[hit[0]]) - _EPS
+        rows, cols, t_enter, length = traverse_cells(pts[0] / self.cell_m, end / self.cell_m)
+        hit = np.flatnonzero(blocked[rows, cols])
+        reach = length * self.cell_m if hit.size == 0 else float(t_enter[hit[0]]) * self.cell_m
+        reach -= _EPS
         along = np.hypot(*(pts[:n_in] - pts[0]).T)
         last = int(np.flatnonzero(along <= reach)[-1])
         if last == 0:
@@ -289,34 +294,36 @@ class ZigzagCoverer:
     def _detour_path(
         self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray
     ) -> np.ndarray | None:
+        """Remaining waypoints of the cached detour, or a new Distance Bug detour (None: fail)."""
         key = (self.lane_index, self.point_index)
         if self._detour is not None and self._detour_target == key:
-            rest = _remaining(self._detour, pos)
+            self._detour_from = _progress(self._detour, pos, self._detour_from)
+            rest = self._detour[self._detour_from + 1 :]
             if len(rest) and not _path_blocked(np.vstack([pos, rest]), blocked, self.cell_m):
                 return rest
         result = distance_bug_path(pos, target, blocked, self.cell_m, self.bug_max_steps)
         if not result.reached:
             self._detour, self._detour_target = None, None
             return None
-        self._detour, self._detour_target = result.path_m, key
+        self._detour, self._detour_target, self._detour_from = result.path_m, key, 0
         return result.path_m[1:] if len(result.path_m) > 1 else result.path_m
 
 
-def _remaining(path: np.ndarray, pos: np.ndarray) -> np.ndarray:
-    """The part of a polyline after the segment nearest to ``pos``."""
-    if len(path) < 2:
-        return path
-    a, b = path[:-1], path[1:]
+def _progress(path: np.ndarray, pos: np.ndarray, start: int) -> int:
+    """Index of the segment of ``path`` nearest to ``pos``, searching forward from ``start``."""
+    a, b = path[start:-1], path[start + 1 :]
+    if len(a) == 0:
+        return start
     ab = b - a
     denom = np.maximum((ab * ab).sum(axis=1), _EPS)
     t = np.clip(((pos - a) * ab).sum(axis=1) / denom, 0.0, 1.0)
     d = np.hypot(*(a + t[:, None] * ab - pos).T)
-    return path[int(np.argmin(d)) + 1 :]
+    return start + int(np.argmin(d))
 
 
 def _path_blocked(path: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
     return any(
-        _segment_blocked(p, q, blocked, cell_m) for p, q in zip(path[:-1], path[1:], strict=False)
+        segment_blocked_m(p, q, blocked, cell_m) for p, q in zip(path[:-1], path[1:], strict=False)
     )
 
 
@@ -354,7 +361,10 @@ def unexplored_estimate(
     rows, cols = xy_to_cells(seeds, cell_m)
     grid_rows, grid_cols = known_map.shape
     inside = (rows >= 0) & (rows < grid_rows) & (cols >= 0) & (cols < grid_cols)
-    in_region = np.array([region.contains(p) for p in seeds])
+    x1, y1, x2, y2 = region.bounds_m
+    in_region = (
+        (seeds[:, 0] >= x1) & (seeds[:, 0] <= x2) & (seeds[:, 1] >= y1) & (seeds[:, 1] <= y2)
+    )
     cand = inside & in_region
     cand[cand] = known_map[rows[cand], cols[cand]] == UNKNOWN
     if cand.any():
@@ -392,7 +402,7 @@ def worth_covering(
     fresh_overhead_steps``: travel plus margin) -> True, the remnants are the only new cells
     within reach. Otherwise cover the remnants when they are significant compared with what a
     fresh region would give: U >= ``min_fraction`` * min(area, lane_width * step * time left)
-    -- the second term is what the robot can still sweep (eq. 6), so near the end of the
+    -- the second term is what the robot can still sweep (eq. 7), so near the end of the
     search even small remnants are worth it, and early on only sizeable ones are.
     """
     if fraction_unexplored <= 0.0 or time_left_steps <= 0.0:

@@ -12,7 +12,8 @@ Keys read (the contract with the strategies):
 - ``regions`` and ``margins``: ``owner``, ``lower_left_m`` [x, y] (or ``x_m``, ``y_m``),
   ``width_m``, ``height_m``;
 - ``rendezvous``: ``point_m`` [x, y], ``step``;
-- meetings: ``position_m`` [x, y], ``step``.
+- meetings: ``position_m`` [x, y], ``step``;
+- any entry may carry ``step`` (or ``assigned_step``): when it appeared (replays use it).
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ class SectorMark:
     apex_m: tuple[float, float]
     start_rad: float
     width_rad: float
+    step: int | None = None  # when it was planned (None: unknown)
 
 
 @dataclass(frozen=True)
@@ -40,6 +42,7 @@ class RectMark:
     y_m: float
     width_m: float
     height_m: float
+    step: int | None = None  # when it was assigned (None: unknown)
 
 
 @dataclass(frozen=True)
@@ -65,13 +68,13 @@ class Overlays:
                 if getattr(self, k)}
 
     def until(self, step: int) -> Overlays:
-        """The same overlays without meetings/rendezvous stamped after ``step`` (for replays)."""
-        def keep(p: PointMark) -> bool:
-            return p.step is None or p.step <= step
+        """Only the marks stamped at or before ``step`` (unstamped ones are kept): for replays,
+        which know the run's final overlays and the step each one appeared."""
+        def keep(items: list[Any]) -> list[Any]:
+            return [m for m in items if m.step is None or m.step <= step]
 
-        return Overlays(self.sectors, self.regions, self.margins,
-                        [p for p in self.rendezvous if keep(p)],
-                        [p for p in self.meetings if keep(p)])
+        return Overlays(keep(self.sectors), keep(self.regions), keep(self.margins),
+                        keep(self.rendezvous), keep(self.meetings))
 
 
 def _xy(value: Any) -> tuple[float, float] | None:
@@ -87,6 +90,14 @@ def _first(entry: dict[str, Any], *keys: str) -> Any:
         if key in entry and entry[key] is not None:
             return entry[key]
     return None
+
+
+def _step(entry: dict[str, Any]) -> int | None:
+    step = _first(entry, "step", "assigned_step")
+    try:
+        return None if step is None else int(step)
+    except (TypeError, ValueError):
+        return None
 
 
 def _owner(entry: dict[str, Any]) -> int | None:
@@ -106,7 +117,7 @@ def parse_sector(entry: dict[str, Any]) -> SectorMark | None:
     width = float(end) - float(start)
     if width <= 0:
         width = math.fmod(width, TWO_PI) + TWO_PI
-    return SectorMark(owner, apex, float(start), min(width, TWO_PI))
+    return SectorMark(owner, apex, float(start), min(width, TWO_PI), _step(entry))
 
 
 def parse_rect(entry: dict[str, Any]) -> RectMark | None:
@@ -119,15 +130,14 @@ def parse_rect(entry: dict[str, Any]) -> RectMark | None:
         return None
     if ll is None or owner is None or not (w > 0 and h > 0):
         return None
-    return RectMark(owner, ll[0], ll[1], w, h)
+    return RectMark(owner, ll[0], ll[1], w, h, _step(entry))
 
 
 def parse_point(entry: dict[str, Any], key: str) -> PointMark | None:
     p = _xy(entry.get(key))
     if p is None:
         return None
-    step = entry.get("step")
-    return PointMark(p[0], p[1], None if step is None else int(step))
+    return PointMark(p[0], p[1], _step(entry))
 
 
 def _parsed(items: Iterable[Any], parse: Any) -> list[Any]:

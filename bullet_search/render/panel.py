@@ -77,6 +77,7 @@ class FrameState:
     union_pct_of_free: float
     overlays: Overlays = field(default_factory=Overlays)
     title: str = ""
+    coverage_history_pct: np.ndarray | None = None  # (k, N) coverage_i from step 0 to now
 
 
 def text_scale(height_px: int) -> float:
@@ -193,7 +194,15 @@ class MapPanel:
         self.obstacles = obstacles.astype(bool)
         self.geometry = MapGeometry(cols * cell_m, rows * cell_m, int(height_px))
         self.n_robots = n_robots
-        self.lut = style.owner_palette(n_robots)
+        if n_robots > 250:
+            raise ValueError("the map panel draws at most 250 robots")
+        # uint8 code per cell: 0 unexplored, 1 + robot id explored, 255 obstacle; one LUT call
+        # turns codes into BGR (about 1 ms per 480 x 600 frame instead of ~10 ms of indexing).
+        self.obstacle_code = np.where(self.obstacles, 255, 0).astype(np.uint8)
+        lut = np.zeros((256, 1, 3), np.uint8)
+        lut[: n_robots + 1, 0, :] = style.owner_palette(n_robots)[:, ::-1]
+        lut[255, 0, :] = style.bgr(style.OBSTACLE_RGB)
+        self.lut = lut
         self.robot_px = max(3.5, robot_radius_m * self.geometry.px_per_m)
         self.trail_px = 1 if height_px < 720 else 2
 
@@ -203,11 +212,9 @@ class MapPanel:
 
     def background(self, owner: np.ndarray) -> np.ndarray:
         """Explored cells by robot, unexplored grey, obstacles dark; BGR at panel size."""
-        idx = np.clip(owner.astype(np.int32) + 1, 0, len(self.lut) - 1)
-        rgb = self.lut[idx]
-        rgb[self.obstacles] = style.OBSTACLE_RGB
-        bgr = np.ascontiguousarray(rgb[::-1, :, ::-1])
-        return cv2.resize(bgr, self.geometry.size, interpolation=cv2.INTER_AREA)
+        code = cv2.max((owner + 1).astype(np.uint8), self.obstacle_code)
+        code = cv2.resize(cv2.flip(code, 0), self.geometry.size, interpolation=cv2.INTER_NEAREST)
+        return cv2.LUT(cv2.merge([code, code, code]), self.lut)
 
     def _sectors(self, img: np.ndarray, overlays: Overlays) -> None:
         if not overlays.sectors:
@@ -221,7 +228,7 @@ class MapPanel:
             colour = style.bgr(style.robot_rgb(sec.owner))
             cv2.fillPoly(tint, [poly], colour, cv2.LINE_AA, SHIFT)
             outlines.append((poly, colour))
-        cv2.addWeighted(tint, style.SECTOR_ALPHA * 2, img, 1 - style.SECTOR_ALPHA * 2, 0, img)
+        cv2.addWeighted(tint, style.SECTOR_ALPHA, img, 1 - style.SECTOR_ALPHA, 0, img)
         for poly, colour in outlines:
             cv2.polylines(img, [poly], True, colour, 1, cv2.LINE_AA, SHIFT)
 
@@ -299,8 +306,8 @@ def _legend_symbol(img: np.ndarray, kind: str, x: int, y: int, size: int) -> Non
                      style.bgr(style.robot_rgb(0)), 2.5)
     elif kind == "sectors":
         pts = np.array([[x, cy + half - 1], [x + size, cy + half - 1], [x + size, cy - half + 1]])
-        tint = np.array(style.FREE_RGB) * (1 - 2 * style.SECTOR_ALPHA) + np.array(
-            style.robot_rgb(0)) * 2 * style.SECTOR_ALPHA
+        tint = np.array(style.FREE_RGB) * (1 - style.SECTOR_ALPHA) + np.array(
+            style.robot_rgb(0)) * style.SECTOR_ALPHA
         cv2.fillPoly(img, [pts.astype(np.int32)], style.bgr(tuple(int(v) for v in tint)))
         cv2.polylines(img, [pts.astype(np.int32)], True, style.bgr(style.robot_rgb(0)), 1)
     elif kind in ("obstacle", "unknown"):
@@ -364,8 +371,34 @@ class InfoColumn:
         y = self._robot_rows(img, cov, y, pad)
         y += line // 2
         self.legend_kinds |= state.overlays.kinds()
-        self._legend(img, y, pad)
+        y = self._legend(img, y, pad)
+        if state.coverage_history_pct is not None:
+            self._progress(img, state, y + line // 2, pad)
         return img
+
+    def _progress(self, img: np.ndarray, state: FrameState, y0: int, pad: int) -> None:
+        """Each robot's coverage over time (as progress.png), x axis = the whole run."""
+        hist = np.asarray(state.coverage_history_pct, dtype=float)
+        y1 = self.height_px - self.line
+        x0, x1 = pad + int(2.2 * self.line), self.width_px - pad
+        if y1 - y0 < 3 * self.line or x1 - x0 < 40 or hist.size == 0:
+            return
+        put_text(img, "coverage over time", (pad, y0), self.scale * 0.9)
+        top, bottom = y0 + self.line // 2, y1
+        peak = max(10.0, math.ceil(float(hist.max()) / 10.0) * 10.0)
+        cv2.rectangle(img, (x0, top), (x1, bottom), (200, 200, 200), 1)
+        put_text(img, f"{peak:g}%", (pad, top + self.line // 2), self.scale * 0.75)
+        put_text(img, "0", (x0 - self.line // 2 - 4, bottom), self.scale * 0.75)
+        put_text(img, f"step {state.steps_total}", (x1 - int(4.5 * self.line), bottom + self.line - 4),
+                 self.scale * 0.75)
+        steps = np.arange(len(hist))
+        xs = x0 + (x1 - x0) * steps / max(state.steps_total, 1)
+        one = 1 << SHIFT
+        for i in range(hist.shape[1]):
+            ys = bottom - (bottom - top) * hist[:, i] / peak
+            pts = np.rint(np.stack([xs, ys], axis=1) * one).astype(np.int32)
+            cv2.polylines(img, [pts.reshape(-1, 1, 2)], False, style.bgr(style.robot_rgb(i)), 1,
+                          cv2.LINE_AA, SHIFT)
 
     def _robot_rows(self, img: np.ndarray, cov: np.ndarray, y: int, pad: int) -> int:
         n = len(cov)
@@ -389,7 +422,7 @@ class InfoColumn:
                               style.bgr(style.robot_rgb(i)), -1)
         return y + rows * self.line
 
-    def _legend(self, img: np.ndarray, y: int, pad: int) -> None:
+    def _legend(self, img: np.ndarray, y: int, pad: int) -> int:
         items = [(k, label) for k, label in LEGEND_ORDER if k in self.legend_kinds]
         sym = max(10, self.line - 4)
         room = (self.height_px - y) // self.line
@@ -401,6 +434,50 @@ class InfoColumn:
             cy = y + (j % rows) * self.line
             _legend_symbol(img, kind, cx, cy - sym // 2 + 2, sym)
             put_text(img, label, (cx + sym + 6, cy + 2), self.scale * 0.9)
+        return y + rows * self.line
+
+
+@dataclass(frozen=True)
+class FrameLayout:
+    """Sizes of one video frame: [camera |] map | info column, all ``height_px`` tall."""
+
+    width_m: float
+    height_m: float
+    height_px: int
+    with_camera: bool
+
+    @property
+    def map(self) -> MapGeometry:
+        return MapGeometry(self.width_m, self.height_m, self.height_px)
+
+    @property
+    def info_width_px(self) -> int:
+        return _even(max(220, 0.55 * self.height_px))
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """(width, height) of the whole frame in pixels."""
+        panels = [self.map.width_px] * (2 if self.with_camera else 1) + [self.info_width_px]
+        return (sum(panels) + SEPARATOR_PX * (len(panels) - 1), self.height_px)
+
+
+def annotate_camera(img_bgr: np.ndarray, poses: np.ndarray, geometry: MapGeometry,
+                    radius_px: float) -> None:
+    """Rings in each robot's colour and its id around the robots of a camera image.
+
+    At video scale a robot is a few pixels wide in the camera view; the ring finds it.
+    """
+    one = 1 << SHIFT
+    scale = text_scale(geometry.height_px) * 0.85
+    for i, (x, y, _) in enumerate(poses):
+        px, py = geometry.to_px(np.array([x, y]))
+        colour = style.bgr(style.robot_rgb(i))
+        c = (int(px * one), int(py * one))
+        cv2.circle(img_bgr, c, int(radius_px * 2.2 * one), (255, 255, 255), 3, cv2.LINE_AA, SHIFT)
+        cv2.circle(img_bgr, c, int(radius_px * 2.2 * one), colour, 2, cv2.LINE_AA, SHIFT)
+        org = (int(px + radius_px * 2.2 + 2), int(py - radius_px * 2.2))
+        cv2.putText(img_bgr, f"R{i}", org, FONT, scale, (255, 255, 255), 3, cv2.LINE_AA)
+        cv2.putText(img_bgr, f"R{i}", org, FONT, scale, colour, 1, cv2.LINE_AA)
 
 
 def compose(panels: list[np.ndarray]) -> np.ndarray:

@@ -24,7 +24,7 @@ MEETING_RGB = (255, 200, 0)  # gold star
 RENDEZVOUS_RGB = (220, 20, 60)  # crimson cross
 TEXT_RGB = (20, 20, 20)
 EXPLORED_ALPHA = 0.45  # tint of a cell explored by a robot: this much of the robot's colour
-SECTOR_ALPHA = 0.10  # tint of an ARS/PRS sector wedge
+SECTOR_ALPHA = 0.12  # tint of an ARS/PRS sector wedge
 TRAIL_SHADE = 0.75  # trajectories are drawn in the robot's colour darkened to this factor
 
 # Legend labels shared by the plots and the video (same words, same order).

@@ -1,11 +1,15 @@
 """Strategies by name (SPEC section 3): built-ins plus any registered by a user's package.
 
 A user adds a strategy without editing the core either by calling ``register`` or by declaring
-an entry point in the group ``bullet_search.strategies`` pointing at a Strategy subclass.
+an entry point in the group ``bullet_search.strategies`` pointing at a Strategy subclass, or
+(tests, quick experiments, Dask workers) by the environment variable
+``BULLET_SEARCH_EXTRA_STRATEGIES=module:Class[,module:Class...]``: each class is imported when
+a registry is made and registered under its ``name``.
 """
 
 from __future__ import annotations
 
+import os
 from importlib import import_module
 from importlib.metadata import entry_points
 
@@ -13,6 +17,7 @@ from bullet_search.config import did_you_mean
 from bullet_search.errors import InputError
 from bullet_search.strategies.base import Strategy
 
+EXTRA_ENV = "BULLET_SEARCH_EXTRA_STRATEGIES"
 BUILTIN = {
     "frontier": "bullet_search.strategies.frontier:FrontierStrategy",
     "ars": "bullet_search.strategies.ars:ARSStrategy",
@@ -27,6 +32,12 @@ class StrategyRegistry:
         self._lazy: dict[str, str] = dict(BUILTIN)
         for ep in entry_points(group="bullet_search.strategies"):
             self._lazy.setdefault(ep.name, ep.value)
+        for spec in filter(None, os.environ.get(EXTRA_ENV, "").split(",")):
+            module, _, attr = spec.strip().partition(":")
+            try:
+                self.register(getattr(import_module(module), attr))
+            except (ImportError, AttributeError, ValueError) as exc:
+                raise InputError(f"{EXTRA_ENV}: cannot load '{spec}' ({exc})") from None
 
     def register(self, cls: type[Strategy]) -> type[Strategy]:
         if not cls.name:

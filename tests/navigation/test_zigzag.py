@@ -182,3 +182,19 @@ def test_worth_covering_rule():
     # no time to reach a fresh region: any remnant is worth it; nothing left: never
     assert worth_covering(0.01, 54.0, 30, fresh_overhead_steps=50, **kw)
     assert not worth_covering(0.0, 54.0, 400, **kw)
+
+
+def test_zigzag_skips_lane_points_sealed_inside_an_obstacle():
+    truth = np.zeros((120, 160), bool)
+    truth[26:54, 56:104] = True  # a closed hollow box around the first lane (y = 2 m) ...
+    truth[30:50, 60:100] = False  # ... whose inside (x 3..5, y 1.5..2.5) is free but sealed
+    region = Region(1.0, 1.0, 6.0, 4.0)
+    cov, traj, targets, _ = _simulate(truth, region, (1.2, 1.2), sense_as_you_go=False)
+    assert cov.done
+    inside = (traj[:, 0] > 2.8) & (traj[:, 0] < 5.2) & (traj[:, 1] > 1.3) & (traj[:, 1] < 2.7)
+    assert not inside.any()
+    skipped = np.array(cov.skipped)
+    assert ((skipped[:, 0] > 2.7) & (skipped[:, 0] < 5.3)).all()
+    assert np.allclose(skipped[:, 1], 2.0)
+    lane_x = np.array([t[0] for t, _ in targets if abs(t[1] - 2.0) < 1e-9])
+    assert lane_x.min() < 2.7 and lane_x.max() > 5.5

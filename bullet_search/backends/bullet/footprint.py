@@ -6,9 +6,11 @@ disk; a cell is **occupied** when a beam's hit point lies in it, and then it is 
 
 The polygon is filled with ``cv2.fillPoly`` (8 bits of sub-pixel ``shift``) at 3x the grid's
 resolution and sampled at the cell centres. OpenCV also fills the pixels its edges pass through,
-which at 1x adds about one cell per row (+5% for a full disk); at 3x that excess is a third of
-a cell, and pulling every end point half a fine pixel (1/6 cell) towards the sensor cancels most
-of the rest: the count matches the exact centre rule within about 1% (tested).
+which at 1x adds about one cell per row (+5% for a full disk, +8% with shadows); at 3x that
+excess is a third of a cell, and pulling every end point half a fine pixel (1/6 cell) towards the
+sensor cancels most of the rest. Measured against the exact centre rule: a full disk within
+0.7% in count (1.4% of cells differ, all on the edge), scans with shadows within about 2%
+(tested).
 Hit points are pushed 1 mm further along their beam before they are binned, so a hit on an
 obstacle face that lies on a cell boundary lands in the obstacle's cell, not the free one.
 """

@@ -1,8 +1,8 @@
 """Waypoints -> (v, ω) for a differential-drive robot: pure pursuit, no physics engine.
 
 The caller (navigation) removes the waypoints it counts as reached; on top of that the follower
-skips a leading waypoint the robot has already passed (it is beyond the perpendicular through
-it and within the lookahead of the next segment), so corners are cut by at most the lookahead.
+skips the leading waypoints the robot has already passed (``passed_waypoints``), so it does not
+turn back for a corner it cut, and corners are cut by at most the lookahead.
 The target is the point one lookahead further along the polyline robot -> w0 -> w1 -> ...;
 pure pursuit steers along the arc through it (curvature κ = 2 sin α / ℓ). With a large heading
 error the robot turns in place; it slows down before the final waypoint and stops within
@@ -28,6 +28,7 @@ class PursuitParams:
     turn_in_place_rad: float = 0.8
     turn_gain_per_s: float = 3.0
     approach_gain_per_s: float = 2.0
+    search_segments: int = 8
 
 
 def _wrap_rad(angle: float) -> float:
@@ -35,30 +36,34 @@ def _wrap_rad(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def passed_waypoints(xy_m: np.ndarray, waypoints_m: np.ndarray, params: PursuitParams) -> int:
-    """How many leading waypoints the robot at ``xy_m`` has passed (never the last one)."""
-    x, y = float(xy_m[0]), float(xy_m[1])
+def passed_waypoints(pose: np.ndarray, waypoints_m: np.ndarray, params: PursuitParams) -> int:
+    """How many leading waypoints a robot at ``pose`` (x, y, yaw) has passed (never the last).
+
+    Among the first ``params.search_segments`` segments w_j -> w_j+1, the robot is on the
+    latest one that it is within the lookahead of, beyond its start (projection past w_j) and
+    heading along (less than 90 degrees off); w_0..w_j are then passed. A waypoint within the
+    goal tolerance is passed too. The heading test keeps a path that comes back past the robot
+    (out and back along a corridor) from being short-cut.
+    """
+    x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
+    hx, hy = math.cos(yaw), math.sin(yaw)
     n = len(waypoints_m)
-    i = 0
-    while i < n - 1:
-        ax, ay = waypoints_m[i]
-        bx, by = waypoints_m[i + 1]
+    passed = 0
+    for j in range(min(n - 1, params.search_segments)):
+        ax, ay = waypoints_m[j]
+        bx, by = waypoints_m[j + 1]
         if math.hypot(x - ax, y - ay) <= params.goal_tolerance_m:
-            i += 1
+            passed = j + 1
             continue
         sx, sy = bx - ax, by - ay
         seg2 = sx * sx + sy * sy
         along = (x - ax) * sx + (y - ay) * sy
-        if seg2 == 0.0:  # repeated waypoint
-            i += 1
+        if seg2 == 0.0 or along <= 0.0 or hx * sx + hy * sy <= 0.0:
             continue
-        if along <= 0.0:
-            break
         t = min(along / seg2, 1.0)
-        if math.hypot(x - (ax + t * sx), y - (ay + t * sy)) > params.lookahead_m:
-            break
-        i += 1
-    return i
+        if math.hypot(x - (ax + t * sx), y - (ay + t * sy)) <= params.lookahead_m:
+            passed = j + 1
+    return min(passed, n - 1)
 
 
 def lookahead_point(xy_m: np.ndarray, waypoints_m: np.ndarray, lookahead_m: float) -> np.ndarray:
@@ -87,7 +92,7 @@ def pursuit_command(
     if len(path) == 0:
         return 0.0, 0.0
     xy = np.asarray(pose[:2], dtype=float)
-    path = path[passed_waypoints(xy, path, params) :]
+    path = path[passed_waypoints(pose, path, params) :]
     goal = path[-1]
     goal_dist_m = math.hypot(goal[0] - xy[0], goal[1] - xy[1])
     if len(path) == 1 and goal_dist_m <= params.goal_tolerance_m:

@@ -98,6 +98,16 @@ class StaticScene:
         values = {"radius": r, "height": h, "rgba": rgba}
         return self._instantiate(("cylinder", r, h, rgba), self._cylinder_template, values)
 
+    @property
+    def urdf_files(self) -> list[Path]:
+        """The instantiated URDF files (one per distinct obstacle size)."""
+        return list(self._files.values())
+
+    @property
+    def urdf_dir(self) -> Path:
+        """The temporary folder holding them (removed by ``close``)."""
+        return Path(self._tmp.name)
+
     # --- loading ------------------------------------------------------------------------------
     def _load_static(
         self, urdf: str, center_xy: tuple[float, float], z_m: float, yaw_rad: float, flags: int

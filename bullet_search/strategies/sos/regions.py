@@ -1,7 +1,7 @@
 """Exploration regions of the soft obstacle strategy: formulas and rectangle geometry.
 
 Paper section III: a robot's exploration region X_i is an axis-aligned rectangle (lower-left
-corner, width, height). Its area is what the robot can still sense in the time left (eq. 6
+corner, width, height). Its area is what the robot can still sense in the time left (eq. 7
 evaluated at tau - t - Delta T); the leader separates fresh regions by margins of width m
 (eq. 9 gives the time to explore a margin, eq. 10 the area of the augmented region M_i U X_i).
 
@@ -15,7 +15,7 @@ Placement (``candidate_regions`` and ``fresh_region``) scores a candidate rectan
 
 where ``bad_fraction`` is the fraction of the rectangle's cells that are soft obstacles or known
 obstacles and ``lane_width = 2 r``: zigzagging over a wasted area A_w with lanes 2r apart costs
-A_w / (2r) metres of driving (eq. 6), so both terms are metres a robot spends without sensing new
+A_w / (2r) metres of driving (eq. 7), so both terms are metres a robot spends without sensing new
 cells. Robots do not know the world's extent: a cell outside the grid counts as unknown (not
 bad), unless a ``known_mask`` is given, in which case an outside cell counts as bad when the
 grid edge cell next to it is known -- the robot has been close enough to sense the boundary wall
@@ -55,7 +55,7 @@ def time_left_steps(tau: float, t: float, delta_t: float = 0.0) -> float:
 def region_area_cells(
     r_cells: float, gamma: float, tau: float, t: float, delta_t: float = 0.0
 ) -> float:
-    """Area of an exploration region, eq. 6 with the time left: pi r^2 + 2 gamma r (tau - t - dT).
+    """Area of an exploration region, eq. 7 with the time left: pi r^2 + 2 gamma r (tau - t - dT).
 
     The time left is clamped at 0, so the area is never below one sensor disk.
     """
@@ -380,14 +380,41 @@ def _extended_window(
 
 
 class _BadCells:
-    """Summed-area table of an extended bad window (see ``_extended_window``)."""
+    """Counts bad cells in any cell rectangle, inside or outside the grid, in O(1).
 
-    def __init__(self, ext: np.ndarray, row0: int, col0: int) -> None:
-        rows, cols = ext.shape
-        self.table = np.zeros((rows + 1, cols + 1), dtype=np.int64)
+    The grid is padded with one ring of cells standing for everything beyond each edge (bad
+    where ``known`` shows the edge cell known, see ``_extended_window``); a rectangle reaching
+    outside counts the ring cells with the multiplicity of the rows/columns it covers there.
+    """
+
+    def __init__(self, bad: np.ndarray, known: np.ndarray | None) -> None:
+        self.rows, self.cols = bad.shape
+        ext = _extended_window(bad, known, -1, -1, self.rows + 2, self.cols + 2)
+        self.table = np.zeros((self.rows + 3, self.cols + 3), dtype=np.int64)
         self.table[1:, 1:] = ext.astype(np.int64).cumsum(0).cumsum(1)
-        self.row0, self.col0 = row0, col0
-        self.rows, self.cols = rows, cols
+
+    @staticmethod
+    def _segments(lo: np.ndarray, hi: np.ndarray, n: int) -> list[tuple[np.ndarray, ...]]:
+        """(start, end, multiplicity) in padded indices for the parts below, in and above."""
+        below = np.maximum(np.minimum(hi, 0) - lo, 0)
+        in_lo, in_hi = np.clip(lo, 0, n), np.clip(hi, 0, n)
+        above = np.maximum(hi - np.maximum(lo, n), 0)
+        zeros = np.zeros_like(lo)
+        return [
+            (zeros, zeros + 1, below),
+            (in_lo + 1, np.maximum(in_hi, in_lo) + 1, (in_hi > in_lo).astype(np.int64)),
+            (zeros + n + 1, zeros + n + 2, above),
+        ]
+
+    def counts(self, r0: np.ndarray, r1: np.ndarray, c0: np.ndarray, c1: np.ndarray) -> np.ndarray:
+        """Bad cells in rows [r0, r1) x cols [c0, c1), grid indices (may lie outside)."""
+        t = self.table
+        total = np.zeros(len(r0), dtype=np.int64)
+        for a0, a1, ma in self._segments(r0, r1, self.rows):
+            for b0, b1, mb in self._segments(c0, c1, self.cols):
+                block = t[a1, b1] - t[a0, b1] - t[a1, b0] + t[a0, b0]
+                total += ma * mb * block
+        return total
 
     def fractions(self, boxes: np.ndarray, cell_m: float) -> np.ndarray:
         """Bad fraction of each (x1, y1, x2, y2) box (cells whose centres lie inside)."""
@@ -395,13 +422,9 @@ class _BadCells:
         c1 = np.floor(boxes[:, 2] / cell_m - 0.5 + _EPS).astype(np.int64) + 1
         r0 = np.ceil(boxes[:, 1] / cell_m - 0.5 - _EPS).astype(np.int64)
         r1 = np.floor(boxes[:, 3] / cell_m - 0.5 + _EPS).astype(np.int64) + 1
-        total = np.maximum(r1 - r0, 0) * np.maximum(c1 - c0, 0)
-        a0 = np.clip(r0 - self.row0, 0, self.rows)
-        a1 = np.clip(r1 - self.row0, 0, self.rows)
-        b0 = np.clip(c0 - self.col0, 0, self.cols)
-        b1 = np.clip(c1 - self.col0, 0, self.cols)
-        t = self.table
-        count = t[a1, b1] - t[a0, b1] - t[a1, b0] + t[a0, b0]
+        c1, r1 = np.maximum(c1, c0), np.maximum(r1, r0)
+        total = (r1 - r0) * (c1 - c0)
+        count = self.counts(r0, r1, c0, c1)
         return np.where(total > 0, count / np.maximum(total, 1), 0.0)
 
 
@@ -488,8 +511,9 @@ class _Placement:
         short = min(min(s) for s in shapes)
         step = self.ring_step_m or max(short / 4.0, self.cell_m)
         radius = max_radius_m or (long + self.margin_m) * (1 + math.ceil(math.sqrt(count)))
-        for _ in range(6):
-            chosen = self._place_within(count, radius, step, shapes)
+        table = _BadCells(self.bad, self.known)
+        for _ in range(3):
+            chosen = self._place_within(count, radius, step, shapes, table)
             if len(chosen) == count or max_radius_m is not None:
                 break
             radius *= 2.0
@@ -501,7 +525,12 @@ class _Placement:
         return chosen
 
     def _place_within(
-        self, count: int, radius: float, step: float, shapes: list[tuple[float, float]]
+        self,
+        count: int,
+        radius: float,
+        step: float,
+        shapes: list[tuple[float, float]],
+        table: _BadCells,
     ) -> list[Region]:
         centres = _ring_centres(
             self.anchor, radius, step, self.n_angles, self.direction, self.cone_rad
@@ -522,14 +551,7 @@ class _Placement:
         if not ok.any():
             return []
         boxes, dist = boxes[ok], dist[ok]
-        cm = self.cell_m
-        row0 = math.floor(boxes[:, 1].min() / cm) - 1
-        col0 = math.floor(boxes[:, 0].min() / cm) - 1
-        rows = math.ceil(boxes[:, 3].max() / cm) + 2 - row0
-        cols = math.ceil(boxes[:, 2].max() / cm) + 2 - col0
-        ext = _extended_window(self.bad, self.known, row0, col0, rows, cols)
-        table = _BadCells(ext, row0, col0)
-        cost = dist + table.fractions(boxes, cm) * self.area_m2 / self.lane_width_m
+        cost = dist + table.fractions(boxes, self.cell_m) * self.area_m2 / self.lane_width_m
         order = np.argsort(cost, kind="stable")
         alive = np.ones(len(boxes), dtype=bool)
         chosen: list[Region] = []
@@ -592,7 +614,7 @@ def candidate_regions(
     the rest are ranked by the module's driving cost (distance from the meeting point + bad
     fraction * area / 2r, see the module docstring) and picked greedily, each pick rejecting
     the candidates within m of it. The search radius starts at
-    (long side + m) * (1 + ceil(sqrt(P))) and doubles (up to 5 times) until P regions fit;
+    (long side + m) * (1 + ceil(sqrt(P))) and doubles (up to twice) until P regions fit;
     ``max_radius_m`` fixes it. Deterministic: ties keep the generation order.
 
     ``bounds_m`` (xmin, ymin, xmax, ymax) optionally confines regions to a known box; robots

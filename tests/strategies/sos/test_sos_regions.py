@@ -1,4 +1,4 @@
-"""SOS region formulas (eqs. 6, 9, 10) and region geometry/placement."""
+"""SOS region formulas (eqs. 7, 9, 10) and region geometry/placement."""
 
 import math
 
@@ -33,9 +33,7 @@ def test_region_area_paper_numbers():
     # t = 0, dT = 10: pi*400 + 40*511 = 1256.637 + 20440 = 21696.637
     assert region_area_cells(R_CELLS, GAMMA, TAU_N8, 0, 10) == pytest.approx(21696.637, abs=1e-3)
     # t = 200, dT = 10: 1256.637 + 40*311 = 13696.637
-    assert region_area_cells(R_CELLS, GAMMA, TAU_N8, 200, 10) == pytest.approx(
-        13696.637, abs=1e-3
-    )
+    assert region_area_cells(R_CELLS, GAMMA, TAU_N8, 200, 10) == pytest.approx(13696.637, abs=1e-3)
     # no time left: one sensor disk, never less
     assert region_area_cells(R_CELLS, GAMMA, TAU_N8, 600, 10) == pytest.approx(400 * math.pi)
 
@@ -237,3 +235,15 @@ def test_fresh_region_is_beyond_the_margin_and_off_forbidden_regions():
     for f in (own, other):
         assert reg.separation_m(f) >= 2.0 - 1e-9
     assert soft[reg.mask(shape, CELL)].mean() < 0.05
+
+
+def test_candidate_regions_stay_in_the_world_only_where_its_edge_was_seen():
+    shape = (200, 200)  # 10 m x 10 m, nothing explored or soft
+    soft = np.zeros(shape, bool)
+    meeting = (1.0, 5.0)  # 1 m from the west edge
+    blind = candidate_regions(meeting, 1, 16.0, 2.0, 1.0, soft, None, [], CELL)[0]
+    assert blind.contains(meeting) and blind.x_m < -0.5  # robots do not know the world ends
+    seen = np.ones(shape, bool)  # ... unless they have sensed the edge
+    aware = candidate_regions(meeting, 1, 16.0, 2.0, 1.0, soft, None, [], CELL, known_mask=seen)[0]
+    outside = max(0.0, -aware.x_m) * aware.height_m / aware.area_m2
+    assert outside < 0.05

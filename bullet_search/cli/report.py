@@ -1,0 +1,49 @@
+"""``bullet-search report``: a result database as the paper's figures and tables."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from bullet_search.cli.common import format_table
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "report",
+        help="the paper's figures and tables from a sweep database (PNG, Markdown, HTML)",
+        description="Turn a sweep database into error bars per strategy and team size, one-shot "
+        "coverage and progress panels, trajectories, and a table of mean ± std coverage, "
+        "sustainability and interruptibility beside the paper's numbers (report.md, "
+        "report.html with the images embedded). Without --out, print what the database holds.",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    p.add_argument("--db", type=Path, default=Path("runs/sweep.db"), help="the sweep database")
+    p.add_argument("--out", type=Path, default=None, help="folder to write the report into")
+    p.add_argument("--run", action="append", default=[], metavar="HASH",
+                   help="also draw this run's trajectories (a hash or >= 6 leading hex digits; "
+                        "repeatable; see `sweep --list` / report.md)")
+    p.set_defaults(func=handle)
+
+
+def handle(args: argparse.Namespace) -> int:
+    from bullet_search.experiments.report import TABLE_HEADERS, build_report, table_rows
+    from bullet_search.experiments.store import Store
+    from bullet_search.experiments.summary import group_stats, store_summary
+
+    with Store.open(args.db, readonly=True) as store:
+        if args.out is None:
+            for h in args.run:
+                store.resolve_hash(h)
+            print(store_summary(store))
+            rows = table_rows(group_stats(store))
+            if rows:
+                print()
+                print(format_table(TABLE_HEADERS, rows))
+            return 0
+        report = build_report(store, args.out, args.run)
+    print(format_table(TABLE_HEADERS, report.table))
+    print(f"report: {len(report.files)} files in {report.out} "
+          f"({report.out / 'report.md'}, {report.out / 'report.html'})")
+    return 0

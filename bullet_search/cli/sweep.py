@@ -1,0 +1,196 @@
+"""``bullet-search sweep``: a cross of runs, in parallel or on Dask, into an SQLite store."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from bullet_search.cli.common import parse_params
+from bullet_search.errors import InputError
+
+AXIS_KEYS = ("world", "strategy", "robots", "seed", "backend")
+EPILOG = """\
+seeds: COUNT (10 = seeds 0-9), A-B (inclusive, 0-49), A:B (half open, 5:10 = 5-9) or a list
+(3,7,11). Lists: --worlds world1,world2 --strategies sos,ars --robots 8,10 (or 2-4)
+--backend grid|bullet|both.
+
+The paper preset (--preset paper): world1-3 x sos,ars,prs x N = 8, 10 x seeds 0-49 (the 150-run
+statistics) plus one-shot runs (world1, seed 0) for N = 2, 3, 4, 7; k = 0.6. Given --worlds,
+--strategies and --seeds replace the preset's, --robots keeps only those team sizes.
+
+Each run is committed to the database as it finishes; run the same command again to finish an
+interrupted sweep (only missing runs run). Exit status: 0 all ran, 1 some runs failed (stored
+with their traceback; see --list, rerun with --retry-failed), 2 bad input.
+Docs: docs/experiments.md."""
+
+
+def add_cross_arguments(p: argparse.ArgumentParser, backend: bool = True) -> None:
+    """The options that define a cross (shared by sweep and compare)."""
+    p.add_argument("--preset", default=None, help="a named protocol: paper (see below)")
+    p.add_argument("--worlds", default=None,
+                   help="comma-separated world names or files (default: world2)")
+    p.add_argument("--strategies", default=None,
+                   help="comma-separated strategies (default: sos,ars,prs)")
+    p.add_argument("--robots", default=None, help="team sizes N, e.g. 3 or 8,10 (default: 3)")
+    p.add_argument("--seeds", default=None,
+                   help="seeds: a count, A-B, A:B or a list (default: 10 = seeds 0-9)")
+    if backend:
+        p.add_argument("--backend", default=None,
+                       help="grid, bullet or both (default: grid, the paper's gridworld)")
+    p.add_argument("--k", type=float, default=None,
+                   help="fraction of the world the time budget allows (default 0.6)")
+    p.add_argument("--steps", type=int, default=None,
+                   help="stop every run after this many steps (tests, smoke runs)")
+    p.add_argument("--set", dest="settings", action="append", metavar="KEY=VALUE",
+                   help="any other run setting for every run, e.g. --set meeting_steps=20 "
+                        "or --set physics_substeps=4 (repeatable)")
+    p.add_argument("--db", type=Path, default=Path("runs/sweep.db"),
+                   help="SQLite result store (created if missing)")
+    p.add_argument("--jobs", type=int, default=None,
+                   help="local worker processes (default: the number of cores)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run on a Dask cluster, e.g. tcp://10.0.0.5:8786, instead of locally")
+    p.add_argument("--retry-failed", action="store_true",
+                   help="run again the runs stored as failed")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "sweep",
+        help="run a cross of experiments (or the paper's protocol) into a result database",
+        description="Run worlds x strategies x robot counts x seeds x backends in parallel "
+        "worker processes or on a Dask cluster; every finished run is stored at once in an "
+        "SQLite database, so a sweep resumes where it stopped.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    add_cross_arguments(p)
+    p.add_argument("--list", action="store_true",
+                   help="print what the database holds (runs per cell, failures) and exit")
+    p.add_argument("--dry-run", action="store_true",
+                   help="print how many runs the cross has and how many are missing, run none")
+    p.set_defaults(func=handle)
+
+
+def plan_from_args(args: argparse.Namespace, backends: tuple[str, ...] | None = None) -> list:
+    """The validated list of RunConfigs the options describe (nothing written)."""
+    from bullet_search.experiments.plan import (
+        Axes,
+        build_plan,
+        check_backends_available,
+        expand,
+        parse_backends,
+        parse_names,
+        parse_robots,
+        parse_seeds,
+        validate,
+    )
+
+    base = parse_params(args.settings)
+    for key in base:
+        if key in AXIS_KEYS:
+            raise InputError(f"--set {key}=...: use the sweep's own option for {key}")
+    if args.k is not None:
+        base["k"] = args.k
+    if args.steps is not None:
+        base["steps"] = args.steps
+    given_backend = getattr(args, "backend", None)
+    axes = Axes(
+        worlds=parse_names(args.worlds, "--worlds") if args.worlds is not None else None,
+        strategies=(parse_names(args.strategies, "--strategies")
+                    if args.strategies is not None else None),
+        robots=parse_robots(args.robots) if args.robots is not None else None,
+        seeds=parse_seeds(args.seeds) if args.seeds is not None else None,
+        backends=backends or (parse_backends(given_backend) if given_backend is not None
+                              else None),
+        base=base,
+    )
+    crosses = validate(build_plan(args.preset, axes))
+    check_backends_available(b for c in crosses for b in c.backends)
+    configs = expand(crosses)
+    if not configs:
+        raise InputError("the sweep is empty: no runs")
+    return configs
+
+
+def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> Any:
+    """Open the store, run what is missing, commit each run; return (store, todo, outcome)."""
+    from bullet_search.experiments.store import Store
+    from bullet_search.experiments.sweep import (
+        Runner,
+        connect_dask,
+        default_jobs,
+        make_progress,
+        missing_runs,
+    )
+
+    jobs = args.jobs if args.jobs is not None else default_jobs()
+    if jobs < 1:
+        raise InputError(f"--jobs must be >= 1, got {jobs}")
+    Store.check(args.db)
+    client = connect_dask(args.scheduler) if args.scheduler else None
+    try:
+        store = Store.open(args.db)
+        todo = missing_runs(configs, store, args.retry_failed)
+        where = (f"the Dask cluster at {args.scheduler}" if client is not None
+                 else f"{jobs} local process{'es' if jobs != 1 else ''}")
+        skipped = (f", {todo.failed_skipped} failed before (skipped; --retry-failed)"
+                   if todo.failed_skipped else "")
+        if not args.quiet:
+            print(f"{label}: {len(configs)} runs, {todo.ok} already stored{skipped}; "
+                  f"running {todo.total} on {where}; db {args.db}", file=sys.stderr)
+        bar = make_progress(todo.total, args.quiet or todo.total == 0, label)
+        runner = Runner(store, todo, bar)
+        try:
+            if todo.total:
+                outcome = (runner.run_dask(client) if client is not None
+                           else runner.run_local(jobs))
+            else:
+                outcome = runner.outcome
+        finally:
+            if bar is not None:
+                bar.close()
+    finally:
+        if client is not None:
+            client.close()
+    return store, todo, outcome
+
+
+def print_outcome(label: str, todo: Any, outcome: Any, db: Path) -> None:
+    print(f"{label}: ran {outcome.ran} ({outcome.ok} ok, {outcome.failed} failed) in "
+          f"{outcome.wall_s:.1f} s; {todo.ok + outcome.skipped_meanwhile} were already stored; "
+          f"db {db}")
+    for h, line in outcome.failures[:5]:
+        print(f"  failed {h[:12]}: {line}")
+    if len(outcome.failures) > 5:
+        print(f"  ... and {len(outcome.failures) - 5} more (bullet-search sweep --list)")
+
+
+def handle(args: argparse.Namespace) -> int:
+    from bullet_search.experiments.store import Store
+    from bullet_search.experiments.summary import store_summary
+
+    if args.list:
+        with Store.open(args.db, readonly=True) as store:
+            print(store_summary(store))
+        return 0
+    configs = plan_from_args(args)
+    if args.dry_run:
+        from bullet_search.experiments.sweep import missing_runs
+
+        if Store.check(args.db):
+            with Store.open(args.db, readonly=True) as store:
+                todo = missing_runs(configs, store, args.retry_failed)
+            failed = todo.failed_skipped + todo.retry
+            print(f"sweep: {len(configs)} runs, {todo.ok} stored ok, {failed} stored failed, "
+                  f"{todo.total} to run")
+        else:
+            print(f"sweep: {len(configs)} runs, none stored ({args.db} does not exist yet)")
+        return 0
+    store, todo, outcome = execute(configs, args)
+    store.close()
+    print_outcome("sweep", todo, outcome, args.db)
+    return 1 if outcome.failed else 0

@@ -1,0 +1,105 @@
+"""A tiny document model rendered both as Markdown and as a self-contained HTML page.
+
+Blocks are headings, paragraphs, tables and images; the HTML embeds every image as base64 so
+the page is one file that can be mailed or archived. Files are written atomically (temporary
+name, then rename), so a half-written report never sits under the final name.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+
+@dataclass
+class Document:
+    title: str
+    blocks: list[tuple[str, Any]] = field(default_factory=list)
+
+    def heading(self, text: str, level: int = 2) -> None:
+        self.blocks.append(("heading", (level, text)))
+
+    def paragraph(self, text: str) -> None:
+        self.blocks.append(("paragraph", text))
+
+    def table(self, headers: list[str], rows: list[list[Any]]) -> None:
+        self.blocks.append(("table", (headers, [[str(c) for c in r] for r in rows])))
+
+    def image(self, path: Path, caption: str) -> None:
+        self.blocks.append(("image", (Path(path), caption)))
+
+    # --- rendering ---------------------------------------------------------------------------
+    def markdown(self) -> str:
+        lines = [f"# {self.title}", ""]
+        for kind, value in self.blocks:
+            if kind == "heading":
+                level, text = value
+                lines += [f"{'#' * level} {text}", ""]
+            elif kind == "paragraph":
+                lines += [value, ""]
+            elif kind == "table":
+                headers, rows = value
+                lines.append("| " + " | ".join(headers) + " |")
+                lines.append("|" + "|".join("---" for _ in headers) + "|")
+                lines += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |"
+                          for r in rows]
+                lines.append("")
+            elif kind == "image":
+                path, caption = value
+                lines += [f"![{caption}]({path.name})", "", f"*{caption}*", ""]
+        return "\n".join(lines).rstrip() + "\n"
+
+    def html(self) -> str:
+        e = html.escape
+        parts = [
+            "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+            f"<title>{e(self.title)}</title>",
+            "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;"
+            "color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}"
+            "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}"
+            "th{background:#eee}td:first-child,th:first-child{text-align:left}"
+            "figure{display:inline-block;margin:0.5em;vertical-align:top}"
+            "img{max-width:100%;border:1px solid #ddd}figcaption{font-size:0.85em;color:#555}"
+            "code{background:#f4f4f4}</style></head><body>",
+            f"<h1>{e(self.title)}</h1>",
+        ]
+        for kind, value in self.blocks:
+            if kind == "heading":
+                level, text = value
+                parts.append(f"<h{level}>{e(text)}</h{level}>")
+            elif kind == "paragraph":
+                parts.append(f"<p>{_inline(value)}</p>")
+            elif kind == "table":
+                headers, rows = value
+                parts.append("<table><thead><tr>" + "".join(f"<th>{e(h)}</th>" for h in headers)
+                             + "</tr></thead><tbody>")
+                parts += ["<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>"
+                          for r in rows]
+                parts.append("</tbody></table>")
+            elif kind == "image":
+                path, caption = value
+                data = base64.b64encode(path.read_bytes()).decode("ascii")
+                parts.append(f'<figure><img alt="{e(caption)}" src="data:image/png;base64,'
+                             f'{data}"><figcaption>{e(caption)}</figcaption></figure>')
+        parts.append("</body></html>")
+        return "\n".join(parts) + "\n"
+
+
+def _inline(text: str) -> str:
+    """Escape, then turn `code` spans into <code> (the only inline markup used)."""
+    out, code = [], False
+    for i, piece in enumerate(html.escape(text).split("`")):
+        if i:
+            code = not code
+        out.append(f"<code>{piece}</code>" if code else piece)
+    return "".join(out)
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)

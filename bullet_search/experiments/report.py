@@ -1,0 +1,229 @@
+"""``report``: a store's runs as the paper's figures and tables (paper section IV).
+
+Writes into one folder: error bars per strategy for each team size, one-shot panels (final
+coverage per robot, coverage over time) for one representative run per strategy and N,
+trajectories of the representative runs of the two smallest teams (and of any ``--run``),
+then ``report.md`` and ``report.html`` (images embedded) with the table of mean ± std coverage,
+sustainability and interruptibility beside the paper's numbers, and the paper's claims checked.
+"""
+
+from __future__ import annotations
+
+import re
+from collections import defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from bullet_search.errors import InputError
+from bullet_search.experiments.document import Document, write_text_atomic
+from bullet_search.experiments.figures import (
+    plot_error_bars,
+    plot_one_shot_coverage,
+    plot_one_shot_progress,
+)
+from bullet_search.experiments.store import Store
+from bullet_search.experiments.summary import (
+    PAPER_COVERAGE,
+    PAPER_EXPERIMENT,
+    PAPER_PRS_INTERRUPTED_N2_PCT,
+    STRATEGY_ORDER,
+    GroupKey,
+    GroupStats,
+    group_stats,
+    paper_claims,
+    representative_runs,
+    strategy_sort_key,
+)
+
+TRAJECTORY_TEAM_SIZES = 2
+"""Trajectories are drawn for the representative runs of this many smallest team sizes."""
+
+
+def slug(*parts: str) -> str:
+    text = "-".join(p for p in parts if p)
+    return re.sub(r"[^A-Za-z0-9.]+", "-", text).strip("-")
+
+
+def variant_label(variant: str) -> str:
+    return variant if variant else "paper defaults"
+
+
+def fmt_pm(mean: float, std: float) -> str:
+    return f"{mean:.3f} ± {std:.3f}"
+
+
+@dataclass
+class Report:
+    """What ``build_report`` wrote."""
+
+    out: Path
+    files: list[Path] = field(default_factory=list)
+    table: list[list[str]] = field(default_factory=list)
+
+
+TABLE_HEADERS = ["backend", "variant", "N", "strategy", "runs", "robots", "τ", "coverage %",
+                 "sustainability (std)", "interruptibility %", "paper coverage %",
+                 "Δ mean (ours − paper)"]
+
+
+def table_rows(stats: dict[GroupKey, GroupStats]) -> list[list[str]]:
+    """The report's main table, one row per (backend, variant, N, strategy)."""
+    rows = []
+    for key, s in stats.items():
+        paper = PAPER_COVERAGE.get((key.n_robots, key.strategy))
+        paper_text = (f"{fmt_pm(*paper)} ({PAPER_EXPERIMENT[key.n_robots]})" if paper else "—")
+        if (key.n_robots, key.strategy) == (2, "prs"):
+            paper_text += f"; interrupted ≈ {PAPER_PRS_INTERRUPTED_N2_PCT:.0f} %"
+        rows.append([
+            key.backend, variant_label(key.variant), str(key.n_robots), key.strategy,
+            str(s.runs), str(s.robots), "/".join(map(str, s.taus)),
+            fmt_pm(s.coverage_mean_pct, s.coverage_std_pct), f"{s.coverage_std_pct:.3f}",
+            f"{s.interrupted_mean_pct:.3f}", paper_text,
+            f"{s.coverage_mean_pct - paper[0]:+.3f}" if paper else "—",
+        ])
+    return rows
+
+
+def paper_rows() -> list[list[str]]:
+    """The paper's coverage table (SPEC section 2), % of A(τ), mean ± std over robots."""
+    rows = []
+    for n in sorted(PAPER_EXPERIMENT):
+        rows.append([f"N = {n}, {PAPER_EXPERIMENT[n]}"]
+                    + [fmt_pm(*PAPER_COVERAGE[(n, s)]) for s in STRATEGY_ORDER])
+    return rows
+
+
+def _sections(stats: dict[GroupKey, GroupStats]) -> dict[tuple[str, str], dict[int, list]]:
+    sections: dict[tuple[str, str], dict[int, list[GroupStats]]] = defaultdict(
+        lambda: defaultdict(list))
+    for key, s in stats.items():
+        sections[(key.backend, key.variant)][key.n_robots].append(s)
+    for per_n in sections.values():
+        for group in per_n.values():
+            group.sort(key=lambda s: strategy_sort_key(s.key.strategy))
+    return sections
+
+
+def prepare_out(out: Path) -> Path:
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"--out {out}: cannot write there ({exc.strerror or exc})") from None
+    if not out.is_dir():
+        raise InputError(f"--out {out}: not a directory")
+    probe = out / ".write-probe"
+    try:
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as exc:
+        raise InputError(f"--out {out}: cannot write there ({exc.strerror or exc})") from None
+    return out
+
+
+def plot_run_trajectories(store: Store, run_hash: str, path: Path) -> None:
+    """The trajectory plot of a stored run (poses and explored map are in the store)."""
+    from bullet_search.render.plots import plot_trajectories
+
+    result = store.load_result(run_hash)
+    explored = store.explored(run_hash)
+    if explored is None:
+        raise InputError(f"run {run_hash[:12]}: no explored map stored")
+    _, obstacles, cell_m = explored
+    plot_trajectories(result, obstacles, cell_m, path)
+
+
+def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
+    """Write the figures, report.md and report.html for everything ok in the store."""
+    stats = group_stats(store)
+    if not stats:
+        raise InputError(f"--db {store.path}: no finished runs to report")
+    chosen = [store.resolve_hash(h) for h in runs]
+    for h in chosen:
+        if store.status_of(h) != "ok":
+            raise InputError(f"--run {h[:12]}: that run failed, it has no trajectories")
+    report = Report(prepare_out(out))
+    reps = representative_runs(store)
+    failed = [r for r in store.rows(status="failed")]
+    doc = Document("bullet-search report")
+    total_ok = sum(1 for _ in store.conn.execute("SELECT 1 FROM runs WHERE status = 'ok'"))
+    doc.paragraph(f"Store `{store.path}`: {total_ok} finished runs, {len(failed)} failed. "
+                  "Coverage is in % of A(τ), mean ± std pooled over the robots of all runs of a "
+                  "row (population std); the std is the paper's sustainability, "
+                  "interruptibility is the robots' mean interrupted % of τ. "
+                  "The paper's numbers are from its section IV (N = 2 one shot; N = 8 and 10 "
+                  "over 150 runs: 50 seeds on each of three worlds).")
+    report.table = table_rows(stats)
+    doc.heading("Coverage beside the paper")
+    if any(k.variant for k in stats):
+        doc.paragraph("Rows whose variant is not \"paper defaults\" use other settings than "
+                      "the paper (e.g. a smaller k): their Δ is not a comparison with it.")
+    doc.table(TABLE_HEADERS, report.table)
+    doc.heading("The paper's results (section IV)")
+    doc.table(["experiment", "SOS", "ARS", "PRS"], paper_rows())
+
+    sections = _sections(stats)
+    claims_rows = []
+    for (backend, variant), per_n in sections.items():
+        for n in sorted(per_n):
+            for claim in paper_claims(stats, backend, variant, n):
+                claims_rows.append([backend, variant_label(variant), str(n), claim.text,
+                                    "yes" if claim.holds else "no"])
+    if claims_rows:
+        doc.heading("The paper's claims")
+        doc.table(["backend", "variant", "N", "claim", "holds here"], claims_rows)
+
+    for (backend, variant), per_n in sections.items():
+        tag = slug(backend, variant)
+        doc.heading(f"{backend} backend, {variant_label(variant)}")
+        for n in sorted(per_n):
+            group = per_n[n]
+            path = report.out / f"errorbars-{tag}-n{n}.png"
+            plot_error_bars(group, f"N = {n}, {backend}, {variant_label(variant)}", path)
+            report.files.append(path)
+            doc.image(path, f"Error bars, N = {n}: coverage mean ± std per strategy "
+                            f"({', '.join(f'{s.key.strategy} {s.runs} runs' for s in group)})")
+        for n in sorted(per_n):
+            keys = [s.key for s in per_n[n] if s.key in reps]
+            results = [store.load_result(reps[k]) for k in keys]
+            where = ", ".join(f"{r.strategy}: {r.world} seed {r.config['seed']}"
+                              for r in results)
+            title = f"N = {n}, {backend}, {variant_label(variant)} ({where})"
+            cov_path = report.out / f"oneshot-{tag}-n{n}-coverage.png"
+            prog_path = report.out / f"oneshot-{tag}-n{n}-progress.png"
+            plot_one_shot_coverage(results, title, cov_path)
+            plot_one_shot_progress(results, title, prog_path)
+            report.files += [cov_path, prog_path]
+            doc.image(cov_path, f"One shot, N = {n}: final coverage per robot ({where})")
+            doc.image(prog_path, f"One shot, N = {n}: coverage over time ({where})")
+        for n in sorted(per_n)[:TRAJECTORY_TEAM_SIZES]:
+            for s in per_n[n]:
+                if s.key in reps:
+                    chosen.append(reps[s.key])
+    seen: set[str] = set()
+    traj = [h for h in chosen if not (h in seen or seen.add(h))]
+    if traj:
+        doc.heading("Trajectories")
+        doc.paragraph("Explored cells tinted by the robot that sensed them first; ○ start, "
+                      "□ end. Regions, sectors, meetings and rendezvous points are drawn when "
+                      "the strategy reports them. Any run: `bullet-search report --run HASH`.")
+    for h in traj:
+        row = next(store.rows(where="hash = ?", params=(h,)))
+        path = report.out / f"trajectories-{h[:12]}.png"
+        plot_run_trajectories(store, h, path)
+        report.files.append(path)
+        doc.image(path, f"{row.strategy}, N = {row.n_robots}, {row.world} seed {row.seed}, "
+                        f"{row.backend} (run {h[:12]})")
+    if failed:
+        doc.heading("Failed runs")
+        doc.paragraph("Not included above. Their full tracebacks are in the store's "
+                      "`runs.error`; `bullet-search sweep --retry-failed` runs them again.")
+        doc.table(["run", "world", "strategy", "N", "seed", "backend", "error"],
+                  [[r.hash[:12], r.world, r.strategy, r.n_robots, r.seed, r.backend,
+                    (r.error or "").strip().splitlines()[0][:160] if r.error else ""]
+                   for r in failed[:200]])
+    md, page = report.out / "report.md", report.out / "report.html"
+    write_text_atomic(md, doc.markdown())
+    write_text_atomic(page, doc.html())
+    report.files += [md, page]
+    return report

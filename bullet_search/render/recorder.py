@@ -1,0 +1,150 @@
+"""The live video of a run: an ``observer`` for ``simulation.run.run`` that writes frames.
+
+Frame = [PyBullet top-down camera |] map panel | info column (``render.panel``). The grid
+backend has no camera, so its frames are the map panel and the info column alone. Everything
+that can fail for lack of an encoder is checked in the constructor, i.e. before simulating:
+the extension, the output folder, a probe encode in a temporary folder, and the real writer's
+``isOpened()``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import cv2
+import numpy as np
+
+from bullet_search.render.overlays import parse_overlays
+from bullet_search.render.panel import (
+    FrameLayout,
+    FrameState,
+    InfoColumn,
+    MapPanel,
+    annotate_camera,
+    compose,
+    label_box,
+    line_px,
+    text_scale,
+)
+from bullet_search.render.video import (
+    VideoFile,
+    VideoOptions,
+    auto_stride,
+    check_encoder,
+    check_video_path,
+    frame_steps,
+)
+from bullet_search.world.model import World
+
+if TYPE_CHECKING:
+    from bullet_search.simulation.loop import Simulation
+
+CAMERA_RENDER_FRACTION = 0.75
+"""The camera renders at this fraction of the panel's size and is scaled up (the TINY renderer's
+cost grows with its pixel count; at 0.75 a 480 px panel costs ~15 ms per frame, not ~27 ms)."""
+
+
+def run_title(strategy: str, world: str, backend: str, n_robots: int, seed: Any) -> str:
+    """Two short lines naming the run (the info column is narrow)."""
+    return f"{strategy} on {world}\n{backend}, N = {n_robots}, seed {seed}"
+
+
+class VideoRecorder:
+    """Writes one frame every ``stride`` steps (and at the last step) of a run to ``path``."""
+
+    def __init__(self, path: Path, options: VideoOptions, world: World, backend: str,
+                 n_robots: int, robot_radius_m: float = 0.15, title: str = "") -> None:
+        options.validate()
+        self.path = check_video_path(Path(path))
+        check_encoder(self.path.suffix.lower(), options.fps)
+        self.options = options
+        self.world = world
+        self.n_robots = n_robots
+        self.robot_radius_m = robot_radius_m
+        self.title = title
+        self.layout = FrameLayout(world.width_m, world.height_m, options.size_px,
+                                  with_camera=backend == "bullet")
+        self.info = InfoColumn(options.size_px, n_robots, self.layout.info_width_px)
+        self.video = VideoFile(self.path, options.fps, self.layout.size)
+        self.map_panel: MapPanel | None = None
+        self.camera: Any = None
+        self._frame_set: set[int] = set()
+        self.stride: int | None = None
+        self.frame_s = 0.0  # wall time spent rendering frames (camera + panel + encoding)
+
+    # --- observer -------------------------------------------------------------------------------
+    def _start(self, sim: Simulation) -> None:
+        self.stride = self.options.stride or auto_stride(sim.steps_total)
+        self._frame_set = set(frame_steps(sim.steps_total, self.stride))
+        self.map_panel = MapPanel(sim.truth_occupied, self.world.cell_m, self.options.size_px,
+                                  self.n_robots, self.robot_radius_m)
+        if self.layout.with_camera:
+            from bullet_search.backends.bullet.camera import TopDownCamera
+
+            w, h = self.layout.map.size
+            render = (max(2, int(w * CAMERA_RENDER_FRACTION)), max(2, int(h * CAMERA_RENDER_FRACTION)))
+            self.camera = TopDownCamera.for_backend(sim.backend, render)
+
+    def __call__(self, sim: Simulation) -> None:
+        import time
+
+        if self.map_panel is None:
+            self._start(sim)
+        if sim.step_index not in self._frame_set:
+            return
+        t0 = time.perf_counter()
+        self.video.write(self.frame(sim))
+        self.frame_s += time.perf_counter() - t0
+
+    def state(self, sim: Simulation) -> FrameState:
+        t = sim.step_index
+        meetings = sim.coordinator.meetings_dicts() if sim.coordinator is not None else []
+        return FrameState(
+            step=t,
+            steps_total=sim.steps_total,
+            dt_s=sim.config.dt_s,
+            owner=sim.tracker.first_by,
+            trails_m=sim.pose_series[: t + 1, :, :2],
+            poses=sim.pose_series[t],
+            coverage_pct=100.0 * sim.coverage_series[t] / sim.area_max,
+            union_pct_of_free=100.0 * float(sim.union_series[t]) / max(sim.free_cells, 1),
+            overlays=parse_overlays(sim.strategy.outputs(sim.agents), meetings),
+            title=self.title,
+            coverage_history_pct=100.0 * sim.coverage_series[: t + 1] / sim.area_max,
+        )
+
+    def frame(self, sim: Simulation) -> np.ndarray:
+        """The composed BGR frame of the simulation's current step."""
+        assert self.map_panel is not None
+        state = self.state(sim)
+        panels = []
+        if self.camera is not None:
+            panels.append(self.camera_panel(state))
+        panels.append(self.map_panel.draw(state))
+        panels.append(self.info.draw(state))
+        return compose(panels)
+
+    def camera_panel(self, state: FrameState) -> np.ndarray:
+        g = self.layout.map
+        rgb = self.camera.render()
+        img = cv2.resize(cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), g.size,
+                         interpolation=cv2.INTER_LINEAR)
+        annotate_camera(img, state.poses, g, max(3.5, self.robot_radius_m * g.px_per_m))
+        label_box(img, "PyBullet camera", (6, line_px(g.height_px)), text_scale(g.height_px))
+        return img
+
+    # --- end ------------------------------------------------------------------------------------
+    def summary(self) -> str:
+        """One line for the terminal: where the video is and how long it plays."""
+        frames, fps = self.video.frames, self.options.fps
+        return (f"video: {self.path} ({frames} frames, one every {self.stride} steps, "
+                f"{frames / fps:.1f} s at {fps:g} fps; rendering took {self.frame_s:.1f} s)")
+
+    def finish(self) -> Path:
+        """Rename the finished video to its real name."""
+        return self.video.finish()
+
+    def abort(self) -> None:
+        """Delete the partial video (the run failed or was interrupted)."""
+        self.video.abort()

@@ -1,0 +1,197 @@
+"""Re-rendering the map-panel video of a finished run from its run folder, without simulating.
+
+A run folder holds the final owner grid (``explored.npz``: ``coverage_owner``, ``obstacles``,
+``cell_m``), every robot's pose at every step and its coverage count (``series.csv``), the
+meetings and strategy overlays (``result.json``) and the config (``config.json``). What it does
+not hold is *when* each cell was explored; that is re-derived here:
+
+- The gridworld's sensing (a disk of radius r cells around the robot's cell, SPEC section 5) is
+  replayed along the saved poses with the first-sensed rule (earliest step first, lowest robot id
+  within a step), giving each free cell the step at which it was first sensed. For a grid run
+  this reproduces the run's own bookkeeping: the replayed owner grid equals the saved
+  ``coverage_owner`` (up to the 0.1 mm rounding of the saved poses).
+- A bullet run sensed with a lidar, whose footprint is occluded by obstacles and rasterised with
+  edge cells; the disk (radius r + 1 cell, covering the rasteriser's edge cells) then gives the
+  *time* at which each cell came within range, and the saved ``coverage_owner`` decides *whether*
+  and *by whom* it was explored. Cells the disk never reached (none, in practice) appear in the
+  last frame.
+
+Either way a frame at step t shows the saved owner of every cell re-derived as sensed by t, so
+the last frame shows exactly the run's final explored map. Per-robot coverage numbers come from
+``series.csv`` unchanged; overlays and meetings from ``result.json`` appear at the step they
+carry (a replay knows only the final regions/sectors, not ones that were later replaced).
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bullet_search.backends.grid import disk_mask
+from bullet_search.errors import InputError
+from bullet_search.render.overlays import Overlays, parse_overlays
+from bullet_search.render.panel import FrameLayout, FrameState, InfoColumn, MapPanel, compose
+from bullet_search.render.recorder import run_title
+from bullet_search.render.video import (
+    VideoFile,
+    VideoOptions,
+    auto_stride,
+    check_encoder,
+    check_video_path,
+    frame_steps,
+)
+
+RUN_FILES = ("config.json", "result.json", "series.csv", "explored.npz")
+
+
+@dataclass
+class SavedRun:
+    """What ``render`` needs from a run folder."""
+
+    run_dir: Path
+    config: dict[str, Any]
+    result: dict[str, Any]
+    poses: np.ndarray  # (T+1, N, 3)
+    coverage_cells: np.ndarray  # (T+1, N)
+    owner: np.ndarray  # (rows, cols) int16
+    obstacles: np.ndarray  # (rows, cols) bool
+    cell_m: float
+
+    @property
+    def steps_total(self) -> int:
+        return int(self.poses.shape[0] - 1)
+
+    @property
+    def n_robots(self) -> int:
+        return int(self.poses.shape[1])
+
+    @property
+    def backend(self) -> str:
+        return str(self.result.get("backend", self.config.get("backend", "grid")))
+
+    @property
+    def r_cells(self) -> float:
+        """The grid backend's disk radius, computed exactly as ``GridBackend.reset`` does."""
+        r = float(self.config.get("sensing_range_cells", 20.0))
+        return (r * self.cell_m) / self.cell_m
+
+    def overlays(self) -> Overlays:
+        return parse_overlays(self.result.get("strategy_outputs"), self.result.get("meetings"))
+
+
+def load_saved_run(run_dir: Path) -> SavedRun:
+    """Read a finished run folder; InputError naming what is missing or unreadable."""
+    from bullet_search.simulation.outputs import read_series_csv
+
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise InputError(f"run folder {run_dir}: not a directory")
+    missing = [name for name in RUN_FILES if not (run_dir / name).is_file()]
+    if missing:
+        hint = " (unfinished run?)" if "result.json" in missing else ""
+        raise InputError(f"run folder {run_dir}: missing {', '.join(missing)}{hint}")
+    try:
+        config = json.loads((run_dir / "config.json").read_text())
+        result = json.loads((run_dir / "result.json").read_text())
+        series = read_series_csv(run_dir / "series.csv")
+        with np.load(run_dir / "explored.npz") as npz:
+            owner = np.asarray(npz["coverage_owner"]).astype(np.int16)
+            obstacles = np.asarray(npz["obstacles"]).astype(bool)
+            cell_m = float(npz["cell_m"])
+    except (OSError, ValueError, KeyError) as exc:
+        raise InputError(f"run folder {run_dir}: cannot read it ({exc})") from None
+    if owner.shape != obstacles.shape:
+        raise InputError(f"run folder {run_dir}: explored.npz grids differ in shape")
+    return SavedRun(run_dir, config, result, series["poses"], series["coverage_cells"], owner,
+                    obstacles, cell_m)
+
+
+def first_sensed(poses: np.ndarray, free: np.ndarray, cell_m: float, r_cells: float
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """Replay disk sensing along ``poses`` (T+1, N, 3) on the ``free`` cells.
+
+    Returns ``(first_step, first_by)``: the step at which each free cell first fell inside a
+    robot's disk (-1 never) and that robot's id (lowest id within a step; -1 never), the
+    gridworld's first-sensed rule (``metrics.coverage.CoverageTracker``).
+    """
+    disk = disk_mask(r_cells)
+    rad = disk.shape[0] // 2
+    rows, cols = free.shape
+    first_step = np.full(free.shape, -1, np.int32)
+    first_by = np.full(free.shape, -1, np.int16)
+    for t in range(poses.shape[0]):
+        for i in range(poses.shape[1]):
+            rc = int(np.floor(poses[t, i, 1] / cell_m))
+            cc = int(np.floor(poses[t, i, 0] / cell_m))
+            r0, r1 = max(rc - rad, 0), min(rc + rad + 1, rows)
+            c0, c1 = max(cc - rad, 0), min(cc + rad + 1, cols)
+            if r0 >= r1 or c0 >= c1:
+                continue
+            win = disk[r0 - (rc - rad): r1 - (rc - rad), c0 - (cc - rad): c1 - (cc - rad)]
+            steps = first_step[r0:r1, c0:c1]
+            new = win & free[r0:r1, c0:c1] & (steps < 0)
+            steps[new] = t
+            first_by[r0:r1, c0:c1][new] = i
+    return first_step, first_by
+
+
+def explored_steps(run: SavedRun) -> np.ndarray:
+    """Step at which each cell of the saved owner grid appears in the replay (-1 never)."""
+    slack = 0.0 if run.backend == "grid" else 1.0
+    steps, _ = first_sensed(run.poses, ~run.obstacles, run.cell_m, run.r_cells + slack)
+    owned = run.owner >= 0
+    steps = np.where(owned, steps, -1)
+    steps[owned & (steps < 0)] = run.steps_total
+    return steps
+
+
+def replay_states(run: SavedRun, stride: int) -> Iterator[FrameState]:
+    """One FrameState per frame step of the saved run."""
+    appear = explored_steps(run)
+    overlays = run.overlays()
+    area_max = max(int(run.result.get("area_max_cells", 1)), 1)
+    free_cells = max(int(run.result.get("free_cells", int(np.count_nonzero(~run.obstacles)))), 1)
+    dt_s = float(run.config.get("dt_s", 0.1))
+    title = run_title(str(run.result.get("strategy", "?")), str(run.result.get("world", "?")),
+                      run.backend, run.n_robots, run.result.get("seed")) + " (replay)"
+    cov_pct = 100.0 * run.coverage_cells / area_max
+    for t in frame_steps(run.steps_total, stride):
+        shown = (appear >= 0) & (appear <= t)
+        owner = np.where(shown, run.owner, -1).astype(np.int16)
+        yield FrameState(
+            step=t,
+            steps_total=run.steps_total,
+            dt_s=dt_s,
+            owner=owner,
+            trails_m=run.poses[: t + 1, :, :2],
+            poses=run.poses[t],
+            coverage_pct=cov_pct[t],
+            union_pct_of_free=100.0 * int(np.count_nonzero(shown)) / free_cells,
+            overlays=overlays.until(t),
+            title=title,
+            coverage_history_pct=cov_pct[: t + 1],
+        )
+
+
+def render_saved_run(run_dir: Path, out: Path, options: VideoOptions) -> tuple[Path, int, int]:
+    """Write the map-panel video of a finished run; returns (path, frames, stride)."""
+    options.validate()
+    run = load_saved_run(run_dir)
+    out = check_video_path(Path(out))
+    check_encoder(out.suffix.lower(), options.fps)
+    rows, cols = run.obstacles.shape
+    layout = FrameLayout(cols * run.cell_m, rows * run.cell_m, options.size_px, with_camera=False)
+    panel = MapPanel(run.obstacles, run.cell_m, options.size_px, run.n_robots,
+                     float(run.config.get("robot_radius_m", 0.15)))
+    info = InfoColumn(options.size_px, run.n_robots, layout.info_width_px)
+    stride = options.stride or auto_stride(run.steps_total)
+    with VideoFile(out, options.fps, layout.size) as video:
+        for state in replay_states(run, stride):
+            video.write(compose([panel.draw(state), info.draw(state)]))
+        video.finish()
+    return out, video.frames, stride
