@@ -7,7 +7,13 @@ from pathlib import Path
 from typing import Any
 
 from bullet_search.cli.common import format_table
-from bullet_search.cli.sweep import EPILOG, add_cross_arguments, execute, plan_from_args
+from bullet_search.cli.sweep import (
+    EPILOG,
+    add_cross_arguments,
+    execute,
+    plan_from_args,
+    print_outcome,
+)
 
 
 def register(sub: Any) -> None:
@@ -48,8 +54,9 @@ def handle(args: argparse.Namespace) -> int:
         comparison = compare(store, {config_hash(c) for c in configs})
     finally:
         store.close()
+    print_outcome("compare", todo, outcome, args.db)
     if outcome.failed:
-        print(f"compare: {outcome.failed} runs failed (not compared; see sweep --list)")
+        print("compare: failed runs are left out of the comparison (see sweep --list)")
     print(format_table(HEADERS, table(comparison)))
     print()
     print(format_table(RANK_HEADERS, ranking_table(comparison)))

@@ -52,6 +52,8 @@ def add_cross_arguments(p: argparse.ArgumentParser, backend: bool = True) -> Non
                    help="local worker processes (default: the number of cores)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="run on a Dask cluster, e.g. tcp://10.0.0.5:8786, instead of locally")
+    p.add_argument("--scheduler-timeout", type=float, default=10.0, metavar="S",
+                   help="seconds to wait for the Dask scheduler to answer (default 10)")
     p.add_argument("--retry-failed", action="store_true",
                    help="run again the runs stored as failed")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -131,7 +133,8 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
     if jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {jobs}")
     Store.check(args.db)
-    client = connect_dask(args.scheduler) if args.scheduler else None
+    client = (connect_dask(args.scheduler, args.scheduler_timeout) if args.scheduler
+              else None)
     try:
         store = Store.open(args.db)
         todo = missing_runs(configs, store, args.retry_failed)
@@ -160,9 +163,11 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
 
 
 def print_outcome(label: str, todo: Any, outcome: Any, db: Path) -> None:
+    skipped = (f"; {todo.failed_skipped} failed before, skipped (--retry-failed runs them)"
+               if todo.failed_skipped else "")
     print(f"{label}: ran {outcome.ran} ({outcome.ok} ok, {outcome.failed} failed) in "
-          f"{outcome.wall_s:.1f} s; {todo.ok + outcome.skipped_meanwhile} were already stored; "
-          f"db {db}")
+          f"{outcome.wall_s:.1f} s; {todo.ok + outcome.skipped_meanwhile} were already stored"
+          f"{skipped}; db {db}")
     for h, line in outcome.failures[:5]:
         print(f"  failed {h[:12]}: {line}")
     if len(outcome.failures) > 5:

@@ -10,12 +10,19 @@ counts as interrupted time. Frame unification is the identity: robots share the 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from bullet_search.coordination.fusion import broadcast, fuse_group
-from bullet_search.coordination.meetings import Meeting, MeetingDetector
+from bullet_search.coordination.leader import elect_leader
+from bullet_search.coordination.meetings import (
+    Meeting,
+    MeetingDetector,
+    connected_components,
+    proximity_graph,
+)
 
 if TYPE_CHECKING:
     from bullet_search.simulation.loop import Simulation
@@ -28,6 +35,7 @@ class Coordinator:
         self.sim = sim
         self.detector = MeetingDetector(sim.ctx.comm_range_m, cooldown_steps=cooldown_steps)
         self.meetings: list[tuple[Meeting, np.ndarray]] = []
+        self.scheduled: set[int] = set()  # indices into ``meetings`` of force_meeting ones
 
     def after_step(self, step: int) -> None:
         """Called once the robots moved and sensed in ``step``; meetings start at ``step + 1``."""
@@ -37,8 +45,41 @@ class Coordinator:
             return
         positions = np.stack([r.pose[:2] for r in sim.robots])
         active = np.array([not r.frozen(now) for r in sim.robots])
+        scheduled = getattr(sim.strategy, "scheduled_meetings", None)  # e.g. PRS rendezvous
+        if scheduled is not None:
+            for members in scheduled(now, sim.agents, positions, active):
+                self.force_meeting(members, now)
+            active = np.array([not r.frozen(now) for r in sim.robots])
         for meeting in self.detector.detect(now, positions, active):
             self.coordinate(meeting, now)
+
+    def force_meeting(self, members: Sequence[int], now: int) -> list[Meeting]:
+        """Coordinate ``members`` at ``now`` because the strategy scheduled it (a rendezvous).
+
+        Members already in a meeting are left out; the rest meet as the connected components
+        (of two or more) of their proximity graph, each with its closeness leader, exactly like
+        a detected meeting. The detector records them (no immediate re-meeting) and
+        ``meetings_dicts`` marks them ``"scheduled": true``.
+        """
+        sim = self.sim
+        ids = sorted(int(i) for i in members if not sim.robots[int(i)].frozen(now))
+        held: list[Meeting] = []
+        if len(ids) < 2:
+            return held
+        pos = np.stack([sim.robots[i].pose[:2] for i in ids])
+        adj = proximity_graph(pos, self.detector.comm_range_m)
+        for comp in connected_components(adj):
+            if len(comp) < 2:
+                continue
+            sub = adj[np.ix_(comp, comp)]
+            group = tuple(ids[k] for k in comp)
+            meeting = Meeting(step=int(now), members=group, adjacency=sub.copy())
+            meeting.leader = elect_leader(group, sub)
+            self.detector._record(meeting)
+            self.scheduled.add(len(self.meetings))
+            self.coordinate(meeting, now)
+            held.append(meeting)
+        return held
 
     def coordinate(self, meeting: Meeting, now: int) -> None:
         sim = self.sim
@@ -50,8 +91,9 @@ class Coordinator:
         views = {i: v for i, v in sim._views().items() if i in members}
         for i in members:
             views[i].step = now
-        sim.strategy.coordinate(meeting, {i: sim.agents[i] for i in members}, views, fused_map,
-                                fused_history)
+        sim.strategy.coordinate(
+            meeting, {i: sim.agents[i] for i in members}, views, fused_map, fused_history
+        )
         broadcast(members, fused_map, fused_history, maps, histories)
         for i in members:
             robot = sim.robots[i]
@@ -63,8 +105,10 @@ class Coordinator:
 
     def meetings_dicts(self) -> list[dict[str, Any]]:
         out = []
-        for meeting, pos in self.meetings:
+        for k, (meeting, pos) in enumerate(self.meetings):
             d = meeting.to_dict()
             d["position_m"] = [round(float(pos[0]), 4), round(float(pos[1]), 4)]
+            if k in self.scheduled:
+                d["scheduled"] = True
             out.append(d)
         return out

@@ -177,7 +177,7 @@ class Runner:
         threads = sum(client.nthreads().values()) or 1
         limit = max(4, IN_FLIGHT_PER_WORKER * threads)
         futures: dict[Any, tuple[str, dict[str, Any]]] = {}
-        queue = as_completed()
+        queue = as_completed(loop=client.loop)
         stamp = f"{os.getpid()}-{time.time_ns()}"
 
         def submit_next() -> bool:

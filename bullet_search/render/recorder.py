@@ -40,11 +40,6 @@ from bullet_search.world.model import World
 if TYPE_CHECKING:
     from bullet_search.simulation.loop import Simulation
 
-CAMERA_RENDER_FRACTION = 0.75
-"""The camera renders at this fraction of the panel's size and is scaled up (the TINY renderer's
-cost grows with its pixel count; at 0.75 a 480 px panel costs ~15 ms per frame, not ~27 ms)."""
-
-
 def run_title(strategy: str, world: str, backend: str, n_robots: int, seed: Any) -> str:
     """Two short lines naming the run (the info column is narrow)."""
     return f"{strategy} on {world}\n{backend}, N = {n_robots}, seed {seed}"
@@ -82,9 +77,7 @@ class VideoRecorder:
         if self.layout.with_camera:
             from bullet_search.backends.bullet.camera import TopDownCamera
 
-            w, h = self.layout.map.size
-            render = (max(2, int(w * CAMERA_RENDER_FRACTION)), max(2, int(h * CAMERA_RENDER_FRACTION)))
-            self.camera = TopDownCamera.for_backend(sim.backend, render)
+            self.camera = TopDownCamera.for_backend(sim.backend, self.layout.map.size)
 
     def __call__(self, sim: Simulation) -> None:
         import time
@@ -127,9 +120,7 @@ class VideoRecorder:
 
     def camera_panel(self, state: FrameState) -> np.ndarray:
         g = self.layout.map
-        rgb = self.camera.render()
-        img = cv2.resize(cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), g.size,
-                         interpolation=cv2.INTER_LINEAR)
+        img = cv2.cvtColor(self.camera.frame(state.poses[:, :2]), cv2.COLOR_RGB2BGR)
         annotate_camera(img, state.poses, g, max(3.5, self.robot_radius_m * g.px_per_m))
         label_box(img, "PyBullet camera", (6, line_px(g.height_px)), text_scale(g.height_px))
         return img

@@ -43,7 +43,8 @@ class Simulation:
         self.truth_occupied = rasterize_obstacles(world)
         self.truth_free = ~self.truth_occupied
         self.free_cells = int(np.count_nonzero(self.truth_free))
-        starts = start_poses(world, n)
+        self.rng = np.random.default_rng(config.seed)
+        starts = start_poses(world, n, self.rng)  # the generator's first draws
         r_cells = config.sensing_range_cells
         gamma = config.motion_scale
         self.tau = search_time_steps(world.cols, world.rows, r_cells, gamma, n, config.k)
@@ -53,7 +54,6 @@ class Simulation:
             )
         self.area_max = max_area_cells(r_cells, gamma, self.tau)
         self.steps_total = self.tau if config.steps is None else min(config.steps, self.tau)
-        self.rng = np.random.default_rng(config.seed)
         cell_m = world.cell_m
         max_speed = gamma * cell_m / config.dt_s
         inflate_cells = (

@@ -21,6 +21,7 @@ EXTRA_ENV = "BULLET_SEARCH_EXTRA_STRATEGIES"
 BUILTIN = {
     "frontier": "bullet_search.strategies.frontier:FrontierStrategy",
     "ars": "bullet_search.strategies.ars:ARSStrategy",
+    "prs": "bullet_search.strategies.prs:PRSStrategy",
 }
 
 

@@ -18,6 +18,8 @@ from bullet_search.errors import InputError
 from bullet_search.world.model import World
 from bullet_search.world.robot import START_MARGIN_M, START_SPACING_M
 
+START_JITTER_M = 0.05
+
 
 def _lattice_count(side_m: float) -> int:
     """Lattice points along one side: as many as fit with the margin at both ends."""
@@ -33,8 +35,15 @@ def start_capacity(world: World) -> int:
     return _lattice_count(sx) * _lattice_count(sy)
 
 
-def start_poses(world: World, n: int) -> np.ndarray:
-    """``(n, 3)`` array of start poses ``x, y, yaw`` (metres, radians) for ``n`` robots."""
+def start_poses(world: World, n: int, rng: np.random.Generator | None = None) -> np.ndarray:
+    """``(n, 3)`` array of start poses ``x, y, yaw`` (metres, radians) for ``n`` robots.
+
+    Without ``rng``: the ``n`` lattice points nearest the centre, facing outward (below). With
+    the run's generator (what a run uses, so that seeds give different runs, as the paper's 50
+    runs per world): ``n`` lattice points drawn at random, each jittered by up to
+    ``START_JITTER_M`` in x and y (centres stay >= 0.35 m apart, bodies 0.3 m wide), and
+    headings uniform in [-pi, pi).
+    """
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
         raise InputError(f"--robots {n}: need at least 1 robot")
     sx, sy = world.start_area.size_m
@@ -50,6 +59,10 @@ def start_poses(world: World, n: int) -> np.ndarray:
     points = np.column_stack([grid_x.ravel(), grid_y.ravel()])
     distance = np.hypot(points[:, 0] - cx, points[:, 1] - cy)
     order = np.lexsort((points[:, 0], points[:, 1], np.round(distance, 9)))
+    if rng is not None:
+        pick = np.sort(rng.choice(len(points), size=n, replace=False))
+        chosen = points[pick] + rng.uniform(-START_JITTER_M, START_JITTER_M, size=(n, 2))
+        return np.column_stack([chosen, rng.uniform(-np.pi, np.pi, size=n)])
     chosen = points[order[:n]]
     dx, dy = chosen[:, 0] - cx, chosen[:, 1] - cy
     at_centre = np.hypot(dx, dy) < 1e-9

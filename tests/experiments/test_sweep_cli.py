@@ -42,7 +42,7 @@ def test_sweep_stores_every_run_and_resume_runs_only_missing(capsys, tmp_path):
     listing = capsys.readouterr().out
     assert "6 runs (6 ok, 0 failed)" in listing
     lines = [ln.split() for ln in listing.splitlines() if "world2" in ln]
-    assert sorted((ln[3], ln[-2], ln[-1]) for ln in lines) == [("ars", "3", "0"),
+    assert sorted((ln[-4], ln[-2], ln[-1]) for ln in lines) == [("ars", "3", "0"),
                                                                 ("frontier", "3", "0")]
 
 
@@ -65,7 +65,7 @@ def test_a_failing_run_is_stored_with_its_error_and_the_rest_complete(capsys, tm
     # failed runs are not repeated by a plain restart ...
     monkeypatch.setenv("SWEEP_TEST_EXPLODE", "0")
     code, out, err = sweep(capsys, db, "--strategies", "explode,frontier", "--seeds", "2")
-    assert code == 0 and "ran 0" in out and "2 failed before (skipped; --retry-failed)" in err
+    assert code == 0 and "ran 0" in out and "2 failed before, skipped" in out
     # ... but by --retry-failed, which replaces them
     ok_before = {h: t for h, t in stamps(db).items()}
     code, out, _ = sweep(capsys, db, "--strategies", "explode,frontier", "--seeds", "2",
@@ -90,7 +90,7 @@ BAD = [
     (["--set", "seed=3"], "--set seed"),
     (["--set", "bogus=3"], "unknown config key 'bogus'"),
     (["--jobs", "0"], "--jobs must be >= 1"),
-    (["--scheduler", "tcp://127.0.0.1:9"], "cannot connect"),
+    (["--scheduler", "tcp://127.0.0.1:9", "--scheduler-timeout", "0.5"], "cannot connect"),
 ]
 
 
@@ -111,9 +111,9 @@ def test_paper_preset_names_the_missing_strategies(capsys, tmp_path, monkeypatch
     code, _, err = sweep(capsys, tmp_path / "s.db", "--preset", "paper")
     assert code == 2
     assert "strategy not registered: sos, ars, prs" in err and "--strategies" in err
-    code, _, _ = sweep(capsys, tmp_path / "s.db", "--preset", "paper", "--strategies",
-                       "frontier", "--robots", "2", "--dry-run")
-    assert code == 0 and "sweep: 1 runs" in capsys.readouterr().out or True
+    code, out, _ = sweep(capsys, tmp_path / "s.db", "--preset", "paper", "--strategies",
+                         "frontier", "--robots", "2", "--dry-run")
+    assert code == 0 and "sweep: 1 runs, none stored" in out
 
 
 def test_paper_preset_dry_run_counts(capsys, tmp_path):

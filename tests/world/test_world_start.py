@@ -71,3 +71,17 @@ def test_too_many_robots_is_an_input_error():
 def test_fewer_than_one_robot_is_an_input_error(n):
     with pytest.raises(InputError, match=f"--robots {n}: need at least 1 robot"):
         start_poses(load_world("world2"), n)
+
+
+def test_seeded_starts_differ_per_seed_stay_spaced_and_inside():
+    world = load_world("world2")
+    a = start_poses(world, 8, np.random.default_rng(1))
+    b = start_poses(world, 8, np.random.default_rng(1))
+    c = start_poses(world, 8, np.random.default_rng(2))
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
+    for poses in (a, c):
+        assert pdist(poses[:, :2]).min() >= 0.35 - 1e-9
+        xmin, ymin, xmax, ymax = world.start_area.bounds_m
+        assert (poses[:, 0] > xmin).all() and (poses[:, 0] < xmax).all()
+        assert (poses[:, 1] > ymin).all() and (poses[:, 1] < ymax).all()
+        assert (np.abs(poses[:, 2]) <= np.pi).all()

@@ -41,6 +41,11 @@ def _check_params(params: BackendParams, world: World, geometry: DiffDriveGeomet
             f"lidar_beams {params.lidar_beams} leaves gaps wider than a cell at "
             f"{params.sensing_range_m:g} m: need at least {needed}"
         )
+    if world.obstacle_height_m <= geometry.lidar_height_m:
+        raise InputError(
+            f"obstacle_height_m {world.obstacle_height_m:g} of {world.name} is not above the "
+            f"lidar's {geometry.lidar_height_m:g} m scan plane: the lidar would not see obstacles"
+        )
     if params.robot_radius_m < geometry.chassis_radius_m - 1e-9:
         raise InputError(
             f"robot_radius_m {params.robot_radius_m:g} is smaller than the bullet robot's "
@@ -66,7 +71,10 @@ class BulletBackend:
     def reset(
         self, world: World, truth_occupied: np.ndarray, starts: np.ndarray, params: BackendParams
     ) -> None:
-        """Build a fresh physics client, the static scene and one robot per start pose."""
+        """Build a fresh physics client, the static scene and one robot per start pose.
+
+        ``truth_occupied`` is not used: here the physics scene itself is the ground truth.
+        """
         _check_params(params, world, self.geometry)
         starts = np.asarray(starts, dtype=float)
         if starts.ndim != 2 or starts.shape[1] != 3 or len(starts) == 0:

@@ -34,8 +34,11 @@ class PhysicsClient:
         self.pb = pybullet
         self.gui = gui
         mode = pybullet.GUI if gui else pybullet.DIRECT
-        with silenced_c_output():
-            client_id = pybullet.connect(mode)
+        try:
+            with silenced_c_output():
+                client_id = pybullet.connect(mode)
+        except pybullet.error as exc:  # e.g. a second GUI window in one process
+            raise InputError(f"--gui could not open PyBullet's window: {exc}") from None
         if client_id < 0:
             if gui:
                 raise InputError("--gui could not open PyBullet's window (only one per process)")

@@ -12,6 +12,7 @@ the goal tolerance.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -36,7 +37,9 @@ def _wrap_rad(angle: float) -> float:
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def passed_waypoints(pose: np.ndarray, waypoints_m: np.ndarray, params: PursuitParams) -> int:
+def passed_waypoints(
+    pose: Sequence[float], waypoints_m: Sequence[Sequence[float]], params: PursuitParams
+) -> int:
     """How many leading waypoints a robot at ``pose`` (x, y, yaw) has passed (never the last).
 
     Among the first ``params.search_segments`` segments w_j -> w_j+1, the robot is on the
@@ -66,63 +69,68 @@ def passed_waypoints(pose: np.ndarray, waypoints_m: np.ndarray, params: PursuitP
     return min(passed, n - 1)
 
 
-def lookahead_point(xy_m: np.ndarray, waypoints_m: np.ndarray, lookahead_m: float) -> np.ndarray:
+def lookahead_point(
+    xy_m: Sequence[float], waypoints_m: Sequence[Sequence[float]], lookahead_m: float
+) -> tuple[float, float]:
     """The point ``lookahead_m`` along the polyline robot -> waypoints (the last one if shorter)."""
-    prev = np.asarray(xy_m, dtype=float)[:2]
+    px, py = float(xy_m[0]), float(xy_m[1])
     left = lookahead_m
-    for point in np.asarray(waypoints_m, dtype=float):
-        seg = point - prev
-        length = math.hypot(seg[0], seg[1])
+    for qx, qy in waypoints_m:
+        length = math.hypot(qx - px, qy - py)
         if length >= left:
-            return prev + seg * (left / length)
+            f = left / length
+            return px + f * (qx - px), py + f * (qy - py)
         left -= length
-        prev = point
-    return prev.copy()
+        px, py = float(qx), float(qy)
+    return px, py
+
+
+def _path_length_m(xy_m: Sequence[float], path_m: Sequence[Sequence[float]]) -> float:
+    """Length of the polyline robot -> path."""
+    total, (px, py) = 0.0, xy_m
+    for qx, qy in path_m:
+        total += math.hypot(qx - px, qy - py)
+        px, py = qx, qy
+    return total
 
 
 def pursuit_command(
-    pose: np.ndarray, waypoints_m: np.ndarray, params: PursuitParams
+    pose: Sequence[float], waypoints_m: np.ndarray, params: PursuitParams
 ) -> tuple[float, float]:
     """(v_mps, ω_rps) that take a robot at ``pose`` (x, y, yaw) along ``waypoints_m`` (k, 2).
 
     Returns (0, 0) for an empty path or once the final waypoint is within the goal tolerance.
     Always ``0 <= v <= max_speed_mps`` and ``|ω| <= max_turn_rps``.
     """
-    path = np.asarray(waypoints_m, dtype=float).reshape(-1, 2)
-    if len(path) == 0:
+    path = np.asarray(waypoints_m, dtype=float).reshape(-1, 2).tolist()
+    if not path:
         return 0.0, 0.0
-    xy = np.asarray(pose[:2], dtype=float)
-    path = path[passed_waypoints(pose, path, params) :]
-    goal = path[-1]
-    goal_dist_m = math.hypot(goal[0] - xy[0], goal[1] - xy[1])
+    x, y, yaw = float(pose[0]), float(pose[1]), float(pose[2])
+    path = path[passed_waypoints((x, y, yaw), path, params) :]
+    gx, gy = path[-1]
+    goal_dist_m = math.hypot(gx - x, gy - y)
     if len(path) == 1 and goal_dist_m <= params.goal_tolerance_m:
         return 0.0, 0.0
-    target = lookahead_point(xy, path, params.lookahead_m)
-    dx, dy = target[0] - xy[0], target[1] - xy[1]
+    tx, ty = lookahead_point((x, y), path, params.lookahead_m)
+    dx, dy = tx - x, ty - y
     dist_m = math.hypot(dx, dy)
     if dist_m < 1e-9:
         return 0.0, 0.0
-    alpha = _wrap_rad(math.atan2(dy, dx) - float(pose[2]))
+    alpha = _wrap_rad(math.atan2(dy, dx) - yaw)
+    turn_max = params.max_turn_rps
     if abs(alpha) > params.turn_in_place_rad:
-        omega = params.turn_gain_per_s * alpha
-        return 0.0, float(np.clip(omega, -params.max_turn_rps, params.max_turn_rps))
+        return 0.0, min(max(params.turn_gain_per_s * alpha, -turn_max), turn_max)
     v = params.max_speed_mps
     if params.approach_gain_per_s * goal_dist_m < v:  # near the goal: slow down (path >= chord)
-        remaining_m = goal_dist_m if len(path) == 1 else _path_length_m(xy, path)
+        remaining_m = goal_dist_m if len(path) == 1 else _path_length_m((x, y), path)
         v = min(v, params.approach_gain_per_s * remaining_m)
     v *= math.cos(alpha)  # slow down while the heading error is still large
     curvature = 2.0 * math.sin(alpha) / dist_m
     omega = v * curvature
-    if abs(omega) > params.max_turn_rps:
-        v = params.max_turn_rps / abs(curvature)
-        omega = math.copysign(params.max_turn_rps, omega)
-    return float(max(v, 0.0)), float(omega)
-
-
-def _path_length_m(xy_m: np.ndarray, path_m: np.ndarray) -> float:
-    """Length of the polyline robot -> path."""
-    points = np.vstack([xy_m[None, :2], path_m])
-    return float(np.hypot(*np.diff(points, axis=0).T).sum())
+    if abs(omega) > turn_max:
+        v = turn_max / abs(curvature)
+        omega = math.copysign(turn_max, omega)
+    return max(v, 0.0), omega
 
 
 def wheel_rates_rps(

@@ -1,0 +1,578 @@
+"""The periodic rendezvous strategy, PRS (after Hourani et al. 2013; paper section IV-A, SPEC 6).
+
+Robots that meet form a **team** (the members plus the teams they already belong to, as far as
+they know: each agent keeps its team and its schedule in its own memory). The meeting's leader
+(closeness centrality, ``coordination.leader``) schedules a **rendezvous**:
+
+- the point (``rendezvous_point``): on the coarse planning grid of the team's fused map, the
+  block that is wholly known and free (no unknown cell, not blocked) and reachable from every
+  present member on that map, whose centre is nearest the centroid of the shared explored
+  region C (every known cell of the fused map); ties go to the lowest block index;
+- the time ``t_r = now + 2a + b`` (``rendezvous_time_steps``), where ``now`` is the step the
+  meeting ends (its start + ΔT), ``a = 50`` steps for a team's first rendezvous and afterwards
+  ``a = ceil(sqrt(A) / γ)`` steps (``travel_steps``), A the shared explored area in cells: the
+  side of the square of that area, travelled at γ cells per step — an estimate (from above,
+  since robots explore around the point) of the path between the point and the members; ``b``
+  is the exploration allowance (``b_steps``, default 100 steps = 10 s = 5 m of driving). No
+  rendezvous is scheduled that would leave fewer than b steps of search after it (the robots
+  know τ): they explore to the end instead.
+
+Between rendezvous each member explores with frontiers, preferring its own sector: the plane
+around the rendezvous point split among the members (``coordination.sectors.plan_sectors``,
+as ARS). Each robot keeps the path distance from the point to every block of its own map
+(Dijkstra from the point, refreshed as obstacles appear) and turns back as soon as
+``ceil(d / v (1 + margin_rel)) + margin_steps >= t_r - t`` (``return_steps_needed``), d its
+path distance to within ``arrive_m`` of the point, v the distance it drives per step. Driving back is interrupted time
+(``FollowPath(..., interrupted=True, reason="rendezvous_travel")``), so is standing at the
+point until the team meets (``Idle(interrupted=True, reason="rendezvous_wait")``): a robot has
+arrived when within half the communication range of the point (so any two arrived robots can
+talk).
+
+The rendezvous itself is a meeting the strategy schedules (``scheduled_meetings``, called by
+``Coordinator.after_step``): the members within communication range of the point (and not in
+another meeting) coordinate as soon as all the team is there, or at ``t_r + grace_steps`` with
+whoever came (at least two). Maps and histories are fused as at any meeting and the leader
+plans the next rendezvous. A member absent at the deadline is dropped from the team's new
+schedule; on its side, a robot whose schedule was not renewed by ``t_r + grace_steps`` leaves
+its team and explores alone (plain frontiers) until it meets someone again.
+
+At an accidental meeting (shared machinery) the leader keeps the earliest pending schedule that
+an absent member still expects (so that member can still find the team), adding the present
+robots to it; members that were already in it keep their sectors, newcomers get none until the
+rendezvous. When nobody absent is expected (all of a team met, early or at the point, or the
+robots had no schedule) it plans a fresh rendezvous and sectors for the present robots.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from bullet_search.coordination.fusion import History
+from bullet_search.coordination.meetings import Meeting
+from bullet_search.coordination.sectors import Sector, plan_sectors
+from bullet_search.errors import InputError
+from bullet_search.maps.cells import UNKNOWN
+from bullet_search.navigation.planner import (
+    Lattice,
+    NavGrid,
+    ShortestPaths,
+    path_blocked,
+    shortest_paths,
+)
+from bullet_search.strategies.ars import sector_blocks, sector_output
+from bullet_search.strategies.base import (
+    Action,
+    Agent,
+    FollowPath,
+    Idle,
+    RobotView,
+    Strategy,
+    StrategyContext,
+)
+from bullet_search.strategies.frontier import DEFAULTS as FRONTIER_DEFAULTS
+from bullet_search.strategies.frontier import FrontierAgent, frontier_params
+
+FIRST_A_STEPS = 50  # the paper's a for the first rendezvous (section IV-A)
+
+DEFAULTS: dict[str, Any] = {
+    **FRONTIER_DEFAULTS,
+    "b_steps": 100,  # exploration allowance b of t_r = 2a + b
+    "first_a_steps": FIRST_A_STEPS,
+    "grace_steps": 30,  # how long the team waits at the point for a late member after t_r
+    "margin_steps": 10,  # safety margin of the turn-back rule, steps
+    "margin_rel": 0.1,  # ... plus this share of the estimated driving time
+    "refresh_steps": 20,  # re-run Dijkstra from the point at most this often while exploring
+    "outbound_interrupted": False,  # also count the drive out from the point as travel
+}
+
+
+# ---------------------------------------------------------------------------------------------
+# The schedule (pure functions)
+
+
+def travel_steps(shared_area_cells: float, gamma: float) -> int:
+    """a after the first rendezvous: ceil(sqrt(A) / γ) steps, A the shared explored area (cells).
+
+    sqrt(A) is the side of a square of area A; driven at γ cells per step.
+    """
+    if not (shared_area_cells >= 0 and gamma > 0):
+        raise InputError(f"need area >= 0 and gamma > 0, got {shared_area_cells}, {gamma}")
+    return int(math.ceil(math.sqrt(shared_area_cells) / gamma))
+
+
+def rendezvous_interval_steps(
+    first: bool,
+    shared_area_cells: float,
+    gamma: float,
+    b_steps: int,
+    first_a_steps: int = FIRST_A_STEPS,
+) -> int:
+    """2a + b (Hourani et al. 2013): a = ``first_a_steps`` the first time, else ``travel_steps``."""
+    if b_steps < 0 or first_a_steps < 0:
+        raise InputError(f"b and a must be >= 0 steps, got b = {b_steps}, a = {first_a_steps}")
+    a = int(first_a_steps) if first else travel_steps(shared_area_cells, gamma)
+    return 2 * a + int(b_steps)
+
+
+def rendezvous_time_steps(
+    now_step: int,
+    first: bool,
+    shared_area_cells: float,
+    gamma: float,
+    b_steps: int,
+    first_a_steps: int = FIRST_A_STEPS,
+) -> int:
+    """The rendezvous step t_r = now + 2a + b (paper section IV-A)."""
+    return int(now_step) + rendezvous_interval_steps(
+        first, shared_area_cells, gamma, b_steps, first_a_steps
+    )
+
+
+def rendezvous_point(
+    fused_cells: np.ndarray,
+    cell_m: float,
+    member_positions_m: np.ndarray,
+    block_cells: int = 4,
+    inflate_cells: int = 0,
+) -> np.ndarray | None:
+    """The leader's rendezvous point (metres), or None if no block qualifies.
+
+    Rule: among the planning-grid blocks of the fused map that are wholly known and free
+    (no unknown cell, not blocked after inflation) and reachable on that map from every
+    member's position, the block whose centre is nearest the centroid of the shared explored
+    region (every known cell); ties -> lowest block index. Returns that block's centre.
+    """
+    cells = np.asarray(fused_cells)
+    known = cells != UNKNOWN
+    if not known.any():
+        return None
+    grid = NavGrid.from_map(cells, cell_m, block_cells, inflate_cells)
+    candidates = (grid.unknown_share <= 1e-9) & ~grid.blocked
+    lattice = Lattice(grid.shape)
+    for xy in np.atleast_2d(np.asarray(member_positions_m, dtype=float)):
+        candidates &= shortest_paths(grid, xy, lattice).reachable()
+    if not candidates.any():
+        return None
+    rows, cols = np.nonzero(known)
+    centroid = np.array([(cols.mean() + 0.5) * cell_m, (rows.mean() + 0.5) * cell_m])
+    flat = np.flatnonzero(candidates.ravel())
+    r, c = np.divmod(flat, grid.shape[1])
+    centres = grid.centre_m(r, c)
+    d2 = ((centres - centroid) ** 2).sum(axis=1)
+    return centres[int(np.argmin(d2))]  # argmin: lowest index on ties
+
+
+def return_steps_needed(
+    distance_m: float, step_m: float, margin_steps: int, margin_rel: float
+) -> float:
+    """Steps a robot allows itself to drive ``distance_m`` back: ceil(d/v (1 + rel)) + margin."""
+    if not math.isfinite(distance_m):
+        return math.inf
+    return math.ceil(distance_m / step_m * (1.0 + margin_rel) - 1e-9) + margin_steps
+
+
+# ---------------------------------------------------------------------------------------------
+# A robot's memory of its team's schedule
+
+
+@dataclass(frozen=True)
+class Rendezvous:
+    """One scheduled rendezvous: where, when (t_r), who is expected, who planned it and when."""
+
+    index: int  # its entry in the strategy's log (outputs)
+    point_m: tuple[float, float]
+    step: int  # t_r
+    members: tuple[int, ...]
+    scheduled_at: int
+    leader: int
+    a_steps: int
+    b_steps: int
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "point_m": [round(float(self.point_m[0]), 6), round(float(self.point_m[1]), 6)],
+            "step": int(self.step),
+            "members": [int(m) for m in self.members],
+            "scheduled_at": int(self.scheduled_at),
+            "leader": int(self.leader),
+            "a_steps": int(self.a_steps),
+            "b_steps": int(self.b_steps),
+        }
+
+
+EXPLORING, RETURNING, WAITING = "exploring", "returning", "waiting"
+
+
+class PRSAgent(FrontierAgent):
+    """A frontier robot with a team schedule: explores its sector, returns in time, waits."""
+
+    def __init__(
+        self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator, params: dict[str, Any]
+    ) -> None:
+        super().__init__(robot_id, ctx, rng, params)
+        self.team: tuple[int, ...] = (robot_id,)
+        self.rendezvous: Rendezvous | None = None
+        self.sector: Sector | None = None
+        self.rendezvous_count = 0  # schedules this robot has been part of (a = 50 only at 0)
+        self.mode = EXPLORING
+        self.step_m = ctx.max_speed_mps * ctx.dt_s
+        self.arrive_m = 0.5 * ctx.comm_range_m
+        self.turned_back_steps: list[int] = []  # when it started back (for tests and plots)
+        self.arrived_steps: list[int] = []
+        self.drops: list[dict[str, int]] = []  # schedules it gave up on: {"index", "step"}
+        self.outbound_steps = 0  # steps driven out from a point before sensing anything new
+        self._outbound_rev: int | None = None
+        self._outbound = False
+        self._field: ShortestPaths | None = None
+        self._field_key: tuple | None = None
+        self._field_rev = -1
+        self._field_step = -(10**9)
+        self._return_rev = -1
+        self._mask_key: tuple | None = None
+        self._mask: np.ndarray | None = None
+
+    # --- the leader's reply -----------------------------------------------------------------
+    def assign(
+        self,
+        rendezvous: Rendezvous | None,
+        team: tuple[int, ...],
+        sector: Sector | None,
+        fresh: bool,
+    ) -> None:
+        """Take the team's schedule (``fresh``: a newly planned one, so head out again)."""
+        self.team = tuple(sorted(int(t) for t in team))
+        if rendezvous is not None and rendezvous != self.rendezvous:
+            self.rendezvous_count += 1
+        self.rendezvous = rendezvous
+        self.sector = sector
+        self.follower.clear()
+        if fresh or rendezvous is None:
+            self.mode = EXPLORING
+            self._outbound = True
+            self._outbound_rev = None
+
+    def leave_team(self, step: int) -> None:
+        """Give up a schedule nobody renewed: explore alone until the next meeting."""
+        if self.rendezvous is not None:
+            self.drops.append({"index": self.rendezvous.index, "step": int(step)})
+        self.rendezvous = None
+        self.team = (self.robot_id,)
+        self.sector = None
+        self.mode = EXPLORING
+        self.follower.clear()
+
+    # --- frontier preference ----------------------------------------------------------------
+    def preferred_blocks(self, view: RobotView, grid: NavGrid) -> np.ndarray | None:
+        if self.sector is None:
+            return None
+        key = (self.sector, grid.shape, grid.block_m)
+        if key != self._mask_key:
+            self._mask_key = key
+            self._mask = sector_blocks(self.sector, grid)
+        return self._mask
+
+    # --- distance back to the point ---------------------------------------------------------
+    def _refresh_field(self, view: RobotView) -> ShortestPaths:
+        rv = self.rendezvous
+        assert rv is not None
+        grid = self.nav_grid(view)
+        if self.lattice is None or self.lattice.shape != grid.shape:
+            self.lattice = Lattice(grid.shape)
+        self._field = shortest_paths(grid, np.asarray(rv.point_m), self.lattice)
+        self._field_key = (rv.index, rv.point_m)
+        self._field_rev = view.map.obstacle_revision
+        self._field_step = view.step
+        return self._field
+
+    def _lookup(self, field: ShortestPaths, xy: np.ndarray) -> tuple[float, int]:
+        """(path distance in metres from the point to ``xy``, block to start back from).
+
+        The best of the robot's own block and its 8 neighbours: the field's distance to the
+        block's centre plus the straight stretch from the robot to that centre. (inf, -1) when
+        none is reachable.
+        """
+        grid = field.grid
+        r0, c0 = grid.node_of(xy)
+        rows, cols = grid.shape
+        r = np.arange(max(r0 - 1, 0), min(r0 + 2, rows))
+        c = np.arange(max(c0 - 1, 0), min(c0 + 2, cols))
+        rr, cc = (a.ravel() for a in np.meshgrid(r, c, indexing="ij"))
+        nodes = rr * cols + cc
+        total = field.dist[nodes] + np.hypot(*(grid.centre_m(rr, cc) - xy).T)
+        k = int(np.argmin(total))  # lowest index on ties: deterministic
+        if not np.isfinite(total[k]):
+            return math.inf, -1
+        return float(total[k]), int(nodes[k])
+
+    def distance_back_m(self, view: RobotView) -> float:
+        """Path distance from the robot to the rendezvous point on its own map (metres)."""
+        rv = self.rendezvous
+        assert rv is not None
+        field = self._field
+        stale = field is None or self._field_key != (rv.index, rv.point_m)
+        if stale:
+            field = self._refresh_field(view)
+        dist, _ = self._lookup(field, view.xy_m)
+        if not stale and view.map.obstacle_revision != self._field_rev:
+            # obstacles only lengthen paths: refresh when the decision may be near or it is old
+            left = rv.step - view.step
+            need = self.steps_needed(dist)
+            refresh = int(self.params["refresh_steps"])
+            if view.step - self._field_step >= refresh or need + refresh >= left:
+                field = self._refresh_field(view)
+                dist, _ = self._lookup(field, view.xy_m)
+        elif not math.isfinite(dist) and self._field_step != view.step:
+            field = self._refresh_field(view)
+            dist, _ = self._lookup(field, view.xy_m)
+        return dist
+
+    def steps_needed(self, distance_m: float) -> float:
+        """Steps to drive back ``distance_m``: only to within ``arrive_m`` of the point."""
+        return return_steps_needed(
+            max(distance_m - self.arrive_m, 0.0),
+            self.step_m,
+            int(self.params["margin_steps"]),
+            float(self.params["margin_rel"]),
+        )
+
+    def must_return(self, view: RobotView) -> bool:
+        """The turn-back rule: steps needed to drive back (with margin) >= steps left to t_r."""
+        rv = self.rendezvous
+        assert rv is not None
+        left = rv.step - view.step
+        dist = self.distance_back_m(view)
+        if not math.isfinite(dist):
+            return False  # no known way back: keep exploring (the team will drop this robot)
+        return self.steps_needed(dist) >= left
+
+    def _return_path(self, view: RobotView) -> np.ndarray:
+        rv = self.rendezvous
+        assert rv is not None
+        field = self._field
+        if (
+            field is None
+            or self._field_key != (rv.index, rv.point_m)
+            or self._field_rev != view.map.obstacle_revision
+        ):
+            field = self._refresh_field(view)
+        _, node = self._lookup(field, view.xy_m)
+        if node < 0:
+            return np.asarray([rv.point_m], dtype=float)  # unknown way: head straight for it
+        return np.ascontiguousarray(field.path_m(node, drop_first=False)[::-1])
+
+    # --- decision ---------------------------------------------------------------------------
+    def _explore_step(self, view: RobotView) -> Action:
+        action = self.explore(view)
+        if self._outbound:
+            if self._outbound_rev is None:
+                self._outbound_rev = view.map.revision
+            if view.map.revision != self._outbound_rev:
+                self._outbound = False
+            elif isinstance(action, FollowPath):
+                self.outbound_steps += 1
+                if self.params["outbound_interrupted"]:
+                    return FollowPath(action.waypoints_m, True, "rendezvous_travel")
+        return action
+
+    def act(self, view: RobotView) -> Action:
+        rv = self.rendezvous
+        if rv is not None and view.step >= rv.step + int(self.params["grace_steps"]):
+            self.leave_team(view.step)
+            rv = None
+        if rv is None:
+            return self._explore_step(view)
+        if self.mode == EXPLORING:
+            if not self.must_return(view):
+                return self._explore_step(view)
+            self.mode = RETURNING
+            self._outbound = False
+            self.turned_back_steps.append(int(view.step))
+            self.follower.clear()
+        if self.mode == RETURNING:
+            if float(np.hypot(*(view.xy_m - np.asarray(rv.point_m)))) <= self.arrive_m:
+                self.mode = WAITING
+                self.arrived_steps.append(int(view.step))
+            else:
+                self.follower.advance(view.xy_m)
+                replan = self.follower.done
+                if not replan and view.map.obstacle_revision != self._return_rev:
+                    replan = path_blocked(self.nav_grid(view), self.follower.path_m)
+                self._return_rev = view.map.obstacle_revision
+                if replan:
+                    self.follower.set(self._return_path(view))
+                if self.follower.done:
+                    self.follower.set(np.asarray([rv.point_m], dtype=float))
+                return FollowPath(self.follower.path_m, True, "rendezvous_travel")
+        return Idle(True, "rendezvous_wait")
+
+    def on_map_replaced(self) -> None:
+        super().on_map_replaced()
+        self._field = None
+
+    def snapshot(self) -> dict[str, Any]:
+        out = super().snapshot()
+        out["mode"] = self.mode
+        out["team"] = list(self.team)
+        out["rendezvous"] = None if self.rendezvous is None else self.rendezvous.to_dict()
+        out["sector"] = None if self.sector is None else self.sector.to_dict()
+        return out
+
+
+# ---------------------------------------------------------------------------------------------
+# The strategy: the leader's planning and the scheduled meetings
+
+
+class PRSStrategy(Strategy):
+    """PRS: teams, rendezvous every 2a + b steps, sectors around the point in between."""
+
+    name = "prs"
+    coordinates = True
+    description = "periodic rendezvous: teams meet every t_r = 2a + b (Hourani et al. 2013)"
+
+    def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
+        super().__init__(ctx, rng)
+        self.params = frontier_params(ctx, DEFAULTS)
+        for key in ("b_steps", "first_a_steps", "grace_steps", "margin_steps", "refresh_steps"):
+            value = self.params[key]
+            if not isinstance(value, int) or isinstance(value, bool) or value < 0:
+                raise InputError(
+                    f"strategy parameter '{key}' must be an integer >= 0, got {value!r}"
+                )
+        if not float(self.params["margin_rel"]) >= 0:
+            raise InputError("strategy parameter 'margin_rel' must be >= 0")
+        self.log: list[dict[str, Any]] = []  # every rendezvous scheduled, with its outcome
+
+    def make_agent(self, robot_id: int) -> Agent:
+        return PRSAgent(robot_id, self.ctx, self.rng, self.params)
+
+    # --- scheduled meetings (called by the coordinator every step) --------------------------
+    def scheduled_meetings(
+        self, step: int, agents: dict[int, Agent], positions_m: np.ndarray, active: np.ndarray
+    ) -> list[tuple[int, ...]]:
+        """Groups to coordinate now at their rendezvous point.
+
+        The holders of one schedule that are within communication range of its point, not in
+        another meeting and (before t_r) back for it — driving back or waiting — once all its
+        members are there, or at t_r + grace with >= 2.
+        """
+        grace = int(self.params["grace_steps"])
+        present: dict[int, list[int]] = {}
+        schedules: dict[int, Rendezvous] = {}
+        for i in sorted(agents):
+            agent = agents[i]
+            rv = getattr(agent, "rendezvous", None)
+            if rv is None or not active[i] or step > rv.step + grace:
+                continue
+            if step < rv.step and agent.mode == EXPLORING:
+                continue  # before t_r only the robots that came back for it attend
+            if float(np.hypot(*(positions_m[i] - np.asarray(rv.point_m)))) <= self.ctx.comm_range_m:
+                present.setdefault(rv.index, []).append(i)
+                schedules[rv.index] = rv
+        out = []
+        for index in sorted(present):
+            rv, here = schedules[index], present[index]
+            if len(here) >= 2 and (set(here) >= set(rv.members) or step >= rv.step + grace):
+                out.append(tuple(here))
+        return out
+
+    # --- the leader's plan ------------------------------------------------------------------
+    def coordinate(
+        self,
+        meeting: Meeting,
+        agents: dict[int, Agent],
+        views: dict[int, RobotView],
+        fused_map: np.ndarray,
+        fused_history: History,
+    ) -> None:
+        """Keep a schedule an absent member still expects, or plan the next rendezvous."""
+        now = int(meeting.step)
+        ids = sorted(int(i) for i in meeting.members)
+        present = set(ids)
+        prs = {i: agents[i] for i in ids if isinstance(agents[i], PRSAgent)}
+        grace = int(self.params["grace_steps"])
+        pending = {}
+        for a in prs.values():
+            rv = a.rendezvous
+            if rv is not None and now < rv.step + grace:
+                pending[rv.index] = rv
+        expecting = [rv for rv in pending.values() if set(rv.members) - present]
+        if expecting:
+            kept = min(expecting, key=lambda rv: (rv.step, rv.index))
+            members = tuple(sorted(set(kept.members) | present))
+            merged = replace(kept, members=members)
+            self.log[kept.index]["members"] = list(members)
+            for a in prs.values():
+                own = a.rendezvous is not None and a.rendezvous.index == kept.index
+                a.assign(merged, members, a.sector if own else None, fresh=False)
+            return
+        team = set(ids)
+        for a in prs.values():
+            team |= set(a.team)
+        for rv in pending.values():
+            entry = self.log[rv.index]
+            if entry.get("held_step") is None:
+                entry["held_step"] = now
+                entry["attended"] = sorted(present & set(rv.members))
+        positions = np.stack([views[i].pose[:2] for i in ids])
+        headings = np.array([float(views[i].pose[2]) for i in ids])
+        point = rendezvous_point(
+            fused_map,
+            self.ctx.cell_m,
+            positions,
+            int(self.params["block_cells"]),
+            self.ctx.inflate_cells,
+        )
+        rendezvous = None
+        start = now + self.ctx.meeting_steps
+        first = all(a.rendezvous_count == 0 for a in prs.values())
+        area = int(np.count_nonzero(fused_map != UNKNOWN))
+        b = int(self.params["b_steps"])
+        a_steps = (
+            int(self.params["first_a_steps"]) if first else travel_steps(area, self.ctx.gamma)
+        )
+        t_r = rendezvous_time_steps(
+            start, first, area, self.ctx.gamma, b, int(self.params["first_a_steps"])
+        )
+        if point is not None and t_r + self.ctx.meeting_steps + b <= self.ctx.tau_steps:
+            rendezvous = Rendezvous(
+                index=len(self.log),
+                point_m=(float(point[0]), float(point[1])),
+                step=t_r,
+                members=tuple(ids),
+                scheduled_at=now,
+                leader=int(meeting.leader if meeting.leader is not None else ids[0]),
+                a_steps=a_steps,
+                b_steps=b,
+            )
+            self.log.append({**rendezvous.to_dict(), "held_step": None, "attended": []})
+            team_ids = tuple(ids)
+        else:
+            team_ids = tuple(sorted(team))
+        apex = positions.mean(axis=0) if point is None else point
+        sectors = plan_sectors(apex, ids, positions, headings, now)
+        for i in ids:
+            fused_history.set(sectors[i].history_entry())
+            if i in prs:
+                prs[i].assign(rendezvous, team_ids, sectors[i], fresh=True)
+
+    def outputs(self, agents: dict[int, Agent]) -> dict[str, Any]:
+        sectors = []
+        outbound = {}
+        drops = []
+        for i in sorted(agents):
+            a = agents[i]
+            if isinstance(a, PRSAgent):
+                if a.sector is not None:
+                    sectors.append(sector_output(a.sector))
+                outbound[str(i)] = int(a.outbound_steps)
+                drops += [{"robot": i, **d} for d in a.drops]
+        return {
+            "rendezvous": [dict(e) for e in self.log],
+            "sectors": sectors,
+            "dropped": drops,
+            "outbound_steps": outbound,
+        }
