@@ -14,7 +14,13 @@ from bullet_search.experiments.document import Document, write_text_atomic
 from bullet_search.experiments.figures import plot_compare
 from bullet_search.experiments.report import fmt_pm, prepare_out, variant_label
 from bullet_search.experiments.store import Store
-from bullet_search.experiments.summary import GroupKey, GroupStats, group_stats, ranking
+from bullet_search.experiments.summary import (
+    GroupKey,
+    GroupStats,
+    group_stats,
+    ranking,
+    ranking_text,
+)
 
 BACKEND_PAIR = ("grid", "bullet")
 
@@ -44,8 +50,8 @@ class CompareRow:
 class RankingRow:
     variant: str
     n_robots: int
-    grid: list[str]
-    bullet: list[str]
+    grid: list[tuple[str, ...]]
+    bullet: list[tuple[str, ...]]
 
     @property
     def same(self) -> bool:
@@ -91,8 +97,8 @@ RANK_HEADERS = ["variant", "N", "grid ranking", "bullet ranking", "same ranking"
 
 
 def ranking_table(comparison: Comparison) -> list[list[str]]:
-    return [[variant_label(r.variant), str(r.n_robots), " > ".join(r.grid) or "—",
-             " > ".join(r.bullet) or "—", "yes" if r.same else "no"]
+    return [[variant_label(r.variant), str(r.n_robots), ranking_text(r.grid) or "—",
+             ranking_text(r.bullet) or "—", "yes" if r.same else "no"]
             for r in comparison.rankings]
 
 

@@ -128,12 +128,25 @@ def paper_claims(stats: dict[GroupKey, GroupStats], backend: str, variant: str,
 
 
 def ranking(stats: dict[GroupKey, GroupStats], backend: str, variant: str,
-            n_robots: int) -> list[str]:
-    """Strategies of one (backend, variant, N) ordered by mean coverage, best first."""
+            n_robots: int) -> list[tuple[str, ...]]:
+    """Strategies of one (backend, variant, N) by mean coverage, best first; ties grouped."""
     group = [s for k, s in stats.items()
              if (k.backend, k.variant, k.n_robots) == (backend, variant, n_robots)]
     group.sort(key=lambda s: (-s.coverage_mean_pct, s.key.strategy))
-    return [s.key.strategy for s in group]
+    out: list[tuple[str, ...]] = []
+    last: float | None = None
+    for s in group:
+        if last is not None and s.coverage_mean_pct == last:
+            out[-1] = (*out[-1], s.key.strategy)
+        else:
+            out.append((s.key.strategy,))
+        last = s.coverage_mean_pct
+    return out
+
+
+def ranking_text(order: list[tuple[str, ...]]) -> str:
+    """``sos > ars = frontier > prs``."""
+    return " > ".join(" = ".join(tie) for tie in order)
 
 
 def representative_runs(store: Store) -> dict[GroupKey, str]:

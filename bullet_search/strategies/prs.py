@@ -22,11 +22,13 @@ around the rendezvous point split among the members (``coordination.sectors.plan
 as ARS). Each robot keeps the path distance from the point to every block of its own map
 (Dijkstra from the point, refreshed as obstacles appear) and turns back as soon as
 ``ceil(d / v (1 + margin_rel)) + margin_steps >= t_r - t`` (``return_steps_needed``), d its
-path distance to within ``arrive_m`` of the point, v the distance it drives per step. Driving back is interrupted time
-(``FollowPath(..., interrupted=True, reason="rendezvous_travel")``), so is standing at the
-point until the team meets (``Idle(interrupted=True, reason="rendezvous_wait")``): a robot has
-arrived when within half the communication range of the point (so any two arrived robots can
-talk).
+path distance to within ``arrive_m`` of the point, v the distance it drives per step.
+Driving back is interrupted time (``FollowPath(..., interrupted=True,
+reason="rendezvous_travel")``), so is standing at the point until the team meets
+(``Idle(interrupted=True, reason="rendezvous_wait")``): a robot has arrived when within half
+the communication range of the point (so any two arrived robots can talk). The time spent
+driving out again from the point before sensing anything new is reported per robot
+(``outputs()["outbound_steps"]``) and counted as travel only with ``outbound_interrupted``.
 
 The rendezvous itself is a meeting the strategy schedules (``scheduled_meetings``, called by
 ``Coordinator.after_step``): the members within communication range of the point (and not in
@@ -298,15 +300,21 @@ class PRSAgent(FrontierAgent):
         grid = field.grid
         r0, c0 = grid.node_of(xy)
         rows, cols = grid.shape
-        r = np.arange(max(r0 - 1, 0), min(r0 + 2, rows))
-        c = np.arange(max(c0 - 1, 0), min(c0 + 2, cols))
-        rr, cc = (a.ravel() for a in np.meshgrid(r, c, indexing="ij"))
-        nodes = rr * cols + cc
-        total = field.dist[nodes] + np.hypot(*(grid.centre_m(rr, cc) - xy).T)
-        k = int(np.argmin(total))  # lowest index on ties: deterministic
-        if not np.isfinite(total[k]):
-            return math.inf, -1
-        return float(total[k]), int(nodes[k])
+        x, y = float(xy[0]), float(xy[1])
+        size = grid.block_m
+        best, best_node = math.inf, -1
+        for r in range(max(r0 - 1, 0), min(r0 + 2, rows)):  # row-major: lowest index on ties
+            for c in range(max(c0 - 1, 0), min(c0 + 2, cols)):
+                node = r * cols + c
+                d = float(field.dist[node])
+                if d == math.inf:
+                    continue
+                cx = (c + grid.origin[1] + 0.5) * size
+                cy = (r + grid.origin[0] + 0.5) * size
+                total = d + math.hypot(x - cx, y - cy)
+                if total < best:
+                    best, best_node = total, node
+        return best, best_node
 
     def distance_back_m(self, view: RobotView) -> float:
         """Path distance from the robot to the rendezvous point on its own map (metres)."""
@@ -318,11 +326,13 @@ class PRSAgent(FrontierAgent):
             field = self._refresh_field(view)
         dist, _ = self._lookup(field, view.xy_m)
         if not stale and view.map.obstacle_revision != self._field_rev:
-            # obstacles only lengthen paths: refresh when the decision may be near or it is old
+            # obstacles only lengthen paths (the stale distance is a lower bound): refresh when
+            # the field is old, or every refresh/4 steps once the turn-back may be near
             left = rv.step - view.step
             need = self.steps_needed(dist)
             refresh = int(self.params["refresh_steps"])
-            if view.step - self._field_step >= refresh or need + refresh >= left:
+            age = view.step - self._field_step
+            if age >= refresh or (need + refresh >= left and age >= max(refresh // 4, 1)):
                 field = self._refresh_field(view)
                 dist, _ = self._lookup(field, view.xy_m)
         elif not math.isfinite(dist) and self._field_step != view.step:
@@ -531,9 +541,7 @@ class PRSStrategy(Strategy):
         first = all(a.rendezvous_count == 0 for a in prs.values())
         area = int(np.count_nonzero(fused_map != UNKNOWN))
         b = int(self.params["b_steps"])
-        a_steps = (
-            int(self.params["first_a_steps"]) if first else travel_steps(area, self.ctx.gamma)
-        )
+        a_steps = int(self.params["first_a_steps"]) if first else travel_steps(area, self.ctx.gamma)
         t_r = rendezvous_time_steps(
             start, first, area, self.ctx.gamma, b, int(self.params["first_a_steps"])
         )

@@ -42,7 +42,7 @@ def test_statistics_pool_over_the_robots_of_all_runs(tmp_path):
     assert sos.coverage_std_pct == pytest.approx(pooled.std(), abs=1e-3)  # population std
     assert sos.interrupted_mean_pct == pytest.approx(10.0)
     assert sos.paper == (87.857, 0.437)
-    assert ranking(stats, "grid", "", 2) == ["sos", "ars", "prs"]
+    assert ranking(stats, "grid", "", 2) == [("sos",), ("ars",), ("prs",)]
     claims = paper_claims(stats, "grid", "", 2)
     assert [c.holds for c in claims] == [True, True, True, True]
     swapped = {**COVERAGE, (2, "ars"): [[95.0, 95.0], [95.0, 95.0]]}

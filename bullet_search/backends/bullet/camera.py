@@ -11,9 +11,11 @@ The TINY renderer's cost grows with the pixel count (~0.3 µs per pixel on the 2
 ~55 ms for 384 x 480, which every 10th step would alone double a run's time). Only the robots
 move, so ``frame`` renders the whole image once and afterwards only a small window around each
 robot's previous and current position (an off-axis frustum covering exactly those pixels,
-~0.6 ms each), pasted into the kept image. Pixels outside the windows cannot have changed; a
-window's pixels equal a full render's except for a few on the robots' outlines, where the
-rasteriser's rounding differs with the frustum.
+~0.6 ms each), pasted into the kept image. Pixels outside the windows cannot have changed, and
+with a plain floor a window's pixels equal a full render's exactly (a test checks it). The
+ground plane's checker texture is therefore replaced by a plain colour when the camera is
+attached to a backend (``plain_floor``): textures are sampled slightly differently through each
+frustum, which left jagged tile edges along the robots' paths.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ import numpy as np
 from bullet_search.backends.bullet.client import PhysicsClient
 
 PixelBox = tuple[int, int, int, int]  # x0, y0, x1, y1 (exclusive), image pixels, y down
+FLOOR_RGBA = (0.93, 0.93, 0.90, 1.0)
 
 
 class TopDownCamera:
@@ -68,7 +71,15 @@ class TopDownCamera:
         if client is None:
             raise RuntimeError("the bullet backend has no physics client (reset() not called)")
         world = backend.world
-        return cls(client, world.width_m, world.height_m, size_px)
+        camera = cls(client, world.width_m, world.height_m, size_px)
+        camera.plain_floor(backend.scene_bodies.plane)
+        return camera
+
+    def plain_floor(self, plane_body: int, rgba: tuple[float, ...] = FLOOR_RGBA) -> None:
+        """Give the ground plane one plain colour (visual only; physics is untouched)."""
+        self.client.pb.changeVisualShape(plane_body, -1, textureUniqueId=-1, rgbaColor=rgba,
+                                         physicsClientId=self.client.id)
+        self._image = None  # the kept image shows the old floor
 
     # --- rendering ----------------------------------------------------------------------------
     def render_window(self, box: PixelBox) -> np.ndarray:
