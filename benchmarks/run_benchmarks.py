@@ -29,8 +29,17 @@ HERE = Path(__file__).resolve().parent
 def timed_run(args: list[str]) -> dict:
     """Run `bullet-search run ARGS --quiet --no-plots` in a child; wall time, RSS, phases."""
     with tempfile.TemporaryDirectory() as tmp:
-        cmd = [sys.executable, "-m", "bullet_search.cli.main", "run", *args, "--quiet",
-               "--no-plots", "--out", tmp]
+        cmd = [
+            sys.executable,
+            "-m",
+            "bullet_search.cli.main",
+            "run",
+            *args,
+            "--quiet",
+            "--no-plots",
+            "--out",
+            tmp,
+        ]
         before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
         t0 = time.perf_counter()
         proc = subprocess.run(cmd, capture_output=True, text=True)
@@ -89,8 +98,9 @@ def main() -> int:
     strat = strategies[0]
     for n in counts:
         for backend in ("bullet", "grid"):
-            r = timed_run(["--world", "world2", "--strategy", strat, "--backend", backend,
-                           "--robots", str(n)])
+            r = timed_run(
+                ["--world", "world2", "--strategy", strat, "--backend", backend, "--robots", str(n)]
+            )
             r.update(strategy=strat, backend=backend)
             scaling.append(r)
             print(json.dumps(r), flush=True)
@@ -103,9 +113,16 @@ def main() -> int:
         b.update(robots=n, steps=steps)
         bare.append(b)
         print(json.dumps(b), flush=True)
-    report = {"machine": {"python": platform.python_version(), "cpus": os.cpu_count(),
-                          "platform": platform.platform()},
-              "default_runs": default_runs, "scaling": scaling, "bare_loop": bare}
+    report = {
+        "machine": {
+            "python": platform.python_version(),
+            "cpus": os.cpu_count(),
+            "platform": platform.platform(),
+        },
+        "default_runs": default_runs,
+        "scaling": scaling,
+        "bare_loop": bare,
+    }
     args.out.with_suffix(".json").write_text(json.dumps(report, indent=2) + "\n")
     args.out.write_text(render_md(report))
     print(f"wrote {args.out}")
@@ -113,55 +130,77 @@ def main() -> int:
 
 
 def render_md(rep: dict) -> str:
-    lines = ["# Benchmark results", "",
-             f"Machine: {rep['machine']['cpus']} CPUs, Python {rep['machine']['python']}, "
-             f"{rep['machine']['platform']}. Command: `python benchmarks/run_benchmarks.py`.", "",
-             "Each run is a fresh `bullet-search run ... --quiet --no-plots` process (whole-process "
-             "wall time, import and setup included). Phases are the loop's own timers: decide "
-             "(strategies and planning), drive (backend motion: physics substeps on bullet), sense "
-             "(rays + rasterisation on bullet, disk masks on grid), update (maps + ground truth), "
-             "coordinate (meetings).", "",
-             "## Default run (world2, 3 robots, τ = 1421)", "",
-             "| strategy | backend | wall s | loop s | decide | drive | sense | update | coordinate "
-             "| outside PyBullet | peak MB | coverage % |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "# Benchmark results",
+        "",
+        f"Machine: {rep['machine']['cpus']} CPUs, Python {rep['machine']['python']}, "
+        f"{rep['machine']['platform']}. Command: `python benchmarks/run_benchmarks.py`.",
+        "",
+        "Each run is a fresh `bullet-search run ... --quiet --no-plots` process (whole-process "
+        "wall time, import and setup included). Phases are the loop's own timers: decide "
+        "(strategies and planning), drive (backend motion: physics substeps on bullet), sense "
+        "(rays + rasterisation on bullet, disk masks on grid), update (maps + ground truth), "
+        "coordinate (meetings).",
+        "",
+        "## Default run (world2, 3 robots, τ = 1421)",
+        "",
+        "| strategy | backend | wall s | loop s | decide | drive | sense | update | coordinate "
+        "| outside PyBullet | peak MB | coverage % |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
 
     def row(r: dict) -> str:
         if "error" in r:
             return f"| {r.get('strategy')} | {r.get('backend')} | error: {r['error'][:80]} |"
         p = r["phases_s"]
         share = outside_share(r)
-        share_txt = f"{100 * share:.0f} %" if share is not None and r["backend"] == "bullet" else "-"
-        return (f"| {r['strategy']} | {r['backend']} | {r['wall_s']:.2f} | {r['loop_s']:.2f} | "
-                f"{p['decide']:.2f} | {p['drive']:.2f} | {p['sense']:.2f} | {p['update']:.2f} | "
-                f"{p['coordinate']:.2f} | {share_txt} | {r['peak_rss_mb']} | "
-                f"{r['coverage_mean_pct']:.1f} |")
+        share_txt = (
+            f"{100 * share:.0f} %" if share is not None and r["backend"] == "bullet" else "-"
+        )
+        return (
+            f"| {r['strategy']} | {r['backend']} | {r['wall_s']:.2f} | {r['loop_s']:.2f} | "
+            f"{p['decide']:.2f} | {p['drive']:.2f} | {p['sense']:.2f} | {p['update']:.2f} | "
+            f"{p['coordinate']:.2f} | {share_txt} | {r['peak_rss_mb']} | "
+            f"{r['coverage_mean_pct']:.1f} |"
+        )
 
     lines += [row(r) for r in rep["default_runs"]]
-    lines += ["", "## Robots (world2, τ from the paper's formula)", "",
-              "| strategy | backend | N | τ | wall s | loop s | decide | drive | sense | update "
-              "| coordinate | outside PyBullet | peak MB | coverage % |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [
+        "",
+        "## Robots (world2, τ from the paper's formula)",
+        "",
+        "| strategy | backend | N | τ | wall s | loop s | decide | drive | sense | update "
+        "| coordinate | outside PyBullet | peak MB | coverage % |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rep["scaling"]:
         if "error" in r:
             lines.append(row(r))
             continue
         p = r["phases_s"]
         share = outside_share(r)
-        share_txt = f"{100 * share:.0f} %" if share is not None and r["backend"] == "bullet" else "-"
-        lines.append(f"| {r['strategy']} | {r['backend']} | {r['robots']} | {r['tau']} | "
-                     f"{r['wall_s']:.2f} | {r['loop_s']:.2f} | {p['decide']:.2f} | "
-                     f"{p['drive']:.2f} | {p['sense']:.2f} | {p['update']:.2f} | "
-                     f"{p['coordinate']:.2f} | {share_txt} | {r['peak_rss_mb']} | "
-                     f"{r['coverage_mean_pct']:.1f} |")
-    lines += ["", "## Bare loop (bullet scene: physics + rays + raster, no strategy)", "",
-              "| N | steps | " + " | ".join(k for k in rep["bare_loop"][0] if k.endswith("_s"))
-              + " |",
-              "|---|---|" + "---|" * len([k for k in rep["bare_loop"][0] if k.endswith("_s")])]
+        share_txt = (
+            f"{100 * share:.0f} %" if share is not None and r["backend"] == "bullet" else "-"
+        )
+        lines.append(
+            f"| {r['strategy']} | {r['backend']} | {r['robots']} | {r['tau']} | "
+            f"{r['wall_s']:.2f} | {r['loop_s']:.2f} | {p['decide']:.2f} | "
+            f"{p['drive']:.2f} | {p['sense']:.2f} | {p['update']:.2f} | "
+            f"{p['coordinate']:.2f} | {share_txt} | {r['peak_rss_mb']} | "
+            f"{r['coverage_mean_pct']:.1f} |"
+        )
+    lines += [
+        "",
+        "## Bare loop (bullet scene: physics + rays + raster, no strategy)",
+        "",
+        "| N | steps | " + " | ".join(k for k in rep["bare_loop"][0] if k.endswith("_s")) + " |",
+        "|---|---|" + "---|" * len([k for k in rep["bare_loop"][0] if k.endswith("_s")]),
+    ]
     for b in rep["bare_loop"]:
         keys = [k for k in b if k.endswith("_s")]
-        lines.append(f"| {b['robots']} | {b['steps']} | "
-                     + " | ".join(f"{b[k]:.3f}" for k in keys) + " |")
+        lines.append(
+            f"| {b['robots']} | {b['steps']} | " + " | ".join(f"{b[k]:.3f}" for k in keys) + " |"
+        )
     return "\n".join(lines) + "\n"
 
 

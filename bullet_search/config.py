@@ -62,13 +62,20 @@ class RunConfig:
                 f"unknown backend '{self.backend}'{did_you_mean(self.backend, BACKENDS)}; "
                 f"choose from {', '.join(BACKENDS)}"
             )
-        for name in ("sensing_range_cells", "motion_scale", "dt_s", "robot_radius_m",
-                     "max_turn_rps"):
+        for name in (
+            "sensing_range_cells",
+            "motion_scale",
+            "dt_s",
+            "robot_radius_m",
+            "max_turn_rps",
+        ):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise InputError(f"{name} must be a positive number, got {value!r}")
         if not isinstance(self.physics_substeps, int) or self.physics_substeps < 1:
-            raise InputError(f"physics_substeps must be an integer >= 1, got {self.physics_substeps!r}")
+            raise InputError(
+                f"physics_substeps must be an integer >= 1, got {self.physics_substeps!r}"
+            )
         if not isinstance(self.lidar_beams, int) or self.lidar_beams < 8:
             raise InputError(f"lidar_beams must be an integer >= 8, got {self.lidar_beams!r}")
         if self.comm_range_cells is not None and not self.comm_range_cells > 0:
@@ -83,7 +90,9 @@ class RunConfig:
     @property
     def comm_range(self) -> float:
         """Communication range in cells (defaults to the sensing range r)."""
-        return self.comm_range_cells if self.comm_range_cells is not None else self.sensing_range_cells
+        return (
+            self.comm_range_cells if self.comm_range_cells is not None else self.sensing_range_cells
+        )
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)

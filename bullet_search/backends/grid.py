@@ -29,8 +29,9 @@ class GridBackend:
     def __init__(self) -> None:
         self._poses = np.zeros((0, 3))
 
-    def reset(self, world: World, truth_occupied: np.ndarray, starts: np.ndarray,
-              params: BackendParams) -> None:
+    def reset(
+        self, world: World, truth_occupied: np.ndarray, starts: np.ndarray, params: BackendParams
+    ) -> None:
         self.world = world
         self.truth = truth_occupied
         self.params = params

@@ -12,7 +12,7 @@ from bullet_search.errors import InputError
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="bullet-search",
-        description="Multi-robot search by solitary robots (SOS, ARS, PRS) in PyBullet and gridworld.",
+        description="Multi-robot search by solitary robots (SOS, ARS, PRS), PyBullet and grid.",
     )
     parser.add_argument("--version", action="version", version=f"bullet-search {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")

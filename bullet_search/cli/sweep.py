@@ -47,7 +47,7 @@ def add_cross_arguments(p: argparse.ArgumentParser, backend: bool = True) -> Non
                    help="any other run setting for every run, e.g. --set meeting_steps=20 "
                         "or --set physics_substeps=4 (repeatable)")
     p.add_argument("--db", type=Path, default=Path("runs/sweep.db"),
-                   help="SQLite result store (created if missing)")
+                   help="SQLite result store, created if missing (default: runs/sweep.db)")
     p.add_argument("--jobs", type=int, default=None,
                    help="local worker processes (default: the number of cores)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
@@ -153,6 +153,13 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
                            else runner.run_local(jobs))
             else:
                 outcome = runner.outcome
+        except KeyboardInterrupt:
+            if bar is not None:
+                bar.close()
+                bar = None
+            print(f"{label}: interrupted; {runner.outcome.ran} finished runs of this sweep are "
+                  f"stored, run the same command again to do the rest", file=sys.stderr)
+            raise
         finally:
             if bar is not None:
                 bar.close()
@@ -168,6 +175,9 @@ def print_outcome(label: str, todo: Any, outcome: Any, db: Path) -> None:
     print(f"{label}: ran {outcome.ran} ({outcome.ok} ok, {outcome.failed} failed) in "
           f"{outcome.wall_s:.1f} s; {todo.ok + outcome.skipped_meanwhile} were already stored"
           f"{skipped}; db {db}")
+    if outcome.duplicates:
+        print(f"  {outcome.duplicates} of these had been stored meanwhile by another sweep on "
+              f"the same database (the first result is kept)")
     for h, line in outcome.failures[:5]:
         print(f"  failed {h[:12]}: {line}")
     if len(outcome.failures) > 5:

@@ -5,11 +5,14 @@ from __future__ import annotations
 import math
 
 
-def search_time_steps(width_cells: int, height_cells: int, r_cells: float, gamma: float,
-                      n_robots: int, k: float) -> int:
+def search_time_steps(
+    width_cells: int, height_cells: int, r_cells: float, gamma: float, n_robots: int, k: float
+) -> int:
     """τ = k (w h / (2 γ r N) − π r / (2 γ)), truncated to whole steps (Table II)."""
-    tau = k * (width_cells * height_cells / (2.0 * gamma * r_cells * n_robots)
-               - math.pi * r_cells / (2.0 * gamma))
+    tau = k * (
+        width_cells * height_cells / (2.0 * gamma * r_cells * n_robots)
+        - math.pi * r_cells / (2.0 * gamma)
+    )
     return max(int(math.floor(tau)), 0)
 
 

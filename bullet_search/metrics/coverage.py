@@ -41,4 +41,5 @@ class CoverageTracker:
 
     @property
     def union_cells(self) -> int:
-        return int(np.count_nonzero(self.first_by >= 0))
+        """Cells sensed by anyone: every such cell is credited to exactly one robot."""
+        return int(self.coverage_cells.sum())

@@ -292,3 +292,33 @@ def path_blocked(grid: NavGrid, path_m: np.ndarray) -> bool:
     c = np.clip((path_m[:, 0] / grid.block_m).astype(int), 0, cols - 1)
     r = np.clip((path_m[:, 1] / grid.block_m).astype(int), 0, rows - 1)
     return bool(grid.blocked[r, c].any())
+
+
+def path_blocked_near(
+    cells: np.ndarray,
+    cell_m: float,
+    path_m: np.ndarray,
+    xy_m: np.ndarray,
+    radius_m: float,
+    clearance_cells: int,
+) -> bool:
+    """True when a waypoint within ``radius_m`` of the robot has a known obstacle within
+    ``clearance_cells`` (square neighbourhood) on the fine map.
+
+    New obstacles only appear within sensing range, so after the map changed only the nearby
+    part of a path needs checking; this is a cheap, slightly conservative stand-in for
+    rebuilding the planning grid (it may ask for a re-plan the planner would not need).
+    """
+    if len(path_m) == 0:
+        return False
+    near = path_m[np.hypot(path_m[:, 0] - xy_m[0], path_m[:, 1] - xy_m[1]) <= radius_m]
+    if len(near) == 0:
+        return False
+    rows, cols = cells.shape
+    k = clearance_cells
+    for x, y in near:
+        c, r = int(x / cell_m), int(y / cell_m)
+        win = cells[max(r - k, 0) : min(r + k + 1, rows), max(c - k, 0) : min(c + k + 1, cols)]
+        if (win == OCCUPIED).any():
+            return True
+    return False

@@ -81,11 +81,13 @@ class FrameState:
 
 
 def text_scale(height_px: int) -> float:
-    return 0.42 * height_px / 480.0
+    """OpenCV font scale for a panel height (never below what stays legible)."""
+    return max(0.34, 0.42 * height_px / 480.0)
 
 
 def line_px(height_px: int) -> int:
-    return max(12, int(round(17 * height_px / 480.0)))
+    """Text line height in pixels for a panel height."""
+    return max(14, int(round(17 * height_px / 480.0)))
 
 
 def put_text(img: np.ndarray, text: str, org: tuple[int, int], scale: float,

@@ -24,9 +24,9 @@ from bullet_search.metrics.coverage import CoverageTracker
 from bullet_search.simulation.state import RobotState
 from bullet_search.strategies.base import FollowPath, Idle, RobotView, StrategyContext
 from bullet_search.strategies.registry import StrategyRegistry
+from bullet_search.world.model import World
 from bullet_search.world.raster import rasterize_obstacles
 from bullet_search.world.start import start_poses
-from bullet_search.world.model import World
 
 PHASES = ("decide", "drive", "sense", "update", "coordinate")
 
@@ -34,8 +34,9 @@ PHASES = ("decide", "drive", "sense", "update", "coordinate")
 class Simulation:
     """Owns one run's state; ``step()`` advances one control step."""
 
-    def __init__(self, config: RunConfig, world: World, backend: Backend,
-                 registry: StrategyRegistry) -> None:
+    def __init__(
+        self, config: RunConfig, world: World, backend: Backend, registry: StrategyRegistry
+    ) -> None:
         self.config = config
         self.world = world
         self.backend = backend
@@ -50,7 +51,7 @@ class Simulation:
         self.tau = search_time_steps(world.cols, world.rows, r_cells, gamma, n, config.k)
         if self.tau < 1:
             raise InputError(
-                f"the time budget is empty: tau = {self.tau} steps for {n} robots with k = {config.k}"
+                f"the time budget is empty: tau = {self.tau} steps for {n} robots, k = {config.k}"
             )
         self.area_max = max_area_cells(r_cells, gamma, self.tau)
         self.steps_total = self.tau if config.steps is None else min(config.steps, self.tau)
@@ -71,16 +72,20 @@ class Simulation:
             max_speed_mps=max_speed,
             robot_radius_m=config.robot_radius_m,
             inflate_cells=inflate_cells,
-            waypoint_tolerance_m=(0.5 * max_speed * config.dt_s if backend.name == "grid"
-                                  else max(config.robot_radius_m * 0.5, 0.06)),
+            waypoint_tolerance_m=(
+                0.5 * max_speed * config.dt_s
+                if backend.name == "grid"
+                else max(config.robot_radius_m * 0.5, 0.06)
+            ),
             meeting_steps=config.meeting_steps,
             comm_range_m=config.comm_range * cell_m,
             params=dict(config.strategy_params),
         )
         self.strategy = registry.get(config.strategy)(self.ctx, self.rng)
         self.agents = {i: self.strategy.make_agent(i) for i in range(n)}
-        self.robots = [RobotState(i, starts[i].copy(), OccupancyMap(world.shape, cell_m))
-                       for i in range(n)]
+        self.robots = [
+            RobotState(i, starts[i].copy(), OccupancyMap(world.shape, cell_m)) for i in range(n)
+        ]
         self.breakdown: list[dict[str, int]] = [{} for _ in range(n)]
         self.params = BackendParams(
             dt_s=config.dt_s,
@@ -114,8 +119,10 @@ class Simulation:
 
     # --- phases -----------------------------------------------------------------------------
     def _views(self) -> dict[int, RobotView]:
-        return {r.robot_id: RobotView(r.robot_id, self.step_index, r.pose.copy(), r.map)
-                for r in self.robots}
+        return {
+            r.robot_id: RobotView(r.robot_id, self.step_index, r.pose.copy(), r.map)
+            for r in self.robots
+        }
 
     def _decide(self) -> dict[int, Any]:
         actions: dict[int, Any] = {}
@@ -157,8 +164,10 @@ class Simulation:
         t0 = time.perf_counter()
         actions = self._decide()
         self.last_actions = actions
-        paths = [a.waypoints_m if isinstance(a, FollowPath) else None
-                 for a in (actions[i] for i in range(len(self.robots)))]
+        paths = [
+            a.waypoints_m if isinstance(a, FollowPath) else None
+            for a in (actions[i] for i in range(len(self.robots)))
+        ]
         t1 = time.perf_counter()
         self.backend.drive(paths)
         poses = self.backend.poses()
@@ -170,8 +179,11 @@ class Simulation:
             robot.pose = pose.copy()
         for i, action in actions.items():
             if getattr(action, "interrupted", False):
-                reason = "meeting" if self.robots[i].frozen(self.step_index) else getattr(
-                    action, "reason", "strategy")
+                reason = (
+                    "meeting"
+                    if self.robots[i].frozen(self.step_index)
+                    else getattr(action, "reason", "strategy")
+                )
                 self.count_interruption(i, reason)
         self._sense_and_update()
         t3 = time.perf_counter()

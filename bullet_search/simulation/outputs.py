@@ -24,8 +24,10 @@ def default_run_dir(config_dict: dict[str, Any], root: Path = Path("runs")) -> P
     """A new folder under ``runs/`` named after the run and the time."""
     stamp = datetime.now().strftime("%Y%m%d-%H%M%S")
     world = Path(str(config_dict["world"])).stem
-    base = root / (f"{stamp}-{world}-{config_dict['strategy']}-{config_dict['backend']}"
-                   f"-n{config_dict['robots']}-s{config_dict['seed']}")
+    base = root / (
+        f"{stamp}-{world}-{config_dict['strategy']}-{config_dict['backend']}"
+        f"-n{config_dict['robots']}-s{config_dict['seed']}"
+    )
     out, k = base, 1
     while out.exists():
         k += 1
@@ -37,8 +39,8 @@ def prepare_out_dir(out: Path) -> Path:
     """Create ``out`` (or accept an empty/existing run folder) and check it is writable."""
     try:
         out.mkdir(parents=True, exist_ok=True)
-        probe = tempfile.NamedTemporaryFile(dir=out, prefix=".probe-", delete=True)
-        probe.close()
+        with tempfile.NamedTemporaryFile(dir=out, prefix=".probe-"):
+            pass
     except OSError as exc:
         raise InputError(f"--out {out}: cannot write there ({exc.strerror or exc})") from None
     if not out.is_dir():
@@ -61,13 +63,33 @@ def write_series_csv(result: Result, path: Path) -> None:
     T1, N = s.coverage_cells.shape
     with path.open("w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["step", "robot", "coverage_cells", "sensed_cells", "x_m", "y_m", "yaw_rad",
-                    "interrupted"])
+        w.writerow(
+            [
+                "step",
+                "robot",
+                "coverage_cells",
+                "sensed_cells",
+                "x_m",
+                "y_m",
+                "yaw_rad",
+                "interrupted",
+            ]
+        )
         for t in range(T1):
             for i in range(N):
                 x, y, yaw = s.poses[t, i]
-                w.writerow([t, i, int(s.coverage_cells[t, i]), int(s.sensed_cells[t, i]),
-                            f"{x:.4f}", f"{y:.4f}", f"{yaw:.4f}", int(s.interrupted[t, i])])
+                w.writerow(
+                    [
+                        t,
+                        i,
+                        int(s.coverage_cells[t, i]),
+                        int(s.sensed_cells[t, i]),
+                        f"{x:.4f}",
+                        f"{y:.4f}",
+                        f"{yaw:.4f}",
+                        int(s.interrupted[t, i]),
+                    ]
+                )
 
 
 def read_series_csv(path: Path) -> dict[str, np.ndarray]:
@@ -76,26 +98,36 @@ def read_series_csv(path: Path) -> dict[str, np.ndarray]:
     steps = data["step"].astype(int)
     robots = data["robot"].astype(int)
     T1, N = steps.max() + 1, robots.max() + 1
+
     def grid(col: str) -> np.ndarray:
         out = np.zeros((T1, N))
         out[steps, robots] = data[col]
         return out
+
     poses = np.stack([grid("x_m"), grid("y_m"), grid("yaw_rad")], axis=2)
-    return {"coverage_cells": grid("coverage_cells").astype(np.int64),
-            "sensed_cells": grid("sensed_cells").astype(np.int64),
-            "poses": poses, "interrupted": grid("interrupted").astype(bool)}
+    return {
+        "coverage_cells": grid("coverage_cells").astype(np.int64),
+        "sensed_cells": grid("sensed_cells").astype(np.int64),
+        "poses": poses,
+        "interrupted": grid("interrupted").astype(bool),
+    }
 
 
-def write_run_folder(result: Result, out: Path, obstacles: np.ndarray, cell_m: float,
-                     plots: bool = True) -> None:
+def write_run_folder(
+    result: Result, out: Path, obstacles: np.ndarray, cell_m: float, plots: bool = True
+) -> None:
     """Write everything; result.json last."""
     from bullet_search.render.plots import plot_coverage, plot_progress, plot_trajectories
 
     write_json_atomic(out / "config.json", result.config)
     write_series_csv(result, out / "series.csv")
     if result.coverage_owner is not None:
-        np.savez_compressed(out / "explored.npz", coverage_owner=result.coverage_owner,
-                            obstacles=obstacles, cell_m=np.float64(cell_m))
+        np.savez_compressed(
+            out / "explored.npz",
+            coverage_owner=result.coverage_owner,
+            obstacles=obstacles,
+            cell_m=np.float64(cell_m),
+        )
     if plots:
         plot_coverage(result, out / "coverage.png")
         plot_progress(result, out / "progress.png")

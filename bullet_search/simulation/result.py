@@ -64,9 +64,16 @@ class Result:
         }
 
 
-def robot_metrics(robot_id: int, coverage: int, sensed: int, interrupted_steps: int,
-                  distance_m: float, area_max: int, tau: int,
-                  breakdown: dict[str, int] | None = None) -> dict[str, Any]:
+def robot_metrics(
+    robot_id: int,
+    coverage: int,
+    sensed: int,
+    interrupted_steps: int,
+    distance_m: float,
+    area_max: int,
+    tau: int,
+    breakdown: dict[str, int] | None = None,
+) -> dict[str, Any]:
     """One robot's entry of result.json (percentages of A(τ) and of τ)."""
     entry: dict[str, Any] = {
         "id": robot_id,
@@ -83,8 +90,9 @@ def robot_metrics(robot_id: int, coverage: int, sensed: int, interrupted_steps: 
     return entry
 
 
-def team_metrics(robots: list[dict[str, Any]], union_cells: int, free_cells: int,
-                 area_max: int) -> dict[str, Any]:
+def team_metrics(
+    robots: list[dict[str, Any]], union_cells: int, free_cells: int, area_max: int
+) -> dict[str, Any]:
     """Team mean and std (population, ddof=0: the std is the paper's sustainability)."""
     cov = np.array([r["coverage_cells"] for r in robots], dtype=float) * 100.0 / area_max
     inter = np.array([r["interrupted_pct"] for r in robots], dtype=float)

@@ -59,14 +59,26 @@ def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) 
     """Turn a finished simulation into a Result (metrics exactly as SPEC section 5)."""
     config = sim.config
     robots = [
-        robot_metrics(r.robot_id, int(sim.tracker.coverage_cells[r.robot_id]),
-                      int(sim.tracker.sensed_cells[r.robot_id]), r.interrupted_steps,
-                      r.distance_m, sim.area_max, sim.tau, sim.breakdown[r.robot_id])
+        robot_metrics(
+            r.robot_id,
+            int(sim.tracker.coverage_cells[r.robot_id]),
+            int(sim.tracker.sensed_cells[r.robot_id]),
+            r.interrupted_steps,
+            r.distance_m,
+            sim.area_max,
+            sim.tau,
+            sim.breakdown[r.robot_id],
+        )
         for r in sim.robots
     ]
     team = team_metrics(robots, sim.tracker.union_cells, sim.free_cells, sim.area_max)
-    series = Series(sim.coverage_series, sim.sensed_series, sim.pose_series,
-                    sim.interrupted_series, sim.union_series)
+    series = Series(
+        sim.coverage_series,
+        sim.sensed_series,
+        sim.pose_series,
+        sim.interrupted_series,
+        sim.union_series,
+    )
     steps = sim.steps_total
     phase = {k: round(v, 4) for k, v in sim.phase_s.items()}
     timing = {

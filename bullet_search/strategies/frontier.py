@@ -18,7 +18,7 @@ from bullet_search.navigation.planner import (
     Lattice,
     NavGrid,
     crop,
-    path_blocked,
+    path_blocked_near,
     shortest_paths,
 )
 from bullet_search.strategies.base import (
@@ -48,7 +48,9 @@ def frontier_params(ctx: StrategyContext, defaults: dict[str, Any] = DEFAULTS) -
     params = dict(defaults)
     for key, value in ctx.params.items():
         if key not in defaults:
-            raise InputError(f"unknown strategy parameter '{key}'{did_you_mean(key, list(defaults))}")
+            raise InputError(
+                f"unknown strategy parameter '{key}'{did_you_mean(key, list(defaults))}"
+            )
         params[key] = value
     return params
 
@@ -56,8 +58,9 @@ def frontier_params(ctx: StrategyContext, defaults: dict[str, Any] = DEFAULTS) -
 class FrontierAgent(Agent):
     """A robot that always heads for its nearest frontier."""
 
-    def __init__(self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator,
-                 params: dict[str, Any]) -> None:
+    def __init__(
+        self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator, params: dict[str, Any]
+    ) -> None:
         super().__init__(robot_id, ctx, rng)
         self.params = params
         self.follower = PathFollower(ctx.waypoint_tolerance_m)
@@ -74,8 +77,9 @@ class FrontierAgent(Agent):
         return None
 
     def nav_grid(self, view: RobotView) -> NavGrid:
-        return NavGrid.from_map(view.map.cells, self.ctx.cell_m, int(self.params["block_cells"]),
-                                self.ctx.inflate_cells)
+        return NavGrid.from_map(
+            view.map.cells, self.ctx.cell_m, int(self.params["block_cells"]), self.ctx.inflate_cells
+        )
 
     # --- decision ---------------------------------------------------------------------------
     def needs_plan(self, view: RobotView) -> bool:
@@ -85,7 +89,15 @@ class FrontierAgent(Agent):
             return True
         if view.map.obstacle_revision != self.planned_obstacle_revision:
             self.planned_obstacle_revision = view.map.obstacle_revision
-            return path_blocked(self.nav_grid(view), self.follower.path_m)
+            block = int(self.params["block_cells"])
+            return path_blocked_near(
+                view.map.cells,
+                self.ctx.cell_m,
+                self.follower.path_m,
+                view.xy_m,
+                self.ctx.r_m + block * self.ctx.cell_m,
+                self.ctx.inflate_cells + block // 2,
+            )
         return False
 
     def plan(self, view: RobotView) -> None:
@@ -103,13 +115,21 @@ class FrontierAgent(Agent):
             self.window_lattice = Lattice(win.shape)
         turn = float(self.params["turn_cost_m"])
         near = shortest_paths(win, view.xy_m, self.window_lattice)
-        choice = choose_frontier(near, crop(frontiers, sl, size), min_m,
-                                 None if preferred is None else crop(preferred, sl, size),
-                                 view.pose, turn)
+        choice = choose_frontier(
+            near,
+            crop(frontiers, sl, size),
+            min_m,
+            None if preferred is None else crop(preferred, sl, size),
+            view.pose,
+            turn,
+        )
         # a window path may be a long detour that the whole map would shorten: accept it only
         # when it is clearly inside the window's radius (exact there, turn cost included)
-        if (choice is None or (preferred is not None and not choice.preferred)
-                or choice.distance_m + turn > 0.8 * half * grid.block_m):
+        if (
+            choice is None
+            or (preferred is not None and not choice.preferred)
+            or choice.distance_m + turn > 0.8 * half * grid.block_m
+        ):
             paths = shortest_paths(grid, view.xy_m, self.lattice)
             choice = choose_frontier(paths, frontiers, min_m, preferred, view.pose, turn)
         self.last_plan_step = view.step

@@ -32,17 +32,24 @@ driving out again from the point before sensing anything new is reported per rob
 
 The rendezvous itself is a meeting the strategy schedules (``scheduled_meetings``, called by
 ``Coordinator.after_step``): the members within communication range of the point (and not in
-another meeting) coordinate as soon as all the team is there, or at ``t_r + grace_steps`` with
-whoever came (at least two). Maps and histories are fused as at any meeting and the leader
-plans the next rendezvous. A member absent at the deadline is dropped from the team's new
-schedule; on its side, a robot whose schedule was not renewed by ``t_r + grace_steps`` leaves
-its team and explores alone (plain frontiers) until it meets someone again.
+another meeting) coordinate at t_r if all the team is there (robots that come early wait), as
+soon as the last one arrives between t_r and ``t_r + grace_steps``, or at ``t_r +
+grace_steps`` with whoever came (at least two). Maps and histories are fused as at any meeting
+and the leader plans the next rendezvous. A member absent at the deadline is dropped from the
+team's new schedule; on its side, a robot whose schedule was not renewed by ``t_r +
+grace_steps`` leaves its team and explores alone (plain frontiers) until it meets someone.
 
-At an accidental meeting (shared machinery) the leader keeps the earliest pending schedule that
-an absent member still expects (so that member can still find the team), adding the present
-robots to it; members that were already in it keep their sectors, newcomers get none until the
-rendezvous. When nobody absent is expected (all of a team met, early or at the point, or the
-robots had no schedule) it plans a fresh rendezvous and sectors for the present robots.
+At an accidental meeting (shared machinery: maps and histories are fused) a pending schedule
+stands: the leader keeps the earliest one among the members', adds the present robots to it
+(so a robot alone, or of another team, joins), members already in it keep their sectors and
+newcomers get none until the rendezvous. A meeting *is* a schedule's rendezvous — and the
+leader plans the next one and sectors for the present robots — when all its members are
+present at or after t_r, or at the deadline t_r + grace. With no schedule among the members
+(robots alone, or past the last rendezvous) the leader plans a fresh one.
+
+``serendipity`` (default off; a simplification of Hourani et al.'s serendipitous meetings,
+without their path forecasting): a whole team that is together before t_r — by accident or
+all back early — holds the rendezvous at once, which cuts interrupted time.
 """
 
 from __future__ import annotations
@@ -89,6 +96,7 @@ DEFAULTS: dict[str, Any] = {
     "margin_rel": 0.1,  # ... plus this share of the estimated driving time
     "refresh_steps": 20,  # re-run Dijkstra from the point at most this often while exploring
     "outbound_interrupted": False,  # also count the drive out from the point as travel
+    "serendipity": False,  # a whole team together before t_r holds the rendezvous at once
 }
 
 
@@ -466,12 +474,15 @@ class PRSStrategy(Strategy):
         """Groups to coordinate now at their rendezvous point.
 
         The holders of one schedule that are within communication range of its point, not in
-        another meeting and (before t_r) back for it — driving back or waiting — once all its
-        members are there, or at t_r + grace with >= 2.
+        another meeting and (before t_r) back for it — driving back or waiting: at t_r (or
+        later) once all its members are there, or at t_r + grace with whoever came (>= 2).
+        With ``serendipity`` all members there before t_r meet at once.
         """
         grace = int(self.params["grace_steps"])
+        early = bool(self.params["serendipity"])
         present: dict[int, list[int]] = {}
-        schedules: dict[int, Rendezvous] = {}
+        expected: dict[int, set[int]] = {}  # members as the present holders know them
+        deadline: dict[int, int] = {}
         for i in sorted(agents):
             agent = agents[i]
             rv = getattr(agent, "rendezvous", None)
@@ -481,11 +492,14 @@ class PRSStrategy(Strategy):
                 continue  # before t_r only the robots that came back for it attend
             if float(np.hypot(*(positions_m[i] - np.asarray(rv.point_m)))) <= self.ctx.comm_range_m:
                 present.setdefault(rv.index, []).append(i)
-                schedules[rv.index] = rv
+                expected.setdefault(rv.index, set()).update(rv.members)
+                deadline[rv.index] = rv.step + grace
         out = []
         for index in sorted(present):
-            rv, here = schedules[index], present[index]
-            if len(here) >= 2 and (set(here) >= set(rv.members) or step >= rv.step + grace):
+            here = present[index]
+            due = early or step >= deadline[index] - grace  # t_r (any time with serendipity)
+            everyone = set(here) >= expected[index]
+            if len(here) >= 2 and (due and everyone or step >= deadline[index]):
                 out.append(tuple(here))
         return out
 
@@ -498,20 +512,25 @@ class PRSStrategy(Strategy):
         fused_map: np.ndarray,
         fused_history: History,
     ) -> None:
-        """Keep a schedule an absent member still expects, or plan the next rendezvous."""
+        """Keep the team's pending schedule, or (at its rendezvous) plan the next one."""
         now = int(meeting.step)
         ids = sorted(int(i) for i in meeting.members)
         present = set(ids)
         prs = {i: agents[i] for i in ids if isinstance(agents[i], PRSAgent)}
         grace = int(self.params["grace_steps"])
-        pending = {}
-        for a in prs.values():
-            rv = a.rendezvous
-            if rv is not None and now < rv.step + grace:
-                pending[rv.index] = rv
-        expecting = [rv for rv in pending.values() if set(rv.members) - present]
-        if expecting:
-            kept = min(expecting, key=lambda rv: (rv.step, rv.index))
+        held = {a.rendezvous.index: a.rendezvous for a in prs.values() if a.rendezvous}
+        early = bool(self.params["serendipity"])
+
+        def holds(rv: Rendezvous) -> bool:
+            """Whether this meeting is rv's rendezvous (else rv stays pending)."""
+            if now >= rv.step + grace:
+                return True  # the deadline: whoever is here
+            everyone = set(rv.members) <= present
+            return everyone and (early or now >= rv.step)
+
+        pending = [rv for rv in held.values() if not holds(rv)]
+        if pending:
+            kept = min(pending, key=lambda rv: (rv.step, rv.index))
             members = tuple(sorted(set(kept.members) | present))
             merged = replace(kept, members=members)
             self.log[kept.index]["members"] = list(members)
@@ -522,7 +541,7 @@ class PRSStrategy(Strategy):
         team = set(ids)
         for a in prs.values():
             team |= set(a.team)
-        for rv in pending.values():
+        for rv in held.values():  # superseded by the plan below: held (early, on time or late)
             entry = self.log[rv.index]
             if entry.get("held_step") is None:
                 entry["held_step"] = now

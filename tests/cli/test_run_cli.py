@@ -30,8 +30,9 @@ BAD = [
 @pytest.mark.parametrize("extra,message", BAD)
 def test_bad_input_one_line_exit_2(capsys, tmp_path, extra, message):
     out_dir = tmp_path / "out"
-    code, out, err = run_cli(capsys, "run", "--backend", "grid", "--quiet", "--out", str(out_dir),
-                             *extra)
+    code, out, err = run_cli(
+        capsys, "run", "--backend", "grid", "--quiet", "--out", str(out_dir), *extra
+    )
     assert code == 2
     lines = [ln for ln in err.strip().splitlines() if ln]
     assert len(lines) == 1, err
@@ -44,30 +45,58 @@ def test_bad_world_files_through_the_cli(capsys, tmp_path):
     not_yaml = tmp_path / "bad.yaml"
     not_yaml.write_text("size_m: [24, 30\n  - : :\n")
     unknown = tmp_path / "unknown.yaml"
-    unknown.write_text("name: u\nsize_m: [24.0, 30.0]\ncell_m: 0.05\nboxs: []\n"
-                       "start_area: {center_m: [2, 2], size_m: [2, 2]}\n")
+    unknown.write_text(
+        "name: u\nsize_m: [24.0, 30.0]\ncell_m: 0.05\nboxs: []\n"
+        "start_area: {center_m: [2, 2], size_m: [2, 2]}\n"
+    )
     for path, needle in ((not_yaml, "YAML"), (unknown, "did you mean 'boxes'")):
-        code, _, err = run_cli(capsys, "run", "--backend", "grid", "--quiet", "--world", str(path),
-                               "--out", str(tmp_path / "o"))
+        code, _, err = run_cli(
+            capsys,
+            "run",
+            "--backend",
+            "grid",
+            "--quiet",
+            "--world",
+            str(path),
+            "--out",
+            str(tmp_path / "o"),
+        )
         assert code == 2 and needle in err and len(err.strip().splitlines()) == 1, err
 
 
 def test_unwritable_out(capsys, tmp_path):
     blocker = tmp_path / "file"
     blocker.write_text("x")
-    code, _, err = run_cli(capsys, "run", "--backend", "grid", "--quiet", "--out",
-                           str(blocker / "sub"))
+    code, _, err = run_cli(
+        capsys, "run", "--backend", "grid", "--quiet", "--out", str(blocker / "sub")
+    )
     assert code == 2 and "--out" in err and len(err.strip().splitlines()) == 1
 
 
 def test_short_grid_run_writes_the_run_folder(capsys, tmp_path):
     out_dir = tmp_path / "run"
-    code, out, err = run_cli(capsys, "run", "--world", "world2", "--backend", "grid",
-                             "--k", "0.05", "--out", str(out_dir))
+    code, out, err = run_cli(
+        capsys,
+        "run",
+        "--world",
+        "world2",
+        "--backend",
+        "grid",
+        "--k",
+        "0.05",
+        "--out",
+        str(out_dir),
+    )
     assert code == 0, err
     assert "team" in out and "coverage %" in out
-    for name in ("config.json", "result.json", "series.csv", "coverage.png", "progress.png",
-                 "trajectories.png"):
+    for name in (
+        "config.json",
+        "result.json",
+        "series.csv",
+        "coverage.png",
+        "progress.png",
+        "trajectories.png",
+    ):
         assert (out_dir / name).stat().st_size > 0, name
     result = json.loads((out_dir / "result.json").read_text())
     config = json.loads((out_dir / "config.json").read_text())
@@ -75,7 +104,8 @@ def test_short_grid_run_writes_the_run_folder(capsys, tmp_path):
     assert result["tau"] == 118  # floor(0.05 * (480*600/(2*20*3) - pi*20/2))
     assert len(result["robots"]) == 3
     assert {"coverage_pct", "sensed_pct", "interrupted_pct", "distance_m", "id"} <= set(
-        result["robots"][0])
+        result["robots"][0]
+    )
     assert {"coverage_mean_pct", "coverage_std_pct", "union_cells"} <= set(result["team"])
     assert "timing" in result
     rows = (out_dir / "series.csv").read_text().splitlines()
@@ -90,6 +120,14 @@ def test_version_and_help(capsys):
     with pytest.raises(SystemExit):
         main(["run", "--help"])
     helptext = capsys.readouterr().out
-    for opt in ("--world", "--strategy", "--robots", "--seed", "--k", "--backend", "--out",
-                "--quiet"):
+    for opt in (
+        "--world",
+        "--strategy",
+        "--robots",
+        "--seed",
+        "--k",
+        "--backend",
+        "--out",
+        "--quiet",
+    ):
         assert opt in helptext

@@ -71,3 +71,22 @@ def test_killed_sweep_resumes_without_repeating_or_losing_runs(tmp_path, capsys)
     conn.close()
     for h, started in after_kill.items():  # finished runs were not run again
         assert final[h] == started
+
+
+def test_two_sweeps_on_one_database_keep_every_run_exactly_once(tmp_path):
+    db = tmp_path / "s.db"
+    argv = [sys.executable, "-m", "bullet_search.cli.main", "sweep", "--worlds", "world2",
+            "--strategies", "frontier", "--robots", "2", "--seeds", "8", "--backend", "grid",
+            "--k", "0.05", "--steps", "10", "--jobs", "1", "--quiet", "--db", str(db)]
+    procs = [subprocess.Popen(argv, cwd=REPO, env=subprocess_env(), stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    results = [p.communicate(timeout=120) for p in procs]
+    assert [p.returncode for p in procs] == [0, 0], results
+    conn = sqlite3.connect(db)
+    try:
+        assert conn.execute("PRAGMA integrity_check").fetchone() == ("ok",)
+        assert conn.execute("SELECT COUNT(*), COUNT(DISTINCT hash), SUM(status = 'ok'), "
+                            "MAX(attempts) FROM runs").fetchone() == (8, 8, 8, 1)
+        assert conn.execute("SELECT COUNT(*) FROM robots").fetchone() == (16,)
+    finally:
+        conn.close()

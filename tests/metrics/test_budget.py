@@ -2,8 +2,14 @@ import pytest
 
 from bullet_search.metrics.budget import max_area_cells, search_time_steps
 
-TABLE_II = {2: (2141, 86896), 3: (1421, 58096), 4: (1061, 43696), 7: (598, 25176),
-            8: (521, 22096), 10: (413, 17776)}
+TABLE_II = {
+    2: (2141, 86896),
+    3: (1421, 58096),
+    4: (1061, 43696),
+    7: (598, 25176),
+    8: (521, 22096),
+    10: (413, 17776),
+}
 
 
 @pytest.mark.parametrize("n", sorted(TABLE_II))

@@ -22,8 +22,10 @@ def test_path_goes_around_the_wall_and_keeps_clear():
     # every waypoint at least the inflation radius (0.2 m) from the wall's cells
     occ = np.argwhere(cells == OCCUPIED)
     occ_xy = np.stack([(occ[:, 1] + 0.5) * 0.05, (occ[:, 0] + 0.5) * 0.05], axis=1)
-    d = np.min(np.hypot(path[:, None, 0] - occ_xy[None, :, 0], path[:, None, 1] - occ_xy[None, :, 1]),
-               axis=1)
+    d = np.min(
+        np.hypot(path[:, None, 0] - occ_xy[None, :, 0], path[:, None, 1] - occ_xy[None, :, 1]),
+        axis=1,
+    )
     assert d.min() >= 0.2 - 1e-9
     # and the length is near the detour over the inflated wall pooled to 0.2 m blocks
     # (blocked x 0.6-1.4 m, y < 1.8 m): (0.3,0.3)-(0.5,1.9)-(1.5,1.9)-(1.7,0.3) = 4.22 m

@@ -20,8 +20,13 @@ sys.stdout.write(json.dumps(d, sort_keys=True))
 
 
 def result_in_subprocess(backend: str, k: str) -> dict:
-    proc = subprocess.run([sys.executable, "-c", SCRIPT, backend, k], capture_output=True,
-                          text=True, timeout=300, check=True)
+    proc = subprocess.run(
+        [sys.executable, "-c", SCRIPT, backend, k],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=True,
+    )
     return json.loads(proc.stdout)
 
 
