@@ -44,17 +44,46 @@ def timed_sweep(configs: list, jobs: int, db: Path) -> dict:
         conn.close()
     if outcome.failed:
         raise RuntimeError(f"{outcome.failed} runs failed: {outcome.failures[:3]}")
-    return {"runs": outcome.ran, "wall_s": wall, "runs_per_s": outcome.ran / wall,
-            "sum_run_s": run_s[0], "mean_run_s": run_s[1],
-            "efficiency": run_s[0] / (jobs * wall)}
+    return {
+        "runs": outcome.ran,
+        "wall_s": wall,
+        "runs_per_s": outcome.ran / wall,
+        "sum_run_s": run_s[0],
+        "mean_run_s": run_s[1],
+        "efficiency": run_s[0] / (jobs * wall),
+    }
 
 
-def throughput(strategy: str, runs: int, k: float, tmp: Path) -> list[tuple[int, dict]]:
-    crosses = validate(build_plan(None, Axes(worlds=("world2",), strategies=(strategy,),
-                                             robots=(3,), seeds=tuple(range(runs)),
-                                             backends=("grid",), base={"k": k})))
+def throughput(
+    strategy: str, runs: int, k: float, repeat: int, tmp: Path
+) -> list[tuple[int, dict]]:
+    """Trials alternating 1 and 2 workers (1, 2, 1, 2, ...), each into a fresh database.
+
+    Alternating spreads load from other work on the machine over both; the table shows every
+    trial and the ratio uses the best (shortest) trial of each.
+    """
+    crosses = validate(
+        build_plan(
+            None,
+            Axes(
+                worlds=("world2",),
+                strategies=(strategy,),
+                robots=(3,),
+                seeds=tuple(range(runs)),
+                backends=("grid",),
+                base={"k": k},
+            ),
+        )
+    )
     configs = expand(crosses)
-    return [(jobs, timed_sweep(configs, jobs, tmp / f"throughput-{jobs}.db")) for jobs in (1, 2)]
+    trials = []
+    for i in range(repeat):
+        for jobs in (1, 2):
+            load = os.getloadavg()[0]
+            m = timed_sweep(configs, jobs, tmp / f"throughput-{jobs}-{i}.db")
+            m["load_before"] = load
+            trials.append((jobs, m))
+    return trials
 
 
 def protocol(seeds: int, strategies: tuple[str, ...], tmp: Path) -> dict:
@@ -66,34 +95,53 @@ def protocol(seeds: int, strategies: tuple[str, ...], tmp: Path) -> dict:
     a = timed_sweep(one_shot, 2, tmp / "protocol-oneshot.db")
     b = timed_sweep(stats, 2, tmp / "protocol-stats.db")
     full_stats_s = b["wall_s"] * 50 / seeds
-    return {"seeds": seeds, "strategies": strategies, "one_shot": a, "stats": b,
-            "stats_runs_full": len(stats) * 50 // seeds,
-            "extrapolated_s": full_stats_s + a["wall_s"]}
+    return {
+        "seeds": seeds,
+        "strategies": strategies,
+        "one_shot": a,
+        "stats": b,
+        "stats_runs_full": len(stats) * 50 // seeds,
+        "extrapolated_s": full_stats_s + a["wall_s"],
+    }
 
 
 def render(thr: list[tuple[int, dict]], proto: dict | None, missing: list[str], args) -> str:
-    one, two = thr[0][1], thr[1][1]
+    one = min((m for j, m in thr if j == 1), key=lambda m: m["wall_s"])
+    two = min((m for j, m in thr if j == 2), key=lambda m: m["wall_s"])
     speedup = two["runs_per_s"] / one["runs_per_s"]
     load = os.getloadavg()
     lines = [
-        "# Sweep throughput", "",
+        "# Sweep throughput",
+        "",
         f"`python benchmarks/sweep_throughput.py` — {datetime.now(UTC):%Y-%m-%d %H:%M} UTC, "
         f"{platform.node()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
         f"load average after the run {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f} "
-        "(other work on the machine slows both figures).", "",
+        "(other work on the machine slows both figures).",
+        "",
         f"## 1 versus 2 worker processes ({args.runs} grid runs: world2, {args.strategy}, "
-        f"N = 3, k = {args.k})", "",
-        "Wall time from the first submission to the last commit, worker start-up included.",
-        "", "| workers | runs | wall s | runs/s | mean run s | worker efficiency |",
-        "|---|---|---|---|---|---|",
+        f"N = 3, k = {args.k})",
+        "",
+        "Wall time from the first submission to the last commit, worker start-up included; "
+        "trials alternate 1 and 2 workers.",
+        "",
+        "| trial | workers | runs | wall s | runs/s | mean run s | worker efficiency | "
+        "load before |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    for jobs, m in thr:
-        lines.append(f"| {jobs} | {m['runs']} | {m['wall_s']:.2f} | {m['runs_per_s']:.3f} | "
-                     f"{m['mean_run_s']:.3f} | {100 * m['efficiency']:.0f} % |")
+    for i, (jobs, m) in enumerate(thr):
+        lines.append(
+            f"| {i + 1} | {jobs} | {m['runs']} | {m['wall_s']:.2f} | "
+            f"{m['runs_per_s']:.3f} | {m['mean_run_s']:.3f} | "
+            f"{100 * m['efficiency']:.0f} % | {m['load_before']:.2f} |"
+        )
     verdict = "meets" if speedup >= 1.8 else "misses"
-    lines += ["", f"Throughput ratio 2 : 1 workers = **{speedup:.2f}x** ({verdict} the ≥ 1.8x "
-              "target). Worker efficiency = sum of the runs' own wall time / (workers x sweep "
-              "wall time).", ""]
+    lines += [
+        "",
+        f"Throughput ratio 2 : 1 workers (best trial of each) = **{speedup:.2f}x** "
+        f"({verdict} the ≥ 1.8x target). Worker efficiency = sum of the runs' own wall "
+        "time / (workers x sweep wall time).",
+        "",
+    ]
     lines += ["## The paper's protocol on the grid backend", ""]
     if proto is None:
         lines.append("Not timed (`--protocol-seeds 0`).")
@@ -102,13 +150,20 @@ def render(thr: list[tuple[int, dict]], proto: dict | None, missing: list[str], 
         lines += [
             f"`--preset paper --backend grid --jobs 2` with the first {proto['seeds']} of 50 "
             f"seeds, strategies {', '.join(proto['strategies'])}"
-            + (f" (**not yet registered: {', '.join(missing)}**; timed without them)"
-               if missing else "") + ".", "",
-            "| part | runs | wall s | mean run s |", "|---|---|---|---|",
+            + (
+                f" (**not yet registered: {', '.join(missing)}**; timed without them)"
+                if missing
+                else ""
+            )
+            + ".",
+            "",
+            "| part | runs | wall s | mean run s |",
+            "|---|---|---|---|",
             f"| one-shot N = 2, 3, 4, 7 | {o['runs']} | {o['wall_s']:.1f} | "
             f"{o['mean_run_s']:.2f} |",
             f"| statistics N = 8, 10, {proto['seeds']} seeds | {s['runs']} | {s['wall_s']:.1f} | "
-            f"{s['mean_run_s']:.2f} |", "",
+            f"{s['mean_run_s']:.2f} |",
+            "",
             f"Extrapolated to 50 seeds ({proto['stats_runs_full']} statistics runs + "
             f"{o['runs']} one-shot): **{proto['extrapolated_s'] / 60:.1f} min** on 2 workers "
             f"(target for the 900 statistics runs of all three strategies: ≤ 10 min).",
@@ -121,15 +176,20 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=24, help="runs in the throughput set")
     ap.add_argument("--strategy", default="frontier", help="strategy of the throughput set")
     ap.add_argument("--k", type=float, default=0.6, help="k of the throughput set")
-    ap.add_argument("--protocol-seeds", type=int, default=5,
-                    help="seeds of the paper protocol to time (0: skip)")
+    ap.add_argument("--repeat", type=int, default=2, help="trials per worker count")
+    ap.add_argument(
+        "--protocol-seeds",
+        type=int,
+        default=5,
+        help="seeds of the paper protocol to time (0: skip)",
+    )
     ap.add_argument("--out", type=Path, default=HERE / "results-sweep.md")
     args = ap.parse_args()
     known = default_registry().names()
     missing = [s for s in PAPER_STRATEGIES if s not in known]
     present = tuple(s for s in PAPER_STRATEGIES if s in known) or ("frontier",)
     with tempfile.TemporaryDirectory() as tmp:
-        thr = throughput(args.strategy, args.runs, args.k, Path(tmp))
+        thr = throughput(args.strategy, args.runs, args.k, args.repeat, Path(tmp))
         proto = protocol(args.protocol_seeds, present, Path(tmp)) if args.protocol_seeds else None
     text = render(thr, proto, missing, args)
     args.out.write_text(text)

@@ -24,8 +24,13 @@ def register(sub: Any) -> None:
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run folder written by `run`")
-    p.add_argument("--out", type=Path, default=None, metavar="FILE",
-                   help="video to write, .mp4 or .webm (default: RUN_DIR/replay.mp4)")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="video to write, .mp4 or .webm (default: RUN_DIR/replay.mp4)",
+    )
     p.add_argument("--quiet", action="store_true", help="print nothing on success")
     add_video_options(p, with_file=False)
     p.set_defaults(func=handle)
@@ -39,6 +44,8 @@ def handle(args: argparse.Namespace) -> int:
     out = args.out if args.out is not None else args.run_dir / "replay.mp4"
     path, frames, stride = render_saved_run(args.run_dir, out, options)
     if not args.quiet:
-        print(f"video: {path} ({frames} frames, one every {stride} steps, "
-              f"{frames / options.fps:.1f} s at {options.fps:g} fps)")
+        print(
+            f"video: {path} ({frames} frames, one every {stride} steps, "
+            f"{frames / options.fps:.1f} s at {options.fps:g} fps)"
+        )
     return 0

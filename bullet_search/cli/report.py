@@ -21,9 +21,14 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--db", type=Path, default=Path("runs/sweep.db"), help="the sweep database")
     p.add_argument("--out", type=Path, default=None, help="folder to write the report into")
-    p.add_argument("--run", action="append", default=[], metavar="HASH",
-                   help="also draw this run's trajectories (a hash or >= 6 leading hex digits; "
-                        "repeatable; see `sweep --list` / report.md)")
+    p.add_argument(
+        "--run",
+        action="append",
+        default=[],
+        metavar="HASH",
+        help="also draw this run's trajectories (a hash or >= 6 leading hex digits; "
+        "repeatable; see `sweep --list` / report.md)",
+    )
     p.set_defaults(func=handle)
 
 
@@ -44,6 +49,8 @@ def handle(args: argparse.Namespace) -> int:
             return 0
         report = build_report(store, args.out, args.run)
     print(format_table(TABLE_HEADERS, report.table))
-    print(f"report: {len(report.files)} files in {report.out} "
-          f"({report.out / 'report.md'}, {report.out / 'report.html'})")
+    print(
+        f"report: {len(report.files)} files in {report.out} "
+        f"({report.out / 'report.md'}, {report.out / 'report.html'})"
+    )
     return 0

@@ -29,33 +29,70 @@ Docs: docs/experiments.md."""
 def add_cross_arguments(p: argparse.ArgumentParser, backend: bool = True) -> None:
     """The options that define a cross (shared by sweep and compare)."""
     p.add_argument("--preset", default=None, help="a named protocol: paper (see below)")
-    p.add_argument("--worlds", default=None,
-                   help="comma-separated world names or files (default: world2)")
-    p.add_argument("--strategies", default=None,
-                   help="comma-separated strategies (default: sos,ars,prs)")
+    p.add_argument(
+        "--worlds", default=None, help="comma-separated world names or files (default: world2)"
+    )
+    p.add_argument(
+        "--strategies", default=None, help="comma-separated strategies (default: sos,ars,prs)"
+    )
     p.add_argument("--robots", default=None, help="team sizes N, e.g. 3 or 8,10 (default: 3)")
-    p.add_argument("--seeds", default=None,
-                   help="seeds: a count, A-B, A:B or a list (default: 10 = seeds 0-9)")
+    p.add_argument(
+        "--seeds", default=None, help="seeds: a count, A-B, A:B or a list (default: 10 = seeds 0-9)"
+    )
     if backend:
-        p.add_argument("--backend", default=None,
-                       help="grid, bullet or both (default: grid, the paper's gridworld)")
-    p.add_argument("--k", type=float, default=None,
-                   help="fraction of the world the time budget allows (default 0.6)")
-    p.add_argument("--steps", type=int, default=None,
-                   help="stop every run after this many steps (tests, smoke runs)")
-    p.add_argument("--set", dest="settings", action="append", metavar="KEY=VALUE",
-                   help="any other run setting for every run, e.g. --set meeting_steps=20 "
-                        "or --set physics_substeps=4 (repeatable)")
-    p.add_argument("--db", type=Path, default=Path("runs/sweep.db"),
-                   help="SQLite result store, created if missing (default: runs/sweep.db)")
-    p.add_argument("--jobs", type=int, default=None,
-                   help="local worker processes (default: the number of cores)")
-    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="run on a Dask cluster, e.g. tcp://10.0.0.5:8786, instead of locally")
-    p.add_argument("--scheduler-timeout", type=float, default=10.0, metavar="S",
-                   help="seconds to wait for the Dask scheduler to answer (default 10)")
-    p.add_argument("--retry-failed", action="store_true",
-                   help="run again the runs stored as failed")
+        p.add_argument(
+            "--backend",
+            default=None,
+            help="grid, bullet or both (default: grid, the paper's gridworld)",
+        )
+    p.add_argument(
+        "--k",
+        type=float,
+        default=None,
+        help="fraction of the world the time budget allows (default 0.6)",
+    )
+    p.add_argument(
+        "--steps",
+        type=int,
+        default=None,
+        help="stop every run after this many steps (tests, smoke runs)",
+    )
+    p.add_argument(
+        "--set",
+        dest="settings",
+        action="append",
+        metavar="KEY=VALUE",
+        help="any other run setting for every run, e.g. --set meeting_steps=20 "
+        "or --set physics_substeps=4 (repeatable)",
+    )
+    p.add_argument(
+        "--db",
+        type=Path,
+        default=Path("runs/sweep.db"),
+        help="SQLite result store, created if missing (default: runs/sweep.db)",
+    )
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=None,
+        help="local worker processes (default: the number of cores)",
+    )
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a Dask cluster, e.g. tcp://10.0.0.5:8786, instead of locally",
+    )
+    p.add_argument(
+        "--scheduler-timeout",
+        type=float,
+        default=10.0,
+        metavar="S",
+        help="seconds to wait for the Dask scheduler to answer (default 10)",
+    )
+    p.add_argument(
+        "--retry-failed", action="store_true", help="run again the runs stored as failed"
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -70,10 +107,16 @@ def register(sub: Any) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_cross_arguments(p)
-    p.add_argument("--list", action="store_true",
-                   help="print what the database holds (runs per cell, failures) and exit")
-    p.add_argument("--dry-run", action="store_true",
-                   help="print how many runs the cross has and how many are missing, run none")
+    p.add_argument(
+        "--list",
+        action="store_true",
+        help="print what the database holds (runs per cell, failures) and exit",
+    )
+    p.add_argument(
+        "--dry-run",
+        action="store_true",
+        help="print how many runs the cross has and how many are missing, run none",
+    )
     p.set_defaults(func=handle)
 
 
@@ -102,12 +145,12 @@ def plan_from_args(args: argparse.Namespace, backends: tuple[str, ...] | None = 
     given_backend = getattr(args, "backend", None)
     axes = Axes(
         worlds=parse_names(args.worlds, "--worlds") if args.worlds is not None else None,
-        strategies=(parse_names(args.strategies, "--strategies")
-                    if args.strategies is not None else None),
+        strategies=(
+            parse_names(args.strategies, "--strategies") if args.strategies is not None else None
+        ),
         robots=parse_robots(args.robots) if args.robots is not None else None,
         seeds=parse_seeds(args.seeds) if args.seeds is not None else None,
-        backends=backends or (parse_backends(given_backend) if given_backend is not None
-                              else None),
+        backends=backends or (parse_backends(given_backend) if given_backend is not None else None),
         base=base,
     )
     crosses = validate(build_plan(args.preset, axes))
@@ -133,32 +176,42 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
     if jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {jobs}")
     Store.check(args.db)
-    client = (connect_dask(args.scheduler, args.scheduler_timeout) if args.scheduler
-              else None)
+    client = connect_dask(args.scheduler, args.scheduler_timeout) if args.scheduler else None
     try:
         store = Store.open(args.db)
         todo = missing_runs(configs, store, args.retry_failed)
-        where = (f"the Dask cluster at {args.scheduler}" if client is not None
-                 else f"{jobs} local process{'es' if jobs != 1 else ''}")
-        skipped = (f", {todo.failed_skipped} failed before (skipped; --retry-failed)"
-                   if todo.failed_skipped else "")
+        where = (
+            f"the Dask cluster at {args.scheduler}"
+            if client is not None
+            else f"{jobs} local process{'es' if jobs != 1 else ''}"
+        )
+        skipped = (
+            f", {todo.failed_skipped} failed before (skipped; --retry-failed)"
+            if todo.failed_skipped
+            else ""
+        )
         if not args.quiet:
-            print(f"{label}: {len(configs)} runs, {todo.ok} already stored{skipped}; "
-                  f"running {todo.total} on {where}; db {args.db}", file=sys.stderr)
+            print(
+                f"{label}: {len(configs)} runs, {todo.ok} already stored{skipped}; "
+                f"running {todo.total} on {where}; db {args.db}",
+                file=sys.stderr,
+            )
         bar = make_progress(todo.total, args.quiet or todo.total == 0, label)
         runner = Runner(store, todo, bar)
         try:
             if todo.total:
-                outcome = (runner.run_dask(client) if client is not None
-                           else runner.run_local(jobs))
+                outcome = runner.run_dask(client) if client is not None else runner.run_local(jobs)
             else:
                 outcome = runner.outcome
         except KeyboardInterrupt:
             if bar is not None:
                 bar.close()
                 bar = None
-            print(f"{label}: interrupted; {runner.outcome.ran} finished runs of this sweep are "
-                  f"stored, run the same command again to do the rest", file=sys.stderr)
+            print(
+                f"{label}: interrupted; {runner.outcome.ran} finished runs of this sweep are "
+                f"stored, run the same command again to do the rest",
+                file=sys.stderr,
+            )
             raise
         finally:
             if bar is not None:
@@ -170,14 +223,21 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
 
 
 def print_outcome(label: str, todo: Any, outcome: Any, db: Path) -> None:
-    skipped = (f"; {todo.failed_skipped} failed before, skipped (--retry-failed runs them)"
-               if todo.failed_skipped else "")
-    print(f"{label}: ran {outcome.ran} ({outcome.ok} ok, {outcome.failed} failed) in "
-          f"{outcome.wall_s:.1f} s; {todo.ok + outcome.skipped_meanwhile} were already stored"
-          f"{skipped}; db {db}")
+    skipped = (
+        f"; {todo.failed_skipped} failed before, skipped (--retry-failed runs them)"
+        if todo.failed_skipped
+        else ""
+    )
+    print(
+        f"{label}: ran {outcome.ran} ({outcome.ok} ok, {outcome.failed} failed) in "
+        f"{outcome.wall_s:.1f} s; {todo.ok + outcome.skipped_meanwhile} were already stored"
+        f"{skipped}; db {db}"
+    )
     if outcome.duplicates:
-        print(f"  {outcome.duplicates} of these had been stored meanwhile by another sweep on "
-              f"the same database (the first result is kept)")
+        print(
+            f"  {outcome.duplicates} of these had been stored meanwhile by another sweep on "
+            f"the same database (the first result is kept)"
+        )
     for h, line in outcome.failures[:5]:
         print(f"  failed {h[:12]}: {line}")
     if len(outcome.failures) > 5:
@@ -200,8 +260,10 @@ def handle(args: argparse.Namespace) -> int:
             with Store.open(args.db, readonly=True) as store:
                 todo = missing_runs(configs, store, args.retry_failed)
             failed = todo.failed_skipped + todo.retry
-            print(f"sweep: {len(configs)} runs, {todo.ok} stored ok, {failed} stored failed, "
-                  f"{todo.total} to run")
+            print(
+                f"sweep: {len(configs)} runs, {todo.ok} stored ok, {failed} stored failed, "
+                f"{todo.total} to run"
+            )
         else:
             print(f"sweep: {len(configs)} runs, none stored ({args.db} does not exist yet)")
         return 0

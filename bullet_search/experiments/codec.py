@@ -25,15 +25,16 @@ import numpy as np
 from bullet_search.config import RunConfig
 from bullet_search.simulation.result import Series
 
-FLOAT_FIELDS = frozenset(
-    f.name for f in dataclasses.fields(RunConfig) if "float" in str(f.type)
-)
+FLOAT_FIELDS = frozenset(f.name for f in dataclasses.fields(RunConfig) if "float" in str(f.type))
 
 
 def canonical_config(config: RunConfig | dict[str, Any]) -> dict[str, Any]:
     """The resolved config as a plain dict with float fields normalised to float."""
-    data = config.to_dict() if isinstance(config, RunConfig) else RunConfig.from_dict(
-        dict(config)).to_dict()
+    data = (
+        config.to_dict()
+        if isinstance(config, RunConfig)
+        else RunConfig.from_dict(dict(config)).to_dict()
+    )
     for name in FLOAT_FIELDS:
         value = data.get(name)
         if isinstance(value, int) and not isinstance(value, bool):
@@ -43,8 +44,9 @@ def canonical_config(config: RunConfig | dict[str, Any]) -> dict[str, Any]:
 
 def canonical_json(data: Any) -> str:
     """Deterministic JSON: sorted keys, no whitespace, ASCII only."""
-    return json.dumps(data, sort_keys=True, separators=(",", ":"), ensure_ascii=True,
-                      allow_nan=False)
+    return json.dumps(
+        data, sort_keys=True, separators=(",", ":"), ensure_ascii=True, allow_nan=False
+    )
 
 
 def config_hash(config: RunConfig | dict[str, Any]) -> str:
@@ -88,8 +90,11 @@ def decode_series(blob: bytes) -> Series:
 
 def encode_explored(coverage_owner: np.ndarray, obstacles: np.ndarray, cell_m: float) -> bytes:
     """Pack who explored each cell and the world's obstacles (for the trajectory plot)."""
-    return _npz(coverage_owner=np.asarray(coverage_owner, dtype=np.int16),
-                obstacles=np.asarray(obstacles, dtype=bool), cell_m=np.float64(cell_m))
+    return _npz(
+        coverage_owner=np.asarray(coverage_owner, dtype=np.int16),
+        obstacles=np.asarray(obstacles, dtype=bool),
+        cell_m=np.float64(cell_m),
+    )
 
 
 def decode_explored(blob: bytes) -> tuple[np.ndarray, np.ndarray, float]:

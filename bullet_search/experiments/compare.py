@@ -67,17 +67,33 @@ class Comparison:
 def compare(store: Store, hashes: set[str]) -> Comparison:
     """Grid versus bullet for the stored ok runs among ``hashes``."""
     stats = group_stats(store, hashes)
-    cells = sorted({(k.variant, k.n_robots, k.strategy) for k in stats},
-                   key=lambda c: GroupKey("", c[0], c[1], c[2]).sort_key())
-    rows = [CompareRow(v, n, s, stats.get(GroupKey("grid", v, n, s)),
-                       stats.get(GroupKey("bullet", v, n, s))) for v, n, s in cells]
-    rankings = [RankingRow(v, n, ranking(stats, "grid", v, n), ranking(stats, "bullet", v, n))
-                for v, n in sorted({(v, n) for v, n, _ in cells})]
+    cells = sorted(
+        {(k.variant, k.n_robots, k.strategy) for k in stats},
+        key=lambda c: GroupKey("", c[0], c[1], c[2]).sort_key(),
+    )
+    rows = [
+        CompareRow(
+            v, n, s, stats.get(GroupKey("grid", v, n, s)), stats.get(GroupKey("bullet", v, n, s))
+        )
+        for v, n, s in cells
+    ]
+    rankings = [
+        RankingRow(v, n, ranking(stats, "grid", v, n), ranking(stats, "bullet", v, n))
+        for v, n in sorted({(v, n) for v, n, _ in cells})
+    ]
     return Comparison(rows, rankings)
 
 
-HEADERS = ["variant", "N", "strategy", "runs grid/bullet", "grid coverage %",
-           "bullet coverage %", "Δ mean (bullet − grid)", "Δ std"]
+HEADERS = [
+    "variant",
+    "N",
+    "strategy",
+    "runs grid/bullet",
+    "grid coverage %",
+    "bullet coverage %",
+    "Δ mean (bullet − grid)",
+    "Δ std",
+]
 
 
 def _pm(s: GroupStats | None) -> str:
@@ -85,21 +101,35 @@ def _pm(s: GroupStats | None) -> str:
 
 
 def table(comparison: Comparison) -> list[list[str]]:
-    return [[variant_label(r.variant), str(r.n_robots), r.strategy,
-             f"{r.grid.runs if r.grid else 0}/{r.bullet.runs if r.bullet else 0}",
-             _pm(r.grid), _pm(r.bullet),
-             f"{r.diff_mean:+.3f}" if r.diff_mean is not None else "—",
-             f"{r.diff_std:+.3f}" if r.diff_std is not None else "—"]
-            for r in comparison.rows]
+    return [
+        [
+            variant_label(r.variant),
+            str(r.n_robots),
+            r.strategy,
+            f"{r.grid.runs if r.grid else 0}/{r.bullet.runs if r.bullet else 0}",
+            _pm(r.grid),
+            _pm(r.bullet),
+            f"{r.diff_mean:+.3f}" if r.diff_mean is not None else "—",
+            f"{r.diff_std:+.3f}" if r.diff_std is not None else "—",
+        ]
+        for r in comparison.rows
+    ]
 
 
 RANK_HEADERS = ["variant", "N", "grid ranking", "bullet ranking", "same ranking"]
 
 
 def ranking_table(comparison: Comparison) -> list[list[str]]:
-    return [[variant_label(r.variant), str(r.n_robots), ranking_text(r.grid) or "—",
-             ranking_text(r.bullet) or "—", "yes" if r.same else "no"]
-            for r in comparison.rankings]
+    return [
+        [
+            variant_label(r.variant),
+            str(r.n_robots),
+            ranking_text(r.grid) or "—",
+            ranking_text(r.bullet) or "—",
+            "yes" if r.same else "no",
+        ]
+        for r in comparison.rankings
+    ]
 
 
 def write_compare(comparison: Comparison, out: Path, store_path: Path) -> list[Path]:
@@ -107,15 +137,20 @@ def write_compare(comparison: Comparison, out: Path, store_path: Path) -> list[P
     out = prepare_out(out)
     panels = []
     for r in comparison.rankings:
-        rows = [(c.strategy, c.grid, c.bullet) for c in comparison.rows
-                if (c.variant, c.n_robots) == (r.variant, r.n_robots)]
+        rows = [
+            (c.strategy, c.grid, c.bullet)
+            for c in comparison.rows
+            if (c.variant, c.n_robots) == (r.variant, r.n_robots)
+        ]
         label = f"N = {r.n_robots}" + (f" ({r.variant})" if r.variant else "")
         panels.append((label, rows))
     figure = out / "compare.png"
     plot_compare(panels, "grid versus continuous (bullet): coverage mean ± std", figure)
     doc = Document("bullet-search compare: grid versus continuous")
-    doc.paragraph(f"Store `{store_path}`. Coverage in % of A(τ), mean ± std pooled over the "
-                  "robots of all runs; Δ is bullet minus grid.")
+    doc.paragraph(
+        f"Store `{store_path}`. Coverage in % of A(τ), mean ± std pooled over the "
+        "robots of all runs; Δ is bullet minus grid."
+    )
     doc.table(HEADERS, table(comparison))
     doc.heading("Ranking of strategies by mean coverage")
     doc.table(RANK_HEADERS, ranking_table(comparison))

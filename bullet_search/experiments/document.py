@@ -45,8 +45,7 @@ class Document:
                 headers, rows = value
                 lines.append("| " + " | ".join(headers) + " |")
                 lines.append("|" + "|".join("---" for _ in headers) + "|")
-                lines += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |"
-                          for r in rows]
+                lines += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in rows]
                 lines.append("")
             elif kind == "image":
                 path, caption = value
@@ -56,7 +55,8 @@ class Document:
     def html(self) -> str:
         e = html.escape
         parts = [
-            "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+            "<!DOCTYPE html>",
+            '<html lang="en"><head><meta charset="utf-8">',
             f"<title>{e(self.title)}</title>",
             "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;"
             "color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}"
@@ -75,16 +75,20 @@ class Document:
                 parts.append(f"<p>{_inline(value)}</p>")
             elif kind == "table":
                 headers, rows = value
-                parts.append("<table><thead><tr>" + "".join(f"<th>{e(h)}</th>" for h in headers)
-                             + "</tr></thead><tbody>")
-                parts += ["<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>"
-                          for r in rows]
+                parts.append(
+                    "<table><thead><tr>"
+                    + "".join(f"<th>{e(h)}</th>" for h in headers)
+                    + "</tr></thead><tbody>"
+                )
+                parts += ["<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>" for r in rows]
                 parts.append("</tbody></table>")
             elif kind == "image":
                 path, caption = value
                 data = base64.b64encode(path.read_bytes()).decode("ascii")
-                parts.append(f'<figure><img alt="{e(caption)}" src="data:image/png;base64,'
-                             f'{data}"><figcaption>{e(caption)}</figcaption></figure>')
+                parts.append(
+                    f'<figure><img alt="{e(caption)}" src="data:image/png;base64,'
+                    f'{data}"><figcaption>{e(caption)}</figcaption></figure>'
+                )
         parts.append("</body></html>")
         return "\n".join(parts) + "\n"
 

@@ -40,8 +40,9 @@ class Cross:
     def configs(self) -> list[RunConfig]:
         """Every combination, in the order backend, world, N, strategy, seed."""
         return [
-            RunConfig.from_dict({**self.base, "world": w, "strategy": s, "robots": n,
-                                 "seed": seed, "backend": b})
+            RunConfig.from_dict(
+                {**self.base, "world": w, "strategy": s, "robots": n, "seed": seed, "backend": b}
+            )
             for b in self.backends
             for w in self.worlds
             for n in self.robots
@@ -130,8 +131,10 @@ def parse_backends(text: str) -> tuple[str, ...]:
         return ("grid", "bullet")
     for name in names:
         if name not in BACKENDS:
-            raise InputError(f"--backend: unknown backend '{name}'{did_you_mean(name, BACKENDS)}; "
-                             f"choose from {', '.join(BACKENDS)} or both")
+            raise InputError(
+                f"--backend: unknown backend '{name}'{did_you_mean(name, BACKENDS)}; "
+                f"choose from {', '.join(BACKENDS)} or both"
+            )
     return names
 
 
@@ -148,18 +151,27 @@ class Axes:
     base: dict[str, Any] = field(default_factory=dict)
 
 
-DEFAULTS = Axes(worlds=("world2",), strategies=PAPER_STRATEGIES, robots=(3,),
-                seeds=tuple(range(10)), backends=("grid",))
+DEFAULTS = Axes(
+    worlds=("world2",),
+    strategies=PAPER_STRATEGIES,
+    robots=(3,),
+    seeds=tuple(range(10)),
+    backends=("grid",),
+)
 
 
 def plain_plan(axes: Axes) -> list[Cross]:
     """One cross of the given axes (defaults: world2 x sos,ars,prs x N=3 x 10 seeds x grid)."""
-    return [Cross(worlds=axes.worlds or DEFAULTS.worlds,
-                  strategies=axes.strategies or DEFAULTS.strategies,
-                  robots=axes.robots or DEFAULTS.robots,
-                  seeds=axes.seeds or DEFAULTS.seeds,
-                  backends=axes.backends or DEFAULTS.backends,
-                  base=dict(axes.base))]
+    return [
+        Cross(
+            worlds=axes.worlds or DEFAULTS.worlds,
+            strategies=axes.strategies or DEFAULTS.strategies,
+            robots=axes.robots or DEFAULTS.robots,
+            seeds=axes.seeds or DEFAULTS.seeds,
+            backends=axes.backends or DEFAULTS.backends,
+            base=dict(axes.base),
+        )
+    ]
 
 
 def paper_plan(axes: Axes) -> list[Cross]:
@@ -174,8 +186,10 @@ def paper_plan(axes: Axes) -> list[Cross]:
     if axes.robots is not None:
         foreign = [n for n in axes.robots if n not in all_n]
         if foreign:
-            raise InputError(f"--robots {','.join(map(str, foreign))}: the paper preset has "
-                             f"N = {', '.join(map(str, sorted(all_n)))}")
+            raise InputError(
+                f"--robots {','.join(map(str, foreign))}: the paper preset has "
+                f"N = {', '.join(map(str, sorted(all_n)))}"
+            )
     keep = set(axes.robots or all_n)
     worlds = axes.worlds or PAPER_WORLDS
     strategies = axes.strategies or PAPER_STRATEGIES
@@ -197,8 +211,10 @@ def build_plan(preset: str | None, axes: Axes) -> list[Cross]:
         return plain_plan(axes)
     if preset == "paper":
         return paper_plan(axes)
-    raise InputError(f"unknown preset '{preset}'{did_you_mean(preset, PRESETS)}; "
-                     f"choose from {', '.join(PRESETS)}")
+    raise InputError(
+        f"unknown preset '{preset}'{did_you_mean(preset, PRESETS)}; "
+        f"choose from {', '.join(PRESETS)}"
+    )
 
 
 # --- validation ------------------------------------------------------------------------------
@@ -226,8 +242,10 @@ def validate(crosses: Sequence[Cross], registry: Any | None = None) -> list[Cros
     missing = [s for s in wanted if s not in known]
     if missing:
         hint = "".join(did_you_mean(s, known) for s in missing[:1]) if len(missing) == 1 else ""
-        raise InputError(f"strategy not registered: {', '.join(missing)}{hint}; registered: "
-                         f"{', '.join(known)} (choose with --strategies)")
+        raise InputError(
+            f"strategy not registered: {', '.join(missing)}{hint}; registered: "
+            f"{', '.join(known)} (choose with --strategies)"
+        )
     for name in wanted:
         registry.get(name)
     worlds: dict[str, Any] = {}
@@ -241,21 +259,43 @@ def validate(crosses: Sequence[Cross], registry: Any | None = None) -> list[Cros
             if name not in worlds:
                 worlds[name] = load_world(name)
             resolved.append(resolve_world(name))
-        probe = RunConfig.from_dict({**cross.base, "world": resolved[0],
-                                     "strategy": cross.strategies[0],
-                                     "robots": cross.robots[0], "seed": cross.seeds[0],
-                                     "backend": cross.backends[0]})
+        probe = RunConfig.from_dict(
+            {
+                **cross.base,
+                "world": resolved[0],
+                "strategy": cross.strategies[0],
+                "robots": cross.robots[0],
+                "seed": cross.seeds[0],
+                "backend": cross.backends[0],
+            }
+        )
         for name in cross.worlds:
             world = worlds[name]
             for n in cross.robots:
                 start_poses(world, n)
-                tau = search_time_steps(world.cols, world.rows, probe.sensing_range_cells,
-                                        probe.motion_scale, n, probe.k)
+                tau = search_time_steps(
+                    world.cols,
+                    world.rows,
+                    probe.sensing_range_cells,
+                    probe.motion_scale,
+                    n,
+                    probe.k,
+                )
                 if tau < 1:
-                    raise InputError(f"the time budget is empty: tau = {tau} steps for {n} "
-                                     f"robots with k = {probe.k} in {world.name}")
-        out.append(Cross(tuple(resolved), cross.strategies, cross.robots, cross.seeds,
-                         cross.backends, dict(cross.base)))
+                    raise InputError(
+                        f"the time budget is empty: tau = {tau} steps for {n} "
+                        f"robots with k = {probe.k} in {world.name}"
+                    )
+        out.append(
+            Cross(
+                tuple(resolved),
+                cross.strategies,
+                cross.robots,
+                cross.seeds,
+                cross.backends,
+                dict(cross.base),
+            )
+        )
     return out
 
 
@@ -265,5 +305,6 @@ def check_backends_available(backends: Iterable[str]) -> None:
         try:
             from bullet_search.backends.bullet import BulletBackend  # noqa: F401
         except ImportError as exc:
-            raise InputError(f"the bullet backend is not available here ({exc}); "
-                             f"use --backend grid") from None
+            raise InputError(
+                f"the bullet backend is not available here ({exc}); use --backend grid"
+            ) from None

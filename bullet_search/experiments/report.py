@@ -62,9 +62,20 @@ class Report:
     table: list[list[str]] = field(default_factory=list)
 
 
-TABLE_HEADERS = ["backend", "variant", "N", "strategy", "runs", "robots", "τ", "coverage %",
-                 "sustainability (std)", "interruptibility %", "paper coverage %",
-                 "Δ mean (ours − paper)"]
+TABLE_HEADERS = [
+    "backend",
+    "variant",
+    "N",
+    "strategy",
+    "runs",
+    "robots",
+    "τ",
+    "coverage %",
+    "sustainability (std)",
+    "interruptibility %",
+    "paper coverage %",
+    "Δ mean (ours − paper)",
+]
 
 
 def table_rows(stats: dict[GroupKey, GroupStats]) -> list[list[str]]:
@@ -72,16 +83,25 @@ def table_rows(stats: dict[GroupKey, GroupStats]) -> list[list[str]]:
     rows = []
     for key, s in stats.items():
         paper = PAPER_COVERAGE.get((key.n_robots, key.strategy))
-        paper_text = (f"{fmt_pm(*paper)} ({PAPER_EXPERIMENT[key.n_robots]})" if paper else "—")
+        paper_text = f"{fmt_pm(*paper)} ({PAPER_EXPERIMENT[key.n_robots]})" if paper else "—"
         if (key.n_robots, key.strategy) == (2, "prs"):
             paper_text += f"; interrupted ≈ {PAPER_PRS_INTERRUPTED_N2_PCT:.0f} %"
-        rows.append([
-            key.backend, variant_label(key.variant), str(key.n_robots), key.strategy,
-            str(s.runs), str(s.robots), "/".join(map(str, s.taus)),
-            fmt_pm(s.coverage_mean_pct, s.coverage_std_pct), f"{s.coverage_std_pct:.3f}",
-            f"{s.interrupted_mean_pct:.3f}", paper_text,
-            f"{s.coverage_mean_pct - paper[0]:+.3f}" if paper else "—",
-        ])
+        rows.append(
+            [
+                key.backend,
+                variant_label(key.variant),
+                str(key.n_robots),
+                key.strategy,
+                str(s.runs),
+                str(s.robots),
+                "/".join(map(str, s.taus)),
+                fmt_pm(s.coverage_mean_pct, s.coverage_std_pct),
+                f"{s.coverage_std_pct:.3f}",
+                f"{s.interrupted_mean_pct:.3f}",
+                paper_text,
+                f"{s.coverage_mean_pct - paper[0]:+.3f}" if paper else "—",
+            ]
+        )
     return rows
 
 
@@ -89,14 +109,17 @@ def paper_rows() -> list[list[str]]:
     """The paper's coverage table (SPEC section 2), % of A(τ), mean ± std over robots."""
     rows = []
     for n in sorted(PAPER_EXPERIMENT):
-        rows.append([f"N = {n}, {PAPER_EXPERIMENT[n]}"]
-                    + [fmt_pm(*PAPER_COVERAGE[(n, s)]) for s in STRATEGY_ORDER])
+        rows.append(
+            [f"N = {n}, {PAPER_EXPERIMENT[n]}"]
+            + [fmt_pm(*PAPER_COVERAGE[(n, s)]) for s in STRATEGY_ORDER]
+        )
     return rows
 
 
 def _sections(stats: dict[GroupKey, GroupStats]) -> dict[tuple[str, str], dict[int, list]]:
     sections: dict[tuple[str, str], dict[int, list[GroupStats]]] = defaultdict(
-        lambda: defaultdict(list))
+        lambda: defaultdict(list)
+    )
     for key, s in stats.items():
         sections[(key.backend, key.variant)][key.n_robots].append(s)
     for per_n in sections.values():
@@ -147,17 +170,21 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
     failed = [r for r in store.rows(status="failed")]
     doc = Document("bullet-search report")
     total_ok = sum(1 for _ in store.conn.execute("SELECT 1 FROM runs WHERE status = 'ok'"))
-    doc.paragraph(f"Store `{store.path}`: {total_ok} finished runs, {len(failed)} failed. "
-                  "Coverage is in % of A(τ), mean ± std pooled over the robots of all runs of a "
-                  "row (population std); the std is the paper's sustainability, "
-                  "interruptibility is the robots' mean interrupted % of τ. "
-                  "The paper's numbers are from its section IV (N = 2 one shot; N = 8 and 10 "
-                  "over 150 runs: 50 seeds on each of three worlds).")
+    doc.paragraph(
+        f"Store `{store.path}`: {total_ok} finished runs, {len(failed)} failed. "
+        "Coverage is in % of A(τ), mean ± std pooled over the robots of all runs of a "
+        "row (population std); the std is the paper's sustainability, "
+        "interruptibility is the robots' mean interrupted % of τ. "
+        "The paper's numbers are from its section IV (N = 2 one shot; N = 8 and 10 "
+        "over 150 runs: 50 seeds on each of three worlds)."
+    )
     report.table = table_rows(stats)
     doc.heading("Coverage beside the paper")
     if any(k.variant for k in stats):
-        doc.paragraph("Rows whose variant is not \"paper defaults\" use other settings than "
-                      "the paper (e.g. a smaller k): their Δ is not a comparison with it.")
+        doc.paragraph(
+            'Rows whose variant is not "paper defaults" use other settings than '
+            "the paper (e.g. a smaller k): their Δ is not a comparison with it."
+        )
     doc.table(TABLE_HEADERS, report.table)
     doc.heading("The paper's results (section IV)")
     doc.table(["experiment", "SOS", "ARS", "PRS"], paper_rows())
@@ -167,8 +194,15 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
     for (backend, variant), per_n in sections.items():
         for n in sorted(per_n):
             for claim in paper_claims(stats, backend, variant, n):
-                claims_rows.append([backend, variant_label(variant), str(n), claim.text,
-                                    "yes" if claim.holds else "no"])
+                claims_rows.append(
+                    [
+                        backend,
+                        variant_label(variant),
+                        str(n),
+                        claim.text,
+                        "yes" if claim.holds else "no",
+                    ]
+                )
     if claims_rows:
         doc.heading("The paper's claims")
         doc.table(["backend", "variant", "N", "claim", "holds here"], claims_rows)
@@ -181,13 +215,15 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
             path = report.out / f"errorbars-{tag}-n{n}.png"
             plot_error_bars(group, f"N = {n}, {backend}, {variant_label(variant)}", path)
             report.files.append(path)
-            doc.image(path, f"Error bars, N = {n}: coverage mean ± std per strategy "
-                            f"({', '.join(f'{s.key.strategy} {s.runs} runs' for s in group)})")
+            doc.image(
+                path,
+                f"Error bars, N = {n}: coverage mean ± std per strategy "
+                f"({', '.join(f'{s.key.strategy} {s.runs} runs' for s in group)})",
+            )
         for n in sorted(per_n):
             keys = [s.key for s in per_n[n] if s.key in reps]
             results = [store.load_result(reps[k]) for k in keys]
-            where = ", ".join(f"{r.strategy}: {r.world} seed {r.config['seed']}"
-                              for r in results)
+            where = ", ".join(f"{r.strategy}: {r.world} seed {r.config['seed']}" for r in results)
             title = f"N = {n}, {backend}, {variant_label(variant)} ({where})"
             cov_path = report.out / f"oneshot-{tag}-n{n}-coverage.png"
             prog_path = report.out / f"oneshot-{tag}-n{n}-progress.png"
@@ -204,24 +240,42 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
     traj = [h for h in chosen if not (h in seen or seen.add(h))]
     if traj:
         doc.heading("Trajectories")
-        doc.paragraph("Explored cells tinted by the robot that sensed them first; ○ start, "
-                      "□ end. Regions, sectors, meetings and rendezvous points are drawn when "
-                      "the strategy reports them. Any run: `bullet-search report --run HASH`.")
+        doc.paragraph(
+            "Explored cells tinted by the robot that sensed them first; ○ start, "
+            "□ end. Regions, sectors, meetings and rendezvous points are drawn when "
+            "the strategy reports them. Any run: `bullet-search report --run HASH`."
+        )
     for h in traj:
         row = next(store.rows(where="hash = ?", params=(h,)))
         path = report.out / f"trajectories-{h[:12]}.png"
         plot_run_trajectories(store, h, path)
         report.files.append(path)
-        doc.image(path, f"{row.strategy}, N = {row.n_robots}, {row.world} seed {row.seed}, "
-                        f"{row.backend} (run {h[:12]})")
+        doc.image(
+            path,
+            f"{row.strategy}, N = {row.n_robots}, {row.world} seed {row.seed}, "
+            f"{row.backend} (run {h[:12]})",
+        )
     if failed:
         doc.heading("Failed runs")
-        doc.paragraph("Not included above. Their full tracebacks are in the store's "
-                      "`runs.error`; `bullet-search sweep --retry-failed` runs them again.")
-        doc.table(["run", "world", "strategy", "N", "seed", "backend", "error"],
-                  [[r.hash[:12], r.world, r.strategy, r.n_robots, r.seed, r.backend,
-                    (r.error or "").strip().splitlines()[0][:160] if r.error else ""]
-                   for r in failed[:200]])
+        doc.paragraph(
+            "Not included above. Their full tracebacks are in the store's "
+            "`runs.error`; `bullet-search sweep --retry-failed` runs them again."
+        )
+        doc.table(
+            ["run", "world", "strategy", "N", "seed", "backend", "error"],
+            [
+                [
+                    r.hash[:12],
+                    r.world,
+                    r.strategy,
+                    r.n_robots,
+                    r.seed,
+                    r.backend,
+                    (r.error or "").strip().splitlines()[0][:160] if r.error else "",
+                ]
+                for r in failed[:200]
+            ],
+        )
     md, page = report.out / "report.md", report.out / "report.html"
     write_text_atomic(md, doc.markdown())
     write_text_atomic(page, doc.html())

@@ -103,11 +103,37 @@ CREATE TABLE robots (
 """
 
 RUN_COLUMNS = (
-    "hash", "config_json", "world", "strategy", "n_robots", "seed", "backend", "k", "variant",
-    "status", "error", "tau", "area_max_cells", "free_cells", "steps_run", "coverage_mean_pct",
-    "coverage_std_pct", "interrupted_mean_pct", "union_cells", "union_pct_of_free",
-    "distance_total_m", "result_json", "series", "explored", "timing_json", "versions_json",
-    "started_at", "finished_at", "wall_s", "host", "pid",
+    "hash",
+    "config_json",
+    "world",
+    "strategy",
+    "n_robots",
+    "seed",
+    "backend",
+    "k",
+    "variant",
+    "status",
+    "error",
+    "tau",
+    "area_max_cells",
+    "free_cells",
+    "steps_run",
+    "coverage_mean_pct",
+    "coverage_std_pct",
+    "interrupted_mean_pct",
+    "union_cells",
+    "union_pct_of_free",
+    "distance_total_m",
+    "result_json",
+    "series",
+    "explored",
+    "timing_json",
+    "versions_json",
+    "started_at",
+    "finished_at",
+    "wall_s",
+    "host",
+    "pid",
 )
 
 
@@ -189,8 +215,7 @@ class Store:
         path = Path(path)
         if readonly:
             if not path.is_file():
-                raise InputError(f"{_describe(path)}: no such database "
-                                 f"(run `bullet-search sweep`)")
+                raise InputError(f"{_describe(path)}: no such database (run `bullet-search sweep`)")
             if path.stat().st_size == 0:
                 raise InputError(f"{_describe(path)}: empty file, not a sweep database")
         exists = cls.check(path)
@@ -223,8 +248,10 @@ class Store:
             raise InputError(f"{_describe(path)}: not an SQLite database; refusing to touch it")
         app_id = int.from_bytes(header[68:72], "big")
         if app_id != APPLICATION_ID:
-            raise InputError(f"{_describe(path)}: not a bullet-search sweep database "
-                             f"(SQLite application id {app_id:#x}); refusing to touch it")
+            raise InputError(
+                f"{_describe(path)}: not a bullet-search sweep database "
+                f"(SQLite application id {app_id:#x}); refusing to touch it"
+            )
         conn = cls._connect(path, readonly=not _writable(path))
         try:
             cls._validate(conn, path)
@@ -235,8 +262,12 @@ class Store:
     def _connect(path: Path, readonly: bool) -> sqlite3.Connection:
         mode = "ro" if readonly else "rwc"
         try:
-            conn = sqlite3.connect(f"{path.resolve().as_uri()}?mode={mode}", uri=True,
-                                   timeout=BUSY_TIMEOUT_S, isolation_level=None)
+            conn = sqlite3.connect(
+                f"{path.resolve().as_uri()}?mode={mode}",
+                uri=True,
+                timeout=BUSY_TIMEOUT_S,
+                isolation_level=None,
+            )
         except sqlite3.Error as exc:
             raise InputError(f"{_describe(path)}: cannot open ({exc})") from None
         conn.execute(f"PRAGMA busy_timeout = {int(BUSY_TIMEOUT_S * 1000)}")
@@ -247,8 +278,10 @@ class Store:
         try:
             app_id = conn.execute("PRAGMA application_id").fetchone()[0]
             if app_id != APPLICATION_ID:
-                raise InputError(f"{_describe(path)}: not a bullet-search sweep database "
-                                 f"(application id {app_id:#x}); refusing to touch it")
+                raise InputError(
+                    f"{_describe(path)}: not a bullet-search sweep database "
+                    f"(application id {app_id:#x}); refusing to touch it"
+                )
             check = conn.execute("PRAGMA quick_check").fetchone()[0] if thorough else "ok"
             if check != "ok":
                 raise InputError(f"{_describe(path)}: database is corrupt ({check})")
@@ -259,8 +292,10 @@ class Store:
             raise InputError(f"{_describe(path)}: not a bullet-search sweep database")
         version = int(meta.get("schema_version", "0"))
         if version != SCHEMA_VERSION:
-            raise InputError(f"{_describe(path)}: schema version {version}, this bullet-search "
-                             f"reads version {SCHEMA_VERSION}")
+            raise InputError(
+                f"{_describe(path)}: schema version {version}, this bullet-search "
+                f"reads version {SCHEMA_VERSION}"
+            )
 
     @staticmethod
     def _create(conn: sqlite3.Connection) -> None:
@@ -272,10 +307,14 @@ class Store:
             for statement in SCHEMA.strip().split(";"):
                 if statement.strip():
                     conn.execute(statement)
-            conn.executemany("INSERT INTO meta (key, value) VALUES (?, ?)", [
-                ("magic", MAGIC), ("schema_version", str(SCHEMA_VERSION)),
-                ("created_at", datetime.now(UTC).isoformat(timespec="seconds")),
-            ])
+            conn.executemany(
+                "INSERT INTO meta (key, value) VALUES (?, ?)",
+                [
+                    ("magic", MAGIC),
+                    ("schema_version", str(SCHEMA_VERSION)),
+                    ("created_at", datetime.now(UTC).isoformat(timespec="seconds")),
+                ],
+            )
             conn.execute(f"PRAGMA application_id = {APPLICATION_ID}")
             conn.execute("COMMIT")
         except BaseException:
@@ -302,10 +341,15 @@ class Store:
         values: dict[str, Any] = {
             "hash": run_hash,
             "config_json": canonical_json(config),
-            "world": config["world"], "strategy": config["strategy"],
-            "n_robots": config["robots"], "seed": config["seed"], "backend": config["backend"],
-            "k": config["k"], "variant": variant_of(config),
-            "status": payload["status"], "error": payload.get("error"),
+            "world": config["world"],
+            "strategy": config["strategy"],
+            "n_robots": config["robots"],
+            "seed": config["seed"],
+            "backend": config["backend"],
+            "k": config["k"],
+            "variant": variant_of(config),
+            "status": payload["status"],
+            "error": payload.get("error"),
             "tau": (result or {}).get("tau"),
             "area_max_cells": (result or {}).get("area_max_cells"),
             "free_cells": (result or {}).get("free_cells"),
@@ -317,11 +361,14 @@ class Store:
             "union_pct_of_free": team.get("union_pct_of_free"),
             "distance_total_m": team.get("distance_total_m"),
             "result_json": json.dumps(result) if result is not None else None,
-            "series": payload.get("series"), "explored": payload.get("explored"),
+            "series": payload.get("series"),
+            "explored": payload.get("explored"),
             "timing_json": json.dumps(result["timing"]) if result else None,
             "versions_json": json.dumps(payload.get("versions")),
-            "started_at": payload.get("started_at"), "finished_at": payload.get("finished_at"),
-            "wall_s": payload.get("wall_s"), "host": payload.get("host"),
+            "started_at": payload.get("started_at"),
+            "finished_at": payload.get("finished_at"),
+            "wall_s": payload.get("wall_s"),
+            "host": payload.get("host"),
             "pid": payload.get("pid"),
         }
         cols = ", ".join(RUN_COLUMNS)
@@ -332,7 +379,9 @@ class Store:
         try:
             cur = conn.execute(
                 f"INSERT INTO runs ({cols}) VALUES ({marks}) ON CONFLICT (hash) DO UPDATE SET "
-                f"{updates}, attempts = runs.attempts + 1 WHERE runs.status != 'ok'", values)
+                f"{updates}, attempts = runs.attempts + 1 WHERE runs.status != 'ok'",
+                values,
+            )
             stored = cur.rowcount > 0
             if stored:
                 conn.execute("DELETE FROM robots WHERE hash = ?", (run_hash,))
@@ -340,10 +389,19 @@ class Store:
                     breakdown = r.get("interrupted_breakdown_steps")
                     conn.execute(
                         "INSERT INTO robots VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                        (run_hash, r["id"], r["coverage_pct"], r["coverage_cells"],
-                         r["sensed_pct"], r["sensed_cells"], r["interrupted_pct"],
-                         r["interrupted_steps"], r["distance_m"],
-                         json.dumps(breakdown) if breakdown is not None else None))
+                        (
+                            run_hash,
+                            r["id"],
+                            r["coverage_pct"],
+                            r["coverage_cells"],
+                            r["sensed_pct"],
+                            r["sensed_cells"],
+                            r["interrupted_pct"],
+                            r["interrupted_steps"],
+                            r["distance_m"],
+                            json.dumps(breakdown) if breakdown is not None else None,
+                        ),
+                    )
             conn.execute("COMMIT")
         except BaseException:
             conn.execute("ROLLBACK")
@@ -359,31 +417,50 @@ class Store:
         row = self.conn.execute("SELECT status FROM runs WHERE hash = ?", (run_hash,)).fetchone()
         return row[0] if row else None
 
-    def rows(self, status: str | None = None, where: str = "",
-             params: tuple[Any, ...] = ()) -> Iterator[RunRow]:
+    def rows(
+        self, status: str | None = None, where: str = "", params: tuple[Any, ...] = ()
+    ) -> Iterator[RunRow]:
         """Stored runs (without blobs), ordered by the cross axes."""
         clauses = [c for c in (where, "status = ?" if status else "") if c]
-        sql = ("SELECT hash, config_json, world, strategy, n_robots, seed, backend, k, variant, "
-               "status, error, result_json, started_at, finished_at, wall_s, attempts FROM runs")
+        sql = (
+            "SELECT hash, config_json, world, strategy, n_robots, seed, backend, k, variant, "
+            "status, error, result_json, started_at, finished_at, wall_s, attempts FROM runs"
+        )
         if clauses:
             sql += " WHERE " + " AND ".join(f"({c})" for c in clauses)
         sql += " ORDER BY backend, variant, n_robots, strategy, world, seed"
         args = params + ((status,) if status else ())
         for row in self.conn.execute(sql, args):
-            yield RunRow(row[0], json.loads(row[1]), row[2], row[3], row[4], row[5], row[6],
-                         row[7], row[8], row[9], row[10],
-                         json.loads(row[11]) if row[11] else None, row[12], row[13], row[14],
-                         row[15])
+            yield RunRow(
+                row[0],
+                json.loads(row[1]),
+                row[2],
+                row[3],
+                row[4],
+                row[5],
+                row[6],
+                row[7],
+                row[8],
+                row[9],
+                row[10],
+                json.loads(row[11]) if row[11] else None,
+                row[12],
+                row[13],
+                row[14],
+                row[15],
+            )
 
     def robot_coverages(self, hashes: list[str]) -> list[tuple[str, int, float, float]]:
         """(hash, robot_id, coverage_pct, interrupted_pct) for the robots of these runs."""
         out: list[tuple[str, int, float, float]] = []
         for i in range(0, len(hashes), 500):
-            chunk = hashes[i:i + 500]
+            chunk = hashes[i : i + 500]
             marks = ",".join("?" * len(chunk))
             out += self.conn.execute(
                 f"SELECT hash, robot_id, coverage_pct, interrupted_pct FROM robots "
-                f"WHERE hash IN ({marks}) ORDER BY hash, robot_id", chunk).fetchall()
+                f"WHERE hash IN ({marks}) ORDER BY hash, robot_id",
+                chunk,
+            ).fetchall()
         return out
 
     def resolve_hash(self, prefix: str) -> str:
@@ -391,8 +468,12 @@ class Store:
         prefix = prefix.strip().lower()
         if len(prefix) < 6 or any(c not in "0123456789abcdef" for c in prefix):
             raise InputError(f"--run {prefix!r}: give at least 6 hex digits of a run hash")
-        found = [r[0] for r in self.conn.execute(
-            "SELECT hash FROM runs WHERE hash LIKE ? LIMIT 2", (prefix + "%",))]
+        found = [
+            r[0]
+            for r in self.conn.execute(
+                "SELECT hash FROM runs WHERE hash LIKE ? LIMIT 2", (prefix + "%",)
+            )
+        ]
         if not found:
             raise InputError(f"--run {prefix}: no such run in {self.path}")
         if len(found) > 1:
@@ -403,22 +484,44 @@ class Store:
         """Rebuild the full Result of an ok run (metrics, series with poses, explored map)."""
         row = self.conn.execute(
             "SELECT config_json, result_json, series, explored, status FROM runs WHERE hash = ?",
-            (run_hash,)).fetchone()
+            (run_hash,),
+        ).fetchone()
         if row is None:
             raise InputError(f"run {run_hash}: not in {self.path}")
         if row[4] != "ok":
             raise InputError(f"run {run_hash[:12]}: failed, it has no result")
         config, data = json.loads(row[0]), json.loads(row[1])
         owner = decode_explored(row[3])[0] if row[3] is not None else None
-        known = {"world", "backend", "strategy", "n_robots", "seed", "tau", "steps_run",
-                 "area_max_cells", "free_cells", "robots", "team", "meetings",
-                 "strategy_outputs", "timing"}
+        known = {
+            "world",
+            "backend",
+            "strategy",
+            "n_robots",
+            "seed",
+            "tau",
+            "steps_run",
+            "area_max_cells",
+            "free_cells",
+            "robots",
+            "team",
+            "meetings",
+            "strategy_outputs",
+            "timing",
+        }
         return Result(
-            config=config, world=data["world"], backend=data["backend"],
-            strategy=data["strategy"], tau=data["tau"], steps_run=data["steps_run"],
-            area_max_cells=data["area_max_cells"], free_cells=data["free_cells"],
-            robots=data["robots"], team=data["team"], meetings=data["meetings"],
-            strategy_outputs=data["strategy_outputs"], timing=data["timing"],
+            config=config,
+            world=data["world"],
+            backend=data["backend"],
+            strategy=data["strategy"],
+            tau=data["tau"],
+            steps_run=data["steps_run"],
+            area_max_cells=data["area_max_cells"],
+            free_cells=data["free_cells"],
+            robots=data["robots"],
+            team=data["team"],
+            meetings=data["meetings"],
+            strategy_outputs=data["strategy_outputs"],
+            timing=data["timing"],
             series=decode_series(row[2]),
             extras={k: v for k, v in data.items() if k not in known},
             coverage_owner=owner,
@@ -426,8 +529,7 @@ class Store:
 
     def explored(self, run_hash: str) -> tuple[Any, Any, float] | None:
         """(coverage_owner, obstacles, cell_m) of a run, or None when not stored."""
-        row = self.conn.execute("SELECT explored FROM runs WHERE hash = ?",
-                                (run_hash,)).fetchone()
+        row = self.conn.execute("SELECT explored FROM runs WHERE hash = ?", (run_hash,)).fetchone()
         return decode_explored(row[0]) if row and row[0] is not None else None
 
     def cell_counts(self) -> list[tuple[str, str, int, str, str, int, int]]:
@@ -436,7 +538,8 @@ class Store:
             "SELECT world, strategy, n_robots, backend, variant, "
             "SUM(status = 'ok'), SUM(status = 'failed') FROM runs "
             "GROUP BY world, strategy, n_robots, backend, variant "
-            "ORDER BY backend, variant, n_robots, strategy, world").fetchall()
+            "ORDER BY backend, variant, n_robots, strategy, world"
+        ).fetchall()
 
 
 def _writable(path: Path) -> bool:

@@ -17,9 +17,15 @@ from bullet_search.experiments.store import Store
 from bullet_search.simulation.result import _r
 
 PAPER_COVERAGE: dict[tuple[int, str], tuple[float, float]] = {
-    (2, "sos"): (87.857, 0.437), (2, "ars"): (78.224, 3.715), (2, "prs"): (50.755, 0.326),
-    (8, "sos"): (83.140, 6.913), (8, "ars"): (68.108, 13.189), (8, "prs"): (37.016, 4.269),
-    (10, "sos"): (80.239, 5.909), (10, "ars"): (63.053, 13.046), (10, "prs"): (31.090, 2.574),
+    (2, "sos"): (87.857, 0.437),
+    (2, "ars"): (78.224, 3.715),
+    (2, "prs"): (50.755, 0.326),
+    (8, "sos"): (83.140, 6.913),
+    (8, "ars"): (68.108, 13.189),
+    (8, "prs"): (37.016, 4.269),
+    (10, "sos"): (80.239, 5.909),
+    (10, "ars"): (63.053, 13.046),
+    (10, "prs"): (31.090, 2.574),
 }
 """The paper's coverage, % of A(τ), mean ± std over robots (N = 2 one shot; 8, 10: 150 runs)."""
 PAPER_EXPERIMENT = {2: "one shot", 8: "150 runs", 10: "150 runs"}
@@ -67,16 +73,17 @@ class GroupStats:
 
 def group_stats(store: Store, hashes: set[str] | None = None) -> dict[GroupKey, GroupStats]:
     """Pooled statistics per (backend, variant, N, strategy) of the ok runs (of ``hashes``)."""
-    sql = ("SELECT r.hash, r.backend, r.variant, r.n_robots, r.strategy, r.world, r.tau, "
-           "r.area_max_cells, b.coverage_pct, b.interrupted_pct "
-           "FROM robots b JOIN runs r ON r.hash = b.hash WHERE r.status = 'ok'")
+    sql = (
+        "SELECT r.hash, r.backend, r.variant, r.n_robots, r.strategy, r.world, r.tau, "
+        "r.area_max_cells, b.coverage_pct, b.interrupted_pct "
+        "FROM robots b JOIN runs r ON r.hash = b.hash WHERE r.status = 'ok'"
+    )
     cov: dict[GroupKey, list[float]] = defaultdict(list)
     inter: dict[GroupKey, list[float]] = defaultdict(list)
     per_run: dict[GroupKey, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     worlds: dict[GroupKey, set[str]] = defaultdict(set)
     budgets: dict[GroupKey, set[tuple[int, int]]] = defaultdict(set)
-    for h, backend, variant, n, strategy, world, tau, area, c, i in store.conn.execute(
-            sql):
+    for h, backend, variant, n, strategy, world, tau, area, c, i in store.conn.execute(sql):
         if hashes is not None and h not in hashes:
             continue
         key = GroupKey(backend, variant, n, strategy)
@@ -90,11 +97,15 @@ def group_stats(store: Store, hashes: set[str] | None = None) -> dict[GroupKey, 
         c = np.asarray(cov[key], dtype=float)
         run_means = [float(np.mean(v)) for v in per_run[key].values()]
         out[key] = GroupStats(
-            key=key, runs=len(per_run[key]), robots=int(c.size),
+            key=key,
+            runs=len(per_run[key]),
+            robots=int(c.size),
             worlds=tuple(sorted(worlds[key])),
-            coverage_mean_pct=_r(c.mean(), 3), coverage_std_pct=_r(c.std(), 3),
+            coverage_mean_pct=_r(c.mean(), 3),
+            coverage_std_pct=_r(c.std(), 3),
             interrupted_mean_pct=_r(np.mean(inter[key]), 3),
-            run_mean_min_pct=_r(min(run_means), 3), run_mean_max_pct=_r(max(run_means), 3),
+            run_mean_min_pct=_r(min(run_means), 3),
+            run_mean_max_pct=_r(max(run_means), 3),
             taus=tuple(sorted({t for t, _ in budgets[key]})),
             area_max_cells=tuple(sorted({a for _, a in budgets[key]})),
         )
@@ -107,31 +118,45 @@ class Claim:
     holds: bool | None  # None: not checkable (a strategy missing)
 
 
-def paper_claims(stats: dict[GroupKey, GroupStats], backend: str, variant: str,
-                 n_robots: int) -> list[Claim]:
+def paper_claims(
+    stats: dict[GroupKey, GroupStats], backend: str, variant: str, n_robots: int
+) -> list[Claim]:
     """The paper's claims for one team size: SOS covers most, PRS least but is the most
     sustainable, SOS is more sustainable than ARS."""
-    by = {k.strategy: s for k, s in stats.items()
-          if (k.backend, k.variant, k.n_robots) == (backend, variant, n_robots)}
+    by = {
+        k.strategy: s
+        for k, s in stats.items()
+        if (k.backend, k.variant, k.n_robots) == (backend, variant, n_robots)
+    }
     if not all(s in by for s in STRATEGY_ORDER):
         return []
     sos, ars, prs = (by[s] for s in STRATEGY_ORDER)
     return [
-        Claim("SOS covers most", sos.coverage_mean_pct > max(ars.coverage_mean_pct,
-                                                             prs.coverage_mean_pct)),
-        Claim("PRS covers least", prs.coverage_mean_pct < min(sos.coverage_mean_pct,
-                                                              ars.coverage_mean_pct)),
-        Claim("PRS is the most sustainable (smallest std)",
-              prs.coverage_std_pct < min(sos.coverage_std_pct, ars.coverage_std_pct)),
+        Claim(
+            "SOS covers most",
+            sos.coverage_mean_pct > max(ars.coverage_mean_pct, prs.coverage_mean_pct),
+        ),
+        Claim(
+            "PRS covers least",
+            prs.coverage_mean_pct < min(sos.coverage_mean_pct, ars.coverage_mean_pct),
+        ),
+        Claim(
+            "PRS is the most sustainable (smallest std)",
+            prs.coverage_std_pct < min(sos.coverage_std_pct, ars.coverage_std_pct),
+        ),
         Claim("SOS is more sustainable than ARS", sos.coverage_std_pct < ars.coverage_std_pct),
     ]
 
 
-def ranking(stats: dict[GroupKey, GroupStats], backend: str, variant: str,
-            n_robots: int) -> list[tuple[str, ...]]:
+def ranking(
+    stats: dict[GroupKey, GroupStats], backend: str, variant: str, n_robots: int
+) -> list[tuple[str, ...]]:
     """Strategies of one (backend, variant, N) by mean coverage, best first; ties grouped."""
-    group = [s for k, s in stats.items()
-             if (k.backend, k.variant, k.n_robots) == (backend, variant, n_robots)]
+    group = [
+        s
+        for k, s in stats.items()
+        if (k.backend, k.variant, k.n_robots) == (backend, variant, n_robots)
+    ]
     group.sort(key=lambda s: (-s.coverage_mean_pct, s.key.strategy))
     out: list[tuple[str, ...]] = []
     last: float | None = None
@@ -153,8 +178,9 @@ def representative_runs(store: Store) -> dict[GroupKey, str]:
     """Per group, the run shown as its one-shot: first world by name, then lowest seed."""
     best: dict[GroupKey, tuple[tuple[str, int], str]] = {}
     for h, backend, variant, n, strategy, world, seed in store.conn.execute(
-            "SELECT hash, backend, variant, n_robots, strategy, world, seed FROM runs "
-            "WHERE status = 'ok'"):
+        "SELECT hash, backend, variant, n_robots, strategy, world, seed FROM runs "
+        "WHERE status = 'ok'"
+    ):
         key = GroupKey(backend, variant, n, strategy)
         rank = (world, seed)
         if key not in best or rank < best[key][0]:
@@ -173,5 +199,8 @@ def store_summary(store: Store) -> str:
     total_ok = sum(c[5] for c in cells)
     total_failed = sum(c[6] for c in cells)
     head = f"{store.path}: {total_ok + total_failed} runs ({total_ok} ok, {total_failed} failed)"
-    return head + "\n" + format_table(
-        ["backend", "variant", "N", "strategy", "world", "ok", "failed"], rows)
+    return (
+        head
+        + "\n"
+        + format_table(["backend", "variant", "N", "strategy", "world", "ok", "failed"], rows)
+    )

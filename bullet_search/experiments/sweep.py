@@ -105,8 +105,7 @@ class Runner:
 
     def _tick(self) -> None:
         if self.progress is not None:
-            self.progress.set_postfix(ok=self.outcome.ok, failed=self.outcome.failed,
-                                      refresh=False)
+            self.progress.set_postfix(ok=self.outcome.ok, failed=self.outcome.failed, refresh=False)
             self.progress.update(1)
 
     def commit(self, run_hash: str, payload: dict[str, Any]) -> None:
@@ -150,16 +149,23 @@ class Runner:
                     except BrokenProcessPool as exc:
                         broken = True
                         payload = failed_payload(
-                            config, f"BrokenProcessPool: a worker process died while this run "
-                                    f"was in flight ({exc})")
+                            config,
+                            f"BrokenProcessPool: a worker process died while this run "
+                            f"was in flight ({exc})",
+                        )
                     except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
                         payload = failed_payload(config, f"{type(exc).__name__}: {exc}")
                     self.commit(h, payload)
                 if broken:
                     for h, config in list(in_flight.values()):
-                        self.commit(h, failed_payload(
-                            config, "BrokenProcessPool: a worker process died while this run "
-                                    "was in flight"))
+                        self.commit(
+                            h,
+                            failed_payload(
+                                config,
+                                "BrokenProcessPool: a worker process died while this run "
+                                "was in flight",
+                            ),
+                        )
                     in_flight.clear()
                     pool.shutdown(wait=False, cancel_futures=True)
                     pool = ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=context)
@@ -184,8 +190,13 @@ class Runner:
             item = next(pending, None)
             if item is None:
                 return False
-            future = client.submit(execute_run, item[1], key=f"bullet-search-run-{item[0]}-"
-                                   f"{stamp}", pure=False, retries=0)
+            future = client.submit(
+                execute_run,
+                item[1],
+                key=f"bullet-search-run-{item[0]}-{stamp}",
+                pure=False,
+                retries=0,
+            )
             futures[future] = item
             queue.add(future)
             return True
@@ -219,8 +230,9 @@ def connect_dask(address: str, timeout_s: float = 10.0) -> Any:
     try:
         client = Client(address, timeout=timeout_s, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as exc:
-        raise InputError(f"--scheduler {address}: cannot connect ({type(exc).__name__}: "
-                         f"{exc})") from None
+        raise InputError(
+            f"--scheduler {address}: cannot connect ({type(exc).__name__}: {exc})"
+        ) from None
     return client
 
 
@@ -230,8 +242,9 @@ def make_progress(total: int, quiet: bool, desc: str = "sweep") -> Any | None:
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, desc=desc, unit="run", file=sys.stderr, dynamic_ncols=True,
-                smoothing=0.05)
+    return tqdm(
+        total=total, desc=desc, unit="run", file=sys.stderr, dynamic_ncols=True, smoothing=0.05
+    )
 
 
 def default_jobs() -> int:

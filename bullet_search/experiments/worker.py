@@ -38,8 +38,12 @@ def versions() -> dict[str, str | None]:
         pybullet = dist_version("pybullet")
     except PackageNotFoundError:
         pybullet = None
-    return {"bullet_search": __version__, "python": platform.python_version(),
-            "numpy": numpy.__version__, "pybullet": pybullet}
+    return {
+        "bullet_search": __version__,
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "pybullet": pybullet,
+    }
 
 
 def execute_run(config_dict: dict[str, Any]) -> dict[str, Any]:
@@ -47,8 +51,12 @@ def execute_run(config_dict: dict[str, Any]) -> dict[str, Any]:
     started = utc_now()
     t0 = time.perf_counter()
     payload: dict[str, Any] = {
-        "hash": None, "config": config_dict, "started_at": started, "host": socket.gethostname(),
-        "pid": os.getpid(), "versions": versions(),
+        "hash": None,
+        "config": config_dict,
+        "started_at": started,
+        "host": socket.gethostname(),
+        "pid": os.getpid(),
+        "versions": versions(),
     }
     try:
         from bullet_search.config import RunConfig
@@ -64,13 +72,20 @@ def execute_run(config_dict: dict[str, Any]) -> dict[str, Any]:
             error=None,
             result=result.to_dict(),
             series=encode_series(result.series),
-            explored=(encode_explored(result.coverage_owner, rasterize_obstacles(world),
-                                      world.cell_m)
-                      if result.coverage_owner is not None else None),
+            explored=(
+                encode_explored(result.coverage_owner, rasterize_obstacles(world), world.cell_m)
+                if result.coverage_owner is not None
+                else None
+            ),
         )
     except Exception as exc:  # noqa: BLE001 - a failing run is data, not a crash of the sweep
-        payload.update(status="failed", result=None, series=None, explored=None,
-                       error=f"{type(exc).__name__}: {exc}\n\n{traceback.format_exc()}")
+        payload.update(
+            status="failed",
+            result=None,
+            series=None,
+            explored=None,
+            error=f"{type(exc).__name__}: {exc}\n\n{traceback.format_exc()}",
+        )
     payload["finished_at"] = utc_now()
     payload["wall_s"] = round(time.perf_counter() - t0, 4)
     return payload
@@ -79,7 +94,18 @@ def execute_run(config_dict: dict[str, Any]) -> dict[str, Any]:
 def failed_payload(config_dict: dict[str, Any], error: str) -> dict[str, Any]:
     """A failed payload made by the parent when the worker itself was lost (crash, cluster)."""
     now = utc_now()
-    return {"hash": config_hash(config_dict), "config": config_dict, "started_at": None,
-            "finished_at": now, "host": None, "pid": None, "versions": versions(),
-            "status": "failed", "error": error, "result": None, "series": None,
-            "explored": None, "wall_s": None}
+    return {
+        "hash": config_hash(config_dict),
+        "config": config_dict,
+        "started_at": None,
+        "finished_at": now,
+        "host": None,
+        "pid": None,
+        "versions": versions(),
+        "status": "failed",
+        "error": error,
+        "result": None,
+        "series": None,
+        "explored": None,
+        "wall_s": None,
+    }

@@ -64,17 +64,26 @@ class Overlays:
 
     def kinds(self) -> set[str]:
         """Names of the non-empty overlay kinds (for the legend)."""
-        return {k for k in ("sectors", "regions", "margins", "rendezvous", "meetings")
-                if getattr(self, k)}
+        return {
+            k
+            for k in ("sectors", "regions", "margins", "rendezvous", "meetings")
+            if getattr(self, k)
+        }
 
     def until(self, step: int) -> Overlays:
         """Only the marks stamped at or before ``step`` (unstamped ones are kept): for replays,
         which know the run's final overlays and the step each one appeared."""
+
         def keep(items: list[Any]) -> list[Any]:
             return [m for m in items if m.step is None or m.step <= step]
 
-        return Overlays(keep(self.sectors), keep(self.regions), keep(self.margins),
-                        keep(self.rendezvous), keep(self.meetings))
+        return Overlays(
+            keep(self.sectors),
+            keep(self.regions),
+            keep(self.margins),
+            keep(self.rendezvous),
+            keep(self.meetings),
+        )
 
 
 def _xy(value: Any) -> tuple[float, float] | None:
@@ -121,8 +130,11 @@ def parse_sector(entry: dict[str, Any]) -> SectorMark | None:
 
 
 def parse_rect(entry: dict[str, Any]) -> RectMark | None:
-    ll = _xy(entry["lower_left_m"]) if "lower_left_m" in entry else _xy(
-        (entry.get("x_m"), entry.get("y_m")))
+    ll = (
+        _xy(entry["lower_left_m"])
+        if "lower_left_m" in entry
+        else _xy((entry.get("x_m"), entry.get("y_m")))
+    )
     owner = _owner(entry)
     try:
         w, h = float(entry["width_m"]), float(entry["height_m"])
@@ -149,8 +161,9 @@ def _parsed(items: Iterable[Any], parse: Any) -> list[Any]:
     return out
 
 
-def parse_overlays(outputs: dict[str, Any] | None,
-                   meetings: list[dict[str, Any]] | None = None) -> Overlays:
+def parse_overlays(
+    outputs: dict[str, Any] | None, meetings: list[dict[str, Any]] | None = None
+) -> Overlays:
     """Overlays from a strategy's ``outputs`` dict and the coordinator's meeting dicts."""
     outputs = outputs or {}
     return Overlays(
@@ -162,14 +175,19 @@ def parse_overlays(outputs: dict[str, Any] | None,
     )
 
 
-def sector_polygon_m(sector: SectorMark, radius_m: float, max_step_rad: float = 0.05
-                     ) -> list[tuple[float, float]]:
+def sector_polygon_m(
+    sector: SectorMark, radius_m: float, max_step_rad: float = 0.05
+) -> list[tuple[float, float]]:
     """The wedge as a polygon (apex, then the arc at ``radius_m``), world frame, metres."""
     ax, ay = sector.apex_m
     n = max(2, int(math.ceil(sector.width_rad / max_step_rad)) + 1)
-    arc = [(ax + radius_m * math.cos(sector.start_rad + sector.width_rad * k / (n - 1)),
-            ay + radius_m * math.sin(sector.start_rad + sector.width_rad * k / (n - 1)))
-           for k in range(n)]
+    arc = [
+        (
+            ax + radius_m * math.cos(sector.start_rad + sector.width_rad * k / (n - 1)),
+            ay + radius_m * math.sin(sector.start_rad + sector.width_rad * k / (n - 1)),
+        )
+        for k in range(n)
+    ]
     if sector.width_rad >= TWO_PI - 1e-9:
         return arc
     return [(ax, ay), *arc]

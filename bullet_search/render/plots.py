@@ -30,8 +30,10 @@ DPI = 110
 
 
 def _title(result: Result) -> str:
-    return (f"{result.strategy} on {result.world} ({result.backend}), N = {len(result.robots)}, "
-            f"seed {result.config.get('seed')}")
+    return (
+        f"{result.strategy} on {result.world} ({result.backend}), N = {len(result.robots)}, "
+        f"seed {result.config.get('seed')}"
+    )
 
 
 def plot_coverage(result: Result, path: Path) -> None:
@@ -62,8 +64,9 @@ def plot_progress(result: Result, path: Path) -> None:
         ax.plot(steps, pct, color=style.robot_rgb01(i), lw=1.4, label=f"R{i}")
         inter = s.interrupted[:, i]
         if inter.any():
-            ax.fill_between(steps, 0, pct, where=inter, color=style.robot_rgb01(i), alpha=0.15,
-                            lw=0)
+            ax.fill_between(
+                steps, 0, pct, where=inter, color=style.robot_rgb01(i), alpha=0.15, lw=0
+            )
     ax.set_xlabel("step")
     ax.set_ylabel("coverage (% of A(τ))")
     ax.set_xlim(0, max(int(steps[-1]), 1))
@@ -79,16 +82,26 @@ def plot_progress(result: Result, path: Path) -> None:
 def add_scale_bar(ax: Any, width_m: float) -> None:
     """The same round-length bar as the video's map panel, bottom-left on a white box."""
     length = style.scale_bar_length_m(width_m)
-    bar = AnchoredSizeBar(ax.transData, length, style.format_length(length), "lower left",
-                          pad=0.4, borderpad=0.5, sep=3, size_vertical=length / 25.0,
-                          frameon=True, fontproperties={"size": 7})
+    bar = AnchoredSizeBar(
+        ax.transData,
+        length,
+        style.format_length(length),
+        "lower left",
+        pad=0.4,
+        borderpad=0.5,
+        sep=3,
+        size_vertical=length / 25.0,
+        frameon=True,
+        fontproperties={"size": 7},
+    )
     bar.patch.set_alpha(0.75)
     bar.patch.set_edgecolor("none")
     ax.add_artist(bar)
 
 
-def draw_overlays(ax: Any, outputs: dict[str, Any], meetings: list[dict[str, Any]],
-                  extent_m: float) -> list[Any]:
+def draw_overlays(
+    ax: Any, outputs: dict[str, Any], meetings: list[dict[str, Any]], extent_m: float
+) -> list[Any]:
     """Meetings, sectors, regions, margins and rendezvous points from result.json entries.
 
     Returns legend handles, one per kind present, labelled as in the video.
@@ -101,29 +114,83 @@ def draw_overlays(ax: Any, outputs: dict[str, Any], meetings: list[dict[str, Any
 def draw_parsed_overlays(ax: Any, ov: Overlays, extent_m: float) -> None:
     for sec in ov.sectors:
         colour = style.robot_rgb01(sec.owner)
-        ax.add_patch(Polygon(sector_polygon_m(sec, extent_m), closed=True, facecolor=colour,
-                             alpha=style.SECTOR_ALPHA, edgecolor="none", zorder=2))
-        ax.add_patch(Polygon(sector_polygon_m(sec, extent_m), closed=True, fill=False,
-                             edgecolor=colour, lw=0.8, zorder=2))
+        ax.add_patch(
+            Polygon(
+                sector_polygon_m(sec, extent_m),
+                closed=True,
+                facecolor=colour,
+                alpha=style.SECTOR_ALPHA,
+                edgecolor="none",
+                zorder=2,
+            )
+        )
+        ax.add_patch(
+            Polygon(
+                sector_polygon_m(sec, extent_m),
+                closed=True,
+                fill=False,
+                edgecolor=colour,
+                lw=0.8,
+                zorder=2,
+            )
+        )
     for reg in ov.regions:
-        ax.add_patch(Rectangle((reg.x_m, reg.y_m), reg.width_m, reg.height_m, fill=False,
-                               edgecolor=style.robot_rgb01(reg.owner), lw=1.4, zorder=5))
+        ax.add_patch(
+            Rectangle(
+                (reg.x_m, reg.y_m),
+                reg.width_m,
+                reg.height_m,
+                fill=False,
+                edgecolor=style.robot_rgb01(reg.owner),
+                lw=1.4,
+                zorder=5,
+            )
+        )
     for mar in ov.margins:
-        ax.add_patch(Rectangle((mar.x_m, mar.y_m), mar.width_m, mar.height_m, fill=False,
-                               edgecolor=style.robot_rgb01(mar.owner), lw=0.9, ls=(0, (3, 3)),
-                               zorder=5))
+        ax.add_patch(
+            Rectangle(
+                (mar.x_m, mar.y_m),
+                mar.width_m,
+                mar.height_m,
+                fill=False,
+                edgecolor=style.robot_rgb01(mar.owner),
+                lw=0.9,
+                ls=(0, (3, 3)),
+                zorder=5,
+            )
+        )
     if ov.rendezvous:
-        ax.scatter([p.x_m for p in ov.rendezvous], [p.y_m for p in ov.rendezvous], marker="X",
-                   s=70, color=style.rgb01(style.RENDEZVOUS_RGB), edgecolors="k",
-                   linewidths=0.5, zorder=7)
+        ax.scatter(
+            [p.x_m for p in ov.rendezvous],
+            [p.y_m for p in ov.rendezvous],
+            marker="X",
+            s=70,
+            color=style.rgb01(style.RENDEZVOUS_RGB),
+            edgecolors="k",
+            linewidths=0.5,
+            zorder=7,
+        )
         for p in ov.rendezvous:
             if p.step is not None:
-                ax.annotate(f"t={p.step}", (p.x_m, p.y_m), fontsize=6, xytext=(3, 3),
-                            textcoords="offset points", zorder=7)
+                ax.annotate(
+                    f"t={p.step}",
+                    (p.x_m, p.y_m),
+                    fontsize=6,
+                    xytext=(3, 3),
+                    textcoords="offset points",
+                    zorder=7,
+                )
     if ov.meetings:
-        ax.scatter([p.x_m for p in ov.meetings], [p.y_m for p in ov.meetings], marker="*",
-                   s=110, color=style.rgb01(style.MEETING_RGB), edgecolors="k", linewidths=0.6,
-                   zorder=7)
+        ax.scatter(
+            [p.x_m for p in ov.meetings],
+            [p.y_m for p in ov.meetings],
+            marker="*",
+            s=110,
+            color=style.rgb01(style.MEETING_RGB),
+            edgecolors="k",
+            linewidths=0.6,
+            zorder=7,
+        )
 
 
 def overlay_handles(kinds: set[str]) -> list[Any]:
@@ -131,27 +198,70 @@ def overlay_handles(kinds: set[str]) -> list[Any]:
     trail = style.rgb01(style.trail_rgb(0))
     robot = style.robot_rgb01(0)
     entries: dict[str, Any] = {
-        "robot": Line2D([], [], ls="none", marker="o", ms=6, color=robot, mec="k", mew=0.6,
-                        label=style.LABEL_ROBOT),
-        "start": Line2D([], [], ls="none", marker="o", ms=6, mfc="none", mec=trail, mew=1.5,
-                        label=style.LABEL_START),
+        "robot": Line2D(
+            [],
+            [],
+            ls="none",
+            marker="o",
+            ms=6,
+            color=robot,
+            mec="k",
+            mew=0.6,
+            label=style.LABEL_ROBOT,
+        ),
+        "start": Line2D(
+            [],
+            [],
+            ls="none",
+            marker="o",
+            ms=6,
+            mfc="none",
+            mec=trail,
+            mew=1.5,
+            label=style.LABEL_START,
+        ),
         "trajectory": Line2D([], [], color=trail, lw=1.5, label=style.LABEL_TRAJECTORY),
-        "meetings": Line2D([], [], ls="none", marker="*", ms=10,
-                           color=style.rgb01(style.MEETING_RGB), mec="k", mew=0.6,
-                           label=style.LABEL_MEETING),
-        "rendezvous": Line2D([], [], ls="none", marker="X", ms=8,
-                             color=style.rgb01(style.RENDEZVOUS_RGB), mec="k", mew=0.5,
-                             label=style.LABEL_RENDEZVOUS),
+        "meetings": Line2D(
+            [],
+            [],
+            ls="none",
+            marker="*",
+            ms=10,
+            color=style.rgb01(style.MEETING_RGB),
+            mec="k",
+            mew=0.6,
+            label=style.LABEL_MEETING,
+        ),
+        "rendezvous": Line2D(
+            [],
+            [],
+            ls="none",
+            marker="X",
+            ms=8,
+            color=style.rgb01(style.RENDEZVOUS_RGB),
+            mec="k",
+            mew=0.5,
+            label=style.LABEL_RENDEZVOUS,
+        ),
         "regions": Patch(fill=False, edgecolor=robot, lw=1.4, label=style.LABEL_REGION),
-        "margins": Patch(fill=False, edgecolor=robot, lw=0.9, ls=(0, (3, 3)),
-                         label=style.LABEL_MARGIN),
-        "sectors": Patch(facecolor=(*robot, style.SECTOR_ALPHA), edgecolor=robot, lw=0.8,
-                         label=style.LABEL_SECTOR),
+        "margins": Patch(
+            fill=False, edgecolor=robot, lw=0.9, ls=(0, (3, 3)), label=style.LABEL_MARGIN
+        ),
+        "sectors": Patch(
+            facecolor=(*robot, style.SECTOR_ALPHA),
+            edgecolor=robot,
+            lw=0.8,
+            label=style.LABEL_SECTOR,
+        ),
         "obstacle": Patch(color=style.rgb01(style.OBSTACLE_RGB), label=style.LABEL_OBSTACLE),
-        "unknown": Patch(facecolor=style.rgb01(style.UNKNOWN_RGB), edgecolor="0.5", lw=0.5,
-                         label=style.LABEL_UNKNOWN),
+        "unknown": Patch(
+            facecolor=style.rgb01(style.UNKNOWN_RGB),
+            edgecolor="0.5",
+            lw=0.5,
+            label=style.LABEL_UNKNOWN,
+        ),
     }
-    from bullet_search.render.panel import ALWAYS_IN_LEGEND, LEGEND_ORDER
+    from bullet_search.render.info import ALWAYS_IN_LEGEND, LEGEND_ORDER
 
     shown = set(kinds) | set(ALWAYS_IN_LEGEND)
     return [entries[k] for k, _ in LEGEND_ORDER if k in shown]
@@ -162,8 +272,11 @@ def plot_trajectories(result: Result, obstacles: np.ndarray, cell_m: float, path
     rows, cols = obstacles.shape
     w_m, h_m = cols * cell_m, rows * cell_m
     n = len(result.robots)
-    owner = result.coverage_owner if result.coverage_owner is not None else np.full(
-        obstacles.shape, -1, np.int16)
+    owner = (
+        result.coverage_owner
+        if result.coverage_owner is not None
+        else np.full(obstacles.shape, -1, np.int16)
+    )
     img = style.owner_image(owner, obstacles, n_robots=max(n, 1))
     fig_w = 7.2
     fig, ax = plt.subplots(figsize=(fig_w, min(fig_w * h_m / w_m * 0.75 + 0.8, 12.0)), dpi=DPI)
@@ -175,8 +288,7 @@ def plot_trajectories(result: Result, obstacles: np.ndarray, cell_m: float, path
     for i in range(poses.shape[1]):
         c, trail = style.robot_rgb01(i), style.rgb01(style.trail_rgb(i))
         ax.plot(poses[:, i, 0], poses[:, i, 1], color=trail, lw=0.9, zorder=4)
-        ax.plot(poses[0, i, 0], poses[0, i, 1], "o", ms=6, mfc="none", mec=trail, mew=1.5,
-                zorder=6)
+        ax.plot(poses[0, i, 0], poses[0, i, 1], "o", ms=6, mfc="none", mec=trail, mew=1.5, zorder=6)
         ax.plot(poses[-1, i, 0], poses[-1, i, 1], "o", color=c, ms=6, mec="k", mew=0.6, zorder=8)
         cov = result.robots[i]["coverage_pct"] if i < n else float("nan")
         robot_handles.append(Patch(color=c, label=f"R{i}  {cov:.1f} %"))
@@ -187,13 +299,28 @@ def plot_trajectories(result: Result, obstacles: np.ndarray, cell_m: float, path
     ax.set_ylabel("y (m)")
     add_scale_bar(ax, w_m)
     t = result.team
-    ax.set_title(_title(result) + f"\nteam coverage {t['coverage_mean_pct']:.1f} ± "
-                 f"{t['coverage_std_pct']:.1f} % of A(τ), union {t['union_pct_of_free']:.1f} % "
-                 "of free", fontsize=8)
-    leg1 = ax.legend(handles=robot_handles, title="coverage", loc="upper left",
-                     bbox_to_anchor=(1.02, 1.0), fontsize=7, title_fontsize=7, frameon=False)
+    ax.set_title(
+        _title(result) + f"\nteam coverage {t['coverage_mean_pct']:.1f} ± "
+        f"{t['coverage_std_pct']:.1f} % of A(τ), union {t['union_pct_of_free']:.1f} % "
+        "of free",
+        fontsize=8,
+    )
+    leg1 = ax.legend(
+        handles=robot_handles,
+        title="coverage",
+        loc="upper left",
+        bbox_to_anchor=(1.02, 1.0),
+        fontsize=7,
+        title_fontsize=7,
+        frameon=False,
+    )
     ax.add_artist(leg1)
-    ax.legend(handles=overlay_handles(ov.kinds()), loc="lower left", bbox_to_anchor=(1.02, 0.0),
-              fontsize=7, frameon=False)
+    ax.legend(
+        handles=overlay_handles(ov.kinds()),
+        loc="lower left",
+        bbox_to_anchor=(1.02, 0.0),
+        fontsize=7,
+        frameon=False,
+    )
     fig.savefig(path, bbox_inches="tight", pad_inches=0.08)
     plt.close(fig)

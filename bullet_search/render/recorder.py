@@ -1,31 +1,38 @@
 """The live video of a run: an ``observer`` for ``simulation.run.run`` that writes frames.
 
-Frame = [PyBullet top-down camera |] map panel | info column (``render.panel``). The grid
-backend has no camera, so its frames are the map panel and the info column alone. Everything
-that can fail for lack of an encoder is checked in the constructor, i.e. before simulating:
-the extension, the output folder, a probe encode in a temporary folder, and the real writer's
-``isOpened()``.
+Frame = [PyBullet top-down camera |] map panel | info column (``render.panel``,
+``render.info``). The grid backend has no camera, so its frames are the map panel and the info
+column alone. Everything that can fail for lack of an encoder is checked in the constructor,
+i.e. before simulating: the extension, the output folder, a probe encode in a temporary folder,
+and the real writer's ``isOpened()``. From Python::
+
+    recorder = VideoRecorder(Path("run.mp4"), VideoOptions(), world, config.backend, config.robots)
+    try:
+        result = run(config, world=world, observer=recorder)
+    except BaseException:
+        recorder.abort()  # removes the partial file
+        raise
+    recorder.finish()  # renames the finished video to run.mp4
 """
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import cv2
 import numpy as np
 
+from bullet_search.render.draw import label_box, line_px, text_scale
+from bullet_search.render.info import InfoColumn
 from bullet_search.render.overlays import parse_overlays
 from bullet_search.render.panel import (
     FrameLayout,
     FrameState,
-    InfoColumn,
     MapPanel,
     annotate_camera,
     compose,
-    label_box,
-    line_px,
-    text_scale,
 )
 from bullet_search.render.video import (
     VideoFile,
@@ -40,6 +47,7 @@ from bullet_search.world.model import World
 if TYPE_CHECKING:
     from bullet_search.simulation.loop import Simulation
 
+
 def run_title(strategy: str, world: str, backend: str, n_robots: int, seed: Any) -> str:
     """Two short lines naming the run (the info column is narrow)."""
     return f"{strategy} on {world}\n{backend}, N = {n_robots}, seed {seed}"
@@ -48,8 +56,16 @@ def run_title(strategy: str, world: str, backend: str, n_robots: int, seed: Any)
 class VideoRecorder:
     """Writes one frame every ``stride`` steps (and at the last step) of a run to ``path``."""
 
-    def __init__(self, path: Path, options: VideoOptions, world: World, backend: str,
-                 n_robots: int, robot_radius_m: float = 0.15, title: str = "") -> None:
+    def __init__(
+        self,
+        path: Path,
+        options: VideoOptions,
+        world: World,
+        backend: str,
+        n_robots: int,
+        robot_radius_m: float = 0.15,
+        title: str = "",
+    ) -> None:
         options.validate()
         self.path = check_video_path(Path(path))
         check_encoder(self.path.suffix.lower(), options.fps)
@@ -58,8 +74,9 @@ class VideoRecorder:
         self.n_robots = n_robots
         self.robot_radius_m = robot_radius_m
         self.title = title
-        self.layout = FrameLayout(world.width_m, world.height_m, options.size_px,
-                                  with_camera=backend == "bullet")
+        self.layout = FrameLayout(
+            world.width_m, world.height_m, options.size_px, with_camera=backend == "bullet"
+        )
         self.info = InfoColumn(options.size_px, n_robots, self.layout.info_width_px)
         self.video = VideoFile(self.path, options.fps, self.layout.size)
         self.map_panel: MapPanel | None = None
@@ -72,16 +89,19 @@ class VideoRecorder:
     def _start(self, sim: Simulation) -> None:
         self.stride = self.options.stride or auto_stride(sim.steps_total)
         self._frame_set = set(frame_steps(sim.steps_total, self.stride))
-        self.map_panel = MapPanel(sim.truth_occupied, self.world.cell_m, self.options.size_px,
-                                  self.n_robots, self.robot_radius_m)
+        self.map_panel = MapPanel(
+            sim.truth_occupied,
+            self.world.cell_m,
+            self.options.size_px,
+            self.n_robots,
+            self.robot_radius_m,
+        )
         if self.layout.with_camera:
             from bullet_search.backends.bullet.camera import TopDownCamera
 
             self.camera = TopDownCamera.for_backend(sim.backend, self.layout.map.size)
 
     def __call__(self, sim: Simulation) -> None:
-        import time
-
         if self.map_panel is None:
             self._start(sim)
         if sim.step_index not in self._frame_set:
@@ -129,8 +149,10 @@ class VideoRecorder:
     def summary(self) -> str:
         """One line for the terminal: where the video is and how long it plays."""
         frames, fps = self.video.frames, self.options.fps
-        return (f"video: {self.path} ({frames} frames, one every {self.stride} steps, "
-                f"{frames / fps:.1f} s at {fps:g} fps; rendering took {self.frame_s:.1f} s)")
+        return (
+            f"video: {self.path} ({frames} frames, one every {self.stride} steps, "
+            f"{frames / fps:.1f} s at {fps:g} fps; rendering took {self.frame_s:.1f} s)"
+        )
 
     def finish(self) -> Path:
         """Rename the finished video to its real name."""

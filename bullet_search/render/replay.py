@@ -34,8 +34,9 @@ import numpy as np
 
 from bullet_search.backends.grid import disk_mask
 from bullet_search.errors import InputError
+from bullet_search.render.info import InfoColumn
 from bullet_search.render.overlays import Overlays, parse_overlays
-from bullet_search.render.panel import FrameLayout, FrameState, InfoColumn, MapPanel, compose
+from bullet_search.render.panel import FrameLayout, FrameState, MapPanel, compose
 from bullet_search.render.recorder import run_title
 from bullet_search.render.video import (
     VideoFile,
@@ -107,12 +108,14 @@ def load_saved_run(run_dir: Path) -> SavedRun:
         raise InputError(f"run folder {run_dir}: cannot read it ({exc})") from None
     if owner.shape != obstacles.shape:
         raise InputError(f"run folder {run_dir}: explored.npz grids differ in shape")
-    return SavedRun(run_dir, config, result, series["poses"], series["coverage_cells"], owner,
-                    obstacles, cell_m)
+    return SavedRun(
+        run_dir, config, result, series["poses"], series["coverage_cells"], owner, obstacles, cell_m
+    )
 
 
-def first_sensed(poses: np.ndarray, free: np.ndarray, cell_m: float, r_cells: float
-                 ) -> tuple[np.ndarray, np.ndarray]:
+def first_sensed(
+    poses: np.ndarray, free: np.ndarray, cell_m: float, r_cells: float
+) -> tuple[np.ndarray, np.ndarray]:
     """Replay disk sensing along ``poses`` (T+1, N, 3) on the ``free`` cells.
 
     Returns ``(first_step, first_by)``: the step at which each free cell first fell inside a
@@ -132,7 +135,7 @@ def first_sensed(poses: np.ndarray, free: np.ndarray, cell_m: float, r_cells: fl
             c0, c1 = max(cc - rad, 0), min(cc + rad + 1, cols)
             if r0 >= r1 or c0 >= c1:
                 continue
-            win = disk[r0 - (rc - rad): r1 - (rc - rad), c0 - (cc - rad): c1 - (cc - rad)]
+            win = disk[r0 - (rc - rad) : r1 - (rc - rad), c0 - (cc - rad) : c1 - (cc - rad)]
             steps = first_step[r0:r1, c0:c1]
             new = win & free[r0:r1, c0:c1] & (steps < 0)
             steps[new] = t
@@ -157,8 +160,16 @@ def replay_states(run: SavedRun, stride: int) -> Iterator[FrameState]:
     area_max = max(int(run.result.get("area_max_cells", 1)), 1)
     free_cells = max(int(run.result.get("free_cells", int(np.count_nonzero(~run.obstacles)))), 1)
     dt_s = float(run.config.get("dt_s", 0.1))
-    title = run_title(str(run.result.get("strategy", "?")), str(run.result.get("world", "?")),
-                      run.backend, run.n_robots, run.result.get("seed")) + " (replay)"
+    title = (
+        run_title(
+            str(run.result.get("strategy", "?")),
+            str(run.result.get("world", "?")),
+            run.backend,
+            run.n_robots,
+            run.result.get("seed"),
+        )
+        + " (replay)"
+    )
     cov_pct = 100.0 * run.coverage_cells / area_max
     for t in frame_steps(run.steps_total, stride):
         shown = (appear >= 0) & (appear <= t)
@@ -186,8 +197,13 @@ def render_saved_run(run_dir: Path, out: Path, options: VideoOptions) -> tuple[P
     check_encoder(out.suffix.lower(), options.fps)
     rows, cols = run.obstacles.shape
     layout = FrameLayout(cols * run.cell_m, rows * run.cell_m, options.size_px, with_camera=False)
-    panel = MapPanel(run.obstacles, run.cell_m, options.size_px, run.n_robots,
-                     float(run.config.get("robot_radius_m", 0.15)))
+    panel = MapPanel(
+        run.obstacles,
+        run.cell_m,
+        options.size_px,
+        run.n_robots,
+        float(run.config.get("robot_radius_m", 0.15)),
+    )
     info = InfoColumn(options.size_px, run.n_robots, layout.info_width_px)
     stride = options.stride or auto_stride(run.steps_total)
     with VideoFile(out, options.fps, layout.size) as video:

@@ -12,9 +12,21 @@ import numpy as np
 
 # Colour-blind-friendly cycle (Okabe-Ito first, then tab20 extras), RGB 0-255.
 ROBOT_COLOURS_RGB: tuple[tuple[int, int, int], ...] = (
-    (0, 114, 178), (213, 94, 0), (0, 158, 115), (204, 121, 167), (230, 159, 0),
-    (86, 180, 233), (240, 228, 66), (120, 94, 240), (140, 86, 75), (23, 190, 207),
-    (188, 189, 34), (127, 127, 127), (148, 103, 189), (255, 152, 150), (44, 160, 44),
+    (0, 114, 178),
+    (213, 94, 0),
+    (0, 158, 115),
+    (204, 121, 167),
+    (230, 159, 0),
+    (86, 180, 233),
+    (240, 228, 66),
+    (120, 94, 240),
+    (140, 86, 75),
+    (23, 190, 207),
+    (188, 189, 34),
+    (127, 127, 127),
+    (148, 103, 189),
+    (255, 152, 150),
+    (44, 160, 44),
     (214, 39, 40),
 )
 OBSTACLE_RGB = (60, 60, 60)
@@ -24,7 +36,7 @@ MEETING_RGB = (255, 200, 0)  # gold star
 RENDEZVOUS_RGB = (220, 20, 60)  # crimson cross
 TEXT_RGB = (20, 20, 20)
 EXPLORED_ALPHA = 0.45  # tint of a cell explored by a robot: this much of the robot's colour
-SECTOR_ALPHA = 0.12  # tint of an ARS/PRS sector wedge
+SECTOR_ALPHA = 0.07  # tint of an ARS/PRS sector wedge
 TRAIL_SHADE = 0.75  # trajectories are drawn in the robot's colour darkened to this factor
 
 # Legend labels shared by the plots and the video (same words, same order).
@@ -75,13 +87,18 @@ def owner_palette(n_robots: int, alpha: float = EXPLORED_ALPHA) -> np.ndarray:
     """(n_robots + 1, 3) uint8 RGB lookup table indexed by ``owner + 1``: row 0 is unexplored."""
     free = np.array(FREE_RGB, np.float64)
     rows = [np.array(UNKNOWN_RGB, np.float64)]
-    rows += [(1 - alpha) * free + alpha * np.array(robot_rgb(i), np.float64)
-             for i in range(n_robots)]
+    rows += [
+        (1 - alpha) * free + alpha * np.array(robot_rgb(i), np.float64) for i in range(n_robots)
+    ]
     return np.rint(np.stack(rows)).astype(np.uint8)
 
 
-def owner_image(owner: np.ndarray, obstacles: np.ndarray, alpha: float = EXPLORED_ALPHA,
-                n_robots: int | None = None) -> np.ndarray:
+def owner_image(
+    owner: np.ndarray,
+    obstacles: np.ndarray,
+    alpha: float = EXPLORED_ALPHA,
+    n_robots: int | None = None,
+) -> np.ndarray:
     """RGB uint8 image (rows, cols, 3), row 0 at the bottom of the world (flip to draw).
 
     Cells are tinted with the colour of the robot that sensed them first; unexplored cells

@@ -42,8 +42,10 @@ class VideoOptions:
         if self.stride is not None and self.stride < 1:
             raise InputError(f"--video-stride must be an integer >= 1, got {self.stride}")
         if not MIN_PANEL_PX <= self.size_px <= MAX_PANEL_PX:
-            raise InputError(f"--video-size must be between {MIN_PANEL_PX} and {MAX_PANEL_PX} "
-                             f"pixels, got {self.size_px}")
+            raise InputError(
+                f"--video-size must be between {MIN_PANEL_PX} and {MAX_PANEL_PX} "
+                f"pixels, got {self.size_px}"
+            )
         if not (math.isfinite(self.fps) and 1.0 <= self.fps <= 120.0):
             raise InputError(f"--video-fps must be between 1 and 120, got {self.fps:g}")
 
@@ -72,8 +74,13 @@ def fourcc_for(path: Path) -> str:
 
 def open_writer(path: Path, fourcc: str, fps: float, size: tuple[int, int]) -> cv2.VideoWriter:
     """The writer factory (one place, so tests can replace it)."""
-    return cv2.VideoWriter(os.fspath(path), cv2.VideoWriter_fourcc(*fourcc), float(fps),
-                           (int(size[0]), int(size[1])), True)
+    return cv2.VideoWriter(
+        os.fspath(path),
+        cv2.VideoWriter_fourcc(*fourcc),
+        float(fps),
+        (int(size[0]), int(size[1])),
+        True,
+    )
 
 
 def check_encoder(suffix: str, fps: float = DEFAULT_FPS) -> None:
@@ -88,8 +95,10 @@ def check_encoder(suffix: str, fps: float = DEFAULT_FPS) -> None:
         writer = open_writer(path, fourcc, fps, (64, 48))
         try:
             if not writer.isOpened():
-                raise InputError(f"no working video encoder for {suffix} (OpenCV could not open "
-                                 f"a '{fourcc}' writer); try the other of .mp4 / .webm")
+                raise InputError(
+                    f"no working video encoder for {suffix} (OpenCV could not open "
+                    f"a '{fourcc}' writer); try the other of .mp4 / .webm"
+                )
             frame = np.zeros((48, 64, 3), np.uint8)
             for k in range(3):
                 frame[:] = 60 * k
@@ -97,8 +106,10 @@ def check_encoder(suffix: str, fps: float = DEFAULT_FPS) -> None:
         finally:
             writer.release()
         if not path.exists() or path.stat().st_size == 0:
-            raise InputError(f"the video encoder for {suffix} ('{fourcc}') wrote nothing; "
-                             f"try the other of .mp4 / .webm")
+            raise InputError(
+                f"the video encoder for {suffix} ('{fourcc}') wrote nothing; "
+                f"try the other of .mp4 / .webm"
+            )
 
 
 def check_video_path(path: Path) -> Path:
@@ -107,11 +118,12 @@ def check_video_path(path: Path) -> Path:
     folder = path.parent if str(path.parent) else Path(".")
     try:
         folder.mkdir(parents=True, exist_ok=True)
-        probe = tempfile.NamedTemporaryFile(dir=folder, prefix=".probe-", delete=True)
-        probe.close()
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".probe-"):
+            pass
     except OSError as exc:
-        raise InputError(f"video {path}: cannot write to {folder} "
-                         f"({exc.strerror or exc})") from None
+        raise InputError(
+            f"video {path}: cannot write to {folder} ({exc.strerror or exc})"
+        ) from None
     if path.is_dir():
         raise InputError(f"video {path}: is a directory")
     return path
@@ -133,8 +145,10 @@ class VideoFile:
         if not self._writer.isOpened():
             self._writer.release()
             self._remove_tmp()
-            raise InputError(f"video {self.path}: OpenCV could not open a '{fourcc}' writer "
-                             f"({self.size[0]}x{self.size[1]} px at {fps:g} fps)")
+            raise InputError(
+                f"video {self.path}: OpenCV could not open a '{fourcc}' writer "
+                f"({self.size[0]}x{self.size[1]} px at {fps:g} fps)"
+            )
         self._open = True
 
     def write(self, frame_bgr: np.ndarray) -> None:
@@ -143,8 +157,10 @@ class VideoFile:
             raise RuntimeError("video already finished or aborted")
         h, w = frame_bgr.shape[:2]
         if (w, h) != self.size or frame_bgr.dtype != np.uint8 or frame_bgr.ndim != 3:
-            raise ValueError(f"frame {w}x{h} {frame_bgr.dtype} does not match the video's "
-                             f"{self.size[0]}x{self.size[1]} uint8 BGR")
+            raise ValueError(
+                f"frame {w}x{h} {frame_bgr.dtype} does not match the video's "
+                f"{self.size[0]}x{self.size[1]} uint8 BGR"
+            )
         self._writer.write(frame_bgr)
         self.frames += 1
 
@@ -174,7 +190,11 @@ class VideoFile:
     def __enter__(self) -> VideoFile:
         return self
 
-    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
-                 tb: TracebackType | None) -> None:
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
         if exc_type is not None:
             self.abort()

@@ -1,7 +1,8 @@
 """The periodic rendezvous strategy, PRS (after Hourani et al. 2013; paper section IV-A, SPEC 6).
 
 Robots that meet form a **team** (the members plus the teams they already belong to, as far as
-they know: each agent keeps its team and its schedule in its own memory). The meeting's leader
+they know: each agent keeps its team and its schedule in its own memory, and the leader also
+writes them, with each member's sector, into the fused history H of equation 8). The leader
 (closeness centrality, ``coordination.leader``) schedules a **rendezvous**:
 
 - the point (``rendezvous_point``): on the coarse planning grid of the team's fused map, the
@@ -61,7 +62,7 @@ from typing import Any
 import numpy as np
 
 from bullet_search.coordination.fusion import History
-from bullet_search.coordination.meetings import Meeting
+from bullet_search.coordination.meetings import Meeting, connected_components, proximity_graph
 from bullet_search.coordination.sectors import Sector, plan_sectors
 from bullet_search.errors import InputError
 from bullet_search.maps.cells import UNKNOWN
@@ -475,7 +476,8 @@ class PRSStrategy(Strategy):
 
         The holders of one schedule that are within communication range of its point, not in
         another meeting and (before t_r) back for it — driving back or waiting: at t_r (or
-        later) once all its members are there, or at t_r + grace with whoever came (>= 2).
+        later) once all its members are there and linked (a connected proximity graph), or at
+        t_r + grace with whoever came (>= 2).
         With ``serendipity`` all members there before t_r meet at once.
         """
         grace = int(self.params["grace_steps"])
@@ -498,7 +500,9 @@ class PRSStrategy(Strategy):
         for index in sorted(present):
             here = present[index]
             due = early or step >= deadline[index] - grace  # t_r (any time with serendipity)
-            everyone = set(here) >= expected[index]
+            adj = proximity_graph(positions_m[here], self.ctx.comm_range_m)
+            linked = len(connected_components(adj)) == 1  # can all talk (bodies may crowd)
+            everyone = set(here) >= expected[index] and linked
             if len(here) >= 2 and (due and everyone or step >= deadline[index]):
                 out.append(tuple(here))
         return out
@@ -536,7 +540,8 @@ class PRSStrategy(Strategy):
             self.log[kept.index]["members"] = list(members)
             for a in prs.values():
                 own = a.rendezvous is not None and a.rendezvous.index == kept.index
-                a.assign(merged, members, a.sector if own else None, fresh=False)
+                # a newcomer (alone, or of another team) heads out and returns for this one
+                a.assign(merged, members, a.sector if own else None, fresh=not own)
             return
         team = set(ids)
         for a in prs.values():
@@ -581,8 +586,12 @@ class PRSStrategy(Strategy):
             team_ids = tuple(sorted(team))
         apex = positions.mean(axis=0) if point is None else point
         sectors = plan_sectors(apex, ids, positions, headings, now)
+        plan = None if rendezvous is None else rendezvous.to_dict()
         for i in ids:
-            fused_history.set(sectors[i].history_entry())
+            entry = sectors[i].history_entry()  # eq. 8, plus the team and its schedule
+            fused_history.set(
+                replace(entry, data={**entry.data, "team": list(team_ids), "rendezvous": plan})
+            )
             if i in prs:
                 prs[i].assign(rendezvous, team_ids, sectors[i], fresh=True)
 

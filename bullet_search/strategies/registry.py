@@ -22,6 +22,7 @@ BUILTIN = {
     "frontier": "bullet_search.strategies.frontier:FrontierStrategy",
     "ars": "bullet_search.strategies.ars:ARSStrategy",
     "prs": "bullet_search.strategies.prs:PRSStrategy",
+    "sos": "bullet_search.strategies.sos:SOSStrategy",
 }
 
 

@@ -23,3 +23,13 @@ class ExplodingStrategy(FrontierStrategy):
         if os.environ.get("SWEEP_TEST_EXPLODE", "1") == "1":
             raise RuntimeError(EXPLODE_MESSAGE)
         return super().make_agent(robot_id)
+
+
+class CrashingStrategy(FrontierStrategy):
+    """Kills its worker process outright (``os._exit``), as a segfault or OOM kill would."""
+
+    name = "crash"
+    description = "kills the process running it (tests only)"
+
+    def make_agent(self, robot_id: int) -> Agent:
+        os._exit(3)

@@ -42,12 +42,15 @@ def test_sweep_stores_every_run_and_resume_runs_only_missing(capsys, tmp_path):
     listing = capsys.readouterr().out
     assert "6 runs (6 ok, 0 failed)" in listing
     lines = [ln.split() for ln in listing.splitlines() if "world2" in ln]
-    assert sorted((ln[-4], ln[-2], ln[-1]) for ln in lines) == [("ars", "3", "0"),
-                                                                ("frontier", "3", "0")]
+    assert sorted((ln[-4], ln[-2], ln[-1]) for ln in lines) == [
+        ("ars", "3", "0"),
+        ("frontier", "3", "0"),
+    ]
 
 
-def test_a_failing_run_is_stored_with_its_error_and_the_rest_complete(capsys, tmp_path,
-                                                                      explode, monkeypatch):
+def test_a_failing_run_is_stored_with_its_error_and_the_rest_complete(
+    capsys, tmp_path, explode, monkeypatch
+):
     db = tmp_path / "s.db"
     code, out, err = sweep(capsys, db, "--strategies", "explode,frontier", "--seeds", "2")
     assert code == 1
@@ -57,8 +60,11 @@ def test_a_failing_run_is_stored_with_its_error_and_the_rest_complete(capsys, tm
     with Store.open(db, readonly=True) as store:
         rows = {(r.strategy, r.seed): r for r in store.rows()}
     assert {k: r.status for k, r in rows.items()} == {
-        ("explode", 0): "failed", ("explode", 1): "failed",
-        ("frontier", 0): "ok", ("frontier", 1): "ok"}
+        ("explode", 0): "failed",
+        ("explode", 1): "failed",
+        ("frontier", 0): "ok",
+        ("frontier", 1): "ok",
+    }
     error = rows[("explode", 0)].error
     assert error.startswith("RuntimeError: injected failure for the sweep tests")
     assert "Traceback (most recent call last)" in error and "make_agent" in error
@@ -68,14 +74,32 @@ def test_a_failing_run_is_stored_with_its_error_and_the_rest_complete(capsys, tm
     assert code == 0 and "ran 0" in out and "2 failed before, skipped" in out
     # ... but by --retry-failed, which replaces them
     ok_before = {h: t for h, t in stamps(db).items()}
-    code, out, _ = sweep(capsys, db, "--strategies", "explode,frontier", "--seeds", "2",
-                         "--retry-failed")
+    code, out, _ = sweep(
+        capsys, db, "--strategies", "explode,frontier", "--seeds", "2", "--retry-failed"
+    )
     assert code == 0 and "ran 2 (2 ok, 0 failed)" in out
     with Store.open(db, readonly=True) as store:
         rows = {(r.strategy, r.seed): r for r in store.rows()}
     assert all(r.status == "ok" and r.error is None for r in rows.values())
     assert rows[("explode", 0)].attempts == 2 and rows[("frontier", 0)].attempts == 1
     assert stamps(db)[rows[("frontier", 1)].hash] == ok_before[rows[("frontier", 1)].hash]
+
+
+def test_a_worker_that_dies_fails_its_runs_and_the_sweep_goes_on(capsys, tmp_path, explode):
+    db = tmp_path / "s.db"
+    code, out, err = sweep(
+        capsys, db, "--strategies", "crash,frontier", "--seeds", "2", "--jobs", "1"
+    )
+    assert code == 1 and "ran 4 (2 ok, 2 failed)" in out, out + err
+    with Store.open(db, readonly=True) as store:
+        rows = {(r.strategy, r.seed): r for r in store.rows()}
+    assert {k: r.status for k, r in rows.items()} == {
+        ("crash", 0): "failed",
+        ("crash", 1): "failed",
+        ("frontier", 0): "ok",
+        ("frontier", 1): "ok",
+    }
+    assert all("BrokenProcessPool" in rows[("crash", s)].error for s in (0, 1))
 
 
 BAD = [
@@ -111,21 +135,41 @@ def test_paper_preset_names_the_missing_strategies(capsys, tmp_path, monkeypatch
     code, _, err = sweep(capsys, tmp_path / "s.db", "--preset", "paper")
     assert code == 2
     assert "strategy not registered: sos, ars, prs" in err and "--strategies" in err
-    code, out, _ = sweep(capsys, tmp_path / "s.db", "--preset", "paper", "--strategies",
-                         "frontier", "--robots", "2", "--dry-run")
+    code, out, _ = sweep(
+        capsys,
+        tmp_path / "s.db",
+        "--preset",
+        "paper",
+        "--strategies",
+        "frontier",
+        "--robots",
+        "2",
+        "--dry-run",
+    )
     assert code == 0 and "sweep: 1 runs, none stored" in out
 
 
 def test_paper_preset_dry_run_counts(capsys, tmp_path):
-    code = main(["sweep", "--preset", "paper", "--strategies", "frontier", "--dry-run",
-                 "--db", str(tmp_path / "s.db")])
+    code = main(
+        [
+            "sweep",
+            "--preset",
+            "paper",
+            "--strategies",
+            "frontier",
+            "--dry-run",
+            "--db",
+            str(tmp_path / "s.db"),
+        ]
+    )
     out = capsys.readouterr().out
     assert code == 0 and "sweep: 304 runs, none stored" in out  # 3 worlds x 2 N x 50 + 4
     assert not (tmp_path / "s.db").exists()
 
 
-@pytest.mark.parametrize("command", [["sweep"], ["sweep", "--list"], ["report"],
-                                     ["report", "--out", "REP"], ["compare"]])
+@pytest.mark.parametrize(
+    "command", [["sweep"], ["sweep", "--list"], ["report"], ["report", "--out", "REP"], ["compare"]]
+)
 @pytest.mark.parametrize("content", [b"not a database at all" * 10, "foreign"])
 def test_corrupt_or_foreign_database_exit_2_untouched(capsys, tmp_path, command, content):
     db = tmp_path / "x.db"
@@ -138,8 +182,11 @@ def test_corrupt_or_foreign_database_exit_2_untouched(capsys, tmp_path, command,
         db.write_bytes(content)
     before = db.read_bytes()
     argv = [a.replace("REP", str(tmp_path / "rep")) for a in command]
-    extra = ["--strategies", "frontier", *TINY] if command[0] in ("sweep", "compare") and (
-        "--list" not in command) else []
+    extra = (
+        ["--strategies", "frontier", *TINY]
+        if command[0] in ("sweep", "compare") and ("--list" not in command)
+        else []
+    )
     code = main([*argv, "--db", str(db), *extra])
     err = capsys.readouterr().err
     assert code == 2 and "--db" in err and len(err.strip().splitlines()) == 1, err

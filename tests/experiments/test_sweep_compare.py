@@ -15,11 +15,19 @@ from bullet_search.experiments.summary import GroupKey, GroupStats, ranking, ran
 
 def test_ranking_groups_ties():
     def stats(strategy, mean):
-        return GroupStats(GroupKey("grid", "", 3, strategy), 1, 3, ("world1",), mean, 1.0, 0.0,
-                          mean, mean)
+        return GroupStats(
+            GroupKey("grid", "", 3, strategy), 1, 3, ("world1",), mean, 1.0, 0.0, mean, mean
+        )
 
-    table = {s.key: s for s in (stats("sos", 80.0), stats("ars", 60.0), stats("frontier", 60.0),
-                                stats("prs", 30.0))}
+    table = {
+        s.key: s
+        for s in (
+            stats("sos", 80.0),
+            stats("ars", 60.0),
+            stats("frontier", 60.0),
+            stats("prs", 30.0),
+        )
+    }
     order = ranking(table, "grid", "", 3)
     assert order == [("sos",), ("ars", "frontier"), ("prs",)]
     assert ranking_text(order) == "sos > ars = frontier > prs"
@@ -33,8 +41,15 @@ def test_compare_rows_and_rankings_from_stored_runs(tmp_path):
     with Store.open(db, readonly=True) as store:
         hashes = set(store.statuses())
         result = compare(store, hashes)
-        only_grid = compare(store, {h for h in hashes if store.conn.execute(
-            "SELECT backend FROM runs WHERE hash = ?", (h,)).fetchone()[0] == "grid"})
+        only_grid = compare(
+            store,
+            {
+                h
+                for h in hashes
+                if store.conn.execute("SELECT backend FROM runs WHERE hash = ?", (h,)).fetchone()[0]
+                == "grid"
+            },
+        )
     rows = {r.strategy: r for r in result.rows}
     assert rows["sos"].diff_mean == 0.0 and rows["sos"].diff_std == 0.0
     assert rows["prs"].diff_mean == 99.0 - 50.5
@@ -47,14 +62,34 @@ def test_compare_rows_and_rankings_from_stored_runs(tmp_path):
 
 def test_compare_runs_both_backends_through_the_store(capsys, tmp_path):
     db, out = tmp_path / "s.db", tmp_path / "cmp"
-    argv = ["compare", "--db", str(db), "--worlds", "world2", "--strategies", "frontier,ars",
-            "--robots", "2", "--seeds", "1", "--jobs", "2", "--out", str(out), *TINY]
+    argv = [
+        "compare",
+        "--db",
+        str(db),
+        "--worlds",
+        "world2",
+        "--strategies",
+        "frontier,ars",
+        "--robots",
+        "2",
+        "--seeds",
+        "1",
+        "--jobs",
+        "2",
+        "--out",
+        str(out),
+        *TINY,
+    ]
     assert main(argv) == 0
     printed = capsys.readouterr().out
     with Store.open(db, readonly=True) as store:
         cells = sorted((r.backend, r.strategy, r.status) for r in store.rows())
-    assert cells == [("bullet", "ars", "ok"), ("bullet", "frontier", "ok"),
-                     ("grid", "ars", "ok"), ("grid", "frontier", "ok")]
+    assert cells == [
+        ("bullet", "ars", "ok"),
+        ("bullet", "frontier", "ok"),
+        ("grid", "ars", "ok"),
+        ("grid", "frontier", "ok"),
+    ]
     assert "grid coverage %" in printed and "same ranking" in printed
     md = (out / "compare.md").read_text()
     assert "| k=0.05, steps=4 | 2 | frontier | 1/1 |" in md

@@ -6,6 +6,7 @@ it runs in CI; deselect with ``-m "not cluster"`` when offline of 15 s).
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -30,10 +31,8 @@ def _stop(proc: subprocess.Popen) -> None:
         os.killpg(proc.pid, signal.SIGTERM)
         proc.wait(timeout=5)
     except (ProcessLookupError, subprocess.TimeoutExpired):
-        try:
+        with contextlib.suppress(ProcessLookupError):
             os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
         proc.wait(timeout=5)
 
 
@@ -48,20 +47,51 @@ def cluster(tmp_path):
     procs = []
     log = (tmp_path / "cluster.log").open("w")
     try:
-        procs.append(subprocess.Popen(
-            [dask, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-             "--scheduler-file", str(sched_file)], env=env, start_new_session=True,
-            stdout=log, stderr=log))
+        procs.append(
+            subprocess.Popen(
+                [
+                    dask,
+                    "scheduler",
+                    "--host",
+                    "127.0.0.1",
+                    "--port",
+                    "0",
+                    "--no-dashboard",
+                    "--scheduler-file",
+                    str(sched_file),
+                ],
+                env=env,
+                start_new_session=True,
+                stdout=log,
+                stderr=log,
+            )
+        )
         deadline = time.monotonic() + 30
         while not sched_file.exists() and time.monotonic() < deadline:
             assert procs[0].poll() is None, (tmp_path / "cluster.log").read_text()
             time.sleep(0.1)
         address = json.loads(sched_file.read_text())["address"]
         for _ in range(2):
-            procs.append(subprocess.Popen(
-                [dask, "worker", address, "--nworkers", "1", "--nthreads", "1",
-                 "--no-dashboard", "--memory-limit", "0"], env=env, start_new_session=True,
-                stdout=log, stderr=log))
+            procs.append(
+                subprocess.Popen(
+                    [
+                        dask,
+                        "worker",
+                        address,
+                        "--nworkers",
+                        "1",
+                        "--nthreads",
+                        "1",
+                        "--no-dashboard",
+                        "--memory-limit",
+                        "0",
+                    ],
+                    env=env,
+                    start_new_session=True,
+                    stdout=log,
+                    stderr=log,
+                )
+            )
         from distributed import Client
 
         with Client(address, timeout=20) as client:
@@ -75,8 +105,20 @@ def cluster(tmp_path):
 
 def test_sweep_on_a_dask_cluster(capsys, tmp_path, cluster, explode):
     db = tmp_path / "s.db"
-    argv = ["sweep", "--scheduler", cluster, "--db", str(db), "--backend", "grid",
-            "--strategies", "explode,frontier", "--seeds", "3", *TINY]
+    argv = [
+        "sweep",
+        "--scheduler",
+        cluster,
+        "--db",
+        str(db),
+        "--backend",
+        "grid",
+        "--strategies",
+        "explode,frontier",
+        "--seeds",
+        "3",
+        *TINY,
+    ]
     assert main(argv) == 1
     out = capsys.readouterr().out
     assert "ran 6 (3 ok, 3 failed)" in out and "Traceback" not in out
@@ -84,7 +126,8 @@ def test_sweep_on_a_dask_cluster(capsys, tmp_path, cluster, explode):
         rows = list(store.rows())
         pids = {r[0] for r in store.conn.execute("SELECT pid FROM runs")}
     assert sorted((r.strategy, r.status) for r in rows) == (
-        [("explode", "failed")] * 3 + [("frontier", "ok")] * 3)
+        [("explode", "failed")] * 3 + [("frontier", "ok")] * 3
+    )
     assert all("injected failure" in r.error for r in rows if r.status == "failed")
     assert os.getpid() not in pids and len(pids) == 2  # both workers ran runs
     stamps = {r.hash: r.started_at for r in rows}

@@ -21,24 +21,35 @@ from bullet_search.experiments.plan import (
 )
 
 
-@pytest.mark.parametrize("text,expected", [
-    ("10", tuple(range(10))),
-    ("1", (0,)),
-    ("0-49", tuple(range(50))),
-    ("5:10", (5, 6, 7, 8, 9)),
-    ("0-0", (0,)),
-    ("3,7,11", (3, 7, 11)),
-    ("7, 3,3", (3, 7)),
-    ("0-2,10:12", (0, 1, 2, 10, 11)),
-])
+@pytest.mark.parametrize(
+    "text,expected",
+    [
+        ("10", tuple(range(10))),
+        ("1", (0,)),
+        ("0-49", tuple(range(50))),
+        ("5:10", (5, 6, 7, 8, 9)),
+        ("0-0", (0,)),
+        ("3,7,11", (3, 7, 11)),
+        ("7, 3,3", (3, 7)),
+        ("0-2,10:12", (0, 1, 2, 10, 11)),
+    ],
+)
 def test_parse_seeds(text, expected):
     assert parse_seeds(text) == expected
 
 
-@pytest.mark.parametrize("text,needle", [
-    ("0", "no seeds"), ("", "empty"), ("5-3", "empty range"), ("4:4", "empty range"),
-    ("x", "expected an integer"), ("1,,2", "empty item"), ("-2", "negative"),
-])
+@pytest.mark.parametrize(
+    "text,needle",
+    [
+        ("0", "no seeds"),
+        ("", "empty"),
+        ("5-3", "empty range"),
+        ("4:4", "empty range"),
+        ("x", "expected an integer"),
+        ("1,,2", "empty item"),
+        ("-2", "negative"),
+    ],
+)
 def test_parse_seeds_rejects(text, needle):
     with pytest.raises(InputError, match=needle):
         parse_seeds(text)
@@ -56,12 +67,16 @@ def test_parse_robots_and_backends():
 
 
 def test_cross_is_the_full_product_without_duplicates():
-    cross = Cross(("world1", "world2"), ("frontier", "ars"), (2, 3), (0, 1, 2), ("grid",),
-                  {"k": 0.1})
+    cross = Cross(
+        ("world1", "world2"), ("frontier", "ars"), (2, 3), (0, 1, 2), ("grid",), {"k": 0.1}
+    )
     configs = cross.configs()
     got = {(c.world, c.strategy, c.robots, c.seed, c.backend, c.k) for c in configs}
-    want = set(itertools.product(("world1", "world2"), ("frontier", "ars"), (2, 3),
-                                 (0, 1, 2), ("grid",), (0.1,)))
+    want = set(
+        itertools.product(
+            ("world1", "world2"), ("frontier", "ars"), (2, 3), (0, 1, 2), ("grid",), (0.1,)
+        )
+    )
     assert len(configs) == 24 and got == want
     again = expand([cross, Cross(("world2",), ("ars",), (3,), (2, 3), ("grid",), {"k": 0.1})])
     assert len(again) == 25  # only seed 3 is new
@@ -84,8 +99,9 @@ def test_paper_preset_counts():
 def test_paper_preset_narrowed_by_options():
     narrow = expand(paper_plan(Axes(seeds=parse_seeds("5"))))
     assert len(narrow) == 3 * 3 * 2 * 5 + 12
-    only8 = expand(paper_plan(Axes(robots=(8,), strategies=("frontier",),
-                                   backends=("grid", "bullet"))))
+    only8 = expand(
+        paper_plan(Axes(robots=(8,), strategies=("frontier",), backends=("grid", "bullet")))
+    )
     assert len(only8) == 3 * 50 * 2 and {c.robots for c in only8} == {8}
     assert expand(paper_plan(Axes(robots=(2,), worlds=("world3",))))[0].world == "world3"
     with pytest.raises(InputError, match="the paper preset has N = 2, 3, 4, 7, 8, 10"):

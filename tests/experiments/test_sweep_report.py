@@ -26,8 +26,9 @@ def fake_store(path, backend="grid", coverage=COVERAGE):
     with Store.open(path) as store:
         for (n, strategy), runs in coverage.items():
             for seed, cov in enumerate(runs):
-                config = RunConfig(world="world1", strategy=strategy, robots=n, seed=seed,
-                                   backend=backend)
+                config = RunConfig(
+                    world="world1", strategy=strategy, robots=n, seed=seed, backend=backend
+                )
                 store.record(config_hash(config), fake_payload(config, cov, [10.0] * n))
 
 
@@ -54,8 +55,24 @@ def test_statistics_pool_over_the_robots_of_all_runs(tmp_path):
 
 def test_report_writes_figures_markdown_and_self_contained_html(capsys, tmp_path):
     db = tmp_path / "s.db"
-    code = main(["sweep", "--db", str(db), "--backend", "grid", "--strategies", "frontier,ars",
-                 "--robots", "2", "--seeds", "2", "--jobs", "2", *TINY])
+    code = main(
+        [
+            "sweep",
+            "--db",
+            str(db),
+            "--backend",
+            "grid",
+            "--strategies",
+            "frontier,ars",
+            "--robots",
+            "2",
+            "--seeds",
+            "2",
+            "--jobs",
+            "2",
+            *TINY,
+        ]
+    )
     assert code == 0
     capsys.readouterr()
     out = tmp_path / "rep"
@@ -64,15 +81,25 @@ def test_report_writes_figures_markdown_and_self_contained_html(capsys, tmp_path
     assert "78.224 ± 3.715 (one shot)" in printed  # ARS, N = 2: the paper's number beside ours
     pngs = sorted(p.name for p in out.glob("*.png"))
     assert "errorbars-grid-k-0.05-steps-4-n2.png" in pngs
-    assert {"oneshot-grid-k-0.05-steps-4-n2-coverage.png",
-            "oneshot-grid-k-0.05-steps-4-n2-progress.png"} <= set(pngs)
+    assert {
+        "oneshot-grid-k-0.05-steps-4-n2-coverage.png",
+        "oneshot-grid-k-0.05-steps-4-n2-progress.png",
+    } <= set(pngs)
     assert sum(p.startswith("trajectories-") for p in pngs) == 2  # N = 2: frontier and ars
     for name in pngs:
         assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     md = (out / "report.md").read_text()
-    for number in ("87.857 ± 0.437", "78.224 ± 3.715", "50.755 ± 0.326", "83.140 ± 6.913",
-                   "68.108 ± 13.189", "37.016 ± 4.269", "80.239 ± 5.909", "63.053 ± 13.046",
-                   "31.090 ± 2.574"):
+    for number in (
+        "87.857 ± 0.437",
+        "78.224 ± 3.715",
+        "50.755 ± 0.326",
+        "83.140 ± 6.913",
+        "68.108 ± 13.189",
+        "37.016 ± 4.269",
+        "80.239 ± 5.909",
+        "63.053 ± 13.046",
+        "31.090 ± 2.574",
+    ):
         assert number in md
     with Store.open(db, readonly=True) as store:
         ars = group_stats(store)[GroupKey("grid", "k=0.05, steps=4", 2, "ars")]
@@ -89,8 +116,27 @@ def test_report_writes_figures_markdown_and_self_contained_html(capsys, tmp_path
 
 def test_report_run_option_and_listing(capsys, tmp_path):
     db = tmp_path / "s.db"
-    assert main(["sweep", "--db", str(db), "--backend", "grid", "--strategies", "frontier",
-                 "--robots", "3", "--seeds", "2", "--jobs", "1", *TINY]) == 0
+    assert (
+        main(
+            [
+                "sweep",
+                "--db",
+                str(db),
+                "--backend",
+                "grid",
+                "--strategies",
+                "frontier",
+                "--robots",
+                "3",
+                "--seeds",
+                "2",
+                "--jobs",
+                "1",
+                *TINY,
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     with Store.open(db, readonly=True) as store:
         h = [r.hash for r in store.rows() if r.seed == 1][0]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import sqlite3
@@ -16,8 +17,26 @@ from bullet_search.experiments.codec import config_hash
 from bullet_search.experiments.plan import Axes, build_plan, expand, parse_seeds, validate
 
 SEEDS = "0-19"
-ARGS = ["sweep", "--worlds", "world2", "--strategies", "frontier", "--robots", "3",
-        "--seeds", SEEDS, "--backend", "grid", "--k", "0.05", "--steps", "40", "--jobs", "1", "--quiet"]
+ARGS = [
+    "sweep",
+    "--worlds",
+    "world2",
+    "--strategies",
+    "frontier",
+    "--robots",
+    "3",
+    "--seeds",
+    SEEDS,
+    "--backend",
+    "grid",
+    "--k",
+    "0.05",
+    "--steps",
+    "40",
+    "--jobs",
+    "1",
+    "--quiet",
+]
 
 
 def ok_stamps(db):
@@ -30,9 +49,14 @@ def ok_stamps(db):
 
 def test_killed_sweep_resumes_without_repeating_or_losing_runs(tmp_path, capsys):
     db = tmp_path / "s.db"
-    proc = subprocess.Popen([sys.executable, "-m", "bullet_search.cli.main", *ARGS, "--db",
-                             str(db)], cwd=REPO, env=subprocess_env(), start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "bullet_search.cli.main", *ARGS, "--db", str(db)],
+        cwd=REPO,
+        env=subprocess_env(),
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+    )
     try:
         deadline = time.monotonic() + 60
         before: dict[str, str] = {}
@@ -50,10 +74,8 @@ def test_killed_sweep_resumes_without_repeating_or_losing_runs(tmp_path, capsys)
         os.kill(proc.pid, signal.SIGKILL)  # the parent only; its worker is orphaned
         proc.wait(timeout=10)
     finally:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)  # reap the orphaned worker of this sweep
-        except ProcessLookupError:
-            pass
+        with contextlib.suppress(ProcessLookupError):  # the orphaned worker of this sweep
+            os.killpg(proc.pid, signal.SIGKILL)
     after_kill = ok_stamps(db)
     assert set(before) <= set(after_kill) and len(after_kill) < 20
 
@@ -61,9 +83,24 @@ def test_killed_sweep_resumes_without_repeating_or_losing_runs(tmp_path, capsys)
     out = capsys.readouterr().out
     assert f"ran {20 - len(after_kill)} ({20 - len(after_kill)} ok, 0 failed)" in out
     final = ok_stamps(db)
-    expected = {config_hash(c) for c in expand(validate(build_plan(None, Axes(
-        worlds=("world2",), strategies=("frontier",), robots=(3,), seeds=parse_seeds(SEEDS),
-        backends=("grid",), base={"k": 0.05, "steps": 40}))))}
+    expected = {
+        config_hash(c)
+        for c in expand(
+            validate(
+                build_plan(
+                    None,
+                    Axes(
+                        worlds=("world2",),
+                        strategies=("frontier",),
+                        robots=(3,),
+                        seeds=parse_seeds(SEEDS),
+                        backends=("grid",),
+                        base={"k": 0.05, "steps": 40},
+                    ),
+                )
+            )
+        )
+    }
     assert set(final) == expected
     conn = sqlite3.connect(db)
     assert conn.execute("SELECT COUNT(*), COUNT(DISTINCT hash) FROM runs").fetchone() == (20, 20)
@@ -75,18 +112,50 @@ def test_killed_sweep_resumes_without_repeating_or_losing_runs(tmp_path, capsys)
 
 def test_two_sweeps_on_one_database_keep_every_run_exactly_once(tmp_path):
     db = tmp_path / "s.db"
-    argv = [sys.executable, "-m", "bullet_search.cli.main", "sweep", "--worlds", "world2",
-            "--strategies", "frontier", "--robots", "2", "--seeds", "8", "--backend", "grid",
-            "--k", "0.05", "--steps", "10", "--jobs", "1", "--quiet", "--db", str(db)]
-    procs = [subprocess.Popen(argv, cwd=REPO, env=subprocess_env(), stdout=subprocess.PIPE,
-                              stderr=subprocess.PIPE, text=True) for _ in range(2)]
+    argv = [
+        sys.executable,
+        "-m",
+        "bullet_search.cli.main",
+        "sweep",
+        "--worlds",
+        "world2",
+        "--strategies",
+        "frontier",
+        "--robots",
+        "2",
+        "--seeds",
+        "8",
+        "--backend",
+        "grid",
+        "--k",
+        "0.05",
+        "--steps",
+        "10",
+        "--jobs",
+        "1",
+        "--quiet",
+        "--db",
+        str(db),
+    ]
+    procs = [
+        subprocess.Popen(
+            argv,
+            cwd=REPO,
+            env=subprocess_env(),
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for _ in range(2)
+    ]
     results = [p.communicate(timeout=120) for p in procs]
     assert [p.returncode for p in procs] == [0, 0], results
     conn = sqlite3.connect(db)
     try:
         assert conn.execute("PRAGMA integrity_check").fetchone() == ("ok",)
-        assert conn.execute("SELECT COUNT(*), COUNT(DISTINCT hash), SUM(status = 'ok'), "
-                            "MAX(attempts) FROM runs").fetchone() == (8, 8, 8, 1)
+        assert conn.execute(
+            "SELECT COUNT(*), COUNT(DISTINCT hash), SUM(status = 'ok'), MAX(attempts) FROM runs"
+        ).fetchone() == (8, 8, 8, 1)
         assert conn.execute("SELECT COUNT(*) FROM robots").fetchone() == (16,)
     finally:
         conn.close()

@@ -18,8 +18,9 @@ from bullet_search.experiments.codec import canonical_config, config_hash, decod
 from bullet_search.experiments.store import APPLICATION_ID, Store, variant_of
 from bullet_search.experiments.worker import execute_run
 
-TINY = RunConfig(world="world2", strategy="frontier", robots=2, seed=3, k=0.05, backend="grid",
-                 steps=6)
+TINY = RunConfig(
+    world="world2", strategy="frontier", robots=2, seed=3, k=0.05, backend="grid", steps=6
+)
 
 
 def test_hash_is_sha256_of_canonical_json_and_stable():
@@ -30,11 +31,18 @@ def test_hash_is_sha256_of_canonical_json_and_stable():
     assert config_hash(shuffled) == config_hash(TINY)
     assert config_hash(TINY.replace(k=1)) == config_hash(TINY.replace(k=1.0))
     assert config_hash(TINY.replace(seed=4)) != config_hash(TINY)
-    code = ("from bullet_search.config import RunConfig;"
-            "from bullet_search.experiments.codec import config_hash;"
-            f"print(config_hash(RunConfig.from_dict({data!r})))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env=subprocess_env(PYTHONHASHSEED="123"), check=True).stdout.strip()
+    code = (
+        "from bullet_search.config import RunConfig;"
+        "from bullet_search.experiments.codec import config_hash;"
+        f"print(config_hash(RunConfig.from_dict({data!r})))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        env=subprocess_env(PYTHONHASHSEED="123"),
+        check=True,
+    ).stdout.strip()
     assert out == config_hash(TINY)
 
 
@@ -54,7 +62,12 @@ def test_round_trip_of_a_real_run(tmp_path):
     with Store.open(db, readonly=True) as store:
         (row,) = list(store.rows())
         assert (row.hash, row.status, row.world, row.n_robots, row.seed) == (
-            config_hash(TINY), "ok", "world2", 2, 3)
+            config_hash(TINY),
+            "ok",
+            "world2",
+            2,
+            3,
+        )
         assert row.config == canonical_config(TINY)
         direct = run(TINY)
         loaded = store.load_result(row.hash)
@@ -68,8 +81,9 @@ def test_round_trip_of_a_real_run(tmp_path):
         robots = store.conn.execute(
             "SELECT robot_id, coverage_cells, interrupted_steps FROM robots ORDER BY robot_id"
         ).fetchall()
-        assert robots == [(r["id"], r["coverage_cells"], r["interrupted_steps"])
-                          for r in direct.robots]
+        assert robots == [
+            (r["id"], r["coverage_cells"], r["interrupted_steps"]) for r in direct.robots
+        ]
         versions = json.loads(store.conn.execute("SELECT versions_json FROM runs").fetchone()[0])
         assert set(versions) == {"bullet_search", "python", "numpy", "pybullet"}
 
@@ -78,14 +92,20 @@ def test_ok_rows_are_never_overwritten_and_failed_rows_are(tmp_path):
     config = TINY.replace(seed=9)
     h = config_hash(config)
     with Store.open(tmp_path / "s.db") as store:
-        failed = {**fake_payload(config, [10.0, 20.0]), "status": "failed", "result": None,
-                  "series": None, "error": "RuntimeError: boom"}
+        failed = {
+            **fake_payload(config, [10.0, 20.0]),
+            "status": "failed",
+            "result": None,
+            "series": None,
+            "error": "RuntimeError: boom",
+        }
         assert store.record(h, failed)
         assert store.status_of(h) == "failed"
         assert store.record(h, fake_payload(config, [10.0, 20.0]))
         assert store.record(h, fake_payload(config, [50.0, 60.0])) is False
-        row = store.conn.execute("SELECT status, error, attempts, coverage_mean_pct FROM runs"
-                                 ).fetchone()
+        row = store.conn.execute(
+            "SELECT status, error, attempts, coverage_mean_pct FROM runs"
+        ).fetchone()
         assert row == ("ok", None, 2, 15.0)
         assert store.conn.execute("SELECT COUNT(*) FROM robots").fetchone()[0] == 2
         series = decode_series(store.conn.execute("SELECT series FROM runs").fetchone()[0])

@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from bullet_search.render import style
+from bullet_search.render.info import InfoColumn
 from bullet_search.render.overlays import parse_overlays, sector_polygon_m
 from bullet_search.render.panel import (
     SEPARATOR_PX,
     FrameLayout,
     FrameState,
-    InfoColumn,
     MapGeometry,
     MapPanel,
     compose,
@@ -73,9 +73,17 @@ def test_background_pixels_follow_cells_north_up():
 
 def state(owner, poses, **kw):
     n = len(poses)
-    return FrameState(step=5, steps_total=10, dt_s=0.1, owner=owner,
-                      trails_m=np.stack([poses[:, :2]] * 2), poses=poses,
-                      coverage_pct=np.full(n, 10.0), union_pct_of_free=5.0, **kw)
+    return FrameState(
+        step=5,
+        steps_total=10,
+        dt_s=0.1,
+        owner=owner,
+        trails_m=np.stack([poses[:, :2]] * 2),
+        poses=poses,
+        coverage_pct=np.full(n, 10.0),
+        union_pct_of_free=5.0,
+        **kw,
+    )
 
 
 def test_robots_are_drawn_in_their_colours_where_they_are():
@@ -116,8 +124,9 @@ def test_overlays_parse_both_spellings_and_skip_broken_entries():
 
 
 def test_sector_polygon_spans_its_angles():
-    ov = parse_overlays({"sectors": [{"owner": 0, "apex_m": [0, 0], "start_rad": 0.0,
-                                      "end_rad": math.pi / 2}]})
+    ov = parse_overlays(
+        {"sectors": [{"owner": 0, "apex_m": [0, 0], "start_rad": 0.0, "end_rad": math.pi / 2}]}
+    )
     poly = np.array(sector_polygon_m(ov.sectors[0], 10.0))
     np.testing.assert_allclose(poly[0], [0, 0])
     np.testing.assert_allclose(poly[1], [10, 0], atol=1e-9)
@@ -128,10 +137,12 @@ def test_sector_polygon_spans_its_angles():
 def test_sector_tint_and_region_outline_land_in_the_owner_colour():
     obstacles = np.zeros((60, 80), bool)
     panel = MapPanel(obstacles, 0.05, 240, n_robots=2)
-    ov = parse_overlays({
-        "sectors": [{"owner": 1, "apex_m": [0.0, 0.0], "start_rad": 0.0, "end_rad": 0.3}],
-        "regions": [{"owner": 0, "lower_left_m": [2.0, 1.0], "width_m": 1.0, "height_m": 1.0}],
-    })
+    ov = parse_overlays(
+        {
+            "sectors": [{"owner": 1, "apex_m": [0.0, 0.0], "start_rad": 0.0, "end_rad": 0.3}],
+            "regions": [{"owner": 0, "lower_left_m": [2.0, 1.0], "width_m": 1.0, "height_m": 1.0}],
+        }
+    )
     far = np.array([[3.9, 2.9, 0.0]])
     img = panel.draw(state(np.full((60, 80), -1, np.int16), far, overlays=ov)).astype(int)
     g = panel.geometry
@@ -140,7 +151,8 @@ def test_sector_tint_and_region_outline_land_in_the_owner_colour():
     grey = np.array(style.bgr(style.UNKNOWN_RGB))
     assert np.array_equal(img[outside[1], outside[0]], grey)
     expect = (1 - style.SECTOR_ALPHA) * grey + style.SECTOR_ALPHA * np.array(
-        style.bgr(style.robot_rgb(1)))
+        style.bgr(style.robot_rgb(1))
+    )
     assert np.abs(img[inside[1], inside[0]] - expect).max() <= 2
     edge = g.to_px(np.array([2.0, 1.5])).astype(int)  # on the region's left side
     assert np.array_equal(img[edge[1], edge[0]], style.bgr(style.robot_rgb(0)))

@@ -22,11 +22,35 @@ def run_cli(capsys, *argv):
     return code, out, err
 
 
-def video_run(capsys, world: Path, out_dir: Path, video: Path, backend: str = "grid",
-              steps: int = STEPS, stride: int = STRIDE):
-    return run_cli(capsys, "run", "--world", world, "--backend", backend, "--steps", steps,
-                   "--quiet", "--no-plots", "--out", out_dir, "--video", video,
-                   "--video-stride", stride, "--video-size", SIZE)
+def video_run(
+    capsys,
+    world: Path,
+    out_dir: Path,
+    video: Path,
+    backend: str = "grid",
+    steps: int = STEPS,
+    stride: int = STRIDE,
+):
+    return run_cli(
+        capsys,
+        "run",
+        "--world",
+        world,
+        "--backend",
+        backend,
+        "--steps",
+        steps,
+        "--quiet",
+        "--no-plots",
+        "--out",
+        out_dir,
+        "--video",
+        video,
+        "--video-stride",
+        stride,
+        "--video-size",
+        SIZE,
+    )
 
 
 def map_region(frame: np.ndarray, layout: FrameLayout) -> np.ndarray:
@@ -69,8 +93,19 @@ def test_render_replays_the_run_folder(capsys, tmp_path, tiny_world_file):
     code, _, err = video_run(capsys, tiny_world_file, out_dir, tmp_path / "live.mp4")
     assert code == 0, err
     replay = tmp_path / "replay.webm"
-    code, out, err = run_cli(capsys, "render", out_dir, "--out", replay, "--video-stride",
-                             STRIDE, "--video-size", SIZE, "--video-fps", 5)
+    code, out, err = run_cli(
+        capsys,
+        "render",
+        out_dir,
+        "--out",
+        replay,
+        "--video-stride",
+        STRIDE,
+        "--video-size",
+        SIZE,
+        "--video-fps",
+        5,
+    )
     assert code == 0, err
     assert "13 frames" in out
     frames, fps = read_video(replay)
@@ -81,15 +116,29 @@ def test_render_replays_the_run_folder(capsys, tmp_path, tiny_world_file):
     assert_growing_map(frames, layout)
     live, _ = read_video(tmp_path / "live.mp4")
     # Same drawing code, same final explored map: the last map panels nearly agree.
-    a, b = coloured_pixels(map_region(live[-1], layout)), coloured_pixels(
-        map_region(frames[-1], layout))
+    a, b = (
+        coloured_pixels(map_region(live[-1], layout)),
+        coloured_pixels(map_region(frames[-1], layout)),
+    )
     assert abs(a - b) < 0.03 * a
 
 
 def test_render_default_out_and_missing_folder(capsys, tmp_path, tiny_world_file):
     out_dir = tmp_path / "out"
-    code, _, _ = run_cli(capsys, "run", "--world", tiny_world_file, "--backend", "grid",
-                         "--steps", 20, "--quiet", "--no-plots", "--out", out_dir)
+    code, _, _ = run_cli(
+        capsys,
+        "run",
+        "--world",
+        tiny_world_file,
+        "--backend",
+        "grid",
+        "--steps",
+        20,
+        "--quiet",
+        "--no-plots",
+        "--out",
+        out_dir,
+    )
     assert code == 0
     code, _, err = run_cli(capsys, "render", out_dir, "--quiet", "--video-size", SIZE)
     assert code == 0, err
@@ -113,6 +162,7 @@ def test_webm_video(capsys, tmp_path, tiny_world_file):
 @pytest.fixture
 def no_simulation(monkeypatch):
     """Fail the test if anything gets simulated."""
+
     def forbidden(*args, **kwargs):
         raise AssertionError("simulated although the command should have stopped before")
 
@@ -120,8 +170,9 @@ def no_simulation(monkeypatch):
 
 
 @pytest.mark.parametrize("name", ["run.avi", "run", "run.MP4.gif"])
-def test_bad_extension_exit_2_before_simulating(capsys, tmp_path, tiny_world_file, name,
-                                                no_simulation):
+def test_bad_extension_exit_2_before_simulating(
+    capsys, tmp_path, tiny_world_file, name, no_simulation
+):
     out_dir = tmp_path / "out"
     code, _, err = video_run(capsys, tiny_world_file, out_dir, tmp_path / name)
     assert code == 2
@@ -143,10 +194,12 @@ class ClosedWriter:
         pass
 
 
-def test_encoder_failure_exit_2_nothing_simulated_or_written(capsys, tmp_path, monkeypatch,
-                                                              tiny_world_file, no_simulation):
-    monkeypatch.setattr("bullet_search.render.video.open_writer",
-                        lambda *args, **kwargs: ClosedWriter())
+def test_encoder_failure_exit_2_nothing_simulated_or_written(
+    capsys, tmp_path, monkeypatch, tiny_world_file, no_simulation
+):
+    monkeypatch.setattr(
+        "bullet_search.render.video.open_writer", lambda *args, **kwargs: ClosedWriter()
+    )
     out_dir = tmp_path / "out"
     code, _, err = video_run(capsys, tiny_world_file, out_dir, tmp_path / "v.mp4")
     assert code == 2
@@ -156,12 +209,25 @@ def test_encoder_failure_exit_2_nothing_simulated_or_written(capsys, tmp_path, m
 
 
 def test_bad_video_options_exit_2(capsys, tmp_path, tiny_world_file, no_simulation):
-    for extra, needle in ((["--video-stride", "0"], "--video-stride"),
-                          (["--video-size", "50"], "--video-size"),
-                          (["--video-fps", "0"], "--video-fps")):
-        code, _, err = run_cli(capsys, "run", "--world", tiny_world_file, "--backend", "grid",
-                               "--quiet", "--out", tmp_path / "out", "--video",
-                               tmp_path / "v.mp4", *extra)
+    for extra, needle in (
+        (["--video-stride", "0"], "--video-stride"),
+        (["--video-size", "50"], "--video-size"),
+        (["--video-fps", "0"], "--video-fps"),
+    ):
+        code, _, err = run_cli(
+            capsys,
+            "run",
+            "--world",
+            tiny_world_file,
+            "--backend",
+            "grid",
+            "--quiet",
+            "--out",
+            tmp_path / "out",
+            "--video",
+            tmp_path / "v.mp4",
+            *extra,
+        )
         assert code == 2 and needle in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "out").exists()
 
@@ -204,7 +270,7 @@ def test_bullet_run_video_has_camera_panel(capsys, tmp_path, tiny_world_file):
     changed = np.abs(cam0 - cam1).max(axis=2) > 60
     # The robots moved: the camera view changed near the start area (lower left, x < 3.5 m,
     # y < 3.5 m) and nowhere far from every robot (upper right quarter: no robot gets there).
-    assert changed[SIZE - int(3.5 * 40):, : int(3.5 * 40)].sum() > 50
-    assert changed[: SIZE // 3, w * 2 // 3:].sum() == 0
+    assert changed[SIZE - int(3.5 * 40) :, : int(3.5 * 40)].sum() > 50
+    assert changed[: SIZE // 3, w * 2 // 3 :].sum() == 0
     poses = json.loads((tmp_path / "out" / "result.json").read_text())["robots"]
     assert all(r["distance_m"] > 0.5 for r in poses)

@@ -40,8 +40,12 @@ def test_frame_schedule():
 
 def test_options_are_validated():
     VideoOptions().validate()
-    for bad in (VideoOptions(stride=0), VideoOptions(size_px=100), VideoOptions(fps=0.5),
-                VideoOptions(fps=float("nan"))):
+    for bad in (
+        VideoOptions(stride=0),
+        VideoOptions(size_px=100),
+        VideoOptions(fps=0.5),
+        VideoOptions(fps=float("nan")),
+    ):
         with pytest.raises(InputError):
             bad.validate()
 

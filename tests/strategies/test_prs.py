@@ -38,9 +38,20 @@ SHAPE = (120, 200)  # 6 m x 10 m
 
 def _ctx(n_robots: int = 3, tau: int = 2000, **params) -> StrategyContext:
     return StrategyContext(
-        n_robots=n_robots, cell_m=CELL_M, grid_shape=SHAPE, r_cells=20.0, gamma=1.0,
-        tau_steps=tau, area_max_cells=5257, dt_s=0.1, max_speed_mps=0.5, robot_radius_m=0.15,
-        inflate_cells=0, waypoint_tolerance_m=0.025, meeting_steps=10, comm_range_m=1.0,
+        n_robots=n_robots,
+        cell_m=CELL_M,
+        grid_shape=SHAPE,
+        r_cells=20.0,
+        gamma=1.0,
+        tau_steps=tau,
+        area_max_cells=5257,
+        dt_s=0.1,
+        max_speed_mps=0.5,
+        robot_radius_m=0.15,
+        inflate_cells=0,
+        waypoint_tolerance_m=0.025,
+        meeting_steps=10,
+        comm_range_m=1.0,
         params=params,
     )
 
@@ -100,16 +111,23 @@ def test_leader_schedules_from_the_shared_map(previous, a_expected):
     fused = _known_block(slice(20, 120), slice(20, 120))
     maps = {i: OccupancyMap(SHAPE, CELL_M) for i in (0, 1)}
     views = {0: _view(0, 40, (3.0, 3.4), maps[0]), 1: _view(1, 40, (3.8, 3.4), maps[1])}
-    strategy.coordinate(_meeting(40, (0, 1), 0), agents, views, fused, History())
+    history = History()
+    strategy.coordinate(_meeting(40, (0, 1), 0), agents, views, fused, history)
     rv = agents[0].rendezvous
     assert rv is not None and agents[1].rendezvous == rv
+    for i in (0, 1):  # the reply carries each member's sector, the team and the schedule
+        entry = history.get(i)
+        assert entry.kind == "sector" and entry.centroid_m == rv.point_m
+        assert entry.data["team"] == [0, 1] and entry.data["rendezvous"]["step"] == rv.step
     assert rv.a_steps == a_expected
     assert rv.step == 40 + 10 + 2 * a_expected + 100  # meeting start + ΔT + 2a + b
     assert rv.members == (0, 1) and rv.scheduled_at == 40 and rv.leader == 0
     assert agents[0].team == agents[1].team == (0, 1)
     # the centroid of the square is (3.5, 3.5): the point is the block centred nearest it
-    assert np.allclose(rv.point_m, (3.5, 3.5)) or np.hypot(rv.point_m[0] - 3.5,
-                                                             rv.point_m[1] - 3.5) < 0.15
+    assert (
+        np.allclose(rv.point_m, (3.5, 3.5))
+        or np.hypot(rv.point_m[0] - 3.5, rv.point_m[1] - 3.5) < 0.15
+    )
     out = strategy.outputs(agents)
     assert out["rendezvous"][0]["point_m"] == list(rv.point_m)
     assert out["rendezvous"][0]["step"] == rv.step
@@ -162,8 +180,13 @@ def test_no_point_without_a_shared_explored_region():
 
 def _corridor() -> World:
     """20 m x 1 m, the robot starts near the west end; frontiers only to the east."""
-    return World(name="corridor", width_m=20.0, height_m=1.0, cell_m=CELL_M,
-                 start_area=StartArea((1.1, 0.5), (0.4, 0.4)))
+    return World(
+        name="corridor",
+        width_m=20.0,
+        height_m=1.0,
+        cell_m=CELL_M,
+        start_area=StartArea((1.1, 0.5), (0.4, 0.4)),
+    )
 
 
 def _free_path_m(xy: np.ndarray, point: tuple[float, float], block_m: float = 0.2) -> float:
@@ -184,8 +207,7 @@ def _free_path_m(xy: np.ndarray, point: tuple[float, float], block_m: float = 0.
 
 
 def test_turns_back_exactly_in_time_and_arrives_by_t_r():
-    config = RunConfig(world="corridor", strategy="prs", robots=1, k=1.0, backend="grid",
-                       seed=3)
+    config = RunConfig(world="corridor", strategy="prs", robots=1, k=1.0, backend="grid", seed=3)
     sim = Simulation(config, _corridor(), make_backend("grid"), default_registry())
     assert sim.tau == 168
     agent = sim.agents[0]
@@ -239,8 +261,9 @@ def test_a_member_that_misses_the_rendezvous_is_dropped_and_explores_alone():
     fused = _known_block(slice(20, 100), slice(20, 100))  # 4 m x 4 m known
     maps = {i: OccupancyMap(SHAPE, CELL_M) for i in range(3)}
     views = {i: _view(i, 130, positions[i], maps[i]) for i in (0, 1)}
-    strategy.coordinate(_meeting(130, (0, 1), 0), {i: agents[i] for i in (0, 1)}, views, fused,
-                        History())
+    strategy.coordinate(
+        _meeting(130, (0, 1), 0), {i: agents[i] for i in (0, 1)}, views, fused, History()
+    )
     nxt = agents[0].rendezvous
     assert nxt is not None and nxt.members == (0, 1) and nxt.index == 1
     assert nxt.a_steps == 80  # sqrt(80 x 80 known cells) / γ
@@ -255,8 +278,9 @@ def test_a_member_that_misses_the_rendezvous_is_dropped_and_explores_alone():
     assert strategy.outputs(agents)["dropped"] == [{"robot": 2, "index": 0, "step": 130}]
     # when it meets robot 0 again it joins 0's team and schedule (0 expects 1 at the point)
     views = {0: _view(0, 200, (5.0, 3.0), maps[0]), 2: _view(2, 200, (5.5, 3.0), maps[2])}
-    strategy.coordinate(_meeting(200, (0, 2), 0), {i: agents[i] for i in (0, 2)}, views, fused,
-                        History())
+    strategy.coordinate(
+        _meeting(200, (0, 2), 0), {i: agents[i] for i in (0, 2)}, views, fused, History()
+    )
     assert agents[2].rendezvous == agents[0].rendezvous
     assert agents[2].rendezvous.members == (0, 1, 2) and agents[2].team == (0, 1, 2)
     assert agents[2].rendezvous.step == nxt.step and agents[2].rendezvous.point_m == nxt.point_m
@@ -268,14 +292,25 @@ def test_a_member_that_misses_the_rendezvous_is_dropped_and_explores_alone():
 
 def _small_world() -> World:
     """12 m x 8 m, a tight start area (2 x 2 lattice, 0.45 m apart: robots meet at step 1)."""
-    return World(name="prs-small", width_m=12.0, height_m=8.0, cell_m=CELL_M,
-                 start_area=StartArea((6.0, 4.0), (0.9, 0.9)),
-                 boxes=(Box((3.0, 5.8), (1.4, 0.8), 0.0), Box((8.8, 2.4), (1.0, 1.6), 0.5)))
+    return World(
+        name="prs-small",
+        width_m=12.0,
+        height_m=8.0,
+        cell_m=CELL_M,
+        start_area=StartArea((6.0, 4.0), (0.9, 0.9)),
+        boxes=(Box((3.0, 5.8), (1.4, 0.8), 0.0), Box((8.8, 2.4), (1.0, 1.6), 0.5)),
+    )
 
 
 def test_grid_run_counts_rendezvous_travel_and_wait():
-    config = RunConfig(world="prs-small", strategy="prs", robots=2, backend="grid", seed=0,
-                       strategy_params={"b_steps": 40})
+    config = RunConfig(
+        world="prs-small",
+        strategy="prs",
+        robots=2,
+        backend="grid",
+        seed=0,
+        strategy_params={"b_steps": 40},
+    )
     result = run(config, world=_small_world())
     out = result.to_dict()
     assert out["tau"] == 269
@@ -289,8 +324,9 @@ def test_grid_run_counts_rendezvous_travel_and_wait():
         b = robot["interrupted_breakdown_steps"]
         assert robot["interrupted_pct"] > 0
         assert robot["interrupted_steps"] == sum(b.values())
-        assert robot["interrupted_pct"] == pytest.approx(100 * robot["interrupted_steps"] / 269,
-                                                         abs=1e-5)
+        assert robot["interrupted_pct"] == pytest.approx(
+            100 * robot["interrupted_steps"] / 269, abs=1e-5
+        )
         travel += b.get("rendezvous_travel", 0)
         wait += b.get("rendezvous_wait", 0)
         assert b["meeting"] >= 20  # the meeting at the start and the rendezvous (ΔT = 10 each)

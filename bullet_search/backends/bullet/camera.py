@@ -34,9 +34,16 @@ FLOOR_RGBA = (0.93, 0.93, 0.90, 1.0)
 class TopDownCamera:
     """Renders (height_px, width_px, 3) RGB uint8 images of one physics client's scene."""
 
-    def __init__(self, client: PhysicsClient, width_m: float, height_m: float,
-                 size_px: tuple[int, int], distance_m: float = 500.0,
-                 robot_reach_m: float = 0.4, full_area_fraction: float = 0.35) -> None:
+    def __init__(
+        self,
+        client: PhysicsClient,
+        width_m: float,
+        height_m: float,
+        size_px: tuple[int, int],
+        distance_m: float = 500.0,
+        robot_reach_m: float = 0.4,
+        full_area_fraction: float = 0.35,
+    ) -> None:
         if not (width_m > 0 and height_m > 0):
             raise ValueError(f"world size must be positive, got {width_m} x {height_m} m")
         self.client = client
@@ -57,8 +64,12 @@ class TopDownCamera:
         self.near_m, self.far_m = distance_m - 10.0, distance_m + 10.0
         # The frustum at the near plane that frames the ground rectangle exactly.
         k = self.near_m / distance_m
-        self._frustum = (-0.5 * width_m * k, 0.5 * width_m * k, -0.5 * height_m * k,
-                         0.5 * height_m * k)
+        self._frustum = (
+            -0.5 * width_m * k,
+            0.5 * width_m * k,
+            -0.5 * height_m * k,
+            0.5 * height_m * k,
+        )
         self._image: np.ndarray | None = None
         self._boxes: list[PixelBox] = []
         self.full_renders = 0
@@ -77,8 +88,9 @@ class TopDownCamera:
 
     def plain_floor(self, plane_body: int, rgba: tuple[float, ...] = FLOOR_RGBA) -> None:
         """Give the ground plane one plain colour (visual only; physics is untouched)."""
-        self.client.pb.changeVisualShape(plane_body, -1, textureUniqueId=-1, rgbaColor=rgba,
-                                         physicsClientId=self.client.id)
+        self.client.pb.changeVisualShape(
+            plane_body, -1, textureUniqueId=-1, rgbaColor=rgba, physicsClientId=self.client.id
+        )
         self._image = None  # the kept image shows the old floor
 
     # --- rendering ----------------------------------------------------------------------------
@@ -89,8 +101,13 @@ class TopDownCamera:
         sx, sy = (right - left) / self.width_px, (top - bottom) / self.height_px
         pb = self.client.pb
         projection = pb.computeProjectionMatrix(
-            left + sx * x0, left + sx * x1, top - sy * y1, top - sy * y0,
-            self.near_m, self.far_m, physicsClientId=self.client.id,
+            left + sx * x0,
+            left + sx * x1,
+            top - sy * y1,
+            top - sy * y0,
+            self.near_m,
+            self.far_m,
+            physicsClientId=self.client.id,
         )
         w, h, rgba, _, _ = pb.getCameraImage(
             x1 - x0,

@@ -4,34 +4,38 @@ What the robot plans on (its own map only):
 
 * **hard obstacles** -- known OCCUPIED cells inflated by ``ctx.inflate_cells`` (the bullet
   robot's body radius; 0 for the grid backend's point robots). Every path handed to the
-  backend keeps clear of them.
-* **soft obstacles for travel** -- the interference region Z (eq. 6: regions known to be
-  assigned to others) grown by ``m/2`` minus a few cells, so that a robot travelling along a
-  margin of width m = 2r senses (range r) no deeper than the neighbours' edges, yet two regions
-  m apart leave a corridor open between their grown masks. The explored part C of B = C U Z
-  (eq. 5) is not a travel obstacle: the robot always stands in C, and Distance Bug releases the
-  soft component it stands in, so blocking C would release Z with it wherever Z touches C;
-  crossing C only costs time, which Distance Bug's straight lines already minimise.
-* travel is **Distance Bug** (section III-B) with the soft obstacles as obstacles; only when
-  that cannot reach the goal (trapped) is it re-run on hard obstacles alone and the crossing
-  counted (``soft_aware_path``).
+  backend keeps clear of them; unknown cells are passable (optimistic, as in Distance Bug).
+* **soft obstacles** -- the interference region Z (eq. 6: regions known to be assigned to
+  others). Travel treats them as obstacles unless trapped, through a cost: a metre inside Z
+  costs ``soft_cost`` metres of detour (default 40, so a robot crosses Z only when going round
+  would be that much longer -- trapped), and a metre within r of Z, where the robot's sensor
+  reaches into Z, costs up to a quarter of that, falling linearly to 0 at distance r (so a
+  margin of width m = 2r is travelled along its middle line, sensing nothing of the
+  neighbours' regions). The explored part C of B = C U Z (eq. 5) is not a travel obstacle:
+  the robot always stands in C, and crossing C costs only time, which shortest paths minimise.
+* **travel** (section III-B: "straight lines ... while avoiding obstacles or soft obstacles") is
+  the shortest path on the coarse planning grid (``navigation.planner``, Dijkstra on 0.2 m
+  blocks) under those costs, string-pulled into straight segments that stay clear of hard
+  obstacles and of Z. The paper's Distance Bug is local (it only knows the obstacle it
+  follows); for soft obstacles, which the robot knows exactly, Distance Bug follows the
+  boundary of the union of 7-13 m rectangles and measured detours of tens of metres, so
+  Distance Bug is kept where obstacles are met unexpectedly: the zigzag's detours
+  (``ZigzagCoverer``).
 
 Robots do not know the world's extent, but every waypoint must lie in the world: waypoints are
-clipped into the world rectangle inset by the inflation (``clip_to_world``), and Distance Bug
-runs with cells outside the grid blocked, so a travel path never leaves it.
+clipped into the world rectangle inset by the inflation (``clip_to_world``).
 """
 
 from __future__ import annotations
-
-import math
 
 import cv2
 import numpy as np
 
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
-from bullet_search.navigation.distance_bug import BugResult, path_crosses, soft_aware_path
+from bullet_search.navigation.distance_bug import distance_bug_path, path_crosses
 from bullet_search.navigation.grid import inflate, segment_blocked_m, xy_to_cell
-from bullet_search.navigation.zigzag import ZigzagCoverer
+from bullet_search.navigation.planner import Lattice, NavGrid, shortest_paths
+from bullet_search.navigation.zigzag import ZigzagCoverer, _progress
 from bullet_search.strategies.base import StrategyContext
 from bullet_search.strategies.sos.regions import Region, regions_mask
 
@@ -81,7 +85,7 @@ def polyline_blocked(start_m: np.ndarray, path_m: np.ndarray, blocked: np.ndarra
 class AgentMasks:
     """Masks derived from one robot's map and interference region, cached on revisions."""
 
-    def __init__(self, ctx: StrategyContext, margin_m: float) -> None:
+    def __init__(self, ctx: StrategyContext) -> None:
         self.ctx = ctx
         self.shape = ctx.grid_shape
         self._hard_key: int | None = None
@@ -89,8 +93,6 @@ class AgentMasks:
         self._labels: np.ndarray | None = None
         self._z_key: int | None = None
         self._z: np.ndarray = np.zeros(self.shape, dtype=bool)
-        self._z_travel: np.ndarray = np.zeros(self.shape, dtype=bool)
-        self.grow_cells = max(0, math.floor(margin_m / 2.0 / ctx.cell_m) - 3)
 
     def hard(self, cells: np.ndarray, obstacle_revision: int) -> np.ndarray:
         """Known obstacles inflated by the body radius (bool grid)."""
@@ -114,17 +116,11 @@ class AgentMasks:
             return
         self._z_key = version
         self._z = regions_mask(regions, self.shape, self.ctx.cell_m)
-        self._z_travel = inflate(self._z, self.grow_cells) if self._z.any() else self._z
 
     @property
     def z(self) -> np.ndarray:
         """Z, eq. 6, as a cell mask."""
         return self._z
-
-    @property
-    def z_travel(self) -> np.ndarray:
-        """Z grown for travel (see the module docstring)."""
-        return self._z_travel
 
 
 class CachedCoverer(ZigzagCoverer):
@@ -134,12 +130,60 @@ class CachedCoverer(ZigzagCoverer):
     already keeps per obstacle revision (``use``), which also carries the body clearance.
     """
 
-    def use(self, masks: AgentMasks, cells: np.ndarray, obstacle_revision: int) -> None:
+    def use(self, masks: AgentMasks, cells: np.ndarray, obstacle_revision: int,
+            sides: tuple[bool, bool, bool, bool]) -> None:
         self._masks = masks
         self._hard = masks.hard(cells, obstacle_revision)
+        self._sides = sides
+
+    def _outside_seen(self, point: np.ndarray, known_map: np.ndarray) -> bool | None:
+        """None inside the grid; outside, whether the robot has sensed that side (any part)."""
+        row, col = xy_to_cell(point, self.cell_m)
+        rows, cols = known_map.shape
+        if 0 <= row < rows and 0 <= col < cols:
+            return None
+        south, north, west, east = self._sides
+        return (row < 0 and south) or (row >= rows and north) or (col < 0 and west) or (
+            col >= cols and east)
 
     def _blocked(self, known_map: np.ndarray) -> np.ndarray:
         return self._hard
+
+    def _detour_path(self, pos: np.ndarray, target: np.ndarray,
+                     blocked: np.ndarray) -> np.ndarray | None:
+        """The base class's cached Distance Bug detour, with the following side fixed per lane.
+
+        The side is the one towards the next lane (the previous one on the last lane), so the
+        robot goes round an obstacle through its own region rather than out into the margin,
+        and a re-plan after newly sensed obstacle cells keeps the side instead of dithering.
+        """
+        key = (self.lane_index, self.point_index)
+        if self._detour is not None and self._detour_target == key:
+            self._detour_from = _progress(self._detour, pos, self._detour_from)
+            rest = self._detour[self._detour_from + 1 :]
+            if len(rest) and not polyline_blocked(pos, rest, blocked, self.cell_m):
+                return rest
+        result = distance_bug_path(pos, target, blocked, self.cell_m, self.bug_max_steps,
+                                   side=self._side())
+        if not result.reached:
+            self._detour, self._detour_target = None, None
+            return None
+        path = result.path_m
+        if len(path) > 2:  # boundary tracing moves cell by cell: pull it straight
+            path = np.vstack([path[:1], string_pull(path[0], path[1:], blocked, self.cell_m)])
+        self._detour, self._detour_target, self._detour_from = path, key, 0
+        return path[1:] if len(path) > 1 else path
+
+    def _side(self) -> str:
+        lane = self.lanes[self.lane_index]
+        k = self.lane_index + 1 if self.lane_index + 1 < len(self.lanes) else self.lane_index - 1
+        if k < 0:
+            return "left"
+        d = lane[-1] - lane[0]
+        o = self.lanes[k][0] - lane[0]
+        # next lane on the right of the travel direction: pass the obstacle on the right,
+        # i.e. keep it on the robot's left
+        return "left" if d[0] * o[1] - d[1] * o[0] < 0 else "right"
 
     def _reachable(self, position: np.ndarray, point: np.ndarray, blocked: np.ndarray) -> bool:
         prow, pcol = xy_to_cell(position, self.cell_m)
@@ -158,15 +202,148 @@ def unknown_fraction(region: Region, cells: np.ndarray, cell_m: float) -> float:
     return float(np.count_nonzero(cells[mask] == UNKNOWN)) / n if n else 0.0
 
 
-def travel_path(start_m: np.ndarray, goal_m: np.ndarray, hard: np.ndarray, soft: np.ndarray,
-                cell_m: float, max_steps: int) -> BugResult:
-    """Distance Bug from start to goal, soft obstacles blocking unless trapped (section III-B).
-
-    Cells outside the grid are blocked, so the path stays in the world.
-    """
-    return soft_aware_path(start_m, goal_m, hard, soft, cell_m, max_steps, outside_blocked=True)
-
-
 def crosses(path_m: np.ndarray, mask: np.ndarray, cell_m: float) -> bool:
     """Whether a polyline passes through the mask."""
     return path_crosses(path_m, mask, cell_m)
+
+
+def _pool_mean(field: np.ndarray, block: int) -> np.ndarray:
+    rows, cols = field.shape
+    pr, pc = -rows % block, -cols % block
+    f = np.pad(field.astype(np.float32), ((0, pr), (0, pc)), mode="edge") if pr or pc else field
+    r, c = f.shape
+    return f.reshape(r // block, block, c // block, block).mean(axis=(1, 3))
+
+
+def soft_cost_field(z: np.ndarray, r_cells: float, soft_cost: float) -> np.ndarray:
+    """Extra cost per metre (fine cells): ``soft_cost`` in Z, a quarter of it falling to 0 at r."""
+    if not z.any():
+        return np.zeros(z.shape, dtype=np.float32)
+    d = cv2.distanceTransform((~z).astype(np.uint8), cv2.DIST_L2, 5)
+    near = 0.25 * soft_cost * np.clip(1.0 - d / r_cells, 0.0, 1.0)
+    return np.where(z, soft_cost, near).astype(np.float32)
+
+
+class Traveller:
+    """Shortest soft-aware paths for one robot (module docstring), one Lattice kept."""
+
+    def __init__(self, ctx: StrategyContext, block: int, soft_cost: float) -> None:
+        self.ctx = ctx
+        self.block = block
+        self.soft_cost = soft_cost
+        self._lattice: Lattice | None = None
+        self._cost_key: int | None = None
+        self._cost: np.ndarray | None = None
+
+    def block_cost(self, masks: AgentMasks, z_version: int) -> np.ndarray | None:
+        if not masks.z.any():
+            return None
+        if self._cost_key != z_version:
+            fine = soft_cost_field(masks.z, self.ctx.r_cells, self.soft_cost)
+            self._cost = _pool_mean(fine, self.block)
+            self._cost_key = z_version
+        return self._cost
+
+    def path(self, start_m: np.ndarray, goal_m: np.ndarray, cells: np.ndarray, hard: np.ndarray,
+             masks: AgentMasks, z_version: int) -> np.ndarray | None:
+        """Waypoints from start to goal (start excluded), or None when no path is known."""
+        c = self.ctx
+        grid = NavGrid.from_map(cells, c.cell_m, self.block, c.inflate_cells)
+        grid.extra_cost = self.block_cost(masks, z_version)
+        if self._lattice is None or self._lattice.shape != grid.shape:
+            self._lattice = Lattice(grid.shape)
+        paths = shortest_paths(grid, start_m, self._lattice)
+        row, col = grid.node_of(goal_m)
+        if grid.blocked[row, col]:
+            return None
+        node = row * grid.shape[1] + col
+        if not np.isfinite(paths.dist[node]):
+            return None
+        pts = paths.path_m(node)
+        if len(pts) == 0:
+            pts = np.zeros((0, 2))
+        pts = np.vstack([pts, np.asarray(goal_m, dtype=float).reshape(1, 2)])
+        avoid = hard | masks.z
+        return string_pull(np.asarray(start_m, dtype=float), pts, avoid, c.cell_m)
+
+
+def string_pull(start_m: np.ndarray, pts: np.ndarray, avoid: np.ndarray,
+                cell_m: float) -> np.ndarray:
+    """Greedy line-of-sight shortcut of a path: from each kept point, the farthest point of the
+    path reachable by a segment through no ``avoid`` cell (segments of the original path that
+    already cross it are kept as they are)."""
+    out: list[np.ndarray] = []
+    here = start_m
+    i = 0
+    n = len(pts)
+    while i < n:
+        j = n - 1
+        while j > i and segment_blocked_m(here, pts[j], avoid, cell_m):
+            j -= 1
+        out.append(pts[j])
+        here = pts[j]
+        i = j + 1
+    return np.array(out)
+
+
+# --- the world's boundary as far as the robot has seen it --------------------------------------
+
+
+def known_sides(known: np.ndarray) -> tuple[bool, bool, bool, bool]:
+    """(south, north, west, east): whether any cell of that edge of the grid is known.
+
+    The paper's environment is bounded ("boundaries can be detected when encountered") by
+    straight walls; a robot that has sensed a piece of one knows the line it lies on, so from
+    then on everything beyond that line is outside the world. Sides never sensed stay unknown.
+    """
+    return (bool(known[0, :].any()), bool(known[-1, :].any()),
+            bool(known[:, 0].any()), bool(known[:, -1].any()))
+
+
+def sides_of(cells: np.ndarray) -> tuple[bool, bool, bool, bool]:
+    """``known_sides`` of a map (uint8 cells), reading only its four edges."""
+    return (bool((cells[0, :] != UNKNOWN).any()), bool((cells[-1, :] != UNKNOWN).any()),
+            bool((cells[:, 0] != UNKNOWN).any()), bool((cells[:, -1] != UNKNOWN).any()))
+
+
+def side_known_mask(known: np.ndarray) -> np.ndarray:
+    """``known`` with every edge cell of a known side set (for ``regions``' outside rule)."""
+    south, north, west, east = known_sides(known)
+    if not (south or north or west or east):
+        return known
+    out = known.copy()
+    if south:
+        out[0, :] = True
+    if north:
+        out[-1, :] = True
+    if west:
+        out[:, 0] = True
+    if east:
+        out[:, -1] = True
+    return out
+
+
+def open_share(region: Region, cells: np.ndarray, cell_m: float,
+               sides: tuple[bool, bool, bool, bool]) -> float:
+    """Share of the region's area still worth covering: unknown cells in the grid, plus the
+    parts outside the grid beyond sides the robot has not sensed (it cannot know they are
+    outside). Known cells, and whatever lies beyond a known side, are not."""
+    south, north, west, east = sides
+    width_m, height_m = cells.shape[1] * cell_m, cells.shape[0] * cell_m
+    xs = [(region.x_m, min(region.x2_m, 0.0), west), (max(region.x_m, 0.0),
+          min(region.x2_m, width_m), None), (max(region.x_m, width_m), region.x2_m, east)]
+    ys = [(region.y_m, min(region.y2_m, 0.0), south), (max(region.y_m, 0.0),
+          min(region.y2_m, height_m), None), (max(region.y_m, height_m), region.y2_m, north)]
+    open_m2 = 0.0
+    for x0, x1, xside in xs:
+        for y0, y1, yside in ys:
+            if x1 <= x0 or y1 <= y0 or (xside is None and yside is None):
+                continue
+            if not xside and not yside:  # beyond unknown sides only (None counts as inside)
+                open_m2 += (x1 - x0) * (y1 - y0)
+    inside = Region(max(region.x_m, 0.0), max(region.y_m, 0.0),
+                    max(min(region.x2_m, width_m) - max(region.x_m, 0.0), 1e-9),
+                    max(min(region.y2_m, height_m) - max(region.y_m, 0.0), 1e-9))
+    mask = inside.mask(cells.shape, cell_m)
+    open_m2 += float(np.count_nonzero(cells[mask] == UNKNOWN)) * cell_m**2
+    return open_m2 / region.area_m2

@@ -1,0 +1,212 @@
+"""The soft obstacle strategy (SOS), the paper's section III: strategy object and meetings.
+
+Robots (``SOSAgent``) zigzag over rectangular exploration regions sized by what they can still
+sense (eq. 7). At a meeting, after the shared machinery elected the leader and fused maps and
+histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algorithm 2):
+
+1. **Area**: every member gets a region of area pi r^2 + 2 gamma r (tau - t - Delta T).
+2. **Soft obstacles of the group**: B = C U Z with C the fused explored map and Z every region
+   the group knows to be assigned (all region entries of the fused history, every member's
+   accumulated Z, and the members' own earlier regions) -- a region stays forbidden whatever
+   became of it. Known obstacles (fused OCCUPIED cells) are bad too.
+3. **Candidate placement** (``regions.candidate_regions``): rectangles of the required area in
+   the shapes ``aspects`` (long / short side, both orientations, the short side rounded down to
+   whole zigzag lanes of 2r) are centred on rings around the members' centroid (ring step a
+   quarter of the short side, centres at most that far apart along each ring). A candidate
+   within the margin m of any forbidden region is rejected; the rest are ranked by an
+   equivalent driving cost in metres, distance from the meeting point + (share of soft or
+   obstacle cells) * area / 2r (the driving a zigzag wastes on them), and picked greedily, each
+   pick rejecting the candidates within m of it. So the P regions are pairwise >= m apart and
+   >= m from every known region, and the gaps between them are the margins. Cells outside the
+   world count as unknown unless the group has sensed the boundary there: robots do not know
+   the world's extent, which is what makes assignments uneven near walls (the paper's X_3).
+4. **Assignment**: the Hungarian algorithm (``linear_sum_assignment``) minimises the total
+   distance from each robot to the corner of its region where its zigzag starts.
+5. Each member's region goes into the fused history (kind "region", with the step and
+   ``kind="meeting"``), which the coordinator then replies to everyone; each member agent takes
+   its region, and after the reply adds the others' regions to its Z (eq. 6).
+
+Parameters (``--param KEY=VALUE``): ``margin_cells`` m (default 2r; m < 2r is an InputError),
+``aspects``, ``initial_aspect``, ``seeds``, ``seed_rounds``, ``min_fraction``,
+``fresh_cone_deg``, ``fresh_clearance_m``, ``fresh_range_m``, ``fresh_min_steps``,
+``stuck_steps``, ``bug_max_steps``, ``soft_cost``, and the frontier parameters of the roaming
+phase (``strategies.frontier.DEFAULTS``).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from bullet_search.coordination.fusion import History, HistoryEntry
+from bullet_search.coordination.meetings import Meeting
+from bullet_search.errors import InputError
+from bullet_search.maps.cells import OCCUPIED, UNKNOWN
+from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
+from bullet_search.strategies.frontier import DEFAULTS as FRONTIER_DEFAULTS
+from bullet_search.strategies.frontier import frontier_params
+from bullet_search.strategies.sos.agent import SOSAgent, region_from_entry, region_key
+from bullet_search.strategies.sos.planning import side_known_mask
+from bullet_search.strategies.sos.regions import (
+    Region,
+    assign_regions,
+    candidate_regions,
+    region_area_cells,
+    regions_mask,
+)
+
+DEFAULTS: dict[str, Any] = {
+    **FRONTIER_DEFAULTS,
+    "margin_cells": None,  # m; None: 2r
+    "aspects": [1.0, 2.0],  # region shapes tried at meetings and for fresh regions
+    "initial_aspect": 1.0,
+    "seeds": 64,  # seeds sampled over a region when its pattern ends
+    "seed_rounds": 2,  # at most this many remnant rounds per region
+    "min_fraction": 0.1,  # worth_covering: remnants >= this share of what a fresh region gives
+    "fresh_cone_deg": 45.0,
+    "fresh_clearance_m": 1.5,  # the open area a fresh region heads for is this clear of B
+    "fresh_range_m": 15.0,  # how far around the robot that open area is looked for
+    "fresh_min_steps": 40,  # less time left than this: no fresh region, roam
+    "stuck_steps": 30,  # no progress for this many steps: give up the target
+    "bug_max_steps": 20_000,  # Distance Bug's cell-move limit per path
+    "soft_cost": 40.0,  # metres of detour worth one metre inside Z (travel and roaming)
+}
+
+
+def sos_params(ctx: StrategyContext) -> tuple[dict[str, Any], float]:
+    """Validated parameters and the margin width m in metres (InputError when m < 2r)."""
+    params = frontier_params(ctx, DEFAULTS)
+    m_cells = params["margin_cells"]
+    if m_cells is None:
+        m_cells = 2.0 * ctx.r_cells
+    if not (isinstance(m_cells, int | float) and math.isfinite(m_cells)):
+        raise InputError(f"margin_cells must be a number, got {m_cells!r}")
+    if m_cells < 2.0 * ctx.r_cells - 1e-9:
+        raise InputError(
+            f"margin_cells m = {m_cells:g} must be >= 2r = {2.0 * ctx.r_cells:g} cells "
+            "(paper section III-E)"
+        )
+    aspects = params["aspects"]
+    if (not isinstance(aspects, list | tuple) or not aspects
+            or not all(isinstance(a, int | float) and a >= 1 for a in aspects)):
+        raise InputError(f"aspects must be a non-empty list of numbers >= 1, got {aspects!r}")
+    for key in ("seeds", "seed_rounds", "stuck_steps", "bug_max_steps"):
+        if not isinstance(params[key], int) or params[key] < (0 if key == "seed_rounds" else 1):
+            raise InputError(f"{key} must be a positive integer, got {params[key]!r}")
+    return params, float(m_cells) * ctx.cell_m
+
+
+class SOSStrategy(Strategy):
+    """SOS: bounded regions with margins, soft obstacles, zigzag, seeds (paper section III)."""
+
+    name = "sos"
+    coordinates = True
+    description = "soft obstacle strategy: bounded regions, margins, zigzag (the paper's)"
+
+    def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
+        super().__init__(ctx, rng)
+        self.params, self.margin_m = sos_params(ctx)
+
+    def make_agent(self, robot_id: int) -> Agent:
+        return SOSAgent(robot_id, self.ctx, self.rng, self.params, self.margin_m)
+
+    # --- meetings ----------------------------------------------------------------------------
+    def forbidden_regions(self, fused_history: History, agents: dict[int, Agent]) -> list[Region]:
+        """Every region the group knows to be assigned (deduplicated, deterministic order)."""
+        found: dict[tuple, Region] = {}
+        for entry in fused_history.entries():
+            region = region_from_entry(entry)
+            if region is not None:
+                found.setdefault(region_key(region), region)
+        for i in sorted(agents):
+            agent = agents[i]
+            if isinstance(agent, SOSAgent):
+                for region in [*agent.others.values(), *agent.own_regions]:
+                    found.setdefault(region_key(region), region)
+        return [found[k] for k in sorted(found, key=repr)]
+
+    @staticmethod
+    def keeps_region(agent: Agent, forbidden: list[Region]) -> bool:
+        """Whether a member's current region is still a valid plan for the group: it keeps it.
+
+        True when the member is still working on a region it got at a meeting or chose itself
+        and that region overlaps no other robot's region known to the group (the fused history
+        and the members' Z). Robots that coordinated and meet again while travelling the same
+        way are thus not sent away from regions they have barely begun; a region chosen alone
+        that turns out to overlap another's is replaced.
+        """
+        if not isinstance(agent, SOSAgent) or agent.region is None or not agent.own_regions:
+            return False
+        region = agent.region
+        if region is not agent.own_regions[-1] or agent.phase not in SOSAgent.WORKING:
+            return False
+        return not any(f.owner != agent.robot_id and region.overlaps(f) for f in forbidden)
+
+    def plan_regions(self, meeting: Meeting, views: dict[int, RobotView], fused_map: np.ndarray,
+                     forbidden: list[Region], ids: list[int] | None = None) -> dict[int, Region]:
+        """The leader's regions for ``ids`` (default all members), by Hungarian assignment."""
+        c = self.ctx
+        ids = sorted(int(i) for i in (meeting.members if ids is None else ids))
+        step = int(meeting.step)
+        positions = np.stack([views[i].xy_m for i in ids])
+        area_m2 = region_area_cells(c.r_cells, c.gamma, c.tau_steps, step,
+                                    c.meeting_steps) * c.cell_m**2
+        known = fused_map != UNKNOWN
+        soft = known | regions_mask(forbidden, fused_map.shape, c.cell_m)
+        regions = candidate_regions(positions.mean(axis=0), len(ids), area_m2, self.margin_m,
+                                    c.r_m, soft, fused_map == OCCUPIED, forbidden, c.cell_m,
+                                    known_mask=side_known_mask(known), aspects=tuple(self.params["aspects"]),
+                                    lane_spacing_m=2.0 * c.r_m)
+        choice = assign_regions(positions, regions)
+        return {i: regions[choice[k]].assigned(i, step) for k, i in enumerate(ids)}
+
+    def coordinate(
+        self,
+        meeting: Meeting,
+        agents: dict[int, Agent],
+        views: dict[int, RobotView],
+        fused_map: np.ndarray,
+        fused_history: History,
+    ) -> None:
+        """Algorithm 2: fresh regions for all members, written into H before the reply."""
+        forbidden = self.forbidden_regions(fused_history, agents)
+        members = {int(i): agents[int(i)] for i in meeting.members}
+        keep = [i for i in sorted(members) if self.keeps_region(members[i], forbidden)]
+        new = [i for i in sorted(members) if i not in keep]
+        for i in keep:
+            region = members[i].region
+            fused_history.set(HistoryEntry.region(i, (region.x_m, region.y_m), region.width_m,
+                                                  region.height_m, int(region.assigned_step),
+                                                  kind="kept"))
+        if not new:
+            return
+        try:
+            plan = self.plan_regions(meeting, views, fused_map, forbidden, new)
+        except InputError:
+            return  # no room for the separated regions: everyone keeps its region
+        for i, region in plan.items():
+            fused_history.set(HistoryEntry.region(i, (region.x_m, region.y_m), region.width_m,
+                                                  region.height_m, int(meeting.step),
+                                                  kind="meeting"))
+            agent = agents[i]
+            if isinstance(agent, SOSAgent):
+                agent.assign_from_meeting(region, int(meeting.step))
+
+    # --- results -----------------------------------------------------------------------------
+    def outputs(self, agents: dict[int, Agent]) -> dict[str, Any]:
+        """Every region ever assigned, every margin explored, and the soft-obstacle counters."""
+        sos = [agents[i] for i in sorted(agents) if isinstance(agents[i], SOSAgent)]
+        regions = sorted((r for a in sos for r in a.records), key=lambda d: (d["step"], d["owner"]))
+        margins = sorted((r for a in sos for r in a.margin_records),
+                         key=lambda d: (d["step"], d["owner"]))
+        per_robot = [{"robot_id": a.robot_id, "phase": a.phase, **a.stats} for a in sos]
+        return {
+            "regions": regions,
+            "margins": margins,
+            "margin_m": round(self.margin_m, 6),
+            "soft_crossings": sum(a.stats["soft_crossings"] for a in sos),
+            "intrusion_steps": sum(a.stats["intrusion_steps"] for a in sos),
+            "robots": per_robot,
+        }
