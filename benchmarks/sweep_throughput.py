@@ -79,9 +79,7 @@ def throughput(
     trials = []
     for i in range(repeat):
         for jobs in (1, 2):
-            load = os.getloadavg()[0]
             m = timed_sweep(configs, jobs, tmp / f"throughput-{jobs}-{i}.db")
-            m["load_before"] = load
             trials.append((jobs, m))
     return trials
 
@@ -105,6 +103,10 @@ def protocol(seeds: int, strategies: tuple[str, ...], tmp: Path) -> dict:
     }
 
 
+def _cores(m: dict) -> str:
+    return "—" if m["others_cores"] is None else f"{m['others_cores']:.2f}"
+
+
 def render(thr: list[tuple[int, dict]], proto: dict | None, missing: list[str], args) -> str:
     one = min((m for j, m in thr if j == 1), key=lambda m: m["wall_s"])
     two = min((m for j, m in thr if j == 2), key=lambda m: m["wall_s"])
@@ -124,22 +126,24 @@ def render(thr: list[tuple[int, dict]], proto: dict | None, missing: list[str], 
         "Wall time from the first submission to the last commit, worker start-up included; "
         "trials alternate 1 and 2 workers.",
         "",
-        "| trial | workers | runs | wall s | runs/s | mean run s | worker efficiency | "
-        "load before |",
-        "|---|---|---|---|---|---|---|---|",
+        "| trial | workers | runs | wall s | runs/s | mean run wall s | mean run CPU s | "
+        "cores used by the runs | cores used by other work |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for i, (jobs, m) in enumerate(thr):
         lines.append(
             f"| {i + 1} | {jobs} | {m['runs']} | {m['wall_s']:.2f} | "
-            f"{m['runs_per_s']:.3f} | {m['mean_run_s']:.3f} | "
-            f"{100 * m['efficiency']:.0f} % | {m['load_before']:.2f} |"
+            f"{m['runs_per_s']:.3f} | {m['mean_run_s']:.3f} | {m['mean_cpu_s']:.3f} | "
+            f"{m['cores_used']:.2f} | {_cores(m)} |"
         )
     verdict = "meets" if speedup >= 1.8 else "misses"
     lines += [
         "",
         f"Throughput ratio 2 : 1 workers (best trial of each) = **{speedup:.2f}x** "
-        f"({verdict} the ≥ 1.8x target). Worker efficiency = sum of the runs' own wall "
-        "time / (workers x sweep wall time).",
+        f'({verdict} the ≥ 1.8x target). "Cores used by the runs" = the runs\' CPU time / '
+        'sweep wall time (1 worker: at most 1, 2 workers: at most 2); "other work" = the '
+        "machine's busy CPU meanwhile minus this sweep's, in cores (other jobs on the machine "
+        "take cores from the sweep and lower both the throughput and the ratio).",
         "",
     ]
     lines += ["## The paper's protocol on the grid backend", ""]
@@ -157,16 +161,19 @@ def render(thr: list[tuple[int, dict]], proto: dict | None, missing: list[str], 
             )
             + ".",
             "",
-            "| part | runs | wall s | mean run s |",
-            "|---|---|---|---|",
+            "| part | runs | wall s | mean run wall s | mean run CPU s | cores used by other "
+            "work |",
+            "|---|---|---|---|---|---|",
             f"| one-shot N = 2, 3, 4, 7 | {o['runs']} | {o['wall_s']:.1f} | "
-            f"{o['mean_run_s']:.2f} |",
+            f"{o['mean_run_s']:.2f} | {o['mean_cpu_s']:.2f} | {_cores(o)} |",
             f"| statistics N = 8, 10, {proto['seeds']} seeds | {s['runs']} | {s['wall_s']:.1f} | "
-            f"{s['mean_run_s']:.2f} |",
+            f"{s['mean_run_s']:.2f} | {s['mean_cpu_s']:.2f} | {_cores(s)} |",
             "",
             f"Extrapolated to 50 seeds ({proto['stats_runs_full']} statistics runs + "
             f"{o['runs']} one-shot): **{proto['extrapolated_s'] / 60:.1f} min** on 2 workers "
-            f"(target for the 900 statistics runs of all three strategies: ≤ 10 min).",
+            f"(target for the 900 statistics runs of all three strategies: ≤ 10 min). "
+            f"From CPU time alone (2 idle cores, no other work): "
+            f"**{proto['cpu_bound_s'] / 60:.1f} min**.",
         ]
     return "\n".join(lines) + "\n"
 

@@ -11,7 +11,8 @@ Tables (schema version 1):
   ``error`` (traceback text), result.json scalars (tau, area_max_cells, free_cells, steps_run)
   and team metrics, the whole ``result_json``, ``series`` and ``explored`` blobs
   (see ``codec``), ``timing_json``, ``versions_json`` (bullet_search, python, numpy, pybullet),
-  ``started_at`` / ``finished_at`` (UTC, from the worker), ``wall_s``, ``host``, ``pid``,
+  ``started_at`` / ``finished_at`` (UTC, from the worker), ``wall_s``, ``cpu_s`` (the
+  worker's process CPU time), ``host``, ``pid``,
   ``attempts``.
 - ``robots``: one row per robot of an ok run (``hash``, ``robot_id`` and result.json's
   per-robot metrics).
@@ -82,6 +83,7 @@ CREATE TABLE runs (
     started_at TEXT,
     finished_at TEXT,
     wall_s REAL,
+    cpu_s REAL,
     host TEXT,
     pid INTEGER,
     attempts INTEGER NOT NULL DEFAULT 1
@@ -132,6 +134,7 @@ RUN_COLUMNS = (
     "started_at",
     "finished_at",
     "wall_s",
+    "cpu_s",
     "host",
     "pid",
 )
@@ -368,6 +371,7 @@ class Store:
             "started_at": payload.get("started_at"),
             "finished_at": payload.get("finished_at"),
             "wall_s": payload.get("wall_s"),
+            "cpu_s": payload.get("cpu_s"),
             "host": payload.get("host"),
             "pid": payload.get("pid"),
         }

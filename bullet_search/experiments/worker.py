@@ -49,7 +49,7 @@ def versions() -> dict[str, str | None]:
 def execute_run(config_dict: dict[str, Any]) -> dict[str, Any]:
     """Run one config; return the payload the store records (ok with metrics, or failed)."""
     started = utc_now()
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     payload: dict[str, Any] = {
         "hash": None,
         "config": config_dict,
@@ -88,6 +88,7 @@ def execute_run(config_dict: dict[str, Any]) -> dict[str, Any]:
         )
     payload["finished_at"] = utc_now()
     payload["wall_s"] = round(time.perf_counter() - t0, 4)
+    payload["cpu_s"] = round(time.process_time() - cpu0, 4)
     return payload
 
 
@@ -108,4 +109,5 @@ def failed_payload(config_dict: dict[str, Any], error: str) -> dict[str, Any]:
         "series": None,
         "explored": None,
         "wall_s": None,
+        "cpu_s": None,
     }

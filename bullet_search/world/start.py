@@ -38,11 +38,12 @@ def start_capacity(world: World) -> int:
 def start_poses(world: World, n: int, rng: np.random.Generator | None = None) -> np.ndarray:
     """``(n, 3)`` array of start poses ``x, y, yaw`` (metres, radians) for ``n`` robots.
 
-    Without ``rng``: the ``n`` lattice points nearest the centre, facing outward (below). With
-    the run's generator (what a run uses, so that seeds give different runs, as the paper's 50
-    runs per world): ``n`` lattice points drawn at random, each jittered by up to
-    ``START_JITTER_M`` in x and y (centres stay >= 0.35 m apart, bodies 0.3 m wide), and
-    headings uniform in [-pi, pi).
+    The robots take the ``n`` lattice points nearest the centre: they start "in the same
+    vicinity" (the paper), neighbours 0.45 m apart, so a team starts within communication range
+    of each other. Without ``rng`` they face outward (below). With the run's generator (what a
+    run uses, so that seeds give different runs, as the paper's 50 runs per world) each is
+    jittered by up to ``START_JITTER_M`` in x and y (centres stay >= 0.35 m apart, bodies
+    0.3 m wide) and its heading is uniform in [-pi, pi).
     """
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
         raise InputError(f"--robots {n}: need at least 1 robot")
@@ -59,11 +60,10 @@ def start_poses(world: World, n: int, rng: np.random.Generator | None = None) ->
     points = np.column_stack([grid_x.ravel(), grid_y.ravel()])
     distance = np.hypot(points[:, 0] - cx, points[:, 1] - cy)
     order = np.lexsort((points[:, 0], points[:, 1], np.round(distance, 9)))
-    if rng is not None:
-        pick = np.sort(rng.choice(len(points), size=n, replace=False))
-        chosen = points[pick] + rng.uniform(-START_JITTER_M, START_JITTER_M, size=(n, 2))
-        return np.column_stack([chosen, rng.uniform(-np.pi, np.pi, size=n)])
     chosen = points[order[:n]]
+    if rng is not None:
+        chosen = chosen + rng.uniform(-START_JITTER_M, START_JITTER_M, size=(n, 2))
+        return np.column_stack([chosen, rng.uniform(-np.pi, np.pi, size=n)])
     dx, dy = chosen[:, 0] - cx, chosen[:, 1] - cy
     at_centre = np.hypot(dx, dy) < 1e-9
     yaw = np.where(at_centre, 0.0, np.arctan2(dy, dx))

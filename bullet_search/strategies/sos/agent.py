@@ -66,9 +66,9 @@ from bullet_search.strategies.sos.planning import (
     crosses,
     nearest_unblocked_m,
     open_share,
+    polyline_blocked,
     side_known_mask,
     sides_of,
-    polyline_blocked,
     unknown_fraction,
     world_inset_m,
 )
@@ -126,7 +126,7 @@ class _Roamer(FrontierAgent):
 class SOSAgent(Agent):
     """A robot running the soft obstacle strategy (see the module docstring)."""
 
-    WORKING = ("begin", "travel", "cover", "remnants")  # phases still on the current region
+    WORKING = ("begin", "cover", "remnants")  # phases still on the current region
 
     def __init__(self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator,
                  params: dict[str, Any], margin_m: float) -> None:
@@ -144,9 +144,8 @@ class SOSAgent(Agent):
         self.region: Region | None = None
         self.coverer: CachedCoverer | None = None
         self.margin_coverer: CachedCoverer | None = None
-        self.travel_goal: np.ndarray | None = None
-        self.travel_into: Region | None = None
-        self.travel_plans = 0
+        self._goal: np.ndarray | None = None  # goal of the followed soft-aware path
+        self._goal_plans = 0
         self.remnants = np.zeros((0, 2))
         self.remnant_target: np.ndarray | None = None
         self.seed_rounds = 0
@@ -245,7 +244,8 @@ class SOSAgent(Agent):
     def _watch(self, view: RobotView) -> None:
         """Keep Z's masks current, count steps inside others' regions, detect being stuck."""
         pos = view.xy_m
-        self.sides = sides_of(view.map.cells)
+        self.sides = (True,) * 4 if self.params["world_extent"] == "known" else sides_of(
+            view.map.cells)
         if self._z_dirty:
             self._z_dirty = False
             self.z_version += 1
@@ -271,9 +271,7 @@ class SOSAgent(Agent):
     def _on_stuck(self) -> None:
         """No progress for ``stuck_steps``: give up the current target."""
         self.follower.clear()
-        if self.phase == "travel":
-            self.travel_plans += 2
-        elif self.phase == "cover" and self.coverer is not None:
+        if self.phase == "cover" and self.coverer is not None:
             self.coverer.skip_current()
         elif self.phase == "margin" and self.margin_coverer is not None:
             self.margin_coverer.skip_current()
@@ -328,26 +326,28 @@ class SOSAgent(Agent):
         return len(path) > 1 and polyline_blocked(path[0], path[1:], hard, self.cell_m)
 
     def _follow(self, view: RobotView, goal_m: np.ndarray) -> Action | None:
-        """Keep following the path to ``goal_m``, re-planning on events; None if unreachable."""
+        """Keep following a soft-aware path to ``goal_m``, re-planning only on events (a new
+        goal, a newly sensed obstacle on the path, the path ended short); None if unreachable."""
+        goal = clip_to_world(goal_m, self.ctx.grid_shape, self.cell_m, self.inset_m)[0]
+        if self._goal is None or not np.array_equal(goal, self._goal):
+            self._goal = goal
+            self._goal_plans = 0
+            self.follower.clear()
         self.follower.advance(view.xy_m)
         if self.follower.done or self._path_invalid(view):
-            if self.travel_plans > 3 or not self._plan_to(view, goal_m):
+            self._goal_plans += 1
+            if self._goal_plans > int(self.params["max_plans"]) or not self._plan_to(view, goal):
                 return None
-            self.travel_plans += 1
         return FollowPath(self.follower.path_m)
 
     # --- phases ------------------------------------------------------------------------------
     def _begin(self, view: RobotView) -> Action | None:
-        """Start on the current region: its zigzag from the nearest corner, travelling there."""
+        """Start on the current region: its zigzag from the corner nearest the robot."""
         assert self.region is not None
         self.coverer = self._coverer(self.region, view.xy_m)
-        first = self.coverer.current_point
-        self.travel_goal = (None if first is None else
-                            clip_to_world(first, self.ctx.grid_shape, self.cell_m, self.inset_m)[0])
-        self.travel_into = self.region
-        self.travel_plans = 0
         self.follower.clear()
-        self.phase = "travel"
+        self._goal = None
+        self.phase = "cover"
         return None
 
     def _coverer(self, region: Region, start_m: np.ndarray) -> CachedCoverer:
@@ -355,34 +355,27 @@ class SOSAgent(Agent):
                              clearance_m=self.ctx.inflate_cells * self.cell_m,
                              bug_max_steps=int(self.params["bug_max_steps"]))
 
-    def _travel(self, view: RobotView) -> Action | None:
-        pos = view.xy_m
-        goal = self.travel_goal
-        arrived = goal is None or math.dist(pos, goal) <= self.lane_m / 4.0
-        if self.travel_into is not None and self.travel_into.contains(pos):
-            arrived = True
-        if (not arrived and self.travel_into is self.region and view.step % 10 == 0
-                and open_share(self.region, view.map.cells, self.cell_m, self.sides)
-                < float(self.params["min_fraction"])):
-            # the region turned out inaccessible (beyond a sensed wall, explored, obstacles)
-            self.follower.clear()
-            self._region_done(view)
-            return None
-        if not arrived:
-            action = self._follow(view, goal)
-            if action is not None:
-                return action
-        self.follower.clear()
-        self.trapped = False
-        self.phase = "cover"
-        return None
-
     def _coverer_path(self, view: RobotView, cov: CachedCoverer) -> Action | None:
-        """The zigzag's next path; None when the pattern is finished."""
+        """The zigzag's next path; None when the pattern is finished.
+
+        Away from the region (farther than r from it) the robot travels to the pattern's next
+        point on a soft-aware path; near it, it follows the coverer's lane runs and detours.
+        """
         pos = view.xy_m
         cov.use(self.masks, view.map.cells, view.map.obstacle_revision, self.sides)
         reach = cov.reach_tol_m
+        away = cov.region.distance_to_m(pos) > self.ctx.r_m
         for _ in range(64):
+            if away:
+                target = cov.next_target(pos, view.map.cells)
+                if target is None:
+                    return None
+                action = self._follow(view, target)
+                if action is not None:
+                    return action
+                cov.skip_current()  # no path known to that point
+                continue
+            self._goal = None
             path = cov.next_path(pos, view.map.cells)
             if path is None:
                 return None
@@ -391,11 +384,25 @@ class SOSAgent(Agent):
             if math.dist(clipped[0], pos) <= reach and math.dist(path[0], pos) > reach:
                 cov.skip_current()
                 continue
+            self.trapped = False
             return FollowPath(clipped)
         return Idle()
 
+    def _travelling_to_nothing(self, view: RobotView) -> bool:
+        """On the way to the region, every 10 steps: is it inaccessible after all (beyond a
+        sensed wall, explored by others, obstacles)? Then it is done without the trip."""
+        region = self.region
+        if region is None or view.step % 10 or region.distance_to_m(view.xy_m) <= self.ctx.r_m:
+            return False
+        share = open_share(region, view.map.cells, self.cell_m, self.sides)
+        return share < float(self.params["min_fraction"])
+
     def _cover(self, view: RobotView) -> Action | None:
         assert self.coverer is not None
+        if self._travelling_to_nothing(view):
+            self.follower.clear()
+            self._region_done(view)
+            return None
         action = self._coverer_path(view, self.coverer)
         if action is None:
             self._region_done(view)
@@ -433,7 +440,6 @@ class SOSAgent(Agent):
                 self.stats["remnant_rounds"] += 1
                 self.remnants = points
                 self.remnant_target = None
-                self.travel_plans = 0
                 self.follower.clear()
                 self.phase = "remnants"
                 return
@@ -461,8 +467,6 @@ class SOSAgent(Agent):
             ):
                 d = np.hypot(*(self.remnants - view.xy_m).T)
                 self.remnant_target = self.remnants[int(np.argmin(d))].copy()
-                self.follower.clear()
-                self.travel_plans = 0
             action = self._follow(view, self.remnant_target)
             if action is not None:
                 return action
@@ -484,7 +488,7 @@ class SOSAgent(Agent):
         known = cells != UNKNOWN
         occupied = cells == OCCUPIED
         soft = known | self.masks.z | regions_mask(self.own_regions, cells.shape, self.cell_m)
-        known = side_known_mask(known)
+        known = side_known_mask(known, self.params["world_extent"] == "known")
         direction = fresh_region_direction(pos, soft, occupied, self.cell_m, known_mask=known,
                                            min_clearance_m=float(p["fresh_clearance_m"]),
                                            max_range_m=float(p["fresh_range_m"]))

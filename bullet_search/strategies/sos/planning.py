@@ -306,9 +306,12 @@ def sides_of(cells: np.ndarray) -> tuple[bool, bool, bool, bool]:
             bool((cells[:, 0] != UNKNOWN).any()), bool((cells[:, -1] != UNKNOWN).any()))
 
 
-def side_known_mask(known: np.ndarray) -> np.ndarray:
-    """``known`` with every edge cell of a known side set (for ``regions``' outside rule)."""
-    south, north, west, east = known_sides(known)
+def side_known_mask(known: np.ndarray, extent_known: bool = False) -> np.ndarray:
+    """``known`` with every edge cell of a known side set (for ``regions``' outside rule).
+
+    ``extent_known``: all four sides count as sensed (robots told the world's rectangle).
+    """
+    south, north, west, east = (True,) * 4 if extent_known else known_sides(known)
     if not (south or north or west or east):
         return known
     out = known.copy()

@@ -70,7 +70,9 @@ DEFAULTS: dict[str, Any] = {
     "fresh_range_m": 15.0,  # how far around the robot that open area is looked for
     "fresh_min_steps": 40,  # less time left than this: no fresh region, roam
     "stuck_steps": 30,  # no progress for this many steps: give up the target
+    "max_plans": 40,  # re-plans of one travel goal before it is given up
     "bug_max_steps": 20_000,  # Distance Bug's cell-move limit per path
+    "world_extent": "sensed",  # "sensed": a side is known once seen; "known": all four are
     "soft_cost": 40.0,  # metres of detour worth one metre inside Z (travel and roaming)
 }
 
@@ -92,7 +94,9 @@ def sos_params(ctx: StrategyContext) -> tuple[dict[str, Any], float]:
     if (not isinstance(aspects, list | tuple) or not aspects
             or not all(isinstance(a, int | float) and a >= 1 for a in aspects)):
         raise InputError(f"aspects must be a non-empty list of numbers >= 1, got {aspects!r}")
-    for key in ("seeds", "seed_rounds", "stuck_steps", "bug_max_steps"):
+    if params["world_extent"] not in ("sensed", "known"):
+        raise InputError(f"world_extent must be 'sensed' or 'known', got {params['world_extent']!r}")
+    for key in ("seeds", "seed_rounds", "stuck_steps", "bug_max_steps", "max_plans"):
         if not isinstance(params[key], int) or params[key] < (0 if key == "seed_rounds" else 1):
             raise InputError(f"{key} must be a positive integer, got {params[key]!r}")
     return params, float(m_cells) * ctx.cell_m
@@ -157,7 +161,8 @@ class SOSStrategy(Strategy):
         soft = known | regions_mask(forbidden, fused_map.shape, c.cell_m)
         regions = candidate_regions(positions.mean(axis=0), len(ids), area_m2, self.margin_m,
                                     c.r_m, soft, fused_map == OCCUPIED, forbidden, c.cell_m,
-                                    known_mask=side_known_mask(known), aspects=tuple(self.params["aspects"]),
+                                    known_mask=side_known_mask(known, self.params["world_extent"] == "known"),
+                                    aspects=tuple(self.params["aspects"]),
                                     lane_spacing_m=2.0 * c.r_m)
         choice = assign_regions(positions, regions)
         return {i: regions[choice[k]].assigned(i, step) for k, i in enumerate(ids)}
