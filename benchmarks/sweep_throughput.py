@@ -32,25 +32,50 @@ from bullet_search.strategies.registry import default_registry
 HERE = Path(__file__).resolve().parent
 
 
+def busy_cpu_s() -> float | None:
+    """CPU seconds all processes of the machine have used (Linux /proc/stat), or None."""
+    try:
+        fields = Path("/proc/stat").read_text().splitlines()[0].split()[1:]
+    except OSError:
+        return None
+    ticks = [int(f) for f in fields[:8]]
+    idle = ticks[3] + ticks[4]  # idle + iowait
+    return (sum(ticks) - idle) / os.sysconf("SC_CLK_TCK")
+
+
 def timed_sweep(configs: list, jobs: int, db: Path) -> dict:
-    """Sweep ``configs`` into a fresh ``db`` on ``jobs`` workers; wall and per-run seconds."""
+    """Sweep ``configs`` into a fresh ``db`` on ``jobs`` workers; wall and per-run seconds.
+
+    ``others_cores``: CPU the rest of the machine used meanwhile (the whole machine's busy CPU
+    minus this sweep's runs and parent), in cores: other work that slows the figures.
+    """
     with Store.open(db) as store:
         todo = missing_runs(configs, store, retry_failed=False)
+        busy0, own0 = busy_cpu_s(), time.process_time()
         t0 = time.perf_counter()
         outcome = Runner(store, todo).run_local(jobs)
         wall = time.perf_counter() - t0
+        busy1, own1 = busy_cpu_s(), time.process_time()
         conn = sqlite3.connect(db)
-        run_s = conn.execute("SELECT SUM(wall_s), AVG(wall_s) FROM runs").fetchone()
+        run_s = conn.execute(
+            "SELECT SUM(wall_s), AVG(wall_s), SUM(cpu_s), AVG(cpu_s) FROM runs"
+        ).fetchone()
         conn.close()
     if outcome.failed:
         raise RuntimeError(f"{outcome.failed} runs failed: {outcome.failures[:3]}")
+    others = None
+    if busy0 is not None and busy1 is not None:
+        others = max(0.0, (busy1 - busy0) - run_s[2] - (own1 - own0)) / wall
     return {
         "runs": outcome.ran,
         "wall_s": wall,
         "runs_per_s": outcome.ran / wall,
         "sum_run_s": run_s[0],
         "mean_run_s": run_s[1],
-        "efficiency": run_s[0] / (jobs * wall),
+        "sum_cpu_s": run_s[2],
+        "mean_cpu_s": run_s[3],
+        "cores_used": run_s[2] / wall,
+        "others_cores": others,
     }
 
 
@@ -100,6 +125,7 @@ def protocol(seeds: int, strategies: tuple[str, ...], tmp: Path) -> dict:
         "stats": b,
         "stats_runs_full": len(stats) * 50 // seeds,
         "extrapolated_s": full_stats_s + a["wall_s"],
+        "cpu_bound_s": (b["sum_cpu_s"] * 50 / seeds + a["sum_cpu_s"]) / 2,
     }
 
 

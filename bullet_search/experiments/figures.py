@@ -69,7 +69,7 @@ def plot_error_bars(stats: Sequence[GroupStats], title: str, path: Path) -> None
     ax.set_ylim(0, 105)
     ax.set_ylabel("coverage (% of A(τ))")
     ax.set_title(title, fontsize=9)
-    ax.legend(loc="lower left", fontsize=7)
+    ax.legend(loc="best", fontsize=7)
     ax.grid(axis="y", alpha=0.3)
     _save(fig, path)
 

@@ -180,8 +180,6 @@ class Runner:
 
         t0 = time.perf_counter()
         pending = self._pending()
-        threads = sum(client.nthreads().values()) or 1
-        limit = max(4, IN_FLIGHT_PER_WORKER * threads)
         futures: dict[Any, tuple[str, dict[str, Any]]] = {}
         queue = as_completed(loop=client.loop)
         stamp = f"{os.getpid()}-{time.time_ns()}"
@@ -201,9 +199,13 @@ class Runner:
             queue.add(future)
             return True
 
-        for _ in range(limit):
-            if not submit_next():
-                break
+        def top_up() -> None:
+            """Keep ~2 runs per worker thread in flight (workers may join or leave)."""
+            limit = max(4, IN_FLIGHT_PER_WORKER * sum(client.nthreads().values()))
+            while len(futures) < limit and submit_next():
+                pass
+
+        top_up()
         try:
             for future in queue:
                 h, config = futures.pop(future)
@@ -213,7 +215,7 @@ class Runner:
                     payload = failed_payload(config, f"{type(exc).__name__}: {exc}")
                 future.release()
                 self.commit(h, payload)
-                submit_next()
+                top_up()
         finally:
             for future in futures:
                 future.cancel()

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sqlite3
 
 import pytest
-from conftest import TINY
+from sweep_helpers import TINY
 
 from bullet_search.cli.main import main
 from bullet_search.experiments.store import Store

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-from conftest import TINY
+from sweep_helpers import TINY
 from test_sweep_report import COVERAGE, fake_store
 
 from bullet_search.cli.main import main

@@ -15,7 +15,7 @@ import subprocess
 import time
 
 import pytest
-from conftest import TINY, subprocess_env
+from sweep_helpers import TINY, subprocess_env
 
 from bullet_search.cli.main import main
 from bullet_search.experiments.store import Store

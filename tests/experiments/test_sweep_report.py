@@ -7,7 +7,7 @@ import re
 
 import numpy as np
 import pytest
-from conftest import TINY, fake_payload
+from sweep_helpers import TINY, fake_payload
 
 from bullet_search.cli.main import main
 from bullet_search.config import RunConfig

@@ -10,7 +10,7 @@ import subprocess
 import sys
 import time
 
-from conftest import REPO, subprocess_env
+from sweep_helpers import REPO, subprocess_env
 
 from bullet_search.cli.main import main
 from bullet_search.experiments.codec import config_hash

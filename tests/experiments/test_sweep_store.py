@@ -10,7 +10,7 @@ import sys
 
 import numpy as np
 import pytest
-from conftest import fake_payload, subprocess_env
+from sweep_helpers import fake_payload, subprocess_env
 
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError

@@ -138,7 +138,9 @@ class SOSAgent(Agent):
         self.step_m = ctx.gamma * ctx.cell_m
         self.inset_m = world_inset_m(ctx)
         self.masks = AgentMasks(ctx)
-        self.traveller = Traveller(ctx, int(params["block_cells"]), float(params["soft_cost"]))
+        self.traveller = Traveller(ctx, int(params["block_cells"]), float(params["soft_cost"]),
+                                   float(params["trap_cost"]), float(params["trap_factor"]),
+                                   float(params["trap_slack_m"]))
         self.follower = PathFollower(ctx.waypoint_tolerance_m)
         self.phase = "start"
         self.region: Region | None = None

@@ -225,46 +225,106 @@ def soft_cost_field(z: np.ndarray, r_cells: float, soft_cost: float) -> np.ndarr
 
 
 class Traveller:
-    """Shortest soft-aware paths for one robot (module docstring), one Lattice kept."""
+    """Shortest soft-aware paths for one robot (module docstring), one Lattice kept.
 
-    def __init__(self, ctx: StrategyContext, block: int, soft_cost: float) -> None:
+    Trapped rule: the path avoiding Z (``soft_cost`` per metre inside it) is taken unless it is
+    longer than ``trap_factor`` times the shortest path ignoring Z plus ``trap_slack_m``; then
+    the robot is trapped and takes the path that crosses Z least at ``trap_cost`` per metre.
+    """
+
+    def __init__(self, ctx: StrategyContext, block: int, soft_cost: float, trap_cost: float,
+                 trap_factor: float, trap_slack_m: float) -> None:
         self.ctx = ctx
         self.block = block
-        self.soft_cost = soft_cost
+        self.costs = (float(soft_cost), float(trap_cost))
+        self.trap_factor = float(trap_factor)
+        self.trap_slack_m = float(trap_slack_m)
         self._lattice: Lattice | None = None
         self._cost_key: int | None = None
-        self._cost: np.ndarray | None = None
+        self._cost: dict[float, np.ndarray] = {}
+        self.last_trapped = False
 
-    def block_cost(self, masks: AgentMasks, z_version: int) -> np.ndarray | None:
-        if not masks.z.any():
-            return None
+    def block_cost(self, masks: AgentMasks, z_version: int, soft_cost: float) -> np.ndarray:
         if self._cost_key != z_version:
-            fine = soft_cost_field(masks.z, self.ctx.r_cells, self.soft_cost)
-            self._cost = _pool_mean(fine, self.block)
+            self._cost = {}
             self._cost_key = z_version
-        return self._cost
+        if soft_cost not in self._cost:
+            fine = soft_cost_field(masks.z, self.ctx.r_cells, soft_cost)
+            self._cost[soft_cost] = _pool_mean(fine, self.block)
+        return self._cost[soft_cost]
+
+    def _route(self, grid: NavGrid, start: np.ndarray, node: int) -> np.ndarray | None:
+        assert self._lattice is not None
+        paths = shortest_paths(grid, start, self._lattice)
+        if not np.isfinite(paths.dist[node]):
+            return None
+        pts = paths.path_m(node)
+        return pts if len(pts) else np.zeros((0, 2))
 
     def path(self, start_m: np.ndarray, goal_m: np.ndarray, cells: np.ndarray, hard: np.ndarray,
              masks: AgentMasks, z_version: int) -> np.ndarray | None:
         """Waypoints from start to goal (start excluded), or None when no path is known."""
         c = self.ctx
         grid = NavGrid.from_map(cells, c.cell_m, self.block, c.inflate_cells)
-        grid.extra_cost = self.block_cost(masks, z_version)
         if self._lattice is None or self._lattice.shape != grid.shape:
             self._lattice = Lattice(grid.shape)
-        paths = shortest_paths(grid, start_m, self._lattice)
-        row, col = grid.node_of(goal_m)
+        start = np.asarray(start_m, dtype=float).reshape(2)
+        goal = np.asarray(goal_m, dtype=float).reshape(1, 2)
+        lead: list[np.ndarray] = []
+        if grid.blocked[grid.node_of(start)]:  # next to an obstacle: first step out of it
+            escape = escape_point(start, grid, cells == OCCUPIED, hard, c.cell_m)
+            if escape is None:
+                return None
+            lead = [escape]
+            start = escape
+        row, col = grid.node_of(goal[0])
         if grid.blocked[row, col]:
             return None
         node = row * grid.shape[1] + col
-        if not np.isfinite(paths.dist[node]):
+        self.last_trapped = False
+        if masks.z.any():
+            grid.extra_cost = self.block_cost(masks, z_version, self.costs[0])
+        pts = self._route(grid, start, node)
+        if pts is None:
             return None
-        pts = paths.path_m(node)
-        if len(pts) == 0:
-            pts = np.zeros((0, 2))
-        pts = np.vstack([pts, np.asarray(goal_m, dtype=float).reshape(1, 2)])
-        avoid = hard | masks.z
-        return string_pull(np.asarray(start_m, dtype=float), pts, avoid, c.cell_m)
+        if masks.z.any():
+            grid.extra_cost = None
+            free = self._route(grid, start, node)
+            shortest = _length(np.vstack([start, *([free] if free is not None else []), goal]))
+            if _length(np.vstack([start, pts, goal])) > (self.trap_factor * shortest
+                                                         + self.trap_slack_m):
+                grid.extra_cost = self.block_cost(masks, z_version, self.costs[1])
+                trapped = self._route(grid, start, node)
+                if trapped is not None:
+                    pts, self.last_trapped = trapped, True
+        pulled = string_pull(start, np.vstack([pts, goal]), hard | masks.z, c.cell_m)
+        return np.vstack([*lead, pulled]) if lead else pulled
+
+
+def _length(points: np.ndarray) -> float:
+    return float(np.hypot(*np.diff(points, axis=0).T).sum()) if len(points) > 1 else 0.0
+
+
+def escape_point(start_m: np.ndarray, grid: NavGrid, occupied: np.ndarray, hard: np.ndarray,
+                 cell_m: float, radius_cells: int = 16) -> np.ndarray | None:
+    """The nearest cell centre, within ``radius_cells``, that lies in an unblocked planning
+    block, is clear of the inflated obstacles and is reachable on a straight line that touches
+    no obstacle cell: where a robot standing against an obstacle steps to before planning."""
+    row, col = xy_to_cell(start_m, cell_m)
+    rows, cols = hard.shape
+    r0, r1 = max(row - radius_cells, 0), min(row + radius_cells + 1, rows)
+    c0, c1 = max(col - radius_cells, 0), min(col + radius_cells + 1, cols)
+    rr, cc = np.mgrid[r0:r1, c0:c1]
+    ok = ~hard[r0:r1, c0:c1] & ~grid.blocked[rr // grid.block, cc // grid.block]
+    cand = np.argwhere(ok)
+    if len(cand) == 0:
+        return None
+    pts = np.stack([(cand[:, 1] + c0 + 0.5) * cell_m, (cand[:, 0] + r0 + 0.5) * cell_m], axis=1)
+    order = np.argsort(np.hypot(*(pts - start_m).T), kind="stable")
+    for k in order[:200]:
+        if not segment_blocked_m(start_m, pts[k], occupied, cell_m):
+            return pts[k]
+    return None
 
 
 def string_pull(start_m: np.ndarray, pts: np.ndarray, avoid: np.ndarray,

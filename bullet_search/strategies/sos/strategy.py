@@ -48,7 +48,7 @@ from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyCo
 from bullet_search.strategies.frontier import DEFAULTS as FRONTIER_DEFAULTS
 from bullet_search.strategies.frontier import frontier_params
 from bullet_search.strategies.sos.agent import SOSAgent, region_from_entry, region_key
-from bullet_search.strategies.sos.planning import side_known_mask
+from bullet_search.strategies.sos.planning import open_share, side_known_mask, sides_of
 from bullet_search.strategies.sos.regions import (
     Region,
     assign_regions,
@@ -70,10 +70,14 @@ DEFAULTS: dict[str, Any] = {
     "fresh_range_m": 15.0,  # how far around the robot that open area is looked for
     "fresh_min_steps": 40,  # less time left than this: no fresh region, roam
     "stuck_steps": 30,  # no progress for this many steps: give up the target
+    "keep_share": 0.5,  # a member keeps its region at a meeting if this much is left to cover
     "max_plans": 40,  # re-plans of one travel goal before it is given up
     "bug_max_steps": 20_000,  # Distance Bug's cell-move limit per path
     "world_extent": "sensed",  # "sensed": a side is known once seen; "known": all four are
-    "soft_cost": 40.0,  # metres of detour worth one metre inside Z (travel and roaming)
+    "soft_cost": 40.0,  # extra metres per metre inside Z on a path that avoids Z
+    "trap_factor": 1.5,  # trapped: the Z-avoiding path is longer than this x the shortest ...
+    "trap_slack_m": 5.0,  # ... plus this: then cross Z, at trap_cost extra per metre
+    "trap_cost": 3.0,
 }
 
 
@@ -95,7 +99,8 @@ def sos_params(ctx: StrategyContext) -> tuple[dict[str, Any], float]:
             or not all(isinstance(a, int | float) and a >= 1 for a in aspects)):
         raise InputError(f"aspects must be a non-empty list of numbers >= 1, got {aspects!r}")
     if params["world_extent"] not in ("sensed", "known"):
-        raise InputError(f"world_extent must be 'sensed' or 'known', got {params['world_extent']!r}")
+        raise InputError(
+            f"world_extent must be 'sensed' or 'known', got {params['world_extent']!r}")
     for key in ("seeds", "seed_rounds", "stuck_steps", "bug_max_steps", "max_plans"):
         if not isinstance(params[key], int) or params[key] < (0 if key == "seed_rounds" else 1):
             raise InputError(f"{key} must be a positive integer, got {params[key]!r}")
@@ -131,22 +136,27 @@ class SOSStrategy(Strategy):
                     found.setdefault(region_key(region), region)
         return [found[k] for k in sorted(found, key=repr)]
 
-    @staticmethod
-    def keeps_region(agent: Agent, forbidden: list[Region]) -> bool:
+    def keeps_region(self, agent: Agent, forbidden: list[Region], fused_map: np.ndarray) -> bool:
         """Whether a member's current region is still a valid plan for the group: it keeps it.
 
-        True when the member is still working on a region it got at a meeting or chose itself
-        and that region overlaps no other robot's region known to the group (the fused history
-        and the members' Z). Robots that coordinated and meet again while travelling the same
-        way are thus not sent away from regions they have barely begun; a region chosen alone
-        that turns out to overlap another's is replaced.
+        True when the member is still working on a region it got at a meeting or chose itself,
+        that region overlaps no other robot's region known to the group (the fused history and
+        the members' Z), and by the group's fused map at least ``keep_share`` of it is still
+        worth covering (``planning.open_share``: unknown, and not beyond a sensed wall). Robots
+        that coordinated and meet again while travelling the same way are thus not sent away
+        from regions they have barely begun; a region chosen alone that overlaps another's, or
+        that the group knows to be inaccessible or explored, is replaced.
         """
         if not isinstance(agent, SOSAgent) or agent.region is None or not agent.own_regions:
             return False
         region = agent.region
         if region is not agent.own_regions[-1] or agent.phase not in SOSAgent.WORKING:
             return False
-        return not any(f.owner != agent.robot_id and region.overlaps(f) for f in forbidden)
+        if any(f.owner != agent.robot_id and region.overlaps(f) for f in forbidden):
+            return False
+        sides = (True,) * 4 if self.params["world_extent"] == "known" else sides_of(fused_map)
+        share = open_share(region, fused_map, self.ctx.cell_m, sides)
+        return share >= float(self.params["keep_share"])
 
     def plan_regions(self, meeting: Meeting, views: dict[int, RobotView], fused_map: np.ndarray,
                      forbidden: list[Region], ids: list[int] | None = None) -> dict[int, Region]:
@@ -159,10 +169,10 @@ class SOSStrategy(Strategy):
                                     c.meeting_steps) * c.cell_m**2
         known = fused_map != UNKNOWN
         soft = known | regions_mask(forbidden, fused_map.shape, c.cell_m)
+        extent = side_known_mask(known, self.params["world_extent"] == "known")
         regions = candidate_regions(positions.mean(axis=0), len(ids), area_m2, self.margin_m,
                                     c.r_m, soft, fused_map == OCCUPIED, forbidden, c.cell_m,
-                                    known_mask=side_known_mask(known, self.params["world_extent"] == "known"),
-                                    aspects=tuple(self.params["aspects"]),
+                                    known_mask=extent, aspects=tuple(self.params["aspects"]),
                                     lane_spacing_m=2.0 * c.r_m)
         choice = assign_regions(positions, regions)
         return {i: regions[choice[k]].assigned(i, step) for k, i in enumerate(ids)}
@@ -178,7 +188,8 @@ class SOSStrategy(Strategy):
         """Algorithm 2: fresh regions for all members, written into H before the reply."""
         forbidden = self.forbidden_regions(fused_history, agents)
         members = {int(i): agents[int(i)] for i in meeting.members}
-        keep = [i for i in sorted(members) if self.keeps_region(members[i], forbidden)]
+        keep = [i for i in sorted(members)
+                if self.keeps_region(members[i], forbidden, fused_map)]
         new = [i for i in sorted(members) if i not in keep]
         for i in keep:
             region = members[i].region
