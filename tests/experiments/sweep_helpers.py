@@ -9,7 +9,8 @@ from typing import Any
 import numpy as np
 
 from bullet_search.config import RunConfig
-from bullet_search.experiments.codec import encode_series
+from bullet_search.experiments.codec import config_hash, encode_series
+from bullet_search.experiments.store import Store
 from bullet_search.simulation.result import Series, robot_metrics, team_metrics
 
 HERE = Path(__file__).resolve().parent
@@ -84,3 +85,21 @@ def fake_payload(
         "pid": 1,
         "versions": {"bullet_search": "test"},
     }
+
+
+COVERAGE = {  # (N, strategy) -> per-run robot coverages, chosen so the paper's claims hold
+    (2, "sos"): [[88.0, 87.0], [86.0, 89.0]],
+    (2, "ars"): [[80.0, 72.0], [79.0, 77.0]],
+    (2, "prs"): [[50.0, 51.0], [50.5, 50.5]],
+}
+
+
+def fake_store(path: Path, backend: str = "grid", coverage: dict = COVERAGE) -> None:
+    """A store of fake ok runs on world1 with the given per-robot coverages."""
+    with Store.open(path) as store:
+        for (n, strategy), runs in coverage.items():
+            for seed, cov in enumerate(runs):
+                config = RunConfig(
+                    world="world1", strategy=strategy, robots=n, seed=seed, backend=backend
+                )
+                store.record(config_hash(config), fake_payload(config, cov, [10.0] * n))

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import re
 
-from sweep_helpers import TINY
-from test_sweep_report import COVERAGE, fake_store
+from sweep_helpers import COVERAGE, TINY, fake_store
 
 from bullet_search.cli.main import main
 from bullet_search.experiments.compare import compare

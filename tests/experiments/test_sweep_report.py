@@ -7,29 +7,11 @@ import re
 
 import numpy as np
 import pytest
-from sweep_helpers import TINY, fake_payload
+from sweep_helpers import COVERAGE, TINY, fake_store
 
 from bullet_search.cli.main import main
-from bullet_search.config import RunConfig
-from bullet_search.experiments.codec import config_hash
 from bullet_search.experiments.store import Store
 from bullet_search.experiments.summary import GroupKey, group_stats, paper_claims, ranking
-
-COVERAGE = {  # (N, strategy) -> per-run robot coverages, chosen so the paper's claims hold
-    (2, "sos"): [[88.0, 87.0], [86.0, 89.0]],
-    (2, "ars"): [[80.0, 72.0], [79.0, 77.0]],
-    (2, "prs"): [[50.0, 51.0], [50.5, 50.5]],
-}
-
-
-def fake_store(path, backend="grid", coverage=COVERAGE):
-    with Store.open(path) as store:
-        for (n, strategy), runs in coverage.items():
-            for seed, cov in enumerate(runs):
-                config = RunConfig(
-                    world="world1", strategy=strategy, robots=n, seed=seed, backend=backend
-                )
-                store.record(config_hash(config), fake_payload(config, cov, [10.0] * n))
 
 
 def test_statistics_pool_over_the_robots_of_all_runs(tmp_path):

@@ -6,10 +6,9 @@ Every pybullet call in the package goes through ``PhysicsClient.pb`` and names
 
 from __future__ import annotations
 
-import os
-import sys
 from contextlib import AbstractContextManager
 
+from bullet_search.backends.bullet.display import check_gui_display
 from bullet_search.backends.bullet.silence import silenced_c_output
 from bullet_search.errors import InputError
 
@@ -29,8 +28,8 @@ class PhysicsClient:
     """
 
     def __init__(self, gui: bool = False) -> None:
-        if gui and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
-            raise InputError("--gui needs a display (DISPLAY is not set); run without --gui")
+        if gui:
+            check_gui_display()  # PyBullet would end the process without a reachable display
         self.pb = pybullet
         self.gui = gui
         mode = pybullet.GUI if gui else pybullet.DIRECT
