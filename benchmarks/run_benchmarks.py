@@ -16,7 +16,6 @@ import argparse
 import json
 import os
 import platform
-import resource
 import subprocess
 import sys
 import tempfile
@@ -24,29 +23,26 @@ import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+# the child: the CLI itself, then its own peak resident set size (kB) on the last stderr line
+CHILD = (
+    "import resource, sys\n"
+    "from bullet_search.cli.main import main\n"
+    "code = main(sys.argv[1:])\n"
+    "print('maxrss_kb', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)\n"
+    "sys.exit(code)\n"
+)
 
 
 def timed_run(args: list[str]) -> dict:
     """Run `bullet-search run ARGS --quiet --no-plots` in a child; wall time, RSS, phases."""
     with tempfile.TemporaryDirectory() as tmp:
-        cmd = [
-            sys.executable,
-            "-m",
-            "bullet_search.cli.main",
-            "run",
-            *args,
-            "--quiet",
-            "--no-plots",
-            "--out",
-            tmp,
-        ]
-        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        cmd = [sys.executable, "-c", CHILD, "run", *args, "--quiet", "--no-plots", "--out", tmp]
         t0 = time.perf_counter()
         proc = subprocess.run(cmd, capture_output=True, text=True)
         wall = time.perf_counter() - t0
-        rss_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
         if proc.returncode != 0:
             return {"args": args, "error": proc.stderr.strip()[-300:]}
+        rss_kb = int(proc.stderr.strip().splitlines()[-1].split()[-1])
         res = json.loads((Path(tmp) / "result.json").read_text())
     t = res["timing"]
     return {
@@ -57,7 +53,7 @@ def timed_run(args: list[str]) -> dict:
         "tau": res["tau"],
         "robots": res["n_robots"],
         "coverage_mean_pct": res["team"]["coverage_mean_pct"],
-        "peak_rss_mb": round(max(rss_kb, before) / 1024, 1),
+        "peak_rss_mb": round(rss_kb / 1024, 1),
     }
 
 

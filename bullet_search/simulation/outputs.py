@@ -117,8 +117,6 @@ def write_run_folder(
     result: Result, out: Path, obstacles: np.ndarray, cell_m: float, plots: bool = True
 ) -> None:
     """Write everything; result.json last."""
-    from bullet_search.render.plots import plot_coverage, plot_progress, plot_trajectories
-
     write_json_atomic(out / "config.json", result.config)
     write_series_csv(result, out / "series.csv")
     if result.coverage_owner is not None:
@@ -128,7 +126,9 @@ def write_run_folder(
             obstacles=obstacles,
             cell_m=np.float64(cell_m),
         )
-    if plots:
+    if plots:  # matplotlib costs ~1 s to import: only when plotting
+        from bullet_search.render.plots import plot_coverage, plot_progress, plot_trajectories
+
         plot_coverage(result, out / "coverage.png")
         plot_progress(result, out / "progress.png")
         plot_trajectories(result, obstacles, cell_m, out / "trajectories.png")

@@ -40,7 +40,7 @@ from bullet_search.coordination.fusion import HistoryEntry
 from bullet_search.errors import InputError
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.navigation.follower import PathFollower
-from bullet_search.navigation.grid import xy_to_cell, xy_to_cells
+from bullet_search.navigation.grid import segment_blocked_m, xy_to_cell, xy_to_cells
 from bullet_search.navigation.planner import NavGrid
 from bullet_search.navigation.zigzag import sample_seeds, unexplored_estimate, worth_covering
 from bullet_search.strategies.base import (
@@ -313,19 +313,35 @@ class SOSAgent(Agent):
         return crosses(np.vstack([start_m, path_m]), mask, self.cell_m)
 
     def _path_invalid(self, view: RobotView) -> bool:
-        """Whether a newly sensed obstacle blocks the rest of the followed path."""
+        """Whether a newly sensed obstacle blocks the followed path near the robot: the
+        polyline from the robot over the next twice-the-sensing-range of it (farther on,
+        obstacles are sensed later anyway). From a robot standing in the body clearance of an
+        obstacle (bullet) the first leg is checked against the obstacle cells themselves."""
         if view.map.obstacle_revision == self._plan_revision:
             return False
         self._plan_revision = view.map.obstacle_revision
         path = self.follower.path_m
         if len(path) == 0:
             return False
+        pos = view.xy_m
+        pts = np.vstack([pos, path])
+        legs = np.hypot(*np.diff(pts, axis=0).T)
+        reach = np.concatenate([[0.0], np.cumsum(legs)])
+        horizon = 2.0 * self.ctx.r_m
+        k = int(np.searchsorted(reach, horizon))
+        pts = pts[: k + 1].copy()
+        if k < len(legs) + 1 and reach[-1] > horizon:  # cut the last leg at the horizon
+            a, b = pts[-2], pts[-1]
+            t = (horizon - reach[k - 1]) / max(legs[k - 1], 1e-9)
+            pts[-1] = a + min(max(t, 0.0), 1.0) * (b - a)
         hard = self._hard(view)
-        rows, cols = xy_to_cells(path, self.cell_m)
-        ok = (rows >= 0) & (rows < hard.shape[0]) & (cols >= 0) & (cols < hard.shape[1])
-        if hard[rows[ok], cols[ok]].any():
+        row, col = xy_to_cell(pos, self.cell_m)
+        first = hard
+        if 0 <= row < hard.shape[0] and 0 <= col < hard.shape[1] and hard[row, col]:
+            first = view.map.cells == OCCUPIED
+        if segment_blocked_m(pts[0], pts[1], first, self.cell_m):
             return True
-        return len(path) > 1 and polyline_blocked(path[0], path[1:], hard, self.cell_m)
+        return len(pts) > 2 and polyline_blocked(pts[1], pts[2:], hard, self.cell_m)
 
     def _follow(self, view: RobotView, goal_m: np.ndarray) -> Action | None:
         """Keep following a soft-aware path to ``goal_m``, re-planning only on events (a new
@@ -366,7 +382,13 @@ class SOSAgent(Agent):
         pos = view.xy_m
         cov.use(self.masks, view.map.cells, view.map.obstacle_revision, self.sides)
         reach = cov.reach_tol_m
-        away = cov.region.distance_to_m(pos) > self.ctx.r_m
+        # hysteresis: switch to the coverer within r/2 of the region, back beyond 2r
+        gap = cov.region.distance_to_m(pos)
+        if gap <= self.ctx.r_m / 2.0:
+            cov.near = True
+        elif gap > 2.0 * self.ctx.r_m:
+            cov.near = False
+        away = not cov.near
         for _ in range(64):
             if away:
                 target = cov.next_target(pos, view.map.cells)

@@ -34,7 +34,7 @@ import numpy as np
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.navigation.distance_bug import distance_bug_path, path_crosses
 from bullet_search.navigation.grid import inflate, segment_blocked_m, xy_to_cell
-from bullet_search.navigation.planner import Lattice, NavGrid, shortest_paths
+from bullet_search.navigation.planner import Lattice, NavGrid, shortest_paths, simplify_path
 from bullet_search.navigation.zigzag import ZigzagCoverer, _progress
 from bullet_search.strategies.base import StrategyContext
 from bullet_search.strategies.sos.regions import Region, regions_mask
@@ -130,11 +130,31 @@ class CachedCoverer(ZigzagCoverer):
     already keeps per obstacle revision (``use``), which also carries the body clearance.
     """
 
+    near = False  # the robot is at the region: the coverer's own paths (else travel)
+    _detour_mask: np.ndarray | None = None  # the obstacle mask the cached detour was checked on
+
     def use(self, masks: AgentMasks, cells: np.ndarray, obstacle_revision: int,
             sides: tuple[bool, bool, bool, bool]) -> None:
         self._masks = masks
         self._hard = masks.hard(cells, obstacle_revision)
         self._sides = sides
+
+    def next_path(self, position_m: np.ndarray | tuple[float, float],
+                  known_map: np.ndarray) -> np.ndarray | None:
+        """The base class's next path, with its straight lane runs cached: a run is rebuilt
+        only when the pending lane point or the known obstacles change."""
+        pos = np.asarray(position_m, dtype=float).reshape(2)
+        target = self._next_target(pos, known_map, self._hard)
+        if target is None:
+            return None
+        key = (id(self._hard), self.lane_index, self.point_index)
+        if key == getattr(self, "_run_key", None):
+            return self._run
+        path = super().next_path(pos, known_map)
+        is_run = (path is not None and self._detour is None
+                  and key == (id(self._hard), self.lane_index, self.point_index))
+        self._run_key, self._run = (key, path) if is_run else (None, None)
+        return path
 
     def _outside_seen(self, point: np.ndarray, known_map: np.ndarray) -> bool | None:
         """None inside the grid; outside, whether the robot has sensed that side (any part)."""
@@ -161,7 +181,11 @@ class CachedCoverer(ZigzagCoverer):
         if self._detour is not None and self._detour_target == key:
             self._detour_from = _progress(self._detour, pos, self._detour_from)
             rest = self._detour[self._detour_from + 1 :]
-            if len(rest) and not polyline_blocked(pos, rest, blocked, self.cell_m):
+            # re-checked only when the obstacles changed, and only along the path itself
+            fresh = self._detour_mask is blocked
+            if len(rest) and (fresh or not (
+                    len(rest) > 1 and polyline_blocked(rest[0], rest[1:], blocked, self.cell_m))):
+                self._detour_mask = blocked
                 return rest
         result = distance_bug_path(pos, target, blocked, self.cell_m, self.bug_max_steps,
                                    side=self._side())
@@ -172,6 +196,7 @@ class CachedCoverer(ZigzagCoverer):
         if len(path) > 2:  # boundary tracing moves cell by cell: pull it straight
             path = np.vstack([path[:1], string_pull(path[0], path[1:], blocked, self.cell_m)])
         self._detour, self._detour_target, self._detour_from = path, key, 0
+        self._detour_mask = blocked
         return path[1:] if len(path) > 1 else path
 
     def _side(self) -> str:
@@ -287,17 +312,19 @@ class Traveller:
         pts = self._route(grid, start, node)
         if pts is None:
             return None
-        if masks.z.any():
+        length = _length(np.vstack([start, pts, goal]))
+        straight = float(np.hypot(*(goal[0] - start)))
+        if masks.z.any() and length > self.trap_factor * straight + self.trap_slack_m:
             grid.extra_cost = None
             free = self._route(grid, start, node)
             shortest = _length(np.vstack([start, *([free] if free is not None else []), goal]))
-            if _length(np.vstack([start, pts, goal])) > (self.trap_factor * shortest
-                                                         + self.trap_slack_m):
+            if length > self.trap_factor * shortest + self.trap_slack_m:
                 grid.extra_cost = self.block_cost(masks, z_version, self.costs[1])
                 trapped = self._route(grid, start, node)
                 if trapped is not None:
                     pts, self.last_trapped = trapped, True
-        pulled = string_pull(start, np.vstack([pts, goal]), hard | masks.z, c.cell_m)
+        route = np.vstack([simplify_path(pts), goal]) if len(pts) else goal
+        pulled = string_pull(start, route, hard | masks.z, c.cell_m)
         return np.vstack([*lead, pulled]) if lead else pulled
 
 
@@ -329,17 +356,19 @@ def escape_point(start_m: np.ndarray, grid: NavGrid, occupied: np.ndarray, hard:
 
 def string_pull(start_m: np.ndarray, pts: np.ndarray, avoid: np.ndarray,
                 cell_m: float) -> np.ndarray:
-    """Greedy line-of-sight shortcut of a path: from each kept point, the farthest point of the
-    path reachable by a segment through no ``avoid`` cell (segments of the original path that
-    already cross it are kept as they are)."""
+    """Line-of-sight shortcut of a path: from each kept point, go straight to the last point of
+    the run of following points visible from it through no ``avoid`` cell (a segment of the
+    original path that already crosses ``avoid`` is kept as it is)."""
+    n = len(pts)
+    if n and not segment_blocked_m(start_m, pts[-1], avoid, cell_m):
+        return pts[-1:].copy()  # the common case: the goal is in sight
     out: list[np.ndarray] = []
     here = start_m
     i = 0
-    n = len(pts)
     while i < n:
-        j = n - 1
-        while j > i and segment_blocked_m(here, pts[j], avoid, cell_m):
-            j -= 1
+        j = i
+        while j + 1 < n and not segment_blocked_m(here, pts[j + 1], avoid, cell_m):
+            j += 1
         out.append(pts[j])
         here = pts[j]
         i = j + 1
