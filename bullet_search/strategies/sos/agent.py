@@ -23,10 +23,10 @@ the robots do not know each other yet, and these private regions never enter the
 meeting the leader replaces the members' regions (``SOSStrategy.coordinate``), and after the
 reply each member adds the others' regions of its history to Z (eq. 6); Z only grows.
 
-Counters (``stats``): ``soft_crossings`` -- planned paths that had to cross soft obstacles
+Counters (``stats``): ``soft_crossings`` -- planned paths that had to enter others' regions
 because the robot was trapped; ``intrusion_steps`` -- steps the robot stood inside a region of
-Z without being trapped or leaving one it stood in when it learned of it (should stay 0);
-``excused_steps`` -- steps inside Z while trapped or leaving.
+Z without an excuse (should stay 0); ``excused_steps`` -- steps inside Z on a trapped path or
+leaving a region it stood in when it learned of it.
 """
 
 from __future__ import annotations
@@ -117,10 +117,7 @@ class _Roamer(FrontierAgent):
 
     def plan(self, view: RobotView) -> None:
         super().plan(view)
-        z = self.owner.masks.z
-        if len(self.follower.path_m) and z.any():
-            path = np.vstack([view.xy_m, self.follower.path_m])
-            self.owner.note_path(crosses(path, z, self.ctx.cell_m))
+        self.owner.note_path(view.xy_m, self.follower.path_m)
 
 
 class SOSAgent(Agent):
@@ -157,14 +154,15 @@ class SOSAgent(Agent):
         self.others: dict[tuple, Region] = {}  # Z: regions known to be assigned to others
         self.z_version = 0
         self._z_dirty = False
-        self.leaving: set[tuple] = set()
-        self.trapped = False
+        self.excused: set[tuple] = set()  # regions of Z the robot may stand in (see stats)
         self.roamer: _Roamer | None = None
         self.stats = {"soft_crossings": 0, "intrusion_steps": 0, "excused_steps": 0,
                       "remnant_rounds": 0, "fresh_regions": 0, "margins": 0, "stuck": 0}
         self._anchor = (np.zeros(2), 0)
         self._followed = False
         self._plan_revision = -1
+        self._begun_step = -1
+        self._fresh_step = -1
         self.sides = (False, False, False, False)  # world edges sensed (planning.known_sides)
 
     # --- assignments -------------------------------------------------------------------------
@@ -187,7 +185,6 @@ class SOSAgent(Agent):
         self.remnant_target = None
         self.seed_rounds = 0
         self.follower.clear()
-        self.trapped = False
         self.phase = "begin"
 
     def assign_from_meeting(self, region: Region, step: int) -> None:
@@ -210,11 +207,30 @@ class SOSAgent(Agent):
         if self.roamer is not None:
             self.roamer.on_map_replaced()
 
-    def note_path(self, crossed_soft: bool) -> None:
-        """Record whether the path just planned crosses soft obstacles (trapped)."""
-        self.trapped = crossed_soft
-        if crossed_soft:
+    def _inside(self, xy_m: np.ndarray) -> set[tuple]:
+        """Keys of the regions of Z that contain a point."""
+        row, col = xy_to_cell(xy_m, self.cell_m)
+        z = self.masks.z
+        if not (0 <= row < z.shape[0] and 0 <= col < z.shape[1] and z[row, col]):
+            return set()
+        return {k for k, reg in self.others.items() if reg.contains(xy_m)}
+
+    def note_path(self, start_m: np.ndarray, path_m: np.ndarray) -> None:
+        """Record which regions of Z a path just planned enters (only when trapped: the
+        planner avoids them otherwise); the robot is excused inside those and inside the ones it
+        already stands in with an excuse (leaving, or an earlier trapped crossing)."""
+        here = self._inside(start_m) & self.excused
+        crossed: set[tuple] = set()
+        if self.masks.z.any() and len(path_m):
+            poly = np.vstack([start_m, path_m])
+            for key, reg in self.others.items():
+                if key in here or reg.contains(start_m):
+                    continue
+                if crosses(poly, reg.mask(self.ctx.grid_shape, self.cell_m), self.cell_m):
+                    crossed.add(key)
+        if crossed:
             self.stats["soft_crossings"] += 1
+        self.excused = here | crossed
 
     # --- the step ----------------------------------------------------------------------------
     def act(self, view: RobotView) -> Action:
@@ -252,15 +268,10 @@ class SOSAgent(Agent):
             self._z_dirty = False
             self.z_version += 1
             self.masks.set_interference(list(self.others.values()), self.z_version)
-            self.leaving = {k for k, reg in self.others.items() if reg.contains(pos)}
-        row, col = xy_to_cell(pos, self.cell_m)
-        z = self.masks.z
-        inside: set[tuple] = set()
-        if 0 <= row < z.shape[0] and 0 <= col < z.shape[1] and z[row, col]:
-            inside = {k for k, reg in self.others.items() if reg.contains(pos)}
-        self.leaving &= inside
+            self.excused = self._inside(pos)  # leaving the regions it stands in
+        inside = self._inside(pos)
         if inside:
-            excused = self.trapped or inside <= self.leaving
+            excused = inside <= self.excused
             self.stats["excused_steps" if excused else "intrusion_steps"] += 1
         anchor_pos, anchor_step = self._anchor
         if not self._followed or math.dist(pos, anchor_pos) > 2 * self.cell_m:
@@ -297,20 +308,10 @@ class SOSAgent(Agent):
                                    self.z_version)
         if path is None or len(path) == 0:
             return False
-        self.note_path(self._crosses_others(view.xy_m, path))
+        self.note_path(view.xy_m, path)
         self.follower.set(path)
         self._plan_revision = view.map.obstacle_revision
         return True
-
-    def _crosses_others(self, start_m: np.ndarray, path_m: np.ndarray) -> bool:
-        """Whether the path enters a region of Z other than those the robot stands in."""
-        if not self.masks.z.any():
-            return False
-        others = [reg for reg in self.others.values() if not reg.contains(start_m)]
-        if not others:
-            return False
-        mask = regions_mask(others, self.ctx.grid_shape, self.cell_m)
-        return crosses(np.vstack([start_m, path_m]), mask, self.cell_m)
 
     def _path_invalid(self, view: RobotView) -> bool:
         """Whether a newly sensed obstacle blocks the followed path near the robot: the
@@ -365,6 +366,7 @@ class SOSAgent(Agent):
         self.coverer = self._coverer(self.region, view.xy_m)
         self.follower.clear()
         self._goal = None
+        self._begun_step = view.step
         self.phase = "cover"
         return None
 
@@ -408,24 +410,36 @@ class SOSAgent(Agent):
             if math.dist(clipped[0], pos) <= reach and math.dist(path[0], pos) > reach:
                 cov.skip_current()
                 continue
-            self.trapped = False
             return FollowPath(clipped)
         return Idle()
 
-    def _travelling_to_nothing(self, view: RobotView) -> bool:
-        """On the way to the region, every 10 steps: is it inaccessible after all (beyond a
-        sensed wall, explored by others, obstacles)? Then it is done without the trip."""
-        region = self.region
-        if region is None or view.step % 10 or region.distance_to_m(view.xy_m) <= self.ctx.r_m:
-            return False
+    def _out_of_reach(self, region: Region, view: RobotView) -> bool:
+        """Whether merely getting to the region would take more than ``reach_share`` of the
+        time left (straight-line distance at full speed): then it is not worth the trip."""
+        steps = region.distance_to_m(view.xy_m) / self.step_m
+        return steps > float(self.params["reach_share"]) * self._time_left(view.step)
+
+    def _inaccessible(self, region: Region, view: RobotView) -> bool:
+        """Inaccessible after all: beyond a sensed wall, explored by others or obstacles, less
+        than ``min_fraction`` of it left to cover."""
         share = open_share(region, view.map.cells, self.cell_m, self.sides)
         return share < float(self.params["min_fraction"])
+
+    def _travelling_to_nothing(self, view: RobotView) -> bool:
+        """On the way to the region (at its start and every 10 steps): is it still worth it?
+        If not, it is done without the trip."""
+        region = self.region
+        if region is None or region.distance_to_m(view.xy_m) <= self.ctx.r_m:
+            return False
+        if view.step % 10 and view.step != self._begun_step:
+            return False
+        return self._inaccessible(region, view)
 
     def _cover(self, view: RobotView) -> Action | None:
         assert self.coverer is not None
         if self._travelling_to_nothing(view):
             self.follower.clear()
-            self._region_done(view)
+            self._region_done(view, seeds=False)
             return None
         action = self._coverer_path(view, self.coverer)
         if action is None:
@@ -443,11 +457,15 @@ class SOSAgent(Agent):
     def _time_left(self, step: int) -> float:
         return float(self.ctx.tau_steps - step)
 
-    def _region_done(self, view: RobotView) -> None:
-        """The pattern ended: seeds decide between the remnants and a fresh region (III-B)."""
+    def _region_done(self, view: RobotView, seeds: bool = True) -> None:
+        """The pattern ended: seeds decide between the remnants and a fresh region (III-B).
+
+        ``seeds=False``: the region turned out inaccessible before the robot got there: straight
+        to a fresh one.
+        """
         assert self.region is not None
         p = self.params
-        if self.seed_rounds < int(p["seed_rounds"]):
+        if seeds and self.seed_rounds < int(p["seed_rounds"]):
             seeds = sample_seeds(self.region, int(p["seeds"]), self.rng)
             _, points = unexplored_estimate(self.region, view.map.cells, seeds, self.cell_m,
                                             from_xy_m=view.xy_m)
@@ -505,9 +523,10 @@ class SOSAgent(Agent):
         c = self.ctx
         step = view.step
         pos = view.xy_m
-        if self._time_left(step) < float(p["fresh_min_steps"]):
+        if self._time_left(step) < float(p["fresh_min_steps"]) or self._fresh_step == step:
             self._start_roam()
             return
+        self._fresh_step = step
         cells = view.map.cells
         known = cells != UNKNOWN
         occupied = cells == OCCUPIED
@@ -526,6 +545,10 @@ class SOSAgent(Agent):
                                   cone_deg=float(p["fresh_cone_deg"]),
                                   aspects=tuple(p["aspects"]), lane_spacing_m=self.lane_m)
         except InputError:
+            self._start_roam()
+            return
+        if self._inaccessible(region, view) or self._out_of_reach(region, view):
+            # no room near enough for a fresh region: explore what is left around
             self._start_roam()
             return
         self.stats["fresh_regions"] += 1

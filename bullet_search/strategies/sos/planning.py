@@ -181,10 +181,10 @@ class CachedCoverer(ZigzagCoverer):
         if self._detour is not None and self._detour_target == key:
             self._detour_from = _progress(self._detour, pos, self._detour_from)
             rest = self._detour[self._detour_from + 1 :]
-            # re-checked only when the obstacles changed, and only along the path itself
-            fresh = self._detour_mask is blocked
-            if len(rest) and (fresh or not (
-                    len(rest) > 1 and polyline_blocked(rest[0], rest[1:], blocked, self.cell_m))):
+            # kept while the leg being driven is clear: a later leg is checked when it
+            # becomes the current one (obstacles are sensed on the way)
+            if len(rest) and (self._detour_mask is blocked
+                              or not segment_blocked_m(pos, rest[0], blocked, self.cell_m)):
                 self._detour_mask = blocked
                 return rest
         result = distance_bug_path(pos, target, blocked, self.cell_m, self.bug_max_steps,
@@ -218,6 +218,14 @@ class CachedCoverer(ZigzagCoverer):
             return True
         labels = self._masks.labels()
         return bool(labels[prow, pcol] == labels[trow, tcol])
+
+
+def _within(path: np.ndarray, length_m: float) -> np.ndarray:
+    """The leading waypoints of a polyline up to (and including the first beyond) a length."""
+    if len(path) < 2:
+        return path
+    reach = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
+    return path[: int(np.searchsorted(reach, length_m)) + 1]
 
 
 def unknown_fraction(region: Region, cells: np.ndarray, cell_m: float) -> float:

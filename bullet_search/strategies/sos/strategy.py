@@ -69,6 +69,7 @@ DEFAULTS: dict[str, Any] = {
     "fresh_clearance_m": 1.5,  # the open area a fresh region heads for is this clear of B
     "fresh_range_m": 15.0,  # how far around the robot that open area is looked for
     "fresh_min_steps": 40,  # less time left than this: no fresh region, roam
+    "reach_share": 0.5,  # a region farther than this share of the time left is out of reach
     "stuck_steps": 30,  # no progress for this many steps: give up the target
     "keep_share": 0.5,  # a member keeps its region at a meeting if this much is left to cover
     "max_plans": 40,  # re-plans of one travel goal before it is given up
