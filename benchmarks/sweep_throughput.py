@@ -76,6 +76,9 @@ def timed_sweep(configs: list, jobs: int, db: Path) -> dict:
         "mean_cpu_s": run_s[3],
         "cores_used": run_s[2] / wall,
         "others_cores": others,
+        "per_free_core": None
+        if others is None
+        else outcome.ran / wall / max(0.05, min(jobs, (os.cpu_count() or 1) - others)),
     }
 
 
@@ -129,6 +132,10 @@ def protocol(seeds: int, strategies: tuple[str, ...], tmp: Path) -> dict:
     }
 
 
+def _fmt(value: float | None) -> str:
+    return "—" if value is None else f"{value:.3f}"
+
+
 def _cores(m: dict) -> str:
     return "—" if m["others_cores"] is None else f"{m['others_cores']:.2f}"
 
@@ -153,14 +160,14 @@ def render(thr: list[tuple[int, dict]], proto: dict | None, missing: list[str], 
         "trials alternate 1 and 2 workers.",
         "",
         "| trial | workers | runs | wall s | runs/s | mean run wall s | mean run CPU s | "
-        "cores used by the runs | cores used by other work |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "cores used by the runs | cores used by other work | runs/s per free core |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for i, (jobs, m) in enumerate(thr):
         lines.append(
             f"| {i + 1} | {jobs} | {m['runs']} | {m['wall_s']:.2f} | "
             f"{m['runs_per_s']:.3f} | {m['mean_run_s']:.3f} | {m['mean_cpu_s']:.3f} | "
-            f"{m['cores_used']:.2f} | {_cores(m)} |"
+            f"{m['cores_used']:.2f} | {_cores(m)} | {_fmt(m['per_free_core'])} |"
         )
     verdict = "meets" if speedup >= 1.8 else "misses"
     lines += [
@@ -172,6 +179,19 @@ def render(thr: list[tuple[int, dict]], proto: dict | None, missing: list[str], 
         "take cores from the sweep and lower both the throughput and the ratio).",
         "",
     ]
+    free = [(j, m["per_free_core"]) for j, m in thr if m["per_free_core"] is not None]
+    if free:
+        best1 = max(v for j, v in free if j == 1)
+        best2 = max(v for j, v in free if j == 2)
+        lines += [
+            "Per free core (runs/s divided by the cores the sweep could have had: "
+            "min(workers, cores − other work)), best trial of each: 1 worker "
+            f"{best1:.3f}, 2 workers {best2:.3f} runs/s; the 2-worker sweep keeps "
+            f"{100 * best2 / best1:.0f} % of the per-core throughput, i.e. about "
+            f"**{2 * best2 / best1:.2f}x** on two otherwise idle cores (an estimate from the "
+            "accounting, not a measurement; rerun on a quiet machine to measure it).",
+            "",
+        ]
     lines += ["## The paper's protocol on the grid backend", ""]
     if proto is None:
         lines.append("Not timed (`--protocol-seeds 0`).")

@@ -64,6 +64,7 @@ from bullet_search.strategies.sos.planning import (
     Traveller,
     clip_to_world,
     crosses,
+    drop_passed,
     nearest_unblocked_m,
     open_share,
     polyline_blocked,
@@ -164,6 +165,7 @@ class SOSAgent(Agent):
         self._begun_step = -1
         self._fresh_step = -1
         self.sides = (False, False, False, False)  # world edges sensed (planning.known_sides)
+        self.extent = self.sides  # edges the robot plans with (all four: world_extent "map")
 
     # --- assignments -------------------------------------------------------------------------
     def assign(self, region: Region, kind: str, step: int, **extra: Any) -> None:
@@ -219,12 +221,13 @@ class SOSAgent(Agent):
         """Record which regions of Z a path just planned enters (only when trapped: the
         planner avoids them otherwise); the robot is excused inside those and inside the ones it
         already stands in with an excuse (leaving, or an earlier trapped crossing)."""
-        here = self._inside(start_m) & self.excused
+        near = self.cell_m * 1.5  # a robot on a region's edge stands in it (cell rounding)
+        here = {k for k in self.excused if self.others[k].contains(start_m, tol_m=near)}
         crossed: set[tuple] = set()
         if self.masks.z.any() and len(path_m):
             poly = np.vstack([start_m, path_m])
             for key, reg in self.others.items():
-                if key in here or reg.contains(start_m):
+                if key in here:
                     continue
                 if crosses(poly, reg.mask(self.ctx.grid_shape, self.cell_m), self.cell_m):
                     crossed.add(key)
@@ -262,8 +265,8 @@ class SOSAgent(Agent):
     def _watch(self, view: RobotView) -> None:
         """Keep Z's masks current, count steps inside others' regions, detect being stuck."""
         pos = view.xy_m
-        self.sides = (True,) * 4 if self.params["world_extent"] == "known" else sides_of(
-            view.map.cells)
+        self.sides = sides_of(view.map.cells)
+        self.extent = (True,) * 4 if self.params["world_extent"] == "map" else self.sides
         if self._z_dirty:
             self._z_dirty = False
             self.z_version += 1
@@ -353,6 +356,7 @@ class SOSAgent(Agent):
             self._goal_plans = 0
             self.follower.clear()
         self.follower.advance(view.xy_m)
+        self.follower.set(drop_passed(self.follower.path_m, view.xy_m))
         if self.follower.done or self._path_invalid(view):
             self._goal_plans += 1
             if self._goal_plans > int(self.params["max_plans"]) or not self._plan_to(view, goal):
@@ -422,7 +426,7 @@ class SOSAgent(Agent):
     def _inaccessible(self, region: Region, view: RobotView) -> bool:
         """Inaccessible after all: beyond a sensed wall, explored by others or obstacles, less
         than ``min_fraction`` of it left to cover."""
-        share = open_share(region, view.map.cells, self.cell_m, self.sides)
+        share = open_share(region, view.map.cells, self.cell_m, self.extent)
         return share < float(self.params["min_fraction"])
 
     def _travelling_to_nothing(self, view: RobotView) -> bool:
@@ -531,7 +535,7 @@ class SOSAgent(Agent):
         known = cells != UNKNOWN
         occupied = cells == OCCUPIED
         soft = known | self.masks.z | regions_mask(self.own_regions, cells.shape, self.cell_m)
-        known = side_known_mask(known, self.params["world_extent"] == "known")
+        known = side_known_mask(known, self.params["world_extent"] == "map")
         direction = fresh_region_direction(pos, soft, occupied, self.cell_m, known_mask=known,
                                            min_clearance_m=float(p["fresh_clearance_m"]),
                                            max_range_m=float(p["fresh_range_m"]))

@@ -56,6 +56,32 @@ def clip_to_world(points_m: np.ndarray, shape: tuple[int, int], cell_m: float,
     return out
 
 
+def drop_passed(path_m: np.ndarray, xy_m: np.ndarray) -> np.ndarray:
+    """The path without the leading waypoints the robot has already passed.
+
+    A body that cuts corners (bullet: pure pursuit) never gets within the waypoint tolerance
+    of some corners; w0 counts as passed when the robot projects past it onto the leg w0-w1
+    and is nearer that leg than w0. Keeps re-plan checks looking ahead of the robot.
+    """
+    pos = np.asarray(xy_m, dtype=float)
+    k = 0
+    while k + 1 < len(path_m):
+        a, b = path_m[k], path_m[k + 1]
+        ab = b - a
+        denom = float(ab @ ab)
+        if denom <= 1e-12:
+            k += 1
+            continue
+        t = float((pos - a) @ ab) / denom
+        if t <= 0.0:
+            break
+        foot = a + min(t, 1.0) * ab
+        if np.hypot(*(pos - foot)) >= np.hypot(*(pos - a)):
+            break
+        k += 1
+    return path_m[k:]
+
+
 def nearest_unblocked_m(point_m: np.ndarray, blocked: np.ndarray, cell_m: float,
                         max_radius_cells: int = 30) -> np.ndarray | None:
     """The point itself if its cell is free, else the nearest free cell centre within reach."""
@@ -132,6 +158,7 @@ class CachedCoverer(ZigzagCoverer):
 
     near = False  # the robot is at the region: the coverer's own paths (else travel)
     _detour_mask: np.ndarray | None = None  # the obstacle mask the cached detour was checked on
+    _side_for: dict = {}  # Distance Bug side chosen for the current target (replaced, not mutated)
 
     def use(self, masks: AgentMasks, cells: np.ndarray, obstacle_revision: int,
             sides: tuple[bool, bool, bool, bool]) -> None:
@@ -171,11 +198,11 @@ class CachedCoverer(ZigzagCoverer):
 
     def _detour_path(self, pos: np.ndarray, target: np.ndarray,
                      blocked: np.ndarray) -> np.ndarray | None:
-        """The base class's cached Distance Bug detour, with the following side fixed per lane.
+        """The base class's cached Distance Bug detour, with the following side kept per target.
 
-        The side is the one towards the next lane (the previous one on the last lane), so the
-        robot goes round an obstacle through its own region rather than out into the margin,
-        and a re-plan after newly sensed obstacle cells keeps the side instead of dithering.
+        For a new target both sides are traced and the shorter path wins; re-plans for the same
+        target (newly sensed obstacle cells) keep that side, so the robot does not dither
+        between going round an obstacle one way and the other. Paths are pulled straight.
         """
         key = (self.lane_index, self.point_index)
         if self._detour is not None and self._detour_target == key:
@@ -187,28 +214,23 @@ class CachedCoverer(ZigzagCoverer):
                               or not segment_blocked_m(pos, rest[0], blocked, self.cell_m)):
                 self._detour_mask = blocked
                 return rest
-        result = distance_bug_path(pos, target, blocked, self.cell_m, self.bug_max_steps,
-                                   side=self._side())
-        if not result.reached:
+        sides = [self._side_for[key]] if key in self._side_for else ["left", "right"]
+        best: tuple[float, str, np.ndarray] | None = None
+        for side in sides:
+            result = distance_bug_path(pos, target, blocked, self.cell_m, self.bug_max_steps,
+                                       side=side)
+            if result.reached and (best is None or result.length_m < best[0]):
+                best = (result.length_m, side, result.path_m)
+        if best is None:
             self._detour, self._detour_target = None, None
             return None
-        path = result.path_m
+        self._side_for = {key: best[1]}
+        path = best[2]
         if len(path) > 2:  # boundary tracing moves cell by cell: pull it straight
             path = np.vstack([path[:1], string_pull(path[0], path[1:], blocked, self.cell_m)])
         self._detour, self._detour_target, self._detour_from = path, key, 0
         self._detour_mask = blocked
         return path[1:] if len(path) > 1 else path
-
-    def _side(self) -> str:
-        lane = self.lanes[self.lane_index]
-        k = self.lane_index + 1 if self.lane_index + 1 < len(self.lanes) else self.lane_index - 1
-        if k < 0:
-            return "left"
-        d = lane[-1] - lane[0]
-        o = self.lanes[k][0] - lane[0]
-        # next lane on the right of the travel direction: pass the obstacle on the right,
-        # i.e. keep it on the robot's left
-        return "left" if d[0] * o[1] - d[1] * o[0] < 0 else "right"
 
     def _reachable(self, position: np.ndarray, point: np.ndarray, blocked: np.ndarray) -> bool:
         prow, pcol = xy_to_cell(position, self.cell_m)

@@ -74,7 +74,7 @@ DEFAULTS: dict[str, Any] = {
     "keep_share": 0.5,  # a member keeps its region at a meeting if this much is left to cover
     "max_plans": 40,  # re-plans of one travel goal before it is given up
     "bug_max_steps": 20_000,  # Distance Bug's cell-move limit per path
-    "world_extent": "sensed",  # "sensed": a side is known once seen; "known": all four are
+    "world_extent": "map",  # "map": the map's rectangle is the world; "sensed": sides once seen
     "soft_cost": 40.0,  # extra metres per metre inside Z on a path that avoids Z
     "trap_factor": 1.5,  # trapped: the Z-avoiding path is longer than this x the shortest ...
     "trap_slack_m": 5.0,  # ... plus this: then cross Z, at trap_cost extra per metre
@@ -99,9 +99,9 @@ def sos_params(ctx: StrategyContext) -> tuple[dict[str, Any], float]:
     if (not isinstance(aspects, list | tuple) or not aspects
             or not all(isinstance(a, int | float) and a >= 1 for a in aspects)):
         raise InputError(f"aspects must be a non-empty list of numbers >= 1, got {aspects!r}")
-    if params["world_extent"] not in ("sensed", "known"):
+    if params["world_extent"] not in ("map", "sensed"):
         raise InputError(
-            f"world_extent must be 'sensed' or 'known', got {params['world_extent']!r}")
+            f"world_extent must be 'map' or 'sensed', got {params['world_extent']!r}")
     for key in ("seeds", "seed_rounds", "stuck_steps", "bug_max_steps", "max_plans"):
         if not isinstance(params[key], int) or params[key] < (0 if key == "seed_rounds" else 1):
             raise InputError(f"{key} must be a positive integer, got {params[key]!r}")
@@ -155,7 +155,7 @@ class SOSStrategy(Strategy):
             return False
         if any(f.owner != agent.robot_id and region.overlaps(f) for f in forbidden):
             return False
-        sides = (True,) * 4 if self.params["world_extent"] == "known" else sides_of(fused_map)
+        sides = (True,) * 4 if self.params["world_extent"] == "map" else sides_of(fused_map)
         share = open_share(region, fused_map, self.ctx.cell_m, sides)
         return share >= float(self.params["keep_share"])
 
@@ -170,7 +170,7 @@ class SOSStrategy(Strategy):
                                     c.meeting_steps) * c.cell_m**2
         known = fused_map != UNKNOWN
         soft = known | regions_mask(forbidden, fused_map.shape, c.cell_m)
-        extent = side_known_mask(known, self.params["world_extent"] == "known")
+        extent = side_known_mask(known, self.params["world_extent"] == "map")
         regions = candidate_regions(positions.mean(axis=0), len(ids), area_m2, self.margin_m,
                                     c.r_m, soft, fused_map == OCCUPIED, forbidden, c.cell_m,
                                     known_mask=extent, aspects=tuple(self.params["aspects"]),

@@ -1,0 +1,110 @@
+"""SOS end to end on the grid backend: the invariants of the leader's plans and of travel.
+
+Small worlds and short budgets keep each run around a second. Every meeting's plan is recorded
+through a thin subclass that sees the fused history the leader planned with.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from bullet_search.config import RunConfig
+from bullet_search.simulation.run import run
+from bullet_search.strategies.registry import StrategyRegistry
+from bullet_search.strategies.sos import SOSStrategy
+from bullet_search.strategies.sos.agent import region_from_entry
+from bullet_search.world.model import Box, Cylinder, StartArea, Wall, World
+
+M = 2.0  # the default margin m = 2r with r = 20 cells of 5 cm
+
+
+def _world(start=(8.0, 6.0)) -> World:
+    """16 m x 12 m: a few boxes, a cylinder and a wall around a central start area."""
+    return World(
+        name="sos-test",
+        width_m=16.0,
+        height_m=12.0,
+        cell_m=0.05,
+        start_area=StartArea(start, (2.0, 2.0)),
+        boxes=(Box((4.0, 9.0), (1.5, 1.0), 0.4), Box((12.5, 3.0), (1.0, 2.0), 0.0),
+               Box((11.0, 9.5), (2.0, 0.8), 1.1)),
+        cylinders=(Cylinder((3.5, 3.0), 0.5),),
+        walls=(Wall((6.0, 1.0), (6.0, 3.5), 0.1),),
+    )
+
+
+class RecordingSOS(SOSStrategy):
+    """SOS that keeps, per meeting, the regions of H before the plan and the plan itself."""
+
+    name = "sos-recording"
+    log: list = []
+
+    def coordinate(self, meeting, agents, views, fused_map, fused_history):
+        before = [region_from_entry(e) for e in fused_history.entries()]
+        super().coordinate(meeting, agents, views, fused_map, fused_history)
+        after = {i: region_from_entry(fused_history.get(i)) for i in meeting.members}
+        self.log.append((int(meeting.step), tuple(meeting.members), before, after))
+
+
+def _run(robots: int, seed: int, k: float, world: World | None = None, **params):
+    registry = StrategyRegistry()
+    registry.register(RecordingSOS)
+    RecordingSOS.log = []
+    config = RunConfig(world="sos-test", strategy="sos-recording", robots=robots, seed=seed,
+                       k=k, backend="grid", strategy_params=params)
+    result = run(config, world=world or _world(), registry=registry)
+    return result, list(RecordingSOS.log)
+
+
+@pytest.mark.parametrize(("robots", "seed"), [(4, 0), (4, 1), (6, 2), (8, 3)])
+def test_regions_of_a_meeting_never_overlap_each_other_or_the_leaders_history(robots, seed):
+    result, log = _run(robots, seed, k=0.5)
+    assert log and log[0][0] == 1 and len(log[0][1]) == robots  # everyone meets at the start
+    for step, _members, before, after in log:
+        new = [r for r in after.values() if r.assigned_step == step]
+        for a, b in itertools.combinations(new, 2):
+            assert a.separation_m(b) >= M - 1e-9, (step, a, b)
+        for a in new:
+            for old in before:
+                if old.owner == a.owner and old.assigned_step == a.assigned_step:
+                    continue
+                assert a.separation_m(old) >= M - 1e-9, (step, a, old)
+    out = result.strategy_outputs
+    assert {r["kind"] for r in out["regions"]} >= {"initial", "meeting"}
+
+
+@pytest.mark.parametrize(("robots", "seed"), [(4, 0), (6, 1), (8, 2)])
+def test_robots_stay_out_of_others_regions_unless_trapped(robots, seed):
+    result, _ = _run(robots, seed, k=0.5)
+    out = result.strategy_outputs
+    assert out["intrusion_steps"] == 0  # never inside a known region of another without excuse
+    assert out["soft_crossings"] <= robots  # trapped crossings: rare (counted, reported)
+    assert sum(r["intrusion_steps"] for r in out["robots"]) == 0
+
+
+def test_a_team_covers_more_than_it_overlaps():
+    result, _ = _run(4, 0, k=0.5)
+    cov = np.array([r["coverage_pct"] for r in result.robots])
+    sensed = np.array([r["sensed_pct"] for r in result.robots])
+    assert cov.mean() > 50.0  # measured ~75 % of A(τ) on this world
+    assert (sensed - cov).mean() < 20.0  # little overlap between robots
+
+
+def test_a_region_beyond_the_wall_leads_to_a_margin_and_a_fresh_region():
+    # a 30 m x 12 m corridor-like world, start area against its west wall: at the first
+    # meeting the leader does not know where the world ends ("sensed"), so regions lie partly
+    # outside; their robots find that out, take fresh regions and explore a margin strip on
+    # the way (paper section III-E)
+    world = replace(_world(start=(1.4, 6.0)), width_m=30.0)
+    result, _ = _run(3, 0, k=0.5, world=world, world_extent="sensed")
+    out = result.strategy_outputs
+    kinds = [r["kind"] for r in out["regions"]]
+    assert "fresh" in kinds and out["margins"]
+    for margin in out["margins"]:
+        assert margin["budget_steps"] <= margin["tau0_steps"] + 1e-9  # eq. 9 caps the budget
+        assert min(margin["width_m"], margin["height_m"]) == pytest.approx(M)
+    assert out["intrusion_steps"] == 0

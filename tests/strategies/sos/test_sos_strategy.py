@@ -1,0 +1,201 @@
+"""SOS strategy: parameters, the leader's plan at a hand-built meeting, agents' knowledge."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from bullet_search.coordination.fusion import History, HistoryEntry
+from bullet_search.coordination.meetings import Meeting
+from bullet_search.errors import InputError
+from bullet_search.maps.cells import FREE, UNKNOWN
+from bullet_search.maps.occupancy import OccupancyMap
+from bullet_search.strategies.base import FollowPath, RobotView, StrategyContext
+from bullet_search.strategies.registry import default_registry
+from bullet_search.strategies.sos import SOSAgent, SOSStrategy
+from bullet_search.strategies.sos.agent import region_from_entry
+from bullet_search.strategies.sos.regions import Region, region_area_cells
+
+CELL_M = 0.05
+SHAPE = (600, 480)  # the paper's 24 m x 30 m
+
+
+def _ctx(n_robots: int = 3, tau: int = 521, **params) -> StrategyContext:
+    return StrategyContext(
+        n_robots=n_robots, cell_m=CELL_M, grid_shape=SHAPE, r_cells=20.0, gamma=1.0,
+        tau_steps=tau, area_max_cells=22096, dt_s=0.1, max_speed_mps=0.5, robot_radius_m=0.15,
+        inflate_cells=0, waypoint_tolerance_m=0.025, meeting_steps=10, comm_range_m=1.0,
+        params=params,
+    )
+
+
+def _meeting(ids: list[int], step: int = 1) -> Meeting:
+    n = len(ids)
+    adjacency = ~np.eye(n, dtype=bool)
+    return Meeting(step=step, members=tuple(ids), adjacency=adjacency, leader=ids[0])
+
+
+def _views(positions: dict[int, tuple[float, float]], step: int = 1) -> dict[int, RobotView]:
+    return {i: RobotView(i, step, np.array([x, y, 0.0]), OccupancyMap(SHAPE, CELL_M))
+            for i, (x, y) in positions.items()}
+
+
+def _plan(strategy: SOSStrategy, positions: dict[int, tuple[float, float]], history: History,
+          fused: np.ndarray | None = None) -> dict[int, SOSAgent]:
+    ids = sorted(positions)
+    agents = {i: strategy.make_agent(i) for i in ids}
+    fused = np.full(SHAPE, UNKNOWN, dtype=np.uint8) if fused is None else fused
+    strategy.coordinate(_meeting(ids), agents, _views(positions), fused, history)
+    return agents
+
+
+def _corner_distance(xy: tuple[float, float], region: Region) -> float:
+    return float(np.min(np.hypot(*(region.corners_m() - np.asarray(xy)).T)))
+
+
+# --- parameters -------------------------------------------------------------------------------
+
+
+def test_registered_as_sos():
+    assert default_registry().get("sos") is SOSStrategy
+
+
+def test_margin_below_2r_is_rejected_at_construction():
+    with pytest.raises(InputError, match=r"margin_cells m = 39 must be >= 2r = 40"):
+        SOSStrategy(_ctx(margin_cells=39), np.random.default_rng(0))
+    assert SOSStrategy(_ctx(margin_cells=50), np.random.default_rng(0)).margin_m == 2.5
+    assert SOSStrategy(_ctx(), np.random.default_rng(0)).margin_m == 2.0  # default m = 2r
+
+
+@pytest.mark.parametrize(("key", "value", "message"), [
+    ("margins", 40, r"unknown strategy parameter 'margins' \(did you mean 'margin_cells'\?\)"),
+    ("world_extent", "globe", r"world_extent must be 'map' or 'sensed'"),
+    ("aspects", [0.5], r"aspects must be a non-empty list of numbers >= 1"),
+    ("seeds", 0, r"seeds must be a positive integer"),
+])
+def test_bad_parameters_are_rejected(key, value, message):
+    with pytest.raises(InputError, match=message):
+        SOSStrategy(_ctx(**{key: value}), np.random.default_rng(0))
+
+
+# --- the leader's plan --------------------------------------------------------------------------
+
+
+def test_coordinate_assigns_by_the_hungarian_optimum_and_writes_the_history():
+    strategy = SOSStrategy(_ctx(4), np.random.default_rng(0))
+    # four robots around a meeting point in the middle of the world, spread out so that
+    # their distances to the regions differ
+    positions = {0: (11.0, 15.0), 1: (13.0, 15.0), 2: (12.0, 16.2), 3: (12.0, 13.8)}
+    history = History()
+    agents = _plan(strategy, positions, history)
+    regions = {i: region_from_entry(history.get(i)) for i in positions}
+    # every member got a region of eq. 7's area for the time left after the meeting
+    area_m2 = region_area_cells(20.0, 1.0, 521, 1, 10) * CELL_M**2
+    for i, region in regions.items():
+        entry = history.get(i)
+        assert entry.kind == "region" and entry.step == 1 and entry.data["kind"] == "meeting"
+        assert region.area_m2 == pytest.approx(area_m2, rel=1e-9)
+        assert agents[i].region == region.assigned(i, 1)
+    # the assignment is the optimum over all permutations of the same regions
+    chosen = [regions[i] for i in sorted(positions)]
+    total = sum(_corner_distance(positions[i], regions[i]) for i in positions)
+    best = min(
+        sum(_corner_distance(positions[i], chosen[k]) for i, k in zip(sorted(positions), perm,
+                                                                       strict=True))
+        for perm in itertools.permutations(range(4))
+    )
+    assert total == pytest.approx(best)
+
+
+def test_new_regions_keep_the_margin_from_each_other_and_from_the_history():
+    strategy = SOSStrategy(_ctx(3), np.random.default_rng(0))
+    history = History()
+    # a region that robot 9 (not at this meeting) owns, right next to the meeting point
+    known = Region(12.5, 13.0, 6.0, 6.0, owner=9, assigned_step=0)
+    history.set(HistoryEntry.region(9, (known.x_m, known.y_m), known.width_m, known.height_m, 0,
+                                    kind="meeting"))
+    positions = {0: (11.5, 15.0), 1: (12.0, 15.4), 2: (12.0, 14.6)}
+    _plan(strategy, positions, history)
+    new = [region_from_entry(history.get(i)) for i in positions]
+    for a, b in itertools.combinations(new, 2):
+        assert a.separation_m(b) >= 2.0 - 1e-9  # m = 2r = 2 m
+    for a in new:
+        assert known.separation_m(a) >= 2.0 - 1e-9
+    assert history.get(9) is not None  # the others' entries stay in H
+
+
+def test_explored_and_occupied_cells_push_regions_away():
+    strategy = SOSStrategy(_ctx(1), np.random.default_rng(0))
+    fused = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    fused[:, : int(12.0 / CELL_M)] = FREE  # the west half is explored (soft obstacle C)
+    history = History()
+    _plan(strategy, {0: (12.0, 15.0)}, history, fused)
+    region = region_from_entry(history.get(0))
+    assert region.x_m >= 12.0 - 1e-9  # entirely in the unexplored east half
+
+
+def test_a_member_with_a_valid_region_keeps_it():
+    strategy = SOSStrategy(_ctx(2), np.random.default_rng(0))
+    agents = {i: strategy.make_agent(i) for i in (0, 1)}
+    mine = Region(2.0, 2.0, 6.0, 9.0)
+    agents[0].assign(mine, "fresh", 50)
+    agents[0].phase = "cover"
+    history = History()
+    for agent in agents.values():
+        history.merge(agent.history)
+    fused = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    views = _views({0: (8.5, 12.0), 1: (9.0, 12.3)}, step=60)
+    strategy.coordinate(_meeting([0, 1], 60), agents, views, fused, history)
+    assert agents[0].region == mine.assigned(0, 50)  # kept
+    assert history.get(0).data["kind"] == "kept"
+    assert agents[1].region.assigned_step == 60  # the other got a fresh one, clear of it
+    assert agents[1].region.separation_m(mine) >= 2.0 - 1e-9
+
+
+# --- agents ------------------------------------------------------------------------------------
+
+
+def test_initial_region_has_eq7_area_contains_the_start_and_lies_ahead():
+    ctx = _ctx(1)
+    agent = SOSStrategy(ctx, np.random.default_rng(0)).make_agent(0)
+    cells = OccupancyMap(SHAPE, CELL_M)
+    view = RobotView(0, 0, np.array([12.0, 15.0, 0.0]), cells)  # facing +x
+    action = agent.act(view)
+    region = agent.region
+    assert region.area_m2 == pytest.approx(region_area_cells(20, 1, 521, 0) * CELL_M**2)
+    assert region.contains((12.0, 15.0))
+    assert region.centroid[0] > 12.0 + 3.0 and abs(region.centroid[1] - 15.0) < 1e-6
+    assert isinstance(action, FollowPath)
+    assert agent.records[0]["kind"] == "initial" and len(agent.history) == 0  # private
+
+
+def test_after_a_reply_the_agent_learns_the_others_regions():
+    strategy = SOSStrategy(_ctx(2), np.random.default_rng(0))
+    agent = strategy.make_agent(0)
+    theirs = Region(15.0, 15.0, 6.0, 9.0, owner=1, assigned_step=1)
+    agent.history.set(HistoryEntry.region(1, (15.0, 15.0), 6.0, 9.0, 1, kind="meeting"))
+    agent.on_map_replaced()
+    assert list(agent.others.values()) == [theirs]
+    # Z only grows: a later entry for robot 1 adds a region, the old one stays forbidden
+    agent.history.set(HistoryEntry.region(1, (2.0, 2.0), 4.0, 4.0, 200, kind="fresh"))
+    agent.on_map_replaced()
+    assert len(agent.others) == 2 and theirs in agent.others.values()
+
+
+def test_outputs_list_every_region_and_margin_for_the_plots():
+    from bullet_search.render.overlays import parse_overlays
+
+    strategy = SOSStrategy(_ctx(2), np.random.default_rng(0))
+    agents = {i: strategy.make_agent(i) for i in (0, 1)}
+    agents[0].assign(Region(1.0, 1.0, 6.0, 9.0), "meeting", 1)
+    agents[1].assign(Region(10.0, 1.0, 6.0, 9.0), "fresh", 80)
+    out = strategy.outputs(agents)
+    assert [(r["owner"], r["kind"], r["step"]) for r in out["regions"]] == [
+        (0, "meeting", 1), (1, "fresh", 80)]
+    assert out["regions"][0]["lower_left_m"] == [1.0, 1.0]
+    assert out["soft_crossings"] == 0 and out["intrusion_steps"] == 0
+    overlays = parse_overlays(out)
+    assert len(overlays.regions) == 2 and math.isclose(overlays.regions[1].x_m, 10.0)
