@@ -19,34 +19,73 @@ def register(sub: Any) -> None:
         "config.json, result.json, series.csv and PNG plots to a run folder.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    p.add_argument("--world", default="world2",
-                   help="world name (see `bullet-search worlds list`) or path to a world YAML file")
-    p.add_argument("--strategy", default="frontier",
-                   help="strategy name (frontier, ars, sos, prs, or a registered plug-in)")
+    p.add_argument(
+        "--world",
+        default="world2",
+        help="world name (see `bullet-search worlds list`) or path to a world YAML file",
+    )
+    p.add_argument(
+        "--strategy",
+        default="frontier",
+        help="strategy name (frontier, ars, sos, prs, or a registered plug-in)",
+    )
     p.add_argument("--robots", type=int, default=3, help="number of robots N")
     p.add_argument("--seed", type=int, default=0, help="seed of the run's random generator")
-    p.add_argument("--k", type=float, default=0.6,
-                   help="fraction of the world the time budget allows, in (0, 1] (paper: 0.6)")
-    p.add_argument("--backend", default="bullet", choices=["bullet", "grid"],
-                   help="bullet: PyBullet physics, wheels and lidar; grid: the paper's gridworld")
-    p.add_argument("--out", type=Path, default=None,
-                   help="run folder to write (default: a new folder under runs/)")
+    p.add_argument(
+        "--k",
+        type=float,
+        default=0.6,
+        help="fraction of the world the time budget allows, in (0, 1] (paper: 0.6)",
+    )
+    p.add_argument(
+        "--backend",
+        default="bullet",
+        choices=["bullet", "grid"],
+        help="bullet: PyBullet physics, wheels and lidar; grid: the paper's gridworld",
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="run folder to write (default: a new folder under runs/)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar and no table")
-    p.add_argument("--steps", type=int, default=None,
-                   help="stop after this many steps instead of at tau (metrics stay %% of A(tau))")
-    p.add_argument("--range", dest="range_cells", type=float, default=20.0,
-                   help="sensing range r in cells")
-    p.add_argument("--comm-range", type=float, default=None,
-                   help="communication range in cells (default: the sensing range r)")
-    p.add_argument("--meeting-steps", type=int, default=10,
-                   help="duration ΔT of one coordination, in steps")
-    p.add_argument("--physics-substeps", type=int, default=6,
-                   help="bullet physics steps per 0.1 s control step (6 = 60 Hz)")
+    p.add_argument(
+        "--steps",
+        type=int,
+        default=None,
+        help="stop after this many steps instead of at tau (metrics stay %% of A(tau))",
+    )
+    p.add_argument(
+        "--range", dest="range_cells", type=float, default=20.0, help="sensing range r in cells"
+    )
+    p.add_argument(
+        "--comm-range",
+        type=float,
+        default=None,
+        help="communication range in cells (default: the sensing range r)",
+    )
+    p.add_argument(
+        "--meeting-steps", type=int, default=10, help="duration ΔT of one coordination, in steps"
+    )
+    p.add_argument(
+        "--physics-substeps",
+        type=int,
+        default=6,
+        help="bullet physics steps per 0.1 s control step (6 = 60 Hz)",
+    )
     p.add_argument("--lidar-beams", type=int, default=144, help="bullet lidar beams per robot")
-    p.add_argument("--param", action="append", metavar="KEY=VALUE",
-                   help="strategy parameter (repeatable), e.g. --param replan_steps=20")
-    p.add_argument("--gui", action="store_true",
-                   help="open PyBullet's own window (needs a display; bullet backend only)")
+    p.add_argument(
+        "--param",
+        action="append",
+        metavar="KEY=VALUE",
+        help="strategy parameter (repeatable), e.g. --param replan_steps=20",
+    )
+    p.add_argument(
+        "--gui",
+        action="store_true",
+        help="open PyBullet's own window (needs a display; bullet backend only)",
+    )
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     add_video_options(p)
     p.set_defaults(func=handle)
@@ -57,17 +96,37 @@ def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> Non
     from bullet_search.render.video import DEFAULT_FPS, DEFAULT_PANEL_PX, TARGET_FRAMES
 
     if with_file:
-        p.add_argument("--video", type=Path, default=None, metavar="FILE",
-                       help="also write a video of the run, headless: .mp4 (mp4v) or .webm "
-                       "(VP8); bullet: top-down PyBullet camera beside the map panel, grid: the "
-                       "map panel alone")
-    p.add_argument("--video-stride", type=int, default=None, metavar="STEPS",
-                   help=f"steps per video frame (default: the whole run in about "
-                   f"{TARGET_FRAMES} frames, e.g. 10 for 1421 steps)")
-    p.add_argument("--video-size", type=int, default=DEFAULT_PANEL_PX, metavar="PX",
-                   help="height of the video's panels in pixels")
-    p.add_argument("--video-fps", type=float, default=DEFAULT_FPS, metavar="FPS",
-                   help="video frames per second of playback")
+        p.add_argument(
+            "--video",
+            type=Path,
+            default=None,
+            metavar="FILE",
+            help="also write a video of the run, headless: .mp4 (mp4v) or .webm "
+            "(VP8); bullet: top-down PyBullet camera beside the map panel, grid: the "
+            "map panel alone",
+        )
+    p.add_argument(
+        "--video-stride",
+        type=int,
+        default=None,
+        metavar="STEPS",
+        help=f"steps per video frame (default: the whole run in about "
+        f"{TARGET_FRAMES} frames, e.g. 10 for 1421 steps)",
+    )
+    p.add_argument(
+        "--video-size",
+        type=int,
+        default=DEFAULT_PANEL_PX,
+        metavar="PX",
+        help="height of the video's panels in pixels",
+    )
+    p.add_argument(
+        "--video-fps",
+        type=float,
+        default=DEFAULT_FPS,
+        metavar="FPS",
+        help="video frames per second of playback",
+    )
 
 
 def video_options_from_args(args: argparse.Namespace) -> Any:
@@ -97,17 +156,37 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
 
 
 def results_table(result: Any) -> str:
-    rows = [[f"R{r['id']}", f"{r['coverage_pct']:.2f}", f"{r['sensed_pct']:.2f}",
-             f"{r['interrupted_pct']:.2f}", f"{r['distance_m']:.1f}"] for r in result.robots]
+    rows = [
+        [
+            f"R{r['id']}",
+            f"{r['coverage_pct']:.2f}",
+            f"{r['sensed_pct']:.2f}",
+            f"{r['interrupted_pct']:.2f}",
+            f"{r['distance_m']:.1f}",
+        ]
+        for r in result.robots
+    ]
     t = result.team
-    rows.append(["team", f"{t['coverage_mean_pct']:.2f} ± {t['coverage_std_pct']:.2f}", "",
-                 f"{t['interrupted_mean_pct']:.2f}", f"{t['distance_total_m']:.1f}"])
-    head = (f"{result.strategy} on {result.world} ({result.backend}), N = {len(result.robots)}, "
-            f"seed {result.config['seed']}: tau = {result.tau} steps, A(tau) = "
-            f"{result.area_max_cells} cells, union = {t['union_cells']} cells "
-            f"({t['union_pct_of_free']:.1f} % of free), wall {result.timing['wall_s']:.2f} s")
-    return head + "\n" + format_table(
-        ["robot", "coverage %", "sensed %", "interrupted %", "distance m"], rows)
+    rows.append(
+        [
+            "team",
+            f"{t['coverage_mean_pct']:.2f} ± {t['coverage_std_pct']:.2f}",
+            "",
+            f"{t['interrupted_mean_pct']:.2f}",
+            f"{t['distance_total_m']:.1f}",
+        ]
+    )
+    head = (
+        f"{result.strategy} on {result.world} ({result.backend}), N = {len(result.robots)}, "
+        f"seed {result.config['seed']}: tau = {result.tau} steps, A(tau) = "
+        f"{result.area_max_cells} cells, union = {t['union_cells']} cells "
+        f"({t['union_pct_of_free']:.1f} % of free), wall {result.timing['wall_s']:.2f} s"
+    )
+    return (
+        head
+        + "\n"
+        + format_table(["robot", "coverage %", "sensed %", "interrupted %", "distance m"], rows)
+    )
 
 
 def handle(args: argparse.Namespace) -> int:
@@ -130,15 +209,17 @@ def handle(args: argparse.Namespace) -> int:
     start_poses(world, config.robots)  # too many robots for the start area -> error now
     recorder = open_recorder(args, config, world)  # video encoder checked before simulating
     try:
-        out = prepare_out_dir(args.out if args.out is not None
-                              else default_run_dir(config.to_dict()))
+        out = prepare_out_dir(
+            args.out if args.out is not None else default_run_dir(config.to_dict())
+        )
         progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)
         try:
             result = run(config, world=world, on_step=progress, gui=args.gui, observer=recorder)
         finally:
             progress.close()
-        write_run_folder(result, out, rasterize_obstacles(world), world.cell_m,
-                         plots=not args.no_plots)
+        write_run_folder(
+            result, out, rasterize_obstacles(world), world.cell_m, plots=not args.no_plots
+        )
         video = recorder.finish() if recorder is not None else None
     except BaseException:
         if recorder is not None:
@@ -160,5 +241,6 @@ def open_recorder(args: argparse.Namespace, config: RunConfig, world: Any) -> An
 
     options = video_options_from_args(args)
     title = run_title(config.strategy, world.name, config.backend, config.robots, config.seed)
-    return VideoRecorder(args.video, options, world, config.backend, config.robots,
-                         config.robot_radius_m, title)
+    return VideoRecorder(
+        args.video, options, world, config.backend, config.robots, config.robot_radius_m, title
+    )

@@ -117,8 +117,23 @@ class AgentMasks:
         self._hard_key: int | None = None
         self._hard: np.ndarray | None = None
         self._labels: np.ndarray | None = None
+        self._clear_key: int | None = None
+        self._clear: np.ndarray | None = None
         self._z_key: int | None = None
         self._z: np.ndarray = np.zeros(self.shape, dtype=bool)
+
+    def clear(self, cells: np.ndarray, obstacle_revision: int) -> np.ndarray:
+        """Obstacles inflated by the body radius plus ``CLEAR_EXTRA_CELLS`` when the robot has
+        a body (bullet): what straight shortcuts, lanes and detours keep clear of, so a body
+        that cuts corners (pure pursuit) does not graze them. Equals ``hard`` on the grid."""
+        hard = self.hard(cells, obstacle_revision)
+        if self.ctx.inflate_cells <= 0:
+            return hard
+        if self._clear is None or self._clear_key != obstacle_revision:
+            self._clear = inflate(cells == OCCUPIED, self.ctx.inflate_cells + CLEAR_EXTRA_CELLS)
+            self._clear_key = obstacle_revision
+            self._labels = None
+        return self._clear
 
     def hard(self, cells: np.ndarray, obstacle_revision: int) -> np.ndarray:
         """Known obstacles inflated by the body radius (bool grid)."""
@@ -129,10 +144,11 @@ class AgentMasks:
         return self._hard
 
     def labels(self) -> np.ndarray:
-        """8-connected components of the free part of the last ``hard`` mask."""
-        assert self._hard is not None
+        """8-connected components of the free part of the last ``clear`` mask."""
+        mask = self._clear if self.ctx.inflate_cells > 0 else self._hard
+        assert mask is not None
         if self._labels is None:
-            _, self._labels = cv2.connectedComponents((~self._hard).astype(np.uint8),
+            _, self._labels = cv2.connectedComponents((~mask).astype(np.uint8),
                                                       connectivity=8)
         return self._labels
 
@@ -163,7 +179,7 @@ class CachedCoverer(ZigzagCoverer):
     def use(self, masks: AgentMasks, cells: np.ndarray, obstacle_revision: int,
             sides: tuple[bool, bool, bool, bool]) -> None:
         self._masks = masks
-        self._hard = masks.hard(cells, obstacle_revision)
+        self._hard = masks.clear(cells, obstacle_revision)
         self._sides = sides
 
     def next_path(self, position_m: np.ndarray | tuple[float, float],
