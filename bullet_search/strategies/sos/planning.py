@@ -31,13 +31,14 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from bullet_search.maps.cells import OCCUPIED, UNKNOWN
-from bullet_search.navigation.distance_bug import distance_bug_path, path_crosses
+from bullet_search.maps.cells import OCCUPIED
+from bullet_search.navigation.distance_bug import path_crosses
 from bullet_search.navigation.grid import inflate, segment_blocked_m, xy_to_cell
 from bullet_search.navigation.planner import Lattice, NavGrid, shortest_paths, simplify_path
-from bullet_search.navigation.zigzag import ZigzagCoverer, _progress
 from bullet_search.strategies.base import StrategyContext
 from bullet_search.strategies.sos.regions import Region, regions_mask
+
+CLEAR_EXTRA_CELLS = 2  # bullet: shortcuts and lanes keep this much more than the body radius
 
 
 def world_inset_m(ctx: StrategyContext) -> float:
@@ -56,12 +57,12 @@ def clip_to_world(points_m: np.ndarray, shape: tuple[int, int], cell_m: float,
     return out
 
 
-def drop_passed(path_m: np.ndarray, xy_m: np.ndarray) -> np.ndarray:
+def drop_passed(path_m: np.ndarray, xy_m: np.ndarray, near_m: float = 0.3) -> np.ndarray:
     """The path without the leading waypoints the robot has already passed.
 
-    A body that cuts corners (bullet: pure pursuit) never gets within the waypoint tolerance
-    of some corners; w0 counts as passed when the robot projects past it onto the leg w0-w1
-    and is nearer that leg than w0. Keeps re-plan checks looking ahead of the robot.
+    A body that cuts corners (bullet: pure pursuit, lookahead 0.3 m) never gets within the
+    waypoint tolerance of some corners; w0 counts as passed when the robot is within ``near_m``
+    of the next leg w0-w1 and projects onto it past w0. Keeps re-plan checks looking ahead.
     """
     pos = np.asarray(xy_m, dtype=float)
     k = 0
@@ -73,10 +74,7 @@ def drop_passed(path_m: np.ndarray, xy_m: np.ndarray) -> np.ndarray:
             k += 1
             continue
         t = float((pos - a) @ ab) / denom
-        if t <= 0.0:
-            break
-        foot = a + min(t, 1.0) * ab
-        if np.hypot(*(pos - foot)) >= np.hypot(*(pos - a)):
+        if t <= 0.0 or np.hypot(*(pos - (a + min(t, 1.0) * ab))) > near_m:
             break
         k += 1
     return path_m[k:]
@@ -117,30 +115,74 @@ class AgentMasks:
         self._hard_key: int | None = None
         self._hard: np.ndarray | None = None
         self._labels: np.ndarray | None = None
-        self._clear_key: int | None = None
         self._clear: np.ndarray | None = None
+        self._occ: np.ndarray | None = None
+        self._focus: tuple[int, int] | None = None  # the robot's cell: where sensing adds
         self._z_key: int | None = None
         self._z: np.ndarray = np.zeros(self.shape, dtype=bool)
+
+    def focus(self, xy_m: np.ndarray | None) -> None:
+        """Where the map can have changed since the last call: around the robot (its own
+        sensing), or anywhere (None: after a meeting replaced the map)."""
+        self._focus = None if xy_m is None else xy_to_cell(xy_m, self.ctx.cell_m)
+
+    def _update(self, cells: np.ndarray, obstacle_revision: int) -> None:
+        """Bring both inflated masks to the map's obstacle revision, incrementally.
+
+        Known obstacles only ever grow (a map never clears an obstacle, fusion takes the
+        maximum), so only the new obstacle cells are dilated, in their bounding window; they
+        are looked for within the sensing range of the ``focus`` (the whole map without one).
+        A changed mask is a new array, so identity-based caches downstream see the change.
+        """
+        if self._hard is not None and self._hard_key == obstacle_revision:
+            return
+        radii = (self.ctx.inflate_cells, self.ctx.inflate_cells + CLEAR_EXTRA_CELLS)
+        if self._occ is None or self._hard is None or self._clear is None:
+            self._occ = cells == OCCUPIED
+            self._hard, self._clear = (inflate(self._occ, k) for k in radii)
+        else:
+            rows_all, cols_all = cells.shape
+            if self._focus is None:
+                w0, w1, v0, v1 = 0, rows_all, 0, cols_all
+            else:
+                reach = int(np.ceil(self.ctx.r_cells)) + 2
+                w0, w1 = max(self._focus[0] - reach, 0), min(self._focus[0] + reach + 1, rows_all)
+                v0, v1 = max(self._focus[1] - reach, 0), min(self._focus[1] + reach + 1, cols_all)
+            occ = cells[w0:w1, v0:v1] == OCCUPIED
+            new = occ & ~self._occ[w0:w1, v0:v1]
+            rows, cols = np.flatnonzero(new.any(axis=1)), np.flatnonzero(new.any(axis=0))
+            if len(rows):
+                self._occ = self._occ.copy()
+                self._occ[w0:w1, v0:v1] |= occ
+                pad = radii[1]
+                r0, r1 = max(rows[0] + w0 - pad, 0), min(rows[-1] + w0 + pad + 1, rows_all)
+                c0, c1 = max(cols[0] + v0 - pad, 0), min(cols[-1] + v0 + pad + 1, cols_all)
+                window = np.zeros((r1 - r0, c1 - c0), dtype=bool)
+                wr0, wc0 = max(w0, r0), max(v0, c0)
+                wr1, wc1 = min(w1, r1), min(v1, c1)
+                window[wr0 - r0 : wr1 - r0, wc0 - c0 : wc1 - c0] = new[wr0 - w0 : wr1 - w0,
+                                                                       wc0 - v0 : wc1 - v0]
+                self._hard = self._hard.copy()
+                self._hard[r0:r1, c0:c1] |= inflate(window, radii[0])
+                self._clear = self._clear.copy()
+                self._clear[r0:r1, c0:c1] |= inflate(window, radii[1])
+                self._labels = None
+        self._hard_key = obstacle_revision
 
     def clear(self, cells: np.ndarray, obstacle_revision: int) -> np.ndarray:
         """Obstacles inflated by the body radius plus ``CLEAR_EXTRA_CELLS`` when the robot has
         a body (bullet): what straight shortcuts, lanes and detours keep clear of, so a body
         that cuts corners (pure pursuit) does not graze them. Equals ``hard`` on the grid."""
-        hard = self.hard(cells, obstacle_revision)
         if self.ctx.inflate_cells <= 0:
-            return hard
-        if self._clear is None or self._clear_key != obstacle_revision:
-            self._clear = inflate(cells == OCCUPIED, self.ctx.inflate_cells + CLEAR_EXTRA_CELLS)
-            self._clear_key = obstacle_revision
-            self._labels = None
+            return self.hard(cells, obstacle_revision)
+        self._update(cells, obstacle_revision)
+        assert self._clear is not None
         return self._clear
 
     def hard(self, cells: np.ndarray, obstacle_revision: int) -> np.ndarray:
         """Known obstacles inflated by the body radius (bool grid)."""
-        if self._hard is None or self._hard_key != obstacle_revision:
-            self._hard = inflate(cells == OCCUPIED, self.ctx.inflate_cells)
-            self._hard_key = obstacle_revision
-            self._labels = None
+        self._update(cells, obstacle_revision)
+        assert self._hard is not None
         return self._hard
 
     def labels(self) -> np.ndarray:
@@ -163,114 +205,6 @@ class AgentMasks:
     def z(self) -> np.ndarray:
         """Z, eq. 6, as a cell mask."""
         return self._z
-
-
-class CachedCoverer(ZigzagCoverer):
-    """ZigzagCoverer that plans on the agent's cached hard-obstacle mask.
-
-    The base class inflates the whole map on every call; here the agent hands in the mask it
-    already keeps per obstacle revision (``use``), which also carries the body clearance.
-    """
-
-    near = False  # the robot is at the region: the coverer's own paths (else travel)
-    _detour_mask: np.ndarray | None = None  # the obstacle mask the cached detour was checked on
-    _side_for: dict = {}  # Distance Bug side chosen for the current target (replaced, not mutated)
-
-    def use(self, masks: AgentMasks, cells: np.ndarray, obstacle_revision: int,
-            sides: tuple[bool, bool, bool, bool]) -> None:
-        self._masks = masks
-        self._hard = masks.clear(cells, obstacle_revision)
-        self._sides = sides
-
-    def next_path(self, position_m: np.ndarray | tuple[float, float],
-                  known_map: np.ndarray) -> np.ndarray | None:
-        """The base class's next path, with its straight lane runs cached: a run is rebuilt
-        only when the pending lane point or the known obstacles change."""
-        pos = np.asarray(position_m, dtype=float).reshape(2)
-        target = self._next_target(pos, known_map, self._hard)
-        if target is None:
-            return None
-        key = (id(self._hard), self.lane_index, self.point_index)
-        if key == getattr(self, "_run_key", None):
-            return self._run
-        path = super().next_path(pos, known_map)
-        is_run = (path is not None and self._detour is None
-                  and key == (id(self._hard), self.lane_index, self.point_index))
-        self._run_key, self._run = (key, path) if is_run else (None, None)
-        return path
-
-    def _outside_seen(self, point: np.ndarray, known_map: np.ndarray) -> bool | None:
-        """None inside the grid; outside, whether the robot has sensed that side (any part)."""
-        row, col = xy_to_cell(point, self.cell_m)
-        rows, cols = known_map.shape
-        if 0 <= row < rows and 0 <= col < cols:
-            return None
-        south, north, west, east = self._sides
-        return (row < 0 and south) or (row >= rows and north) or (col < 0 and west) or (
-            col >= cols and east)
-
-    def _blocked(self, known_map: np.ndarray) -> np.ndarray:
-        return self._hard
-
-    def _detour_path(self, pos: np.ndarray, target: np.ndarray,
-                     blocked: np.ndarray) -> np.ndarray | None:
-        """The base class's cached Distance Bug detour, with the following side kept per target.
-
-        For a new target both sides are traced and the shorter path wins; re-plans for the same
-        target (newly sensed obstacle cells) keep that side, so the robot does not dither
-        between going round an obstacle one way and the other. Paths are pulled straight.
-        """
-        key = (self.lane_index, self.point_index)
-        if self._detour is not None and self._detour_target == key:
-            self._detour_from = _progress(self._detour, pos, self._detour_from)
-            rest = self._detour[self._detour_from + 1 :]
-            # kept while the leg being driven is clear: a later leg is checked when it
-            # becomes the current one (obstacles are sensed on the way)
-            if len(rest) and (self._detour_mask is blocked
-                              or not segment_blocked_m(pos, rest[0], blocked, self.cell_m)):
-                self._detour_mask = blocked
-                return rest
-        sides = [self._side_for[key]] if key in self._side_for else ["left", "right"]
-        best: tuple[float, str, np.ndarray] | None = None
-        for side in sides:
-            result = distance_bug_path(pos, target, blocked, self.cell_m, self.bug_max_steps,
-                                       side=side)
-            if result.reached and (best is None or result.length_m < best[0]):
-                best = (result.length_m, side, result.path_m)
-        if best is None:
-            self._detour, self._detour_target = None, None
-            return None
-        self._side_for = {key: best[1]}
-        path = best[2]
-        if len(path) > 2:  # boundary tracing moves cell by cell: pull it straight
-            path = np.vstack([path[:1], string_pull(path[0], path[1:], blocked, self.cell_m)])
-        self._detour, self._detour_target, self._detour_from = path, key, 0
-        self._detour_mask = blocked
-        return path[1:] if len(path) > 1 else path
-
-    def _reachable(self, position: np.ndarray, point: np.ndarray, blocked: np.ndarray) -> bool:
-        prow, pcol = xy_to_cell(position, self.cell_m)
-        trow, tcol = xy_to_cell(point, self.cell_m)
-        rows, cols = blocked.shape
-        if not (0 <= prow < rows and 0 <= pcol < cols) or blocked[prow, pcol]:
-            return True
-        labels = self._masks.labels()
-        return bool(labels[prow, pcol] == labels[trow, tcol])
-
-
-def _within(path: np.ndarray, length_m: float) -> np.ndarray:
-    """The leading waypoints of a polyline up to (and including the first beyond) a length."""
-    if len(path) < 2:
-        return path
-    reach = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path, axis=0).T))])
-    return path[: int(np.searchsorted(reach, length_m)) + 1]
-
-
-def unknown_fraction(region: Region, cells: np.ndarray, cell_m: float) -> float:
-    """Share of the region's in-grid cells that are still unknown (0 if none is in the grid)."""
-    mask = region.mask(cells.shape, cell_m)
-    n = int(mask.sum())
-    return float(np.count_nonzero(cells[mask] == UNKNOWN)) / n if n else 0.0
 
 
 def crosses(path_m: np.ndarray, mask: np.ndarray, cell_m: float) -> bool:
@@ -324,17 +258,21 @@ class Traveller:
             self._cost[soft_cost] = _pool_mean(fine, self.block)
         return self._cost[soft_cost]
 
-    def _route(self, grid: NavGrid, start: np.ndarray, node: int) -> np.ndarray | None:
+    def _route(self, grid: NavGrid, start: np.ndarray, node: int,
+               limit_m: float = np.inf) -> np.ndarray | None:
         assert self._lattice is not None
-        paths = shortest_paths(grid, start, self._lattice)
+        paths = shortest_paths(grid, start, self._lattice, limit_m)
         if not np.isfinite(paths.dist[node]):
             return None
         pts = paths.path_m(node)
         return pts if len(pts) else np.zeros((0, 2))
 
     def path(self, start_m: np.ndarray, goal_m: np.ndarray, cells: np.ndarray, hard: np.ndarray,
-             masks: AgentMasks, z_version: int) -> np.ndarray | None:
-        """Waypoints from start to goal (start excluded), or None when no path is known."""
+             masks: AgentMasks, z_version: int,
+             clear: np.ndarray | None = None) -> np.ndarray | None:
+        """Waypoints from start to goal (start excluded), or None when no path is known.
+
+        ``clear`` (default ``hard``) is what the straight shortcuts keep clear of."""
         c = self.ctx
         grid = NavGrid.from_map(cells, c.cell_m, self.block, c.inflate_cells)
         if self._lattice is None or self._lattice.shape != grid.shape:
@@ -353,24 +291,36 @@ class Traveller:
             return None
         node = row * grid.shape[1] + col
         self.last_trapped = False
+        straight = float(np.hypot(*(goal[0] - start)))
+        pts = None
         if masks.z.any():
             grid.extra_cost = self.block_cost(masks, z_version, self.costs[0])
-        pts = self._route(grid, start, node)
+            # a Z-avoiding path longer than this (in cost) means trapped anyway: search no
+            # farther, then take the least-crossing path below
+            pts = self._route(grid, start, node, 3.0 * straight + 4.0 * self.trap_slack_m)
+            if pts is None:
+                grid.extra_cost = self.block_cost(masks, z_version, self.costs[1])
+                pts, self.last_trapped = self._route(grid, start, node), True
+        else:
+            pts = self._route(grid, start, node)
         if pts is None:
             return None
         length = _length(np.vstack([start, pts, goal]))
-        straight = float(np.hypot(*(goal[0] - start)))
-        if masks.z.any() and length > self.trap_factor * straight + self.trap_slack_m:
+        if masks.z.any() and not self.last_trapped and (
+                length > self.trap_factor * straight + self.trap_slack_m):
             grid.extra_cost = None
-            free = self._route(grid, start, node)
-            shortest = _length(np.vstack([start, *([free] if free is not None else []), goal]))
-            if length > self.trap_factor * shortest + self.trap_slack_m:
+            # only a free path shorter than this makes the robot trapped: search no farther
+            limit = (length - self.trap_slack_m) / self.trap_factor
+            free = self._route(grid, start, node, limit)
+            if free is not None and length > self.trap_factor * _length(
+                    np.vstack([start, free, goal])) + self.trap_slack_m:
                 grid.extra_cost = self.block_cost(masks, z_version, self.costs[1])
                 trapped = self._route(grid, start, node)
                 if trapped is not None:
                     pts, self.last_trapped = trapped, True
         route = np.vstack([simplify_path(pts), goal]) if len(pts) else goal
-        pulled = string_pull(start, route, hard | masks.z, c.cell_m)
+        pulled = string_pull(start, route, (hard if clear is None else clear) | masks.z,
+                             c.cell_m)
         return np.vstack([*lead, pulled]) if lead else pulled
 
 
@@ -378,22 +328,27 @@ def _length(points: np.ndarray) -> float:
     return float(np.hypot(*np.diff(points, axis=0).T).sum()) if len(points) > 1 else 0.0
 
 
-def escape_point(start_m: np.ndarray, grid: NavGrid, occupied: np.ndarray, hard: np.ndarray,
-                 cell_m: float, radius_cells: int = 16) -> np.ndarray | None:
-    """The nearest cell centre, within ``radius_cells``, that lies in an unblocked planning
-    block, is clear of the inflated obstacles and is reachable on a straight line that touches
-    no obstacle cell: where a robot standing against an obstacle steps to before planning."""
+def escape_point(start_m: np.ndarray, grid: NavGrid | None, occupied: np.ndarray,
+                 hard: np.ndarray, cell_m: float, radius_cells: int = 16,
+                 min_m: float = 0.0) -> np.ndarray | None:
+    """The nearest cell centre, within ``radius_cells``, that is clear of ``hard`` (and lies in
+    an unblocked block of ``grid`` when given) and is reachable on a straight line that touches
+    no ``occupied`` cell: where a robot standing against an obstacle steps to first. Points
+    nearer than ``min_m`` come last (a follower would count them as reached at once)."""
     row, col = xy_to_cell(start_m, cell_m)
     rows, cols = hard.shape
     r0, r1 = max(row - radius_cells, 0), min(row + radius_cells + 1, rows)
     c0, c1 = max(col - radius_cells, 0), min(col + radius_cells + 1, cols)
-    rr, cc = np.mgrid[r0:r1, c0:c1]
-    ok = ~hard[r0:r1, c0:c1] & ~grid.blocked[rr // grid.block, cc // grid.block]
+    ok = ~hard[r0:r1, c0:c1]
+    if grid is not None:
+        rr, cc = np.mgrid[r0:r1, c0:c1]
+        ok &= ~grid.blocked[rr // grid.block, cc // grid.block]
     cand = np.argwhere(ok)
     if len(cand) == 0:
         return None
     pts = np.stack([(cand[:, 1] + c0 + 0.5) * cell_m, (cand[:, 0] + r0 + 0.5) * cell_m], axis=1)
-    order = np.argsort(np.hypot(*(pts - start_m).T), kind="stable")
+    dist = np.hypot(*(pts - start_m).T)
+    order = np.argsort(np.where(dist >= min_m, dist, dist + 1e3), kind="stable")
     for k in order[:200]:
         if not segment_blocked_m(start_m, pts[k], occupied, cell_m):
             return pts[k]
@@ -419,69 +374,3 @@ def string_pull(start_m: np.ndarray, pts: np.ndarray, avoid: np.ndarray,
         here = pts[j]
         i = j + 1
     return np.array(out)
-
-
-# --- the world's boundary as far as the robot has seen it --------------------------------------
-
-
-def known_sides(known: np.ndarray) -> tuple[bool, bool, bool, bool]:
-    """(south, north, west, east): whether any cell of that edge of the grid is known.
-
-    The paper's environment is bounded ("boundaries can be detected when encountered") by
-    straight walls; a robot that has sensed a piece of one knows the line it lies on, so from
-    then on everything beyond that line is outside the world. Sides never sensed stay unknown.
-    """
-    return (bool(known[0, :].any()), bool(known[-1, :].any()),
-            bool(known[:, 0].any()), bool(known[:, -1].any()))
-
-
-def sides_of(cells: np.ndarray) -> tuple[bool, bool, bool, bool]:
-    """``known_sides`` of a map (uint8 cells), reading only its four edges."""
-    return (bool((cells[0, :] != UNKNOWN).any()), bool((cells[-1, :] != UNKNOWN).any()),
-            bool((cells[:, 0] != UNKNOWN).any()), bool((cells[:, -1] != UNKNOWN).any()))
-
-
-def side_known_mask(known: np.ndarray, extent_known: bool = False) -> np.ndarray:
-    """``known`` with every edge cell of a known side set (for ``regions``' outside rule).
-
-    ``extent_known``: all four sides count as sensed (robots told the world's rectangle).
-    """
-    south, north, west, east = (True,) * 4 if extent_known else known_sides(known)
-    if not (south or north or west or east):
-        return known
-    out = known.copy()
-    if south:
-        out[0, :] = True
-    if north:
-        out[-1, :] = True
-    if west:
-        out[:, 0] = True
-    if east:
-        out[:, -1] = True
-    return out
-
-
-def open_share(region: Region, cells: np.ndarray, cell_m: float,
-               sides: tuple[bool, bool, bool, bool]) -> float:
-    """Share of the region's area still worth covering: unknown cells in the grid, plus the
-    parts outside the grid beyond sides the robot has not sensed (it cannot know they are
-    outside). Known cells, and whatever lies beyond a known side, are not."""
-    south, north, west, east = sides
-    width_m, height_m = cells.shape[1] * cell_m, cells.shape[0] * cell_m
-    xs = [(region.x_m, min(region.x2_m, 0.0), west), (max(region.x_m, 0.0),
-          min(region.x2_m, width_m), None), (max(region.x_m, width_m), region.x2_m, east)]
-    ys = [(region.y_m, min(region.y2_m, 0.0), south), (max(region.y_m, 0.0),
-          min(region.y2_m, height_m), None), (max(region.y_m, height_m), region.y2_m, north)]
-    open_m2 = 0.0
-    for x0, x1, xside in xs:
-        for y0, y1, yside in ys:
-            if x1 <= x0 or y1 <= y0 or (xside is None and yside is None):
-                continue
-            if not xside and not yside:  # beyond unknown sides only (None counts as inside)
-                open_m2 += (x1 - x0) * (y1 - y0)
-    inside = Region(max(region.x_m, 0.0), max(region.y_m, 0.0),
-                    max(min(region.x2_m, width_m) - max(region.x_m, 0.0), 1e-9),
-                    max(min(region.y2_m, height_m) - max(region.y_m, 0.0), 1e-9))
-    mask = inside.mask(cells.shape, cell_m)
-    open_m2 += float(np.count_nonzero(cells[mask] == UNKNOWN)) * cell_m**2
-    return open_m2 / region.area_m2

@@ -47,8 +47,9 @@ from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
 from bullet_search.strategies.frontier import DEFAULTS as FRONTIER_DEFAULTS
 from bullet_search.strategies.frontier import frontier_params
-from bullet_search.strategies.sos.agent import SOSAgent, region_from_entry, region_key
-from bullet_search.strategies.sos.planning import open_share, side_known_mask, sides_of
+from bullet_search.strategies.sos.agent import SOSAgent
+from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
+from bullet_search.strategies.sos.knowledge import region_from_entry, region_key
 from bullet_search.strategies.sos.regions import (
     Region,
     assign_regions,
@@ -133,7 +134,7 @@ class SOSStrategy(Strategy):
         for i in sorted(agents):
             agent = agents[i]
             if isinstance(agent, SOSAgent):
-                for region in [*agent.others.values(), *agent.own_regions]:
+                for region in [*agent.knowledge.regions.values(), *agent.own_regions]:
                     found.setdefault(region_key(region), region)
         return [found[k] for k in sorted(found, key=repr)]
 

@@ -16,7 +16,7 @@ from bullet_search.config import RunConfig
 from bullet_search.simulation.run import run
 from bullet_search.strategies.registry import StrategyRegistry
 from bullet_search.strategies.sos import SOSStrategy
-from bullet_search.strategies.sos.agent import region_from_entry
+from bullet_search.strategies.sos.knowledge import region_from_entry
 from bullet_search.world.model import Box, Cylinder, StartArea, Wall, World
 
 M = 2.0  # the default margin m = 2r with r = 20 cells of 5 cm

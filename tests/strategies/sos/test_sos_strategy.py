@@ -16,7 +16,7 @@ from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.strategies.base import FollowPath, RobotView, StrategyContext
 from bullet_search.strategies.registry import default_registry
 from bullet_search.strategies.sos import SOSAgent, SOSStrategy
-from bullet_search.strategies.sos.agent import region_from_entry
+from bullet_search.strategies.sos.knowledge import region_from_entry
 from bullet_search.strategies.sos.regions import Region, region_area_cells
 
 CELL_M = 0.05
@@ -178,11 +178,11 @@ def test_after_a_reply_the_agent_learns_the_others_regions():
     theirs = Region(15.0, 15.0, 6.0, 9.0, owner=1, assigned_step=1)
     agent.history.set(HistoryEntry.region(1, (15.0, 15.0), 6.0, 9.0, 1, kind="meeting"))
     agent.on_map_replaced()
-    assert list(agent.others.values()) == [theirs]
+    assert list(agent.knowledge.regions.values()) == [theirs]
     # Z only grows: a later entry for robot 1 adds a region, the old one stays forbidden
     agent.history.set(HistoryEntry.region(1, (2.0, 2.0), 4.0, 4.0, 200, kind="fresh"))
     agent.on_map_replaced()
-    assert len(agent.others) == 2 and theirs in agent.others.values()
+    assert len(agent.knowledge.regions) == 2 and theirs in agent.knowledge.regions.values()
 
 
 def test_outputs_list_every_region_and_margin_for_the_plots():

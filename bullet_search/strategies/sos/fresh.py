@@ -1,0 +1,137 @@
+"""After a region: a fresh one without a meeting, through the margin, or roaming (III-A, III-E).
+
+``FreshPlanner.plan``: when the accessible part of X_i is done, the robot "follows a direction
+leading to the complement of the soft obstacles" B = C U Z (``fresh_region_direction``: the
+nearest open area at least ``fresh_clearance_m`` clear of B, within ``fresh_range_m``), takes
+the strip of its margin facing that way if it is near, unexplored and clear of Z
+(``margins.margin_strip``), budgets the strip's sweep time (at most tau0, eq. 9) and sizes the
+fresh region by eq. 7 for the time left after it; ``fresh_region`` places it in a cone around
+the direction, at least m from the robot and from every known region (Z and its own).
+
+``Roamer``: frontier exploration for when no fresh region fits (too little time left, or no
+room within reach): the nearest frontier whose unknown side is outside Z -- Z counts as
+explored, so B = C U Z is what the frontiers avoid -- and paths through Z cost extra.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from bullet_search.errors import InputError
+from bullet_search.maps.cells import OCCUPIED, UNKNOWN
+from bullet_search.navigation.planner import NavGrid
+from bullet_search.strategies.base import RobotView, StrategyContext
+from bullet_search.strategies.frontier import FrontierAgent
+from bullet_search.strategies.sos.extent import side_known_mask, unknown_fraction
+from bullet_search.strategies.sos.margins import facing_side, margin_strip, strip_sweep_steps
+from bullet_search.strategies.sos.planning import AgentMasks
+from bullet_search.strategies.sos.regions import (
+    Region,
+    fresh_region,
+    fresh_region_direction,
+    margin_time_steps,
+    region_area_cells,
+    regions_mask,
+)
+
+
+@dataclass(frozen=True)
+class FreshPlan:
+    """A fresh region and the margin strip explored on the way (None: straight there)."""
+
+    region: Region
+    strip: Region | None
+    strip_steps: float  # the strip's time budget (<= tau0)
+    tau0_steps: float  # eq. 9 at this time
+
+
+class FreshPlanner:
+    """Places a robot's fresh region (module docstring)."""
+
+    def __init__(self, ctx: StrategyContext, params: dict[str, Any], margin_m: float) -> None:
+        self.ctx = ctx
+        self.params = params
+        self.margin_m = margin_m
+        self.lane_m = 2.0 * ctx.r_m
+        self.step_m = ctx.gamma * ctx.cell_m
+
+    def tau0(self, step: int, delta_t: float = 0.0) -> float:
+        """Eq. 9: the time to explore a margin of width m from ``step`` on."""
+        c = self.ctx
+        return margin_time_steps(self.margin_m / c.cell_m, c.r_cells, c.gamma, c.tau_steps, step,
+                                 delta_t)
+
+    def plan(self, view: RobotView, robot_id: int, current: Region | None,
+             others: list[Region], own: list[Region], masks: AgentMasks) -> FreshPlan | None:
+        """The fresh region for a robot at ``view`` (None when none can be placed)."""
+        p = self.params
+        c = self.ctx
+        cells = view.map.cells
+        known = cells != UNKNOWN
+        occupied = cells == OCCUPIED
+        soft = known | masks.z | regions_mask(own, cells.shape, c.cell_m)
+        known = side_known_mask(known, p["world_extent"] == "map")
+        direction = fresh_region_direction(view.xy_m, soft, occupied, c.cell_m, known_mask=known,
+                                           min_clearance_m=float(p["fresh_clearance_m"]),
+                                           max_range_m=float(p["fresh_range_m"]))
+        strip, strip_steps = self.margin_for(view, robot_id, current, direction, others)
+        area_m2 = region_area_cells(c.r_cells, c.gamma, c.tau_steps,
+                                    view.step + strip_steps) * c.cell_m**2
+        try:
+            region = fresh_region(view.xy_m, area_m2, self.margin_m, c.r_m, soft, occupied,
+                                  [*others, *own], c.cell_m, direction=direction,
+                                  known_mask=known, cone_deg=float(p["fresh_cone_deg"]),
+                                  aspects=tuple(p["aspects"]), lane_spacing_m=self.lane_m,
+                                  owner=robot_id, assigned_step=view.step)
+        except InputError:
+            return None
+        return FreshPlan(region, strip, strip_steps, self.tau0(view.step))
+
+    def margin_for(self, view: RobotView, robot_id: int, current: Region | None,
+                   direction: np.ndarray, others: list[Region]) -> tuple[Region | None, float]:
+        """The strip of the current region's margin facing ``direction`` and its time budget.
+
+        Used only when the robot is within 2m of it, it does not enter a region of Z and at
+        least a quarter of it is unexplored; the budget is its sweep time plus the way there,
+        capped by tau0 of eq. 9.
+        """
+        if current is None:
+            return None, 0.0
+        strip = margin_strip(current, facing_side(direction), self.margin_m)
+        strip = strip.assigned(robot_id, view.step)
+        reach_m = strip.distance_to_m(view.xy_m)
+        if reach_m > 2.0 * self.margin_m or any(strip.overlaps(z) for z in others):
+            return None, 0.0
+        share = unknown_fraction(strip, view.map.cells, self.ctx.cell_m)
+        if share < 0.25:
+            return None, 0.0
+        steps = strip_sweep_steps(strip, share, self.lane_m, self.step_m) + reach_m / self.step_m
+        return strip, min(steps, self.tau0(view.step))
+
+
+class Roamer(FrontierAgent):
+    """Frontier exploration with others' regions counted as explored (module docstring)."""
+
+    def __init__(self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator,
+                 params: dict[str, Any], masks: AgentMasks,
+                 on_path: Callable[[np.ndarray, np.ndarray], None]) -> None:
+        super().__init__(robot_id, ctx, rng, params)
+        self.masks = masks
+        self.on_path = on_path
+
+    def nav_grid(self, view: RobotView) -> NavGrid:
+        z = self.masks.z
+        grid = NavGrid.from_map(view.map.cells, self.ctx.cell_m, int(self.params["block_cells"]),
+                                self.ctx.inflate_cells, soft_mask=z if z.any() else None,
+                                soft_cost=float(self.params["soft_cost"]))
+        if grid.extra_cost is not None:  # B = C U Z: no frontier towards others' regions
+            grid.unknown_share = np.where(grid.extra_cost > 0, 0.0, grid.unknown_share)
+        return grid
+
+    def plan(self, view: RobotView) -> None:
+        super().plan(view)
+        self.on_path(view.xy_m, self.follower.path_m)

@@ -1,0 +1,140 @@
+"""How an SOS robot travels: soft-aware paths, followed and re-planned only on events.
+
+``Navigator.follow(view, goal)`` keeps one path to one goal: it plans (``planning.Traveller``:
+shortest path avoiding others' regions unless trapped, string-pulled into straight legs) when
+the goal is new, when the path ran out short of it, or when a newly sensed obstacle blocks the
+path within twice the sensing range of the robot, and otherwise just trims the waypoints the
+robot has reached or passed. Every plan's crossings of others' regions are reported to the
+robot's ``Interference``. ``step_out`` gets a robot out of an obstacle's clearance (bullet).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from bullet_search.maps.cells import OCCUPIED
+from bullet_search.navigation.follower import PathFollower
+from bullet_search.navigation.grid import segment_blocked_m, xy_to_cell
+from bullet_search.strategies.base import RobotView, StrategyContext
+from bullet_search.strategies.sos.knowledge import Interference
+from bullet_search.strategies.sos.planning import (
+    AgentMasks,
+    Traveller,
+    clip_to_world,
+    drop_passed,
+    escape_point,
+    nearest_unblocked_m,
+    polyline_blocked,
+    world_inset_m,
+)
+
+
+class Navigator:
+    """One robot's travel state (module docstring)."""
+
+    def __init__(self, ctx: StrategyContext, params: dict[str, Any], masks: AgentMasks,
+                 knowledge: Interference) -> None:
+        self.ctx = ctx
+        self.params = params
+        self.masks = masks
+        self.knowledge = knowledge
+        self.cell_m = ctx.cell_m
+        self.inset_m = world_inset_m(ctx)
+        self.traveller = Traveller(ctx, int(params["block_cells"]), float(params["soft_cost"]),
+                                   float(params["trap_cost"]), float(params["trap_factor"]),
+                                   float(params["trap_slack_m"]))
+        self.follower = PathFollower(ctx.waypoint_tolerance_m)
+        self._goal: np.ndarray | None = None
+        self._goal_plans = 0
+        self._plan_revision = -1
+
+    def clear(self) -> None:
+        """Drop the path and the goal."""
+        self.follower.clear()
+        self._goal = None
+
+    def forget_goal(self) -> None:
+        """The robot moves on its own (zigzag): a later ``follow`` plans afresh."""
+        self._goal = None
+
+    def _hard(self, view: RobotView) -> np.ndarray:
+        return self.masks.hard(view.map.cells, view.map.obstacle_revision)
+
+    def follow(self, view: RobotView, goal_m: np.ndarray) -> np.ndarray | None:
+        """Waypoints towards ``goal_m`` now; None when no path is known (or ``max_plans``
+        re-plans of this goal did not get there)."""
+        goal = clip_to_world(goal_m, self.ctx.grid_shape, self.cell_m, self.inset_m)[0]
+        if self._goal is None or not np.array_equal(goal, self._goal):
+            self._goal = goal
+            self._goal_plans = 0
+            self.follower.clear()
+        self.follower.advance(view.xy_m)
+        self.follower.set(drop_passed(self.follower.path_m, view.xy_m))
+        if self.follower.done or self._path_invalid(view):
+            self._goal_plans += 1
+            if self._goal_plans > int(self.params["max_plans"]) or not self._plan_to(view, goal):
+                return None
+        return self.follower.path_m
+
+    def _plan_to(self, view: RobotView, goal_m: np.ndarray) -> bool:
+        """A soft-aware path to ``goal_m`` (others' regions avoided unless trapped)."""
+        hard = self._hard(view)
+        goal = clip_to_world(goal_m, self.ctx.grid_shape, self.cell_m, self.inset_m)[0]
+        goal = nearest_unblocked_m(goal, hard, self.cell_m)
+        if goal is None:
+            return False
+        clear = self.masks.clear(view.map.cells, view.map.obstacle_revision)
+        path = self.traveller.path(view.xy_m, goal, view.map.cells, hard, self.masks,
+                                   self.knowledge.version, clear)
+        if path is None or len(path) == 0:
+            return False
+        self.knowledge.note_path(view.xy_m, path)
+        self.follower.set(path)
+        self._plan_revision = view.map.obstacle_revision
+        return True
+
+    def _path_invalid(self, view: RobotView) -> bool:
+        """Whether a newly sensed obstacle blocks the followed path near the robot: the
+        polyline from the robot over the next twice-the-sensing-range of it (farther on,
+        obstacles are sensed later anyway). From a robot standing in the body clearance of an
+        obstacle (bullet) the first leg is checked against the obstacle cells themselves."""
+        if view.map.obstacle_revision == self._plan_revision:
+            return False
+        self._plan_revision = view.map.obstacle_revision
+        path = self.follower.path_m
+        if len(path) == 0:
+            return False
+        pos = view.xy_m
+        pts = np.vstack([pos, path])
+        legs = np.hypot(*np.diff(pts, axis=0).T)
+        reach = np.concatenate([[0.0], np.cumsum(legs)])
+        horizon = 2.0 * self.ctx.r_m
+        k = int(np.searchsorted(reach, horizon))
+        pts = pts[: k + 1].copy()
+        if k < len(legs) + 1 and reach[-1] > horizon:  # cut the last leg at the horizon
+            a, b = pts[-2], pts[-1]
+            t = (horizon - reach[k - 1]) / max(legs[k - 1], 1e-9)
+            pts[-1] = a + min(max(t, 0.0), 1.0) * (b - a)
+        hard = self._hard(view)
+        row, col = xy_to_cell(pos, self.cell_m)
+        first = hard
+        if 0 <= row < hard.shape[0] and 0 <= col < hard.shape[1] and hard[row, col]:
+            first = view.map.cells == OCCUPIED
+        if segment_blocked_m(pts[0], pts[1], first, self.cell_m):
+            return True
+        return len(pts) > 2 and polyline_blocked(pts[1], pts[2:], hard, self.cell_m)
+
+    def step_out(self, view: RobotView) -> np.ndarray | None:
+        """Where to step to when the robot stands in the clearance of an obstacle (bullet: the
+        body radius plus ``CLEAR_EXTRA_CELLS``), else None. The coverer cannot plan from there
+        (its Distance Bug would walk along the line to its goal, into the obstacle)."""
+        clear = self.masks.clear(view.map.cells, view.map.obstacle_revision)
+        row, col = xy_to_cell(view.xy_m, self.cell_m)
+        if not (0 <= row < clear.shape[0] and 0 <= col < clear.shape[1] and clear[row, col]):
+            return None
+        hard = self._hard(view)
+        line = hard if not hard[row, col] else view.map.cells == OCCUPIED
+        return escape_point(view.xy_m, None, line, clear, self.cell_m,
+                            min_m=3.0 * self.ctx.waypoint_tolerance_m)

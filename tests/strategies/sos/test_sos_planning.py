@@ -1,0 +1,221 @@
+"""SOS navigation pieces on hand-made maps: travel, the trapped rule, masks, margins, extent."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from bullet_search.coordination.fusion import History, HistoryEntry
+from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
+from bullet_search.navigation.grid import inflate, segment_blocked_m
+from bullet_search.strategies.base import StrategyContext
+from bullet_search.strategies.sos.extent import known_sides, open_share, side_known_mask
+from bullet_search.strategies.sos.knowledge import Interference
+from bullet_search.strategies.sos.margins import facing_side, margin_strip, strip_sweep_steps
+from bullet_search.strategies.sos.planning import (
+    CLEAR_EXTRA_CELLS,
+    AgentMasks,
+    Traveller,
+    clip_to_world,
+    drop_passed,
+    escape_point,
+    string_pull,
+)
+from bullet_search.strategies.sos.regions import Region
+
+CELL = 0.05
+SHAPE = (200, 300)  # 10 m x 15 m
+
+
+def _ctx(inflate_cells: int = 0) -> StrategyContext:
+    return StrategyContext(
+        n_robots=2, cell_m=CELL, grid_shape=SHAPE, r_cells=20.0, gamma=1.0, tau_steps=300,
+        area_max_cells=13256, dt_s=0.1, max_speed_mps=0.5, robot_radius_m=0.15,
+        inflate_cells=inflate_cells, waypoint_tolerance_m=0.025, meeting_steps=10,
+        comm_range_m=1.0,
+    )
+
+
+def _masks_with(regions: list[Region], ctx: StrategyContext | None = None) -> AgentMasks:
+    masks = AgentMasks(ctx or _ctx())
+    masks.set_interference(regions, 1)
+    return masks
+
+
+def _traveller(ctx: StrategyContext | None = None) -> Traveller:
+    return Traveller(ctx or _ctx(), block=4, soft_cost=40.0, trap_cost=3.0, trap_factor=1.5,
+                     trap_slack_m=5.0)
+
+
+def _length(start, path) -> float:
+    pts = np.vstack([start, path])
+    return float(np.hypot(*np.diff(pts, axis=0).T).sum())
+
+
+# --- travel -------------------------------------------------------------------------------------
+
+
+def test_travel_goes_round_another_robots_region_when_the_detour_is_short():
+    cells = np.full(SHAPE, FREE, dtype=np.uint8)
+    theirs = Region(6.0, 3.0, 2.0, 4.0, owner=1)  # between start and goal, 4 m tall
+    masks = _masks_with([theirs])
+    start, goal = np.array([4.0, 5.0]), np.array([10.0, 5.0])
+    path = _traveller().path(start, goal, cells, cells == OCCUPIED, masks, 1)
+    assert path is not None and np.allclose(path[-1], goal)
+    knowledge = Interference(0, masks, CELL)
+    knowledge.regions = {("r",): theirs}
+    knowledge.note_path(start, path)
+    assert knowledge.crossings == 0  # it went round
+    length = _length(start, path)
+    assert 6.0 < length < 1.5 * 6.0 + 5.0  # longer than straight, but not trapped
+
+
+def test_travel_crosses_only_when_trapped_and_says_so():
+    cells = np.full(SHAPE, FREE, dtype=np.uint8)
+    # a wall of regions from the bottom to the top edge of the world: no way round
+    theirs = Region(6.0, -1.0, 2.0, 12.0, owner=1)
+    masks = _masks_with([theirs])
+    start, goal = np.array([4.0, 5.0]), np.array([10.0, 5.0])
+    traveller = _traveller()
+    path = traveller.path(start, goal, cells, cells == OCCUPIED, masks, 1)
+    assert path is not None and traveller.last_trapped
+    knowledge = Interference(0, masks, CELL)
+    knowledge.regions = {("r",): theirs}
+    knowledge.note_path(start, path)
+    assert knowledge.crossings == 1 and knowledge.excused == {("r",)}
+    # straight across: it crosses the 2 m band the short way
+    assert _length(start, path) == pytest.approx(6.0, abs=0.3)
+    # standing inside with that excuse counts as excused, not as an intrusion
+    knowledge.count(np.array([7.0, 5.0]))
+    assert (knowledge.excused_steps, knowledge.intrusion_steps) == (1, 0)
+
+
+def test_a_robot_inside_a_region_without_excuse_is_counted():
+    theirs = Region(6.0, 3.0, 2.0, 4.0, owner=1)
+    knowledge = Interference(0, _masks_with([theirs]), CELL)
+    knowledge.regions = {("r",): theirs}
+    knowledge.count(np.array([7.0, 5.0]))
+    knowledge.count(np.array([1.0, 1.0]))
+    assert (knowledge.excused_steps, knowledge.intrusion_steps) == (0, 1)
+
+
+def test_learning_excuses_the_regions_the_robot_stands_in():
+    theirs = HistoryEntry.region(1, (6.0, 3.0), 2.0, 4.0, 1, kind="meeting")
+    history = History([theirs])
+    masks = AgentMasks(_ctx())
+    knowledge = Interference(0, masks, CELL)
+    knowledge.learn(history)
+    knowledge.refresh(np.array([7.0, 5.0]))  # it was standing in it when it learnt of it
+    assert masks.z.any() and len(knowledge.excused) == 1
+    knowledge.count(np.array([7.0, 4.0]))
+    assert knowledge.excused_steps == 1 and knowledge.intrusion_steps == 0
+
+
+def test_travel_avoids_known_obstacles_with_the_body_clearance():
+    ctx = _ctx(inflate_cells=4)
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    cells[:150, 140:150] = OCCUPIED  # a wall from the bottom, open above y = 7.5 m
+    masks = AgentMasks(ctx)
+    hard = masks.hard(cells, 1)
+    clear = masks.clear(cells, 1)
+    start, goal = np.array([5.0, 2.0]), np.array([10.0, 2.0])
+    path = _traveller(ctx).path(start, goal, cells, hard, masks, 0, clear)
+    pts = np.vstack([start, path])
+    assert not any(segment_blocked_m(a, b, hard, CELL) for a, b in zip(pts[:-1], pts[1:],
+                                                                         strict=False))
+    assert pts[:, 1].max() > 7.5  # round the top of the wall
+
+
+def test_incremental_masks_equal_full_inflation():
+    ctx = _ctx(inflate_cells=4)
+    masks = AgentMasks(ctx)
+    cells = np.zeros(SHAPE, dtype=np.uint8)
+    rng = np.random.default_rng(1)
+    for revision in range(12):
+        for _ in range(int(rng.integers(0, 4))):
+            r, c = int(rng.integers(0, SHAPE[0])), int(rng.integers(0, SHAPE[1]))
+            cells[r : r + 3, c : c + 5] = OCCUPIED
+        occ = cells == OCCUPIED
+        assert np.array_equal(masks.hard(cells, revision), inflate(occ, 4))
+        assert np.array_equal(masks.clear(cells, revision), inflate(occ, 4 + CLEAR_EXTRA_CELLS))
+
+
+def test_string_pull_keeps_line_of_sight_and_shortens():
+    avoid = np.zeros(SHAPE, dtype=bool)
+    avoid[40:70, 100:110] = True  # a block x 5-5.5, y 2-3.5 m: on the line y = 3
+    start = np.array([4.0, 3.0])
+    staircase = np.array([[4.0 + 0.2 * k, 3.0 + 0.25 * k] for k in range(14)]
+                         + [[7.0 + 0.2 * k, 6.5 - 0.25 * k] for k in range(1, 15)])
+    assert not any(segment_blocked_m(a, b, avoid, CELL)
+                   for a, b in zip(staircase[:-1], staircase[1:], strict=False))
+    pulled = string_pull(start, staircase, avoid, CELL)
+    assert len(pulled) < len(staircase) and np.allclose(pulled[-1], staircase[-1])
+    assert len(pulled) >= 2  # the goal (9.8, 3) is not in sight from the start
+    pts = np.vstack([start, pulled])
+    assert not any(segment_blocked_m(a, b, avoid, CELL) for a, b in zip(pts[:-1], pts[1:],
+                                                                          strict=False))
+
+
+def test_drop_passed_and_clip_to_world():
+    path = np.array([[1.0, 0.0], [1.0, 3.0], [4.0, 3.0]])
+    assert len(drop_passed(path, np.array([0.0, 0.0]))) == 3  # not there yet
+    assert np.allclose(drop_passed(path, np.array([1.1, 1.5]))[0], [1.0, 3.0])  # cut corner
+    assert len(drop_passed(path, np.array([3.0, 0.5]))) == 3  # far off the next leg
+    clipped = clip_to_world(np.array([[-1.0, 5.0], [20.0, 12.0]]), SHAPE, CELL, 0.225)
+    assert clipped.tolist() == [[0.225, 5.0], [14.775, 9.775]]
+
+
+def test_escape_point_is_clear_reachable_and_not_too_near():
+    occ = np.zeros(SHAPE, dtype=bool)
+    occ[100:140, 100:140] = True  # a 2 m box with its west face at x = 5 m
+    clear = inflate(occ, 6)
+    start = np.array([4.85, 6.0])  # 0.15 m from the face: inside the clearance
+    point = escape_point(start, None, occ, clear, CELL, min_m=0.075)
+    assert point is not None and point[0] < 4.7 and not clear[int(point[1] / CELL),
+                                                            int(point[0] / CELL)]
+
+
+# --- margins and extent ---------------------------------------------------------------------------
+
+
+def test_margin_strip_faces_the_direction_and_has_width_m():
+    region = Region(2.0, 3.0, 6.0, 4.0, owner=3, assigned_step=10)
+    assert facing_side(np.array([0.9, 0.2])) == "east"
+    assert facing_side(np.array([-0.1, -1.0])) == "south"
+    east = margin_strip(region, "east", 2.0)
+    assert east.bounds_m == (8.0, 3.0, 10.0, 7.0) and east.owner == 3
+    south = margin_strip(region, "south", 2.0)
+    assert south.bounds_m == (2.0, 1.0, 8.0, 3.0)
+    # sweeping 8 m² with lanes 2 m apart at 0.05 m per step: 80 steps, half of it unknown: 40
+    assert strip_sweep_steps(east, 0.5, 2.0, 0.05) == pytest.approx(40.0)
+
+
+def test_known_sides_and_the_side_mask():
+    known = np.zeros(SHAPE, dtype=bool)
+    known[0, 50:60] = True  # a piece of the south edge was sensed
+    assert known_sides(known) == (True, False, False, False)
+    mask = side_known_mask(known)
+    assert mask[0].all() and not mask[-1].any()
+    assert side_known_mask(known, extent_known=True)[:, -1].all()
+
+
+def test_open_share_counts_unknown_cells_and_unsensed_outside():
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    region = Region(-2.0, 1.0, 4.0, 2.0)  # half beyond the west edge x = 0
+    # nothing sensed: all of it may still be worth covering
+    assert open_share(region, cells, CELL, (False,) * 4) == pytest.approx(1.0)
+    # west side sensed: the outside half is outside the world
+    assert open_share(region, cells, CELL, (False, False, True, False)) == pytest.approx(0.5)
+    cells[20:60, 0:40] = FREE  # the inside half explored
+    assert open_share(region, cells, CELL, (False, False, True, False)) == pytest.approx(0.0)
+
+
+def test_the_bullet_context_adds_clearance_only_with_a_body():
+    grid_masks = AgentMasks(_ctx(0))
+    cells = np.zeros(SHAPE, dtype=np.uint8)
+    cells[50, 50] = OCCUPIED
+    assert grid_masks.clear(cells, 1).sum() == 1  # point robots: the cell itself
+    body = AgentMasks(replace(_ctx(0), inflate_cells=2))
+    assert body.clear(cells, 1).sum() > body.hard(cells, 1).sum() > 1
