@@ -36,8 +36,15 @@ PAPER = {"sos": (83.140, 6.913), "ars": (68.108, 13.189)}  # N = 8, 150 runs, SP
 def measure(job: tuple[str, str, int, int, float, dict]) -> dict:
     """One run's numbers (runs in a worker process)."""
     world, strategy, robots, seed, k, params = job
-    config = RunConfig(world=world, strategy=strategy, robots=robots, seed=seed, k=k,
-                       backend="grid", strategy_params=params)
+    config = RunConfig(
+        world=world,
+        strategy=strategy,
+        robots=robots,
+        seed=seed,
+        k=k,
+        backend="grid",
+        strategy_params=params,
+    )
     result = run(config)
     out = result.strategy_outputs
     return {
@@ -133,8 +140,13 @@ def main() -> None:
     p.add_argument("--k", type=float, default=0.6)
     p.add_argument("--seeds", type=int, default=10)
     p.add_argument("--workers", type=int, default=2)
-    p.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
-                   help="an SOS strategy parameter (JSON value), repeatable")
+    p.add_argument(
+        "--param",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="an SOS strategy parameter (JSON value), repeatable",
+    )
     p.add_argument("--out", default=None, help="also write the Markdown to this file")
     p.add_argument("--json", default=None, help="also write every run's numbers to this file")
     args = p.parse_args()
@@ -142,23 +154,31 @@ def main() -> None:
     names = [s for s in args.strategies if s in known]
     missing = [s for s in args.strategies if s not in known]
     sos_params = parse_params(args.param)
-    jobs = [(world, name, args.robots, seed, args.k, sos_params if name == "sos" else {})
-            for world in args.worlds for name in names for seed in range(args.seeds)]
+    jobs = [
+        (world, name, args.robots, seed, args.k, sos_params if name == "sos" else {})
+        for world in args.worlds
+        for name in names
+        for seed in range(args.seeds)
+    ]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         results = list(pool.map(measure, jobs))
     summaries = {}
     for world in [*args.worlds, "all"]:
         for name in names:
-            runs = [r for r in results
-                    if r["strategy"] == name and (world == "all" or r["world"] == world)]
+            runs = [
+                r
+                for r in results
+                if r["strategy"] == name and (world == "all" or r["world"] == world)
+            ]
             summaries[(world, name)] = summarise(runs)
     tau = results[0]["tau"] if results else None
     lines = [
         f"SOS claims: worlds {', '.join(args.worlds)}, N = {args.robots}, k = {args.k} "
         f"(τ = {tau} steps), grid backend, seeds 0-{args.seeds - 1}, {args.workers} worker "
         f"processes ({time.perf_counter() - t0:.0f} s wall)"
-        + (f"; SOS parameters {sos_params}" if sos_params else "") + "\n",
+        + (f"; SOS parameters {sos_params}" if sos_params else "")
+        + "\n",
         table(summaries),
         "\n".join(verdicts(summaries, args.worlds)) + "\n",
     ]

@@ -67,6 +67,7 @@ from bullet_search.strategies.sos.planning import (
 )
 from bullet_search.strategies.sos.regions import (
     Region,
+    augmented_area_cells,
     initial_region,
     margin_time_steps,
     region_area_cells,
@@ -81,8 +82,14 @@ class SOSAgent(Agent):
 
     WORKING = ("begin", "cover", "remnants")  # phases still on the current region
 
-    def __init__(self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator,
-                 params: dict[str, Any], margin_m: float) -> None:
+    def __init__(
+        self,
+        robot_id: int,
+        ctx: StrategyContext,
+        rng: np.random.Generator,
+        params: dict[str, Any],
+        margin_m: float,
+    ) -> None:
         super().__init__(robot_id, ctx, rng)
         self.params = params
         self.margin_m = margin_m
@@ -126,9 +133,16 @@ class SOSAgent(Agent):
         area_cells = region.area_m2 / self.cell_m**2
         self.records.append(rect_dict(region, kind, step, area_cells=area_cells, **extra))
         if kind == "fresh":  # the leader writes meeting regions; the robot its own fresh ones
-            self.history.set(HistoryEntry.region(self.robot_id, (region.x_m, region.y_m),
-                                                 region.width_m, region.height_m, step,
-                                                 kind=kind))
+            self.history.set(
+                HistoryEntry.region(
+                    self.robot_id,
+                    (region.x_m, region.y_m),
+                    region.width_m,
+                    region.height_m,
+                    step,
+                    kind=kind,
+                )
+            )
         self.coverer = None
         self.margin_coverer = None
         self.remnants = np.zeros((0, 2))
@@ -138,11 +152,21 @@ class SOSAgent(Agent):
         self.phase = "begin"
 
     def assign_from_meeting(self, region: Region, step: int) -> None:
-        """The leader's plan for this robot (Algorithm 2: "gets the exploration region X_j")."""
+        """The leader's plan for this robot (Algorithm 2: "gets the exploration region X_j").
+
+        Its record carries the margin's eq. 9 time tau0 and the augmented region's eq. 10 area.
+        """
         m_cells = self.margin_m / self.cell_m
         c = self.ctx
-        tau0 = margin_time_steps(m_cells, c.r_cells, c.gamma, c.tau_steps, step, c.meeting_steps)
-        self.assign(region, "meeting", step, margin_m=self.margin_m, tau0_steps=tau0)
+        args = (m_cells, c.r_cells, c.gamma, c.tau_steps, step, c.meeting_steps)
+        self.assign(
+            region,
+            "meeting",
+            step,
+            margin_m=self.margin_m,
+            tau0_steps=margin_time_steps(*args),
+            augmented_area_cells=augmented_area_cells(*args),
+        )
 
     def on_map_replaced(self) -> None:
         """After a meeting's reply: learn the others' regions from H (eq. 6), re-plan."""
@@ -165,8 +189,9 @@ class SOSAgent(Agent):
         if not isinstance(action, FollowPath):
             self._followed = False
             return Idle()
-        waypoints = clip_to_world(action.waypoints_m, self.ctx.grid_shape, self.cell_m,
-                                  self.inset_m)
+        waypoints = clip_to_world(
+            action.waypoints_m, self.ctx.grid_shape, self.cell_m, self.inset_m
+        )
         self._followed = True
         return FollowPath(waypoints)
 
@@ -174,9 +199,14 @@ class SOSAgent(Agent):
         """Algorithm 3, lines 1-4: the initial region, from eq. 7 with the whole budget."""
         c = self.ctx
         area_m2 = region_area_cells(c.r_cells, c.gamma, c.tau_steps, view.step) * self.cell_m**2
-        region = initial_region(view.xy_m, area_m2, float(view.pose[2]),
-                                aspect=float(self.params["initial_aspect"]),
-                                lane_spacing_m=self.lane_m, start_inset_m=c.r_m)
+        region = initial_region(
+            view.xy_m,
+            area_m2,
+            float(view.pose[2]),
+            aspect=float(self.params["initial_aspect"]),
+            lane_spacing_m=self.lane_m,
+            start_inset_m=c.r_m,
+        )
         self.assign(region, "initial", view.step)
 
     def _watch(self, view: RobotView) -> None:
@@ -224,9 +254,14 @@ class SOSAgent(Agent):
         return None
 
     def _coverer(self, region: Region, start_m: np.ndarray) -> CachedCoverer:
-        return CachedCoverer(region, self.lane_m, self.cell_m, start_m,
-                             clearance_m=self.ctx.inflate_cells * self.cell_m,
-                             bug_max_steps=int(self.params["bug_max_steps"]))
+        return CachedCoverer(
+            region,
+            self.lane_m,
+            self.cell_m,
+            start_m,
+            clearance_m=self.ctx.inflate_cells * self.cell_m,
+            bug_max_steps=int(self.params["bug_max_steps"]),
+        )
 
     def _coverer_path(self, view: RobotView, cov: CachedCoverer) -> Action | None:
         """The zigzag's next path; None when the pattern is finished.
@@ -323,17 +358,23 @@ class SOSAgent(Agent):
         p = self.params
         if seeds and self.seed_rounds < int(p["seed_rounds"]):
             seeds = sample_seeds(self.region, int(p["seeds"]), self.rng)
-            _, points = unexplored_estimate(self.region, view.map.cells, seeds, self.cell_m,
-                                            from_xy_m=view.xy_m)
+            _, points = unexplored_estimate(
+                self.region, view.map.cells, seeds, self.cell_m, from_xy_m=view.xy_m
+            )
             if len(points):
                 rows, cols = xy_to_cells(points, self.cell_m)
                 points = points[~self.masks.z[rows, cols]]
             fraction = len(points) / int(p["seeds"])
             overhead = 2.0 * self.margin_m / self.step_m
-            if worth_covering(fraction, self.region.area_m2, self._time_left(view.step),
-                              lane_width_m=self.lane_m, step_m=self.step_m,
-                              min_fraction=float(p["min_fraction"]),
-                              fresh_overhead_steps=overhead):
+            if worth_covering(
+                fraction,
+                self.region.area_m2,
+                self._time_left(view.step),
+                lane_width_m=self.lane_m,
+                step_m=self.step_m,
+                min_fraction=float(p["min_fraction"]),
+                fresh_overhead_steps=overhead,
+            ):
                 self.seed_rounds += 1
                 self.remnant_rounds += 1
                 self.remnants = points
@@ -378,30 +419,46 @@ class SOSAgent(Agent):
         roaming instead when too little time is left or no region fits within reach."""
         step = view.step
         if self._time_left(step) < float(self.params["fresh_min_steps"]) or (
-                self._fresh_step == step):
+            self._fresh_step == step
+        ):
             self._start_roam()
             return
         self._fresh_step = step
-        plan = self.fresh.plan(view, self.robot_id, self.region,
-                               list(self.knowledge.regions.values()), self.own_regions,
-                               self.masks)
-        if plan is None or self._inaccessible(plan.region, view) or self._out_of_reach(
-                plan.region, view):
+        plan = self.fresh.plan(
+            view,
+            self.robot_id,
+            self.region,
+            list(self.knowledge.regions.values()),
+            self.own_regions,
+            self.masks,
+        )
+        if (
+            plan is None
+            or self._inaccessible(plan.region, view)
+            or self._out_of_reach(plan.region, view)
+        ):
             self._start_roam()  # no room near enough for a fresh region: explore what is left
             return
         self.fresh_regions += 1
         self.assign(plan.region, "fresh", step, margin_m=self.margin_m)
         if plan.strip is not None:
-            self.margin_records.append(rect_dict(plan.strip, "margin", step,
-                                                 tau0_steps=plan.tau0_steps,
-                                                 budget_steps=plan.strip_steps))
+            self.margin_records.append(
+                rect_dict(
+                    plan.strip,
+                    "margin",
+                    step,
+                    tau0_steps=plan.tau0_steps,
+                    budget_steps=plan.strip_steps,
+                )
+            )
             self.margin_coverer = self._coverer(plan.strip, view.xy_m)
             self.phase = "margin"
 
     def _start_roam(self) -> None:
         if self.roamer is None:
-            self.roamer = Roamer(self.robot_id, self.ctx, self.rng, self.params, self.masks,
-                                 self.knowledge.note_path)
+            self.roamer = Roamer(
+                self.robot_id, self.ctx, self.rng, self.params, self.masks, self.knowledge.note_path
+            )
         self.roamer.follower.clear()
         self.nav.clear()
         self.phase = "roam"
@@ -421,11 +478,18 @@ class SOSAgent(Agent):
     def stats(self) -> dict[str, int]:
         """The counters reported in ``outputs`` (module docstring)."""
         k = self.knowledge
-        return {"soft_crossings": k.crossings, "intrusion_steps": k.intrusion_steps,
-                "excused_steps": k.excused_steps, "remnant_rounds": self.remnant_rounds,
-                "fresh_regions": self.fresh_regions, "margins": len(self.margin_records),
-                "stuck": self.stuck}
+        return {
+            "soft_crossings": k.crossings,
+            "intrusion_steps": k.intrusion_steps,
+            "excused_steps": k.excused_steps,
+            "remnant_rounds": self.remnant_rounds,
+            "fresh_regions": self.fresh_regions,
+            "margins": len(self.margin_records),
+            "stuck": self.stuck,
+        }
 
     def snapshot(self) -> dict[str, Any]:
-        return {"phase": self.phase,
-                "region": None if self.region is None else self.region.to_dict()}
+        return {
+            "phase": self.phase,
+            "region": None if self.region is None else self.region.to_dict(),
+        }

@@ -30,14 +30,20 @@ class CachedCoverer(ZigzagCoverer):
     _detour_mask: np.ndarray | None = None  # the obstacle mask the cached detour was checked on
     _side_for: dict = {}  # Distance Bug side chosen for the current target (replaced, not mutated)
 
-    def use(self, masks: AgentMasks, cells: np.ndarray, obstacle_revision: int,
-            sides: tuple[bool, bool, bool, bool]) -> None:
+    def use(
+        self,
+        masks: AgentMasks,
+        cells: np.ndarray,
+        obstacle_revision: int,
+        sides: tuple[bool, bool, bool, bool],
+    ) -> None:
         self._masks = masks
         self._hard = masks.clear(cells, obstacle_revision)
         self._sides = sides
 
-    def next_path(self, position_m: np.ndarray | tuple[float, float],
-                  known_map: np.ndarray) -> np.ndarray | None:
+    def next_path(
+        self, position_m: np.ndarray | tuple[float, float], known_map: np.ndarray
+    ) -> np.ndarray | None:
         """The base class's next path, with its straight lane runs cached: a run is rebuilt
         only when the pending lane point or the known obstacles change."""
         pos = np.asarray(position_m, dtype=float).reshape(2)
@@ -49,8 +55,11 @@ class CachedCoverer(ZigzagCoverer):
         if key == getattr(self, "_run_key", None):
             return self._run
         path = super().next_path(pos, known_map)
-        is_run = (path is not None and self._detour is None
-                  and key == (id(self._hard), self.lane_index, self.point_index))
+        is_run = (
+            path is not None
+            and self._detour is None
+            and key == (id(self._hard), self.lane_index, self.point_index)
+        )
         self._run_key, self._run = (key, path) if is_run else (None, None)
         return path
 
@@ -78,14 +87,19 @@ class CachedCoverer(ZigzagCoverer):
         if 0 <= row < rows and 0 <= col < cols:
             return None
         south, north, west, east = self._sides
-        return (row < 0 and south) or (row >= rows and north) or (col < 0 and west) or (
-            col >= cols and east)
+        return (
+            (row < 0 and south)
+            or (row >= rows and north)
+            or (col < 0 and west)
+            or (col >= cols and east)
+        )
 
     def _blocked(self, known_map: np.ndarray) -> np.ndarray:
         return self._hard
 
-    def _detour_path(self, pos: np.ndarray, target: np.ndarray,
-                     blocked: np.ndarray) -> np.ndarray | None:
+    def _detour_path(
+        self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray
+    ) -> np.ndarray | None:
         """The base class's cached Distance Bug detour, with the following side kept per target.
 
         For a new target both sides are traced and the shorter path wins; re-plans for the same
@@ -98,15 +112,18 @@ class CachedCoverer(ZigzagCoverer):
             rest = self._detour[self._detour_from + 1 :]
             # kept while the leg being driven is clear: a later leg is checked when it
             # becomes the current one (obstacles are sensed on the way)
-            if len(rest) and (self._detour_mask is blocked
-                              or not segment_blocked_m(pos, rest[0], blocked, self.cell_m)):
+            if len(rest) and (
+                self._detour_mask is blocked
+                or not segment_blocked_m(pos, rest[0], blocked, self.cell_m)
+            ):
                 self._detour_mask = blocked
                 return rest
         sides = [self._side_for[key]] if key in self._side_for else ["left", "right"]
         best: tuple[float, str, np.ndarray] | None = None
         for side in sides:
-            result = distance_bug_path(pos, target, blocked, self.cell_m, self.bug_max_steps,
-                                       side=side)
+            result = distance_bug_path(
+                pos, target, blocked, self.cell_m, self.bug_max_steps, side=side
+            )
             if result.reached and (best is None or result.length_m < best[0]):
                 best = (result.length_m, side, result.path_m)
         if best is None:

@@ -23,14 +23,22 @@ def known_sides(known: np.ndarray) -> tuple[bool, bool, bool, bool]:
     straight walls; a robot that has sensed a piece of one knows the line it lies on, so from
     then on everything beyond that line is outside the world. Sides never sensed stay unknown.
     """
-    return (bool(known[0, :].any()), bool(known[-1, :].any()),
-            bool(known[:, 0].any()), bool(known[:, -1].any()))
+    return (
+        bool(known[0, :].any()),
+        bool(known[-1, :].any()),
+        bool(known[:, 0].any()),
+        bool(known[:, -1].any()),
+    )
 
 
 def sides_of(cells: np.ndarray) -> tuple[bool, bool, bool, bool]:
     """``known_sides`` of a map (uint8 cells), reading only its four edges."""
-    return (bool((cells[0, :] != UNKNOWN).any()), bool((cells[-1, :] != UNKNOWN).any()),
-            bool((cells[:, 0] != UNKNOWN).any()), bool((cells[:, -1] != UNKNOWN).any()))
+    return (
+        bool((cells[0, :] != UNKNOWN).any()),
+        bool((cells[-1, :] != UNKNOWN).any()),
+        bool((cells[:, 0] != UNKNOWN).any()),
+        bool((cells[:, -1] != UNKNOWN).any()),
+    )
 
 
 def side_known_mask(known: np.ndarray, extent_known: bool = False) -> np.ndarray:
@@ -53,17 +61,24 @@ def side_known_mask(known: np.ndarray, extent_known: bool = False) -> np.ndarray
     return out
 
 
-def open_share(region: Region, cells: np.ndarray, cell_m: float,
-               sides: tuple[bool, bool, bool, bool]) -> float:
+def open_share(
+    region: Region, cells: np.ndarray, cell_m: float, sides: tuple[bool, bool, bool, bool]
+) -> float:
     """Share of the region's area still worth covering: unknown cells in the grid, plus the
     parts outside the grid beyond sides the robot has not sensed (it cannot know they are
     outside). Known cells, and whatever lies beyond a known side, are not."""
     south, north, west, east = sides
     width_m, height_m = cells.shape[1] * cell_m, cells.shape[0] * cell_m
-    xs = [(region.x_m, min(region.x2_m, 0.0), west), (max(region.x_m, 0.0),
-          min(region.x2_m, width_m), None), (max(region.x_m, width_m), region.x2_m, east)]
-    ys = [(region.y_m, min(region.y2_m, 0.0), south), (max(region.y_m, 0.0),
-          min(region.y2_m, height_m), None), (max(region.y_m, height_m), region.y2_m, north)]
+    xs = [
+        (region.x_m, min(region.x2_m, 0.0), west),
+        (max(region.x_m, 0.0), min(region.x2_m, width_m), None),
+        (max(region.x_m, width_m), region.x2_m, east),
+    ]
+    ys = [
+        (region.y_m, min(region.y2_m, 0.0), south),
+        (max(region.y_m, 0.0), min(region.y2_m, height_m), None),
+        (max(region.y_m, height_m), region.y2_m, north),
+    ]
     open_m2 = 0.0
     for x0, x1, xside in xs:
         for y0, y1, yside in ys:
@@ -71,9 +86,12 @@ def open_share(region: Region, cells: np.ndarray, cell_m: float,
                 continue
             if not xside and not yside:  # beyond unknown sides only (None counts as inside)
                 open_m2 += (x1 - x0) * (y1 - y0)
-    inside = Region(max(region.x_m, 0.0), max(region.y_m, 0.0),
-                    max(min(region.x2_m, width_m) - max(region.x_m, 0.0), 1e-9),
-                    max(min(region.y2_m, height_m) - max(region.y_m, 0.0), 1e-9))
+    inside = Region(
+        max(region.x_m, 0.0),
+        max(region.y_m, 0.0),
+        max(min(region.x2_m, width_m) - max(region.x_m, 0.0), 1e-9),
+        max(min(region.y2_m, height_m) - max(region.y_m, 0.0), 1e-9),
+    )
     mask = inside.mask(cells.shape, cell_m)
     open_m2 += float(np.count_nonzero(cells[mask] == UNKNOWN)) * cell_m**2
     return open_m2 / region.area_m2

@@ -62,11 +62,19 @@ class FreshPlanner:
     def tau0(self, step: int, delta_t: float = 0.0) -> float:
         """Eq. 9: the time to explore a margin of width m from ``step`` on."""
         c = self.ctx
-        return margin_time_steps(self.margin_m / c.cell_m, c.r_cells, c.gamma, c.tau_steps, step,
-                                 delta_t)
+        return margin_time_steps(
+            self.margin_m / c.cell_m, c.r_cells, c.gamma, c.tau_steps, step, delta_t
+        )
 
-    def plan(self, view: RobotView, robot_id: int, current: Region | None,
-             others: list[Region], own: list[Region], masks: AgentMasks) -> FreshPlan | None:
+    def plan(
+        self,
+        view: RobotView,
+        robot_id: int,
+        current: Region | None,
+        others: list[Region],
+        own: list[Region],
+        masks: AgentMasks,
+    ) -> FreshPlan | None:
         """The fresh region for a robot at ``view`` (None when none can be placed)."""
         p = self.params
         c = self.ctx
@@ -75,24 +83,50 @@ class FreshPlanner:
         occupied = cells == OCCUPIED
         soft = known | masks.z | regions_mask(own, cells.shape, c.cell_m)
         known = side_known_mask(known, p["world_extent"] == "map")
-        direction = fresh_region_direction(view.xy_m, soft, occupied, c.cell_m, known_mask=known,
-                                           min_clearance_m=float(p["fresh_clearance_m"]),
-                                           max_range_m=float(p["fresh_range_m"]))
+        direction = fresh_region_direction(
+            view.xy_m,
+            soft,
+            occupied,
+            c.cell_m,
+            known_mask=known,
+            min_clearance_m=float(p["fresh_clearance_m"]),
+            max_range_m=float(p["fresh_range_m"]),
+        )
         strip, strip_steps = self.margin_for(view, robot_id, current, direction, others)
-        area_m2 = region_area_cells(c.r_cells, c.gamma, c.tau_steps,
-                                    view.step + strip_steps) * c.cell_m**2
+        area_m2 = (
+            region_area_cells(c.r_cells, c.gamma, c.tau_steps, view.step + strip_steps)
+            * c.cell_m**2
+        )
         try:
-            region = fresh_region(view.xy_m, area_m2, self.margin_m, c.r_m, soft, occupied,
-                                  [*others, *own], c.cell_m, direction=direction,
-                                  known_mask=known, cone_deg=float(p["fresh_cone_deg"]),
-                                  aspects=tuple(p["aspects"]), lane_spacing_m=self.lane_m,
-                                  owner=robot_id, assigned_step=view.step)
+            region = fresh_region(
+                view.xy_m,
+                area_m2,
+                self.margin_m,
+                c.r_m,
+                soft,
+                occupied,
+                [*others, *own],
+                c.cell_m,
+                direction=direction,
+                known_mask=known,
+                cone_deg=float(p["fresh_cone_deg"]),
+                aspects=tuple(p["aspects"]),
+                lane_spacing_m=self.lane_m,
+                owner=robot_id,
+                assigned_step=view.step,
+            )
         except InputError:
             return None
         return FreshPlan(region, strip, strip_steps, self.tau0(view.step))
 
-    def margin_for(self, view: RobotView, robot_id: int, current: Region | None,
-                   direction: np.ndarray, others: list[Region]) -> tuple[Region | None, float]:
+    def margin_for(
+        self,
+        view: RobotView,
+        robot_id: int,
+        current: Region | None,
+        direction: np.ndarray,
+        others: list[Region],
+    ) -> tuple[Region | None, float]:
         """The strip of the current region's margin facing ``direction`` and its time budget.
 
         Used only when the robot is within 2m of it, it does not enter a region of Z and at
@@ -116,18 +150,29 @@ class FreshPlanner:
 class Roamer(FrontierAgent):
     """Frontier exploration with others' regions counted as explored (module docstring)."""
 
-    def __init__(self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator,
-                 params: dict[str, Any], masks: AgentMasks,
-                 on_path: Callable[[np.ndarray, np.ndarray], None]) -> None:
+    def __init__(
+        self,
+        robot_id: int,
+        ctx: StrategyContext,
+        rng: np.random.Generator,
+        params: dict[str, Any],
+        masks: AgentMasks,
+        on_path: Callable[[np.ndarray, np.ndarray], None],
+    ) -> None:
         super().__init__(robot_id, ctx, rng, params)
         self.masks = masks
         self.on_path = on_path
 
     def nav_grid(self, view: RobotView) -> NavGrid:
         z = self.masks.z
-        grid = NavGrid.from_map(view.map.cells, self.ctx.cell_m, int(self.params["block_cells"]),
-                                self.ctx.inflate_cells, soft_mask=z if z.any() else None,
-                                soft_cost=float(self.params["soft_cost"]))
+        grid = NavGrid.from_map(
+            view.map.cells,
+            self.ctx.cell_m,
+            int(self.params["block_cells"]),
+            self.ctx.inflate_cells,
+            soft_mask=z if z.any() else None,
+            soft_cost=float(self.params["soft_cost"]),
+        )
         if grid.extra_cost is not None:  # B = C U Z: no frontier towards others' regions
             grid.unknown_share = np.where(grid.extra_cost > 0, 0.0, grid.unknown_share)
         return grid

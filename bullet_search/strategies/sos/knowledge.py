@@ -23,8 +23,11 @@ from bullet_search.strategies.sos.regions import Region
 
 def region_key(region: Region) -> tuple:
     """Identity of a region in Z (owner, step and rounded bounds)."""
-    return (region.owner, region.assigned_step,
-            *(round(v, 6) for v in (region.x_m, region.y_m, region.width_m, region.height_m)))
+    return (
+        region.owner,
+        region.assigned_step,
+        *(round(v, 6) for v in (region.x_m, region.y_m, region.width_m, region.height_m)),
+    )
 
 
 def region_from_entry(entry: HistoryEntry) -> Region | None:
@@ -94,8 +97,9 @@ class Interference:
         if self.masks.z.any() and len(path_m):
             poly = np.vstack([start_m, path_m])
             for key, reg in self.regions.items():
-                if key not in here and crosses(poly, reg.mask(self.masks.shape, self.cell_m),
-                                               self.cell_m):
+                if key not in here and crosses(
+                    poly, reg.mask(self.masks.shape, self.cell_m), self.cell_m
+                ):
                     crossed.add(key)
         if crossed:
             self.crossings += 1

@@ -43,8 +43,9 @@ def margin_strip(region: Region, side: str, margin_m: float) -> Region:
     return Region(sx, sy, sw, sh, region.owner, region.assigned_step)
 
 
-def strip_sweep_steps(strip: Region, unknown_share: float, lane_width_m: float,
-                      step_m: float) -> float:
+def strip_sweep_steps(
+    strip: Region, unknown_share: float, lane_width_m: float, step_m: float
+) -> float:
     """Steps to sweep the strip's unknown part with lanes ``lane_width_m`` apart (eq. 7's rate)."""
     return unknown_share * strip.area_m2 / (lane_width_m * step_m)
 

@@ -3,27 +3,31 @@
 What the robot plans on (its own map only):
 
 * **hard obstacles** -- known OCCUPIED cells inflated by ``ctx.inflate_cells`` (the bullet
-  robot's body radius; 0 for the grid backend's point robots). Every path handed to the
-  backend keeps clear of them; unknown cells are passable (optimistic, as in Distance Bug).
+  robot's body radius; 0 for the grid backend's point robots): no path handed to the backend
+  enters them. Straight shortcuts, zigzag lanes and detours keep ``CLEAR_EXTRA_CELLS`` more on
+  bullet (``AgentMasks.clear``), since pure pursuit cuts corners. Unknown cells are passable
+  (optimistic, as in Distance Bug). Both masks are updated incrementally per obstacle revision.
 * **soft obstacles** -- the interference region Z (eq. 6: regions known to be assigned to
-  others). Travel treats them as obstacles unless trapped, through a cost: a metre inside Z
-  costs ``soft_cost`` metres of detour (default 40, so a robot crosses Z only when going round
-  would be that much longer -- trapped), and a metre within r of Z, where the robot's sensor
-  reaches into Z, costs up to a quarter of that, falling linearly to 0 at distance r (so a
-  margin of width m = 2r is travelled along its middle line, sensing nothing of the
-  neighbours' regions). The explored part C of B = C U Z (eq. 5) is not a travel obstacle:
+  others). A metre inside Z costs ``soft_cost`` (40) extra metres, and a metre within r of Z,
+  where the robot's sensor reaches into Z, up to a quarter of that, falling linearly to 0 at
+  distance r (a margin of width m = 2r is travelled along its middle line, sensing nothing of
+  the neighbours' regions). The explored part C of B = C U Z (eq. 5) is not a travel obstacle:
   the robot always stands in C, and crossing C costs only time, which shortest paths minimise.
+* **trapped rule** (``Traveller``): the robot crosses Z only when the path that avoids it is
+  longer than ``trap_factor`` (1.5) x the shortest path ignoring Z + ``trap_slack_m`` (5 m);
+  then it takes the path that crosses Z least (``trap_cost`` 3 per metre), and the crossing is
+  counted (``knowledge.Interference``).
 * **travel** (section III-B: "straight lines ... while avoiding obstacles or soft obstacles") is
   the shortest path on the coarse planning grid (``navigation.planner``, Dijkstra on 0.2 m
-  blocks) under those costs, string-pulled into straight segments that stay clear of hard
-  obstacles and of Z. The paper's Distance Bug is local (it only knows the obstacle it
-  follows); for soft obstacles, which the robot knows exactly, Distance Bug follows the
-  boundary of the union of 7-13 m rectangles and measured detours of tens of metres, so
+  blocks) under those costs, string-pulled into straight legs clear of obstacles and of Z.
+  The paper's Distance Bug is local (it only knows the obstacle it follows); run on the soft
+  obstacles, which the robot knows exactly, it followed the boundary of the union of 4-9 m
+  rectangles the long way round (measured: robots sent 10-20 m the wrong way, convoys, stuck).
   Distance Bug is kept where obstacles are met unexpectedly: the zigzag's detours
-  (``ZigzagCoverer``).
+  (``coverer.CachedCoverer``).
 
-Robots do not know the world's extent, but every waypoint must lie in the world: waypoints are
-clipped into the world rectangle inset by the inflation (``clip_to_world``).
+Robots need not know the world's extent, but every waypoint must lie in the world: waypoints
+are clipped into the world rectangle inset by the inflation (``clip_to_world``).
 """
 
 from __future__ import annotations
@@ -46,8 +50,9 @@ def world_inset_m(ctx: StrategyContext) -> float:
     return (ctx.inflate_cells + 0.5) * ctx.cell_m
 
 
-def clip_to_world(points_m: np.ndarray, shape: tuple[int, int], cell_m: float,
-                  inset_m: float) -> np.ndarray:
+def clip_to_world(
+    points_m: np.ndarray, shape: tuple[int, int], cell_m: float, inset_m: float
+) -> np.ndarray:
     """(k, 2) points clipped into [inset, W - inset] x [inset, H - inset] (a new array)."""
     pts = np.asarray(points_m, dtype=float).reshape(-1, 2)
     width_m, height_m = shape[1] * cell_m, shape[0] * cell_m
@@ -80,8 +85,9 @@ def drop_passed(path_m: np.ndarray, xy_m: np.ndarray, near_m: float = 0.3) -> np
     return path_m[k:]
 
 
-def nearest_unblocked_m(point_m: np.ndarray, blocked: np.ndarray, cell_m: float,
-                        max_radius_cells: int = 30) -> np.ndarray | None:
+def nearest_unblocked_m(
+    point_m: np.ndarray, blocked: np.ndarray, cell_m: float, max_radius_cells: int = 30
+) -> np.ndarray | None:
     """The point itself if its cell is free, else the nearest free cell centre within reach."""
     row, col = xy_to_cell(point_m, cell_m)
     rows, cols = blocked.shape
@@ -98,12 +104,14 @@ def nearest_unblocked_m(point_m: np.ndarray, blocked: np.ndarray, cell_m: float,
     return np.array([(fc + c0 + 0.5) * cell_m, (fr + r0 + 0.5) * cell_m])
 
 
-def polyline_blocked(start_m: np.ndarray, path_m: np.ndarray, blocked: np.ndarray,
-                     cell_m: float) -> bool:
+def polyline_blocked(
+    start_m: np.ndarray, path_m: np.ndarray, blocked: np.ndarray, cell_m: float
+) -> bool:
     """True when the polyline start -> path[0] -> path[1] ... passes a blocked cell."""
     pts = np.vstack([np.asarray(start_m, dtype=float).reshape(1, 2), path_m])
-    return any(segment_blocked_m(a, b, blocked, cell_m) for a, b in zip(pts[:-1], pts[1:],
-                                                                        strict=False))
+    return any(
+        segment_blocked_m(a, b, blocked, cell_m) for a, b in zip(pts[:-1], pts[1:], strict=False)
+    )
 
 
 class AgentMasks:
@@ -160,8 +168,9 @@ class AgentMasks:
                 window = np.zeros((r1 - r0, c1 - c0), dtype=bool)
                 wr0, wc0 = max(w0, r0), max(v0, c0)
                 wr1, wc1 = min(w1, r1), min(v1, c1)
-                window[wr0 - r0 : wr1 - r0, wc0 - c0 : wc1 - c0] = new[wr0 - w0 : wr1 - w0,
-                                                                       wc0 - v0 : wc1 - v0]
+                window[wr0 - r0 : wr1 - r0, wc0 - c0 : wc1 - c0] = new[
+                    wr0 - w0 : wr1 - w0, wc0 - v0 : wc1 - v0
+                ]
                 self._hard = self._hard.copy()
                 self._hard[r0:r1, c0:c1] |= inflate(window, radii[0])
                 self._clear = self._clear.copy()
@@ -190,8 +199,7 @@ class AgentMasks:
         mask = self._clear if self.ctx.inflate_cells > 0 else self._hard
         assert mask is not None
         if self._labels is None:
-            _, self._labels = cv2.connectedComponents((~mask).astype(np.uint8),
-                                                      connectivity=8)
+            _, self._labels = cv2.connectedComponents((~mask).astype(np.uint8), connectivity=8)
         return self._labels
 
     def set_interference(self, regions: list[Region], version: int) -> None:
@@ -237,8 +245,15 @@ class Traveller:
     the robot is trapped and takes the path that crosses Z least at ``trap_cost`` per metre.
     """
 
-    def __init__(self, ctx: StrategyContext, block: int, soft_cost: float, trap_cost: float,
-                 trap_factor: float, trap_slack_m: float) -> None:
+    def __init__(
+        self,
+        ctx: StrategyContext,
+        block: int,
+        soft_cost: float,
+        trap_cost: float,
+        trap_factor: float,
+        trap_slack_m: float,
+    ) -> None:
         self.ctx = ctx
         self.block = block
         self.costs = (float(soft_cost), float(trap_cost))
@@ -258,8 +273,9 @@ class Traveller:
             self._cost[soft_cost] = _pool_mean(fine, self.block)
         return self._cost[soft_cost]
 
-    def _route(self, grid: NavGrid, start: np.ndarray, node: int,
-               limit_m: float = np.inf) -> np.ndarray | None:
+    def _route(
+        self, grid: NavGrid, start: np.ndarray, node: int, limit_m: float = np.inf
+    ) -> np.ndarray | None:
         assert self._lattice is not None
         paths = shortest_paths(grid, start, self._lattice, limit_m)
         if not np.isfinite(paths.dist[node]):
@@ -267,9 +283,16 @@ class Traveller:
         pts = paths.path_m(node)
         return pts if len(pts) else np.zeros((0, 2))
 
-    def path(self, start_m: np.ndarray, goal_m: np.ndarray, cells: np.ndarray, hard: np.ndarray,
-             masks: AgentMasks, z_version: int,
-             clear: np.ndarray | None = None) -> np.ndarray | None:
+    def path(
+        self,
+        start_m: np.ndarray,
+        goal_m: np.ndarray,
+        cells: np.ndarray,
+        hard: np.ndarray,
+        masks: AgentMasks,
+        z_version: int,
+        clear: np.ndarray | None = None,
+    ) -> np.ndarray | None:
         """Waypoints from start to goal (start excluded), or None when no path is known.
 
         ``clear`` (default ``hard``) is what the straight shortcuts keep clear of."""
@@ -306,21 +329,26 @@ class Traveller:
         if pts is None:
             return None
         length = _length(np.vstack([start, pts, goal]))
-        if masks.z.any() and not self.last_trapped and (
-                length > self.trap_factor * straight + self.trap_slack_m):
+        if (
+            masks.z.any()
+            and not self.last_trapped
+            and (length > self.trap_factor * straight + self.trap_slack_m)
+        ):
             grid.extra_cost = None
             # only a free path shorter than this makes the robot trapped: search no farther
             limit = (length - self.trap_slack_m) / self.trap_factor
             free = self._route(grid, start, node, limit)
-            if free is not None and length > self.trap_factor * _length(
-                    np.vstack([start, free, goal])) + self.trap_slack_m:
+            if (
+                free is not None
+                and length
+                > self.trap_factor * _length(np.vstack([start, free, goal])) + self.trap_slack_m
+            ):
                 grid.extra_cost = self.block_cost(masks, z_version, self.costs[1])
                 trapped = self._route(grid, start, node)
                 if trapped is not None:
                     pts, self.last_trapped = trapped, True
         route = np.vstack([simplify_path(pts), goal]) if len(pts) else goal
-        pulled = string_pull(start, route, (hard if clear is None else clear) | masks.z,
-                             c.cell_m)
+        pulled = string_pull(start, route, (hard if clear is None else clear) | masks.z, c.cell_m)
         return np.vstack([*lead, pulled]) if lead else pulled
 
 
@@ -328,9 +356,15 @@ def _length(points: np.ndarray) -> float:
     return float(np.hypot(*np.diff(points, axis=0).T).sum()) if len(points) > 1 else 0.0
 
 
-def escape_point(start_m: np.ndarray, grid: NavGrid | None, occupied: np.ndarray,
-                 hard: np.ndarray, cell_m: float, radius_cells: int = 16,
-                 min_m: float = 0.0) -> np.ndarray | None:
+def escape_point(
+    start_m: np.ndarray,
+    grid: NavGrid | None,
+    occupied: np.ndarray,
+    hard: np.ndarray,
+    cell_m: float,
+    radius_cells: int = 16,
+    min_m: float = 0.0,
+) -> np.ndarray | None:
     """The nearest cell centre, within ``radius_cells``, that is clear of ``hard`` (and lies in
     an unblocked block of ``grid`` when given) and is reachable on a straight line that touches
     no ``occupied`` cell: where a robot standing against an obstacle steps to first. Points
@@ -355,8 +389,9 @@ def escape_point(start_m: np.ndarray, grid: NavGrid | None, occupied: np.ndarray
     return None
 
 
-def string_pull(start_m: np.ndarray, pts: np.ndarray, avoid: np.ndarray,
-                cell_m: float) -> np.ndarray:
+def string_pull(
+    start_m: np.ndarray, pts: np.ndarray, avoid: np.ndarray, cell_m: float
+) -> np.ndarray:
     """Line-of-sight shortcut of a path: from each kept point, go straight to the last point of
     the run of following points visible from it through no ``avoid`` cell (a segment of the
     original path that already crosses ``avoid`` is kept as it is)."""

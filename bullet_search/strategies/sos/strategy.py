@@ -17,20 +17,29 @@ histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algori
    equivalent driving cost in metres, distance from the meeting point + (share of soft or
    obstacle cells) * area / 2r (the driving a zigzag wastes on them), and picked greedily, each
    pick rejecting the candidates within m of it. So the P regions are pairwise >= m apart and
-   >= m from every known region, and the gaps between them are the margins. Cells outside the
-   world count as unknown unless the group has sensed the boundary there: robots do not know
-   the world's extent, which is what makes assignments uneven near walls (the paper's X_3).
+   >= m from every known region, and the gaps between them are the margins. Cells beyond the
+   world's edge count as bad like obstacles with ``world_extent="map"`` (the default: the
+   leader's map is the search area's grid), but only beyond a side the group has sensed with
+   ``world_extent="sensed"`` -- the paper's robots that do not know the boundaries, which is
+   what makes assignments uneven near walls (its X_3). Regions may still stick out of the world
+   when it is full (k = 0.6 with N = 8: regions and margins take about all of it).
 4. **Assignment**: the Hungarian algorithm (``linear_sum_assignment``) minimises the total
    distance from each robot to the corner of its region where its zigzag starts.
 5. Each member's region goes into the fused history (kind "region", with the step and
    ``kind="meeting"``), which the coordinator then replies to everyone; each member agent takes
    its region, and after the reply adds the others' regions to its Z (eq. 6).
 
-Parameters (``--param KEY=VALUE``): ``margin_cells`` m (default 2r; m < 2r is an InputError),
-``aspects``, ``initial_aspect``, ``seeds``, ``seed_rounds``, ``min_fraction``,
+A member keeps its current region instead (``keeps_region``) when it is still working on a
+region it got at a meeting or chose itself, that region overlaps no other robot's known region
+and at least ``keep_share`` of it is left to cover: robots that coordinated and meet again on
+the way (they leave a meeting together) are not sent away from regions they have barely begun.
+
+Parameters (``--param KEY=VALUE``, JSON values): ``margin_cells`` m (default 2r; m < 2r is an
+InputError), ``aspects``, ``initial_aspect``, ``seeds``, ``seed_rounds``, ``min_fraction``,
 ``fresh_cone_deg``, ``fresh_clearance_m``, ``fresh_range_m``, ``fresh_min_steps``,
-``stuck_steps``, ``bug_max_steps``, ``soft_cost``, and the frontier parameters of the roaming
-phase (``strategies.frontier.DEFAULTS``).
+``reach_share``, ``stuck_steps``, ``keep_share``, ``max_plans``, ``bug_max_steps``,
+``world_extent``, ``soft_cost``, ``trap_factor``, ``trap_slack_m``, ``trap_cost`` (see
+``DEFAULTS``), and the frontier parameters of the roaming phase (``strategies.frontier``).
 """
 
 from __future__ import annotations
@@ -74,7 +83,7 @@ DEFAULTS: dict[str, Any] = {
     "stuck_steps": 30,  # no progress for this many steps: give up the target
     "keep_share": 0.5,  # a member keeps its region at a meeting if this much is left to cover
     "max_plans": 40,  # re-plans of one travel goal before it is given up
-    "bug_max_steps": 20_000,  # Distance Bug's cell-move limit per path
+    "bug_max_steps": 3_000,  # Distance Bug cell moves per zigzag detour (150 m of boundary)
     "world_extent": "map",  # "map": the map's rectangle is the world; "sensed": sides once seen
     "soft_cost": 40.0,  # extra metres per metre inside Z on a path that avoids Z
     "trap_factor": 1.5,  # trapped: the Z-avoiding path is longer than this x the shortest ...
@@ -97,12 +106,14 @@ def sos_params(ctx: StrategyContext) -> tuple[dict[str, Any], float]:
             "(paper section III-E)"
         )
     aspects = params["aspects"]
-    if (not isinstance(aspects, list | tuple) or not aspects
-            or not all(isinstance(a, int | float) and a >= 1 for a in aspects)):
+    if (
+        not isinstance(aspects, list | tuple)
+        or not aspects
+        or not all(isinstance(a, int | float) and a >= 1 for a in aspects)
+    ):
         raise InputError(f"aspects must be a non-empty list of numbers >= 1, got {aspects!r}")
     if params["world_extent"] not in ("map", "sensed"):
-        raise InputError(
-            f"world_extent must be 'map' or 'sensed', got {params['world_extent']!r}")
+        raise InputError(f"world_extent must be 'map' or 'sensed', got {params['world_extent']!r}")
     for key in ("seeds", "seed_rounds", "stuck_steps", "bug_max_steps", "max_plans"):
         if not isinstance(params[key], int) or params[key] < (0 if key == "seed_rounds" else 1):
             raise InputError(f"{key} must be a positive integer, got {params[key]!r}")
@@ -160,22 +171,39 @@ class SOSStrategy(Strategy):
         share = open_share(region, fused_map, self.ctx.cell_m, sides)
         return share >= float(self.params["keep_share"])
 
-    def plan_regions(self, meeting: Meeting, views: dict[int, RobotView], fused_map: np.ndarray,
-                     forbidden: list[Region], ids: list[int] | None = None) -> dict[int, Region]:
+    def plan_regions(
+        self,
+        meeting: Meeting,
+        views: dict[int, RobotView],
+        fused_map: np.ndarray,
+        forbidden: list[Region],
+        ids: list[int] | None = None,
+    ) -> dict[int, Region]:
         """The leader's regions for ``ids`` (default all members), by Hungarian assignment."""
         c = self.ctx
         ids = sorted(int(i) for i in (meeting.members if ids is None else ids))
         step = int(meeting.step)
         positions = np.stack([views[i].xy_m for i in ids])
-        area_m2 = region_area_cells(c.r_cells, c.gamma, c.tau_steps, step,
-                                    c.meeting_steps) * c.cell_m**2
+        area_m2 = (
+            region_area_cells(c.r_cells, c.gamma, c.tau_steps, step, c.meeting_steps) * c.cell_m**2
+        )
         known = fused_map != UNKNOWN
         soft = known | regions_mask(forbidden, fused_map.shape, c.cell_m)
         extent = side_known_mask(known, self.params["world_extent"] == "map")
-        regions = candidate_regions(positions.mean(axis=0), len(ids), area_m2, self.margin_m,
-                                    c.r_m, soft, fused_map == OCCUPIED, forbidden, c.cell_m,
-                                    known_mask=extent, aspects=tuple(self.params["aspects"]),
-                                    lane_spacing_m=2.0 * c.r_m)
+        regions = candidate_regions(
+            positions.mean(axis=0),
+            len(ids),
+            area_m2,
+            self.margin_m,
+            c.r_m,
+            soft,
+            fused_map == OCCUPIED,
+            forbidden,
+            c.cell_m,
+            known_mask=extent,
+            aspects=tuple(self.params["aspects"]),
+            lane_spacing_m=2.0 * c.r_m,
+        )
         choice = assign_regions(positions, regions)
         return {i: regions[choice[k]].assigned(i, step) for k, i in enumerate(ids)}
 
@@ -190,14 +218,20 @@ class SOSStrategy(Strategy):
         """Algorithm 2: fresh regions for all members, written into H before the reply."""
         forbidden = self.forbidden_regions(fused_history, agents)
         members = {int(i): agents[int(i)] for i in meeting.members}
-        keep = [i for i in sorted(members)
-                if self.keeps_region(members[i], forbidden, fused_map)]
+        keep = [i for i in sorted(members) if self.keeps_region(members[i], forbidden, fused_map)]
         new = [i for i in sorted(members) if i not in keep]
         for i in keep:
             region = members[i].region
-            fused_history.set(HistoryEntry.region(i, (region.x_m, region.y_m), region.width_m,
-                                                  region.height_m, int(region.assigned_step),
-                                                  kind="kept"))
+            fused_history.set(
+                HistoryEntry.region(
+                    i,
+                    (region.x_m, region.y_m),
+                    region.width_m,
+                    region.height_m,
+                    int(region.assigned_step),
+                    kind="kept",
+                )
+            )
         if not new:
             return
         try:
@@ -205,9 +239,16 @@ class SOSStrategy(Strategy):
         except InputError:
             return  # no room for the separated regions: everyone keeps its region
         for i, region in plan.items():
-            fused_history.set(HistoryEntry.region(i, (region.x_m, region.y_m), region.width_m,
-                                                  region.height_m, int(meeting.step),
-                                                  kind="meeting"))
+            fused_history.set(
+                HistoryEntry.region(
+                    i,
+                    (region.x_m, region.y_m),
+                    region.width_m,
+                    region.height_m,
+                    int(meeting.step),
+                    kind="meeting",
+                )
+            )
             agent = agents[i]
             if isinstance(agent, SOSAgent):
                 agent.assign_from_meeting(region, int(meeting.step))
@@ -217,8 +258,9 @@ class SOSStrategy(Strategy):
         """Every region ever assigned, every margin explored, and the soft-obstacle counters."""
         sos = [agents[i] for i in sorted(agents) if isinstance(agents[i], SOSAgent)]
         regions = sorted((r for a in sos for r in a.records), key=lambda d: (d["step"], d["owner"]))
-        margins = sorted((r for a in sos for r in a.margin_records),
-                         key=lambda d: (d["step"], d["owner"]))
+        margins = sorted(
+            (r for a in sos for r in a.margin_records), key=lambda d: (d["step"], d["owner"])
+        )
         per_robot = [{"robot_id": a.robot_id, "phase": a.phase, **a.stats} for a in sos]
         return {
             "regions": regions,

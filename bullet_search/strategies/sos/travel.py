@@ -34,17 +34,27 @@ from bullet_search.strategies.sos.planning import (
 class Navigator:
     """One robot's travel state (module docstring)."""
 
-    def __init__(self, ctx: StrategyContext, params: dict[str, Any], masks: AgentMasks,
-                 knowledge: Interference) -> None:
+    def __init__(
+        self,
+        ctx: StrategyContext,
+        params: dict[str, Any],
+        masks: AgentMasks,
+        knowledge: Interference,
+    ) -> None:
         self.ctx = ctx
         self.params = params
         self.masks = masks
         self.knowledge = knowledge
         self.cell_m = ctx.cell_m
         self.inset_m = world_inset_m(ctx)
-        self.traveller = Traveller(ctx, int(params["block_cells"]), float(params["soft_cost"]),
-                                   float(params["trap_cost"]), float(params["trap_factor"]),
-                                   float(params["trap_slack_m"]))
+        self.traveller = Traveller(
+            ctx,
+            int(params["block_cells"]),
+            float(params["soft_cost"]),
+            float(params["trap_cost"]),
+            float(params["trap_factor"]),
+            float(params["trap_slack_m"]),
+        )
         self.follower = PathFollower(ctx.waypoint_tolerance_m)
         self._goal: np.ndarray | None = None
         self._goal_plans = 0
@@ -86,8 +96,9 @@ class Navigator:
         if goal is None:
             return False
         clear = self.masks.clear(view.map.cells, view.map.obstacle_revision)
-        path = self.traveller.path(view.xy_m, goal, view.map.cells, hard, self.masks,
-                                   self.knowledge.version, clear)
+        path = self.traveller.path(
+            view.xy_m, goal, view.map.cells, hard, self.masks, self.knowledge.version, clear
+        )
         if path is None or len(path) == 0:
             return False
         self.knowledge.note_path(view.xy_m, path)
@@ -136,5 +147,6 @@ class Navigator:
             return None
         hard = self._hard(view)
         line = hard if not hard[row, col] else view.map.cells == OCCUPIED
-        return escape_point(view.xy_m, None, line, clear, self.cell_m,
-                            min_m=3.0 * self.ctx.waypoint_tolerance_m)
+        return escape_point(
+            view.xy_m, None, line, clear, self.cell_m, min_m=3.0 * self.ctx.waypoint_tolerance_m
+        )

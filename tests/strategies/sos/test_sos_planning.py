@@ -31,9 +31,19 @@ SHAPE = (200, 300)  # 10 m x 15 m
 
 def _ctx(inflate_cells: int = 0) -> StrategyContext:
     return StrategyContext(
-        n_robots=2, cell_m=CELL, grid_shape=SHAPE, r_cells=20.0, gamma=1.0, tau_steps=300,
-        area_max_cells=13256, dt_s=0.1, max_speed_mps=0.5, robot_radius_m=0.15,
-        inflate_cells=inflate_cells, waypoint_tolerance_m=0.025, meeting_steps=10,
+        n_robots=2,
+        cell_m=CELL,
+        grid_shape=SHAPE,
+        r_cells=20.0,
+        gamma=1.0,
+        tau_steps=300,
+        area_max_cells=13256,
+        dt_s=0.1,
+        max_speed_mps=0.5,
+        robot_radius_m=0.15,
+        inflate_cells=inflate_cells,
+        waypoint_tolerance_m=0.025,
+        meeting_steps=10,
         comm_range_m=1.0,
     )
 
@@ -45,8 +55,9 @@ def _masks_with(regions: list[Region], ctx: StrategyContext | None = None) -> Ag
 
 
 def _traveller(ctx: StrategyContext | None = None) -> Traveller:
-    return Traveller(ctx or _ctx(), block=4, soft_cost=40.0, trap_cost=3.0, trap_factor=1.5,
-                     trap_slack_m=5.0)
+    return Traveller(
+        ctx or _ctx(), block=4, soft_cost=40.0, trap_cost=3.0, trap_factor=1.5, trap_slack_m=5.0
+    )
 
 
 def _length(start, path) -> float:
@@ -123,8 +134,9 @@ def test_travel_avoids_known_obstacles_with_the_body_clearance():
     start, goal = np.array([5.0, 2.0]), np.array([10.0, 2.0])
     path = _traveller(ctx).path(start, goal, cells, hard, masks, 0, clear)
     pts = np.vstack([start, path])
-    assert not any(segment_blocked_m(a, b, hard, CELL) for a, b in zip(pts[:-1], pts[1:],
-                                                                         strict=False))
+    assert not any(
+        segment_blocked_m(a, b, hard, CELL) for a, b in zip(pts[:-1], pts[1:], strict=False)
+    )
     assert pts[:, 1].max() > 7.5  # round the top of the wall
 
 
@@ -146,16 +158,21 @@ def test_string_pull_keeps_line_of_sight_and_shortens():
     avoid = np.zeros(SHAPE, dtype=bool)
     avoid[40:70, 100:110] = True  # a block x 5-5.5, y 2-3.5 m: on the line y = 3
     start = np.array([4.0, 3.0])
-    staircase = np.array([[4.0 + 0.2 * k, 3.0 + 0.25 * k] for k in range(14)]
-                         + [[7.0 + 0.2 * k, 6.5 - 0.25 * k] for k in range(1, 15)])
-    assert not any(segment_blocked_m(a, b, avoid, CELL)
-                   for a, b in zip(staircase[:-1], staircase[1:], strict=False))
+    staircase = np.array(
+        [[4.0 + 0.2 * k, 3.0 + 0.25 * k] for k in range(14)]
+        + [[7.0 + 0.2 * k, 6.5 - 0.25 * k] for k in range(1, 15)]
+    )
+    assert not any(
+        segment_blocked_m(a, b, avoid, CELL)
+        for a, b in zip(staircase[:-1], staircase[1:], strict=False)
+    )
     pulled = string_pull(start, staircase, avoid, CELL)
     assert len(pulled) < len(staircase) and np.allclose(pulled[-1], staircase[-1])
     assert len(pulled) >= 2  # the goal (9.8, 3) is not in sight from the start
     pts = np.vstack([start, pulled])
-    assert not any(segment_blocked_m(a, b, avoid, CELL) for a, b in zip(pts[:-1], pts[1:],
-                                                                          strict=False))
+    assert not any(
+        segment_blocked_m(a, b, avoid, CELL) for a, b in zip(pts[:-1], pts[1:], strict=False)
+    )
 
 
 def test_drop_passed_and_clip_to_world():
@@ -173,8 +190,11 @@ def test_escape_point_is_clear_reachable_and_not_too_near():
     clear = inflate(occ, 6)
     start = np.array([4.85, 6.0])  # 0.15 m from the face: inside the clearance
     point = escape_point(start, None, occ, clear, CELL, min_m=0.075)
-    assert point is not None and point[0] < 4.7 and not clear[int(point[1] / CELL),
-                                                            int(point[0] / CELL)]
+    assert (
+        point is not None
+        and point[0] < 4.7
+        and not clear[int(point[1] / CELL), int(point[0] / CELL)]
+    )
 
 
 # --- margins and extent ---------------------------------------------------------------------------

@@ -30,8 +30,11 @@ def _world(start=(8.0, 6.0)) -> World:
         height_m=12.0,
         cell_m=0.05,
         start_area=StartArea(start, (2.0, 2.0)),
-        boxes=(Box((4.0, 9.0), (1.5, 1.0), 0.4), Box((12.5, 3.0), (1.0, 2.0), 0.0),
-               Box((11.0, 9.5), (2.0, 0.8), 1.1)),
+        boxes=(
+            Box((4.0, 9.0), (1.5, 1.0), 0.4),
+            Box((12.5, 3.0), (1.0, 2.0), 0.0),
+            Box((11.0, 9.5), (2.0, 0.8), 1.1),
+        ),
         cylinders=(Cylinder((3.5, 3.0), 0.5),),
         walls=(Wall((6.0, 1.0), (6.0, 3.5), 0.1),),
     )
@@ -54,8 +57,15 @@ def _run(robots: int, seed: int, k: float, world: World | None = None, **params)
     registry = StrategyRegistry()
     registry.register(RecordingSOS)
     RecordingSOS.log = []
-    config = RunConfig(world="sos-test", strategy="sos-recording", robots=robots, seed=seed,
-                       k=k, backend="grid", strategy_params=params)
+    config = RunConfig(
+        world="sos-test",
+        strategy="sos-recording",
+        robots=robots,
+        seed=seed,
+        k=k,
+        backend="grid",
+        strategy_params=params,
+    )
     result = run(config, world=world or _world(), registry=registry)
     return result, list(RecordingSOS.log)
 

@@ -25,9 +25,20 @@ SHAPE = (600, 480)  # the paper's 24 m x 30 m
 
 def _ctx(n_robots: int = 3, tau: int = 521, **params) -> StrategyContext:
     return StrategyContext(
-        n_robots=n_robots, cell_m=CELL_M, grid_shape=SHAPE, r_cells=20.0, gamma=1.0,
-        tau_steps=tau, area_max_cells=22096, dt_s=0.1, max_speed_mps=0.5, robot_radius_m=0.15,
-        inflate_cells=0, waypoint_tolerance_m=0.025, meeting_steps=10, comm_range_m=1.0,
+        n_robots=n_robots,
+        cell_m=CELL_M,
+        grid_shape=SHAPE,
+        r_cells=20.0,
+        gamma=1.0,
+        tau_steps=tau,
+        area_max_cells=22096,
+        dt_s=0.1,
+        max_speed_mps=0.5,
+        robot_radius_m=0.15,
+        inflate_cells=0,
+        waypoint_tolerance_m=0.025,
+        meeting_steps=10,
+        comm_range_m=1.0,
         params=params,
     )
 
@@ -39,12 +50,18 @@ def _meeting(ids: list[int], step: int = 1) -> Meeting:
 
 
 def _views(positions: dict[int, tuple[float, float]], step: int = 1) -> dict[int, RobotView]:
-    return {i: RobotView(i, step, np.array([x, y, 0.0]), OccupancyMap(SHAPE, CELL_M))
-            for i, (x, y) in positions.items()}
+    return {
+        i: RobotView(i, step, np.array([x, y, 0.0]), OccupancyMap(SHAPE, CELL_M))
+        for i, (x, y) in positions.items()
+    }
 
 
-def _plan(strategy: SOSStrategy, positions: dict[int, tuple[float, float]], history: History,
-          fused: np.ndarray | None = None) -> dict[int, SOSAgent]:
+def _plan(
+    strategy: SOSStrategy,
+    positions: dict[int, tuple[float, float]],
+    history: History,
+    fused: np.ndarray | None = None,
+) -> dict[int, SOSAgent]:
     ids = sorted(positions)
     agents = {i: strategy.make_agent(i) for i in ids}
     fused = np.full(SHAPE, UNKNOWN, dtype=np.uint8) if fused is None else fused
@@ -70,12 +87,15 @@ def test_margin_below_2r_is_rejected_at_construction():
     assert SOSStrategy(_ctx(), np.random.default_rng(0)).margin_m == 2.0  # default m = 2r
 
 
-@pytest.mark.parametrize(("key", "value", "message"), [
-    ("margins", 40, r"unknown strategy parameter 'margins' \(did you mean 'margin_cells'\?\)"),
-    ("world_extent", "globe", r"world_extent must be 'map' or 'sensed'"),
-    ("aspects", [0.5], r"aspects must be a non-empty list of numbers >= 1"),
-    ("seeds", 0, r"seeds must be a positive integer"),
-])
+@pytest.mark.parametrize(
+    ("key", "value", "message"),
+    [
+        ("margins", 40, r"unknown strategy parameter 'margins' \(did you mean 'margin_cells'\?\)"),
+        ("world_extent", "globe", r"world_extent must be 'map' or 'sensed'"),
+        ("aspects", [0.5], r"aspects must be a non-empty list of numbers >= 1"),
+        ("seeds", 0, r"seeds must be a positive integer"),
+    ],
+)
 def test_bad_parameters_are_rejected(key, value, message):
     with pytest.raises(InputError, match=message):
         SOSStrategy(_ctx(**{key: value}), np.random.default_rng(0))
@@ -99,12 +119,21 @@ def test_coordinate_assigns_by_the_hungarian_optimum_and_writes_the_history():
         assert entry.kind == "region" and entry.step == 1 and entry.data["kind"] == "meeting"
         assert region.area_m2 == pytest.approx(area_m2, rel=1e-9)
         assert agents[i].region == region.assigned(i, 1)
+        record = agents[i].records[-1]
+        assert record["kind"] == "meeting" and record["margin_m"] == 2.0
+        # eq. 9 and eq. 10 at t = 1, dT = 10, m = 40 cells (the regions test's hand values)
+        assert record["tau0_steps"] == pytest.approx(748.647766, abs=1e-5)
+        assert record["augmented_area_cells"] == pytest.approx(
+            (math.sqrt(region_area_cells(20.0, 1.0, 521, 1, 10)) + 80.0) ** 2, rel=1e-6
+        )
     # the assignment is the optimum over all permutations of the same regions
     chosen = [regions[i] for i in sorted(positions)]
     total = sum(_corner_distance(positions[i], regions[i]) for i in positions)
     best = min(
-        sum(_corner_distance(positions[i], chosen[k]) for i, k in zip(sorted(positions), perm,
-                                                                       strict=True))
+        sum(
+            _corner_distance(positions[i], chosen[k])
+            for i, k in zip(sorted(positions), perm, strict=True)
+        )
         for perm in itertools.permutations(range(4))
     )
     assert total == pytest.approx(best)
@@ -115,8 +144,11 @@ def test_new_regions_keep_the_margin_from_each_other_and_from_the_history():
     history = History()
     # a region that robot 9 (not at this meeting) owns, right next to the meeting point
     known = Region(12.5, 13.0, 6.0, 6.0, owner=9, assigned_step=0)
-    history.set(HistoryEntry.region(9, (known.x_m, known.y_m), known.width_m, known.height_m, 0,
-                                    kind="meeting"))
+    history.set(
+        HistoryEntry.region(
+            9, (known.x_m, known.y_m), known.width_m, known.height_m, 0, kind="meeting"
+        )
+    )
     positions = {0: (11.5, 15.0), 1: (12.0, 15.4), 2: (12.0, 14.6)}
     _plan(strategy, positions, history)
     new = [region_from_entry(history.get(i)) for i in positions]
@@ -194,7 +226,9 @@ def test_outputs_list_every_region_and_margin_for_the_plots():
     agents[1].assign(Region(10.0, 1.0, 6.0, 9.0), "fresh", 80)
     out = strategy.outputs(agents)
     assert [(r["owner"], r["kind"], r["step"]) for r in out["regions"]] == [
-        (0, "meeting", 1), (1, "fresh", 80)]
+        (0, "meeting", 1),
+        (1, "fresh", 80),
+    ]
     assert out["regions"][0]["lower_left_m"] == [1.0, 1.0]
     assert out["soft_crossings"] == 0 and out["intrusion_steps"] == 0
     overlays = parse_overlays(out)
