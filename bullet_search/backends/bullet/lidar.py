@@ -4,8 +4,9 @@ Beam k of a robot with yaw ψ points at ψ + 2πk/B. Rays run horizontally at th
 (0.25 m, above every robot body, below the 0.5 m obstacles) from ``start_radius_m`` to the range
 r from the robot's centre. At that height a ray is never inside a robot's bounding box (rays that
 start inside one cost several times more) and never hits a robot, so robots do not occlude each
-other, as in the grid backend; starting them inside the chassis radius (half of it by default) means a ray
-never starts inside an obstacle the robot touches either, so obstacles always occlude.
+other, as in the grid backend; starting them inside the chassis radius (half of it by default)
+means a ray never starts inside an obstacle the robot touches either, so obstacles always
+occlude.
 """
 
 from __future__ import annotations
