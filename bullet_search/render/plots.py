@@ -134,7 +134,15 @@ def draw_parsed_overlays(ax: Any, ov: Overlays, extent_m: float) -> None:
                 zorder=2,
             )
         )
-    for reg in ov.regions:
+    # each robot's last region solid; its earlier ones (e.g. the initial regions, which may
+    # overlap because the robots did not know each other yet) thin and faint
+    latest: dict[int, int] = {}
+    for k, reg in enumerate(ov.regions):
+        prev = latest.get(reg.owner)
+        if prev is None or (reg.step or 0) >= (ov.regions[prev].step or 0):
+            latest[reg.owner] = k
+    for k, reg in enumerate(ov.regions):
+        current = latest.get(reg.owner) == k
         ax.add_patch(
             Rectangle(
                 (reg.x_m, reg.y_m),
@@ -142,8 +150,9 @@ def draw_parsed_overlays(ax: Any, ov: Overlays, extent_m: float) -> None:
                 reg.height_m,
                 fill=False,
                 edgecolor=style.robot_rgb01(reg.owner),
-                lw=1.4,
-                zorder=5,
+                lw=1.6 if current else 0.7,
+                alpha=1.0 if current else 0.45,
+                zorder=5 if current else 4,
             )
         )
     for mar in ov.margins:
