@@ -19,28 +19,14 @@ from bullet_search.strategies.ars import ARSAgent, ARSStrategy, sector_of
 from bullet_search.strategies.base import FollowPath, RobotView, StrategyContext
 from bullet_search.strategies.registry import default_registry
 from bullet_search.world.model import StartArea, World
+from tests.strategies.helpers import make_context
 
 CELL_M = 0.05
 SHAPE = (120, 200)  # 6 m x 10 m
 
 
 def _ctx(n_robots: int = 2) -> StrategyContext:
-    return StrategyContext(
-        n_robots=n_robots,
-        cell_m=CELL_M,
-        grid_shape=SHAPE,
-        r_cells=20.0,
-        gamma=1.0,
-        tau_steps=100,
-        area_max_cells=5257,
-        dt_s=0.1,
-        max_speed_mps=0.5,
-        robot_radius_m=0.15,
-        inflate_cells=0,
-        waypoint_tolerance_m=0.025,
-        meeting_steps=10,
-        comm_range_m=1.0,
-    )
+    return make_context(SHAPE, n_robots, 100, 5257, CELL_M)
 
 
 def _band_map(x0_m: float, x1_m: float) -> OccupancyMap:

@@ -31,29 +31,14 @@ from bullet_search.strategies.prs import (
 )
 from bullet_search.strategies.registry import default_registry
 from bullet_search.world.model import Box, StartArea, World
+from tests.strategies.helpers import make_context
 
 CELL_M = 0.05
 SHAPE = (120, 200)  # 6 m x 10 m
 
 
 def _ctx(n_robots: int = 3, tau: int = 2000, **params) -> StrategyContext:
-    return StrategyContext(
-        n_robots=n_robots,
-        cell_m=CELL_M,
-        grid_shape=SHAPE,
-        r_cells=20.0,
-        gamma=1.0,
-        tau_steps=tau,
-        area_max_cells=5257,
-        dt_s=0.1,
-        max_speed_mps=0.5,
-        robot_radius_m=0.15,
-        inflate_cells=0,
-        waypoint_tolerance_m=0.025,
-        meeting_steps=10,
-        comm_range_m=1.0,
-        params=params,
-    )
+    return make_context(SHAPE, n_robots, tau, 5257, CELL_M, **params)
 
 
 def _view(robot_id: int, step: int, xy, cells: OccupancyMap, yaw: float = 0.0) -> RobotView:

@@ -18,29 +18,14 @@ from bullet_search.strategies.registry import default_registry
 from bullet_search.strategies.sos import SOSAgent, SOSStrategy
 from bullet_search.strategies.sos.knowledge import region_from_entry
 from bullet_search.strategies.sos.regions import Region, region_area_cells
+from tests.strategies.helpers import make_context
 
 CELL_M = 0.05
 SHAPE = (600, 480)  # the paper's 24 m x 30 m
 
 
 def _ctx(n_robots: int = 3, tau: int = 521, **params) -> StrategyContext:
-    return StrategyContext(
-        n_robots=n_robots,
-        cell_m=CELL_M,
-        grid_shape=SHAPE,
-        r_cells=20.0,
-        gamma=1.0,
-        tau_steps=tau,
-        area_max_cells=22096,
-        dt_s=0.1,
-        max_speed_mps=0.5,
-        robot_radius_m=0.15,
-        inflate_cells=0,
-        waypoint_tolerance_m=0.025,
-        meeting_steps=10,
-        comm_range_m=1.0,
-        params=params,
-    )
+    return make_context(SHAPE, n_robots, tau, 22096, CELL_M, **params)
 
 
 def _meeting(ids: list[int], step: int = 1) -> Meeting:
