@@ -24,17 +24,11 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from bullet_search.config import RunConfig
+from bullet_search.experiments.summary import PAPER_COVERAGE
 from bullet_search.simulation.run import run
 from bullet_search.strategies.registry import default_registry
 
-PAPER = {  # (N, strategy) -> (coverage mean, std) in % of A(τ), paper Table / section IV-B
-    (2, "sos"): (87.857, 0.437),
-    (2, "ars"): (78.224, 3.715),
-    (2, "prs"): (50.755, 0.326),
-    (8, "sos"): (83.140, 6.913),
-    (8, "ars"): (68.108, 13.189),
-    (8, "prs"): (37.016, 4.269),
-}
+PAPER = PAPER_COVERAGE  # (N, strategy) -> (mean, std) % of A(τ), SPEC section 2
 CAUSES = ("meeting", "rendezvous_travel", "rendezvous_wait")
 
 

@@ -27,10 +27,11 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 
 from bullet_search.config import RunConfig
+from bullet_search.experiments.summary import PAPER_COVERAGE
 from bullet_search.simulation.run import run
 from bullet_search.strategies.registry import default_registry
 
-PAPER = {"sos": (83.140, 6.913), "ars": (68.108, 13.189)}  # N = 8, 150 runs, SPEC section 2
+PAPER = {s: PAPER_COVERAGE[(8, s)] for s in ("sos", "ars")}  # N = 8, 150 runs, SPEC section 2
 
 
 def measure(job: tuple[str, str, int, int, float, dict]) -> dict:
