@@ -53,44 +53,76 @@ def inflate(mask: np.ndarray, radius_cells: int) -> np.ndarray:
 
 
 def traverse_cells(
-    p: np.ndarray, q: np.ndarray
+    p: np.ndarray | tuple[float, float], q: np.ndarray | tuple[float, float]
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """Every cell the segment p-q passes through, in order (coordinates in cell units).
 
     Points are (x, y) with x = col and y = row as reals. Returns (rows, cols, t_enter,
     length): ``t_enter[i]`` is the distance from p at which the segment enters cell i. Exact
     (crossings with the grid lines, vectorised); a segment that only touches a cell at a
-    corner does not pass through it.
+    corner does not pass through it. Scalars stay Python floats and a segment inside one
+    cell returns without array work: most calls are short, so numpy's per-call overhead
+    dominates.
     """
-    p = np.asarray(p, dtype=float)
-    q = np.asarray(q, dtype=float)
-    d = q - p
-    length = float(math.hypot(d[0], d[1]))
+    px, py = float(p[0]), float(p[1])
+    qx, qy = float(q[0]), float(q[1])
+    dx, dy = qx - px, qy - py
+    length = math.hypot(dx, dy)
     if length <= 1e-12:
-        row, col = math.floor(p[1]), math.floor(p[0])
-        return np.array([row]), np.array([col]), np.zeros(1), 0.0
-    u = d / length
-    ts = [np.array([0.0, length])]
-    for axis in (0, 1):
-        if abs(u[axis]) > 1e-12:
-            lo, hi = sorted((p[axis], q[axis]))
-            lines = np.arange(math.floor(lo) + 1, math.ceil(hi))
-            ts.append((lines - p[axis]) / u[axis])
-    t = np.sort(np.clip(np.concatenate(ts), 0.0, length))
+        return np.array([math.floor(py)]), np.array([math.floor(px)]), np.zeros(1), 0.0
+    ux, uy = dx / length, dy / length
+    tx = _crossings(px, qx, ux)
+    ty = _crossings(py, qy, uy)
+    if tx is None and ty is None:  # inside one cell: the midpoint decides
+        half = length / 2.0
+        return (
+            np.array([math.floor(py + half * uy)]),
+            np.array([math.floor(px + half * ux)]),
+            np.zeros(1),
+            length,
+        )
+    t = np.concatenate([x for x in ((0.0,), tx, ty, (length,)) if x is not None])
+    t.sort()
+    np.clip(t, 0.0, length, out=t)
     t0, t1 = t[:-1], t[1:]
     keep = t1 - t0 > 1e-9  # drops repeated crossings (grid corners) and zero-length ends
-    t0, t1 = t0[keep], t1[keep]
-    mid = p + ((t0 + t1) / 2.0)[:, None] * u
+    if not keep.all():
+        t0, t1 = t0[keep], t1[keep]
+    mid = (t0 + t1) / 2.0
     return (
-        np.floor(mid[:, 1]).astype(np.int64),
-        np.floor(mid[:, 0]).astype(np.int64),
+        np.floor(py + mid * uy).astype(np.int64),
+        np.floor(px + mid * ux).astype(np.int64),
         t0,
         length,
     )
 
 
+def _crossings(a: float, b: float, u: float) -> np.ndarray | None:
+    """Distances along the segment at which it crosses the integer lines strictly between a, b."""
+    if abs(u) <= 1e-12:
+        return None
+    lo, hi = (a, b) if a <= b else (b, a)
+    first, stop = math.floor(lo) + 1, math.ceil(hi)
+    if stop <= first:
+        return None
+    return (np.arange(first, stop) - a) / u
+
+
 def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
-    """True when the segment a-b (metres) passes through a blocked cell of the grid."""
-    rows, cols, _, _ = traverse_cells(np.asarray(a_m) / cell_m, np.asarray(b_m) / cell_m)
-    inside = (rows >= 0) & (rows < blocked.shape[0]) & (cols >= 0) & (cols < blocked.shape[1])
+    """True when the segment a-b (metres) passes through a blocked cell of the grid.
+
+    First the segment's bounding box of cells (a hair wider than the segment): with no blocked
+    cell in it, the segment cannot pass through one and the exact traversal is skipped.
+    """
+    ax, ay = float(a_m[0]) / cell_m, float(a_m[1]) / cell_m
+    bx, by = float(b_m[0]) / cell_m, float(b_m[1]) / cell_m
+    n_rows, n_cols = blocked.shape
+    r0 = max(0, math.floor(min(ay, by) - 1e-9))
+    r1 = min(n_rows, math.floor(max(ay, by) + 1e-9) + 1)
+    c0 = max(0, math.floor(min(ax, bx) - 1e-9))
+    c1 = min(n_cols, math.floor(max(ax, bx) + 1e-9) + 1)
+    if r0 >= r1 or c0 >= c1 or not blocked[r0:r1, c0:c1].any():
+        return False
+    rows, cols, _, _ = traverse_cells((ax, ay), (bx, by))
+    inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
     return bool(blocked[rows[inside], cols[inside]].any())
