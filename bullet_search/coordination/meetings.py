@@ -3,6 +3,9 @@
 Robots meet when within communication range; the connected component of the proximity graph
 coordinates together. ``MeetingDetector`` remembers who has coordinated with whom so that a
 group that stays together after a coordination does not coordinate again in a loop.
+
+Pairs in range come from a k-d tree (``scipy.spatial.cKDTree``), so a step costs about
+O(N log N + E) for N robots and E pairs in range, never all N² distances.
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from bullet_search.coordination.leader import as_adjacency, elect_leader
 from bullet_search.errors import InputError
@@ -34,9 +38,31 @@ def _active_mask(active: np.ndarray | None, n: int) -> np.ndarray:
     return mask
 
 
-def _pairwise_distances_m(pos: np.ndarray) -> np.ndarray:
-    diff = pos[:, None, :] - pos[None, :, :]
-    return np.hypot(diff[..., 0], diff[..., 1])
+def proximity_pairs(
+    positions_m: np.ndarray, comm_range_m: float, active: np.ndarray | None = None
+) -> np.ndarray:
+    """(E, 2) int pairs (i < j), both active, at distance <= comm_range_m, sorted by (i, j).
+
+    A k-d tree proposes the candidates (with a hair of slack) and the exact distance
+    ``hypot(dx, dy) <= comm_range_m`` decides, so the verdict at the boundary is exact.
+    """
+    if not comm_range_m > 0:
+        raise InputError(f"comm_range_m must be positive, got {comm_range_m}")
+    pos = _positions(positions_m)
+    mask = _active_mask(active, pos.shape[0])
+    idx = np.flatnonzero(mask)
+    if idx.size < 2:
+        return np.empty((0, 2), dtype=np.int64)
+    sub = pos[idx]
+    slack_m = comm_range_m * (1.0 + 1e-9) + 1e-12
+    cand = cKDTree(sub).query_pairs(slack_m, output_type="ndarray")
+    if cand.size == 0:
+        return np.empty((0, 2), dtype=np.int64)
+    d = sub[cand[:, 0]] - sub[cand[:, 1]]
+    cand = cand[np.hypot(d[:, 0], d[:, 1]) <= comm_range_m]
+    pairs = np.sort(idx[cand], axis=1)
+    order = np.lexsort((pairs[:, 1], pairs[:, 0]))
+    return pairs[order].astype(np.int64)
 
 
 def proximity_graph(
@@ -44,16 +70,39 @@ def proximity_graph(
 ) -> np.ndarray:
     """Adjacency (N, N) bool: robots i != j, both active, at distance <= comm_range_m.
 
-    Inactive robots (e.g. frozen in a coordination) have no edges.
+    Inactive robots (e.g. frozen in a coordination) have no edges. Built from
+    ``proximity_pairs`` (a k-d tree, not all pairs).
     """
-    if not comm_range_m > 0:
-        raise InputError(f"comm_range_m must be positive, got {comm_range_m}")
-    pos = _positions(positions_m)
-    mask = _active_mask(active, pos.shape[0])
-    adj = _pairwise_distances_m(pos) <= comm_range_m
-    adj &= mask[:, None] & mask[None, :]
-    np.fill_diagonal(adj, False)
+    pairs = proximity_pairs(positions_m, comm_range_m, active)
+    n = np.asarray(positions_m).shape[0]
+    adj = np.zeros((n, n), dtype=bool)
+    adj[pairs[:, 0], pairs[:, 1]] = True
+    adj[pairs[:, 1], pairs[:, 0]] = True
     return adj
+
+
+def pair_components(n: int, pairs: np.ndarray) -> list[list[int]]:
+    """Connected components of two or more of the graph on n nodes with edge list ``pairs``.
+
+    Union-find over the edges (O(E) for E edges): each component sorted, listed in order of
+    its lowest index, as ``connected_components`` lists them.
+    """
+    parent = list(range(n))
+
+    def root(a: int) -> int:
+        while parent[a] != a:
+            parent[a] = parent[parent[a]]
+            a = parent[a]
+        return a
+
+    for i, j in pairs.tolist():
+        ri, rj = root(i), root(j)
+        if ri != rj:
+            parent[max(ri, rj)] = min(ri, rj)
+    groups: dict[int, list[int]] = {}
+    for node in sorted(set(pairs.ravel().tolist())):
+        groups.setdefault(root(node), []).append(node)
+    return list(groups.values())
 
 
 def connected_components(adjacency: np.ndarray) -> list[list[int]]:
@@ -141,11 +190,13 @@ class MeetingDetector:
     def _release_separated(self, pos: np.ndarray) -> None:
         limit_m = self.comm_range_m * self.separation_factor
         n = pos.shape[0]
-        for i, j in list(self._blocked):
-            if i >= n or j >= n:
-                continue
-            if np.hypot(*(pos[i] - pos[j])) > limit_m:
-                del self._blocked[(i, j)]
+        keys = [k for k in self._blocked if k[0] < n and k[1] < n]
+        if not keys:
+            return
+        ij = np.asarray(keys, dtype=np.int64)
+        d = pos[ij[:, 0]] - pos[ij[:, 1]]
+        for k in np.flatnonzero(np.hypot(d[:, 0], d[:, 1]) > limit_m).tolist():
+            del self._blocked[keys[k]]
 
     def _record(self, meeting: Meeting) -> None:
         members = set(meeting.members)
@@ -164,18 +215,18 @@ class MeetingDetector:
         """Meetings starting at ``step`` (components in order of lowest id), already recorded."""
         pos = _positions(positions_m)
         self._release_separated(pos)
-        adj = proximity_graph(pos, self.comm_range_m, active)
+        pairs = proximity_pairs(pos, self.comm_range_m, active)
         meetings = []
-        for comp in connected_components(adj):
-            if len(comp) < 2:
+        for comp in pair_components(pos.shape[0], pairs):
+            edges = pairs[np.isin(pairs[:, 0], comp)].tolist()
+            if not any(self.is_eligible(i, j, step) for i, j in edges):
                 continue
-            sub = adj[np.ix_(comp, comp)]
-            rows, cols = np.nonzero(np.triu(sub))
-            edges = zip(rows.tolist(), cols.tolist(), strict=True)
-            if not any(self.is_eligible(comp[r], comp[c], step) for r, c in edges):
-                continue
+            local = {node: k for k, node in enumerate(comp)}
+            sub = np.zeros((len(comp), len(comp)), dtype=bool)
+            for i, j in edges:
+                sub[local[i], local[j]] = sub[local[j], local[i]] = True
             members = tuple(int(m) for m in comp)
-            meeting = Meeting(step=int(step), members=members, adjacency=sub.copy())
+            meeting = Meeting(step=int(step), members=members, adjacency=sub)
             meeting.leader = elect_leader(members, sub)
             meetings.append(meeting)
         for meeting in meetings:  # components are disjoint: recording order does not matter
