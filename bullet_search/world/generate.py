@@ -3,7 +3,10 @@
 A generated world is 24 m x 30 m with 0.05 m cells: a 2 m x 2 m start area, 2-4 interior
 walls (some running in from a boundary wall), 1-3 cylinders and 12-25 boxes of 0.5-3 m at
 random yaw, until obstacles cover a drawn target of 9-13% of the area (accepted between 8%
-and 15%). Obstacles keep ``GAP_M`` from each other and from the boundary (walls anchored on
+and 15%). ``size_m`` makes a larger (or smaller) world: the counts of walls, cylinders and
+boxes scale with its area relative to 24 m x 30 m; ``density`` fixes the cover target (the
+accepted band is then ``density`` ± 0.02, and the box counts scale with ``density / 0.11``).
+Obstacles keep ``GAP_M`` from each other and from the boundary (walls anchored on
 the boundary excepted), so every gap is wide enough for a robot and the free space is
 connected; they keep ``START_CLEARANCE_M`` from the start area. Every world is re-validated by
 the loader and its free space checked with ``cv2.connectedComponents``. All randomness comes
@@ -47,11 +50,60 @@ BOX_COUNT = (12, 25)
 BOX_SIDE_M = (0.5, 3.0)
 COVER_TARGET = (0.09, 0.13)
 COVER_ACCEPTED = (0.08, 0.15)
+DENSITY_RANGE = (0.01, 0.18)
+"""Obstacle cover fractions ``--density`` accepts (denser packings rarely keep every GAP_M)."""
 MAX_POCKET_CELLS = 4
 """Free cells allowed outside the main free component (cv2 slivers at touching corners)."""
 PLACEMENT_TRIES = 300
 T = TypeVar("T")
 WORLD_TRIES = 50
+
+
+@dataclass(frozen=True)
+class _Spec:
+    """What one generated world must look like: extent, obstacle counts, cover band."""
+
+    width_m: float = WIDTH_M
+    height_m: float = HEIGHT_M
+    walls: tuple[int, int] = (2, 5)  # integers(lo, hi): hi exclusive
+    cylinders: tuple[int, int] = (1, 4)
+    boxes: tuple[int, int] = BOX_COUNT
+    cover_target: tuple[float, float] = COVER_TARGET
+    cover_accepted: tuple[float, float] = COVER_ACCEPTED
+
+
+def _spec(size_m: tuple[float, float] | None, density: float | None) -> _Spec:
+    """The default spec, scaled to ``size_m`` (area ratio) and to ``density`` (cover target)."""
+    if size_m is None and density is None:
+        return _Spec()
+    width_m, height_m = (WIDTH_M, HEIGHT_M) if size_m is None else map(float, size_m)
+    if not (math.isfinite(width_m) and math.isfinite(height_m)) or min(width_m, height_m) < 8.0:
+        raise InputError(f"--size {width_m:g}x{height_m:g}: both sides must be at least 8 m")
+    if width_m * height_m > 200.0 * 200.0:
+        raise InputError(f"--size {width_m:g}x{height_m:g}: at most 40000 m² of world")
+    area = width_m * height_m / (WIDTH_M * HEIGHT_M)
+    cover = (COVER_TARGET, COVER_ACCEPTED)
+    boxes = float(area)
+    if density is not None:
+        if not DENSITY_RANGE[0] <= density <= DENSITY_RANGE[1]:
+            raise InputError(
+                f"--density {density:g}: must be between {DENSITY_RANGE[0]} and {DENSITY_RANGE[1]}"
+            )
+        cover = ((density, density), (max(0.0, density - 0.02), density + 0.02))
+        boxes *= density / 0.11
+
+    def scaled(lo: int, hi: int, factor: float) -> tuple[int, int]:
+        return max(1, round(lo * factor)), max(2, round(hi * factor))
+
+    return _Spec(
+        width_m=width_m,
+        height_m=height_m,
+        walls=scaled(2, 5, area),
+        cylinders=scaled(1, 4, area),
+        boxes=(max(1, round(BOX_COUNT[0] * boxes)), max(2, round(BOX_COUNT[1] * boxes * 1.5))),
+        cover_target=cover[0],
+        cover_accepted=cover[1],
+    )
 
 
 def _snap(value: float, step: float = SNAP_M) -> float:
@@ -75,6 +127,8 @@ class _Layout:
 
     keep_out: Polygon
     placed: list[Polygon]
+    width_m: float = WIDTH_M
+    height_m: float = HEIGHT_M
 
     def fits(self, polygon: Polygon, anchored: bool = False) -> bool:
         """Inside the world (GAP_M from its edges unless anchored), clear of start and others."""
@@ -83,27 +137,39 @@ class _Layout:
         inside = (
             xmin >= margin
             and ymin >= margin
-            and xmax <= WIDTH_M - margin
-            and ymax <= HEIGHT_M - margin
+            and xmax <= self.width_m - margin
+            and ymax <= self.height_m - margin
         )
         if not inside or polygon.intersects(self.keep_out):
             return False
-        return all(polygon.distance(other) >= GAP_M for other in self.placed)
+        x0, y0, x1, y1 = polygon.bounds  # only obstacles whose boxes come within GAP_M can be
+        near = (x0 - GAP_M, y0 - GAP_M, x1 + GAP_M, y1 + GAP_M)  # closer than GAP_M
+        return all(
+            polygon.distance(other) >= GAP_M
+            for other in self.placed
+            if _boxes_overlap(near, other.bounds)
+        )
 
 
-def _random_start(rng: np.random.Generator) -> tuple[float, float]:
+def _boxes_overlap(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
+    return a[0] <= b[2] and b[0] <= a[2] and a[1] <= b[3] and b[1] <= a[3]
+
+
+def _random_start(rng: np.random.Generator, spec: _Spec) -> tuple[float, float]:
     sx, sy = START_SIZE_M
-    x = rng.uniform(sx / 2 + 0.5, WIDTH_M - sx / 2 - 0.5)
-    y = rng.uniform(sy / 2 + 0.5, HEIGHT_M - sy / 2 - 0.5)
+    x = rng.uniform(sx / 2 + 0.5, spec.width_m - sx / 2 - 0.5)
+    y = rng.uniform(sy / 2 + 0.5, spec.height_m - sy / 2 - 0.5)
     return (_snap(x), _snap(y))
 
 
-def _random_wall(rng: np.random.Generator) -> tuple[Wall, Polygon, bool]:
+def _random_wall(rng: np.random.Generator, spec: _Spec) -> tuple[Wall, Polygon, bool]:
     """An axis-aligned wall 3-8 m long; half of them run in from a boundary wall."""
     length = _snap(rng.uniform(3.0, 8.0))
     horizontal = bool(rng.integers(2))  # runs along x
     anchored = bool(rng.integers(2))
-    along_max, across_max = (WIDTH_M, HEIGHT_M) if horizontal else (HEIGHT_M, WIDTH_M)
+    along_max, across_max = (
+        (spec.width_m, spec.height_m) if horizontal else (spec.height_m, spec.width_m)
+    )
     if anchored:  # starts on a boundary wall and runs inwards, perpendicular to it
         a0, a1 = (0.0, length) if rng.integers(2) else (along_max, along_max - length)
     else:
@@ -118,16 +184,16 @@ def _random_wall(rng: np.random.Generator) -> tuple[Wall, Polygon, bool]:
     return wall, wall_polygon(wall), anchored
 
 
-def _random_cylinder(rng: np.random.Generator) -> tuple[Cylinder, Polygon, bool]:
+def _random_cylinder(rng: np.random.Generator, spec: _Spec) -> tuple[Cylinder, Polygon, bool]:
     radius = _snap(rng.uniform(0.3, 0.8))
-    x, y = rng.uniform(0.0, WIDTH_M), rng.uniform(0.0, HEIGHT_M)
+    x, y = rng.uniform(0.0, spec.width_m), rng.uniform(0.0, spec.height_m)
     cylinder = Cylinder(center_m=(_snap(x), _snap(y)), radius_m=radius)
     return cylinder, cylinder_polygon(cylinder), False
 
 
-def _random_box(rng: np.random.Generator) -> tuple[Box, Polygon, bool]:
+def _random_box(rng: np.random.Generator, spec: _Spec) -> tuple[Box, Polygon, bool]:
     sx, sy = (_snap(rng.uniform(*BOX_SIDE_M)) for _ in range(2))
-    x, y = rng.uniform(0.0, WIDTH_M), rng.uniform(0.0, HEIGHT_M)
+    x, y = rng.uniform(0.0, spec.width_m), rng.uniform(0.0, spec.height_m)
     yaw_deg = int(rng.integers(0, 180))
     box = Box(center_m=(_snap(x), _snap(y)), size_m=(sx, sy), yaw_rad=math.radians(yaw_deg))
     return box, box_polygon(box), False
@@ -143,12 +209,17 @@ def _place(layout: _Layout, make: Callable[[], tuple[T, Polygon, bool]]) -> T | 
     return None
 
 
-def _attempt(rng: np.random.Generator, base: World) -> World | None:
+def _attempt(rng: np.random.Generator, base: World, spec: _Spec) -> World | None:
     """One try at a world around ``base``'s start area; None when it misses the targets."""
     keep_out = shapely_box(*base.start_area.bounds_m).buffer(START_CLEARANCE_M)
-    layout = _Layout(keep_out=keep_out, placed=[])
-    walls = [_place(layout, lambda: _random_wall(rng)) for _ in range(rng.integers(2, 5))]
-    cylinders = [_place(layout, lambda: _random_cylinder(rng)) for _ in range(rng.integers(1, 4))]
+    layout = _Layout(keep_out=keep_out, placed=[], width_m=spec.width_m, height_m=spec.height_m)
+    walls = [
+        _place(layout, lambda: _random_wall(rng, spec)) for _ in range(rng.integers(*spec.walls))
+    ]
+    cylinders = [
+        _place(layout, lambda: _random_cylinder(rng, spec))
+        for _ in range(rng.integers(*spec.cylinders))
+    ]
     world = replace(
         base,
         walls=tuple(w for w in walls if w is not None),
@@ -156,18 +227,19 @@ def _attempt(rng: np.random.Generator, base: World) -> World | None:
     )
     if not world.cylinders:
         return None
-    target = rng.uniform(*COVER_TARGET)
+    target = rng.uniform(*spec.cover_target)
     boxes: list[Box] = []
-    while len(boxes) < BOX_COUNT[1]:
-        if len(boxes) >= BOX_COUNT[0] and obstacle_area_fraction(world) >= target:
+    while len(boxes) < spec.boxes[1]:
+        if len(boxes) >= spec.boxes[0] and obstacle_area_fraction(world) >= target:
             break
-        box = _place(layout, lambda: _random_box(rng))
+        box = _place(layout, lambda: _random_box(rng, spec))
         if box is None:
             break
         boxes.append(box)
         world = replace(world, boxes=tuple(boxes))
     cover = obstacle_area_fraction(world)
-    if len(boxes) < BOX_COUNT[0] or not COVER_ACCEPTED[0] <= cover <= COVER_ACCEPTED[1]:
+    low, high = spec.cover_accepted
+    if len(boxes) < spec.boxes[0] or not low <= cover <= high:
         return None
     if sealed_free_cells(world) > MAX_POCKET_CELLS:
         return None
@@ -180,30 +252,34 @@ def generate_world(
     *,
     start_center_m: tuple[float, float] | None = None,
     description: str | None = None,
+    size_m: tuple[float, float] | None = None,
+    density: float | None = None,
 ) -> World:
     """A random valid world drawn from ``np.random.default_rng(seed)`` (see module doc).
 
     ``name`` defaults to ``random-SEED``; ``start_center_m`` fixes the start area's centre
-    (otherwise it is drawn too).
+    (otherwise it is drawn too); ``size_m`` = (width, height) in metres (default 24 x 30);
+    ``density`` = the obstacle cover fraction to aim for (default: drawn from 9-13 %).
     """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise InputError(f"--seed {seed}: must be a whole number >= 0")
+    spec = _spec(size_m, density)
     name = f"random-{seed}" if name is None else name
     rng = np.random.default_rng(seed)
-    center = start_center_m if start_center_m is not None else _random_start(rng)
+    center = start_center_m if start_center_m is not None else _random_start(rng, spec)
     base = World(
         name=name,
         description=description
         if description is not None
         else f"random unstructured world, generate_world(seed={seed})",
-        width_m=WIDTH_M,
-        height_m=HEIGHT_M,
+        width_m=spec.width_m,
+        height_m=spec.height_m,
         cell_m=CELL_M,
         start_area=StartArea(center_m=(float(center[0]), float(center[1])), size_m=START_SIZE_M),
     )
     world_from_dict(world_to_dict(base), name)  # a bad name or start area fails here, clearly
     for _ in range(WORLD_TRIES):
-        world = _attempt(rng, base)
+        world = _attempt(rng, base, spec)
         if world is not None:
             return world_from_dict(world_to_dict(world), name, source=f"generated world {name}")
     raise InputError(

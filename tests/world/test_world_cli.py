@@ -127,3 +127,14 @@ def test_every_option_has_help(capsys):
         out = capsys.readouterr().out
         assert "--out" in out
     assert "--seed" in out and "--name" in out and "same seed, same world" in out
+
+
+def test_worlds_generate_size_and_density(tmp_path, capsys):
+    out = tmp_path / "big.yaml"
+    argv = ["worlds", "generate", "--seed", "3", "--size", "36x40", "--density", "0.1"]
+    assert main([*argv, "--out", str(out)]) == 0
+    world = load_world(str(out))
+    assert (world.width_m, world.height_m) == (36.0, 40.0)
+    assert "--size 36x40 --density 0.1" in out.read_text().splitlines()[0]
+    assert main(["worlds", "generate", "--seed", "3", "--size", "3x40", "--out", str(out)]) == 2
+    assert "--size 3x40" in capsys.readouterr().err

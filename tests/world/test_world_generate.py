@@ -101,3 +101,33 @@ def test_yaml_text_lists_one_obstacle_per_line():
 def test_write_to_a_missing_folder_is_an_input_error(tmp_path):
     with pytest.raises(InputError, match="cannot write there"):
         write_world_yaml(generate_world(0), tmp_path / "no" / "w.yaml")
+
+
+def test_size_scales_the_world_and_its_obstacle_counts():
+    world = generate_world(4, size_m=(48.0, 30.0))
+    assert (world.width_m, world.height_m) == (48.0, 30.0)
+    assert world_from_dict(world_to_dict(world), world.name) == world
+    assert len(world.boxes) >= 24  # twice the area: at least twice the default minimum
+    assert 0.08 <= obstacle_area_fraction(world) <= 0.15
+    assert sealed_free_cells(world) <= 4
+    assert generate_world(4) == generate_world(4, size_m=None, density=None)  # default intact
+
+
+@pytest.mark.parametrize("density", [0.04, 0.16])
+def test_density_sets_the_obstacle_cover(density):
+    world = generate_world(2, density=density)
+    assert abs(obstacle_area_fraction(world) - density) <= 0.02
+    assert sealed_free_cells(world) <= 4
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"size_m": (5.0, 30.0)}, "--size 5x30: both sides must be at least 8 m"),
+        ({"size_m": (300.0, 300.0)}, "at most 40000"),
+        ({"density": 0.5}, "--density 0.5: must be between"),
+    ],
+)
+def test_bad_size_and_density_are_input_errors(kwargs, message):
+    with pytest.raises(InputError, match=message):
+        generate_world(1, **kwargs)
