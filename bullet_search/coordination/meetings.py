@@ -5,7 +5,9 @@ coordinates together. ``MeetingDetector`` remembers who has coordinated with who
 group that stays together after a coordination does not coordinate again in a loop.
 
 Pairs in range come from a k-d tree (``scipy.spatial.cKDTree``), so a step costs about
-O(N log N + E) for N robots and E pairs in range, never all N² distances.
+O(N log N + E) for N robots and E pairs in range, never all N² distances. Teams smaller than
+``KD_TREE_MIN_ROBOTS`` check their few pairs directly (same verdicts; no tree to build and no
+scipy.spatial to import for the usual three robots).
 """
 
 from __future__ import annotations
@@ -14,10 +16,12 @@ from collections import deque
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from bullet_search.coordination.leader import as_adjacency, elect_leader
 from bullet_search.errors import InputError
+
+KD_TREE_MIN_ROBOTS = 12
+"""From this many active robots on, candidate pairs come from the k-d tree."""
 
 
 def _positions(positions_m: np.ndarray) -> np.ndarray:
@@ -54,10 +58,15 @@ def proximity_pairs(
     if idx.size < 2:
         return np.empty((0, 2), dtype=np.int64)
     sub = pos[idx]
-    slack_m = comm_range_m * (1.0 + 1e-9) + 1e-12
-    cand = cKDTree(sub).query_pairs(slack_m, output_type="ndarray")
-    if cand.size == 0:
-        return np.empty((0, 2), dtype=np.int64)
+    if idx.size < KD_TREE_MIN_ROBOTS:  # at most 55 pairs: all of them
+        cand = np.argwhere(np.triu(np.ones((idx.size, idx.size), dtype=bool), 1))
+    else:
+        from scipy.spatial import cKDTree  # lazy: only teams this large need it
+
+        slack_m = comm_range_m * (1.0 + 1e-9) + 1e-12
+        cand = cKDTree(sub).query_pairs(slack_m, output_type="ndarray")
+        if cand.size == 0:
+            return np.empty((0, 2), dtype=np.int64)
     d = sub[cand[:, 0]] - sub[cand[:, 1]]
     cand = cand[np.hypot(d[:, 0], d[:, 1]) <= comm_range_m]
     pairs = np.sort(idx[cand], axis=1)

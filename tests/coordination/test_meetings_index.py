@@ -23,10 +23,11 @@ def brute_adjacency(pos: np.ndarray, r: float, active: np.ndarray) -> np.ndarray
     return adj
 
 
-@pytest.mark.parametrize("seed", range(4))
-def test_proximity_graph_equals_all_pairs(seed: int) -> None:
+@pytest.mark.parametrize(("seed", "n"), [(0, 40), (1, 40), (2, 5), (3, 11), (4, 12), (5, 64)])
+def test_proximity_graph_equals_all_pairs(seed: int, n: int) -> None:
+    """Both paths (direct pairs below KD_TREE_MIN_ROBOTS, the k-d tree from there on)."""
     rng = np.random.default_rng(seed)
-    n, r = 40, 2.0
+    r = 2.0
     pos = rng.uniform(0.0, 12.0, (n, 2))
     pos[1] = pos[0] + [r, 0.0]  # exactly at range: in
     pos[3] = pos[2] + [0.0, r + 1e-9]  # a hair beyond: out
@@ -57,9 +58,10 @@ def reference_detect(det_blocked: dict, pos: np.ndarray, r: float, step: int, co
     return out
 
 
-def test_detector_matches_all_pairs_rule_on_random_walks() -> None:
+@pytest.mark.parametrize("n", [6, 16])  # both sides of KD_TREE_MIN_ROBOTS
+def test_detector_matches_all_pairs_rule_on_random_walks(n: int) -> None:
     rng = np.random.default_rng(7)
-    n, r, cooldown = 16, 1.5, 30
+    r, cooldown = 1.5 * np.sqrt(16 / n), 30
     det = MeetingDetector(r, cooldown_steps=cooldown)
     pos = rng.uniform(0.0, 10.0, (n, 2))
     held = 0
@@ -72,4 +74,4 @@ def test_detector_matches_all_pairs_rule_on_random_walks() -> None:
         for m, w in zip(got, want, strict=True):
             np.testing.assert_array_equal(m.adjacency, w[2])
         held += len(got)
-    assert held > 20  # the walk really produced meetings
+    assert held > 10  # the walk really produced meetings
