@@ -21,6 +21,7 @@ __all__ = [
     "OCCUPIED",
     "UNKNOWN",
     "inflate",
+    "polyline_blocked_m",
     "segment_blocked_m",
     "traverse_cells",
     "xy_to_cell",
@@ -117,12 +118,36 @@ def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cel
     ax, ay = float(a_m[0]) / cell_m, float(a_m[1]) / cell_m
     bx, by = float(b_m[0]) / cell_m, float(b_m[1]) / cell_m
     n_rows, n_cols = blocked.shape
-    r0 = max(0, math.floor(min(ay, by) - 1e-9))
-    r1 = min(n_rows, math.floor(max(ay, by) + 1e-9) + 1)
-    c0 = max(0, math.floor(min(ax, bx) - 1e-9))
-    c1 = min(n_cols, math.floor(max(ax, bx) + 1e-9) + 1)
-    if r0 >= r1 or c0 >= c1 or not blocked[r0:r1, c0:c1].any():
+    if not _box_has_blocked(blocked, min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)):
         return False
     rows, cols, _, _ = traverse_cells((ax, ay), (bx, by))
     inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
     return bool(blocked[rows[inside], cols[inside]].any())
+
+
+def _box_has_blocked(blocked: np.ndarray, x0: float, x1: float, y0: float, y1: float) -> bool:
+    """Any blocked cell in the cells spanned by [x0, x1] x [y0, y1] (cell units, a hair wider)."""
+    n_rows, n_cols = blocked.shape
+    r0 = max(0, math.floor(y0 - 1e-9))
+    r1 = min(n_rows, math.floor(y1 + 1e-9) + 1)
+    c0 = max(0, math.floor(x0 - 1e-9))
+    c1 = min(n_cols, math.floor(x1 + 1e-9) + 1)
+    return r0 < r1 and c0 < c1 and bool(blocked[r0:r1, c0:c1].any())
+
+
+def polyline_blocked_m(points_m: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
+    """True when the polyline through ``points_m`` (k, 2 metres) passes a True cell of
+    ``blocked`` (exact cell traversal of every leg; cells outside the grid are ignored).
+
+    The one "does this path cross the mask" check: obstacle masks for detours and re-plans,
+    soft-obstacle masks for trapped crossings. The whole polyline's bounding box first: with
+    no blocked cell in it no leg is walked."""
+    pts = np.asarray(points_m, dtype=float).reshape(-1, 2)
+    if len(pts) < 2:
+        return False
+    lo, hi = pts.min(axis=0) / cell_m, pts.max(axis=0) / cell_m
+    if not _box_has_blocked(blocked, float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1])):
+        return False
+    return any(
+        segment_blocked_m(a, b, blocked, cell_m) for a, b in zip(pts[:-1], pts[1:], strict=True)
+    )

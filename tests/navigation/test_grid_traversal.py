@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from bullet_search.navigation.grid import segment_blocked_m, traverse_cells
+from bullet_search.navigation.grid import polyline_blocked_m, segment_blocked_m, traverse_cells
 
 
 def reference_traverse(p: np.ndarray, q: np.ndarray):
@@ -115,3 +115,22 @@ def test_segment_blocked_skips_clear_box_and_sees_a_single_cell() -> None:
     assert segment_blocked_m((0.0, 0.0), (1.0, 1.0), blocked, 0.1)
     # entirely outside the grid: nothing to hit
     assert not segment_blocked_m((-1.0, -1.0), (-0.5, -0.2), blocked, 0.1)
+
+
+def test_polyline_blocked_equals_reference_legs() -> None:
+    rng = np.random.default_rng(5)
+    cell_m = 0.05
+    blocked = np.zeros((60, 80), dtype=bool)
+    blocked[20:26, 30:33] = True
+    blocked[45:47, 5:60] = True
+    verdicts = []
+    for _ in range(400):
+        k = int(rng.integers(0, 6))
+        pts = rng.uniform(-0.2, 4.2, (k, 2)) * np.array([1.0, 0.75])
+        want = any(
+            reference_blocked(a, b, blocked, cell_m) for a, b in zip(pts[:-1], pts[1:], strict=True)
+        )
+        assert polyline_blocked_m(pts, blocked, cell_m) == want
+        verdicts.append(want)
+    assert 0.1 < np.mean(verdicts) < 0.9
+    assert not polyline_blocked_m(np.zeros((0, 2)), blocked, cell_m)
