@@ -9,6 +9,7 @@ search area.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import cv2
@@ -44,13 +45,24 @@ def xy_to_cells(points_m: np.ndarray, cell_m: float) -> tuple[np.ndarray, np.nda
 
 
 def inflate(mask: np.ndarray, radius_cells: int) -> np.ndarray:
-    """Dilate a bool mask by a disk of ``radius_cells`` (0 returns a copy)."""
-    mask = np.asarray(mask, dtype=bool)
+    """Dilate a bool mask by a disk of ``radius_cells`` (0 returns a copy).
+
+    OpenCV works on the bool array's bytes directly (a bool is one byte, 0 or 1, and the
+    dilation of 0/1 by a 0/1 kernel stays 0/1), so no full-map conversion copies are made.
+    """
+    mask = np.ascontiguousarray(mask, dtype=bool)
     if radius_cells <= 0:
         return mask.copy()
+    return cv2.dilate(mask.view(np.uint8), _disk(int(radius_cells))).view(bool)
+
+
+@functools.lru_cache(maxsize=16)
+def _disk(radius_cells: int) -> np.ndarray:
+    """The (2r + 1)² uint8 disk kernel (cached: the same few radii every step)."""
     yy, xx = np.mgrid[-radius_cells : radius_cells + 1, -radius_cells : radius_cells + 1]
     kernel = ((xx * xx + yy * yy) <= radius_cells * radius_cells).astype(np.uint8)
-    return cv2.dilate(mask.astype(np.uint8), kernel).astype(bool)
+    kernel.setflags(write=False)
+    return kernel
 
 
 def traverse_cells(

@@ -15,8 +15,6 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
 
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 
@@ -263,6 +261,9 @@ def shortest_paths(
     if grid.extra_cost is not None:
         e = grid.extra_cost.ravel()
         w = w + 0.5 * (e[src] + e[lattice.dst[ok]]) * w
+    from scipy.sparse import csr_matrix  # lazy: scipy costs ~0.2 s to import, only when planning
+    from scipy.sparse.csgraph import dijkstra
+
     indptr = np.zeros(lattice.n + 1, dtype=np.int64)
     np.cumsum(np.bincount(src, minlength=lattice.n), out=indptr[1:])
     graph = csr_matrix((w, lattice.dst[ok], indptr), shape=(lattice.n, lattice.n))

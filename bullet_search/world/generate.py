@@ -4,7 +4,8 @@ A generated world is 24 m x 30 m with 0.05 m cells: a 2 m x 2 m start area, 2-4 
 walls (some running in from a boundary wall), 1-3 cylinders and 12-25 boxes of 0.5-3 m at
 random yaw, until obstacles cover a drawn target of 9-13% of the area (accepted between 8%
 and 15%). ``size_m`` makes a larger (or smaller) world: the counts of walls, cylinders and
-boxes scale with its area relative to 24 m x 30 m; ``density`` fixes the cover target (the
+boxes scale with its area relative to 24 m x 30 m, the start area's side with the square root
+of it (2 m at the default size, 8 m at 96 m x 120 m); ``density`` fixes the cover target (the
 accepted band is then ``density`` ± 0.02, and the box counts scale with ``density / 0.11``).
 Obstacles keep ``GAP_M`` from each other and from the boundary (walls anchored on
 the boundary excepted), so every gap is wide enough for a robot and the free space is
@@ -70,6 +71,7 @@ class _Spec:
     boxes: tuple[int, int] = BOX_COUNT
     cover_target: tuple[float, float] = COVER_TARGET
     cover_accepted: tuple[float, float] = COVER_ACCEPTED
+    start_size_m: tuple[float, float] = START_SIZE_M
 
 
 def _spec(size_m: tuple[float, float] | None, density: float | None) -> _Spec:
@@ -92,6 +94,9 @@ def _spec(size_m: tuple[float, float] | None, density: float | None) -> _Spec:
         cover = ((density, density), (max(0.0, density - 0.02), density + 0.02))
         boxes *= density / 0.11
 
+    # the start area grows with the world's side (so a larger world holds a larger team)
+    start_side_m = _snap(max(START_SIZE_M[0], START_SIZE_M[0] * math.sqrt(area)), 0.5)
+
     def scaled(lo: int, hi: int, factor: float) -> tuple[int, int]:
         return max(1, round(lo * factor)), max(2, round(hi * factor))
 
@@ -103,6 +108,7 @@ def _spec(size_m: tuple[float, float] | None, density: float | None) -> _Spec:
         boxes=(max(1, round(BOX_COUNT[0] * boxes)), max(2, round(BOX_COUNT[1] * boxes * 1.5))),
         cover_target=cover[0],
         cover_accepted=cover[1],
+        start_size_m=(start_side_m, start_side_m),
     )
 
 
@@ -156,7 +162,7 @@ def _boxes_overlap(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
 
 
 def _random_start(rng: np.random.Generator, spec: _Spec) -> tuple[float, float]:
-    sx, sy = START_SIZE_M
+    sx, sy = spec.start_size_m
     x = rng.uniform(sx / 2 + 0.5, spec.width_m - sx / 2 - 0.5)
     y = rng.uniform(sy / 2 + 0.5, spec.height_m - sy / 2 - 0.5)
     return (_snap(x), _snap(y))
@@ -275,7 +281,9 @@ def generate_world(
         width_m=spec.width_m,
         height_m=spec.height_m,
         cell_m=CELL_M,
-        start_area=StartArea(center_m=(float(center[0]), float(center[1])), size_m=START_SIZE_M),
+        start_area=StartArea(
+            center_m=(float(center[0]), float(center[1])), size_m=spec.start_size_m
+        ),
     )
     world_from_dict(world_to_dict(base), name)  # a bad name or start area fails here, clearly
     for _ in range(WORLD_TRIES):

@@ -12,7 +12,12 @@ import math
 import numpy as np
 import pytest
 
-from bullet_search.navigation.grid import polyline_blocked_m, segment_blocked_m, traverse_cells
+from bullet_search.navigation.grid import (
+    inflate,
+    polyline_blocked_m,
+    segment_blocked_m,
+    traverse_cells,
+)
 
 
 def reference_traverse(p: np.ndarray, q: np.ndarray):
@@ -134,3 +139,18 @@ def test_polyline_blocked_equals_reference_legs() -> None:
         verdicts.append(want)
     assert 0.1 < np.mean(verdicts) < 0.9
     assert not polyline_blocked_m(np.zeros((0, 2)), blocked, cell_m)
+
+
+@pytest.mark.parametrize("radius", [0, 1, 3, 6])
+def test_inflate_equals_a_disk_dilation_by_distance(radius: int) -> None:
+    """A cell is set when some set cell lies within ``radius`` (Euclidean, in cells)."""
+    rng = np.random.default_rng(radius)
+    mask = rng.random((40, 50)) < 0.01
+    mask[0, 0] = mask[39, 49] = True  # corners: the border is not set by itself
+    got = inflate(mask, radius)
+    assert got.dtype == bool and got.shape == mask.shape
+    rr, cc = np.nonzero(mask)
+    yy, xx = np.mgrid[0:40, 0:50]
+    d2 = (yy[..., None] - rr) ** 2 + (xx[..., None] - cc) ** 2
+    np.testing.assert_array_equal(got, (d2 <= radius * radius).any(axis=-1))
+    assert got is not mask and not np.shares_memory(got, mask)
