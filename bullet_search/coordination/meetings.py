@@ -12,6 +12,7 @@ scipy.spatial to import for the usual three robots).
 
 from __future__ import annotations
 
+import functools
 from collections import deque
 from dataclasses import dataclass, field
 
@@ -59,7 +60,7 @@ def proximity_pairs(
         return np.empty((0, 2), dtype=np.int64)
     sub = pos[idx]
     if idx.size < KD_TREE_MIN_ROBOTS:  # at most 55 pairs: all of them
-        cand = np.argwhere(np.triu(np.ones((idx.size, idx.size), dtype=bool), 1))
+        cand = _all_pairs(int(idx.size))
     else:
         from scipy.spatial import cKDTree  # lazy: only teams this large need it
 
@@ -69,9 +70,19 @@ def proximity_pairs(
             return np.empty((0, 2), dtype=np.int64)
     d = sub[cand[:, 0]] - sub[cand[:, 1]]
     cand = cand[np.hypot(d[:, 0], d[:, 1]) <= comm_range_m]
-    pairs = np.sort(idx[cand], axis=1)
-    order = np.lexsort((pairs[:, 1], pairs[:, 0]))
-    return pairs[order].astype(np.int64)
+    pairs = idx[cand].astype(np.int64)  # idx ascends: the direct pairs are already in order
+    if idx.size >= KD_TREE_MIN_ROBOTS:  # the tree's are not
+        pairs.sort(axis=1)
+        pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+    return pairs
+
+
+@functools.lru_cache(maxsize=KD_TREE_MIN_ROBOTS)
+def _all_pairs(n: int) -> np.ndarray:
+    """(n(n-1)/2, 2) index pairs i < j in (i, j) order (read-only, cached per n)."""
+    pairs = np.argwhere(np.triu(np.ones((n, n), dtype=bool), 1))
+    pairs.setflags(write=False)
+    return pairs
 
 
 def proximity_graph(
