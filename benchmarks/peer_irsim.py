@@ -25,6 +25,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -150,14 +151,21 @@ def ensure_irsim(venv: Path) -> Path | None:
     return py
 
 
+def _children_cpu_s() -> float:
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return ru.ru_utime + ru.ru_stime
+
+
 def _timed(cmd: list[str], env: dict | None = None) -> dict:
-    t0 = time.perf_counter()
+    """Wall and CPU seconds (user + system: less sensitive to a loaded machine) and peak RSS."""
+    c0, t0 = _children_cpu_s(), time.perf_counter()
     proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, _children_cpu_s() - c0
     if proc.returncode != 0:
         return {"error": proc.stderr.strip()[-400:]}
     rss = [ln for ln in proc.stderr.splitlines() if ln.startswith("maxrss_kb")]
-    return {"wall_s": round(wall, 3), "peak_mb": round(int(rss[-1].split()[1]) / 1024, 1)}
+    peak_mb = round(int(rss[-1].split()[1]) / 1024, 1)
+    return {"wall_s": round(wall, 3), "cpu_s": round(cpu, 3), "peak_mb": peak_mb}
 
 
 def run_ours(pythonpath: Path, extra: list[str]) -> dict:
@@ -207,20 +215,26 @@ def main() -> int:
             continue
         summary[name] = {
             "wall_s_median": statistics.median(r["wall_s"] for r in ok),
+            "cpu_s_median": statistics.median(r["cpu_s"] for r in ok),
             "peak_mb_median": statistics.median(r["peak_mb"] for r in ok),
             "runs": [r["wall_s"] for r in ok],
         }
-    peer = summary.get("IR-SIM 3 robots 360-beam lidar", {}).get("wall_s_median")
+    peer_s = summary.get("IR-SIM 3 robots 360-beam lidar", {})
+    peer, peer_cpu = peer_s.get("wall_s_median"), peer_s.get("cpu_s_median")
     print(f"\nload average (1 min) during the session: {min(load):.2f}-{max(load):.2f}")
-    print("| run | wall s (median) | runs | peak MiB | / IR-SIM |")
-    print("|---|---|---|---|---|")
+    print("| run | wall s (median) | runs | / IR-SIM | CPU s (median) | / IR-SIM | peak MiB |")
+    print("|---|---|---|---|---|---|---|")
     for name, s in summary.items():
         if "error" in s:
-            print(f"| {name} | error: {s['error']} | | | |")
+            print(f"| {name} | error: {s['error']} | | | | | |")
             continue
         ratio = f"{s['wall_s_median'] / peer:.2f}x" if peer else "-"
+        cpu_ratio = f"{s['cpu_s_median'] / peer_cpu:.2f}x" if peer_cpu else "-"
         runs = " ".join(f"{w:.2f}" for w in s["runs"])
-        print(f"| {name} | {s['wall_s_median']:.2f} | {runs} | {s['peak_mb_median']} | {ratio} |")
+        print(
+            f"| {name} | {s['wall_s_median']:.2f} | {runs} | {ratio} | {s['cpu_s_median']:.2f} "
+            f"| {cpu_ratio} | {s['peak_mb_median']} |"
+        )
     if py is None:
         print("(IR-SIM skipped: see the message above)")
     if args.json:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -32,15 +33,18 @@ PHASES = ("decide", "drive", "sense", "update", "coordinate")
 def timed_run(args: list[str]) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         cmd = [sys.executable, "-c", CHILD, "run", *args, "--quiet", "--no-plots", "--out", tmp]
-        t0 = time.perf_counter()
+        ru0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
         proc = subprocess.run(cmd, capture_output=True, text=True)
         wall = time.perf_counter() - t0
+        ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (ru1.ru_utime + ru1.ru_stime) - (ru0.ru_utime + ru0.ru_stime)
         if proc.returncode != 0:
             return {"error": proc.stderr.strip()[-300:]}
         rss = [ln for ln in proc.stderr.splitlines() if ln.startswith("maxrss_kb")]
         res = json.loads((Path(tmp) / "result.json").read_text())
     return {
         "wall_s": round(wall, 2),
+        "cpu_s": round(cpu, 2),
         "loop_s": res["timing"]["loop_s"],
         "phases_s": res["timing"]["phases_s"],
         "peak_mb": round(int(rss[-1].split()[1]) / 1024, 1),
@@ -76,10 +80,10 @@ def main() -> int:
                 rows.append(r)
                 print(json.dumps(r), flush=True)
     print(f"\nload average: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    head = "| world | backend | N | steps | wall s | loop s | µs / robot-step | "
+    head = "| world | backend | N | steps | wall s | CPU s | loop s | µs / robot-step | "
     head += " | ".join(PHASES) + " (µs / robot-step) | peak MiB |"
     print(head)
-    print("|---|---|---|---|---|---|---|" + "---|" * len(PHASES) + "---|")
+    print("|---|---|---|---|---|---|---|---|" + "---|" * len(PHASES) + "---|")
     for r in rows:
         if "error" in r:
             print(f"| {r['world']} | {r['backend']} | {r['robots']} | error: {r['error'][:80]} |")
@@ -88,7 +92,8 @@ def main() -> int:
         phases = " | ".join(f"{r['phases_s'][p] * per:.0f}" for p in PHASES)
         print(
             f"| {r['world']} | {r['backend']} | {r['robots']} | {r['steps']} | {r['wall_s']:.2f} "
-            f"| {r['loop_s']:.2f} | {r['loop_s'] * per:.0f} | {phases} | {r['peak_mb']} |"
+            f"| {r['cpu_s']:.2f} | {r['loop_s']:.2f} | {r['loop_s'] * per:.0f} | {phases} "
+            f"| {r['peak_mb']} |"
         )
     if args.json:
         args.json.write_text(json.dumps(rows, indent=2) + "\n")
