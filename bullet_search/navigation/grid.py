@@ -73,9 +73,9 @@ def traverse_cells(
     Points are (x, y) with x = col and y = row as reals. Returns (rows, cols, t_enter,
     length): ``t_enter[i]`` is the distance from p at which the segment enters cell i. Exact
     (crossings with the grid lines, vectorised); a segment that only touches a cell at a
-    corner does not pass through it. Scalars stay Python floats and a segment inside one
-    cell returns without array work: most calls are short, so numpy's per-call overhead
-    dominates.
+    corner does not pass through it. Most calls are short, where numpy's per-call overhead
+    would dominate: a segment crossing at most ``SHORT_SEGMENT_LINES`` grid lines is walked on
+    Python floats, longer ones with arrays.
     """
     px, py = float(p[0]), float(p[1])
     qx, qy = float(q[0]), float(q[1])
@@ -84,16 +84,14 @@ def traverse_cells(
     if length <= 1e-12:
         return np.array([math.floor(py)]), np.array([math.floor(px)]), np.zeros(1), 0.0
     ux, uy = dx / length, dy / length
+    moving_x, moving_y = abs(ux) > 1e-12, abs(uy) > 1e-12
+    lines = (abs(math.floor(qx) - math.floor(px)) if moving_x else 0) + (
+        abs(math.floor(qy) - math.floor(py)) if moving_y else 0
+    )
+    if lines <= SHORT_SEGMENT_LINES:
+        return _traverse_short(px, py, ux, uy, length, moving_x, moving_y, qx, qy)
     tx = _crossings(px, qx, ux)
     ty = _crossings(py, qy, uy)
-    if tx is None and ty is None:  # inside one cell: the midpoint decides
-        half = length / 2.0
-        return (
-            np.array([math.floor(py + half * uy)]),
-            np.array([math.floor(px + half * ux)]),
-            np.zeros(1),
-            length,
-        )
     t = np.concatenate([x for x in ((0.0,), tx, ty, (length,)) if x is not None])
     t.sort()
     np.clip(t, 0.0, length, out=t)
@@ -106,6 +104,49 @@ def traverse_cells(
         np.floor(py + mid * uy).astype(np.int64),
         np.floor(px + mid * ux).astype(np.int64),
         t0,
+        length,
+    )
+
+
+SHORT_SEGMENT_LINES = 16
+"""Up to this many grid lines crossed, the walk runs on Python floats (the same operations in
+the same order, so bit-identical results); numpy's per-call overhead only pays off beyond."""
+
+
+def _traverse_short(
+    px: float,
+    py: float,
+    ux: float,
+    uy: float,
+    length: float,
+    moving_x: bool,
+    moving_y: bool,
+    qx: float,
+    qy: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """``traverse_cells`` for a segment crossing few grid lines, without array arithmetic."""
+    t = [0.0, length]
+    if moving_x:
+        lo, hi = (px, qx) if px <= qx else (qx, px)
+        t += [(a - px) / ux for a in range(math.floor(lo) + 1, math.ceil(hi))]
+    if moving_y:
+        lo, hi = (py, qy) if py <= qy else (qy, py)
+        t += [(a - py) / uy for a in range(math.floor(lo) + 1, math.ceil(hi))]
+    t.sort()
+    rows, cols, t_enter = [], [], []
+    prev = min(max(t[0], 0.0), length)
+    for x in t[1:]:
+        x = min(max(x, 0.0), length)
+        if x - prev > 1e-9:  # drops repeated crossings (grid corners) and zero-length ends
+            mid = (prev + x) / 2.0
+            rows.append(math.floor(py + mid * uy))
+            cols.append(math.floor(px + mid * ux))
+            t_enter.append(prev)
+        prev = x
+    return (
+        np.array(rows, dtype=np.int64),
+        np.array(cols, dtype=np.int64),
+        np.array(t_enter, dtype=float),
         length,
     )
 
