@@ -11,6 +11,7 @@ obstacles.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import cv2
@@ -217,29 +218,35 @@ class Lattice:
     """
 
     def __init__(self, shape: tuple[int, int]) -> None:
-        rows, cols = shape
+        rows, cols = (int(v) for v in shape)
         self.shape = shape
-        idx = np.arange(rows * cols).reshape(rows, cols)
-        src, dst, length, c1, c2 = [], [], [], [], []
-        for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1)):
-            r0, r1 = max(0, -dr), rows - max(0, dr)
-            k0, k1 = max(0, -dc), cols - max(0, dc)
-            a = idx[r0:r1, k0:k1]
-            b = idx[r0 + dr : r1 + dr, k0 + dc : k1 + dc]
-            src.append(a.ravel())
-            dst.append(b.ravel())
-            diag = dr != 0 and dc != 0
-            length.append(np.full(a.size, SQRT2 if diag else 1.0))
-            # orthogonal neighbours passed by a diagonal move (self-loops for straight moves)
-            c1.append((idx[r0 + dr : r1 + dr, k0:k1] if diag else a).ravel())
-            c2.append((idx[r0:r1, k0 + dc : k1 + dc] if diag else a).ravel())
-        order = np.argsort(np.concatenate(src), kind="stable")
-        self.src = np.concatenate(src)[order]
-        self.dst = np.concatenate(dst)[order]
-        self.length = np.concatenate(length)[order]
-        self.c1 = np.concatenate(c1)[order]
-        self.c2 = np.concatenate(c2)[order]
+        self.src, self.dst, self.length, self.c1, self.c2 = _lattice_arrays(rows, cols)
         self.n = rows * cols
+
+
+@functools.lru_cache(maxsize=8)
+def _lattice_arrays(rows: int, cols: int) -> tuple[np.ndarray, ...]:
+    """The edge arrays of an (rows, cols) lattice: built once per shape and shared read-only
+    by every agent's ``Lattice`` (a team of N no longer holds N copies). Indices are int32."""
+    idx = np.arange(rows * cols, dtype=np.int32).reshape(rows, cols)
+    src, dst, length, c1, c2 = [], [], [], [], []
+    for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1)):
+        r0, r1 = max(0, -dr), rows - max(0, dr)
+        k0, k1 = max(0, -dc), cols - max(0, dc)
+        a = idx[r0:r1, k0:k1]
+        b = idx[r0 + dr : r1 + dr, k0 + dc : k1 + dc]
+        src.append(a.ravel())
+        dst.append(b.ravel())
+        diag = dr != 0 and dc != 0
+        length.append(np.full(a.size, SQRT2 if diag else 1.0))
+        # orthogonal neighbours passed by a diagonal move (self-loops for straight moves)
+        c1.append((idx[r0 + dr : r1 + dr, k0:k1] if diag else a).ravel())
+        c2.append((idx[r0:r1, k0 + dc : k1 + dc] if diag else a).ravel())
+    order = np.argsort(np.concatenate(src), kind="stable")
+    arrays = tuple(np.concatenate(x)[order] for x in (src, dst, length, c1, c2))
+    for arr in arrays:
+        arr.setflags(write=False)
+    return arrays
 
 
 def shortest_paths(
