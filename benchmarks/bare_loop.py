@@ -1,4 +1,4 @@
-"""Bare loop of the bullet backend (SPEC section 9): `python benchmarks/bare_loop.py`.
+"""Bare loop of the bullet backend: `python benchmarks/bare_loop.py`.
 
 Times what a bullet run costs before any strategy runs: the world's scene with N robots, each
 control step = ``physics_substeps`` physics steps + one batched ray call for all robots +

@@ -1,4 +1,4 @@
-"""Benchmark harness (SPEC section 9): `python benchmarks/run_benchmarks.py [--quick]`.
+"""Benchmark harness: `python benchmarks/run_benchmarks.py [--quick] [--baseline DIR]`.
 
 Times, each in a fresh process as a user would run it:
   * the default run (`bullet-search run --world world2 --strategy S`, 3 robots) on both backends,
@@ -16,6 +16,7 @@ import argparse
 import json
 import os
 import platform
+import resource
 import subprocess
 import sys
 import tempfile
@@ -33,13 +34,18 @@ CHILD = (
 )
 
 
-def timed_run(args: list[str]) -> dict:
-    """Run `bullet-search run ARGS --quiet --no-plots` in a child; wall time, RSS, phases."""
+def timed_run(args: list[str], pythonpath: Path | None = None, plots: bool = False) -> dict:
+    """Run `bullet-search run ARGS --quiet [--no-plots]` in a child; wall and CPU time, RSS,
+    phases. ``pythonpath``: run another checkout (e.g. the code before a change)."""
+    env = None if pythonpath is None else dict(os.environ, PYTHONPATH=str(pythonpath))
     with tempfile.TemporaryDirectory() as tmp:
-        cmd = [sys.executable, "-c", CHILD, "run", *args, "--quiet", "--no-plots", "--out", tmp]
-        t0 = time.perf_counter()
-        proc = subprocess.run(cmd, capture_output=True, text=True)
+        cmd = [sys.executable, "-c", CHILD, "run", *args, "--quiet", "--out", tmp]
+        cmd += [] if plots else ["--no-plots"]
+        ru0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
+        proc = subprocess.run(cmd, capture_output=True, text=True, env=env)
         wall = time.perf_counter() - t0
+        ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (ru1.ru_utime + ru1.ru_stime) - (ru0.ru_utime + ru0.ru_stime)
         if proc.returncode != 0:
             return {"args": args, "error": proc.stderr.strip()[-300:]}
         rss_kb = int(proc.stderr.strip().splitlines()[-1].split()[-1])
@@ -48,6 +54,7 @@ def timed_run(args: list[str]) -> dict:
     return {
         "args": args,
         "wall_s": round(wall, 3),
+        "cpu_s": round(cpu, 3),
         "loop_s": t["loop_s"],
         "phases_s": t["phases_s"],
         "tau": res["tau"],
@@ -77,6 +84,13 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer configurations (smoke test)")
     ap.add_argument("--out", type=Path, default=HERE / "results.md")
+    ap.add_argument(
+        "--baseline",
+        type=Path,
+        default=None,
+        help="also time another checkout (PYTHONPATH=DIR, e.g. the code before a change) on the "
+        "default runs, alternating with this one, and add a before/after table",
+    )
     args = ap.parse_args()
     sys.path.insert(0, str(HERE))  # benchmarks/ is a folder of scripts, not a package
     from bare_loop import bare_loop  # noqa: E402
@@ -109,7 +123,19 @@ def main() -> int:
         b.update(robots=n, steps=steps)
         bare.append(b)
         print(json.dumps(b), flush=True)
+    before_after = []
+    if args.baseline is not None:
+        for strat in strategies[:1] if args.quick else strategies:
+            for backend, plots in (("bullet", True), ("grid", False)):
+                run_args = ["--world", "world2", "--strategy", strat, "--backend", backend]
+                pair = {"strategy": strat, "backend": backend, "plots": plots}
+                pair["before"] = timed_run(run_args, args.baseline.resolve(), plots)
+                pair["after"] = timed_run(run_args, HERE.parent, plots)
+                before_after.append(pair)
+                print(json.dumps(pair), flush=True)
     report = {
+        "load_average": os.getloadavg(),
+        "before_after": before_after,
         "machine": {
             "python": platform.python_version(),
             "cpus": os.cpu_count(),
@@ -161,6 +187,27 @@ def render_md(rep: dict) -> str:
         )
 
     lines += [row(r) for r in rep["default_runs"]]
+    if rep.get("before_after"):
+        lines += [
+            "",
+            "## Before / after (alternating in one session; bullet with plots, grid without)",
+            "",
+            f"Load average at the end: {' '.join(f'{x:.2f}' for x in rep['load_average'])}.",
+            "",
+            "| strategy | backend | before wall s | after wall s | before CPU s | after CPU s "
+            "| CPU after/before | before MiB | after MiB |",
+            "|---|---|---|---|---|---|---|---|---|",
+        ]
+        for p in rep["before_after"]:
+            b, a = p["before"], p["after"]
+            if "error" in b or "error" in a:
+                lines.append(f"| {p['strategy']} | {p['backend']} | error |")
+                continue
+            lines.append(
+                f"| {p['strategy']} | {p['backend']} | {b['wall_s']:.2f} | {a['wall_s']:.2f} "
+                f"| {b['cpu_s']:.2f} | {a['cpu_s']:.2f} | {a['cpu_s'] / b['cpu_s']:.2f} "
+                f"| {b['peak_rss_mb']} | {a['peak_rss_mb']} |"
+            )
     lines += [
         "",
         "## Robots (world2, τ from the paper's formula)",

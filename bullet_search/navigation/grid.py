@@ -1,4 +1,4 @@
-"""Grid helpers for the zigzag and Distance Bug modules (SPEC section 5).
+"""Grid helpers for the zigzag and Distance Bug modules.
 
 A map is a uint8 array ``(rows, cols)`` with ``UNKNOWN = 0``, ``FREE = 1``, ``OCCUPIED = 2``
 (``bullet_search.maps.cells``, re-exported here), indexed ``[row, col]`` with

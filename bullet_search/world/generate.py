@@ -1,4 +1,4 @@
-"""Random worlds with the character of the paper's "unstructured worlds" (SPEC section 4).
+"""Random worlds with the character of the paper's "unstructured worlds".
 
 A generated world is 24 m x 30 m with 0.05 m cells: a 2 m x 2 m start area, 2-4 interior
 walls (some running in from a boundary wall), 1-3 cylinders and 12-25 boxes of 0.5-3 m at
