@@ -146,9 +146,21 @@ def main() -> int:
         "bare_loop": bare,
     }
     args.out.with_suffix(".json").write_text(json.dumps(report, indent=2) + "\n")
-    args.out.write_text(render_md(report))
+    args.out.write_text(render_md(report) + kept_notes(args.out))
     print(f"wrote {args.out}")
     return 0
+
+
+NOTES_MARKER = "<!-- notes: kept when this file is regenerated -->"
+
+
+def kept_notes(path: Path) -> str:
+    """The hand-written part of an existing results file (from NOTES_MARKER on), or ''."""
+    if not path.exists():
+        return ""
+    text = path.read_text()
+    at = text.find(NOTES_MARKER)
+    return "" if at < 0 else "\n" + text[at:]
 
 
 def render_md(rep: dict) -> str:
