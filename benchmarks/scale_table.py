@@ -6,6 +6,8 @@ Per-robot-step cost of the simulation loop for N = 2, 4, 8, 16, 32 robots on wor
 process with ``--steps S --no-plots`` (a fixed number of steps, so every N is timed over the
 same early part of a search); the loop's own phase timers from result.json are divided by
 N x S. Linear scaling = a flat column. Prints a markdown table (and ``--json FILE``).
+world1's 2 m start area holds 16 robots: N > 16 run on world1 with its start area widened to
+3 m (same centre, same obstacles; written to the temporary folder as ``world1-start3m``).
 """
 
 from __future__ import annotations
@@ -51,6 +53,22 @@ def timed_run(args: list[str]) -> dict:
     }
 
 
+def world1_wide_start(folder: Path) -> Path:
+    """world1 with a 3 m x 3 m start area (for teams of more than 16)."""
+    from dataclasses import replace
+
+    from bullet_search.world import load_world
+    from bullet_search.world.generate import write_world_yaml
+    from bullet_search.world.model import StartArea
+
+    world = load_world("world1")
+    wide = StartArea(center_m=world.start_area.center_m, size_m=(3.0, 3.0))
+    path = folder / "world1-start3m.yaml"
+    write_world_yaml(replace(world, name="world1-start3m", start_area=wide), path)
+    load_world(str(path))  # still valid
+    return path
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=100, help="steps per run (default 100)")
@@ -64,7 +82,11 @@ def main() -> int:
     backends = args.backends.split(",")
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
-        cases = [("world1", int(n), args.steps) for n in args.robots.split(",")]
+        wide = world1_wide_start(Path(tmp))
+        cases = [
+            ("world1" if int(n) <= 16 else str(wide), int(n), args.steps)
+            for n in args.robots.split(",")
+        ]
         if not args.no_big:
             big = Path(tmp) / "big96x120.yaml"
             gen = [sys.executable, "-c", CHILD, "worlds", "generate", "--seed", "1"]
