@@ -7,31 +7,15 @@ robots for one control step (``drive``), reports poses, and senses (``sense``).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 
+from bullet_search.config import RunConfig
+from bullet_search.world.footprint import Footprint
 from bullet_search.world.model import World
-
-
-@dataclass(frozen=True)
-class Footprint:
-    """What one robot sensed in one step, as a window of the world grid.
-
-    ``free`` and ``occupied`` are boolean arrays of the same shape (h, w); the window's
-    top-left cell is ``[row0, col0]`` of the world grid. A cell is in at most one of them.
-    """
-
-    row0: int
-    col0: int
-    free: np.ndarray
-    occupied: np.ndarray
-
-    @property
-    def slices(self) -> tuple[slice, slice]:
-        h, w = self.free.shape
-        return (slice(self.row0, self.row0 + h), slice(self.col0, self.col0 + w))
 
 
 @dataclass(frozen=True)
@@ -43,15 +27,51 @@ class BackendParams:
     max_turn_rps: float
     sensing_range_m: float
     robot_radius_m: float
-    physics_substeps: int = 6
-    lidar_beams: int = 180
+    physics_substeps: int = RunConfig.physics_substeps  # one source: the run config's defaults
+    lidar_beams: int = RunConfig.lidar_beams
     gui: bool = False
+
+
+@dataclass(frozen=True)
+class BackendCapabilities:
+    """What a backend declares about itself, so that nothing outside ``backends/`` asks its name.
+
+    ``inflate_cells``: planners keep this many cells off known obstacles (the body's size);
+    ``waypoint_tolerance_m``: a waypoint counts as reached within this distance; ``camera``:
+    whether ``make_camera`` renders the scene (a video's camera panel).
+    """
+
+    inflate_cells: int
+    waypoint_tolerance_m: float
+    camera: bool
+
+
+def body_inflation_cells(robot_radius_m: float, cell_m: float) -> int:
+    """Cells a planner keeps between a body of radius ``robot_radius_m`` and an obstacle."""
+    return int(math.ceil(robot_radius_m / cell_m)) + 1
+
+
+class Camera(Protocol):
+    """Renders the scene seen from above: (height_px, width_px, 3) RGB uint8 images."""
+
+    def frame(self, robots_xy_m: np.ndarray) -> np.ndarray:
+        """The image with the robots at ``robots_xy_m`` ((N, 2) metres)."""
+        ...
 
 
 class Backend(Protocol):
     """What the simulation loop needs from a backend (see SPEC section 3)."""
 
     name: str
+    has_camera: bool
+
+    def capabilities(self, params: BackendParams, cell_m: float) -> BackendCapabilities:
+        """What this backend declares for a run with ``params`` on a grid of ``cell_m``."""
+        ...
+
+    def make_camera(self, size_px: tuple[int, int]) -> Camera:
+        """A camera over the reset scene (only when ``capabilities(...).camera``)."""
+        ...
 
     def reset(
         self, world: World, truth_occupied: np.ndarray, starts: np.ndarray, params: BackendParams

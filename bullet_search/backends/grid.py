@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bullet_search.backends.base import BackendParams, Footprint
+from bullet_search.backends.base import BackendCapabilities, BackendParams, Camera, Footprint
 from bullet_search.world.model import World
 
 
@@ -25,9 +25,22 @@ class GridBackend:
     """Kinematic gridworld backend (no physics engine)."""
 
     name = "grid"
+    has_camera = False
 
     def __init__(self) -> None:
         self._poses = np.zeros((0, 3))
+
+    @classmethod
+    def capabilities(cls, params: BackendParams, cell_m: float) -> BackendCapabilities:
+        """Point robots (no inflation); a waypoint is reached within half a step's move."""
+        return BackendCapabilities(
+            inflate_cells=0,
+            waypoint_tolerance_m=0.5 * params.max_speed_mps * params.dt_s,
+            camera=cls.has_camera,
+        )
+
+    def make_camera(self, size_px: tuple[int, int]) -> Camera:
+        raise RuntimeError("the grid backend has no camera (capabilities().camera is False)")
 
     def reset(
         self, world: World, truth_occupied: np.ndarray, starts: np.ndarray, params: BackendParams

@@ -1,4 +1,7 @@
-"""Small helpers shared by CLI commands: parsing KEY=VALUE options, tables, progress bars."""
+"""Small helpers shared by CLI commands: parsing KEY=VALUE options, progress bars.
+
+``format_table`` lives in ``experiments.table`` (re-exported here for the commands).
+"""
 
 from __future__ import annotations
 
@@ -8,6 +11,7 @@ import sys
 from typing import Any
 
 from bullet_search.errors import InputError
+from bullet_search.experiments.table import format_table
 
 
 def positive_int(text: str) -> int:
@@ -30,15 +34,6 @@ def parse_params(items: list[str] | None) -> dict[str, Any]:
         except json.JSONDecodeError:
             out[key] = raw
     return out
-
-
-def format_table(headers: list[str], rows: list[list[Any]]) -> str:
-    """A plain aligned text table."""
-    cells = [[str(h) for h in headers]] + [[str(c) for c in row] for row in rows]
-    widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
-    lines = ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in cells]
-    lines.insert(1, "  ".join("-" * w for w in widths))
-    return "\n".join(lines)
 
 
 class StepProgress:
@@ -68,3 +63,6 @@ class StepProgress:
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()
+
+
+__all__ = ["StepProgress", "format_table", "parse_params", "positive_int"]

@@ -8,7 +8,6 @@ from typing import Any
 
 from bullet_search.cli.common import StepProgress, format_table, parse_params
 from bullet_search.config import RunConfig
-from bullet_search.errors import InputError
 
 
 def register(sub: Any) -> None:
@@ -190,18 +189,16 @@ def results_table(result: Any) -> str:
 
 
 def handle(args: argparse.Namespace) -> int:
-    from bullet_search.simulation.outputs import default_run_dir, prepare_out_dir, write_run_folder
+    from bullet_search.render.runfolder import default_run_dir, prepare_out_dir, write_run_folder
     from bullet_search.simulation.run import run
     from bullet_search.strategies.registry import default_registry
     from bullet_search.world import load_world, rasterize_obstacles
 
     config = config_from_args(args)
-    if args.gui and config.backend != "bullet":
-        raise InputError("--gui needs the bullet backend")
     if args.gui:
-        from bullet_search.backends.bullet.display import check_gui_display
+        from bullet_search.backends import check_gui
 
-        check_gui_display()
+        check_gui(config.backend)
     world = load_world(config.world)
     default_registry().get(config.strategy)
     from bullet_search.world import start_poses

@@ -147,7 +147,8 @@ class MeetingDetector:
             if np.hypot(*(pos[i] - pos[j])) > limit_m:
                 del self._blocked[(i, j)]
 
-    def _record(self, meeting: Meeting) -> None:
+    def record(self, meeting: Meeting) -> None:
+        """Remember ``meeting`` (anti-loop rules (a) and the pairs it joined) and log it."""
         members = set(meeting.members)
         for i, j in list(self._blocked):
             if (i in members) != (j in members):  # rule (a): one met someone without the other
@@ -179,5 +180,30 @@ class MeetingDetector:
             meeting.leader = elect_leader(members, sub)
             meetings.append(meeting)
         for meeting in meetings:  # components are disjoint: recording order does not matter
-            self._record(meeting)
+            self.record(meeting)
         return meetings
+
+
+def group_meetings(
+    step: int, ids: list[int], positions_m: np.ndarray, comm_range_m: float
+) -> list[Meeting]:
+    """The meetings a scheduled group forms at ``step`` (e.g. a PRS rendezvous).
+
+    ``ids`` are the robots that attend (sorted) and ``positions_m`` their (len(ids), 2)
+    positions. They meet as the connected components (of two or more) of their proximity
+    graph, each with its closeness leader, exactly like a detected meeting. Nothing is recorded:
+    the caller records each one with ``MeetingDetector.record``.
+    """
+    if len(ids) < 2:
+        return []
+    adj = proximity_graph(positions_m, comm_range_m)
+    out = []
+    for comp in connected_components(adj):
+        if len(comp) < 2:
+            continue
+        sub = adj[np.ix_(comp, comp)]
+        group = tuple(ids[k] for k in comp)
+        meeting = Meeting(step=int(step), members=group, adjacency=sub.copy())
+        meeting.leader = elect_leader(group, sub)
+        out.append(meeting)
+    return out

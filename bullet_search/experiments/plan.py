@@ -300,11 +300,13 @@ def validate(crosses: Sequence[Cross], registry: Any | None = None) -> list[Cros
 
 
 def check_backends_available(backends: Iterable[str]) -> None:
-    """The bullet backend must import (PyBullet and the backend module) before runs start."""
-    if "bullet" in set(backends):
+    """Every backend named must import (e.g. PyBullet for "bullet") before runs start."""
+    from bullet_search.backends import backend_class
+
+    for name in sorted(set(backends)):
         try:
-            from bullet_search.backends.bullet import BulletBackend  # noqa: F401
+            backend_class(name)
         except ImportError as exc:
             raise InputError(
-                f"the bullet backend is not available here ({exc}); use --backend grid"
+                f"the {name} backend is not available here ({exc}); use --backend grid"
             ) from None

@@ -190,7 +190,7 @@ def representative_runs(store: Store) -> dict[GroupKey, str]:
 
 def store_summary(store: Store) -> str:
     """What a store holds: counts per cell (world x strategy x N x backend x variant)."""
-    from bullet_search.cli.common import format_table
+    from bullet_search.experiments.table import format_table
 
     cells = store.cell_counts()
     if not cells:

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from bullet_search.backends.base import Footprint
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
+from bullet_search.world.footprint import Footprint
 
 
 class OccupancyMap:

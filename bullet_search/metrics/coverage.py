@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bullet_search.backends.base import Footprint
+from bullet_search.world.footprint import Footprint
 
 
 class CoverageTracker:

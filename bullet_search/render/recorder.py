@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING, Any
 import cv2
 import numpy as np
 
+from bullet_search.backends import has_camera
 from bullet_search.render.draw import label_box, line_px, text_scale
 from bullet_search.render.info import InfoColumn
 from bullet_search.render.overlays import parse_overlays
@@ -45,7 +46,7 @@ from bullet_search.render.video import (
 from bullet_search.world.model import World
 
 if TYPE_CHECKING:
-    from bullet_search.simulation.loop import Simulation
+    from bullet_search.simulation.snapshot import StepSnapshot
 
 
 def run_title(strategy: str, world: str, backend: str, n_robots: int, seed: Any) -> str:
@@ -75,7 +76,7 @@ class VideoRecorder:
         self.robot_radius_m = robot_radius_m
         self.title = title
         self.layout = FrameLayout(
-            world.width_m, world.height_m, options.size_px, with_camera=backend == "bullet"
+            world.width_m, world.height_m, options.size_px, with_camera=has_camera(backend)
         )
         self.info = InfoColumn(options.size_px, n_robots, self.layout.info_width_px)
         self.video = VideoFile(self.path, options.fps, self.layout.size)
@@ -86,51 +87,48 @@ class VideoRecorder:
         self.frame_s = 0.0  # wall time spent rendering frames (camera + panel + encoding)
 
     # --- observer -------------------------------------------------------------------------------
-    def _start(self, sim: Simulation) -> None:
-        self.stride = self.options.stride or auto_stride(sim.steps_total)
-        self._frame_set = set(frame_steps(sim.steps_total, self.stride))
+    def _start(self, snap: StepSnapshot) -> None:
+        self.stride = self.options.stride or auto_stride(snap.steps_total)
+        self._frame_set = set(frame_steps(snap.steps_total, self.stride))
         self.map_panel = MapPanel(
-            sim.truth_occupied,
+            snap.truth_occupied,
             self.world.cell_m,
             self.options.size_px,
             self.n_robots,
             self.robot_radius_m,
         )
-        if self.layout.with_camera:
-            from bullet_search.backends.bullet.camera import TopDownCamera
+        if self.layout.with_camera and snap.make_camera is not None:
+            self.camera = snap.make_camera(self.layout.map.size)
 
-            self.camera = TopDownCamera.for_backend(sim.backend, self.layout.map.size)
-
-    def __call__(self, sim: Simulation) -> None:
+    def __call__(self, snap: StepSnapshot) -> None:
         if self.map_panel is None:
-            self._start(sim)
-        if sim.step_index not in self._frame_set:
+            self._start(snap)
+        if snap.step not in self._frame_set:
             return
         t0 = time.perf_counter()
-        self.video.write(self.frame(sim))
+        self.video.write(self.frame(snap))
         self.frame_s += time.perf_counter() - t0
 
-    def state(self, sim: Simulation) -> FrameState:
-        t = sim.step_index
-        meetings = sim.coordinator.meetings_dicts() if sim.coordinator is not None else []
+    def state(self, snap: StepSnapshot) -> FrameState:
+        t = snap.step
         return FrameState(
             step=t,
-            steps_total=sim.steps_total,
-            dt_s=sim.config.dt_s,
-            owner=sim.tracker.first_by,
-            trails_m=sim.pose_series[: t + 1, :, :2],
-            poses=sim.pose_series[t],
-            coverage_pct=100.0 * sim.coverage_series[t] / sim.area_max,
-            union_pct_of_free=100.0 * float(sim.union_series[t]) / max(sim.free_cells, 1),
-            overlays=parse_overlays(sim.strategy.outputs(sim.agents), meetings),
+            steps_total=snap.steps_total,
+            dt_s=snap.config.dt_s,
+            owner=snap.owner,
+            trails_m=snap.pose_series[: t + 1, :, :2],
+            poses=snap.pose_series[t],
+            coverage_pct=100.0 * snap.coverage_series[t] / snap.area_max_cells,
+            union_pct_of_free=100.0 * float(snap.union_series[t]) / max(snap.free_cells, 1),
+            overlays=parse_overlays(snap.strategy_outputs(), snap.meetings()),
             title=self.title,
-            coverage_history_pct=100.0 * sim.coverage_series[: t + 1] / sim.area_max,
+            coverage_history_pct=100.0 * snap.coverage_series[: t + 1] / snap.area_max_cells,
         )
 
-    def frame(self, sim: Simulation) -> np.ndarray:
-        """The composed BGR frame of the simulation's current step."""
+    def frame(self, snap: StepSnapshot) -> np.ndarray:
+        """The composed BGR frame of the run's current step."""
         assert self.map_panel is not None
-        state = self.state(sim)
+        state = self.state(snap)
         panels = []
         if self.camera is not None:
             panels.append(self.camera_panel(state))

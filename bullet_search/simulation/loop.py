@@ -1,17 +1,16 @@
-"""One run's tick loop, in explicit phases (SPEC section 3).
+"""One run's tick loop, in explicit phases (docs/design.md, "The tick").
 
 Each control step: (1) agents decide from what they know, (2) actions become waypoints,
 (3) the backend drives every robot one control step, (4) every robot senses, (5) maps and
-ground-truth metrics update, (6) meetings are detected and coordinations run. Nothing here
-knows which backend it drives.
+ground-truth metrics update, (6) meetings are detected and coordinations run
+(``simulation.coordinator``). Nothing here knows which backend it drives: what differs is
+declared by the backend's ``capabilities``.
 """
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 
@@ -21,8 +20,10 @@ from bullet_search.errors import InputError
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.metrics.budget import max_area_cells, search_time_steps
 from bullet_search.metrics.coverage import CoverageTracker
+from bullet_search.simulation.coordinator import Coordinator
+from bullet_search.simulation.snapshot import StepSnapshot, read_only
 from bullet_search.simulation.state import RobotState
-from bullet_search.strategies.base import FollowPath, Idle, RobotView, StrategyContext
+from bullet_search.strategies.base import Action, FollowPath, Idle, RobotView, StrategyContext
 from bullet_search.strategies.registry import StrategyRegistry
 from bullet_search.world.model import World
 from bullet_search.world.raster import rasterize_obstacles
@@ -57,9 +58,16 @@ class Simulation:
         self.steps_total = self.tau if config.steps is None else min(config.steps, self.tau)
         cell_m = world.cell_m
         max_speed = gamma * cell_m / config.dt_s
-        inflate_cells = (
-            int(math.ceil(config.robot_radius_m / cell_m)) + 1 if backend.name == "bullet" else 0
+        self.params = BackendParams(
+            dt_s=config.dt_s,
+            max_speed_mps=max_speed,
+            max_turn_rps=config.max_turn_rps,
+            sensing_range_m=r_cells * cell_m,
+            robot_radius_m=config.robot_radius_m,
+            physics_substeps=config.physics_substeps,
+            lidar_beams=config.lidar_beams,
         )
+        self.capabilities = backend.capabilities(self.params, cell_m)
         self.ctx = StrategyContext(
             n_robots=n,
             cell_m=cell_m,
@@ -71,12 +79,8 @@ class Simulation:
             dt_s=config.dt_s,
             max_speed_mps=max_speed,
             robot_radius_m=config.robot_radius_m,
-            inflate_cells=inflate_cells,
-            waypoint_tolerance_m=(
-                0.5 * max_speed * config.dt_s
-                if backend.name == "grid"
-                else max(config.robot_radius_m * 0.5, 0.06)
-            ),
+            inflate_cells=self.capabilities.inflate_cells,
+            waypoint_tolerance_m=self.capabilities.waypoint_tolerance_m,
             meeting_steps=config.meeting_steps,
             comm_range_m=config.comm_range * cell_m,
             params=dict(config.strategy_params),
@@ -87,20 +91,17 @@ class Simulation:
             RobotState(i, starts[i].copy(), OccupancyMap(world.shape, cell_m)) for i in range(n)
         ]
         self.breakdown: list[dict[str, int]] = [{} for _ in range(n)]
-        self.params = BackendParams(
-            dt_s=config.dt_s,
-            max_speed_mps=max_speed,
-            max_turn_rps=config.max_turn_rps,
-            sensing_range_m=r_cells * cell_m,
-            robot_radius_m=config.robot_radius_m,
-            physics_substeps=config.physics_substeps,
-            lidar_beams=config.lidar_beams,
-        )
-        self.coordinator = None
+        self.coordinator: Coordinator | None = None
         if self.strategy.coordinates:
-            from bullet_search.coordination.coordinator import Coordinator
-
-            self.coordinator = Coordinator(self)
+            self.coordinator = Coordinator(
+                self.strategy,
+                self.agents,
+                self.robots,
+                self.views,
+                self.ctx.comm_range_m,
+                self.ctx.meeting_steps,
+                self.steps_total,
+            )
         self.tracker = CoverageTracker(self.truth_free, n)
         self.phase_s = dict.fromkeys(PHASES, 0.0)
         self.step_index = 0
@@ -110,7 +111,7 @@ class Simulation:
         self.union_series = np.zeros(T + 1, dtype=np.int64)
         self.pose_series = np.zeros((T + 1, n, 3))
         self.interrupted_series = np.zeros((T + 1, n), dtype=bool)
-        self.last_actions: dict[int, Any] = {}
+        self.last_actions: dict[int, Action] = {}
         t0 = time.perf_counter()
         self.backend.reset(world, self.truth_occupied, starts, self.params)
         self.setup_s = time.perf_counter() - t0
@@ -118,15 +119,16 @@ class Simulation:
         self._record(0)
 
     # --- phases -----------------------------------------------------------------------------
-    def _views(self) -> dict[int, RobotView]:
+    def views(self) -> dict[int, RobotView]:
+        """What each robot knows now: its pose, its own map, the step."""
         return {
             r.robot_id: RobotView(r.robot_id, self.step_index, r.pose.copy(), r.map)
             for r in self.robots
         }
 
-    def _decide(self) -> dict[int, Any]:
-        actions: dict[int, Any] = {}
-        views = self._views()
+    def _decide(self) -> dict[int, Action]:
+        actions: dict[int, Action] = {}
+        views = self.views()
         for robot in self.robots:
             i = robot.robot_id
             if robot.frozen(self.step_index):
@@ -192,6 +194,39 @@ class Simulation:
         self.phase_s["coordinate"] += time.perf_counter() - t3
         self.step_index += 1
         self._record(self.step_index)
+
+    def snapshot(self) -> StepSnapshot:
+        """A read-only view of the run as of now (for observers; see ``StepSnapshot``)."""
+        t = self.step_index
+        tracker = self.tracker
+        coordinator = self.coordinator
+        camera = self.backend.make_camera if self.capabilities.camera else None
+        return StepSnapshot(
+            step=t,
+            steps_total=self.steps_total,
+            tau=self.tau,
+            config=self.config,
+            world=self.world,
+            truth_occupied=read_only(self.truth_occupied),
+            free_cells=self.free_cells,
+            area_max_cells=self.area_max,
+            poses=np.stack([r.pose for r in self.robots]),
+            frozen=tuple(r.frozen(t) for r in self.robots),
+            actions=dict(self.last_actions),
+            breakdown=tuple(dict(b) for b in self.breakdown),
+            coverage_cells=tracker.coverage_cells.copy(),
+            sensed_cells=tracker.sensed_cells.copy(),
+            union_cells=int(tracker.union_cells),
+            owner=read_only(tracker.first_by),
+            coverage_series=read_only(self.coverage_series[: t + 1]),
+            sensed_series=read_only(self.sensed_series[: t + 1]),
+            union_series=read_only(self.union_series[: t + 1]),
+            pose_series=read_only(self.pose_series[: t + 1]),
+            interrupted_series=read_only(self.interrupted_series[: t + 1]),
+            make_camera=camera,
+            _outputs=lambda: self.strategy.outputs(self.agents),
+            _meetings=coordinator.meetings_dicts if coordinator is not None else list,
+        )
 
     def run(self, on_step: Callable[[int, int], None] | None = None) -> None:
         """Step until τ (or the configured step cap)."""

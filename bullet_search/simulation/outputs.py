@@ -1,4 +1,6 @@
-"""Writing a run folder: config.json, result.json, series.csv, explored.npz and the plots.
+"""Writing a run folder's data: config.json, result.json, series.csv, explored.npz.
+
+The plots are not the simulation's job: ``render.runfolder.write_run_folder`` adds them.
 
 ``result.json`` is written last and atomically (temporary file, then rename): a folder without
 it is an unfinished run, never a half-written result that looks complete.
@@ -10,6 +12,7 @@ import csv
 import json
 import os
 import tempfile
+from collections.abc import Callable
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -113,10 +116,15 @@ def read_series_csv(path: Path) -> dict[str, np.ndarray]:
     }
 
 
-def write_run_folder(
-    result: Result, out: Path, obstacles: np.ndarray, cell_m: float, plots: bool = True
+def write_run_data(
+    result: Result,
+    out: Path,
+    obstacles: np.ndarray,
+    cell_m: float,
+    before_result: Callable[[Path], None] | None = None,
 ) -> None:
-    """Write everything; result.json last."""
+    """Write the run's data files; ``before_result(out)`` (e.g. the plots) runs just before
+    result.json, which is written last."""
     write_json_atomic(out / "config.json", result.config)
     write_series_csv(result, out / "series.csv")
     if result.coverage_owner is not None:
@@ -126,10 +134,6 @@ def write_run_folder(
             obstacles=obstacles,
             cell_m=np.float64(cell_m),
         )
-    if plots:  # matplotlib costs ~1 s to import: only when plotting
-        from bullet_search.render.plots import plot_coverage, plot_progress, plot_trajectories
-
-        plot_coverage(result, out / "coverage.png")
-        plot_progress(result, out / "progress.png")
-        plot_trajectories(result, obstacles, cell_m, out / "trajectories.png")
+    if before_result is not None:
+        before_result(out)
     write_json_atomic(out / "result.json", result.to_dict())

@@ -13,6 +13,7 @@ from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.result import Result, Series, robot_metrics, team_metrics
+from bullet_search.simulation.snapshot import StepSnapshot
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
 from bullet_search.world.loader import load_world
 from bullet_search.world.model import World
@@ -24,12 +25,13 @@ def run(
     on_step: Callable[[int, int], None] | None = None,
     registry: StrategyRegistry | None = None,
     gui: bool = False,
-    observer: Callable[[Simulation], None] | None = None,
+    observer: Callable[[StepSnapshot], None] | None = None,
 ) -> Result:
     """Simulate one run and return its result.
 
-    ``world`` overrides ``config.world`` (tests build tiny worlds in code); ``on_step(t, T)``
-    reports progress; ``observer(sim)`` is called after setup and after every step (video).
+        ``world`` overrides ``config.world`` (tests build tiny worlds in code); ``on_step(t, T)``
+        reports progress; ``observer(snapshot)`` is called after setup and after every step with a
+    read-only ``StepSnapshot`` (the video recorder).
     """
     t_start = time.perf_counter()
     world = world if world is not None else load_world(config.world)
@@ -39,11 +41,11 @@ def run(
     try:
         sim = Simulation(config, world, backend, registry)
         if observer is not None:
-            observer(sim)
+            observer(sim.snapshot())
 
         def _on_step(t: int, total: int) -> None:
             if observer is not None:
-                observer(sim)
+                observer(sim.snapshot())
             if on_step is not None:
                 on_step(t, total)
 
@@ -56,7 +58,7 @@ def run(
 
 
 def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) -> Result:
-    """Turn a finished simulation into a Result (metrics exactly as SPEC section 5)."""
+    """Turn a finished simulation into a Result (metrics: docs/design.md, "Metrics")."""
     config = sim.config
     robots = [
         robot_metrics(

@@ -4,12 +4,13 @@ Per-agent dict API in the style of PettingZoo: each step the simulation asks eve
 robot's agent for an action from a ``RobotView`` holding only what that robot knows (its pose,
 its own map, the step). A strategy that coordinates implements ``coordinate``, called by the
 simulation for each meeting after the shared machinery has elected the leader and fused the
-maps (SPEC section 6). Agents never see the simulator's ground truth.
+maps (docs/design.md, "The tick"). Agents never see the simulator's ground truth.
 """
 
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -21,7 +22,7 @@ from bullet_search.maps.occupancy import OccupancyMap
 
 @dataclass(frozen=True)
 class StrategyContext:
-    """Run-wide constants every robot knows (the paper's model; SPEC section 2)."""
+    """Run-wide constants every robot knows (the paper's model; docs/design.md, "Units")."""
 
     n_robots: int
     cell_m: float
@@ -127,6 +128,17 @@ class Strategy(ABC):
         Write each member's new assignment into ``fused_history`` (it is then replied to every
         member) and set the members' agents' plans. Default: nothing.
         """
+
+    def scheduled_meetings(
+        self, step: int, agents: dict[int, Agent], positions_m: np.ndarray, active: np.ndarray
+    ) -> Sequence[Sequence[int]]:
+        """Groups of robots to coordinate at ``step`` besides the detected meetings.
+
+        Called every step before meeting detection, with every robot's position (N, 2) and
+        whether it is free to meet. A strategy that schedules meetings (PRS's rendezvous)
+        overrides this; the default schedules none.
+        """
+        return ()
 
     def outputs(self, agents: dict[int, Agent]) -> dict[str, Any]:
         """Strategy-specific entries for result.json."""

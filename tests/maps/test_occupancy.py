@@ -1,8 +1,8 @@
 import numpy as np
 
-from bullet_search.backends.base import Footprint
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.maps.occupancy import OccupancyMap
+from bullet_search.world.footprint import Footprint
 
 
 def test_integrate_marks_free_and_occupied_and_keeps_obstacles():

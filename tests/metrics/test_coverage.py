@@ -1,7 +1,7 @@
 import numpy as np
 
-from bullet_search.backends.base import Footprint
 from bullet_search.metrics.coverage import CoverageTracker
+from bullet_search.world.footprint import Footprint
 
 
 def fp(r0, c0, free, occ=None):

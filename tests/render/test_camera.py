@@ -42,9 +42,9 @@ def px(xy_m, size=SIZE, world_m=(8.0, 6.0)):
 
 
 def test_camera_frames_the_world_north_up(backend):
-    from bullet_search.backends.bullet.camera import FLOOR_RGBA, TopDownCamera
+    from bullet_search.backends.bullet.camera import FLOOR_RGBA
 
-    cam = TopDownCamera.for_backend(backend, SIZE)
+    cam = backend.make_camera(SIZE)
     img = cam.render().astype(int)
     assert img.shape == (240, 320, 3)
     floor = img[px((7.0, 1.0))]
@@ -58,9 +58,8 @@ def test_camera_frames_the_world_north_up(backend):
 
 
 def test_windowed_frames_equal_full_renders_as_robots_move(backend):
-    from bullet_search.backends.bullet.camera import TopDownCamera
 
-    cam = TopDownCamera.for_backend(backend, SIZE)
+    cam = backend.make_camera(SIZE)
     first = cam.frame(backend.poses()[:, :2])
     assert cam.full_renders == 1
     for _ in range(8):

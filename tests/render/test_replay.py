@@ -16,7 +16,7 @@ from bullet_search.render.replay import (
     load_saved_run,
     replay_states,
 )
-from bullet_search.simulation.outputs import write_run_folder
+from bullet_search.render.runfolder import write_run_folder
 from bullet_search.simulation.run import run
 from bullet_search.world.raster import rasterize_obstacles
 

@@ -241,9 +241,9 @@ def test_failed_run_leaves_no_video(capsys, tmp_path, monkeypatch, tiny_world_fi
     def dying_run(*args, **kwargs):
         observer = kwargs["observer"]
 
-        def boom(sim):
-            observer(sim)
-            if sim.step_index == 10:
+        def boom(snap):
+            observer(snap)
+            if snap.step == 10:
                 raise KeyboardInterrupt
 
         kwargs["observer"] = boom

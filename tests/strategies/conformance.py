@@ -15,7 +15,7 @@ stepping a ``Simulation`` exactly as ``simulation.run.run`` builds it, and raise
    dict (``timing`` aside) and identical pose series.
 4. SPEC section 10 invariants, every step: no robot leaves the world or enters an obstacle —
    grid: the robot's cell and the cells along its last move are free in ground truth
-   (``sim.truth_occupied``); bullet: the body circle (radius ``robot_radius_m``) stays inside
+   (``snapshot.truth_occupied``); bullet: the body circle (radius ``robot_radius_m``) stays inside
    the world and clear of the exact obstacle polygons, within ``penetration_m`` (contact
    slop). Each robot's sensed cells after t steps <= A(t) (1 + ``sensed_rel``) +
    ``sensed_disks`` π r², A(t) = π r² + 2 γ r t (equation 3; A(τ) at the end). Team union <=
@@ -49,6 +49,7 @@ from bullet_search.config import RunConfig
 from bullet_search.metrics.budget import max_area_cells
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.run import collect_result, run
+from bullet_search.simulation.snapshot import StepSnapshot
 from bullet_search.strategies.base import FollowPath, Idle
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
 from bullet_search.world.geometry import obstacle_union
@@ -134,22 +135,22 @@ def _fail(rule: str, step: int, robot: int | None, detail: str) -> ConformanceEr
 
 
 class _Checker:
-    """Per-step checks, called after construction and after every step of ``sim.run``."""
+    """Per-step checks on the run's snapshots, after construction and after every step."""
 
-    def __init__(self, sim: Simulation, tol: Tolerances) -> None:
-        self.sim = sim
+    def __init__(self, snap: StepSnapshot, tol: Tolerances) -> None:
+        self.snap = snap
         self.tol = tol
-        self.backend = sim.backend.name
-        w = sim.world
+        self.backend = snap.config.backend
+        w = snap.world
         self.width_m, self.height_m, self.cell_m = w.width_m, w.height_m, w.cell_m
         self.obstacles = obstacle_union(w)
         shapely.prepare(self.obstacles)
-        self.radius_m = sim.config.robot_radius_m
-        self.r_cells = sim.config.sensing_range_cells
-        self.gamma = sim.config.motion_scale
-        n = len(sim.robots)
-        self.prev_pose = np.stack([r.pose.copy() for r in sim.robots])
-        self.frozen_next = [r.frozen(sim.step_index) for r in sim.robots]
+        self.radius_m = snap.config.robot_radius_m
+        self.r_cells = snap.config.sensing_range_cells
+        self.gamma = snap.config.motion_scale
+        n = snap.n_robots
+        self.prev_pose = snap.poses.copy()
+        self.frozen_next = list(snap.frozen)
         self.was_frozen = [False] * n
         self.prev_meeting_count = [0] * n
         self.callbacks = 0
@@ -161,8 +162,8 @@ class _Checker:
 
     # --- actions ------------------------------------------------------------------------------
     def check_actions(self, step: int) -> None:
-        actions = self.sim.last_actions
-        n = len(self.sim.robots)
+        actions = self.snap.actions
+        n = self.snap.n_robots
         if sorted(actions) != list(range(n)):
             raise _fail(
                 "actions", step, None, f"actions for robots {sorted(actions)}, need 0..{n - 1}"
@@ -199,21 +200,21 @@ class _Checker:
 
     # --- meetings -----------------------------------------------------------------------------
     def check_frozen(self, step: int, poses: np.ndarray) -> None:
-        sim = self.sim
+        snap = self.snap
         for i, frozen in enumerate(self.frozen_next):
-            meeting_count = sim.breakdown[i].get("meeting", 0)
+            meeting_count = snap.breakdown[i].get("meeting", 0)
             if not frozen:
                 if meeting_count != self.prev_meeting_count[i]:
                     raise _fail("meeting", step, i, "counted as meeting time while not frozen")
                 self.was_frozen[i] = False
                 continue
             self.frozen_robot_steps += 1
-            a = sim.last_actions[i]
+            a = snap.actions[i]
             if not (isinstance(a, Idle) and a.interrupted):
                 raise _fail("meeting", step, i, f"frozen in a meeting but commanded {a!r}")
             if meeting_count != self.prev_meeting_count[i] + 1:
                 raise _fail("meeting", step, i, "a frozen step was not counted as meeting time")
-            if not sim.interrupted_series[step + 1, i]:
+            if not snap.interrupted_series[step + 1, i]:
                 raise _fail("meeting", step, i, "a frozen step is not flagged interrupted")
             moved = float(np.hypot(*(poses[i, :2] - self.prev_pose[i, :2])))
             limit = self.tol.frozen_step_m if self.was_frozen[i] else self.tol.brake_m
@@ -222,13 +223,14 @@ class _Checker:
                     "meeting", step, i, f"moved {moved:.6f} m while frozen (limit {limit} m)"
                 )
             self.was_frozen[i] = True
-        self.prev_meeting_count = [b.get("meeting", 0) for b in sim.breakdown]
+        self.prev_meeting_count = [b.get("meeting", 0) for b in snap.breakdown]
 
     # --- invariants ---------------------------------------------------------------------------
     def _cell_free(self, xy: np.ndarray) -> bool:
-        rows, cols = self.sim.truth_occupied.shape
+        truth = self.snap.truth_occupied
+        rows, cols = truth.shape
         col, row = int(math.floor(xy[0] / self.cell_m)), int(math.floor(xy[1] / self.cell_m))
-        return 0 <= row < rows and 0 <= col < cols and not self.sim.truth_occupied[row, col]
+        return 0 <= row < rows and 0 <= col < cols and not truth[row, col]
 
     def check_bodies(self, step: int, poses: np.ndarray) -> None:
         for i, pose in enumerate(poses):
@@ -271,15 +273,15 @@ class _Checker:
                 )
 
     def check_state(self, step: int) -> None:
-        sim = self.sim
-        poses = np.stack([r.pose for r in sim.robots])
+        snap = self.snap
+        poses = snap.poses
         self.check_bodies(step, poses)
         r = self.r_cells
         bound = (
             max_area_cells(r, self.gamma, step) * (1.0 + self.tol.sensed_rel)
             + self.tol.sensed_disks * math.pi * r * r
         )
-        sensed = sim.tracker.sensed_cells
+        sensed = snap.sensed_cells
         self.max_ratio = max(self.max_ratio, float(sensed.max()) / bound)
         worst = int(np.argmax(sensed))
         if sensed[worst] > bound:
@@ -290,32 +292,32 @@ class _Checker:
                 f"sensed {int(sensed[worst])} cells > bound {bound:.0f} (A(t) = "
                 f"{max_area_cells(r, self.gamma, step)})",
             )
-        union = sim.tracker.union_cells
-        if union > sim.free_cells:
-            raise _fail("union", step, None, f"union {union} > free cells {sim.free_cells}")
-        if int(sim.tracker.coverage_cells.sum()) != union:
+        union = snap.union_cells
+        if union > snap.free_cells:
+            raise _fail("union", step, None, f"union {union} > free cells {snap.free_cells}")
+        if int(snap.coverage_cells.sum()) != union:
             raise _fail("union", step, None, "coverage credits do not add up to the union")
-        if np.any(sim.tracker.coverage_cells > sensed):
+        if np.any(snap.coverage_cells > sensed):
             raise _fail("union", step, None, "a robot is credited more cells than it sensed")
 
-    def after_step(self, t: int, total: int) -> None:
-        """``on_step`` callback: the step with index t - 1 has just run."""
-        sim = self.sim
+    def after_step(self, t: int, total: int, snap: StepSnapshot) -> None:
+        """``on_step`` callback with the run's snapshot: the step with index t - 1 has just run."""
+        self.snap = snap
         step = t - 1
         self.callbacks += 1
-        if t != sim.step_index or total != sim.steps_total:
+        if t != snap.step or total != snap.steps_total:
             raise _fail(
                 "loop",
                 step,
                 None,
-                f"progress {t}/{total} but the simulation is at {sim.step_index}/{sim.steps_total}",
+                f"progress {t}/{total} but the simulation is at {snap.step}/{snap.steps_total}",
             )
-        poses = np.stack([r.pose for r in sim.robots])
+        poses = snap.poses
         self.check_actions(step)
         self.check_frozen(step, poses)
         self.check_state(t)
         self.prev_pose = poses.copy()
-        self.frozen_next = [r.frozen(sim.step_index) for r in sim.robots]
+        self.frozen_next = list(snap.frozen)
 
 
 def _comparable(result_dict: dict[str, Any]) -> dict[str, Any]:
@@ -347,8 +349,8 @@ def check_strategy(
     be = make_backend(backend)
     try:
         sim = Simulation(config, world, be, registry)  # exactly as run() builds it
-        checker = _Checker(sim, tol)
-        sim.run(checker.after_step)
+        checker = _Checker(sim.snapshot(), tol)  # observers see snapshots, not the Simulation
+        sim.run(lambda t, total: checker.after_step(t, total, sim.snapshot()))
     finally:
         be.close()
     expected = sim.tau if steps is None else min(steps, sim.tau)

@@ -137,6 +137,7 @@ def test_members_end_with_the_same_history_and_their_own_sector():
     backend = make_backend("grid")
     sim = Simulation(config, _open_world(), backend, default_registry())
     sim.step()  # robots start 0.45 m apart: they meet right after the first step
+    assert sim.coordinator is not None
     meetings = sim.coordinator.meetings
     assert [m.members for m, _ in meetings] == [(0, 1, 2)] and meetings[0][0].step == 1
     histories = [sim.agents[i].history for i in range(3)]

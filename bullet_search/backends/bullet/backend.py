@@ -12,7 +12,13 @@ import contextlib
 
 import numpy as np
 
-from bullet_search.backends.base import BackendParams, Footprint
+from bullet_search.backends.base import (
+    BackendCapabilities,
+    BackendParams,
+    Footprint,
+    body_inflation_cells,
+)
+from bullet_search.backends.bullet.camera import TopDownCamera
 from bullet_search.backends.bullet.client import PhysicsClient
 from bullet_search.backends.bullet.footprint import scan_footprints
 from bullet_search.backends.bullet.lidar import BatchedLidar, min_beams
@@ -57,6 +63,7 @@ class BulletBackend:
     """Backend protocol on PyBullet; owns one ``PhysicsClient`` between ``reset`` and ``close``."""
 
     name = "bullet"
+    has_camera = True
 
     def __init__(self, gui: bool = False, geometry: DiffDriveGeometry | None = None) -> None:
         self.gui = gui
@@ -68,6 +75,23 @@ class BulletBackend:
         self.last_commands = np.zeros((0, 2))
 
     # --- Backend protocol ---------------------------------------------------------------------
+    @classmethod
+    def capabilities(cls, params: BackendParams, cell_m: float) -> BackendCapabilities:
+        """Bodies of ``robot_radius_m`` (planners inflate obstacles), a top-down camera."""
+        return BackendCapabilities(
+            inflate_cells=body_inflation_cells(params.robot_radius_m, cell_m),
+            waypoint_tolerance_m=max(params.robot_radius_m * 0.5, 0.06),
+            camera=cls.has_camera,
+        )
+
+    def make_camera(self, size_px: tuple[int, int]) -> TopDownCamera:
+        """The offscreen top-down camera over this (reset) scene, with a plain floor."""
+        if self.client is None:
+            raise RuntimeError("BulletBackend.reset() has not been called (or close() was)")
+        camera = TopDownCamera(self.client, self.world.width_m, self.world.height_m, size_px)
+        camera.plain_floor(self.scene_bodies.plane)
+        return camera
+
     def reset(
         self, world: World, truth_occupied: np.ndarray, starts: np.ndarray, params: BackendParams
     ) -> None:

@@ -21,7 +21,6 @@ frustum, which left jagged tile edges along the robots' paths.
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 
@@ -74,17 +73,6 @@ class TopDownCamera:
         self._boxes: list[PixelBox] = []
         self.full_renders = 0
         self.window_renders = 0
-
-    @classmethod
-    def for_backend(cls, backend: Any, size_px: tuple[int, int]) -> TopDownCamera:
-        """A camera on a reset ``BulletBackend`` (uses its ``client`` and ``world``)."""
-        client = getattr(backend, "client", None)
-        if client is None:
-            raise RuntimeError("the bullet backend has no physics client (reset() not called)")
-        world = backend.world
-        camera = cls(client, world.width_m, world.height_m, size_px)
-        camera.plain_floor(backend.scene_bodies.plane)
-        return camera
 
     def plain_floor(self, plane_body: int, rgba: tuple[float, ...] = FLOOR_RGBA) -> None:
         """Give the ground plane one plain colour (visual only; physics is untouched)."""

@@ -22,7 +22,7 @@ import math
 import cv2
 import numpy as np
 
-from bullet_search.backends.base import Footprint
+from bullet_search.world.footprint import Footprint
 
 SUPERSAMPLE = 3
 """Fine pixels per cell side (odd, so one fine pixel is centred on each cell's centre)."""

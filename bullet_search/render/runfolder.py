@@ -1,0 +1,53 @@
+"""A whole run folder: the simulation's data files plus the PNG plots.
+
+``write_run_folder`` writes config.json, series.csv, explored.npz (``simulation.outputs``),
+then coverage.png, progress.png and trajectories.png, and result.json last (atomically): a
+folder without result.json is an unfinished run.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from bullet_search.simulation.outputs import (
+    default_run_dir,
+    prepare_out_dir,
+    read_series_csv,
+    write_json_atomic,
+    write_run_data,
+    write_series_csv,
+)
+from bullet_search.simulation.result import Result
+
+
+def write_run_plots(result: Result, out: Path, obstacles: np.ndarray, cell_m: float) -> None:
+    """coverage.png, progress.png and trajectories.png of one run."""
+    from bullet_search.render.plots import plot_coverage, plot_progress, plot_trajectories
+
+    plot_coverage(result, out / "coverage.png")
+    plot_progress(result, out / "progress.png")
+    plot_trajectories(result, obstacles, cell_m, out / "trajectories.png")
+
+
+def write_run_folder(
+    result: Result, out: Path, obstacles: np.ndarray, cell_m: float, plots: bool = True
+) -> None:
+    """Write everything (the plots unless ``plots`` is False); result.json last."""
+
+    def _plots(folder: Path) -> None:  # matplotlib costs ~1 s to import: only when plotting
+        write_run_plots(result, folder, obstacles, cell_m)
+
+    write_run_data(result, out, obstacles, cell_m, before_result=_plots if plots else None)
+
+
+__all__ = [
+    "default_run_dir",
+    "prepare_out_dir",
+    "read_series_csv",
+    "write_json_atomic",
+    "write_run_folder",
+    "write_run_plots",
+    "write_series_csv",
+]
