@@ -1,7 +1,8 @@
 """Run configuration: one validated, frozen dataclass holding everything needed to repeat a run.
 
-Unknown keys are rejected with a "did you mean" hint (SPEC section 3). Strategy-specific
-parameters live in ``strategy_params`` and are validated by the strategy itself.
+Unknown keys are rejected with a "did you mean" hint. Strategy-specific parameters live in
+``strategy_params`` and are validated against the strategy's declared parameters
+(``strategies.params.parse_params``) before a run starts. Booleans are not numbers here.
 """
 
 from __future__ import annotations
@@ -17,6 +18,16 @@ from bullet_search.errors import InputError
 BACKENDS = ("bullet", "grid")
 
 
+def _is_int(value: Any) -> bool:
+    """An integer that is not a bool (``True`` is not a robot count)."""
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(value: Any) -> bool:
+    """An int or float that is not a bool."""
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
 def did_you_mean(key: str, choices: list[str] | tuple[str, ...]) -> str:
     """A ' (did you mean 'x'?)' suffix, or '' when nothing is close."""
     close = difflib.get_close_matches(key, list(choices), n=1)
@@ -25,7 +36,7 @@ def did_you_mean(key: str, choices: list[str] | tuple[str, ...]) -> str:
 
 @dataclass(frozen=True)
 class RunConfig:
-    """One run. Defaults are the paper's parameters with the project's units (SPEC section 2)."""
+    """One run. Defaults are the paper's parameters with the project's units (docs/design.md)."""
 
     world: str = "world2"
     strategy: str = "frontier"
@@ -51,11 +62,11 @@ class RunConfig:
 
     def validate(self) -> None:
         """Raise InputError for any out-of-range value."""
-        if not isinstance(self.robots, int) or self.robots < 1:
+        if not _is_int(self.robots) or self.robots < 1:
             raise InputError(f"--robots must be an integer >= 1, got {self.robots!r}")
-        if not isinstance(self.seed, int) or self.seed < 0:
+        if not _is_int(self.seed) or self.seed < 0:
             raise InputError(f"--seed must be an integer >= 0, got {self.seed!r}")
-        if not (isinstance(self.k, int | float) and math.isfinite(self.k) and 0 < self.k <= 1):
+        if not (_is_number(self.k) and math.isfinite(self.k) and 0 < self.k <= 1):
             raise InputError(f"--k must be in (0, 1], got {self.k!r}")
         if self.backend not in BACKENDS:
             raise InputError(
@@ -70,20 +81,24 @@ class RunConfig:
             "max_turn_rps",
         ):
             value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            if not (_is_number(value) and math.isfinite(value) and value > 0):
                 raise InputError(f"{name} must be a positive number, got {value!r}")
-        if not isinstance(self.physics_substeps, int) or self.physics_substeps < 1:
+        if not _is_int(self.physics_substeps) or self.physics_substeps < 1:
             raise InputError(
                 f"physics_substeps must be an integer >= 1, got {self.physics_substeps!r}"
             )
-        if not isinstance(self.lidar_beams, int) or self.lidar_beams < 8:
+        if not _is_int(self.lidar_beams) or self.lidar_beams < 8:
             raise InputError(f"lidar_beams must be an integer >= 8, got {self.lidar_beams!r}")
-        if self.comm_range_cells is not None and not self.comm_range_cells > 0:
+        if self.comm_range_cells is not None and not (
+            _is_number(self.comm_range_cells) and self.comm_range_cells > 0
+        ):
             raise InputError(f"--comm-range must be positive, got {self.comm_range_cells!r}")
-        if not isinstance(self.meeting_steps, int) or self.meeting_steps < 0:
+        if not _is_int(self.meeting_steps) or self.meeting_steps < 0:
             raise InputError(f"meeting_steps must be an integer >= 0, got {self.meeting_steps!r}")
-        if self.steps is not None and (not isinstance(self.steps, int) or self.steps < 1):
+        if self.steps is not None and (not _is_int(self.steps) or self.steps < 1):
             raise InputError(f"--steps must be an integer >= 1, got {self.steps!r}")
+        if not isinstance(self.strategy, str) or not self.strategy:
+            raise InputError(f"strategy must be a name, got {self.strategy!r}")
         if not isinstance(self.strategy_params, dict):
             raise InputError("strategy_params must be a mapping")
 
@@ -108,3 +123,15 @@ class RunConfig:
 
     def replace(self, **changes: Any) -> RunConfig:
         return dataclasses.replace(self, **changes)
+
+
+def default_of(name: str) -> Any:
+    """The default of ``RunConfig`` field ``name``: the one source of every run default (the
+    CLI's option defaults and ``BackendParams`` take theirs from here)."""
+    for f in dataclasses.fields(RunConfig):
+        if f.name == name:
+            if f.default is not dataclasses.MISSING:
+                return f.default
+            if f.default_factory is not dataclasses.MISSING:
+                return f.default_factory()
+    raise KeyError(name)

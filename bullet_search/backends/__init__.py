@@ -50,6 +50,11 @@ def has_camera(name: str) -> bool:
     return bool(backend_class(name).has_camera)
 
 
+def sensing_slack_cells(name: str) -> float:
+    """How far (cells) beyond the sensing range backend ``name`` may mark cells as sensed."""
+    return float(backend_class(name).sensing_slack_cells)
+
+
 def check_gui(name: str) -> None:
     """Raise InputError unless backend ``name`` can open its own window here (--gui)."""
     if name != "bullet":
@@ -70,4 +75,5 @@ __all__ = [
     "check_gui",
     "has_camera",
     "make_backend",
+    "sensing_slack_cells",
 ]

@@ -64,6 +64,7 @@ class Backend(Protocol):
 
     name: str
     has_camera: bool
+    sensing_slack_cells: float
 
     def capabilities(self, params: BackendParams, cell_m: float) -> BackendCapabilities:
         """What this backend declares for a run with ``params`` on a grid of ``cell_m``."""

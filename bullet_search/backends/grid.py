@@ -26,6 +26,7 @@ class GridBackend:
 
     name = "grid"
     has_camera = False
+    sensing_slack_cells = 0.0  # the disk of radius r, exactly
 
     def __init__(self) -> None:
         self._poses = np.zeros((0, 3))

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from bullet_search.cli.common import StepProgress, format_table, parse_params
-from bullet_search.config import RunConfig
+from bullet_search.config import BACKENDS, RunConfig, default_of
 
 
 def register(sub: Any) -> None:
@@ -20,26 +20,28 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--world",
-        default="world2",
+        default=default_of("world"),
         help="world name (see `bullet-search worlds list`) or path to a world YAML file",
     )
     p.add_argument(
         "--strategy",
-        default="frontier",
+        default=default_of("strategy"),
         help="strategy name (frontier, ars, sos, prs, or a registered plug-in)",
     )
-    p.add_argument("--robots", type=int, default=3, help="number of robots N")
-    p.add_argument("--seed", type=int, default=0, help="seed of the run's random generator")
+    p.add_argument("--robots", type=int, default=default_of("robots"), help="number of robots N")
+    p.add_argument(
+        "--seed", type=int, default=default_of("seed"), help="seed of the run's random generator"
+    )
     p.add_argument(
         "--k",
         type=float,
-        default=0.6,
+        default=default_of("k"),
         help="fraction of the world the time budget allows, in (0, 1] (paper: 0.6)",
     )
     p.add_argument(
         "--backend",
-        default="bullet",
-        choices=["bullet", "grid"],
+        default=default_of("backend"),
+        choices=list(BACKENDS),
         help="bullet: PyBullet physics, wheels and lidar; grid: the paper's gridworld",
     )
     p.add_argument(
@@ -56,7 +58,11 @@ def register(sub: Any) -> None:
         help="stop after this many steps instead of at tau (metrics stay %% of A(tau))",
     )
     p.add_argument(
-        "--range", dest="range_cells", type=float, default=20.0, help="sensing range r in cells"
+        "--range",
+        dest="range_cells",
+        type=float,
+        default=default_of("sensing_range_cells"),
+        help="sensing range r in cells",
     )
     p.add_argument(
         "--comm-range",
@@ -65,15 +71,23 @@ def register(sub: Any) -> None:
         help="communication range in cells (default: the sensing range r)",
     )
     p.add_argument(
-        "--meeting-steps", type=int, default=10, help="duration ΔT of one coordination, in steps"
+        "--meeting-steps",
+        type=int,
+        default=default_of("meeting_steps"),
+        help="duration ΔT of one coordination, in steps",
     )
     p.add_argument(
         "--physics-substeps",
         type=int,
-        default=6,
+        default=default_of("physics_substeps"),
         help="bullet physics steps per 0.1 s control step (6 = 60 Hz)",
     )
-    p.add_argument("--lidar-beams", type=int, default=144, help="bullet lidar beams per robot")
+    p.add_argument(
+        "--lidar-beams",
+        type=int,
+        default=default_of("lidar_beams"),
+        help="bullet lidar beams per robot",
+    )
     p.add_argument(
         "--param",
         action="append",
@@ -199,8 +213,8 @@ def handle(args: argparse.Namespace) -> int:
         from bullet_search.backends import check_gui
 
         check_gui(config.backend)
+    default_registry().get(config.strategy).parse_params(config.strategy_params)
     world = load_world(config.world)
-    default_registry().get(config.strategy)
     from bullet_search.world import start_poses
 
     start_poses(world, config.robots)  # too many robots for the start area -> error now

@@ -138,10 +138,12 @@ def plan_from_args(args: argparse.Namespace, backends: tuple[str, ...] | None = 
     for key in base:
         if key in AXIS_KEYS:
             raise InputError(f"--set {key}=...: use the sweep's own option for {key}")
-    if args.k is not None:
-        base["k"] = args.k
-    if args.steps is not None:
-        base["steps"] = args.steps
+    for key, given in (("k", args.k), ("steps", args.steps)):
+        if given is None:
+            continue
+        if key in base:  # two values for one setting: say so rather than pick one
+            raise InputError(f"--set {key}=... conflicts with --{key}: give {key} once")
+        base[key] = given
     given_backend = getattr(args, "backend", None)
     axes = Axes(
         worlds=parse_names(args.worlds, "--worlds") if args.worlds is not None else None,

@@ -269,6 +269,8 @@ def validate(crosses: Sequence[Cross], registry: Any | None = None) -> list[Cros
                 "backend": cross.backends[0],
             }
         )
+        for strategy in cross.strategies:  # declared, typed parameters: checked now
+            registry.get(strategy).parse_params(probe.strategy_params)
         for name in cross.worlds:
             world = worlds[name]
             for n in cross.robots:

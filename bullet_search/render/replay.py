@@ -145,7 +145,9 @@ def first_sensed(
 
 def explored_steps(run: SavedRun) -> np.ndarray:
     """Step at which each cell of the saved owner grid appears in the replay (-1 never)."""
-    slack = 0.0 if run.backend == "grid" else 1.0
+    from bullet_search.backends import sensing_slack_cells
+
+    slack = sensing_slack_cells(run.backend)
     steps, _ = first_sensed(run.poses, ~run.obstacles, run.cell_m, run.r_cells + slack)
     owned = run.owner >= 0
     steps = np.where(owned, steps, -1)

@@ -34,9 +34,10 @@ def run(
     read-only ``StepSnapshot`` (the video recorder).
     """
     t_start = time.perf_counter()
-    world = world if world is not None else load_world(config.world)
     registry = registry or default_registry()
-    registry.get(config.strategy)  # fail fast on an unknown strategy
+    # fail fast, before any work, on an unknown strategy or a bad strategy parameter
+    registry.get(config.strategy).parse_params(config.strategy_params)
+    world = world if world is not None else load_world(config.world)
     backend = make_backend(config.backend, gui=gui)
     try:
         sim = Simulation(config, world, backend, registry)

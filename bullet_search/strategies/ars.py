@@ -27,6 +27,7 @@ eligible pair. A meeting lasts ΔT = ``meeting_steps`` steps, during which membe
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -36,7 +37,7 @@ from bullet_search.coordination.meetings import Meeting
 from bullet_search.coordination.sectors import Sector, plan_sectors
 from bullet_search.navigation.planner import NavGrid
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
-from bullet_search.strategies.frontier import DEFAULTS, FrontierAgent, frontier_params
+from bullet_search.strategies.frontier import FrontierAgent, FrontierParams
 
 
 def sector_of(history: History, robot_id: int) -> Sector | None:
@@ -60,7 +61,11 @@ class ARSAgent(FrontierAgent):
     """A frontier robot that prefers the frontiers of its own sector (from its history)."""
 
     def __init__(
-        self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator, params: dict[str, Any]
+        self,
+        robot_id: int,
+        ctx: StrategyContext,
+        rng: np.random.Generator,
+        params: Mapping[str, Any],
     ) -> None:
         super().__init__(robot_id, ctx, rng, params)
         self._mask_key: tuple | None = None
@@ -105,10 +110,11 @@ class ARSStrategy(Strategy):
     name = "ars"
     coordinates = True
     description = "accidental rendezvous: frontiers, sectors assigned at meetings (Wellman 2011)"
+    params_type = FrontierParams
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params = frontier_params(ctx, DEFAULTS)
+        self.params = self.parse_params(ctx.params)
 
     def make_agent(self, robot_id: int) -> Agent:
         return ARSAgent(robot_id, self.ctx, self.rng, self.params)

@@ -10,7 +10,7 @@ maps (docs/design.md, "The tick"). Agents never see the simulator's ground truth
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
@@ -18,6 +18,7 @@ import numpy as np
 
 from bullet_search.coordination.fusion import History
 from bullet_search.maps.occupancy import OccupancyMap
+from bullet_search.strategies.params import StrategyParams, parse_params
 
 
 @dataclass(frozen=True)
@@ -106,10 +107,20 @@ class Strategy(ABC):
     name: ClassVar[str] = ""
     coordinates: ClassVar[bool] = False
     description: ClassVar[str] = ""
+    # The declared parameters (a StrategyParams dataclass). None: undeclared, ``ctx.params``
+    # is passed through unchecked (plug-ins written before parameters were declared).
+    params_type: ClassVar[type[StrategyParams] | None] = None
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         self.ctx = ctx
         self.rng = rng
+
+    @classmethod
+    def parse_params(cls, raw: Mapping[str, Any] | None) -> Any:
+        """This strategy's validated parameters (``params_type``), InputError on a bad entry."""
+        if cls.params_type is None:
+            return dict(raw or {})
+        return parse_params(cls.params_type, raw, cls.name)
 
     @abstractmethod
     def make_agent(self, robot_id: int) -> Agent:

@@ -8,6 +8,8 @@ re-planning when it reaches it, when a newly seen obstacle blocks its path, or e
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -30,36 +32,33 @@ from bullet_search.strategies.base import (
     Strategy,
     StrategyContext,
 )
-
-DEFAULTS: dict[str, Any] = {
-    "replan_steps": 30,  # re-plan at least this often
-    "block_cells": 4,  # planning-grid block, in map cells (4 x 5 cm = 0.2 m)
-    "min_frontier_m": 0.0,  # ignore frontiers nearer than this when farther ones exist
-    "near_m": 6.0,  # first search radius for the nearest frontier (speed only)
-    "turn_cost_m": 1.5,  # metres of path a half-turn is worth when choosing a frontier
-}
+from bullet_search.strategies.params import StrategyParams, param
 
 
-def frontier_params(ctx: StrategyContext, defaults: dict[str, Any] = DEFAULTS) -> dict[str, Any]:
-    """The strategy's parameters: defaults overridden by ``ctx.params`` (unknown keys rejected)."""
-    from bullet_search.config import did_you_mean
-    from bullet_search.errors import InputError
+@dataclass(frozen=True)
+class FrontierParams(StrategyParams):
+    """Parameters of frontier exploration (shared by ARS, PRS and SOS)."""
 
-    params = dict(defaults)
-    for key, value in ctx.params.items():
-        if key not in defaults:
-            raise InputError(
-                f"unknown strategy parameter '{key}'{did_you_mean(key, list(defaults))}"
-            )
-        params[key] = value
-    return params
+    replan_steps: int = param(30, ge=1, doc="re-plan at least this often")
+    block_cells: int = param(4, ge=1, doc="planning-grid block, in map cells (4 x 5 cm = 0.2 m)")
+    min_frontier_m: float = param(
+        0.0, ge=0, doc="ignore frontiers nearer than this when farther ones exist"
+    )
+    near_m: float = param(6.0, gt=0, doc="first search radius for the nearest frontier (speed)")
+    turn_cost_m: float = param(
+        1.5, ge=0, doc="metres of path a half-turn is worth when choosing a frontier"
+    )
 
 
 class FrontierAgent(Agent):
     """A robot that always heads for its nearest frontier."""
 
     def __init__(
-        self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator, params: dict[str, Any]
+        self,
+        robot_id: int,
+        ctx: StrategyContext,
+        rng: np.random.Generator,
+        params: Mapping[str, Any],
     ) -> None:
         super().__init__(robot_id, ctx, rng)
         self.params = params
@@ -169,9 +168,11 @@ class FrontierStrategy(Strategy):
     coordinates = False
     description = "frontier-based exploration, no coordination (Yamauchi 1997)"
 
+    params_type = FrontierParams
+
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params = frontier_params(ctx)
+        self.params = self.parse_params(ctx.params)
 
     def make_agent(self, robot_id: int) -> Agent:
         return FrontierAgent(robot_id, self.ctx, self.rng, self.params)

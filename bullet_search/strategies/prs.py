@@ -56,6 +56,7 @@ all back early — holds the rendezvous at once, which cuts interrupted time.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -83,22 +84,35 @@ from bullet_search.strategies.base import (
     Strategy,
     StrategyContext,
 )
-from bullet_search.strategies.frontier import DEFAULTS as FRONTIER_DEFAULTS
-from bullet_search.strategies.frontier import FrontierAgent, frontier_params
+from bullet_search.strategies.frontier import FrontierAgent, FrontierParams
+from bullet_search.strategies.params import param
 
 FIRST_A_STEPS = 50  # the paper's a for the first rendezvous (section IV-A)
 
-DEFAULTS: dict[str, Any] = {
-    **FRONTIER_DEFAULTS,
-    "b_steps": 100,  # exploration allowance b of t_r = 2a + b
-    "first_a_steps": FIRST_A_STEPS,
-    "grace_steps": 30,  # how long the team waits at the point for a late member after t_r
-    "margin_steps": 10,  # safety margin of the turn-back rule, steps
-    "margin_rel": 0.1,  # ... plus this share of the estimated driving time
-    "refresh_steps": 20,  # re-run Dijkstra from the point at most this often while exploring
-    "outbound_interrupted": False,  # also count the drive out from the point as travel
-    "serendipity": False,  # a whole team together before t_r holds the rendezvous at once
-}
+
+@dataclass(frozen=True)
+class PRSParams(FrontierParams):
+    """Parameters of periodic rendezvous (besides the frontier ones)."""
+
+    b_steps: int = param(100, ge=0, doc="exploration allowance b of t_r = 2a + b")
+    first_a_steps: int = param(FIRST_A_STEPS, ge=0, doc="a for the first rendezvous")
+    grace_steps: int = param(
+        30, ge=0, doc="how long the team waits at the point for a late member after t_r"
+    )
+    margin_steps: int = param(10, ge=0, doc="safety margin of the turn-back rule, steps")
+    margin_rel: float = param(0.1, ge=0, doc="... plus this share of the estimated driving time")
+    refresh_steps: int = param(
+        20, ge=0, doc="re-run Dijkstra from the point at most this often while exploring"
+    )
+    outbound_interrupted: bool = param(
+        False, doc="also count the drive out from the point as travel"
+    )
+    serendipity: bool = param(
+        False, doc="a whole team together before t_r holds the rendezvous at once"
+    )
+
+
+DEFAULTS: dict[str, Any] = PRSParams().to_dict()  # the defaults as a plain dict (read-only use)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -222,7 +236,11 @@ class PRSAgent(FrontierAgent):
     """A frontier robot with a team schedule: explores its sector, returns in time, waits."""
 
     def __init__(
-        self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator, params: dict[str, Any]
+        self,
+        robot_id: int,
+        ctx: StrategyContext,
+        rng: np.random.Generator,
+        params: Mapping[str, Any],
     ) -> None:
         super().__init__(robot_id, ctx, rng, params)
         self.team: tuple[int, ...] = (robot_id,)
@@ -451,18 +469,11 @@ class PRSStrategy(Strategy):
     name = "prs"
     coordinates = True
     description = "periodic rendezvous: teams meet every t_r = 2a + b (Hourani et al. 2013)"
+    params_type = PRSParams
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params = frontier_params(ctx, DEFAULTS)
-        for key in ("b_steps", "first_a_steps", "grace_steps", "margin_steps", "refresh_steps"):
-            value = self.params[key]
-            if not isinstance(value, int) or isinstance(value, bool) or value < 0:
-                raise InputError(
-                    f"strategy parameter '{key}' must be an integer >= 0, got {value!r}"
-                )
-        if not float(self.params["margin_rel"]) >= 0:
-            raise InputError("strategy parameter 'margin_rel' must be >= 0")
+        self.params = self.parse_params(ctx.params)
         self.log: list[dict[str, Any]] = []  # every rendezvous scheduled, with its outcome
 
     def make_agent(self, robot_id: int) -> Agent:

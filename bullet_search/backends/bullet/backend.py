@@ -64,6 +64,7 @@ class BulletBackend:
 
     name = "bullet"
     has_camera = True
+    sensing_slack_cells = 1.0  # the lidar polygon marks the cells its rim touches
 
     def __init__(self, gui: bool = False, geometry: DiffDriveGeometry | None = None) -> None:
         self.gui = gui

@@ -44,7 +44,6 @@ InputError), ``aspects``, ``initial_aspect``, ``seeds``, ``seed_rounds``, ``min_
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -54,11 +53,11 @@ from bullet_search.coordination.meetings import Meeting
 from bullet_search.errors import InputError
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
-from bullet_search.strategies.frontier import DEFAULTS as FRONTIER_DEFAULTS
-from bullet_search.strategies.frontier import frontier_params
+from bullet_search.strategies.params import parse_params
 from bullet_search.strategies.sos.agent import SOSAgent
 from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
 from bullet_search.strategies.sos.knowledge import region_from_entry, region_key
+from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.regions import (
     Region,
     assign_regions,
@@ -67,56 +66,20 @@ from bullet_search.strategies.sos.regions import (
     regions_mask,
 )
 
-DEFAULTS: dict[str, Any] = {
-    **FRONTIER_DEFAULTS,
-    "margin_cells": None,  # m; None: 2r
-    "aspects": [1.0, 2.0],  # region shapes tried at meetings and for fresh regions
-    "initial_aspect": 1.0,
-    "seeds": 64,  # seeds sampled over a region when its pattern ends
-    "seed_rounds": 2,  # at most this many remnant rounds per region
-    "min_fraction": 0.1,  # worth_covering: remnants >= this share of what a fresh region gives
-    "fresh_cone_deg": 45.0,
-    "fresh_clearance_m": 1.5,  # the open area a fresh region heads for is this clear of B
-    "fresh_range_m": 15.0,  # how far around the robot that open area is looked for
-    "fresh_min_steps": 40,  # less time left than this: no fresh region, roam
-    "reach_share": 0.5,  # a region farther than this share of the time left is out of reach
-    "stuck_steps": 30,  # no progress for this many steps: give up the target
-    "keep_share": 0.5,  # a member keeps its region at a meeting if this much is left to cover
-    "max_plans": 40,  # re-plans of one travel goal before it is given up
-    "bug_max_steps": 3_000,  # Distance Bug cell moves per zigzag detour (150 m of boundary)
-    "world_extent": "map",  # "map": the map's rectangle is the world; "sensed": sides once seen
-    "soft_cost": 40.0,  # extra metres per metre inside Z on a path that avoids Z
-    "trap_factor": 1.5,  # trapped: the Z-avoiding path is longer than this x the shortest ...
-    "trap_slack_m": 5.0,  # ... plus this: then cross Z, at trap_cost extra per metre
-    "trap_cost": 3.0,
-}
+DEFAULTS: dict[str, Any] = SOSParams().to_dict()  # the defaults as a plain dict (read-only use)
 
 
-def sos_params(ctx: StrategyContext) -> tuple[dict[str, Any], float]:
+def sos_params(ctx: StrategyContext) -> tuple[SOSParams, float]:
     """Validated parameters and the margin width m in metres (InputError when m < 2r)."""
-    params = frontier_params(ctx, DEFAULTS)
-    m_cells = params["margin_cells"]
+    params = parse_params(SOSParams, ctx.params, "sos")
+    m_cells = params.margin_cells
     if m_cells is None:
         m_cells = 2.0 * ctx.r_cells
-    if not (isinstance(m_cells, int | float) and math.isfinite(m_cells)):
-        raise InputError(f"margin_cells must be a number, got {m_cells!r}")
     if m_cells < 2.0 * ctx.r_cells - 1e-9:
         raise InputError(
             f"margin_cells m = {m_cells:g} must be >= 2r = {2.0 * ctx.r_cells:g} cells "
             "(paper section III-E)"
         )
-    aspects = params["aspects"]
-    if (
-        not isinstance(aspects, list | tuple)
-        or not aspects
-        or not all(isinstance(a, int | float) and a >= 1 for a in aspects)
-    ):
-        raise InputError(f"aspects must be a non-empty list of numbers >= 1, got {aspects!r}")
-    if params["world_extent"] not in ("map", "sensed"):
-        raise InputError(f"world_extent must be 'map' or 'sensed', got {params['world_extent']!r}")
-    for key in ("seeds", "seed_rounds", "stuck_steps", "bug_max_steps", "max_plans"):
-        if not isinstance(params[key], int) or params[key] < (0 if key == "seed_rounds" else 1):
-            raise InputError(f"{key} must be a positive integer, got {params[key]!r}")
     return params, float(m_cells) * ctx.cell_m
 
 
@@ -126,6 +89,7 @@ class SOSStrategy(Strategy):
     name = "sos"
     coordinates = True
     description = "soft obstacle strategy: bounded regions, margins, zigzag (the paper's)"
+    params_type = SOSParams
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)

@@ -1,0 +1,190 @@
+"""Typed, declared strategy parameters and the one function that validates them.
+
+Each strategy declares its parameters as a frozen dataclass deriving from ``StrategyParams``:
+every field has a type (``int``, ``float``, ``bool``, ``str``, ``X | None`` or
+``tuple[float, ...]``), a default and, where it matters, a declared range (``param(ge=1)``,
+``param(gt=0)``, ``param(choices=(...))``). ``parse_params`` turns a user's mapping (from
+``--param``, a config file or ``RunConfig(strategy_params=...)``) into that dataclass or raises
+a one-line ``InputError`` naming the key, the expected type and range, and the valid keys.
+Booleans are not numbers, integers are not booleans, numbers are finite.
+
+A ``StrategyParams`` is also a read-only mapping (``params["block_cells"]``), so code written
+against the older plain dicts keeps working.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import types
+import typing
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import Any, TypeVar, Union
+
+from bullet_search.config import did_you_mean
+from bullet_search.errors import InputError
+
+P = TypeVar("P", bound="StrategyParams")
+
+
+def param(
+    default: Any,
+    *,
+    ge: float | None = None,
+    gt: float | None = None,
+    le: float | None = None,
+    choices: tuple[Any, ...] | None = None,
+    doc: str = "",
+) -> Any:
+    """A parameter field with a declared range (``ge``/``gt``/``le``) or set of ``choices``."""
+    meta = {"ge": ge, "gt": gt, "le": le, "choices": choices, "doc": doc}
+    if isinstance(default, list | dict | set):
+        raise TypeError("parameter defaults must be immutable (use a tuple)")
+    return dataclasses.field(default=default, metadata=meta)
+
+
+@dataclass(frozen=True)
+class StrategyParams(Mapping[str, Any]):
+    """Base of every strategy's parameter dataclass (read-only mapping of field -> value)."""
+
+    def __getitem__(self, key: str) -> Any:
+        if key not in self._names():
+            raise KeyError(key)
+        return getattr(self, key)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._names())
+
+    def __len__(self) -> int:
+        return len(self._names())
+
+    @classmethod
+    def _names(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in dataclasses.fields(cls))
+
+    def to_dict(self) -> dict[str, Any]:
+        return {k: _plain(v) for k, v in dataclasses.asdict(self).items()}
+
+
+def _plain(value: Any) -> Any:
+    return list(value) if isinstance(value, tuple) else value
+
+
+@dataclass(frozen=True)
+class NoParams(StrategyParams):
+    """A strategy without parameters."""
+
+
+_NAMES = {int: "integer", float: "number", bool: "true or false", str: "string"}
+
+
+def _bounds(meta: Mapping[str, Any]) -> str:
+    ops = (("ge", ">="), ("gt", ">"), ("le", "<="))
+    return " and ".join(f"{op} {meta[k]:g}" for k, op in ops if meta.get(k) is not None)
+
+
+def _describe(kind: Any, meta: Mapping[str, Any]) -> str:
+    """'an integer >= 1', 'a number > 0', 'true or false', 'one of map, sensed', ..."""
+    origin = typing.get_origin(kind)
+    if origin in (Union, types.UnionType):
+        inner = [a for a in typing.get_args(kind) if a is not type(None)]
+        return f"{_describe(inner[0], meta)} or null"
+    bounds = _bounds(meta)
+    if origin is tuple:
+        item = _NAMES[typing.get_args(kind)[0]]
+        return f"a non-empty list of {item}s" + (f", each {bounds}" if bounds else "")
+    if meta.get("choices"):
+        return "one of " + ", ".join(str(c) for c in meta["choices"])
+    if kind is bool:
+        return "true or false"
+    name = {int: "an integer", float: "a number", str: "a string"}[kind]
+    return name + (" " + bounds if bounds else "")
+
+
+def _shown(value: Any, limit: int = 60) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _in_range(value: float, meta: Mapping[str, Any]) -> bool:
+    ge, gt, le = meta.get("ge"), meta.get("gt"), meta.get("le")
+    return (
+        (ge is None or value >= ge) and (gt is None or value > gt) and (le is None or value <= le)
+    )
+
+
+def _coerce(kind: Any, value: Any, meta: Mapping[str, Any]) -> tuple[bool, Any]:
+    """(ok, value converted to the declared type)."""
+    origin = typing.get_origin(kind)
+    if origin in (Union, types.UnionType):
+        if value is None:
+            return True, None
+        inner = [a for a in typing.get_args(kind) if a is not type(None)]
+        return _coerce(inner[0], value, meta)
+    if origin is tuple:
+        if not isinstance(value, list | tuple) or not value:
+            return False, value
+        item = typing.get_args(kind)[0]
+        out = []
+        for v in value:
+            ok, c = _coerce(item, v, meta)
+            if not ok:
+                return False, value
+            out.append(c)
+        return True, tuple(out)
+    if kind is bool:
+        return isinstance(value, bool), value
+    if kind is int:
+        ok = isinstance(value, int) and not isinstance(value, bool) and _in_range(value, meta)
+        return ok, value
+    if kind is float:
+        ok = (
+            isinstance(value, int | float)
+            and not isinstance(value, bool)
+            and math.isfinite(value)
+            and _in_range(value, meta)
+        )
+        return ok, float(value) if ok else value
+    if kind is str:
+        choices = meta.get("choices")
+        return isinstance(value, str) and (not choices or value in choices), value
+    raise TypeError(f"unsupported parameter type {kind!r}")
+
+
+def parse_params(params_type: type[P], raw: Mapping[str, Any] | None, strategy: str = "") -> P:
+    """The validated parameters: defaults overridden by ``raw`` (InputError on any bad entry).
+
+    The one validation of strategy parameters, used by the CLI (``--param``), config files,
+    sweeps and the Python API (``run``, ``RunConfig``).
+    """
+    raw = raw or {}
+    who = f" of strategy '{strategy}'" if strategy else ""
+    if not isinstance(raw, Mapping):
+        raise InputError(f"strategy parameters{who} must be a mapping, got {type(raw).__name__}")
+    fields = {f.name: f for f in dataclasses.fields(params_type)}
+    hints = typing.get_type_hints(params_type)
+    values: dict[str, Any] = {}
+    for key, value in raw.items():
+        if key not in fields:
+            valid = ", ".join(fields) if fields else "none"
+            hint = did_you_mean(str(key), list(fields))
+            key = _shown(key, 40).strip("'")
+            raise InputError(f"unknown strategy parameter '{key}'{who}{hint}; valid keys: {valid}")
+        meta = fields[key].metadata
+        ok, converted = _coerce(hints[key], value, meta)
+        if not ok:
+            raise InputError(
+                f"strategy parameter '{key}' must be {_describe(hints[key], meta)}, got {value!r}"
+            )
+        values[key] = converted
+    return params_type(**values)
+
+
+def describe_params(params_type: type[StrategyParams]) -> list[tuple[str, str, Any]]:
+    """(key, expected type and range, default) of every declared parameter."""
+    hints = typing.get_type_hints(params_type)
+    return [
+        (f.name, _describe(hints[f.name], f.metadata), _plain(f.default))
+        for f in dataclasses.fields(params_type)
+    ]

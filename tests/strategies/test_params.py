@@ -1,0 +1,174 @@
+"""Declared, typed strategy parameters: one validation for the CLI, config files and the API."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import FrozenInstanceError, dataclass
+
+import pytest
+
+from bullet_search.config import RunConfig
+from bullet_search.errors import InputError
+from bullet_search.simulation.run import run
+from bullet_search.strategies.frontier import FrontierParams
+from bullet_search.strategies.params import (
+    StrategyParams,
+    describe_params,
+    param,
+    parse_params,
+)
+from bullet_search.strategies.prs import PRSParams
+from bullet_search.strategies.registry import default_registry
+from bullet_search.strategies.sos.params import SOSParams
+
+
+@dataclass(frozen=True)
+class Demo(StrategyParams):
+    count: int = param(3, ge=1)
+    rate: float = param(0.5, gt=0, le=1)
+    flag: bool = param(False)
+    mode: str = param("a", choices=("a", "b"))
+    width: float | None = param(None, gt=0)
+    shapes: tuple[float, ...] = param((1.0,), ge=1)
+
+
+def test_defaults_and_overrides_become_the_declared_types():
+    p = parse_params(Demo, {"count": 7, "rate": 1, "shapes": [1, 2.5], "width": 2})
+    assert p == Demo(count=7, rate=1.0, shapes=(1.0, 2.5), width=2.0)
+    assert isinstance(p.rate, float) and isinstance(p.width, float)
+    assert p["count"] == 7 and dict(p)["mode"] == "a" and len(p) == 6
+    assert parse_params(Demo, None) == Demo()
+    with pytest.raises(FrozenInstanceError):
+        p.count = 2  # type: ignore[misc]
+
+
+@pytest.mark.parametrize(
+    "key,value,needle",
+    [
+        ("count", "abc", "'count' must be an integer >= 1, got 'abc'"),
+        ("count", math.nan, "'count' must be an integer >= 1, got nan"),
+        ("count", [1, 2], "'count' must be an integer >= 1, got [1, 2]"),
+        ("count", None, "got None"),
+        ("count", 0, "got 0"),
+        ("count", -5, "got -5"),
+        ("count", True, "got True"),  # a bool is not a number
+        ("count", 2.0, "got 2.0"),  # a float is not an integer
+        ("rate", math.inf, "'rate' must be a number > 0 and <= 1, got inf"),
+        ("rate", 0, "got 0"),
+        ("rate", 1.5, "got 1.5"),
+        ("rate", False, "got False"),
+        ("flag", "maybe", "'flag' must be true or false, got 'maybe'"),
+        ("flag", 1, "got 1"),  # an integer is not a bool
+        ("mode", "c", "'mode' must be one of a, b, got 'c'"),
+        ("width", 0, "'width' must be a number > 0 or null, got 0"),
+        ("shapes", [], "'shapes' must be a non-empty list of numbers, each >= 1, got []"),
+        ("shapes", [0.5], "got [0.5]"),
+    ],
+)
+def test_wrong_type_or_range_names_the_expected_type(key, value, needle):
+    with pytest.raises(InputError) as exc:
+        parse_params(Demo, {key: value}, "demo")
+    message = str(exc.value)
+    assert needle in message and "\n" not in message
+
+
+def test_unknown_key_suggests_and_lists_the_valid_keys():
+    with pytest.raises(InputError) as exc:
+        parse_params(Demo, {"cuont": 2}, "demo")
+    message = str(exc.value)
+    assert "unknown strategy parameter 'cuont' of strategy 'demo'" in message
+    assert "(did you mean 'count'?)" in message
+    assert message.endswith("valid keys: count, rate, flag, mode, width, shapes")
+
+
+def test_not_a_mapping():
+    with pytest.raises(InputError, match="must be a mapping, got list"):
+        parse_params(Demo, [("count", 2)], "demo")  # type: ignore[arg-type]
+
+
+def test_describe_lists_every_key_with_its_type_and_default():
+    rows = describe_params(Demo)
+    assert rows[0] == ("count", "an integer >= 1", 3)
+    assert ("shapes", "a non-empty list of numbers, each >= 1", [1.0]) in rows
+
+
+def test_built_in_strategies_declare_their_parameters():
+    registry = default_registry()
+    declared = {name: registry.get(name).params_type for name in ("frontier", "ars", "prs", "sos")}
+    assert declared == {
+        "frontier": FrontierParams,
+        "ars": FrontierParams,
+        "prs": PRSParams,
+        "sos": SOSParams,
+    }
+    for cls in declared.values():  # every default passes its own declaration
+        assert parse_params(cls, cls().to_dict()) == cls()
+    assert PRSParams().serendipity is False and PRSParams().b_steps == 100
+    assert SOSParams().aspects == (1.0, 2.0) and SOSParams().world_extent == "map"
+
+
+@pytest.mark.parametrize(
+    "strategy,params,needle",
+    [
+        ("frontier", {"replan_steps": "abc"}, "'replan_steps' must be an integer >= 1"),
+        ("frontier", {"block_cells": 0}, "'block_cells' must be an integer >= 1, got 0"),
+        ("prs", {"serendipity": "maybe"}, "'serendipity' must be true or false"),
+        ("prs", {"replan_steps": -5}, "got -5"),
+        ("ars", {"near_m": math.nan}, "'near_m' must be a number > 0, got nan"),
+        ("sos", {"world_extent": "all"}, "'world_extent' must be one of map, sensed"),
+        ("sos", {"seeds": True}, "'seeds' must be an integer >= 1, got True"),
+        ("sos", {"replan_stesp": 3}, "did you mean 'replan_steps'?"),
+    ],
+)
+def test_the_api_rejects_before_any_work(strategy, params, needle, monkeypatch):
+    """``run(RunConfig(...))`` checks the parameters before it loads a world or a backend."""
+    from bullet_search.simulation import run as run_module
+
+    def no_world(*args, **kwargs):
+        raise AssertionError("the world was loaded before the parameters were checked")
+
+    monkeypatch.setattr(run_module, "load_world", no_world)
+    config = RunConfig(strategy=strategy, backend="grid", strategy_params=params)
+    with pytest.raises(InputError, match=needle.replace("(", r"\(").replace(")", r"\)")):
+        run(config)
+
+
+def test_sos_margin_is_still_checked_against_the_sensing_range(tiny_world):
+    config = RunConfig(strategy="sos", backend="grid", steps=1, strategy_params={"margin_cells": 5})
+    with pytest.raises(InputError, match=r"margin_cells m = 5 must be >= 2r = 40 cells"):
+        run(config, world=tiny_world)
+
+
+def test_a_valid_override_reaches_the_strategy(tiny_world):
+    from bullet_search.backends import make_backend
+    from bullet_search.simulation.loop import Simulation
+
+    config = RunConfig(
+        strategy="prs",
+        backend="grid",
+        steps=2,
+        strategy_params={"serendipity": True, "margin_rel": 1},
+    )
+    sim = Simulation(config, tiny_world, make_backend("grid"), default_registry())
+    assert sim.strategy.params.serendipity is True
+    assert sim.strategy.params["margin_rel"] == 1.0
+    assert isinstance(sim.strategy.params.margin_rel, float)
+
+
+@pytest.mark.parametrize(
+    "field,value",
+    [
+        ("robots", True),
+        ("seed", False),
+        ("meeting_steps", True),
+        ("steps", True),
+        ("lidar_beams", True),
+        ("physics_substeps", True),
+        ("k", True),
+        ("dt_s", True),
+        ("comm_range_cells", True),
+    ],
+)
+def test_run_config_rejects_booleans_as_numbers(field, value):
+    with pytest.raises(InputError, match=field.split("_")[0]):
+        RunConfig(**{field: value})
