@@ -170,7 +170,7 @@ def parse_params(params_type: type[P], raw: Mapping[str, Any] | None, strategy: 
             valid = ", ".join(fields) if fields else "none"
             hint = did_you_mean(str(key), list(fields))
             key = _shown(key, 40).strip("'")
-            raise InputError(f"unknown strategy parameter '{key}'{who}{hint}; valid keys: {valid}")
+            raise InputError(f"unknown strategy parameter '{key}'{hint}{who}; valid keys: {valid}")
         meta = fields[key].metadata
         ok, converted = _coerce(hints[key], value, meta)
         if not ok:

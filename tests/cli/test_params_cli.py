@@ -30,7 +30,11 @@ PARAMS = [
     ("frontier", "block_cells=0", "'block_cells' must be an integer >= 1, got 0"),
     ("prs", "serendipity=maybe", "'serendipity' must be true or false, got 'maybe'"),
     ("prs", "grace_steps=1e999", "'grace_steps' must be an integer >= 0, got inf"),
-    ("ars", "replan_step=5", "(did you mean 'replan_steps'?); valid keys: replan_steps,"),
+    (
+        "ars",
+        "replan_step=5",
+        "(did you mean 'replan_steps'?) of strategy 'ars'; valid keys: replan_steps,",
+    ),
     ("sos", "aspects=[0.5]", "'aspects' must be a non-empty list of numbers, each >= 1"),
 ]
 

@@ -76,8 +76,9 @@ def test_unknown_key_suggests_and_lists_the_valid_keys():
     with pytest.raises(InputError) as exc:
         parse_params(Demo, {"cuont": 2}, "demo")
     message = str(exc.value)
-    assert "unknown strategy parameter 'cuont' of strategy 'demo'" in message
-    assert "(did you mean 'count'?)" in message
+    assert (
+        "unknown strategy parameter 'cuont' (did you mean 'count'?) of strategy 'demo'" in message
+    )
     assert message.endswith("valid keys: count, rate, flag, mode, width, shapes")
 
 

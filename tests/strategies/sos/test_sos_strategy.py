@@ -76,9 +76,9 @@ def test_margin_below_2r_is_rejected_at_construction():
     ("key", "value", "message"),
     [
         ("margins", 40, r"unknown strategy parameter 'margins' \(did you mean 'margin_cells'\?\)"),
-        ("world_extent", "globe", r"world_extent must be 'map' or 'sensed'"),
-        ("aspects", [0.5], r"aspects must be a non-empty list of numbers >= 1"),
-        ("seeds", 0, r"seeds must be a positive integer"),
+        ("world_extent", "globe", r"'world_extent' must be one of map, sensed"),
+        ("aspects", [0.5], r"'aspects' must be a non-empty list of numbers, each >= 1"),
+        ("seeds", 0, r"'seeds' must be an integer >= 1"),
     ],
 )
 def test_bad_parameters_are_rejected(key, value, message):
