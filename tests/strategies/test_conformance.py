@@ -13,9 +13,8 @@ import pytest
 
 from bullet_search.strategies.base import Agent, FollowPath, Idle, RobotView, Strategy
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
+from bullet_search.testing import ConformanceError, check_strategy, conformance_world
 from bullet_search.world.model import Box
-
-from .conformance import ConformanceError, check_strategy, conformance_world
 
 BACKENDS = ["grid", "bullet"]
 
