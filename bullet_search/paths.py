@@ -1,9 +1,44 @@
-"""Where the repository's data folders are (``worlds/`` and ``urdf/`` beside the package)."""
+"""Where the shipped data folders are: ``worlds/`` (world YAML files) and ``urdf/`` (bodies).
+
+In the repository both folders sit at the top, beside the package. A built wheel carries them
+inside the package as ``bullet_search/data/worlds`` and ``bullet_search/data/urdf`` (the build
+backend's include mapping in ``pyproject.toml``), found here with ``importlib.resources``; an
+editable install or a checkout on ``PYTHONPATH`` has no ``data/`` and uses the repository's
+folders. ``asset(...)`` names a missing file in one line instead of a raw ``FileNotFoundError``.
+"""
 
 from __future__ import annotations
 
+from importlib.resources import as_file, files
 from pathlib import Path
 
-REPO_ROOT = Path(__file__).resolve().parent.parent
-WORLDS_DIR = REPO_ROOT / "worlds"
-URDF_DIR = REPO_ROOT / "urdf"
+from bullet_search.errors import InputError
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+REPO_ROOT = PACKAGE_DIR.parent  # a checkout's root (meaningless in an installed wheel)
+
+
+def data_dir(name: str) -> Path:
+    """The shipped folder ``name`` ("worlds" or "urdf"): inside the package, else the checkout's.
+
+    An installed wheel keeps its files on disk, so ``as_file`` yields the real folder (no copy).
+    """
+    packaged = files("bullet_search").joinpath("data", name)
+    if packaged.is_dir():
+        with as_file(packaged) as path:
+            return Path(path)
+    return REPO_ROOT / name
+
+
+WORLDS_DIR = data_dir("worlds")
+URDF_DIR = data_dir("urdf")
+
+
+def asset(path: Path) -> Path:
+    """``path`` if it is a file, else a one-line InputError naming the missing data file."""
+    if not path.is_file():
+        raise InputError(
+            f"missing data file {path} (this bullet-search installation lacks its "
+            f"{path.parent.name}/ folder; reinstall the package)"
+        )
+    return path

@@ -14,7 +14,7 @@ import numpy as np
 
 from bullet_search.backends.bullet.client import PhysicsClient
 from bullet_search.backends.bullet.pursuit import wheel_rates_rps
-from bullet_search.paths import URDF_DIR
+from bullet_search.paths import URDF_DIR, asset
 
 ROBOT_URDF = URDF_DIR / "robot.urdf"
 
@@ -61,7 +61,7 @@ class DiffDriveRobot:
         x, y, yaw = (float(v) for v in pose[:3])
         with client.silenced():
             self.body_id: int = pb.loadURDF(
-                str(ROBOT_URDF),
+                str(asset(ROBOT_URDF)),
                 basePosition=(x, y, self.geometry.wheel_radius_m),
                 baseOrientation=(0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)),
                 flags=pb.URDF_MERGE_FIXED_LINKS

@@ -17,7 +17,7 @@ from pathlib import Path
 from string import Template
 
 from bullet_search.backends.bullet.client import PhysicsClient
-from bullet_search.paths import URDF_DIR
+from bullet_search.paths import URDF_DIR, asset
 from bullet_search.world.geometry import wall_corners_m
 from bullet_search.world.model import World
 
@@ -73,8 +73,8 @@ class StaticScene:
         self.client = client
         self._tmp = tempfile.TemporaryDirectory(prefix="bullet-search-urdf-")
         self._files: dict[tuple, Path] = {}
-        self._box_template = Template(BOX_TEMPLATE.read_text())
-        self._cylinder_template = Template(CYLINDER_TEMPLATE.read_text())
+        self._box_template = Template(asset(BOX_TEMPLATE).read_text())
+        self._cylinder_template = Template(asset(CYLINDER_TEMPLATE).read_text())
         self.bodies = SceneBodies()
 
     # --- URDF files ---------------------------------------------------------------------------

@@ -1,0 +1,127 @@
+"""The built wheel carries its worlds and robot: installed outside the checkout, it runs.
+
+The wheel is built from this checkout (``pip wheel``, no build isolation: hatchling comes with
+the ``test`` extra, so nothing is downloaded) and installed without dependencies into a fresh
+virtual environment that reuses this environment's installed packages through a ``.pth`` line
+(fast and offline; a ``.pth`` inside a path added that way is not processed, so this
+environment's editable install of the checkout stays invisible). Every command then runs from
+another directory with ``PYTHONPATH`` unset, so only the wheel's files can be found.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import sysconfig
+import tarfile
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parent.parent
+SHIPPED = {"worlds/world1.yaml", "worlds/world2.yaml", "worlds/world3.yaml", "urdf/robot.urdf"}
+SHIPPED |= {"urdf/box.urdf.template", "urdf/cylinder.urdf.template"}
+
+
+def _clean_env(venv: Path) -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("PYTHON", "BULLET_SEARCH"))}
+    env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env.get('PATH', '')}"
+    env["VIRTUAL_ENV"] = str(venv)
+    return env
+
+
+@pytest.fixture(scope="module")
+def wheel_venv(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A fresh venv outside the checkout with the freshly built wheel installed."""
+    base = tmp_path_factory.mktemp("wheel")
+    pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "--no-input"]
+    subprocess.run(
+        [*pip, "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(base), str(REPO)],
+        check=True,
+        capture_output=True,
+    )
+    (wheel,) = base.glob("bullet_search-*.whl")
+    venv = base / "venv"
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(venv)], check=True)
+    site = subprocess.run(
+        [
+            str(venv / "bin" / "python"),
+            "-c",
+            "import sysconfig; print(sysconfig.get_path('purelib'))",
+        ],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.strip()
+    reuse = {sysconfig.get_path("purelib"), sysconfig.get_path("platlib")}
+    (Path(site) / "_reuse_test_env.pth").write_text("\n".join(sorted(reuse)) + "\n")
+    subprocess.run(
+        [*pip, "--python", str(venv / "bin" / "python"), "install", "--no-deps", "--no-index"]
+        + ["-q", str(wheel)],
+        check=True,
+        capture_output=True,
+    )
+    return venv
+
+
+def _cli(venv: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [str(venv / "bin" / "bullet-search"), *args],
+        cwd=cwd,
+        env=_clean_env(venv),
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+def test_wheel_imports_from_the_venv_and_finds_its_data(wheel_venv: Path, tmp_path: Path) -> None:
+    code = (
+        "import bullet_search, bullet_search.paths as p, json; print(json.dumps("
+        "[bullet_search.__file__, str(p.WORLDS_DIR), str(p.URDF_DIR)]))"
+    )
+    out = subprocess.run(
+        [str(wheel_venv / "bin" / "python"), "-c", code],
+        cwd=tmp_path,
+        env=_clean_env(wheel_venv),
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    module, worlds, urdf = (Path(p) for p in json.loads(out))
+    assert module.is_relative_to(wheel_venv)  # the wheel, not the checkout
+    assert worlds == module.parent / "data" / "worlds"
+    assert urdf == module.parent / "data" / "urdf"
+    assert (urdf / "robot.urdf").is_file()
+
+
+def test_worlds_list_and_runs_from_another_directory(wheel_venv: Path, tmp_path: Path) -> None:
+    listing = _cli(wheel_venv, tmp_path, "worlds", "list")
+    assert listing.returncode == 0, listing.stderr
+    for name in ("world1", "world2", "world3"):
+        assert name in listing.stdout
+    common = ["--steps", "50", "--quiet", "--no-plots", "--world", "world2", "--strategy", "sos"]
+    for backend in ("grid", "bullet"):
+        out = tmp_path / backend
+        done = _cli(wheel_venv, tmp_path, "run", *common, "--backend", backend, "--out", str(out))
+        assert done.returncode == 0, done.stderr
+        result = json.loads((out / "result.json").read_text())
+        assert (result["world"], result["backend"], result["steps_run"]) == ("world2", backend, 50)
+        assert result["team"]["union_cells"] > 0
+
+
+def test_sdist_carries_the_data_folders(tmp_path: Path) -> None:
+    from hatchling.build import build_sdist
+
+    cwd = Path.cwd()
+    os.chdir(REPO)
+    try:
+        name = build_sdist(str(tmp_path))
+    finally:
+        os.chdir(cwd)
+    with tarfile.open(tmp_path / name) as tar:
+        members = {m.split("/", 1)[1] for m in tar.getnames() if "/" in m}
+    assert members >= SHIPPED | {"pyproject.toml", "LICENSE", "bullet_search/py.typed"}
+    assert not any(m.startswith((".venv/", "runs/")) for m in members)
