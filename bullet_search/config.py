@@ -45,6 +45,9 @@ class RunConfig:
     meeting_steps: int = 10
     steps: int | None = None
     strategy_params: dict[str, Any] = field(default_factory=dict)
+    # sha256 of the world file's bytes, filled in when the run resolves its world; a config
+    # that carries one runs only on that exact file (part of the sweep store's key)
+    world_sha256: str | None = None
 
     def __post_init__(self) -> None:
         self.validate()
@@ -86,6 +89,14 @@ class RunConfig:
             raise InputError(f"--steps must be an integer >= 1, got {self.steps!r}")
         if not isinstance(self.strategy_params, dict):
             raise InputError("strategy_params must be a mapping")
+        if self.world_sha256 is not None and not (
+            isinstance(self.world_sha256, str)
+            and len(self.world_sha256) == 64
+            and all(c in "0123456789abcdef" for c in self.world_sha256)
+        ):
+            raise InputError(
+                f"world_sha256 must be 64 lowercase hex digits, got {self.world_sha256!r}"
+            )
 
     @property
     def comm_range(self) -> float:

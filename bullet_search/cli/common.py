@@ -10,6 +10,24 @@ from typing import Any
 from bullet_search.errors import InputError
 
 
+class HelpFormatter(argparse.HelpFormatter):
+    """Appends " (default: X)" to an option's help, unless the help already states its default
+    in words or there is none to show (None, False): each default is printed exactly once."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if (
+            "default" in text
+            or not action.option_strings
+            or default is None
+            or default is False
+            or default is argparse.SUPPRESS
+        ):
+            return text
+        return f"{text} (default: %(default)s)"
+
+
 def positive_int(text: str) -> int:
     try:
         value = int(text)

@@ -9,6 +9,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from bullet_search.cli.common import HelpFormatter
+
 
 def register(sub: Any) -> None:
     from bullet_search.cli.run import add_video_options
@@ -21,7 +23,7 @@ def register(sub: Any) -> None:
         "(config.json, result.json, series.csv, explored.npz), without simulating again. "
         "When each cell was explored is re-derived by replaying the gridworld's sensing disk "
         "along the saved poses; the last frame is the run's saved explored map.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run folder written by `run`")
     p.add_argument(

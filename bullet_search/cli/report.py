@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import format_table
+from bullet_search.cli.common import HelpFormatter, format_table
 
 
 def register(sub: Any) -> None:
@@ -17,7 +17,7 @@ def register(sub: Any) -> None:
         "coverage and progress panels, trajectories, and a table of mean ± std coverage, "
         "sustainability and interruptibility beside the paper's numbers (report.md, "
         "report.html with the images embedded). Without --out, print what the database holds.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("--db", type=Path, default=Path("runs/sweep.db"), help="the sweep database")
     p.add_argument("--out", type=Path, default=None, help="folder to write the report into")

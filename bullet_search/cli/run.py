@@ -6,9 +6,11 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import StepProgress, format_table, parse_params
+from bullet_search.cli.common import HelpFormatter, StepProgress, format_table, parse_params
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
+
+DEFAULTS = RunConfig()
 
 
 def register(sub: Any) -> None:
@@ -16,32 +18,44 @@ def register(sub: Any) -> None:
         "run",
         help="run one search and write a run folder",
         description="Run one multi-robot search, print per-robot and team results, and write "
-        "config.json, result.json, series.csv and PNG plots to a run folder.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        "config.json, result.json, series.csv and PNG plots to a run folder. Settings come "
+        "from --config FILE (YAML or JSON, e.g. a run's config.json), then the options given "
+        "here, which override the file.",
+        formatter_class=HelpFormatter,
+    )
+    p.add_argument(
+        "--config",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="run settings from a YAML or JSON file of RunConfig keys (a run folder's "
+        "config.json repeats that run); a relative world path in it is relative to the file",
     )
     p.add_argument(
         "--world",
-        default="world2",
-        help="world name (see `bullet-search worlds list`) or path to a world YAML file",
+        help="world name (see `bullet-search worlds list`) or path to a world YAML file "
+        f"(default: {DEFAULTS.world})",
     )
     p.add_argument(
         "--strategy",
-        default="frontier",
-        help="strategy name (frontier, ars, sos, prs, or a registered plug-in)",
+        help="strategy name (frontier, ars, sos, prs, or a registered plug-in) "
+        f"(default: {DEFAULTS.strategy})",
     )
-    p.add_argument("--robots", type=int, default=3, help="number of robots N")
-    p.add_argument("--seed", type=int, default=0, help="seed of the run's random generator")
+    p.add_argument("--robots", type=int, help=f"number of robots N (default: {DEFAULTS.robots})")
+    p.add_argument(
+        "--seed", type=int, help=f"seed of the run's random generator (default: {DEFAULTS.seed})"
+    )
     p.add_argument(
         "--k",
         type=float,
-        default=0.6,
-        help="fraction of the world the time budget allows, in (0, 1] (paper: 0.6)",
+        help="fraction of the world the time budget allows, in (0, 1] (paper and default: "
+        f"{DEFAULTS.k})",
     )
     p.add_argument(
         "--backend",
-        default="bullet",
         choices=["bullet", "grid"],
-        help="bullet: PyBullet physics, wheels and lidar; grid: the paper's gridworld",
+        help="bullet: PyBullet physics, wheels and lidar; grid: the paper's gridworld "
+        f"(default: {DEFAULTS.backend})",
     )
     p.add_argument(
         "--out",
@@ -53,28 +67,42 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--steps",
         type=int,
-        default=None,
+        metavar="STEPS",
         help="stop after this many steps instead of at tau (metrics stay %% of A(tau))",
     )
     p.add_argument(
-        "--range", dest="range_cells", type=float, default=20.0, help="sensing range r in cells"
+        "--range",
+        dest="sensing_range_cells",
+        metavar="CELLS",
+        type=float,
+        help=f"sensing range r in cells (default: {DEFAULTS.sensing_range_cells})",
     )
     p.add_argument(
         "--comm-range",
+        dest="comm_range_cells",
+        metavar="CELLS",
         type=float,
-        default=None,
         help="communication range in cells (default: the sensing range r)",
     )
     p.add_argument(
-        "--meeting-steps", type=int, default=10, help="duration ΔT of one coordination, in steps"
+        "--meeting-steps",
+        type=int,
+        metavar="STEPS",
+        help=f"duration ΔT of one coordination, in steps (default: {DEFAULTS.meeting_steps})",
     )
     p.add_argument(
         "--physics-substeps",
         type=int,
-        default=6,
-        help="bullet physics steps per 0.1 s control step (6 = 60 Hz)",
+        metavar="N",
+        help="bullet physics steps per 0.1 s control step "
+        f"(default: {DEFAULTS.physics_substeps} = 60 Hz)",
     )
-    p.add_argument("--lidar-beams", type=int, default=144, help="bullet lidar beams per robot")
+    p.add_argument(
+        "--lidar-beams",
+        type=int,
+        metavar="N",
+        help=f"bullet lidar beams per robot (default: {DEFAULTS.lidar_beams})",
+    )
     p.add_argument(
         "--param",
         action="append",
@@ -137,22 +165,38 @@ def video_options_from_args(args: argparse.Namespace) -> Any:
     return options
 
 
+# The options that set a RunConfig field (argparse dest = field name); None: not given.
+CONFIG_OPTIONS = (
+    "world",
+    "strategy",
+    "robots",
+    "seed",
+    "k",
+    "backend",
+    "steps",
+    "sensing_range_cells",
+    "comm_range_cells",
+    "meeting_steps",
+    "physics_substeps",
+    "lidar_beams",
+)
+
+
 def config_from_args(args: argparse.Namespace) -> RunConfig:
-    return RunConfig(
-        world=str(args.world),
-        strategy=args.strategy,
-        robots=args.robots,
-        seed=args.seed,
-        k=args.k,
-        backend=args.backend,
-        sensing_range_cells=args.range_cells,
-        comm_range_cells=args.comm_range,
-        meeting_steps=args.meeting_steps,
-        physics_substeps=args.physics_substeps,
-        lidar_beams=args.lidar_beams,
-        steps=args.steps,
-        strategy_params=parse_params(args.param),
-    )
+    """RunConfig defaults, then ``--config FILE``, then the options given on the command line."""
+    from bullet_search.world.resolve import load_config_file
+
+    config = load_config_file(args.config) if args.config is not None else RunConfig()
+    changes: dict[str, Any] = {
+        name: getattr(args, name) for name in CONFIG_OPTIONS if getattr(args, name) is not None
+    }
+    if "world" in changes:
+        changes["world"] = str(changes["world"])
+        changes["world_sha256"] = None  # another world: the file's pin does not apply
+    params = parse_params(args.param)
+    if params:
+        changes["strategy_params"] = {**config.strategy_params, **params}
+    return config.replace(**changes) if changes else config
 
 
 def results_table(result: Any) -> str:
@@ -194,8 +238,9 @@ def handle(args: argparse.Namespace) -> int:
     from bullet_search.simulation.run import run
     from bullet_search.strategies.registry import default_registry
     from bullet_search.world import load_world, rasterize_obstacles
+    from bullet_search.world.resolve import resolve_config
 
-    config = config_from_args(args)
+    config = resolve_config(config_from_args(args))  # config.json: absolute path + sha256
     if args.gui and config.backend != "bullet":
         raise InputError("--gui needs the bullet backend")
     if args.gui:

@@ -38,10 +38,19 @@ class Cross:
     base: dict[str, Any] = field(default_factory=dict)
 
     def configs(self) -> list[RunConfig]:
-        """Every combination, in the order backend, world, N, strategy, seed."""
+        """Every combination, in the order backend, world, N, strategy, seed.
+
+        Each world is resolved and pinned by its content hash (``resolve_config``), so the
+        store's key changes when a world file is edited: the edited world runs again.
+        """
+        from bullet_search.world.resolve import resolve_config
+
         return [
-            RunConfig.from_dict(
-                {**self.base, "world": w, "strategy": s, "robots": n, "seed": seed, "backend": b}
+            resolve_config(
+                RunConfig.from_dict(
+                    {**self.base, "world": w, "strategy": s, "robots": n, "seed": seed}
+                    | {"backend": b}
+                )
             )
             for b in self.backends
             for w in self.worlds

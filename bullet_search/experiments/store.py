@@ -149,7 +149,7 @@ def variant_of(config: dict[str, Any]) -> str:
     defaults = canonical_config(RunConfig())
     parts = []
     for key in sorted(config):
-        if key in AXES:
+        if key in AXES or key == "world_sha256":  # the hash pins the world axis
             continue
         if config[key] != defaults.get(key):
             value = config[key]

@@ -62,8 +62,9 @@ def execute_run(config_dict: dict[str, Any]) -> dict[str, Any]:
         from bullet_search.config import RunConfig
         from bullet_search.simulation.run import run
         from bullet_search.world import load_world, rasterize_obstacles
+        from bullet_search.world.resolve import resolve_config
 
-        config = RunConfig.from_dict(config_dict)
+        config = resolve_config(RunConfig.from_dict(config_dict))  # an edited world fails here
         payload["hash"] = config_hash(config)
         world = load_world(config.world)
         result = run(config, world=world)

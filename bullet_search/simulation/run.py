@@ -12,10 +12,12 @@ from bullet_search import __version__
 from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
 from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.provenance import provenance
 from bullet_search.simulation.result import Result, Series, robot_metrics, team_metrics
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
 from bullet_search.world.loader import load_world
 from bullet_search.world.model import World
+from bullet_search.world.resolve import resolve_config
 
 
 def run(
@@ -28,11 +30,15 @@ def run(
 ) -> Result:
     """Simulate one run and return its result.
 
-    ``world`` overrides ``config.world`` (tests build tiny worlds in code); ``on_step(t, T)``
-    reports progress; ``observer(sim)`` is called after setup and after every step (video).
+    Without ``world``, ``config.world`` is resolved and pinned first (``resolve_config``: the
+    result's config holds the world's absolute path or shipped name and its sha256). ``world``
+    overrides ``config.world`` (tests build tiny worlds in code); ``on_step(t, T)`` reports
+    progress; ``observer(sim)`` is called after setup and after every step (video).
     """
     t_start = time.perf_counter()
-    world = world if world is not None else load_world(config.world)
+    if world is None:
+        config = resolve_config(config)
+        world = load_world(config.world)
     registry = registry or default_registry()
     registry.get(config.strategy)  # fail fast on an unknown strategy
     backend = make_backend(config.backend, gui=gui)
@@ -110,4 +116,5 @@ def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) 
         timing=timing,
         series=series,
         coverage_owner=sim.tracker.first_by.copy(),
+        extras={"provenance": provenance()},
     )

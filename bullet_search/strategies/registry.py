@@ -1,23 +1,34 @@
 """Strategies by name (SPEC section 3): built-ins plus any registered by a user's package.
 
-A user adds a strategy without editing the core either by calling ``register`` or by declaring
-an entry point in the group ``bullet_search.strategies`` pointing at a Strategy subclass, or
-(tests, quick experiments, Dask workers) by the environment variable
-``BULLET_SEARCH_EXTRA_STRATEGIES=module:Class[,module:Class...]``: each class is imported when
-a registry is made and registered under its ``name``.
+A user adds a strategy without editing the core in one of three ways:
+
+- from Python: ``register_strategy(MyStrategy)`` (or ``default_registry().register``) — the
+  process has one default registry, which ``run`` and the CLI use;
+- from a package: an entry point in the group ``bullet_search.strategies`` pointing at a
+  Strategy subclass (found by every process, the CLI and sweep workers included);
+- from the environment (the command line, quick experiments, Dask workers):
+  ``BULLET_SEARCH_EXTRA_STRATEGIES=module:Class[,module:Class...]``, where ``module`` is an
+  importable module or a path to a ``.py`` file. The variable is read on every lookup, so what
+  it names is registered exactly while it is set.
 """
 
 from __future__ import annotations
 
+import functools
+import importlib.util
 import os
+import sys
 from importlib import import_module
 from importlib.metadata import entry_points
+from pathlib import Path
+from types import ModuleType
 
 from bullet_search.config import did_you_mean
 from bullet_search.errors import InputError
 from bullet_search.strategies.base import Strategy
 
 EXTRA_ENV = "BULLET_SEARCH_EXTRA_STRATEGIES"
+ENTRY_POINT_GROUP = "bullet_search.strategies"
 BUILTIN = {
     "frontier": "bullet_search.strategies.frontier:FrontierStrategy",
     "ars": "bullet_search.strategies.ars:ARSStrategy",
@@ -26,44 +37,101 @@ BUILTIN = {
 }
 
 
+def _import_module(module: str) -> ModuleType:
+    """An importable module by name, or a ``.py`` file by path (imported once per process)."""
+    if not module.endswith(".py"):
+        return import_module(module)
+    path = Path(module).resolve()
+    name = f"bullet_search_plugin_{path.stem}"
+    loaded = sys.modules.get(name)
+    if loaded is not None and Path(str(loaded.__file__)).resolve() == path:
+        return loaded
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None or not path.is_file():
+        raise ImportError(f"no such file {module}")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def load_strategy_class(spec: str, source: str = EXTRA_ENV) -> type[Strategy]:
+    """``module:Class`` -> the Strategy subclass, or a one-line InputError naming ``source``."""
+    module, _, attr = spec.strip().partition(":")
+    try:
+        cls = getattr(_import_module(module), attr)
+    except (ImportError, AttributeError, ValueError, SyntaxError) as exc:
+        raise InputError(f"{source}: cannot load '{spec}' ({exc})") from None
+    if not (isinstance(cls, type) and issubclass(cls, Strategy) and cls.name):
+        raise InputError(f"{source}: '{spec}' is not a Strategy subclass with a `name`")
+    return cls
+
+
 class StrategyRegistry:
-    """Name -> Strategy class; built-ins are imported lazily."""
+    """Name -> Strategy class: registered classes, then the environment's, then built-ins and
+    entry points (imported lazily, on first use)."""
 
     def __init__(self) -> None:
         self._classes: dict[str, type[Strategy]] = {}
         self._lazy: dict[str, str] = dict(BUILTIN)
-        for ep in entry_points(group="bullet_search.strategies"):
+        for ep in entry_points(group=ENTRY_POINT_GROUP):
             self._lazy.setdefault(ep.name, ep.value)
-        for spec in filter(None, os.environ.get(EXTRA_ENV, "").split(",")):
-            module, _, attr = spec.strip().partition(":")
-            try:
-                self.register(getattr(import_module(module), attr))
-            except (ImportError, AttributeError, ValueError) as exc:
-                raise InputError(f"{EXTRA_ENV}: cannot load '{spec}' ({exc})") from None
+        self._from_env: dict[str, type[Strategy]] = {}  # spec -> class, imported once
 
     def register(self, cls: type[Strategy]) -> type[Strategy]:
+        """Add ``cls`` under ``cls.name`` (replacing any strategy of that name); returns it."""
+        if not (isinstance(cls, type) and issubclass(cls, Strategy)):
+            raise TypeError(f"{cls!r} is not a subclass of bullet_search.Strategy")
         if not cls.name:
             raise ValueError("a strategy class needs a non-empty `name`")
         self._classes[cls.name] = cls
         return cls
 
+    def _environment(self) -> dict[str, type[Strategy]]:
+        """The classes ``BULLET_SEARCH_EXTRA_STRATEGIES`` names right now, by strategy name."""
+        out: dict[str, type[Strategy]] = {}
+        for spec in filter(None, (s.strip() for s in os.environ.get(EXTRA_ENV, "").split(","))):
+            if spec not in self._from_env:
+                self._from_env[spec] = load_strategy_class(spec)
+            cls = self._from_env[spec]
+            out[cls.name] = cls
+        return out
+
     def names(self) -> list[str]:
-        return sorted(set(self._classes) | set(self._lazy))
+        return sorted(set(self._classes) | set(self._environment()) | set(self._lazy))
 
     def get(self, name: str) -> type[Strategy]:
+        """The class registered as ``name``; an unknown name is a one-line InputError."""
         if name in self._classes:
             return self._classes[name]
+        env = self._environment()
+        if name in env:
+            return env[name]
         if name in self._lazy:
-            module, _, attr = self._lazy[name].partition(":")
-            cls = getattr(import_module(module), attr)
-            self._classes[name] = cls
-            return cls
+            spec = self._lazy[name]
+            if BUILTIN.get(name) == spec:  # the project's own: an import error is a bug, raised
+                module, _, attr = spec.partition(":")
+                return getattr(import_module(module), attr)
+            return load_strategy_class(spec, source=f"entry point '{name}'")
         raise InputError(
             f"unknown strategy '{name}'{did_you_mean(name, self.names())}; "
             f"choose from {', '.join(self.names())}"
         )
 
 
+@functools.cache
 def default_registry() -> StrategyRegistry:
-    """A registry with the built-in and entry-point strategies."""
+    """The process's one registry (built-ins, entry points, the environment, ``register``).
+
+    Made on first use and kept, by design: ``register_strategy`` then ``run`` see one registry.
+    """
     return StrategyRegistry()
+
+
+def register_strategy(cls: type[Strategy]) -> type[Strategy]:
+    """Register a Strategy subclass in the default registry under ``cls.name``; returns ``cls``.
+
+    Usable as a class decorator. The CLI and sweep workers are other processes: there, name the
+    class in ``BULLET_SEARCH_EXTRA_STRATEGIES`` or declare an entry point (module docstring).
+    """
+    return default_registry().register(cls)

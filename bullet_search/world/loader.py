@@ -422,6 +422,16 @@ def _resolve(name_or_path: str | Path) -> Path:
     return WORLDS_DIR / f"{name}.yaml"
 
 
+def world_file(name_or_path: str | Path) -> Path:
+    """The YAML file behind a world name (a shipped world) or a path; unknown names fail."""
+    return _resolve(name_or_path)
+
+
+def is_world_path(name_or_path: str | Path) -> bool:
+    """True when ``name_or_path`` names a file rather than a shipped world."""
+    return _is_path(name_or_path)
+
+
 def _read_yaml(path: Path, source: str) -> Any:
     """Parse a YAML file, turning every failure into a one-line InputError."""
     if not path.exists():

@@ -132,6 +132,8 @@ def test_paper_preset_names_the_missing_strategies(capsys, tmp_path, monkeypatch
     from bullet_search.strategies import registry
 
     monkeypatch.setattr(registry, "BUILTIN", {"frontier": registry.BUILTIN["frontier"]})
+    only_frontier = registry.StrategyRegistry()  # the process's registry stays as it is
+    monkeypatch.setattr(registry, "default_registry", lambda: only_frontier)
     code, _, err = sweep(capsys, tmp_path / "s.db", "--preset", "paper")
     assert code == 2
     assert "strategy not registered: sos, ars, prs" in err and "--strategies" in err
