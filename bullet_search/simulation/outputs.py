@@ -18,6 +18,7 @@ import numpy as np
 
 from bullet_search.errors import InputError
 from bullet_search.simulation.result import Result
+from bullet_search.world.model import World
 
 
 def default_run_dir(config_dict: dict[str, Any], root: Path = Path("runs")) -> Path:
@@ -133,3 +134,19 @@ def write_run_folder(
         plot_progress(result, out / "progress.png")
         plot_trajectories(result, obstacles, cell_m, out / "trajectories.png")
     write_json_atomic(out / "result.json", result.to_dict())
+
+
+def save_run(
+    result: Result, out: str | Path, world: World | None = None, plots: bool = True
+) -> Path:
+    """Write ``result``'s run folder at ``out`` (created) and return its path.
+
+    ``world`` is the run's world (default: ``result.config["world"]``, loaded again); it gives
+    the obstacle raster of ``explored.npz`` and the trajectory plot.
+    """
+    from bullet_search.world import load_world, rasterize_obstacles
+
+    world = world if world is not None else load_world(result.config["world"])
+    folder = prepare_out_dir(Path(out))
+    write_run_folder(result, folder, rasterize_obstacles(world), world.cell_m, plots=plots)
+    return folder
