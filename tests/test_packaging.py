@@ -19,6 +19,7 @@ import tarfile
 from pathlib import Path
 
 import pytest
+import yaml
 
 REPO = Path(__file__).resolve().parent.parent
 SHIPPED = {"worlds/world1.yaml", "worlds/world2.yaml", "worlds/world3.yaml", "urdf/robot.urdf"}
@@ -110,6 +111,35 @@ def test_worlds_list_and_runs_from_another_directory(wheel_venv: Path, tmp_path:
         result = json.loads((out / "result.json").read_text())
         assert (result["world"], result["backend"], result["steps_run"]) == ("world2", backend, 50)
         assert result["team"]["union_cells"] > 0
+        assert result["provenance"]["source_revision"] is None  # not a checkout
+        config = json.loads((out / "config.json").read_text())
+        assert config["world"] == "world2" and len(config["world_sha256"]) == 64
+
+
+def test_wheel_metadata_licence_and_citation(wheel_venv: Path, tmp_path: Path) -> None:
+    code = (
+        "import json; from importlib.metadata import metadata, files;"
+        "m = metadata('bullet-search');"
+        "print(json.dumps([m['License-Expression'], m.get_all('Classifier'), m['Version'],"
+        " [str(f) for f in files('bullet-search') if 'licenses' in str(f)]]))"
+    )
+    out = subprocess.run(
+        [str(wheel_venv / "bin" / "python"), "-c", code],
+        cwd=tmp_path,
+        env=_clean_env(wheel_venv),
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    licence, classifiers, version, licence_files = json.loads(out)
+    assert licence == "MIT"
+    assert (
+        "Typing :: Typed" in classifiers and "Programming Language :: Python :: 3.11" in classifiers
+    )
+    assert licence_files == ["bullet_search-0.1.0.dist-info/licenses/LICENSE"]
+    citation = yaml.safe_load((REPO / "CITATION.cff").read_text())
+    assert citation["version"] == version and citation["license"] == licence
+    assert (REPO / "LICENSE").read_text().startswith("MIT License")
 
 
 def test_sdist_carries_the_data_folders(tmp_path: Path) -> None:
