@@ -2,7 +2,9 @@
 
 A run is keyed by ``config_hash``: the sha256 of the canonical JSON of its resolved
 ``RunConfig`` (every field, defaults filled in, keys sorted, no whitespace, float fields as
-floats so ``k=1`` and ``k=1.0`` are one run). The code version is *not* part of the key: it is
+floats so ``k=1`` and ``k=1.0`` are one run). The config holds the world file's content hash
+(``world_sha256``, set by ``world.resolve.resolve_config`` when the plan is expanded), so an
+edited world is a new key. The code version is *not* part of the key: it is
 stored beside the run, so a store resumes across code edits (start a new database to re-run).
 
 The series blob is ``numpy.savez_compressed`` of ``coverage_cells``, ``sensed_cells``

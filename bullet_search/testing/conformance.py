@@ -29,8 +29,9 @@ the rim touches) at the start. Measured on the conformance world: grid <= 1.008 
 (early steps), bullet <= 0.99 A(t). Bullet motion slack, measured: braking into a meeting
 moves a robot <= 15 mm, later frozen steps <= 0.4 mm; bodies touch obstacles within 1 mm.
 
-A new strategy passes by being registered (``strategies/registry.py`` BUILTIN or an entry
-point): ``test_conformance.py`` parametrises over ``default_registry().names()``.
+A plug-in author calls ``check_strategy(name, backend)`` after ``register_strategy`` (see the
+README); the project's ``tests/strategies/test_conformance.py`` parametrises over
+``default_registry().names()`` (BUILTIN, entry points, ``BULLET_SEARCH_EXTRA_STRATEGIES``).
 """
 
 from __future__ import annotations
