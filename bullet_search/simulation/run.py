@@ -2,13 +2,9 @@
 
 from __future__ import annotations
 
-import platform
 import time
 from collections.abc import Callable
 
-import numpy as np
-
-from bullet_search import __version__
 from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
 from bullet_search.simulation.loop import Simulation
@@ -94,10 +90,7 @@ def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) 
         "phases_s": phase,
         "steps_per_s": round(steps / loop_s, 2) if loop_s > 0 else None,
         "real_time_factor": round(steps * config.dt_s / loop_s, 2) if loop_s > 0 else None,
-        "python": platform.python_version(),
-        "bullet_search": __version__,
-        "numpy": np.__version__,
-    }
+    }  # versions, revision and platform: result.json's "provenance"
     meetings = sim.coordinator.meetings_dicts() if sim.coordinator is not None else []
     outputs = sim.strategy.outputs(sim.agents)
     return Result(
