@@ -75,7 +75,7 @@ class LaneStrategy(Strategy):
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--steps", type=int, default=200, help="steps of the run on world2")
     parser.add_argument("--backend", default="grid", choices=["grid", "bullet"])
     args = parser.parse_args()

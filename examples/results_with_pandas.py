@@ -27,7 +27,7 @@ FROM robots JOIN runs USING (hash)
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("db", type=Path)
     args = parser.parse_args()
 
