@@ -37,12 +37,13 @@ def own_world(tmp_path: Path) -> Path:
     return path
 
 
+@pytest.mark.parametrize(("backend", "steps"), [("grid", "60"), ("bullet", "20")])
 def test_config_json_repeats_the_run_from_another_directory(
-    own_world: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+    backend: str, steps: str, own_world: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.chdir(own_world.parent)
-    argv = ["run", "--world", "mine.yaml", "--strategy", "ars", "--backend", "grid"]
-    assert main([*argv, "--robots", "2", "--steps", "60", "--out", "first", *QUIET]) == 0
+    argv = ["run", "--world", "mine.yaml", "--strategy", "ars", "--backend", backend]
+    assert main([*argv, "--robots", "2", "--steps", steps, "--out", "first", *QUIET]) == 0
     first = own_world.parent / "first"
     config = json.loads((first / "config.json").read_text())
     assert config["world"] == str(own_world.resolve())  # not "mine.yaml", as typed
@@ -58,7 +59,8 @@ def test_config_json_repeats_the_run_from_another_directory(
     assert json.loads((elsewhere / "again" / "config.json").read_text()) == config
 
     # options given on the command line override the file
-    assert main(["run", "--config", str(first / "config.json"), "--seed", "5", "--out", "s5"]) == 0
+    cmd = ["run", "--config", str(first / "config.json"), "--seed", "5", "--out", "s5", *QUIET]
+    assert main(cmd) == 0
     changed = json.loads((elsewhere / "s5" / "config.json").read_text())
     assert changed == {**config, "seed": 5}
 
