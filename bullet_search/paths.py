@@ -9,7 +9,7 @@ folders. ``asset(...)`` names a missing file in one line instead of a raw ``File
 
 from __future__ import annotations
 
-from importlib.resources import as_file, files
+from importlib.resources import files
 from pathlib import Path
 
 from bullet_search.errors import InputError
@@ -21,12 +21,12 @@ REPO_ROOT = PACKAGE_DIR.parent  # a checkout's root (meaningless in an installed
 def data_dir(name: str) -> Path:
     """The shipped folder ``name`` ("worlds" or "urdf"): inside the package, else the checkout's.
 
-    An installed wheel keeps its files on disk, so ``as_file`` yields the real folder (no copy).
+    An installed wheel keeps its files on disk, so the resource is a real folder (a package
+    imported from a zip archive is not supported: its data files are reported missing).
     """
     packaged = files("bullet_search").joinpath("data", name)
-    if packaged.is_dir():
-        with as_file(packaged) as path:
-            return Path(path)
+    if isinstance(packaged, Path) and packaged.is_dir():
+        return packaged
     return REPO_ROOT / name
 
 

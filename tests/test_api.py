@@ -92,6 +92,25 @@ def test_environment_strategies_count_while_the_variable_is_set(
             registry.names()
 
 
+def test_entry_point_strategies_are_found(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """An installed package's ``bullet_search.strategies`` entry point (a dist-info on the path)."""
+    (tmp_path / "ep_plugin_mod.py").write_text(
+        "from bullet_search import Strategy\n"
+        "class Ep(Strategy):\n    name = 'api-test-ep'\n"
+        "    def make_agent(self, robot_id):\n        raise NotImplementedError\n"
+    )
+    info = tmp_path / "ep_plugin-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: ep-plugin\nVersion: 1.0\n")
+    (info / "entry_points.txt").write_text(
+        "[bullet_search.strategies]\napi-test-ep = ep_plugin_mod:Ep\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    registry = StrategyRegistry()
+    assert "api-test-ep" in registry.names()
+    assert registry.get("api-test-ep").__module__ == "ep_plugin_mod"
+
+
 def test_missing_data_file_is_one_line(tmp_path: Path) -> None:
     with pytest.raises(InputError) as err:
         asset(tmp_path / "urdf" / "robot.urdf")

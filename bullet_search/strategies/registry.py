@@ -22,6 +22,7 @@ from importlib import import_module
 from importlib.metadata import entry_points
 from pathlib import Path
 from types import ModuleType
+from typing import TypeVar
 
 from bullet_search.config import did_you_mean
 from bullet_search.errors import InputError
@@ -29,6 +30,7 @@ from bullet_search.strategies.base import Strategy
 
 EXTRA_ENV = "BULLET_SEARCH_EXTRA_STRATEGIES"
 ENTRY_POINT_GROUP = "bullet_search.strategies"
+S = TypeVar("S", bound=type[Strategy])
 BUILTIN = {
     "frontier": "bullet_search.strategies.frontier:FrontierStrategy",
     "ars": "bullet_search.strategies.ars:ARSStrategy",
@@ -78,7 +80,7 @@ class StrategyRegistry:
             self._lazy.setdefault(ep.name, ep.value)
         self._from_env: dict[str, type[Strategy]] = {}  # spec -> class, imported once
 
-    def register(self, cls: type[Strategy]) -> type[Strategy]:
+    def register(self, cls: S) -> S:
         """Add ``cls`` under ``cls.name`` (replacing any strategy of that name); returns it."""
         if not (isinstance(cls, type) and issubclass(cls, Strategy)):
             raise TypeError(f"{cls!r} is not a subclass of bullet_search.Strategy")
@@ -128,7 +130,7 @@ def default_registry() -> StrategyRegistry:
     return StrategyRegistry()
 
 
-def register_strategy(cls: type[Strategy]) -> type[Strategy]:
+def register_strategy(cls: S) -> S:
     """Register a Strategy subclass in the default registry under ``cls.name``; returns ``cls``.
 
     Usable as a class decorator. The CLI and sweep workers are other processes: there, name the
