@@ -4,11 +4,14 @@ Versions are read from the installed distributions' metadata (nothing is importe
 run never loads pybullet). The source revision is ``git rev-parse HEAD`` of the checkout the
 package runs from, when it runs from one (an installed wheel has none: ``null``). The same
 machine and checkout give the same provenance, so two identical runs still have identical
-``result.json`` files apart from ``timing``.
+``result.json`` files apart from ``timing``. It is read once per process (the code a process
+runs is the code it imported) and copied out.
 """
 
 from __future__ import annotations
 
+import copy
+import functools
 import platform
 import shutil
 import subprocess
@@ -51,6 +54,11 @@ def source_revision() -> str | None:
 
 def provenance() -> dict[str, Any]:
     """Versions (python, bullet_search, numpy, scipy, pybullet, shapely), revision, platform."""
+    return copy.deepcopy(_read_provenance())
+
+
+@functools.cache
+def _read_provenance() -> dict[str, Any]:
     versions: dict[str, str | None] = {
         "python": platform.python_version(),
         "bullet_search": __version__,
