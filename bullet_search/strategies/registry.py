@@ -53,7 +53,11 @@ def _import_module(module: str) -> ModuleType:
         raise ImportError(f"no such file {module}")
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod
-    spec.loader.exec_module(mod)
+    try:
+        spec.loader.exec_module(mod)
+    except BaseException:
+        del sys.modules[name]  # a failed import leaves nothing half-made behind
+        raise
     return mod
 
 
