@@ -29,8 +29,9 @@ the rim touches) at the start. Measured on the conformance world: grid <= 1.008 
 (early steps), bullet <= 0.99 A(t). Bullet motion slack, measured: braking into a meeting
 moves a robot <= 15 mm, later frozen steps <= 0.4 mm; bodies touch obstacles within 1 mm.
 
-A new strategy passes by being registered (``strategies/registry.py`` BUILTIN or an entry
-point): ``test_conformance.py`` parametrises over ``default_registry().names()``.
+A plug-in author calls ``check_strategy(name, backend)`` after ``register_strategy`` (see the
+README); the project's ``tests/strategies/test_conformance.py`` parametrises over
+``default_registry().names()`` (BUILTIN, entry points, ``BULLET_SEARCH_EXTRA_STRATEGIES``).
 """
 
 from __future__ import annotations
@@ -69,11 +70,17 @@ class Tolerances:
     penetration_m: float
     sensed_rel: float
     sensed_disks: float
+    point_bodies: bool = False  # kinematic point robots: every point of each move is checked
 
 
 TOLERANCES = {
     "grid": Tolerances(
-        frozen_step_m=1e-6, brake_m=1e-6, penetration_m=0.0, sensed_rel=0.025, sensed_disks=0.0
+        frozen_step_m=1e-6,
+        brake_m=1e-6,
+        penetration_m=0.0,
+        sensed_rel=0.025,
+        sensed_disks=0.0,
+        point_bodies=True,
     ),
     "bullet": Tolerances(
         frozen_step_m=0.002, brake_m=0.03, penetration_m=0.01, sensed_rel=0.025, sensed_disks=0.5
@@ -237,7 +244,7 @@ class _Checker:
             xy = pose[:2]
             if not np.all(np.isfinite(pose)):
                 raise _fail("world", step, i, f"pose {pose.tolist()} is not finite")
-            if self.backend == "grid":
+            if self.tol.point_bodies:
                 prev = self.prev_pose[i, :2]
                 n_sub = max(2, int(math.ceil(np.hypot(*(xy - prev)) / (0.25 * self.cell_m))) + 1)
                 for s in np.linspace(0.0, 1.0, n_sub):
