@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from bullet_search import __version__
+from bullet_search._version import __version__
 from bullet_search.errors import InputError
 
 

@@ -1,0 +1,71 @@
+"""A whole run folder: the simulation's data files plus the PNG plots.
+
+``write_run_folder`` writes config.json, series.csv, explored.npz (``simulation.outputs``),
+then coverage.png, progress.png and trajectories.png, and result.json last (atomically): a
+folder without result.json is an unfinished run.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from bullet_search.simulation.outputs import (
+    default_run_dir,
+    prepare_out_dir,
+    read_series_csv,
+    write_json_atomic,
+    write_run_data,
+    write_series_csv,
+)
+from bullet_search.simulation.result import Result
+from bullet_search.world.model import World
+
+
+def write_run_plots(result: Result, out: Path, obstacles: np.ndarray, cell_m: float) -> None:
+    """coverage.png, progress.png and trajectories.png of one run."""
+    from bullet_search.render.plots import plot_coverage, plot_progress, plot_trajectories
+
+    plot_coverage(result, out / "coverage.png")
+    plot_progress(result, out / "progress.png")
+    plot_trajectories(result, obstacles, cell_m, out / "trajectories.png")
+
+
+def write_run_folder(
+    result: Result, out: Path, obstacles: np.ndarray, cell_m: float, plots: bool = True
+) -> None:
+    """Write everything (the plots unless ``plots`` is False); result.json last."""
+
+    def _plots(folder: Path) -> None:  # matplotlib costs ~1 s to import: only when plotting
+        write_run_plots(result, folder, obstacles, cell_m)
+
+    write_run_data(result, out, obstacles, cell_m, before_result=_plots if plots else None)
+
+
+def save_run(
+    result: Result, out: str | Path, world: World | None = None, plots: bool = True
+) -> Path:
+    """Write ``result``'s run folder at ``out`` (created) and return its path.
+
+    ``world`` is the run's world (default: ``result.config["world"]``, loaded again); it gives
+    the obstacle raster of ``explored.npz`` and the trajectory plot.
+    """
+    from bullet_search.world import load_world, rasterize_obstacles
+
+    world = world if world is not None else load_world(result.config["world"])
+    folder = prepare_out_dir(Path(out))
+    write_run_folder(result, folder, rasterize_obstacles(world), world.cell_m, plots=plots)
+    return folder
+
+
+__all__ = [
+    "default_run_dir",
+    "prepare_out_dir",
+    "read_series_csv",
+    "save_run",
+    "write_json_atomic",
+    "write_run_folder",
+    "write_run_plots",
+    "write_series_csv",
+]
