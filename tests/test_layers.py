@@ -2,7 +2,8 @@
 
 The contracts are in ``.importlinter``: layers import downwards only; strategies, coordination,
 navigation, maps, metrics and world never import a backend; only ``backends/`` imports
-``backends/bullet`` and pybullet.
+``backends/bullet`` and pybullet; coordination, maps and metrics (pure algorithms) never
+raise the user-input error.
 """
 
 from __future__ import annotations
@@ -29,4 +30,4 @@ def test_import_contracts_kept():
         env=env,
     )
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-1000:]
-    assert "3 kept, 0 broken" in proc.stdout, proc.stdout[-2000:]
+    assert "4 kept, 0 broken" in proc.stdout, proc.stdout[-2000:]

@@ -17,7 +17,6 @@ from typing import Any, Literal
 import numpy as np
 
 from bullet_search.coordination.leader import as_adjacency
-from bullet_search.errors import InputError
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 
 # ---------------------------------------------------------------------------------------------
@@ -27,11 +26,11 @@ from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 def _check_group(members: Sequence[int], adjacency: np.ndarray, leader: int) -> list[int]:
     ids = [int(m) for m in members]
     if len(set(ids)) != len(ids):
-        raise InputError(f"members must be distinct, got {ids}")
+        raise ValueError(f"members must be distinct, got {ids}")
     if leader not in ids:
-        raise InputError(f"leader {leader} is not a member of {ids}")
+        raise ValueError(f"leader {leader} is not a member of {ids}")
     if as_adjacency(adjacency).shape[0] != len(ids):
-        raise InputError(f"adjacency does not match the {len(ids)} members")
+        raise ValueError(f"adjacency does not match the {len(ids)} members")
     return ids
 
 
@@ -42,7 +41,7 @@ def fusion_tree(
 
     A node's parent is, among its neighbours one hop closer to the leader, the one with the
     highest degree (data flows towards higher degree, as in Algorithm 1); ties -> lowest id.
-    Raises InputError if the group's graph is not connected.
+    Raises ValueError if the group's graph is not connected.
     """
     ids = _check_group(members, adjacency, leader)
     adj = as_adjacency(adjacency)
@@ -57,7 +56,7 @@ def fusion_tree(
                 depth[nxt] = depth[node] + 1
                 queue.append(nxt)
     if len(depth) != len(ids):
-        raise InputError(f"meeting graph of {ids} is not connected")
+        raise ValueError(f"meeting graph of {ids} is not connected")
     parents = {}
     for k, d in depth.items():
         if k == root:
@@ -114,9 +113,9 @@ def merge_maps(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a = np.asarray(a)
     b = np.asarray(b)
     if a.shape != b.shape:
-        raise InputError(f"cannot merge maps of shapes {a.shape} and {b.shape}")
+        raise ValueError(f"cannot merge maps of shapes {a.shape} and {b.shape}")
     if a.dtype != np.uint8 or b.dtype != np.uint8:
-        raise InputError(f"maps must be uint8, got {a.dtype} and {b.dtype}")
+        raise ValueError(f"maps must be uint8, got {a.dtype} and {b.dtype}")
     assert UNKNOWN < FREE < OCCUPIED  # the encoding the maximum relies on
     return np.maximum(a, b)
 
@@ -159,14 +158,14 @@ class HistoryEntry:
 
     def __post_init__(self) -> None:
         if self.kind not in ("region", "sector"):
-            raise InputError(f"history entry kind must be 'region' or 'sector', got {self.kind!r}")
+            raise ValueError(f"history entry kind must be 'region' or 'sector', got {self.kind!r}")
         if not (self.length_m >= 0 and self.height_m >= 0):
-            raise InputError(
+            raise ValueError(
                 f"history entry sizes must be >= 0, got {self.length_m}, {self.height_m}"
             )
         centroid = tuple(float(c) for c in self.centroid_m)
         if len(centroid) != 2:
-            raise InputError(f"centroid_m must be (x, y), got {self.centroid_m}")
+            raise ValueError(f"centroid_m must be (x, y), got {self.centroid_m}")
         object.__setattr__(self, "robot_id", int(self.robot_id))
         object.__setattr__(self, "length_m", float(self.length_m))
         object.__setattr__(self, "height_m", float(self.height_m))
@@ -226,7 +225,7 @@ class History:
     def set(self, entry: HistoryEntry) -> None:
         """Record ``entry`` for its robot, replacing what was there (the leader's new plan)."""
         if not isinstance(entry, HistoryEntry):
-            raise InputError(f"expected a HistoryEntry, got {type(entry).__name__}")
+            raise ValueError(f"expected a HistoryEntry, got {type(entry).__name__}")
         self._entries[entry.robot_id] = entry
 
     def get(self, robot_id: int) -> HistoryEntry | None:
@@ -280,7 +279,7 @@ def _check_members_have(
 ) -> None:
     missing = [i for i in ids if i not in maps or i not in histories]
     if missing:
-        raise InputError(f"no map or history for robots {missing}")
+        raise ValueError(f"no map or history for robots {missing}")
 
 
 def fuse_group(
@@ -324,6 +323,6 @@ def broadcast(
     _check_members_have(ids, maps, histories)
     for i in ids:
         if maps[i].shape != fused_map.shape:
-            raise InputError(f"map of robot {i} has shape {maps[i].shape}, fused {fused_map.shape}")
+            raise ValueError(f"map of robot {i} has shape {maps[i].shape}, fused {fused_map.shape}")
         np.copyto(maps[i], fused_map)
         histories[i].assign(fused_history)

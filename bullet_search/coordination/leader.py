@@ -13,18 +13,16 @@ from fractions import Fraction
 
 import numpy as np
 
-from bullet_search.errors import InputError
-
 
 def as_adjacency(adjacency: np.ndarray) -> np.ndarray:
     """Validate a square symmetric adjacency and return it as bool with a False diagonal."""
     adj = np.asarray(adjacency)
     if adj.ndim != 2 or adj.shape[0] != adj.shape[1]:
-        raise InputError(f"adjacency must be a square matrix, got shape {adj.shape}")
+        raise ValueError(f"adjacency must be a square matrix, got shape {adj.shape}")
     adj = adj.astype(bool, copy=True)
     np.fill_diagonal(adj, False)
     if not np.array_equal(adj, adj.T):
-        raise InputError("adjacency must be symmetric")
+        raise ValueError("adjacency must be symmetric")
     return adj
 
 
@@ -77,12 +75,12 @@ def elect_leader(members: Sequence[int], adjacency: np.ndarray) -> int:
     """
     ids = [int(m) for m in members]
     if not ids:
-        raise InputError("cannot elect a leader of an empty group")
+        raise ValueError("cannot elect a leader of an empty group")
     if len(set(ids)) != len(ids):
-        raise InputError(f"members must be distinct, got {ids}")
+        raise ValueError(f"members must be distinct, got {ids}")
     adj = as_adjacency(adjacency)
     if adj.shape[0] != len(ids):
-        raise InputError(
+        raise ValueError(
             f"adjacency is {adj.shape[0]}x{adj.shape[0]} but there are {len(ids)} members"
         )
     closeness = _closeness_fractions(adj)

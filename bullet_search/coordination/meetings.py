@@ -13,15 +13,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from bullet_search.coordination.leader import as_adjacency, elect_leader
-from bullet_search.errors import InputError
 
 
 def _positions(positions_m: np.ndarray) -> np.ndarray:
     pos = np.asarray(positions_m, dtype=float)
     if pos.ndim != 2 or pos.shape[1] != 2:
-        raise InputError(f"positions must be an (N, 2) array of metres, got shape {pos.shape}")
+        raise ValueError(f"positions must be an (N, 2) array of metres, got shape {pos.shape}")
     if not np.all(np.isfinite(pos)):
-        raise InputError("positions must be finite")
+        raise ValueError("positions must be finite")
     return pos
 
 
@@ -30,7 +29,7 @@ def _active_mask(active: np.ndarray | None, n: int) -> np.ndarray:
         return np.ones(n, dtype=bool)
     mask = np.asarray(active, dtype=bool)
     if mask.shape != (n,):
-        raise InputError(f"active mask must have shape ({n},), got {mask.shape}")
+        raise ValueError(f"active mask must have shape ({n},), got {mask.shape}")
     return mask
 
 
@@ -47,7 +46,7 @@ def proximity_graph(
     Inactive robots (e.g. frozen in a coordination) have no edges.
     """
     if not comm_range_m > 0:
-        raise InputError(f"comm_range_m must be positive, got {comm_range_m}")
+        raise ValueError(f"comm_range_m must be positive, got {comm_range_m}")
     pos = _positions(positions_m)
     mask = _active_mask(active, pos.shape[0])
     adj = _pairwise_distances_m(pos) <= comm_range_m
@@ -117,11 +116,11 @@ class MeetingDetector:
         self, comm_range_m: float, cooldown_steps: int = 100, separation_factor: float = 1.2
     ) -> None:
         if not comm_range_m > 0:
-            raise InputError(f"comm_range_m must be positive, got {comm_range_m}")
+            raise ValueError(f"comm_range_m must be positive, got {comm_range_m}")
         if cooldown_steps < 0:
-            raise InputError(f"cooldown_steps must be >= 0, got {cooldown_steps}")
+            raise ValueError(f"cooldown_steps must be >= 0, got {cooldown_steps}")
         if not separation_factor >= 1.0:
-            raise InputError(f"separation_factor must be >= 1, got {separation_factor}")
+            raise ValueError(f"separation_factor must be >= 1, got {separation_factor}")
         self.comm_range_m = float(comm_range_m)
         self.cooldown_steps = int(cooldown_steps)
         self.separation_factor = float(separation_factor)

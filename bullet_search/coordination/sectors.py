@@ -16,7 +16,6 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from bullet_search.coordination.fusion import HistoryEntry
-from bullet_search.errors import InputError
 
 TWO_PI = 2.0 * math.pi
 APEX_RADIUS_M = 1e-3  # closer than this to the apex a robot's bearing is undefined: use heading
@@ -60,7 +59,7 @@ class Sector:
         """
         pts = np.atleast_2d(np.asarray(points_m, dtype=float))
         if pts.shape[1] != 2:
-            raise InputError(f"points must be (M, 2), got shape {pts.shape}")
+            raise ValueError(f"points must be (M, 2), got shape {pts.shape}")
         if self.width_rad >= TWO_PI:
             return np.ones(pts.shape[0], dtype=bool)
         bearing = np.arctan2(pts[:, 1] - self.apex[1], pts[:, 0] - self.apex[0])
@@ -83,7 +82,7 @@ class Sector:
     def history_entry(self) -> HistoryEntry:
         """Equation-8 record of this sector for its owner (sizes are infinite; centroid = apex)."""
         if self.owner is None:
-            raise InputError("sector has no owner to record in a history")
+            raise ValueError("sector has no owner to record in a history")
         return HistoryEntry(
             robot_id=self.owner,
             kind="sector",
@@ -101,7 +100,7 @@ def make_sectors(
     """P sectors of width 2π/P; sector k starts at ``offset_rad + k·2π/P``. Together they
     partition the plane (half-open angular intervals)."""
     if int(P) != P or P < 1:
-        raise InputError(f"number of sectors must be a positive integer, got {P}")
+        raise ValueError(f"number of sectors must be a positive integer, got {P}")
     apex = (float(apex_m[0]), float(apex_m[1]))
     width = TWO_PI / P
     sectors = []
@@ -122,7 +121,7 @@ def robot_angles(
     pos = np.atleast_2d(np.asarray(robot_positions_m, dtype=float))
     headings = np.asarray(robot_headings_rad, dtype=float).reshape(-1)
     if pos.shape[1] != 2 or headings.shape[0] != pos.shape[0]:
-        raise InputError(
+        raise ValueError(
             f"need (N, 2) positions and N headings, got {pos.shape} and {headings.shape}"
         )
     rel = pos - np.asarray(apex_m, dtype=float)[None, :]
@@ -155,7 +154,7 @@ def assign_sectors(
     """
     angles = robot_angles(apex_m, robot_positions_m, robot_headings_rad, apex_radius_m)
     if len(angles) > len(sectors):
-        raise InputError(f"{len(angles)} robots but only {len(sectors)} sectors")
+        raise ValueError(f"{len(angles)} robots but only {len(sectors)} sectors")
     bisectors = np.array([s.bisector() for s in sectors], dtype=float)
     order, _ = _assignment(angles, bisectors)
     return order.tolist()
@@ -179,7 +178,7 @@ def choose_offset(
     the sector it stands in (its nearest bisector).
     """
     if int(P) != P or P < 1:
-        raise InputError(f"number of sectors must be a positive integer, got {P}")
+        raise ValueError(f"number of sectors must be a positive integer, got {P}")
     P = int(P)
     width = TWO_PI / P
     angles = robot_angles(apex_m, robot_positions_m, robot_headings_rad, apex_radius_m)

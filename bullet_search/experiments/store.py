@@ -496,40 +496,7 @@ class Store:
             raise InputError(f"run {run_hash[:12]}: failed, it has no result")
         config, data = json.loads(row[0]), json.loads(row[1])
         owner = decode_explored(row[3])[0] if row[3] is not None else None
-        known = {
-            "world",
-            "backend",
-            "strategy",
-            "n_robots",
-            "seed",
-            "tau",
-            "steps_run",
-            "area_max_cells",
-            "free_cells",
-            "robots",
-            "team",
-            "meetings",
-            "strategy_outputs",
-            "timing",
-        }
-        return Result(
-            config=config,
-            world=data["world"],
-            backend=data["backend"],
-            strategy=data["strategy"],
-            tau=data["tau"],
-            steps_run=data["steps_run"],
-            area_max_cells=data["area_max_cells"],
-            free_cells=data["free_cells"],
-            robots=data["robots"],
-            team=data["team"],
-            meetings=data["meetings"],
-            strategy_outputs=data["strategy_outputs"],
-            timing=data["timing"],
-            series=decode_series(row[2]),
-            extras={k: v for k, v in data.items() if k not in known},
-            coverage_owner=owner,
-        )
+        return Result.from_dict(data, config, decode_series(row[2]), owner)
 
     def explored(self, run_hash: str) -> tuple[Any, Any, float] | None:
         """(coverage_owner, obstacles, cell_m) of a run, or None when not stored."""

@@ -63,6 +63,56 @@ class Result:
             "timing": self.timing,
         }
 
+    @classmethod
+    def from_dict(
+        cls,
+        data: dict[str, Any],
+        config: dict[str, Any],
+        series: Series,
+        coverage_owner: np.ndarray | None = None,
+    ) -> Result:
+        """The inverse of ``to_dict`` (result.json), given the config, series and explored map
+        that are stored beside it. Keys ``to_dict`` does not write itself become ``extras``."""
+        return cls(
+            config=config,
+            world=data["world"],
+            backend=data["backend"],
+            strategy=data["strategy"],
+            tau=data["tau"],
+            steps_run=data["steps_run"],
+            area_max_cells=data["area_max_cells"],
+            free_cells=data["free_cells"],
+            robots=data["robots"],
+            team=data["team"],
+            meetings=data["meetings"],
+            strategy_outputs=data["strategy_outputs"],
+            timing=data["timing"],
+            series=series,
+            extras={k: v for k, v in data.items() if k not in RESULT_KEYS},
+            coverage_owner=coverage_owner,
+        )
+
+
+RESULT_KEYS = frozenset(
+    {
+        "world",
+        "backend",
+        "strategy",
+        "n_robots",
+        "seed",
+        "tau",
+        "steps_run",
+        "area_max_cells",
+        "free_cells",
+        "robots",
+        "team",
+        "meetings",
+        "strategy_outputs",
+        "timing",
+    }
+)
+"""The keys ``Result.to_dict`` writes itself (everything else in result.json is an extra)."""
+
 
 def robot_metrics(
     robot_id: int,

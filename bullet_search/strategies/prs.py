@@ -65,7 +65,6 @@ import numpy as np
 from bullet_search.coordination.fusion import History
 from bullet_search.coordination.meetings import Meeting, connected_components, proximity_graph
 from bullet_search.coordination.sectors import Sector, plan_sectors
-from bullet_search.errors import InputError
 from bullet_search.maps.cells import UNKNOWN
 from bullet_search.navigation.planner import (
     Lattice,
@@ -125,7 +124,7 @@ def travel_steps(shared_area_cells: float, gamma: float) -> int:
     sqrt(A) is the side of a square of area A; driven at γ cells per step.
     """
     if not (shared_area_cells >= 0 and gamma > 0):
-        raise InputError(f"need area >= 0 and gamma > 0, got {shared_area_cells}, {gamma}")
+        raise ValueError(f"need area >= 0 and gamma > 0, got {shared_area_cells}, {gamma}")
     return int(math.ceil(math.sqrt(shared_area_cells) / gamma))
 
 
@@ -138,7 +137,7 @@ def rendezvous_interval_steps(
 ) -> int:
     """2a + b (Hourani et al. 2013): a = ``first_a_steps`` the first time, else ``travel_steps``."""
     if b_steps < 0 or first_a_steps < 0:
-        raise InputError(f"b and a must be >= 0 steps, got b = {b_steps}, a = {first_a_steps}")
+        raise ValueError(f"b and a must be >= 0 steps, got b = {b_steps}, a = {first_a_steps}")
     a = int(first_a_steps) if first else travel_steps(shared_area_cells, gamma)
     return 2 * a + int(b_steps)
 

@@ -15,7 +15,6 @@ from bullet_search.coordination.fusion import (
     reply_schedule,
 )
 from bullet_search.coordination.leader import elect_leader
-from bullet_search.errors import InputError
 from bullet_search.maps.cells import FREE as F
 from bullet_search.maps.cells import OCCUPIED as O
 from bullet_search.maps.cells import UNKNOWN as U
@@ -87,7 +86,7 @@ def test_schedules_reach_everyone_on_random_graphs():
 
 
 def test_disconnected_group_rejected():
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         fusion_schedule([0, 1, 2], graph(3, [(0, 1)]), 0)
 
 
@@ -96,7 +95,7 @@ def test_merge_maps_rules():
     b = np.array([F, O, U, O, U, F, U, F, O], dtype=np.uint8)
     np.testing.assert_array_equal(merge_maps(a, b), [F, O, F, O, O, O, U, F, O])
     np.testing.assert_array_equal(merge_maps(b, a), merge_maps(a, b))
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         merge_maps(a, b[:3])
 
 
@@ -157,5 +156,5 @@ def test_history_entry_to_dict_and_validation():
         "data": {"apex": [1.0, 2.0]},
     }
     assert History([entry]).to_dict() == {"entries": [d]}
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         HistoryEntry(0, "circle", 1.0, 1.0, (0.0, 0.0), 0)

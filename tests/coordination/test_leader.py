@@ -9,7 +9,6 @@ from bullet_search.coordination.leader import (
     elect_leader,
     hop_distances,
 )
-from bullet_search.errors import InputError
 
 
 def graph(n, edges):
@@ -59,7 +58,7 @@ def test_tie_chain_of_four_lowest_of_the_two_middles():
 
 
 def test_bad_adjacency_rejected():
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         elect_leader([0, 1], np.array([[0, 1], [0, 0]], dtype=bool))
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         elect_leader([0, 1, 2], graph(2, [(0, 1)]))

@@ -12,7 +12,6 @@ from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
 from bullet_search.coordination.fusion import History
 from bullet_search.coordination.meetings import Meeting
-from bullet_search.errors import InputError
 from bullet_search.maps.cells import FREE, OCCUPIED
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.navigation.planner import NavGrid, shortest_paths
@@ -77,7 +76,7 @@ def test_later_rendezvous_a_is_sqrt_area_over_speed():
     assert travel_steps(10_000, 2.0) == 50  # twice as fast
     assert travel_steps(2_501, 1.0) == 51  # sqrt = 50.01 -> whole steps, rounded up
     assert rendezvous_time_steps(300, False, 3_600, 1.0, b_steps=100) == 300 + 2 * 60 + 100
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         travel_steps(-1.0, 1.0)
 
 
