@@ -54,7 +54,7 @@ def config_hash(config: RunConfig | dict[str, Any]) -> str:
     return hashlib.sha256(canonical_json(canonical_config(config)).encode("ascii")).hexdigest()
 
 
-def _npz(**arrays: np.ndarray) -> bytes:
+def _npz(**arrays: Any) -> bytes:
     buf = io.BytesIO()
     np.savez_compressed(buf, **arrays)
     return buf.getvalue()

@@ -145,7 +145,9 @@ def plot_compare(
     for ax, (label, rows) in zip(axes[0], panels, strict=True):
         xs = np.arange(len(rows))
         for offset, backend, idx in ((-0.2, "grid", 1), (0.2, "bullet", 2)):
-            vals = [(x, r[idx]) for x, r in zip(xs, rows, strict=True) if r[idx] is not None]
+            vals = [
+                (x, s) for x, r in zip(xs, rows, strict=True) if isinstance(s := r[idx], GroupStats)
+            ]
             ax.bar(
                 [x + offset for x, _ in vals],
                 [s.coverage_mean_pct for _, s in vals],

@@ -151,7 +151,7 @@ class Axes:
     base: dict[str, Any] = field(default_factory=dict)
 
 
-DEFAULTS = Axes(
+DEFAULTS = Cross(
     worlds=("world2",),
     strategies=PAPER_STRATEGIES,
     robots=(3,),

@@ -236,8 +236,7 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
             for s in per_n[n]:
                 if s.key in reps:
                     chosen.append(reps[s.key])
-    seen: set[str] = set()
-    traj = [h for h in chosen if not (h in seen or seen.add(h))]
+    traj = list(dict.fromkeys(chosen))  # first occurrences, in order
     if traj:
         doc.heading("Trajectories")
         doc.paragraph(

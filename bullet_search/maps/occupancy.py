@@ -24,7 +24,8 @@ class OccupancyMap:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.cells.shape  # type: ignore[return-value]
+        rows, cols = self.cells.shape
+        return rows, cols
 
     def integrate(self, footprint: Footprint) -> int:
         """Add one sensed footprint; return how many cells became known."""

@@ -98,7 +98,8 @@ class NavGrid:
 
     @property
     def shape(self) -> tuple[int, int]:
-        return self.blocked.shape  # type: ignore[return-value]
+        rows, cols = self.blocked.shape
+        return rows, cols
 
     @property
     def block_m(self) -> float:
@@ -140,7 +141,7 @@ class NavGrid:
         dc = slice(sc.start - c0, sc.stop - c0)
         blocked[dr, dc] = self.blocked[sr, sc]
         unknown[dr, dc] = self.unknown_share[sr, sc]
-        if extra is not None:
+        if extra is not None and self.extra_cost is not None:
             extra[dr, dc] = self.extra_cost[sr, sc]
         win = NavGrid(
             blocked,

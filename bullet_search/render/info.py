@@ -59,7 +59,8 @@ def _legend_symbol(img: np.ndarray, kind: str, x: int, y: int, size: int) -> Non
             np.array(style.FREE_RGB) * (1 - style.SECTOR_ALPHA)
             + np.array(style.robot_rgb(0)) * style.SECTOR_ALPHA
         )
-        cv2.fillPoly(img, [pts.astype(np.int32)], style.bgr(tuple(int(v) for v in tint)))
+        red, green, blue = (int(v) for v in tint)
+        cv2.fillPoly(img, [pts.astype(np.int32)], style.bgr((red, green, blue)))
         cv2.polylines(img, [pts.astype(np.int32)], True, style.bgr(style.robot_rgb(0)), 1)
     elif kind in ("obstacle", "unknown"):
         rgb = style.OBSTACLE_RGB if kind == "obstacle" else style.UNKNOWN_RGB

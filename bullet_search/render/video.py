@@ -76,7 +76,7 @@ def open_writer(path: Path, fourcc: str, fps: float, size: tuple[int, int]) -> c
     """The writer factory (one place, so tests can replace it)."""
     return cv2.VideoWriter(
         os.fspath(path),
-        cv2.VideoWriter_fourcc(*fourcc),
+        cv2.VideoWriter.fourcc(*fourcc),
         float(fps),
         (int(size[0]), int(size[1])),
         True,

@@ -350,6 +350,7 @@ class PRSAgent(FrontierAgent):
         stale = field is None or self._field_key != (rv.index, rv.point_m)
         if stale:
             field = self._refresh_field(view)
+        assert field is not None
         dist, _ = self._lookup(field, view.xy_m)
         if not stale and view.map.obstacle_revision != self._field_rev:
             # obstacles only lengthen paths (the stale distance is a lower bound): refresh when
@@ -497,7 +498,9 @@ class PRSStrategy(Strategy):
         deadline: dict[int, int] = {}
         for i in sorted(agents):
             agent = agents[i]
-            rv = getattr(agent, "rendezvous", None)
+            if not isinstance(agent, PRSAgent):
+                continue
+            rv = agent.rendezvous
             if rv is None or not active[i] or step > rv.step + grace:
                 continue
             if step < rv.step and agent.mode == EXPLORING:
@@ -530,7 +533,7 @@ class PRSStrategy(Strategy):
         now = int(meeting.step)
         ids = sorted(int(i) for i in meeting.members)
         present = set(ids)
-        prs = {i: agents[i] for i in ids if isinstance(agents[i], PRSAgent)}
+        prs = {i: a for i in ids if isinstance(a := agents[i], PRSAgent)}
         grace = int(self.params["grace_steps"])
         held = {a.rendezvous.index: a.rendezvous for a in prs.values() if a.rendezvous}
         early = bool(self.params["serendipity"])
@@ -594,13 +597,13 @@ class PRSStrategy(Strategy):
             team_ids = tuple(ids)
         else:
             team_ids = tuple(sorted(team))
-        apex = positions.mean(axis=0) if point is None else point
+        apex = tuple(float(v) for v in (positions.mean(axis=0) if point is None else point))
         sectors = plan_sectors(apex, ids, positions, headings, now)
         plan = None if rendezvous is None else rendezvous.to_dict()
         for i in ids:
-            entry = sectors[i].history_entry()  # eq. 8, plus the team and its schedule
+            given = sectors[i].history_entry()  # eq. 8, plus the team and its schedule
             fused_history.set(
-                replace(entry, data={**entry.data, "team": list(team_ids), "rendezvous": plan})
+                replace(given, data={**given.data, "team": list(team_ids), "rendezvous": plan})
             )
             if i in prs:
                 prs[i].assign(rendezvous, team_ids, sectors[i], fresh=True)

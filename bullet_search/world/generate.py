@@ -212,7 +212,7 @@ def generate_world(
     )
 
 
-def _flow(item: dict) -> str:
+def _flow(item: dict | list) -> str:
     """One list item as a single flow-style YAML line."""
     return yaml.safe_dump(item, default_flow_style=True, width=10_000, sort_keys=False).strip()
 

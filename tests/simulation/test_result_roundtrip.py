@@ -1,4 +1,4 @@
-"""``Result.from_dict`` is the inverse of ``Result.to_dict`` (the store rebuilds results with it)."""
+"""``Result.from_dict`` is the inverse of ``Result.to_dict`` (the store rebuilds results)."""
 
 from __future__ import annotations
 
