@@ -14,6 +14,9 @@ import numpy as np
 
 from bullet_search.coordination.leader import as_adjacency, elect_leader
 
+COOLDOWN_STEPS = 100
+"""Rule (c) of ``MeetingDetector``: a pair may meet again this many steps after its last meeting."""
+
 
 def _positions(positions_m: np.ndarray) -> np.ndarray:
     pos = np.asarray(positions_m, dtype=float)
@@ -113,7 +116,10 @@ class MeetingDetector:
     """
 
     def __init__(
-        self, comm_range_m: float, cooldown_steps: int = 100, separation_factor: float = 1.2
+        self,
+        comm_range_m: float,
+        cooldown_steps: int = COOLDOWN_STEPS,
+        separation_factor: float = 1.2,
     ) -> None:
         if not comm_range_m > 0:
             raise ValueError(f"comm_range_m must be positive, got {comm_range_m}")

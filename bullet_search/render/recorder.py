@@ -25,6 +25,7 @@ import cv2
 import numpy as np
 
 from bullet_search.backends import has_camera
+from bullet_search.config import default_of
 from bullet_search.render.draw import label_box, line_px, text_scale
 from bullet_search.render.info import InfoColumn
 from bullet_search.render.overlays import parse_overlays
@@ -64,7 +65,7 @@ class VideoRecorder:
         world: World,
         backend: str,
         n_robots: int,
-        robot_radius_m: float = 0.15,
+        robot_radius_m: float = default_of("robot_radius_m"),
         title: str = "",
     ) -> None:
         options.validate()

@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 
 from bullet_search.backends.grid import disk_mask
+from bullet_search.config import default_of
 from bullet_search.errors import InputError
 from bullet_search.render.info import InfoColumn
 from bullet_search.render.overlays import Overlays, parse_overlays
@@ -78,7 +79,7 @@ class SavedRun:
     @property
     def r_cells(self) -> float:
         """The grid backend's disk radius, computed exactly as ``GridBackend.reset`` does."""
-        r = float(self.config.get("sensing_range_cells", 20.0))
+        r = float(self.config.get("sensing_range_cells", default_of("sensing_range_cells")))
         return (r * self.cell_m) / self.cell_m
 
     def overlays(self) -> Overlays:

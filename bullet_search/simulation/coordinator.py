@@ -18,7 +18,12 @@ from typing import Any
 import numpy as np
 
 from bullet_search.coordination.fusion import broadcast, fuse_group
-from bullet_search.coordination.meetings import Meeting, MeetingDetector, group_meetings
+from bullet_search.coordination.meetings import (
+    COOLDOWN_STEPS,
+    Meeting,
+    MeetingDetector,
+    group_meetings,
+)
 from bullet_search.simulation.state import RobotState
 from bullet_search.strategies.base import Agent, RobotView, Strategy
 
@@ -35,7 +40,7 @@ class Coordinator:
         comm_range_m: float,
         meeting_steps: int,
         steps_total: int,
-        cooldown_steps: int = 100,
+        cooldown_steps: int = COOLDOWN_STEPS,
     ) -> None:
         self.strategy = strategy
         self.agents = agents
