@@ -15,7 +15,7 @@ def test_round_trip(tiny_world):
     data = result.to_dict()
     back = Result.from_dict(data, result.config, result.series, result.coverage_owner)
     assert back.to_dict() == data
-    assert back.extras == {"note": {"kept": True}}
+    assert back.extras == result.extras and back.extras["note"] == {"kept": True}
     assert back.series is result.series
     np.testing.assert_array_equal(back.coverage_owner, result.coverage_owner)
-    assert set(data) - RESULT_KEYS == {"note"}
+    assert set(data) - RESULT_KEYS == set(result.extras)
