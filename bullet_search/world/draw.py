@@ -11,6 +11,7 @@ import os
 import tempfile
 from pathlib import Path
 
+from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Patch, Rectangle
@@ -26,7 +27,7 @@ START_COLOUR = "#2ca02c"
 SCALE_BAR_M = 5.0
 
 
-def _draw_boundary(ax, world: World) -> None:
+def _draw_boundary(ax: Axes, world: World) -> None:
     t = world.boundary_wall_thickness_m
     w, h = world.width_m, world.height_m
     for x, y, dx, dy in (
@@ -38,7 +39,7 @@ def _draw_boundary(ax, world: World) -> None:
         ax.add_patch(Rectangle((x, y), dx, dy, facecolor=WALL_COLOUR, edgecolor="none"))
 
 
-def _draw_obstacles(ax, world: World) -> None:
+def _draw_obstacles(ax: Axes, world: World) -> None:
     for box in world.boxes:
         ax.add_patch(PolygonPatch(box.corners_m(), closed=True, facecolor=OBSTACLE_COLOUR))
     for cylinder in world.cylinders:
@@ -47,7 +48,7 @@ def _draw_obstacles(ax, world: World) -> None:
         ax.add_patch(PolygonPatch(wall_corners_m(wall), closed=True, facecolor=WALL_COLOUR))
 
 
-def _draw_start(ax, world: World) -> None:
+def _draw_start(ax: Axes, world: World) -> None:
     xmin, ymin, xmax, ymax = world.start_area.bounds_m
     ax.add_patch(
         Rectangle(
@@ -63,7 +64,7 @@ def _draw_start(ax, world: World) -> None:
     )
 
 
-def _draw_scale_bar(ax, world: World) -> None:
+def _draw_scale_bar(ax: Axes, world: World) -> None:
     x0, y0 = 0.5, -world.boundary_wall_thickness_m - 1.2
     ax.plot([x0, x0 + SCALE_BAR_M], [y0, y0], color="black", linewidth=3, solid_capstyle="butt")
     ax.text(x0 + SCALE_BAR_M / 2, y0 + 0.25, f"{SCALE_BAR_M:g} m", ha="center", va="bottom")
