@@ -180,7 +180,8 @@ class Simulation:
             robot.distance_m += float(np.hypot(*(pose[:2] - robot.pose[:2])))
             robot.pose = pose.copy()
         for i, action in actions.items():
-            if action.interrupted:
+            # getattr: a malformed action reaches the conformance kit, which names it
+            if getattr(action, "interrupted", False):
                 reason = "meeting" if self.robots[i].frozen(self.step_index) else action.reason
                 self.count_interruption(i, reason)
         self._sense_and_update()
