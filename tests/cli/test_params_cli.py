@@ -122,3 +122,30 @@ def test_installed_command_exit_status(tmp_path):
     assert proc.stderr.strip().splitlines() == [
         "bullet-search: error: strategy parameter 'block_cells' must be an integer >= 1, got 0"
     ]
+
+
+@pytest.mark.parametrize(
+    "text,needle",
+    [
+        (
+            "strategy: prs\nbackend: grid\nstrategy_params: {serendipity: maybe}\n",
+            "'serendipity' must be true or false, got 'maybe'",
+        ),
+        (
+            "strategy: frontier\nbackend: grid\nstrategy_params: {block_cells: 0}\n",
+            "'block_cells' must be an integer >= 1, got 0",
+        ),
+        ("robots: true\nbackend: grid\n", "--robots must be an integer >= 1, got True"),
+        ("meeting_steps: yes\nbackend: grid\n", "meeting_steps must be an integer >= 0, got True"),
+    ],
+)
+def test_bad_config_file_one_line_exit_2(capsys, tmp_path, text, needle):
+    """A config file's strategy parameters go through the same declared types as --param."""
+    config = tmp_path / "run.yaml"
+    config.write_text(text)
+    out_dir = tmp_path / "out"
+    code, _, err = run_cli(capsys, "run", "--config", str(config), "--quiet", "--out", str(out_dir))
+    lines = [ln for ln in err.strip().splitlines() if ln]
+    assert code == 2 and len(lines) == 1, err
+    assert needle in lines[0]
+    assert not out_dir.exists()
