@@ -60,7 +60,7 @@ class Camera(Protocol):
 
 
 class Backend(Protocol):
-    """What the simulation loop needs from a backend (see SPEC section 3)."""
+    """What the simulation loop needs from a backend (docs/design.md, "Backends")."""
 
     name: str
     has_camera: bool

@@ -1,4 +1,4 @@
-"""Meeting detection: who coordinates with whom, and when (SPEC section 6).
+"""Meeting detection: who coordinates with whom, and when (docs/coordination.md).
 
 Robots meet when within communication range; the connected component of the proximity graph
 coordinates together. ``MeetingDetector`` remembers who has coordinated with whom so that a
@@ -97,7 +97,7 @@ class Meeting:
 
 
 class MeetingDetector:
-    """Finds meetings each step and holds the anti-loop memory (SPEC section 6).
+    """Finds meetings each step and holds the anti-loop memory (docs/coordination.md).
 
     Rule: a pair (i, j) that coordinated together (were members of the same meeting) may
     coordinate together again only once any of these holds:
