@@ -93,7 +93,13 @@ def register(sub: Any) -> None:
 
 def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> None:
     """--video FILE and its knobs (shared with `bullet-search render`)."""
-    from bullet_search.render.video import DEFAULT_FPS, DEFAULT_PANEL_PX, TARGET_FRAMES
+    from bullet_search.render.video import (
+        DEFAULT_FPS,
+        DEFAULT_PANEL_PX,
+        GIF_PANEL_PX,
+        GIF_TARGET_FRAMES,
+        TARGET_FRAMES,
+    )
 
     if with_file:
         p.add_argument(
@@ -101,9 +107,9 @@ def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> Non
             type=Path,
             default=None,
             metavar="FILE",
-            help="also write a video of the run, headless: .mp4 (mp4v) or .webm "
-            "(VP8); bullet: top-down PyBullet camera beside the map panel, grid: the "
-            "map panel alone",
+            help="also write a video of the run, headless: .mp4 (H.264), .webm (VP9) or "
+            ".gif (small, for a README); bullet: top-down PyBullet camera beside the map "
+            "panel, grid: the map panel alone",
         )
     p.add_argument(
         "--video-stride",
@@ -111,14 +117,15 @@ def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> Non
         default=None,
         metavar="STEPS",
         help=f"steps per video frame (default: the whole run in about "
-        f"{TARGET_FRAMES} frames, e.g. 10 for 1421 steps)",
+        f"{TARGET_FRAMES} frames, e.g. 10 for 1421 steps; {GIF_TARGET_FRAMES} for .gif)",
     )
     p.add_argument(
         "--video-size",
         type=int,
-        default=DEFAULT_PANEL_PX,
+        default=None,
         metavar="PX",
-        help="height of the video's panels in pixels",
+        help=f"height of the video's panels in pixels (default: {DEFAULT_PANEL_PX}, "
+        f"{GIF_PANEL_PX} for .gif)",
     )
     p.add_argument(
         "--video-fps",

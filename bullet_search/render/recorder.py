@@ -37,7 +37,6 @@ from bullet_search.render.panel import (
 from bullet_search.render.video import (
     VideoFile,
     VideoOptions,
-    auto_stride,
     check_encoder,
     check_video_path,
     frame_steps,
@@ -68,6 +67,7 @@ class VideoRecorder:
     ) -> None:
         options.validate()
         self.path = check_video_path(Path(path))
+        options = options.for_path(self.path)
         check_encoder(self.path.suffix.lower(), options.fps)
         self.options = options
         self.world = world
@@ -75,9 +75,9 @@ class VideoRecorder:
         self.robot_radius_m = robot_radius_m
         self.title = title
         self.layout = FrameLayout(
-            world.width_m, world.height_m, options.size_px, with_camera=backend == "bullet"
+            world.width_m, world.height_m, options.panel_px, with_camera=backend == "bullet"
         )
-        self.info = InfoColumn(options.size_px, n_robots, self.layout.info_width_px)
+        self.info = InfoColumn(options.panel_px, n_robots, self.layout.info_width_px)
         self.video = VideoFile(self.path, options.fps, self.layout.size)
         self.map_panel: MapPanel | None = None
         self.camera: Any = None
@@ -87,12 +87,12 @@ class VideoRecorder:
 
     # --- observer -------------------------------------------------------------------------------
     def _start(self, sim: Simulation) -> None:
-        self.stride = self.options.stride or auto_stride(sim.steps_total)
+        self.stride = self.options.stride_for(sim.steps_total)
         self._frame_set = set(frame_steps(sim.steps_total, self.stride))
         self.map_panel = MapPanel(
             sim.truth_occupied,
             self.world.cell_m,
-            self.options.size_px,
+            self.options.panel_px,
             self.n_robots,
             self.robot_radius_m,
         )

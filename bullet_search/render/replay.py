@@ -41,7 +41,6 @@ from bullet_search.render.recorder import run_title
 from bullet_search.render.video import (
     VideoFile,
     VideoOptions,
-    auto_stride,
     check_encoder,
     check_video_path,
     frame_steps,
@@ -194,18 +193,19 @@ def render_saved_run(run_dir: Path, out: Path, options: VideoOptions) -> tuple[P
     options.validate()
     run = load_saved_run(run_dir)
     out = check_video_path(Path(out))
+    options = options.for_path(out)
     check_encoder(out.suffix.lower(), options.fps)
     rows, cols = run.obstacles.shape
-    layout = FrameLayout(cols * run.cell_m, rows * run.cell_m, options.size_px, with_camera=False)
+    layout = FrameLayout(cols * run.cell_m, rows * run.cell_m, options.panel_px, with_camera=False)
     panel = MapPanel(
         run.obstacles,
         run.cell_m,
-        options.size_px,
+        options.panel_px,
         run.n_robots,
         float(run.config.get("robot_radius_m", 0.15)),
     )
-    info = InfoColumn(options.size_px, run.n_robots, layout.info_width_px)
-    stride = options.stride or auto_stride(run.steps_total)
+    info = InfoColumn(options.panel_px, run.n_robots, layout.info_width_px)
+    stride = options.stride_for(run.steps_total)
     with VideoFile(out, options.fps, layout.size) as video:
         for state in replay_states(run, stride):
             video.write(compose([panel.draw(state), info.draw(state)]))

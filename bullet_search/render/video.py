@@ -1,10 +1,18 @@
-"""Writing video files safely: codec by extension, encoder checked first, atomic rename.
+"""Writing video files safely: format by extension, encoder probed first, atomic rename.
 
-``.mp4`` is written with fourcc ``mp4v`` and ``.webm`` with VP8 (``VP80``); the opencv wheel's
-H.264 fourccs fail silently (PYBULLET-NOTES.md), so they are not offered. A frame is only ever
-written through a writer whose ``isOpened()`` was checked, frames go to a hidden temporary file
-beside the target, and only ``finish()`` renames it to the requested name: a video under that
-name is always complete.
+Frames are piped to the ffmpeg binary that ships inside the ``imageio-ffmpeg`` wheel (nothing is
+downloaded, nothing depends on how OpenCV was built):
+
+- ``.mp4``: H.264 (libx264), yuv420p, ``+faststart`` -- plays in every browser and slide program;
+- ``.webm``: VP9 (libvpx-vp9), yuv420p;
+- ``.gif``: a 256-colour palette made from the whole clip; its defaults (smaller panels, fewer
+  frames) suit a README or a talk.
+
+Frames are BGR uint8 (OpenCV's order). H.264 and VP9 in yuv420p need even dimensions, so a frame
+of odd width or height is padded by one edge column/row (``encoded_size``). ffmpeg writes to a
+hidden temporary file beside the target and its messages go to a buffer, never to the terminal;
+only ``finish()`` renames the file to the requested name, so a video under that name is always
+complete.
 """
 
 from __future__ import annotations
@@ -12,42 +20,102 @@ from __future__ import annotations
 import contextlib
 import math
 import os
+import subprocess
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from fractions import Fraction
 from pathlib import Path
 from types import TracebackType
+from typing import IO
 
-import cv2
 import numpy as np
 
 from bullet_search.errors import InputError
 
-FOURCC_BY_SUFFIX = {".mp4": "mp4v", ".webm": "VP80"}
 DEFAULT_FPS = 10.0
 DEFAULT_PANEL_PX = 480
 TARGET_FRAMES = 150  # the automatic stride keeps a full run near this many frames (~15 s)
+GIF_PANEL_PX = 240
+GIF_TARGET_FRAMES = 60
+
+
+@dataclass(frozen=True)
+class VideoFormat:
+    """One container/codec pair: ffmpeg's output arguments and the defaults that suit it."""
+
+    codec: str  # the codec name ffmpeg reports when decoding the file
+    output_args: tuple[str, ...]
+    panel_px: int = DEFAULT_PANEL_PX
+    target_frames: int = TARGET_FRAMES
+
+
+FORMATS: dict[str, VideoFormat] = {
+    ".mp4": VideoFormat(
+        "h264",
+        (
+            *("-c:v", "libx264", "-pix_fmt", "yuv420p", "-preset", "veryfast", "-crf", "23"),
+            *("-movflags", "+faststart"),
+        ),
+    ),
+    ".webm": VideoFormat(
+        "vp9",
+        (
+            *("-c:v", "libvpx-vp9", "-pix_fmt", "yuv420p", "-b:v", "0", "-crf", "36"),
+            *("-deadline", "realtime", "-cpu-used", "8", "-row-mt", "1"),
+        ),
+    ),
+    ".gif": VideoFormat(
+        "gif",
+        (
+            "-vf",
+            "split[a][b];[a]palettegen=stats_mode=full[p];[b][p]paletteuse=dither=bayer",
+            *("-loop", "0"),
+        ),
+        panel_px=GIF_PANEL_PX,
+        target_frames=GIF_TARGET_FRAMES,
+    ),
+}
+SUFFIXES = " / ".join(FORMATS)
 
 
 @dataclass(frozen=True)
 class VideoOptions:
-    """``--video-stride`` (None: automatic), ``--video-size`` (panel height), ``--video-fps``."""
+    """``--video-stride`` (None: automatic), ``--video-size`` (panel height, None: the
+    format's default), ``--video-fps``."""
 
     stride: int | None = None
-    size_px: int = DEFAULT_PANEL_PX
+    size_px: int | None = None
     fps: float = DEFAULT_FPS
+    target_frames: int = TARGET_FRAMES
 
     def validate(self) -> None:
         from bullet_search.render.panel import MAX_PANEL_PX, MIN_PANEL_PX
 
         if self.stride is not None and self.stride < 1:
             raise InputError(f"--video-stride must be an integer >= 1, got {self.stride}")
-        if not MIN_PANEL_PX <= self.size_px <= MAX_PANEL_PX:
+        if self.size_px is not None and not MIN_PANEL_PX <= self.size_px <= MAX_PANEL_PX:
             raise InputError(
                 f"--video-size must be between {MIN_PANEL_PX} and {MAX_PANEL_PX} "
                 f"pixels, got {self.size_px}"
             )
         if not (math.isfinite(self.fps) and 1.0 <= self.fps <= 120.0):
             raise InputError(f"--video-fps must be between 1 and 120, got {self.fps:g}")
+
+    def for_path(self, path: Path) -> VideoOptions:
+        """These options with the panel size and frame target of the file's format filled in."""
+        fmt = format_for(path)
+        return replace(
+            self,
+            size_px=self.size_px if self.size_px is not None else fmt.panel_px,
+            target_frames=fmt.target_frames,
+        )
+
+    @property
+    def panel_px(self) -> int:
+        return self.size_px if self.size_px is not None else DEFAULT_PANEL_PX
+
+    def stride_for(self, steps_total: int) -> int:
+        return self.stride or auto_stride(steps_total, self.target_frames)
 
 
 def auto_stride(steps_total: int, target_frames: int = TARGET_FRAMES) -> int:
@@ -63,24 +131,84 @@ def frame_steps(steps_total: int, stride: int) -> list[int]:
     return steps
 
 
-def fourcc_for(path: Path) -> str:
-    """The fourcc for the file's extension; InputError for anything but .mp4 / .webm."""
-    suffix = path.suffix.lower()
-    if suffix not in FOURCC_BY_SUFFIX:
+def format_for(path: Path) -> VideoFormat:
+    """The format for the file's extension; InputError for anything else."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in FORMATS:
         shown = suffix or "no extension"
-        raise InputError(f"video {path}: unsupported extension '{shown}'; use .mp4 or .webm")
-    return FOURCC_BY_SUFFIX[suffix]
+        raise InputError(f"video {path}: unsupported extension '{shown}'; use {SUFFIXES}")
+    return FORMATS[suffix]
 
 
-def open_writer(path: Path, fourcc: str, fps: float, size: tuple[int, int]) -> cv2.VideoWriter:
+def even_size(size: tuple[int, int]) -> tuple[int, int]:
+    """(width, height) rounded up to even numbers (yuv420p needs them)."""
+    return (size[0] + size[0] % 2, size[1] + size[1] % 2)
+
+
+def ffmpeg_exe() -> str:
+    """The ffmpeg binary shipped in the imageio-ffmpeg wheel (one place, so tests can replace it)."""
+    import imageio_ffmpeg
+
+    return str(imageio_ffmpeg.get_ffmpeg_exe())
+
+
+class FfmpegWriter:
+    """A running ffmpeg that encodes raw BGR frames from its stdin into ``path``."""
+
+    def __init__(self, path: Path, fmt: VideoFormat, fps: float, size: tuple[int, int]) -> None:
+        rate = Fraction(float(fps)).limit_denominator(1000)
+        cmd = [
+            *(ffmpeg_exe(), "-hide_banner", "-nostdin", "-loglevel", "error", "-y"),
+            *("-f", "rawvideo", "-pix_fmt", "bgr24", "-s", f"{size[0]}x{size[1]}"),
+            *("-r", str(rate), "-i", "-", "-an", *fmt.output_args, os.fspath(path)),
+        ]
+        self._log: IO[bytes] = tempfile.TemporaryFile()
+        try:
+            self._proc = subprocess.Popen(
+                cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=self._log
+            )
+        except OSError as exc:
+            self._log.close()
+            raise RuntimeError(f"cannot start ffmpeg ({exc.strerror or exc})") from None
+
+    def message(self) -> str:
+        """ffmpeg's last error line (empty if it said nothing)."""
+        self._log.seek(0)
+        lines = self._log.read().decode("utf-8", "replace").strip().splitlines()
+        return lines[-1] if lines else ""
+
+    def write(self, frame: np.ndarray) -> None:
+        assert self._proc.stdin is not None
+        try:
+            self._proc.stdin.write(np.ascontiguousarray(frame).tobytes())
+        except (BrokenPipeError, ValueError):
+            self._proc.wait()
+            raise RuntimeError(f"ffmpeg stopped: {self.message() or 'no message'}") from None
+
+    def close(self) -> None:
+        """Finish the file; RuntimeError if ffmpeg failed."""
+        if self._proc.stdin is not None:
+            with contextlib.suppress(BrokenPipeError):
+                self._proc.stdin.close()
+        code = self._proc.wait()
+        message = self.message()
+        self._log.close()
+        if code != 0:
+            raise RuntimeError(f"ffmpeg exited with status {code}: {message or 'no message'}")
+
+    def kill(self) -> None:
+        with contextlib.suppress(OSError):
+            self._proc.kill()
+        self._proc.wait()
+        with contextlib.suppress(OSError, BrokenPipeError):
+            if self._proc.stdin is not None:
+                self._proc.stdin.close()
+        self._log.close()
+
+
+def open_writer(path: Path, fmt: VideoFormat, fps: float, size: tuple[int, int]) -> FfmpegWriter:
     """The writer factory (one place, so tests can replace it)."""
-    return cv2.VideoWriter(
-        os.fspath(path),
-        cv2.VideoWriter_fourcc(*fourcc),
-        float(fps),
-        (int(size[0]), int(size[1])),
-        True,
-    )
+    return FfmpegWriter(path, fmt, fps, size)
 
 
 def check_encoder(suffix: str, fps: float = DEFAULT_FPS) -> None:
@@ -89,32 +217,31 @@ def check_encoder(suffix: str, fps: float = DEFAULT_FPS) -> None:
     Run before simulating, so a machine without a working encoder fails in a second with one
     line instead of after the whole run.
     """
-    fourcc = fourcc_for(Path("probe" + suffix))
+    fmt = format_for(Path("probe" + suffix))
     with tempfile.TemporaryDirectory(prefix="bullet-search-probe-") as tmp:
         path = Path(tmp) / f"probe{suffix}"
-        writer = open_writer(path, fourcc, fps, (64, 48))
         try:
-            if not writer.isOpened():
-                raise InputError(
-                    f"no working video encoder for {suffix} (OpenCV could not open "
-                    f"a '{fourcc}' writer); try the other of .mp4 / .webm"
-                )
+            writer = open_writer(path, fmt, fps, (64, 48))
             frame = np.zeros((48, 64, 3), np.uint8)
             for k in range(3):
                 frame[:] = 60 * k
                 writer.write(frame)
-        finally:
-            writer.release()
+            writer.close()
+        except RuntimeError as exc:
+            raise InputError(
+                f"no working video encoder for {suffix} ({fmt.codec}: {exc}); "
+                f"try another of {SUFFIXES}"
+            ) from None
         if not path.exists() or path.stat().st_size == 0:
             raise InputError(
-                f"the video encoder for {suffix} ('{fourcc}') wrote nothing; "
-                f"try the other of .mp4 / .webm"
+                f"the video encoder for {suffix} ({fmt.codec}) wrote nothing; "
+                f"try another of {SUFFIXES}"
             )
 
 
 def check_video_path(path: Path) -> Path:
     """Validate the extension and make sure the folder exists and is writable."""
-    fourcc_for(path)
+    format_for(path)
     folder = path.parent if str(path.parent) else Path(".")
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -130,7 +257,7 @@ def check_video_path(path: Path) -> Path:
 
 
 class VideoFile:
-    """One video being written: a checked writer on a temporary name, renamed by ``finish``.
+    """One video being written: ffmpeg on a temporary name, renamed by ``finish``.
 
     Use as a context manager: leaving the block with an exception removes the partial file.
     """
@@ -138,17 +265,15 @@ class VideoFile:
     def __init__(self, path: Path, fps: float, size: tuple[int, int]) -> None:
         self.path = Path(path)
         self.size = (int(size[0]), int(size[1]))
-        fourcc = fourcc_for(self.path)
+        self.encoded_size = even_size(self.size)
+        self.format = format_for(self.path)
         self.tmp_path = self.path.with_name(f".{self.path.stem}.partial{self.path.suffix}")
         self.frames = 0
-        self._writer = open_writer(self.tmp_path, fourcc, fps, self.size)
-        if not self._writer.isOpened():
-            self._writer.release()
+        try:
+            self._writer = open_writer(self.tmp_path, self.format, fps, self.encoded_size)
+        except RuntimeError as exc:
             self._remove_tmp()
-            raise InputError(
-                f"video {self.path}: OpenCV could not open a '{fourcc}' writer "
-                f"({self.size[0]}x{self.size[1]} px at {fps:g} fps)"
-            )
+            raise InputError(f"video {self.path}: {exc}") from None
         self._open = True
 
     def write(self, frame_bgr: np.ndarray) -> None:
@@ -161,6 +286,9 @@ class VideoFile:
                 f"frame {w}x{h} {frame_bgr.dtype} does not match the video's "
                 f"{self.size[0]}x{self.size[1]} uint8 BGR"
             )
+        if self.encoded_size != self.size:
+            pad_h, pad_w = self.encoded_size[1] - h, self.encoded_size[0] - w
+            frame_bgr = np.pad(frame_bgr, ((0, pad_h), (0, pad_w), (0, 0)), mode="edge")
         self._writer.write(frame_bgr)
         self.frames += 1
 
@@ -169,18 +297,25 @@ class VideoFile:
         if not self._open:
             raise RuntimeError("video already finished or aborted")
         self._open = False
-        self._writer.release()
-        if self.frames == 0 or not self.tmp_path.exists():
+        if self.frames == 0:
+            self._writer.kill()
             self._remove_tmp()
+            raise RuntimeError(f"video {self.path}: nothing was written")
+        try:
+            self._writer.close()
+        except RuntimeError:
+            self._remove_tmp()
+            raise
+        if not self.tmp_path.exists():
             raise RuntimeError(f"video {self.path}: nothing was written")
         os.replace(self.tmp_path, self.path)
         return self.path
 
     def abort(self) -> None:
-        """Close and delete the partial file (safe to call more than once)."""
+        """Stop ffmpeg and delete the partial file (safe to call more than once)."""
         if self._open:
             self._open = False
-            self._writer.release()
+            self._writer.kill()
         self._remove_tmp()
 
     def _remove_tmp(self) -> None:

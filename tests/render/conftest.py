@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import cv2
 import numpy as np
@@ -18,19 +19,23 @@ def tiny_world_file(tmp_path: Path, tiny_world: World) -> Path:
     return write_world_yaml(tiny_world, tmp_path / "tiny.yaml")
 
 
+def probe_video(path: Path) -> tuple[dict[str, Any], list[np.ndarray]]:
+    """ffmpeg's metadata (codec, pix_fmt, size, fps) and every frame (BGR) of a video file,
+    decoded with the ffmpeg binary of imageio-ffmpeg (independent of the writer's code)."""
+    import imageio_ffmpeg
+
+    reader = imageio_ffmpeg.read_frames(str(path), pix_fmt="bgr24")
+    meta = dict(next(reader))
+    meta["codec"] = str(meta["codec"]).rstrip(",")  # "gif," for a GIF stream
+    w, h = meta["size"]
+    frames = [np.frombuffer(buf, np.uint8).reshape(h, w, 3) for buf in reader]
+    return meta, frames
+
+
 def read_video(path: Path) -> tuple[list[np.ndarray], float]:
-    """Every frame (BGR) and the fps of a video file, read back with cv2.VideoCapture."""
-    cap = cv2.VideoCapture(str(path))
-    assert cap.isOpened(), f"cannot open {path}"
-    fps = cap.get(cv2.CAP_PROP_FPS)
-    frames = []
-    while True:
-        ok, frame = cap.read()
-        if not ok:
-            break
-        frames.append(frame)
-    cap.release()
-    return frames, fps
+    """Every frame (BGR) and the fps of a video file."""
+    meta, frames = probe_video(path)
+    return frames, float(meta["fps"])
 
 
 def coloured_pixels(img_bgr: np.ndarray, min_saturation: int = 45) -> int:

@@ -60,6 +60,10 @@ def map_region(frame: np.ndarray, layout: FrameLayout) -> np.ndarray:
     return frame[:, x0 : x0 + w]
 
 
+def even(size: tuple[int, int]) -> tuple[int, int]:
+    return (size[0] + size[0] % 2, size[1] + size[1] % 2)
+
+
 def tiny_layout(with_camera: bool) -> FrameLayout:
     return FrameLayout(8.0, 6.0, SIZE, with_camera)
 
@@ -82,7 +86,7 @@ def test_grid_run_video_frames_size_and_change(capsys, tmp_path, tiny_world_file
     layout = tiny_layout(with_camera=False)
     assert len(frames) == FRAMES
     assert fps == pytest.approx(10.0)
-    assert frames[0].shape == (layout.size[1], layout.size[0], 3)
+    assert frames[0].shape == (*even(layout.size)[::-1], 3)
     assert_growing_map(frames, layout)
     assert not list(tmp_path.glob(".*partial*"))  # the temporary name is gone
     assert (tmp_path / "out" / "result.json").exists()
@@ -112,7 +116,7 @@ def test_render_replays_the_run_folder(capsys, tmp_path, tiny_world_file):
     layout = tiny_layout(with_camera=False)
     assert len(frames) == FRAMES
     assert fps == pytest.approx(5.0)
-    assert frames[0].shape == (layout.size[1], layout.size[0], 3)
+    assert frames[0].shape == (*even(layout.size)[::-1], 3)
     assert_growing_map(frames, layout)
     live, _ = read_video(tmp_path / "live.mp4")
     # Same drawing code, same final explored map: the last map panels nearly agree.
@@ -156,7 +160,7 @@ def test_webm_video(capsys, tmp_path, tiny_world_file):
     assert code == 0, err
     frames, _ = read_video(video)
     assert len(frames) == 5
-    assert frames[0].shape[:2] == (SIZE, tiny_layout(False).size[0])
+    assert frames[0].shape[:2] == even(tiny_layout(False).size)[::-1]
 
 
 @pytest.fixture
@@ -169,36 +173,23 @@ def no_simulation(monkeypatch):
     monkeypatch.setattr("bullet_search.simulation.run.run", forbidden)
 
 
-@pytest.mark.parametrize("name", ["run.avi", "run", "run.MP4.gif"])
+@pytest.mark.parametrize("name", ["run.avi", "run", "run.gif.mkv"])
 def test_bad_extension_exit_2_before_simulating(
     capsys, tmp_path, tiny_world_file, name, no_simulation
 ):
     out_dir = tmp_path / "out"
     code, _, err = video_run(capsys, tiny_world_file, out_dir, tmp_path / name)
     assert code == 2
-    assert len(err.strip().splitlines()) == 1 and "use .mp4 or .webm" in err
+    assert len(err.strip().splitlines()) == 1 and "use .mp4 / .webm / .gif" in err
     assert not out_dir.exists()
     assert not (tmp_path / name).exists()
-
-
-class ClosedWriter:
-    """A cv2.VideoWriter stand-in whose encoder did not open."""
-
-    def isOpened(self) -> bool:  # noqa: N802 - OpenCV's name
-        return False
-
-    def write(self, frame) -> None:
-        raise AssertionError("wrote a frame to a writer that is not open")
-
-    def release(self) -> None:
-        pass
 
 
 def test_encoder_failure_exit_2_nothing_simulated_or_written(
     capsys, tmp_path, monkeypatch, tiny_world_file, no_simulation
 ):
     monkeypatch.setattr(
-        "bullet_search.render.video.open_writer", lambda *args, **kwargs: ClosedWriter()
+        "bullet_search.render.video.ffmpeg_exe", lambda: str(tmp_path / "no-ffmpeg-here")
     )
     out_dir = tmp_path / "out"
     code, _, err = video_run(capsys, tiny_world_file, out_dir, tmp_path / "v.mp4")
@@ -263,7 +254,7 @@ def test_bullet_run_video_has_camera_panel(capsys, tmp_path, tiny_world_file):
     frames, _ = read_video(video)
     layout = tiny_layout(with_camera=True)
     assert len(frames) == FRAMES
-    assert frames[0].shape == (layout.size[1], layout.size[0], 3)
+    assert frames[0].shape == (*even(layout.size)[::-1], 3)
     assert_growing_map(frames, layout)
     w = layout.map.width_px
     cam0, cam1 = frames[0][:, :w].astype(int), frames[-1][:, :w].astype(int)

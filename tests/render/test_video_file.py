@@ -14,19 +14,20 @@ from bullet_search.render.video import (
     auto_stride,
     check_encoder,
     check_video_path,
-    fourcc_for,
+    format_for,
     frame_steps,
 )
 from tests.render.conftest import read_video
 
 
-def test_fourcc_by_extension():
-    assert fourcc_for(Path("a.mp4")) == "mp4v"
-    assert fourcc_for(Path("a.MP4")) == "mp4v"
-    assert fourcc_for(Path("a.webm")) == "VP80"
+def test_format_by_extension():
+    assert format_for(Path("a.mp4")).codec == "h264"
+    assert format_for(Path("a.MP4")).codec == "h264"
+    assert format_for(Path("a.webm")).codec == "vp9"
+    assert format_for(Path("a.gif")).codec == "gif"
     for bad in ("a.avi", "a.mkv", "a"):
-        with pytest.raises(InputError, match="use .mp4 or .webm"):
-            fourcc_for(Path(bad))
+        with pytest.raises(InputError, match="use .mp4 / .webm / .gif"):
+            format_for(Path(bad))
 
 
 def test_frame_schedule():
@@ -55,7 +56,7 @@ def test_frames_go_to_a_temporary_name_until_finish(tmp_path):
     video = VideoFile(path, 10.0, (64, 48))
     for k in range(4):
         video.write(np.full((48, 64, 3), 50 * k, np.uint8))
-    assert not path.exists() and video.tmp_path.exists()
+    assert not path.exists()  # ffmpeg writes to the hidden temporary name
     assert video.tmp_path.parent == tmp_path and video.tmp_path.name.startswith(".")
     assert video.finish() == path
     assert path.exists() and not video.tmp_path.exists()
@@ -82,6 +83,7 @@ def test_wrong_frame_size_is_refused(tmp_path):
 def test_encoder_probe_and_output_path_checks(tmp_path):
     check_encoder(".mp4")
     check_encoder(".webm")
+    check_encoder(".gif")
     (tmp_path / "d.mp4").mkdir()
     with pytest.raises(InputError, match="is a directory"):
         check_video_path(tmp_path / "d.mp4")
