@@ -146,7 +146,7 @@ def even_size(size: tuple[int, int]) -> tuple[int, int]:
 
 
 def ffmpeg_exe() -> str:
-    """The ffmpeg binary shipped in the imageio-ffmpeg wheel (one place, so tests can replace it)."""
+    """The ffmpeg binary shipped in the imageio-ffmpeg wheel (one place: tests replace it)."""
     import imageio_ffmpeg
 
     return str(imageio_ffmpeg.get_ffmpeg_exe())
@@ -162,7 +162,7 @@ class FfmpegWriter:
             *("-f", "rawvideo", "-pix_fmt", "bgr24", "-s", f"{size[0]}x{size[1]}"),
             *("-r", str(rate), "-i", "-", "-an", *fmt.output_args, os.fspath(path)),
         ]
-        self._log: IO[bytes] = tempfile.TemporaryFile()
+        self._log: IO[bytes] = tempfile.TemporaryFile()  # noqa: SIM115 - closed in close()
         try:
             self._proc = subprocess.Popen(
                 cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=self._log
