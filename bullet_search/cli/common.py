@@ -1,10 +1,9 @@
-"""Small helpers shared by CLI commands: parsing KEY=VALUE options, tables, progress bars."""
+"""Small helpers shared by CLI commands: parsing KEY=VALUE options, tables."""
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
 from typing import Any
 
 from bullet_search.errors import InputError
@@ -39,32 +38,3 @@ def format_table(headers: list[str], rows: list[list[Any]]) -> str:
     lines = ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in cells]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
-
-
-class StepProgress:
-    """A tqdm bar over a run's steps, created at the first step (when the total is known)."""
-
-    def __init__(self, desc: str, quiet: bool) -> None:
-        self.desc = desc
-        self.quiet = quiet
-        self.bar: Any = None
-
-    def __call__(self, t: int, total: int) -> None:
-        if self.quiet:
-            return
-        if self.bar is None:
-            from tqdm import tqdm
-
-            self.bar = tqdm(
-                total=total,
-                desc=self.desc,
-                unit="step",
-                file=sys.stderr,
-                dynamic_ncols=True,
-                leave=False,
-            )
-        self.bar.update(t - self.bar.n)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()

@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from bullet_search import __version__
+from bullet_search.cli.logs import add_to_every_command, configure_logging, level_from_args
 from bullet_search.errors import InputError
 
 
@@ -29,6 +30,7 @@ def build_parser() -> argparse.ArgumentParser:
     report_cmd.register(sub)
     compare_cmd.register(sub)
     render_cmd.register(sub)
+    add_to_every_command(parser)
     return parser
 
 
@@ -38,6 +40,7 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    configure_logging(level_from_args(args))
     try:
         return int(args.func(args) or 0)
     except InputError as exc:

@@ -31,7 +31,6 @@ def register(sub: Any) -> None:
         metavar="FILE",
         help="video to write, .mp4 or .webm (default: RUN_DIR/replay.mp4)",
     )
-    p.add_argument("--quiet", action="store_true", help="print nothing on success")
     add_video_options(p, with_file=False)
     p.set_defaults(func=handle)
 

@@ -6,7 +6,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import StepProgress, format_table, parse_params
+from bullet_search.cli.common import format_table, parse_params
+from bullet_search.cli.progress import StepProgress
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 
@@ -49,7 +50,6 @@ def register(sub: Any) -> None:
         default=None,
         help="run folder to write (default: a new folder under runs/)",
     )
-    p.add_argument("--quiet", action="store_true", help="no progress bar and no table")
     p.add_argument(
         "--steps",
         type=int,
@@ -124,8 +124,8 @@ def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> Non
         type=int,
         default=None,
         metavar="PX",
-        help=f"height of the video's panels in pixels (default: {DEFAULT_PANEL_PX}, "
-        f"{GIF_PANEL_PX} for .gif)",
+        help=f"height of the video's panels in pixels; None: {DEFAULT_PANEL_PX}, or "
+        f"{GIF_PANEL_PX} for .gif",
     )
     p.add_argument(
         "--video-fps",

@@ -93,7 +93,6 @@ def add_cross_arguments(p: argparse.ArgumentParser, backend: bool = True) -> Non
     p.add_argument(
         "--retry-failed", action="store_true", help="run again the runs stored as failed"
     )
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
 def register(sub: Any) -> None:
@@ -163,12 +162,12 @@ def plan_from_args(args: argparse.Namespace, backends: tuple[str, ...] | None = 
 
 def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> Any:
     """Open the store, run what is missing, commit each run; return (store, todo, outcome)."""
+    from bullet_search.cli.progress import Progress
     from bullet_search.experiments.store import Store
     from bullet_search.experiments.sweep import (
         Runner,
         connect_dask,
         default_jobs,
-        make_progress,
         missing_runs,
     )
 
@@ -196,7 +195,9 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
                 f"running {todo.total} on {where}; db {args.db}",
                 file=sys.stderr,
             )
-        bar = make_progress(todo.total, args.quiet or todo.total == 0, label)
+        bar = Progress(
+            todo.total, label, "run", enabled=not (args.quiet or todo.total == 0), smoothing=0.05
+        )
         runner = Runner(store, todo, bar)
         try:
             if todo.total:
