@@ -16,7 +16,8 @@ def register(sub: Any) -> None:
         description="Turn a sweep database into error bars per strategy and team size, one-shot "
         "coverage and progress panels, trajectories, and a table of mean ± std coverage, "
         "sustainability and interruptibility beside the paper's numbers (report.md, "
-        "report.html with the images embedded). Without --out, print what the database holds.",
+        "report.html with the images and one short video per strategy embedded). Without "
+        "--out, print what the database holds.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("--db", type=Path, default=Path("runs/sweep.db"), help="the sweep database")
@@ -28,6 +29,11 @@ def register(sub: Any) -> None:
         metavar="HASH",
         help="also draw this run's trajectories (a hash or >= 6 leading hex digits; "
         "repeatable; see `sweep --list` / report.md)",
+    )
+    p.add_argument(
+        "--no-videos",
+        action="store_true",
+        help="leave out the short H.264 video of each strategy's representative run",
     )
     p.set_defaults(func=handle)
 
@@ -47,7 +53,7 @@ def handle(args: argparse.Namespace) -> int:
                 print()
                 print(format_table(TABLE_HEADERS, rows))
             return 0
-        report = build_report(store, args.out, args.run)
+        report = build_report(store, args.out, args.run, videos=not args.no_videos)
     print(format_table(TABLE_HEADERS, report.table))
     print(
         f"report: {len(report.files)} files in {report.out} "

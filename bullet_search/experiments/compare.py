@@ -133,7 +133,7 @@ def ranking_table(comparison: Comparison) -> list[list[str]]:
 
 
 def write_compare(comparison: Comparison, out: Path, store_path: Path) -> list[Path]:
-    """compare.md and compare.png in ``out``."""
+    """compare.md, compare.png and compare.svg in ``out``."""
     out = prepare_out(out)
     panels = []
     for r in comparison.rankings:
@@ -145,7 +145,7 @@ def write_compare(comparison: Comparison, out: Path, store_path: Path) -> list[P
         label = f"N = {r.n_robots}" + (f" ({r.variant})" if r.variant else "")
         panels.append((label, rows))
     figure = out / "compare.png"
-    plot_compare(panels, "grid versus continuous (bullet): coverage mean ± std", figure)
+    figures = plot_compare(panels, "grid versus continuous (bullet): coverage mean ± std", figure)
     doc = Document("bullet-search compare: grid versus continuous")
     doc.paragraph(
         f"Store `{store_path}`. Coverage in % of A(τ), mean ± std pooled over the "
@@ -157,4 +157,4 @@ def write_compare(comparison: Comparison, out: Path, store_path: Path) -> list[P
     doc.image(figure, "grid versus bullet, mean ± std coverage per strategy")
     md = out / "compare.md"
     write_text_atomic(md, doc.markdown())
-    return [figure, md]
+    return [*figures, md]

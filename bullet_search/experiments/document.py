@@ -1,7 +1,8 @@
 """A tiny document model rendered both as Markdown and as a self-contained HTML page.
 
-Blocks are headings, paragraphs, tables and images; the HTML embeds every image as base64 so
-the page is one file that can be mailed or archived. Files are written atomically (temporary
+Blocks are headings, paragraphs, tables, images and videos; the HTML embeds every image and
+video as base64 (H.264 ``.mp4`` plays in every browser) so the page is one file that can be
+mailed or archived. Files are written atomically (temporary
 name, then rename), so a half-written report never sits under the final name.
 """
 
@@ -13,6 +14,8 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+VIDEO_MIME = {".mp4": "video/mp4", ".webm": "video/webm"}
 
 
 @dataclass
@@ -32,6 +35,9 @@ class Document:
     def image(self, path: Path, caption: str) -> None:
         self.blocks.append(("image", (Path(path), caption)))
 
+    def video(self, path: Path, caption: str) -> None:
+        self.blocks.append(("video", (Path(path), caption)))
+
     # --- rendering ---------------------------------------------------------------------------
     def markdown(self) -> str:
         lines = [f"# {self.title}", ""]
@@ -50,6 +56,9 @@ class Document:
             elif kind == "image":
                 path, caption = value
                 lines += [f"![{caption}]({path.name})", "", f"*{caption}*", ""]
+            elif kind == "video":
+                path, caption = value
+                lines += [f"[video: {caption}]({path.name})", ""]
         return "\n".join(lines).rstrip() + "\n"
 
     def html(self) -> str:
@@ -63,7 +72,8 @@ class Document:
             "th,td{border:1px solid #bbb;padding:3px 8px;text-align:right}"
             "th{background:#eee}td:first-child,th:first-child{text-align:left}"
             "figure{display:inline-block;margin:0.5em;vertical-align:top}"
-            "img{max-width:100%;border:1px solid #ddd}figcaption{font-size:0.85em;color:#555}"
+            "img,video{max-width:100%;border:1px solid #ddd}"
+            "figcaption{font-size:0.85em;color:#555;max-width:60em}"
             "code{background:#f4f4f4}</style></head><body>",
             f"<h1>{e(self.title)}</h1>",
         ]
@@ -88,6 +98,15 @@ class Document:
                 parts.append(
                     f'<figure><img alt="{e(caption)}" src="data:image/png;base64,'
                     f'{data}"><figcaption>{e(caption)}</figcaption></figure>'
+                )
+            elif kind == "video":
+                path, caption = value
+                data = base64.b64encode(path.read_bytes()).decode("ascii")
+                mime = VIDEO_MIME.get(path.suffix.lower(), "video/mp4")
+                parts.append(
+                    f'<figure><video controls muted loop playsinline preload="auto" '
+                    f'title="{e(caption)}" src="data:{mime};base64,{data}"></video>'
+                    f"<figcaption>{e(caption)}</figcaption></figure>"
                 )
         parts.append("</body></html>")
         return "\n".join(parts) + "\n"

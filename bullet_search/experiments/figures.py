@@ -5,46 +5,44 @@
 - ``plot_one_shot_coverage`` / ``plot_one_shot_progress``: final coverage per robot and
   coverage over time of one run per strategy (the paper's one-shot panels);
 - ``plot_compare``: grid versus continuous, mean ± std per strategy, one panel per N.
+
+All in the look of ``render.figstyle`` (the run folder's plots share it): numbers in the tick
+labels, legends outside the axes, titles wrapped to the figure, PNG + SVG. Each ``*_figure``
+returns the matplotlib figure (tests inspect it); each ``plot_*`` saves it and returns the paths.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from bullet_search.experiments.summary import GroupStats
+from bullet_search.render import figstyle, style
+from bullet_search.simulation.result import Result
 
-from bullet_search.experiments.summary import GroupStats  # noqa: E402
-from bullet_search.render.style import robot_rgb01  # noqa: E402
-from bullet_search.simulation.result import Result  # noqa: E402
-
-PAPER_COLOUR = (0.45, 0.45, 0.45)
-BACKEND_COLOURS = {"grid": (0.0, 0.447, 0.698), "bullet": (0.835, 0.369, 0.0)}
+PAPER_COLOUR = style.rgb01(style.PAPER_RGB)
+BACKEND_COLOURS = {name: style.rgb01(rgb) for name, rgb in style.BACKEND_RGB.items()}
+Panels = Sequence[tuple[str, Sequence[tuple[str, GroupStats | None, GroupStats | None]]]]
 
 
-def _save(fig: plt.Figure, path: Path) -> None:
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-
-
-def plot_error_bars(stats: Sequence[GroupStats], title: str, path: Path) -> None:
+def error_bars_figure(stats: Sequence[GroupStats], title: str) -> Any:
     """Mean ± std coverage (% of A(τ)) per strategy; the paper's as hollow grey markers."""
-    fig, ax = plt.subplots(figsize=(5.2, 3.8), dpi=110)
+    from matplotlib.lines import Line2D
+
+    width = 5.2
+    fig, ax = figstyle.subplots(figsize=(width, 3.9))
     xs = np.arange(len(stats))
     means = [s.coverage_mean_pct for s in stats]
     stds = [s.coverage_std_pct for s in stats]
-    ax.errorbar(
-        xs - 0.08, means, yerr=stds, fmt="o", color="k", capsize=5, lw=1.4, label="this run set"
-    )
+    ax.errorbar(xs - 0.1, means, yerr=stds, fmt="o", color="k", capsize=5, lw=1.4)
+    handles = [Line2D([], [], marker="o", color="k", lw=1.4, label="this run set (mean ± std)")]
     paper = [(x, s.paper) for x, s in zip(xs, stats, strict=True) if s.paper is not None]
     if paper:
         ax.errorbar(
-            [x + 0.08 for x, _ in paper],
+            [x + 0.1 for x, _ in paper],
             [p[0] for _, p in paper],
             yerr=[p[1] for _, p in paper],
             fmt="o",
@@ -52,96 +50,125 @@ def plot_error_bars(stats: Sequence[GroupStats], title: str, path: Path) -> None
             color=PAPER_COLOUR,
             capsize=5,
             lw=1.2,
-            label="paper",
         )
-    for x, s in zip(xs, stats, strict=True):
-        ax.annotate(
-            f"{s.coverage_mean_pct:.1f}±{s.coverage_std_pct:.1f}\n{s.runs} runs",
-            (x - 0.08, s.coverage_mean_pct),
-            xytext=(-8, 0),
-            textcoords="offset points",
-            ha="right",
-            va="center",
-            fontsize=7,
+        handles.append(
+            Line2D([], [], marker="o", mfc="white", color=PAPER_COLOUR, lw=1.2, label="paper")
         )
-    ax.set_xticks(xs, [s.key.strategy.upper() for s in stats])
+    ax.set_xticks(
+        xs,
+        [
+            f"{s.key.strategy.upper()}\n{s.coverage_mean_pct:.1f} ± {s.coverage_std_pct:.1f}"
+            f"\n{s.runs} runs"
+            for s in stats
+        ],
+    )
     ax.set_xlim(-0.6, len(stats) - 0.4)
     ax.set_ylim(0, 105)
     ax.set_ylabel("coverage (% of A(τ))")
-    ax.set_title(title, fontsize=9)
-    ax.legend(loc="best", fontsize=7)
-    ax.grid(axis="y", alpha=0.3)
-    _save(fig, path)
+    ax.grid(axis="y")
+    fig.suptitle(figstyle.wrap(title, width))
+    figstyle.legend_outside(fig, handles, loc="outside lower center", ncol=len(handles))
+    return fig
 
 
-def plot_one_shot_coverage(results: Sequence[Result], title: str, path: Path) -> None:
-    """Final coverage of every robot, one group of bars per strategy."""
-    fig, ax = plt.subplots(figsize=(6.4, 3.8), dpi=110)
+def plot_error_bars(stats: Sequence[GroupStats], title: str, path: Path) -> list[Path]:
+    with figstyle.context():
+        return figstyle.save(error_bars_figure(stats, title), path)
+
+
+def one_shot_coverage_figure(results: Sequence[Result], title: str) -> Any:
+    """Final coverage of every robot, one group of bars per strategy; team mean dashed."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    width = 6.4
+    fig, ax = figstyle.subplots(figsize=(width, 4.0))
     n = max(len(r.robots) for r in results)
-    width = 0.8 / n
+    bar_w = 0.8 / n
     for j, result in enumerate(results):
         for robot in result.robots:
             i = robot["id"]
             ax.bar(
-                j - 0.4 + width * (i + 0.5),
+                j - 0.4 + bar_w * (i + 0.5),
                 robot["coverage_pct"],
-                width * 0.95,
-                color=robot_rgb01(i),
-                label=f"R{i}" if j == 0 else None,
+                bar_w * 0.95,
+                color=style.robot_rgb01(i),
             )
-        mean, std = result.team["coverage_mean_pct"], result.team["coverage_std_pct"]
-        ax.hlines(mean, j - 0.42, j + 0.42, colors="k", lw=1, linestyles="--")
-        ax.annotate(
-            f"{mean:.1f}±{std:.1f}",
-            (j, mean),
-            xytext=(0, 3),
-            textcoords="offset points",
-            ha="center",
-            fontsize=7,
-        )
-    ax.set_xticks(range(len(results)), [r.strategy.upper() for r in results])
+        ax.hlines(result.team["coverage_mean_pct"], j - 0.42, j + 0.42, colors="k", lw=1, ls="--")
+    ax.set_xticks(
+        range(len(results)),
+        [
+            f"{r.strategy.upper()}\n{r.team['coverage_mean_pct']:.1f} ± "
+            f"{r.team['coverage_std_pct']:.1f}"
+            for r in results
+        ],
+    )
     ax.set_ylim(0, 105)
     ax.set_ylabel("final coverage (% of A(τ))")
-    ax.set_title(title, fontsize=9)
-    ax.legend(loc="upper right", fontsize=6, ncol=min(n, 5))
-    _save(fig, path)
+    ax.grid(axis="y")
+    handles = [Patch(color=style.robot_rgb01(i), label=f"R{i}") for i in range(n)]
+    handles.append(Line2D([], [], color="k", lw=1, ls="--", label="team mean (± std below)"))
+    fig.suptitle(figstyle.wrap(title, width))
+    figstyle.legend_outside(fig, handles, loc="outside lower center", ncol=min(len(handles), 8))
+    return fig
 
 
-def plot_one_shot_progress(results: Sequence[Result], title: str, path: Path) -> None:
-    """Every robot's coverage over time, one panel per strategy; interruptions shaded."""
-    fig, axes = plt.subplots(
-        1, len(results), figsize=(3.3 * len(results), 3.4), dpi=110, sharey=True, squeeze=False
+def plot_one_shot_coverage(results: Sequence[Result], title: str, path: Path) -> list[Path]:
+    with figstyle.context():
+        return figstyle.save(one_shot_coverage_figure(results, title), path)
+
+
+def one_shot_progress_figure(results: Sequence[Result], title: str) -> Any:
+    """Every robot's coverage over time, one panel per strategy; interruptions in a strip."""
+    from matplotlib.patches import Patch
+
+    from bullet_search.render.plots import INTERRUPTED_LABEL, interrupted_strip
+
+    n = max(r.series.coverage_cells.shape[1] for r in results)
+    width = max(3.3 * len(results), 5.2)
+    fig, axes = figstyle.subplots(
+        2,
+        len(results),
+        figsize=(width, 3.8 + 0.12 * n),
+        sharey="row",
+        sharex="col",
+        squeeze=False,
+        gridspec_kw={"height_ratios": [4.0, 0.5 + 0.22 * n]},
     )
-    for ax, result in zip(axes[0], results, strict=True):
+    for col, result in enumerate(results):
+        ax, strip = axes[0][col], axes[1][col]
         s = result.series
         steps = np.arange(s.coverage_cells.shape[0])
         for i in range(s.coverage_cells.shape[1]):
             pct = 100.0 * s.coverage_cells[:, i] / result.area_max_cells
-            ax.plot(steps, pct, color=robot_rgb01(i), lw=1.2, label=f"R{i}")
-            if s.interrupted[:, i].any():
-                ax.fill_between(
-                    steps, 0, pct, where=s.interrupted[:, i], color=robot_rgb01(i), alpha=0.12, lw=0
-                )
-        ax.set_title(result.strategy.upper(), fontsize=9)
-        ax.set_xlabel("step")
+            ax.plot(steps, pct, color=style.robot_rgb01(i), lw=1.2)
+        interrupted_strip(strip, s.interrupted)
+        if col:
+            strip.set_ylabel("")
+        ax.set_title(result.strategy.upper())
+        strip.set_xlabel("step")
         ax.set_xlim(0, max(int(steps[-1]), 1))
         ax.set_ylim(0, 105)
-        ax.grid(alpha=0.3)
+        ax.grid(True)
     axes[0][0].set_ylabel("coverage (% of A(τ))")
-    axes[0][-1].legend(loc="upper left", fontsize=6, ncol=2)
-    fig.suptitle(title, fontsize=9)
-    _save(fig, path)
+    handles = [Patch(color=style.robot_rgb01(i), label=f"R{i}") for i in range(n)]
+    handles.append(Patch(color="0.45", label=INTERRUPTED_LABEL + " (lower strips)"))
+    fig.suptitle(figstyle.wrap(title, width))
+    figstyle.legend_outside(fig, handles, loc="outside lower center", ncol=min(len(handles), 8))
+    return fig
 
 
-def plot_compare(
-    panels: Sequence[tuple[str, Sequence[tuple[str, GroupStats | None, GroupStats | None]]]],
-    title: str,
-    path: Path,
-) -> None:
+def plot_one_shot_progress(results: Sequence[Result], title: str, path: Path) -> list[Path]:
+    with figstyle.context():
+        return figstyle.save(one_shot_progress_figure(results, title), path)
+
+
+def compare_figure(panels: Panels, title: str) -> Any:
     """Grid vs continuous: per panel (a team size) bars of mean ± std per strategy."""
-    fig, axes = plt.subplots(
-        1, len(panels), figsize=(4.2 * len(panels), 3.6), dpi=110, sharey=True, squeeze=False
-    )
+    from matplotlib.patches import Patch
+
+    width = max(4.2 * len(panels), 5.2)
+    fig, axes = figstyle.subplots(1, len(panels), figsize=(width, 3.7), sharey=True, squeeze=False)
     for ax, (label, rows) in zip(axes[0], panels, strict=True):
         xs = np.arange(len(rows))
         for offset, backend, idx in ((-0.2, "grid", 1), (0.2, "bullet", 2)):
@@ -153,13 +180,20 @@ def plot_compare(
                 yerr=[s.coverage_std_pct for _, s in vals],
                 capsize=4,
                 color=BACKEND_COLOURS[backend],
-                label=backend,
             )
         ax.set_xticks(xs, [r[0].upper() for r in rows])
-        ax.set_title(label, fontsize=9)
+        ax.set_title(label)
         ax.set_ylim(0, 105)
-        ax.grid(axis="y", alpha=0.3)
+        ax.grid(axis="y")
     axes[0][0].set_ylabel("coverage (% of A(τ))")
-    axes[0][0].legend(loc="upper right", fontsize=7)
-    fig.suptitle(title, fontsize=9)
-    _save(fig, path)
+    handles = [
+        Patch(color=BACKEND_COLOURS[b], label=f"{b} (mean, bar: ± std)") for b in ("grid", "bullet")
+    ]
+    fig.suptitle(figstyle.wrap(title, width))
+    figstyle.legend_outside(fig, handles, loc="outside lower center", ncol=2)
+    return fig
+
+
+def plot_compare(panels: Panels, title: str, path: Path) -> list[Path]:
+    with figstyle.context():
+        return figstyle.save(compare_figure(panels, title), path)

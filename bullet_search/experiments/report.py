@@ -2,9 +2,12 @@
 
 Writes into one folder: error bars per strategy for each team size, one-shot panels (final
 coverage per robot, coverage over time) for one representative run per strategy and N,
-trajectories of the representative runs of the two smallest teams (and of any ``--run``),
-then ``report.md`` and ``report.html`` (images embedded) with the table of mean ± std coverage,
-sustainability and interruptibility beside the paper's numbers, and the paper's claims checked.
+trajectories of the representative runs of the two smallest teams (and of any ``--run``), a
+short H.264 video of the representative run of each strategy (smallest team; replayed from the
+stored poses, see ``render.replay``), then ``report.md`` and ``report.html`` (images and
+videos embedded) with the table of mean ± std coverage, sustainability and interruptibility
+beside the paper's numbers, the same table per world, and the paper's claims checked. Every
+figure is also written as SVG.
 """
 
 from __future__ import annotations
@@ -38,6 +41,9 @@ from bullet_search.experiments.summary import (
 
 TRAJECTORY_TEAM_SIZES = 2
 """Trajectories are drawn for the representative runs of this many smallest team sizes."""
+VIDEO_PANEL_PX = 240
+VIDEO_FRAMES = 60
+"""The report's videos: small panels, about this many frames (6 s at 10 fps) per run."""
 
 
 def slug(*parts: str) -> str:
@@ -144,7 +150,7 @@ def prepare_out(out: Path) -> Path:
     return out
 
 
-def plot_run_trajectories(store: Store, run_hash: str, path: Path) -> None:
+def plot_run_trajectories(store: Store, run_hash: str, path: Path) -> list[Path]:
     """The trajectory plot of a stored run (poses and explored map are in the store)."""
     from bullet_search.render.plots import plot_trajectories
 
@@ -153,11 +159,63 @@ def plot_run_trajectories(store: Store, run_hash: str, path: Path) -> None:
     if explored is None:
         raise InputError(f"run {run_hash[:12]}: no explored map stored")
     _, obstacles, cell_m = explored
-    plot_trajectories(result, obstacles, cell_m, path)
+    return plot_trajectories(result, obstacles, cell_m, path, (".png", ".svg"))
 
 
-def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
-    """Write the figures, report.md and report.html for everything ok in the store."""
+WORLD_HEADERS = [
+    "world",
+    "backend",
+    "variant",
+    "N",
+    "strategy",
+    "runs",
+    "coverage %",
+    "sustainability (std)",
+    "interruptibility %",
+]
+
+
+def world_rows(store: Store) -> list[list[str]]:
+    """The main table split by world: one row per (world, backend, variant, N, strategy)."""
+    by_world: dict[str, set[str]] = defaultdict(set)
+    for row in store.rows(status="ok"):
+        by_world[row.world].add(row.hash)
+    rows = []
+    for world in sorted(by_world):
+        for key, s in group_stats(store, by_world[world]).items():
+            rows.append(
+                [
+                    world,
+                    key.backend,
+                    variant_label(key.variant),
+                    str(key.n_robots),
+                    key.strategy,
+                    str(s.runs),
+                    fmt_pm(s.coverage_mean_pct, s.coverage_std_pct),
+                    f"{s.coverage_std_pct:.3f}",
+                    f"{s.interrupted_mean_pct:.3f}",
+                ]
+            )
+    return rows
+
+
+def write_run_video(store: Store, run_hash: str, path: Path) -> Path:
+    """A short H.264 map-panel video of a stored run, replayed from its poses."""
+    from bullet_search.render.replay import saved_run_from_result, write_replay
+    from bullet_search.render.video import VideoOptions, auto_stride
+
+    explored = store.explored(run_hash)
+    if explored is None:
+        raise InputError(f"run {run_hash[:12]}: no explored map stored")
+    _, obstacles, cell_m = explored
+    saved = saved_run_from_result(store.load_result(run_hash), obstacles, cell_m)
+    stride = auto_stride(saved.steps_total, VIDEO_FRAMES)
+    write_replay(saved, path, VideoOptions(stride=stride, size_px=VIDEO_PANEL_PX))
+    return path
+
+
+def build_report(store: Store, out: Path, runs: Sequence[str] = (), videos: bool = True) -> Report:
+    """Write the figures, videos, report.md and report.html for everything ok in the store."""
     stats = group_stats(store)
     if not stats:
         raise InputError(f"--db {store.path}: no finished runs to report")
@@ -186,6 +244,9 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
             "the paper (e.g. a smaller k): their Δ is not a comparison with it."
         )
     doc.table(TABLE_HEADERS, report.table)
+    doc.heading("Coverage per world")
+    doc.paragraph("The table above, split by world (its rows pool the worlds).")
+    doc.table(WORLD_HEADERS, world_rows(store))
     doc.heading("The paper's results (section IV)")
     doc.table(["experiment", "SOS", "ARS", "PRS"], paper_rows())
 
@@ -213,8 +274,9 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
         for n in sorted(per_n):
             group = per_n[n]
             path = report.out / f"errorbars-{tag}-n{n}.png"
-            plot_error_bars(group, f"N = {n}, {backend}, {variant_label(variant)}", path)
-            report.files.append(path)
+            report.files += plot_error_bars(
+                group, f"N = {n}, {backend}, {variant_label(variant)}", path
+            )
             doc.image(
                 path,
                 f"Error bars, N = {n}: coverage mean ± std per strategy "
@@ -227,11 +289,29 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
             title = f"N = {n}, {backend}, {variant_label(variant)} ({where})"
             cov_path = report.out / f"oneshot-{tag}-n{n}-coverage.png"
             prog_path = report.out / f"oneshot-{tag}-n{n}-progress.png"
-            plot_one_shot_coverage(results, title, cov_path)
-            plot_one_shot_progress(results, title, prog_path)
-            report.files += [cov_path, prog_path]
+            report.files += plot_one_shot_coverage(results, title, cov_path)
+            report.files += plot_one_shot_progress(results, title, prog_path)
             doc.image(cov_path, f"One shot, N = {n}: final coverage per robot ({where})")
-            doc.image(prog_path, f"One shot, N = {n}: coverage over time ({where})")
+            doc.image(
+                prog_path,
+                f"One shot, N = {n}: coverage over time; below, when each robot was "
+                f"interrupted ({where})",
+            )
+        if videos:
+            n = min(per_n)
+            keys = [s.key for s in per_n[n] if s.key in reps]
+            if keys:
+                doc.heading(f"Videos, N = {n}, {backend}, {variant_label(variant)}", 3)
+            for key in keys:
+                row = next(store.rows(where="hash = ?", params=(reps[key],)))
+                path = report.out / f"video-{tag}-n{n}-{slug(key.strategy)}.mp4"
+                report.files.append(write_run_video(store, reps[key], path))
+                doc.video(
+                    path,
+                    f"{key.strategy}, N = {n}, {row.world} seed {row.seed}, {backend}: "
+                    "explored cells by robot, paths, regions/sectors and meetings "
+                    f"(run {reps[key][:12]}, replayed from the stored poses)",
+                )
         for n in sorted(per_n)[:TRAJECTORY_TEAM_SIZES]:
             for s in per_n[n]:
                 if s.key in reps:
@@ -248,8 +328,7 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
     for h in traj:
         row = next(store.rows(where="hash = ?", params=(h,)))
         path = report.out / f"trajectories-{h[:12]}.png"
-        plot_run_trajectories(store, h, path)
-        report.files.append(path)
+        report.files += plot_run_trajectories(store, h, path)
         doc.image(
             path,
             f"{row.strategy}, N = {row.n_robots}, {row.world} seed {row.seed}, "

@@ -10,23 +10,22 @@ regions, margins, rendezvous) are parsed by ``render.overlays`` from ``result.js
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch, Polygon, Rectangle
+from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Patch, Polygon, Rectangle  # noqa: E402
-from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar  # noqa: E402
+from bullet_search.render import figstyle, style
+from bullet_search.render.overlays import Overlays, parse_overlays, sector_polygon_m
+from bullet_search.simulation.result import Result
 
-from bullet_search.render import style  # noqa: E402
-from bullet_search.render.overlays import Overlays, parse_overlays, sector_polygon_m  # noqa: E402
-from bullet_search.simulation.result import Result  # noqa: E402
-
-DPI = 110
+DPI = figstyle.DPI
+INTERRUPTED_LABEL = "interrupted (meeting / rendezvous)"
+RUN_FORMATS = (".png",)  # a run folder's plots: PNG only, to keep runs cheap (report: + SVG)
 
 
 def _title(result: Result) -> str:
@@ -36,47 +35,91 @@ def _title(result: Result) -> str:
     )
 
 
-def plot_coverage(result: Result, path: Path) -> None:
-    """Bar chart of each robot's final coverage (% of A(τ)), team mean ± std in the legend."""
-    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=DPI)
+def coverage_figure(result: Result) -> Any:
+    """Bars of each robot's final coverage (% of A(τ)); values in the tick labels, the team
+    mean ± std as a dashed line named in the legend."""
+    fig, ax = figstyle.subplots(figsize=(6.4, 4.0))
     ids = [r["id"] for r in result.robots]
     cov = [r["coverage_pct"] for r in result.robots]
-    bars = ax.bar([f"R{i}" for i in ids], cov, color=[style.robot_rgb01(i) for i in ids])
-    ax.bar_label(bars, labels=[f"{c:.1f}" for c in cov], fontsize=7, padding=2)
+    ax.bar(range(len(ids)), cov, color=[style.robot_rgb01(i) for i in ids], width=0.7)
+    ax.set_xticks(range(len(ids)), [f"R{i}\n{c:.1f} %" for i, c in zip(ids, cov, strict=True)])
     mean, std = result.team["coverage_mean_pct"], result.team["coverage_std_pct"]
-    ax.axhline(mean, color="k", lw=1, ls="--", label=f"team mean {mean:.1f} ± {std:.1f} %")
+    line = ax.axhline(mean, color="k", lw=1, ls="--", label=f"team mean {mean:.1f} ± {std:.1f} %")
     ax.set_ylabel("coverage (% of A(τ))")
     ax.set_ylim(0, max(100.0, max(cov, default=0.0) * 1.1))
-    ax.set_title(_title(result), fontsize=9)
-    ax.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    ax.grid(axis="y")
+    fig.suptitle(figstyle.wrap(_title(result), 6.4))
+    figstyle.legend_outside(fig, [line], loc="outside lower center")
+    return fig
 
 
-def plot_progress(result: Result, path: Path) -> None:
-    """Each robot's coverage over time (% of A(τ)); interrupted stretches are shaded."""
+def plot_coverage(result: Result, path: Path, formats: Sequence[str] = RUN_FORMATS) -> list[Path]:
+    """coverage.png (and .svg): see ``coverage_figure``."""
+    with figstyle.context():
+        return figstyle.save(coverage_figure(result), path, formats)
+
+
+def interrupted_strip(ax: Any, interrupted: np.ndarray) -> None:
+    """Each robot's interrupted stretches as a bar in its colour, one row per robot."""
+    n = interrupted.shape[1]
+    for i in range(n):
+        runs = _true_runs(interrupted[:, i])
+        if runs:
+            ax.broken_barh(runs, (n - 1 - i - 0.4, 0.8), color=style.robot_rgb01(i), lw=0)
+    ax.set_yticks(range(n), [f"R{i}" for i in reversed(range(n))])
+    ax.set_ylim(-0.6, n - 0.4)
+    ax.tick_params(axis="y", length=0)
+    ax.set_ylabel("interrupted", rotation=0, ha="right", va="center")
+
+
+def _true_runs(flags: np.ndarray) -> list[tuple[int, int]]:
+    """(start, length) of each run of True in a 1-D bool array."""
+    padded = np.concatenate([[False], np.asarray(flags, bool), [False]])
+    edges = np.flatnonzero(padded[1:] != padded[:-1])
+    return [(int(a), int(b - a)) for a, b in zip(edges[::2], edges[1::2], strict=True)]
+
+
+def progress_figure(result: Result) -> Any:
+    """Each robot's coverage over time (% of A(τ)); below it, when each robot was interrupted."""
     s = result.series
     steps = np.arange(s.coverage_cells.shape[0])
-    fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=DPI)
-    for i in range(s.coverage_cells.shape[1]):
+    n = s.coverage_cells.shape[1]
+    any_interrupted = bool(s.interrupted.any())
+    if any_interrupted:
+        fig, (ax, strip) = figstyle.subplots(
+            2,
+            1,
+            figsize=(6.4, 4.0 + 0.12 * n),
+            sharex=True,
+            gridspec_kw={"height_ratios": [4.0, 0.5 + 0.22 * n]},
+        )
+    else:
+        fig, ax = figstyle.subplots(figsize=(6.4, 4.0))
+        strip = None
+    handles = []
+    for i in range(n):
         pct = 100.0 * s.coverage_cells[:, i] / result.area_max_cells
-        ax.plot(steps, pct, color=style.robot_rgb01(i), lw=1.4, label=f"R{i}")
-        inter = s.interrupted[:, i]
-        if inter.any():
-            ax.fill_between(
-                steps, 0, pct, where=inter, color=style.robot_rgb01(i), alpha=0.15, lw=0
-            )
-    ax.set_xlabel("step")
+        (line,) = ax.plot(steps, pct, color=style.robot_rgb01(i), lw=1.4, label=f"R{i}")
+        handles.append(line)
     ax.set_ylabel("coverage (% of A(τ))")
     ax.set_xlim(0, max(int(steps[-1]), 1))
     ax.set_ylim(bottom=0)
-    ax.grid(alpha=0.3, lw=0.5)
-    ax.set_title(_title(result), fontsize=9)
-    ax.legend(loc="upper left", fontsize=7, ncol=2)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    ax.grid(True)
+    if strip is not None:
+        interrupted_strip(strip, s.interrupted)
+        strip.set_xlabel("step")
+        handles.append(Patch(color="0.45", label=INTERRUPTED_LABEL + " (lower strip)"))
+    else:
+        ax.set_xlabel("step")
+    fig.suptitle(figstyle.wrap(_title(result), 6.4))
+    figstyle.legend_outside(fig, handles, loc="outside lower center", ncol=min(len(handles), 6))
+    return fig
+
+
+def plot_progress(result: Result, path: Path, formats: Sequence[str] = RUN_FORMATS) -> list[Path]:
+    """progress.png (and .svg): see ``progress_figure``."""
+    with figstyle.context():
+        return figstyle.save(progress_figure(result), path, formats)
 
 
 def add_scale_bar(ax: Any, width_m: float) -> None:
@@ -276,7 +319,7 @@ def overlay_handles(kinds: set[str]) -> list[Any]:
     return [entries[k] for k, _ in LEGEND_ORDER if k in shown]
 
 
-def plot_trajectories(result: Result, obstacles: np.ndarray, cell_m: float, path: Path) -> None:
+def trajectories_figure(result: Result, obstacles: np.ndarray, cell_m: float) -> Any:
     """The world, explored cells coloured per robot, the paths, starts and overlays."""
     rows, cols = obstacles.shape
     w_m, h_m = cols * cell_m, rows * cell_m
@@ -288,7 +331,7 @@ def plot_trajectories(result: Result, obstacles: np.ndarray, cell_m: float, path
     )
     img = style.owner_image(owner, obstacles, n_robots=max(n, 1))
     fig_w = 7.2
-    fig, ax = plt.subplots(figsize=(fig_w, min(fig_w * h_m / w_m * 0.75 + 0.8, 12.0)), dpi=DPI)
+    fig, ax = figstyle.subplots(figsize=(fig_w, min((fig_w - 1.8) * h_m / w_m + 1.2, 12.0)))
     ax.imshow(img, origin="lower", extent=(0, w_m, 0, h_m), interpolation="nearest", zorder=0)
     ov = parse_overlays(result.strategy_outputs, result.meetings)
     draw_parsed_overlays(ax, ov, 2.0 * math.hypot(w_m, h_m))
@@ -308,28 +351,28 @@ def plot_trajectories(result: Result, obstacles: np.ndarray, cell_m: float, path
     ax.set_ylabel("y (m)")
     add_scale_bar(ax, w_m)
     t = result.team
-    ax.set_title(
-        _title(result) + f"\nteam coverage {t['coverage_mean_pct']:.1f} ± "
-        f"{t['coverage_std_pct']:.1f} % of A(τ), union {t['union_pct_of_free']:.1f} % "
-        "of free",
-        fontsize=8,
+    fig.suptitle(
+        figstyle.wrap(
+            _title(result) + f"\nteam coverage {t['coverage_mean_pct']:.1f} ± "
+            f"{t['coverage_std_pct']:.1f} % of A(τ), union {t['union_pct_of_free']:.1f} % "
+            "of free",
+            fig_w,
+            figstyle.FONT_PT,
+        ),
+        fontsize=figstyle.FONT_PT,
     )
-    leg1 = ax.legend(
-        handles=robot_handles,
-        title="coverage",
-        loc="upper left",
-        bbox_to_anchor=(1.02, 1.0),
-        fontsize=7,
-        title_fontsize=7,
-        frameon=False,
-    )
-    ax.add_artist(leg1)
-    ax.legend(
-        handles=overlay_handles(ov.kinds()),
-        loc="lower left",
-        bbox_to_anchor=(1.02, 0.0),
-        fontsize=7,
-        frameon=False,
-    )
-    fig.savefig(path, bbox_inches="tight", pad_inches=0.08)
-    plt.close(fig)
+    figstyle.legend_outside(fig, robot_handles, title="coverage", loc="outside right upper")
+    figstyle.legend_outside(fig, overlay_handles(ov.kinds()), loc="outside right lower")
+    return fig
+
+
+def plot_trajectories(
+    result: Result,
+    obstacles: np.ndarray,
+    cell_m: float,
+    path: Path,
+    formats: Sequence[str] = RUN_FORMATS,
+) -> list[Path]:
+    """trajectories.png (and .svg): see ``trajectories_figure``."""
+    with figstyle.context():
+        return figstyle.save(trajectories_figure(result, obstacles, cell_m), path, formats)

@@ -189,9 +189,33 @@ def replay_states(run: SavedRun, stride: int) -> Iterator[FrameState]:
 
 
 def render_saved_run(run_dir: Path, out: Path, options: VideoOptions) -> tuple[Path, int, int]:
-    """Write the map-panel video of a finished run; returns (path, frames, stride)."""
+    """Write the map-panel video of a finished run folder; returns (path, frames, stride)."""
     options.validate()
     run = load_saved_run(run_dir)
+    return write_replay(run, out, options)
+
+
+def saved_run_from_result(result: Any, obstacles: np.ndarray, cell_m: float) -> SavedRun:
+    """A ``SavedRun`` from a ``simulation.result.Result`` (e.g. one loaded from a sweep store)."""
+    if result.coverage_owner is None:
+        raise InputError(f"run of {result.strategy} on {result.world}: no explored map stored")
+    data = result.to_dict()
+    data.setdefault("seed", result.config.get("seed"))
+    return SavedRun(
+        Path("."),
+        dict(result.config),
+        data,
+        np.asarray(result.series.poses, float),
+        np.asarray(result.series.coverage_cells),
+        np.asarray(result.coverage_owner).astype(np.int16),
+        np.asarray(obstacles).astype(bool),
+        float(cell_m),
+    )
+
+
+def write_replay(run: SavedRun, out: Path, options: VideoOptions) -> tuple[Path, int, int]:
+    """Write the map-panel video of ``run`` to ``out``; returns (path, frames, stride)."""
+    options.validate()
     out = check_video_path(Path(out))
     options = options.for_path(out)
     check_encoder(out.suffix.lower(), options.fps)

@@ -46,6 +46,6 @@ def test_plots_of_a_short_run_use_the_robot_colours(tmp_path, tiny_world):
     plot_trajectories(result, obstacles, tiny_world.cell_m, paths[2])
     for path in paths:
         img = cv2.imread(str(path))[:, :, ::-1]  # RGB
-        assert 20_000 < path.stat().st_size < 400_000
+        assert 10_000 < path.stat().st_size < 400_000
         for i in range(3):  # bars / legend swatches in each robot's exact colour
             assert np.count_nonzero(np.all(img == style.robot_rgb(i), axis=2)) > 20, (path, i)

@@ -1,0 +1,103 @@
+"""One look for every matplotlib figure (run folder, report, compare): fonts, layout, saving.
+
+Colours come from ``render.style`` (shared with the video's OpenCV panels). Every figure is made
+with matplotlib's constrained layout, so titles, tick labels and legends are fitted inside the
+canvas; legends go outside the axes (``legend_outside``) and numbers go into tick labels, so no
+label sits over data. ``save`` writes the PNG and, for papers, an SVG beside it (text kept as
+text). matplotlib is imported only when a figure is drawn.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import textwrap
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+from typing import Any
+
+DPI = 110
+FONT_PT = 8.0
+TITLE_PT = 9.0
+SMALL_PT = 7.0
+RC: dict[str, Any] = {
+    "font.family": "DejaVu Sans",
+    "font.size": FONT_PT,
+    "axes.titlesize": TITLE_PT,
+    "axes.labelsize": FONT_PT,
+    "figure.titlesize": TITLE_PT,
+    "xtick.labelsize": SMALL_PT + 0.5,
+    "ytick.labelsize": SMALL_PT + 0.5,
+    "legend.fontsize": SMALL_PT,
+    "legend.title_fontsize": SMALL_PT,
+    "legend.frameon": False,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "axes.grid": False,
+    "grid.alpha": 0.3,
+    "grid.linewidth": 0.5,
+    "figure.dpi": DPI,
+    "savefig.dpi": DPI,
+    "svg.fonttype": "none",  # text stays text in the SVG
+    "svg.hashsalt": "bullet-search",  # the same figure gives the same SVG
+    "figure.constrained_layout.h_pad": 0.06,
+    "figure.constrained_layout.w_pad": 0.06,
+}
+FORMATS = (".png", ".svg")
+
+
+def pyplot() -> Any:
+    """matplotlib.pyplot on the Agg backend (imported on first use: it costs ~0.3 s)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+@contextlib.contextmanager
+def context() -> Iterator[Any]:
+    """The project's rc settings for the block; yields pyplot."""
+    plt = pyplot()
+    with plt.rc_context(RC):
+        yield plt
+
+
+def subplots(nrows: int = 1, ncols: int = 1, **kwargs: Any) -> tuple[Any, Any]:
+    """``plt.subplots`` with constrained layout (call inside ``context()``)."""
+    plt = pyplot()
+    return plt.subplots(nrows, ncols, layout="constrained", **kwargs)
+
+
+def wrap(text: str, width_in: float, font_pt: float = TITLE_PT) -> str:
+    """Wrap each line of ``text`` so it fits ``width_in`` inches at ``font_pt`` points."""
+    chars = max(20, int(width_in * 72.0 / (0.58 * font_pt)))
+    return "\n".join(textwrap.fill(line, chars) for line in text.splitlines())
+
+
+def legend_outside(fig: Any, handles: Sequence[Any], loc: str = "outside right upper", **kw: Any):
+    """A figure legend outside the axes (constrained layout makes room for it)."""
+    return fig.legend(handles=list(handles), loc=loc, **kw)
+
+
+def save(fig: Any, path: Path, formats: Sequence[str] = FORMATS) -> list[Path]:
+    """Write ``path`` (PNG) and the other formats beside it; close the figure; return paths."""
+    plt = pyplot()
+    path = Path(path)
+    written = []
+    try:
+        for suffix in formats:
+            target = path.with_suffix(suffix)
+            fig.savefig(target, metadata=_metadata(suffix))
+            written.append(target)
+    finally:
+        plt.close(fig)
+    return written
+
+
+def _metadata(suffix: str) -> dict[str, Any] | None:
+    if suffix == ".svg":
+        return {"Date": None, "Creator": "bullet-search"}
+    if suffix == ".pdf":
+        return {"CreationDate": None, "Creator": "bullet-search"}
+    return None
