@@ -84,7 +84,9 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--gui",
         action="store_true",
-        help="open PyBullet's own window (needs a display; bullet backend only)",
+        help="open PyBullet's window, framed top-down on the whole world, with the paths, "
+        "the explored cells, step and coverage drawn as the run goes (needs a display; "
+        "bullet backend only; keys in the README)",
     )
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     add_video_options(p)
@@ -215,13 +217,20 @@ def handle(args: argparse.Namespace) -> int:
 
     start_poses(world, config.robots)  # too many robots for the start area -> error now
     recorder = open_recorder(args, config, world)  # video encoder checked before simulating
+    observer: Any = recorder
+    if args.gui:
+        from bullet_search.render.live import LiveObserver, chain
+
+        # with a video, no explored texture: the video's camera renders only around the robots
+        live = LiveObserver(world, config.robots, overlay=recorder is None)
+        observer = chain(live, recorder)
     try:
         out = prepare_out_dir(
             args.out if args.out is not None else default_run_dir(config.to_dict())
         )
         progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)
         try:
-            result = run(config, world=world, on_step=progress, gui=args.gui, observer=recorder)
+            result = run(config, world=world, on_step=progress, gui=args.gui, observer=observer)
         finally:
             progress.close()
         write_run_folder(

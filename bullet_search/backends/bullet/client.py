@@ -9,7 +9,7 @@ from __future__ import annotations
 from contextlib import AbstractContextManager
 
 from bullet_search.backends.bullet.display import check_gui_display
-from bullet_search.backends.bullet.silence import silenced_c_output
+from bullet_search.backends.bullet.silence import COutputToNull, silenced_c_output
 from bullet_search.errors import InputError
 
 with silenced_c_output():  # the "pybullet build time" banner goes to C-level stderr
@@ -33,12 +33,20 @@ class PhysicsClient:
         self.pb = pybullet
         self.gui = gui
         mode = pybullet.GUI if gui else pybullet.DIRECT
+        # the GUI thread prints from C whenever it likes: its descriptors stay on /dev/null
+        self._quiet_gui = COutputToNull() if gui else None
         try:
+            if self._quiet_gui is not None:
+                self._quiet_gui.start()
             with silenced_c_output():
                 client_id = pybullet.connect(mode)
         except pybullet.error as exc:  # e.g. a second GUI window in one process
+            if self._quiet_gui is not None:
+                self._quiet_gui.stop()
             raise InputError(f"--gui could not open PyBullet's window: {exc}") from None
         if client_id < 0:
+            if self._quiet_gui is not None:
+                self._quiet_gui.stop()
             if gui:
                 raise InputError("--gui could not open PyBullet's window (only one per process)")
             raise RuntimeError("PyBullet refused a DIRECT connection")
@@ -85,6 +93,8 @@ class PhysicsClient:
             self._connected = False
             with silenced_c_output():
                 self.pb.disconnect(physicsClientId=self.id)
+            if self._quiet_gui is not None:
+                self._quiet_gui.stop()
 
     def __enter__(self) -> PhysicsClient:
         return self

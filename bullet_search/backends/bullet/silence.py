@@ -41,3 +41,69 @@ def silenced_c_output() -> Iterator[None]:
         os.dup2(saved[1], 2)
         for fd in (*saved, devnull):
             os.close(fd)
+
+
+class COutputToNull:
+    """While a GUI window is open: descriptors 1 and 2 go to /dev/null for good, Python's
+    ``sys.stdout`` / ``sys.stderr`` keep writing to the terminal.
+
+    PyBullet's GUI thread prints from C at any time after connecting ("ven = Mesa/X.org", thread
+    start/stop lines), so a block around ``connect`` is not enough. Here the original
+    descriptors are duplicated, 1 and 2 are pointed at /dev/null, and the Python streams that
+    wrote to 1 and 2 are replaced by streams on the duplicates (a stream that was already
+    replaced, e.g. by a test's capture, is left alone). ``stop`` undoes it all.
+    """
+
+    def __init__(self) -> None:
+        self._saved: list[int] = []
+        self._streams: list[tuple[str, object]] = []
+
+    def start(self) -> None:
+        if self._saved:
+            return
+        for name in ("stdout", "stderr"):
+            with contextlib.suppress(AttributeError, ValueError, OSError):
+                getattr(sys, name).flush()
+        try:
+            self._saved = [os.dup(1), os.dup(2)]
+        except OSError:
+            self._saved = []
+            return
+        for fd, name in ((1, "stdout"), (2, "stderr")):
+            stream = getattr(sys, name)
+            try:
+                uses_fd = stream.fileno() == fd
+            except (AttributeError, ValueError, OSError):
+                uses_fd = False
+            if uses_fd:
+                dup = os.fdopen(
+                    os.dup(self._saved[fd - 1]),
+                    "w",
+                    buffering=1,
+                    encoding=getattr(stream, "encoding", None) or "utf-8",
+                    errors=getattr(stream, "errors", None) or "strict",
+                )
+                self._streams.append((name, stream))
+                setattr(sys, name, dup)
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 1)
+        os.dup2(devnull, 2)
+        os.close(devnull)
+
+    def stop(self) -> None:
+        if not self._saved:
+            return
+        _flush_c_stdio()
+        for name, original in self._streams:
+            replacement = getattr(sys, name)
+            with contextlib.suppress(AttributeError, ValueError, OSError):
+                replacement.flush()
+            setattr(sys, name, original)
+            with contextlib.suppress(AttributeError, ValueError, OSError):
+                replacement.close()
+        self._streams = []
+        os.dup2(self._saved[0], 1)
+        os.dup2(self._saved[1], 2)
+        for fd in self._saved:
+            os.close(fd)
+        self._saved = []
