@@ -6,9 +6,10 @@ Every pybullet call in the package goes through ``PhysicsClient.pb`` and names
 
 from __future__ import annotations
 
+import contextlib
 from contextlib import AbstractContextManager
 
-from bullet_search.backends.bullet.display import check_gui_display
+from bullet_search.backends.bullet.display import hold_gui_display
 from bullet_search.backends.bullet.silence import COutputToNull, silenced_c_output
 from bullet_search.errors import InputError
 
@@ -28,18 +29,24 @@ class PhysicsClient:
     """
 
     def __init__(self, gui: bool = False) -> None:
-        if gui:
-            check_gui_display()  # PyBullet would end the process without a reachable display
         self.pb = pybullet
         self.gui = gui
         mode = pybullet.GUI if gui else pybullet.DIRECT
         # the GUI thread prints from C whenever it likes: its descriptors stay on /dev/null
         self._quiet_gui = COutputToNull() if gui else None
+        # PyBullet would end the process without a reachable display: checked (and held
+        # open, see display.py) around the connect
+        held = hold_gui_display() if gui else contextlib.nullcontext()
         try:
-            if self._quiet_gui is not None:
-                self._quiet_gui.start()
-            with silenced_c_output():
-                client_id = pybullet.connect(mode)
+            with held:
+                if self._quiet_gui is not None:
+                    self._quiet_gui.start()
+                with silenced_c_output():
+                    client_id = pybullet.connect(mode)
+                if gui and client_id >= 0:  # a round trip: the window is up before letting go
+                    pybullet.configureDebugVisualizer(
+                        pybullet.COV_ENABLE_GUI, 0, physicsClientId=client_id
+                    )
         except pybullet.error as exc:  # e.g. a second GUI window in one process
             if self._quiet_gui is not None:
                 self._quiet_gui.stop()
@@ -52,8 +59,6 @@ class PhysicsClient:
             raise RuntimeError("PyBullet refused a DIRECT connection")
         self.id: int = client_id
         self._connected = True
-        if gui:
-            pybullet.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0, physicsClientId=self.id)
 
     @property
     def connected(self) -> bool:
