@@ -1,4 +1,8 @@
-"""Small helpers shared by CLI commands: parsing KEY=VALUE options, tables."""
+"""Small helpers shared by CLI commands: parsing KEY=VALUE options, the help formatter.
+
+``format_table`` lives in ``experiments.table`` and ``StepProgress`` in ``cli.progress``
+(both re-exported here for the commands).
+"""
 
 from __future__ import annotations
 
@@ -6,7 +10,27 @@ import argparse
 import json
 from typing import Any
 
+from bullet_search.cli.progress import StepProgress
 from bullet_search.errors import InputError
+from bullet_search.experiments.table import format_table
+
+
+class HelpFormatter(argparse.HelpFormatter):
+    """Appends " (default: X)" to an option's help, unless the help already states its default
+    in words or there is none to show (None, False): each default is printed exactly once."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if (
+            "default" in text
+            or not action.option_strings
+            or default is None
+            or default is False
+            or default is argparse.SUPPRESS
+        ):
+            return text
+        return f"{text} (default: %(default)s)"
 
 
 def positive_int(text: str) -> int:
@@ -31,10 +55,4 @@ def parse_params(items: list[str] | None) -> dict[str, Any]:
     return out
 
 
-def format_table(headers: list[str], rows: list[list[Any]]) -> str:
-    """A plain aligned text table."""
-    cells = [[str(h) for h in headers]] + [[str(c) for c in row] for row in rows]
-    widths = [max(len(r[i]) for r in cells) for i in range(len(headers))]
-    lines = ["  ".join(c.rjust(w) for c, w in zip(r, widths, strict=True)) for r in cells]
-    lines.insert(1, "  ".join("-" * w for w in widths))
-    return "\n".join(lines)
+__all__ = ["StepProgress", "format_table", "parse_params", "positive_int"]

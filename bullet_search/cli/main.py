@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from bullet_search import __version__
+from bullet_search._version import __version__
 from bullet_search.cli.logs import add_to_every_command, configure_logging, level_from_args
 from bullet_search.errors import InputError
 

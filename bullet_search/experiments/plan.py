@@ -38,10 +38,19 @@ class Cross:
     base: dict[str, Any] = field(default_factory=dict)
 
     def configs(self) -> list[RunConfig]:
-        """Every combination, in the order backend, world, N, strategy, seed."""
+        """Every combination, in the order backend, world, N, strategy, seed.
+
+        Each world is resolved and pinned by its content hash (``resolve_config``), so the
+        store's key changes when a world file is edited: the edited world runs again.
+        """
+        from bullet_search.world.resolve import resolve_config
+
         return [
-            RunConfig.from_dict(
-                {**self.base, "world": w, "strategy": s, "robots": n, "seed": seed, "backend": b}
+            resolve_config(
+                RunConfig.from_dict(
+                    {**self.base, "world": w, "strategy": s, "robots": n, "seed": seed}
+                    | {"backend": b}
+                )
             )
             for b in self.backends
             for w in self.worlds
@@ -269,6 +278,8 @@ def validate(crosses: Sequence[Cross], registry: Any | None = None) -> list[Cros
                 "backend": cross.backends[0],
             }
         )
+        for strategy in cross.strategies:  # declared, typed parameters: checked now
+            registry.get(strategy).parse_params(probe.strategy_params)
         for name in cross.worlds:
             world = worlds[name]
             for n in cross.robots:
@@ -300,11 +311,13 @@ def validate(crosses: Sequence[Cross], registry: Any | None = None) -> list[Cros
 
 
 def check_backends_available(backends: Iterable[str]) -> None:
-    """The bullet backend must import (PyBullet and the backend module) before runs start."""
-    if "bullet" in set(backends):
+    """Every backend named must import (e.g. PyBullet for "bullet") before runs start."""
+    from bullet_search.backends import backend_class
+
+    for name in sorted(set(backends)):
         try:
-            from bullet_search.backends.bullet import BulletBackend  # noqa: F401
+            backend_class(name)
         except ImportError as exc:
             raise InputError(
-                f"the bullet backend is not available here ({exc}); use --backend grid"
+                f"the {name} backend is not available here ({exc}); use --backend grid"
             ) from None

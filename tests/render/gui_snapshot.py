@@ -22,17 +22,17 @@ from bullet_search.world import load_world
 def main(fbdir: Path, out: Path, steps: int) -> None:
     world = load_world("world2")
     config = RunConfig(world="world2", strategy="sos", robots=3, steps=steps)
-    live = LiveObserver(world, config.robots)
+    live = LiveObserver(config.robots)
 
-    def snapshot(sim) -> None:
-        if sim.step_index != sim.steps_total:
+    def snapshot(snap) -> None:
+        if snap.step != snap.steps_total:
             return
-        view = live.view
+        view = live.window
         for _ in range(10):  # let the GUI thread draw the last updates
-            sim.backend.client.pb.getDebugVisualizerCamera(physicsClientId=sim.backend.client.id)
+            view.screen_px((0.0, 0.0, 0.0))  # a round trip to the GUI
             time.sleep(0.1)
         shutil.copy(fbdir / "Xvfb_screen0", out / "screen.xwd")
-        poses = sim.pose_series[sim.step_index]
+        poses = snap.poses
         info = {
             "robots_px": [view.screen_px((float(x), float(y), 0.1)) for x, y, _ in poses],
             "corners_px": [

@@ -9,13 +9,21 @@ at which the robot still drives true). ``sense`` casts all robots' beams in one 
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Sequence
 
 import numpy as np
 
-from bullet_search.backends.base import BackendParams, Footprint
+from bullet_search.backends.base import (
+    BackendCapabilities,
+    BackendParams,
+    Footprint,
+    body_inflation_cells,
+)
+from bullet_search.backends.bullet.camera import TopDownCamera
 from bullet_search.backends.bullet.client import PhysicsClient
 from bullet_search.backends.bullet.footprint import scan_footprints
 from bullet_search.backends.bullet.lidar import BatchedLidar, min_beams
+from bullet_search.backends.bullet.live import LiveView
 from bullet_search.backends.bullet.pursuit import PursuitParams, pursuit_command
 from bullet_search.backends.bullet.robot import DiffDriveGeometry, DiffDriveRobot
 from bullet_search.backends.bullet.scene import SceneBodies, StaticScene
@@ -57,6 +65,8 @@ class BulletBackend:
     """Backend protocol on PyBullet; owns one ``PhysicsClient`` between ``reset`` and ``close``."""
 
     name = "bullet"
+    has_camera = True
+    sensing_slack_cells = 1.0  # the lidar polygon marks the cells its rim touches
 
     def __init__(self, gui: bool = False, geometry: DiffDriveGeometry | None = None) -> None:
         self.gui = gui
@@ -68,6 +78,42 @@ class BulletBackend:
         self.last_commands = np.zeros((0, 2))
 
     # --- Backend protocol ---------------------------------------------------------------------
+    @classmethod
+    def capabilities(cls, params: BackendParams, cell_m: float) -> BackendCapabilities:
+        """Bodies of ``robot_radius_m`` (planners inflate obstacles), a top-down camera."""
+        return BackendCapabilities(
+            inflate_cells=body_inflation_cells(params.robot_radius_m, cell_m),
+            waypoint_tolerance_m=max(params.robot_radius_m * 0.5, 0.06),
+            camera=cls.has_camera,
+        )
+
+    def make_camera(self, size_px: tuple[int, int]) -> TopDownCamera:
+        """The offscreen top-down camera over this (reset) scene, with a plain floor."""
+        if self.client is None:
+            raise RuntimeError("BulletBackend.reset() has not been called (or close() was)")
+        camera = TopDownCamera(self.client, self.world.width_m, self.world.height_m, size_px)
+        camera.plain_floor(self.scene_bodies.plane)
+        return camera
+
+    def make_window(
+        self,
+        robot_rgb01: Sequence[tuple[float, float, float]],
+        explored_shape: tuple[int, int] | None,
+    ) -> LiveView:
+        """The ``--gui`` window's live view of this (reset) scene (``backends.bullet.live``)."""
+        client = self._client()
+        if not client.gui:
+            raise RuntimeError("make_window needs a backend made with gui=True")
+        return LiveView(
+            client,
+            self.world.width_m,
+            self.world.height_m,
+            [r.body_id for r in self.robots],
+            robot_rgb01,
+            plane_body=self.scene_bodies.plane,
+            texture_shape=explored_shape,
+        )
+
     def reset(
         self, world: World, truth_occupied: np.ndarray, starts: np.ndarray, params: BackendParams
     ) -> None:

@@ -5,7 +5,7 @@
 - Each robot's chassis takes its robot colour; its path is drawn as debug lines in that colour.
 - The sensed area: the explored cells, tinted by the robot that sensed them first, are a texture
   on a thin visual-only plate over the floor (no collision shape, so the lidar never sees it),
-  updated every ``every_steps`` steps.
+  redrawn whenever ``update`` is given a new picture (``render.live``: every 5 steps).
 - The step, simulated time and coverage are debug text above the world's north edge.
 
 PyBullet's own camera controls stay as they are (documented in the README): ctrl/alt + left drag
@@ -50,13 +50,11 @@ class LiveView:
         robot_rgb01: Sequence[tuple[float, float, float]],
         plane_body: int | None = None,
         texture_shape: tuple[int, int] | None = None,
-        every_steps: int = 5,
     ) -> None:
         self.client = client
         self.pb = client.pb
         self.width_m, self.height_m = float(width_m), float(height_m)
         self.colours = [tuple(float(c) for c in rgb) for rgb in robot_rgb01]
-        self.every_steps = max(1, int(every_steps))
         self._last_xy: list[tuple[float, float] | None] = [None] * len(robot_bodies)
         self._text_id = -1
         self.texture_id: int | None = None
@@ -158,8 +156,8 @@ class LiveView:
         text: str,
         explored_rgb: np.ndarray | None = None,
     ) -> None:
-        """Extend the paths; every ``every_steps`` steps (and at the end) also redraw the
-        explored texture and the text; ``t`` frames the world again."""
+        """Extend the paths; with ``text`` (and at the end) also redraw the explored texture
+        (``explored_rgb``, when given) and the text; ``t`` frames the world again."""
         pb, cid = self.pb, self.client.id
         for i, (x, y) in enumerate(np.asarray(poses)[:, :2]):
             last = self._last_xy[i]
@@ -173,7 +171,7 @@ class LiveView:
                         physicsClientId=cid,
                     )
                 self._last_xy[i] = (float(x), float(y))
-        if step % self.every_steps and step != steps_total:
+        if not text and step != steps_total:
             return
         if explored_rgb is not None:
             self.set_explored(explored_rgb)
