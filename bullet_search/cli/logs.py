@@ -50,7 +50,7 @@ def add_logging_options(parser: argparse.ArgumentParser) -> None:
         choices=LEVELS,
         default=None,
         type=str.lower,
-        help="set the level directly (overrides -v / -q; None: info)",
+        help="set the level directly (overrides -v / -q; default: info)",
     )
 
 

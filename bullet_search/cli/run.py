@@ -153,8 +153,8 @@ def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> Non
         type=int,
         default=None,
         metavar="PX",
-        help=f"height of the video's panels in pixels; None: {DEFAULT_PANEL_PX}, or "
-        f"{GIF_PANEL_PX} for .gif",
+        help=f"height of the video's panels in pixels (default: {DEFAULT_PANEL_PX}; "
+        f"{GIF_PANEL_PX} for .gif)",
     )
     p.add_argument(
         "--video-fps",
