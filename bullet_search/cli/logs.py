@@ -21,7 +21,7 @@ LIBRARY_LOGGERS = ("matplotlib", "PIL", "distributed", "dask", "bokeh", "tornado
 _HANDLER_NAME = "bullet-search-cli"
 
 
-class StderrHandler(logging.StreamHandler):  # type: ignore[type-arg]
+class StderrHandler(logging.StreamHandler):  # type: ignore[type-arg,unused-ignore]
     """Writes to whatever ``sys.stderr`` is at the time (it may be replaced after setup)."""
 
     def emit(self, record: logging.LogRecord) -> None:

@@ -197,7 +197,7 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
                 f"running {todo.total} on {where}; db {args.db}",
                 file=sys.stderr,
             )
-        bar = Progress(
+        bar: Progress | None = Progress(
             todo.total, label, "run", enabled=not (args.quiet or todo.total == 0), smoothing=0.05
         )
         runner = Runner(store, todo, bar)

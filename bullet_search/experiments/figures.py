@@ -106,7 +106,7 @@ def one_shot_coverage_figure(results: Sequence[Result], title: str) -> Any:
     ax.set_ylim(0, 105)
     ax.set_ylabel("final coverage (% of A(τ))")
     ax.grid(axis="y")
-    handles = [Patch(color=style.robot_rgb01(i), label=f"R{i}") for i in range(n)]
+    handles: list[Any] = [Patch(color=style.robot_rgb01(i), label=f"R{i}") for i in range(n)]
     handles.append(Line2D([], [], color="k", lw=1, ls="--", label="team mean (± std below)"))
     fig.suptitle(figstyle.wrap(title, width))
     figstyle.legend_outside(fig, handles, loc="outside lower center", ncol=min(len(handles), 8))
