@@ -39,7 +39,6 @@ from bullet_search.render.panel import (
 from bullet_search.render.video import (
     VideoFile,
     VideoOptions,
-    auto_stride,
     check_encoder,
     check_video_path,
     frame_steps,
@@ -70,6 +69,7 @@ class VideoRecorder:
     ) -> None:
         options.validate()
         self.path = check_video_path(Path(path))
+        options = options.for_path(self.path)
         check_encoder(self.path.suffix.lower(), options.fps)
         self.options = options
         self.world = world
@@ -77,9 +77,9 @@ class VideoRecorder:
         self.robot_radius_m = robot_radius_m
         self.title = title
         self.layout = FrameLayout(
-            world.width_m, world.height_m, options.size_px, with_camera=has_camera(backend)
+            world.width_m, world.height_m, options.panel_px, with_camera=has_camera(backend)
         )
-        self.info = InfoColumn(options.size_px, n_robots, self.layout.info_width_px)
+        self.info = InfoColumn(options.panel_px, n_robots, self.layout.info_width_px)
         self.video = VideoFile(self.path, options.fps, self.layout.size)
         self.map_panel: MapPanel | None = None
         self.camera: Any = None
@@ -89,12 +89,12 @@ class VideoRecorder:
 
     # --- observer -------------------------------------------------------------------------------
     def _start(self, snap: StepSnapshot) -> None:
-        self.stride = self.options.stride or auto_stride(snap.steps_total)
+        self.stride = self.options.stride_for(snap.steps_total)
         self._frame_set = set(frame_steps(snap.steps_total, self.stride))
         self.map_panel = MapPanel(
             snap.truth_occupied,
             self.world.cell_m,
-            self.options.size_px,
+            self.options.panel_px,
             self.n_robots,
             self.robot_radius_m,
         )

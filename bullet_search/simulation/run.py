@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable
 
 from bullet_search.backends import make_backend
+from bullet_search.backends.base import WindowBackend
 from bullet_search.config import RunConfig
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.provenance import provenance
@@ -31,7 +33,8 @@ def run(
     result's config holds the world's absolute path or shipped name and its sha256). ``world``
     overrides ``config.world`` (tests build tiny worlds in code); ``on_step(t, T)`` reports
     progress; ``observer(snapshot)`` is called after setup and after every step with a
-    read-only ``StepSnapshot`` (the video recorder).
+    read-only ``StepSnapshot`` (the video recorder; with ``gui`` its ``make_window`` gives the
+    backend's live window, ``render.live``).
     """
     t_start = time.perf_counter()
     registry = registry or default_registry()
@@ -41,14 +44,20 @@ def run(
         config = resolve_config(config)
         world = load_world(config.world)
     backend = make_backend(config.backend, gui=gui)
+    window = backend.make_window if gui and isinstance(backend, WindowBackend) else None
     try:
         sim = Simulation(config, world, backend, registry)
+
+        def snapshot() -> StepSnapshot:
+            snap = sim.snapshot()
+            return snap if window is None else dataclasses.replace(snap, make_window=window)
+
         if observer is not None:
-            observer(sim.snapshot())
+            observer(snapshot())
 
         def _on_step(t: int, total: int) -> None:
             if observer is not None:
-                observer(sim.snapshot())
+                observer(snapshot())
             if on_step is not None:
                 on_step(t, total)
 

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.backends.base import Camera
+from bullet_search.backends.base import Camera, Window
 from bullet_search.config import RunConfig
 from bullet_search.strategies.base import Action
 from bullet_search.world.model import World
@@ -31,7 +31,9 @@ class StepSnapshot:
 
     Series are the rows ``0..step`` (read-only views). ``frozen[i]``: robot i stands still in a
     meeting at the next step. ``actions``: the actions of the step just run (empty at step 0).
-    ``make_camera(size_px)`` renders the backend's scene, or is None when it has no camera.
+    ``make_camera(size_px)`` renders the backend's scene, or is None when it has no camera;
+    ``make_window(robot_rgb01, explored_shape)`` gives the backend's live window (``--gui``),
+    or is None when the run has none.
     """
 
     step: int
@@ -56,6 +58,7 @@ class StepSnapshot:
     pose_series: np.ndarray  # (step + 1, N, 3)
     interrupted_series: np.ndarray  # (step + 1, N)
     make_camera: Callable[[tuple[int, int]], Camera] | None = None
+    make_window: Callable[..., Window] | None = None
     _outputs: Callable[[], dict[str, Any]] = field(default=dict, repr=False)
     _meetings: Callable[[], list[dict[str, Any]]] = field(default=list, repr=False)
 

@@ -6,10 +6,11 @@ Every pybullet call in the package goes through ``PhysicsClient.pb`` and names
 
 from __future__ import annotations
 
+import contextlib
 from contextlib import AbstractContextManager
 
-from bullet_search.backends.bullet.display import check_gui_display
-from bullet_search.backends.bullet.silence import silenced_c_output
+from bullet_search.backends.bullet.display import hold_gui_display
+from bullet_search.backends.bullet.silence import COutputToNull, silenced_c_output
 from bullet_search.errors import InputError
 
 with silenced_c_output():  # the "pybullet build time" banner goes to C-level stderr
@@ -28,24 +29,36 @@ class PhysicsClient:
     """
 
     def __init__(self, gui: bool = False) -> None:
-        if gui:
-            check_gui_display()  # PyBullet would end the process without a reachable display
         self.pb = pybullet
         self.gui = gui
         mode = pybullet.GUI if gui else pybullet.DIRECT
+        # the GUI thread prints from C whenever it likes: its descriptors stay on /dev/null
+        self._quiet_gui = COutputToNull() if gui else None
+        # PyBullet would end the process without a reachable display: checked (and held
+        # open, see display.py) around the connect
+        held = hold_gui_display() if gui else contextlib.nullcontext()
         try:
-            with silenced_c_output():
-                client_id = pybullet.connect(mode)
+            with held:
+                if self._quiet_gui is not None:
+                    self._quiet_gui.start()
+                with silenced_c_output():
+                    client_id = pybullet.connect(mode)
+                if gui and client_id >= 0:  # a round trip: the window is up before letting go
+                    pybullet.configureDebugVisualizer(
+                        pybullet.COV_ENABLE_GUI, 0, physicsClientId=client_id
+                    )
         except pybullet.error as exc:  # e.g. a second GUI window in one process
+            if self._quiet_gui is not None:
+                self._quiet_gui.stop()
             raise InputError(f"--gui could not open PyBullet's window: {exc}") from None
         if client_id < 0:
+            if self._quiet_gui is not None:
+                self._quiet_gui.stop()
             if gui:
                 raise InputError("--gui could not open PyBullet's window (only one per process)")
             raise RuntimeError("PyBullet refused a DIRECT connection")
         self.id: int = client_id
         self._connected = True
-        if gui:
-            pybullet.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0, physicsClientId=self.id)
 
     @property
     def connected(self) -> bool:
@@ -85,6 +98,8 @@ class PhysicsClient:
             self._connected = False
             with silenced_c_output():
                 self.pb.disconnect(physicsClientId=self.id)
+            if self._quiet_gui is not None:
+                self._quiet_gui.stop()
 
     def __enter__(self) -> PhysicsClient:
         return self
