@@ -8,8 +8,9 @@ robots for one control step (``drive``), reports poses, and senses (``sense``).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -59,8 +60,36 @@ class Camera(Protocol):
         ...
 
 
+class Window(Protocol):
+    """A backend's own live window (PyBullet's GUI): draws a run as it goes."""
+
+    def update(
+        self,
+        step: int,
+        steps_total: int,
+        poses: np.ndarray,
+        text: str,
+        explored_rgb: np.ndarray | None = None,
+    ) -> None:
+        """Show the state after ``step`` steps (``explored_rgb``: the explored cells' colours)."""
+        ...
+
+
+@runtime_checkable
+class WindowBackend(Protocol):
+    """A backend that can show a run in its own window (declared by having ``make_window``)."""
+
+    def make_window(
+        self,
+        robot_rgb01: Sequence[tuple[float, float, float]],
+        explored_shape: tuple[int, int] | None,
+    ) -> Window:
+        """The live window of the reset scene; ``explored_shape``: the overlay's pixels."""
+        ...
+
+
 class Backend(Protocol):
-    """What the simulation loop needs from a backend (see SPEC section 3)."""
+    """What the simulation loop needs from a backend (docs/design.md, "Backends")."""
 
     name: str
     has_camera: bool

@@ -1,15 +1,16 @@
-"""Small helpers shared by CLI commands: parsing KEY=VALUE options, progress bars.
+"""Small helpers shared by CLI commands: parsing KEY=VALUE options, the help formatter.
 
-``format_table`` lives in ``experiments.table`` (re-exported here for the commands).
+``format_table`` lives in ``experiments.table`` and ``StepProgress`` in ``cli.progress``
+(both re-exported here for the commands).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
 from typing import Any
 
+from bullet_search.cli.progress import StepProgress
 from bullet_search.errors import InputError
 from bullet_search.experiments.table import format_table
 
@@ -52,35 +53,6 @@ def parse_params(items: list[str] | None) -> dict[str, Any]:
         except json.JSONDecodeError:
             out[key] = raw
     return out
-
-
-class StepProgress:
-    """A tqdm bar over a run's steps, created at the first step (when the total is known)."""
-
-    def __init__(self, desc: str, quiet: bool) -> None:
-        self.desc = desc
-        self.quiet = quiet
-        self.bar: Any = None
-
-    def __call__(self, t: int, total: int) -> None:
-        if self.quiet:
-            return
-        if self.bar is None:
-            from tqdm import tqdm
-
-            self.bar = tqdm(
-                total=total,
-                desc=self.desc,
-                unit="step",
-                file=sys.stderr,
-                dynamic_ncols=True,
-                leave=False,
-            )
-        self.bar.update(t - self.bar.n)
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
 
 
 __all__ = ["StepProgress", "format_table", "parse_params", "positive_int"]
