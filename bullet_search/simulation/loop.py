@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
@@ -22,7 +22,7 @@ from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.metrics.budget import max_area_cells, search_time_steps
 from bullet_search.metrics.coverage import CoverageTracker
 from bullet_search.simulation.state import RobotState
-from bullet_search.strategies.base import FollowPath, Idle, RobotView, StrategyContext
+from bullet_search.strategies.base import Action, FollowPath, Idle, RobotView, StrategyContext
 from bullet_search.strategies.registry import StrategyRegistry
 from bullet_search.world.model import World
 from bullet_search.world.raster import rasterize_obstacles
@@ -124,13 +124,15 @@ class Simulation:
             for r in self.robots
         }
 
-    def _decide(self) -> dict[int, Any]:
+    def _decide(self, external: Mapping[int, Action] | None = None) -> dict[int, Any]:
         actions: dict[int, Any] = {}
         views = self._views()
         for robot in self.robots:
             i = robot.robot_id
             if robot.frozen(self.step_index):
                 actions[i] = Idle(interrupted=True)
+            elif external is not None and i in external:
+                actions[i] = external[i]  # supplied from outside (bullet_search.env)
             else:
                 actions[i] = self.agents[i].act(views[i])
         return actions
@@ -159,10 +161,14 @@ class Simulation:
         b[reason] = b.get(reason, 0) + 1
         self.interrupted_series[self.step_index + 1, robot_id] = True
 
-    def step(self) -> None:
-        """Advance one control step through the phases."""
+    def step(self, external: Mapping[int, Action] | None = None) -> None:
+        """Advance one control step through the phases.
+
+        ``external`` (robot id -> Idle/FollowPath) replaces those robots' own decisions in the
+        decide phase (the PettingZoo env, ``bullet_search.env``); frozen robots still idle.
+        """
         t0 = time.perf_counter()
-        actions = self._decide()
+        actions = self._decide(external)
         self.last_actions = actions
         paths = [
             a.waypoints_m if isinstance(a, FollowPath) else None

@@ -1,0 +1,23 @@
+"""A PettingZoo environment over bullet-search's worlds, backends, maps, meetings and metrics.
+
+Needs the optional extra ``pip install bullet-search[env]`` (pettingzoo, gymnasium); nothing
+outside this package imports them. ``parallel_env(...)`` returns a ``ParallelEnv`` stepping the
+simulator's own tick loop, ``aec_env(...)`` the same through PettingZoo's ``parallel_to_aec``,
+and ``StrategyPolicy`` drives it with any registered strategy. See docs/env.md.
+"""
+
+from __future__ import annotations
+
+try:
+    import gymnasium  # noqa: F401
+    import pettingzoo  # noqa: F401
+except ImportError as exc:  # pragma: no cover - depends on the installed extras
+    raise ImportError(
+        "bullet_search.env needs the optional extra: pip install 'bullet-search[env]'"
+    ) from exc
+
+from bullet_search.env.options import EnvOptions
+from bullet_search.env.parallel import SearchParallelEnv, aec_env, parallel_env
+from bullet_search.env.policy import StrategyPolicy
+
+__all__ = ["EnvOptions", "SearchParallelEnv", "StrategyPolicy", "aec_env", "parallel_env"]

@@ -1,0 +1,353 @@
+"""``parallel_env``: a PettingZoo ParallelEnv that drives the simulator's own ``Simulation``.
+
+One ``env.step(actions)`` is one control step of the same tick loop as ``bullet-search run``
+(decide with the supplied actions, drive, sense, update, coordinate): the actions enter the
+decide phase through ``Simulation.step(external)``, everything after it is unchanged, so the
+maps, meetings, coverage and metrics are the CLI's. Spaces: ``bullet_search.env.spaces``;
+reward, episodes and the StrategyPolicy equivalence: docs/env.md.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec
+
+from bullet_search.backends import make_backend
+from bullet_search.config import RunConfig
+from bullet_search.coordination.meetings import proximity_graph
+from bullet_search.env.episode import (
+    EpisodeClock,
+    EpisodeVideo,
+    episode_result,
+    record_episode,
+    write_episode,
+)
+from bullet_search.env.options import EnvOptions, split_options
+from bullet_search.env.spaces import (
+    ActionConverter,
+    action_space,
+    crop_window,
+    map_crop,
+    max_pool,
+    observation_space,
+    pose_observation,
+)
+from bullet_search.env.strategy import policy_strategy_class
+from bullet_search.errors import InputError
+from bullet_search.metrics.budget import search_time_steps
+from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.result import Result, robot_metrics
+from bullet_search.strategies.base import RobotView
+from bullet_search.strategies.registry import StrategyRegistry, default_registry
+from bullet_search.world.loader import load_world
+from bullet_search.world.model import World
+from bullet_search.world.start import start_poses
+
+
+class SearchParallelEnv(ParallelEnv):
+    """N searching robots ("robot_0".."robot_{N-1}") acting simultaneously each control step."""
+
+    metadata = {"name": "bullet_search_v0", "render_modes": [], "is_parallelizable": True}
+
+    def __init__(
+        self,
+        world: World,
+        config: RunConfig,
+        options: EnvOptions,
+        registry: StrategyRegistry,
+        video: Path | None = None,
+    ) -> None:
+        self.world = world
+        self.config = config
+        self.options = options
+        self.registry = registry
+        self.video_path = video
+        self.render_mode = None
+        n = config.robots
+        self.possible_agents = [f"robot_{i}" for i in range(n)]
+        self.agent_index = {a: i for i, a in enumerate(self.possible_agents)}
+        self.agents: list[str] = []
+        r_cells, gamma = config.sensing_range_cells, config.motion_scale
+        self.tau = search_time_steps(world.cols, world.rows, r_cells, gamma, n, config.k)
+        if self.tau < 1:
+            raise InputError(
+                f"the time budget is empty: tau = {self.tau} steps for {n} robots, k = {config.k}"
+            )
+        self.steps_total = self.tau if config.steps is None else min(config.steps, self.tau)
+        self.comm_range_m = config.comm_range * world.cell_m
+        max_speed = gamma * world.cell_m / config.dt_s
+        self.observation_spaces = {
+            a: observation_space(
+                world.width_m,
+                world.height_m,
+                n,
+                self.steps_total,
+                config.meeting_steps,
+                options.crop_cells,
+                options.covered_channel,
+            )
+            for a in self.possible_agents
+        }
+        self.action_spaces = {
+            a: action_space(options.action_mode, options.n_headings, max_speed, config.max_turn_rps)
+            for a in self.possible_agents
+        }
+        self.converter = ActionConverter(
+            options.action_mode,
+            options.n_headings,
+            options.waypoint_m,
+            options.velocity_horizon_s,
+            world.width_m,
+            world.height_m,
+            margin_m=0.5 * world.cell_m,
+        )
+        self.backend = make_backend(config.backend)
+        self.simulation: Simulation | None = None
+        self._seed = config.seed
+        self._episodes = 0
+        self._meeting_of: list[tuple[int, tuple[int, ...]] | None] = [None] * n
+        self._seen_meetings = 0
+        self._prev_cov = np.zeros(n, dtype=np.int64)
+        self._prev_sensed = np.zeros(n, dtype=np.int64)
+        self.clock = EpisodeClock()
+        self.video: EpisodeVideo | None = None
+
+    # --- PettingZoo API ---------------------------------------------------------------------
+    def observation_space(self, agent: str) -> Any:
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent: str) -> Any:
+        return self.action_spaces[agent]
+
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Any], dict[str, Any]]:
+        """Start an episode: a fresh ``Simulation`` seeded with ``seed``.
+
+        Without ``seed`` the first episode uses the constructor's seed and each later one the
+        previous seed + 1 (so episodes differ but a run of resets is reproducible). ``options``
+        is accepted for the API and ignored.
+        """
+        if seed is not None:
+            self._seed = int(seed)
+        elif self._episodes:
+            self._seed += 1
+        self._episodes += 1
+        if self.video is not None:
+            self.video.finish(abort=True)
+        config = self.config.replace(seed=self._seed)
+        self.clock = EpisodeClock()
+        self.simulation = Simulation(config, self.world, self.backend, self.registry)
+        sim = self.simulation
+        n = len(self.possible_agents)
+        self._meeting_of = [None] * n
+        self._seen_meetings = 0
+        self._prev_cov = sim.tracker.coverage_cells.copy()
+        self._prev_sensed = sim.tracker.sensed_cells.copy()
+        self.agents = list(self.possible_agents)
+        if self.video_path is not None:
+            self.video = EpisodeVideo(self.video_path, self.world, config)
+            self.video.observe(sim)
+        return self._observations(), self._infos()
+
+    def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
+        """One control step of the tick loop with these actions (see the module docstring)."""
+        if not self.agents or self.simulation is None:
+            raise RuntimeError("step() after the episode ended: call reset()")
+        t0 = time.perf_counter()
+        sim = self.simulation
+        external = {}
+        for agent, action in actions.items():
+            if agent not in self.agent_index:
+                raise ValueError(f"unknown agent {agent!r}; agents are {self.possible_agents}")
+            i = self.agent_index[agent]
+            external[i] = self.converter.convert(action, sim.robots[i].pose)
+        sim.step(external)
+        self._note_meetings()
+        cov, sensed = sim.tracker.coverage_cells, sim.tracker.sensed_cells
+        gained = cov - self._prev_cov
+        overlap = (sensed - self._prev_sensed) - gained
+        self._prev_cov, self._prev_sensed = cov.copy(), sensed.copy()
+        penalty = self.options.overlap_penalty
+        rewards = {
+            a: float(gained[i]) - penalty * float(overlap[i]) for a, i in self.agent_index.items()
+        }
+        done = sim.step_index >= sim.steps_total
+        at_tau = done and sim.steps_total == sim.tau
+        terminations = dict.fromkeys(self.agents, at_tau)
+        truncations = dict.fromkeys(self.agents, done and not at_tau)
+        observations, infos = self._observations(), self._infos()
+        if self.video is not None:
+            self.video.observe(sim)
+            if done:
+                self.video.finish()
+        self.clock.add_step(time.perf_counter() - t0)
+        if done:
+            self.agents = []
+        return observations, rewards, terminations, truncations, infos
+
+    def render(self) -> None:
+        """No interactive rendering: pass ``video=`` for an episode video (docs/env.md)."""
+        return None
+
+    def close(self) -> None:
+        if self.video is not None:
+            self.video.finish(abort=True)
+        self.backend.close()
+
+    # --- the episode as a run ---------------------------------------------------------------
+    def result(self) -> Result:
+        """The episode so far as the ``Result`` behind result.json (same as ``run()``'s)."""
+        return episode_result(self._sim(), self.world, self.clock)
+
+    def write_run_folder(self, out: str | Path | None = None, plots: bool = True) -> Path:
+        """Write the episode as a run folder (default: a new one under runs/); return it."""
+        env_json = {"env_options": self.options.to_dict()}
+        return write_episode(
+            self.result(), self._sim(), self.world, env_json, Path(out) if out else None, plots
+        )
+
+    def record(self, db: str | Path) -> str:
+        """Store the episode in a sweep database (``bullet-search report --db``); its hash."""
+        return record_episode(self.result(), self._sim(), self.world, Path(db))
+
+    # --- what a StrategyPolicy may see ------------------------------------------------------
+    def robot_view(self, agent: str) -> RobotView | None:
+        """The ``RobotView`` the tick loop would give ``agent``'s strategy agent; None if frozen."""
+        sim = self._sim()
+        robot = sim.robots[self.agent_index[agent]]
+        if robot.frozen(sim.step_index):
+            return None
+        return RobotView(robot.robot_id, sim.step_index, robot.pose.copy(), robot.map)
+
+    # --- internals --------------------------------------------------------------------------
+    def _sim(self) -> Simulation:
+        if self.simulation is None:
+            raise RuntimeError("reset() has not been called")
+        return self.simulation
+
+    def _note_meetings(self) -> None:
+        coordinator = self._sim().coordinator
+        if coordinator is None:
+            return
+        for meeting, _ in coordinator.meetings[self._seen_meetings :]:
+            for i in meeting.members:
+                self._meeting_of[i] = (int(meeting.step), tuple(int(j) for j in meeting.members))
+        self._seen_meetings = len(coordinator.meetings)
+
+    def _observations(self) -> dict[str, dict[str, np.ndarray]]:
+        sim = self._sim()
+        opts = self.options
+        t = sim.step_index
+        n = len(sim.robots)
+        positions = np.stack([r.pose[:2] for r in sim.robots])
+        near = proximity_graph(positions, self.comm_range_m).astype(np.int8)
+        time_left = np.array([(sim.tau - t) / sim.tau], dtype=np.float32)
+        steps_left = np.array([sim.steps_total - t], dtype=np.int64)
+        scale, size = opts.crop_scale, opts.crop_cells
+        out = {}
+        for agent, i in self.agent_index.items():
+            robot = sim.robots[i]
+            row, col = robot.map.cell_of(robot.pose[:2])
+            layers = [map_crop(robot.map.cells, row, col, size, scale)]
+            if opts.covered_channel:
+                mine = crop_window(sim.tracker.first_by, row, col, size * scale, -1) == i
+                layers.append(max_pool(mine, scale).astype(np.uint8))
+            meeting = np.zeros(n, dtype=np.int8)
+            record = self._meeting_of[i]
+            if record is not None and (robot.frozen(t) or record[0] == t):
+                meeting[list(record[1])] = 1
+                meeting[i] = 0
+            out[agent] = {
+                "pose": pose_observation(robot.pose, self.world.width_m, self.world.height_m),
+                "steps_left": steps_left.copy(),
+                "time_left": time_left.copy(),
+                "map": np.stack(layers),
+                "meeting": meeting,
+                "meeting_steps_left": np.array(
+                    [max(robot.frozen_until_step - t, 0)], dtype=np.int64
+                ),
+                "neighbours": near[i].copy(),
+            }
+        return out
+
+    def _infos(self) -> dict[str, dict[str, Any]]:
+        """Per robot: its entry of result.json as it stands now, plus the step."""
+        sim = self._sim()
+        tracker = sim.tracker
+        infos = {}
+        for agent, i in self.agent_index.items():
+            r = sim.robots[i]
+            info = robot_metrics(
+                i,
+                int(tracker.coverage_cells[i]),
+                int(tracker.sensed_cells[i]),
+                r.interrupted_steps,
+                r.distance_m,
+                sim.area_max,
+                sim.tau,
+                sim.breakdown[i],
+            )
+            info["step"] = sim.step_index
+            infos[agent] = info
+        return infos
+
+
+def _world_and_name(world: str | Path | World) -> tuple[World, str]:
+    if isinstance(world, World):
+        return world, world.name
+    return load_world(world), str(world)
+
+
+def parallel_env(
+    world: str | Path | World = "world2",
+    robots: int = 3,
+    backend: str = "grid",
+    k: float = 0.6,
+    seed: int = 0,
+    video: str | Path | None = None,
+    **options: Any,
+) -> SearchParallelEnv:
+    """A PettingZoo ParallelEnv over a world (a name, a YAML path or a ``World``).
+
+    ``options``: the ``EnvOptions`` fields (action_mode, crop_cells, strategy, ...) and any
+    ``RunConfig`` field (steps, sensing_range_cells, meeting_steps, strategy_params, ...).
+    ``video``: write each episode's video there (.mp4/.webm, as ``bullet-search run --video``).
+    Bad values raise ``InputError`` before anything is built.
+    """
+    env_options, run_kw = split_options(options)
+    world_obj, world_name = _world_and_name(world)
+    registry = default_registry()
+    if env_options.strategy is not None:
+        registry.get(env_options.strategy)  # unknown strategy -> InputError
+        strategy_name = env_options.strategy
+    else:
+        strategy_name = env_options.policy_name
+        if strategy_name in registry.names():
+            raise InputError(
+                f"policy_name '{strategy_name}' is a registered strategy; pass strategy="
+                f"'{strategy_name}' to run it, or choose another policy_name"
+            )
+        registry.register(policy_strategy_class(strategy_name, env_options.meetings))
+    config = RunConfig(
+        world=world_name,
+        strategy=strategy_name,
+        robots=robots,
+        seed=seed,
+        k=k,
+        backend=backend,
+        **run_kw,
+    )
+    start_poses(world_obj, config.robots)  # too many robots for the start area -> error now
+    video_path = Path(video) if video is not None else None
+    return SearchParallelEnv(world_obj, config, env_options, registry, video_path)
+
+
+def aec_env(**kwargs: Any) -> Any:
+    """The same env as an AEC env, through PettingZoo's own ``parallel_to_aec``."""
+    return parallel_to_aec(parallel_env(**kwargs))

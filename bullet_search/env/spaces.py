@@ -1,0 +1,172 @@
+"""Observation and action spaces of the env, and the conversions to and from the simulation.
+
+Observation of robot i (a ``gymnasium.spaces.Dict``; docs/env.md has the table):
+
+- ``pose`` float32 (3,): x_m, y_m in the world rectangle, yaw_rad in [-π, π].
+- ``steps_left`` int64 (1,): control steps until this episode ends (τ, or the ``steps`` cap).
+- ``time_left`` float32 (1,): (τ - t) / τ, the fraction of the paper's budget τ left.
+- ``map`` uint8 (C, S, S): a crop of robot i's own occupancy map centred on its cell, S =
+  ``crop_cells`` pixels of ``crop_scale`` x ``crop_scale`` cells, rows along +y like the map.
+  Channel 0: 0 unknown, 1 free, 2 occupied (a pixel is the "worst" of its cells: occupied >
+  unknown > free; outside the world is occupied). Channel 1 with ``covered_channel``: 1 where
+  a cell of the pixel is credited to robot i (its coverage, the reward's cells).
+- ``meeting`` int8 (N,): 1 for the other members of the meeting robot i stands in now.
+- ``meeting_steps_left`` int64 (1,): steps until robot i is free again (0 when not meeting).
+- ``neighbours`` int8 (N,): 1 for the other robots within communication range now.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
+from bullet_search.strategies.base import Action, FollowPath, Idle
+
+# occupancy value -> "badness" rank (free 0 < unknown 1 < occupied 2) and back (an involution)
+_RANK = np.zeros(3, dtype=np.uint8)
+_RANK[FREE], _RANK[UNKNOWN], _RANK[OCCUPIED] = 0, 1, 2
+_VALUE = np.zeros(3, dtype=np.uint8)
+_VALUE[0], _VALUE[1], _VALUE[2] = FREE, UNKNOWN, OCCUPIED
+
+
+def crop_window(cells: np.ndarray, row: int, col: int, size: int, fill: int) -> np.ndarray:
+    """The (size, size) window of ``cells`` centred on (row, col); outside cells are ``fill``."""
+    rows, cols = cells.shape
+    r0, c0 = row - size // 2, col - size // 2
+    out = np.full((size, size), fill, dtype=cells.dtype)
+    a0, a1 = max(r0, 0), min(r0 + size, rows)
+    b0, b1 = max(c0, 0), min(c0 + size, cols)
+    if a0 < a1 and b0 < b1:
+        out[a0 - r0 : a1 - r0, b0 - c0 : b1 - c0] = cells[a0:a1, b0:b1]
+    return out
+
+
+def max_pool(window: np.ndarray, scale: int) -> np.ndarray:
+    """Block maximum over ``scale`` x ``scale`` blocks of a square window."""
+    if scale == 1:
+        return window
+    s = window.shape[0] // scale
+    return window.reshape(s, scale, s, scale).max(axis=(1, 3))
+
+
+def map_crop(cells: np.ndarray, row: int, col: int, size_px: int, scale: int) -> np.ndarray:
+    """Channel 0 of the ``map`` observation (see the module docstring)."""
+    window = crop_window(cells, row, col, size_px * scale, OCCUPIED)
+    if scale == 1:
+        return window
+    return _VALUE[max_pool(_RANK[window], scale)]
+
+
+def observation_space(
+    width_m: float,
+    height_m: float,
+    n_robots: int,
+    steps_total: int,
+    meeting_steps: int,
+    crop_cells: int,
+    covered_channel: bool,
+) -> spaces.Dict:
+    """The Dict space of one robot's observation."""
+    channels = 2 if covered_channel else 1
+    high_map = np.full((channels, crop_cells, crop_cells), OCCUPIED, dtype=np.uint8)
+    if covered_channel:
+        high_map[1] = 1
+    pi = np.float32(math.pi)
+    return spaces.Dict(
+        {
+            "pose": spaces.Box(
+                low=np.array([0.0, 0.0, -pi], dtype=np.float32),
+                high=np.array([width_m, height_m, pi], dtype=np.float32),
+                dtype=np.float32,
+            ),
+            "steps_left": spaces.Box(0, steps_total, shape=(1,), dtype=np.int64),
+            "time_left": spaces.Box(0.0, 1.0, shape=(1,), dtype=np.float32),
+            "map": spaces.Box(np.zeros_like(high_map), high_map, dtype=np.uint8),
+            "meeting": spaces.MultiBinary(n_robots),
+            "meeting_steps_left": spaces.Box(0, meeting_steps, shape=(1,), dtype=np.int64),
+            "neighbours": spaces.MultiBinary(n_robots),
+        }
+    )
+
+
+def pose_observation(pose: np.ndarray, width_m: float, height_m: float) -> np.ndarray:
+    """x, y clipped to the world, yaw wrapped to [-π, π], as float32."""
+    yaw = math.remainder(float(pose[2]), 2.0 * math.pi)
+    out = np.array([pose[0], pose[1], yaw], dtype=np.float32)
+    pi = np.float32(math.pi)
+    return np.clip(
+        out, np.array([0, 0, -pi], np.float32), np.array([width_m, height_m, pi], np.float32)
+    )
+
+
+def action_space(mode: str, n_headings: int, max_speed_mps: float, max_turn_rps: float) -> Any:
+    """Heading mode: Discrete(n_headings + 1), the last action stays. Velocity: Box (v, ω)."""
+    if mode == "heading":
+        return spaces.Discrete(n_headings + 1)
+    return spaces.Box(
+        low=np.array([0.0, -max_turn_rps], dtype=np.float32),
+        high=np.array([max_speed_mps, max_turn_rps], dtype=np.float32),
+        dtype=np.float32,
+    )
+
+
+class ActionConverter:
+    """Turns an action of the space into the ``FollowPath``/``Idle`` a strategy would emit."""
+
+    def __init__(
+        self,
+        mode: str,
+        n_headings: int,
+        waypoint_m: float,
+        horizon_s: float,
+        width_m: float,
+        height_m: float,
+        margin_m: float,
+    ) -> None:
+        self.mode = mode
+        self.n_headings = n_headings
+        self.waypoint_m = waypoint_m
+        self.horizon_s = horizon_s
+        self.low = np.array([margin_m, margin_m])
+        self.high = np.array([width_m - margin_m, height_m - margin_m])
+        angles = 2.0 * np.pi * np.arange(n_headings) / n_headings
+        self.unit = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+
+    def _path(self, target: np.ndarray) -> FollowPath:
+        return FollowPath(np.clip(target, self.low, self.high).reshape(1, 2))
+
+    def convert(self, action: Any, pose: np.ndarray) -> Action:
+        """A native Idle/FollowPath passes through; a space element becomes a waypoint."""
+        if isinstance(action, Idle | FollowPath):
+            return action
+        if self.mode == "heading":
+            a = int(np.asarray(action).reshape(()))
+            if not 0 <= a <= self.n_headings:
+                raise ValueError(f"heading action must be in 0..{self.n_headings}, got {a}")
+            if a == self.n_headings:
+                return Idle()
+            return self._path(pose[:2] + self.waypoint_m * self.unit[a])
+        v, omega = (float(x) for x in np.asarray(action, dtype=float).reshape(2))
+        if not (math.isfinite(v) and math.isfinite(omega)):
+            raise ValueError(f"velocity action must be finite, got {(v, omega)}")
+        v = max(v, 0.0)
+        if v * self.horizon_s < 1e-9:
+            return Idle()
+        return self._path(pose[:2] + arc_displacement(float(pose[2]), v, omega, self.horizon_s))
+
+
+def arc_displacement(yaw: float, v: float, omega: float, t_s: float) -> np.ndarray:
+    """Where a unicycle at the origin heading ``yaw`` is after driving (v, ω) for ``t_s``."""
+    if abs(omega) < 1e-9:
+        return np.array([v * t_s * math.cos(yaw), v * t_s * math.sin(yaw)])
+    r = v / omega
+    return np.array(
+        [
+            r * (math.sin(yaw + omega * t_s) - math.sin(yaw)),
+            -r * (math.cos(yaw + omega * t_s) - math.cos(yaw)),
+        ]
+    )
