@@ -9,6 +9,7 @@ reward, episodes and the StrategyPolicy equivalence: docs/env.md.
 
 from __future__ import annotations
 
+import math
 import time
 from pathlib import Path
 from typing import Any
@@ -19,7 +20,7 @@ from pettingzoo.utils.conversions import parallel_to_aec
 
 from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
-from bullet_search.coordination.meetings import proximity_graph
+from bullet_search.env.crops import PooledMap, covered_crop
 from bullet_search.env.episode import (
     EpisodeClock,
     EpisodeVideo,
@@ -31,9 +32,6 @@ from bullet_search.env.options import EnvOptions, split_options
 from bullet_search.env.spaces import (
     ActionConverter,
     action_space,
-    crop_window,
-    map_crop,
-    max_pool,
     observation_space,
     pose_observation,
 )
@@ -106,6 +104,14 @@ class SearchParallelEnv(ParallelEnv):
             world.height_m,
             margin_m=0.5 * world.cell_m,
         )
+        self._map_shape = (
+            2 if options.covered_channel else 1,
+            options.crop_cells,
+            options.crop_cells,
+        )
+        self._reach = int(math.ceil(r_cells)) + 2  # cells one step's sensing can change
+        self._pooled: list[PooledMap] = []
+        self._pooled_of: list[tuple[int, int]] = []
         self.backend = make_backend(config.backend)
         self.simulation: Simulation | None = None
         self._seed = config.seed
@@ -147,6 +153,11 @@ class SearchParallelEnv(ParallelEnv):
         n = len(self.possible_agents)
         self._meeting_of = [None] * n
         self._seen_meetings = 0
+        self._pooled = [
+            PooledMap(self.world.shape, self.options.crop_scale, self._reach) for _ in range(n)
+        ]
+        self._pooled_of: list[tuple[int, int]] = [(-1, -1)] * n
+        self._refresh_pooled(set(range(n)))
         self._prev_cov = sim.tracker.coverage_cells.copy()
         self._prev_sensed = sim.tracker.sensed_cells.copy()
         self.agents = list(self.possible_agents)
@@ -168,7 +179,7 @@ class SearchParallelEnv(ParallelEnv):
             i = self.agent_index[agent]
             external[i] = self.converter.convert(action, sim.robots[i].pose)
         sim.step(external)
-        self._note_meetings()
+        self._refresh_pooled(self._note_meetings())
         cov, sensed = sim.tracker.coverage_cells, sim.tracker.sensed_cells
         gained = cov - self._prev_cov
         overlap = (sensed - self._prev_sensed) - gained
@@ -231,33 +242,58 @@ class SearchParallelEnv(ParallelEnv):
             raise RuntimeError("reset() has not been called")
         return self.simulation
 
-    def _note_meetings(self) -> None:
+    def _note_meetings(self) -> set[int]:
+        """Record the meetings held in the last step; return their members."""
         coordinator = self._sim().coordinator
+        met: set[int] = set()
         if coordinator is None:
-            return
+            return met
         for meeting, _ in coordinator.meetings[self._seen_meetings :]:
             for i in meeting.members:
                 self._meeting_of[i] = (int(meeting.step), tuple(int(j) for j in meeting.members))
+                met.add(int(i))
         self._seen_meetings = len(coordinator.meetings)
+        return met
+
+    def _cell(self, pose: np.ndarray) -> tuple[int, int]:
+        """(row, col) of a pose, as ``OccupancyMap.cell_of`` (clipped), without numpy calls."""
+        rows, cols = self.world.shape
+        cell_m = self.world.cell_m
+        row = min(max(int(math.floor(float(pose[1]) / cell_m)), 0), rows - 1)
+        col = min(max(int(math.floor(float(pose[0]) / cell_m)), 0), cols - 1)
+        return row, col
+
+    def _refresh_pooled(self, rebuild: set[int]) -> None:
+        """Keep each robot's pooled map current: whole after a meeting, else near the robot."""
+        for robot in self._sim().robots:
+            i, m = robot.robot_id, robot.map
+            key = (id(m.cells), m.revision)
+            if i in rebuild or key[0] != self._pooled_of[i][0]:
+                self._pooled[i].rebuild(m.cells)
+            elif key[1] != self._pooled_of[i][1]:
+                self._pooled[i].refresh_near(m.cells, *self._cell(robot.pose))
+            self._pooled_of[i] = key
 
     def _observations(self) -> dict[str, dict[str, np.ndarray]]:
         sim = self._sim()
         opts = self.options
         t = sim.step_index
         n = len(sim.robots)
-        positions = np.stack([r.pose[:2] for r in sim.robots])
-        near = proximity_graph(positions, self.comm_range_m).astype(np.int8)
-        time_left = np.array([(sim.tau - t) / sim.tau], dtype=np.float32)
-        steps_left = np.array([sim.steps_total - t], dtype=np.int64)
+        positions = np.array([r.pose[:2] for r in sim.robots])
+        gaps = positions[:, None, :] - positions[None, :, :]
+        near = (np.einsum("ijk,ijk->ij", gaps, gaps) <= self.comm_range_m**2).astype(np.int8)
+        np.fill_diagonal(near, 0)  # as coordination.meetings.proximity_graph, without checks
+        time_left = np.float32((sim.tau - t) / sim.tau)
+        steps_left = sim.steps_total - t
         scale, size = opts.crop_scale, opts.crop_cells
         out = {}
         for agent, i in self.agent_index.items():
             robot = sim.robots[i]
-            row, col = robot.map.cell_of(robot.pose[:2])
-            layers = [map_crop(robot.map.cells, row, col, size, scale)]
+            row, col = self._cell(robot.pose)
+            crop = np.empty(self._map_shape, dtype=np.uint8)
+            crop[0] = self._pooled[i].crop(row, col, size)
             if opts.covered_channel:
-                mine = crop_window(sim.tracker.first_by, row, col, size * scale, -1) == i
-                layers.append(max_pool(mine, scale).astype(np.uint8))
+                crop[1] = covered_crop(sim.tracker.first_by, i, row, col, size, scale)
             meeting = np.zeros(n, dtype=np.int8)
             record = self._meeting_of[i]
             if record is not None and (robot.frozen(t) or record[0] == t):
@@ -265,9 +301,9 @@ class SearchParallelEnv(ParallelEnv):
                 meeting[i] = 0
             out[agent] = {
                 "pose": pose_observation(robot.pose, self.world.width_m, self.world.height_m),
-                "steps_left": steps_left.copy(),
-                "time_left": time_left.copy(),
-                "map": np.stack(layers),
+                "steps_left": np.array([steps_left], dtype=np.int64),
+                "time_left": np.array([time_left], dtype=np.float32),
+                "map": crop,
                 "meeting": meeting,
                 "meeting_steps_left": np.array(
                     [max(robot.frozen_until_step - t, 0)], dtype=np.int64

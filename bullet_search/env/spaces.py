@@ -5,11 +5,12 @@ Observation of robot i (a ``gymnasium.spaces.Dict``; docs/env.md has the table):
 - ``pose`` float32 (3,): x_m, y_m in the world rectangle, yaw_rad in [-π, π].
 - ``steps_left`` int64 (1,): control steps until this episode ends (τ, or the ``steps`` cap).
 - ``time_left`` float32 (1,): (τ - t) / τ, the fraction of the paper's budget τ left.
-- ``map`` uint8 (C, S, S): a crop of robot i's own occupancy map centred on its cell, S =
-  ``crop_cells`` pixels of ``crop_scale`` x ``crop_scale`` cells, rows along +y like the map.
-  Channel 0: 0 unknown, 1 free, 2 occupied (a pixel is the "worst" of its cells: occupied >
-  unknown > free; outside the world is occupied). Channel 1 with ``covered_channel``: 1 where
-  a cell of the pixel is credited to robot i (its coverage, the reward's cells).
+- ``map`` uint8 (C, S, S): a crop of robot i's own occupancy map, S = ``crop_cells`` pixels of
+  ``crop_scale`` x ``crop_scale`` cells (a fixed pixel grid from the world's origin), centred
+  on the pixel holding the robot, rows along +y like the map. Channel 0: 0 unknown, 1 free,
+  2 occupied (a pixel is the "worst" of its cells: occupied > unknown > free; outside the
+  world is occupied; ``bullet_search.env.crops``). Channel 1 with ``covered_channel``: 1
+  where a cell of the pixel is credited to robot i (its coverage, the reward's cells).
 - ``meeting`` int8 (N,): 1 for the other members of the meeting robot i stands in now.
 - ``meeting_steps_left`` int64 (1,): steps until robot i is free again (0 when not meeting).
 - ``neighbours`` int8 (N,): 1 for the other robots within communication range now.
@@ -23,42 +24,11 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
+from bullet_search.maps.cells import OCCUPIED
 from bullet_search.strategies.base import Action, FollowPath, Idle
 
-# occupancy value -> "badness" rank (free 0 < unknown 1 < occupied 2) and back (an involution)
-_RANK = np.zeros(3, dtype=np.uint8)
-_RANK[FREE], _RANK[UNKNOWN], _RANK[OCCUPIED] = 0, 1, 2
-_VALUE = np.zeros(3, dtype=np.uint8)
-_VALUE[0], _VALUE[1], _VALUE[2] = FREE, UNKNOWN, OCCUPIED
-
-
-def crop_window(cells: np.ndarray, row: int, col: int, size: int, fill: int) -> np.ndarray:
-    """The (size, size) window of ``cells`` centred on (row, col); outside cells are ``fill``."""
-    rows, cols = cells.shape
-    r0, c0 = row - size // 2, col - size // 2
-    out = np.full((size, size), fill, dtype=cells.dtype)
-    a0, a1 = max(r0, 0), min(r0 + size, rows)
-    b0, b1 = max(c0, 0), min(c0 + size, cols)
-    if a0 < a1 and b0 < b1:
-        out[a0 - r0 : a1 - r0, b0 - c0 : b1 - c0] = cells[a0:a1, b0:b1]
-    return out
-
-
-def max_pool(window: np.ndarray, scale: int) -> np.ndarray:
-    """Block maximum over ``scale`` x ``scale`` blocks of a square window."""
-    if scale == 1:
-        return window
-    s = window.shape[0] // scale
-    return window.reshape(s, scale, s, scale).max(axis=(1, 3))
-
-
-def map_crop(cells: np.ndarray, row: int, col: int, size_px: int, scale: int) -> np.ndarray:
-    """Channel 0 of the ``map`` observation (see the module docstring)."""
-    window = crop_window(cells, row, col, size_px * scale, OCCUPIED)
-    if scale == 1:
-        return window
-    return _VALUE[max_pool(_RANK[window], scale)]
+# XOR 1 maps the cell states to their "badness" order and back (an involution):
+# free 1 -> 0 < unknown 0 -> 1 < occupied 2 -> 3
 
 
 def observation_space(
@@ -95,12 +65,13 @@ def observation_space(
 
 def pose_observation(pose: np.ndarray, width_m: float, height_m: float) -> np.ndarray:
     """x, y clipped to the world, yaw wrapped to [-π, π], as float32."""
+    x = min(max(float(pose[0]), 0.0), width_m)
+    y = min(max(float(pose[1]), 0.0), height_m)
     yaw = math.remainder(float(pose[2]), 2.0 * math.pi)
-    out = np.array([pose[0], pose[1], yaw], dtype=np.float32)
+    out = np.array([x, y, yaw], dtype=np.float32)
     pi = np.float32(math.pi)
-    return np.clip(
-        out, np.array([0, 0, -pi], np.float32), np.array([width_m, height_m, pi], np.float32)
-    )
+    out[2] = min(max(out[2], -pi), pi)  # float32 rounding may land just beyond ±π
+    return out
 
 
 def action_space(mode: str, n_headings: int, max_speed_mps: float, max_turn_rps: float) -> Any:

@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from bullet_search.env import parallel_env
-from bullet_search.env.spaces import arc_displacement, crop_window, map_crop
+from bullet_search.env import StrategyPolicy, parallel_env
+from bullet_search.env.crops import PooledMap, window
+from bullet_search.env.spaces import arc_displacement
 from bullet_search.errors import InputError
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.world.model import StartArea, World
@@ -20,22 +21,28 @@ def open_world(start=(6.0, 4.0)) -> World:
     return World("open12", 12.0, 8.0, 0.05, StartArea(start, (1.0, 1.0)))
 
 
-def test_crop_window_fills_outside_the_grid() -> None:
+def test_window_fills_outside_the_grid() -> None:
     cells = np.arange(25, dtype=np.int16).reshape(5, 5)
-    out = crop_window(cells, 0, 0, 4, -1)  # rows -2..1, cols -2..1
+    out = window(cells, -2, -2, 4, 4, -1)  # rows -2..1, cols -2..1
     expected = np.full((4, 4), -1)
     expected[2:, 2:] = [[0, 1], [5, 6]]
     assert np.array_equal(out, expected)
-    assert np.array_equal(crop_window(cells, 2, 2, 5, -1), cells)
+    assert np.array_equal(window(cells, 0, 0, 5, 5, -1), cells)
 
 
-def test_map_crop_pools_occupied_over_unknown_over_free() -> None:
-    cells = np.full((4, 4), FREE, dtype=np.uint8)
-    cells[0, 1] = UNKNOWN  # block (0, 0): free + unknown
-    cells[1, 2] = UNKNOWN  # block (0, 1): unknown + occupied
+def test_pooled_pixels_are_occupied_over_unknown_over_free() -> None:
+    cells = np.full((4, 6), FREE, dtype=np.uint8)  # 6 columns: the third pixel column is half out
+    cells[0, 1] = UNKNOWN  # pixel (0, 0): free + unknown
+    cells[1, 2] = UNKNOWN  # pixel (0, 1): unknown + occupied
     cells[0, 3] = OCCUPIED
-    out = map_crop(cells, 2, 2, 2, 2)  # the whole grid, 2 x 2 pixels of 2 x 2 cells
-    assert out.tolist() == [[UNKNOWN, OCCUPIED], [FREE, FREE]]
+    pooled = PooledMap(cells.shape, scale=2, reach_cells=1)
+    pooled.rebuild(cells)
+    crop = pooled.crop(2, 2, 4)  # 4 x 4 pixels centred on pixel (1, 1): starts at pixel (-1, -1)
+    assert crop[1:3, 1:4].tolist() == [[UNKNOWN, OCCUPIED, FREE], [FREE, FREE, FREE]]
+    assert np.all(crop[0] == OCCUPIED) and np.all(crop[:, 0] == OCCUPIED)  # outside the world
+    cells[3, 5] = UNKNOWN
+    pooled.refresh_near(cells, 3, 5)
+    assert pooled.crop(2, 2, 4)[2, 3] == UNKNOWN
 
 
 def test_arc_displacement_is_the_unicycle() -> None:
@@ -187,3 +194,34 @@ def test_bad_options_and_actions_are_named() -> None:
         env.step({a: 9 for a in env.agents})
     with pytest.raises(ValueError, match="robot_2 got no action"):
         env.step({"robot_0": 1, "robot_1": 1})
+
+
+@pytest.mark.parametrize(("backend", "steps"), [("grid", 173), ("bullet", 60)])
+def test_incremental_map_crops_equal_a_full_rebuild_every_step(backend: str, steps: int) -> None:
+    """Sensing changes a map only within reach of the robot; meetings rebuild the whole crop."""
+    env = parallel_env(
+        world=small_world(),
+        robots=3,
+        backend=backend,
+        steps=steps,
+        seed=3,
+        strategy="ars",
+        crop_cells=40,
+        crop_scale=3,
+    )
+    policy = StrategyPolicy(env)
+    obs, _ = env.reset()
+    checked = 0
+    while True:
+        for agent, i in env.agent_index.items():
+            robot = env.simulation.robots[i]
+            fresh = PooledMap(robot.map.shape, 3, reach_cells=0)
+            fresh.rebuild(robot.map.cells)
+            row, col = robot.map.cell_of(robot.pose[:2])
+            assert np.array_equal(obs[agent]["map"][0], fresh.crop(row, col, 40)), (agent, checked)
+        checked += 1
+        if not env.agents:
+            break
+        obs, *_ = env.step(policy(obs))
+    assert checked == steps + 1 and len(env.simulation.coordinator.meetings) >= 1
+    env.close()

@@ -1,0 +1,93 @@
+"""Each robot's map pooled to crop pixels, kept up to date incrementally (the ``map`` channel).
+
+The crop pixels form a fixed grid of ``scale`` x ``scale`` cell blocks aligned with the world's
+origin; a pixel holds the "worst" state of its cells (occupied > unknown > free; cells beyond
+the world are occupied). Pooling the whole map each step would cost more than a grid step of
+the simulation, so a robot's pooled map is rebuilt whole only at reset and when a meeting
+replaced its map, and otherwise only over the blocks within sensing reach of its pose — the
+only cells one step's sensing can change (``reach_cells`` = r + a rasterisation margin).
+``tests/env`` checks the incremental map against a full rebuild at every step, both backends.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from bullet_search.maps.cells import OCCUPIED
+
+WORST = OCCUPIED ^ 1  # the pooled "badness" of an occupied cell (see ``to_badness``)
+
+
+def to_badness(cells: np.ndarray) -> np.ndarray:
+    """Cell states to their order free 0 < unknown 1 < occupied 3 (XOR 1, its own inverse)."""
+    return cells ^ 1
+
+
+def block_max(window: np.ndarray, scale: int) -> np.ndarray:
+    """Maximum over each ``scale`` x ``scale`` block of a uint8 window (sides multiples of it).
+
+    A dilation with the block as kernel, anchored at its corner, sampled every ``scale``
+    cells: several times faster than a numpy reduction over two strided axes.
+    """
+    if scale == 1:
+        return window
+    kernel = np.ones((scale, scale), dtype=np.uint8)
+    grown = cv2.dilate(window, kernel, anchor=(0, 0), borderType=cv2.BORDER_REPLICATE)
+    return np.ascontiguousarray(grown[::scale, ::scale])
+
+
+def window(cells: np.ndarray, r0: int, c0: int, h: int, w: int, fill: int) -> np.ndarray:
+    """cells[r0:r0+h, c0:c0+w] with the part outside the grid set to ``fill``."""
+    rows, cols = cells.shape
+    out = np.full((h, w), fill, dtype=cells.dtype)
+    a0, a1 = max(r0, 0), min(r0 + h, rows)
+    b0, b1 = max(c0, 0), min(c0 + w, cols)
+    if a0 < a1 and b0 < b1:
+        out[a0 - r0 : a1 - r0, b0 - c0 : b1 - c0] = cells[a0:a1, b0:b1]
+    return out
+
+
+class PooledMap:
+    """One robot's occupancy map pooled to ``scale``-cell pixels (as badness, ``to_badness``)."""
+
+    def __init__(self, shape: tuple[int, int], scale: int, reach_cells: int) -> None:
+        self.scale = scale
+        self.reach = reach_cells
+        rows, cols = shape
+        self.blocks = (-(-rows // scale), -(-cols // scale))
+        self.pooled = np.full(self.blocks, WORST, dtype=np.uint8)
+
+    def rebuild(self, cells: np.ndarray) -> None:
+        """Pool the whole map."""
+        s = self.scale
+        h, w = self.blocks
+        self.pooled = block_max(to_badness(window(cells, 0, 0, h * s, w * s, OCCUPIED)), s)
+
+    def refresh_near(self, cells: np.ndarray, row: int, col: int) -> None:
+        """Re-pool the blocks within ``reach_cells`` of cell (row, col)."""
+        s = self.scale
+        h, w = self.blocks
+        b0, b1 = max((row - self.reach) // s, 0), min((row + self.reach) // s + 1, h)
+        d0, d1 = max((col - self.reach) // s, 0), min((col + self.reach) // s + 1, w)
+        part = window(cells, b0 * s, d0 * s, (b1 - b0) * s, (d1 - d0) * s, OCCUPIED)
+        self.pooled[b0:b1, d0:d1] = block_max(to_badness(part), s)
+
+    def crop(self, row: int, col: int, size_px: int) -> np.ndarray:
+        """The (size_px, size_px) pixels centred on the block of cell (row, col), as states."""
+        s = self.scale
+        half = size_px // 2
+        out = window(self.pooled, row // s - half, col // s - half, size_px, size_px, WORST)
+        out ^= 1
+        return out
+
+
+def covered_crop(
+    first_by: np.ndarray, robot_id: int, row: int, col: int, size_px: int, scale: int
+) -> np.ndarray:
+    """1 where a cell of the pixel is credited to ``robot_id`` (same pixel grid as the map)."""
+    half = size_px // 2
+    r0, c0 = (row // scale - half) * scale, (col // scale - half) * scale
+    n = size_px * scale
+    mine = (window(first_by, r0, c0, n, n, -1) == robot_id).view(np.uint8)
+    return block_max(mine, scale)
