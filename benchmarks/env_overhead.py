@@ -1,12 +1,14 @@
 """Env stepping versus the CLI loop: `python benchmarks/env_overhead.py [--backend grid bullet]`.
 
-The same run twice: ``simulation.run.run`` (what ``bullet-search run`` calls; its ``loop_s``
-times ``Simulation.run``) and ``bullet_search.env.parallel_env(..., strategy=S)`` driven by
-``StrategyPolicy`` (the loop ``obs = env.step(policy(obs))`` timed from after ``reset`` to the
-end). Both produce the identical result.json (timing aside; checked here for every repeat), so
-the difference is the env's own work: converting actions, building every robot's observation
+The same run twice: ``Simulation.run`` built exactly as ``simulation.run.run`` (what
+``bullet-search run`` calls) builds it, and ``bullet_search.env.parallel_env(...,
+strategy=S)`` driven by ``StrategyPolicy`` (the loop ``obs = env.step(policy(obs))`` timed
+from after ``reset`` to the end). Both produce the identical result.json (timing aside;
+checked here for every repeat), so the difference is the env's own work: converting actions, building every robot's observation
 (map crop, meetings, neighbours) and infos each step. Runs alternate CLI/env to share the
-machine's load; the table gives medians over ``--repeats``. Target: overhead <= 15 %.
+machine's load; the table gives medians over ``--repeats`` seeds of wall time and of CPU time
+(``time.process_time``: less sensitive to other processes on a shared machine; the CLI's CPU
+time excludes its setup). Target: overhead <= 15 %.
 """
 
 from __future__ import annotations
@@ -15,9 +17,12 @@ import argparse
 import statistics
 import time
 
+from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
 from bullet_search.env import StrategyPolicy, parallel_env
-from bullet_search.simulation.run import run
+from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.run import collect_result
+from bullet_search.strategies.registry import default_registry
 from bullet_search.world import load_world
 
 
@@ -27,13 +32,21 @@ def _comparable(d: dict) -> dict:
 
 def measure(
     backend: str, world: str, strategy: str, robots: int, steps: int, seed: int, **env_kw
-) -> tuple[float, float]:
-    """(CLI loop seconds, env loop seconds) of one seeded run of ``steps`` steps."""
+) -> tuple[float, float, float, float]:
+    """(CLI wall s, env wall s, CLI CPU s, env CPU s) of the loop of one seeded run."""
     w = load_world(world)
     config = RunConfig(
         world=world, strategy=strategy, robots=robots, seed=seed, backend=backend, steps=steps
     )
-    cli = run(config, world=w)
+    backend_obj = make_backend(backend)
+    try:  # what simulation.run.run does, with the loop's CPU time measured too
+        sim = Simulation(config, w, backend_obj, default_registry())
+        t0, cpu0 = time.perf_counter(), time.process_time()
+        sim.run()
+        cli_s, cli_cpu = time.perf_counter() - t0, time.process_time() - cpu0
+    finally:
+        backend_obj.close()
+    cli = collect_result(sim, w, cli_s, cli_s)
     env = parallel_env(
         world=world,
         robots=robots,
@@ -46,15 +59,15 @@ def measure(
     try:
         policy = StrategyPolicy(env)
         obs, _ = env.reset()
-        t0 = time.perf_counter()
+        t0, cpu0 = time.perf_counter(), time.process_time()
         while env.agents:
             obs, *_ = env.step(policy(obs))
-        env_s = time.perf_counter() - t0
+        env_s, env_cpu = time.perf_counter() - t0, time.process_time() - cpu0
         if _comparable(env.result().to_dict()) != _comparable(cli.to_dict()):
             raise AssertionError("the env and the CLI disagree: not the same run")
     finally:
         env.close()
-    return cli.timing["loop_s"], env_s
+    return cli_s, env_s, cli_cpu, env_cpu
 
 
 def main() -> None:
@@ -67,21 +80,21 @@ def main() -> None:
     p.add_argument("--repeats", type=int, default=5)
     args = p.parse_args()
     print(
-        "| backend | steps | CLI loop s (median) | env loop s (median) | overhead | "
-        "env ms/step |\n|---|---|---|---|---|---|"
+        "| backend | steps | CLI loop s | env loop s | overhead (wall) | CLI CPU s | env CPU s "
+        "| overhead (CPU) | env ms/step |\n|---|---|---|---|---|---|---|---|---|"
     )
     for backend in args.backend:
         steps = args.steps or (1000 if backend == "grid" else 400)
-        cli_s, env_s = [], []
-        for seed in range(args.repeats):
-            c, e = measure(backend, args.world, args.strategy, args.robots, steps, seed)
-            cli_s.append(c)
-            env_s.append(e)
-        ratios = [e / c - 1.0 for c, e in zip(cli_s, env_s, strict=True)]
-        mc, me = statistics.median(cli_s), statistics.median(env_s)
+        rows = [
+            measure(backend, args.world, args.strategy, args.robots, steps, seed)
+            for seed in range(args.repeats)
+        ]
+        cw, ew, cc, ec = (statistics.median(col) for col in zip(*rows, strict=True))
+        wall = statistics.median(e / c - 1.0 for c, e, _, _ in rows)
+        cpu = statistics.median(e / c - 1.0 for _, _, c, e in rows)
         print(
-            f"| {backend} | {steps} | {mc:.3f} | {me:.3f} | "
-            f"{100 * statistics.median(ratios):+.1f} % | {1000 * me / steps:.2f} |"
+            f"| {backend} | {steps} | {cw:.3f} | {ew:.3f} | {100 * wall:+.1f} % | {cc:.3f} | "
+            f"{ec:.3f} | {100 * cpu:+.1f} % | {1000 * ew / steps:.2f} |"
         )
 
 

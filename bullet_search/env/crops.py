@@ -32,9 +32,12 @@ def block_max(window: np.ndarray, scale: int) -> np.ndarray:
     """
     if scale == 1:
         return window
-    kernel = np.ones((scale, scale), dtype=np.uint8)
-    grown = cv2.dilate(window, kernel, anchor=(0, 0), borderType=cv2.BORDER_REPLICATE)
-    return np.ascontiguousarray(grown[::scale, ::scale])
+    grown = cv2.dilate(window, _kernel(scale), anchor=(0, 0), borderType=cv2.BORDER_REPLICATE)
+    return grown[::scale, ::scale]
+
+
+def _kernel(scale: int) -> np.ndarray:
+    return np.ones((scale, scale), dtype=np.uint8)
 
 
 def window(cells: np.ndarray, r0: int, c0: int, h: int, w: int, fill: int) -> np.ndarray:
@@ -49,20 +52,29 @@ def window(cells: np.ndarray, r0: int, c0: int, h: int, w: int, fill: int) -> np
 
 
 class PooledMap:
-    """One robot's occupancy map pooled to ``scale``-cell pixels (as badness, ``to_badness``)."""
+    """One robot's occupancy map pooled to ``scale``-cell pixels (as badness, ``to_badness``).
 
-    def __init__(self, shape: tuple[int, int], scale: int, reach_cells: int) -> None:
+    The pooled map sits inside a border of ``pad_px`` occupied pixels, so a crop of up to
+    2 ``pad_px`` pixels is one slice.
+    """
+
+    def __init__(
+        self, shape: tuple[int, int], scale: int, reach_cells: int, pad_px: int = 64
+    ) -> None:
         self.scale = scale
         self.reach = reach_cells
+        self.pad = pad_px
         rows, cols = shape
         self.blocks = (-(-rows // scale), -(-cols // scale))
-        self.pooled = np.full(self.blocks, WORST, dtype=np.uint8)
+        h, w = self.blocks
+        self.padded = np.full((h + 2 * pad_px, w + 2 * pad_px), WORST, dtype=np.uint8)
+        self.pooled = self.padded[pad_px : pad_px + h, pad_px : pad_px + w]
 
     def rebuild(self, cells: np.ndarray) -> None:
         """Pool the whole map."""
         s = self.scale
         h, w = self.blocks
-        self.pooled = block_max(to_badness(window(cells, 0, 0, h * s, w * s, OCCUPIED)), s)
+        self.pooled[:] = block_max(to_badness(window(cells, 0, 0, h * s, w * s, OCCUPIED)), s)
 
     def refresh_near(self, cells: np.ndarray, row: int, col: int) -> None:
         """Re-pool the blocks within ``reach_cells`` of cell (row, col)."""
@@ -70,16 +82,25 @@ class PooledMap:
         h, w = self.blocks
         b0, b1 = max((row - self.reach) // s, 0), min((row + self.reach) // s + 1, h)
         d0, d1 = max((col - self.reach) // s, 0), min((col + self.reach) // s + 1, w)
-        part = window(cells, b0 * s, d0 * s, (b1 - b0) * s, (d1 - d0) * s, OCCUPIED)
-        self.pooled[b0:b1, d0:d1] = block_max(to_badness(part), s)
+        r0, r1, c0, c1 = b0 * s, b1 * s, d0 * s, d1 * s
+        rows, cols = cells.shape
+        if r1 <= rows and c1 <= cols:  # inside the grid: no padded copy needed
+            part = to_badness(cells[r0:r1, c0:c1])
+        else:
+            part = to_badness(window(cells, r0, c0, r1 - r0, c1 - c0, OCCUPIED))
+        self.pooled[b0:b1, d0:d1] = block_max(part, s)
 
     def crop(self, row: int, col: int, size_px: int) -> np.ndarray:
         """The (size_px, size_px) pixels centred on the block of cell (row, col), as states."""
-        s = self.scale
-        half = size_px // 2
-        out = window(self.pooled, row // s - half, col // s - half, size_px, size_px, WORST)
-        out ^= 1
-        return out
+        if size_px > 2 * self.pad:
+            half = size_px // 2
+            s = self.scale
+            out = window(self.pooled, row // s - half, col // s - half, size_px, size_px, WORST)
+            out ^= 1
+            return out
+        r0 = row // self.scale - size_px // 2 + self.pad
+        c0 = col // self.scale - size_px // 2 + self.pad
+        return np.bitwise_xor(self.padded[r0 : r0 + size_px, c0 : c0 + size_px], 1)
 
 
 def covered_crop(

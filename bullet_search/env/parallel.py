@@ -104,11 +104,7 @@ class SearchParallelEnv(ParallelEnv):
             world.height_m,
             margin_m=0.5 * world.cell_m,
         )
-        self._map_shape = (
-            2 if options.covered_channel else 1,
-            options.crop_cells,
-            options.crop_cells,
-        )
+        self._grid = (world.rows, world.cols, world.cell_m)
         self._reach = int(math.ceil(r_cells)) + 2  # cells one step's sensing can change
         self._pooled: list[PooledMap] = []
         self._pooled_of: list[tuple[int, int]] = []
@@ -153,9 +149,9 @@ class SearchParallelEnv(ParallelEnv):
         n = len(self.possible_agents)
         self._meeting_of = [None] * n
         self._seen_meetings = 0
-        self._pooled = [
-            PooledMap(self.world.shape, self.options.crop_scale, self._reach) for _ in range(n)
-        ]
+        pad = self.options.crop_cells // 2 + 1  # crops are single slices
+        scale = self.options.crop_scale
+        self._pooled = [PooledMap(self.world.shape, scale, self._reach, pad) for _ in range(n)]
         self._pooled_of: list[tuple[int, int]] = [(-1, -1)] * n
         self._refresh_pooled(set(range(n)))
         self._prev_cov = sim.tracker.coverage_cells.copy()
@@ -257,10 +253,9 @@ class SearchParallelEnv(ParallelEnv):
 
     def _cell(self, pose: np.ndarray) -> tuple[int, int]:
         """(row, col) of a pose, as ``OccupancyMap.cell_of`` (clipped), without numpy calls."""
-        rows, cols = self.world.shape
-        cell_m = self.world.cell_m
-        row = min(max(int(math.floor(float(pose[1]) / cell_m)), 0), rows - 1)
-        col = min(max(int(math.floor(float(pose[0]) / cell_m)), 0), cols - 1)
+        rows, cols, cell_m = self._grid
+        row = min(max(math.floor(float(pose[1]) / cell_m), 0), rows - 1)
+        col = min(max(math.floor(float(pose[0]) / cell_m), 0), cols - 1)
         return row, col
 
     def _refresh_pooled(self, rebuild: set[int]) -> None:
@@ -279,10 +274,7 @@ class SearchParallelEnv(ParallelEnv):
         opts = self.options
         t = sim.step_index
         n = len(sim.robots)
-        positions = np.array([r.pose[:2] for r in sim.robots])
-        gaps = positions[:, None, :] - positions[None, :, :]
-        near = (np.einsum("ijk,ijk->ij", gaps, gaps) <= self.comm_range_m**2).astype(np.int8)
-        np.fill_diagonal(near, 0)  # as coordination.meetings.proximity_graph, without checks
+        near = self._neighbours()
         time_left = np.float32((sim.tau - t) / sim.tau)
         steps_left = sim.steps_total - t
         scale, size = opts.crop_scale, opts.crop_cells
@@ -290,10 +282,10 @@ class SearchParallelEnv(ParallelEnv):
         for agent, i in self.agent_index.items():
             robot = sim.robots[i]
             row, col = self._cell(robot.pose)
-            crop = np.empty(self._map_shape, dtype=np.uint8)
-            crop[0] = self._pooled[i].crop(row, col, size)
+            crop = self._pooled[i].crop(row, col, size)[None]
             if opts.covered_channel:
-                crop[1] = covered_crop(sim.tracker.first_by, i, row, col, size, scale)
+                covered = covered_crop(sim.tracker.first_by, i, row, col, size, scale)
+                crop = np.concatenate([crop, covered[None]])
             meeting = np.zeros(n, dtype=np.int8)
             record = self._meeting_of[i]
             if record is not None and (robot.frozen(t) or record[0] == t):
@@ -311,6 +303,20 @@ class SearchParallelEnv(ParallelEnv):
                 "neighbours": near[i].copy(),
             }
         return out
+
+    def _neighbours(self) -> np.ndarray:
+        """(N, N) int8: 1 for robots i != j within communication range (``proximity_graph``)."""
+        robots = self._sim().robots
+        n = len(robots)
+        near = np.zeros((n, n), dtype=np.int8)
+        r2 = self.comm_range_m**2
+        xy = [(float(r.pose[0]), float(r.pose[1])) for r in robots]
+        for i in range(n):
+            for j in range(i + 1, n):
+                dx, dy = xy[i][0] - xy[j][0], xy[i][1] - xy[j][1]
+                if dx * dx + dy * dy <= r2:
+                    near[i, j] = near[j, i] = 1
+        return near
 
     def _infos(self) -> dict[str, dict[str, Any]]:
         """Per robot: its entry of result.json as it stands now, plus the step."""

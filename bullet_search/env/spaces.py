@@ -67,11 +67,10 @@ def pose_observation(pose: np.ndarray, width_m: float, height_m: float) -> np.nd
     """x, y clipped to the world, yaw wrapped to [-π, π], as float32."""
     x = min(max(float(pose[0]), 0.0), width_m)
     y = min(max(float(pose[1]), 0.0), height_m)
-    yaw = math.remainder(float(pose[2]), 2.0 * math.pi)
-    out = np.array([x, y, yaw], dtype=np.float32)
-    pi = np.float32(math.pi)
-    out[2] = min(max(out[2], -pi), pi)  # float32 rounding may land just beyond ±π
-    return out
+    yaw = math.remainder(float(pose[2]), 2.0 * math.pi)  # in [-π, π]
+    # rounding to float32 is monotonic: values within the float64 bounds stay within the
+    # float32 bounds of the space
+    return np.array([x, y, yaw], dtype=np.float32)
 
 
 def action_space(mode: str, n_headings: int, max_speed_mps: float, max_turn_rps: float) -> Any:
