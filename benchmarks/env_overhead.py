@@ -1,14 +1,14 @@
 """Env stepping versus the CLI loop: `python benchmarks/env_overhead.py [--backend grid bullet]`.
 
-The same run twice: ``Simulation.run`` built exactly as ``simulation.run.run`` (what
+The same run twice: ``Simulation.run``, built exactly as ``simulation.run.run`` (what
 ``bullet-search run`` calls) builds it, and ``bullet_search.env.parallel_env(...,
-strategy=S)`` driven by ``StrategyPolicy`` (the loop ``obs = env.step(policy(obs))`` timed
-from after ``reset`` to the end). Both produce the identical result.json (timing aside;
-checked here for every repeat), so the difference is the env's own work: converting actions, building every robot's observation
-(map crop, meetings, neighbours) and infos each step. Runs alternate CLI/env to share the
-machine's load; the table gives medians over ``--repeats`` seeds of wall time and of CPU time
-(``time.process_time``: less sensitive to other processes on a shared machine; the CLI's CPU
-time excludes its setup). Target: overhead <= 15 %.
+strategy=S)`` driven by ``StrategyPolicy`` (the loop ``obs = env.step(policy(obs))``, timed
+from after ``reset`` to the end). Both give the identical result.json (timing aside; checked
+for every repeat), so the difference is the env's own work: converting actions, building
+every robot's observation (map crop, meetings, neighbours), rewards and infos each step.
+Runs alternate CLI/env to share the machine's load; the table gives medians over
+``--repeats`` seeds of wall time and of CPU time (``time.process_time``, less sensitive to
+other processes on a shared machine). Target: overhead <= 15 %.
 """
 
 from __future__ import annotations
