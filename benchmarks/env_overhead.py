@@ -14,6 +14,7 @@ other processes on a shared machine). Target: overhead <= 15 %.
 from __future__ import annotations
 
 import argparse
+import itertools
 import statistics
 import time
 
@@ -78,23 +79,26 @@ def main() -> None:
     p.add_argument("--robots", type=int, default=3)
     p.add_argument("--steps", type=int, default=None, help="default: grid 1000, bullet 400")
     p.add_argument("--repeats", type=int, default=5)
+    p.add_argument(
+        "--crop-scale", type=int, nargs="+", default=[4, 1], help="env crop_scale values to time"
+    )
     args = p.parse_args()
     print(
-        "| backend | steps | CLI loop s | env loop s | overhead (wall) | CLI CPU s | env CPU s "
-        "| overhead (CPU) | env ms/step |\n|---|---|---|---|---|---|---|---|---|"
+        "| backend | crop_scale | steps | CLI loop s | env loop s | overhead (wall) "
+        "| CLI CPU s | env CPU s | overhead (CPU) | env ms/step |\n" + "|---" * 10 + "|"
     )
-    for backend in args.backend:
+    for backend, scale in itertools.product(args.backend, args.crop_scale):
         steps = args.steps or (1000 if backend == "grid" else 400)
         rows = [
-            measure(backend, args.world, args.strategy, args.robots, steps, seed)
+            measure(backend, args.world, args.strategy, args.robots, steps, seed, crop_scale=scale)
             for seed in range(args.repeats)
         ]
         cw, ew, cc, ec = (statistics.median(col) for col in zip(*rows, strict=True))
         wall = statistics.median(e / c - 1.0 for c, e, _, _ in rows)
         cpu = statistics.median(e / c - 1.0 for _, _, c, e in rows)
         print(
-            f"| {backend} | {steps} | {cw:.3f} | {ew:.3f} | {100 * wall:+.1f} % | {cc:.3f} | "
-            f"{ec:.3f} | {100 * cpu:+.1f} % | {1000 * ew / steps:.2f} |"
+            f"| {backend} | {scale} | {steps} | {cw:.3f} | {ew:.3f} | {100 * wall:+.1f} % "
+            f"| {cc:.3f} | {ec:.3f} | {100 * cpu:+.1f} % | {1000 * ew / steps:.2f} |"
         )
 
 

@@ -27,7 +27,7 @@ class EnvOptions:
     waypoint_m: float = 1.0  # heading mode: distance of the waypoint along the heading
     velocity_horizon_s: float = 0.5  # velocity mode: the waypoint is the arc's end after this
     crop_cells: int = 64  # side of the map crop, in crop pixels
-    crop_scale: int = 4  # map cells per crop pixel side (max-pooled: occupied > unknown > free)
+    crop_scale: int = 1  # map cells per crop pixel side (max-pooled: occupied > unknown > free)
     covered_channel: bool = False  # add a channel: cells credited to this robot (its coverage)
     meetings: bool = True  # meetings fuse maps and hold robots ΔT steps (the paper); no strategy
     overlap_penalty: float = 0.0  # reward -= this x (cells I sensed that others covered first)

@@ -20,7 +20,7 @@ from pettingzoo.utils.conversions import parallel_to_aec
 
 from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
-from bullet_search.env.crops import PooledMap, covered_crop
+from bullet_search.env.crops import PooledMap, covered_crop, window
 from bullet_search.env.episode import (
     EpisodeClock,
     EpisodeVideo,
@@ -37,6 +37,7 @@ from bullet_search.env.spaces import (
 )
 from bullet_search.env.strategy import policy_strategy_class
 from bullet_search.errors import InputError
+from bullet_search.maps.cells import OCCUPIED
 from bullet_search.metrics.budget import search_time_steps
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.result import Result, robot_metrics
@@ -260,6 +261,8 @@ class SearchParallelEnv(ParallelEnv):
 
     def _refresh_pooled(self, rebuild: set[int]) -> None:
         """Keep each robot's pooled map current: whole after a meeting, else near the robot."""
+        if self.options.crop_scale == 1:
+            return  # crops come straight from the maps
         for robot in self._sim().robots:
             i, m = robot.robot_id, robot.map
             key = (id(m.cells), m.revision)
@@ -282,7 +285,13 @@ class SearchParallelEnv(ParallelEnv):
         for agent, i in self.agent_index.items():
             robot = sim.robots[i]
             row, col = self._cell(robot.pose)
-            crop = self._pooled[i].crop(row, col, size)[None]
+            if scale == 1:
+                crop = window(
+                    robot.map.cells, row - size // 2, col - size // 2, size, size, OCCUPIED
+                )
+                crop = crop[None]
+            else:
+                crop = self._pooled[i].crop(row, col, size)[None]
             if opts.covered_channel:
                 covered = covered_crop(sim.tracker.first_by, i, row, col, size, scale)
                 crop = np.concatenate([crop, covered[None]])
