@@ -35,7 +35,7 @@ from bullet_search.env.spaces import (
     observation_space,
     pose_observation,
 )
-from bullet_search.env.strategy import policy_strategy_class
+from bullet_search.env.strategy import PolicyStrategy, policy_strategy_class
 from bullet_search.errors import InputError
 from bullet_search.maps.cells import OCCUPIED
 from bullet_search.metrics.budget import search_time_steps
@@ -379,7 +379,9 @@ def parallel_env(
         strategy_name = env_options.strategy
     else:
         strategy_name = env_options.policy_name
-        if strategy_name in registry.names():
+        if strategy_name in registry.names() and not issubclass(
+            registry.get(strategy_name), PolicyStrategy
+        ):  # a PolicyStrategy registered for sweep/compare (docs/env.md) is fine
             raise InputError(
                 f"policy_name '{strategy_name}' is a registered strategy; pass strategy="
                 f"'{strategy_name}' to run it, or choose another policy_name"

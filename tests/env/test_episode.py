@@ -58,3 +58,22 @@ def test_video_of_an_episode(tmp_path: Path) -> None:
     _random_episode(env)
     env.close()
     assert video.is_file() and video.stat().st_size > 1000
+
+
+def test_recorded_episodes_appear_in_compare(tmp_path: Path, monkeypatch, capsys) -> None:
+    """With the policy's name registered, `compare` reuses the stored episodes (runs none)."""
+    monkeypatch.setenv(
+        "BULLET_SEARCH_EXTRA_STRATEGIES", "bullet_search.env.strategy:PolicyStrategy"
+    )
+    db = tmp_path / "sweep.db"
+    for backend in ("grid", "bullet"):
+        env = parallel_env(world="world2", backend=backend, steps=10, seed=0)
+        _random_episode(env)
+        env.record(db)
+        env.close()
+    argv = ["compare", "--worlds", "world2", "--strategies", "policy", "--seeds", "0-0"]
+    assert main([*argv, "--steps", "10", "--db", str(db), "--quiet"]) == 0
+    out = capsys.readouterr().out
+    assert "ran 0" in out and "2 were already stored" in out
+    row = next(line for line in out.splitlines() if " policy " in line and "steps=10" in line)
+    assert "1/1" in row  # one grid and one bullet episode
