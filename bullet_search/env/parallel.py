@@ -150,11 +150,12 @@ class SearchParallelEnv(ParallelEnv):
         n = len(self.possible_agents)
         self._meeting_of = [None] * n
         self._seen_meetings = 0
-        pad = self.options.crop_cells // 2 + 1  # crops are single slices
         scale = self.options.crop_scale
-        self._pooled = [PooledMap(self.world.shape, scale, self._reach, pad) for _ in range(n)]
-        self._pooled_of: list[tuple[int, int]] = [(-1, -1)] * n
-        self._refresh_pooled(set(range(n)))
+        if scale > 1:  # scale 1 crops come straight from the maps
+            pad = self.options.crop_cells // 2 + 1  # crops are single slices
+            self._pooled = [PooledMap(self.world.shape, scale, self._reach, pad) for _ in range(n)]
+            self._pooled_of = [(-1, -1)] * n
+            self._refresh_pooled(set(range(n)))
         self._prev_cov = sim.tracker.coverage_cells.copy()
         self._prev_sensed = sim.tracker.sensed_cells.copy()
         self.agents = list(self.possible_agents)
