@@ -84,3 +84,19 @@ def test_strategy_policy_needs_the_strategy_in_the_env() -> None:
     env2 = parallel_env(world=small_world(), backend="grid", steps=5, strategy="ars")
     with pytest.raises(InputError, match="unknown agent"):
         StrategyPolicy(env2, agents=["robot_9"])
+
+
+def test_wrapped_strategy_through_the_aec_env_is_the_same_run() -> None:
+    from bullet_search.config import RunConfig
+    from bullet_search.env import aec_env
+    from bullet_search.simulation.run import run
+
+    env = aec_env(world="world2", backend="grid", seed=4, steps=100, strategy="ars")
+    policy = StrategyPolicy(env)
+    env.reset()
+    for agent in env.agent_iter():
+        _, _, term, trunc, _ = env.last()
+        env.step(None if term or trunc else policy.act(agent))
+    got = env.unwrapped.result().to_dict()
+    config = RunConfig(world="world2", strategy="ars", seed=4, backend="grid", steps=100)
+    assert without_timing(got) == without_timing(run(config).to_dict())
