@@ -225,3 +225,27 @@ def test_incremental_map_crops_equal_a_full_rebuild_every_step(backend: str, ste
         obs, *_ = env.step(policy(obs))
     assert checked == steps + 1 and len(env.simulation.coordinator.meetings) >= 1
     env.close()
+
+
+def test_bullet_robots_drive_where_the_actions_point() -> None:
+    world = open_world()
+    env = parallel_env(world=world, robots=1, backend="bullet", steps=30, meetings=False)
+    env.reset(seed=0)
+    start = env.simulation.robots[0].pose.copy()
+    for _ in range(30):
+        env.step({"robot_0": 0})  # east: the robot turns in place, then drives
+    east = env.simulation.robots[0].pose
+    assert east[0] - start[0] > 0.7 and abs(east[1] - start[1]) < 0.2  # measured 0.90, 0.09
+    env.close()
+    venv = parallel_env(
+        world=world, robots=1, backend="bullet", steps=20, meetings=False, action_mode="velocity"
+    )
+    venv.reset(seed=0)
+    start = venv.simulation.robots[0].pose.copy()
+    for _ in range(20):
+        venv.step({"robot_0": np.array([0.5, 0.0], dtype=np.float32)})  # straight ahead
+    moved = venv.simulation.robots[0].pose[:2] - start[:2]
+    heading = np.array([math.cos(start[2]), math.sin(start[2])])
+    assert moved @ heading > 0.85  # 2 s at up to 0.5 m/s (measured 0.98)
+    assert abs(moved[0] * heading[1] - moved[1] * heading[0]) < 0.1  # and not sideways
+    venv.close()
