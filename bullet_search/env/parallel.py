@@ -9,7 +9,6 @@ reward, episodes and the StrategyPolicy equivalence: docs/env.md.
 
 from __future__ import annotations
 
-import math
 import time
 from pathlib import Path
 from typing import Any
@@ -20,7 +19,6 @@ from pettingzoo.utils.conversions import parallel_to_aec
 
 from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
-from bullet_search.env.crops import PooledMap, covered_crop, window
 from bullet_search.env.episode import (
     EpisodeClock,
     EpisodeVideo,
@@ -28,19 +26,14 @@ from bullet_search.env.episode import (
     record_episode,
     write_episode,
 )
+from bullet_search.env.observe import Observer
 from bullet_search.env.options import EnvOptions, split_options
-from bullet_search.env.spaces import (
-    ActionConverter,
-    action_space,
-    observation_space,
-    pose_observation,
-)
+from bullet_search.env.spaces import ActionConverter, action_space, observation_space
 from bullet_search.env.strategy import PolicyStrategy, policy_strategy_class
 from bullet_search.errors import InputError
-from bullet_search.maps.cells import OCCUPIED
 from bullet_search.metrics.budget import search_time_steps
 from bullet_search.simulation.loop import Simulation
-from bullet_search.simulation.result import Result, robot_metrics
+from bullet_search.simulation.result import Result
 from bullet_search.strategies.base import RobotView
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
 from bullet_search.world.loader import load_world
@@ -78,7 +71,6 @@ class SearchParallelEnv(ParallelEnv):
                 f"the time budget is empty: tau = {self.tau} steps for {n} robots, k = {config.k}"
             )
         self.steps_total = self.tau if config.steps is None else min(config.steps, self.tau)
-        self.comm_range_m = config.comm_range * world.cell_m
         max_speed = gamma * world.cell_m / config.dt_s
         self.observation_spaces = {
             a: observation_space(
@@ -105,16 +97,11 @@ class SearchParallelEnv(ParallelEnv):
             world.height_m,
             margin_m=0.5 * world.cell_m,
         )
-        self._grid = (world.rows, world.cols, world.cell_m)
-        self._reach = int(math.ceil(r_cells)) + 2  # cells one step's sensing can change
-        self._pooled: list[PooledMap] = []
-        self._pooled_of: list[tuple[int, int]] = []
         self.backend = make_backend(config.backend)
         self.simulation: Simulation | None = None
         self._seed = config.seed
         self._episodes = 0
-        self._meeting_of: list[tuple[int, tuple[int, ...]] | None] = [None] * n
-        self._seen_meetings = 0
+        self.observer: Observer | None = None
         self._prev_cov = np.zeros(n, dtype=np.int64)
         self._prev_sensed = np.zeros(n, dtype=np.int64)
         self.clock = EpisodeClock()
@@ -147,22 +134,14 @@ class SearchParallelEnv(ParallelEnv):
         self.clock = EpisodeClock()
         self.simulation = Simulation(config, self.world, self.backend, self.registry)
         sim = self.simulation
-        n = len(self.possible_agents)
-        self._meeting_of = [None] * n
-        self._seen_meetings = 0
-        scale = self.options.crop_scale
-        if scale > 1:  # scale 1 crops come straight from the maps
-            pad = self.options.crop_cells // 2 + 1  # crops are single slices
-            self._pooled = [PooledMap(self.world.shape, scale, self._reach, pad) for _ in range(n)]
-            self._pooled_of = [(-1, -1)] * n
-            self._refresh_pooled(set(range(n)))
+        self.observer = Observer(sim, self.options, self.agent_index)
         self._prev_cov = sim.tracker.coverage_cells.copy()
         self._prev_sensed = sim.tracker.sensed_cells.copy()
         self.agents = list(self.possible_agents)
         if self.video_path is not None:
             self.video = EpisodeVideo(self.video_path, self.world, config)
             self.video.observe(sim)
-        return self._observations(), self._infos()
+        return self.observer.observations(), self.observer.infos()
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         """One control step of the tick loop with these actions (see the module docstring)."""
@@ -177,7 +156,8 @@ class SearchParallelEnv(ParallelEnv):
             i = self.agent_index[agent]
             external[i] = self.converter.convert(action, sim.robots[i].pose)
         sim.step(external)
-        self._refresh_pooled(self._note_meetings())
+        observer = self._observer()
+        observer.after_step()
         cov, sensed = sim.tracker.coverage_cells, sim.tracker.sensed_cells
         gained = cov - self._prev_cov
         overlap = (sensed - self._prev_sensed) - gained
@@ -190,7 +170,7 @@ class SearchParallelEnv(ParallelEnv):
         at_tau = done and sim.steps_total == sim.tau
         terminations = dict.fromkeys(self.agents, at_tau)
         truncations = dict.fromkeys(self.agents, done and not at_tau)
-        observations, infos = self._observations(), self._infos()
+        observations, infos = observer.observations(), observer.infos()
         if self.video is not None:
             self.video.observe(sim)
             if done:
@@ -240,114 +220,10 @@ class SearchParallelEnv(ParallelEnv):
             raise RuntimeError("reset() has not been called")
         return self.simulation
 
-    def _note_meetings(self) -> set[int]:
-        """Record the meetings held in the last step; return their members."""
-        coordinator = self._sim().coordinator
-        met: set[int] = set()
-        if coordinator is None:
-            return met
-        for meeting, _ in coordinator.meetings[self._seen_meetings :]:
-            for i in meeting.members:
-                self._meeting_of[i] = (int(meeting.step), tuple(int(j) for j in meeting.members))
-                met.add(int(i))
-        self._seen_meetings = len(coordinator.meetings)
-        return met
-
-    def _cell(self, pose: np.ndarray) -> tuple[int, int]:
-        """(row, col) of a pose, as ``OccupancyMap.cell_of`` (clipped), without numpy calls."""
-        rows, cols, cell_m = self._grid
-        row = min(max(math.floor(float(pose[1]) / cell_m), 0), rows - 1)
-        col = min(max(math.floor(float(pose[0]) / cell_m), 0), cols - 1)
-        return row, col
-
-    def _refresh_pooled(self, rebuild: set[int]) -> None:
-        """Keep each robot's pooled map current: whole after a meeting, else near the robot."""
-        if self.options.crop_scale == 1:
-            return  # crops come straight from the maps
-        for robot in self._sim().robots:
-            i, m = robot.robot_id, robot.map
-            key = (id(m.cells), m.revision)
-            if i in rebuild or key[0] != self._pooled_of[i][0]:
-                self._pooled[i].rebuild(m.cells)
-            elif key[1] != self._pooled_of[i][1]:
-                self._pooled[i].refresh_near(m.cells, *self._cell(robot.pose))
-            self._pooled_of[i] = key
-
-    def _observations(self) -> dict[str, dict[str, np.ndarray]]:
-        sim = self._sim()
-        opts = self.options
-        t = sim.step_index
-        n = len(sim.robots)
-        near = self._neighbours()
-        time_left = np.float32((sim.tau - t) / sim.tau)
-        steps_left = sim.steps_total - t
-        scale, size = opts.crop_scale, opts.crop_cells
-        out = {}
-        for agent, i in self.agent_index.items():
-            robot = sim.robots[i]
-            row, col = self._cell(robot.pose)
-            if scale == 1:
-                crop = window(
-                    robot.map.cells, row - size // 2, col - size // 2, size, size, OCCUPIED
-                )
-                crop = crop[None]
-            else:
-                crop = self._pooled[i].crop(row, col, size)[None]
-            if opts.covered_channel:
-                covered = covered_crop(sim.tracker.first_by, i, row, col, size, scale)
-                crop = np.concatenate([crop, covered[None]])
-            meeting = np.zeros(n, dtype=np.int8)
-            record = self._meeting_of[i]
-            if record is not None and (robot.frozen(t) or record[0] == t):
-                meeting[list(record[1])] = 1
-                meeting[i] = 0
-            out[agent] = {
-                "pose": pose_observation(robot.pose, self.world.width_m, self.world.height_m),
-                "steps_left": np.array([steps_left], dtype=np.int64),
-                "time_left": np.array([time_left], dtype=np.float32),
-                "map": crop,
-                "meeting": meeting,
-                "meeting_steps_left": np.array(
-                    [max(robot.frozen_until_step - t, 0)], dtype=np.int64
-                ),
-                "neighbours": near[i].copy(),
-            }
-        return out
-
-    def _neighbours(self) -> np.ndarray:
-        """(N, N) int8: 1 for robots i != j within communication range (``proximity_graph``)."""
-        robots = self._sim().robots
-        n = len(robots)
-        near = np.zeros((n, n), dtype=np.int8)
-        r2 = self.comm_range_m**2
-        xy = [(float(r.pose[0]), float(r.pose[1])) for r in robots]
-        for i in range(n):
-            for j in range(i + 1, n):
-                dx, dy = xy[i][0] - xy[j][0], xy[i][1] - xy[j][1]
-                if dx * dx + dy * dy <= r2:
-                    near[i, j] = near[j, i] = 1
-        return near
-
-    def _infos(self) -> dict[str, dict[str, Any]]:
-        """Per robot: its entry of result.json as it stands now, plus the step."""
-        sim = self._sim()
-        tracker = sim.tracker
-        infos = {}
-        for agent, i in self.agent_index.items():
-            r = sim.robots[i]
-            info = robot_metrics(
-                i,
-                int(tracker.coverage_cells[i]),
-                int(tracker.sensed_cells[i]),
-                r.interrupted_steps,
-                r.distance_m,
-                sim.area_max,
-                sim.tau,
-                sim.breakdown[i],
-            )
-            info["step"] = sim.step_index
-            infos[agent] = info
-        return infos
+    def _observer(self) -> Observer:
+        if self.observer is None:
+            raise RuntimeError("reset() has not been called")
+        return self.observer
 
 
 def _world_and_name(world: str | Path | World) -> tuple[World, str]:

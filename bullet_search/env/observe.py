@@ -1,0 +1,159 @@
+"""What each robot is told after every step: its observation and its infos (docs/env.md).
+
+``Observer`` follows one episode's ``Simulation``: the meetings held (for the ``meeting``
+entries), each robot's map crop (pooled maps kept current, ``bullet_search.env.crops``),
+and builds the observation dicts of ``bullet_search.env.spaces`` and the per-robot
+result.json entries of the infos.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from bullet_search.env.crops import PooledMap, covered_crop, window
+from bullet_search.env.options import EnvOptions
+from bullet_search.env.spaces import pose_observation
+from bullet_search.maps.cells import OCCUPIED
+from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.result import robot_metrics
+
+
+class Observer:
+    """Observations and infos of one episode (call ``after_step`` after every step)."""
+
+    def __init__(self, sim: Simulation, options: EnvOptions, agent_index: dict[str, int]) -> None:
+        self.sim = sim
+        self.options = options
+        self.agent_index = agent_index
+        world = sim.world
+        n = len(sim.robots)
+        self.width_m, self.height_m = world.width_m, world.height_m
+        self._grid = (world.rows, world.cols, world.cell_m)
+        self.comm_range_m = sim.ctx.comm_range_m
+        self._meeting_of: list[tuple[int, tuple[int, ...]] | None] = [None] * n
+        self._seen_meetings = 0
+        self._pooled: list[PooledMap] = []
+        self._pooled_of: list[tuple[int, int]] = []
+        scale = options.crop_scale
+        if scale > 1:  # scale 1 crops come straight from the maps
+            reach = int(math.ceil(sim.config.sensing_range_cells)) + 2  # what a step can change
+            pad = options.crop_cells // 2 + 1  # crops are single slices
+            self._pooled = [PooledMap(world.shape, scale, reach, pad) for _ in range(n)]
+            self._pooled_of = [(-1, -1)] * n
+            self._refresh_pooled(set(range(n)))
+
+    def after_step(self) -> None:
+        """Take note of the step just simulated (meetings, changed maps)."""
+        self._refresh_pooled(self._note_meetings())
+
+    def _note_meetings(self) -> set[int]:
+        """Record the meetings held in the last step; return their members."""
+        coordinator = self.sim.coordinator
+        met: set[int] = set()
+        if coordinator is None:
+            return met
+        for meeting, _ in coordinator.meetings[self._seen_meetings :]:
+            for i in meeting.members:
+                self._meeting_of[i] = (int(meeting.step), tuple(int(j) for j in meeting.members))
+                met.add(int(i))
+        self._seen_meetings = len(coordinator.meetings)
+        return met
+
+    def _cell(self, pose: np.ndarray) -> tuple[int, int]:
+        """(row, col) of a pose, as ``OccupancyMap.cell_of`` (clipped), without numpy calls."""
+        rows, cols, cell_m = self._grid
+        row = min(max(math.floor(float(pose[1]) / cell_m), 0), rows - 1)
+        col = min(max(math.floor(float(pose[0]) / cell_m), 0), cols - 1)
+        return row, col
+
+    def _refresh_pooled(self, rebuild: set[int]) -> None:
+        """Keep each robot's pooled map current: whole after a meeting, else near the robot."""
+        if self.options.crop_scale == 1:
+            return  # crops come straight from the maps
+        for robot in self.sim.robots:
+            i, m = robot.robot_id, robot.map
+            key = (id(m.cells), m.revision)
+            if i in rebuild or key[0] != self._pooled_of[i][0]:
+                self._pooled[i].rebuild(m.cells)
+            elif key[1] != self._pooled_of[i][1]:
+                self._pooled[i].refresh_near(m.cells, *self._cell(robot.pose))
+            self._pooled_of[i] = key
+
+    def observations(self) -> dict[str, dict[str, np.ndarray]]:
+        sim = self.sim
+        opts = self.options
+        t = sim.step_index
+        n = len(sim.robots)
+        near = self._neighbours()
+        time_left = np.float32((sim.tau - t) / sim.tau)
+        steps_left = sim.steps_total - t
+        scale, size = opts.crop_scale, opts.crop_cells
+        out = {}
+        for agent, i in self.agent_index.items():
+            robot = sim.robots[i]
+            row, col = self._cell(robot.pose)
+            if scale == 1:
+                crop = window(
+                    robot.map.cells, row - size // 2, col - size // 2, size, size, OCCUPIED
+                )
+                crop = crop[None]
+            else:
+                crop = self._pooled[i].crop(row, col, size)[None]
+            if opts.covered_channel:
+                covered = covered_crop(sim.tracker.first_by, i, row, col, size, scale)
+                crop = np.concatenate([crop, covered[None]])
+            meeting = np.zeros(n, dtype=np.int8)
+            record = self._meeting_of[i]
+            if record is not None and (robot.frozen(t) or record[0] == t):
+                meeting[list(record[1])] = 1
+                meeting[i] = 0
+            out[agent] = {
+                "pose": pose_observation(robot.pose, self.width_m, self.height_m),
+                "steps_left": np.array([steps_left], dtype=np.int64),
+                "time_left": np.array([time_left], dtype=np.float32),
+                "map": crop,
+                "meeting": meeting,
+                "meeting_steps_left": np.array(
+                    [max(robot.frozen_until_step - t, 0)], dtype=np.int64
+                ),
+                "neighbours": near[i].copy(),
+            }
+        return out
+
+    def _neighbours(self) -> np.ndarray:
+        """(N, N) int8: 1 for robots i != j within communication range (``proximity_graph``)."""
+        robots = self.sim.robots
+        n = len(robots)
+        near = np.zeros((n, n), dtype=np.int8)
+        r2 = self.comm_range_m**2
+        xy = [(float(r.pose[0]), float(r.pose[1])) for r in robots]
+        for i in range(n):
+            for j in range(i + 1, n):
+                dx, dy = xy[i][0] - xy[j][0], xy[i][1] - xy[j][1]
+                if dx * dx + dy * dy <= r2:
+                    near[i, j] = near[j, i] = 1
+        return near
+
+    def infos(self) -> dict[str, dict[str, Any]]:
+        """Per robot: its entry of result.json as it stands now, plus the step."""
+        sim = self.sim
+        tracker = sim.tracker
+        infos = {}
+        for agent, i in self.agent_index.items():
+            r = sim.robots[i]
+            info = robot_metrics(
+                i,
+                int(tracker.coverage_cells[i]),
+                int(tracker.sensed_cells[i]),
+                r.interrupted_steps,
+                r.distance_m,
+                sim.area_max,
+                sim.tau,
+                sim.breakdown[i],
+            )
+            info["step"] = sim.step_index
+            infos[agent] = info
+        return infos
