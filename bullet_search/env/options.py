@@ -52,6 +52,8 @@ class EnvOptions:
         p = self.overlap_penalty
         if not (isinstance(p, int | float) and math.isfinite(p) and p >= 0):
             raise InputError(f"overlap_penalty must be a number >= 0, got {p!r}")
+        if self.strategy is not None and not isinstance(self.strategy, str):
+            raise InputError(f"strategy must be a strategy name, got {self.strategy!r}")
         if self.strategy is not None and not self.meetings:
             raise InputError("meetings=False applies to learned policies only, not with strategy=")
         if not isinstance(self.policy_name, str) or not self.policy_name.strip():

@@ -274,7 +274,12 @@ def parallel_env(
         **run_kw,
     )
     start_poses(world_obj, config.robots)  # too many robots for the start area -> error now
-    video_path = Path(video) if video is not None else None
+    video_path = None
+    if video is not None:  # a bad file name or a missing encoder fails now, not at reset
+        from bullet_search.render.video import DEFAULT_FPS, check_encoder, check_video_path
+
+        video_path = check_video_path(Path(video))
+        check_encoder(video_path.suffix.lower(), DEFAULT_FPS)
     return SearchParallelEnv(world_obj, config, env_options, registry, video_path)
 
 

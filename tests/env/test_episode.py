@@ -5,8 +5,11 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
+
 from bullet_search.cli.main import main
 from bullet_search.env import parallel_env
+from bullet_search.errors import InputError
 from bullet_search.experiments.store import Store
 
 from .helpers import small_world
@@ -50,6 +53,11 @@ def test_recorded_episodes_appear_in_report(tmp_path: Path, capsys) -> None:
     assert main(["report", "--db", str(db)]) == 0
     out = capsys.readouterr().out
     assert "pg" in out and "envtest" in out
+
+
+def test_a_bad_video_name_fails_at_construction(tmp_path: Path) -> None:
+    with pytest.raises(InputError, match="video"):
+        parallel_env(world=small_world(), backend="grid", steps=5, video=tmp_path / "x.gif")
 
 
 def test_video_of_an_episode(tmp_path: Path) -> None:
