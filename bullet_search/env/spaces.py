@@ -65,12 +65,13 @@ def observation_space(
 
 def pose_observation(pose: np.ndarray, width_m: float, height_m: float) -> np.ndarray:
     """x, y clipped to the world, yaw wrapped to [-π, π], as float32."""
-    x = min(max(float(pose[0]), 0.0), width_m)
-    y = min(max(float(pose[1]), 0.0), height_m)
-    yaw = math.remainder(float(pose[2]), 2.0 * math.pi)  # in [-π, π]
+    x, y, yaw = pose.tolist()
+    if not (0.0 <= x <= width_m and 0.0 <= y <= height_m and -math.pi <= yaw <= math.pi):
+        x, y = min(max(x, 0.0), width_m), min(max(y, 0.0), height_m)
+        yaw = math.remainder(yaw, 2.0 * math.pi)
     # rounding to float32 is monotonic: values within the float64 bounds stay within the
     # float32 bounds of the space
-    return np.array([x, y, yaw], dtype=np.float32)
+    return np.array((x, y, yaw), dtype=np.float32)
 
 
 def action_space(mode: str, n_headings: int, max_speed_mps: float, max_turn_rps: float) -> Any:

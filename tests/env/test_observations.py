@@ -249,3 +249,14 @@ def test_bullet_robots_drive_where_the_actions_point() -> None:
     assert moved @ heading > 0.85  # 2 s at up to 0.5 m/s (measured 0.98)
     assert abs(moved[0] * heading[1] - moved[1] * heading[0]) < 0.1  # and not sideways
     venv.close()
+
+
+def test_pose_observation_clips_and_wraps_into_its_space() -> None:
+    from bullet_search.env.spaces import pose_observation
+
+    assert pose_observation(np.array([1.0, 2.0, 0.5]), 4.0, 3.0).tolist() == pytest.approx(
+        [1.0, 2.0, 0.5]
+    )
+    out = pose_observation(np.array([-0.01, 3.2, 3.5 * math.pi]), 4.0, 3.0)
+    assert out.dtype == np.float32
+    assert out.tolist() == pytest.approx([0.0, 3.0, -0.5 * math.pi], abs=1e-6)
