@@ -112,3 +112,35 @@ def covered_crop(
     n = size_px * scale
     mine = (window(first_by, r0, c0, n, n, -1) == robot_id).view(np.uint8)
     return block_max(mine, scale)
+
+
+def refresh_near_many(
+    maps: list[PooledMap], cells: list[np.ndarray], where: list[tuple[int, int]]
+) -> None:
+    """``maps[k].refresh_near(cells[k], *where[k])`` for all k, pooled in one batch.
+
+    The parts are stacked into one buffer so the conversion and the dilation run once for the
+    whole team (the per-call overhead, not the pixels, is what a small part costs).
+    """
+    if not maps:
+        return
+    if len(maps) == 1:
+        maps[0].refresh_near(cells[0], *where[0])
+        return
+    s, reach = maps[0].scale, maps[0].reach
+    side = (2 * (-(-reach // s)) + 2) * s  # enough blocks for any cell's reach
+    stack = np.full((len(maps) * side, side), OCCUPIED, dtype=np.uint8)
+    spans = []
+    for k, (pooled, grid, (row, col)) in enumerate(zip(maps, cells, where, strict=True)):
+        h, w = pooled.blocks
+        b0, b1 = max((row - reach) // s, 0), min((row + reach) // s + 1, h)
+        d0, d1 = max((col - reach) // s, 0), min((col + reach) // s + 1, w)
+        rows, cols = grid.shape
+        r0, c0 = b0 * s, d0 * s
+        r1, c1 = min(b1 * s, rows), min(d1 * s, cols)
+        stack[k * side : k * side + r1 - r0, : c1 - c0] = grid[r0:r1, c0:c1]
+        spans.append((b0, b1, d0, d1))
+    pooled_all = block_max(to_badness(stack), s)
+    per = side // s
+    for k, (pooled, (b0, b1, d0, d1)) in enumerate(zip(maps, spans, strict=True)):
+        pooled.pooled[b0:b1, d0:d1] = pooled_all[k * per : k * per + b1 - b0, : d1 - d0]

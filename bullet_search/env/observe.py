@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.env.crops import PooledMap, covered_crop, window
+from bullet_search.env.crops import PooledMap, covered_crop, refresh_near_many, window
 from bullet_search.env.options import EnvOptions
 from bullet_search.env.spaces import pose_observation
 from bullet_search.maps.cells import OCCUPIED
@@ -73,14 +73,18 @@ class Observer:
         """Keep each robot's pooled map current: whole after a meeting, else near the robot."""
         if self.options.crop_scale == 1:
             return  # crops come straight from the maps
+        near: list[tuple[PooledMap, np.ndarray, tuple[int, int]]] = []
         for robot in self.sim.robots:
             i, m = robot.robot_id, robot.map
             key = (id(m.cells), m.revision)
             if i in rebuild or key[0] != self._pooled_of[i][0]:
                 self._pooled[i].rebuild(m.cells)
             elif key[1] != self._pooled_of[i][1]:
-                self._pooled[i].refresh_near(m.cells, *self._cell(robot.pose))
+                near.append((self._pooled[i], m.cells, self._cell(robot.pose)))
             self._pooled_of[i] = key
+        if near:
+            maps, cells, where = zip(*near, strict=True)
+            refresh_near_many(list(maps), list(cells), list(where))
 
     def observations(self) -> dict[str, dict[str, np.ndarray]]:
         sim = self.sim

@@ -260,3 +260,24 @@ def test_pose_observation_clips_and_wraps_into_its_space() -> None:
     out = pose_observation(np.array([-0.01, 3.2, 3.5 * math.pi]), 4.0, 3.0)
     assert out.dtype == np.float32
     assert out.tolist() == pytest.approx([0.0, 3.0, -0.5 * math.pi], abs=1e-6)
+
+
+def test_batched_refresh_equals_one_by_one_at_edges_and_corners() -> None:
+    from bullet_search.env.crops import refresh_near_many
+
+    rng = np.random.default_rng(0)
+    shape = (101, 77)  # not multiples of the scale: partial blocks at the far edges
+    where = [(0, 0), (100, 76), (50, 3), (2, 70), (60, 40)]
+    cells = [rng.integers(0, 3, shape).astype(np.uint8) for _ in where]
+    one = [PooledMap(shape, 4, 22) for _ in where]
+    many = [PooledMap(shape, 4, 22) for _ in where]
+    for m in one + many:
+        m.rebuild(np.zeros(shape, dtype=np.uint8))
+    for m, c, w in zip(one, cells, where, strict=True):
+        m.refresh_near(c, *w)
+    refresh_near_many(many, cells, where)
+    for a, b, c in zip(one, many, cells, strict=True):
+        assert np.array_equal(a.pooled, b.pooled)
+        full = PooledMap(shape, 4, 22)
+        full.rebuild(c)
+        assert not np.array_equal(a.pooled, full.pooled)  # only the blocks near the robot
