@@ -42,13 +42,19 @@ def _kernel(scale: int) -> np.ndarray:
 
 def window(cells: np.ndarray, r0: int, c0: int, h: int, w: int, fill: int) -> np.ndarray:
     """cells[r0:r0+h, c0:c0+w] with the part outside the grid set to ``fill``."""
-    rows, cols = cells.shape
     out = np.full((h, w), fill, dtype=cells.dtype)
+    paste(out, cells, r0, c0)
+    return out
+
+
+def paste(out: np.ndarray, cells: np.ndarray, r0: int, c0: int) -> None:
+    """Copy into ``out`` the part of the grid it covers when its corner is cell (r0, c0)."""
+    rows, cols = cells.shape
+    h, w = out.shape
     a0, a1 = max(r0, 0), min(r0 + h, rows)
     b0, b1 = max(c0, 0), min(c0 + w, cols)
     if a0 < a1 and b0 < b1:
         out[a0 - r0 : a1 - r0, b0 - c0 : b1 - c0] = cells[a0:a1, b0:b1]
-    return out
 
 
 class PooledMap:

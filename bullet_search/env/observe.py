@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.env.crops import PooledMap, covered_crop, refresh_near_many, window
+from bullet_search.env.crops import PooledMap, covered_crop, paste, refresh_near_many
 from bullet_search.env.options import EnvOptions
-from bullet_search.env.spaces import pose_observation
+from bullet_search.env.spaces import pose_values
 from bullet_search.maps.cells import OCCUPIED
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.result import robot_metrics
@@ -87,45 +87,46 @@ class Observer:
             refresh_near_many(list(maps), list(cells), list(where))
 
     def observations(self) -> dict[str, dict[str, np.ndarray]]:
+        """Every robot's observation now (each entry a row of one array made per step)."""
         sim = self.sim
         opts = self.options
         t = sim.step_index
         n = len(sim.robots)
-        near = self._neighbours()
-        time_left = np.float32((sim.tau - t) / sim.tau)
-        steps_left = sim.steps_total - t
         scale, size = opts.crop_scale, opts.crop_cells
-        out = {}
-        for agent, i in self.agent_index.items():
-            robot = sim.robots[i]
+        channels = 2 if opts.covered_channel else 1
+        maps = np.full((n, channels, size, size), OCCUPIED, dtype=np.uint8)
+        poses = np.empty((n, 3), dtype=np.float32)
+        meeting = np.zeros((n, n), dtype=np.int8)
+        held = np.zeros((n, 1), dtype=np.int64)
+        for i, robot in enumerate(sim.robots):
             row, col = self._cell(robot.pose)
             if scale == 1:
-                crop = window(
-                    robot.map.cells, row - size // 2, col - size // 2, size, size, OCCUPIED
-                )
-                crop = crop[None]
+                paste(maps[i, 0], robot.map.cells, row - size // 2, col - size // 2)
             else:
-                crop = self._pooled[i].crop(row, col, size)[None]
+                maps[i, 0] = self._pooled[i].crop(row, col, size)
             if opts.covered_channel:
-                covered = covered_crop(sim.tracker.first_by, i, row, col, size, scale)
-                crop = np.concatenate([crop, covered[None]])
-            meeting = np.zeros(n, dtype=np.int8)
+                maps[i, 1] = covered_crop(sim.tracker.first_by, i, row, col, size, scale)
+            poses[i] = pose_values(robot.pose, self.width_m, self.height_m)
             record = self._meeting_of[i]
             if record is not None and (robot.frozen(t) or record[0] == t):
-                meeting[list(record[1])] = 1
-                meeting[i] = 0
-            out[agent] = {
-                "pose": pose_observation(robot.pose, self.width_m, self.height_m),
-                "steps_left": np.array([steps_left], dtype=np.int64),
-                "time_left": np.array([time_left], dtype=np.float32),
-                "map": crop,
-                "meeting": meeting,
-                "meeting_steps_left": np.array(
-                    [max(robot.frozen_until_step - t, 0)], dtype=np.int64
-                ),
-                "neighbours": near[i].copy(),
+                meeting[i, list(record[1])] = 1
+                meeting[i, i] = 0
+            held[i, 0] = max(robot.frozen_until_step - t, 0)
+        near = self._neighbours()
+        steps_left = np.full((n, 1), sim.steps_total - t, dtype=np.int64)
+        time_left = np.full((n, 1), (sim.tau - t) / sim.tau, dtype=np.float32)
+        return {
+            agent: {
+                "pose": poses[i],
+                "steps_left": steps_left[i],
+                "time_left": time_left[i],
+                "map": maps[i],
+                "meeting": meeting[i],
+                "meeting_steps_left": held[i],
+                "neighbours": near[i],
             }
-        return out
+            for agent, i in self.agent_index.items()
+        }
 
     def _neighbours(self) -> np.ndarray:
         """(N, N) int8: 1 for robots i != j within communication range (``proximity_graph``)."""

@@ -162,10 +162,8 @@ class SearchParallelEnv(ParallelEnv):
         gained = cov - self._prev_cov
         overlap = (sensed - self._prev_sensed) - gained
         self._prev_cov, self._prev_sensed = cov.copy(), sensed.copy()
-        penalty = self.options.overlap_penalty
-        rewards = {
-            a: float(gained[i]) - penalty * float(overlap[i]) for a, i in self.agent_index.items()
-        }
+        values = (gained - self.options.overlap_penalty * overlap).tolist()
+        rewards = {a: float(values[i]) for a, i in self.agent_index.items()}
         done = sim.step_index >= sim.steps_total
         at_tau = done and sim.steps_total == sim.tau
         terminations = dict.fromkeys(self.agents, at_tau)

@@ -63,15 +63,22 @@ def observation_space(
     )
 
 
-def pose_observation(pose: np.ndarray, width_m: float, height_m: float) -> np.ndarray:
-    """x, y clipped to the world, yaw wrapped to [-π, π], as float32."""
+def pose_values(pose: np.ndarray, width_m: float, height_m: float) -> tuple[float, float, float]:
+    """x, y clipped to the world, yaw wrapped to [-π, π] (the ``pose`` observation's values).
+
+    Rounding to float32 is monotonic, so values within these float64 bounds stay within the
+    float32 bounds of the space.
+    """
     x, y, yaw = pose.tolist()
     if not (0.0 <= x <= width_m and 0.0 <= y <= height_m and -math.pi <= yaw <= math.pi):
         x, y = min(max(x, 0.0), width_m), min(max(y, 0.0), height_m)
         yaw = math.remainder(yaw, 2.0 * math.pi)
-    # rounding to float32 is monotonic: values within the float64 bounds stay within the
-    # float32 bounds of the space
-    return np.array((x, y, yaw), dtype=np.float32)
+    return x, y, yaw
+
+
+def pose_observation(pose: np.ndarray, width_m: float, height_m: float) -> np.ndarray:
+    """The ``pose`` observation: ``pose_values`` as float32."""
+    return np.array(pose_values(pose, width_m, height_m), dtype=np.float32)
 
 
 def action_space(mode: str, n_headings: int, max_speed_mps: float, max_turn_rps: float) -> Any:
