@@ -145,14 +145,15 @@ class Observer:
     def infos(self) -> dict[str, dict[str, Any]]:
         """Per robot: its entry of result.json as it stands now, plus the step."""
         sim = self.sim
-        tracker = sim.tracker
+        coverage = sim.tracker.coverage_cells.tolist()
+        sensed = sim.tracker.sensed_cells.tolist()
         infos = {}
         for agent, i in self.agent_index.items():
             r = sim.robots[i]
             info = robot_metrics(
                 i,
-                int(tracker.coverage_cells[i]),
-                int(tracker.sensed_cells[i]),
+                coverage[i],
+                sensed[i],
                 r.interrupted_steps,
                 r.distance_m,
                 sim.area_max,
