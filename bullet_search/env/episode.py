@@ -50,7 +50,7 @@ class EpisodeVideo:
         self.done = False
 
     def observe(self, sim: Simulation) -> None:
-        self.recorder(sim)
+        self.recorder(sim.snapshot())
 
     def finish(self, abort: bool = False) -> None:
         if self.done:
@@ -76,7 +76,7 @@ def write_episode(
     plots: bool = True,
 ) -> Path:
     """Write the run folder (config.json, result.json, series.csv, plots) plus env.json."""
-    from bullet_search.simulation.outputs import (
+    from bullet_search.render.runfolder import (
         default_run_dir,
         prepare_out_dir,
         write_json_atomic,

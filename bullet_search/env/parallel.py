@@ -38,6 +38,7 @@ from bullet_search.strategies.base import RobotView
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
 from bullet_search.world.loader import load_world
 from bullet_search.world.model import World
+from bullet_search.world.resolve import resolve_config
 from bullet_search.world.start import start_poses
 
 
@@ -224,12 +225,6 @@ class SearchParallelEnv(ParallelEnv):
         return self.observer
 
 
-def _world_and_name(world: str | Path | World) -> tuple[World, str]:
-    if isinstance(world, World):
-        return world, world.name
-    return load_world(world), str(world)
-
-
 def parallel_env(
     world: str | Path | World = "world2",
     robots: int = 3,
@@ -247,7 +242,6 @@ def parallel_env(
     Bad values raise ``InputError`` before anything is built.
     """
     env_options, run_kw = split_options(options)
-    world_obj, world_name = _world_and_name(world)
     registry = default_registry()
     if env_options.strategy is not None:
         registry.get(env_options.strategy)  # unknown strategy -> InputError
@@ -263,7 +257,7 @@ def parallel_env(
             )
         registry.register(policy_strategy_class(strategy_name, env_options.meetings))
     config = RunConfig(
-        world=world_name,
+        world=world.name if isinstance(world, World) else str(world),
         strategy=strategy_name,
         robots=robots,
         seed=seed,
@@ -271,6 +265,12 @@ def parallel_env(
         backend=backend,
         **run_kw,
     )
+    registry.get(strategy_name).parse_params(config.strategy_params)  # bad parameters: now
+    if isinstance(world, World):
+        world_obj = world
+    else:  # as `bullet-search run`: config.json holds the resolved world and its sha256
+        config = resolve_config(config)
+        world_obj = load_world(config.world)
     start_poses(world_obj, config.robots)  # too many robots for the start area -> error now
     video_path = None
     if video is not None:  # a bad file name or a missing encoder fails now, not at reset

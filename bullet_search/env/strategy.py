@@ -8,9 +8,16 @@ steps exactly as for ARS or PRS (the paper's Algorithms 1 and 2) — it only pla
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 from bullet_search.strategies.base import Action, Agent, RobotView, Strategy
+from bullet_search.strategies.params import StrategyParams
+
+
+@dataclass(frozen=True)
+class PolicyParams(StrategyParams):
+    """A learned policy's run takes no strategy parameters (any key is an InputError)."""
 
 
 class PolicyAgent(Agent):
@@ -29,6 +36,7 @@ class PolicyStrategy(Strategy):
     name = "policy"
     coordinates = True
     description = "actions from a learned policy (bullet_search.env); meetings fuse maps"
+    params_type = PolicyParams
 
     def make_agent(self, robot_id: int) -> Agent:
         return PolicyAgent(robot_id, self.ctx, self.rng)

@@ -2,20 +2,19 @@
 
 from __future__ import annotations
 
-import platform
 import time
 from collections.abc import Callable
 
-import numpy as np
-
-from bullet_search import __version__
 from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
 from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.provenance import provenance
 from bullet_search.simulation.result import Result, Series, robot_metrics, team_metrics
+from bullet_search.simulation.snapshot import StepSnapshot
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
 from bullet_search.world.loader import load_world
 from bullet_search.world.model import World
+from bullet_search.world.resolve import resolve_config
 
 
 def run(
@@ -24,26 +23,32 @@ def run(
     on_step: Callable[[int, int], None] | None = None,
     registry: StrategyRegistry | None = None,
     gui: bool = False,
-    observer: Callable[[Simulation], None] | None = None,
+    observer: Callable[[StepSnapshot], None] | None = None,
 ) -> Result:
     """Simulate one run and return its result.
 
-    ``world`` overrides ``config.world`` (tests build tiny worlds in code); ``on_step(t, T)``
-    reports progress; ``observer(sim)`` is called after setup and after every step (video).
+    Without ``world``, ``config.world`` is resolved and pinned first (``resolve_config``: the
+    result's config holds the world's absolute path or shipped name and its sha256). ``world``
+    overrides ``config.world`` (tests build tiny worlds in code); ``on_step(t, T)`` reports
+    progress; ``observer(snapshot)`` is called after setup and after every step with a
+    read-only ``StepSnapshot`` (the video recorder).
     """
     t_start = time.perf_counter()
-    world = world if world is not None else load_world(config.world)
     registry = registry or default_registry()
-    registry.get(config.strategy)  # fail fast on an unknown strategy
+    # fail fast, before any work, on an unknown strategy or a bad strategy parameter
+    registry.get(config.strategy).parse_params(config.strategy_params)
+    if world is None:
+        config = resolve_config(config)
+        world = load_world(config.world)
     backend = make_backend(config.backend, gui=gui)
     try:
         sim = Simulation(config, world, backend, registry)
         if observer is not None:
-            observer(sim)
+            observer(sim.snapshot())
 
         def _on_step(t: int, total: int) -> None:
             if observer is not None:
-                observer(sim)
+                observer(sim.snapshot())
             if on_step is not None:
                 on_step(t, total)
 
@@ -56,7 +61,7 @@ def run(
 
 
 def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) -> Result:
-    """Turn a finished simulation into a Result (metrics exactly as SPEC section 5)."""
+    """Turn a finished simulation into a Result (metrics: docs/design.md, "Metrics")."""
     config = sim.config
     robots = [
         robot_metrics(
@@ -88,10 +93,7 @@ def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) 
         "phases_s": phase,
         "steps_per_s": round(steps / loop_s, 2) if loop_s > 0 else None,
         "real_time_factor": round(steps * config.dt_s / loop_s, 2) if loop_s > 0 else None,
-        "python": platform.python_version(),
-        "bullet_search": __version__,
-        "numpy": np.__version__,
-    }
+    }  # versions, revision and platform: result.json's "provenance"
     meetings = sim.coordinator.meetings_dicts() if sim.coordinator is not None else []
     outputs = sim.strategy.outputs(sim.agents)
     return Result(
@@ -110,4 +112,5 @@ def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) 
         timing=timing,
         series=series,
         coverage_owner=sim.tracker.first_by.copy(),
+        extras={"provenance": provenance()},
     )
