@@ -6,9 +6,10 @@ strategy=S)`` driven by ``StrategyPolicy`` (the loop ``obs = env.step(policy(obs
 from after ``reset`` to the end). Both give the identical result.json (timing aside; checked
 for every repeat), so the difference is the env's own work: converting actions, building
 every robot's observation (map crop, meetings, neighbours), rewards and infos each step.
-Runs alternate CLI/env to share the machine's load; the table gives medians over
-``--repeats`` seeds of wall time and of CPU time (``time.process_time``, less sensitive to
-other processes on a shared machine). Target: overhead <= 15 %.
+Runs alternate CLI/env to share the machine's load; each seed runs ``--rounds`` times per
+side and its fastest run counts (interference only ever adds time); the table gives medians
+over ``--repeats`` seeds of wall time and of CPU time (``time.process_time``, less sensitive
+to other processes on a shared machine). Target: overhead <= 15 %.
 """
 
 from __future__ import annotations
@@ -78,7 +79,10 @@ def main() -> None:
     p.add_argument("--strategy", default="ars")
     p.add_argument("--robots", type=int, default=3)
     p.add_argument("--steps", type=int, default=None, help="default: grid 1000, bullet 400")
-    p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--repeats", type=int, default=5, help="seeds (the table: their medians)")
+    p.add_argument(
+        "--rounds", type=int, default=3, help="runs per seed and side (the fastest counts)"
+    )
     p.add_argument(
         "--crop-scale", type=int, nargs="+", default=[4, 1], help="env crop_scale values to time"
     )
@@ -89,10 +93,15 @@ def main() -> None:
     )
     for backend, scale in itertools.product(args.backend, args.crop_scale):
         steps = args.steps or (1000 if backend == "grid" else 400)
-        rows = [
-            measure(backend, args.world, args.strategy, args.robots, steps, seed, crop_scale=scale)
-            for seed in range(args.repeats)
-        ]
+        rows = []
+        for seed in range(args.repeats):
+            rounds = [
+                measure(
+                    backend, args.world, args.strategy, args.robots, steps, seed, crop_scale=scale
+                )
+                for _ in range(args.rounds)
+            ]
+            rows.append(tuple(min(col) for col in zip(*rounds, strict=True)))
         cw, ew, cc, ec = (statistics.median(col) for col in zip(*rows, strict=True))
         wall = statistics.median(e / c - 1.0 for c, e, _, _ in rows)
         cpu = statistics.median(e / c - 1.0 for _, _, c, e in rows)
