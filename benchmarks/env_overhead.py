@@ -9,7 +9,10 @@ every robot's observation (map crop, meetings, neighbours), rewards and infos ea
 Runs alternate CLI/env to share the machine's load; each seed runs ``--rounds`` times per
 side and its fastest run counts (interference only ever adds time); the table gives medians
 over ``--repeats`` seeds of wall time and of CPU time (``time.process_time``, less sensitive
-to other processes on a shared machine). Target: overhead <= 15 %.
+to other processes on a shared machine). Comparing two runs is only as exact as the machine is
+quiet, so the last column also attributes the env loop's own CPU time from inside one run:
+the env loop's CPU time minus that spent in the strategy's ``act`` calls and ``sim.step``,
+relative to the latter (the same load weighs on both). Target: overhead <= 15 %.
 """
 
 from __future__ import annotations
@@ -34,8 +37,9 @@ def _comparable(d: dict) -> dict:
 
 def measure(
     backend: str, world: str, strategy: str, robots: int, steps: int, seed: int, **env_kw
-) -> tuple[float, float, float, float]:
-    """(CLI wall s, env wall s, CLI CPU s, env CPU s) of the loop of one seeded run."""
+) -> tuple[float, float, float, float, float]:
+    """CLI wall s, env wall s, CLI CPU s, env CPU s of one seeded run's loop, and the env's own
+    CPU time in that same loop relative to the simulator's (the in-run attribution)."""
     w = load_world(world)
     config = RunConfig(
         world=world, strategy=strategy, robots=robots, seed=seed, backend=backend, steps=steps
@@ -61,15 +65,27 @@ def measure(
     try:
         policy = StrategyPolicy(env)
         obs, _ = env.reset()
+        sim, sim_step = env.simulation, env.simulation.step
+        inner = [0.0]  # CPU time in the simulator's own work: the strategy's act + sim.step
+
+        def timed_step(external: dict) -> None:
+            c = time.process_time()
+            sim_step(external)
+            inner[0] += time.process_time() - c
+
+        sim.step = timed_step  # type: ignore[method-assign]
         t0, cpu0 = time.perf_counter(), time.process_time()
         while env.agents:
-            obs, *_ = env.step(policy(obs))
+            c = time.process_time()
+            actions = policy(obs)
+            inner[0] += time.process_time() - c
+            obs, *_ = env.step(actions)
         env_s, env_cpu = time.perf_counter() - t0, time.process_time() - cpu0
         if _comparable(env.result().to_dict()) != _comparable(cli.to_dict()):
             raise AssertionError("the env and the CLI disagree: not the same run")
     finally:
         env.close()
-    return cli_s, env_s, cli_cpu, env_cpu
+    return cli_s, env_s, cli_cpu, env_cpu, (env_cpu - inner[0]) / inner[0]
 
 
 def main() -> None:
@@ -89,7 +105,9 @@ def main() -> None:
     args = p.parse_args()
     print(
         "| backend | crop_scale | steps | CLI loop s | env loop s | overhead (wall) "
-        "| CLI CPU s | env CPU s | overhead (CPU) | env ms/step |\n" + "|---" * 10 + "|"
+        "| CLI CPU s | env CPU s | overhead (CPU) | env's own CPU (in-run) | env ms/step |\n"
+        + "|---" * 11
+        + "|"
     )
     for backend, scale in itertools.product(args.backend, args.crop_scale):
         steps = args.steps or (1000 if backend == "grid" else 400)
@@ -102,12 +120,13 @@ def main() -> None:
                 for _ in range(args.rounds)
             ]
             rows.append(tuple(min(col) for col in zip(*rounds, strict=True)))
-        cw, ew, cc, ec = (statistics.median(col) for col in zip(*rows, strict=True))
-        wall = statistics.median(e / c - 1.0 for c, e, _, _ in rows)
-        cpu = statistics.median(e / c - 1.0 for _, _, c, e in rows)
+        cw, ew, cc, ec, own = (statistics.median(col) for col in zip(*rows, strict=True))
+        wall = statistics.median(r[1] / r[0] - 1.0 for r in rows)
+        cpu = statistics.median(r[3] / r[2] - 1.0 for r in rows)
         print(
             f"| {backend} | {scale} | {steps} | {cw:.3f} | {ew:.3f} | {100 * wall:+.1f} % "
-            f"| {cc:.3f} | {ec:.3f} | {100 * cpu:+.1f} % | {1000 * ew / steps:.2f} |"
+            f"| {cc:.3f} | {ec:.3f} | {100 * cpu:+.1f} % | {100 * own:+.1f} % "
+            f"| {1000 * ew / steps:.2f} |"
         )
 
 
