@@ -10,7 +10,7 @@ declared by the backend's ``capabilities``.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 
 import numpy as np
 
@@ -126,13 +126,15 @@ class Simulation:
             for r in self.robots
         }
 
-    def _decide(self) -> dict[int, Action]:
+    def _decide(self, external: Mapping[int, Action] | None = None) -> dict[int, Action]:
         actions: dict[int, Action] = {}
         views = self.views()
         for robot in self.robots:
             i = robot.robot_id
             if robot.frozen(self.step_index):
                 actions[i] = Idle(interrupted=True)
+            elif external is not None and i in external:
+                actions[i] = external[i]  # supplied from outside (bullet_search.env)
             else:
                 actions[i] = self.agents[i].act(views[i])
         return actions
@@ -161,10 +163,14 @@ class Simulation:
         b[reason] = b.get(reason, 0) + 1
         self.interrupted_series[self.step_index + 1, robot_id] = True
 
-    def step(self) -> None:
-        """Advance one control step through the phases."""
+    def step(self, external: Mapping[int, Action] | None = None) -> None:
+        """Advance one control step through the phases.
+
+        ``external`` (robot id -> Idle/FollowPath) replaces those robots' own decisions in the
+        decide phase (the PettingZoo env, ``bullet_search.env``); frozen robots still idle.
+        """
         t0 = time.perf_counter()
-        actions = self._decide()
+        actions = self._decide(external)
         self.last_actions = actions
         paths = [
             a.waypoints_m if isinstance(a, FollowPath) else None
