@@ -57,7 +57,7 @@ def test_recorded_episodes_appear_in_report(tmp_path: Path, capsys) -> None:
 
 def test_a_bad_video_name_fails_at_construction(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="video"):
-        parallel_env(world=small_world(), backend="grid", steps=5, video=tmp_path / "x.gif")
+        parallel_env(world=small_world(), backend="grid", steps=5, video=tmp_path / "x.avi")
 
 
 def test_video_of_an_episode(tmp_path: Path) -> None:
