@@ -80,19 +80,49 @@ def legend_outside(fig: Any, handles: Sequence[Any], loc: str = "outside right u
     return fig.legend(handles=list(handles), loc=loc, **kw)
 
 
-def save(fig: Any, path: Path, formats: Sequence[str] = FORMATS) -> list[Path]:
-    """Write ``path`` (PNG) and the other formats beside it; close the figure; return paths."""
+def save(
+    fig: Any, path: Path, formats: Sequence[str] = FORMATS, png_compress_level: int = 6
+) -> list[Path]:
+    """Write ``path`` (PNG) and the other formats beside it; close the figure; return paths.
+
+    ``png_compress_level`` is zlib's level for the PNG (1: fast, larger file, same pixels).
+    """
     plt = pyplot()
     path = Path(path)
     written = []
     try:
         for suffix in formats:
             target = path.with_suffix(suffix)
-            fig.savefig(target, metadata=_metadata(suffix))
+            if suffix == ".png":
+                _save_png(fig, target, png_compress_level)
+            else:
+                fig.savefig(target, metadata=_metadata(suffix))
             written.append(target)
     finally:
         plt.close(fig)
     return written
+
+
+def _save_png(fig: Any, target: Path, compress_level: int) -> None:
+    """The PNG ``fig.savefig`` writes, from one draw instead of two.
+
+    With a layout engine, ``savefig`` draws once to lay out and again to render; a canvas
+    draw lays out and renders in one pass (the same positions), and the PNG is its buffer,
+    saved as ``FigureCanvasAgg.print_png`` saves it.
+    """
+    import matplotlib.image
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig) if not isinstance(fig.canvas, FigureCanvasAgg) else fig.canvas
+    canvas.draw()
+    matplotlib.image.imsave(
+        target,
+        canvas.buffer_rgba(),
+        format="png",
+        origin="upper",
+        dpi=fig.dpi,
+        pil_kwargs={"compress_level": compress_level},
+    )
 
 
 def _metadata(suffix: str) -> dict[str, Any] | None:

@@ -26,6 +26,7 @@ from bullet_search.simulation.result import Result
 DPI = figstyle.DPI
 INTERRUPTED_LABEL = "interrupted (meeting / rendezvous)"
 RUN_FORMATS = (".png",)  # a run folder's plots: PNG only, to keep runs cheap (report: + SVG)
+RUN_PNG_LEVEL = 1  # zlib level of a run folder's PNGs: 3x faster to encode than 6, same pixels
 
 
 def _title(result: Result) -> str:
@@ -56,7 +57,9 @@ def coverage_figure(result: Result) -> Any:
 def plot_coverage(result: Result, path: Path, formats: Sequence[str] = RUN_FORMATS) -> list[Path]:
     """coverage.png (and .svg): see ``coverage_figure``."""
     with figstyle.context():
-        return figstyle.save(coverage_figure(result), path, formats)
+        return figstyle.save(
+            coverage_figure(result), path, formats, png_compress_level=RUN_PNG_LEVEL
+        )
 
 
 def interrupted_strip(ax: Any, interrupted: np.ndarray) -> None:
@@ -119,7 +122,9 @@ def progress_figure(result: Result) -> Any:
 def plot_progress(result: Result, path: Path, formats: Sequence[str] = RUN_FORMATS) -> list[Path]:
     """progress.png (and .svg): see ``progress_figure``."""
     with figstyle.context():
-        return figstyle.save(progress_figure(result), path, formats)
+        return figstyle.save(
+            progress_figure(result), path, formats, png_compress_level=RUN_PNG_LEVEL
+        )
 
 
 def add_scale_bar(ax: Any, width_m: float) -> None:
@@ -375,4 +380,9 @@ def plot_trajectories(
 ) -> list[Path]:
     """trajectories.png (and .svg): see ``trajectories_figure``."""
     with figstyle.context():
-        return figstyle.save(trajectories_figure(result, obstacles, cell_m), path, formats)
+        return figstyle.save(
+            trajectories_figure(result, obstacles, cell_m),
+            path,
+            formats,
+            png_compress_level=RUN_PNG_LEVEL,
+        )
