@@ -16,8 +16,8 @@ from typing import Any
 
 import numpy as np
 from matplotlib.lines import Line2D
+from matplotlib.offsetbox import AnchoredOffsetbox, AuxTransformBox, TextArea, VPacker
 from matplotlib.patches import Patch, Polygon, Rectangle
-from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
 from bullet_search.render import figstyle, style
 from bullet_search.render.overlays import Overlays, parse_overlays, sector_polygon_m
@@ -129,18 +129,20 @@ def plot_progress(result: Result, path: Path, formats: Sequence[str] = RUN_FORMA
 
 def add_scale_bar(ax: Any, width_m: float) -> None:
     """The same round-length bar as the video's map panel, bottom-left on a white box."""
+    # mpl_toolkits' AnchoredSizeBar, built from its parts (importing axes_grid1 costs ~60 ms)
     length = style.scale_bar_length_m(width_m)
-    bar = AnchoredSizeBar(
-        ax.transData,
-        length,
+    fontproperties = {"size": 7}
+    size_bar = AuxTransformBox(ax.transData)
+    size_bar.add_artist(
+        Rectangle((0, 0), length, length / 25.0, fill=True, facecolor="black", edgecolor="black")
+    )
+    label = TextArea(
         style.format_length(length),
-        "lower left",
-        pad=0.4,
-        borderpad=0.5,
-        sep=3,
-        size_vertical=length / 25.0,
-        frameon=True,
-        fontproperties={"size": 7},
+        textprops={"color": "black", "fontproperties": fontproperties},
+    )
+    box = VPacker(children=[size_bar, label], align="center", pad=0, sep=3)
+    bar = AnchoredOffsetbox(
+        "lower left", pad=0.4, borderpad=0.5, child=box, prop=fontproperties, frameon=True
     )
     bar.patch.set_alpha(0.75)
     bar.patch.set_edgecolor("none")
