@@ -326,6 +326,14 @@ def overlay_handles(kinds: set[str]) -> list[Any]:
     return [entries[k] for k, _ in LEGEND_ORDER if k in shown]
 
 
+def _rgba_f32(rgb: np.ndarray) -> np.ndarray:
+    """``rgb`` (uint8) as the float32 RGBA matplotlib converts it to before resampling (x / 255,
+    opaque): the same pixels, without matplotlib's float64 copies of the whole map."""
+    rgba = np.ones((*rgb.shape[:2], 4), np.float32)
+    np.divide(rgb, 0xFF, out=rgba[..., :3], dtype=np.float32)
+    return rgba
+
+
 def trajectories_figure(result: Result, obstacles: np.ndarray, cell_m: float) -> Any:
     """The world, explored cells coloured per robot, the paths, starts and overlays."""
     rows, cols = obstacles.shape
@@ -339,7 +347,9 @@ def trajectories_figure(result: Result, obstacles: np.ndarray, cell_m: float) ->
     img = style.owner_image(owner, obstacles, n_robots=max(n, 1))
     fig_w = 7.2
     fig, ax = figstyle.subplots(figsize=(fig_w, min((fig_w - 1.8) * h_m / w_m + 1.2, 12.0)))
-    ax.imshow(img, origin="lower", extent=(0, w_m, 0, h_m), interpolation="nearest", zorder=0)
+    ax.imshow(
+        _rgba_f32(img), origin="lower", extent=(0, w_m, 0, h_m), interpolation="nearest", zorder=0
+    )
     ov = parse_overlays(result.strategy_outputs, result.meetings)
     draw_parsed_overlays(ax, ov, 2.0 * math.hypot(w_m, h_m))
     poses = result.series.poses
