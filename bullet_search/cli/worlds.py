@@ -6,7 +6,6 @@ import argparse
 from pathlib import Path
 
 from bullet_search.errors import InputError
-from bullet_search.world.generate import generate_world, write_world_yaml
 from bullet_search.world.loader import list_worlds, load_world
 from bullet_search.world.model import World
 
@@ -52,6 +51,8 @@ def _show(args: argparse.Namespace) -> int:
 
 
 def _generate(args: argparse.Namespace) -> int:
+    from bullet_search.world.generate import generate_world, write_world_yaml  # only here
+
     out = _check_out(args.out, (".yaml", ".yml"))
     world = generate_world(args.seed, args.name, size_m=args.size, density=args.density)
     extra = "" if args.size is None else f" --size {args.size[0]:g}x{args.size[1]:g}"
