@@ -326,11 +326,11 @@ def overlay_handles(kinds: set[str]) -> list[Any]:
     return [entries[k] for k, _ in LEGEND_ORDER if k in shown]
 
 
-def _rgba_f32(rgb: np.ndarray) -> np.ndarray:
-    """``rgb`` (uint8) as the float32 RGBA matplotlib converts it to before resampling (x / 255,
-    opaque): the same pixels, without matplotlib's float64 copies of the whole map."""
-    rgba = np.ones((*rgb.shape[:2], 4), np.float32)
-    np.divide(rgb, 0xFF, out=rgba[..., :3], dtype=np.float32)
+def _opaque_rgba(rgb: np.ndarray) -> np.ndarray:
+    """``rgb`` (uint8) with an opaque alpha channel: matplotlib resamples it as it does the
+    RGB image (x / 255 in float32, alpha 1) but without its float64 copies of the whole map."""
+    rgba = np.full((*rgb.shape[:2], 4), 0xFF, np.uint8)
+    rgba[..., :3] = rgb
     return rgba
 
 
@@ -348,7 +348,11 @@ def trajectories_figure(result: Result, obstacles: np.ndarray, cell_m: float) ->
     fig_w = 7.2
     fig, ax = figstyle.subplots(figsize=(fig_w, min((fig_w - 1.8) * h_m / w_m + 1.2, 12.0)))
     ax.imshow(
-        _rgba_f32(img), origin="lower", extent=(0, w_m, 0, h_m), interpolation="nearest", zorder=0
+        _opaque_rgba(img),
+        origin="lower",
+        extent=(0, w_m, 0, h_m),
+        interpolation="nearest",
+        zorder=0,
     )
     ov = parse_overlays(result.strategy_outputs, result.meetings)
     draw_parsed_overlays(ax, ov, 2.0 * math.hypot(w_m, h_m))

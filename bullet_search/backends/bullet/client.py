@@ -7,6 +7,8 @@ Every pybullet call in the package goes through ``PhysicsClient.pb`` and names
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import sys
 from contextlib import AbstractContextManager
 
 from bullet_search.backends.bullet.display import hold_gui_display
@@ -20,6 +22,17 @@ with silenced_c_output():  # the "pybullet build time" banner goes to C-level st
 # Bullet's default contact breaking threshold is 0.02 m. The value is process-wide in
 # PyBullet 3.2.7 (it survives disconnect/connect), so every client sets it explicitly.
 CONTACT_BREAKING_THRESHOLD_M = 0.001
+
+
+def release_freed_memory() -> None:
+    """Hand the heap that the closed physics server freed back to the OS (glibc only).
+
+    glibc keeps freed blocks for reuse, so without this the process's resident size after a
+    bullet run still counts the server's world (~15 MiB on world2) while the plots are drawn.
+    """
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None).malloc_trim(0)
 
 
 class PhysicsClient:
@@ -100,6 +113,7 @@ class PhysicsClient:
                 self.pb.disconnect(physicsClientId=self.id)
             if self._quiet_gui is not None:
                 self._quiet_gui.stop()
+            release_freed_memory()
 
     def __enter__(self) -> PhysicsClient:
         return self
