@@ -55,18 +55,29 @@ def pyplot() -> Any:
     return plt
 
 
+_FIGURE_KW = frozenset({"figsize", "dpi", "facecolor", "edgecolor", "frameon", "linewidth"})
+
+
 @contextlib.contextmanager
 def context() -> Iterator[Any]:
-    """The project's rc settings for the block; yields pyplot."""
-    plt = pyplot()
-    with plt.rc_context(RC):
-        yield plt
+    """The project's rc settings for the block; yields matplotlib."""
+    import matplotlib
+
+    with matplotlib.rc_context(RC):
+        yield matplotlib
 
 
 def subplots(nrows: int = 1, ncols: int = 1, **kwargs: Any) -> tuple[Any, Any]:
-    """``plt.subplots`` with constrained layout (call inside ``context()``)."""
-    plt = pyplot()
-    return plt.subplots(nrows, ncols, layout="constrained", **kwargs)
+    """``plt.subplots`` with constrained layout (call inside ``context()``), on a private
+    ``Figure`` with an Agg canvas: what pyplot would build, without importing pyplot
+    (~20 MiB and ~0.1 s) or keeping the figure in its global registry."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    fig_kw = {k: kwargs.pop(k) for k in list(kwargs) if k in _FIGURE_KW}
+    fig = Figure(layout="constrained", **fig_kw)
+    FigureCanvasAgg(fig)
+    return fig, fig.subplots(nrows, ncols, **kwargs)
 
 
 def wrap(text: str, width_in: float, font_pt: float = TITLE_PT) -> str:
@@ -83,23 +94,19 @@ def legend_outside(fig: Any, handles: Sequence[Any], loc: str = "outside right u
 def save(
     fig: Any, path: Path, formats: Sequence[str] = FORMATS, png_compress_level: int = 6
 ) -> list[Path]:
-    """Write ``path`` (PNG) and the other formats beside it; close the figure; return paths.
+    """Write ``path`` (PNG) and the other formats beside it; return the paths.
 
     ``png_compress_level`` is zlib's level for the PNG (1: fast, larger file, same pixels).
     """
-    plt = pyplot()
     path = Path(path)
     written = []
-    try:
-        for suffix in formats:
-            target = path.with_suffix(suffix)
-            if suffix == ".png":
-                _save_png(fig, target, png_compress_level)
-            else:
-                fig.savefig(target, metadata=_metadata(suffix))
-            written.append(target)
-    finally:
-        plt.close(fig)
+    for suffix in formats:
+        target = path.with_suffix(suffix)
+        if suffix == ".png":
+            _save_png(fig, target, png_compress_level)
+        else:
+            fig.savefig(target, metadata=_metadata(suffix))
+        written.append(target)
     return written
 
 
