@@ -38,7 +38,11 @@ import numpy as np
 import shapely.geometry
 
 from bullet_search.errors import InputError
-from bullet_search.navigation.grid import segment_blocked_m, traverse_cells, xy_to_cells
+from bullet_search.navigation.grid import (
+    polyline_blocked_m,
+    traverse_cells,
+    xy_to_cells,
+)
 
 _EPS = 1e-9
 _SAMPLE = 0.25  # ray-march step, in cells
@@ -388,15 +392,6 @@ def _release_components(
     return soft & ~np.isin(labels, drop) if drop else soft.copy()
 
 
-def path_crosses(path_m: np.ndarray, mask: np.ndarray, cell_m: float) -> bool:
-    """True when the polyline passes through a True cell of ``mask`` (exact traversal)."""
-    path_m = np.asarray(path_m, dtype=float).reshape(-1, 2)
-    mask = np.asarray(mask, dtype=bool)
-    return any(
-        segment_blocked_m(a, b, mask, cell_m) for a, b in zip(path_m[:-1], path_m[1:], strict=False)
-    )
-
-
 def soft_aware_path(
     start_xy_m: Sequence[float] | np.ndarray,
     goal_xy_m: Sequence[float] | np.ndarray,
@@ -425,7 +420,7 @@ def soft_aware_path(
     if first.reached:
         return first
     second = distance_bug_path(start, goal, hard, cell_m, max_steps, **kwargs)
-    return replace(second, crossed_soft=path_crosses(second.path_m, soft_here, cell_m))
+    return replace(second, crossed_soft=polyline_blocked_m(second.path_m, soft_here, cell_m))
 
 
 # ----------------------------------------------------------------------------- bounds

@@ -21,6 +21,7 @@ __all__ = [
     "OCCUPIED",
     "UNKNOWN",
     "inflate",
+    "polyline_blocked_m",
     "segment_blocked_m",
     "traverse_cells",
     "xy_to_cell",
@@ -94,3 +95,15 @@ def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cel
     rows, cols, _, _ = traverse_cells(np.asarray(a_m) / cell_m, np.asarray(b_m) / cell_m)
     inside = (rows >= 0) & (rows < blocked.shape[0]) & (cols >= 0) & (cols < blocked.shape[1])
     return bool(blocked[rows[inside], cols[inside]].any())
+
+
+def polyline_blocked_m(points_m: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
+    """True when the polyline through ``points_m`` (k, 2 metres) passes a True cell of
+    ``blocked`` (exact cell traversal of every leg; cells outside the grid are ignored).
+
+    The one "does this path cross the mask" check: obstacle masks for detours and re-plans,
+    soft-obstacle masks for trapped crossings."""
+    pts = np.asarray(points_m, dtype=float).reshape(-1, 2)
+    return any(
+        segment_blocked_m(a, b, blocked, cell_m) for a, b in zip(pts[:-1], pts[1:], strict=True)
+    )

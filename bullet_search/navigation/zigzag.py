@@ -18,9 +18,9 @@ robot's own map, with this rule:
   edge cell is known: the boundary wall has been seen), or when the straight line to it is
   blocked and it is not reachable through known-free or unknown cells (enclosed);
 * otherwise it is the target. If the straight line to it crosses known obstacles the robot
-  detours with Distance Bug through non-occupied cells and rejoins the lane at that point --
-  the next reachable point of the same lane past the obstacle. A lane with no reachable point
-  left is dropped and the pattern moves on to the next lane.
+  detours (``DetourPlanner``, default Distance Bug) through non-occupied cells and rejoins
+  the lane at that point -- the next reachable point of the same lane past the obstacle. A
+  lane with no reachable point left is dropped and the pattern moves on to the next lane.
 
 Unknown cells count as passable (optimistic): a point behind unseen obstacles stays a target
 until the robot senses what is in the way.
@@ -29,26 +29,150 @@ until the robot senses what is in the way.
 from __future__ import annotations
 
 import math
+from typing import Protocol
 
 import cv2
 import numpy as np
 
-from bullet_search.errors import InputError
 from bullet_search.navigation.distance_bug import distance_bug_path
 from bullet_search.navigation.grid import (
-    FREE,
     OCCUPIED,
     UNKNOWN,
     inflate,
+    polyline_blocked_m,
     segment_blocked_m,
     traverse_cells,
     xy_to_cell,
     xy_to_cells,
 )
-from bullet_search.strategies.sos.regions import Region
 
 _EPS = 1e-9
 DEFAULT_END_INSET = 1.0 - 1.0 / math.sqrt(2.0)  # times r = lane_spacing / 2
+
+
+class Rect(Protocol):
+    """An axis-aligned rectangle in metres (an SOS exploration region is one)."""
+
+    @property
+    def x_m(self) -> float: ...
+    @property
+    def y_m(self) -> float: ...
+    @property
+    def x2_m(self) -> float: ...
+    @property
+    def y2_m(self) -> float: ...
+    @property
+    def width_m(self) -> float: ...
+    @property
+    def height_m(self) -> float: ...
+
+
+# --------------------------------------------------------------------- collaborators
+
+
+class ObstacleSource(Protocol):
+    """The mask of cells a robot may not enter, from its map."""
+
+    def __call__(self, known_map: np.ndarray) -> np.ndarray: ...
+
+
+class OutsidePolicy(Protocol):
+    """None for a point in the grid; else whether it is known to be outside the world."""
+
+    def __call__(self, point_m: np.ndarray, known_map: np.ndarray) -> bool | None: ...
+
+
+class Reachability(Protocol):
+    """Whether ``point_m`` can be reached from ``position_m`` around ``blocked`` cells."""
+
+    def __call__(
+        self, position_m: np.ndarray, point_m: np.ndarray, blocked: np.ndarray
+    ) -> bool: ...
+
+
+class DetourPlanner(Protocol):
+    """Waypoints round obstacles to a lane point; keeps its own cache per target ``key``."""
+
+    def path(
+        self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray, key: tuple[int, int]
+    ) -> np.ndarray | None: ...
+
+    def active_for(self, key: tuple[int, int]) -> bool: ...
+
+    def reset(self) -> None: ...
+
+
+class InflatedObstacles:
+    """OCCUPIED cells grown by ``clearance_cells`` (recomputed on every call)."""
+
+    def __init__(self, clearance_cells: int) -> None:
+        self.clearance_cells = int(clearance_cells)
+
+    def __call__(self, known_map: np.ndarray) -> np.ndarray:
+        return inflate(known_map == OCCUPIED, self.clearance_cells)
+
+
+class EdgeCellKnown:
+    """Outside the grid: known outside when the grid's edge cell next to the point is known."""
+
+    def __init__(self, cell_m: float) -> None:
+        self.cell_m = float(cell_m)
+
+    def __call__(self, point_m: np.ndarray, known_map: np.ndarray) -> bool | None:
+        row, col = xy_to_cell(point_m, self.cell_m)
+        rows, cols = known_map.shape
+        if 0 <= row < rows and 0 <= col < cols:
+            return None
+        edge = known_map[min(max(row, 0), rows - 1), min(max(col, 0), cols - 1)]
+        return bool(edge != UNKNOWN)
+
+
+class ConnectedComponents:
+    """Same 8-connected component of non-blocked cells (unknown counts as passable)."""
+
+    def __init__(self, cell_m: float) -> None:
+        self.cell_m = float(cell_m)
+
+    def __call__(self, position_m: np.ndarray, point_m: np.ndarray, blocked: np.ndarray) -> bool:
+        prow, pcol = xy_to_cell(position_m, self.cell_m)
+        trow, tcol = xy_to_cell(point_m, self.cell_m)
+        rows, cols = blocked.shape
+        if not (0 <= prow < rows and 0 <= pcol < cols) or blocked[prow, pcol]:
+            return True  # robot off-grid or in a clearance zone: cannot judge, assume yes
+        _, labels = cv2.connectedComponents((~blocked).astype(np.uint8), connectivity=8)
+        return bool(labels[prow, pcol] == labels[trow, tcol])
+
+
+class BugDetour:
+    """Distance Bug detours, the remaining legs kept while the whole rest stays clear."""
+
+    def __init__(self, cell_m: float, max_steps: int = 20_000) -> None:
+        self.cell_m = float(cell_m)
+        self.max_steps = int(max_steps)
+        self._path: np.ndarray | None = None
+        self._key: tuple[int, int] | None = None
+        self._from = 0
+
+    def active_for(self, key: tuple[int, int]) -> bool:
+        return self._path is not None and self._key == key
+
+    def reset(self) -> None:
+        self._path, self._key, self._from = None, None, 0
+
+    def path(
+        self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray, key: tuple[int, int]
+    ) -> np.ndarray | None:
+        if self._path is not None and self._key == key:
+            self._from = path_progress(self._path, pos, self._from)
+            rest = self._path[self._from + 1 :]
+            if len(rest) and not polyline_blocked_m(np.vstack([pos, rest]), blocked, self.cell_m):
+                return rest
+        result = distance_bug_path(pos, target, blocked, self.cell_m, self.max_steps)
+        if not result.reached:
+            self.reset()
+            return None
+        self._path, self._key, self._from = result.path_m, key, 0
+        return result.path_m[1:] if len(result.path_m) > 1 else result.path_m
 
 
 def lane_offsets_m(short_m: float, lane_spacing_m: float) -> np.ndarray:
@@ -57,7 +181,7 @@ def lane_offsets_m(short_m: float, lane_spacing_m: float) -> np.ndarray:
     ``ceil(short / spacing)`` lanes; a region narrower than one spacing gets one central lane.
     """
     if lane_spacing_m <= 0:
-        raise InputError(f"lane spacing must be positive, got {lane_spacing_m!r}")
+        raise ValueError(f"lane spacing must be positive, got {lane_spacing_m!r}")
     half = lane_spacing_m / 2.0
     if short_m <= lane_spacing_m + _EPS:
         return np.array([short_m / 2.0])
@@ -68,7 +192,7 @@ def lane_offsets_m(short_m: float, lane_spacing_m: float) -> np.ndarray:
 
 
 def _lane_segments(
-    region: Region,
+    region: Rect,
     lane_spacing_m: float,
     start_xy_m: np.ndarray | None,
     end_inset_m: float | None,
@@ -103,7 +227,7 @@ def _lane_segments(
 
 
 def zigzag_lanes(
-    region: Region,
+    region: Rect,
     lane_spacing_m: float,
     start_xy_m: np.ndarray | tuple[float, float] | None = None,
     *,
@@ -131,12 +255,15 @@ class ZigzagCoverer:
 
     Call ``next_target`` (or ``next_path``) every control step with the robot's position and
     its current map (uint8 UNKNOWN/FREE/OCCUPIED); ``None`` means the pattern is finished.
-    The rule is in the module docstring.
+    The rule is in the module docstring. Its collaborators come through the constructor:
+    ``obstacles`` (what blocks, default the OCCUPIED cells grown by ``clearance_m``),
+    ``outside`` (which points are known to lie outside the world, default ``EdgeCellKnown``),
+    ``reachable`` (default ``ConnectedComponents``) and ``detours`` (default ``BugDetour``).
     """
 
     def __init__(
         self,
-        region: Region,
+        region: Rect,
         lane_spacing_m: float,
         cell_m: float,
         start_xy_m: np.ndarray | tuple[float, float] | None = None,
@@ -146,28 +273,37 @@ class ZigzagCoverer:
         clearance_m: float = 0.0,
         end_inset_m: float | None = None,
         bug_max_steps: int = 20_000,
+        obstacles: ObstacleSource | None = None,
+        outside: OutsidePolicy | None = None,
+        reachable: Reachability | None = None,
+        detours: DetourPlanner | None = None,
     ) -> None:
         self.region = region
         self.lane_spacing_m = float(lane_spacing_m)
         self.cell_m = float(cell_m)
         self.point_step_m = float(point_step_m or lane_spacing_m / 8.0)
         self.reach_tol_m = float(reach_tol_m or max(1.5 * cell_m, self.point_step_m / 2.0))
-        self.clearance_cells = max(0, math.ceil(clearance_m / cell_m - _EPS))
-        self.bug_max_steps = int(bug_max_steps)
+        clearance_cells = max(0, math.ceil(clearance_m / cell_m - _EPS))
+        self.obstacles: ObstacleSource = obstacles or InflatedObstacles(clearance_cells)
+        self.outside: OutsidePolicy = outside or EdgeCellKnown(cell_m)
+        self.reachable: Reachability = reachable or ConnectedComponents(cell_m)
+        self.detours: DetourPlanner = detours or BugDetour(cell_m, bug_max_steps)
         start = None if start_xy_m is None else np.asarray(start_xy_m, dtype=float).reshape(2)
         segs = _lane_segments(region, lane_spacing_m, start, end_inset_m)
         self.lanes: list[np.ndarray] = [_sample_lane(s, self.point_step_m) for s in segs]
         self.lane_index = 0
         self.point_index = 0
         self.skipped: list[np.ndarray] = []
-        self._detour: np.ndarray | None = None
-        self._detour_target: tuple[int, int] | None = None
-        self._detour_from = 0
 
     # state ---------------------------------------------------------------------------
     @property
     def done(self) -> bool:
         return self.lane_index >= len(self.lanes)
+
+    @property
+    def key(self) -> tuple[int, int]:
+        """(lane, point) of the pending lane point."""
+        return (self.lane_index, self.point_index)
 
     @property
     def current_point(self) -> np.ndarray | None:
@@ -176,42 +312,24 @@ class ZigzagCoverer:
             return None
         return self.lanes[self.lane_index][self.point_index]
 
-    def _advance(self) -> None:
+    @property
+    def detouring(self) -> bool:
+        """Whether the pending point is being reached on a detour."""
+        return self.detours.active_for(self.key)
+
+    def advance(self) -> None:
+        """Count the pending point as done."""
         self.point_index += 1
         if self.point_index >= len(self.lanes[self.lane_index]):
             self.lane_index += 1
             self.point_index = 0
-        self._detour = None
-        self._detour_target = None
+        self.detours.reset()
 
     def skip_current(self) -> None:
         """Give up the pending point (e.g. the caller found it unreachable in practice)."""
         if not self.done:
             self.skipped.append(self.lanes[self.lane_index][self.point_index].copy())
-            self._advance()
-
-    # map checks ------------------------------------------------------------------------
-    def _blocked(self, known_map: np.ndarray) -> np.ndarray:
-        return inflate(known_map == OCCUPIED, self.clearance_cells)
-
-    def _outside_seen(self, point: np.ndarray, known_map: np.ndarray) -> bool | None:
-        """None if the point is in the grid; else whether the edge cell next to it is known."""
-        row, col = xy_to_cell(point, self.cell_m)
-        rows, cols = known_map.shape
-        if 0 <= row < rows and 0 <= col < cols:
-            return None
-        edge = known_map[min(max(row, 0), rows - 1), min(max(col, 0), cols - 1)]
-        return bool(edge != UNKNOWN)
-
-    def _reachable(self, position: np.ndarray, point: np.ndarray, blocked: np.ndarray) -> bool:
-        """Same 8-connected component of non-blocked cells (unknown counts as passable)."""
-        prow, pcol = xy_to_cell(position, self.cell_m)
-        trow, tcol = xy_to_cell(point, self.cell_m)
-        rows, cols = blocked.shape
-        if not (0 <= prow < rows and 0 <= pcol < cols) or blocked[prow, pcol]:
-            return True  # robot off-grid or in a clearance zone: cannot judge, assume yes
-        _, labels = cv2.connectedComponents((~blocked).astype(np.uint8), connectivity=8)
-        return bool(labels[prow, pcol] == labels[trow, tcol])
+            self.advance()
 
     # targets ---------------------------------------------------------------------------
     def next_target(
@@ -219,7 +337,7 @@ class ZigzagCoverer:
     ) -> np.ndarray | None:
         """The lane point to head for now, or None when the pattern is finished."""
         pos = np.asarray(position_m, dtype=float).reshape(2)
-        return self._next_target(pos, known_map, self._blocked(known_map))
+        return self._next_target(pos, known_map, self.obstacles(known_map))
 
     def _next_target(
         self, pos: np.ndarray, known_map: np.ndarray, blocked: np.ndarray
@@ -227,9 +345,9 @@ class ZigzagCoverer:
         while not self.done:
             point = self.lanes[self.lane_index][self.point_index]
             if float(np.hypot(*(point - pos))) <= self.reach_tol_m:
-                self._advance()
+                self.advance()
                 continue
-            seen = self._outside_seen(point, known_map)
+            seen = self.outside(point, known_map)
             if seen is True:
                 self.skip_current()
                 continue
@@ -238,11 +356,10 @@ class ZigzagCoverer:
                 if blocked[row, col]:
                     self.skip_current()
                     continue
-                detouring = self._detour_target == (self.lane_index, self.point_index)
                 if (
-                    not detouring
+                    not self.detouring
                     and segment_blocked_m(pos, point, blocked, self.cell_m)
-                    and not self._reachable(pos, point, blocked)
+                    and not self.reachable(pos, point, blocked)
                 ):
                     self.skip_current()
                     continue
@@ -256,17 +373,17 @@ class ZigzagCoverer:
 
         On a clear line: the straight run along the current lane up to the last consecutive
         point that is still clear (so the robot drives the lane without stopping at every
-        sample). Otherwise a Distance Bug detour to the target, cached while it stays clear.
+        sample). Otherwise a detour to the target (``detours``), kept while it stays clear.
         """
         pos = np.asarray(position_m, dtype=float).reshape(2)
-        blocked = self._blocked(known_map)
+        blocked = self.obstacles(known_map)
         for _ in range(4 * sum(len(lane) for lane in self.lanes) + 1):
             target = self._next_target(pos, known_map, blocked)
             if target is None:
                 return None
             if not segment_blocked_m(pos, target, blocked, self.cell_m):
                 return self._lane_run(target, blocked)
-            path = self._detour_path(pos, target, blocked)
+            path = self.detours.path(pos, target, blocked, self.key)
             if path is not None:
                 return path
             self.skip_current()
@@ -291,25 +408,8 @@ class ZigzagCoverer:
             return target.reshape(1, 2)
         return np.stack([target, pts[last]])
 
-    def _detour_path(
-        self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray
-    ) -> np.ndarray | None:
-        """Remaining waypoints of the cached detour, or a new Distance Bug detour (None: fail)."""
-        key = (self.lane_index, self.point_index)
-        if self._detour is not None and self._detour_target == key:
-            self._detour_from = _progress(self._detour, pos, self._detour_from)
-            rest = self._detour[self._detour_from + 1 :]
-            if len(rest) and not _path_blocked(np.vstack([pos, rest]), blocked, self.cell_m):
-                return rest
-        result = distance_bug_path(pos, target, blocked, self.cell_m, self.bug_max_steps)
-        if not result.reached:
-            self._detour, self._detour_target = None, None
-            return None
-        self._detour, self._detour_target, self._detour_from = result.path_m, key, 0
-        return result.path_m[1:] if len(result.path_m) > 1 else result.path_m
 
-
-def _progress(path: np.ndarray, pos: np.ndarray, start: int) -> int:
+def path_progress(path: np.ndarray, pos: np.ndarray, start: int) -> int:
     """Index of the segment of ``path`` nearest to ``pos``, searching forward from ``start``."""
     a, b = path[start:-1], path[start + 1 :]
     if len(a) == 0:
@@ -319,96 +419,3 @@ def _progress(path: np.ndarray, pos: np.ndarray, start: int) -> int:
     t = np.clip(((pos - a) * ab).sum(axis=1) / denom, 0.0, 1.0)
     d = np.hypot(*(a + t[:, None] * ab - pos).T)
     return start + int(np.argmin(d))
-
-
-def _path_blocked(path: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
-    return any(
-        segment_blocked_m(p, q, blocked, cell_m) for p, q in zip(path[:-1], path[1:], strict=False)
-    )
-
-
-# ----------------------------------------------------------------------------- seeds
-
-
-def sample_seeds(region: Region, n: int, rng: np.random.Generator) -> np.ndarray:
-    """(n, 2) points uniform over the region (section III-B: seeds estimate what is unexplored)."""
-    if n < 0:
-        raise InputError(f"seed count must be >= 0, got {n!r}")
-    lo = np.array([region.x_m, region.y_m])
-    hi = np.array([region.x2_m, region.y2_m])
-    return rng.uniform(lo, hi, size=(n, 2))
-
-
-def unexplored_estimate(
-    region: Region,
-    known_map: np.ndarray,
-    seeds: np.ndarray,
-    cell_m: float,
-    from_xy_m: np.ndarray | tuple[float, float] | None = None,
-) -> tuple[float, np.ndarray]:
-    """(fraction_unexplored, points_unexplored_accessible) from seeds over the region.
-
-    A seed counts when it lies inside the grid, in the region, on an UNKNOWN cell, and is
-    accessible: its 8-connected component of non-OCCUPIED cells is the robot's (when
-    ``from_xy_m`` is given and on a free cell) or, without a position, contains at least one
-    FREE cell -- so unknown pockets sealed by known obstacles (e.g. a box's unseen interior)
-    do not count. The fraction is over all seeds, so it estimates the share of the region's
-    area still unexplored and accessible.
-    """
-    seeds = np.asarray(seeds, dtype=float).reshape(-1, 2)
-    if len(seeds) == 0:
-        return 0.0, np.zeros((0, 2))
-    rows, cols = xy_to_cells(seeds, cell_m)
-    grid_rows, grid_cols = known_map.shape
-    inside = (rows >= 0) & (rows < grid_rows) & (cols >= 0) & (cols < grid_cols)
-    x1, y1, x2, y2 = region.bounds_m
-    in_region = (
-        (seeds[:, 0] >= x1) & (seeds[:, 0] <= x2) & (seeds[:, 1] >= y1) & (seeds[:, 1] <= y2)
-    )
-    cand = inside & in_region
-    cand[cand] = known_map[rows[cand], cols[cand]] == UNKNOWN
-    if cand.any():
-        passable = (known_map != OCCUPIED).astype(np.uint8)
-        _, labels = cv2.connectedComponents(passable, connectivity=8)
-        seed_labels = labels[rows[cand], cols[cand]]
-        good: np.ndarray
-        if from_xy_m is not None:
-            prow, pcol = xy_to_cell(from_xy_m, cell_m)
-            if 0 <= prow < grid_rows and 0 <= pcol < grid_cols and passable[prow, pcol]:
-                good = seed_labels == labels[prow, pcol]
-            else:
-                good = seed_labels > 0
-        else:
-            free_labels = np.unique(labels[known_map == FREE])
-            good = np.isin(seed_labels, free_labels[free_labels > 0])
-        cand[cand] = good
-    return float(cand.sum()) / len(seeds), seeds[cand]
-
-
-def worth_covering(
-    fraction_unexplored: float,
-    area_m2: float,
-    time_left_steps: float,
-    *,
-    lane_width_m: float,
-    step_m: float,
-    min_fraction: float = 0.1,
-    fresh_overhead_steps: float = 0.0,
-) -> bool:
-    """Whether to cover a region's remaining unexplored, accessible part (section III-B).
-
-    Rule, with U = fraction * area the unexplored accessible area: nothing left -> False. If
-    the time left cannot pay for reaching a fresh region (``time_left_steps <=
-    fresh_overhead_steps``: travel plus margin) -> True, the remnants are the only new cells
-    within reach. Otherwise cover the remnants when they are significant compared with what a
-    fresh region would give: U >= ``min_fraction`` * min(area, lane_width * step * time left)
-    -- the second term is what the robot can still sweep (eq. 7), so near the end of the
-    search even small remnants are worth it, and early on only sizeable ones are.
-    """
-    if fraction_unexplored <= 0.0 or time_left_steps <= 0.0:
-        return False
-    if time_left_steps <= fresh_overhead_steps:
-        return True
-    unexplored_m2 = fraction_unexplored * area_m2
-    sweepable_m2 = lane_width_m * step_m * time_left_steps
-    return unexplored_m2 >= min_fraction * min(area_m2, sweepable_m2)

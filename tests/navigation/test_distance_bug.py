@@ -12,9 +12,9 @@ from bullet_search.navigation.distance_bug import (
     distance_bug_bound_m,
     distance_bug_path,
     line_crossings,
-    path_crosses,
     soft_aware_path,
 )
+from bullet_search.navigation.grid import polyline_blocked_m
 
 CELL = 0.05
 
@@ -28,7 +28,7 @@ def _blocked(shape, *boxes):
 
 
 def _assert_clear(path, blocked):
-    assert not path_crosses(path, blocked, CELL)
+    assert not polyline_blocked_m(path, blocked, CELL)
 
 
 @pytest.mark.parametrize("side", ["auto", "left", "right"])

@@ -10,12 +10,10 @@ from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.navigation.zigzag import (
     ZigzagCoverer,
     lane_offsets_m,
-    sample_seeds,
-    unexplored_estimate,
-    worth_covering,
     zigzag_lanes,
 )
-from bullet_search.strategies.sos.regions import Region
+from bullet_search.strategies.sos.region import Region
+from bullet_search.strategies.sos.seeds import sample_seeds, unexplored_estimate, worth_covering
 
 CELL = 0.05
 R = 1.0

@@ -43,10 +43,8 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.coordination.fusion import HistoryEntry
 from bullet_search.maps.cells import UNKNOWN
 from bullet_search.navigation.grid import xy_to_cells
-from bullet_search.navigation.zigzag import sample_seeds, unexplored_estimate, worth_covering
 from bullet_search.strategies.base import (
     Action,
     Agent,
@@ -55,8 +53,13 @@ from bullet_search.strategies.base import (
     RobotView,
     StrategyContext,
 )
-from bullet_search.strategies.sos.coverer import CachedCoverer
+from bullet_search.strategies.sos.coverer import SOSCoverer
 from bullet_search.strategies.sos.extent import open_share, sides_of
+from bullet_search.strategies.sos.formulas import (
+    augmented_area_cells,
+    margin_time_steps,
+    region_area_cells,
+)
 from bullet_search.strategies.sos.fresh import FreshPlanner, Roamer
 from bullet_search.strategies.sos.knowledge import Interference
 from bullet_search.strategies.sos.margins import rect_dict
@@ -65,13 +68,9 @@ from bullet_search.strategies.sos.planning import (
     clip_to_world,
     world_inset_m,
 )
-from bullet_search.strategies.sos.regions import (
-    Region,
-    augmented_area_cells,
-    initial_region,
-    margin_time_steps,
-    region_area_cells,
-)
+from bullet_search.strategies.sos.region import Region, region_entry
+from bullet_search.strategies.sos.seeds import sample_seeds, unexplored_estimate, worth_covering
+from bullet_search.strategies.sos.shapes import initial_region
 from bullet_search.strategies.sos.travel import Navigator
 
 REGION_KINDS = ("initial", "meeting", "fresh")
@@ -102,8 +101,8 @@ class SOSAgent(Agent):
         self.nav = Navigator(ctx, params, self.masks, self.knowledge)
         self.phase = "start"
         self.region: Region | None = None
-        self.coverer: CachedCoverer | None = None
-        self.margin_coverer: CachedCoverer | None = None
+        self.coverer: SOSCoverer | None = None
+        self.margin_coverer: SOSCoverer | None = None
         self.remnants = np.zeros((0, 2))
         self.remnant_target: np.ndarray | None = None
         self.seed_rounds = 0
@@ -133,16 +132,7 @@ class SOSAgent(Agent):
         area_cells = region.area_m2 / self.cell_m**2
         self.records.append(rect_dict(region, kind, step, area_cells=area_cells, **extra))
         if kind == "fresh":  # the leader writes meeting regions; the robot its own fresh ones
-            self.history.set(
-                HistoryEntry.region(
-                    self.robot_id,
-                    (region.x_m, region.y_m),
-                    region.width_m,
-                    region.height_m,
-                    step,
-                    kind=kind,
-                )
-            )
+            self.history.set(region_entry(region, step, kind))
         self.coverer = None
         self.margin_coverer = None
         self.remnants = np.zeros((0, 2))
@@ -253,24 +243,25 @@ class SOSAgent(Agent):
         self.phase = "cover"
         return None
 
-    def _coverer(self, region: Region, start_m: np.ndarray) -> CachedCoverer:
-        return CachedCoverer(
+    def _coverer(self, region: Region, start_m: np.ndarray) -> SOSCoverer:
+        return SOSCoverer(
             region,
             self.lane_m,
             self.cell_m,
             start_m,
+            self.masks,
             clearance_m=self.ctx.inflate_cells * self.cell_m,
             bug_max_steps=int(self.params["bug_max_steps"]),
         )
 
-    def _coverer_path(self, view: RobotView, cov: CachedCoverer) -> Action | None:
+    def _coverer_path(self, view: RobotView, cov: SOSCoverer) -> Action | None:
         """The zigzag's next path; None when the pattern is finished.
 
         Away from the region (farther than r from it) the robot travels to the pattern's next
         point on a soft-aware path; near it, it follows the coverer's lane runs and detours.
         """
         pos = view.xy_m
-        cov.use(self.masks, view.map.cells, view.map.obstacle_revision, self.sides)
+        cov.use(view.map.cells, view.map.obstacle_revision, self.sides)
         reach = cov.reach_tol_m
         escape = self.nav.step_out(view)
         if escape is not None:  # inside the clearance of an obstacle: out of it first

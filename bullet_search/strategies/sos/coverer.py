@@ -1,12 +1,19 @@
-"""The zigzag coverer an SOS robot drives (paper section III-F), on the robot's cached masks.
+"""The zigzag an SOS robot drives (paper section III-F), composed on the robot's cached masks.
 
-``ZigzagCoverer`` (``navigation.zigzag``) with three changes for running every control step in
-a simulation: it plans on the agent's per-revision obstacle mask (with the body clearance on
-bullet) instead of inflating the whole map at each call; its straight lane runs are cached
-until the pending lane point or the known obstacles change; and its Distance Bug detours keep
-the following side chosen for a target (the shorter of both sides the first time), so a re-plan
-after newly sensed obstacle cells does not turn the robot round. Lane points outside the grid
-are skipped once the robot has sensed that side of the world (``extent.known_sides``).
+``SOSCoverer`` wraps a ``navigation.zigzag.ZigzagCoverer`` and hands it the SOS collaborators:
+
+* ``AgentObstacles`` -- the agent's per-revision obstacle mask (with the body clearance on
+  bullet) instead of inflating the whole map at each call;
+* ``SensedSides`` -- a lane point outside the grid is skipped once the robot has sensed that
+  side of the world (``extent.sides_of``);
+* ``LabelReachability`` -- the connected components the agent's masks already keep;
+* ``SideKeepingDetour`` -- Distance Bug detours that keep the following side chosen for a
+  target (the shorter of both sides the first time), so a re-plan after newly sensed obstacle
+  cells does not turn the robot round; the leg being driven is checked on every call (a leg
+  planned across then-unknown cells of a thin wall is re-planned as soon as the wall is seen).
+
+The wrapper also caches the straight lane runs until the pending lane point or the known
+obstacles (their revision) change, and counts as done the lane points a body drove past.
 """
 
 from __future__ import annotations
@@ -15,50 +22,189 @@ import numpy as np
 
 from bullet_search.navigation.distance_bug import distance_bug_path
 from bullet_search.navigation.grid import segment_blocked_m, xy_to_cell
-from bullet_search.navigation.zigzag import ZigzagCoverer, _progress
+from bullet_search.navigation.zigzag import ZigzagCoverer, path_progress
 from bullet_search.strategies.sos.planning import AgentMasks, string_pull
+from bullet_search.strategies.sos.region import Region
 
 
-class CachedCoverer(ZigzagCoverer):
-    """ZigzagCoverer that plans on the agent's cached hard-obstacle mask.
+class AgentObstacles:
+    """``ObstacleSource``: the mask the agent set for this step."""
 
-    The base class inflates the whole map on every call; here the agent hands in the mask it
-    already keeps per obstacle revision (``use``), which also carries the body clearance.
+    def __init__(self, shape: tuple[int, int]) -> None:
+        self.mask = np.zeros(shape, dtype=bool)
+        self.revision = -1
+
+    def __call__(self, known_map: np.ndarray) -> np.ndarray:
+        return self.mask
+
+
+class SensedSides:
+    """``OutsidePolicy``: outside the grid, known outside once that side was sensed."""
+
+    def __init__(self, cell_m: float) -> None:
+        self.cell_m = cell_m
+        self.sides = (False, False, False, False)  # south, north, west, east
+
+    def __call__(self, point_m: np.ndarray, known_map: np.ndarray) -> bool | None:
+        row, col = xy_to_cell(point_m, self.cell_m)
+        rows, cols = known_map.shape
+        if 0 <= row < rows and 0 <= col < cols:
+            return None
+        south, north, west, east = self.sides
+        return (
+            (row < 0 and south)
+            or (row >= rows and north)
+            or (col < 0 and west)
+            or (col >= cols and east)
+        )
+
+
+class LabelReachability:
+    """``Reachability`` from the connected components of the agent's masks."""
+
+    def __init__(self, masks: AgentMasks, cell_m: float) -> None:
+        self.masks = masks
+        self.cell_m = cell_m
+
+    def __call__(self, position_m: np.ndarray, point_m: np.ndarray, blocked: np.ndarray) -> bool:
+        prow, pcol = xy_to_cell(position_m, self.cell_m)
+        trow, tcol = xy_to_cell(point_m, self.cell_m)
+        rows, cols = blocked.shape
+        if not (0 <= prow < rows and 0 <= pcol < cols) or blocked[prow, pcol]:
+            return True
+        labels = self.masks.labels()
+        return bool(labels[prow, pcol] == labels[trow, tcol])
+
+
+class SideKeepingDetour:
+    """``DetourPlanner``: Distance Bug with the following side kept per target, pulled straight.
+
+    For a new target both sides are traced and the shorter path wins; re-plans for the same
+    target keep that side. The cached rest is handed back only while the leg from the robot to
+    its next waypoint is clear (later legs are checked when they become the current one:
+    obstacles are sensed on the way).
     """
 
-    near = False  # the robot is at the region: the coverer's own paths (else travel)
-    _detour_mask: np.ndarray | None = None  # the obstacle mask the cached detour was checked on
-    _side_for: dict = {}  # Distance Bug side chosen for the current target (replaced, not mutated)
+    def __init__(self, cell_m: float, max_steps: int) -> None:
+        self.cell_m = cell_m
+        self.max_steps = max_steps
+        self._path: np.ndarray | None = None
+        self._key: tuple[int, int] | None = None
+        self._from = 0
+        self._side: tuple[tuple[int, int], str] | None = None
+        self.replans = 0  # detours re-planned because the driven leg became blocked
+
+    def active_for(self, key: tuple[int, int]) -> bool:
+        return self._path is not None and self._key == key
+
+    def reset(self) -> None:
+        self._path, self._key, self._from = None, None, 0
+
+    def path(
+        self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray, key: tuple[int, int]
+    ) -> np.ndarray | None:
+        if self._path is not None and self._key == key:
+            self._from = path_progress(self._path, pos, self._from)
+            rest = self._path[self._from + 1 :]
+            if len(rest) and not segment_blocked_m(pos, rest[0], blocked, self.cell_m):
+                return rest
+            self.replans += 1
+        sides = [self._side[1]] if self._side and self._side[0] == key else ["left", "right"]
+        best: tuple[float, str, np.ndarray] | None = None
+        for side in sides:
+            result = distance_bug_path(pos, target, blocked, self.cell_m, self.max_steps, side=side)
+            if result.reached and (best is None or result.length_m < best[0]):
+                best = (result.length_m, side, result.path_m)
+        if best is None:
+            self.reset()
+            return None
+        self._side = (key, best[1])
+        path = best[2]
+        if len(path) > 2:  # boundary tracing moves cell by cell: pull it straight
+            path = np.vstack([path[:1], string_pull(path[0], path[1:], blocked, self.cell_m)])
+        self._path, self._key, self._from = path, key, 0
+        return path[1:] if len(path) > 1 else path
+
+
+class SOSCoverer:
+    """A zigzag over one region on the agent's masks (module docstring)."""
+
+    def __init__(
+        self,
+        region: Region,
+        lane_spacing_m: float,
+        cell_m: float,
+        start_xy_m: np.ndarray,
+        masks: AgentMasks,
+        *,
+        clearance_m: float = 0.0,
+        bug_max_steps: int = 3_000,
+    ) -> None:
+        self.obstacles = AgentObstacles(masks.shape)
+        self.outside = SensedSides(cell_m)
+        self.detours = SideKeepingDetour(cell_m, bug_max_steps)
+        self.masks = masks
+        self.zigzag = ZigzagCoverer(
+            region,
+            lane_spacing_m,
+            cell_m,
+            start_xy_m,
+            clearance_m=clearance_m,
+            obstacles=self.obstacles,
+            outside=self.outside,
+            reachable=LabelReachability(masks, cell_m),
+            detours=self.detours,
+        )
+        self.near = False  # the robot is at the region: the coverer's own paths (else travel)
+        self._run_key: tuple[int, int, int] | None = None
+        self._run: np.ndarray | None = None
+
+    @property
+    def region(self) -> Region:
+        region = self.zigzag.region
+        assert isinstance(region, Region)
+        return region
+
+    @property
+    def reach_tol_m(self) -> float:
+        return self.zigzag.reach_tol_m
 
     def use(
-        self,
-        masks: AgentMasks,
-        cells: np.ndarray,
-        obstacle_revision: int,
-        sides: tuple[bool, bool, bool, bool],
+        self, cells: np.ndarray, obstacle_revision: int, sides: tuple[bool, bool, bool, bool]
     ) -> None:
-        self._masks = masks
-        self._hard = masks.clear(cells, obstacle_revision)
-        self._sides = sides
+        """This step's obstacle mask (by revision) and sensed sides."""
+        self.obstacles.mask = self.masks.clear(cells, obstacle_revision)
+        self.obstacles.revision = obstacle_revision
+        self.outside.sides = sides
 
-    def next_path(
-        self, position_m: np.ndarray | tuple[float, float], known_map: np.ndarray
-    ) -> np.ndarray | None:
-        """The base class's next path, with its straight lane runs cached: a run is rebuilt
-        only when the pending lane point or the known obstacles change."""
+    def invalidate(self) -> None:
+        """Forget the cached lane run and detour: the next call plans afresh."""
+        self._run_key, self._run = None, None
+        self.detours.reset()
+
+    def skip_current(self) -> None:
+        self.invalidate()
+        self.zigzag.skip_current()
+
+    def next_target(self, position_m: np.ndarray, known_map: np.ndarray) -> np.ndarray | None:
+        return self.zigzag.next_target(position_m, known_map)
+
+    def next_path(self, position_m: np.ndarray, known_map: np.ndarray) -> np.ndarray | None:
+        """The zigzag's next path, with its straight lane runs cached: a run is rebuilt only
+        when the pending lane point or the known obstacles change."""
         pos = np.asarray(position_m, dtype=float).reshape(2)
+        zz = self.zigzag
         self._advance_along(pos)
-        target = self._next_target(pos, known_map, self._hard)
-        if target is None:
+        if zz.next_target(pos, known_map) is None:
             return None
-        key = (id(self._hard), self.lane_index, self.point_index)
-        if key == getattr(self, "_run_key", None):
+        key = (self.obstacles.revision, zz.lane_index, zz.point_index)
+        if key == self._run_key:
             return self._run
-        path = super().next_path(pos, known_map)
+        path = zz.next_path(pos, known_map)
         is_run = (
             path is not None
-            and self._detour is None
-            and key == (id(self._hard), self.lane_index, self.point_index)
+            and not zz.detouring
+            and key == (self.obstacles.revision, zz.lane_index, zz.point_index)
         )
         self._run_key, self._run = (key, path) if is_run else (None, None)
         return path
@@ -68,80 +214,15 @@ class CachedCoverer(ZigzagCoverer):
         ``lateral_m`` of the lane line and beyond them along the lane. A body following the
         lane run (bullet: pure pursuit skips passed waypoints) need not come within the reach
         tolerance of each point; without this the pattern would wait for one behind it."""
-        lane_index = self.lane_index
-        while not self.done and self.lane_index == lane_index:
-            lane = self.lanes[self.lane_index]
+        zz = self.zigzag
+        lane_index = zz.lane_index
+        while not zz.done and zz.lane_index == lane_index:
+            lane = zz.lanes[zz.lane_index]
             if len(lane) < 2:
                 return
             unit = (lane[-1] - lane[0]) / max(float(np.hypot(*(lane[-1] - lane[0]))), 1e-12)
-            rel = pos - lane[self.point_index]
+            rel = pos - lane[zz.point_index]
             lateral = abs(rel[0] * unit[1] - rel[1] * unit[0])
             if lateral > lateral_m or float(rel @ unit) < 0.0:
                 return
-            self._advance()
-
-    def _outside_seen(self, point: np.ndarray, known_map: np.ndarray) -> bool | None:
-        """None inside the grid; outside, whether the robot has sensed that side (any part)."""
-        row, col = xy_to_cell(point, self.cell_m)
-        rows, cols = known_map.shape
-        if 0 <= row < rows and 0 <= col < cols:
-            return None
-        south, north, west, east = self._sides
-        return (
-            (row < 0 and south)
-            or (row >= rows and north)
-            or (col < 0 and west)
-            or (col >= cols and east)
-        )
-
-    def _blocked(self, known_map: np.ndarray) -> np.ndarray:
-        return self._hard
-
-    def _detour_path(
-        self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray
-    ) -> np.ndarray | None:
-        """The base class's cached Distance Bug detour, with the following side kept per target.
-
-        For a new target both sides are traced and the shorter path wins; re-plans for the same
-        target (newly sensed obstacle cells) keep that side, so the robot does not dither
-        between going round an obstacle one way and the other. Paths are pulled straight.
-        """
-        key = (self.lane_index, self.point_index)
-        if self._detour is not None and self._detour_target == key:
-            self._detour_from = _progress(self._detour, pos, self._detour_from)
-            rest = self._detour[self._detour_from + 1 :]
-            # kept while the leg being driven is clear: a later leg is checked when it
-            # becomes the current one (obstacles are sensed on the way)
-            if len(rest) and (
-                self._detour_mask is blocked
-                or not segment_blocked_m(pos, rest[0], blocked, self.cell_m)
-            ):
-                self._detour_mask = blocked
-                return rest
-        sides = [self._side_for[key]] if key in self._side_for else ["left", "right"]
-        best: tuple[float, str, np.ndarray] | None = None
-        for side in sides:
-            result = distance_bug_path(
-                pos, target, blocked, self.cell_m, self.bug_max_steps, side=side
-            )
-            if result.reached and (best is None or result.length_m < best[0]):
-                best = (result.length_m, side, result.path_m)
-        if best is None:
-            self._detour, self._detour_target = None, None
-            return None
-        self._side_for = {key: best[1]}
-        path = best[2]
-        if len(path) > 2:  # boundary tracing moves cell by cell: pull it straight
-            path = np.vstack([path[:1], string_pull(path[0], path[1:], blocked, self.cell_m)])
-        self._detour, self._detour_target, self._detour_from = path, key, 0
-        self._detour_mask = blocked
-        return path[1:] if len(path) > 1 else path
-
-    def _reachable(self, position: np.ndarray, point: np.ndarray, blocked: np.ndarray) -> bool:
-        prow, pcol = xy_to_cell(position, self.cell_m)
-        trow, tcol = xy_to_cell(point, self.cell_m)
-        rows, cols = blocked.shape
-        if not (0 <= prow < rows and 0 <= pcol < cols) or blocked[prow, pcol]:
-            return True
-        labels = self._masks.labels()
-        return bool(labels[prow, pcol] == labels[trow, tcol])
+            zz.advance()

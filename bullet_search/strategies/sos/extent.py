@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from bullet_search.maps.cells import UNKNOWN
-from bullet_search.strategies.sos.regions import Region
+from bullet_search.strategies.sos.region import Region
 
 
 def known_sides(known: np.ndarray) -> tuple[bool, bool, bool, bool]:

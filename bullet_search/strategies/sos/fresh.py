@@ -21,22 +21,20 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.errors import InputError
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.navigation.planner import NavGrid
 from bullet_search.strategies.base import RobotView, StrategyContext
 from bullet_search.strategies.frontier import FrontierAgent
 from bullet_search.strategies.sos.extent import side_known_mask, unknown_fraction
+from bullet_search.strategies.sos.formulas import margin_time_steps, region_area_cells
 from bullet_search.strategies.sos.margins import facing_side, margin_strip, strip_sweep_steps
-from bullet_search.strategies.sos.planning import AgentMasks
-from bullet_search.strategies.sos.regions import (
-    Region,
+from bullet_search.strategies.sos.placement import (
+    PlacementError,
     fresh_region,
     fresh_region_direction,
-    margin_time_steps,
-    region_area_cells,
-    regions_mask,
 )
+from bullet_search.strategies.sos.planning import AgentMasks
+from bullet_search.strategies.sos.region import Region, regions_mask
 
 
 @dataclass(frozen=True)
@@ -115,7 +113,7 @@ class FreshPlanner:
                 owner=robot_id,
                 assigned_step=view.step,
             )
-        except InputError:
+        except PlacementError:
             return None
         return FreshPlan(region, strip, strip_steps, self.tau0(view.step))
 

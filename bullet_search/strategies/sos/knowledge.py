@@ -15,27 +15,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from bullet_search.coordination.fusion import History, HistoryEntry
-from bullet_search.navigation.grid import xy_to_cell
-from bullet_search.strategies.sos.planning import AgentMasks, crosses
-from bullet_search.strategies.sos.regions import Region
-
-
-def region_key(region: Region) -> tuple:
-    """Identity of a region in Z (owner, step and rounded bounds)."""
-    return (
-        region.owner,
-        region.assigned_step,
-        *(round(v, 6) for v in (region.x_m, region.y_m, region.width_m, region.height_m)),
-    )
-
-
-def region_from_entry(entry: HistoryEntry) -> Region | None:
-    """The Region of a history entry of kind "region" (None for other kinds)."""
-    if entry.kind != "region" or "lower_left_m" not in entry.data:
-        return None
-    x, y = entry.data["lower_left_m"]
-    return Region(float(x), float(y), entry.length_m, entry.height_m, entry.robot_id, entry.step)
+from bullet_search.coordination.fusion import History
+from bullet_search.navigation.grid import polyline_blocked_m, xy_to_cell
+from bullet_search.strategies.sos.planning import AgentMasks
+from bullet_search.strategies.sos.region import Region, region_from_entry, region_key
 
 
 class Interference:
@@ -97,7 +80,7 @@ class Interference:
         if self.masks.z.any() and len(path_m):
             poly = np.vstack([start_m, path_m])
             for key, reg in self.regions.items():
-                if key not in here and crosses(
+                if key not in here and polyline_blocked_m(
                     poly, reg.mask(self.masks.shape, self.cell_m), self.cell_m
                 ):
                     crossed.add(key)

@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from bullet_search.strategies.sos.regions import Region
+from bullet_search.strategies.sos.region import Region
 
 SIDES = ("east", "north", "west", "south")
 _NORMALS = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])

@@ -24,7 +24,7 @@ What the robot plans on (its own map only):
   obstacles, which the robot knows exactly, it followed the boundary of the union of 4-9 m
   rectangles the long way round (measured: robots sent 10-20 m the wrong way, convoys, stuck).
   Distance Bug is kept where obstacles are met unexpectedly: the zigzag's detours
-  (``coverer.CachedCoverer``).
+  (``coverer.SOSCoverer``).
 
 Robots need not know the world's extent, but every waypoint must lie in the world: waypoints
 are clipped into the world rectangle inset by the inflation (``clip_to_world``).
@@ -36,11 +36,10 @@ import cv2
 import numpy as np
 
 from bullet_search.maps.cells import OCCUPIED
-from bullet_search.navigation.distance_bug import path_crosses
 from bullet_search.navigation.grid import inflate, segment_blocked_m, xy_to_cell
 from bullet_search.navigation.planner import Lattice, NavGrid, shortest_paths, simplify_path
 from bullet_search.strategies.base import StrategyContext
-from bullet_search.strategies.sos.regions import Region, regions_mask
+from bullet_search.strategies.sos.region import Region, regions_mask
 
 CLEAR_EXTRA_CELLS = 2  # bullet: shortcuts and lanes keep this much more than the body radius
 
@@ -102,16 +101,6 @@ def nearest_unblocked_m(
     d = np.hypot(free[:, 0] + r0 - row, free[:, 1] + c0 - col)
     fr, fc = free[int(np.argmin(d))]
     return np.array([(fc + c0 + 0.5) * cell_m, (fr + r0 + 0.5) * cell_m])
-
-
-def polyline_blocked(
-    start_m: np.ndarray, path_m: np.ndarray, blocked: np.ndarray, cell_m: float
-) -> bool:
-    """True when the polyline start -> path[0] -> path[1] ... passes a blocked cell."""
-    pts = np.vstack([np.asarray(start_m, dtype=float).reshape(1, 2), path_m])
-    return any(
-        segment_blocked_m(a, b, blocked, cell_m) for a, b in zip(pts[:-1], pts[1:], strict=False)
-    )
 
 
 class AgentMasks:
@@ -213,11 +202,6 @@ class AgentMasks:
     def z(self) -> np.ndarray:
         """Z, eq. 6, as a cell mask."""
         return self._z
-
-
-def crosses(path_m: np.ndarray, mask: np.ndarray, cell_m: float) -> bool:
-    """Whether a polyline passes through the mask."""
-    return path_crosses(path_m, mask, cell_m)
 
 
 def _pool_mean(field: np.ndarray, block: int) -> np.ndarray:

@@ -49,7 +49,7 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.coordination.fusion import History, HistoryEntry
+from bullet_search.coordination.fusion import History
 from bullet_search.coordination.meetings import Meeting
 from bullet_search.errors import InputError
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
@@ -58,12 +58,17 @@ from bullet_search.strategies.frontier import DEFAULTS as FRONTIER_DEFAULTS
 from bullet_search.strategies.frontier import frontier_params
 from bullet_search.strategies.sos.agent import SOSAgent
 from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
-from bullet_search.strategies.sos.knowledge import region_from_entry, region_key
-from bullet_search.strategies.sos.regions import (
-    Region,
+from bullet_search.strategies.sos.formulas import region_area_cells
+from bullet_search.strategies.sos.placement import (
+    PlacementError,
     assign_regions,
     candidate_regions,
-    region_area_cells,
+)
+from bullet_search.strategies.sos.region import (
+    Region,
+    region_entry,
+    region_from_entry,
+    region_key,
     regions_mask,
 )
 
@@ -222,33 +227,15 @@ class SOSStrategy(Strategy):
         new = [i for i in sorted(members) if i not in keep]
         for i in keep:
             region = members[i].region
-            fused_history.set(
-                HistoryEntry.region(
-                    i,
-                    (region.x_m, region.y_m),
-                    region.width_m,
-                    region.height_m,
-                    int(region.assigned_step),
-                    kind="kept",
-                )
-            )
+            fused_history.set(region_entry(region, int(region.assigned_step), "kept"))
         if not new:
             return
         try:
             plan = self.plan_regions(meeting, views, fused_map, forbidden, new)
-        except InputError:
+        except PlacementError:
             return  # no room for the separated regions: everyone keeps its region
         for i, region in plan.items():
-            fused_history.set(
-                HistoryEntry.region(
-                    i,
-                    (region.x_m, region.y_m),
-                    region.width_m,
-                    region.height_m,
-                    int(meeting.step),
-                    kind="meeting",
-                )
-            )
+            fused_history.set(region_entry(region, int(meeting.step), "meeting"))
             agent = agents[i]
             if isinstance(agent, SOSAgent):
                 agent.assign_from_meeting(region, int(meeting.step))

@@ -16,7 +16,7 @@ import numpy as np
 
 from bullet_search.maps.cells import OCCUPIED
 from bullet_search.navigation.follower import PathFollower
-from bullet_search.navigation.grid import segment_blocked_m, xy_to_cell
+from bullet_search.navigation.grid import polyline_blocked_m, segment_blocked_m, xy_to_cell
 from bullet_search.strategies.base import RobotView, StrategyContext
 from bullet_search.strategies.sos.knowledge import Interference
 from bullet_search.strategies.sos.planning import (
@@ -26,7 +26,6 @@ from bullet_search.strategies.sos.planning import (
     drop_passed,
     escape_point,
     nearest_unblocked_m,
-    polyline_blocked,
     world_inset_m,
 )
 
@@ -135,7 +134,7 @@ class Navigator:
             first = view.map.cells == OCCUPIED
         if segment_blocked_m(pts[0], pts[1], first, self.cell_m):
             return True
-        return len(pts) > 2 and polyline_blocked(pts[1], pts[2:], hard, self.cell_m)
+        return len(pts) > 2 and polyline_blocked_m(pts[1:], hard, self.cell_m)
 
     def step_out(self, view: RobotView) -> np.ndarray | None:
         """Where to step to when the robot stands in the clearance of an obstacle (bullet: the

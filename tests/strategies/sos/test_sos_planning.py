@@ -23,7 +23,7 @@ from bullet_search.strategies.sos.planning import (
     escape_point,
     string_pull,
 )
-from bullet_search.strategies.sos.regions import Region
+from bullet_search.strategies.sos.region import Region
 
 CELL = 0.05
 SHAPE = (200, 300)  # 10 m x 15 m

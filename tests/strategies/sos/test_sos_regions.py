@@ -5,20 +5,24 @@ import math
 import numpy as np
 import pytest
 
-from bullet_search.errors import InputError
-from bullet_search.strategies.sos.regions import (
-    Region,
-    assign_regions,
+from bullet_search.strategies.sos.formulas import (
     augmented_area_cells,
+    margin_time_steps,
+    region_area_cells,
+)
+from bullet_search.strategies.sos.placement import (
+    assign_regions,
     candidate_regions,
     fresh_region,
     fresh_region_direction,
-    initial_region,
-    margin_time_steps,
-    region_area_cells,
-    region_dims_m,
+)
+from bullet_search.strategies.sos.region import (
+    Region,
+    region_entry,
+    region_from_entry,
     regions_mask,
 )
+from bullet_search.strategies.sos.shapes import initial_region, region_dims_m
 
 CELL = 0.05
 R_CELLS, GAMMA, TAU_N8 = 20, 1, 521  # paper: r = 20 cells, gamma = 1, N = 8 -> tau = 521
@@ -52,9 +56,9 @@ def test_margin_time_and_augmented_area_paper_numbers():
 
 
 def test_formulas_reject_bad_parameters():
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         region_area_cells(0, GAMMA, TAU_N8, 0, 10)
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         margin_time_steps(-1, R_CELLS, GAMMA, TAU_N8, 0, 10)
 
 
@@ -69,8 +73,10 @@ def test_region_geometry():
     assert reg.polygon.bounds == (1.0, 2.0, 5.0, 5.0)
     assert reg.contains((1.0, 2.0)) and reg.contains((5.0, 5.0)) and reg.contains((3, 3))
     assert not reg.contains((5.01, 3.0))
-    assert reg.history_entry() == (3, 4.0, 3.0, (3.0, 3.5))
-    assert Region.from_history_entry(reg.history_entry(), 7) == reg
+    entry = region_entry(reg, 7, "meeting")  # eq. 8: (R_j, l_j, h_j, a_j)
+    assert (entry.robot_id, entry.length_m, entry.height_m) == (3, 4.0, 3.0)
+    assert entry.centroid_m == pytest.approx((3.0, 3.5))
+    assert region_from_entry(entry) == reg
     assert Region.from_dict(reg.to_dict()) == reg
     assert reg.distance_to_m((8.0, 9.0)) == pytest.approx(5.0)  # (3, 4) from corner (5, 5)
 
@@ -101,9 +107,9 @@ def test_region_mask_counts_cells_whose_centres_are_inside():
 
 
 def test_bad_region_rejected():
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         Region(0, 0, 0.0, 1.0)
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         Region(float("nan"), 0, 1.0, 1.0)
 
 
@@ -116,7 +122,7 @@ def test_region_dims_snap_short_side_to_lanes():
     long, short = region_dims_m(area, 1.0, 2.0)
     assert short == 6.0  # floor(7.365 / 2) = 3 lanes of 2 m
     assert long * short == pytest.approx(area)
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         region_dims_m(area, 0.5)
 
 
@@ -204,7 +210,7 @@ def test_assignment_beats_greedy_on_a_known_case():
 
 
 def test_assignment_needs_enough_regions():
-    with pytest.raises(InputError):
+    with pytest.raises(ValueError):
         assign_regions(np.zeros((2, 2)), [Region(0, 0, 1, 1)])
 
 

@@ -16,8 +16,8 @@ from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.strategies.base import FollowPath, RobotView, StrategyContext
 from bullet_search.strategies.registry import default_registry
 from bullet_search.strategies.sos import SOSAgent, SOSStrategy
-from bullet_search.strategies.sos.knowledge import region_from_entry
-from bullet_search.strategies.sos.regions import Region, region_area_cells
+from bullet_search.strategies.sos.formulas import region_area_cells
+from bullet_search.strategies.sos.region import Region, region_from_entry
 from tests.strategies.helpers import make_context
 
 CELL_M = 0.05

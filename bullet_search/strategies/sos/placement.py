@@ -1,12 +1,10 @@
-"""Exploration regions of the soft obstacle strategy: formulas and rectangle geometry.
+"""Placement of exploration regions: the leader's P regions at a meeting and fresh regions.
 
-Paper section III: a robot's exploration region X_i is an axis-aligned rectangle (lower-left
-corner, width, height). Its area is what the robot can still sense in the time left (eq. 7
-evaluated at tau - t - Delta T); the leader separates fresh regions by margins of width m
-(eq. 9 gives the time to explore a margin, eq. 10 the area of the augmented region M_i U X_i).
-
-Formulas work in the paper's units (cells and steps); geometry works in metres of the world
-frame. Soft-obstacle and obstacle masks are bool grids indexed [row, col] like the maps.
+Paper section III-C/D: the leader separates the members' regions by margins of width m, away
+from the group's soft obstacles; a robot whose region is done places a fresh one towards the
+complement of its soft obstacles (Fig. 1's X_3). Geometry is in metres of the world frame;
+soft-obstacle and obstacle masks are bool grids indexed [row, col] like the maps. A placement
+that finds no room raises ``PlacementError`` (a planning outcome, not bad input).
 
 Placement (``candidate_regions`` and ``fresh_region``) scores a candidate rectangle by an
 *equivalent driving cost in metres*::
@@ -27,336 +25,20 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import NamedTuple
 
 import numpy as np
-import shapely.geometry
 from scipy.ndimage import distance_transform_edt
 from scipy.optimize import linear_sum_assignment
 
-from bullet_search.errors import InputError
+from bullet_search.strategies.sos.formulas import _check_positive
+from bullet_search.strategies.sos.region import Region
+from bullet_search.strategies.sos.shapes import region_dims_m
 
 _EPS = 1e-9
 
-# ----------------------------------------------------------------------------- formulas
 
-
-def _check_positive(**values: float) -> None:
-    for name, value in values.items():
-        if not (math.isfinite(value) and value > 0):
-            raise InputError(f"{name} must be a positive number, got {value!r}")
-
-
-def time_left_steps(tau: float, t: float, delta_t: float = 0.0) -> float:
-    """tau - t - Delta T, clamped at 0: the search time a robot still has after coordinating."""
-    return max(0.0, float(tau) - float(t) - float(delta_t))
-
-
-def region_area_cells(
-    r_cells: float, gamma: float, tau: float, t: float, delta_t: float = 0.0
-) -> float:
-    """Area of an exploration region, eq. 7 with the time left: pi r^2 + 2 gamma r (tau - t - dT).
-
-    The time left is clamped at 0, so the area is never below one sensor disk.
-    """
-    _check_positive(r_cells=r_cells, gamma=gamma)
-    return math.pi * r_cells**2 + 2.0 * gamma * r_cells * time_left_steps(tau, t, delta_t)
-
-
-def margin_time_steps(
-    m_cells: float, r_cells: float, gamma: float, tau: float, t: float, delta_t: float = 0.0
-) -> float:
-    """Time to explore a margin of width m, eq. 9.
-
-    tau0 = 2 / (r gamma) * (m^2 + m sqrt(pi r^2 + 2 gamma r (tau - t - dT))). It is the time to
-    sweep (lane width 2r) the ring of width m around a square of the region's area.
-    """
-    _check_positive(r_cells=r_cells, gamma=gamma)
-    if not (math.isfinite(m_cells) and m_cells >= 0):
-        raise InputError(f"m_cells must be a non-negative number, got {m_cells!r}")
-    side = math.sqrt(region_area_cells(r_cells, gamma, tau, t, delta_t))
-    return 2.0 / (r_cells * gamma) * (m_cells**2 + m_cells * side)
-
-
-def augmented_area_cells(
-    m_cells: float, r_cells: float, gamma: float, tau: float, t: float, delta_t: float = 0.0
-) -> float:
-    """Area of the augmented region M_i U X_i, eq. 10: pi r^2 + 2 gamma r (tau + tau0 - t - dT).
-
-    Equals (sqrt(A) + 2m)^2 with A the region area: a square region grown by m on every side.
-    """
-    tau0 = margin_time_steps(m_cells, r_cells, gamma, tau, t, delta_t)
-    return math.pi * r_cells**2 + 2.0 * gamma * r_cells * (time_left_steps(tau, t, delta_t) + tau0)
-
-
-# ----------------------------------------------------------------------------- Region
-
-
-class HistoryEntry(NamedTuple):
-    """One element of the interaction history H, eq. 8: (R_j, l_j, h_j, a_j)."""
-
-    owner: int | None
-    length_m: float
-    height_m: float
-    centroid_m: tuple[float, float]
-
-
-@dataclass(frozen=True)
-class Region:
-    """An axis-aligned exploration region: lower-left corner, width (x), height (y), in metres.
-
-    ``owner`` is the robot id it is assigned to (None while unassigned) and ``assigned_step``
-    the step at which it was assigned.
-    """
-
-    x_m: float
-    y_m: float
-    width_m: float
-    height_m: float
-    owner: int | None = None
-    assigned_step: int | None = None
-
-    def __post_init__(self) -> None:
-        for name in ("x_m", "y_m"):
-            if not math.isfinite(getattr(self, name)):
-                raise InputError(f"region {name} must be finite, got {getattr(self, name)!r}")
-        for name in ("width_m", "height_m"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise InputError(f"region {name} must be positive, got {value!r}")
-
-    # geometry -------------------------------------------------------------
-    @property
-    def x2_m(self) -> float:
-        return self.x_m + self.width_m
-
-    @property
-    def y2_m(self) -> float:
-        return self.y_m + self.height_m
-
-    @property
-    def bounds_m(self) -> tuple[float, float, float, float]:
-        """(xmin, ymin, xmax, ymax)."""
-        return (self.x_m, self.y_m, self.x2_m, self.y2_m)
-
-    @property
-    def area_m2(self) -> float:
-        return self.width_m * self.height_m
-
-    @property
-    def area(self) -> float:
-        """Alias of ``area_m2``."""
-        return self.area_m2
-
-    @property
-    def centroid(self) -> tuple[float, float]:
-        """Centre (x, y) in metres."""
-        return (self.x_m + self.width_m / 2.0, self.y_m + self.height_m / 2.0)
-
-    @property
-    def long_side_m(self) -> float:
-        return max(self.width_m, self.height_m)
-
-    @property
-    def short_side_m(self) -> float:
-        return min(self.width_m, self.height_m)
-
-    @property
-    def polygon(self) -> shapely.geometry.Polygon:
-        """The rectangle as a shapely polygon."""
-        return shapely.geometry.box(self.x_m, self.y_m, self.x2_m, self.y2_m)
-
-    def corners_m(self) -> np.ndarray:
-        """(4, 2) corners, counter-clockwise from the lower-left one."""
-        return np.array(
-            [
-                [self.x_m, self.y_m],
-                [self.x2_m, self.y_m],
-                [self.x2_m, self.y2_m],
-                [self.x_m, self.y2_m],
-            ]
-        )
-
-    def contains(self, point_m: Sequence[float] | np.ndarray, tol_m: float = 1e-9) -> bool:
-        """True when the point lies in the closed rectangle (within ``tol_m``)."""
-        x, y = float(point_m[0]), float(point_m[1])
-        return (
-            self.x_m - tol_m <= x <= self.x2_m + tol_m
-            and self.y_m - tol_m <= y <= self.y2_m + tol_m
-        )
-
-    def distance_to_m(self, point_m: Sequence[float] | np.ndarray) -> float:
-        """Euclidean distance from a point to the rectangle (0 inside)."""
-        x, y = float(point_m[0]), float(point_m[1])
-        dx = max(self.x_m - x, 0.0, x - self.x2_m)
-        dy = max(self.y_m - y, 0.0, y - self.y2_m)
-        return math.hypot(dx, dy)
-
-    def separation_m(self, other: Region) -> float:
-        """Chebyshev separation: how far ``other`` is outside this rectangle along x or y.
-
-        Negative when the interiors overlap. ``separation_m(o) >= m`` means that ``o`` does not
-        enter this region grown by m on every side (its augmented region, eq. 10).
-        """
-        sx = max(other.x_m - self.x2_m, self.x_m - other.x2_m)
-        sy = max(other.y_m - self.y2_m, self.y_m - other.y2_m)
-        return max(sx, sy)
-
-    def overlaps(self, other: Region, margin_m: float = 0.0) -> bool:
-        """True when ``other``'s interior meets this region grown by ``margin_m`` on every side.
-
-        With ``margin_m = 0`` that is interior overlap (touching edges do not overlap); with the
-        margin width m it means the two regions are closer than the margin.
-        """
-        return self.separation_m(other) < margin_m - _EPS
-
-    def expanded(self, margin_m: float) -> Region:
-        """The region grown by ``margin_m`` on every side (M_i U X_i for margin_m = m)."""
-        return replace(
-            self,
-            x_m=self.x_m - margin_m,
-            y_m=self.y_m - margin_m,
-            width_m=self.width_m + 2 * margin_m,
-            height_m=self.height_m + 2 * margin_m,
-        )
-
-    def assigned(self, owner: int, step: int) -> Region:
-        """A copy owned by ``owner`` from ``step``."""
-        return replace(self, owner=owner, assigned_step=step)
-
-    def mask(self, shape: tuple[int, int], cell_m: float) -> np.ndarray:
-        """Bool grid of the cells whose centres lie in the rectangle (clipped to the grid)."""
-        out = np.zeros(shape, dtype=bool)
-        r0, r1, c0, c1 = _cell_span(self.x_m, self.y_m, self.x2_m, self.y2_m, cell_m)
-        r0, c0 = max(r0, 0), max(c0, 0)
-        r1, c1 = min(r1, shape[0]), min(c1, shape[1])
-        if r0 < r1 and c0 < c1:
-            out[r0:r1, c0:c1] = True
-        return out
-
-    # records ---------------------------------------------------------------
-    def history_entry(self) -> HistoryEntry:
-        """Eq. 8's record (R_j, l_j, h_j, a_j): owner, length (x), height (y), centroid."""
-        return HistoryEntry(self.owner, self.width_m, self.height_m, self.centroid)
-
-    @classmethod
-    def from_history_entry(cls, entry: HistoryEntry, assigned_step: int | None = None) -> Region:
-        """Rebuild the rectangle from an eq. 8 record."""
-        cx, cy = entry.centroid_m
-        return cls(
-            cx - entry.length_m / 2.0,
-            cy - entry.height_m / 2.0,
-            entry.length_m,
-            entry.height_m,
-            entry.owner,
-            assigned_step,
-        )
-
-    def to_dict(self) -> dict[str, float | int | None]:
-        return {
-            "x_m": self.x_m,
-            "y_m": self.y_m,
-            "width_m": self.width_m,
-            "height_m": self.height_m,
-            "owner": self.owner,
-            "assigned_step": self.assigned_step,
-        }
-
-    @classmethod
-    def from_dict(cls, data: dict) -> Region:
-        return cls(
-            float(data["x_m"]),
-            float(data["y_m"]),
-            float(data["width_m"]),
-            float(data["height_m"]),
-            data.get("owner"),
-            data.get("assigned_step"),
-        )
-
-
-def regions_mask(regions: Sequence[Region], shape: tuple[int, int], cell_m: float) -> np.ndarray:
-    """Union of the regions' cell masks (e.g. the interference region Z, eq. 6)."""
-    out = np.zeros(shape, dtype=bool)
-    for region in regions:
-        out |= region.mask(shape, cell_m)
-    return out
-
-
-def _cell_span(
-    x1: float, y1: float, x2: float, y2: float, cell_m: float
-) -> tuple[int, int, int, int]:
-    """Half-open (row0, row1, col0, col1) of the cells whose centres lie in the rectangle."""
-    c0 = math.ceil(x1 / cell_m - 0.5 - _EPS)
-    c1 = math.floor(x2 / cell_m - 0.5 + _EPS) + 1
-    r0 = math.ceil(y1 / cell_m - 0.5 - _EPS)
-    r1 = math.floor(y2 / cell_m - 0.5 + _EPS) + 1
-    return r0, r1, c0, c1
-
-
-# ----------------------------------------------------------------------------- shapes
-
-
-def region_dims_m(
-    area_m2: float, aspect: float = 1.0, lane_spacing_m: float | None = None
-) -> tuple[float, float]:
-    """(long_m, short_m) of a rectangle of the given area and aspect = long / short >= 1.
-
-    With ``lane_spacing_m`` the short side is rounded *down* to a whole number of lanes (at
-    least one), so a zigzag covers it with no partial lane; the long side keeps the area.
-    """
-    _check_positive(area_m2=area_m2, aspect=aspect)
-    if aspect < 1.0:
-        raise InputError(f"aspect must be >= 1 (long / short), got {aspect!r}")
-    short = math.sqrt(area_m2 / aspect)
-    if lane_spacing_m is not None:
-        _check_positive(lane_spacing_m=lane_spacing_m)
-        short = max(1, math.floor(short / lane_spacing_m + _EPS)) * lane_spacing_m
-    long = area_m2 / short
-    return (max(long, short), min(long, short))
-
-
-def initial_region(
-    start_xy_m: Sequence[float] | np.ndarray,
-    area_m2: float,
-    heading_rad: float | None = None,
-    *,
-    aspect: float = 1.0,
-    lane_spacing_m: float | None = None,
-    start_inset_m: float = 0.0,
-    owner: int | None = None,
-    assigned_step: int | None = 0,
-) -> Region:
-    """A robot's first exploration region (Algorithm 3, line 4): area A(tau - t), contains start.
-
-    Shape: ``aspect`` = long / short (default 1, a square), the short side rounded down to a
-    whole number of lanes when ``lane_spacing_m`` is given (see ``region_dims_m``). The long side
-    runs along x, or along y when the heading points more along y than x.
-
-    Where the start sits: without a heading the region is centred on the start. With a heading
-    the region lies *ahead* of the robot: the start is where the ray from the centre backwards
-    (-heading) leaves the rectangle, moved ``start_inset_m`` inwards -- the middle of the rear
-    edge for an axis heading, the rear corner for a diagonal heading of a square. Robots that
-    start close together with different headings thus get regions that fan out.
-    """
-    long, short = region_dims_m(area_m2, aspect, lane_spacing_m)
-    sx, sy = float(start_xy_m[0]), float(start_xy_m[1])
-    if heading_rad is None:
-        width, height = long, short
-        cx, cy = sx, sy
-    else:
-        ux, uy = math.cos(heading_rad), math.sin(heading_rad)
-        width, height = (short, long) if abs(uy) > abs(ux) else (long, short)
-        hx, hy = width / 2.0, height / 2.0
-        reach = min(
-            hx / abs(ux) if abs(ux) > _EPS else math.inf,
-            hy / abs(uy) if abs(uy) > _EPS else math.inf,
-        )
-        back = reach - min(max(start_inset_m, 0.0), reach)
-        cx, cy = sx + back * ux, sy + back * uy
-    return Region(cx - width / 2.0, cy - height / 2.0, width, height, owner, assigned_step)
-
-
-# ----------------------------------------------------------------------------- placement
+class PlacementError(Exception):
+    """The regions asked for cannot be placed (no room with the margins): a plan, not input."""
 
 
 def _extended_window(
@@ -518,7 +200,7 @@ class _Placement:
                 break
             radius *= 2.0
         if len(chosen) < count:
-            raise InputError(
+            raise PlacementError(
                 f"cannot place {count} regions of {self.area_m2:.1f} m^2 with margin "
                 f"{self.margin_m:.2f} m (placed {len(chosen)})"
             )
@@ -570,7 +252,7 @@ class _Placement:
 def _check_margin(margin_m: float, r_m: float) -> None:
     _check_positive(r_m=r_m)
     if not (math.isfinite(margin_m) and margin_m >= 2.0 * r_m - _EPS):
-        raise InputError(f"margin m must be >= 2r = {2 * r_m:g} m, got {margin_m!r}")
+        raise ValueError(f"margin m must be >= 2r = {2 * r_m:g} m, got {margin_m!r}")
 
 
 def _bad_mask(soft_mask: np.ndarray, obstacle_mask: np.ndarray | None) -> np.ndarray:
@@ -578,7 +260,7 @@ def _bad_mask(soft_mask: np.ndarray, obstacle_mask: np.ndarray | None) -> np.nda
     if obstacle_mask is not None:
         obstacle_mask = np.asarray(obstacle_mask, dtype=bool)
         if obstacle_mask.shape != bad.shape:
-            raise InputError(
+            raise ValueError(
                 f"obstacle mask shape {obstacle_mask.shape} differs from soft mask {bad.shape}"
             )
         bad = bad | obstacle_mask
@@ -619,11 +301,12 @@ def candidate_regions(
 
     ``bounds_m`` (xmin, ymin, xmax, ymax) optionally confines regions to a known box; robots
     normally do not know the world's extent, so it defaults to None and regions may extend
-    outside the world. Raises InputError when m < 2r or the regions cannot be placed.
+    outside the world. Raises ValueError when m < 2r, PlacementError when the regions
+    cannot be placed.
     """
     _check_margin(margin_m, r_m)
     if count < 1:
-        raise InputError(f"count must be >= 1, got {count!r}")
+        raise ValueError(f"count must be >= 1, got {count!r}")
     placement = _Placement(
         anchor=np.asarray(meeting_xy_m, dtype=float).reshape(2),
         area_m2=float(area_m2),
@@ -654,7 +337,7 @@ def assign_regions(
     """
     pts = np.asarray(robot_xy_m, dtype=float).reshape(-1, 2)
     if len(regions) < len(pts):
-        raise InputError(f"{len(pts)} robots but only {len(regions)} regions to assign")
+        raise ValueError(f"{len(pts)} robots but only {len(regions)} regions to assign")
     corners = np.stack([r.corners_m() for r in regions])  # (R, 4, 2)
     diff = pts[:, None, None, :] - corners[None, :, :, :]
     cost = np.linalg.norm(diff, axis=-1).min(axis=-1)  # (P, R)
@@ -744,7 +427,8 @@ def fresh_region(
     ``cone_deg`` of that direction, at least the margin m away from the robot (the margin is
     the path to the new region, explored on the way) and not within m of any ``forbidden``
     region (pass the robot's own old region and every region in its history). The cheapest
-    candidate by the module's driving cost wins. Raises InputError if m < 2r.
+    candidate by the module's driving cost wins. Raises ValueError if m < 2r,
+    PlacementError when nothing fits.
     """
     _check_margin(margin_m, r_m)
     pos = np.asarray(position_m, dtype=float).reshape(2)
@@ -760,7 +444,7 @@ def fresh_region(
     direction = np.asarray(direction, dtype=float).reshape(2)
     norm = float(np.hypot(*direction))
     if norm < _EPS:
-        raise InputError("fresh region direction must be a non-zero vector")
+        raise ValueError("fresh region direction must be a non-zero vector")
     placement = _Placement(
         anchor=pos,
         area_m2=float(area_m2),
