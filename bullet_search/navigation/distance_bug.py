@@ -375,7 +375,7 @@ def distance_bug_path(
     return BugResult(path, reached, hits, path_length_m(path), False, reason)
 
 
-def _release_components(
+def release_components(
     soft: np.ndarray, points_m: Sequence[np.ndarray], cell_m: float
 ) -> np.ndarray:
     """Soft mask without the 8-connected soft components that contain any of the points."""
@@ -415,7 +415,7 @@ def soft_aware_path(
         raise InputError(f"hard mask shape {hard.shape} differs from soft mask {soft.shape}")
     start = np.asarray(start_xy_m, dtype=float).reshape(2)
     goal = np.asarray(goal_xy_m, dtype=float).reshape(2)
-    soft_here = _release_components(soft, [start, goal], cell_m)
+    soft_here = release_components(soft, [start, goal], cell_m)
     first = distance_bug_path(start, goal, hard | soft_here, cell_m, max_steps, **kwargs)
     if first.reached:
         return first

@@ -74,6 +74,19 @@ from bullet_search.strategies.sos.shapes import initial_region
 from bullet_search.strategies.sos.travel import Navigator
 
 REGION_KINDS = ("initial", "meeting", "fresh")
+COUNTED = (  # the per-robot counters ``SOSStrategy.outputs`` also sums over the team
+    "fresh_regions",
+    "margins",
+    "trapped_crossings",
+    "soft_crossings",
+    "intrusion_steps",
+    "remnant_rounds",
+    "roam_starts",
+    "stuck",
+    "no_progress_replans",
+    "travel_steps",
+    "idle_steps",
+)
 
 
 class SOSAgent(Agent):
@@ -88,10 +101,12 @@ class SOSAgent(Agent):
         rng: np.random.Generator,
         params: dict[str, Any],
         margin_m: float,
+        separation_m: float | None = None,
     ) -> None:
         super().__init__(robot_id, ctx, rng)
         self.params = params
         self.margin_m = margin_m
+        self.separation_m = margin_m if separation_m is None else separation_m
         self.cell_m = ctx.cell_m
         self.lane_m = 2.0 * ctx.r_m
         self.step_m = ctx.gamma * ctx.cell_m
@@ -109,12 +124,19 @@ class SOSAgent(Agent):
         self.own_regions: list[Region] = []  # non-initial regions of this robot (never dropped)
         self.records: list[dict] = []
         self.margin_records: list[dict] = []
-        self.fresh = FreshPlanner(ctx, params, margin_m)
+        self.fresh = FreshPlanner(ctx, params, margin_m, self.separation_m)
         self.roamer: Roamer | None = None
         self.remnant_rounds = 0
         self.fresh_regions = 0
         self.stuck = 0
+        self.roam_starts = 0
+        self.fresh_refused: dict[str, int] = {}  # why no fresh region was taken, by reason
+        self.no_progress_replans = 0
+        self.travel_steps = 0  # steps travelling to a region (farther than r/2 from it)
+        self.idle_steps = 0  # steps with no path to follow
+        self._replanned = False  # re-planned since the robot last made progress
         self._anchor = (np.zeros(2), 0)
+        self._last_pos = np.full(2, np.inf)
         self._followed = False
         self._begun_step = -1
         self._fresh_step = -1
@@ -176,9 +198,15 @@ class SOSAgent(Agent):
             action = getattr(self, "_" + self.phase)(view)
             if action is not None:
                 break
+        self._last_pos = view.xy_m.copy()
         if not isinstance(action, FollowPath):
             self._followed = False
+            if self.phase != "done":
+                self.idle_steps += 1
             return Idle()
+        cov = self.margin_coverer if self.phase == "margin" else self.coverer
+        if self.phase in ("cover", "margin") and cov is not None and not cov.near:
+            self.travel_steps += 1
         waypoints = clip_to_world(
             action.waypoints_m, self.ctx.grid_shape, self.cell_m, self.inset_m
         )
@@ -211,10 +239,26 @@ class SOSAgent(Agent):
         anchor_pos, anchor_step = self._anchor
         if not self._followed or math.dist(pos, anchor_pos) > 2 * self.cell_m:
             self._anchor = (pos.copy(), view.step)
+            self._replanned = False
+        elif not self._replanned and math.dist(pos, self._last_pos) < 0.25 * self.step_m:
+            # the first step without progress: re-plan from here (the path may lead into cells
+            # sensed as an obstacle since, e.g. a thin wall); give up only after stuck_steps
+            self._replanned = True
+            self.no_progress_replans += 1
+            self._replan()
         elif view.step - anchor_step >= int(self.params["stuck_steps"]):
             self._anchor = (pos.copy(), view.step)
             self.stuck += 1
             self._on_stuck()
+
+    def _replan(self) -> None:
+        """Forget the cached paths (travel, lane run, detour): the next step plans afresh."""
+        self.nav.clear()
+        for cov in (self.coverer, self.margin_coverer):
+            if cov is not None:
+                cov.invalidate()
+        if self.roamer is not None:
+            self.roamer.follower.clear()
 
     def _on_stuck(self) -> None:
         """No progress for ``stuck_steps``: give up the current target."""
@@ -296,10 +340,10 @@ class SOSAgent(Agent):
         return Idle()
 
     def _out_of_reach(self, region: Region, view: RobotView) -> bool:
-        """Whether merely getting to the region would take more than ``reach_share`` of the
-        time left (straight-line distance at full speed): then it is not worth the trip."""
+        """Whether merely getting to the region would take more than ``fresh_reach_share`` of
+        the time left (straight-line distance at full speed): then it is not worth the trip."""
         steps = region.distance_to_m(view.xy_m) / self.step_m
-        return steps > float(self.params["reach_share"]) * self._time_left(view.step)
+        return steps > float(self.params["fresh_reach_share"]) * self._time_left(view.step)
 
     def _inaccessible(self, region: Region, view: RobotView) -> bool:
         """Inaccessible after all: beyond a sensed wall, explored by others or obstacles, less
@@ -412,7 +456,7 @@ class SOSAgent(Agent):
         if self._time_left(step) < float(self.params["fresh_min_steps"]) or (
             self._fresh_step == step
         ):
-            self._start_roam()
+            self._refuse("time" if self._fresh_step != step else "again")
             return
         self._fresh_step = step
         plan = self.fresh.plan(
@@ -422,13 +466,19 @@ class SOSAgent(Agent):
             list(self.knowledge.regions.values()),
             self.own_regions,
             self.masks,
+            self._partly_inaccessible(view),
         )
-        if (
-            plan is None
-            or self._inaccessible(plan.region, view)
-            or self._out_of_reach(plan.region, view)
-        ):
-            self._start_roam()  # no room near enough for a fresh region: explore what is left
+        reason = (
+            "no_room"
+            if plan is None
+            else "inaccessible"
+            if self._inaccessible(plan.region, view)
+            else "out_of_reach"
+            if self._out_of_reach(plan.region, view)
+            else None
+        )
+        if reason is not None:
+            self._refuse(reason)  # no room near enough for a fresh region: explore what is left
             return
         self.fresh_regions += 1
         self.assign(plan.region, "fresh", step, margin_m=self.margin_m)
@@ -445,6 +495,27 @@ class SOSAgent(Agent):
             self.margin_coverer = self._coverer(plan.strip, view.xy_m)
             self.phase = "margin"
 
+    def _partly_inaccessible(self, view: RobotView) -> bool:
+        """Whether X_i turned out partly inaccessible (section III-A): it reaches beyond the
+        grid, or its zigzag skipped lane points (obstacles, outside, enclosed)."""
+        region = self.region
+        if region is None:
+            return False
+        rows, cols = view.map.cells.shape
+        outside = (
+            region.x_m < 0.0
+            or region.y_m < 0.0
+            or region.x2_m > cols * self.cell_m
+            or region.y2_m > rows * self.cell_m
+        )
+        skipped = self.coverer is not None and len(self.coverer.zigzag.skipped) > 0
+        return outside or skipped
+
+    def _refuse(self, reason: str) -> None:
+        """No fresh region (``reason``): roam instead; counted per reason."""
+        self.fresh_refused[reason] = self.fresh_refused.get(reason, 0) + 1
+        self._start_roam()
+
     def _start_roam(self) -> None:
         if self.roamer is None:
             self.roamer = Roamer(
@@ -452,6 +523,8 @@ class SOSAgent(Agent):
             )
         self.roamer.follower.clear()
         self.nav.clear()
+        if self.phase != "roam":
+            self.roam_starts += 1
         self.phase = "roam"
 
     def _roam(self, view: RobotView) -> Action | None:
@@ -470,13 +543,19 @@ class SOSAgent(Agent):
         """The counters reported in ``outputs`` (module docstring)."""
         k = self.knowledge
         return {
+            "fresh_regions": self.fresh_regions,
+            "margins": len(self.margin_records),
+            "trapped_crossings": self.nav.trapped_crossings,
             "soft_crossings": k.crossings,
             "intrusion_steps": k.intrusion_steps,
             "excused_steps": k.excused_steps,
             "remnant_rounds": self.remnant_rounds,
-            "fresh_regions": self.fresh_regions,
-            "margins": len(self.margin_records),
+            "roam_starts": self.roam_starts,
             "stuck": self.stuck,
+            "no_progress_replans": self.no_progress_replans,
+            "travel_steps": self.travel_steps,
+            "idle_steps": self.idle_steps,
+            **{f"fresh_refused_{k}": v for k, v in sorted(self.fresh_refused.items())},
         }
 
     def snapshot(self) -> dict[str, Any]:

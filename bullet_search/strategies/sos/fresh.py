@@ -50,10 +50,17 @@ class FreshPlan:
 class FreshPlanner:
     """Places a robot's fresh region (module docstring)."""
 
-    def __init__(self, ctx: StrategyContext, params: dict[str, Any], margin_m: float) -> None:
+    def __init__(
+        self,
+        ctx: StrategyContext,
+        params: dict[str, Any],
+        margin_m: float,
+        separation_m: float | None = None,
+    ) -> None:
         self.ctx = ctx
         self.params = params
         self.margin_m = margin_m
+        self.separation_m = margin_m if separation_m is None else separation_m
         self.lane_m = 2.0 * ctx.r_m
         self.step_m = ctx.gamma * ctx.cell_m
 
@@ -72,6 +79,7 @@ class FreshPlanner:
         others: list[Region],
         own: list[Region],
         masks: AgentMasks,
+        partly_inaccessible: bool = True,
     ) -> FreshPlan | None:
         """The fresh region for a robot at ``view`` (None when none can be placed)."""
         p = self.params
@@ -90,7 +98,9 @@ class FreshPlanner:
             min_clearance_m=float(p["fresh_clearance_m"]),
             max_range_m=float(p["fresh_range_m"]),
         )
-        strip, strip_steps = self.margin_for(view, robot_id, current, direction, others)
+        strip, strip_steps = self.margin_for(
+            view, robot_id, current, direction, others, partly_inaccessible
+        )
         area_m2 = (
             region_area_cells(c.r_cells, c.gamma, c.tau_steps, view.step + strip_steps)
             * c.cell_m**2
@@ -99,11 +109,11 @@ class FreshPlanner:
             region = fresh_region(
                 view.xy_m,
                 area_m2,
-                self.margin_m,
+                self.separation_m,
                 c.r_m,
                 soft,
                 occupied,
-                [*others, *own],
+                others,
                 c.cell_m,
                 direction=direction,
                 known_mask=known,
@@ -112,6 +122,9 @@ class FreshPlanner:
                 lane_spacing_m=self.lane_m,
                 owner=robot_id,
                 assigned_step=view.step,
+                max_bad_share=1.0 - float(p["min_fraction"]),
+                own=own,
+                own_gap_m=self.margin_m,
             )
         except PlacementError:
             return None
@@ -124,19 +137,23 @@ class FreshPlanner:
         current: Region | None,
         direction: np.ndarray,
         others: list[Region],
+        partly_inaccessible: bool = True,
     ) -> tuple[Region | None, float]:
         """The strip of the current region's margin facing ``direction`` and its time budget.
 
-        Used only when the robot is within 2m of it, it does not enter a region of Z and at
-        least a quarter of it is unexplored; the budget is its sweep time plus the way there,
-        capped by tau0 of eq. 9.
+        Section III-E: margins "are to be used by robots whose exploration regions are partly
+        inaccessible" and "a margin is a path from the current location of the robot to its new
+        exploration region": so only when ``partly_inaccessible``, and only when the robot is
+        at most the region's long side plus m from the strip (it is on the way), the strip
+        enters no region of Z and at least a quarter of it is unexplored. The budget is its
+        sweep time plus the way there, capped by tau0 of eq. 9.
         """
-        if current is None:
+        if current is None or not partly_inaccessible:
             return None, 0.0
         strip = margin_strip(current, facing_side(direction), self.margin_m)
         strip = strip.assigned(robot_id, view.step)
         reach_m = strip.distance_to_m(view.xy_m)
-        if reach_m > 2.0 * self.margin_m or any(strip.overlaps(z) for z in others):
+        if reach_m > current.long_side_m + self.margin_m or any(strip.overlaps(z) for z in others):
             return None, 0.0
         share = unknown_fraction(strip, view.map.cells, self.ctx.cell_m)
         if share < 0.25:

@@ -186,6 +186,8 @@ class _Placement:
     direction: np.ndarray | None = None
     cone_rad: float = math.pi
     min_distance_m: float = 0.0
+    max_bad_share: float = 1.0  # candidates with more soft/obstacle cells than this are out
+    gaps_m: tuple[float, ...] | None = None  # per forbidden region (default: margin_m each)
 
     def place(self, count: int, max_radius_m: float | None) -> list[Region]:
         shapes = _shapes(self.area_m2, self.aspects, self.lane_spacing_m)
@@ -226,14 +228,21 @@ class _Placement:
             bx1, by1, bx2, by2 = self.bounds_m
             ok &= (boxes[:, 0] >= bx1 - _EPS) & (boxes[:, 1] >= by1 - _EPS)
             ok &= (boxes[:, 2] <= bx2 + _EPS) & (boxes[:, 3] <= by2 + _EPS)
-        for region in self.forbidden:
-            ok &= _box_separation(boxes, region) >= self.margin_m - _EPS
+        gaps = self.gaps_m or (self.margin_m,) * len(self.forbidden)
+        for region, gap in zip(self.forbidden, gaps, strict=True):
+            ok &= _box_separation(boxes, region) >= gap - _EPS
         dist = _box_distance(boxes, self.anchor)
         ok &= dist >= self.min_distance_m - _EPS
         if not ok.any():
             return []
         boxes, dist = boxes[ok], dist[ok]
-        cost = dist + table.fractions(boxes, self.cell_m) * self.area_m2 / self.lane_width_m
+        bad = table.fractions(boxes, self.cell_m)
+        if self.max_bad_share < 1.0:
+            keep = bad <= self.max_bad_share + _EPS
+            if not keep.any():
+                return []
+            boxes, dist, bad = boxes[keep], dist[keep], bad[keep]
+        cost = dist + bad * self.area_m2 / self.lane_width_m
         order = np.argsort(cost, kind="stable")
         alive = np.ones(len(boxes), dtype=bool)
         chosen: list[Region] = []
@@ -419,6 +428,9 @@ def fresh_region(
     ring_step_m: float | None = None,
     owner: int | None = None,
     assigned_step: int | None = None,
+    max_bad_share: float = 1.0,
+    own: Sequence[Region] = (),
+    own_gap_m: float | None = None,
 ) -> Region:
     """A fresh region for a robot whose region is done (paper section III-A, Fig. 1's arrow).
 
@@ -427,7 +439,9 @@ def fresh_region(
     ``cone_deg`` of that direction, at least the margin m away from the robot (the margin is
     the path to the new region, explored on the way) and not within m of any ``forbidden``
     region (pass the robot's own old region and every region in its history). The cheapest
-    candidate by the module's driving cost wins. Raises ValueError if m < 2r,
+    candidate by the module's driving cost wins; candidates more than ``max_bad_share`` soft or
+    obstacle are not fresh (the fresh region lies in "the complement of the soft obstacles").
+    The robot's ``own`` earlier regions need only ``own_gap_m`` (default m): one margin. Raises ValueError if m < 2r,
     PlacementError when nothing fits.
     """
     _check_margin(margin_m, r_m)
@@ -452,7 +466,9 @@ def fresh_region(
         lane_width_m=2.0 * r_m,
         bad=_bad_mask(soft_mask, obstacle_mask),
         known=None if known_mask is None else np.asarray(known_mask, dtype=bool),
-        forbidden=tuple(forbidden),
+        forbidden=(*forbidden, *own),
+        gaps_m=(float(margin_m),) * len(forbidden)
+        + (float(margin_m if own_gap_m is None else own_gap_m),) * len(own),
         cell_m=float(cell_m),
         aspects=tuple(aspects),
         lane_spacing_m=lane_spacing_m,
@@ -462,6 +478,7 @@ def fresh_region(
         direction=direction / norm,
         cone_rad=math.radians(cone_deg),
         min_distance_m=float(margin_m),
+        max_bad_share=float(max_bad_share),
     )
     region = placement.place(1, None)[0]
     return replace(region, owner=owner, assigned_step=assigned_step)

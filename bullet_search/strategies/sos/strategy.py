@@ -18,9 +18,9 @@ histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algori
    obstacle cells) * area / 2r (the driving a zigzag wastes on them), and picked greedily, each
    pick rejecting the candidates within m of it. So the P regions are pairwise >= m apart and
    >= m from every known region, and the gaps between them are the margins. Cells beyond the
-   world's edge count as bad like obstacles with ``world_extent="map"`` (the default: the
-   leader's map is the search area's grid), but only beyond a side the group has sensed with
-   ``world_extent="sensed"`` -- the paper's robots that do not know the boundaries, which is
+   world's edge count as bad like obstacles with the variant ``world_extent="map"`` (the
+   leader's map is the search area's grid), but by default (``"sensed"``) only beyond a side
+   the group has sensed -- the paper's robots that do not know the boundaries, which is
    what makes assignments uneven near walls (its X_3). Regions may still stick out of the world
    when it is full (k = 0.6 with N = 8: regions and margins take about all of it).
 4. **Assignment**: the Hungarian algorithm (``linear_sum_assignment``) minimises the total
@@ -29,34 +29,30 @@ histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algori
    ``kind="meeting"``), which the coordinator then replies to everyone; each member agent takes
    its region, and after the reply adds the others' regions to its Z (eq. 6).
 
-A member keeps its current region instead (``keeps_region``) when it is still working on a
-region it got at a meeting or chose itself, that region overlaps no other robot's known region
-and at least ``keep_share`` of it is left to cover: robots that coordinated and meet again on
-the way (they leave a meeting together) are not sent away from regions they have barely begun.
+By default (``reassign="fresh"``, Algorithm 2) every member gets a fresh region. With the
+variant ``reassign="keep"`` a member keeps its current region instead (``keeps_region``) when it
+is still working on a region it got at a meeting or chose itself, that region overlaps no other
+robot's known region and at least ``keep_share`` of it is left to cover. Regions are ``2m``
+apart with ``margin_layout="own"`` (each has its own margin M_i, eq. 10), ``m`` with "shared".
 
-Parameters (``--param KEY=VALUE``, JSON values): ``margin_cells`` m (default 2r; m < 2r is an
-InputError), ``aspects``, ``initial_aspect``, ``seeds``, ``seed_rounds``, ``min_fraction``,
-``fresh_cone_deg``, ``fresh_clearance_m``, ``fresh_range_m``, ``fresh_min_steps``,
-``reach_share``, ``stuck_steps``, ``keep_share``, ``max_plans``, ``bug_max_steps``,
-``world_extent``, ``soft_cost``, ``trap_factor``, ``trap_slack_m``, ``trap_cost`` (see
-``DEFAULTS``), and the frontier parameters of the roaming phase (``strategies.frontier``).
+Parameters (``--param KEY=VALUE``, JSON values): ``strategies.sos.params.SOSParams`` and the
+frontier parameters of the roaming phase (``strategies.frontier``).
 """
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
 from bullet_search.coordination.fusion import History
 from bullet_search.coordination.meetings import Meeting
-from bullet_search.errors import InputError
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
-from bullet_search.strategies.frontier import DEFAULTS as FRONTIER_DEFAULTS
-from bullet_search.strategies.frontier import frontier_params
-from bullet_search.strategies.sos.agent import SOSAgent
+from bullet_search.strategies.sos.agent import COUNTED, SOSAgent
+from bullet_search.strategies.sos.params import DEFAULTS, sos_params
+
+__all__ = ["DEFAULTS", "SOSStrategy", "sos_params"]
 from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
 from bullet_search.strategies.sos.formulas import region_area_cells
 from bullet_search.strategies.sos.placement import (
@@ -72,58 +68,6 @@ from bullet_search.strategies.sos.region import (
     regions_mask,
 )
 
-DEFAULTS: dict[str, Any] = {
-    **FRONTIER_DEFAULTS,
-    "margin_cells": None,  # m; None: 2r
-    "aspects": [1.0, 2.0],  # region shapes tried at meetings and for fresh regions
-    "initial_aspect": 1.0,
-    "seeds": 64,  # seeds sampled over a region when its pattern ends
-    "seed_rounds": 2,  # at most this many remnant rounds per region
-    "min_fraction": 0.1,  # worth_covering: remnants >= this share of what a fresh region gives
-    "fresh_cone_deg": 45.0,
-    "fresh_clearance_m": 1.5,  # the open area a fresh region heads for is this clear of B
-    "fresh_range_m": 15.0,  # how far around the robot that open area is looked for
-    "fresh_min_steps": 40,  # less time left than this: no fresh region, roam
-    "reach_share": 0.5,  # a region farther than this share of the time left is out of reach
-    "stuck_steps": 30,  # no progress for this many steps: give up the target
-    "keep_share": 0.5,  # a member keeps its region at a meeting if this much is left to cover
-    "max_plans": 40,  # re-plans of one travel goal before it is given up
-    "bug_max_steps": 3_000,  # Distance Bug cell moves per zigzag detour (150 m of boundary)
-    "world_extent": "map",  # "map": the map's rectangle is the world; "sensed": sides once seen
-    "soft_cost": 40.0,  # extra metres per metre inside Z on a path that avoids Z
-    "trap_factor": 1.5,  # trapped: the Z-avoiding path is longer than this x the shortest ...
-    "trap_slack_m": 5.0,  # ... plus this: then cross Z, at trap_cost extra per metre
-    "trap_cost": 3.0,
-}
-
-
-def sos_params(ctx: StrategyContext) -> tuple[dict[str, Any], float]:
-    """Validated parameters and the margin width m in metres (InputError when m < 2r)."""
-    params = frontier_params(ctx, DEFAULTS)
-    m_cells = params["margin_cells"]
-    if m_cells is None:
-        m_cells = 2.0 * ctx.r_cells
-    if not (isinstance(m_cells, int | float) and math.isfinite(m_cells)):
-        raise InputError(f"margin_cells must be a number, got {m_cells!r}")
-    if m_cells < 2.0 * ctx.r_cells - 1e-9:
-        raise InputError(
-            f"margin_cells m = {m_cells:g} must be >= 2r = {2.0 * ctx.r_cells:g} cells "
-            "(paper section III-E)"
-        )
-    aspects = params["aspects"]
-    if (
-        not isinstance(aspects, list | tuple)
-        or not aspects
-        or not all(isinstance(a, int | float) and a >= 1 for a in aspects)
-    ):
-        raise InputError(f"aspects must be a non-empty list of numbers >= 1, got {aspects!r}")
-    if params["world_extent"] not in ("map", "sensed"):
-        raise InputError(f"world_extent must be 'map' or 'sensed', got {params['world_extent']!r}")
-    for key in ("seeds", "seed_rounds", "stuck_steps", "bug_max_steps", "max_plans"):
-        if not isinstance(params[key], int) or params[key] < (0 if key == "seed_rounds" else 1):
-            raise InputError(f"{key} must be a positive integer, got {params[key]!r}")
-    return params, float(m_cells) * ctx.cell_m
-
 
 class SOSStrategy(Strategy):
     """SOS: bounded regions with margins, soft obstacles, zigzag, seeds (paper section III)."""
@@ -135,9 +79,14 @@ class SOSStrategy(Strategy):
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
         self.params, self.margin_m = sos_params(ctx)
+        own = self.params["margin_layout"] == "own"
+        self.separation_m = (2.0 if own else 1.0) * self.margin_m  # between two regions
+        self.kept = 0  # members that kept their region at a meeting (reassign="keep")
+        self.reassigned = 0  # members given a fresh region at a meeting
+        self.placement_failures = 0  # meetings where the regions could not be placed
 
     def make_agent(self, robot_id: int) -> Agent:
-        return SOSAgent(robot_id, self.ctx, self.rng, self.params, self.margin_m)
+        return SOSAgent(robot_id, self.ctx, self.rng, self.params, self.margin_m, self.separation_m)
 
     # --- meetings ----------------------------------------------------------------------------
     def forbidden_regions(self, fused_history: History, agents: dict[int, Agent]) -> list[Region]:
@@ -199,7 +148,7 @@ class SOSStrategy(Strategy):
             positions.mean(axis=0),
             len(ids),
             area_m2,
-            self.margin_m,
+            self.separation_m,
             c.r_m,
             soft,
             fused_map == OCCUPIED,
@@ -223,7 +172,12 @@ class SOSStrategy(Strategy):
         """Algorithm 2: fresh regions for all members, written into H before the reply."""
         forbidden = self.forbidden_regions(fused_history, agents)
         members = {int(i): agents[int(i)] for i in meeting.members}
-        keep = [i for i in sorted(members) if self.keeps_region(members[i], forbidden, fused_map)]
+        keep = []
+        if self.params["reassign"] == "keep":
+            keep = [
+                i for i in sorted(members) if self.keeps_region(members[i], forbidden, fused_map)
+            ]
+        self.kept += len(keep)
         new = [i for i in sorted(members) if i not in keep]
         for i in keep:
             region = members[i].region
@@ -233,7 +187,9 @@ class SOSStrategy(Strategy):
         try:
             plan = self.plan_regions(meeting, views, fused_map, forbidden, new)
         except PlacementError:
+            self.placement_failures += 1
             return  # no room for the separated regions: everyone keeps its region
+        self.reassigned += len(plan)  # no room for the separated regions: everyone keeps its region
         for i, region in plan.items():
             fused_history.set(region_entry(region, int(meeting.step), "meeting"))
             agent = agents[i]
@@ -249,11 +205,19 @@ class SOSStrategy(Strategy):
             (r for a in sos for r in a.margin_records), key=lambda d: (d["step"], d["owner"])
         )
         per_robot = [{"robot_id": a.robot_id, "phase": a.phase, **a.stats} for a in sos]
+        total = {k: sum(a.stats[k] for a in sos) for k in COUNTED}
         return {
             "regions": regions,
             "margins": margins,
             "margin_m": round(self.margin_m, 6),
-            "soft_crossings": sum(a.stats["soft_crossings"] for a in sos),
-            "intrusion_steps": sum(a.stats["intrusion_steps"] for a in sos),
+            "separation_m": round(self.separation_m, 6),
+            "counts": {
+                **total,
+                "regions_kept": self.kept,
+                "regions_reassigned": self.reassigned,
+                "placement_failures": self.placement_failures,
+            },
+            "soft_crossings": total["soft_crossings"],
+            "intrusion_steps": total["intrusion_steps"],
             "robots": per_robot,
         }

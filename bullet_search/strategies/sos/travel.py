@@ -1,7 +1,16 @@
 """How an SOS robot travels: soft-aware paths, followed and re-planned only on events.
 
-``Navigator.follow(view, goal)`` keeps one path to one goal: it plans (``planning.Traveller``:
-shortest path avoiding others' regions unless trapped, string-pulled into straight legs) when
+``Navigator.follow(view, goal)`` keeps one path to one goal. With ``travel="bug"`` (the paper,
+section III-B: "robots use straight lines to reach their respective exploration regions while
+avoiding obstacles or soft obstacles", with Distance Bug) it runs Distance Bug on the robot's
+own map with the known obstacles and the soft obstacles B = C U Z (eq. 5) blocking -- except the
+soft components that hold the robot or the goal, which it must leave or enter -- and pulls the
+cell-by-cell trace into straight legs. Only when that finds no way (within ``travel_bug_steps``
+cell moves) is the robot trapped: it then runs Distance Bug on the obstacles alone and crosses
+B (paper section III: "a robot can move through soft obstacles if it would otherwise be
+trapped"); each such plan counts in ``trapped_crossings``. With the variant
+``travel="dijkstra"`` it plans with ``planning.Traveller`` (shortest path with Z costs, its own
+trapped rule). It plans when
 the goal is new, when the path ran out short of it, or when a newly sensed obstacle blocks the
 path within twice the sensing range of the robot, and otherwise just trims the waypoints the
 robot has reached or passed. Every plan's crossings of others' regions are reported to the
@@ -14,7 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.maps.cells import OCCUPIED
+from bullet_search.maps.cells import OCCUPIED, UNKNOWN
+from bullet_search.navigation.distance_bug import release_components, soft_aware_path
 from bullet_search.navigation.follower import PathFollower
 from bullet_search.navigation.grid import polyline_blocked_m, segment_blocked_m, xy_to_cell
 from bullet_search.strategies.base import RobotView, StrategyContext
@@ -26,8 +36,10 @@ from bullet_search.strategies.sos.planning import (
     drop_passed,
     escape_point,
     nearest_unblocked_m,
+    string_pull,
     world_inset_m,
 )
+from bullet_search.strategies.sos.region import regions_mask
 
 
 class Navigator:
@@ -54,6 +66,8 @@ class Navigator:
             float(params["trap_factor"]),
             float(params["trap_slack_m"]),
         )
+        self.bug = params["travel"] == "bug"
+        self.trapped_crossings = 0  # travel plans that had to cross B (travel="bug")
         self.follower = PathFollower(ctx.waypoint_tolerance_m)
         self._goal: np.ndarray | None = None
         self._goal_plans = 0
@@ -95,15 +109,59 @@ class Navigator:
         if goal is None:
             return False
         clear = self.masks.clear(view.map.cells, view.map.obstacle_revision)
-        path = self.traveller.path(
-            view.xy_m, goal, view.map.cells, hard, self.masks, self.knowledge.version, clear
-        )
+        if self.bug:
+            path = self._bug_path(view, goal, hard, clear)
+        else:
+            path = self.traveller.path(
+                view.xy_m, goal, view.map.cells, hard, self.masks, self.knowledge.version, clear
+            )
         if path is None or len(path) == 0:
             return False
         self.knowledge.note_path(view.xy_m, path)
         self.follower.set(path)
         self._plan_revision = view.map.obstacle_revision
         return True
+
+    def _bug_path(
+        self, view: RobotView, goal: np.ndarray, hard: np.ndarray, clear: np.ndarray
+    ) -> np.ndarray | None:
+        """Distance Bug round obstacles and B = C U Z, crossing B only when trapped."""
+        start = view.xy_m
+        lead: list[np.ndarray] = []
+        row, col = xy_to_cell(start, self.cell_m)
+        if hard[row, col]:  # in an obstacle's inflation: step out of it first
+            escape = escape_point(start, None, view.map.cells == OCCUPIED, hard, self.cell_m)
+            if escape is None:
+                return None
+            lead, start = [escape], escape
+        # B = C U Z; the robot may leave (and enter) the part of C and of Z it stands in
+        ends = [start, goal]
+        explored = release_components(view.map.cells != UNKNOWN, ends, self.cell_m)
+        soft = explored | self._z_without(ends)
+        result = soft_aware_path(
+            start, goal, clear, soft, self.cell_m, int(self.params["travel_bug_steps"])
+        )
+        if not result.reached:
+            return None
+        avoid = clear
+        if result.crossed_soft:
+            self.trapped_crossings += 1
+        else:
+            avoid = clear | soft
+        path = result.path_m
+        if len(path) > 1:
+            path = string_pull(path[0], path[1:], avoid, self.cell_m)
+        else:
+            path = path.reshape(-1, 2)
+        return np.vstack([*lead, path]) if lead else path
+
+    def _z_without(self, points: list[np.ndarray]) -> np.ndarray:
+        """Z without the regions that hold any of the points (the robot may leave or enter)."""
+        regions = self.knowledge.regions.values()
+        if not any(r.contains(p) for r in regions for p in points):
+            return self.masks.z
+        keep = [r for r in regions if not any(r.contains(p) for p in points)]
+        return regions_mask(keep, self.masks.shape, self.cell_m)
 
     def _path_invalid(self, view: RobotView) -> bool:
         """Whether a newly sensed obstacle blocks the followed path near the robot: the

@@ -76,9 +76,14 @@ def test_margin_below_2r_is_rejected_at_construction():
     ("key", "value", "message"),
     [
         ("margins", 40, r"unknown strategy parameter 'margins' \(did you mean 'margin_cells'\?\)"),
-        ("world_extent", "globe", r"world_extent must be 'map' or 'sensed'"),
+        ("world_extent", "globe", r"world_extent must be one of 'sensed', 'map', got 'globe'"),
+        ("reassign", "swap", r"reassign must be one of 'fresh', 'keep'"),
+        ("travel", "astar", r"travel must be one of 'bug', 'dijkstra'"),
+        ("margin_layout", 2, r"margin_layout must be one of 'own', 'shared'"),
+        ("fresh_reach_share", 1.5, r"fresh_reach_share must be in \[0, 1\], got 1.5"),
         ("aspects", [0.5], r"aspects must be a non-empty list of numbers >= 1"),
-        ("seeds", 0, r"seeds must be a positive integer"),
+        ("seeds", 0, r"seeds must be in \[1, inf\], got 0"),
+        ("seeds", 2.5, r"seeds must be an integer, got 2.5"),
     ],
 )
 def test_bad_parameters_are_rejected(key, value, message):
@@ -155,7 +160,8 @@ def test_explored_and_occupied_cells_push_regions_away():
 
 
 def test_a_member_with_a_valid_region_keeps_it():
-    strategy = SOSStrategy(_ctx(2), np.random.default_rng(0))
+    # the variant reassign="keep" (the paper's Algorithm 2 gives everyone a fresh region)
+    strategy = SOSStrategy(_ctx(2, reassign="keep"), np.random.default_rng(0))
     agents = {i: strategy.make_agent(i) for i in (0, 1)}
     mine = Region(2.0, 2.0, 6.0, 9.0)
     agents[0].assign(mine, "fresh", 50)
@@ -170,6 +176,29 @@ def test_a_member_with_a_valid_region_keeps_it():
     assert history.get(0).data["kind"] == "kept"
     assert agents[1].region.assigned_step == 60  # the other got a fresh one, clear of it
     assert agents[1].region.separation_m(mine) >= 2.0 - 1e-9
+
+
+def test_by_default_every_member_gets_a_fresh_region_with_its_own_margin():
+    # Algorithm 2: the leader gives every member a fresh X_j, even one busy on its region;
+    # margin_layout="own": each region has its own margin m = 2r = 2 m, so neighbours are 2m apart
+    strategy = SOSStrategy(_ctx(2), np.random.default_rng(0))
+    agents = {i: strategy.make_agent(i) for i in (0, 1)}
+    mine = Region(2.0, 2.0, 6.0, 9.0)
+    agents[0].assign(mine, "fresh", 50)
+    agents[0].phase = "cover"
+    history = History()
+    for agent in agents.values():
+        history.merge(agent.history)
+    fused = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    views = _views({0: (8.5, 12.0), 1: (9.0, 12.3)}, step=60)
+    strategy.coordinate(_meeting([0, 1], 60), agents, views, fused, history)
+    new0, new1 = agents[0].region, agents[1].region
+    assert new0.assigned_step == 60 and new1.assigned_step == 60
+    assert history.get(0).data["kind"] == "meeting"
+    assert new0.separation_m(new1) >= 4.0 - 1e-9  # 2m between the two fresh regions
+    assert min(new0.separation_m(mine), new1.separation_m(mine)) >= 4.0 - 1e-9
+    counts = strategy.outputs(agents)["counts"]
+    assert (counts["regions_kept"], counts["regions_reassigned"]) == (0, 2)
 
 
 # --- agents ------------------------------------------------------------------------------------
