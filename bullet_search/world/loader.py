@@ -12,6 +12,9 @@ lower-left corner of the search area, x along the width, y along the height)::
     start_area:                     # required: axis-aligned rectangle where robots begin
       center_m: [12.0, 1.6]
       size_m: [2.0, 2.0]            # each side >= 0.4 m (room for one robot)
+    start_zone:                     # optional: each run draws the start area's centre in it
+      center_m: [12.0, 2.5]         # (uniform, from the run's seed); absent: the start
+      size_m: [4.0, 2.0]            # area stays where it is. Sides > 0.
     boxes:                          # optional list
       - {center_m: [x, y], size_m: [sx, sy], yaw_deg: 30}   # yaw_deg optional (default 0)
     cylinders:                      # optional list
@@ -53,6 +56,7 @@ TOP_KEYS = (
     "boundary_wall",
     "obstacle_height_m",
     "start_area",
+    "start_zone",
     "boxes",
     "cylinders",
     "walls",
@@ -207,6 +211,16 @@ def _parse_start_area(fields: _Fields, value: Any) -> StartArea:
     return StartArea(center_m=fields.pair(data["center_m"], "start_area.center_m"), size_m=size)
 
 
+def _parse_start_zone(fields: _Fields, value: Any) -> StartArea | None:
+    if value is None:
+        return None
+    data = fields.mapping(value, "start_zone", ("center_m", "size_m"), ("center_m", "size_m"))
+    return StartArea(
+        center_m=fields.pair(data["center_m"], "start_zone.center_m"),
+        size_m=fields.pair(data["size_m"], "start_zone.size_m", positive=True),
+    )
+
+
 def _parse_box(fields: _Fields, value: Any, where: str) -> Box:
     data = fields.mapping(value, where, ("center_m", "size_m", "yaw_deg"), ("center_m", "size_m"))
     yaw_deg = fields.number(data.get("yaw_deg", 0.0), f"{where}.yaw_deg")
@@ -275,6 +289,7 @@ def _parse_world(fields: _Fields, data: Any, default_name: str) -> World:
             positive=True,
         ),
         start_area=_parse_start_area(fields, top["start_area"]),
+        start_zone=_parse_start_zone(fields, top.get("start_zone")),
         boxes=tuple(
             _parse_box(fields, v, f"boxes[{i}]")
             for i, v in enumerate(fields.items(top.get("boxes"), "boxes"))
@@ -306,9 +321,11 @@ def _check_inside(
 
 
 def _check_geometry(fields: _Fields, world: World) -> None:
-    """Everything inside the world; the start area clear of obstacles by the robot radius."""
-    start = shapely_box(*world.start_area.bounds_m)
-    _check_inside(fields, world, "start_area", world.start_area.bounds_m)
+    """Everything inside the world; the start area clear of obstacles by the robot radius
+    (with a start zone: the start area wherever its centre lies in the zone)."""
+    start_where = "start_area" if world.start_zone is None else "start_zone"
+    start = shapely_box(*world.start_bounds_m)
+    _check_inside(fields, world, start_where, world.start_bounds_m)
     clearances: list[tuple[str, float]] = []
     for i, b in enumerate(world.boxes):
         polygon = box_polygon(b)
@@ -325,7 +342,7 @@ def _check_geometry(fields: _Fields, world: World) -> None:
     for label, clearance in clearances:
         if clearance < ROBOT_RADIUS_M - EDGE_TOLERANCE_M:
             raise fields.fail(
-                "start_area",
+                start_where,
                 f"overlaps {label} inflated by the robot radius {_fmt(ROBOT_RADIUS_M)} m "
                 f"(clearance {max(clearance, 0.0):.3f} m)",
             )
@@ -349,6 +366,14 @@ def _pair_out(pair: tuple[float, float]) -> list[float]:
 
 def world_to_dict(world: World) -> dict[str, Any]:
     """The world as a dict in the file schema; ``world_from_dict`` reads it back unchanged."""
+    out = _world_dict(world)
+    if world.start_zone is not None:
+        zone = world.start_zone
+        out["start_zone"] = {"center_m": _pair_out(zone.center_m), "size_m": _pair_out(zone.size_m)}
+    return out
+
+
+def _world_dict(world: World) -> dict[str, Any]:
     return {
         "name": world.name,
         "description": world.description,

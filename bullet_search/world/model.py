@@ -79,6 +79,17 @@ class World:
     obstacle_height_m: float = 0.5
     description: str = ""
     source: str = field(default="", compare=False)
+    start_zone: StartArea | None = None  # where the start area's centre is drawn (per seed)
+
+    @property
+    def start_bounds_m(self) -> tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax) of every place the start area can take: the start area
+        itself, or with a ``start_zone`` the zone grown by half the start area's size."""
+        if self.start_zone is None:
+            return self.start_area.bounds_m
+        x0, y0, x1, y1 = self.start_zone.bounds_m
+        hx, hy = self.start_area.size_m[0] / 2.0, self.start_area.size_m[1] / 2.0
+        return (x0 - hx, y0 - hy, x1 + hx, y1 + hy)
 
     @property
     def cols(self) -> int:

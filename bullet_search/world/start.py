@@ -6,6 +6,10 @@ robots take the ``n`` lattice points nearest the area's centre (ties: lower y, t
 so a small team starts as a tight cluster. Each robot faces away from the area's centre (a
 robot exactly at the centre faces +x), so that robots which start together do not all leave in
 the same direction; the layout is deterministic, the same for every run and both backends.
+
+A world with a ``start_zone`` moves the whole start area per run: with the run's generator its
+centre is drawn uniformly in the zone first (the paper's robots "start from random locations in
+close proximity to each other"), then the lattice is laid out there as above.
 """
 
 from __future__ import annotations
@@ -54,6 +58,9 @@ def start_poses(world: World, n: int, rng: np.random.Generator | None = None) ->
             f"--robots {n}: the start area of {world.name} holds at most {nx * ny} robots"
         )
     cx, cy = world.start_area.center_m
+    if world.start_zone is not None and rng is not None:
+        x0, y0, x1, y1 = world.start_zone.bounds_m
+        cx, cy = float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1))
     xs = cx + (np.arange(nx) - (nx - 1) / 2.0) * START_SPACING_M
     ys = cy + (np.arange(ny) - (ny - 1) / 2.0) * START_SPACING_M
     grid_x, grid_y = np.meshgrid(xs, ys)  # row-major: y outer, x inner

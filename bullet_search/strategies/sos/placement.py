@@ -441,8 +441,8 @@ def fresh_region(
     region (pass the robot's own old region and every region in its history). The cheapest
     candidate by the module's driving cost wins; candidates more than ``max_bad_share`` soft or
     obstacle are not fresh (the fresh region lies in "the complement of the soft obstacles").
-    The robot's ``own`` earlier regions need only ``own_gap_m`` (default m): one margin. Raises ValueError if m < 2r,
-    PlacementError when nothing fits.
+    The robot's ``own`` earlier regions need only ``own_gap_m`` (default m): one margin.
+    Raises ValueError if m < 2r, PlacementError when nothing fits.
     """
     _check_margin(margin_m, r_m)
     pos = np.asarray(position_m, dtype=float).reshape(2)
