@@ -8,6 +8,9 @@ cell_m: 0.05
 boundary_wall: {thickness_m: 0.2}
 obstacle_height_m: 0.5
 start_area: {center_m: [12.0, 15.0], size_m: [2.0, 2.0]}
+# each run draws the start area's centre in this zone (the paper: "random locations in
+# close proximity"); the largest zone around the old start that keeps the start area clear
+start_zone: {center_m: [13.0, 14.5], size_m: [4.0, 1.5]}
 boxes:
   - {center_m: [17.35, 16.6], size_m: [1.05, 1.9], yaw_deg: 43.0}
   - {center_m: [17.95, 22.3], size_m: [0.8, 2.0], yaw_deg: 86.0}

@@ -8,6 +8,9 @@ cell_m: 0.05
 boundary_wall: {thickness_m: 0.2}
 obstacle_height_m: 0.5
 start_area: {center_m: [12.0, 1.5], size_m: [2.0, 2.0]}
+# each run draws the start area's centre in this zone (the paper: "random locations in
+# close proximity"); the largest zone around the old start that keeps the start area clear
+start_zone: {center_m: [12.0, 2.5], size_m: [2.0, 3.0]}
 boxes:
   - {center_m: [13.55, 17.7], size_m: [1.8, 2.5], yaw_deg: 164.0}
   - {center_m: [16.9, 25.75], size_m: [1.55, 0.75], yaw_deg: 73.0}

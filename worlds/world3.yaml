@@ -8,6 +8,9 @@ cell_m: 0.05
 boundary_wall: {thickness_m: 0.2}
 obstacle_height_m: 0.5
 start_area: {center_m: [5.0, 24.0], size_m: [2.0, 2.0]}
+# each run draws the start area's centre in this zone (the paper: "random locations in
+# close proximity"); the largest zone around the old start that keeps the start area clear
+start_zone: {center_m: [5.0, 23.5], size_m: [3.0, 4.0]}
 boxes:
   - {center_m: [20.75, 3.55], size_m: [2.5, 2.3], yaw_deg: 75.0}
   - {center_m: [19.55, 8.55], size_m: [1.75, 1.45], yaw_deg: 167.0}

@@ -81,7 +81,7 @@ def test_seeded_starts_differ_per_seed_stay_spaced_and_inside():
     assert np.array_equal(a, b) and not np.array_equal(a, c)
     for poses in (a, c):
         assert pdist(poses[:, :2]).min() >= 0.35 - 1e-9
-        xmin, ymin, xmax, ymax = world.start_area.bounds_m
+        xmin, ymin, xmax, ymax = world.start_bounds_m  # world2 declares a start zone
         assert (poses[:, 0] > xmin).all() and (poses[:, 0] < xmax).all()
         assert (poses[:, 1] > ymin).all() and (poses[:, 1] < ymax).all()
         assert (np.abs(poses[:, 2]) <= np.pi).all()
