@@ -138,8 +138,16 @@ class Navigator:
         ends = [start, goal]
         explored = release_components(view.map.cells != UNKNOWN, ends, self.cell_m)
         soft = explored | self._z_without(ends)
+        # the grid's edge is the boundary wall: a trace never leaves the world (a robot meets
+        # that wall where it would go out, and its map's sides are where the wall stands)
         result = soft_aware_path(
-            start, goal, clear, soft, self.cell_m, int(self.params["travel_bug_steps"])
+            start,
+            goal,
+            clear,
+            soft,
+            self.cell_m,
+            int(self.params["travel_bug_steps"]),
+            outside_blocked=True,
         )
         if not result.reached:
             return None

@@ -1,0 +1,212 @@
+"""The paper's SOS rules one by one, on known geometry (docs/paper-map.md, the SOS rows)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
+from bullet_search.maps.occupancy import OccupancyMap
+from bullet_search.navigation.grid import polyline_blocked_m
+from bullet_search.strategies.base import RobotView
+from bullet_search.strategies.sos import SOSStrategy
+from bullet_search.strategies.sos.coverer import SideKeepingDetour
+from bullet_search.strategies.sos.fresh import FreshPlanner
+from bullet_search.strategies.sos.params import SOSParams, sos_params
+from bullet_search.strategies.sos.placement import fresh_region
+from bullet_search.strategies.sos.planning import AgentMasks
+from bullet_search.strategies.sos.region import Region
+from tests.strategies.helpers import make_context
+
+CELL = 0.05
+SHAPE = (200, 300)  # 10 m x 15 m
+
+
+def _ctx(**params):
+    return make_context(SHAPE, 2, 300, 13256, CELL, **params)
+
+
+def _view(xy, cells: np.ndarray, step: int = 5) -> RobotView:
+    occ = OccupancyMap(SHAPE, CELL)
+    occ.replace(cells)
+    return RobotView(0, step, np.array([xy[0], xy[1], 0.0]), occ)
+
+
+def _agent(regions: list[Region], **params):
+    strategy = SOSStrategy(_ctx(**params), np.random.default_rng(0))
+    agent = strategy.make_agent(0)
+    agent.knowledge.regions = {("r", i): r for i, r in enumerate(regions)}
+    agent.knowledge.version = 1
+    agent.masks.set_interference(regions, 1)
+    return agent
+
+
+def _length(start, path) -> float:
+    pts = np.vstack([start, path])
+    return float(np.hypot(*np.diff(pts, axis=0).T).sum())
+
+
+# --- parameters: the paper by default ---------------------------------------------------------
+
+
+def test_defaults_are_the_papers_rules():
+    p = SOSParams()
+    assert (p.world_extent, p.reassign, p.travel) == ("sensed", "fresh", "bug")
+    assert (p.fresh_reach_share, p.margin_layout) == (1.0, "own")
+    params, margin_m = sos_params(_ctx())
+    assert params["travel"] == "bug" and margin_m == pytest.approx(2.0)  # m = 2r
+    assert SOSStrategy(_ctx(), np.random.default_rng(0)).separation_m == pytest.approx(4.0)
+    shared = SOSStrategy(_ctx(margin_layout="shared"), np.random.default_rng(0))
+    assert shared.separation_m == pytest.approx(2.0)
+
+
+# --- travel: straight lines, Distance Bug round obstacles and B, crossed only when trapped ------
+
+
+def test_travel_is_a_straight_line_when_nothing_is_in_the_way():
+    agent = _agent([])
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    view = _view((2.0, 5.0), cells)
+    path = agent.nav.follow(view, np.array([12.0, 5.0]))
+    assert path is not None and len(path) == 1 and np.allclose(path[-1], [12.0, 5.0])
+    assert agent.nav.trapped_crossings == 0
+
+
+def test_travel_goes_round_another_robots_region_with_distance_bug():
+    theirs = Region(6.0, 3.0, 2.0, 4.0, owner=1)  # 2 m x 4 m across the straight line
+    agent = _agent([theirs])
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    start, goal = np.array([4.0, 5.0]), np.array([10.0, 5.0])
+    path = agent.nav.follow(_view(start, cells), goal)
+    assert path is not None and np.allclose(path[-1], goal)
+    mask = theirs.mask(SHAPE, CELL)
+    assert not polyline_blocked_m(np.vstack([start, path]), mask, CELL)  # never enters Z
+    assert agent.nav.trapped_crossings == 0
+    # round the 4 m tall region: at least the way over its nearer corner and back down
+    assert _length(start, path) > 2 * np.hypot(2.0, 2.0) + 2.0 - 0.2
+
+
+def test_explored_cells_are_soft_obstacles_too_but_the_robots_own_part_is_not():
+    # B = C U Z: a patch explored by others (not connected to where the robot stands) is
+    # avoided; the explored area around the robot is its own and it leaves it freely
+    agent = _agent([])
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    cells[90:110, 30:50] = FREE  # around the robot at (2, 5)
+    cells[60:140, 120:160] = FREE  # 6-8 m x 3-7 m explored, across the line
+    start, goal = np.array([2.0, 5.0]), np.array([12.0, 5.0])
+    path = agent.nav.follow(_view(start, cells), goal)
+    explored = np.zeros(SHAPE, dtype=bool)
+    explored[60:140, 120:160] = True
+    assert path is not None and np.allclose(path[-1], goal)
+    assert not polyline_blocked_m(np.vstack([start, path]), explored, CELL)
+    assert agent.nav.trapped_crossings == 0
+
+
+def test_travel_crosses_b_only_when_trapped_and_counts_it():
+    theirs = Region(6.0, -1.0, 2.0, 12.0, owner=1)  # wall to wall: no way round
+    agent = _agent([theirs])
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    start, goal = np.array([4.0, 5.0]), np.array([10.0, 5.0])
+    path = agent.nav.follow(_view(start, cells), goal)
+    assert path is not None and np.allclose(path[-1], goal)
+    assert agent.nav.trapped_crossings == 1
+    assert _length(start, path) == pytest.approx(6.0, abs=0.3)  # straight across
+
+
+def test_travel_dijkstra_variant_keeps_the_old_planner():
+    theirs = Region(6.0, 3.0, 2.0, 4.0, owner=1)
+    agent = _agent([theirs], travel="dijkstra")
+    cells = np.full(SHAPE, FREE, dtype=np.uint8)
+    path = agent.nav.follow(_view((4.0, 5.0), cells), np.array([10.0, 5.0]))
+    assert path is not None and agent.nav.trapped_crossings == 0 and not agent.nav.bug
+
+
+# --- the zigzag's detours: a leg into a newly sensed wall is re-planned at once ----------------
+
+
+def test_a_cached_detour_leg_blocked_by_a_newly_sensed_wall_is_replanned():
+    blocked = np.zeros(SHAPE, dtype=bool)
+    blocked[80:120, 100:104] = True  # a box between robot and target
+    detour = SideKeepingDetour(CELL, 3_000)
+    pos, target = np.array([3.0, 5.0]), np.array([8.0, 5.0])
+    first = detour.path(pos, target, blocked, (0, 0))
+    assert first is not None and detour.active_for((0, 0))
+    # a thin wall appears across the first leg (its cells were unknown when it was planned)
+    seen = blocked.copy()
+    a, b = pos, first[0]
+    for t in np.linspace(0.3, 0.7, 20):
+        p = a + t * (b - a)
+        seen[int(p[1] / CELL) - 2 : int(p[1] / CELL) + 3, int(p[0] / CELL)] = True
+    again = detour.path(pos, target, seen, (0, 0))
+    assert detour.replans == 1
+    assert again is not None and not polyline_blocked_m(np.vstack([pos, again[:1]]), seen, CELL)
+
+
+def test_the_first_step_without_progress_replans():
+    agent = _agent([])
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    occ = OccupancyMap(SHAPE, CELL)
+    occ.replace(cells)
+    pose = np.array([2.0, 5.0, 0.0])
+    agent.act(RobotView(0, 0, pose, occ))
+    agent.act(RobotView(0, 1, pose + [0.05, 0.0, 0.0], occ))  # moved one cell
+    assert agent.no_progress_replans == 0
+    agent.act(RobotView(0, 2, pose + [0.05, 0.0, 0.0], occ))  # did not move
+    assert agent.no_progress_replans == 1 and agent.stuck == 0
+    agent.act(RobotView(0, 3, pose + [0.05, 0.0, 0.0], occ))  # once per episode
+    assert agent.no_progress_replans == 1
+
+
+# --- fresh regions (the X_3 case) and margins ---------------------------------------------------
+
+
+def test_a_fresh_region_lies_in_the_complement_of_b():
+    # everything within 6 m west of x = 8 explored: the nearest candidates would be mostly
+    # explored; with max_bad_share the fresh region is at least 90 % unexplored
+    soft = np.zeros(SHAPE, dtype=bool)
+    soft[:, :160] = True
+    robot = np.array([7.5, 5.0])
+    near = fresh_region(robot, 4.0, 2.0, 1.0, soft, None, [], CELL, direction=np.array([1.0, 0]))
+    clean = fresh_region(
+        robot, 4.0, 2.0, 1.0, soft, None, [], CELL, direction=np.array([1.0, 0]), max_bad_share=0.1
+    )
+    assert soft[clean.mask(SHAPE, CELL)].mean() <= 0.1 + 1e-9
+    assert clean.x_m >= near.x_m
+
+
+def test_a_fresh_region_is_one_margin_from_the_robots_own_region_two_from_others():
+    soft = np.zeros(SHAPE, dtype=bool)
+    own = Region(2.0, 3.0, 4.0, 4.0, owner=0)
+    other = Region(2.0, 0.0, 4.0, 1.0, owner=1)
+    robot = np.array([5.5, 5.0])
+    reg = fresh_region(
+        robot,
+        4.0,
+        4.0,  # separation 2m from others (margin_layout="own")
+        1.0,
+        soft,
+        None,
+        [other],
+        CELL,
+        direction=np.array([1.0, 0.0]),
+        own=[own],
+        own_gap_m=2.0,
+    )
+    assert reg.separation_m(own) >= 2.0 - 1e-9 and reg.separation_m(other) >= 4.0 - 1e-9
+    assert reg.separation_m(own) < 4.0  # one margin only: the strip between is the path
+
+
+def test_the_margin_is_explored_only_when_the_region_was_partly_inaccessible():
+    ctx = _ctx()
+    params, margin_m = sos_params(ctx)
+    planner = FreshPlanner(ctx, params, margin_m, 2 * margin_m)
+    region = Region(2.0, 2.0, 4.0, 4.0, owner=0)
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    cells[40:120, 40:120] = FREE  # the region explored; its margins still unknown
+    view = _view((5.5, 4.0), cells)
+    east = np.array([1.0, 0.0])
+    strip, steps = planner.margin_for(view, 0, region, east, [], partly_inaccessible=True)
+    assert strip is not None and strip.x_m == pytest.approx(6.0)  # the east side, width m
+    assert strip.width_m == pytest.approx(margin_m) and 0 < steps <= planner.tau0(5) + 1e-9
+    none, zero = planner.margin_for(view, 0, region, east, [], partly_inaccessible=False)
+    assert none is None and zero == 0.0
