@@ -23,6 +23,7 @@ BUILTIN = {
     "ars": "bullet_search.strategies.ars:ARSStrategy",
     "prs": "bullet_search.strategies.prs:PRSStrategy",
     "sos": "bullet_search.strategies.sos:SOSStrategy",
+    "sos-plus": "bullet_search.strategies.sos:SOSPlusStrategy",
 }
 
 

@@ -15,6 +15,6 @@ counters), ``fresh`` (fresh regions without a meeting, roaming), ``params`` (the
 from __future__ import annotations
 
 from bullet_search.strategies.sos.agent import SOSAgent
-from bullet_search.strategies.sos.strategy import SOSStrategy
+from bullet_search.strategies.sos.strategy import SOSPlusStrategy, SOSStrategy
 
-__all__ = ["SOSAgent", "SOSStrategy"]
+__all__ = ["SOSAgent", "SOSPlusStrategy", "SOSStrategy"]

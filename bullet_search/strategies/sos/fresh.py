@@ -101,32 +101,40 @@ class FreshPlanner:
         strip, strip_steps = self.margin_for(
             view, robot_id, current, direction, others, partly_inaccessible
         )
-        area_m2 = (
-            region_area_cells(c.r_cells, c.gamma, c.tau_steps, view.step + strip_steps)
-            * c.cell_m**2
-        )
-        try:
-            region = fresh_region(
-                view.xy_m,
-                area_m2,
-                self.separation_m,
-                c.r_m,
-                soft,
-                occupied,
-                others,
-                c.cell_m,
-                direction=direction,
-                known_mask=known,
-                cone_deg=float(p["fresh_cone_deg"]),
-                aspects=tuple(p["aspects"]),
-                lane_spacing_m=self.lane_m,
-                owner=robot_id,
-                assigned_step=view.step,
-                max_bad_share=1.0 - float(p["min_fraction"]),
-                own=own,
-                own_gap_m=self.margin_m,
+
+        def place(after_steps: float) -> Region | None:
+            area_m2 = (
+                region_area_cells(c.r_cells, c.gamma, c.tau_steps, view.step + after_steps)
+                * c.cell_m**2
             )
-        except PlacementError:
+            try:
+                return fresh_region(
+                    view.xy_m,
+                    area_m2,
+                    self.separation_m,
+                    c.r_m,
+                    soft,
+                    occupied,
+                    others,
+                    c.cell_m,
+                    direction=direction,
+                    known_mask=known,
+                    cone_deg=float(p["fresh_cone_deg"]),
+                    aspects=tuple(p["aspects"]),
+                    lane_spacing_m=self.lane_m,
+                    owner=robot_id,
+                    assigned_step=view.step,
+                    max_bad_share=1.0 - float(p["min_fraction"]),
+                    own=own,
+                    own_gap_m=self.margin_m,
+                )
+            except PlacementError:
+                return None
+
+        region = place(strip_steps)
+        if region is not None and p["sizing"] == "travel":  # variant: minus the way there
+            region = place(strip_steps + region.distance_to_m(view.xy_m) / self.step_m)
+        if region is None:
             return None
         return FreshPlan(region, strip, strip_steps, self.tau0(view.step))
 

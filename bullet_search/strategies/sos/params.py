@@ -9,6 +9,8 @@ departure this code once made is a named *variant* that a run switches on with `
 - ``fresh_reach_share``: paper ``1.0``; variant ``0.5`` (refuse a fresh region beyond half
   the time left)
 - ``margin_layout``: paper ``own``; variant ``shared`` (neighbours share one margin: m apart)
+- ``sizing``: paper ``eq7`` (area pi r^2 + 2 gamma r (tau - t - Delta T)); variant ``travel``
+  (the time to reach the region taken off first, so a far region is smaller)
 
 Where the paper is silent the choice is written down here and in ``docs/paper-map.md``:
 ``world_extent="sensed"`` follows "boundaries can be detected when encountered" (a side is known
@@ -55,6 +57,7 @@ class SOSParams:
     travel: str = field(default="bug", metadata=_choice("bug", "dijkstra"))
     fresh_reach_share: float = field(default=1.0, metadata=_num(0.0, 1.0))
     margin_layout: str = field(default="own", metadata=_choice("own", "shared"))
+    sizing: str = field(default="eq7", metadata=_choice("eq7", "travel"))
     # --- sizes and rules the paper leaves open ---------------------------------------------
     margin_cells: float | None = field(default=None, metadata=_num(0.0, doc="m; None: 2r"))
     aspects: tuple[float, ...] = (1.0, 2.0)
@@ -120,9 +123,14 @@ def validate(params: dict[str, Any]) -> None:
         _check(f.name, params[f.name], f.metadata, f.type)
 
 
-def sos_params(ctx: StrategyContext) -> tuple[dict[str, Any], float]:
-    """Validated parameters and the margin width m in metres (InputError when m < 2r)."""
-    params = frontier_params(ctx, DEFAULTS)
+def sos_params(
+    ctx: StrategyContext, base: dict[str, Any] | None = None
+) -> tuple[dict[str, Any], float]:
+    """Validated parameters and the margin width m in metres (InputError when m < 2r).
+
+    ``base`` overrides the defaults before the run's own ``--param`` values (a bundle such as
+    ``sos-plus``)."""
+    params = frontier_params(ctx, {**DEFAULTS, **(base or {})})
     validate(params)
     m_cells = params["margin_cells"]
     if m_cells is None:

@@ -50,11 +50,9 @@ from bullet_search.coordination.meetings import Meeting
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
 from bullet_search.strategies.sos.agent import COUNTED, SOSAgent
-from bullet_search.strategies.sos.params import DEFAULTS, sos_params
-
-__all__ = ["DEFAULTS", "SOSStrategy", "sos_params"]
 from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
 from bullet_search.strategies.sos.formulas import region_area_cells
+from bullet_search.strategies.sos.params import DEFAULTS, sos_params
 from bullet_search.strategies.sos.placement import (
     PlacementError,
     assign_regions,
@@ -68,6 +66,15 @@ from bullet_search.strategies.sos.region import (
     regions_mask,
 )
 
+__all__ = ["DEFAULTS", "PLUS", "SOSPlusStrategy", "SOSStrategy", "sos_params"]
+
+PLUS: tuple[tuple[str, Any], ...] = (  # sos-plus: the variants that helped (docs/paper-map.md)
+    ("world_extent", "map"),
+    ("reassign", "keep"),
+    ("travel", "dijkstra"),
+    ("margin_layout", "shared"),
+)
+
 
 class SOSStrategy(Strategy):
     """SOS: bounded regions with margins, soft obstacles, zigzag, seeds (paper section III)."""
@@ -75,10 +82,11 @@ class SOSStrategy(Strategy):
     name = "sos"
     coordinates = True
     description = "soft obstacle strategy: bounded regions, margins, zigzag (the paper's)"
+    variant_defaults: tuple[tuple[str, Any], ...] = ()  # parameters a bundle sets first
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params, self.margin_m = sos_params(ctx)
+        self.params, self.margin_m = sos_params(ctx, dict(self.variant_defaults))
         own = self.params["margin_layout"] == "own"
         self.separation_m = (2.0 if own else 1.0) * self.margin_m  # between two regions
         self.kept = 0  # members that kept their region at a meeting (reassign="keep")
@@ -144,21 +152,33 @@ class SOSStrategy(Strategy):
         known = fused_map != UNKNOWN
         soft = known | regions_mask(forbidden, fused_map.shape, c.cell_m)
         extent = side_known_mask(known, self.params["world_extent"] == "map")
-        regions = candidate_regions(
-            positions.mean(axis=0),
-            len(ids),
-            area_m2,
-            self.separation_m,
-            c.r_m,
-            soft,
-            fused_map == OCCUPIED,
-            forbidden,
-            c.cell_m,
-            known_mask=extent,
-            aspects=tuple(self.params["aspects"]),
-            lane_spacing_m=2.0 * c.r_m,
-        )
-        choice = assign_regions(positions, regions)
+
+        def place(area: float) -> tuple[list[Region], list[int]]:
+            regions = candidate_regions(
+                positions.mean(axis=0),
+                len(ids),
+                area,
+                self.separation_m,
+                c.r_m,
+                soft,
+                fused_map == OCCUPIED,
+                forbidden,
+                c.cell_m,
+                known_mask=extent,
+                aspects=tuple(self.params["aspects"]),
+                lane_spacing_m=2.0 * c.r_m,
+            )
+            return regions, assign_regions(positions, regions)
+
+        regions, choice = place(area_m2)
+        if self.params["sizing"] == "travel":  # variant: eq. 7 minus the way to the region
+            travel = np.mean(
+                [regions[choice[k]].distance_to_m(p) for k, p in enumerate(positions)]
+            ) / (c.gamma * c.cell_m)
+            t = step + travel
+            regions, choice = place(
+                region_area_cells(c.r_cells, c.gamma, c.tau_steps, t, c.meeting_steps) * c.cell_m**2
+            )
         return {i: regions[choice[k]].assigned(i, step) for k, i in enumerate(ids)}
 
     def coordinate(
@@ -221,3 +241,13 @@ class SOSStrategy(Strategy):
             "intrusion_steps": total["intrusion_steps"],
             "robots": per_robot,
         }
+
+
+class SOSPlusStrategy(SOSStrategy):
+    """SOS with this code's helpful departures from the paper on (``PLUS``; each is a named
+    variant of ``sos``, measured one at a time in ``docs/paper-map.md``); ``--param`` still
+    overrides any of them."""
+
+    name = "sos-plus"
+    description = "SOS with the measured helpful variants on (not the paper's rules)"
+    variant_defaults = PLUS

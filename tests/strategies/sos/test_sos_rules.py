@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
+from bullet_search.maps.cells import FREE, UNKNOWN
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.navigation.grid import polyline_blocked_m
 from bullet_search.strategies.base import RobotView
@@ -14,7 +14,6 @@ from bullet_search.strategies.sos.coverer import SideKeepingDetour
 from bullet_search.strategies.sos.fresh import FreshPlanner
 from bullet_search.strategies.sos.params import SOSParams, sos_params
 from bullet_search.strategies.sos.placement import fresh_region
-from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
 from tests.strategies.helpers import make_context
 
