@@ -5,8 +5,8 @@ An ``SOSAgent`` always owns one exploration region X_i and works through phases:
 ``cover``    the zigzag over X_i from its corner nearest the robot (``ZigzagCoverer``: keeps
              the pattern around obstacles with Distance Bug detours, skips lane points outside
              the world once that wall is sensed). While farther than r from X_i the robot
-             *travels* to the pattern's next point on a soft-aware shortest path
-             (``planning.Traveller``: others' regions Z avoided unless trapped); a region that
+             *travels* to the pattern's next point (``travel.Navigator``: a straight line with
+             Distance Bug round obstacles and B = C U Z, crossed only when trapped); a region that
              turns out inaccessible on the way (beyond a wall, explored, obstacles) is given up
              before arriving;
 ``remnants`` when the pattern ends: seeds sampled uniformly over X_i (from the run's
@@ -14,12 +14,13 @@ An ``SOSAgent`` always owns one exploration region X_i and works through phases:
              time left (``worth_covering``) the robot visits those seeds, nearest first, then
              samples again (at most ``seed_rounds`` rounds);
 ``margin``   otherwise it picks a fresh region in the direction of the complement of its soft
-             obstacles B = C U Z (``fresh_region_direction`` / ``fresh_region``) and first
-             explores the strip of its margin facing that way (``margins``), budgeting its
-             sweep time (at most tau0, eq. 9) before sizing the fresh region (eq. 7);
+             obstacles B = C U Z (``fresh_region_direction`` / ``fresh_region``: the X_3 case)
+             and, when X_i was partly inaccessible, first explores the strip of its margin
+             facing that way (``margins``), budgeting its sweep time (at most tau0, eq. 9)
+             before sizing the fresh region (eq. 7);
 ``roam``     when too little time is left for a fresh region, or none can be placed within
-             reach (``reach_share`` of the time left): the nearest frontier whose unknown side
-             is outside Z (Z counts as explored);
+             reach (``fresh_reach_share`` of the time left): the nearest frontier whose unknown
+             side is outside Z (Z counts as explored) -- a phase the paper does not describe;
 ``done``     nothing accessible is left: stand still.
 
 At start the robot takes an initial region of area A(tau) containing its start and lying ahead
@@ -29,11 +30,14 @@ leader replaces the members' regions (``SOSStrategy.coordinate``), and after the
 member adds the others' regions of its history to Z (eq. 6); Z only grows. A robot standing in
 the clearance of an obstacle (bullet) first steps out of it.
 
-Counters (``stats``): ``soft_crossings`` -- planned paths that had to enter others' regions
-because the robot was trapped; ``intrusion_steps`` -- steps the robot stood inside a region of
-Z without an excuse (should stay 0); ``excused_steps`` -- steps inside Z on a trapped path or
-leaving a region it stood in when it learned of it; ``stuck`` -- targets given up after no
-progress for ``stuck_steps``.
+Counters (``stats``, summed per run in ``outputs()["counts"]``): ``fresh_regions``,
+``margins``, ``trapped_crossings`` (travel plans that crossed B because trapped),
+``roam_starts`` and ``fresh_refused_<reason>``, ``no_progress_replans``, ``travel_steps`` and
+``idle_steps``; ``soft_crossings`` -- planned paths that entered others' regions (trapped, or
+the Dijkstra variant's trapped rule); ``intrusion_steps`` -- steps the robot stood inside a
+region of Z without an excuse (should stay 0); ``excused_steps`` -- steps inside Z on a
+trapped path or leaving a region it stood in when it learned of it; ``stuck`` -- targets given
+up after no progress for ``stuck_steps``.
 """
 
 from __future__ import annotations

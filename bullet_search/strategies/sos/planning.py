@@ -17,14 +17,13 @@ What the robot plans on (its own map only):
   longer than ``trap_factor`` (1.5) x the shortest path ignoring Z + ``trap_slack_m`` (5 m);
   then it takes the path that crosses Z least (``trap_cost`` 3 per metre), and the crossing is
   counted (``knowledge.Interference``).
-* **travel** (section III-B: "straight lines ... while avoiding obstacles or soft obstacles") is
-  the shortest path on the coarse planning grid (``navigation.planner``, Dijkstra on 0.2 m
-  blocks) under those costs, string-pulled into straight legs clear of obstacles and of Z.
-  The paper's Distance Bug is local (it only knows the obstacle it follows); run on the soft
-  obstacles, which the robot knows exactly, it followed the boundary of the union of 4-9 m
-  rectangles the long way round (measured: robots sent 10-20 m the wrong way, convoys, stuck).
-  Distance Bug is kept where obstacles are met unexpectedly: the zigzag's detours
-  (``coverer.SOSCoverer``).
+* **travel**, variant ``travel="dijkstra"`` (the default is the paper's Distance Bug,
+  ``travel.Navigator._bug_path``): the shortest path on the coarse planning grid
+  (``navigation.planner``, Dijkstra on 0.2 m blocks) under those costs, string-pulled into
+  straight legs clear of obstacles and of Z. The paper's Distance Bug is local (it only
+  knows the obstacle it follows); run on the soft obstacles, which the robot knows exactly,
+  it followed the boundary of the union of 4-9 m rectangles the long way round (measured:
+  robots sent 10-20 m the wrong way, convoys, stuck) -- what the variant avoids.
 
 Robots need not know the world's extent, but every waypoint must lie in the world: waypoints
 are clipped into the world rectangle inset by the inflation (``clip_to_world``).
