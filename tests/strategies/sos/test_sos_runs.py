@@ -76,8 +76,8 @@ def test_regions_of_a_meeting_never_overlap_each_other_or_the_leaders_history(ro
     assert log and log[0][0] == 1 and len(log[0][1]) == robots  # everyone meets at the start
     for step, _members, before, after in log:
         new = [r for r in after.values() if r.assigned_step == step]
-        for a, b in itertools.combinations(new, 2):
-            assert a.separation_m(b) >= M - 1e-9, (step, a, b)
+        for a, b in itertools.combinations(new, 2):  # each has its own margin: 2m apart
+            assert a.separation_m(b) >= 2 * M - 1e-9, (step, a, b)
         for a in new:
             for old in before:
                 if old.owner == a.owner and old.assigned_step == a.assigned_step:
@@ -118,3 +118,13 @@ def test_a_region_beyond_the_wall_leads_to_a_margin_and_a_fresh_region():
         assert margin["budget_steps"] <= margin["tau0_steps"] + 1e-9  # eq. 9 caps the budget
         assert min(margin["width_m"], margin["height_m"]) == pytest.approx(M)
     assert out["intrusion_steps"] == 0
+
+
+def test_fresh_regions_occur_at_n8_with_the_papers_rules():
+    # world3, N = 8, the paper's defaults: regions given at meetings that turn out partly
+    # outside the world (edges learnt by sensing) or explored lead to fresh regions (X_3)
+    result = run(RunConfig(world="world3", strategy="sos", robots=8, seed=0, backend="grid"))
+    counts = result.strategy_outputs["counts"]
+    assert counts["fresh_regions"] > 0
+    assert counts["regions_kept"] == 0 and counts["regions_reassigned"] >= 8  # Algorithm 2
+    assert counts["intrusion_steps"] == 0
