@@ -37,7 +37,6 @@ import cv2
 import numpy as np
 import shapely.geometry
 
-from bullet_search.errors import InputError
 from bullet_search.navigation.grid import (
     polyline_blocked_m,
     traverse_cells,
@@ -355,9 +354,9 @@ def distance_bug_path(
     cell moves. The path is in metres, simplified (straight runs collapsed).
     """
     if side not in ("left", "right", "auto"):
-        raise InputError(f"side must be 'left', 'right' or 'auto', got {side!r}")
+        raise ValueError(f"side must be 'left', 'right' or 'auto', got {side!r}")
     if cell_m <= 0:
-        raise InputError(f"cell_m must be positive, got {cell_m!r}")
+        raise ValueError(f"cell_m must be positive, got {cell_m!r}")
     start = np.asarray(start_xy_m, dtype=float).reshape(2) / cell_m
     goal = np.asarray(goal_xy_m, dtype=float).reshape(2) / cell_m
     bug = _DistanceBug(
@@ -412,7 +411,7 @@ def soft_aware_path(
     hard = np.asarray(hard_blocked, dtype=bool)
     soft = np.asarray(soft_blocked, dtype=bool)
     if hard.shape != soft.shape:
-        raise InputError(f"hard mask shape {hard.shape} differs from soft mask {soft.shape}")
+        raise ValueError(f"hard mask shape {hard.shape} differs from soft mask {soft.shape}")
     start = np.asarray(start_xy_m, dtype=float).reshape(2)
     goal = np.asarray(goal_xy_m, dtype=float).reshape(2)
     soft_here = release_components(soft, [start, goal], cell_m)
@@ -462,7 +461,7 @@ def distance_bug_bound_m(
 
 def _weighted(perimeters: Sequence[float], crossings: Sequence[int]) -> float:
     if len(perimeters) != len(crossings):
-        raise InputError(f"{len(perimeters)} perimeters but {len(crossings)} crossing counts")
+        raise ValueError(f"{len(perimeters)} perimeters but {len(crossings)} crossing counts")
     return float(sum(n * p for n, p in zip(crossings, perimeters, strict=True)))
 
 
