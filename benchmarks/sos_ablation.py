@@ -12,8 +12,8 @@ A(tau) as mean +- std pooled over the robots of all runs (the paper's protocol; 
 trapped crossings, regions kept / reassigned, roaming starts) with the robots' travel share.
 Variants (``strategies/sos/params.py``): ``paper`` (the defaults), ``map``
 (``world_extent=map``), ``keep`` (``reassign=keep``), ``dijkstra`` (``travel=dijkstra``),
-``reach`` (``fresh_reach_share=0.5``), ``shared`` (``margin_layout=shared``), ``plus`` (the
-``sos-plus`` bundle), and ``ars`` (ARS defaults).
+``reach`` (``fresh_reach_share=0.5``), ``shared`` (``margin_layout=shared``), ``sizing``
+(``sizing=travel``), ``plus`` (the ``sos-plus`` bundle), and ``ars`` (ARS defaults).
 """
 
 from __future__ import annotations
@@ -36,6 +36,7 @@ VARIANTS: dict[str, tuple[str, dict]] = {
     "dijkstra": ("sos", {"travel": "dijkstra"}),
     "reach": ("sos", {"fresh_reach_share": 0.5}),
     "shared": ("sos", {"margin_layout": "shared"}),
+    "sizing": ("sos", {"sizing": "travel"}),
     "plus": ("sos-plus", {}),
     "ars": ("ars", {}),
 }
@@ -71,7 +72,10 @@ def measure(world: str, variant: str, robots: int, seed: int) -> dict:
         "tau": result.tau,
         "coverage": [r["coverage_pct"] for r in result.robots],
         "meetings": len(result.meetings),
-        "counts": {k: counts.get(k) for k in (*COUNTS, "travel_steps", "idle_steps")},
+        "counts": {
+            k: counts.get(k)
+            for k in (*COUNTS, "travel_steps", "idle_steps", "stuck", "no_progress_replans")
+        },
         "wall_s": round(time.perf_counter() - t0, 2),
     }
 
@@ -122,8 +126,8 @@ def table(rows: list[dict]) -> str:
             f"### N = {n}",
             "",
             "| variant | runs | " + " | ".join(worlds) + " | pooled | "
-            "fresh | margins | trapped | kept | reassigned | roam | travel % |",
-            "|---|---|" + "---|" * (len(worlds) + 1) + "---|---|---|---|---|---|---|",
+            "fresh | margins | trapped | kept | reassigned | roam | travel % | meetings |",
+            "|---|---|" + "---|" * (len(worlds) + 1) + "---|---|---|---|---|---|---|---|",
         ]
         for variant in VARIANTS:
             runs = by.get((n, variant))
@@ -143,13 +147,14 @@ def table(rows: list[dict]) -> str:
                 if d["counts"].get("travel_steps") is not None
             ]
             share = f"{100 * np.mean(travel):.0f}" if travel else "-"
+            meetings = f"{np.mean([d['meetings'] for d in runs]):.1f}"
             seeds = len({d["seed"] for d in runs})
             lines.append(
                 f"| {variant} | {len(runs)} ({seeds} seeds) | "
                 + " | ".join(per_world)
                 + f" | {pooled} | "
                 + " | ".join(counts)
-                + f" | {share} |"
+                + f" | {share} | {meetings} |"
             )
         lines.append("")
     return "\n".join(lines)
