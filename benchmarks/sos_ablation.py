@@ -160,9 +160,35 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def verdicts(rows: list[dict], variant: str = "paper") -> str:
+    """Per N and world: does ``variant`` beat ARS in mean and in std (the paper's claim)?"""
+    lines = []
+    for n in sorted({d["robots"] for d in rows}):
+        for world in [*sorted({d["world"] for d in rows}), "pooled"]:
+
+            def cov(v: str, n: int = n, world: str = world) -> list[float]:
+                return [
+                    c
+                    for d in rows
+                    if d["robots"] == n and d["variant"] == v and world in ("pooled", d["world"])
+                    for c in d["coverage"]
+                ]
+
+            s, a = cov(variant), cov("ars")
+            if not s or not a:
+                continue
+            mean_ok, std_ok = np.mean(s) > np.mean(a), np.std(s) < np.std(a)
+            lines.append(
+                f"- N = {n}, {world}: {variant} {np.mean(s):.1f} ± {np.std(s):.1f} vs ARS "
+                f"{np.mean(a):.1f} ± {np.std(a):.1f}: mean {'higher' if mean_ok else 'LOWER'}, "
+                f"std {'smaller' if std_ok else 'LARGER'}"
+            )
+    return "\n".join(lines)
+
+
 def cmd_table(args: argparse.Namespace) -> None:
     rows = [json.loads(line) for p in args.runs for line in Path(p).read_text().splitlines()]
-    text = table(rows)
+    text = table(rows) + "\n" + verdicts(rows) + "\n\n" + verdicts(rows, "plus")
     if args.out:
         Path(args.out).write_text(text + "\n")
     print(text)
