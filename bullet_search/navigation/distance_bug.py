@@ -267,10 +267,10 @@ class _DistanceBug:
             if dist > _EPS:
                 t = np.arange(_SAMPLE, dist + _SAMPLE, _SAMPLE)
                 pts = p + np.minimum(t, dist)[:, None] * (g - p) / dist
-                free = np.flatnonzero(~grid.points_blocked(pts))
-                if free.size == 0:
+                open_idx = np.flatnonzero(~grid.points_blocked(pts))
+                if open_idx.size == 0:
                     return path, False, 0, "start blocked"
-                p = pts[int(free[0])]
+                p = pts[int(open_idx[0])]
                 path.append(p.copy())
         hits = 0
         steps = 0

@@ -396,9 +396,9 @@ class SOSAgent(Agent):
         assert self.region is not None
         p = self.params
         if seeds and self.seed_rounds < int(p["seed_rounds"]):
-            seeds = sample_seeds(self.region, int(p["seeds"]), self.rng)
+            samples = sample_seeds(self.region, int(p["seeds"]), self.rng)
             _, points = unexplored_estimate(
-                self.region, view.map.cells, seeds, self.cell_m, from_xy_m=view.xy_m
+                self.region, view.map.cells, samples, self.cell_m, from_xy_m=view.xy_m
             )
             if len(points):
                 rows, cols = xy_to_cells(points, self.cell_m)
@@ -481,8 +481,8 @@ class SOSAgent(Agent):
             if self._out_of_reach(plan.region, view)
             else None
         )
-        if reason is not None:
-            self._refuse(reason)  # no room near enough for a fresh region: explore what is left
+        if reason is not None or plan is None:
+            self._refuse(reason or "no_room")  # no room near enough: explore what is left
             return
         self.fresh_regions += 1
         self.assign(plan.region, "fresh", step, margin_m=self.margin_m)

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bullet_search.navigation.distance_bug import distance_bug_path
+from bullet_search.navigation.distance_bug import Side, distance_bug_path
 from bullet_search.navigation.grid import segment_blocked_m, xy_to_cell
 from bullet_search.navigation.zigzag import ZigzagCoverer, path_progress
 from bullet_search.strategies.sos.planning import AgentMasks, string_pull
@@ -91,7 +91,7 @@ class SideKeepingDetour:
         self._path: np.ndarray | None = None
         self._key: tuple[int, int] | None = None
         self._from = 0
-        self._side: tuple[tuple[int, int], str] | None = None
+        self._side: tuple[tuple[int, int], Side] | None = None
         self.replans = 0  # detours re-planned because the driven leg became blocked
 
     def active_for(self, key: tuple[int, int]) -> bool:
@@ -109,8 +109,10 @@ class SideKeepingDetour:
             if len(rest) and not segment_blocked_m(pos, rest[0], blocked, self.cell_m):
                 return rest
             self.replans += 1
-        sides = [self._side[1]] if self._side and self._side[0] == key else ["left", "right"]
-        best: tuple[float, str, np.ndarray] | None = None
+        sides: list[Side] = (
+            [self._side[1]] if self._side and self._side[0] == key else ["left", "right"]
+        )
+        best: tuple[float, Side, np.ndarray] | None = None
         for side in sides:
             result = distance_bug_path(pos, target, blocked, self.cell_m, self.max_steps, side=side)
             if result.reached and (best is None or result.length_m < best[0]):

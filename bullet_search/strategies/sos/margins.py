@@ -52,7 +52,7 @@ def strip_sweep_steps(
 
 def rect_dict(region: Region, kind: str, step: int, **extra: object) -> dict:
     """The ``outputs`` entry of a region or margin, as ``render.overlays`` reads it."""
-    out = {
+    out: dict[str, object] = {
         "owner": region.owner,
         "kind": kind,
         "step": int(step),

@@ -172,8 +172,8 @@ class SOSStrategy(Strategy):
 
         regions, choice = place(area_m2)
         if self.params["sizing"] == "travel":  # variant: eq. 7 minus the way to the region
-            travel = np.mean(
-                [regions[choice[k]].distance_to_m(p) for k, p in enumerate(positions)]
+            travel = float(
+                np.mean([regions[choice[k]].distance_to_m(p) for k, p in enumerate(positions)])
             ) / (c.gamma * c.cell_m)
             t = step + travel
             regions, choice = place(
@@ -200,7 +200,10 @@ class SOSStrategy(Strategy):
         self.kept += len(keep)
         new = [i for i in sorted(members) if i not in keep]
         for i in keep:
-            region = members[i].region
+            member = members[i]
+            assert isinstance(member, SOSAgent) and member.region is not None
+            region = member.region
+            assert region.assigned_step is not None
             fused_history.set(region_entry(region, int(region.assigned_step), "kept"))
         if not new:
             return
@@ -219,7 +222,7 @@ class SOSStrategy(Strategy):
     # --- results -----------------------------------------------------------------------------
     def outputs(self, agents: dict[int, Agent]) -> dict[str, Any]:
         """Every region ever assigned, every margin explored, and the soft-obstacle counters."""
-        sos = [agents[i] for i in sorted(agents) if isinstance(agents[i], SOSAgent)]
+        sos = [a for a in (agents[i] for i in sorted(agents)) if isinstance(a, SOSAgent)]
         regions = sorted((r for a in sos for r in a.records), key=lambda d: (d["step"], d["owner"]))
         margins = sorted(
             (r for a in sos for r in a.margin_records), key=lambda d: (d["step"], d["owner"])
