@@ -5,15 +5,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from bullet_search.maps.cells import FREE, UNKNOWN
+from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.navigation.grid import polyline_blocked_m
 from bullet_search.strategies.base import RobotView
-from bullet_search.strategies.sos import SOSStrategy
-from bullet_search.strategies.sos.coverer import SideKeepingDetour
+from bullet_search.strategies.registry import default_registry
+from bullet_search.strategies.sos import SOSPlusStrategy, SOSStrategy
+from bullet_search.strategies.sos.coverer import SideKeepingDetour, SOSCoverer
 from bullet_search.strategies.sos.fresh import FreshPlanner
 from bullet_search.strategies.sos.params import SOSParams, sos_params
 from bullet_search.strategies.sos.placement import fresh_region
+from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
 from tests.strategies.helpers import make_context
 
@@ -209,3 +211,34 @@ def test_the_margin_is_explored_only_when_the_region_was_partly_inaccessible():
     assert strip.width_m == pytest.approx(margin_m) and 0 < steps <= planner.tau0(5) + 1e-9
     none, zero = planner.margin_for(view, 0, region, east, [], partly_inaccessible=False)
     assert none is None and zero == 0.0
+
+
+# --- sos-plus: the variants bundled, still overridable ------------------------------------------
+
+
+def test_sos_plus_bundles_the_variants_and_param_still_overrides():
+    assert default_registry().get("sos-plus") is SOSPlusStrategy
+    plus = SOSPlusStrategy(_ctx(), np.random.default_rng(0))
+    assert (plus.params["world_extent"], plus.params["reassign"]) == ("map", "keep")
+    assert (plus.params["travel"], plus.params["margin_layout"]) == ("dijkstra", "shared")
+    assert plus.separation_m == pytest.approx(2.0)
+    mine = SOSPlusStrategy(_ctx(travel="bug"), np.random.default_rng(0))
+    assert mine.params["travel"] == "bug" and mine.params["reassign"] == "keep"
+
+
+def test_the_lane_run_is_rebuilt_when_the_obstacles_change():
+    ctx = _ctx()
+    masks = AgentMasks(ctx)
+    region = Region(2.0, 2.0, 8.0, 2.0, owner=0)
+    cov = SOSCoverer(region, 2.0, CELL, np.array([2.0, 2.0]), masks)
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    cov.use(cells, 0, (False,) * 4)
+    pos = np.array([2.3, 3.0])
+    run = cov.next_path(pos, cells)
+    assert run is not None and run[-1][0] > 9.0  # the whole first lane (y = 3 m) at once
+    assert cov.next_path(pos, cells) is run  # cached while nothing changed
+    cells = cells.copy()
+    cells[55:65, 120:125] = OCCUPIED  # a post on the lane at x = 6 m, sensed
+    cov.use(cells, 1, (False,) * 4)
+    rebuilt = cov.next_path(pos, cells)
+    assert rebuilt is not run and rebuilt[-1][0] < 6.0  # stops short of the post
