@@ -76,6 +76,7 @@ def measure(world: str, variant: str, robots: int, seed: int) -> dict:
             k: counts.get(k)
             for k in (*COUNTS, "travel_steps", "idle_steps", "stuck", "no_progress_replans")
         },
+        "phase_steps": out.get("phase_steps"),
         "wall_s": round(time.perf_counter() - t0, 2),
     }
 

@@ -139,6 +139,7 @@ class SOSAgent(Agent):
         self.travel_steps = 0  # steps travelling to a region (farther than r/2 from it)
         self.idle_steps = 0  # steps with no path to follow
         self._replanned = False  # re-planned since the robot last made progress
+        self.phase_steps: dict[str, int] = {}  # steps decided per phase ("travel": to a region)
         self._anchor = (np.zeros(2), 0)
         self._last_pos = np.full(2, np.inf)
         self._followed = False
@@ -207,15 +208,22 @@ class SOSAgent(Agent):
             self._followed = False
             if self.phase != "done":
                 self.idle_steps += 1
+            self._count_step("idle" if self.phase != "done" else "done")
             return Idle()
         cov = self.margin_coverer if self.phase == "margin" else self.coverer
         if self.phase in ("cover", "margin") and cov is not None and not cov.near:
             self.travel_steps += 1
+            self._count_step("travel")
+        else:
+            self._count_step(self.phase)
         waypoints = clip_to_world(
             action.waypoints_m, self.ctx.grid_shape, self.cell_m, self.inset_m
         )
         self._followed = True
         return FollowPath(waypoints)
+
+    def _count_step(self, what: str) -> None:
+        self.phase_steps[what] = self.phase_steps.get(what, 0) + 1
 
     def _start(self, view: RobotView) -> None:
         """Algorithm 3, lines 1-4: the initial region, from eq. 7 with the whole budget."""

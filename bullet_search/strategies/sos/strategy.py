@@ -227,7 +227,14 @@ class SOSStrategy(Strategy):
         margins = sorted(
             (r for a in sos for r in a.margin_records), key=lambda d: (d["step"], d["owner"])
         )
-        per_robot = [{"robot_id": a.robot_id, "phase": a.phase, **a.stats} for a in sos]
+        per_robot = [
+            {"robot_id": a.robot_id, "phase": a.phase, **a.stats, "phase_steps": a.phase_steps}
+            for a in sos
+        ]
+        phase_steps: dict[str, int] = {}
+        for a in sos:
+            for k, v in a.phase_steps.items():
+                phase_steps[k] = phase_steps.get(k, 0) + v
         total = {k: sum(a.stats[k] for a in sos) for k in COUNTED}
         return {
             "regions": regions,
@@ -240,6 +247,7 @@ class SOSStrategy(Strategy):
                 "regions_reassigned": self.reassigned,
                 "placement_failures": self.placement_failures,
             },
+            "phase_steps": dict(sorted(phase_steps.items())),
             "soft_crossings": total["soft_crossings"],
             "intrusion_steps": total["intrusion_steps"],
             "robots": per_robot,
