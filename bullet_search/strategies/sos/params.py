@@ -1,4 +1,4 @@
-"""The soft obstacle strategy's parameters, declared: one frozen dataclass, types and ranges.
+"""The soft obstacle strategy's parameters, declared (``--param KEY=VALUE``; docs/paper-map.md).
 
 The defaults are the paper's SOS (section III, rule by rule in ``docs/paper-map.md``); each
 departure this code once made is a named *variant* that a run switches on with ``--param``:
@@ -17,122 +17,108 @@ Where the paper is silent the choice is written down here and in ``docs/paper-ma
 once any cell of it was sensed); ``reassign="fresh"`` is Algorithm 2 ("gets the exploration
 region X_j" for every member); ``travel="bug"`` is "straight lines ... avoiding obstacles or soft
 obstacles" with Distance Bug, B = C U Z crossed "only if it would otherwise be trapped" (no path
-that avoids B exists within ``bug_max_steps``); ``fresh_reach_share=1.0`` refuses a fresh region
-only when merely reaching it would take all the time left ("based on the remaining search time");
-``margin_layout="own"``: every region X_i has its own margin M_i of width m (eq. 10's M_i U X_i),
-so two neighbours are 2m apart.
+that avoids B exists within ``travel_bug_steps``); ``fresh_reach_share=1.0`` refuses a fresh
+region only when merely reaching it would take all the time left ("based on the remaining search
+time"); ``margin_layout="own"``: every region X_i has its own margin M_i of width m (eq. 10's
+M_i U X_i), so two neighbours are 2m apart.
 
-This module is the typed declaration other code slots into; ``sos_params`` turns a run's
-``--param`` mapping into the validated parameter dict the agents read.
+Validated by ``strategies.params.parse_params``; ``margin_cells`` is checked against the run's
+sensing range by ``sos_params`` (m >= 2r, paper section III-E).
 """
 
 from __future__ import annotations
 
-import dataclasses
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 from typing import Any
 
 from bullet_search.errors import InputError
 from bullet_search.strategies.base import StrategyContext
-from bullet_search.strategies.frontier import DEFAULTS as FRONTIER_DEFAULTS
-from bullet_search.strategies.frontier import frontier_params
-
-
-def _num(lo: float, hi: float = math.inf, doc: str = "") -> dict[str, Any]:
-    return {"range": (lo, hi), "doc": doc}
-
-
-def _choice(*options: str, doc: str = "") -> dict[str, Any]:
-    return {"choices": options, "doc": doc}
+from bullet_search.strategies.frontier import FrontierParams
+from bullet_search.strategies.params import param, parse_params
 
 
 @dataclass(frozen=True)
-class SOSParams:
-    """SOS parameters (module docstring for the paper / variant values)."""
+class SOSParams(FrontierParams):
+    """Parameters of the soft obstacle strategy (besides the frontier ones it shares)."""
 
     # --- the paper's rules and their variants ---------------------------------------------
-    world_extent: str = field(default="sensed", metadata=_choice("sensed", "map"))
-    reassign: str = field(default="fresh", metadata=_choice("fresh", "keep"))
-    travel: str = field(default="bug", metadata=_choice("bug", "dijkstra"))
-    fresh_reach_share: float = field(default=1.0, metadata=_num(0.0, 1.0))
-    margin_layout: str = field(default="own", metadata=_choice("own", "shared"))
-    sizing: str = field(default="eq7", metadata=_choice("eq7", "travel"))
+    world_extent: str = param(
+        "sensed",
+        choices=("sensed", "map"),
+        doc='"sensed": a side is known once seen (paper); "map": the map\'s rectangle',
+    )
+    reassign: str = param(
+        "fresh",
+        choices=("fresh", "keep"),
+        doc='"fresh": every member a fresh region (Alg. 2); "keep": a busy member keeps its own',
+    )
+    travel: str = param(
+        "bug",
+        choices=("bug", "dijkstra"),
+        doc='"bug": straight lines, Distance Bug round obstacles and B (paper); "dijkstra"',
+    )
+    fresh_reach_share: float = param(
+        1.0, gt=0, le=1, doc="a fresh region farther than this share of the time left is refused"
+    )
+    margin_layout: str = param(
+        "own",
+        choices=("own", "shared"),
+        doc='"own": each region its own margin, 2m apart (eq. 10); "shared": m apart',
+    )
+    sizing: str = param(
+        "eq7",
+        choices=("eq7", "travel"),
+        doc='"eq7": area of eq. 7 (paper); "travel": eq. 7 after the way to the region',
+    )
     # --- sizes and rules the paper leaves open ---------------------------------------------
-    margin_cells: float | None = field(default=None, metadata=_num(0.0, doc="m; None: 2r"))
-    aspects: tuple[float, ...] = (1.0, 2.0)
-    initial_aspect: float = field(default=1.0, metadata=_num(1.0))
-    seeds: int = field(default=64, metadata=_num(1))
-    seed_rounds: int = field(default=2, metadata=_num(0))
-    min_fraction: float = field(default=0.1, metadata=_num(0.0, 1.0))
-    fresh_cone_deg: float = field(default=45.0, metadata=_num(0.0, 180.0))
-    fresh_clearance_m: float = field(default=1.5, metadata=_num(0.0))
-    fresh_range_m: float = field(default=15.0, metadata=_num(0.0))
-    fresh_min_steps: int = field(default=40, metadata=_num(0))
-    stuck_steps: int = field(default=30, metadata=_num(1))
-    keep_share: float = field(default=0.5, metadata=_num(0.0, 1.0, "reassign=keep only"))
-    max_plans: int = field(default=40, metadata=_num(1))
-    bug_max_steps: int = field(default=3_000, metadata=_num(1, doc="zigzag detours"))
-    travel_bug_steps: int = field(default=12_000, metadata=_num(1, doc="travel=bug"))
+    margin_cells: float | None = param(None, gt=0, doc="margin width m, cells; None: 2r")
+    aspects: tuple[float, ...] = param(
+        (1.0, 2.0), ge=1, doc="region shapes tried at meetings and for fresh regions"
+    )
+    initial_aspect: float = param(1.0, ge=1, doc="shape of each robot's first region")
+    seeds: int = param(64, ge=1, doc="seeds sampled over a region when its pattern ends")
+    seed_rounds: int = param(2, ge=0, doc="at most this many remnant rounds per region")
+    min_fraction: float = param(
+        0.1, ge=0, le=1, doc="worth covering: remnants >= this share of what a fresh region gives"
+    )
+    fresh_cone_deg: float = param(45.0, gt=0, doc="cone of directions a fresh region heads in")
+    fresh_clearance_m: float = param(
+        1.5, ge=0, doc="the open area a fresh region heads for is this clear of B"
+    )
+    fresh_range_m: float = param(15.0, gt=0, doc="how far around the robot that area is looked for")
+    fresh_min_steps: int = param(40, ge=0, doc="less time left than this: no fresh region, roam")
+    stuck_steps: int = param(30, ge=1, doc="no progress for this many steps: give up the target")
+    keep_share: float = param(
+        0.5, ge=0, le=1, doc='reassign="keep": a member keeps its region if this much is left'
+    )
+    max_plans: int = param(40, ge=1, doc="re-plans of one travel goal before it is given up")
+    bug_max_steps: int = param(
+        3_000, ge=1, doc="Distance Bug cell moves per zigzag detour (150 m of boundary)"
+    )
+    travel_bug_steps: int = param(
+        12_000, ge=1, doc='travel="bug": cell moves before the robot counts as trapped'
+    )
     # --- travel="dijkstra" only ------------------------------------------------------------
-    soft_cost: float = field(default=40.0, metadata=_num(0.0))
-    trap_factor: float = field(default=1.5, metadata=_num(1.0))
-    trap_slack_m: float = field(default=5.0, metadata=_num(0.0))
-    trap_cost: float = field(default=3.0, metadata=_num(0.0))
-
-
-SOS_DEFAULTS: dict[str, Any] = {
-    f.name: (list(f.default) if isinstance(f.default, tuple) else f.default)
-    for f in dataclasses.fields(SOSParams)
-}
-DEFAULTS: dict[str, Any] = {**FRONTIER_DEFAULTS, **SOS_DEFAULTS}
-
-
-def _check(name: str, value: Any, meta: Any, kind: Any) -> None:
-    if "choices" in meta:
-        if value not in meta["choices"]:
-            raise InputError(
-                f"{name} must be one of {', '.join(map(repr, meta['choices']))}, got {value!r}"
-            )
-        return
-    if value is None and name == "margin_cells":
-        return
-    is_int = kind in (int, "int")
-    ok_type = isinstance(value, int) if is_int else isinstance(value, int | float)
-    if isinstance(value, bool) or not ok_type or not math.isfinite(value):
-        what = "an integer" if is_int else "a number"
-        raise InputError(f"{name} must be {what}, got {value!r}")
-    lo, hi = meta.get("range", (-math.inf, math.inf))
-    if not lo <= value <= hi:
-        raise InputError(f"{name} must be in [{lo:g}, {hi:g}], got {value!r}")
-
-
-def validate(params: dict[str, Any]) -> None:
-    """InputError naming the first SOS parameter outside its type or range."""
-    for f in dataclasses.fields(SOSParams):
-        if f.name == "aspects":
-            a = params["aspects"]
-            if (
-                not isinstance(a, list | tuple)
-                or not a
-                or not all(isinstance(x, int | float) and not isinstance(x, bool) for x in a)
-                or not all(x >= 1 for x in a)
-            ):
-                raise InputError(f"aspects must be a non-empty list of numbers >= 1, got {a!r}")
-            continue
-        _check(f.name, params[f.name], f.metadata, f.type)
+    soft_cost: float = param(40.0, ge=0, doc="extra metres per metre inside Z on a path avoiding Z")
+    trap_factor: float = param(
+        1.5, gt=0, doc="trapped: the Z-avoiding path is longer than this x the shortest ..."
+    )
+    trap_slack_m: float = param(5.0, ge=0, doc="... plus this: then cross Z, at trap_cost")
+    trap_cost: float = param(3.0, ge=0, doc="extra metres per metre inside Z when trapped")
 
 
 def sos_params(
-    ctx: StrategyContext, base: dict[str, Any] | None = None
-) -> tuple[dict[str, Any], float]:
+    ctx: StrategyContext, base: dict[str, Any] | None = None, strategy: str = "sos"
+) -> tuple[SOSParams, float]:
     """Validated parameters and the margin width m in metres (InputError when m < 2r).
 
     ``base`` overrides the defaults before the run's own ``--param`` values (a bundle such as
     ``sos-plus``)."""
-    params = frontier_params(ctx, {**DEFAULTS, **(base or {})})
-    validate(params)
-    m_cells = params["margin_cells"]
+    params = parse_params(SOSParams, ctx.params, strategy)
+    if base:
+        given = set(ctx.params or {})
+        params = replace(params, **{k: v for k, v in base.items() if k not in given})
+    m_cells = params.margin_cells
     if m_cells is None:
         m_cells = 2.0 * ctx.r_cells
     if m_cells < 2.0 * ctx.r_cells - 1e-9:

@@ -52,7 +52,7 @@ from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyCo
 from bullet_search.strategies.sos.agent import COUNTED, SOSAgent
 from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
 from bullet_search.strategies.sos.formulas import region_area_cells
-from bullet_search.strategies.sos.params import DEFAULTS, sos_params
+from bullet_search.strategies.sos.params import SOSParams, sos_params
 from bullet_search.strategies.sos.placement import (
     PlacementError,
     assign_regions,
@@ -68,6 +68,7 @@ from bullet_search.strategies.sos.region import (
 
 __all__ = ["DEFAULTS", "PLUS", "SOSPlusStrategy", "SOSStrategy", "sos_params"]
 
+DEFAULTS: dict[str, Any] = SOSParams().to_dict()  # the defaults as a plain dict (read-only use)
 PLUS: tuple[tuple[str, Any], ...] = (  # sos-plus: the variants that helped (docs/paper-map.md)
     ("world_extent", "map"),
     ("reassign", "keep"),
@@ -82,11 +83,12 @@ class SOSStrategy(Strategy):
     name = "sos"
     coordinates = True
     description = "soft obstacle strategy: bounded regions, margins, zigzag (the paper's)"
+    params_type = SOSParams
     variant_defaults: tuple[tuple[str, Any], ...] = ()  # parameters a bundle sets first
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params, self.margin_m = sos_params(ctx, dict(self.variant_defaults))
+        self.params, self.margin_m = sos_params(ctx, dict(self.variant_defaults), self.name)
         own = self.params["margin_layout"] == "own"
         self.separation_m = (2.0 if own else 1.0) * self.margin_m  # between two regions
         self.kept = 0  # members that kept their region at a meeting (reassign="keep")

@@ -76,14 +76,15 @@ def test_margin_below_2r_is_rejected_at_construction():
     ("key", "value", "message"),
     [
         ("margins", 40, r"unknown strategy parameter 'margins' \(did you mean 'margin_cells'\?\)"),
-        ("world_extent", "globe", r"world_extent must be one of 'sensed', 'map', got 'globe'"),
-        ("reassign", "swap", r"reassign must be one of 'fresh', 'keep'"),
-        ("travel", "astar", r"travel must be one of 'bug', 'dijkstra'"),
-        ("margin_layout", 2, r"margin_layout must be one of 'own', 'shared'"),
-        ("fresh_reach_share", 1.5, r"fresh_reach_share must be in \[0, 1\], got 1.5"),
-        ("aspects", [0.5], r"aspects must be a non-empty list of numbers >= 1"),
-        ("seeds", 0, r"seeds must be in \[1, inf\], got 0"),
-        ("seeds", 2.5, r"seeds must be an integer, got 2.5"),
+        ("world_extent", "globe", r"'world_extent' must be one of sensed, map, got 'globe'"),
+        ("reassign", "swap", r"'reassign' must be one of fresh, keep"),
+        ("travel", "astar", r"'travel' must be one of bug, dijkstra"),
+        ("margin_layout", 2, r"'margin_layout' must be one of own, shared"),
+        ("fresh_reach_share", 1.5, r"'fresh_reach_share' must be a number > 0 and <= 1, got 1.5"),
+        ("aspects", [0.5], r"'aspects' must be a non-empty list of numbers, each >= 1"),
+        ("seeds", 0, r"'seeds' must be an integer >= 1"),
+        ("seeds", 2.5, r"'seeds' must be an integer >= 1, got 2.5"),
+        ("sizing", "area", r"'sizing' must be one of eq7, travel"),
     ],
 )
 def test_bad_parameters_are_rejected(key, value, message):
