@@ -9,6 +9,7 @@ at which the robot still drives true). ``sense`` casts all robots' beams in one 
 from __future__ import annotations
 
 import contextlib
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -22,6 +23,7 @@ from bullet_search.backends.bullet.camera import TopDownCamera
 from bullet_search.backends.bullet.client import PhysicsClient
 from bullet_search.backends.bullet.footprint import scan_footprints
 from bullet_search.backends.bullet.lidar import BatchedLidar, min_beams
+from bullet_search.backends.bullet.live import LiveView
 from bullet_search.backends.bullet.pursuit import PursuitParams, pursuit_command
 from bullet_search.backends.bullet.robot import DiffDriveGeometry, DiffDriveRobot
 from bullet_search.backends.bullet.scene import SceneBodies, StaticScene
@@ -92,6 +94,25 @@ class BulletBackend:
         camera = TopDownCamera(self.client, self.world.width_m, self.world.height_m, size_px)
         camera.plain_floor(self.scene_bodies.plane)
         return camera
+
+    def make_window(
+        self,
+        robot_rgb01: Sequence[tuple[float, float, float]],
+        explored_shape: tuple[int, int] | None,
+    ) -> LiveView:
+        """The ``--gui`` window's live view of this (reset) scene (``backends.bullet.live``)."""
+        client = self._client()
+        if not client.gui:
+            raise RuntimeError("make_window needs a backend made with gui=True")
+        return LiveView(
+            client,
+            self.world.width_m,
+            self.world.height_m,
+            [r.body_id for r in self.robots],
+            robot_rgb01,
+            plane_body=self.scene_bodies.plane,
+            texture_shape=explored_shape,
+        )
 
     def reset(
         self, world: World, truth_occupied: np.ndarray, starts: np.ndarray, params: BackendParams
