@@ -37,8 +37,11 @@ import cv2
 import numpy as np
 import shapely.geometry
 
-from bullet_search.errors import InputError
-from bullet_search.navigation.grid import segment_blocked_m, traverse_cells, xy_to_cells
+from bullet_search.navigation.grid import (
+    polyline_blocked_m,
+    traverse_cells,
+    xy_to_cells,
+)
 
 _EPS = 1e-9
 _SAMPLE = 0.25  # ray-march step, in cells
@@ -264,10 +267,10 @@ class _DistanceBug:
             if dist > _EPS:
                 t = np.arange(_SAMPLE, dist + _SAMPLE, _SAMPLE)
                 pts = p + np.minimum(t, dist)[:, None] * (g - p) / dist
-                free = np.flatnonzero(~grid.points_blocked(pts))
-                if free.size == 0:
+                open_idx = np.flatnonzero(~grid.points_blocked(pts))
+                if open_idx.size == 0:
                     return path, False, 0, "start blocked"
-                p = pts[int(free[0])]
+                p = pts[int(open_idx[0])]
                 path.append(p.copy())
         hits = 0
         steps = 0
@@ -351,9 +354,9 @@ def distance_bug_path(
     cell moves. The path is in metres, simplified (straight runs collapsed).
     """
     if side not in ("left", "right", "auto"):
-        raise InputError(f"side must be 'left', 'right' or 'auto', got {side!r}")
+        raise ValueError(f"side must be 'left', 'right' or 'auto', got {side!r}")
     if cell_m <= 0:
-        raise InputError(f"cell_m must be positive, got {cell_m!r}")
+        raise ValueError(f"cell_m must be positive, got {cell_m!r}")
     start = np.asarray(start_xy_m, dtype=float).reshape(2) / cell_m
     goal = np.asarray(goal_xy_m, dtype=float).reshape(2) / cell_m
     bug = _DistanceBug(
@@ -371,7 +374,7 @@ def distance_bug_path(
     return BugResult(path, reached, hits, path_length_m(path), False, reason)
 
 
-def _release_components(
+def release_components(
     soft: np.ndarray, points_m: Sequence[np.ndarray], cell_m: float
 ) -> np.ndarray:
     """Soft mask without the 8-connected soft components that contain any of the points."""
@@ -386,15 +389,6 @@ def _release_components(
         if 0 <= r < soft.shape[0] and 0 <= c < soft.shape[1] and labels[r, c] > 0:
             drop.append(labels[r, c])
     return soft & ~np.isin(labels, drop) if drop else soft.copy()
-
-
-def path_crosses(path_m: np.ndarray, mask: np.ndarray, cell_m: float) -> bool:
-    """True when the polyline passes through a True cell of ``mask`` (exact traversal)."""
-    path_m = np.asarray(path_m, dtype=float).reshape(-1, 2)
-    mask = np.asarray(mask, dtype=bool)
-    return any(
-        segment_blocked_m(a, b, mask, cell_m) for a, b in zip(path_m[:-1], path_m[1:], strict=False)
-    )
 
 
 def soft_aware_path(
@@ -417,15 +411,15 @@ def soft_aware_path(
     hard = np.asarray(hard_blocked, dtype=bool)
     soft = np.asarray(soft_blocked, dtype=bool)
     if hard.shape != soft.shape:
-        raise InputError(f"hard mask shape {hard.shape} differs from soft mask {soft.shape}")
+        raise ValueError(f"hard mask shape {hard.shape} differs from soft mask {soft.shape}")
     start = np.asarray(start_xy_m, dtype=float).reshape(2)
     goal = np.asarray(goal_xy_m, dtype=float).reshape(2)
-    soft_here = _release_components(soft, [start, goal], cell_m)
+    soft_here = release_components(soft, [start, goal], cell_m)
     first = distance_bug_path(start, goal, hard | soft_here, cell_m, max_steps, **kwargs)
     if first.reached:
         return first
     second = distance_bug_path(start, goal, hard, cell_m, max_steps, **kwargs)
-    return replace(second, crossed_soft=path_crosses(second.path_m, soft_here, cell_m))
+    return replace(second, crossed_soft=polyline_blocked_m(second.path_m, soft_here, cell_m))
 
 
 # ----------------------------------------------------------------------------- bounds
@@ -467,7 +461,7 @@ def distance_bug_bound_m(
 
 def _weighted(perimeters: Sequence[float], crossings: Sequence[int]) -> float:
     if len(perimeters) != len(crossings):
-        raise InputError(f"{len(perimeters)} perimeters but {len(crossings)} crossing counts")
+        raise ValueError(f"{len(perimeters)} perimeters but {len(crossings)} crossing counts")
     return float(sum(n * p for n, p in zip(crossings, perimeters, strict=True)))
 
 

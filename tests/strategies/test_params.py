@@ -105,7 +105,7 @@ def test_built_in_strategies_declare_their_parameters():
     for cls in declared.values():  # every default passes its own declaration
         assert parse_params(cls, cls().to_dict()) == cls()
     assert PRSParams().serendipity is False and PRSParams().b_steps == 100
-    assert SOSParams().aspects == (1.0, 2.0) and SOSParams().world_extent == "map"
+    assert SOSParams().aspects == (1.0, 2.0) and SOSParams().world_extent == "sensed"
 
 
 @pytest.mark.parametrize(
@@ -116,7 +116,7 @@ def test_built_in_strategies_declare_their_parameters():
         ("prs", {"serendipity": "maybe"}, "'serendipity' must be true or false"),
         ("prs", {"replan_steps": -5}, "got -5"),
         ("ars", {"near_m": math.nan}, "'near_m' must be a number > 0, got nan"),
-        ("sos", {"world_extent": "all"}, "'world_extent' must be one of map, sensed"),
+        ("sos", {"world_extent": "all"}, "'world_extent' must be one of sensed, map"),
         ("sos", {"seeds": True}, "'seeds' must be an integer >= 1, got True"),
         ("sos", {"replan_stesp": 3}, "did you mean 'replan_steps'?"),
     ],

@@ -18,9 +18,9 @@ histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algori
    obstacle cells) * area / 2r (the driving a zigzag wastes on them), and picked greedily, each
    pick rejecting the candidates within m of it. So the P regions are pairwise >= m apart and
    >= m from every known region, and the gaps between them are the margins. Cells beyond the
-   world's edge count as bad like obstacles with ``world_extent="map"`` (the default: the
-   leader's map is the search area's grid), but only beyond a side the group has sensed with
-   ``world_extent="sensed"`` -- the paper's robots that do not know the boundaries, which is
+   world's edge count as bad like obstacles with the variant ``world_extent="map"`` (the
+   leader's map is the search area's grid), but by default (``"sensed"``) only beyond a side
+   the group has sensed -- the paper's robots that do not know the boundaries, which is
    what makes assignments uneven near walls (its X_3). Regions may still stick out of the world
    when it is full (k = 0.6 with N = 8: regions and margins take about all of it).
 4. **Assignment**: the Hungarian algorithm (``linear_sum_assignment``) minimises the total
@@ -29,17 +29,14 @@ histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algori
    ``kind="meeting"``), which the coordinator then replies to everyone; each member agent takes
    its region, and after the reply adds the others' regions to its Z (eq. 6).
 
-A member keeps its current region instead (``keeps_region``) when it is still working on a
-region it got at a meeting or chose itself, that region overlaps no other robot's known region
-and at least ``keep_share`` of it is left to cover: robots that coordinated and meet again on
-the way (they leave a meeting together) are not sent away from regions they have barely begun.
+By default (``reassign="fresh"``, Algorithm 2) every member gets a fresh region. With the
+variant ``reassign="keep"`` a member keeps its current region instead (``keeps_region``) when it
+is still working on a region it got at a meeting or chose itself, that region overlaps no other
+robot's known region and at least ``keep_share`` of it is left to cover. Regions are ``2m``
+apart with ``margin_layout="own"`` (each has its own margin M_i, eq. 10), ``m`` with "shared".
 
-Parameters (``--param KEY=VALUE``, JSON values): ``margin_cells`` m (default 2r; m < 2r is an
-InputError), ``aspects``, ``initial_aspect``, ``seeds``, ``seed_rounds``, ``min_fraction``,
-``fresh_cone_deg``, ``fresh_clearance_m``, ``fresh_range_m``, ``fresh_min_steps``,
-``reach_share``, ``stuck_steps``, ``keep_share``, ``max_plans``, ``bug_max_steps``,
-``world_extent``, ``soft_cost``, ``trap_factor``, ``trap_slack_m``, ``trap_cost`` (see
-``DEFAULTS``), and the frontier parameters of the roaming phase (``strategies.frontier``).
+Parameters (``--param KEY=VALUE``, JSON values): ``strategies.sos.params.SOSParams`` and the
+frontier parameters of the roaming phase (``strategies.frontier``).
 """
 
 from __future__ import annotations
@@ -48,39 +45,36 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.coordination.fusion import History, HistoryEntry
+from bullet_search.coordination.fusion import History
 from bullet_search.coordination.meetings import Meeting
-from bullet_search.errors import InputError
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
-from bullet_search.strategies.params import parse_params
-from bullet_search.strategies.sos.agent import SOSAgent
+from bullet_search.strategies.sos.agent import COUNTED, SOSAgent
 from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
-from bullet_search.strategies.sos.knowledge import region_from_entry, region_key
-from bullet_search.strategies.sos.params import SOSParams
-from bullet_search.strategies.sos.regions import (
-    Region,
+from bullet_search.strategies.sos.formulas import region_area_cells
+from bullet_search.strategies.sos.params import SOSParams, sos_params
+from bullet_search.strategies.sos.placement import (
+    PlacementError,
     assign_regions,
     candidate_regions,
-    region_area_cells,
+)
+from bullet_search.strategies.sos.region import (
+    Region,
+    region_entry,
+    region_from_entry,
+    region_key,
     regions_mask,
 )
 
+__all__ = ["DEFAULTS", "PLUS", "SOSPlusStrategy", "SOSStrategy", "sos_params"]
+
 DEFAULTS: dict[str, Any] = SOSParams().to_dict()  # the defaults as a plain dict (read-only use)
-
-
-def sos_params(ctx: StrategyContext) -> tuple[SOSParams, float]:
-    """Validated parameters and the margin width m in metres (InputError when m < 2r)."""
-    params = parse_params(SOSParams, ctx.params, "sos")
-    m_cells = params.margin_cells
-    if m_cells is None:
-        m_cells = 2.0 * ctx.r_cells
-    if m_cells < 2.0 * ctx.r_cells - 1e-9:
-        raise InputError(
-            f"margin_cells m = {m_cells:g} must be >= 2r = {2.0 * ctx.r_cells:g} cells "
-            "(paper section III-E)"
-        )
-    return params, float(m_cells) * ctx.cell_m
+PLUS: tuple[tuple[str, Any], ...] = (  # sos-plus: the variants that helped (docs/paper-map.md)
+    ("world_extent", "map"),
+    ("reassign", "keep"),
+    ("travel", "dijkstra"),
+    ("margin_layout", "shared"),
+)
 
 
 class SOSStrategy(Strategy):
@@ -90,13 +84,19 @@ class SOSStrategy(Strategy):
     coordinates = True
     description = "soft obstacle strategy: bounded regions, margins, zigzag (the paper's)"
     params_type = SOSParams
+    variant_defaults: tuple[tuple[str, Any], ...] = ()  # parameters a bundle sets first
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params, self.margin_m = sos_params(ctx)
+        self.params, self.margin_m = sos_params(ctx, dict(self.variant_defaults), self.name)
+        own = self.params["margin_layout"] == "own"
+        self.separation_m = (2.0 if own else 1.0) * self.margin_m  # between two regions
+        self.kept = 0  # members that kept their region at a meeting (reassign="keep")
+        self.reassigned = 0  # members given a fresh region at a meeting
+        self.placement_failures = 0  # meetings where the regions could not be placed
 
     def make_agent(self, robot_id: int) -> Agent:
-        return SOSAgent(robot_id, self.ctx, self.rng, self.params, self.margin_m)
+        return SOSAgent(robot_id, self.ctx, self.rng, self.params, self.margin_m, self.separation_m)
 
     # --- meetings ----------------------------------------------------------------------------
     def forbidden_regions(self, fused_history: History, agents: dict[int, Agent]) -> list[Region]:
@@ -154,21 +154,33 @@ class SOSStrategy(Strategy):
         known = fused_map != UNKNOWN
         soft = known | regions_mask(forbidden, fused_map.shape, c.cell_m)
         extent = side_known_mask(known, self.params["world_extent"] == "map")
-        regions = candidate_regions(
-            positions.mean(axis=0),
-            len(ids),
-            area_m2,
-            self.margin_m,
-            c.r_m,
-            soft,
-            fused_map == OCCUPIED,
-            forbidden,
-            c.cell_m,
-            known_mask=extent,
-            aspects=tuple(self.params["aspects"]),
-            lane_spacing_m=2.0 * c.r_m,
-        )
-        choice = assign_regions(positions, regions)
+
+        def place(area: float) -> tuple[list[Region], list[int]]:
+            regions = candidate_regions(
+                positions.mean(axis=0),
+                len(ids),
+                area,
+                self.separation_m,
+                c.r_m,
+                soft,
+                fused_map == OCCUPIED,
+                forbidden,
+                c.cell_m,
+                known_mask=extent,
+                aspects=tuple(self.params["aspects"]),
+                lane_spacing_m=2.0 * c.r_m,
+            )
+            return regions, assign_regions(positions, regions)
+
+        regions, choice = place(area_m2)
+        if self.params["sizing"] == "travel":  # variant: eq. 7 minus the way to the region
+            travel = float(
+                np.mean([regions[choice[k]].distance_to_m(p) for k, p in enumerate(positions)])
+            ) / (c.gamma * c.cell_m)
+            t = step + travel
+            regions, choice = place(
+                region_area_cells(c.r_cells, c.gamma, c.tau_steps, t, c.meeting_steps) * c.cell_m**2
+            )
         return {i: regions[choice[k]].assigned(i, step) for k, i in enumerate(ids)}
 
     def coordinate(
@@ -182,37 +194,29 @@ class SOSStrategy(Strategy):
         """Algorithm 2: fresh regions for all members, written into H before the reply."""
         forbidden = self.forbidden_regions(fused_history, agents)
         members = {int(i): agents[int(i)] for i in meeting.members}
-        keep = [i for i in sorted(members) if self.keeps_region(members[i], forbidden, fused_map)]
+        keep = []
+        if self.params["reassign"] == "keep":
+            keep = [
+                i for i in sorted(members) if self.keeps_region(members[i], forbidden, fused_map)
+            ]
+        self.kept += len(keep)
         new = [i for i in sorted(members) if i not in keep]
         for i in keep:
-            region = members[i].region
-            fused_history.set(
-                HistoryEntry.region(
-                    i,
-                    (region.x_m, region.y_m),
-                    region.width_m,
-                    region.height_m,
-                    int(region.assigned_step),
-                    kind="kept",
-                )
-            )
+            member = members[i]
+            assert isinstance(member, SOSAgent) and member.region is not None
+            region = member.region
+            assert region.assigned_step is not None
+            fused_history.set(region_entry(region, int(region.assigned_step), "kept"))
         if not new:
             return
         try:
             plan = self.plan_regions(meeting, views, fused_map, forbidden, new)
-        except InputError:
+        except PlacementError:
+            self.placement_failures += 1
             return  # no room for the separated regions: everyone keeps its region
+        self.reassigned += len(plan)  # no room for the separated regions: everyone keeps its region
         for i, region in plan.items():
-            fused_history.set(
-                HistoryEntry.region(
-                    i,
-                    (region.x_m, region.y_m),
-                    region.width_m,
-                    region.height_m,
-                    int(meeting.step),
-                    kind="meeting",
-                )
-            )
+            fused_history.set(region_entry(region, int(meeting.step), "meeting"))
             agent = agents[i]
             if isinstance(agent, SOSAgent):
                 agent.assign_from_meeting(region, int(meeting.step))
@@ -220,17 +224,43 @@ class SOSStrategy(Strategy):
     # --- results -----------------------------------------------------------------------------
     def outputs(self, agents: dict[int, Agent]) -> dict[str, Any]:
         """Every region ever assigned, every margin explored, and the soft-obstacle counters."""
-        sos = [agents[i] for i in sorted(agents) if isinstance(agents[i], SOSAgent)]
+        sos = [a for a in (agents[i] for i in sorted(agents)) if isinstance(a, SOSAgent)]
         regions = sorted((r for a in sos for r in a.records), key=lambda d: (d["step"], d["owner"]))
         margins = sorted(
             (r for a in sos for r in a.margin_records), key=lambda d: (d["step"], d["owner"])
         )
-        per_robot = [{"robot_id": a.robot_id, "phase": a.phase, **a.stats} for a in sos]
+        per_robot = [
+            {"robot_id": a.robot_id, "phase": a.phase, **a.stats, "phase_steps": a.phase_steps}
+            for a in sos
+        ]
+        phase_steps: dict[str, int] = {}
+        for a in sos:
+            for k, v in a.phase_steps.items():
+                phase_steps[k] = phase_steps.get(k, 0) + v
+        total = {k: sum(a.stats[k] for a in sos) for k in COUNTED}
         return {
             "regions": regions,
             "margins": margins,
             "margin_m": round(self.margin_m, 6),
-            "soft_crossings": sum(a.stats["soft_crossings"] for a in sos),
-            "intrusion_steps": sum(a.stats["intrusion_steps"] for a in sos),
+            "separation_m": round(self.separation_m, 6),
+            "counts": {
+                **total,
+                "regions_kept": self.kept,
+                "regions_reassigned": self.reassigned,
+                "placement_failures": self.placement_failures,
+            },
+            "phase_steps": dict(sorted(phase_steps.items())),
+            "soft_crossings": total["soft_crossings"],
+            "intrusion_steps": total["intrusion_steps"],
             "robots": per_robot,
         }
+
+
+class SOSPlusStrategy(SOSStrategy):
+    """SOS with this code's helpful departures from the paper on (``PLUS``; each is a named
+    variant of ``sos``, measured one at a time in ``docs/paper-map.md``); ``--param`` still
+    overrides any of them."""
+
+    name = "sos-plus"
+    description = "SOS with the measured helpful variants on (not the paper's rules)"
+    variant_defaults = PLUS
