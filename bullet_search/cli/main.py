@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from bullet_search._version import __version__
@@ -34,7 +35,19 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def one_blas_thread() -> None:
+    """Default OpenBLAS (numpy's and scipy's) to one thread, unless the user chose a count.
+
+    Nothing here makes a large BLAS call, and OpenBLAS's idle worker threads spin: about
+    0.3 s of CPU per process, on two cores that sweep workers share. Must run before numpy is
+    imported; the results are the same (tested: byte-identical result.json).
+    """
+    if "OMP_NUM_THREADS" not in os.environ:
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+
 def main(argv: list[str] | None = None) -> int:
+    one_blas_thread()
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
