@@ -13,7 +13,7 @@ import contextlib
 import textwrap
 from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 DPI = 110
 FONT_PT = 8.0
@@ -63,7 +63,7 @@ def context() -> Iterator[Any]:
     """The project's rc settings for the block; yields matplotlib."""
     import matplotlib
 
-    with matplotlib.rc_context(RC):
+    with matplotlib.rc_context(cast(Any, RC)):
         yield matplotlib
 
 

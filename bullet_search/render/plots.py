@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from matplotlib.lines import Line2D
@@ -131,7 +131,7 @@ def add_scale_bar(ax: Any, width_m: float) -> None:
     """The same round-length bar as the video's map panel, bottom-left on a white box."""
     # mpl_toolkits' AnchoredSizeBar, built from its parts (importing axes_grid1 costs ~60 ms)
     length = style.scale_bar_length_m(width_m)
-    fontproperties = {"size": 7}
+    fontproperties = cast(Any, {"size": 7})  # matplotlib takes a dict (its stubs say not)
     size_bar = AuxTransformBox(ax.transData)
     size_bar.add_artist(
         Rectangle((0, 0), length, length / 25.0, fill=True, facecolor="black", edgecolor="black")
