@@ -24,6 +24,7 @@ RUNS = {
     "sos bullet (design card, plots)": ["--strategy", "sos"],
     "frontier bullet (plots)": ["--strategy", "frontier"],
     "frontier bullet --steps 1 (fixed cost, plots)": ["--strategy", "frontier", "--steps", "1"],
+    "sos grid --no-plots": ["--strategy", "sos", "--backend", "grid", "--no-plots"],
     "frontier grid --no-plots": ["--strategy", "frontier", "--backend", "grid", "--no-plots"],
     "frontier grid --steps 1 --no-plots": [
         *("--strategy", "frontier", "--backend", "grid", "--steps", "1", "--no-plots"),
