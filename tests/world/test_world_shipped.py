@@ -16,6 +16,7 @@ from bullet_search.world.raster import inflate
 from bullet_search.world.robot import ROBOT_RADIUS_M
 
 NAMES = list_worlds()
+PAPER = [n for n in NAMES if n != "open"]  # the paper's worlds; open is the calibration world
 
 
 def _distance_to_boundary_m(world) -> float:
@@ -23,7 +24,7 @@ def _distance_to_boundary_m(world) -> float:
     return min(xmin, ymin, world.width_m - xmax, world.height_m - ymax)
 
 
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name", PAPER)
 def test_world_has_the_papers_character(name):
     world = load_world(name)
     assert (world.width_m, world.height_m, world.cell_m, world.shape) == (24, 30, 0.05, (600, 480))
@@ -36,7 +37,7 @@ def test_world_has_the_papers_character(name):
     assert world.start_area.size_m == (2.0, 2.0)
 
 
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name", PAPER)
 def test_start_area_is_clear_of_obstacles_by_half_a_metre(name):
     world = load_world(name)
     start = shapely_box(*world.start_area.bounds_m)
@@ -78,7 +79,7 @@ def test_ten_robots_fit_in_every_start_area(name):
 
 
 def test_world2_starts_near_a_wall_and_the_others_do_not():
-    distances = {name: _distance_to_boundary_m(load_world(name)) for name in NAMES}
+    distances = {name: _distance_to_boundary_m(load_world(name)) for name in PAPER}
     assert distances["world2"] <= 1.5
     assert distances["world1"] > 1.5
     assert distances["world3"] > 1.5
@@ -86,5 +87,15 @@ def test_world2_starts_near_a_wall_and_the_others_do_not():
 
 
 def test_worlds_differ():
-    layouts = {load_world(name).boxes for name in NAMES}
-    assert len(layouts) == len(NAMES)
+    layouts = {load_world(name).boxes for name in PAPER}
+    assert len(layouts) == len(PAPER)
+
+
+def test_open_is_the_papers_size_with_walls_only_and_a_central_start():
+    world = load_world("open")
+    assert "open" in NAMES and len(PAPER) == 3
+    assert (world.width_m, world.height_m, world.cell_m, world.shape) == (24, 30, 0.05, (600, 480))
+    assert (world.boxes, world.cylinders, world.walls) == ((), (), ())
+    assert not rasterize_obstacles(world).any()  # the boundary walls stand outside the area
+    assert world.start_area.center_m == (12.0, 15.0)
+    assert world.start_area.size_m == (2.0, 2.0)
