@@ -52,6 +52,8 @@ class Backend(Protocol):
     """What the simulation loop needs from a backend (see SPEC section 3)."""
 
     name: str
+    sensing_centre: str
+    """Where the sensing disk is centred: "cell" (the robot's cell centre) or "exact"."""
 
     def reset(
         self, world: World, truth_occupied: np.ndarray, starts: np.ndarray, params: BackendParams

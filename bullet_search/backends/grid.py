@@ -25,6 +25,7 @@ class GridBackend:
     """Kinematic gridworld backend (no physics engine)."""
 
     name = "grid"
+    sensing_centre = "cell"  # the disk is centred on the robot's cell (see sense)
 
     def __init__(self) -> None:
         self._poses = np.zeros((0, 3))

@@ -21,6 +21,7 @@ from bullet_search.errors import InputError
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.metrics.budget import max_area_cells, search_time_steps
 from bullet_search.metrics.coverage import CoverageTracker
+from bullet_search.metrics.losses import LossLedger, step_motions
 from bullet_search.simulation.state import RobotState
 from bullet_search.strategies.base import FollowPath, Idle, RobotView, StrategyContext
 from bullet_search.strategies.registry import StrategyRegistry
@@ -102,6 +103,7 @@ class Simulation:
 
             self.coordinator = Coordinator(self)
         self.tracker = CoverageTracker(self.truth_free, n)
+        self.ledger = LossLedger(n, r_cells, gamma, world.shape)  # where A(τ) goes (metrics/)
         self.phase_s = dict.fromkeys(PHASES, 0.0)
         self.step_index = 0
         T = self.steps_total
@@ -135,13 +137,23 @@ class Simulation:
                 actions[i] = self.agents[i].act(views[i])
         return actions
 
-    def _sense_and_update(self) -> None:
+    def _sense_and_update(
+        self, previous_poses: np.ndarray | None = None, reasons: dict[int, str] | None = None
+    ) -> None:
         t0 = time.perf_counter()
         footprints = self.backend.sense()
         t1 = time.perf_counter()
         for robot, fp in zip(self.robots, footprints, strict=True):
             robot.map.integrate(fp)
+        poses = np.stack([r.pose for r in self.robots])
+        snap = self.backend.sensing_centre == "cell"
+        motions = step_motions(previous_poses, poses, reasons or {}, self.world.cell_m, snap)
+        max_turn_rad = self.params.max_turn_rps * self.params.dt_s
+        self.ledger.observe(
+            motions, footprints, self.tracker.sensed_any, max_turn_rad, previous_poses is None
+        )
         self.tracker.update(footprints)
+        self.ledger.credit(self.tracker.last_split)
         self.phase_s["sense"] += t1 - t0
         self.phase_s["update"] += time.perf_counter() - t1
 
@@ -174,6 +186,8 @@ class Simulation:
         t2 = time.perf_counter()
         self.phase_s["decide"] += t1 - t0
         self.phase_s["drive"] += t2 - t1
+        previous_poses = np.stack([r.pose for r in self.robots])
+        reasons: dict[int, str] = {}
         for robot, pose in zip(self.robots, poses, strict=True):
             robot.distance_m += float(np.hypot(*(pose[:2] - robot.pose[:2])))
             robot.pose = pose.copy()
@@ -185,7 +199,8 @@ class Simulation:
                     else getattr(action, "reason", "strategy")
                 )
                 self.count_interruption(i, reason)
-        self._sense_and_update()
+                reasons[i] = reason
+        self._sense_and_update(previous_poses, reasons)
         t3 = time.perf_counter()
         if self.coordinator is not None:
             self.coordinator.after_step(self.step_index)

@@ -73,8 +73,14 @@ def robot_metrics(
     area_max: int,
     tau: int,
     breakdown: dict[str, int] | None = None,
+    explored: int | None = None,
+    losses: dict[str, float] | None = None,
 ) -> dict[str, Any]:
-    """One robot's entry of result.json (percentages of A(τ) and of τ)."""
+    """One robot's entry of result.json (percentages of A(τ) and of τ).
+
+    ``explored`` (cells, free or occupied, first sensed by this robot) and ``losses`` (A(τ)
+    split into buckets, ``metrics/losses.py``) are added when given (docs/metrics.md).
+    """
     entry: dict[str, Any] = {
         "id": robot_id,
         "coverage_pct": _r(100.0 * coverage / area_max),
@@ -85,8 +91,16 @@ def robot_metrics(
         "interrupted_steps": int(interrupted_steps),
         "distance_m": _r(distance_m, 4),
     }
+    if explored is not None:
+        entry["explored_pct"] = _r(100.0 * explored / area_max)
+        entry["explored_cells"] = int(explored)
     if breakdown:
         entry["interrupted_breakdown_steps"] = {k: int(v) for k, v in sorted(breakdown.items())}
+    if losses is not None:
+        entry["losses"] = {
+            "cells": {k: _r(v) for k, v in losses.items()},
+            "pct": {k: _r(100.0 * v / area_max) for k, v in losses.items()},
+        }
     return entry
 
 
@@ -96,7 +110,7 @@ def team_metrics(
     """Team mean and std (population, ddof=0: the std is the paper's sustainability)."""
     cov = np.array([r["coverage_cells"] for r in robots], dtype=float) * 100.0 / area_max
     inter = np.array([r["interrupted_pct"] for r in robots], dtype=float)
-    return {
+    team: dict[str, Any] = {
         "coverage_mean_pct": _r(cov.mean()),
         "coverage_std_pct": _r(cov.std()),
         "interrupted_mean_pct": _r(inter.mean()),
@@ -104,3 +118,13 @@ def team_metrics(
         "union_pct_of_free": _r(100.0 * union_cells / max(free_cells, 1)),
         "distance_total_m": _r(sum(r["distance_m"] for r in robots), 4),
     }
+    if all("explored_cells" in r for r in robots):
+        exp = np.array([r["explored_cells"] for r in robots], dtype=float) * 100.0 / area_max
+        team["explored_mean_pct"] = _r(exp.mean())
+        team["explored_std_pct"] = _r(exp.std())
+    if all("losses" in r for r in robots):
+        names = list(robots[0]["losses"]["pct"])
+        team["losses_mean_pct"] = {
+            k: _r(np.mean([r["losses"]["pct"][k] for r in robots])) for k in names
+        }
+    return team

@@ -58,6 +58,7 @@ def run(
 def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) -> Result:
     """Turn a finished simulation into a Result (metrics exactly as SPEC section 5)."""
     config = sim.config
+    losses = sim.ledger.finish(sim.tau, sim.area_max)
     robots = [
         robot_metrics(
             r.robot_id,
@@ -68,6 +69,8 @@ def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) 
             sim.area_max,
             sim.tau,
             sim.breakdown[r.robot_id],
+            explored=int(sim.tracker.explored_cells[r.robot_id]),
+            losses=losses[r.robot_id],
         )
         for r in sim.robots
     ]

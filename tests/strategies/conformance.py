@@ -21,6 +21,12 @@ stepping a ``Simulation`` exactly as ``simulation.run.run`` builds it, and raise
    ``sensed_disks`` π r², A(t) = π r² + 2 γ r t (equation 3; A(τ) at the end). Team union <=
    the free cells; coverage credits partition the union. The run ends exactly at τ (or the
    step cap), with one recorded state per step.
+5. Progress: no robot stands still (moves less than 5 % of γ cells and turns less than half
+   the turn rate allows) for more than ``still_steps`` consecutive steps while it is commanded
+   a FollowPath that is not an interruption (it has a goal and is not waiting).
+6. Losses: each robot's ``losses`` (docs/metrics.md) add up to A(τ) to 1e-6 cells, ``covered``
+   is its coverage, ``covered`` + ``obstacle`` its explored cells, and every bucket that cannot
+   be negative (all but ``shadow`` and ``slack``) is >= -1e-6.
 
 Slack of the sensed bound, stated: grid 2.5 % + 0 disks — a disk of radius r cells is 2r + 1
 cells wide, so a one-cell move can reveal 2r + 1 (not 2 r) cells: (2r+1)/(2r) = 1.025 at
@@ -68,6 +74,7 @@ class Tolerances:
     penetration_m: float
     sensed_rel: float
     sensed_disks: float
+    still_steps: int = 5
 
 
 TOLERANCES = {
@@ -93,6 +100,7 @@ class ConformanceReport:
     follow_path_actions: int
     idle_actions: int
     max_sensed_ratio: float  # max over robots and steps of sensed / bound
+    max_still_steps: int  # longest stretch a robot with a goal stood still
     result: dict[str, Any] = field(repr=False, default_factory=dict)
 
 
@@ -157,6 +165,8 @@ class _Checker:
         self.follow = 0
         self.idle = 0
         self.max_ratio = 0.0
+        self.still = [0] * n
+        self.max_still = 0
         self.check_state(0)
 
     # --- actions ------------------------------------------------------------------------------
@@ -223,6 +233,31 @@ class _Checker:
                 )
             self.was_frozen[i] = True
         self.prev_meeting_count = [b.get("meeting", 0) for b in sim.breakdown]
+
+    # --- progress -----------------------------------------------------------------------------
+    def check_progress(self, step: int, poses: np.ndarray) -> None:
+        sim = self.sim
+        cfg = sim.config
+        move_limit_m = 0.05 * self.gamma * self.cell_m
+        turn_limit = 0.5 * cfg.max_turn_rps * cfg.dt_s
+        for i in range(len(sim.robots)):
+            a = sim.last_actions[i]
+            moved = float(np.hypot(*(poses[i, :2] - self.prev_pose[i, :2])))
+            turn = abs((poses[i, 2] - self.prev_pose[i, 2] + math.pi) % (2 * math.pi) - math.pi)
+            has_goal = isinstance(a, FollowPath) and not a.interrupted
+            if has_goal and moved < move_limit_m and turn < turn_limit:
+                self.still[i] += 1
+            else:
+                self.still[i] = 0
+            self.max_still = max(self.max_still, self.still[i])
+            if self.still[i] > self.tol.still_steps:
+                raise _fail(
+                    "progress",
+                    step,
+                    i,
+                    f"stood still {self.still[i]} steps at {poses[i, :2].round(3).tolist()} "
+                    f"while commanded a path (limit {self.tol.still_steps})",
+                )
 
     # --- invariants ---------------------------------------------------------------------------
     def _cell_free(self, xy: np.ndarray) -> bool:
@@ -313,9 +348,31 @@ class _Checker:
         poses = np.stack([r.pose for r in sim.robots])
         self.check_actions(step)
         self.check_frozen(step, poses)
+        self.check_progress(step, poses)
         self.check_state(t)
         self.prev_pose = poses.copy()
         self.frozen_next = [r.frozen(sim.step_index) for r in sim.robots]
+
+
+SIGNED_BUCKETS = ("shadow", "slack")
+
+
+def check_losses(result_dict: dict[str, Any], step: int) -> None:
+    """Rule 6: every robot's loss buckets add up to A(τ) and agree with its metrics."""
+    area = result_dict["area_max_cells"]
+    for robot in result_dict["robots"]:
+        i = robot["id"]
+        cells = robot["losses"]["cells"]
+        total = sum(cells.values())
+        if abs(total - area) > 1e-6 * max(1, len(cells)):
+            raise _fail("losses", step, i, f"buckets add up to {total}, A(tau) = {area}")
+        if cells["covered"] != robot["coverage_cells"]:
+            raise _fail("losses", step, i, "covered differs from the robot's coverage")
+        if cells["covered"] + cells["obstacle"] != robot["explored_cells"]:
+            raise _fail("losses", step, i, "covered + obstacle differs from explored")
+        negative = [k for k, v in cells.items() if k not in SIGNED_BUCKETS and v < -1e-6]
+        if negative:
+            raise _fail("losses", step, i, f"negative buckets {negative}: {cells}")
 
 
 def _comparable(result_dict: dict[str, Any]) -> dict[str, Any]:
@@ -364,6 +421,7 @@ def check_strategy(
     if first.series.poses.shape[0] != expected + 1:
         raise _fail("end", expected, None, "pose series does not hold one state per step")
     first_dict = first.to_dict()
+    check_losses(first_dict, expected)
     try:
         json.dumps(first_dict, allow_nan=False)
     except (TypeError, ValueError) as exc:
@@ -383,5 +441,6 @@ def check_strategy(
         follow_path_actions=checker.follow,
         idle_actions=checker.idle,
         max_sensed_ratio=checker.max_ratio,
+        max_still_steps=checker.max_still,
         result=first_dict,
     )

@@ -57,6 +57,7 @@ class BulletBackend:
     """Backend protocol on PyBullet; owns one ``PhysicsClient`` between ``reset`` and ``close``."""
 
     name = "bullet"
+    sensing_centre = "exact"  # the lidar scans from the robot's position
 
     def __init__(self, gui: bool = False, geometry: DiffDriveGeometry | None = None) -> None:
         self.gui = gui

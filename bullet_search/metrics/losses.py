@@ -1,0 +1,263 @@
+"""Where each robot's A(τ) goes: an exact, per-step loss accounting (docs/metrics.md).
+
+A(τ) = π r² + 2 γ r τ (Table II) is a budget of *potential* cells: the first sensing of a run
+can reveal at most π r² cells and every later step at most 2 γ r (the leading edge of the
+sensing disk moved by γ cells). Each step, for each robot, the potential ``P`` of that step is
+split into buckets that say what it became:
+
+- the cells the robot sensed for the first time itself (``gained``) are credited by the team's
+  ground truth to ``covered`` (free, first of the team), ``obstacle`` (occupied, first of the
+  team) or ``others`` (another robot sensed it earlier, or in the same step with a lower id);
+- the shortfall ``P - gained`` is explained by *why* the step did not gain it:
+
+  * an interrupted step (the strategy or a meeting stopped the robot): ``meeting``,
+    ``rendezvous`` (PRS travel and wait) or ``interrupted`` (any other reason);
+  * a step without progress (moved less than ``PROGRESS_SHARE`` of γ): ``turning`` when the
+    heading changed by at least half the turn rate allows, else ``idle``;
+  * a moving step: the *crescent* ``C`` (the cells whose centre is within r of the new sensing
+    centre and not of the previous one) is split into ``outside`` (beyond the world), ``own``
+    (cells the robot had sensed before), ``shadow`` (inside the world, never sensed by it and
+    not sensed now: behind obstacles, lidar occlusion; minus any new cells sensed outside the
+    crescent, e.g. a shadow seen from a new angle), and the newly sensed crescent cells (part of
+    ``gained``). What remains, ``P - |C|``, is ``slow`` = 2 r (γ - d) for a move of d < γ cells
+    (arriving, being blocked, turning on the way) and ``slack`` = 2 r d - |C|, the difference
+    between the continuous crescent and its cells (rasterisation; slightly negative on the grid,
+    whose disk is 2r + 1 cells wide).
+
+Over the run, ``unrun`` = 2 γ r (τ - T) holds the budget of steps not simulated (``--steps``)
+and ``slack`` also takes A(τ) - (π r² + 2 γ r τ) (A(τ) is truncated to whole cells), so the
+buckets add up exactly to A(τ) (to rounding of the float sums; tested on both backends).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from bullet_search.backends.base import Footprint
+
+BUCKETS = (
+    "covered",
+    "obstacle",
+    "others",
+    "own",
+    "outside",
+    "shadow",
+    "slow",
+    "turning",
+    "idle",
+    "meeting",
+    "rendezvous",
+    "interrupted",
+    "unrun",
+    "slack",
+)
+"""The loss buckets, in the order tables and stacked bars show them."""
+
+PROGRESS_SHARE = 0.05
+"""A step moving less than this share of γ cells counts as a step without progress."""
+
+
+@dataclass(frozen=True)
+class StepMotion:
+    """One robot's step as the accounting sees it.
+
+    ``centre_cells`` is the sensing centre (x, y) in cell units (column, row; cell (r, c) has
+    its centre at (c + 0.5, r + 0.5)); ``moved_cells`` the distance the robot moved this step;
+    ``turn_rad`` the absolute heading change; ``reason`` the interruption reason or None.
+    """
+
+    centre_cells: tuple[float, float]
+    moved_cells: float
+    turn_rad: float
+    reason: str | None
+
+
+def interruption_bucket(reason: str) -> str:
+    """The loss bucket of an interruption reason (the loop's breakdown keys)."""
+    if reason == "meeting":
+        return "meeting"
+    if reason.startswith("rendezvous"):
+        return "rendezvous"
+    return "interrupted"
+
+
+def sensing_centre_cells(x_m: float, y_m: float, cell_m: float, snap: bool) -> tuple[float, float]:
+    """The sensing centre in cell units: the robot's cell centre when ``snap`` (grid), else exact."""
+    cx, cy = x_m / cell_m, y_m / cell_m
+    if snap:
+        return (math.floor(cx) + 0.5, math.floor(cy) + 0.5)
+    return (cx, cy)
+
+
+def disk_window(
+    centre: tuple[float, float], r_cells: float, row0: int, col0: int, shape: tuple[int, int]
+) -> np.ndarray:
+    """Bool window: cells (row0.., col0..) whose centre is within ``r_cells`` of ``centre``."""
+    rows = row0 + np.arange(shape[0]) + 0.5 - centre[1]
+    cols = col0 + np.arange(shape[1]) + 0.5 - centre[0]
+    return (rows[:, None] ** 2 + cols[None, :] ** 2) <= r_cells**2 + 1e-9
+
+
+def crescent_counts(
+    centre: tuple[float, float],
+    previous: tuple[float, float] | None,
+    r_cells: float,
+    grid_shape: tuple[int, int],
+    sensed_before: np.ndarray,
+    footprint: Footprint,
+) -> tuple[int, int, int, int, int]:
+    """(|C|, outside, own, unsensed, new) of the crescent C = D(centre) \\ D(previous).
+
+    ``sensed_before`` is the robot's own (rows, cols) set of cells sensed before this step;
+    ``unsensed`` counts crescent cells in the world neither sensed before nor now, ``new`` the
+    crescent cells sensed now for the first time. ``previous`` None: C is the whole disk.
+    """
+    xs = [centre[0]] + ([] if previous is None else [previous[0]])
+    ys = [centre[1]] + ([] if previous is None else [previous[1]])
+    row0 = int(math.floor(min(ys) - r_cells)) - 1
+    col0 = int(math.floor(min(xs) - r_cells)) - 1
+    row1 = int(math.ceil(max(ys) + r_cells)) + 1
+    col1 = int(math.ceil(max(xs) + r_cells)) + 1
+    shape = (row1 - row0, col1 - col0)
+    crescent = disk_window(centre, r_cells, row0, col0, shape)
+    if previous is not None:
+        crescent &= ~disk_window(previous, r_cells, row0, col0, shape)
+    total = int(np.count_nonzero(crescent))
+    rows, cols = grid_shape
+    r_lo, r_hi = max(row0, 0), min(row1, rows)
+    c_lo, c_hi = max(col0, 0), min(col1, cols)
+    if r_lo >= r_hi or c_lo >= c_hi:
+        return total, total, 0, 0, 0
+    inside = crescent[r_lo - row0 : r_hi - row0, c_lo - col0 : c_hi - col0]
+    n_inside = int(np.count_nonzero(inside))
+    before = sensed_before[r_lo:r_hi, c_lo:c_hi]
+    now = np.zeros(inside.shape, dtype=bool)
+    sl = footprint.slices
+    fr0, fc0 = max(sl[0].start, r_lo), max(sl[1].start, c_lo)
+    fr1, fc1 = min(sl[0].stop, r_hi), min(sl[1].stop, c_hi)
+    if fr0 < fr1 and fc0 < fc1:
+        fp_any = footprint.free | footprint.occupied
+        now[fr0 - r_lo : fr1 - r_lo, fc0 - c_lo : fc1 - c_lo] = fp_any[
+            fr0 - sl[0].start : fr1 - sl[0].start, fc0 - sl[1].start : fc1 - sl[1].start
+        ]
+    own = int(np.count_nonzero(inside & before))
+    new = int(np.count_nonzero(inside & ~before & now))
+    unsensed = n_inside - own - new
+    return total, total - n_inside, own, unsensed, new
+
+
+class LossLedger:
+    """Accumulates every robot's buckets over a run (see the module docstring)."""
+
+    def __init__(self, n_robots: int, r_cells: float, gamma: float, grid_shape: tuple[int, int]):
+        self.r = float(r_cells)
+        self.gamma = float(gamma)
+        self.grid_shape = grid_shape
+        self.buckets = np.zeros((n_robots, len(BUCKETS)))
+        self._index = {name: k for k, name in enumerate(BUCKETS)}
+        self._previous: list[tuple[float, float] | None] = [None] * n_robots
+        self._pending_new_in_crescent = np.zeros(n_robots, dtype=np.int64)
+        self._pending_shortfall_bucket: list[str | None] = [None] * n_robots
+        self._pending_potential = np.zeros(n_robots)
+        self.steps = 0
+
+    @property
+    def step_potential(self) -> float:
+        """2 γ r: what a robot moving γ cells can newly sense per step."""
+        return 2.0 * self.gamma * self.r
+
+    def _add(self, i: int, name: str, value: float) -> None:
+        self.buckets[i, self._index[name]] += value
+
+    def observe(
+        self,
+        motions: list[StepMotion],
+        footprints: list[Footprint],
+        sensed_before: np.ndarray,
+        max_turn_rad: float,
+        initial: bool = False,
+    ) -> None:
+        """Account this step's geometry; call before the tracker adds ``footprints``.
+
+        ``sensed_before`` is (N, rows, cols): each robot's own cells sensed so far (free or
+        occupied). The credit of the gained cells follows in ``credit``.
+        """
+        if not initial:
+            self.steps += 1
+        for i, (motion, fp) in enumerate(zip(motions, footprints, strict=True)):
+            potential = math.pi * self.r**2 if initial else self.step_potential
+            self._pending_potential[i] = potential
+            self._pending_new_in_crescent[i] = 0
+            previous = None if initial else self._previous[i]
+            self._previous[i] = motion.centre_cells
+            no_progress = motion.moved_cells < PROGRESS_SHARE * self.gamma
+            if motion.reason is not None and not initial:
+                self._pending_shortfall_bucket[i] = interruption_bucket(motion.reason)
+                continue
+            if no_progress and not initial:
+                turning = motion.turn_rad >= 0.5 * max_turn_rad
+                self._pending_shortfall_bucket[i] = "turning" if turning else "idle"
+                continue
+            self._pending_shortfall_bucket[i] = None
+            total, outside, own, unsensed, new = crescent_counts(
+                motion.centre_cells, previous, self.r, self.grid_shape, sensed_before[i], fp
+            )
+            self._add(i, "outside", outside)
+            self._add(i, "own", own)
+            self._add(i, "shadow", unsensed)
+            self._pending_new_in_crescent[i] = new
+            if initial:
+                self._add(i, "slack", potential - total)
+            else:
+                d = min(motion.moved_cells, self.gamma)
+                self._add(i, "slow", 2.0 * self.r * (self.gamma - d))
+                self._add(i, "slack", 2.0 * self.r * d - total)
+
+    def credit(self, split: np.ndarray) -> None:
+        """Add the gained cells: ``split`` is (N, 3) new-to-self cells as covered/obstacle/others."""
+        for i, (covered, obstacle, others) in enumerate(np.asarray(split, dtype=np.int64)):
+            gained = int(covered + obstacle + others)
+            self._add(i, "covered", covered)
+            self._add(i, "obstacle", obstacle)
+            self._add(i, "others", others)
+            bucket = self._pending_shortfall_bucket[i]
+            if bucket is not None:
+                self._add(i, bucket, self._pending_potential[i] - gained)
+            else:
+                # gains outside the crescent (e.g. an earlier shadow now in view) net off shadow
+                self._add(i, "shadow", -(gained - int(self._pending_new_in_crescent[i])))
+
+    def finish(self, tau: int, area_max_cells: int) -> list[dict[str, float]]:
+        """Close the books: ``unrun`` steps and the truncation of A(τ); per-robot bucket dicts."""
+        out = []
+        continuous = math.pi * self.r**2 + self.step_potential * tau
+        for i in range(self.buckets.shape[0]):
+            row = self.buckets[i].copy()
+            row[self._index["unrun"]] += self.step_potential * (tau - self.steps)
+            row[self._index["slack"]] += area_max_cells - continuous
+            out.append({name: round(float(row[k]), 6) for k, name in enumerate(BUCKETS)})
+        return out
+
+
+def step_motions(
+    previous_poses: np.ndarray | None,
+    poses: np.ndarray,
+    reasons: dict[int, str],
+    cell_m: float,
+    snap_to_cell: bool,
+) -> list[StepMotion]:
+    """Each robot's ``StepMotion`` from its poses before and after the step (x_m, y_m, yaw)."""
+    out = []
+    for i, pose in enumerate(np.asarray(poses, dtype=float)):
+        centre = sensing_centre_cells(pose[0], pose[1], cell_m, snap_to_cell)
+        if previous_poses is None:
+            out.append(StepMotion(centre, 0.0, 0.0, None))
+            continue
+        prev = previous_poses[i]
+        moved = float(np.hypot(pose[0] - prev[0], pose[1] - prev[1])) / cell_m
+        turn = abs((float(pose[2] - prev[2]) + math.pi) % (2 * math.pi) - math.pi)
+        out.append(StepMotion(centre, moved, turn, reasons.get(i)))
+    return out
