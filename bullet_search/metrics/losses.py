@@ -85,7 +85,7 @@ def interruption_bucket(reason: str) -> str:
 
 
 def sensing_centre_cells(x_m: float, y_m: float, cell_m: float, snap: bool) -> tuple[float, float]:
-    """The sensing centre in cell units: the robot's cell centre when ``snap`` (grid), else exact."""
+    """The sensing centre in cell units: its cell centre when ``snap`` (grid), else exact."""
     cx, cy = x_m / cell_m, y_m / cell_m
     if snap:
         return (math.floor(cx) + 0.5, math.floor(cy) + 0.5)
@@ -217,7 +217,7 @@ class LossLedger:
                 self._add(i, "slack", 2.0 * self.r * d - total)
 
     def credit(self, split: np.ndarray) -> None:
-        """Add the gained cells: ``split`` is (N, 3) new-to-self cells as covered/obstacle/others."""
+        """Add the gained cells: ``split`` (N, 3) = new-to-self covered, obstacle, others."""
         for i, (covered, obstacle, others) in enumerate(np.asarray(split, dtype=np.int64)):
             gained = int(covered + obstacle + others)
             self._add(i, "covered", covered)
