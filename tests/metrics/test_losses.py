@@ -1,0 +1,151 @@
+"""The loss accounting on known geometry (metrics/losses.py, docs/metrics.md)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from bullet_search.backends.base import BackendParams, Footprint
+from bullet_search.backends.grid import GridBackend, disk_mask
+from bullet_search.metrics.budget import max_area_cells
+from bullet_search.metrics.coverage import CoverageTracker
+from bullet_search.metrics.losses import (
+    BUCKETS,
+    LossLedger,
+    StepMotion,
+    crescent_counts,
+    interruption_bucket,
+    step_motions,
+)
+from bullet_search.world.model import Box, StartArea, World
+from bullet_search.world.raster import rasterize_obstacles
+
+CELL = 0.05
+R = 5.0  # cells
+DISK = int(disk_mask(R).sum())  # 81 lattice cells for r = 5
+
+
+def _world(boxes=()):
+    return World(
+        name="losses",
+        width_m=4.0,
+        height_m=2.0,
+        cell_m=CELL,
+        start_area=StartArea((1.0, 1.0), (0.5, 0.5)),
+        boxes=tuple(boxes),
+    )
+
+
+class _Replay:
+    """Drive the grid backend through given poses and keep the books like the loop does."""
+
+    def __init__(self, world, starts):
+        self.truth = rasterize_obstacles(world)
+        self.backend = GridBackend()
+        params = BackendParams(0.1, CELL / 0.1, 2.0, R * CELL, 0.15)
+        self.backend.reset(world, self.truth, np.asarray(starts, float), params)
+        self.tracker = CoverageTracker(~self.truth, len(starts))
+        self.ledger = LossLedger(len(starts), R, 1.0, world.shape)
+        self.max_turn = 2.0 * 0.1
+        self._sense(None, {})
+
+    def _sense(self, previous, reasons):
+        fps = self.backend.sense()
+        motions = step_motions(previous, self.backend.poses(), reasons, CELL, True)
+        self.ledger.observe(motions, fps, self.tracker.sensed_any, self.max_turn, previous is None)
+        self.tracker.update(fps)
+        self.ledger.credit(self.tracker.last_split)
+
+    def step(self, poses, reasons=None):
+        previous = self.backend.poses()
+        self.backend._poses = np.asarray(poses, float).copy()
+        self._sense(previous, reasons or {})
+
+    def books(self, tau):
+        return self.ledger.finish(tau, max_area_cells(R, 1.0, tau))
+
+
+def test_a_straight_sweep_then_standing_still_adds_up_exactly():
+    box = Box((1.2, 1.0), (0.2, 0.2), 0.0)  # a few cells inside the swept band (rows 15-25)
+    rep = _Replay(_world([box]), [[0.525, 1.025, 0.0]])
+    for k in range(1, 21):  # 20 steps of exactly γ = 1 cell along +x
+        rep.step([[0.525 + k * CELL, 1.025, 0.0]])
+    rep.step([[0.525 + 19 * CELL, 1.025, 0.0]])  # one back: its west rim re-senses 2r + 1 cells
+    for _ in range(5):  # 5 steps without progress
+        rep.step([[0.525 + 19 * CELL, 1.025, 0.0]])
+    for _ in range(3):  # 3 steps in a meeting
+        rep.step([[0.525 + 19 * CELL, 1.025, 0.0]], {0: "meeting"})
+    tau = 29
+    (books,) = rep.books(tau)
+    assert list(books) == list(BUCKETS)
+    assert sum(books.values()) == pytest.approx(max_area_cells(R, 1.0, tau), abs=1e-9)
+    swept = DISK + 20 * (2 * int(R) + 1)  # a one-cell move reveals one column: 2r + 1 cells
+    occupied = int(rep.truth.sum())
+    rows, cols = np.nonzero(rep.truth)
+    assert occupied > 0 and rows.min() >= 15 and rows.max() <= 25 and cols.max() <= 35
+    assert books["covered"] == swept - occupied and books["obstacle"] == occupied
+    assert rep.tracker.explored_cells[0] == swept
+    assert books["idle"] == 5 * 2 * R and books["meeting"] == 3 * 2 * R
+    assert books["own"] == 2 * int(R) + 1
+    assert books["outside"] == books["others"] == books["slow"] == 0
+    continuous = math.pi * R**2 + 2 * R * tau
+    expected_slack = (math.pi * R**2 - DISK) - 21 + (max_area_cells(R, 1.0, tau) - continuous)
+    assert books["slack"] == pytest.approx(expected_slack, abs=1e-9)
+
+
+def test_outside_others_slow_and_unrun():
+    # both robots start in the westmost column, in the same cell: robot 1 gains nothing first
+    rep = _Replay(_world(), [[0.01, 1.025, 0.0], [0.01, 1.025, 0.0]])
+    rep.step([[0.035, 1.025, 0.0]] * 2)  # half a cell, still in the same cell
+    rep.step([[0.085, 1.025, 0.0]] * 2)  # one cell on: a new column of 2r + 1 cells
+    (b0, b1) = rep.books(tau=5)
+    column = 2 * int(R) + 1
+    west = (DISK - column) // 2  # the start disk's cells west of its centre column
+    assert b0["outside"] == b1["outside"] == west
+    assert b0["covered"] == DISK - west + column and b0["others"] == 0
+    assert b1["covered"] == 0 and b1["others"] == DISK - west + column
+    assert b0["slow"] == b1["slow"] == pytest.approx(2 * R * 0.5)
+    assert b0["unrun"] == b1["unrun"] == pytest.approx(3 * 2 * R)
+    for books in (b0, b1):
+        assert sum(books.values()) == pytest.approx(max_area_cells(R, 1.0, 5), abs=1e-9)
+
+
+def test_crescent_counts_own_and_unsensed_cells():
+    shape = (40, 80)
+    before = np.zeros(shape, bool)
+    before[:, :11] = True  # everything west of column 11 was sensed before
+    disk = disk_mask(R)
+    d = disk.shape[0]
+    free = disk.copy()
+    free[: d // 2, :] = False  # the lidar saw only the northern half now (a shadow)
+    fp = Footprint(20 - d // 2, 11 - d // 2, free, np.zeros_like(free))
+    total, outside, own, unsensed, new = crescent_counts(
+        (11.5, 20.5), (10.5, 20.5), R, shape, before, fp
+    )
+    # the crescent is column 16 (the disk's east rim moved one column): 11 cells, 1 + 2*5 rows
+    assert (total, outside, own) == (11, 0, 0)
+    assert new == int(R) + 1 and unsensed == int(R)  # rows 20..25 seen now, rows 15..19 not
+    before[:, :17] = True
+    assert crescent_counts((11.5, 20.5), (10.5, 20.5), R, shape, before, fp)[2] == 11
+
+
+def test_turning_in_place_and_interruption_reasons():
+    ledger = LossLedger(1, R, 1.0, (40, 80))
+    empty = Footprint(0, 0, np.zeros((1, 1), bool), np.zeros((1, 1), bool))
+    before = np.zeros((1, 40, 80), bool)
+    ledger.observe([StepMotion((10.5, 10.5), 0.0, 0.0, None)], [empty], before, 0.2, True)
+    ledger.credit(np.zeros((1, 3)))
+    for turn, reason in ((0.2, None), (0.05, None), (0.0, "rendezvous_wait"), (0.0, "strategy")):
+        ledger.observe([StepMotion((10.5, 10.5), 0.0, turn, reason)], [empty], before, 0.2)
+        ledger.credit(np.zeros((1, 3)))
+    (books,) = ledger.finish(4, max_area_cells(R, 1.0, 4))
+    step = 2 * R
+    assert (books["turning"], books["idle"]) == (step, step)
+    assert (books["rendezvous"], books["interrupted"]) == (step, step)
+    assert [interruption_bucket(x) for x in ("meeting", "rendezvous_travel", "x")] == [
+        "meeting",
+        "rendezvous",
+        "interrupted",
+    ]
