@@ -160,6 +160,7 @@ def results_table(result: Any) -> str:
         [
             f"R{r['id']}",
             f"{r['coverage_pct']:.2f}",
+            f"{r.get('explored_pct', float('nan')):.2f}",
             f"{r['sensed_pct']:.2f}",
             f"{r['interrupted_pct']:.2f}",
             f"{r['distance_m']:.1f}",
@@ -171,6 +172,8 @@ def results_table(result: Any) -> str:
         [
             "team",
             f"{t['coverage_mean_pct']:.2f} ± {t['coverage_std_pct']:.2f}",
+            f"{t.get('explored_mean_pct', float('nan')):.2f} ± "
+            f"{t.get('explored_std_pct', float('nan')):.2f}",
             "",
             f"{t['interrupted_mean_pct']:.2f}",
             f"{t['distance_total_m']:.1f}",
@@ -182,11 +185,24 @@ def results_table(result: Any) -> str:
         f"{result.area_max_cells} cells, union = {t['union_cells']} cells "
         f"({t['union_pct_of_free']:.1f} % of free), wall {result.timing['wall_s']:.2f} s"
     )
-    return (
-        head
-        + "\n"
-        + format_table(["robot", "coverage %", "sensed %", "interrupted %", "distance m"], rows)
+    table = format_table(
+        ["robot", "coverage %", "explored %", "sensed %", "interrupted %", "distance m"], rows
     )
+    return head + "\n" + table + losses_table(result)
+
+
+def losses_table(result: Any) -> str:
+    """Where each robot's A(τ) went, % of A(τ) (docs/metrics.md); buckets all zero omitted."""
+    if not all("losses" in r for r in result.robots):
+        return ""
+    pct = [r["losses"]["pct"] for r in result.robots]
+    names = [k for k in pct[0] if any(abs(p[k]) >= 0.005 for p in pct)]
+    rows = [
+        [f"R{r['id']}"] + [f"{p[k]:.2f}" for k in names]
+        for r, p in zip(result.robots, pct, strict=True)
+    ]
+    rows.append(["mean"] + [f"{sum(p[k] for p in pct) / len(pct):.2f}" for k in names])
+    return "\nwhere A(tau) went, % (they add up to 100):\n" + format_table(["robot", *names], rows)
 
 
 def handle(args: argparse.Namespace) -> int:
