@@ -12,7 +12,7 @@ from pathlib import Path
 
 from bullet_search.experiments.document import Document, write_text_atomic
 from bullet_search.experiments.figures import plot_compare
-from bullet_search.experiments.report import fmt_pm, prepare_out, variant_label
+from bullet_search.experiments.report import fmt_explored, fmt_pm, prepare_out, variant_label
 from bullet_search.experiments.store import Store
 from bullet_search.experiments.summary import (
     GroupKey,
@@ -93,6 +93,8 @@ HEADERS = [
     "bullet coverage %",
     "Δ mean (bullet − grid)",
     "Δ std",
+    "grid explored %",
+    "bullet explored %",
 ]
 
 
@@ -111,6 +113,8 @@ def table(comparison: Comparison) -> list[list[str]]:
             _pm(r.bullet),
             f"{r.diff_mean:+.3f}" if r.diff_mean is not None else "—",
             f"{r.diff_std:+.3f}" if r.diff_std is not None else "—",
+            fmt_explored(r.grid) if r.grid else "—",
+            fmt_explored(r.bullet) if r.bullet else "—",
         ]
         for r in comparison.rows
     ]
@@ -152,6 +156,10 @@ def write_compare(comparison: Comparison, out: Path, store_path: Path) -> list[P
         "robots of all runs; Δ is bullet minus grid."
     )
     doc.table(HEADERS, table(comparison))
+    doc.paragraph(
+        "Explored: every cell, free or occupied, first sensed (the area A(τ) bounds); "
+        "coverage counts free cells only (docs/metrics.md)."
+    )
     doc.heading("Ranking of strategies by mean coverage")
     doc.table(RANK_HEADERS, ranking_table(comparison))
     doc.image(figure, "grid versus bullet, mean ± std coverage per strategy")

@@ -22,6 +22,7 @@ from bullet_search.experiments.figures import (
     plot_one_shot_coverage,
     plot_one_shot_progress,
 )
+from bullet_search.experiments.losses import losses_section
 from bullet_search.experiments.store import Store
 from bullet_search.experiments.summary import (
     PAPER_COVERAGE,
@@ -71,6 +72,7 @@ TABLE_HEADERS = [
     "robots",
     "τ",
     "coverage %",
+    "explored %",
     "sustainability (std)",
     "interruptibility %",
     "paper coverage %",
@@ -96,6 +98,7 @@ def table_rows(stats: dict[GroupKey, GroupStats]) -> list[list[str]]:
                 str(s.robots),
                 "/".join(map(str, s.taus)),
                 fmt_pm(s.coverage_mean_pct, s.coverage_std_pct),
+                fmt_explored(s),
                 f"{s.coverage_std_pct:.3f}",
                 f"{s.interrupted_mean_pct:.3f}",
                 paper_text,
@@ -103,6 +106,13 @@ def table_rows(stats: dict[GroupKey, GroupStats]) -> list[list[str]]:
             ]
         )
     return rows
+
+
+def fmt_explored(s: GroupStats) -> str:
+    """Explored % of A(τ) (free and occupied cells first sensed), mean ± std, or —."""
+    if s.explored_mean_pct is None or s.explored_std_pct is None:
+        return "—"
+    return fmt_pm(s.explored_mean_pct, s.explored_std_pct)
 
 
 def paper_rows() -> list[list[str]]:
@@ -206,6 +216,7 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = ()) -> Report:
     if claims_rows:
         doc.heading("The paper's claims")
         doc.table(["backend", "variant", "N", "claim", "holds here"], claims_rows)
+    report.files += losses_section(doc, store, report.out)  # experiments/losses.py
 
     for (backend, variant), per_n in sections.items():
         tag = slug(backend, variant)

@@ -46,7 +46,7 @@ from bullet_search.simulation.result import Result
 
 APPLICATION_ID = 0x42535357  # "BSSW": bullet-search sweep
 MAGIC = "bullet-search-sweep-store"
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # 2: robots.explored_pct, robots.losses_json (docs/metrics.md)
 BUSY_TIMEOUT_S = 30.0
 DEFAULT_DB = Path("runs/sweep.db")
 AXES = ("world", "strategy", "robots", "seed", "backend")
@@ -100,6 +100,8 @@ CREATE TABLE robots (
     interrupted_steps INTEGER NOT NULL,
     distance_m REAL NOT NULL,
     interrupted_breakdown_json TEXT,
+    explored_pct REAL,
+    losses_json TEXT,
     PRIMARY KEY (hash, robot_id)
 );
 """
@@ -391,8 +393,9 @@ class Store:
                 conn.execute("DELETE FROM robots WHERE hash = ?", (run_hash,))
                 for r in (result or {}).get("robots", []):
                     breakdown = r.get("interrupted_breakdown_steps")
+                    losses = r.get("losses")
                     conn.execute(
-                        "INSERT INTO robots VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                        "INSERT INTO robots VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                         (
                             run_hash,
                             r["id"],
@@ -404,6 +407,8 @@ class Store:
                             r["interrupted_steps"],
                             r["distance_m"],
                             json.dumps(breakdown) if breakdown is not None else None,
+                            r.get("explored_pct"),
+                            json.dumps(losses["pct"]) if losses is not None else None,
                         ),
                     )
             conn.execute("COMMIT")

@@ -65,6 +65,8 @@ class GroupStats:
     run_mean_max_pct: float
     taus: tuple[int, ...] = ()
     area_max_cells: tuple[int, ...] = ()
+    explored_mean_pct: float | None = None  # every cell first sensed (docs/metrics.md)
+    explored_std_pct: float | None = None
 
     @property
     def paper(self) -> tuple[float, float] | None:
@@ -75,7 +77,7 @@ def group_stats(store: Store, hashes: set[str] | None = None) -> dict[GroupKey, 
     """Pooled statistics per (backend, variant, N, strategy) of the ok runs (of ``hashes``)."""
     sql = (
         "SELECT r.hash, r.backend, r.variant, r.n_robots, r.strategy, r.world, r.tau, "
-        "r.area_max_cells, b.coverage_pct, b.interrupted_pct "
+        "r.area_max_cells, b.coverage_pct, b.interrupted_pct, b.explored_pct "
         "FROM robots b JOIN runs r ON r.hash = b.hash WHERE r.status = 'ok'"
     )
     cov: dict[GroupKey, list[float]] = defaultdict(list)
@@ -83,11 +85,13 @@ def group_stats(store: Store, hashes: set[str] | None = None) -> dict[GroupKey, 
     per_run: dict[GroupKey, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
     worlds: dict[GroupKey, set[str]] = defaultdict(set)
     budgets: dict[GroupKey, set[tuple[int, int]]] = defaultdict(set)
-    for h, backend, variant, n, strategy, world, tau, area, c, i in store.conn.execute(sql):
+    explored: dict[GroupKey, list[float | None]] = defaultdict(list)
+    for h, backend, variant, n, strategy, world, tau, area, c, i, e in store.conn.execute(sql):
         if hashes is not None and h not in hashes:
             continue
         key = GroupKey(backend, variant, n, strategy)
         cov[key].append(c)
+        explored[key].append(e)
         inter[key].append(i)
         per_run[key][h].append(c)
         worlds[key].add(world)
@@ -96,6 +100,8 @@ def group_stats(store: Store, hashes: set[str] | None = None) -> dict[GroupKey, 
     for key in sorted(cov, key=GroupKey.sort_key):
         c = np.asarray(cov[key], dtype=float)
         run_means = [float(np.mean(v)) for v in per_run[key].values()]
+        e = explored[key]
+        ex = np.asarray(e, dtype=float) if all(v is not None for v in e) else None
         out[key] = GroupStats(
             key=key,
             runs=len(per_run[key]),
@@ -108,6 +114,8 @@ def group_stats(store: Store, hashes: set[str] | None = None) -> dict[GroupKey, 
             run_mean_max_pct=_r(max(run_means), 3),
             taus=tuple(sorted({t for t, _ in budgets[key]})),
             area_max_cells=tuple(sorted({a for _, a in budgets[key]})),
+            explored_mean_pct=None if ex is None else _r(ex.mean(), 3),
+            explored_std_pct=None if ex is None else _r(ex.std(), 3),
         )
     return out
 

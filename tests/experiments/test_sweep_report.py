@@ -68,6 +68,7 @@ def test_report_writes_figures_markdown_and_self_contained_html(capsys, tmp_path
         "oneshot-grid-k-0.05-steps-4-n2-progress.png",
     } <= set(pngs)
     assert sum(p.startswith("trajectories-") for p in pngs) == 2  # N = 2: frontier and ars
+    assert "losses-grid-k-0.05-steps-4.png" in pngs  # where A(τ) goes, stacked bars
     for name in pngs:
         assert (out / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     md = (out / "report.md").read_text()
@@ -88,6 +89,16 @@ def test_report_writes_figures_markdown_and_self_contained_html(capsys, tmp_path
     row = next(ln for ln in md.splitlines() if ln.startswith("| grid | k=0.05, steps=4 | 2 | ars"))
     assert f"{ars.coverage_mean_pct:.3f} ± {ars.coverage_std_pct:.3f}" in row
     assert f"{ars.coverage_mean_pct - 78.224:+.3f}" in row
+    assert f"{ars.explored_mean_pct:.3f} ± {ars.explored_std_pct:.3f}" in row
+    assert "## Where A(τ) goes" in md
+    losses = [ln for ln in md.splitlines() if ln.startswith("| grid (k=0.05, steps=4) | 2 | ")]
+    assert [ln.split(" | ")[2] for ln in losses] == ["ars", "frontier"]
+    header = next(ln for ln in md.splitlines() if ln.startswith("| backend | N | strategy | runs"))
+    cols = [c.strip() for c in header.strip("|").split("|")]
+    for ln in losses:  # every row's buckets add up to 100 % of A(τ) (to the table's rounding)
+        cells = [c.strip() for c in ln.strip("|").split("|")]
+        assert sum(float(v) for v in cells[4:]) == pytest.approx(100.0, abs=0.01 * len(cols))
+        assert "unrun" in cols and float(cells[cols.index("unrun")]) > 50  # 4 steps of τ
     assert set(re.findall(r"!\[[^]]*\]\(([^)]+)\)", md)) == set(pngs)
     page = (out / "report.html").read_text()
     images = re.findall(r'src="data:image/png;base64,([^"]+)"', page)
