@@ -5,6 +5,12 @@ touches a mostly-unknown block (4-neighbourhood). Frontier blocks are grouped in
 with OpenCV's connected components; tiny regions (sensor speckle) are ignored. The best
 frontier is the one nearest by path distance on the robot's own map, optionally restricted
 to a preferred area (ARS sectors) with a fall-back to any frontier.
+
+Frontiers "differ in how they are selected" (the paper, section III): ``choose_by_gain``
+weighs the information a goal would give (unknown cells within r of it, ``information_gain``)
+against the path to it, over the frontier blocks and the unknown blocks up to about r inside
+the unknown (``gain_candidates``), so a robot drives into the unknown with its whole sensing
+disk instead of creeping along the edge of what it knows.
 """
 
 from __future__ import annotations
@@ -48,6 +54,7 @@ class FrontierChoice:
     distance_m: float
     path_m: np.ndarray
     preferred: bool
+    utility: float = float("nan")  # choose_by_gain: gain minus path cost, in cells
 
 
 def choose_frontier(
@@ -89,3 +96,76 @@ def choose_frontier(
     r, c = divmod(node, paths.grid.shape[1])
     goal = paths.grid.centre_m(np.array([r]), np.array([c]))[0]
     return FrontierChoice(node, goal, float(paths.dist[node]), paths.path_m(node), chosen_pref)
+
+
+def information_gain(grid: NavGrid, radius_m: float) -> np.ndarray:
+    """Float (R, C): unknown fine cells within ``radius_m`` of each block's centre.
+
+    The unknown share of every block is summed over a disk of blocks (``cv2.filter2D``); what
+    lies beyond the map (the world's edge) counts as nothing to gain.
+    """
+    rad = max(int(round(radius_m / grid.block_m)), 1)
+    d = np.arange(-rad, rad + 1)
+    kernel = ((d[:, None] ** 2 + d[None, :] ** 2) <= rad * rad).astype(np.float32)
+    share = grid.unknown_share.astype(np.float32)
+    summed = cv2.filter2D(share, -1, kernel, borderType=cv2.BORDER_CONSTANT)
+    return summed * float(grid.block * grid.block)
+
+
+def gain_candidates(grid: NavGrid, frontiers: np.ndarray, depth_m: float) -> np.ndarray:
+    """Bool (R, C): frontier blocks and unknown blocks at most ``depth_m`` inside the unknown.
+
+    Depth is the Euclidean distance from a mostly-unknown block to the nearest block that is
+    not; blocked blocks are never candidates.
+    """
+    unknown = (grid.unknown_share > UNKNOWN_BLOCK).astype(np.uint8)
+    if unknown.any() and not unknown.all():
+        depth = cv2.distanceTransform(unknown, cv2.DIST_L2, 5) * grid.block_m
+    else:
+        depth = np.zeros(unknown.shape, np.float32)
+    inside = (unknown > 0) & (depth <= depth_m + 0.5 * grid.block_m)
+    return (frontiers | inside) & ~grid.blocked
+
+
+def choose_by_gain(
+    paths: ShortestPaths,
+    candidates: np.ndarray,
+    gain_cells: np.ndarray,
+    cells_per_m: float,
+    preferred: np.ndarray | None = None,
+    pose: np.ndarray | None = None,
+    turn_cost_m: float = 0.0,
+    min_gain_cells: float = 1.0,
+) -> FrontierChoice | None:
+    """The reachable candidate of best utility: gain minus what the path to it costs.
+
+    utility = gain − ``cells_per_m`` × (path metres + ``turn_cost_m`` × turn / π): a path
+    metre costs what a robot moving along it could sense at best (2 r cells per cell moved,
+    the paper's 2 γ r per step), so a goal pays off when it shows more than the way there would.
+    ``preferred`` restricts the choice as in ``choose_frontier``; candidates with less than
+    ``min_gain_cells`` to gain are ignored.
+    """
+    dist = paths.dist.reshape(paths.grid.shape)
+    ok = candidates & np.isfinite(dist) & (gain_cells >= min_gain_cells)
+    if not ok.any():
+        return None
+    chosen_pref = False
+    if preferred is not None and (ok & preferred).any():
+        ok = ok & preferred
+        chosen_pref = True
+    flat = np.flatnonzero(ok.ravel())
+    cost_m = paths.dist[flat].copy()
+    if pose is not None and turn_cost_m > 0:
+        rr, cc = np.divmod(flat, paths.grid.shape[1])
+        centres = paths.grid.centre_m(rr, cc)
+        bearing = np.arctan2(centres[:, 1] - pose[1], centres[:, 0] - pose[0])
+        turn = np.abs((bearing - pose[2] + np.pi) % (2 * np.pi) - np.pi) / np.pi
+        cost_m = cost_m + turn_cost_m * turn
+    utility = gain_cells.ravel()[flat] - cells_per_m * cost_m
+    best = int(np.argmax(utility))  # argmax: lowest index on ties, deterministic
+    node = int(flat[best])
+    r, c = divmod(node, paths.grid.shape[1])
+    goal = paths.grid.centre_m(np.array([r]), np.array([c]))[0]
+    return FrontierChoice(
+        node, goal, float(paths.dist[node]), paths.path_m(node), chosen_pref, float(utility[best])
+    )

@@ -1,6 +1,8 @@
 """The accidental rendezvous strategy, ARS (after Wellman et al. 2011; SPEC section 6).
 
-Frontier exploration (``FrontierAgent``, Yamauchi 1997) plus sectors: robots meet only by
+Frontier exploration (``FrontierAgent``, Yamauchi 1997; goals selected by information gain,
+``selection = "gain"``, which the paper allows: "frontiers differ in how they are selected")
+plus sectors: robots meet only by
 accident; at each meeting the leader divides the plane around the meeting point into P
 unbounded angular sectors of width 2π/P, one per member (``coordination.sectors.plan_sectors``:
 boundaries put between the robots, then the Hungarian algorithm keeps each robot in the sector
@@ -36,7 +38,7 @@ from bullet_search.coordination.meetings import Meeting
 from bullet_search.coordination.sectors import Sector, plan_sectors
 from bullet_search.navigation.planner import NavGrid
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
-from bullet_search.strategies.frontier import DEFAULTS, FrontierAgent, frontier_params
+from bullet_search.strategies.frontier import GAIN_DEFAULTS, FrontierAgent, frontier_params
 
 
 def sector_of(history: History, robot_id: int) -> Sector | None:
@@ -108,7 +110,7 @@ class ARSStrategy(Strategy):
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params = frontier_params(ctx, DEFAULTS)
+        self.params = frontier_params(ctx, GAIN_DEFAULTS)
 
     def make_agent(self, robot_id: int) -> Agent:
         return ARSAgent(robot_id, self.ctx, self.rng, self.params)

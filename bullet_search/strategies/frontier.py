@@ -1,9 +1,12 @@
 """Frontier-based exploration without coordination (Yamauchi 1997): the no-coordination baseline.
 
 Each robot explores alone: it goes to the nearest frontier of its own map by path distance,
-re-planning when it reaches it, when a newly seen obstacle blocks its path, or every
-``replan_steps`` steps. ARS and PRS build on ``FrontierAgent`` by overriding
-``preferred_blocks`` (frontiers inside the robot's sector).
+re-planning when it reaches it, when a newly seen obstacle blocks its path, on the first step
+it made no progress along its path, or every ``replan_steps`` steps. ARS and PRS build on
+``FrontierAgent`` by overriding ``preferred_blocks`` (frontiers inside the robot's sector) and
+select their goals by information gain (``selection = "gain"``,
+``navigation.frontier.choose_by_gain``): unknown cells within r of the goal against the path
+cost, goals up to about r inside the unknown, re-planned as soon as the goal is sensed.
 """
 
 from __future__ import annotations
@@ -12,8 +15,17 @@ from typing import Any
 
 import numpy as np
 
+from bullet_search.maps.cells import UNKNOWN
 from bullet_search.navigation.follower import PathFollower
-from bullet_search.navigation.frontier import choose_frontier, frontier_mask
+from bullet_search.navigation.frontier import (
+    UNKNOWN_BLOCK,
+    FrontierChoice,
+    choose_by_gain,
+    choose_frontier,
+    frontier_mask,
+    gain_candidates,
+    information_gain,
+)
 from bullet_search.navigation.planner import (
     Lattice,
     NavGrid,
@@ -37,7 +49,15 @@ DEFAULTS: dict[str, Any] = {
     "min_frontier_m": 0.0,  # ignore frontiers nearer than this when farther ones exist
     "near_m": 6.0,  # first search radius for the nearest frontier (speed only)
     "turn_cost_m": 1.5,  # metres of path a half-turn is worth when choosing a frontier
+    "selection": "nearest",  # "nearest" frontier (Yamauchi) or "gain" (information gain)
+    "gain_path_cost": 1.0,  # gain: a path metre costs this x 2r cells/cell (what it could sense)
+    "goal_depth_r": 1.0,  # gain: goals up to this many r inside the unknown
+    "gain_window_r": 2.5,  # gain: first search a window this many r around the robot
 }
+STILL_TURN_RAD = 0.05
+"""A step turning less than this (and moving < 5 % of γ) made no progress."""
+GAIN_DEFAULTS: dict[str, Any] = {**DEFAULTS, "selection": "gain", "replan_steps": 4}
+"""The defaults of the strategies that select frontiers by information gain (ARS, PRS)."""
 
 
 def frontier_params(ctx: StrategyContext, defaults: dict[str, Any] = DEFAULTS) -> dict[str, Any]:
@@ -70,6 +90,16 @@ class FrontierAgent(Agent):
         self.exhausted = False
         self.lattice: Lattice | None = None
         self.window_lattice: Lattice | None = None
+        self._last_xy: np.ndarray | None = None  # the pose when the robot last drove
+        self._stalled_steps = 0
+        self._goal_was_unknown = False
+        if params.get("selection", "nearest") not in ("nearest", "gain"):
+            from bullet_search.errors import InputError
+
+            raise InputError(
+                f"strategy parameter selection must be 'nearest' or 'gain', "
+                f"got {params['selection']!r}"
+            )
 
     # --- hooks for derived strategies -------------------------------------------------------
     def preferred_blocks(self, view: RobotView, grid: NavGrid) -> np.ndarray | None:
@@ -87,6 +117,10 @@ class FrontierAgent(Agent):
             return True
         if view.step - self.last_plan_step >= int(self.params["replan_steps"]):
             return True
+        if self._stalled_steps > 0:  # the first step without progress along the path
+            return True
+        if self.params.get("selection") == "gain" and self._goal_sensed(view):
+            return True
         if view.map.obstacle_revision != self.planned_obstacle_revision:
             self.planned_obstacle_revision = view.map.obstacle_revision
             block = int(self.params["block_cells"])
@@ -100,12 +134,79 @@ class FrontierAgent(Agent):
             )
         return False
 
+    def _goal_sensed(self, view: RobotView) -> bool:
+        """True when the goal's block, mostly unknown when chosen, is now mostly known."""
+        if self.goal_m is None or not self._goal_was_unknown:
+            return False
+        return self._goal_known(view)
+
+    def _goal_known(self, view: RobotView) -> bool:
+        if self.goal_m is None:
+            return True
+        block = int(self.params["block_cells"])
+        cells = view.map.cells
+        col = int(self.goal_m[0] / self.ctx.cell_m) // block * block
+        row = int(self.goal_m[1] / self.ctx.cell_m) // block * block
+        win = cells[row : row + block, col : col + block]
+        return win.size == 0 or float(np.mean(win == UNKNOWN)) <= UNKNOWN_BLOCK
+
+    def _plan_by_gain(
+        self, view: RobotView, grid: NavGrid, preferred: np.ndarray | None
+    ) -> FrontierChoice | None:
+        """Information-gain goal selection (``choose_by_gain``), in a window first.
+
+        The window spans ``gain_window_r`` x r around the robot. Its choice is kept when its
+        path is clearly inside the window (exact there) and its utility beats the best any
+        goal outside could have (the largest gain, π r², minus the cost of reaching the
+        window's edge); otherwise the whole map is searched.
+        """
+        r_m = self.ctx.r_m
+        depth_m = float(self.params["goal_depth_r"]) * r_m
+        cells_per_m = (
+            float(self.params["gain_path_cost"]) * 2.0 * self.ctx.r_cells / self.ctx.cell_m
+        )
+        turn = float(self.params["turn_cost_m"])
+        half = max(int(float(self.params["gain_window_r"]) * r_m / grid.block_m), 2)
+        size = 2 * half + 1
+        win, sl = grid.window(view.xy_m, half)
+        if self.window_lattice is None or self.window_lattice.shape != win.shape:
+            self.window_lattice = Lattice(win.shape)
+        near = shortest_paths(win, view.xy_m, self.window_lattice)
+        win_gain = information_gain(win, r_m)
+        win_pref = None if preferred is None else crop(preferred, sl, size)
+        choice = choose_by_gain(
+            near,
+            gain_candidates(win, frontier_mask(win), depth_m),
+            win_gain,
+            cells_per_m,
+            win_pref,
+            view.pose,
+            turn,
+        )
+        edge_m = 0.8 * half * grid.block_m
+        if choice is not None:
+            best_outside = np.pi * self.ctx.r_cells**2 - cells_per_m * edge_m
+            if (
+                (preferred is None or choice.preferred)
+                and choice.distance_m <= edge_m
+                and choice.utility >= best_outside
+            ):
+                return choice
+        assert self.lattice is not None
+        paths = shortest_paths(grid, view.xy_m, self.lattice)
+        candidates = gain_candidates(grid, frontier_mask(grid), depth_m)
+        gain = information_gain(grid, r_m)
+        return choose_by_gain(paths, candidates, gain, cells_per_m, preferred, view.pose, turn)
+
     def plan(self, view: RobotView) -> None:
         grid = self.nav_grid(view)
         if self.lattice is None or self.lattice.shape != grid.shape:
             self.lattice = Lattice(grid.shape)
-        frontiers = frontier_mask(grid)
         preferred = self.preferred_blocks(view, grid)
+        if self.params.get("selection") == "gain":
+            self._adopt(view, self._plan_by_gain(view, grid, preferred), grid)
+            return
+        frontiers = frontier_mask(grid)
         min_m = float(self.params["min_frontier_m"])
         # search a window around the robot first (cheap); the whole map only if that fails
         half = max(int(float(self.params["near_m"]) / grid.block_m), 2)
@@ -132,6 +233,12 @@ class FrontierAgent(Agent):
         ):
             paths = shortest_paths(grid, view.xy_m, self.lattice)
             choice = choose_frontier(paths, frontiers, min_m, preferred, view.pose, turn)
+        self._adopt(view, choice, grid)
+
+    def _adopt(self, view: RobotView, choice: FrontierChoice | None, grid: NavGrid) -> None:
+        """Take ``choice`` as the new goal (or none). After two steps without progress the
+        path starts at the centre of the robot's own block: block centres are joined by
+        obstacle-free edges, the robot's off-centre position may not be."""
         self.last_plan_step = view.step
         self.planned_obstacle_revision = view.map.obstacle_revision
         if choice is None or len(choice.path_m) == 0:
@@ -141,15 +248,35 @@ class FrontierAgent(Agent):
             return
         self.exhausted = False
         self.goal_m = choice.goal_m
-        self.follower.set(choice.path_m)
+        self._goal_was_unknown = not self._goal_known(view)
+        path = choice.path_m
+        if self._stalled_steps >= 2:
+            row, col = grid.node_of(view.xy_m)
+            centre = grid.centre_m(np.array([row]), np.array([col]))
+            path = np.vstack([centre, path])
+        self.follower.set(path)
+
+    def _track_progress(self, view: RobotView) -> None:
+        """Count consecutive steps a commanded path brought no progress: moved < 5 % of γ
+        and turned < ``STILL_TURN_RAD`` (a robot turning in place is making progress)."""
+        if self._last_xy is None:
+            self._stalled_steps = 0
+            return
+        moved = float(np.hypot(*(view.xy_m[:2] - self._last_xy[:2])))
+        turned = abs((float(view.pose[2] - self._last_xy[2]) + np.pi) % (2 * np.pi) - np.pi)
+        still = moved < 0.05 * self.ctx.gamma * self.ctx.cell_m and turned < STILL_TURN_RAD
+        self._stalled_steps = self._stalled_steps + 1 if still else 0
 
     def explore(self, view: RobotView) -> Action:
         """One step of frontier exploration."""
+        self._track_progress(view)
         self.follower.advance(view.xy_m)
         if self.needs_plan(view):
             self.plan(view)
         if self.follower.done:
+            self._last_xy = None
             return Idle()
+        self._last_xy = view.pose.copy()
         return FollowPath(self.follower.path_m)
 
     def act(self, view: RobotView) -> Action:
@@ -157,6 +284,7 @@ class FrontierAgent(Agent):
 
     def on_map_replaced(self) -> None:
         self.follower.clear()
+        self._last_xy = None
 
     def snapshot(self) -> dict[str, Any]:
         return {"goal_m": None if self.goal_m is None else [float(v) for v in self.goal_m]}
