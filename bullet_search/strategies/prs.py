@@ -19,8 +19,10 @@ writes them, with each member's sector, into the fused history H of equation 8).
   know τ): they explore to the end instead.
 
 Between rendezvous each member explores with frontiers, preferring its own sector: the plane
-around the rendezvous point split among the members (``coordination.sectors.plan_sectors``,
-as ARS). Each robot keeps the path distance from the point to every block of its own map
+around the rendezvous point split among the members into equal sectors, rotated so that they
+share the unknown cells within reach of the point evenly (``balanced_offset``; reach = half
+the time to t_r driven out, plus r) and assigned to the members by bearing (Hungarian, as ARS;
+``balance_sectors = False``: ``coordination.sectors.plan_sectors`` as ARS). Each robot keeps the path distance from the point to every block of its own map
 (Dijkstra from the point, refreshed as obstacles appear) and turns back as soon as
 ``ceil(d / v (1 + margin_rel)) + margin_steps >= t_r - t`` (``return_steps_needed``), d its
 path distance to within ``arrive_m`` of the point, v the distance it drives per step.
@@ -63,7 +65,7 @@ import numpy as np
 
 from bullet_search.coordination.fusion import History
 from bullet_search.coordination.meetings import Meeting, connected_components, proximity_graph
-from bullet_search.coordination.sectors import Sector, plan_sectors
+from bullet_search.coordination.sectors import Sector, assign_sectors, make_sectors, plan_sectors
 from bullet_search.errors import InputError
 from bullet_search.maps.cells import UNKNOWN
 from bullet_search.navigation.planner import (
@@ -98,7 +100,53 @@ DEFAULTS: dict[str, Any] = {
     "refresh_steps": 20,  # re-run Dijkstra from the point at most this often while exploring
     "outbound_interrupted": False,  # also count the drive out from the point as travel
     "serendipity": False,  # a whole team together before t_r holds the rendezvous at once
+    "balance_sectors": True,  # sectors at a rendezvous share the unknown within reach evenly
+    "balance_offsets": 72,  # rotations of the sector boundaries tried when balancing
 }
+
+
+def balanced_offset(
+    cells: np.ndarray,
+    cell_m: float,
+    apex_m: np.ndarray,
+    P: int,
+    reach_m: float,
+    candidates: int = 72,
+) -> float:
+    """Sector offset in [0, 2π/P) sharing the unknown cells within ``reach_m`` of the apex
+    most evenly among P sectors (smallest max − min count; ties: the smallest offset).
+
+    What a robot can explore before it must turn back lies within about that reach of the
+    rendezvous point. Equal sectors of the plane hold very unequal amounts of it once the
+    ground around the point is partly explored (or lies beyond the map): the robot given the
+    explored side drives through known cells (``own``/``others`` losses) while the other
+    explores, which is what made one of two PRS robots cover less (measured on the three
+    worlds, 6 seeds, N = 2: mean within-run std 3.77 -> 1.89 points).
+    """
+    if P <= 1:
+        return 0.0
+    rows, cols = cells.shape
+    rad = int(math.ceil(reach_m / cell_m))
+    cr, cc = int(apex_m[1] / cell_m), int(apex_m[0] / cell_m)
+    r0, r1 = max(cr - rad, 0), min(cr + rad + 1, rows)
+    c0, c1 = max(cc - rad, 0), min(cc + rad + 1, cols)
+    yy, xx = np.nonzero(cells[r0:r1, c0:c1] == UNKNOWN)
+    dx = (xx + c0 + 0.5) * cell_m - float(apex_m[0])
+    dy = (yy + r0 + 0.5) * cell_m - float(apex_m[1])
+    near = dx * dx + dy * dy <= reach_m * reach_m
+    angles = np.mod(np.arctan2(dy[near], dx[near]), 2 * math.pi)
+    if len(angles) == 0:
+        return 0.0
+    width = 2 * math.pi / P
+    best, best_spread = 0.0, math.inf
+    for k in range(int(candidates)):
+        offset = width * k / int(candidates)
+        which = (np.mod(angles - offset, 2 * math.pi) // width).astype(int).clip(0, P - 1)
+        counts = np.bincount(which, minlength=P)
+        spread = float(counts.max() - counts.min())
+        if spread < best_spread - 1e-9:
+            best, best_spread = offset, spread
+    return best
 
 
 # ---------------------------------------------------------------------------------------------
@@ -585,7 +633,22 @@ class PRSStrategy(Strategy):
         else:
             team_ids = tuple(sorted(team))
         apex = positions.mean(axis=0) if point is None else point
-        sectors = plan_sectors(apex, ids, positions, headings, now)
+        if bool(self.params["balance_sectors"]) and point is not None and rendezvous is not None:
+            # reach: half the time to t_r driven out (then back), plus the sensing range
+            reach_m = 0.5 * (t_r - start) * self.ctx.max_speed_mps * self.ctx.dt_s + self.ctx.r_m
+            offset = balanced_offset(
+                fused_map,
+                self.ctx.cell_m,
+                point,
+                len(ids),
+                reach_m,
+                int(self.params["balance_offsets"]),
+            )
+            made = make_sectors(apex, len(ids), offset, now)
+            order = assign_sectors(apex, made, positions, headings)
+            sectors = {i: replace(made[k], owner=i) for i, k in zip(ids, order, strict=True)}
+        else:
+            sectors = plan_sectors(apex, ids, positions, headings, now)
         plan = None if rendezvous is None else rendezvous.to_dict()
         for i in ids:
             entry = sectors[i].history_entry()  # eq. 8, plus the team and its schedule

@@ -349,3 +349,19 @@ def test_early_arrivals_wait_for_t_r_unless_serendipity(serendipity):
     else:
         assert agents[0].rendezvous == rv and strategy.log[0]["held_step"] is None
         assert agents[0].mode == "waiting"
+
+
+def test_balanced_offset_shares_the_unknown_within_reach_evenly():
+    from bullet_search.maps.cells import UNKNOWN
+    from bullet_search.strategies.prs import balanced_offset
+
+    cells = np.full((200, 200), FREE, dtype=np.uint8)  # 10 m x 10 m, apex in the middle
+    cells[100:, :100] = UNKNOWN  # only the north-west quadrant is unknown
+    apex = np.array([5.0, 5.0])
+    offset = balanced_offset(cells, 0.05, apex, 2, reach_m=4.0)
+    # the boundary must cut the quadrant in half: along its diagonal, at 3π/4 (mod π)
+    assert offset == pytest.approx(0.75 * math.pi)
+    cells[:] = FREE
+    cells[:, :100] = UNKNOWN  # the west half: a boundary along the x axis halves it
+    assert balanced_offset(cells, 0.05, apex, 2, reach_m=4.0) == pytest.approx(0.0)
+    assert balanced_offset(cells, 0.05, apex, 1, reach_m=4.0) == 0.0
