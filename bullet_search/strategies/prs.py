@@ -22,7 +22,8 @@ Between rendezvous each member explores with frontiers, preferring its own secto
 around the rendezvous point split among the members into equal sectors, rotated so that they
 share the unknown cells within reach of the point evenly (``balanced_offset``; reach = half
 the time to t_r driven out, plus r) and assigned to the members by bearing (Hungarian, as ARS;
-``balance_sectors = False``: ``coordination.sectors.plan_sectors`` as ARS). Each robot keeps the path distance from the point to every block of its own map
+``balance_sectors = False``: ``coordination.sectors.plan_sectors`` as ARS). Each robot keeps
+the path distance from the point to every block of its own map
 (Dijkstra from the point, refreshed as obstacles appear) and turns back as soon as
 ``ceil(d / v (1 + margin_rel)) + margin_steps >= t_r - t`` (``return_steps_needed``), d its
 path distance to within ``arrive_m`` of the point, v the distance it drives per step.
