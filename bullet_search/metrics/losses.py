@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bullet_search.backends.base import Footprint
+from bullet_search.world.footprint import Footprint
 
 BUCKETS = (
     "covered",

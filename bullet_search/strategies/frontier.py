@@ -11,6 +11,8 @@ cost, goals up to about r inside the unknown, re-planned as soon as the goal is 
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -42,44 +44,60 @@ from bullet_search.strategies.base import (
     Strategy,
     StrategyContext,
 )
+from bullet_search.strategies.params import StrategyParams, param
 
-DEFAULTS: dict[str, Any] = {
-    "replan_steps": 30,  # re-plan at least this often
-    "block_cells": 4,  # planning-grid block, in map cells (4 x 5 cm = 0.2 m)
-    "min_frontier_m": 0.0,  # ignore frontiers nearer than this when farther ones exist
-    "near_m": 6.0,  # first search radius for the nearest frontier (speed only)
-    "turn_cost_m": 1.5,  # metres of path a half-turn is worth when choosing a frontier
-    "selection": "nearest",  # "nearest" frontier (Yamauchi) or "gain" (information gain)
-    "gain_path_cost": 1.0,  # gain: a path metre costs this x 2r cells/cell (what it could sense)
-    "goal_depth_r": 1.0,  # gain: goals up to this many r inside the unknown
-    "gain_window_r": 2.5,  # gain: first search a window this many r around the robot
-}
 STILL_TURN_RAD = 0.05
 """A step turning less than this (and moving < 5 % of γ) made no progress."""
-GAIN_DEFAULTS: dict[str, Any] = {**DEFAULTS, "selection": "gain", "replan_steps": 4}
-"""The defaults of the strategies that select frontiers by information gain (ARS, PRS)."""
 
 
-def frontier_params(ctx: StrategyContext, defaults: dict[str, Any] = DEFAULTS) -> dict[str, Any]:
-    """The strategy's parameters: defaults overridden by ``ctx.params`` (unknown keys rejected)."""
-    from bullet_search.config import did_you_mean
-    from bullet_search.errors import InputError
+@dataclass(frozen=True)
+class FrontierParams(StrategyParams):
+    """Parameters of frontier exploration (shared by ARS, PRS and SOS)."""
 
-    params = dict(defaults)
-    for key, value in ctx.params.items():
-        if key not in defaults:
-            raise InputError(
-                f"unknown strategy parameter '{key}'{did_you_mean(key, list(defaults))}"
-            )
-        params[key] = value
-    return params
+    replan_steps: int = param(30, ge=1, doc="re-plan at least this often")
+    block_cells: int = param(4, ge=1, doc="planning-grid block, in map cells (4 x 5 cm = 0.2 m)")
+    min_frontier_m: float = param(
+        0.0, ge=0, doc="ignore frontiers nearer than this when farther ones exist"
+    )
+    near_m: float = param(6.0, gt=0, doc="first search radius for the nearest frontier (speed)")
+    turn_cost_m: float = param(
+        1.5, ge=0, doc="metres of path a half-turn is worth when choosing a frontier"
+    )
+    selection: str = param(
+        "nearest",
+        choices=("nearest", "gain"),
+        doc="nearest frontier (Yamauchi) or information gain (unknown within r vs path cost)",
+    )
+    gain_path_cost: float = param(
+        1.0, ge=0, doc="gain: a path metre costs this x 2r cells per cell (what it could sense)"
+    )
+    goal_depth_r: float = param(1.0, ge=0, doc="gain: goals up to this many r inside the unknown")
+    gain_window_r: float = param(
+        2.5, gt=0, doc="gain: first search a window this many r around the robot (speed)"
+    )
+
+
+@dataclass(frozen=True)
+class GainFrontierParams(FrontierParams):
+    """Frontier parameters with goals by information gain, re-planned often (ARS)."""
+
+    replan_steps: int = param(4, ge=1, doc="re-plan at least this often")
+    selection: str = param(
+        "gain",
+        choices=("nearest", "gain"),
+        doc="nearest frontier (Yamauchi) or information gain (unknown within r vs path cost)",
+    )
 
 
 class FrontierAgent(Agent):
     """A robot that always heads for its nearest frontier."""
 
     def __init__(
-        self, robot_id: int, ctx: StrategyContext, rng: np.random.Generator, params: dict[str, Any]
+        self,
+        robot_id: int,
+        ctx: StrategyContext,
+        rng: np.random.Generator,
+        params: Mapping[str, Any],
     ) -> None:
         super().__init__(robot_id, ctx, rng)
         self.params = params
@@ -93,13 +111,6 @@ class FrontierAgent(Agent):
         self._last_xy: np.ndarray | None = None  # the pose when the robot last drove
         self._stalled_steps = 0
         self._goal_was_unknown = False
-        if params.get("selection", "nearest") not in ("nearest", "gain"):
-            from bullet_search.errors import InputError
-
-            raise InputError(
-                f"strategy parameter selection must be 'nearest' or 'gain', "
-                f"got {params['selection']!r}"
-            )
 
     # --- hooks for derived strategies -------------------------------------------------------
     def preferred_blocks(self, view: RobotView, grid: NavGrid) -> np.ndarray | None:
@@ -297,9 +308,11 @@ class FrontierStrategy(Strategy):
     coordinates = False
     description = "frontier-based exploration, no coordination (Yamauchi 1997)"
 
+    params_type = FrontierParams
+
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params = frontier_params(ctx)
+        self.params = self.parse_params(ctx.params)
 
     def make_agent(self, robot_id: int) -> Agent:
         return FrontierAgent(robot_id, self.ctx, self.rng, self.params)
