@@ -107,6 +107,19 @@ def test_short_grid_run_writes_the_run_folder(capsys, tmp_path):
         result["robots"][0]
     )
     assert {"coverage_mean_pct", "coverage_std_pct", "union_cells"} <= set(result["team"])
+    assert {"explored_mean_pct", "explored_std_pct", "losses_mean_pct"} <= set(result["team"])
+    # the printed loss table: one row per robot and the mean, its buckets adding up to 100 %
+    assert "explored %" in out and "where A(tau) went" in out
+    lines = out.splitlines()
+    head = lines.index(next(ln for ln in lines if ln.startswith("where A(tau) went"))) + 1
+    names = lines[head].split()[1:]
+    for robot, line in zip(result["robots"], lines[head + 2 : head + 5], strict=True):
+        cells = line.split()
+        assert cells[0] == f"R{robot['id']}"
+        assert float(cells[1 + names.index("covered")]) == pytest.approx(
+            robot["coverage_pct"], abs=0.006
+        )
+        assert sum(map(float, cells[1:])) == pytest.approx(100.0, abs=0.01 * len(names))
     assert "timing" in result
     rows = (out_dir / "series.csv").read_text().splitlines()
     assert len(rows) == 1 + (118 + 1) * 3
