@@ -108,12 +108,15 @@ def crescent_counts(
     grid_shape: tuple[int, int],
     sensed_before: np.ndarray,
     footprint: Footprint,
+    cache: dict[tuple, np.ndarray] | None = None,
 ) -> tuple[int, int, int, int, int]:
     """(|C|, outside, own, unsensed, new) of the crescent C = D(centre) \\ D(previous).
 
     ``sensed_before`` is the robot's own (rows, cols) set of cells sensed before this step;
     ``unsensed`` counts crescent cells in the world neither sensed before nor now, ``new`` the
     crescent cells sensed now for the first time. ``previous`` None: C is the whole disk.
+    ``cache`` (optional) keeps crescent masks by the centres' offsets in their window: on the
+    grid the centres are cell centres, so a run needs only a handful of distinct masks.
     """
     xs = [centre[0]] + ([] if previous is None else [previous[0]])
     ys = [centre[1]] + ([] if previous is None else [previous[1]])
@@ -122,9 +125,19 @@ def crescent_counts(
     row1 = int(math.ceil(max(ys) + r_cells)) + 1
     col1 = int(math.ceil(max(xs) + r_cells)) + 1
     shape = (row1 - row0, col1 - col0)
-    crescent = disk_window(centre, r_cells, row0, col0, shape)
-    if previous is not None:
-        crescent &= ~disk_window(previous, r_cells, row0, col0, shape)
+    key = (
+        round(centre[0] - col0, 9),
+        round(centre[1] - row0, 9),
+        None if previous is None else (round(previous[0] - col0, 9), round(previous[1] - row0, 9)),
+        shape,
+    )
+    crescent = None if cache is None else cache.get(key)
+    if crescent is None:
+        crescent = disk_window(centre, r_cells, row0, col0, shape)
+        if previous is not None:
+            crescent &= ~disk_window(previous, r_cells, row0, col0, shape)
+        if cache is not None:
+            cache[key] = crescent
     total = int(np.count_nonzero(crescent))
     rows, cols = grid_shape
     r_lo, r_hi = max(row0, 0), min(row1, rows)
@@ -162,6 +175,7 @@ class LossLedger:
         self._pending_new_in_crescent = np.zeros(n_robots, dtype=np.int64)
         self._pending_shortfall_bucket: list[str | None] = [None] * n_robots
         self._pending_potential = np.zeros(n_robots)
+        self._masks: dict[tuple, np.ndarray] = {}  # crescents of cell-centred disks (grid)
         self.steps = 0
 
     @property
@@ -202,8 +216,16 @@ class LossLedger:
                 self._pending_shortfall_bucket[i] = "turning" if turning else "idle"
                 continue
             self._pending_shortfall_bucket[i] = None
+            centres = [motion.centre_cells] + ([] if previous is None else [previous])
+            snapped = all(abs(v % 1.0 - 0.5) < 1e-9 for c in centres for v in c)
             total, outside, own, unsensed, new = crescent_counts(
-                motion.centre_cells, previous, self.r, self.grid_shape, sensed_before[i], fp
+                motion.centre_cells,
+                previous,
+                self.r,
+                self.grid_shape,
+                sensed_before[i],
+                fp,
+                self._masks if snapped else None,
             )
             self._add(i, "outside", outside)
             self._add(i, "own", own)

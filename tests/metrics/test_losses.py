@@ -149,3 +149,16 @@ def test_turning_in_place_and_interruption_reasons():
         "rendezvous",
         "interrupted",
     ]
+
+
+def test_the_mask_cache_changes_nothing():
+    shape = (40, 80)
+    rng = np.random.default_rng(3)
+    before = rng.random(shape) < 0.5
+    disk = disk_mask(R)
+    fp = Footprint(15, 15, disk, np.zeros_like(disk))
+    cache: dict = {}
+    for centre, previous in [((20.5, 20.5), (19.5, 20.5)), ((20.5, 20.5), (19.5, 19.5))] * 2:
+        plain = crescent_counts(centre, previous, R, shape, before, fp)
+        assert crescent_counts(centre, previous, R, shape, before, fp, cache) == plain
+    assert len(cache) == 2  # one mask per distinct move
