@@ -6,7 +6,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import HelpFormatter, StepProgress, format_table, parse_params
+from bullet_search.cli.common import HelpFormatter, format_table, parse_params
+from bullet_search.cli.progress import StepProgress
 from bullet_search.config import BACKENDS, RunConfig
 
 DEFAULTS = RunConfig()
@@ -62,7 +63,6 @@ def register(sub: Any) -> None:
         default=None,
         help="run folder to write (default: a new folder under runs/)",
     )
-    p.add_argument("--quiet", action="store_true", help="no progress bar and no table")
     p.add_argument(
         "--steps",
         type=int,
@@ -111,7 +111,9 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--gui",
         action="store_true",
-        help="open PyBullet's own window (needs a display; bullet backend only)",
+        help="open PyBullet's window, framed top-down on the whole world, with the paths, "
+        "the explored cells, step and coverage drawn as the run goes (needs a display; "
+        "bullet backend only; keys in the README)",
     )
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
     add_video_options(p)
@@ -120,7 +122,13 @@ def register(sub: Any) -> None:
 
 def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> None:
     """--video FILE and its knobs (shared with `bullet-search render`)."""
-    from bullet_search.render.video import DEFAULT_FPS, DEFAULT_PANEL_PX, TARGET_FRAMES
+    from bullet_search.render.video import (
+        DEFAULT_FPS,
+        DEFAULT_PANEL_PX,
+        GIF_PANEL_PX,
+        GIF_TARGET_FRAMES,
+        TARGET_FRAMES,
+    )
 
     if with_file:
         p.add_argument(
@@ -128,9 +136,9 @@ def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> Non
             type=Path,
             default=None,
             metavar="FILE",
-            help="also write a video of the run, headless: .mp4 (mp4v) or .webm "
-            "(VP8); bullet: top-down PyBullet camera beside the map panel, grid: the "
-            "map panel alone",
+            help="also write a video of the run, headless: .mp4 (H.264), .webm (VP9) or "
+            ".gif (small, for a README); bullet: top-down PyBullet camera beside the map "
+            "panel, grid: the map panel alone",
         )
     p.add_argument(
         "--video-stride",
@@ -138,14 +146,15 @@ def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> Non
         default=None,
         metavar="STEPS",
         help=f"steps per video frame (default: the whole run in about "
-        f"{TARGET_FRAMES} frames, e.g. 10 for 1421 steps)",
+        f"{TARGET_FRAMES} frames, e.g. 10 for 1421 steps; {GIF_TARGET_FRAMES} for .gif)",
     )
     p.add_argument(
         "--video-size",
         type=int,
-        default=DEFAULT_PANEL_PX,
+        default=None,
         metavar="PX",
-        help="height of the video's panels in pixels",
+        help=f"height of the video's panels in pixels (default: {DEFAULT_PANEL_PX}; "
+        f"{GIF_PANEL_PX} for .gif)",
     )
     p.add_argument(
         "--video-fps",
@@ -266,13 +275,20 @@ def handle(args: argparse.Namespace) -> int:
 
     start_poses(world, config.robots)  # too many robots for the start area -> error now
     recorder = open_recorder(args, config, world)  # video encoder checked before simulating
+    observer: Any = recorder
+    if args.gui:
+        from bullet_search.render.live import LiveObserver, chain
+
+        # with a video, no explored texture: the video's camera renders only around the robots
+        live = LiveObserver(config.robots, overlay=recorder is None)
+        observer = chain(live, recorder)
     try:
         out = prepare_out_dir(
             args.out if args.out is not None else default_run_dir(config.to_dict())
         )
         progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)
         try:
-            result = run(config, world=world, on_step=progress, gui=args.gui, observer=recorder)
+            result = run(config, world=world, on_step=progress, gui=args.gui, observer=observer)
         finally:
             progress.close()
         write_run_folder(

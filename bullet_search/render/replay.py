@@ -42,7 +42,6 @@ from bullet_search.render.recorder import run_title
 from bullet_search.render.video import (
     VideoFile,
     VideoOptions,
-    auto_stride,
     check_encoder,
     check_video_path,
     frame_steps,
@@ -193,22 +192,47 @@ def replay_states(run: SavedRun, stride: int) -> Iterator[FrameState]:
 
 
 def render_saved_run(run_dir: Path, out: Path, options: VideoOptions) -> tuple[Path, int, int]:
-    """Write the map-panel video of a finished run; returns (path, frames, stride)."""
+    """Write the map-panel video of a finished run folder; returns (path, frames, stride)."""
     options.validate()
     run = load_saved_run(run_dir)
+    return write_replay(run, out, options)
+
+
+def saved_run_from_result(result: Any, obstacles: np.ndarray, cell_m: float) -> SavedRun:
+    """A ``SavedRun`` from a ``simulation.result.Result`` (e.g. one loaded from a sweep store)."""
+    if result.coverage_owner is None:
+        raise InputError(f"run of {result.strategy} on {result.world}: no explored map stored")
+    data = result.to_dict()
+    data.setdefault("seed", result.config.get("seed"))
+    return SavedRun(
+        Path("."),
+        dict(result.config),
+        data,
+        np.asarray(result.series.poses, float),
+        np.asarray(result.series.coverage_cells),
+        np.asarray(result.coverage_owner).astype(np.int16),
+        np.asarray(obstacles).astype(bool),
+        float(cell_m),
+    )
+
+
+def write_replay(run: SavedRun, out: Path, options: VideoOptions) -> tuple[Path, int, int]:
+    """Write the map-panel video of ``run`` to ``out``; returns (path, frames, stride)."""
+    options.validate()
     out = check_video_path(Path(out))
+    options = options.for_path(out)
     check_encoder(out.suffix.lower(), options.fps)
     rows, cols = run.obstacles.shape
-    layout = FrameLayout(cols * run.cell_m, rows * run.cell_m, options.size_px, with_camera=False)
+    layout = FrameLayout(cols * run.cell_m, rows * run.cell_m, options.panel_px, with_camera=False)
     panel = MapPanel(
         run.obstacles,
         run.cell_m,
-        options.size_px,
+        options.panel_px,
         run.n_robots,
         float(run.config.get("robot_radius_m", 0.15)),
     )
-    info = InfoColumn(options.size_px, run.n_robots, layout.info_width_px)
-    stride = options.stride or auto_stride(run.steps_total)
+    info = InfoColumn(options.panel_px, run.n_robots, layout.info_width_px)
+    stride = options.stride_for(run.steps_total)
     with VideoFile(out, options.fps, layout.size) as video:
         for state in replay_states(run, stride):
             video.write(compose([panel.draw(state), info.draw(state)]))
