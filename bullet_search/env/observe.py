@@ -147,6 +147,8 @@ class Observer:
         sim = self.sim
         coverage = sim.tracker.coverage_cells.tolist()
         sensed = sim.tracker.sensed_cells.tolist()
+        explored = sim.tracker.explored_cells.tolist()
+        losses = sim.ledger.finish(sim.tau, sim.area_max)  # as of now; steps not run: unrun
         infos = {}
         for agent, i in self.agent_index.items():
             r = sim.robots[i]
@@ -159,6 +161,8 @@ class Observer:
                 sim.area_max,
                 sim.tau,
                 sim.breakdown[i],
+                explored=explored[i],
+                losses=losses[i],
             )
             info["step"] = sim.step_index
             infos[agent] = info
