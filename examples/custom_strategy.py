@@ -5,7 +5,8 @@ kit on the grid backend, then run.
 
 ``LaneStrategy`` gives robot i the i-th horizontal band of the world and sweeps it lane by lane,
 lanes 2 r apart so that the sensing disks just touch (a lawnmower, no coordination and no
-obstacle avoidance: an obstacle on a lane stops the robot there). It shows the interface --
+obstacle avoidance: a robot blocked by an obstacle on its lane gives up that waypoint and heads
+for the next, as the conformance kit's progress rule asks). It shows the interface --
 ``make_agent``, ``Agent.act`` returning ``FollowPath``/``Idle``, ``snapshot`` and ``outputs`` --
 not a good strategy.
 """
@@ -49,12 +50,21 @@ class LaneAgent(Agent):
             route += [(x, y) for x in (ends if k % 2 == 0 else ends[::-1])]
         self.route = np.array(route, dtype=float)
         self.next = 0
+        self.last_xy: np.ndarray | None = None
+
+    def blocked(self, view: RobotView) -> bool:
+        """No progress since the last step (an obstacle in the way)."""
+        stuck = self.last_xy is not None and np.hypot(*(view.xy_m - self.last_xy)) < 1e-3
+        self.last_xy = view.xy_m.copy()
+        return bool(stuck)
 
     def act(self, view: RobotView) -> FollowPath | Idle:
         while self.next < len(self.route) and (
             np.hypot(*(self.route[self.next] - view.xy_m)) < REACHED_M
         ):
             self.next += 1
+        if self.blocked(view) and self.next < len(self.route):
+            self.next += 1  # give up a waypoint behind an obstacle
         if self.next == len(self.route):
             return Idle()  # the band is swept
         return FollowPath(self.route[self.next :])

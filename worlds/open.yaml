@@ -9,3 +9,6 @@ cell_m: 0.05
 boundary_wall: {thickness_m: 0.2}
 obstacle_height_m: 0.5
 start_area: {center_m: [12.0, 15.0], size_m: [2.0, 2.0]}
+boxes: []
+cylinders: []
+walls: []

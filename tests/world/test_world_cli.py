@@ -18,10 +18,10 @@ HERE = Path(__file__).resolve().parent
 def test_worlds_list(capsys):
     assert main(["worlds", "list"]) == 0
     lines = capsys.readouterr().out.splitlines()
-    assert [line.split()[0] for line in lines] == ["world1", "world2", "world3"]
+    assert [line.split()[0] for line in lines] == ["open", "world1", "world2", "world3"]
     world2 = load_world("world2")
-    assert f"{len(world2.boxes)} boxes" in lines[1]
-    assert "start area at (12, 1.5) m" in lines[1]
+    assert f"{len(world2.boxes)} boxes" in lines[2]
+    assert "start area at (12, 1.5) m" in lines[2]
 
 
 def test_worlds_show_writes_a_png(tmp_path, capsys):

@@ -25,8 +25,8 @@ def _expected(path: Path) -> str:
     return first.removeprefix("# expect: ")
 
 
-def test_list_worlds_names_the_three_shipped_worlds():
-    assert list_worlds() == ["world1", "world2", "world3"]
+def test_list_worlds_names_the_shipped_worlds():
+    assert list_worlds() == ["open", "world1", "world2", "world3"]  # the paper's 3 + calibration
     assert list_worlds() == SHIPPED
 
 
@@ -154,7 +154,7 @@ def test_unknown_world_name_gets_a_hint():
 
 
 def test_unknown_world_name_without_a_close_match():
-    with pytest.raises(InputError, match=r"^unknown world 'zzz'; known worlds: world1"):
+    with pytest.raises(InputError, match=r"^unknown world 'zzz'; known worlds: open, world1"):
         load_world("zzz")
 
 
