@@ -5,8 +5,8 @@ An ``SOSAgent`` always owns one exploration region X_i and works through phases:
 ``cover``    the zigzag over X_i from its corner nearest the robot (``ZigzagCoverer``: keeps
              the pattern around obstacles with Distance Bug detours, skips lane points outside
              the world once that wall is sensed). While farther than r from X_i the robot
-             *travels* to the pattern's next point on a soft-aware shortest path
-             (``planning.Traveller``: others' regions Z avoided unless trapped); a region that
+             *travels* to the pattern's next point (``travel.Navigator``: a straight line with
+             Distance Bug round obstacles and B = C U Z, crossed only when trapped); a region that
              turns out inaccessible on the way (beyond a wall, explored, obstacles) is given up
              before arriving;
 ``remnants`` when the pattern ends: seeds sampled uniformly over X_i (from the run's
@@ -14,12 +14,13 @@ An ``SOSAgent`` always owns one exploration region X_i and works through phases:
              time left (``worth_covering``) the robot visits those seeds, nearest first, then
              samples again (at most ``seed_rounds`` rounds);
 ``margin``   otherwise it picks a fresh region in the direction of the complement of its soft
-             obstacles B = C U Z (``fresh_region_direction`` / ``fresh_region``) and first
-             explores the strip of its margin facing that way (``margins``), budgeting its
-             sweep time (at most tau0, eq. 9) before sizing the fresh region (eq. 7);
+             obstacles B = C U Z (``fresh_region_direction`` / ``fresh_region``: the X_3 case)
+             and, when X_i was partly inaccessible, first explores the strip of its margin
+             facing that way (``margins``), budgeting its sweep time (at most tau0, eq. 9)
+             before sizing the fresh region (eq. 7);
 ``roam``     when too little time is left for a fresh region, or none can be placed within
-             reach (``reach_share`` of the time left): the nearest frontier whose unknown side
-             is outside Z (Z counts as explored);
+             reach (``fresh_reach_share`` of the time left): the nearest frontier whose unknown
+             side is outside Z (Z counts as explored) -- a phase the paper does not describe;
 ``done``     nothing accessible is left: stand still.
 
 At start the robot takes an initial region of area A(tau) containing its start and lying ahead
@@ -29,11 +30,14 @@ leader replaces the members' regions (``SOSStrategy.coordinate``), and after the
 member adds the others' regions of its history to Z (eq. 6); Z only grows. A robot standing in
 the clearance of an obstacle (bullet) first steps out of it.
 
-Counters (``stats``): ``soft_crossings`` -- planned paths that had to enter others' regions
-because the robot was trapped; ``intrusion_steps`` -- steps the robot stood inside a region of
-Z without an excuse (should stay 0); ``excused_steps`` -- steps inside Z on a trapped path or
-leaving a region it stood in when it learned of it; ``stuck`` -- targets given up after no
-progress for ``stuck_steps``.
+Counters (``stats``, summed per run in ``outputs()["counts"]``): ``fresh_regions``,
+``margins``, ``trapped_crossings`` (travel plans that crossed B because trapped),
+``roam_starts`` and ``fresh_refused_<reason>``, ``no_progress_replans``, ``travel_steps`` and
+``idle_steps``; ``soft_crossings`` -- planned paths that entered others' regions (trapped, or
+the Dijkstra variant's trapped rule); ``intrusion_steps`` -- steps the robot stood inside a
+region of Z without an excuse (should stay 0); ``excused_steps`` -- steps inside Z on a
+trapped path or leaving a region it stood in when it learned of it; ``stuck`` -- targets given
+up after no progress for ``stuck_steps``.
 """
 
 from __future__ import annotations
@@ -43,10 +47,8 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.coordination.fusion import HistoryEntry
 from bullet_search.maps.cells import UNKNOWN
 from bullet_search.navigation.grid import xy_to_cells
-from bullet_search.navigation.zigzag import sample_seeds, unexplored_estimate, worth_covering
 from bullet_search.strategies.base import (
     Action,
     Agent,
@@ -55,8 +57,13 @@ from bullet_search.strategies.base import (
     RobotView,
     StrategyContext,
 )
-from bullet_search.strategies.sos.coverer import CachedCoverer
+from bullet_search.strategies.sos.coverer import SOSCoverer
 from bullet_search.strategies.sos.extent import open_share, sides_of
+from bullet_search.strategies.sos.formulas import (
+    augmented_area_cells,
+    margin_time_steps,
+    region_area_cells,
+)
 from bullet_search.strategies.sos.fresh import FreshPlanner, Roamer
 from bullet_search.strategies.sos.knowledge import Interference
 from bullet_search.strategies.sos.margins import rect_dict
@@ -65,16 +72,25 @@ from bullet_search.strategies.sos.planning import (
     clip_to_world,
     world_inset_m,
 )
-from bullet_search.strategies.sos.regions import (
-    Region,
-    augmented_area_cells,
-    initial_region,
-    margin_time_steps,
-    region_area_cells,
-)
+from bullet_search.strategies.sos.region import Region, region_entry
+from bullet_search.strategies.sos.seeds import sample_seeds, unexplored_estimate, worth_covering
+from bullet_search.strategies.sos.shapes import initial_region
 from bullet_search.strategies.sos.travel import Navigator
 
 REGION_KINDS = ("initial", "meeting", "fresh")
+COUNTED = (  # the per-robot counters ``SOSStrategy.outputs`` also sums over the team
+    "fresh_regions",
+    "margins",
+    "trapped_crossings",
+    "soft_crossings",
+    "intrusion_steps",
+    "remnant_rounds",
+    "roam_starts",
+    "stuck",
+    "no_progress_replans",
+    "travel_steps",
+    "idle_steps",
+)
 
 
 class SOSAgent(Agent):
@@ -89,10 +105,12 @@ class SOSAgent(Agent):
         rng: np.random.Generator,
         params: dict[str, Any],
         margin_m: float,
+        separation_m: float | None = None,
     ) -> None:
         super().__init__(robot_id, ctx, rng)
         self.params = params
         self.margin_m = margin_m
+        self.separation_m = margin_m if separation_m is None else separation_m
         self.cell_m = ctx.cell_m
         self.lane_m = 2.0 * ctx.r_m
         self.step_m = ctx.gamma * ctx.cell_m
@@ -102,20 +120,28 @@ class SOSAgent(Agent):
         self.nav = Navigator(ctx, params, self.masks, self.knowledge)
         self.phase = "start"
         self.region: Region | None = None
-        self.coverer: CachedCoverer | None = None
-        self.margin_coverer: CachedCoverer | None = None
+        self.coverer: SOSCoverer | None = None
+        self.margin_coverer: SOSCoverer | None = None
         self.remnants = np.zeros((0, 2))
         self.remnant_target: np.ndarray | None = None
         self.seed_rounds = 0
         self.own_regions: list[Region] = []  # non-initial regions of this robot (never dropped)
         self.records: list[dict] = []
         self.margin_records: list[dict] = []
-        self.fresh = FreshPlanner(ctx, params, margin_m)
+        self.fresh = FreshPlanner(ctx, params, margin_m, self.separation_m)
         self.roamer: Roamer | None = None
         self.remnant_rounds = 0
         self.fresh_regions = 0
         self.stuck = 0
+        self.roam_starts = 0
+        self.fresh_refused: dict[str, int] = {}  # why no fresh region was taken, by reason
+        self.no_progress_replans = 0
+        self.travel_steps = 0  # steps travelling to a region (farther than r/2 from it)
+        self.idle_steps = 0  # steps with no path to follow
+        self._replanned = False  # re-planned since the robot last made progress
+        self.phase_steps: dict[str, int] = {}  # steps decided per phase ("travel": to a region)
         self._anchor = (np.zeros(2), 0)
+        self._last_pos = np.full(2, np.inf)
         self._followed = False
         self._begun_step = -1
         self._fresh_step = -1
@@ -133,16 +159,7 @@ class SOSAgent(Agent):
         area_cells = region.area_m2 / self.cell_m**2
         self.records.append(rect_dict(region, kind, step, area_cells=area_cells, **extra))
         if kind == "fresh":  # the leader writes meeting regions; the robot its own fresh ones
-            self.history.set(
-                HistoryEntry.region(
-                    self.robot_id,
-                    (region.x_m, region.y_m),
-                    region.width_m,
-                    region.height_m,
-                    step,
-                    kind=kind,
-                )
-            )
+            self.history.set(region_entry(region, step, kind))
         self.coverer = None
         self.margin_coverer = None
         self.remnants = np.zeros((0, 2))
@@ -186,14 +203,27 @@ class SOSAgent(Agent):
             action = getattr(self, "_" + self.phase)(view)
             if action is not None:
                 break
+        self._last_pos = view.xy_m.copy()
         if not isinstance(action, FollowPath):
             self._followed = False
+            if self.phase != "done":
+                self.idle_steps += 1
+            self._count_step("idle" if self.phase != "done" else "done")
             return Idle()
+        cov = self.margin_coverer if self.phase == "margin" else self.coverer
+        if self.phase in ("cover", "margin") and cov is not None and not cov.near:
+            self.travel_steps += 1
+            self._count_step("travel")
+        else:
+            self._count_step(self.phase)
         waypoints = clip_to_world(
             action.waypoints_m, self.ctx.grid_shape, self.cell_m, self.inset_m
         )
         self._followed = True
         return FollowPath(waypoints)
+
+    def _count_step(self, what: str) -> None:
+        self.phase_steps[what] = self.phase_steps.get(what, 0) + 1
 
     def _start(self, view: RobotView) -> None:
         """Algorithm 3, lines 1-4: the initial region, from eq. 7 with the whole budget."""
@@ -221,10 +251,26 @@ class SOSAgent(Agent):
         anchor_pos, anchor_step = self._anchor
         if not self._followed or math.dist(pos, anchor_pos) > 2 * self.cell_m:
             self._anchor = (pos.copy(), view.step)
+            self._replanned = False
+        elif not self._replanned and math.dist(pos, self._last_pos) < 0.25 * self.step_m:
+            # the first step without progress: re-plan from here (the path may lead into cells
+            # sensed as an obstacle since, e.g. a thin wall); give up only after stuck_steps
+            self._replanned = True
+            self.no_progress_replans += 1
+            self._replan()
         elif view.step - anchor_step >= int(self.params["stuck_steps"]):
             self._anchor = (pos.copy(), view.step)
             self.stuck += 1
             self._on_stuck()
+
+    def _replan(self) -> None:
+        """Forget the cached paths (travel, lane run, detour): the next step plans afresh."""
+        self.nav.clear()
+        for cov in (self.coverer, self.margin_coverer):
+            if cov is not None:
+                cov.invalidate()
+        if self.roamer is not None:
+            self.roamer.follower.clear()
 
     def _on_stuck(self) -> None:
         """No progress for ``stuck_steps``: give up the current target."""
@@ -253,24 +299,25 @@ class SOSAgent(Agent):
         self.phase = "cover"
         return None
 
-    def _coverer(self, region: Region, start_m: np.ndarray) -> CachedCoverer:
-        return CachedCoverer(
+    def _coverer(self, region: Region, start_m: np.ndarray) -> SOSCoverer:
+        return SOSCoverer(
             region,
             self.lane_m,
             self.cell_m,
             start_m,
+            self.masks,
             clearance_m=self.ctx.inflate_cells * self.cell_m,
             bug_max_steps=int(self.params["bug_max_steps"]),
         )
 
-    def _coverer_path(self, view: RobotView, cov: CachedCoverer) -> Action | None:
+    def _coverer_path(self, view: RobotView, cov: SOSCoverer) -> Action | None:
         """The zigzag's next path; None when the pattern is finished.
 
         Away from the region (farther than r from it) the robot travels to the pattern's next
         point on a soft-aware path; near it, it follows the coverer's lane runs and detours.
         """
         pos = view.xy_m
-        cov.use(self.masks, view.map.cells, view.map.obstacle_revision, self.sides)
+        cov.use(view.map.cells, view.map.obstacle_revision, self.sides)
         reach = cov.reach_tol_m
         escape = self.nav.step_out(view)
         if escape is not None:  # inside the clearance of an obstacle: out of it first
@@ -305,10 +352,10 @@ class SOSAgent(Agent):
         return Idle()
 
     def _out_of_reach(self, region: Region, view: RobotView) -> bool:
-        """Whether merely getting to the region would take more than ``reach_share`` of the
-        time left (straight-line distance at full speed): then it is not worth the trip."""
+        """Whether merely getting to the region would take more than ``fresh_reach_share`` of
+        the time left (straight-line distance at full speed): then it is not worth the trip."""
         steps = region.distance_to_m(view.xy_m) / self.step_m
-        return steps > float(self.params["reach_share"]) * self._time_left(view.step)
+        return steps > float(self.params["fresh_reach_share"]) * self._time_left(view.step)
 
     def _inaccessible(self, region: Region, view: RobotView) -> bool:
         """Inaccessible after all: beyond a sensed wall, explored by others or obstacles, less
@@ -357,9 +404,9 @@ class SOSAgent(Agent):
         assert self.region is not None
         p = self.params
         if seeds and self.seed_rounds < int(p["seed_rounds"]):
-            seeds = sample_seeds(self.region, int(p["seeds"]), self.rng)
+            samples = sample_seeds(self.region, int(p["seeds"]), self.rng)
             _, points = unexplored_estimate(
-                self.region, view.map.cells, seeds, self.cell_m, from_xy_m=view.xy_m
+                self.region, view.map.cells, samples, self.cell_m, from_xy_m=view.xy_m
             )
             if len(points):
                 rows, cols = xy_to_cells(points, self.cell_m)
@@ -421,7 +468,7 @@ class SOSAgent(Agent):
         if self._time_left(step) < float(self.params["fresh_min_steps"]) or (
             self._fresh_step == step
         ):
-            self._start_roam()
+            self._refuse("time" if self._fresh_step != step else "again")
             return
         self._fresh_step = step
         plan = self.fresh.plan(
@@ -431,13 +478,19 @@ class SOSAgent(Agent):
             list(self.knowledge.regions.values()),
             self.own_regions,
             self.masks,
+            self._partly_inaccessible(view),
         )
-        if (
-            plan is None
-            or self._inaccessible(plan.region, view)
-            or self._out_of_reach(plan.region, view)
-        ):
-            self._start_roam()  # no room near enough for a fresh region: explore what is left
+        reason = (
+            "no_room"
+            if plan is None
+            else "inaccessible"
+            if self._inaccessible(plan.region, view)
+            else "out_of_reach"
+            if self._out_of_reach(plan.region, view)
+            else None
+        )
+        if reason is not None or plan is None:
+            self._refuse(reason or "no_room")  # no room near enough: explore what is left
             return
         self.fresh_regions += 1
         self.assign(plan.region, "fresh", step, margin_m=self.margin_m)
@@ -454,6 +507,27 @@ class SOSAgent(Agent):
             self.margin_coverer = self._coverer(plan.strip, view.xy_m)
             self.phase = "margin"
 
+    def _partly_inaccessible(self, view: RobotView) -> bool:
+        """Whether X_i turned out partly inaccessible (section III-A): it reaches beyond the
+        grid, or its zigzag skipped lane points (obstacles, outside, enclosed)."""
+        region = self.region
+        if region is None:
+            return False
+        rows, cols = view.map.cells.shape
+        outside = (
+            region.x_m < 0.0
+            or region.y_m < 0.0
+            or region.x2_m > cols * self.cell_m
+            or region.y2_m > rows * self.cell_m
+        )
+        skipped = self.coverer is not None and len(self.coverer.zigzag.skipped) > 0
+        return outside or skipped
+
+    def _refuse(self, reason: str) -> None:
+        """No fresh region (``reason``): roam instead; counted per reason."""
+        self.fresh_refused[reason] = self.fresh_refused.get(reason, 0) + 1
+        self._start_roam()
+
     def _start_roam(self) -> None:
         if self.roamer is None:
             self.roamer = Roamer(
@@ -461,6 +535,8 @@ class SOSAgent(Agent):
             )
         self.roamer.follower.clear()
         self.nav.clear()
+        if self.phase != "roam":
+            self.roam_starts += 1
         self.phase = "roam"
 
     def _roam(self, view: RobotView) -> Action | None:
@@ -479,13 +555,19 @@ class SOSAgent(Agent):
         """The counters reported in ``outputs`` (module docstring)."""
         k = self.knowledge
         return {
+            "fresh_regions": self.fresh_regions,
+            "margins": len(self.margin_records),
+            "trapped_crossings": self.nav.trapped_crossings,
             "soft_crossings": k.crossings,
             "intrusion_steps": k.intrusion_steps,
             "excused_steps": k.excused_steps,
             "remnant_rounds": self.remnant_rounds,
-            "fresh_regions": self.fresh_regions,
-            "margins": len(self.margin_records),
+            "roam_starts": self.roam_starts,
             "stuck": self.stuck,
+            "no_progress_replans": self.no_progress_replans,
+            "travel_steps": self.travel_steps,
+            "idle_steps": self.idle_steps,
+            **{f"fresh_refused_{k}": v for k, v in sorted(self.fresh_refused.items())},
         }
 
     def snapshot(self) -> dict[str, Any]:

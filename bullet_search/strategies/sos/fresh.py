@@ -21,22 +21,20 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.errors import InputError
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.navigation.planner import NavGrid
 from bullet_search.strategies.base import RobotView, StrategyContext
 from bullet_search.strategies.frontier import FrontierAgent
 from bullet_search.strategies.sos.extent import side_known_mask, unknown_fraction
+from bullet_search.strategies.sos.formulas import margin_time_steps, region_area_cells
 from bullet_search.strategies.sos.margins import facing_side, margin_strip, strip_sweep_steps
-from bullet_search.strategies.sos.planning import AgentMasks
-from bullet_search.strategies.sos.regions import (
-    Region,
+from bullet_search.strategies.sos.placement import (
+    PlacementError,
     fresh_region,
     fresh_region_direction,
-    margin_time_steps,
-    region_area_cells,
-    regions_mask,
 )
+from bullet_search.strategies.sos.planning import AgentMasks
+from bullet_search.strategies.sos.region import Region, regions_mask
 
 
 @dataclass(frozen=True)
@@ -52,10 +50,17 @@ class FreshPlan:
 class FreshPlanner:
     """Places a robot's fresh region (module docstring)."""
 
-    def __init__(self, ctx: StrategyContext, params: dict[str, Any], margin_m: float) -> None:
+    def __init__(
+        self,
+        ctx: StrategyContext,
+        params: dict[str, Any],
+        margin_m: float,
+        separation_m: float | None = None,
+    ) -> None:
         self.ctx = ctx
         self.params = params
         self.margin_m = margin_m
+        self.separation_m = margin_m if separation_m is None else separation_m
         self.lane_m = 2.0 * ctx.r_m
         self.step_m = ctx.gamma * ctx.cell_m
 
@@ -74,6 +79,7 @@ class FreshPlanner:
         others: list[Region],
         own: list[Region],
         masks: AgentMasks,
+        partly_inaccessible: bool = True,
     ) -> FreshPlan | None:
         """The fresh region for a robot at ``view`` (None when none can be placed)."""
         p = self.params
@@ -92,30 +98,43 @@ class FreshPlanner:
             min_clearance_m=float(p["fresh_clearance_m"]),
             max_range_m=float(p["fresh_range_m"]),
         )
-        strip, strip_steps = self.margin_for(view, robot_id, current, direction, others)
-        area_m2 = (
-            region_area_cells(c.r_cells, c.gamma, c.tau_steps, view.step + strip_steps)
-            * c.cell_m**2
+        strip, strip_steps = self.margin_for(
+            view, robot_id, current, direction, others, partly_inaccessible
         )
-        try:
-            region = fresh_region(
-                view.xy_m,
-                area_m2,
-                self.margin_m,
-                c.r_m,
-                soft,
-                occupied,
-                [*others, *own],
-                c.cell_m,
-                direction=direction,
-                known_mask=known,
-                cone_deg=float(p["fresh_cone_deg"]),
-                aspects=tuple(p["aspects"]),
-                lane_spacing_m=self.lane_m,
-                owner=robot_id,
-                assigned_step=view.step,
+
+        def place(after_steps: float) -> Region | None:
+            area_m2 = (
+                region_area_cells(c.r_cells, c.gamma, c.tau_steps, view.step + after_steps)
+                * c.cell_m**2
             )
-        except InputError:
+            try:
+                return fresh_region(
+                    view.xy_m,
+                    area_m2,
+                    self.separation_m,
+                    c.r_m,
+                    soft,
+                    occupied,
+                    others,
+                    c.cell_m,
+                    direction=direction,
+                    known_mask=known,
+                    cone_deg=float(p["fresh_cone_deg"]),
+                    aspects=tuple(p["aspects"]),
+                    lane_spacing_m=self.lane_m,
+                    owner=robot_id,
+                    assigned_step=view.step,
+                    max_bad_share=1.0 - float(p["min_fraction"]),
+                    own=own,
+                    own_gap_m=self.margin_m,
+                )
+            except PlacementError:
+                return None
+
+        region = place(strip_steps)
+        if region is not None and p["sizing"] == "travel":  # variant: minus the way there
+            region = place(strip_steps + region.distance_to_m(view.xy_m) / self.step_m)
+        if region is None:
             return None
         return FreshPlan(region, strip, strip_steps, self.tau0(view.step))
 
@@ -126,19 +145,23 @@ class FreshPlanner:
         current: Region | None,
         direction: np.ndarray,
         others: list[Region],
+        partly_inaccessible: bool = True,
     ) -> tuple[Region | None, float]:
         """The strip of the current region's margin facing ``direction`` and its time budget.
 
-        Used only when the robot is within 2m of it, it does not enter a region of Z and at
-        least a quarter of it is unexplored; the budget is its sweep time plus the way there,
-        capped by tau0 of eq. 9.
+        Section III-E: margins "are to be used by robots whose exploration regions are partly
+        inaccessible" and "a margin is a path from the current location of the robot to its new
+        exploration region": so only when ``partly_inaccessible``, and only when the robot is
+        at most the region's long side plus m from the strip (it is on the way), the strip
+        enters no region of Z and at least a quarter of it is unexplored. The budget is its
+        sweep time plus the way there, capped by tau0 of eq. 9.
         """
-        if current is None:
+        if current is None or not partly_inaccessible:
             return None, 0.0
         strip = margin_strip(current, facing_side(direction), self.margin_m)
         strip = strip.assigned(robot_id, view.step)
         reach_m = strip.distance_to_m(view.xy_m)
-        if reach_m > 2.0 * self.margin_m or any(strip.overlaps(z) for z in others):
+        if reach_m > current.long_side_m + self.margin_m or any(strip.overlaps(z) for z in others):
             return None, 0.0
         share = unknown_fraction(strip, view.map.cells, self.ctx.cell_m)
         if share < 0.25:

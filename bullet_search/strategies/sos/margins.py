@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from bullet_search.strategies.sos.regions import Region
+from bullet_search.strategies.sos.region import Region
 
 SIDES = ("east", "north", "west", "south")
 _NORMALS = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
@@ -52,7 +52,7 @@ def strip_sweep_steps(
 
 def rect_dict(region: Region, kind: str, step: int, **extra: object) -> dict:
     """The ``outputs`` entry of a region or margin, as ``render.overlays`` reads it."""
-    out = {
+    out: dict[str, object] = {
         "owner": region.owner,
         "kind": kind,
         "step": int(step),

@@ -1,4 +1,26 @@
-"""SOS's declared parameters (``--param KEY=VALUE``; docs/paper-map.md, section III).
+"""The soft obstacle strategy's parameters, declared (``--param KEY=VALUE``; docs/paper-map.md).
+
+The defaults are the paper's SOS (section III, rule by rule in ``docs/paper-map.md``); each
+departure this code once made is a named *variant* that a run switches on with ``--param``:
+
+- ``world_extent``: paper ``sensed``; variant ``map`` (the world's rectangle known at once)
+- ``reassign``: paper ``fresh``; variant ``keep`` (a member busy on its region keeps it)
+- ``travel``: paper ``bug``; variant ``dijkstra`` (global shortest path with Z costs)
+- ``fresh_reach_share``: paper ``1.0``; variant ``0.5`` (refuse a fresh region beyond half
+  the time left)
+- ``margin_layout``: paper ``own``; variant ``shared`` (neighbours share one margin: m apart)
+- ``sizing``: paper ``eq7`` (area pi r^2 + 2 gamma r (tau - t - Delta T)); variant ``travel``
+  (the time to reach the region taken off first, so a far region is smaller)
+
+Where the paper is silent the choice is written down here and in ``docs/paper-map.md``:
+``world_extent="sensed"`` follows "boundaries can be detected when encountered" (a side is known
+once any cell of it was sensed); ``reassign="fresh"`` is Algorithm 2 ("gets the exploration
+region X_j" for every member); ``travel="bug"`` is "straight lines ... avoiding obstacles or soft
+obstacles" with Distance Bug, B = C U Z crossed "only if it would otherwise be trapped" (no path
+that avoids B exists within ``travel_bug_steps``); ``fresh_reach_share=1.0`` refuses a fresh
+region only when merely reaching it would take all the time left ("based on the remaining search
+time"); ``margin_layout="own"``: every region X_i has its own margin M_i of width m (eq. 10's
+M_i U X_i), so two neighbours are 2m apart.
 
 Validated by ``strategies.params.parse_params``; ``margin_cells`` is checked against the run's
 sensing range by ``sos_params`` (m >= 2r, paper section III-E).
@@ -6,25 +28,58 @@ sensing range by ``sos_params`` (m >= 2r, paper section III-E).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Any
 
+from bullet_search.errors import InputError
+from bullet_search.strategies.base import StrategyContext
 from bullet_search.strategies.frontier import FrontierParams
-from bullet_search.strategies.params import param
+from bullet_search.strategies.params import param, parse_params
 
 
 @dataclass(frozen=True)
 class SOSParams(FrontierParams):
     """Parameters of the soft obstacle strategy (besides the frontier ones it shares)."""
 
+    # --- the paper's rules and their variants ---------------------------------------------
+    world_extent: str = param(
+        "sensed",
+        choices=("sensed", "map"),
+        doc='"sensed": a side is known once seen (paper); "map": the map\'s rectangle',
+    )
+    reassign: str = param(
+        "fresh",
+        choices=("fresh", "keep"),
+        doc='"fresh": every member a fresh region (Alg. 2); "keep": a busy member keeps its own',
+    )
+    travel: str = param(
+        "bug",
+        choices=("bug", "dijkstra"),
+        doc='"bug": straight lines, Distance Bug round obstacles and B (paper); "dijkstra"',
+    )
+    fresh_reach_share: float = param(
+        1.0, gt=0, le=1, doc="a fresh region farther than this share of the time left is refused"
+    )
+    margin_layout: str = param(
+        "own",
+        choices=("own", "shared"),
+        doc='"own": each region its own margin, 2m apart (eq. 10); "shared": m apart',
+    )
+    sizing: str = param(
+        "eq7",
+        choices=("eq7", "travel"),
+        doc='"eq7": area of eq. 7 (paper); "travel": eq. 7 after the way to the region',
+    )
+    # --- sizes and rules the paper leaves open ---------------------------------------------
     margin_cells: float | None = param(None, gt=0, doc="margin width m, cells; None: 2r")
     aspects: tuple[float, ...] = param(
         (1.0, 2.0), ge=1, doc="region shapes tried at meetings and for fresh regions"
     )
-    initial_aspect: float = param(1.0, gt=0, doc="shape of each robot's first region")
+    initial_aspect: float = param(1.0, ge=1, doc="shape of each robot's first region")
     seeds: int = param(64, ge=1, doc="seeds sampled over a region when its pattern ends")
     seed_rounds: int = param(2, ge=0, doc="at most this many remnant rounds per region")
     min_fraction: float = param(
-        0.1, ge=0, doc="worth covering: remnants >= this share of what a fresh region gives"
+        0.1, ge=0, le=1, doc="worth covering: remnants >= this share of what a fresh region gives"
     )
     fresh_cone_deg: float = param(45.0, gt=0, doc="cone of directions a fresh region heads in")
     fresh_clearance_m: float = param(
@@ -32,25 +87,43 @@ class SOSParams(FrontierParams):
     )
     fresh_range_m: float = param(15.0, gt=0, doc="how far around the robot that area is looked for")
     fresh_min_steps: int = param(40, ge=0, doc="less time left than this: no fresh region, roam")
-    reach_share: float = param(
-        0.5, gt=0, doc="a region farther than this share of the time left is out of reach"
-    )
     stuck_steps: int = param(30, ge=1, doc="no progress for this many steps: give up the target")
     keep_share: float = param(
-        0.5, ge=0, doc="a member keeps its region at a meeting if this much is left to cover"
+        0.5, ge=0, le=1, doc='reassign="keep": a member keeps its region if this much is left'
     )
     max_plans: int = param(40, ge=1, doc="re-plans of one travel goal before it is given up")
     bug_max_steps: int = param(
         3_000, ge=1, doc="Distance Bug cell moves per zigzag detour (150 m of boundary)"
     )
-    world_extent: str = param(
-        "map",
-        choices=("map", "sensed"),
-        doc='"map": the map\'s rectangle is the world; "sensed": sides once seen',
+    travel_bug_steps: int = param(
+        12_000, ge=1, doc='travel="bug": cell moves before the robot counts as trapped'
     )
+    # --- travel="dijkstra" only ------------------------------------------------------------
     soft_cost: float = param(40.0, ge=0, doc="extra metres per metre inside Z on a path avoiding Z")
     trap_factor: float = param(
         1.5, gt=0, doc="trapped: the Z-avoiding path is longer than this x the shortest ..."
     )
     trap_slack_m: float = param(5.0, ge=0, doc="... plus this: then cross Z, at trap_cost")
     trap_cost: float = param(3.0, ge=0, doc="extra metres per metre inside Z when trapped")
+
+
+def sos_params(
+    ctx: StrategyContext, base: dict[str, Any] | None = None, strategy: str = "sos"
+) -> tuple[SOSParams, float]:
+    """Validated parameters and the margin width m in metres (InputError when m < 2r).
+
+    ``base`` overrides the defaults before the run's own ``--param`` values (a bundle such as
+    ``sos-plus``)."""
+    params = parse_params(SOSParams, ctx.params, strategy)
+    if base:
+        given = set(ctx.params or {})
+        params = replace(params, **{k: v for k, v in base.items() if k not in given})
+    m_cells = params.margin_cells
+    if m_cells is None:
+        m_cells = 2.0 * ctx.r_cells
+    if m_cells < 2.0 * ctx.r_cells - 1e-9:
+        raise InputError(
+            f"margin_cells m = {m_cells:g} must be >= 2r = {2.0 * ctx.r_cells:g} cells "
+            "(paper section III-E)"
+        )
+    return params, float(m_cells) * ctx.cell_m
