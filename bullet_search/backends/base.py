@@ -92,6 +92,8 @@ class Backend(Protocol):
     """What the simulation loop needs from a backend (docs/design.md, "Backends")."""
 
     name: str
+    sensing_centre: str
+    """Where the sensing disk is centred: "cell" (the robot's cell centre) or "exact"."""
     has_camera: bool
     sensing_slack_cells: float
 

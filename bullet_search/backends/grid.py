@@ -25,6 +25,7 @@ class GridBackend:
     """Kinematic gridworld backend (no physics engine)."""
 
     name = "grid"
+    sensing_centre = "cell"  # the disk is centred on the robot's cell (see sense)
     has_camera = False
     sensing_slack_cells = 0.0  # the disk of radius r, exactly
 

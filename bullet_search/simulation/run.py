@@ -72,6 +72,7 @@ def run(
 def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) -> Result:
     """Turn a finished simulation into a Result (metrics: docs/design.md, "Metrics")."""
     config = sim.config
+    losses = sim.ledger.finish(sim.tau, sim.area_max)
     robots = [
         robot_metrics(
             r.robot_id,
@@ -82,6 +83,8 @@ def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) 
             sim.area_max,
             sim.tau,
             sim.breakdown[r.robot_id],
+            explored=int(sim.tracker.explored_cells[r.robot_id]),
+            losses=losses[r.robot_id],
         )
         for r in sim.robots
     ]

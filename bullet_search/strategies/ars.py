@@ -1,6 +1,8 @@
 """The accidental rendezvous strategy, ARS (after Wellman et al. 2011; SPEC section 6).
 
-Frontier exploration (``FrontierAgent``, Yamauchi 1997) plus sectors: robots meet only by
+Frontier exploration (``FrontierAgent``, Yamauchi 1997; goals selected by information gain,
+``selection = "gain"``, which the paper allows: "frontiers differ in how they are selected")
+plus sectors: robots meet only by
 accident; at each meeting the leader divides the plane around the meeting point into P
 unbounded angular sectors of width 2π/P, one per member (``coordination.sectors.plan_sectors``:
 boundaries put between the robots, then the Hungarian algorithm keeps each robot in the sector
@@ -37,7 +39,7 @@ from bullet_search.coordination.meetings import Meeting
 from bullet_search.coordination.sectors import Sector, plan_sectors
 from bullet_search.navigation.planner import NavGrid
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
-from bullet_search.strategies.frontier import FrontierAgent, FrontierParams
+from bullet_search.strategies.frontier import FrontierAgent, GainFrontierParams
 
 
 def sector_of(history: History, robot_id: int) -> Sector | None:
@@ -110,7 +112,7 @@ class ARSStrategy(Strategy):
     name = "ars"
     coordinates = True
     description = "accidental rendezvous: frontiers, sectors assigned at meetings (Wellman 2011)"
-    params_type = FrontierParams
+    params_type = GainFrontierParams
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)

@@ -10,7 +10,7 @@ import pytest
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 from bullet_search.simulation.run import run
-from bullet_search.strategies.frontier import FrontierParams
+from bullet_search.strategies.frontier import FrontierParams, GainFrontierParams
 from bullet_search.strategies.params import (
     StrategyParams,
     describe_params,
@@ -98,7 +98,7 @@ def test_built_in_strategies_declare_their_parameters():
     declared = {name: registry.get(name).params_type for name in ("frontier", "ars", "prs", "sos")}
     assert declared == {
         "frontier": FrontierParams,
-        "ars": FrontierParams,
+        "ars": GainFrontierParams,  # frontier goals by information gain
         "prs": PRSParams,
         "sos": SOSParams,
     }

@@ -65,6 +65,7 @@ class BulletBackend:
     """Backend protocol on PyBullet; owns one ``PhysicsClient`` between ``reset`` and ``close``."""
 
     name = "bullet"
+    sensing_centre = "exact"  # the lidar scans from the robot's position
     has_camera = True
     sensing_slack_cells = 1.0  # the lidar polygon marks the cells its rim touches
 
