@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Literal
+from typing import Any, Literal
 
 import cv2
 import numpy as np
@@ -398,9 +398,9 @@ def soft_aware_path(
     soft_blocked: np.ndarray,
     cell_m: float,
     max_steps: int = 50_000,
-    **kwargs,
+    **kwargs: Any,
 ) -> BugResult:
-    """Distance Bug that avoids soft obstacles unless trapped (SPEC section 6).
+    """Distance Bug that avoids soft obstacles unless trapped (paper section III-A).
 
     First attempt: hard and soft obstacles both block -- except the soft components that
     contain the start or the goal, which the robot must be able to leave or enter (a robot

@@ -75,7 +75,9 @@ def wrap(text: str, width_in: float, font_pt: float = TITLE_PT) -> str:
     return "\n".join(textwrap.fill(line, chars) for line in text.splitlines())
 
 
-def legend_outside(fig: Any, handles: Sequence[Any], loc: str = "outside right upper", **kw: Any):
+def legend_outside(
+    fig: Any, handles: Sequence[Any], loc: str = "outside right upper", **kw: Any
+) -> Any:
     """A figure legend outside the axes (constrained layout makes room for it)."""
     return fig.legend(handles=list(handles), loc=loc, **kw)
 

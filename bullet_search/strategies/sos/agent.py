@@ -67,6 +67,7 @@ from bullet_search.strategies.sos.formulas import (
 from bullet_search.strategies.sos.fresh import FreshPlanner, Roamer
 from bullet_search.strategies.sos.knowledge import Interference
 from bullet_search.strategies.sos.margins import rect_dict
+from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.planning import (
     AgentMasks,
     clip_to_world,
@@ -103,7 +104,7 @@ class SOSAgent(Agent):
         robot_id: int,
         ctx: StrategyContext,
         rng: np.random.Generator,
-        params: dict[str, Any],
+        params: SOSParams,
         margin_m: float,
         separation_m: float | None = None,
     ) -> None:

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
@@ -28,6 +27,7 @@ from bullet_search.strategies.frontier import FrontierAgent
 from bullet_search.strategies.sos.extent import side_known_mask, unknown_fraction
 from bullet_search.strategies.sos.formulas import margin_time_steps, region_area_cells
 from bullet_search.strategies.sos.margins import facing_side, margin_strip, strip_sweep_steps
+from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.placement import (
     PlacementError,
     fresh_region,
@@ -53,7 +53,7 @@ class FreshPlanner:
     def __init__(
         self,
         ctx: StrategyContext,
-        params: dict[str, Any],
+        params: SOSParams,
         margin_m: float,
         separation_m: float | None = None,
     ) -> None:
@@ -178,7 +178,7 @@ class Roamer(FrontierAgent):
         robot_id: int,
         ctx: StrategyContext,
         rng: np.random.Generator,
-        params: dict[str, Any],
+        params: SOSParams,
         masks: AgentMasks,
         on_path: Callable[[np.ndarray, np.ndarray], None],
     ) -> None:

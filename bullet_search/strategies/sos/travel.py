@@ -19,8 +19,6 @@ robot's ``Interference``. ``step_out`` gets a robot out of an obstacle's clearan
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
@@ -29,6 +27,7 @@ from bullet_search.navigation.follower import PathFollower
 from bullet_search.navigation.grid import polyline_blocked_m, segment_blocked_m, xy_to_cell
 from bullet_search.strategies.base import RobotView, StrategyContext
 from bullet_search.strategies.sos.knowledge import Interference
+from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.planning import (
     AgentMasks,
     Traveller,
@@ -48,7 +47,7 @@ class Navigator:
     def __init__(
         self,
         ctx: StrategyContext,
-        params: dict[str, Any],
+        params: SOSParams,
         masks: AgentMasks,
         knowledge: Interference,
     ) -> None:
