@@ -8,7 +8,7 @@ Runs both strategies on the grid backend for the full τ, for each seed, in two 
   neither strategy draws random numbers, so every seed gives the same run — the table says so);
 - ``jittered``: per seed, the start area's centre is moved by a draw from that seed's generator
   (x by U(-4, 4) m, y by U(-0.5, 1.0) m; world2's start stays by the south wall), so that the
-  "mean ± std pooled over robots" of SPEC section 5 pools genuinely different runs.
+  "mean ± std pooled over robots" of docs/metrics.md pools genuinely different runs.
 
 Coverage is % of A(τ), mean ± std pooled over all robots of all runs (the paper's protocol).
 """

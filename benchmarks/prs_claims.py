@@ -5,7 +5,7 @@
 
 Runs every (strategy, N, seed) on the grid backend for the full τ (k = 0.6 by default), two
 worker processes at a time, and prints a Markdown table: coverage in % of A(τ) as mean ± std
-pooled over the robots of all runs (the paper's protocol, SPEC section 5), the mean of the
+pooled over the robots of all runs (the paper's protocol, docs/metrics.md), the mean of the
 per-run std (sustainability within a team), and the interrupted share of τ split into its
 causes (meetings, driving back to a rendezvous, waiting there). "+ outbound" adds, for PRS, the
 steps spent driving out again from a rendezvous point before sensing anything new (reported
@@ -28,7 +28,7 @@ from bullet_search.experiments.summary import PAPER_COVERAGE
 from bullet_search.simulation.run import run
 from bullet_search.strategies.registry import default_registry
 
-PAPER = PAPER_COVERAGE  # (N, strategy) -> (mean, std) % of A(τ), SPEC section 2
+PAPER = PAPER_COVERAGE  # (N, strategy) -> (mean, std) % of A(τ), docs/paper-map.md
 CAUSES = ("meeting", "rendezvous_travel", "rendezvous_wait")
 
 

@@ -7,12 +7,12 @@
 Runs every (world, strategy, seed) on the grid backend for the full τ (N = 8, k = 0.6:
 τ = 521 steps), two worker processes at a time, and prints per world and pooled over the
 three worlds: coverage in % of A(τ) as mean ± std pooled over the robots of all runs (the
-paper's protocol, SPEC section 5; the std is "sustainability"), the mean per-run std, the union
+paper's protocol, docs/metrics.md; the std is "sustainability"), the mean per-run std, the union
 in % of the free cells, meetings per run, and for SOS its soft-obstacle counters (paths that
 crossed others' regions because trapped, unexcused steps inside them). Seeds change the start
 poses (jittered, random headings) and SOS's seeds, so each seed is a different run.
 
-The claim (paper section IV, SPEC section 2): SOS's mean coverage is above ARS's and its std
+The claim (paper section IV, docs/paper-map.md): SOS's mean coverage is above ARS's and its std
 below ARS's. The last lines say whether that holds, per world and pooled. ``--param`` values
 go to SOS only (JSON values: numbers, true/false, "strings").
 """
@@ -31,7 +31,7 @@ from bullet_search.experiments.summary import PAPER_COVERAGE
 from bullet_search.simulation.run import run
 from bullet_search.strategies.registry import default_registry
 
-PAPER = {s: PAPER_COVERAGE[(8, s)] for s in ("sos", "ars")}  # N = 8, 150 runs, SPEC section 2
+PAPER = {s: PAPER_COVERAGE[(8, s)] for s in ("sos", "ars")}  # N = 8, 150 runs, docs/paper-map.md
 
 
 def measure(job: tuple[str, str, int, int, float, dict]) -> dict:

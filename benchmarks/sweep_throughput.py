@@ -1,4 +1,4 @@
-"""Sweep throughput (SPEC section 9): `python benchmarks/sweep_throughput.py`.
+"""Sweep throughput (benchmarks/results.md): `python benchmarks/sweep_throughput.py`.
 
 1. A fixed set of grid runs (world2, ``--strategy`` (default frontier), N = 3, k = 0.6, seeds
    0..``--runs``-1) swept into a fresh database with 1 and with 2 local worker processes; the

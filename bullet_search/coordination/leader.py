@@ -1,4 +1,4 @@
-"""Leader election by closeness centrality on a meeting group's graph (SPEC section 6).
+"""Leader election by closeness centrality on a meeting group's graph (docs/coordination.md).
 
 After Kim et al. (2013): the local leader is the robot closest, in hops, to all the others.
 All functions take a square boolean adjacency matrix (the diagonal is ignored) whose rows follow

@@ -3,7 +3,7 @@
 At a meeting the leader divides the plane around the apex (the meeting point) into P unbounded
 angular sectors of width 2π/P, one per robot; afterwards each robot prefers frontiers inside its
 own sector. Sectors ignore walls and world boundaries — which is what makes the assignment uneven
-near a wall (SPEC section 6). Angles are radians, counter-clockwise from +x, world frame.
+near a wall (docs/coordination.md). Angles are radians, counter-clockwise from +x, world frame.
 """
 
 from __future__ import annotations

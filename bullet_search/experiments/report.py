@@ -122,7 +122,7 @@ def fmt_explored(s: GroupStats) -> str:
 
 
 def paper_rows() -> list[list[str]]:
-    """The paper's coverage table (SPEC section 2), % of A(τ), mean ± std over robots."""
+    """The paper's coverage table (docs/paper-map.md), % of A(τ), mean ± std over robots."""
     rows = []
     for n in sorted(PAPER_EXPERIMENT):
         rows.append(

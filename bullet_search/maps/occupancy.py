@@ -1,4 +1,4 @@
-"""A robot's own occupancy map on the world grid (SPEC section 5).
+"""A robot's own occupancy map on the world grid (docs/metrics.md).
 
 Each robot keeps one; maps are fused only at meetings. Cells are UNKNOWN, FREE or OCCUPIED
 (``bullet_search.maps.cells``). Once a cell is known occupied it stays occupied: a later

@@ -5,7 +5,7 @@ A run folder holds the final owner grid (``explored.npz``: ``coverage_owner``, `
 meetings and strategy overlays (``result.json``) and the config (``config.json``). What it does
 not hold is *when* each cell was explored; that is re-derived here:
 
-- The gridworld's sensing (a disk of radius r cells around the robot's cell, SPEC section 5) is
+- The gridworld's sensing (a disk of radius r cells around the robot's cell, docs/metrics.md) is
   replayed along the saved poses with the first-sensed rule (earliest step first, lowest robot id
   within a step), giving each free cell the step at which it was first sensed. For a grid run
   this reproduces the run's own bookkeeping: the replayed owner grid equals the saved

@@ -1,4 +1,4 @@
-"""The accidental rendezvous strategy, ARS (after Wellman et al. 2011; SPEC section 6).
+"""The accidental rendezvous strategy, ARS (after Wellman et al. 2011; docs/coordination.md).
 
 Frontier exploration (``FrontierAgent``, Yamauchi 1997; goals selected by information gain,
 ``selection = "gain"``, which the paper allows: "frontiers differ in how they are selected")

@@ -1,4 +1,4 @@
-"""The periodic rendezvous strategy, PRS (after Hourani et al. 2013; paper section IV-A, SPEC 6).
+"""The periodic rendezvous strategy, PRS (after Hourani et al. 2013; paper section IV-A).
 
 Robots that meet form a **team** (the members plus the teams they already belong to, as far as
 they know: each agent keeps its team and its schedule in its own memory, and the leader also

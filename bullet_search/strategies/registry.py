@@ -1,4 +1,4 @@
-"""Strategies by name (SPEC section 3): built-ins plus any registered by a user's package.
+"""Strategies by name (docs/design.md): built-ins plus any registered by a user's package.
 
 A user adds a strategy without editing the core in one of three ways:
 

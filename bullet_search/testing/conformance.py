@@ -1,4 +1,4 @@
-"""Strategy conformance kit (SPEC sections 3 and 10), modelled on PettingZoo's ``api_test``.
+"""Strategy conformance kit (docs/design.md), modelled on PettingZoo's ``api_test``.
 
 ``check_strategy(name, backend)`` runs one registered strategy on a small world built in code,
 stepping a ``Simulation`` exactly as ``simulation.run.run`` builds it, and raises
@@ -13,7 +13,7 @@ stepping a ``Simulation`` exactly as ``simulation.run.run`` builds it, and raise
    where the wheels brake from full speed (<= ``brake_m``).
 3. Determinism: a second run of the same config through ``run()`` gives the identical result
    dict (``timing`` aside) and identical pose series.
-4. SPEC section 10 invariants, every step: no robot leaves the world or enters an obstacle —
+4. docs/design.md invariants, every step: no robot leaves the world or enters an obstacle —
    grid: the robot's cell and the cells along its last move are free in ground truth
    (``snapshot.truth_occupied``); bullet: the body circle (radius ``robot_radius_m``) stays inside
    the world and clear of the exact obstacle polygons, within ``penetration_m`` (contact

@@ -1,4 +1,4 @@
-"""Worlds: validated geometry loaded from YAML, rasterised onto the grid (SPEC section 4)."""
+"""Worlds: validated geometry loaded from YAML, rasterised onto the grid (worlds/README.md)."""
 
 from bullet_search.world.loader import list_worlds, load_world
 from bullet_search.world.model import World

@@ -1,4 +1,4 @@
-"""Exact obstacle shapes as shapely polygons (SPEC section 4).
+"""Exact obstacle shapes as shapely polygons (worlds/README.md).
 
 Boxes are rotated rectangles; cylinders are discs (as 64-gons for shapely, exact where it
 matters: clearances and bounds); interior walls are rectangles of the wall's thickness around

@@ -1,4 +1,4 @@
-"""Load and validate world files (SPEC section 4).
+"""Load and validate world files (worlds/README.md).
 
 A world file is YAML with these keys (lengths in metres, angles in degrees, origin at the
 lower-left corner of the search area, x along the width, y along the height)::

@@ -1,4 +1,4 @@
-"""World geometry: pure, validated data (SPEC section 4).
+"""World geometry: pure, validated data (worlds/README.md).
 
 Coordinates are metres in the world frame: x to the right along the width, y up along the
 height, origin at the lower-left corner of the search area. The search area is the rectangle

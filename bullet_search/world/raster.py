@@ -1,4 +1,4 @@
-"""Obstacles on the grid (SPEC sections 4-5): polygons, rasterisation, inflation.
+"""Obstacles on the grid (worlds/README.md, docs/metrics.md): polygons, rasterisation, inflation.
 
 Rasterisation rule (OpenCV's, kept on purpose because it errs on the safe side): a cell is
 occupied when its centre lies inside an obstacle **or** OpenCV's 8-connected outline of the

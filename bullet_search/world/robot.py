@@ -1,4 +1,4 @@
-"""Robot dimensions that world geometry depends on (see PYBULLET-NOTES: chassis r = 0.15 m)."""
+"""Robot dimensions that world geometry depends on (docs/physics.md: chassis r = 0.15 m)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Start poses: robots begin close together in the world's start area (SPEC section 4).
+"""Start poses: robots begin close together in the world's start area (worlds/README.md).
 
 The start area holds a square lattice with spacing ``START_SPACING_M`` (0.45 m between robot
 centres), centred in the area and kept ``START_MARGIN_M`` (0.2 m) inside its border. ``n``

@@ -1,4 +1,4 @@
-"""Sweeps lose nothing (SPEC section 10): SIGKILL the sweep mid-way, start it again, check."""
+"""Sweeps lose nothing (docs/design.md): SIGKILL the sweep mid-way, start it again, check."""
 
 from __future__ import annotations
 

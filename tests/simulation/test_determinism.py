@@ -1,4 +1,4 @@
-"""Same config and seed -> identical result.json apart from timing, across processes (SPEC §10)."""
+"""Same config and seed -> identical result.json apart from timing, across processes."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Every registered strategy passes the conformance kit on both backends (SPEC sections 3, 10).
+"""Every registered strategy passes the conformance kit on both backends (docs/design.md).
 
 The kit itself is checked too: strategies broken on purpose must be caught, each by its rule.
 """

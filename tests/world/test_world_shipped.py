@@ -1,4 +1,4 @@
-"""The shipped worlds have the character SPEC section 4 asks for."""
+"""The shipped worlds have the character worlds/README.md describes."""
 
 from __future__ import annotations
 

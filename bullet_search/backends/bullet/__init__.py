@@ -1,4 +1,4 @@
-"""The PyBullet backend: the only package that imports pybullet (SPEC section 3)."""
+"""The PyBullet backend: the only package that imports pybullet (docs/design.md)."""
 
 from bullet_search.backends.bullet.backend import BulletBackend
 

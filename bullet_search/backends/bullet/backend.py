@@ -1,4 +1,4 @@
-"""The PyBullet backend (SPEC section 3): wheeled robots in a static URDF scene, lidar sensing.
+"""The PyBullet backend (docs/design.md): wheeled robots in a static URDF scene, lidar sensing.
 
 One control step (``drive``) sets every robot's wheel rates from its waypoints (pure pursuit)
 and runs ``params.physics_substeps`` physics steps of ``dt_s / physics_substeps`` each, so the

@@ -1,7 +1,7 @@
-"""A top-down offscreen camera over the whole search area, for the run's video (SPEC section 7).
+"""A top-down offscreen camera over the whole search area, for the run's video (README.md).
 
 ``getCameraImage`` with ``ER_TINY_RENDERER`` (CPU, works headless; the OpenGL renderer silently
-falls back to it without a plugin, PYBULLET-NOTES.md). The TINY renderer draws nothing with a
+falls back to it without a plugin, docs/physics.md). The TINY renderer draws nothing with a
 true orthographic projection matrix, so the camera is a perspective one far above the world
 (``distance_m``, 500 m by default) whose frustum frames exactly [0, width_m] x [0, height_m],
 north up: the 0.5 m tall obstacles then lean by under 2 cm at the edges, and the image lines up

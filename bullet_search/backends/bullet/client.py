@@ -1,4 +1,4 @@
-"""The one object that owns a PyBullet physics client (SPEC section 3).
+"""The one object that owns a PyBullet physics client (docs/design.md).
 
 Every pybullet call in the package goes through ``PhysicsClient.pb`` and names
 ``physicsClientId=client.id``; nothing relies on PyBullet's implicit default client.
@@ -74,7 +74,7 @@ class PhysicsClient:
         return silenced_c_output()
 
     def configure_physics(self, physics_dt_s: float, solver_iterations: int = 50) -> None:
-        """Gravity, fixed time step and the cheap settings measured in PYBULLET-NOTES.md.
+        """Gravity, fixed time step and the cheap settings measured in docs/physics.md.
 
         Cone friction off and a 1 mm contact breaking threshold cost nothing in driving accuracy;
         fewer solver iterations do (they make the robot drift), so they stay at Bullet's 50.

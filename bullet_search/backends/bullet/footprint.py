@@ -1,4 +1,4 @@
-"""A lidar scan -> a sensed ``Footprint`` on the world grid (SPEC section 5), no physics engine.
+"""A lidar scan -> a sensed ``Footprint`` on the world grid (docs/metrics.md), no physics engine.
 
 Rule (the metric): a cell is **free** when its centre lies inside the polygon of beam end points
 (hit point, or full range when a beam hits nothing), the same centre rule as the grid backend's

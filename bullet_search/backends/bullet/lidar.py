@@ -1,4 +1,4 @@
-"""Planar lidars of every robot, cast in one ``rayTestBatch`` call per control step (SPEC §5).
+"""Planar lidars of every robot, one ``rayTestBatch`` call per control step (docs/metrics.md).
 
 Beam k of a robot with yaw ψ points at ψ + 2πk/B. Rays run horizontally at the lidar height
 (0.25 m, above every robot body, below the 0.5 m obstacles) from ``start_radius_m`` to the range
@@ -21,7 +21,7 @@ from bullet_search.backends.bullet.client import PhysicsClient
 from bullet_search.errors import InputError
 
 MAX_RAYS_PER_CALL = 16383
-"""rayTestBatch takes at most 16384 rays and then returns one short (PYBULLET-NOTES.md)."""
+"""rayTestBatch takes at most 16384 rays and then returns one short (docs/physics.md)."""
 _FRACTION = itemgetter(2)
 """Hit fraction in a rayTestBatch result (id, link, fraction, position, normal)."""
 

@@ -2,7 +2,7 @@
 
 (v, ω) commands become wheel target rates (``pursuit.wheel_rates_rps``), applied with
 VELOCITY_CONTROL after the default joint motors are disabled, with the wheel torque limit from
-PYBULLET-NOTES.md (2 N m): commanded 0.5 m/s and 1 rad/s are then reached within 1%.
+docs/physics.md (2 N m): commanded 0.5 m/s and 1 rad/s are then reached within 1%.
 """
 
 from __future__ import annotations

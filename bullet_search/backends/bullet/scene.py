@@ -1,4 +1,4 @@
-"""The static scene: ground plane, boundary walls, interior walls, boxes and cylinders (SPEC §4).
+"""The static scene: ground, boundary and interior walls, boxes, cylinders (worlds/README.md).
 
 Every obstacle is a static (mass 0, fixed base) URDF body instantiated from the templates in
 ``urdf/``. One file is written per distinct size into a temporary folder that the scene owns and

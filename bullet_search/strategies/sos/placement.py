@@ -295,7 +295,7 @@ def candidate_regions(
     bounds_m: tuple[float, float, float, float] | None = None,
     max_radius_m: float | None = None,
 ) -> list[Region]:
-    """The leader's P fresh regions at a meeting (SPEC section 6), unowned.
+    """The leader's P fresh regions at a meeting (docs/coordination.md), unowned.
 
     Method: candidate rectangles of the required area, in every shape of ``aspects`` (long /
     short) and both orientations, are centred on rings of radius 0, s, 2s, ... around the
