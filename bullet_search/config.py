@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from bullet_search.errors import InputError
+from bullet_search.validation import check_config_values
 
 BACKENDS = ("bullet", "grid")
 
@@ -51,6 +52,7 @@ class RunConfig:
 
     def validate(self) -> None:
         """Raise InputError for any out-of-range value."""
+        check_config_values(self)  # types, finiteness and limits of every field first
         if not isinstance(self.robots, int) or self.robots < 1:
             raise InputError(f"--robots must be an integer >= 1, got {self.robots!r}")
         if not isinstance(self.seed, int) or self.seed < 0:
@@ -101,7 +103,11 @@ class RunConfig:
     def from_dict(cls, data: dict[str, Any]) -> RunConfig:
         """Build from a mapping, rejecting unknown keys with a hint."""
         names = [f.name for f in dataclasses.fields(cls)]
+        if not isinstance(data, dict):
+            raise InputError(f"a run config must be a mapping of keys to values, got {data!r:.40}")
         for key in data:
+            if not isinstance(key, str):
+                raise InputError(f"config key {key!r:.40} must be a string")
             if key not in names:
                 raise InputError(f"unknown config key '{key}'{did_you_mean(key, names)}")
         return cls(**data)

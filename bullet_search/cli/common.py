@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 from typing import Any
 
 from bullet_search.errors import InputError
@@ -16,6 +17,15 @@ def positive_int(text: str) -> int:
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
     return value
+
+
+def path_arg(text: str) -> Path:
+    """An argparse type for output paths: a non-empty path (``--out ""`` is refused)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("empty path: give a file or folder name")
+    if "\x00" in text:
+        raise argparse.ArgumentTypeError("the path contains a NUL character")
+    return Path(text)
 
 
 def parse_params(items: list[str] | None) -> dict[str, Any]:

@@ -1,16 +1,55 @@
-"""The ``bullet-search`` command: a thin layer over the package's functions."""
+"""The ``bullet-search`` command: a thin layer over the package's functions.
+
+Exit status: 0 success, 2 bad input (one line naming the problem, checked before any work),
+1 a failure during the work (one line; the traceback with ``--log-level debug`` or
+``BULLET_SEARCH_LOG_LEVEL=debug``), 130 interrupted (SIGINT), 143 terminated (SIGTERM).
+Errors go through :mod:`logging` (logger ``bullet_search.cli``), so they compose with the
+log level options.
+"""
 
 from __future__ import annotations
 
 import argparse
+import logging
+import os
+import signal
+import sqlite3
 import sys
+from typing import Any, NoReturn
 
 from bullet_search import __version__
 from bullet_search.errors import InputError
 
+log = logging.getLogger("bullet_search.cli")
+EXIT_INPUT = 2
+EXIT_FAILURE = 1
+EXIT_SIGINT = 130
+EXIT_SIGTERM = 143
+
+
+class Terminated(BaseException):
+    """Raised in the main thread by the SIGTERM handler, so cleanup code runs."""
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line (and exit 2) instead of usage + error."""
+
+    def error(self, message: str) -> NoReturn:
+        log.error("error: %s: %s", self.prog, one_line(message))
+        self.exit(EXIT_INPUT)
+
+
+def one_line(text: object) -> str:
+    """Collapse a message to one line (a damaged database may report many lines)."""
+    lines = [ln.strip() for ln in str(text).splitlines() if ln.strip()]
+    if not lines:
+        return ""
+    first = lines[0] if len(lines[0]) <= 400 else lines[0][:397] + "..."
+    return first + (f" (and {len(lines) - 1} more lines)" if len(lines) > 1 else "")
+
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="bullet-search",
         description="Multi-robot search by solitary robots (SOS, ARS, PRS), PyBullet and grid.",
     )
@@ -32,20 +71,82 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _on_sigterm(signum: int, frame: Any) -> None:
+    raise Terminated()
+
+
+def _error_handler() -> logging.Handler:
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter("bullet-search: %(message)s"))
+    return handler
+
+
+def _debug_requested(args: argparse.Namespace | None) -> bool:
+    level = getattr(args, "log_level", None) or os.environ.get("BULLET_SEARCH_LOG_LEVEL", "")
+    return str(level).lower() == "debug"
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if not getattr(args, "func", None):
-        parser.print_help()
-        return 2
+    handler = _error_handler()
+    log.addHandler(handler)
+    log.propagate = False
+    log.setLevel(logging.DEBUG if _debug_requested(None) else logging.INFO)
+    previous = None
     try:
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:  # not the main thread: leave signals alone
+        previous = None
+    try:
+        return _main(argv)
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
+        log.removeHandler(handler)
+
+
+def _main(argv: list[str] | None) -> int:
+    parser = build_parser()
+    args = None
+    try:
+        args = parser.parse_args(argv)
+        if _debug_requested(args):
+            log.setLevel(logging.DEBUG)
+        if not getattr(args, "func", None):
+            parser.print_help()
+            return EXIT_INPUT
         return int(args.func(args) or 0)
+    except SystemExit as exc:  # argparse: --help, --version, or a one-line error above
+        return exc.code if isinstance(exc.code, int) else EXIT_INPUT
     except InputError as exc:
-        print(f"bullet-search: error: {exc}", file=sys.stderr)
-        return 2
+        log.debug("details", exc_info=True)
+        log.error("error: %s", one_line(exc))
+        return EXIT_INPUT
     except KeyboardInterrupt:
-        print("bullet-search: interrupted", file=sys.stderr)
-        return 130
+        log.error("interrupted")
+        return EXIT_SIGINT
+    except Terminated:
+        log.error("terminated")
+        return EXIT_SIGTERM
+    except (OSError, sqlite3.Error, MemoryError) as exc:
+        log.debug("details", exc_info=True)
+        log.error("error: %s", one_line(_describe_failure(exc)))
+        return EXIT_FAILURE
+    except Exception as exc:  # noqa: BLE001 - one line, the traceback only at debug level
+        log.debug("details", exc_info=True)
+        log.error(
+            "error: %s (rerun with --log-level debug for the traceback)",
+            one_line(f"{type(exc).__name__}: {exc}"),
+        )
+        return EXIT_FAILURE
+
+
+def _describe_failure(exc: BaseException) -> str:
+    if isinstance(exc, OSError) and exc.strerror:
+        where = f" ({exc.filename})" if exc.filename else ""
+        return f"{exc.strerror}{where}"
+    if isinstance(exc, MemoryError):
+        return "out of memory"
+    return f"{type(exc).__name__}: {exc}"
 
 
 if __name__ == "__main__":

@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import StepProgress, format_table, parse_params
+from bullet_search.cli.common import StepProgress, format_table, parse_params, path_arg
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 
@@ -45,7 +44,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--out",
-        type=Path,
+        type=path_arg,
         default=None,
         help="run folder to write (default: a new folder under runs/)",
     )
@@ -98,7 +97,7 @@ def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> Non
     if with_file:
         p.add_argument(
             "--video",
-            type=Path,
+            type=path_arg,
             default=None,
             metavar="FILE",
             help="also write a video of the run, headless: .mp4 (mp4v) or .webm "
@@ -190,9 +189,10 @@ def results_table(result: Any) -> str:
 
 
 def handle(args: argparse.Namespace) -> int:
-    from bullet_search.simulation.outputs import default_run_dir, prepare_out_dir, write_run_folder
+    from bullet_search.simulation.outputs import check_out_dir, default_run_dir, write_run_folder
     from bullet_search.simulation.run import run
     from bullet_search.strategies.registry import default_registry
+    from bullet_search.validation import check_run_size
     from bullet_search.world import load_world, rasterize_obstacles
 
     config = config_from_args(args)
@@ -207,11 +207,10 @@ def handle(args: argparse.Namespace) -> int:
     from bullet_search.world import start_poses
 
     start_poses(world, config.robots)  # too many robots for the start area -> error now
+    check_run_size(config, world)  # empty or oversized time budget, too many cells -> now
+    out = check_out_dir(args.out if args.out is not None else default_run_dir(config.to_dict()))
     recorder = open_recorder(args, config, world)  # video encoder checked before simulating
     try:
-        out = prepare_out_dir(
-            args.out if args.out is not None else default_run_dir(config.to_dict())
-        )
         progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)
         try:
             result = run(config, world=world, on_step=progress, gui=args.gui, observer=recorder)

@@ -1,7 +1,9 @@
 """Writing a run folder: config.json, result.json, series.csv, explored.npz and the plots.
 
-``result.json`` is written last and atomically (temporary file, then rename): a folder without
-it is an unfinished run, never a half-written result that looks complete.
+The folder is written as a temporary sibling (``.NAME.tmp-*``) and renamed to its name only
+when complete, so an existing run folder is replaced only by a finished run and an interrupted
+or failed write (full disk, Ctrl-C) leaves the old one intact and no temporary files behind.
+Inside it ``result.json`` is still written last and atomically.
 """
 
 from __future__ import annotations
@@ -9,7 +11,9 @@ from __future__ import annotations
 import csv
 import json
 import os
+import shutil
 import tempfile
+from collections.abc import Callable
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -35,26 +39,132 @@ def default_run_dir(config_dict: dict[str, Any], root: Path = Path("runs")) -> P
     return out
 
 
-def prepare_out_dir(out: Path) -> Path:
-    """Create ``out`` (or accept an empty/existing run folder) and check it is writable."""
+RUN_FILES = frozenset(
+    {
+        "config.json",
+        "result.json",
+        "series.csv",
+        "explored.npz",
+        "coverage.png",
+        "progress.png",
+        "trajectories.png",
+        "replay.mp4",
+        "replay.webm",
+    }
+)
+"""What a run folder may hold; an existing folder with anything else is never replaced."""
+
+
+def check_out_dir(out: Path) -> Path:
+    """Check, without writing anything, that a run can later take the name ``out``.
+
+    ``out`` may be missing (its parents are made when the run is written), an empty folder or
+    an earlier run folder (replaced only once the new run is complete).
+    """
+    if not str(out).strip():
+        raise InputError("--out is empty: give a folder for the run")
+    out = Path(out)
     try:
-        out.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=out, prefix=".probe-"):
-            pass
+        if out.exists() or out.is_symlink():
+            if not out.is_dir() or out.is_symlink():
+                raise InputError(f"--out {out}: exists and is not a folder")
+            names = {p.name for p in out.iterdir()}
+            foreign = sorted(n for n in names if n not in RUN_FILES and not n.startswith("."))
+            if foreign:
+                raise InputError(
+                    f"--out {out}: a folder that is not a run folder (it holds "
+                    f"{foreign[0]!r}); give a new or empty folder"
+                )
+            if out.resolve() == Path.cwd().resolve():
+                raise InputError(f"--out {out}: the current folder; give a new folder")
+        probe = out.absolute().parent
+        while not probe.exists():
+            if probe == probe.parent:
+                break
+            probe = probe.parent
+        if not probe.is_dir():
+            raise InputError(f"--out {out}: {probe} is not a folder")
+        if not os.access(probe, os.W_OK | os.X_OK):
+            raise InputError(f"--out {out}: cannot write in {probe} (permission denied)")
+        os.rmdir(tempfile.mkdtemp(prefix=".probe-", dir=probe))  # really writable?
     except OSError as exc:
-        raise InputError(f"--out {out}: cannot write there ({exc.strerror or exc})") from None
-    if not out.is_dir():
-        raise InputError(f"--out {out}: not a directory")
-    stale = out / "result.json"
-    if stale.exists():
-        stale.unlink()
+        raise InputError(f"--out {out}: cannot use it ({exc.strerror or exc})") from None
+    return out
+
+
+def prepare_out_dir(out: Path) -> Path:
+    """Check ``out`` (see :func:`check_out_dir`); nothing is created until the run is written."""
+    return check_out_dir(out)
+
+
+def _remove_tree(path: Path) -> None:
+    shutil.rmtree(path, ignore_errors=True)
+
+
+def _make_parents(folder: Path) -> list[Path]:
+    """mkdir -p ``folder``; return the folders made, deepest first (to undo on failure)."""
+    made: list[Path] = []
+    probe = folder
+    while not probe.exists():
+        made.append(probe)
+        if probe == probe.parent:
+            break
+        probe = probe.parent
+    folder.mkdir(parents=True, exist_ok=True)
+    return made
+
+
+def _undo_parents(made: list[Path]) -> None:
+    for folder in made:
+        try:
+            folder.rmdir()
+        except OSError:
+            return
+
+
+def publish_folder(out: Path, fill: Callable[[Path], None]) -> Path:
+    """Write a folder atomically: ``fill(tmp)`` a temporary sibling, then give it the name.
+
+    An existing ``out`` is replaced only after ``fill`` succeeded; on any error (full disk,
+    interrupt) the temporary folder is removed and ``out`` is left as it was.
+    """
+    out = check_out_dir(Path(out))
+    parent = out.absolute().parent
+    made = _make_parents(parent)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
+    old: Path | None = None
+    try:
+        fill(tmp)
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
+            os.replace(out, old / "run")
+        try:
+            os.replace(tmp, out)
+        except BaseException:
+            if old is not None:
+                os.replace(old / "run", out)
+            raise
+    except BaseException:
+        _remove_tree(tmp)
+        if old is not None:
+            _remove_tree(old)
+        _undo_parents(made)
+        raise
+    if old is not None:
+        _remove_tree(old)
     return out
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
+    """JSON (strict: no NaN/inf) via a temporary file and a rename; no temp file left behind."""
+    text = json.dumps(data, indent=2, sort_keys=False, allow_nan=False) + "\n"
     tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(json.dumps(data, indent=2, sort_keys=False) + "\n")
-    os.replace(tmp, path)
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def write_series_csv(result: Result, path: Path) -> None:
@@ -115,8 +225,14 @@ def read_series_csv(path: Path) -> dict[str, np.ndarray]:
 
 def write_run_folder(
     result: Result, out: Path, obstacles: np.ndarray, cell_m: float, plots: bool = True
+) -> Path:
+    """Write the whole run folder atomically (see :func:`publish_folder`); result.json last."""
+    return publish_folder(out, lambda tmp: _fill_run_folder(result, tmp, obstacles, cell_m, plots))
+
+
+def _fill_run_folder(
+    result: Result, out: Path, obstacles: np.ndarray, cell_m: float, plots: bool
 ) -> None:
-    """Write everything; result.json last."""
     write_json_atomic(out / "config.json", result.config)
     write_series_csv(result, out / "series.csv")
     if result.coverage_owner is not None:

@@ -14,6 +14,7 @@ from bullet_search.config import RunConfig
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.result import Result, Series, robot_metrics, team_metrics
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
+from bullet_search.validation import check_run_size
 from bullet_search.world.loader import load_world
 from bullet_search.world.model import World
 
@@ -35,6 +36,7 @@ def run(
     world = world if world is not None else load_world(config.world)
     registry = registry or default_registry()
     registry.get(config.strategy)  # fail fast on an unknown strategy
+    check_run_size(config, world)  # an empty or oversized run fails before any allocation
     backend = make_backend(config.backend, gui=gui)
     try:
         sim = Simulation(config, world, backend, registry)

@@ -1,0 +1,193 @@
+"""One validation layer for every value a user can give (CLI, ``--set``, config files, the API).
+
+Every ``RunConfig`` field is checked here by type and range before anything is built:
+finite numbers only (no inf/NaN, so ``config.json`` is always valid JSON), booleans are not
+numbers, and upper limits keep a typo from reaching numpy as a huge allocation. The limits on a
+run's size that depend on the world (cells x robots, steps) are checked by
+:func:`check_run_size` once the world is loaded, still before any run folder is made.
+See ``docs/testing.md`` for how these promises are tested.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+from bullet_search.errors import InputError
+
+MAX_SEED = 2**63 - 1
+"""Seeds are stored in SQLite's signed 64-bit INTEGER."""
+MAX_ROBOTS = 1000
+MAX_STEPS = 10_000_000
+MAX_MEETING_STEPS = 1_000_000
+MAX_PHYSICS_SUBSTEPS = 1000
+MIN_LIDAR_BEAMS = 8
+MAX_LIDAR_BEAMS = 16_384
+"""PyBullet's largest ray batch."""
+MAX_RANGE_CELLS = 2000.0
+MAX_MOTION_SCALE = 1000.0
+MAX_DT_S = 60.0
+MAX_ROBOT_RADIUS_M = 100.0
+MAX_TURN_RPS = 1000.0
+MAX_RUN_BYTES = 4 * 2**30
+"""Estimated memory of one run's per-robot maps and series; larger runs are refused."""
+MAX_JSON_DEPTH = 20
+MAX_TEXT_CHARS = 4096
+
+# field -> (CLI flag, kind, lower bound (exclusive for floats unless 0 allowed), upper bound)
+INT_FIELDS: dict[str, tuple[str, int, int]] = {
+    "robots": ("--robots", 1, MAX_ROBOTS),
+    "seed": ("--seed", 0, MAX_SEED),
+    "physics_substeps": ("--physics-substeps", 1, MAX_PHYSICS_SUBSTEPS),
+    "lidar_beams": ("--lidar-beams", MIN_LIDAR_BEAMS, MAX_LIDAR_BEAMS),
+    "meeting_steps": ("--meeting-steps", 0, MAX_MEETING_STEPS),
+    "steps": ("--steps", 1, MAX_STEPS),
+}
+FLOAT_FIELDS: dict[str, tuple[str, float]] = {
+    "sensing_range_cells": ("--range", MAX_RANGE_CELLS),
+    "comm_range_cells": ("--comm-range", 1e9),
+    "motion_scale": ("motion_scale", MAX_MOTION_SCALE),
+    "dt_s": ("dt_s", MAX_DT_S),
+    "robot_radius_m": ("robot_radius_m", MAX_ROBOT_RADIUS_M),
+    "max_turn_rps": ("max_turn_rps", MAX_TURN_RPS),
+}
+OPTIONAL_FIELDS = frozenset({"steps", "comm_range_cells"})
+
+
+def _label(name: str, flag: str) -> str:
+    return flag
+
+
+def _shown(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
+
+
+def is_number(value: Any) -> bool:
+    """A real int or float, not a bool."""
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def check_int(name: str, value: Any, low: int, high: int, flag: str | None = None) -> int:
+    """An integer (not a bool, not a float) in ``[low, high]``."""
+    label = _label(name, flag or name)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise InputError(f"{label} must be an integer, got {_shown(value)}")
+    if not low <= value <= high:
+        raise InputError(f"{label} must be an integer in [{low}, {high}], got {_shown(value)}")
+    return value
+
+
+def check_float(
+    name: str, value: Any, high: float, flag: str | None = None, low: float = 0.0
+) -> float:
+    """A finite number (not a bool) in ``(low, high]``."""
+    label = _label(name, flag or name)
+    if not is_number(value):
+        raise InputError(f"{label} must be a number, got {_shown(value)}")
+    try:
+        number = float(value)
+    except OverflowError:
+        number = math.inf
+    if not math.isfinite(number):
+        raise InputError(f"{label} must be a finite number, got {_shown(value)}")
+    if not low < number <= high:
+        raise InputError(f"{label} must be in ({low:g}, {high:g}], got {_shown(value)}")
+    return number
+
+
+def check_text(name: str, value: Any, flag: str | None = None) -> str:
+    """A non-empty single-line string of bounded length."""
+    label = _label(name, flag or name)
+    if not isinstance(value, str):
+        raise InputError(f"{label} must be a string, got {_shown(value)}")
+    if not value.strip():
+        raise InputError(f"{label} must not be empty")
+    if len(value) > MAX_TEXT_CHARS or any(c in value for c in "\n\r\x00"):
+        raise InputError(f"{label} must be one line of at most {MAX_TEXT_CHARS} characters")
+    return value
+
+
+def check_plain_json(where: str, value: Any, depth: int = 0) -> None:
+    """Plain JSON data: str keys, finite numbers, strings, bools, None, lists; bounded depth."""
+    if depth > MAX_JSON_DEPTH:
+        raise InputError(f"{where}: nested deeper than {MAX_JSON_DEPTH} levels")
+    if value is None or isinstance(value, bool | str):
+        return
+    if is_number(value):
+        try:
+            finite = math.isfinite(float(value))
+        except OverflowError:
+            finite = False
+        if not finite:
+            raise InputError(f"{where}: must be a finite number, got {_shown(value)}")
+        return
+    if isinstance(value, list | tuple):
+        for i, item in enumerate(value):
+            check_plain_json(f"{where}[{i}]", item, depth + 1)
+        return
+    if isinstance(value, Mapping):
+        for key, item in value.items():
+            if not isinstance(key, str):
+                raise InputError(f"{where}: key {_shown(key)} must be a string")
+            check_plain_json(f"{where}.{key}", item, depth + 1)
+        return
+    raise InputError(f"{where}: must be plain data, got a {type(value).__name__}")
+
+
+def check_config_values(config: Any) -> None:
+    """Type and range of every RunConfig field (runs before the config's own checks)."""
+    check_text("world", config.world, "--world")
+    check_text("strategy", config.strategy, "--strategy")
+    check_text("backend", config.backend, "--backend")
+    for name, (flag, low, high) in INT_FIELDS.items():
+        value = getattr(config, name)
+        if value is None and name in OPTIONAL_FIELDS:
+            continue
+        check_int(name, value, low, high, flag)
+    for name, (flag, high) in FLOAT_FIELDS.items():
+        value = getattr(config, name)
+        if value is None and name in OPTIONAL_FIELDS:
+            continue
+        check_float(name, value, high, flag)
+    k = config.k
+    check_float("k", k, 1.0, "--k")
+    params = config.strategy_params
+    if not isinstance(params, Mapping):
+        raise InputError(f"strategy_params must be a mapping, got {_shown(params)}")
+    check_plain_json("strategy_params", dict(params))
+
+
+def time_budget_steps(config: Any, cols: int, rows: int) -> int:
+    """τ of a run (Table II) without overflow; InputError if it is empty or beyond the limit."""
+    r, gamma, n, k = config.sensing_range_cells, config.motion_scale, config.robots, config.k
+    tau = k * (cols * rows / (2.0 * gamma * r * n) - math.pi * r / (2.0 * gamma))
+    if not math.isfinite(tau) or tau >= MAX_STEPS + 1 and config.steps is None:
+        raise InputError(
+            f"the time budget is too long: tau = {tau:.3g} steps (at most {MAX_STEPS}); "
+            f"lower --k or give --steps"
+        )
+    steps = int(math.floor(tau)) if math.isfinite(tau) else MAX_STEPS + 1
+    if steps < 1:
+        raise InputError(
+            f"the time budget is empty: tau = {max(steps, 0)} steps for {n} robots, k = {k}"
+        )
+    return steps
+
+
+def check_run_size(config: Any, world: Any) -> int:
+    """Check that a run of ``config`` in ``world`` fits the limits before it allocates; → τ."""
+    cols, rows = int(world.cols), int(world.rows)
+    tau = time_budget_steps(config, cols, rows)
+    steps = tau if config.steps is None else min(config.steps, tau)
+    n = config.robots
+    # per-robot sensed map (bool) + occupancy map (~2 bytes) + series (~41 bytes per robot-step)
+    estimate = n * cols * rows * 3 + (steps + 1) * (n * 41 + 8)
+    if estimate > MAX_RUN_BYTES:
+        raise InputError(
+            f"the run is too large: {n} robots x {cols} x {rows} cells x {steps} steps needs "
+            f"about {estimate / 2**30:.1f} GiB (at most {MAX_RUN_BYTES / 2**30:.0f} GiB); "
+            f"use fewer robots, a coarser world or --steps"
+        )
+    return tau
