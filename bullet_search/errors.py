@@ -6,3 +6,10 @@ class InputError(ValueError):
 
     The message is one line that names the problem; the CLI prints it and exits 2.
     """
+
+
+class Terminated(BaseException):
+    """Raised in the main thread by the CLI's SIGTERM handler, so cleanup code runs (exit 143).
+
+    A BaseException like KeyboardInterrupt: ``except Exception`` does not swallow it.
+    """

@@ -18,17 +18,13 @@ import sys
 from typing import Any, NoReturn
 
 from bullet_search import __version__
-from bullet_search.errors import InputError
+from bullet_search.errors import InputError, Terminated
 
 log = logging.getLogger("bullet_search.cli")
 EXIT_INPUT = 2
 EXIT_FAILURE = 1
 EXIT_SIGINT = 130
 EXIT_SIGTERM = 143
-
-
-class Terminated(BaseException):
-    """Raised in the main thread by the SIGTERM handler, so cleanup code runs."""
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from bullet_search.cli.common import parse_params
-from bullet_search.errors import InputError
+from bullet_search.errors import InputError, Terminated
 
 AXIS_KEYS = ("world", "strategy", "robots", "seed", "backend")
 EPILOG = """\
@@ -176,7 +176,9 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
     if jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {jobs}")
     Store.check(args.db)
-    client = connect_dask(args.scheduler, args.scheduler_timeout) if args.scheduler else None
+    client = (
+        connect_dask(args.scheduler, args.scheduler_timeout) if args.scheduler is not None else None
+    )
     try:
         store = Store.open(args.db)
         todo = missing_runs(configs, store, args.retry_failed)
@@ -203,7 +205,7 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
                 outcome = runner.run_dask(client) if client is not None else runner.run_local(jobs)
             else:
                 outcome = runner.outcome
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, Terminated):
             if bar is not None:
                 bar.close()
                 bar = None

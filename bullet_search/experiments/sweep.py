@@ -8,10 +8,12 @@ again, so runs finished meanwhile by another sweep on the same file are not repe
 
 from __future__ import annotations
 
+import math
 import multiprocessing
 import os
 import sys
 import time
+from collections import deque
 from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -22,7 +24,7 @@ from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 from bullet_search.experiments.codec import config_hash
 from bullet_search.experiments.store import Store
-from bullet_search.experiments.worker import execute_run, failed_payload
+from bullet_search.experiments.worker import execute_run, failed_payload, init_worker
 
 IN_FLIGHT_PER_WORKER = 2
 
@@ -123,54 +125,60 @@ class Runner:
 
     # --- local worker processes --------------------------------------------------------------
     def run_local(self, jobs: int) -> Outcome:
+        """Run in ``jobs`` local processes; a crashed worker fails only the run that crashed.
+
+        When a worker dies (segfault, OOM kill) every run then in flight gets BrokenProcessPool,
+        though only one caused it: those runs are re-run one at a time in a fresh pool, and a run
+        is stored as failed only if it crashes its worker when running alone.
+        """
         t0 = time.perf_counter()
         pending = self._pending()
-        context = multiprocessing.get_context("spawn")
-        limit = max(1, jobs) * IN_FLIGHT_PER_WORKER
-        pool = ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=context)
+        jobs = max(1, jobs)
+        suspects: deque[tuple[str, dict[str, Any]]] = deque()
         in_flight: dict[Future, tuple[str, dict[str, Any]]] = {}
         exhausted = False
+        pool = _make_pool(jobs)
         try:
             while True:
-                while not exhausted and len(in_flight) < limit:
-                    item = next(pending, None)
-                    if item is None:
-                        exhausted = True
-                        break
-                    in_flight[pool.submit(execute_run, item[1])] = item
+                if suspects:  # isolate: one suspect at a time, nothing beside it
+                    if not in_flight:
+                        item = suspects.popleft()
+                        in_flight[pool.submit(execute_run, item[1])] = item
+                else:
+                    while not exhausted and len(in_flight) < jobs * IN_FLIGHT_PER_WORKER:
+                        item = next(pending, None)
+                        if item is None:
+                            exhausted = True
+                            break
+                        in_flight[pool.submit(execute_run, item[1])] = item
                 if not in_flight:
                     break
                 done, _ = wait(in_flight, return_when=FIRST_COMPLETED)
-                broken = False
+                broken: list[tuple[str, dict[str, Any]]] = []
                 for future in done:
                     h, config = in_flight.pop(future)
                     try:
                         payload = future.result()
-                    except BrokenProcessPool as exc:
-                        broken = True
-                        payload = failed_payload(
-                            config,
-                            f"BrokenProcessPool: a worker process died while this run "
-                            f"was in flight ({exc})",
-                        )
+                    except BrokenProcessPool:
+                        broken.append((h, config))
+                        continue
                     except Exception as exc:  # noqa: BLE001 - e.g. an unpicklable result
                         payload = failed_payload(config, f"{type(exc).__name__}: {exc}")
                     self.commit(h, payload)
                 if broken:
-                    for h, config in list(in_flight.values()):
-                        self.commit(
-                            h,
-                            failed_payload(
-                                config,
-                                "BrokenProcessPool: a worker process died while this run "
-                                "was in flight",
-                            ),
-                        )
+                    broken += list(in_flight.values())  # the pool is gone: all of them
                     in_flight.clear()
-                    pool.shutdown(wait=False, cancel_futures=True)
-                    pool = ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=context)
-        finally:
-            pool.shutdown(wait=not in_flight, cancel_futures=True)
+                    if len(broken) == 1:  # it ran alone: it is the one that crashed
+                        h, config = broken[0]
+                        self.commit(h, failed_payload(config, CRASH_MESSAGE))
+                    else:
+                        suspects.extend(broken)
+                    _stop_pool(pool)
+                    pool = _make_pool(jobs)
+        except BaseException:
+            _stop_pool(pool)  # SIGTERM, Ctrl-C, a store error: no worker outlives the sweep
+            raise
+        pool.shutdown(wait=True)
         self.outcome.wall_s = time.perf_counter() - t0
         return self.outcome
 
@@ -223,19 +231,104 @@ class Runner:
         return self.outcome
 
 
-def connect_dask(address: str, timeout_s: float = 10.0) -> Any:
-    """A ``distributed.Client`` for ``address``, or an InputError naming why not."""
+CRASH_MESSAGE = (
+    "BrokenProcessPool: the worker process died while running this run alone "
+    "(a crash in native code or the process was killed)"
+)
+
+
+def _make_pool(jobs: int) -> ProcessPoolExecutor:
+    """Worker processes that ignore Ctrl-C and die with this process (``init_worker``)."""
+    return ProcessPoolExecutor(
+        max_workers=jobs,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=init_worker,
+        initargs=(os.getpid(),),
+    )
+
+
+def _stop_pool(pool: ProcessPoolExecutor) -> None:
+    """Stop a pool now: cancel queued runs, terminate (then kill) its worker processes."""
+    # ProcessPoolExecutor has no public terminate(); its ``_processes`` maps pid -> Process.
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5.0)
+        if process.is_alive():
+            process.kill()
+            process.join(timeout=5.0)
+
+
+NETWORK_SCHEMES = frozenset({"tcp", "tls", "ws", "wss", "ucx"})
+
+
+def check_scheduler_address(address: str) -> str:
+    """A Dask scheduler address the client can parse (scheme://host:port), or an InputError."""
+    text = str(address).strip()
+    if not text:
+        raise InputError("--scheduler is empty: give an address such as tcp://10.0.0.5:8786")
     try:
-        from distributed import Client
+        from distributed.comm import registry
+        from distributed.comm.addressing import parse_address, parse_host_port
     except ImportError as exc:
         raise InputError(f"--scheduler needs dask[distributed] ({exc})") from None
     try:
-        client = Client(address, timeout=timeout_s, set_as_default=False)
-    except (OSError, TimeoutError, ValueError) as exc:
+        scheme, location = parse_address(text)
+        known = sorted(set(registry.backends) & NETWORK_SCHEMES)
+        if scheme not in known:
+            raise InputError(
+                f"--scheduler {text}: scheme {scheme!r} cannot reach a cluster from this "
+                f"command (use {', '.join(known)})"
+            )
+        if scheme != "ucx":
+            host, port = parse_host_port(location)
+            if not host or port is None:
+                raise ValueError("no host or port")
+    except InputError:
+        raise
+    except (ValueError, TypeError) as exc:
         raise InputError(
-            f"--scheduler {address}: cannot connect ({type(exc).__name__}: {exc})"
+            f"--scheduler {text}: not a scheduler address like tcp://10.0.0.5:8786 ({exc})"
         ) from None
+    return text
+
+
+def connect_dask(address: str, timeout_s: float = 10.0) -> Any:
+    """A ``distributed.Client`` for ``address``, or an InputError naming why not."""
+    address = check_scheduler_address(address)
+    if not (math.isfinite(timeout_s) and 0 < timeout_s <= 3600):
+        raise InputError(f"--scheduler-timeout must be in (0, 3600] seconds, got {timeout_s}")
+    from distributed import Client
+
+    message = ""
+    try:
+        client = Client(address, timeout=timeout_s, set_as_default=False)
+    except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, TLS TypeError, ...
+        message = f"--scheduler {address}: cannot connect ({type(exc).__name__}: {exc})"
+    if message:  # outside the except block, so the half-made Client can be collected now
+        _collect_quietly()  # its __del__ would otherwise print a traceback at exit
+        raise InputError(message)
     return client
+
+
+def _collect_quietly() -> None:
+    """Garbage-collect now with unraisable exceptions (from __del__) sent to the debug log."""
+    import gc
+    import logging
+
+    previous = sys.unraisablehook
+
+    def hook(unraisable: Any) -> None:
+        logging.getLogger(__name__).debug("ignored at cleanup: %s", unraisable.exc_value)
+
+    sys.unraisablehook = hook
+    try:
+        gc.collect()
+    finally:
+        sys.unraisablehook = previous
 
 
 def make_progress(total: int, quiet: bool, desc: str = "sweep") -> Any | None:

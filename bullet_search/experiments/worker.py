@@ -12,7 +12,10 @@ from __future__ import annotations
 
 import os
 import platform
+import signal
 import socket
+import sys
+import threading
 import time
 import traceback
 from datetime import UTC, datetime
@@ -21,6 +24,47 @@ from importlib.metadata import version as dist_version
 from typing import Any
 
 from bullet_search.experiments.codec import config_hash, encode_explored, encode_series
+
+PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+
+
+PARENT_POLL_S = 1.0
+
+
+def _set_parent_death_signal() -> None:
+    """Linux: have the kernel send SIGTERM to this process when its parent dies."""
+    if not sys.platform.startswith("linux"):
+        return
+    try:
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+    except (OSError, AttributeError):  # no prctl: the getppid() watch below still works
+        pass
+
+
+def _watch_parent(parent_pid: int) -> None:
+    """Exit as soon as the parent is gone (its pid is no longer our parent's)."""
+    while True:
+        if os.getppid() != parent_pid:
+            os._exit(1)
+        time.sleep(PARENT_POLL_S)
+
+
+def init_worker(parent_pid: int) -> None:
+    """Initialiser of a sweep's local worker process: die with the sweep, however it ends.
+
+    SIGINT is ignored (the parent handles Ctrl-C and stops the workers); SIGTERM keeps its
+    default action (the parent's shutdown and the parent-death signal use it); a daemon thread
+    polls ``os.getppid()`` where prctl is not available or the parent was replaced.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _set_parent_death_signal()
+    if os.getppid() != parent_pid:  # the parent died before we got here
+        os._exit(1)
+    threading.Thread(target=_watch_parent, args=(parent_pid,), daemon=True).start()
 
 
 def utc_now() -> str:
