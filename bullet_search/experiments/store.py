@@ -48,6 +48,8 @@ APPLICATION_ID = 0x42535357  # "BSSW": bullet-search sweep
 MAGIC = "bullet-search-sweep-store"
 SCHEMA_VERSION = 1
 BUSY_TIMEOUT_S = 30.0
+LOCK_PROBE_S = 5.0
+"""How long opening for writing waits for another process's lock before giving up."""
 DEFAULT_DB = Path("runs/sweep.db")
 AXES = ("world", "strategy", "robots", "seed", "backend")
 
@@ -199,6 +201,8 @@ class Store:
         Raises InputError for a foreign, corrupt or unreadable file, or an unwritable place.
         """
         path = Path(path)
+        if not str(path).strip():
+            raise InputError("--db is empty: give a database file")
         if path.exists() and not path.is_file():
             raise InputError(f"{_describe(path)}: not a file")
         if path.exists() and path.stat().st_size > 0:
@@ -210,6 +214,8 @@ class Store:
             probe = probe.parent
         if not probe.is_dir() or not _writable(probe):
             raise InputError(f"{_describe(path)}: cannot create the database there")
+        if _read_only_fs(probe):
+            raise InputError(f"{_describe(path)}: {probe} is on a read-only file system")
         return False
 
     @classmethod
@@ -222,6 +228,8 @@ class Store:
             if path.stat().st_size == 0:
                 raise InputError(f"{_describe(path)}: empty file, not a sweep database")
         exists = cls.check(path)
+        if exists and not readonly and _read_only_fs(path.parent):
+            raise InputError(f"{_describe(path)}: the database is on a read-only file system")
         if not exists:
             path.parent.mkdir(parents=True, exist_ok=True)
         conn = cls._connect(path, readonly=readonly)
@@ -233,11 +241,29 @@ class Store:
             if not readonly:
                 conn.execute("PRAGMA journal_mode = WAL")
                 conn.execute("PRAGMA synchronous = FULL")
+                cls._probe_write(conn, path)
             conn.execute("PRAGMA foreign_keys = ON")
+        except sqlite3.Error as exc:
+            conn.close()
+            raise InputError(f"{_describe(path)}: {_sqlite_problem(exc)}") from None
         except BaseException:
             conn.close()
             raise
         return cls(conn, path, readonly)
+
+    @staticmethod
+    def _probe_write(conn: sqlite3.Connection, path: Path) -> None:
+        """Fail now, before any run, if the store cannot be written (read-only, locked)."""
+        conn.execute(f"PRAGMA busy_timeout = {int(LOCK_PROBE_S * 1000)}")
+        try:
+            conn.execute("BEGIN IMMEDIATE")
+            try:
+                conn.execute("UPDATE meta SET value = value WHERE key = 'magic'")
+            finally:
+                conn.execute("ROLLBACK")
+        except sqlite3.Error as exc:
+            raise InputError(f"{_describe(path)}: {_sqlite_problem(exc)}") from None
+        conn.execute(f"PRAGMA busy_timeout = {int(BUSY_TIMEOUT_S * 1000)}")
 
     @classmethod
     def _validate_file(cls, path: Path) -> None:
@@ -256,6 +282,7 @@ class Store:
                 f"(SQLite application id {app_id:#x}); refusing to touch it"
             )
         conn = cls._connect(path, readonly=not _writable(path))
+        conn.execute(f"PRAGMA busy_timeout = {int(LOCK_PROBE_S * 1000)}")
         try:
             cls._validate(conn, path)
         finally:
@@ -264,6 +291,8 @@ class Store:
     @staticmethod
     def _connect(path: Path, readonly: bool) -> sqlite3.Connection:
         mode = "ro" if readonly else "rwc"
+        if readonly and _read_only_fs(path.parent):
+            mode += "&immutable=1"  # WAL needs a writable -shm file; nothing can change here
         try:
             conn = sqlite3.connect(
                 f"{path.resolve().as_uri()}?mode={mode}",
@@ -285,12 +314,16 @@ class Store:
                     f"{_describe(path)}: not a bullet-search sweep database "
                     f"(application id {app_id:#x}); refusing to touch it"
                 )
-            check = conn.execute("PRAGMA quick_check").fetchone()[0] if thorough else "ok"
+            rows = conn.execute("PRAGMA quick_check(3)").fetchall() if thorough else [("ok",)]
+            check = "; ".join(" ".join(str(r[0]).split()) for r in rows)
             if check != "ok":
-                raise InputError(f"{_describe(path)}: database is corrupt ({check})")
+                raise InputError(
+                    f"{_describe(path)}: the database is damaged ({check[:200]}); "
+                    f"restore a copy or start a new --db"
+                )
             meta = dict(conn.execute("SELECT key, value FROM meta").fetchall())
         except sqlite3.DatabaseError as exc:
-            raise InputError(f"{_describe(path)}: not a usable SQLite database ({exc})") from None
+            raise InputError(f"{_describe(path)}: {_sqlite_problem(exc)}") from None
         if meta.get("magic") != MAGIC:
             raise InputError(f"{_describe(path)}: not a bullet-search sweep database")
         version = int(meta.get("schema_version", "0"))
@@ -544,6 +577,30 @@ class Store:
             "GROUP BY world, strategy, n_robots, backend, variant "
             "ORDER BY backend, variant, n_robots, strategy, world"
         ).fetchall()
+
+
+def _sqlite_problem(exc: BaseException) -> str:
+    """One line saying what SQLite refused, in the user's terms."""
+    text = " ".join(str(exc).split())
+    low = text.lower()
+    if "locked" in low or "busy" in low:
+        return (
+            f"the database is locked by another process (waited {LOCK_PROBE_S:g} s); "
+            f"retry when it is done"
+        )
+    if "readonly" in low or "read-only" in low or "read only" in low:
+        return "the database is read-only here (file or folder permissions, or the file system)"
+    if "malformed" in low or "not a database" in low or "corrupt" in low:
+        return f"the database is damaged ({text})"
+    return f"cannot use the database ({text})"
+
+
+def _read_only_fs(path: Path) -> bool:
+    """True when ``path`` lies on a file system mounted read-only."""
+    try:
+        return bool(os.statvfs(path).f_flag & os.ST_RDONLY)
+    except (OSError, AttributeError):
+        return False
 
 
 def _writable(path: Path) -> bool:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import csv
 import json
 import os
+import secrets
 import shutil
 import tempfile
 from collections.abc import Callable
@@ -122,6 +123,17 @@ def _undo_parents(made: list[Path]) -> None:
             return
 
 
+def _new_sibling(parent: Path, prefix: str) -> Path:
+    """A new empty folder ``parent/prefix<random>`` with the usual permissions (umask)."""
+    while True:
+        folder = parent / f"{prefix}{secrets.token_hex(4)}"
+        try:
+            folder.mkdir()
+        except FileExistsError:
+            continue
+        return folder
+
+
 def publish_folder(out: Path, fill: Callable[[Path], None]) -> Path:
     """Write a folder atomically: ``fill(tmp)`` a temporary sibling, then give it the name.
 
@@ -131,12 +143,12 @@ def publish_folder(out: Path, fill: Callable[[Path], None]) -> Path:
     out = check_out_dir(Path(out))
     parent = out.absolute().parent
     made = _make_parents(parent)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=parent))
+    tmp = _new_sibling(parent, f".{out.name}.tmp-")
     old: Path | None = None
     try:
         fill(tmp)
         if out.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
+            old = _new_sibling(parent, f".{out.name}.old-")
             os.replace(out, old / "run")
         try:
             os.replace(tmp, out)
@@ -144,11 +156,13 @@ def publish_folder(out: Path, fill: Callable[[Path], None]) -> Path:
             if old is not None:
                 os.replace(old / "run", out)
             raise
-    except BaseException:
+    except BaseException as exc:
         _remove_tree(tmp)
         if old is not None:
             _remove_tree(old)
         _undo_parents(made)
+        if isinstance(exc, OSError) and exc.errno is not None:
+            raise OSError(exc.errno, exc.strerror, str(out)) from exc  # name the run folder
         raise
     if old is not None:
         _remove_tree(old)
