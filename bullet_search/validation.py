@@ -56,7 +56,8 @@ OPTIONAL_FIELDS = frozenset({"steps", "comm_range_cells"})
 
 
 def _label(name: str, flag: str) -> str:
-    return flag
+    """``--k`` for a field named like its flag, else ``--range (sensing_range_cells)``."""
+    return flag if flag in (name, "--" + name.replace("_", "-")) else f"{flag} ({name})"
 
 
 def _shown(value: Any) -> str:

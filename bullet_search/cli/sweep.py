@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import parse_params
+from bullet_search.cli.common import parse_params, path_arg
 from bullet_search.errors import InputError, Terminated
 
 AXIS_KEYS = ("world", "strategy", "robots", "seed", "backend")
@@ -67,7 +67,7 @@ def add_cross_arguments(p: argparse.ArgumentParser, backend: bool = True) -> Non
     )
     p.add_argument(
         "--db",
-        type=Path,
+        type=path_arg,
         default=Path("runs/sweep.db"),
         help="SQLite result store, created if missing (default: runs/sweep.db)",
     )

@@ -70,6 +70,18 @@ def _positive_int(text: str) -> int:
     return value
 
 
+MAX_DPI = 600
+"""A 24 x 30 m world at 600 dpi is about 7000 x 8600 pixels."""
+MAX_PIXELS = 100_000_000
+
+
+def _dpi(text: str) -> int:
+    value = _positive_int(text)
+    if value > MAX_DPI:
+        raise argparse.ArgumentTypeError(f"at most {MAX_DPI}, got {value}")
+    return value
+
+
 def _seed(text: str) -> int:
     try:
         value = int(text)
@@ -104,7 +116,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     show.add_argument("--out", required=True, metavar="FILE.png", help="PNG file to write")
     show.add_argument(
-        "--dpi", type=_positive_int, default=100, help="resolution in dots per inch (default 100)"
+        "--dpi",
+        type=_dpi,
+        default=100,
+        help=f"resolution in dots per inch, 1 to {MAX_DPI} (default 100)",
     )
     show.set_defaults(func=_show)
 

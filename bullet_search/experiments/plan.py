@@ -16,6 +16,7 @@ from typing import Any
 from bullet_search.config import BACKENDS, RunConfig, did_you_mean
 from bullet_search.errors import InputError
 from bullet_search.experiments.codec import config_hash
+from bullet_search.validation import MAX_SEED
 
 PAPER_STRATEGIES = ("sos", "ars", "prs")
 PAPER_WORLDS = ("world1", "world2", "world3")
@@ -53,6 +54,13 @@ class Cross:
 
 def expand(crosses: Iterable[Cross]) -> list[RunConfig]:
     """All configs of all crosses, each once (by config hash), in order."""
+    crosses = list(crosses)
+    total = sum(
+        len(c.worlds) * len(c.strategies) * len(c.robots) * len(c.seeds) * len(c.backends)
+        for c in crosses
+    )
+    if total > MAX_SWEEP_RUNS:
+        raise InputError(f"the sweep has {total} runs, at most {MAX_SWEEP_RUNS} at once")
     seen: set[str] = set()
     out: list[RunConfig] = []
     for cross in crosses:
@@ -65,13 +73,22 @@ def expand(crosses: Iterable[Cross]) -> list[RunConfig]:
 
 
 # --- parsing the command line's axes ---------------------------------------------------------
+MAX_AXIS_VALUES = 100_000
+"""Most values one axis (seeds, robot counts) may list; the whole sweep has its own limit."""
+MAX_SWEEP_RUNS = 1_000_000
+
+
 def _int(text: str, option: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise InputError(f"{option} {text!r}: expected an integer") from None
+    text = text.strip()
+    if not (text.isascii() and text.lstrip("+-").isdigit()):
+        raise InputError(f"{option} {text[:30]!r}: expected an integer")
+    if len(text) > 20:
+        raise InputError(f"{option} {text[:30]!r}: at most {MAX_SEED} (a signed 64-bit integer)")
+    value = int(text)
     if value < 0:
         raise InputError(f"{option} {text!r}: must not be negative")
+    if value > MAX_SEED:
+        raise InputError(f"{option} {text!r}: at most {MAX_SEED} (a signed 64-bit integer)")
     return value
 
 
@@ -92,22 +109,29 @@ def parse_int_ranges(text: str, option: str) -> list[int]:
             sep = ":" if ":" in item else "-"
             lo_text, hi_text = item.split(sep, 1)
             lo, hi = _int(lo_text, option), _int(hi_text, option)
-            values = list(range(lo, hi + 1 if sep == "-" else hi))
+            span = range(lo, hi + 1 if sep == "-" else hi)
+            if len(span) + len(out) > MAX_AXIS_VALUES:
+                raise InputError(f"{option} {item!r}: more than {MAX_AXIS_VALUES} values")
+            values = list(span)
             if not values:
                 raise InputError(f"{option} {item!r}: empty range")
             out += values
         else:
             out.append(_int(item, option))
+        if len(out) > MAX_AXIS_VALUES:
+            raise InputError(f"{option}: more than {MAX_AXIS_VALUES} values")
     return out
 
 
 def parse_seeds(text: str) -> tuple[int, ...]:
     """``10`` = ten seeds 0..9; ``0-49`` (inclusive); ``5:10`` = 5..9; ``3,7,11`` those seeds."""
     items = _items(text, "--seeds")
-    if len(items) == 1 and items[0].isdigit():
-        count = int(items[0])
+    if len(items) == 1 and items[0].isascii() and items[0].isdigit():
+        count = _int(items[0], "--seeds")
         if count == 0:
             raise InputError("--seeds 0: no seeds to run (a count; for seed 0 alone use 0-0)")
+        if count > MAX_AXIS_VALUES:
+            raise InputError(f"--seeds {count}: at most {MAX_AXIS_VALUES} seeds in one sweep")
         return tuple(range(count))
     return tuple(sorted(set(parse_int_ranges(text, "--seeds"))))
 

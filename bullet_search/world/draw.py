@@ -69,12 +69,34 @@ def _draw_scale_bar(ax, world: World) -> None:
     ax.text(x0 + SCALE_BAR_M / 2, y0 + 0.25, f"{SCALE_BAR_M:g} m", ha="center", va="bottom")
 
 
-def world_figure(world: World, dpi: int = 100) -> Figure:
-    """The world drawn to scale on a new Agg figure."""
+MAX_PIXELS = 100_000_000
+"""Largest world drawing (width x height in pixels), checked before matplotlib allocates it."""
+
+
+def figure_size_in(world: World) -> tuple[float, float]:
+    """(width, height) in inches of the to-scale drawing: 9 in high, width by aspect ratio."""
     margin = world.boundary_wall_thickness_m + 0.5
     height_in = 9.0
     width_in = height_in * (world.width_m + 2 * margin) / (world.height_m + 2 * margin + 2.0) + 1.5
-    figure = Figure(figsize=(width_in, height_in), dpi=dpi)
+    return width_in, height_in
+
+
+def check_drawing_size(world: World, dpi: int) -> None:
+    """InputError when the drawing at ``dpi`` would exceed MAX_PIXELS."""
+    width_in, height_in = figure_size_in(world)
+    pixels = width_in * dpi * height_in * dpi
+    if pixels > MAX_PIXELS:
+        raise InputError(
+            f"--dpi {dpi}: the drawing of {world.name} would be {width_in * dpi:.0f} x "
+            f"{height_in * dpi:.0f} pixels (at most {MAX_PIXELS} pixels); lower --dpi"
+        )
+
+
+def world_figure(world: World, dpi: int = 100) -> Figure:
+    """The world drawn to scale on a new Agg figure."""
+    check_drawing_size(world, dpi)
+    margin = world.boundary_wall_thickness_m + 0.5
+    figure = Figure(figsize=figure_size_in(world), dpi=dpi)
     FigureCanvasAgg(figure)
     ax = figure.add_subplot()
     _draw_boundary(ax, world)
