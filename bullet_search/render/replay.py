@@ -25,6 +25,8 @@ carry (a replay knows only the final regions/sectors, not ones that were later r
 from __future__ import annotations
 
 import json
+import math
+import zipfile
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,6 +48,7 @@ from bullet_search.render.video import (
     check_video_path,
     frame_steps,
 )
+from bullet_search.validation import MAX_RANGE_CELLS, check_float
 
 RUN_FILES = ("config.json", "result.json", "series.csv", "explored.npz")
 
@@ -85,6 +88,10 @@ class SavedRun:
         return parse_overlays(self.result.get("strategy_outputs"), self.result.get("meetings"))
 
 
+MAX_NPZ_BYTES = 200_000_000
+"""Largest uncompressed array in explored.npz (a 50-million-cell grid is 100 MB as int16)."""
+
+
 def load_saved_run(run_dir: Path) -> SavedRun:
     """Read a finished run folder; InputError naming what is missing or unreadable."""
     from bullet_search.simulation.outputs import read_series_csv
@@ -101,13 +108,23 @@ def load_saved_run(run_dir: Path) -> SavedRun:
         result = json.loads((run_dir / "result.json").read_text())
         series = read_series_csv(run_dir / "series.csv")
         with np.load(run_dir / "explored.npz") as npz:
+            if any(i.file_size > MAX_NPZ_BYTES for i in npz.zip.infolist()):
+                raise InputError(f"run folder {run_dir}: explored.npz is too large")
             owner = np.asarray(npz["coverage_owner"]).astype(np.int16)
             obstacles = np.asarray(npz["obstacles"]).astype(bool)
             cell_m = float(npz["cell_m"])
-    except (OSError, ValueError, KeyError) as exc:
+    except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile) as exc:
         raise InputError(f"run folder {run_dir}: cannot read it ({exc})") from None
-    if owner.shape != obstacles.shape:
+    if not isinstance(config, dict) or not isinstance(result, dict):
+        raise InputError(f"run folder {run_dir}: config.json and result.json must hold mappings")
+    if owner.ndim != 2 or owner.shape != obstacles.shape:
         raise InputError(f"run folder {run_dir}: explored.npz grids differ in shape")
+    try:
+        check_float("sensing_range_cells", config.get("sensing_range_cells", 20.0), MAX_RANGE_CELLS)
+    except InputError as exc:
+        raise InputError(f"run folder {run_dir}: config.json: {exc}") from None
+    if not np.all(np.isfinite(series["poses"])) or not (math.isfinite(cell_m) and cell_m > 0):
+        raise InputError(f"run folder {run_dir}: series.csv or explored.npz holds non-numbers")
     return SavedRun(
         run_dir, config, result, series["poses"], series["coverage_cells"], owner, obstacles, cell_m
     )
