@@ -111,8 +111,6 @@ def _main(argv: list[str] | None) -> int:
             parser.print_help()
             return EXIT_INPUT
         return int(args.func(args) or 0)
-    except SystemExit as exc:  # argparse: --help, --version, or a one-line error above
-        return exc.code if isinstance(exc.code, int) else EXIT_INPUT
     except InputError as exc:
         log.debug("details", exc_info=True)
         log.error("error: %s", one_line(exc))
