@@ -66,13 +66,16 @@ MAX_FILE_BYTES = 1_000_000
 MAX_DEPTH = 8
 """Deepest nesting of mappings and lists a world file may use (the schema needs 3)."""
 MAX_EVENTS = 200_000
-MAX_OBSTACLES = 10_000
+MAX_OBSTACLES = 5_000
 MIN_START_SIDE_M = 2.0 * START_MARGIN_M
 EDGE_TOLERANCE_M = 1e-9
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
+_SafeBase: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser when built
+
+
+class _UniqueKeyLoader(_SafeBase):
     """A safe YAML loader that refuses duplicate keys instead of keeping the last one."""
 
 
@@ -467,7 +470,7 @@ def _check_events(text: str, source: str) -> None:
     """Only plain YAML: no anchors, aliases, tags or merge keys; bounded nesting and size."""
     depth = 0
     try:
-        for count, event in enumerate(yaml.parse(text, Loader=yaml.SafeLoader)):
+        for count, event in enumerate(yaml.parse(text, Loader=_SafeBase)):
             if count > MAX_EVENTS:
                 raise InputError(f"{source}: too many YAML items (at most {MAX_EVENTS})")
             where = _event_where(event)
