@@ -1,0 +1,123 @@
+"""Run folders: written as a temporary sibling and renamed when complete; nothing left on error."""
+
+from __future__ import annotations
+
+import errno
+import json
+
+import pytest
+
+from bullet_search.cli.main import main
+from bullet_search.config import RunConfig
+from bullet_search.errors import InputError
+from bullet_search.simulation import outputs
+from bullet_search.simulation.outputs import check_out_dir, publish_folder, write_json_atomic
+from tests.hostile.helpers import TINY_RUN
+
+
+def cli(capsys, *argv: str) -> tuple[int, str]:
+    code = main(list(argv))
+    return code, capsys.readouterr().err
+
+
+def test_a_finished_run_is_replaced_only_by_a_finished_one(capsys, tmp_path):
+    out = tmp_path / "run"
+    assert cli(capsys, "run", *TINY_RUN, "--seed", "1", "--out", str(out))[0] == 0
+    first = json.loads((out / "config.json").read_text())
+    assert cli(capsys, "run", *TINY_RUN, "--seed", "2", "--out", str(out))[0] == 0
+    second = json.loads((out / "config.json").read_text())
+    assert first["seed"] == 1 and second["seed"] == 2
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_full_disk_leaves_the_old_run_and_no_temporary_files(capsys, tmp_path, monkeypatch):
+    out = tmp_path / "run"
+    assert cli(capsys, "run", *TINY_RUN, "--out", str(out))[0] == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(outputs, "write_series_csv", full)
+    code, err = cli(capsys, "run", *TINY_RUN, "--seed", "5", "--out", str(out))
+    assert code == 1
+    assert err.strip().count("\n") == 0 and "No space left on device" in err and str(out) in err
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+
+
+def test_full_disk_on_a_new_folder_leaves_nothing(capsys, tmp_path, monkeypatch):
+    def full(path, data):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(outputs, "write_json_atomic", full)
+    code, _ = cli(capsys, "run", *TINY_RUN, "--out", str(tmp_path / "a" / "b" / "run"))
+    assert code == 1 and list(tmp_path.iterdir()) == []  # the parents made are removed too
+
+
+def test_strict_json_and_no_temp_file_on_error(tmp_path):
+    with pytest.raises(ValueError):
+        write_json_atomic(tmp_path / "x.json", {"a": float("inf")})
+    with pytest.raises(TypeError):
+        write_json_atomic(tmp_path / "x.json", {"a": object()})
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_publish_on_interrupt_keeps_the_old_folder(tmp_path):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "result.json").write_text("old")
+
+    def interrupted(folder):
+        (folder / "result.json").write_text("new")
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        publish_folder(out, interrupted)
+    assert (out / "result.json").read_text() == "old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+    publish_folder(out, lambda folder: (folder / "result.json").write_text("new"))
+    assert (out / "result.json").read_text() == "new"
+    plain = tmp_path / "plain"
+    plain.mkdir()  # the run folder gets the usual permissions, not mkdtemp's 0o700
+    assert out.stat().st_mode & 0o777 == plain.stat().st_mode & 0o777
+
+
+@pytest.mark.parametrize(
+    "make,needle",
+    [
+        (lambda p: p.write_text("x"), "not a folder"),
+        (lambda p: (p.mkdir(), (p / "thesis.tex").write_text("x")), "not a run folder"),
+    ],
+)
+def test_targets_that_must_not_be_replaced(tmp_path, make, needle):
+    target = tmp_path / "target"
+    make(target)
+    with pytest.raises(InputError, match=needle):
+        check_out_dir(target)
+
+
+def test_out_empty_and_current_folder_are_refused(tmp_path, monkeypatch):
+    with pytest.raises(InputError, match="empty"):
+        check_out_dir("")  # type: ignore[arg-type]
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(InputError, match="current folder"):
+        check_out_dir(tmp_path)
+
+
+def test_rejected_runs_make_no_folder(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    for bad in (["--k", "0.00001"], ["--comm-range", "inf"], ["--robots", "500"]):
+        code, err = cli(capsys, "run", *TINY_RUN, *bad)
+        assert code == 2 and err.count("\n") == 1, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_two_seeds_give_different_runs_and_one_seed_the_same():
+    from bullet_search.simulation.run import run
+
+    base = RunConfig(world="world2", strategy="ars", backend="grid", robots=2, steps=40)
+    a, b, a2 = (run(base.replace(seed=s)) for s in (11, 12, 11))
+    assert a.config["seed"] == 11 and b.config["seed"] == 12
+    assert (a.series.poses != b.series.poses).any()  # seed reaches the generator
+    assert (a.series.poses == a2.series.poses).all()
