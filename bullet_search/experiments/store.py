@@ -200,9 +200,9 @@ class Store:
 
         Raises InputError for a foreign, corrupt or unreadable file, or an unwritable place.
         """
-        path = Path(path)
         if not str(path).strip():
             raise InputError("--db is empty: give a database file")
+        path = Path(path)
         if path.exists() and not path.is_file():
             raise InputError(f"{_describe(path)}: not a file")
         if path.exists() and path.stat().st_size > 0:
