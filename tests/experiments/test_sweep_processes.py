@@ -1,4 +1,4 @@
-"""Sweep processes (Linux: reads /proc): none outlives its sweep (SIGTERM, SIGKILL of the parent); crash isolation."""
+"""Sweep processes (Linux, via /proc): none outlives its sweep; a crash fails only its run."""
 
 from __future__ import annotations
 
