@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import format_table
+from bullet_search.cli.common import format_table, path_arg
 from bullet_search.cli.sweep import (
     EPILOG,
     add_cross_arguments,
@@ -28,7 +27,9 @@ def register(sub: Any) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     add_cross_arguments(p, backend=False)
-    p.add_argument("--out", type=Path, default=None, help="folder for compare.md and compare.png")
+    p.add_argument(
+        "--out", type=path_arg, default=None, help="folder for compare.md and compare.png"
+    )
     p.set_defaults(func=handle)
 
 

@@ -9,6 +9,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from bullet_search.cli.common import path_arg
+
 
 def register(sub: Any) -> None:
     from bullet_search.cli.run import add_video_options
@@ -26,7 +28,7 @@ def register(sub: Any) -> None:
     p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run folder written by `run`")
     p.add_argument(
         "--out",
-        type=Path,
+        type=path_arg,
         default=None,
         metavar="FILE",
         help="video to write, .mp4 or .webm (default: RUN_DIR/replay.mp4)",

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import format_table
+from bullet_search.cli.common import format_table, path_arg
 
 
 def register(sub: Any) -> None:
@@ -19,8 +19,8 @@ def register(sub: Any) -> None:
         "report.html with the images embedded). Without --out, print what the database holds.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
-    p.add_argument("--db", type=Path, default=Path("runs/sweep.db"), help="the sweep database")
-    p.add_argument("--out", type=Path, default=None, help="folder to write the report into")
+    p.add_argument("--db", type=path_arg, default=Path("runs/sweep.db"), help="the sweep database")
+    p.add_argument("--out", type=path_arg, default=None, help="folder to write the report into")
     p.add_argument(
         "--run",
         action="append",

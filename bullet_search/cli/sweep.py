@@ -10,6 +10,8 @@ from typing import Any
 from bullet_search.cli.common import parse_params, path_arg
 from bullet_search.errors import InputError, Terminated
 
+MAX_JOBS = 256
+"""Most local worker processes one sweep may start."""
 AXIS_KEYS = ("world", "strategy", "robots", "seed", "backend")
 EPILOG = """\
 seeds: COUNT (10 = seeds 0-9), A-B (inclusive, 0-49), A:B (half open, 5:10 = 5-9) or a list
@@ -173,8 +175,8 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
     )
 
     jobs = args.jobs if args.jobs is not None else default_jobs()
-    if jobs < 1:
-        raise InputError(f"--jobs must be >= 1, got {jobs}")
+    if not 1 <= jobs <= MAX_JOBS:
+        raise InputError(f"--jobs must be in [1, {MAX_JOBS}], got {jobs}")
     Store.check(args.db)
     client = (
         connect_dask(args.scheduler, args.scheduler_timeout) if args.scheduler is not None else None
