@@ -6,8 +6,7 @@ import argparse
 from typing import Any
 
 from bullet_search.cli.common import StepProgress, format_table, parse_params, path_arg
-from bullet_search.config import RunConfig
-from bullet_search.errors import InputError
+from bullet_search.config import BACKENDS, RunConfig, default_of
 
 
 def register(sub: Any) -> None:
@@ -20,26 +19,28 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--world",
-        default="world2",
+        default=default_of("world"),
         help="world name (see `bullet-search worlds list`) or path to a world YAML file",
     )
     p.add_argument(
         "--strategy",
-        default="frontier",
+        default=default_of("strategy"),
         help="strategy name (frontier, ars, sos, prs, or a registered plug-in)",
     )
-    p.add_argument("--robots", type=int, default=3, help="number of robots N")
-    p.add_argument("--seed", type=int, default=0, help="seed of the run's random generator")
+    p.add_argument("--robots", type=int, default=default_of("robots"), help="number of robots N")
+    p.add_argument(
+        "--seed", type=int, default=default_of("seed"), help="seed of the run's random generator"
+    )
     p.add_argument(
         "--k",
         type=float,
-        default=0.6,
+        default=default_of("k"),
         help="fraction of the world the time budget allows, in (0, 1] (paper: 0.6)",
     )
     p.add_argument(
         "--backend",
-        default="bullet",
-        choices=["bullet", "grid"],
+        default=default_of("backend"),
+        choices=list(BACKENDS),
         help="bullet: PyBullet physics, wheels and lidar; grid: the paper's gridworld",
     )
     p.add_argument(
@@ -56,7 +57,11 @@ def register(sub: Any) -> None:
         help="stop after this many steps instead of at tau (metrics stay %% of A(tau))",
     )
     p.add_argument(
-        "--range", dest="range_cells", type=float, default=20.0, help="sensing range r in cells"
+        "--range",
+        dest="range_cells",
+        type=float,
+        default=default_of("sensing_range_cells"),
+        help="sensing range r in cells",
     )
     p.add_argument(
         "--comm-range",
@@ -65,15 +70,23 @@ def register(sub: Any) -> None:
         help="communication range in cells (default: the sensing range r)",
     )
     p.add_argument(
-        "--meeting-steps", type=int, default=10, help="duration ΔT of one coordination, in steps"
+        "--meeting-steps",
+        type=int,
+        default=default_of("meeting_steps"),
+        help="duration ΔT of one coordination, in steps",
     )
     p.add_argument(
         "--physics-substeps",
         type=int,
-        default=6,
+        default=default_of("physics_substeps"),
         help="bullet physics steps per 0.1 s control step (6 = 60 Hz)",
     )
-    p.add_argument("--lidar-beams", type=int, default=144, help="bullet lidar beams per robot")
+    p.add_argument(
+        "--lidar-beams",
+        type=int,
+        default=default_of("lidar_beams"),
+        help="bullet lidar beams per robot",
+    )
     p.add_argument(
         "--param",
         action="append",
@@ -189,26 +202,24 @@ def results_table(result: Any) -> str:
 
 
 def handle(args: argparse.Namespace) -> int:
-    from bullet_search.simulation.outputs import check_out_dir, default_run_dir, write_run_folder
+    from bullet_search.render.runfolder import default_run_dir, prepare_out_dir, write_run_folder
     from bullet_search.simulation.run import run
     from bullet_search.strategies.registry import default_registry
     from bullet_search.validation import check_run_size
     from bullet_search.world import load_world, rasterize_obstacles
 
     config = config_from_args(args)
-    if args.gui and config.backend != "bullet":
-        raise InputError("--gui needs the bullet backend")
     if args.gui:
-        from bullet_search.backends.bullet.display import check_gui_display
+        from bullet_search.backends import check_gui
 
-        check_gui_display()
+        check_gui(config.backend)
+    default_registry().get(config.strategy).parse_params(config.strategy_params)
     world = load_world(config.world)
-    default_registry().get(config.strategy)
     from bullet_search.world import start_poses
 
     start_poses(world, config.robots)  # too many robots for the start area -> error now
     check_run_size(config, world)  # empty or oversized time budget, too many cells -> now
-    out = check_out_dir(args.out if args.out is not None else default_run_dir(config.to_dict()))
+    out = prepare_out_dir(args.out if args.out is not None else default_run_dir(config.to_dict()))
     recorder = open_recorder(args, config, world)  # video encoder checked before simulating
     try:
         progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)

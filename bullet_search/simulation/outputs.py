@@ -1,4 +1,6 @@
-"""Writing a run folder: config.json, result.json, series.csv, explored.npz and the plots.
+"""Writing a run folder's data: config.json, result.json, series.csv, explored.npz.
+
+The plots are not the simulation's job: ``render.runfolder.write_run_folder`` adds them.
 
 The folder is written as a temporary sibling (``.NAME.tmp-*``) and renamed to its name only
 when complete, so an existing run folder is replaced only by a finished run and an interrupted
@@ -237,15 +239,28 @@ def read_series_csv(path: Path) -> dict[str, np.ndarray]:
     }
 
 
-def write_run_folder(
-    result: Result, out: Path, obstacles: np.ndarray, cell_m: float, plots: bool = True
+def write_run_data(
+    result: Result,
+    out: Path,
+    obstacles: np.ndarray,
+    cell_m: float,
+    before_result: Callable[[Path], None] | None = None,
 ) -> Path:
-    """Write the whole run folder atomically (see :func:`publish_folder`); result.json last."""
-    return publish_folder(out, lambda tmp: _fill_run_folder(result, tmp, obstacles, cell_m, plots))
+    """Write the run folder atomically (see :func:`publish_folder`): the data files, then
+    ``before_result(folder)`` (e.g. the plots), then result.json last."""
+
+    def fill(folder: Path) -> None:
+        _fill_run_data(result, folder, obstacles, cell_m, before_result)
+
+    return publish_folder(out, fill)
 
 
-def _fill_run_folder(
-    result: Result, out: Path, obstacles: np.ndarray, cell_m: float, plots: bool
+def _fill_run_data(
+    result: Result,
+    out: Path,
+    obstacles: np.ndarray,
+    cell_m: float,
+    before_result: Callable[[Path], None] | None,
 ) -> None:
     write_json_atomic(out / "config.json", result.config)
     write_series_csv(result, out / "series.csv")
@@ -256,10 +271,6 @@ def _fill_run_folder(
             obstacles=obstacles,
             cell_m=np.float64(cell_m),
         )
-    if plots:  # matplotlib costs ~1 s to import: only when plotting
-        from bullet_search.render.plots import plot_coverage, plot_progress, plot_trajectories
-
-        plot_coverage(result, out / "coverage.png")
-        plot_progress(result, out / "progress.png")
-        plot_trajectories(result, obstacles, cell_m, out / "trajectories.png")
+    if before_result is not None:
+        before_result(out)
     write_json_atomic(out / "result.json", result.to_dict())
