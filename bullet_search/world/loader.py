@@ -481,7 +481,7 @@ def _check_events(text: str, source: str) -> None:
             tag = getattr(event, "tag", None)
             if tag is not None:
                 raise InputError(f"{source}: YAML tags ({tag}) are not allowed{where}")
-            if isinstance(event, yaml.ScalarEvent) and event.value == "<<" and event.style is None:
+            if isinstance(event, yaml.ScalarEvent) and event.value == "<<" and not event.style:
                 raise InputError(f"{source}: YAML merge keys (<<) are not allowed{where}")
             if isinstance(event, yaml.MappingStartEvent | yaml.SequenceStartEvent):
                 depth += 1
