@@ -1,0 +1,107 @@
+"""The store keeps every value it is given, in the right column (pinned by mutation testing)."""
+
+from __future__ import annotations
+
+import sqlite3
+
+import numpy as np
+import pytest
+from sweep_helpers import fake_payload
+
+from bullet_search.config import RunConfig
+from bullet_search.errors import InputError
+from bullet_search.experiments.codec import config_hash, encode_explored
+from bullet_search.experiments.store import BUSY_TIMEOUT_S, Store
+
+
+def stored(tmp_path, **changes):
+    config = RunConfig(world="world1", strategy="ars", robots=2, seed=7, backend="grid", k=0.5)
+    payload = fake_payload(config, [40.0, 20.0], [10.0, 30.0], tau=200)
+    payload.update(cpu_s=0.75, pid=4242, host="node-3", **changes)
+    store = Store.open(tmp_path / "s.db")
+    h = config_hash(config)
+    assert store.record(h, payload)
+    return store, h, config, payload
+
+
+def test_every_column_of_a_run(tmp_path):
+    store, h, config, payload = stored(tmp_path)
+    (row,) = list(store.rows())
+    assert (row.hash, row.world, row.strategy, row.n_robots, row.seed, row.backend) == (
+        h,
+        "world1",
+        "ars",
+        2,
+        7,
+        "grid",
+    )
+    assert row.k == 0.5 and row.variant == "k=0.5" and row.status == "ok" and row.error is None
+    assert row.config["seed"] == 7 and row.result["tau"] == 200
+    assert (row.started_at, row.finished_at) == (payload["started_at"], payload["finished_at"])
+    assert row.wall_s == 1.0 and row.attempts == 1
+    raw = store.conn.execute(
+        "SELECT tau, area_max_cells, free_cells, steps_run, cpu_s, pid, host, "
+        "coverage_mean_pct, union_cells FROM runs"
+    ).fetchone()
+    assert raw == (200, 10_000, 50_000, 3, 0.75, 4242, "node-3", 30.0, 1000)
+    assert store.robot_coverages([h]) == [(h, 0, 40.0, 10.0), (h, 1, 20.0, 30.0)]
+    store.close()
+
+
+def test_failed_runs_and_lookups(tmp_path):
+    store, h, config, payload = stored(tmp_path)
+    other = config.replace(seed=8)
+    h2 = config_hash(other)
+    store.record(
+        h2,
+        {
+            **fake_payload(other, [1.0, 1.0]),
+            "status": "failed",
+            "result": None,
+            "error": "Boom: bad\ntrace",
+        },
+    )
+    failed = list(store.rows(status="failed"))
+    assert [r.seed for r in failed] == [8] and failed[0].error == "Boom: bad\ntrace"
+    assert [r.seed for r in store.rows(status="ok")] == [7]
+    with pytest.raises(InputError, match=f"run {h2[:12]}: failed, it has no result"):
+        store.load_result(h2)
+    with pytest.raises(InputError, match="not in"):
+        store.load_result("0" * 64)
+    result = store.load_result(h)
+    assert result.extras == {} and result.strategy == "ars" and result.tau == 200
+    letters = next(i for i in range(6, 64) if any(c in "abcdef" for c in h[:i]))
+    assert store.resolve_hash(h[:letters].upper()) == h
+    store.close()
+
+
+def test_explored_map_round_trip(tmp_path):
+    owner = np.array([[0, 1], [-1, 0]], np.int16)
+    obstacles = np.array([[False, False], [True, False]])
+    store, h, _, _ = stored(tmp_path, explored=encode_explored(owner, obstacles, 0.05))
+    got_owner, got_obstacles, cell_m = store.explored(h)
+    assert (got_owner == owner).all() and (got_obstacles == obstacles).all() and cell_m == 0.05
+    assert store.explored("0" * 64) is None
+    store.close()
+
+
+def test_busy_timeout_is_restored_after_the_write_probe(tmp_path):
+    store, *_ = stored(tmp_path)
+    assert store.conn.execute("PRAGMA busy_timeout").fetchone()[0] == int(BUSY_TIMEOUT_S * 1000)
+    store.close()
+
+
+def test_a_damaged_file_is_caught_by_the_thorough_check(tmp_path):
+    store, *_ = stored(tmp_path)
+    store.conn.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+    store.close()
+    db = tmp_path / "s.db"
+    conn = sqlite3.connect(db)
+    pages = conn.execute("PRAGMA page_count").fetchone()[0]
+    conn.close()
+    raw = bytearray(db.read_bytes())
+    size = len(raw) // pages
+    raw[size * (pages - 1) :] = b"\x07" * size  # trash the last b-tree page
+    db.write_bytes(bytes(raw))
+    with pytest.raises(InputError, match="damaged"):
+        Store.check(db)
