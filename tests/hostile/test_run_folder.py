@@ -121,3 +121,33 @@ def test_two_seeds_give_different_runs_and_one_seed_the_same():
     assert a.config["seed"] == 11 and b.config["seed"] == 12
     assert (a.series.poses != b.series.poses).any()  # seed reaches the generator
     assert (a.series.poses == a2.series.poses).all()
+
+
+DAMAGE = {
+    "no result.json": (lambda d: (d / "result.json").unlink(), "missing result.json"),
+    "config not json": (lambda d: (d / "config.json").write_text("{"), "cannot read it"),
+    "config a list": (lambda d: (d / "config.json").write_text("[]"), "must hold mappings"),
+    "series garbage": (lambda d: (d / "series.csv").write_text("a,b\n1,2\n"), "cannot read it"),
+    "npz truncated": (
+        lambda d: (d / "explored.npz").write_bytes((d / "explored.npz").read_bytes()[:100]),
+        "cannot read it",
+    ),
+    "huge range": (
+        lambda d: (d / "config.json").write_text('{"sensing_range_cells": 1e9}'),
+        "sensing_range_cells",
+    ),
+}
+
+
+def test_render_on_a_damaged_run_folder_is_one_line(capsys, tmp_path):
+    import shutil
+
+    good = tmp_path / "good"
+    assert cli(capsys, "run", *TINY_RUN, "--out", str(good))[0] == 0
+    for name, (damage, needle) in DAMAGE.items():
+        folder = tmp_path / name.replace(" ", "_")
+        shutil.copytree(good, folder)
+        damage(folder)
+        code, err = cli(capsys, "render", str(folder), "--quiet")
+        assert code == 2 and err.count("\n") == 1 and needle in err, (name, err)
+        assert not (folder / "replay.mp4").exists()
