@@ -31,7 +31,7 @@ def _is_number(value: Any) -> bool:
 
 def did_you_mean(key: str, choices: list[str] | tuple[str, ...]) -> str:
     """A ' (did you mean 'x'?)' suffix, or '' when nothing is close."""
-    close = difflib.get_close_matches(key, list(choices), n=1)
+    close = difflib.get_close_matches(str(key), list(choices), n=1)  # str: a key may be 3
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
@@ -57,13 +57,15 @@ class RunConfig:
     meeting_steps: int = 10
     steps: int | None = None
     strategy_params: dict[str, Any] = field(default_factory=dict)
+    # sha256 of the world file's bytes, filled in when the run resolves its world; a config
+    # that carries one runs only on that exact file (part of the sweep store's key)
+    world_sha256: str | None = None
 
     def __post_init__(self) -> None:
         self.validate()
 
     def validate(self) -> None:
         """Raise InputError for any out-of-range value."""
-        check_config_values(self)  # types, finiteness and limits of every field first
         if not _is_int(self.robots) or self.robots < 1:
             raise InputError(f"--robots must be an integer >= 1, got {self.robots!r}")
         if not _is_int(self.seed) or self.seed < 0:
@@ -103,6 +105,15 @@ class RunConfig:
             raise InputError(f"strategy must be a name, got {self.strategy!r}")
         if not isinstance(self.strategy_params, dict):
             raise InputError("strategy_params must be a mapping")
+        if self.world_sha256 is not None and not (
+            isinstance(self.world_sha256, str)
+            and len(self.world_sha256) == 64
+            and all(c in "0123456789abcdef" for c in self.world_sha256)
+        ):
+            raise InputError(
+                f"world_sha256 must be 64 lowercase hex digits, got {self.world_sha256!r}"
+            )
+        check_config_values(self)  # then finiteness, upper limits, text fields (validation.py)
 
     @property
     def comm_range(self) -> float:

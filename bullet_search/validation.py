@@ -56,8 +56,8 @@ OPTIONAL_FIELDS = frozenset({"steps", "comm_range_cells"})
 
 
 def _label(name: str, flag: str) -> str:
-    """``--k`` for a field named like its flag, else ``--range (sensing_range_cells)``."""
-    return flag if flag in (name, "--" + name.replace("_", "-")) else f"{flag} ({name})"
+    """``--k`` for a field named like its flag, else ``sensing_range_cells (--range)``."""
+    return flag if flag in (name, "--" + name) else f"{name} ({flag})"
 
 
 def _shown(value: Any) -> str:
@@ -110,29 +110,30 @@ def check_text(name: str, value: Any, flag: str | None = None) -> str:
     return value
 
 
-def check_plain_json(where: str, value: Any, depth: int = 0) -> None:
-    """Plain JSON data: str keys, finite numbers, strings, bools, None, lists; bounded depth."""
+def check_plain_json(where: str, value: Any, depth: int = 0, finite: bool = True) -> None:
+    """Plain JSON data: str keys, numbers (finite unless ``finite`` is False), strings, bools,
+    None, lists; bounded depth."""
     if depth > MAX_JSON_DEPTH:
         raise InputError(f"{where}: nested deeper than {MAX_JSON_DEPTH} levels")
     if value is None or isinstance(value, bool | str):
         return
     if is_number(value):
         try:
-            finite = math.isfinite(float(value))
+            is_finite = math.isfinite(float(value))
         except OverflowError:
-            finite = False
-        if not finite:
+            is_finite = False
+        if finite and not is_finite:
             raise InputError(f"{where}: must be a finite number, got {_shown(value)}")
         return
     if isinstance(value, list | tuple):
         for i, item in enumerate(value):
-            check_plain_json(f"{where}[{i}]", item, depth + 1)
+            check_plain_json(f"{where}[{i}]", item, depth + 1, finite)
         return
     if isinstance(value, Mapping):
         for key, item in value.items():
             if not isinstance(key, str):
                 raise InputError(f"{where}: key {_shown(key)} must be a string")
-            check_plain_json(f"{where}.{key}", item, depth + 1)
+            check_plain_json(f"{where}.{key}", item, depth + 1, finite)
         return
     raise InputError(f"{where}: must be plain data, got a {type(value).__name__}")
 
@@ -147,17 +148,18 @@ def check_config_values(config: Any) -> None:
         if value is None and name in OPTIONAL_FIELDS:
             continue
         check_int(name, value, low, high, flag)
-    for name, (flag, high) in FLOAT_FIELDS.items():
-        value = getattr(config, name)
-        if value is None and name in OPTIONAL_FIELDS:
+    for name, (flag, ceiling) in FLOAT_FIELDS.items():
+        number = getattr(config, name)
+        if number is None and name in OPTIONAL_FIELDS:
             continue
-        check_float(name, value, high, flag)
+        check_float(name, number, ceiling, flag)
     k = config.k
     check_float("k", k, 1.0, "--k")
     params = config.strategy_params
     if not isinstance(params, Mapping):
         raise InputError(f"strategy_params must be a mapping, got {_shown(params)}")
-    check_plain_json("strategy_params", dict(params))
+    # plain data; the strategy's declared parameters check the values (finite numbers too)
+    check_plain_json("strategy_params", dict(params), finite=False)
 
 
 def time_budget_steps(config: Any, cols: int, rows: int) -> int:

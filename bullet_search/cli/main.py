@@ -17,7 +17,7 @@ import sqlite3
 import sys
 from typing import Any, NoReturn
 
-from bullet_search import __version__
+from bullet_search._version import __version__
 from bullet_search.errors import InputError, Terminated
 
 log = logging.getLogger("bullet_search.cli")

@@ -9,7 +9,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import path_arg
+from bullet_search.cli.common import HelpFormatter, path_arg
 
 
 def register(sub: Any) -> None:
@@ -23,7 +23,7 @@ def register(sub: Any) -> None:
         "(config.json, result.json, series.csv, explored.npz), without simulating again. "
         "When each cell was explored is re-derived by replaying the gridworld's sensing disk "
         "along the saved poses; the last frame is the run's saved explored map.",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+        formatter_class=HelpFormatter,
     )
     p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run folder written by `run`")
     p.add_argument(

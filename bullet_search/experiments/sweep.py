@@ -142,8 +142,8 @@ class Runner:
             while True:
                 if suspects:  # isolate: one suspect at a time, nothing beside it
                     if not in_flight:
-                        item = suspects.popleft()
-                        in_flight[pool.submit(execute_run, item[1])] = item
+                        suspect = suspects.popleft()
+                        in_flight[pool.submit(execute_run, suspect[1])] = suspect
                 else:
                     while not exhausted and len(in_flight) < jobs * IN_FLIGHT_PER_WORKER:
                         item = next(pending, None)

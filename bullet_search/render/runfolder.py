@@ -20,6 +20,7 @@ from bullet_search.simulation.outputs import (
     write_series_csv,
 )
 from bullet_search.simulation.result import Result
+from bullet_search.world.model import World
 
 
 def write_run_plots(result: Result, out: Path, obstacles: np.ndarray, cell_m: float) -> None:
@@ -42,10 +43,27 @@ def write_run_folder(
     write_run_data(result, out, obstacles, cell_m, before_result=_plots if plots else None)
 
 
+def save_run(
+    result: Result, out: str | Path, world: World | None = None, plots: bool = True
+) -> Path:
+    """Write ``result``'s run folder at ``out`` (created) and return its path.
+
+    ``world`` is the run's world (default: ``result.config["world"]``, loaded again); it gives
+    the obstacle raster of ``explored.npz`` and the trajectory plot.
+    """
+    from bullet_search.world import load_world, rasterize_obstacles
+
+    world = world if world is not None else load_world(result.config["world"])
+    folder = prepare_out_dir(Path(out))
+    write_run_folder(result, folder, rasterize_obstacles(world), world.cell_m, plots=plots)
+    return folder
+
+
 __all__ = [
     "default_run_dir",
     "prepare_out_dir",
     "read_series_csv",
+    "save_run",
     "write_json_atomic",
     "write_run_folder",
     "write_run_plots",

@@ -434,8 +434,22 @@ def _resolve(name_or_path: str | Path) -> Path:
     return WORLDS_DIR / f"{name}.yaml"
 
 
-def _read_text(path: Path, source: str) -> str:
-    """The file's text: a regular file of at most MAX_FILE_BYTES, never blocking (FIFOs)."""
+def world_file(name_or_path: str | Path) -> Path:
+    """The YAML file behind a world name (a shipped world) or a path; unknown names fail."""
+    return _resolve(name_or_path)
+
+
+def is_world_path(name_or_path: str | Path) -> bool:
+    """True when ``name_or_path`` names a file rather than a shipped world."""
+    return _is_path(name_or_path)
+
+
+def read_regular_file(path: Path, source: str) -> bytes:
+    """The bytes of a regular file of at most MAX_FILE_BYTES, never blocking (FIFOs, devices).
+
+    Every problem (missing, a directory, a FIFO, a symlink loop, too large) is a one-line
+    InputError prefixed by ``source``.
+    """
     try:
         info = path.stat()  # follows symlinks; a loop fails here with ELOOP
     except FileNotFoundError:
@@ -460,6 +474,12 @@ def _read_text(path: Path, source: str) -> str:
         raise InputError(f"{source}: cannot read ({exc.strerror or exc})") from None
     if len(raw) > MAX_FILE_BYTES:
         raise InputError(f"{source}: too large for a world file (at most {MAX_FILE_BYTES} bytes)")
+    return raw
+
+
+def _read_text(path: Path, source: str) -> str:
+    """The file's text (see :func:`read_regular_file`), UTF-8."""
+    raw = read_regular_file(path, source)
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError:
@@ -514,6 +534,12 @@ def _check_plain(value: Any, source: str, depth: int = 0) -> None:
             f"{source}: only mappings, lists, strings, numbers, booleans and null are "
             f"allowed, got a {type(value).__name__}"
         )
+
+
+def read_plain_yaml(path: Path, source: str) -> Any:
+    """A YAML (or JSON) file parsed safely: plain mappings, lists and scalars only (see
+    :func:`_check_events`); every failure is a one-line InputError prefixed by ``source``."""
+    return _read_yaml(path, source)
 
 
 def _read_yaml(path: Path, source: str) -> Any:

@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 from bullet_search.cli.main import main
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
+from bullet_search.strategies.registry import default_registry
 from bullet_search.world.loader import TOP_KEYS, load_world, world_from_dict
 from tests.hostile.fuzzing import CLI_WORDS, NUMBERS, SCALARS, TEXT, fuzz, pairs, plain_values
 
@@ -208,6 +209,8 @@ CONFIG = config_dicts()
 def test_config_dicts_validate_or_fail_in_one_line(data):
     try:
         config = RunConfig.from_dict(data)
+        # as run() and the CLI do before any work: the strategy's declared parameters
+        default_registry().get(config.strategy).parse_params(config.strategy_params)
     except InputError as exc:
         assert_one_line(exc)
         event("InputError")

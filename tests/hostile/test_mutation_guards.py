@@ -171,9 +171,9 @@ def test_adjacency_and_history_edge_cases():
     from bullet_search.coordination.leader import as_adjacency
     from bullet_search.coordination.meetings import MeetingDetector
 
-    with pytest.raises(InputError, match="square"):
+    with pytest.raises(ValueError, match="square"):
         as_adjacency(np.zeros((2, 3)))
-    with pytest.raises(InputError, match="square"):
+    with pytest.raises(ValueError, match="square"):
         as_adjacency(np.zeros(3))
     assert History() != "not a history" and History() == History()
     assert MeetingDetector(1.0).cooldown_steps == 100
