@@ -177,8 +177,10 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
     )
 
     jobs = args.jobs if args.jobs is not None else default_jobs()
-    if not 1 <= jobs <= MAX_JOBS:
-        raise InputError(f"--jobs must be in [1, {MAX_JOBS}], got {jobs}")
+    if jobs < 1:
+        raise InputError(f"--jobs must be >= 1, got {jobs}")
+    if jobs > MAX_JOBS:
+        raise InputError(f"--jobs must be at most {MAX_JOBS}, got {jobs}")
     Store.check(args.db)
     client = (
         connect_dask(args.scheduler, args.scheduler_timeout) if args.scheduler is not None else None

@@ -101,7 +101,7 @@ def test_sigterm_stops_the_sweep_and_every_worker(tmp_path):
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 143, err
-    assert "Traceback" not in err and "interrupted" in err
+    assert "Traceback" not in err and "interrupted" in err, err
     assert wait_gone(kids) == set()
     with Store.open(tmp_path / "s.db", readonly=True) as store:
         assert all(r.status == "ok" for r in store.rows())  # nothing marked failed
