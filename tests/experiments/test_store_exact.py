@@ -105,3 +105,27 @@ def test_a_damaged_file_is_caught_by_the_thorough_check(tmp_path):
     db.write_bytes(bytes(raw))
     with pytest.raises(InputError, match="damaged"):
         Store.check(db)
+
+
+def test_empty_short_and_truncated_files(tmp_path):
+    empty = tmp_path / "empty.db"
+    empty.write_bytes(b"")
+    assert Store.check(empty) is False  # an empty file is a store to be made
+    short = tmp_path / "short.db"
+    short.write_bytes(b"SQLite format 3\x00" + b"\x00" * 20)  # a header cut short
+    with pytest.raises(InputError, match="not an SQLite database"):
+        Store.check(short)
+
+
+def test_timing_and_many_robot_rows(tmp_path):
+    store, h, config, payload = stored(tmp_path)
+    (timing,) = store.conn.execute("SELECT timing_json FROM runs").fetchone()
+    assert timing == '{"wall_s": 0.01}'
+    hashes = [h]
+    for seed in range(600):  # more than one 500-hash chunk
+        other = config.replace(seed=1000 + seed)
+        hashes.append(config_hash(other))
+        store.record(hashes[-1], fake_payload(other, [5.0, 6.0]))
+    rows = store.robot_coverages(hashes)
+    assert len(rows) == 2 * len(hashes) and {r[0] for r in rows} == set(hashes)
+    store.close()

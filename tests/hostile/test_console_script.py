@@ -149,6 +149,9 @@ def _interrupt(sig: int, tmp_path) -> subprocess.CompletedProcess:
         text=True,
         cwd=tmp_path,
         env=cli_env(),
+        # as from a terminal: a shell's background job (CI) inherits SIGINT ignored, which
+        # Python, by convention, then leaves ignored
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     assert proc.stderr is not None
     seen = ""

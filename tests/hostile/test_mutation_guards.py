@@ -177,3 +177,12 @@ def test_adjacency_and_history_edge_cases():
         as_adjacency(np.zeros(3))
     assert History() != "not a history" and History() == History()
     assert MeetingDetector(1.0).cooldown_steps == 100
+
+
+def test_more_loader_edges(tmp_path):
+    low = BASE + "cylinders:\n  - {center_m: [5, 0.3], radius_m: 0.5}\n"  # sticks out below
+    assert "cylinders[0]: lies outside" in _world_error(tmp_path, low)
+    one = BASE.replace("size_m: [8.0, 6.0]", "size_m: [8.0]")
+    assert "got a list of 1 item" in _world_error(tmp_path, one)
+    with pytest.raises(InputError, match="no such file"):
+        load_world("nowhere.yml")  # a .yml suffix names a file, not a shipped world
