@@ -18,6 +18,7 @@ import sys
 from typing import Any, NoReturn
 
 from bullet_search._version import __version__
+from bullet_search.cli.logs import add_to_every_command, configure_logging, level_from_args
 from bullet_search.errors import InputError, Terminated
 
 log = logging.getLogger("bullet_search.cli")
@@ -31,7 +32,7 @@ class OneLineParser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line (and exit 2) instead of usage + error."""
 
     def error(self, message: str) -> NoReturn:
-        log.error("error: %s: %s", self.prog, one_line(message))
+        log.error("bullet-search: error: %s: %s", self.prog, one_line(message))
         self.exit(EXIT_INPUT)
 
 
@@ -64,6 +65,7 @@ def build_parser() -> argparse.ArgumentParser:
     report_cmd.register(sub)
     compare_cmd.register(sub)
     render_cmd.register(sub)
+    add_to_every_command(parser)
     return parser
 
 
@@ -73,20 +75,23 @@ def _on_sigterm(signum: int, frame: Any) -> None:
 
 def _error_handler() -> logging.Handler:
     handler = logging.StreamHandler(sys.stderr)
-    handler.setFormatter(logging.Formatter("bullet-search: %(message)s"))
+    handler.setFormatter(logging.Formatter("%(message)s"))
     return handler
 
 
-def _debug_requested(args: argparse.Namespace | None) -> bool:
-    level = getattr(args, "log_level", None) or os.environ.get("BULLET_SEARCH_LOG_LEVEL", "")
-    return str(level).lower() == "debug"
+def _level(args: argparse.Namespace | None) -> int:
+    """--log-level / -v / -q (cli/logs.py), or BULLET_SEARCH_LOG_LEVEL=debug for the traceback."""
+    level = level_from_args(args) if args is not None else logging.INFO
+    if os.environ.get("BULLET_SEARCH_LOG_LEVEL", "").lower() == "debug":
+        level = logging.DEBUG
+    return level
 
 
 def main(argv: list[str] | None = None) -> int:
     handler = _error_handler()
     log.addHandler(handler)
     log.propagate = False
-    log.setLevel(logging.DEBUG if _debug_requested(None) else logging.INFO)
+    log.setLevel(_level(None))  # until the options are parsed: argparse's errors
     previous = None
     try:
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
@@ -105,30 +110,34 @@ def _main(argv: list[str] | None) -> int:
     args = None
     try:
         args = parser.parse_args(argv)
-        if _debug_requested(args):
-            log.setLevel(logging.DEBUG)
         if not getattr(args, "func", None):
             parser.print_help()
             return EXIT_INPUT
+        level = _level(args)
+        configure_logging(level)  # the bullet_search logger's one stderr handler (cli/logs.py)
+        log.setLevel(logging.NOTSET)
+        for handler in list(log.handlers):  # from now on through the configured handler
+            log.removeHandler(handler)
+        log.propagate = True
         return int(args.func(args) or 0)
     except InputError as exc:
         log.debug("details", exc_info=True)
-        log.error("error: %s", one_line(exc))
+        log.error("bullet-search: error: %s", one_line(exc))
         return EXIT_INPUT
     except KeyboardInterrupt:
-        log.error("interrupted")
+        log.error("bullet-search: interrupted")
         return EXIT_SIGINT
     except Terminated:
-        log.error("terminated")
+        log.error("bullet-search: terminated")
         return EXIT_SIGTERM
     except (OSError, sqlite3.Error, MemoryError) as exc:
         log.debug("details", exc_info=True)
-        log.error("error: %s", one_line(_describe_failure(exc)))
+        log.error("bullet-search: error: %s", one_line(_describe_failure(exc)))
         return EXIT_FAILURE
     except Exception as exc:  # noqa: BLE001 - one line, the traceback only at debug level
         log.debug("details", exc_info=True)
         log.error(
-            "error: %s (rerun with --log-level debug for the traceback)",
+            "bullet-search: error: %s (rerun with --log-level debug for the traceback)",
             one_line(f"{type(exc).__name__}: {exc}"),
         )
         return EXIT_FAILURE

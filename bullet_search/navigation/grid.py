@@ -1,4 +1,4 @@
-"""Grid helpers for the zigzag and Distance Bug modules (SPEC section 5).
+"""Grid helpers for the zigzag and Distance Bug modules.
 
 A map is a uint8 array ``(rows, cols)`` with ``UNKNOWN = 0``, ``FREE = 1``, ``OCCUPIED = 2``
 (``bullet_search.maps.cells``, re-exported here), indexed ``[row, col]`` with
@@ -9,6 +9,7 @@ search area.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import cv2
@@ -21,6 +22,7 @@ __all__ = [
     "OCCUPIED",
     "UNKNOWN",
     "inflate",
+    "polyline_blocked_m",
     "segment_blocked_m",
     "traverse_cells",
     "xy_to_cell",
@@ -43,54 +45,162 @@ def xy_to_cells(points_m: np.ndarray, cell_m: float) -> tuple[np.ndarray, np.nda
 
 
 def inflate(mask: np.ndarray, radius_cells: int) -> np.ndarray:
-    """Dilate a bool mask by a disk of ``radius_cells`` (0 returns a copy)."""
-    mask = np.asarray(mask, dtype=bool)
+    """Dilate a bool mask by a disk of ``radius_cells`` (0 returns a copy).
+
+    OpenCV works on the bool array's bytes directly (a bool is one byte, 0 or 1, and the
+    dilation of 0/1 by a 0/1 kernel stays 0/1), so no full-map conversion copies are made.
+    """
+    mask = np.ascontiguousarray(mask, dtype=bool)
     if radius_cells <= 0:
         return mask.copy()
+    return cv2.dilate(mask.view(np.uint8), _disk(int(radius_cells))).view(bool)
+
+
+@functools.lru_cache(maxsize=16)
+def _disk(radius_cells: int) -> np.ndarray:
+    """The (2r + 1)² uint8 disk kernel (cached: the same few radii every step)."""
     yy, xx = np.mgrid[-radius_cells : radius_cells + 1, -radius_cells : radius_cells + 1]
     kernel = ((xx * xx + yy * yy) <= radius_cells * radius_cells).astype(np.uint8)
-    return cv2.dilate(mask.astype(np.uint8), kernel).astype(bool)
+    kernel.setflags(write=False)
+    return kernel
 
 
 def traverse_cells(
-    p: np.ndarray, q: np.ndarray
+    p: np.ndarray | tuple[float, float], q: np.ndarray | tuple[float, float]
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
     """Every cell the segment p-q passes through, in order (coordinates in cell units).
 
     Points are (x, y) with x = col and y = row as reals. Returns (rows, cols, t_enter,
     length): ``t_enter[i]`` is the distance from p at which the segment enters cell i. Exact
     (crossings with the grid lines, vectorised); a segment that only touches a cell at a
-    corner does not pass through it.
+    corner does not pass through it. Most calls are short, where numpy's per-call overhead
+    would dominate: a segment crossing at most ``SHORT_SEGMENT_LINES`` grid lines is walked on
+    Python floats, longer ones with arrays.
     """
-    p = np.asarray(p, dtype=float)
-    q = np.asarray(q, dtype=float)
-    d = q - p
-    length = float(math.hypot(d[0], d[1]))
+    px, py = float(p[0]), float(p[1])
+    qx, qy = float(q[0]), float(q[1])
+    dx, dy = qx - px, qy - py
+    length = math.hypot(dx, dy)
     if length <= 1e-12:
-        row, col = math.floor(p[1]), math.floor(p[0])
-        return np.array([row]), np.array([col]), np.zeros(1), 0.0
-    u = d / length
-    ts = [np.array([0.0, length])]
-    for axis in (0, 1):
-        if abs(u[axis]) > 1e-12:
-            lo, hi = sorted((p[axis], q[axis]))
-            lines = np.arange(math.floor(lo) + 1, math.ceil(hi))
-            ts.append((lines - p[axis]) / u[axis])
-    t = np.sort(np.clip(np.concatenate(ts), 0.0, length))
+        return np.array([math.floor(py)]), np.array([math.floor(px)]), np.zeros(1), 0.0
+    ux, uy = dx / length, dy / length
+    moving_x, moving_y = abs(ux) > 1e-12, abs(uy) > 1e-12
+    lines = (abs(math.floor(qx) - math.floor(px)) if moving_x else 0) + (
+        abs(math.floor(qy) - math.floor(py)) if moving_y else 0
+    )
+    if lines <= SHORT_SEGMENT_LINES:
+        return _traverse_short(px, py, ux, uy, length, moving_x, moving_y, qx, qy)
+    tx = _crossings(px, qx, ux)
+    ty = _crossings(py, qy, uy)
+    t = np.concatenate([x for x in ((0.0,), tx, ty, (length,)) if x is not None])
+    t.sort()
+    np.clip(t, 0.0, length, out=t)
     t0, t1 = t[:-1], t[1:]
     keep = t1 - t0 > 1e-9  # drops repeated crossings (grid corners) and zero-length ends
-    t0, t1 = t0[keep], t1[keep]
-    mid = p + ((t0 + t1) / 2.0)[:, None] * u
+    if not keep.all():
+        t0, t1 = t0[keep], t1[keep]
+    mid = (t0 + t1) / 2.0
     return (
-        np.floor(mid[:, 1]).astype(np.int64),
-        np.floor(mid[:, 0]).astype(np.int64),
+        np.floor(py + mid * uy).astype(np.int64),
+        np.floor(px + mid * ux).astype(np.int64),
         t0,
         length,
     )
 
 
+SHORT_SEGMENT_LINES = 16
+"""Up to this many grid lines crossed, the walk runs on Python floats (the same operations in
+the same order, so bit-identical results); numpy's per-call overhead only pays off beyond."""
+
+
+def _traverse_short(
+    px: float,
+    py: float,
+    ux: float,
+    uy: float,
+    length: float,
+    moving_x: bool,
+    moving_y: bool,
+    qx: float,
+    qy: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    """``traverse_cells`` for a segment crossing few grid lines, without array arithmetic."""
+    t = [0.0, length]
+    if moving_x:
+        lo, hi = (px, qx) if px <= qx else (qx, px)
+        t += [(a - px) / ux for a in range(math.floor(lo) + 1, math.ceil(hi))]
+    if moving_y:
+        lo, hi = (py, qy) if py <= qy else (qy, py)
+        t += [(a - py) / uy for a in range(math.floor(lo) + 1, math.ceil(hi))]
+    t.sort()
+    rows, cols, t_enter = [], [], []
+    prev = min(max(t[0], 0.0), length)
+    for x in t[1:]:
+        x = min(max(x, 0.0), length)
+        if x - prev > 1e-9:  # drops repeated crossings (grid corners) and zero-length ends
+            mid = (prev + x) / 2.0
+            rows.append(math.floor(py + mid * uy))
+            cols.append(math.floor(px + mid * ux))
+            t_enter.append(prev)
+        prev = x
+    return (
+        np.array(rows, dtype=np.int64),
+        np.array(cols, dtype=np.int64),
+        np.array(t_enter, dtype=float),
+        length,
+    )
+
+
+def _crossings(a: float, b: float, u: float) -> np.ndarray | None:
+    """Distances along the segment at which it crosses the integer lines strictly between a, b."""
+    if abs(u) <= 1e-12:
+        return None
+    lo, hi = (a, b) if a <= b else (b, a)
+    first, stop = math.floor(lo) + 1, math.ceil(hi)
+    if stop <= first:
+        return None
+    return (np.arange(first, stop) - a) / u
+
+
 def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
-    """True when the segment a-b (metres) passes through a blocked cell of the grid."""
-    rows, cols, _, _ = traverse_cells(np.asarray(a_m) / cell_m, np.asarray(b_m) / cell_m)
-    inside = (rows >= 0) & (rows < blocked.shape[0]) & (cols >= 0) & (cols < blocked.shape[1])
+    """True when the segment a-b (metres) passes through a blocked cell of the grid.
+
+    First the segment's bounding box of cells (a hair wider than the segment): with no blocked
+    cell in it, the segment cannot pass through one and the exact traversal is skipped.
+    """
+    ax, ay = float(a_m[0]) / cell_m, float(a_m[1]) / cell_m
+    bx, by = float(b_m[0]) / cell_m, float(b_m[1]) / cell_m
+    n_rows, n_cols = blocked.shape
+    if not _box_has_blocked(blocked, min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)):
+        return False
+    rows, cols, _, _ = traverse_cells((ax, ay), (bx, by))
+    inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
     return bool(blocked[rows[inside], cols[inside]].any())
+
+
+def _box_has_blocked(blocked: np.ndarray, x0: float, x1: float, y0: float, y1: float) -> bool:
+    """Any blocked cell in the cells spanned by [x0, x1] x [y0, y1] (cell units, a hair wider)."""
+    n_rows, n_cols = blocked.shape
+    r0 = max(0, math.floor(y0 - 1e-9))
+    r1 = min(n_rows, math.floor(y1 + 1e-9) + 1)
+    c0 = max(0, math.floor(x0 - 1e-9))
+    c1 = min(n_cols, math.floor(x1 + 1e-9) + 1)
+    return r0 < r1 and c0 < c1 and bool(blocked[r0:r1, c0:c1].any())
+
+
+def polyline_blocked_m(points_m: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
+    """True when the polyline through ``points_m`` (k, 2 metres) passes a True cell of
+    ``blocked`` (exact cell traversal of every leg; cells outside the grid are ignored).
+
+    The one "does this path cross the mask" check: obstacle masks for detours and re-plans,
+    soft-obstacle masks for trapped crossings. The whole polyline's bounding box first: with
+    no blocked cell in it no leg is walked."""
+    pts = np.asarray(points_m, dtype=float).reshape(-1, 2)
+    if len(pts) < 2:
+        return False
+    lo, hi = pts.min(axis=0) / cell_m, pts.max(axis=0) / cell_m
+    if not _box_has_blocked(blocked, float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1])):
+        return False
+    return any(
+        segment_blocked_m(a, b, blocked, cell_m) for a, b in zip(pts[:-1], pts[1:], strict=True)
+    )

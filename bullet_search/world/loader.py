@@ -200,6 +200,10 @@ def _fmt(value: float) -> str:
 def _whole_cells(fields: _Fields, length_m: float, cell_m: float, where: str) -> int:
     """How many cells of ``cell_m`` make ``length_m``; it must be a whole number."""
     cells = length_m / cell_m
+    if not cells <= MAX_CELLS:  # also inf (a huge size over a tiny cell): before round()
+        raise fields.fail(
+            where, f"{_fmt(length_m)} m is more than {MAX_CELLS} cells of {_fmt(cell_m)} m"
+        )
     if abs(cells - round(cells)) > 1e-6 * max(1.0, cells) or round(cells) < 1:
         raise fields.fail(
             where, f"{_fmt(length_m)} m is not a whole number of {_fmt(cell_m)} m cells"

@@ -117,7 +117,7 @@ def test_a_damaged_database_is_one_line(tmp_path):
 def test_traceback_only_at_debug_level(tmp_path):
     bad = ["run", *TINY_RUN, "--k", "0", "--out", str(tmp_path / "r")]
     quiet = bullet_search(*bad, cwd=tmp_path)
-    loud = bullet_search(*bad, cwd=tmp_path, BULLET_SEARCH_LOG_LEVEL="debug")
+    loud = bullet_search(*bad, "--log-level", "debug", cwd=tmp_path)
     assert quiet.returncode == loud.returncode == 2
     assert "Traceback" not in quiet.stderr and "Traceback" in loud.stderr
 

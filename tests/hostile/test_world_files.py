@@ -71,6 +71,7 @@ HOSTILE_TEXT = {
     "zero_boundary_wall": (VALID + "boundary_wall: {thickness_m: 0.0}\n", "boundary_wall"),
     "zero_radius": (VALID.replace("radius_m: 0.6", "radius_m: 0"), "radius_m"),
     "zero_box_size": (VALID.replace("size_m: [1.0, 2.0]", "size_m: [0, 2.0]"), "positive"),
+    "infinite_cells": (VALID.replace("[24.0, 30.0]", "[24.0, 1.7e+307]"), "more than"),
     "huge_grid": (
         VALID.replace("[24.0, 30.0]", "[24000.0, 30000.0]").replace("0.05", "0.05"),
         "cells",

@@ -1,0 +1,286 @@
+"""``parallel_env``: a PettingZoo ParallelEnv that drives the simulator's own ``Simulation``.
+
+One ``env.step(actions)`` is one control step of the same tick loop as ``bullet-search run``
+(decide with the supplied actions, drive, sense, update, coordinate): the actions enter the
+decide phase through ``Simulation.step(external)``, everything after it is unchanged, so the
+maps, meetings, coverage and metrics are the CLI's. Spaces: ``bullet_search.env.spaces``;
+reward, episodes and the StrategyPolicy equivalence: docs/env.md.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pettingzoo import ParallelEnv
+from pettingzoo.utils.conversions import parallel_to_aec
+
+from bullet_search.backends import make_backend
+from bullet_search.config import RunConfig
+from bullet_search.env.episode import (
+    EpisodeClock,
+    EpisodeVideo,
+    episode_result,
+    record_episode,
+    write_episode,
+)
+from bullet_search.env.observe import Observer
+from bullet_search.env.options import EnvOptions, split_options
+from bullet_search.env.spaces import ActionConverter, action_space, observation_space
+from bullet_search.env.strategy import PolicyStrategy, policy_strategy_class
+from bullet_search.errors import InputError
+from bullet_search.metrics.budget import search_time_steps
+from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.result import Result
+from bullet_search.strategies.base import RobotView
+from bullet_search.strategies.registry import StrategyRegistry, default_registry
+from bullet_search.world.loader import load_world
+from bullet_search.world.model import World
+from bullet_search.world.resolve import resolve_config
+from bullet_search.world.start import start_poses
+
+
+class SearchParallelEnv(ParallelEnv):
+    """N searching robots ("robot_0".."robot_{N-1}") acting simultaneously each control step."""
+
+    metadata = {"name": "bullet_search_v0", "render_modes": [], "is_parallelizable": True}
+
+    def __init__(
+        self,
+        world: World,
+        config: RunConfig,
+        options: EnvOptions,
+        registry: StrategyRegistry,
+        video: Path | None = None,
+    ) -> None:
+        self.world = world
+        self.config = config
+        self.options = options
+        self.registry = registry
+        self.video_path = video
+        self.render_mode = None
+        n = config.robots
+        self.possible_agents = [f"robot_{i}" for i in range(n)]
+        self.agent_index = {a: i for i, a in enumerate(self.possible_agents)}
+        self.agents: list[str] = []
+        r_cells, gamma = config.sensing_range_cells, config.motion_scale
+        self.tau = search_time_steps(world.cols, world.rows, r_cells, gamma, n, config.k)
+        if self.tau < 1:
+            raise InputError(
+                f"the time budget is empty: tau = {self.tau} steps for {n} robots, k = {config.k}"
+            )
+        self.steps_total = self.tau if config.steps is None else min(config.steps, self.tau)
+        max_speed = gamma * world.cell_m / config.dt_s
+        self.observation_spaces = {
+            a: observation_space(
+                world.width_m,
+                world.height_m,
+                n,
+                self.steps_total,
+                config.meeting_steps,
+                options.crop_cells,
+                options.covered_channel,
+            )
+            for a in self.possible_agents
+        }
+        self.action_spaces = {
+            a: action_space(options.action_mode, options.n_headings, max_speed, config.max_turn_rps)
+            for a in self.possible_agents
+        }
+        self.converter = ActionConverter(
+            options.action_mode,
+            options.n_headings,
+            options.waypoint_m,
+            options.velocity_horizon_s,
+            world.width_m,
+            world.height_m,
+            margin_m=0.5 * world.cell_m,
+        )
+        self.backend = make_backend(config.backend)
+        self.simulation: Simulation | None = None
+        self._seed = config.seed
+        self._episodes = 0
+        self.observer: Observer | None = None
+        self._prev_cov = np.zeros(n, dtype=np.int64)
+        self._prev_sensed = np.zeros(n, dtype=np.int64)
+        self.clock = EpisodeClock()
+        self.video: EpisodeVideo | None = None
+
+    # --- PettingZoo API ---------------------------------------------------------------------
+    def observation_space(self, agent: str) -> Any:
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent: str) -> Any:
+        return self.action_spaces[agent]
+
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Any], dict[str, Any]]:
+        """Start an episode: a fresh ``Simulation`` seeded with ``seed``.
+
+        Without ``seed`` the first episode uses the constructor's seed and each later one the
+        previous seed + 1 (so episodes differ but a run of resets is reproducible). ``options``
+        is accepted for the API and ignored.
+        """
+        if seed is not None:
+            self._seed = int(seed)
+        elif self._episodes:
+            self._seed += 1
+        self._episodes += 1
+        if self.video is not None:
+            self.video.finish(abort=True)
+        config = self.config.replace(seed=self._seed)
+        self.clock = EpisodeClock()
+        self.simulation = Simulation(config, self.world, self.backend, self.registry)
+        sim = self.simulation
+        self.observer = Observer(sim, self.options, self.agent_index)
+        self._prev_cov = sim.tracker.coverage_cells.copy()
+        self._prev_sensed = sim.tracker.sensed_cells.copy()
+        self.agents = list(self.possible_agents)
+        if self.video_path is not None:
+            self.video = EpisodeVideo(self.video_path, self.world, config)
+            self.video.observe(sim)
+        return self.observer.observations(), self.observer.infos()
+
+    def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
+        """One control step of the tick loop with these actions (see the module docstring)."""
+        if not self.agents or self.simulation is None:
+            raise RuntimeError("step() after the episode ended: call reset()")
+        t0 = time.perf_counter()
+        sim = self.simulation
+        external = {}
+        for agent, action in actions.items():
+            if agent not in self.agent_index:
+                raise ValueError(f"unknown agent {agent!r}; agents are {self.possible_agents}")
+            i = self.agent_index[agent]
+            external[i] = self.converter.convert(action, sim.robots[i].pose)
+        sim.step(external)
+        observer = self._observer()
+        observer.after_step()
+        cov, sensed = sim.tracker.coverage_cells, sim.tracker.sensed_cells
+        gained = cov - self._prev_cov
+        overlap = (sensed - self._prev_sensed) - gained
+        self._prev_cov, self._prev_sensed = cov.copy(), sensed.copy()
+        values = (gained - self.options.overlap_penalty * overlap).tolist()
+        rewards = {a: float(values[i]) for a, i in self.agent_index.items()}
+        done = sim.step_index >= sim.steps_total
+        at_tau = done and sim.steps_total == sim.tau
+        terminations = dict.fromkeys(self.agents, at_tau)
+        truncations = dict.fromkeys(self.agents, done and not at_tau)
+        observations, infos = observer.observations(), observer.infos()
+        if self.video is not None:
+            self.video.observe(sim)
+            if done:
+                self.video.finish()
+        self.clock.add_step(time.perf_counter() - t0)
+        if done:
+            self.agents = []
+        return observations, rewards, terminations, truncations, infos
+
+    def render(self) -> None:
+        """No interactive rendering: pass ``video=`` for an episode video (docs/env.md)."""
+        return None
+
+    def close(self) -> None:
+        if self.video is not None:
+            self.video.finish(abort=True)
+        self.backend.close()
+
+    # --- the episode as a run ---------------------------------------------------------------
+    def result(self) -> Result:
+        """The episode so far as the ``Result`` behind result.json (same as ``run()``'s)."""
+        return episode_result(self._sim(), self.world, self.clock)
+
+    def write_run_folder(self, out: str | Path | None = None, plots: bool = True) -> Path:
+        """Write the episode as a run folder (default: a new one under runs/); return it."""
+        env_json = {"env_options": self.options.to_dict()}
+        return write_episode(
+            self.result(), self._sim(), self.world, env_json, Path(out) if out else None, plots
+        )
+
+    def record(self, db: str | Path) -> str:
+        """Store the episode in a sweep database (``bullet-search report --db``); its hash."""
+        return record_episode(self.result(), self._sim(), self.world, Path(db))
+
+    # --- what a StrategyPolicy may see ------------------------------------------------------
+    def robot_view(self, agent: str) -> RobotView | None:
+        """The ``RobotView`` the tick loop would give ``agent``'s strategy agent; None if frozen."""
+        sim = self._sim()
+        robot = sim.robots[self.agent_index[agent]]
+        if robot.frozen(sim.step_index):
+            return None
+        return RobotView(robot.robot_id, sim.step_index, robot.pose.copy(), robot.map)
+
+    # --- internals --------------------------------------------------------------------------
+    def _sim(self) -> Simulation:
+        if self.simulation is None:
+            raise RuntimeError("reset() has not been called")
+        return self.simulation
+
+    def _observer(self) -> Observer:
+        if self.observer is None:
+            raise RuntimeError("reset() has not been called")
+        return self.observer
+
+
+def parallel_env(
+    world: str | Path | World = "world2",
+    robots: int = 3,
+    backend: str = "grid",
+    k: float = 0.6,
+    seed: int = 0,
+    video: str | Path | None = None,
+    **options: Any,
+) -> SearchParallelEnv:
+    """A PettingZoo ParallelEnv over a world (a name, a YAML path or a ``World``).
+
+    ``options``: the ``EnvOptions`` fields (action_mode, crop_cells, strategy, ...) and any
+    ``RunConfig`` field (steps, sensing_range_cells, meeting_steps, strategy_params, ...).
+    ``video``: write each episode's video there (.mp4/.webm, as ``bullet-search run --video``).
+    Bad values raise ``InputError`` before anything is built.
+    """
+    env_options, run_kw = split_options(options)
+    registry = default_registry()
+    if env_options.strategy is not None:
+        registry.get(env_options.strategy)  # unknown strategy -> InputError
+        strategy_name = env_options.strategy
+    else:
+        strategy_name = env_options.policy_name
+        if strategy_name in registry.names() and not issubclass(
+            registry.get(strategy_name), PolicyStrategy
+        ):  # a PolicyStrategy registered for sweep/compare (docs/env.md) is fine
+            raise InputError(
+                f"policy_name '{strategy_name}' is a registered strategy; pass strategy="
+                f"'{strategy_name}' to run it, or choose another policy_name"
+            )
+        registry.register(policy_strategy_class(strategy_name, env_options.meetings))
+    config = RunConfig(
+        world=world.name if isinstance(world, World) else str(world),
+        strategy=strategy_name,
+        robots=robots,
+        seed=seed,
+        k=k,
+        backend=backend,
+        **run_kw,
+    )
+    registry.get(strategy_name).parse_params(config.strategy_params)  # bad parameters: now
+    if isinstance(world, World):
+        world_obj = world
+    else:  # as `bullet-search run`: config.json holds the resolved world and its sha256
+        config = resolve_config(config)
+        world_obj = load_world(config.world)
+    start_poses(world_obj, config.robots)  # too many robots for the start area -> error now
+    video_path = None
+    if video is not None:  # a bad file name or a missing encoder fails now, not at reset
+        from bullet_search.render.video import DEFAULT_FPS, check_encoder, check_video_path
+
+        video_path = check_video_path(Path(video))
+        check_encoder(video_path.suffix.lower(), DEFAULT_FPS)
+    return SearchParallelEnv(world_obj, config, env_options, registry, video_path)
+
+
+def aec_env(**kwargs: Any) -> Any:
+    """The same env as an AEC env, through PettingZoo's own ``parallel_to_aec``."""
+    return parallel_to_aec(parallel_env(**kwargs))
