@@ -76,16 +76,18 @@ def write_episode(
     plots: bool = True,
 ) -> Path:
     """Write the run folder (config.json, result.json, series.csv, plots) plus env.json."""
-    from bullet_search.render.runfolder import (
-        default_run_dir,
-        prepare_out_dir,
-        write_json_atomic,
-        write_run_folder,
-    )
+    from bullet_search.render.runfolder import default_run_dir, prepare_out_dir, write_run_folder
 
     folder = prepare_out_dir(Path(out) if out is not None else default_run_dir(result.config))
-    write_json_atomic(folder / "env.json", env_options)
-    write_run_folder(result, folder, sim.truth_occupied, world.cell_m, plots=plots)
+    # env.json is written inside the folder before it takes its name (atomic run folders)
+    write_run_folder(
+        result,
+        folder,
+        sim.truth_occupied,
+        world.cell_m,
+        plots=plots,
+        extra_json={"env.json": env_options},
+    )
     return folder
 
 

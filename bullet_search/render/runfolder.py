@@ -8,6 +8,7 @@ folder without result.json is an unfinished run.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -33,14 +34,24 @@ def write_run_plots(result: Result, out: Path, obstacles: np.ndarray, cell_m: fl
 
 
 def write_run_folder(
-    result: Result, out: Path, obstacles: np.ndarray, cell_m: float, plots: bool = True
+    result: Result,
+    out: Path,
+    obstacles: np.ndarray,
+    cell_m: float,
+    plots: bool = True,
+    extra_json: dict[str, Any] | None = None,
 ) -> None:
-    """Write everything (the plots unless ``plots`` is False); result.json last."""
+    """Write everything (the plots unless ``plots`` is False, and ``extra_json``'s files, e.g.
+    ``{"env.json": {...}}``); result.json last. The folder takes the name ``out`` only when
+    complete (``simulation.outputs.publish_folder``)."""
 
-    def _plots(folder: Path) -> None:  # matplotlib costs ~1 s to import: only when plotting
-        write_run_plots(result, folder, obstacles, cell_m)
+    def _before_result(folder: Path) -> None:
+        for name, data in (extra_json or {}).items():
+            write_json_atomic(folder / name, data)
+        if plots:  # matplotlib costs ~1 s to import: only when plotting
+            write_run_plots(result, folder, obstacles, cell_m)
 
-    write_run_data(result, out, obstacles, cell_m, before_result=_plots if plots else None)
+    write_run_data(result, out, obstacles, cell_m, before_result=_before_result)
 
 
 def save_run(

@@ -53,6 +53,8 @@ RUN_FILES = frozenset(
         "trajectories.png",
         "replay.mp4",
         "replay.webm",
+        "replay.gif",
+        "env.json",
     }
 )
 """What a run folder may hold; an existing folder with anything else is never replaced."""
