@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
 from typing import Any
 
 from bullet_search.cli.common import HelpFormatter, format_table, parse_params, path_arg
 from bullet_search.cli.progress import StepProgress
 from bullet_search.config import BACKENDS, RunConfig
+from bullet_search.errors import InputError
 
 DEFAULTS = RunConfig()
 
@@ -260,6 +262,11 @@ def handle(args: argparse.Namespace) -> int:
     start_poses(world, config.robots)  # too many robots for the start area -> error now
     check_run_size(config, world)  # empty or oversized time budget, too many cells -> now
     out = prepare_out_dir(args.out if args.out is not None else default_run_dir(config.to_dict()))
+    if args.video is not None and out.absolute() in Path(args.video).absolute().parents:
+        raise InputError(
+            f"--video {args.video}: inside the run folder {out}, which is replaced as a whole "
+            "when the run is written; put the video beside it"
+        )
     recorder = open_recorder(args, config, world)  # video encoder checked before simulating
     observer: Any = recorder
     if args.gui:

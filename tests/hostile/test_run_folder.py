@@ -151,3 +151,10 @@ def test_render_on_a_damaged_run_folder_is_one_line(capsys, tmp_path):
         code, err = cli(capsys, "render", str(folder), "--quiet")
         assert code == 2 and err.count("\n") == 1 and needle in err, (name, err)
         assert not (folder / "replay.mp4").exists()
+
+
+def test_a_video_inside_the_run_folder_is_refused(capsys, tmp_path):
+    out = tmp_path / "run"
+    code, err = cli(capsys, "run", *TINY_RUN, "--out", str(out), "--video", str(out / "v.mp4"))
+    assert code == 2 and "inside the run folder" in err and err.count("\n") == 1
+    assert list(tmp_path.iterdir()) == []
