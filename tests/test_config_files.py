@@ -107,7 +107,7 @@ def test_yaml_config_with_a_world_relative_to_the_file(
     [
         ("robtos: 3\n", "--config bad.yaml: unknown config key 'robtos' (did you mean 'robots'?)"),
         ("- 1\n- 2\n", "--config bad.yaml: expected a mapping of run settings, got list"),
-        ("robots: [\n", "--config bad.yaml: not valid yaml"),
+        ("robots: [\n", "--config bad.yaml: not valid YAML"),
         ("robots: 0\n", "--config bad.yaml: --robots must be an integer >= 1, got 0"),
     ],
 )

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import HelpFormatter, format_table
+from bullet_search.cli.common import HelpFormatter, format_table, path_arg
 
 
 def register(sub: Any) -> None:
@@ -20,8 +20,8 @@ def register(sub: Any) -> None:
         "--out, print what the database holds.",
         formatter_class=HelpFormatter,
     )
-    p.add_argument("--db", type=Path, default=Path("runs/sweep.db"), help="the sweep database")
-    p.add_argument("--out", type=Path, default=None, help="folder to write the report into")
+    p.add_argument("--db", type=path_arg, default=Path("runs/sweep.db"), help="the sweep database")
+    p.add_argument("--out", type=path_arg, default=None, help="folder to write the report into")
     p.add_argument(
         "--run",
         action="append",

@@ -7,9 +7,11 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import parse_params
-from bullet_search.errors import InputError
+from bullet_search.cli.common import parse_params, path_arg
+from bullet_search.errors import InputError, Terminated
 
+MAX_JOBS = 256
+"""Most local worker processes one sweep may start."""
 AXIS_KEYS = ("world", "strategy", "robots", "seed", "backend")
 EPILOG = """\
 seeds: COUNT (10 = seeds 0-9), A-B (inclusive, 0-49), A:B (half open, 5:10 = 5-9) or a list
@@ -67,7 +69,7 @@ def add_cross_arguments(p: argparse.ArgumentParser, backend: bool = True) -> Non
     )
     p.add_argument(
         "--db",
-        type=Path,
+        type=path_arg,
         default=Path("runs/sweep.db"),
         help="SQLite result store, created if missing (default: runs/sweep.db)",
     )
@@ -176,8 +178,12 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
     jobs = args.jobs if args.jobs is not None else default_jobs()
     if jobs < 1:
         raise InputError(f"--jobs must be >= 1, got {jobs}")
+    if jobs > MAX_JOBS:
+        raise InputError(f"--jobs must be at most {MAX_JOBS}, got {jobs}")
     Store.check(args.db)
-    client = connect_dask(args.scheduler, args.scheduler_timeout) if args.scheduler else None
+    client = (
+        connect_dask(args.scheduler, args.scheduler_timeout) if args.scheduler is not None else None
+    )
     try:
         store = Store.open(args.db)
         todo = missing_runs(configs, store, args.retry_failed)
@@ -206,7 +212,7 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
                 outcome = runner.run_dask(client) if client is not None else runner.run_local(jobs)
             else:
                 outcome = runner.outcome
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, Terminated):
             if bar is not None:
                 bar.close()
                 bar = None

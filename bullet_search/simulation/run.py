@@ -14,6 +14,7 @@ from bullet_search.simulation.provenance import provenance
 from bullet_search.simulation.result import Result, Series, robot_metrics, team_metrics
 from bullet_search.simulation.snapshot import StepSnapshot
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
+from bullet_search.validation import check_run_size
 from bullet_search.world.loader import load_world
 from bullet_search.world.model import World
 from bullet_search.world.resolve import resolve_config
@@ -43,6 +44,7 @@ def run(
     if world is None:
         config = resolve_config(config)
         world = load_world(config.world)
+    check_run_size(config, world)  # an empty or oversized run fails before any allocation
     backend = make_backend(config.backend, gui=gui)
     window = backend.make_window if gui and isinstance(backend, WindowBackend) else None
     try:

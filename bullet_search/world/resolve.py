@@ -18,28 +18,27 @@ import json
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
-from bullet_search.world.loader import is_world_path, world_file
+from bullet_search.world.loader import (
+    is_world_path,
+    read_plain_yaml,
+    read_regular_file,
+    world_file,
+)
 
 
 def file_sha256(path: Path) -> str:
     """sha256 (hex) of the file's bytes; an unreadable file is a one-line InputError."""
-    try:
-        return hashlib.sha256(path.read_bytes()).hexdigest()
-    except FileNotFoundError:
-        raise InputError(f"world file {path}: no such file") from None
-    except OSError as exc:
-        raise InputError(f"world file {path}: cannot read ({exc.strerror or exc})") from None
+    # a regular file of bounded size only: a FIFO or a device must not block or exhaust memory
+    return hashlib.sha256(read_regular_file(path, f"world file {path}")).hexdigest()
 
 
 def resolve_config(config: RunConfig) -> RunConfig:
     """``config`` with ``world`` resolved (name, or absolute path) and ``world_sha256`` set."""
     path = world_file(config.world)
+    digest = file_sha256(path)  # first: a FIFO, a missing file or a symlink loop fails here
     world = str(path.resolve()) if is_world_path(config.world) else config.world
-    digest = file_sha256(path)
     if config.world_sha256 is not None and config.world_sha256 != digest:
         raise InputError(
             f"world {config.world}: the file changed since this config was written (sha256 "
@@ -49,24 +48,32 @@ def resolve_config(config: RunConfig) -> RunConfig:
     return config.replace(world=world, world_sha256=digest)
 
 
+def _read_json(path: Path, source: str) -> Any:
+    """Strict JSON (no NaN/Infinity) from a bounded regular file; a one-line InputError else."""
+
+    def no_constants(name: str) -> Any:
+        raise InputError(f"{source}: {name} is not a finite number")
+
+    try:
+        return json.loads(
+            read_regular_file(path, source).decode("utf-8-sig"), parse_constant=no_constants
+        )
+    except UnicodeDecodeError:
+        raise InputError(f"{source}: not valid JSON (not UTF-8 text)") from None
+    except (json.JSONDecodeError, RecursionError) as exc:
+        problem = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InputError(f"{source}: not valid JSON ({problem})") from None
+
+
 def load_config_file(path: Path) -> RunConfig:
     """The RunConfig a YAML or JSON file describes; any problem is a one-line InputError."""
     source = f"--config {path}"
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{source}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(
-            f"{source}: cannot read ({getattr(exc, 'strerror', None) or exc})"
-        ) from None
-    try:
-        data: Any = json.loads(text) if path.suffix.lower() == ".json" else yaml.safe_load(text)
-    except (json.JSONDecodeError, yaml.YAMLError) as exc:
-        problem = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InputError(
-            f"{source}: not valid {path.suffix.lstrip('.') or 'YAML'} ({problem})"
-        ) from None
+    # the world loader's safe reading: a regular file of bounded size, plain YAML only (no
+    # tags, anchors or aliases), bounded nesting; JSON is a subset of YAML
+    path = Path(path)
+    data: Any = _read_json(path, source) if path.suffix.lower() == ".json" else None
+    if data is None:
+        data = read_plain_yaml(path, source)
     if not isinstance(data, dict):
         raise InputError(f"{source}: expected a mapping of run settings, got {type(data).__name__}")
     world = data.get("world")
