@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from bullet_search.errors import InputError
+from bullet_search.validation import check_config_values
 
 BACKENDS = ("bullet", "grid")
 
@@ -30,7 +31,7 @@ def _is_number(value: Any) -> bool:
 
 def did_you_mean(key: str, choices: list[str] | tuple[str, ...]) -> str:
     """A ' (did you mean 'x'?)' suffix, or '' when nothing is close."""
-    close = difflib.get_close_matches(key, list(choices), n=1)
+    close = difflib.get_close_matches(str(key), list(choices), n=1)  # str: a key may be 3
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
@@ -112,6 +113,7 @@ class RunConfig:
             raise InputError(
                 f"world_sha256 must be 64 lowercase hex digits, got {self.world_sha256!r}"
             )
+        check_config_values(self)  # then finiteness, upper limits, text fields (validation.py)
 
     @property
     def comm_range(self) -> float:
@@ -127,7 +129,11 @@ class RunConfig:
     def from_dict(cls, data: dict[str, Any]) -> RunConfig:
         """Build from a mapping, rejecting unknown keys with a hint."""
         names = [f.name for f in dataclasses.fields(cls)]
+        if not isinstance(data, dict):
+            raise InputError(f"a run config must be a mapping of keys to values, got {data!r:.40}")
         for key in data:
+            if not isinstance(key, str):
+                raise InputError(f"config key {key!r:.40} must be a string")
             if key not in names:
                 raise InputError(f"unknown config key '{key}'{did_you_mean(key, names)}")
         return cls(**data)

@@ -6,9 +6,10 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import HelpFormatter, format_table, parse_params
+from bullet_search.cli.common import HelpFormatter, format_table, parse_params, path_arg
 from bullet_search.cli.progress import StepProgress
 from bullet_search.config import BACKENDS, RunConfig
+from bullet_search.errors import InputError
 
 DEFAULTS = RunConfig()
 
@@ -25,7 +26,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--config",
-        type=Path,
+        type=path_arg,
         default=None,
         metavar="FILE",
         help="run settings from a YAML or JSON file of RunConfig keys (a run folder's "
@@ -59,7 +60,7 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--out",
-        type=Path,
+        type=path_arg,
         default=None,
         help="run folder to write (default: a new folder under runs/)",
     )
@@ -133,7 +134,7 @@ def add_video_options(p: argparse.ArgumentParser, with_file: bool = True) -> Non
     if with_file:
         p.add_argument(
             "--video",
-            type=Path,
+            type=path_arg,
             default=None,
             metavar="FILE",
             help="also write a video of the run, headless: .mp4 (H.264), .webm (VP9) or "
@@ -261,6 +262,7 @@ def handle(args: argparse.Namespace) -> int:
     from bullet_search.render.runfolder import default_run_dir, prepare_out_dir, write_run_folder
     from bullet_search.simulation.run import run
     from bullet_search.strategies.registry import default_registry
+    from bullet_search.validation import check_run_size
     from bullet_search.world import load_world, rasterize_obstacles
     from bullet_search.world.resolve import resolve_config
 
@@ -274,6 +276,13 @@ def handle(args: argparse.Namespace) -> int:
     from bullet_search.world import start_poses
 
     start_poses(world, config.robots)  # too many robots for the start area -> error now
+    check_run_size(config, world)  # empty or oversized time budget, too many cells -> now
+    out = prepare_out_dir(args.out if args.out is not None else default_run_dir(config.to_dict()))
+    if args.video is not None and out.absolute() in Path(args.video).absolute().parents:
+        raise InputError(
+            f"--video {args.video}: inside the run folder {out}, which is replaced as a whole "
+            "when the run is written; put the video beside it"
+        )
     recorder = open_recorder(args, config, world)  # video encoder checked before simulating
     observer: Any = recorder
     if args.gui:
@@ -283,9 +292,6 @@ def handle(args: argparse.Namespace) -> int:
         live = LiveObserver(config.robots, overlay=recorder is None)
         observer = chain(live, recorder)
     try:
-        out = prepare_out_dir(
-            args.out if args.out is not None else default_run_dir(config.to_dict())
-        )
         progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)
         try:
             result = run(config, world=world, on_step=progress, gui=args.gui, observer=observer)
