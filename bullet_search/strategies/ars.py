@@ -117,6 +117,9 @@ class ARSStrategy(Strategy):
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
         self.params = self.parse_params(ctx.params)
+        self.sector_plans = 0  # meetings at which the leader divided the plane
+        self.sectors_assigned = 0  # members given a sector (first or new)
+        self.sector_reassignments = 0  # ... of them, members that already had one
 
     def make_agent(self, robot_id: int) -> Agent:
         return ARSAgent(robot_id, self.ctx, self.rng, self.params)
@@ -135,13 +138,38 @@ class ARSStrategy(Strategy):
         headings = np.array([float(views[i].pose[2]) for i in ids])
         apex = positions.mean(axis=0)
         sectors = plan_sectors(apex, ids, positions, headings, int(meeting.step))
+        self.sector_plans += 1
         for i in ids:
+            self.sectors_assigned += 1
+            self.sector_reassignments += int(sector_of(fused_history, i) is not None)
             fused_history.set(sectors[i].history_entry())
 
     def outputs(self, agents: dict[int, Agent]) -> dict[str, Any]:
+        """Every robot's latest sector (for the plots) and the counters of the ARS rules.
+
+        ``counts``: ``sector_plans`` (meetings whose leader divided the plane),
+        ``sectors_assigned`` (members given a sector), ``sector_reassignments`` (members that
+        had one already), ``plans_outside_sector`` (frontier goals taken outside the robot's
+        own sector because none was reachable inside it); per robot in ``robots``.
+        """
         sectors = []
+        robots = []
         for i in sorted(agents):
             sector = sector_of(agents[i].history, i)
             if sector is not None:
                 sectors.append(sector_output(sector))
-        return {"sectors": sectors}
+            agent = agents[i]
+            if isinstance(agent, ARSAgent):
+                robots.append(
+                    {"robot_id": i, "plans_outside_sector": agent.plans_outside_preferred}
+                )
+        return {
+            "sectors": sectors,
+            "counts": {
+                "sector_plans": self.sector_plans,
+                "sectors_assigned": self.sectors_assigned,
+                "sector_reassignments": self.sector_reassignments,
+                "plans_outside_sector": sum(r["plans_outside_sector"] for r in robots),
+            },
+            "robots": robots,
+        }

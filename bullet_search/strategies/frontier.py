@@ -111,6 +111,8 @@ class FrontierAgent(Agent):
         self._last_xy: np.ndarray | None = None  # the pose when the robot last drove
         self._stalled_steps = 0
         self._goal_was_unknown = False
+        self._preferring = False  # the last plan had preferred blocks (a sector)
+        self.plans_outside_preferred = 0  # goals taken outside them: none reachable inside
 
     # --- hooks for derived strategies -------------------------------------------------------
     def preferred_blocks(self, view: RobotView, grid: NavGrid) -> np.ndarray | None:
@@ -214,6 +216,7 @@ class FrontierAgent(Agent):
         if self.lattice is None or self.lattice.shape != grid.shape:
             self.lattice = Lattice(grid.shape)
         preferred = self.preferred_blocks(view, grid)
+        self._preferring = preferred is not None
         if self.params.get("selection") == "gain":
             self._adopt(view, self._plan_by_gain(view, grid, preferred), grid)
             return
@@ -258,6 +261,8 @@ class FrontierAgent(Agent):
             self.exhausted = choice is None
             return
         self.exhausted = False
+        if self._preferring and not choice.preferred:
+            self.plans_outside_preferred += 1
         self.goal_m = choice.goal_m
         self._goal_was_unknown = not self._goal_known(view)
         path = choice.path_m

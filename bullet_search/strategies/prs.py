@@ -526,6 +526,7 @@ class PRSStrategy(Strategy):
         super().__init__(ctx, rng)
         self.params = self.parse_params(ctx.params)
         self.log: list[dict[str, Any]] = []  # every rendezvous scheduled, with its outcome
+        self.first_a_used = 0  # schedules planned with the first rendezvous's a
 
     def make_agent(self, robot_id: int) -> Agent:
         return PRSAgent(robot_id, self.ctx, self.rng, self.params)
@@ -645,6 +646,7 @@ class PRSStrategy(Strategy):
                 b_steps=b,
             )
             self.log.append({**rendezvous.to_dict(), "held_step": None, "attended": []})
+            self.first_a_used += int(first)
             team_ids = tuple(ids)
         else:
             team_ids = tuple(sorted(team))
@@ -675,9 +677,21 @@ class PRSStrategy(Strategy):
                 prs[i].assign(rendezvous, team_ids, sectors[i], fresh=True)
 
     def outputs(self, agents: dict[int, Agent]) -> dict[str, Any]:
+        """The rendezvous log, the latest sectors, drops, and the counters of the PRS rules.
+
+        ``counts``: ``rendezvous_scheduled``; ``rendezvous_held`` (a meeting was that
+        rendezvous: at t_r with everyone, late, or at the deadline) of which
+        ``rendezvous_complete`` (every expected member attended); ``rendezvous_missed``
+        (scheduled, never held); ``members_absent`` (expected members missing at the held
+        ones); ``members_dropped`` (robots that left a schedule nobody renewed);
+        ``turn_backs`` (robots that turned back for a rendezvous); ``first_a_used`` (schedules
+        with the first rendezvous's a). ``a_steps`` and ``interval_steps`` (2a + b, t_r minus
+        the end of the meeting that planned it) list the values used, one per schedule.
+        """
         sectors = []
         outbound = {}
         drops = []
+        turn_backs = 0
         for i in sorted(agents):
             a = agents[i]
             if isinstance(a, PRSAgent):
@@ -685,9 +699,26 @@ class PRSStrategy(Strategy):
                     sectors.append(sector_output(a.sector))
                 outbound[str(i)] = int(a.outbound_steps)
                 drops += [{"robot": i, **d} for d in a.drops]
+                turn_backs += len(a.turned_back_steps)
+        held = [e for e in self.log if e.get("held_step") is not None]
+        delta = int(self.ctx.meeting_steps)
         return {
             "rendezvous": [dict(e) for e in self.log],
             "sectors": sectors,
             "dropped": drops,
             "outbound_steps": outbound,
+            "counts": {
+                "rendezvous_scheduled": len(self.log),
+                "rendezvous_held": len(held),
+                "rendezvous_complete": sum(
+                    1 for e in held if set(e["attended"]) >= set(e["members"])
+                ),
+                "rendezvous_missed": len(self.log) - len(held),
+                "members_absent": sum(len(set(e["members"]) - set(e["attended"])) for e in held),
+                "members_dropped": len(drops),
+                "turn_backs": turn_backs,
+                "first_a_used": self.first_a_used,
+            },
+            "a_steps": [int(e["a_steps"]) for e in self.log],
+            "interval_steps": [int(e["step"]) - int(e["scheduled_at"]) - delta for e in self.log],
         }

@@ -70,6 +70,18 @@ def test_falls_back_to_any_frontier_when_its_sector_has_none():
     assert _goal_x(agent, _band_map(4.0, 10.0)) < 4.5
 
 
+def test_a_goal_outside_the_sector_is_counted_only_when_the_sector_has_none():
+    inside = _agent_with_sector(-math.pi / 4)
+    _goal_x(inside, _band_map(4.0, 7.0))
+    assert inside.plans_outside_preferred == 0
+    outside = _agent_with_sector(-math.pi / 4)
+    _goal_x(outside, _band_map(4.0, 10.0))
+    assert outside.plans_outside_preferred == 1
+    free = _agent_with_sector(None)  # no sector yet: nothing to leave
+    _goal_x(free, _band_map(4.0, 10.0))
+    assert free.plans_outside_preferred == 0
+
+
 def test_preferred_blocks_are_the_block_centres_inside_the_sector():
     agent = _agent_with_sector(-math.pi / 4)
     grid = agent.nav_grid(RobotView(0, 0, np.array([4.5, 3.0, 0.0]), _band_map(4.0, 7.0)))
@@ -115,6 +127,23 @@ def test_leader_writes_one_sector_per_member_into_the_fused_history():
     assert np.allclose(np.diff(starts), 2 * math.pi / 3)  # together they cover the plane
     # bisectors: west robot gets ~180°, the others ~60° and ~300°
     assert abs(sectors[1].bisector() - math.pi) < math.pi / 3
+    counts = strategy.outputs(agents)["counts"]
+    assert counts["sector_plans"] == 1 and counts["sectors_assigned"] == 3
+    assert counts["sector_reassignments"] == 0  # robot 3's region is no sector of a member
+
+
+def test_a_second_meeting_reassigns_the_members_sectors_and_counts_it():
+    strategy = ARSStrategy(_ctx(5), np.random.default_rng(0))
+    ids, views, meeting = _meeting_inputs()
+    agents = {i: strategy.make_agent(i) for i in ids}
+    fused = History()
+    strategy.coordinate(meeting, agents, views, np.zeros(SHAPE, np.uint8), fused)
+    later = Meeting(step=90, members=(1, 2), adjacency=meeting.adjacency[:2, :2], leader=1)
+    strategy.coordinate(later, agents, views, np.zeros(SHAPE, np.uint8), fused)
+    counts = strategy.outputs(agents)["counts"]
+    assert counts["sector_plans"] == 2 and counts["sectors_assigned"] == 5
+    assert counts["sector_reassignments"] == 2  # 1 and 2 had the first meeting's sectors
+    assert sector_of(fused, 1).step == 90 and sector_of(fused, 4).step == 7
 
 
 def _open_world(start_xy_m=(5.0, 3.0)) -> World:

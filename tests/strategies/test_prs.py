@@ -118,6 +118,12 @@ def test_leader_schedules_from_the_shared_map(previous, a_expected):
     assert out["rendezvous"][0]["members"] == [0, 1]
     assert out["rendezvous"][0]["scheduled_at"] == 40
     assert {s["owner"] for s in out["sectors"]} == {0, 1}
+    assert out["a_steps"] == [a_expected]
+    assert out["interval_steps"] == [2 * a_expected + 100]  # 2a + b after the meeting's ΔT
+    assert out["counts"]["rendezvous_scheduled"] == 1
+    assert out["counts"]["first_a_used"] == (1 if previous == 0 else 0)
+    assert out["counts"]["rendezvous_held"] == out["counts"]["rendezvous_complete"] == 0
+    assert out["counts"]["rendezvous_missed"] == 1  # not (yet) held
 
 
 def test_no_rendezvous_that_leaves_less_than_b_steps_after_it():
@@ -259,7 +265,13 @@ def test_a_member_that_misses_the_rendezvous_is_dropped_and_explores_alone():
     action = agents[2].act(_view(2, 130, (8.0, 3.0), cells))
     assert agents[2].rendezvous is None and agents[2].team == (2,) and agents[2].sector is None
     assert isinstance(action, FollowPath) and not action.interrupted  # plain frontiers, alone
-    assert strategy.outputs(agents)["dropped"] == [{"robot": 2, "index": 0, "step": 130}]
+    out = strategy.outputs(agents)
+    assert out["dropped"] == [{"robot": 2, "index": 0, "step": 130}]
+    counts = out["counts"]
+    assert counts["rendezvous_scheduled"] == 2 and counts["rendezvous_held"] == 1
+    assert counts["rendezvous_complete"] == 0 and counts["members_absent"] == 1  # robot 2
+    assert counts["rendezvous_missed"] == 1 and counts["members_dropped"] == 1
+    assert out["a_steps"] == [50, 80] and out["interval_steps"][1] == 2 * 80 + 100
     # when it meets robot 0 again it joins 0's team and schedule (0 expects 1 at the point)
     views = {0: _view(0, 200, (5.0, 3.0), maps[0]), 2: _view(2, 200, (5.5, 3.0), maps[2])}
     strategy.coordinate(
@@ -303,6 +315,11 @@ def test_grid_run_counts_rendezvous_travel_and_wait():
     assert rvs[0]["held_step"] is not None and rvs[0]["held_step"] <= rvs[0]["step"] + 30
     scheduled = [m for m in out["meetings"] if m.get("scheduled")]
     assert scheduled and scheduled[0]["step"] == rvs[0]["held_step"]
+    counts = out["strategy_outputs"]["counts"]
+    held = [r for r in rvs if r["held_step"] is not None]
+    assert counts["rendezvous_held"] == len(held) == len(scheduled) >= 1
+    assert counts["rendezvous_scheduled"] == len(rvs)
+    assert counts["first_a_used"] == 1 and counts["turn_backs"] >= 1
     travel = wait = 0
     for robot in out["robots"]:
         b = robot["interrupted_breakdown_steps"]
