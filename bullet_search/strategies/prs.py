@@ -685,13 +685,15 @@ class PRSStrategy(Strategy):
         (scheduled, never held); ``members_absent`` (expected members missing at the held
         ones); ``members_dropped`` (robots that left a schedule nobody renewed);
         ``turn_backs`` (robots that turned back for a rendezvous); ``first_a_used`` (schedules
-        with the first rendezvous's a). ``a_steps`` and ``interval_steps`` (2a + b, t_r minus
-        the end of the meeting that planned it) list the values used, one per schedule.
+        with the first rendezvous's a); ``plans_outside_sector`` (frontier goals taken outside
+        the robot's sector, none being reachable inside). ``a_steps`` and ``interval_steps``
+        (2a + b: t_r minus the end of the meeting that planned it) list the values used, one
+        per schedule.
         """
         sectors = []
         outbound = {}
         drops = []
-        turn_backs = 0
+        turn_backs = outside = 0
         for i in sorted(agents):
             a = agents[i]
             if isinstance(a, PRSAgent):
@@ -700,6 +702,7 @@ class PRSStrategy(Strategy):
                 outbound[str(i)] = int(a.outbound_steps)
                 drops += [{"robot": i, **d} for d in a.drops]
                 turn_backs += len(a.turned_back_steps)
+                outside += a.plans_outside_preferred
         held = [e for e in self.log if e.get("held_step") is not None]
         delta = int(self.ctx.meeting_steps)
         return {
@@ -718,6 +721,7 @@ class PRSStrategy(Strategy):
                 "members_dropped": len(drops),
                 "turn_backs": turn_backs,
                 "first_a_used": self.first_a_used,
+                "plans_outside_sector": outside,
             },
             "a_steps": [int(e["a_steps"]) for e in self.log],
             "interval_steps": [int(e["step"]) - int(e["scheduled_at"]) - delta for e in self.log],

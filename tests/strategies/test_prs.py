@@ -12,6 +12,7 @@ from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
 from bullet_search.coordination.fusion import History
 from bullet_search.coordination.meetings import Meeting
+from bullet_search.coordination.sectors import Sector
 from bullet_search.maps.cells import FREE, OCCUPIED
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.navigation.planner import NavGrid, shortest_paths
@@ -365,6 +366,21 @@ def test_early_arrivals_wait_for_t_r_unless_serendipity(serendipity):
     else:
         assert agents[0].rendezvous == rv and strategy.log[0]["held_step"] is None
         assert agents[0].mode == "waiting"
+
+
+@pytest.mark.parametrize(("east_edge_m", "outside"), [(7.0, 0), (10.0, 1)])
+def test_a_goal_outside_the_sector_is_counted(east_edge_m, outside):
+    # robot at x = 4.5 with the east quadrant as its sector, no rendezvous: it explores
+    strategy = PRSStrategy(_ctx(2), np.random.default_rng(0))
+    agent = strategy.make_agent(0)
+    assert isinstance(agent, PRSAgent)
+    agent.sector = Sector((4.5, 3.0), -math.pi / 4, math.pi / 4, 0, 1)
+    cells = OccupancyMap(SHAPE, CELL_M)
+    cells.cells[:, 80 : int(east_edge_m / CELL_M)] = FREE  # frontiers at x = 4 and the east edge
+    action = agent.act(_view(0, 5, (4.5, 3.0), cells, yaw=math.pi))
+    assert isinstance(action, FollowPath) and not action.interrupted
+    assert (agent.goal_m[0] < 4.5) == bool(outside)  # west only when the east has none
+    assert strategy.outputs({0: agent})["counts"]["plans_outside_sector"] == outside
 
 
 def test_balanced_offset_shares_the_unknown_within_reach_evenly():
