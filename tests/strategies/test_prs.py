@@ -12,6 +12,7 @@ from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
 from bullet_search.coordination.fusion import History
 from bullet_search.coordination.meetings import Meeting
+from bullet_search.coordination.sectors import Sector
 from bullet_search.maps.cells import FREE, OCCUPIED
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.navigation.planner import NavGrid, shortest_paths
@@ -118,6 +119,12 @@ def test_leader_schedules_from_the_shared_map(previous, a_expected):
     assert out["rendezvous"][0]["members"] == [0, 1]
     assert out["rendezvous"][0]["scheduled_at"] == 40
     assert {s["owner"] for s in out["sectors"]} == {0, 1}
+    assert out["a_steps"] == [a_expected]
+    assert out["interval_steps"] == [2 * a_expected + 100]  # 2a + b after the meeting's ΔT
+    assert out["counts"]["rendezvous_scheduled"] == 1
+    assert out["counts"]["first_a_used"] == (1 if previous == 0 else 0)
+    assert out["counts"]["rendezvous_held"] == out["counts"]["rendezvous_complete"] == 0
+    assert out["counts"]["rendezvous_missed"] == 1  # not (yet) held
 
 
 def test_no_rendezvous_that_leaves_less_than_b_steps_after_it():
@@ -259,7 +266,13 @@ def test_a_member_that_misses_the_rendezvous_is_dropped_and_explores_alone():
     action = agents[2].act(_view(2, 130, (8.0, 3.0), cells))
     assert agents[2].rendezvous is None and agents[2].team == (2,) and agents[2].sector is None
     assert isinstance(action, FollowPath) and not action.interrupted  # plain frontiers, alone
-    assert strategy.outputs(agents)["dropped"] == [{"robot": 2, "index": 0, "step": 130}]
+    out = strategy.outputs(agents)
+    assert out["dropped"] == [{"robot": 2, "index": 0, "step": 130}]
+    counts = out["counts"]
+    assert counts["rendezvous_scheduled"] == 2 and counts["rendezvous_held"] == 1
+    assert counts["rendezvous_complete"] == 0 and counts["members_absent"] == 1  # robot 2
+    assert counts["rendezvous_missed"] == 1 and counts["members_dropped"] == 1
+    assert out["a_steps"] == [50, 80] and out["interval_steps"][1] == 2 * 80 + 100
     # when it meets robot 0 again it joins 0's team and schedule (0 expects 1 at the point)
     views = {0: _view(0, 200, (5.0, 3.0), maps[0]), 2: _view(2, 200, (5.5, 3.0), maps[2])}
     strategy.coordinate(
@@ -303,6 +316,11 @@ def test_grid_run_counts_rendezvous_travel_and_wait():
     assert rvs[0]["held_step"] is not None and rvs[0]["held_step"] <= rvs[0]["step"] + 30
     scheduled = [m for m in out["meetings"] if m.get("scheduled")]
     assert scheduled and scheduled[0]["step"] == rvs[0]["held_step"]
+    counts = out["strategy_outputs"]["counts"]
+    held = [r for r in rvs if r["held_step"] is not None]
+    assert counts["rendezvous_held"] == len(held) == len(scheduled) >= 1
+    assert counts["rendezvous_scheduled"] == len(rvs)
+    assert counts["first_a_used"] == 1 and counts["turn_backs"] >= 1
     travel = wait = 0
     for robot in out["robots"]:
         b = robot["interrupted_breakdown_steps"]
@@ -348,6 +366,21 @@ def test_early_arrivals_wait_for_t_r_unless_serendipity(serendipity):
     else:
         assert agents[0].rendezvous == rv and strategy.log[0]["held_step"] is None
         assert agents[0].mode == "waiting"
+
+
+@pytest.mark.parametrize(("east_edge_m", "outside"), [(7.0, 0), (10.0, 1)])
+def test_a_goal_outside_the_sector_is_counted(east_edge_m, outside):
+    # robot at x = 4.5 with the east quadrant as its sector, no rendezvous: it explores
+    strategy = PRSStrategy(_ctx(2), np.random.default_rng(0))
+    agent = strategy.make_agent(0)
+    assert isinstance(agent, PRSAgent)
+    agent.sector = Sector((4.5, 3.0), -math.pi / 4, math.pi / 4, 0, 1)
+    cells = OccupancyMap(SHAPE, CELL_M)
+    cells.cells[:, 80 : int(east_edge_m / CELL_M)] = FREE  # frontiers at x = 4 and the east edge
+    action = agent.act(_view(0, 5, (4.5, 3.0), cells, yaw=math.pi))
+    assert isinstance(action, FollowPath) and not action.interrupted
+    assert (agent.goal_m[0] < 4.5) == bool(outside)  # west only when the east has none
+    assert strategy.outputs({0: agent})["counts"]["plans_outside_sector"] == outside
 
 
 def test_balanced_offset_shares_the_unknown_within_reach_evenly():
