@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 
 from bullet_search.maps.cells import UNKNOWN
-from bullet_search.navigation.grid import xy_to_cells
+from bullet_search.navigation.grid import polyline_blocked_m, xy_to_cells
 from bullet_search.strategies.base import (
     Action,
     Agent,
@@ -347,6 +347,15 @@ class SOSAgent(Agent):
             clipped = clip_to_world(path, self.ctx.grid_shape, self.cell_m, self.inset_m)
             # a lane point beyond the inset band cannot be reached: the clipped one stands in
             if math.dist(clipped[0], pos) <= reach and math.dist(path[0], pos) > reach:
+                cov.skip_current()
+                continue
+            # a detour planned round an obstacle through cells beyond the world's edge (edges
+            # not yet sensed), once clipped into the world, runs through that obstacle: the
+            # robot would push against it until stuck_steps (seen: world1, N = 2, seed 0, an
+            # obstacle touching the south edge held a robot still for 47 % of tau)
+            if not np.allclose(clipped, path) and polyline_blocked_m(
+                clipped, self.masks.hard(view.map.cells, view.map.obstacle_revision), self.cell_m
+            ):
                 cov.skip_current()
                 continue
             return FollowPath(clipped)
