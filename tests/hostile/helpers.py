@@ -24,7 +24,9 @@ def console_script() -> list[str]:
 def cli_env(**extra: str) -> dict[str, str]:
     """The environment with this checkout first on PYTHONPATH (so the script runs this code)."""
     env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(REPO)] + ([env["PYTHONPATH"]] * ("PYTHONPATH" in env)))
+    env["PYTHONPATH"] = os.pathsep.join(
+        [str(REPO)] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else [])
+    )
     env.pop("BULLET_SEARCH_LOG_LEVEL", None)
     env.update(extra)
     return env
