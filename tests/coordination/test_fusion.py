@@ -11,6 +11,7 @@ from bullet_search.coordination.fusion import (
     broadcast,
     fuse_group,
     fusion_schedule,
+    fusion_tree,
     merge_maps,
     reply_schedule,
 )
@@ -158,3 +159,18 @@ def test_history_entry_to_dict_and_validation():
     assert History([entry]).to_dict() == {"entries": [d]}
     with pytest.raises(ValueError):
         HistoryEntry(0, "circle", 1.0, 1.0, (0.0, 0.0), 0)
+
+
+def test_history_entry_normalises_step_and_checks_each_size():
+    entry = HistoryEntry(1, "region", 2.0, 3.0, (0.0, 0.0), np.int64(5))
+    assert entry.step == 5 and type(entry.step) is int
+    for length_m, height_m in ((-1.0, 1.0), (1.0, -1.0)):
+        with pytest.raises(ValueError, match="sizes must be >= 0"):
+            HistoryEntry(0, "region", length_m, height_m, (0.0, 0.0), 0)
+
+
+def test_fusion_input_errors_name_the_problem():
+    with pytest.raises(ValueError, match=r"cannot merge maps of shapes \(2, 2\) and \(3, 3\)"):
+        merge_maps(np.zeros((2, 2), np.uint8), np.zeros((3, 3), np.uint8))
+    with pytest.raises(ValueError, match="adjacency does not match the 2 members"):
+        fusion_tree([0, 1], np.zeros((3, 3), dtype=bool), 0)

@@ -1,6 +1,7 @@
 """Proximity graph, components and the meeting detector's anti-loop rule."""
 
 import numpy as np
+import pytest
 
 from bullet_search.coordination.meetings import (
     MeetingDetector,
@@ -101,3 +102,24 @@ def test_newcomer_reopens_group_and_all_join():
     pos = np.array([[0.0, 0.0], [0.5, 0.0], [1.2, 0.0]])  # 2 reaches 1 only
     assert [m.members for m in det.detect(1, pos)] == [(0, 1, 2)]
     assert det.detect(2, pos) == []
+
+
+def test_group_meetings_skips_a_lone_robot_and_keeps_the_later_group():
+    from bullet_search.coordination.leader import elect_leader
+    from bullet_search.coordination.meetings import group_meetings
+
+    # robot 4 stands alone first; 6-7-8 form a chain 1 m apart (range 1.2 m): 7 is the centre
+    pos = np.array([[0.0, 0.0], [10.0, 0.0], [11.0, 0.0], [12.0, 0.0]])
+    (meeting,) = group_meetings(17, [4, 6, 7, 8], pos, 1.2)
+    assert meeting.step == 17 and meeting.members == (6, 7, 8)
+    chain = np.array([[0, 1, 0], [1, 0, 1], [0, 1, 0]], dtype=bool)
+    np.testing.assert_array_equal(meeting.adjacency, chain)
+    assert meeting.leader == 7 == elect_leader((6, 7, 8), chain)
+    assert group_meetings(3, [1], pos[:1], 1.2) == []
+
+
+def test_positions_must_have_two_columns():
+    from bullet_search.coordination.meetings import proximity_graph
+
+    with pytest.raises(ValueError, match=r"\(N, 2\) array of metres, got shape \(2, 3\)"):
+        proximity_graph(np.zeros((2, 3)), 1.0)

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from bullet_search.coordination.sectors import (
     angular_difference,
@@ -10,6 +11,7 @@ from bullet_search.coordination.sectors import (
     choose_offset,
     make_sectors,
     plan_sectors,
+    wrap_angle,
 )
 
 APEX = (2.0, 3.0)
@@ -86,3 +88,18 @@ def test_plan_gives_each_robot_its_own_direction():
         assert plan[rid].contains(at_bearings([b]))[0]
     entry = plan[2].history_entry()
     assert entry.kind == "sector" and entry.robot_id == 2 and entry.centroid_m == APEX
+
+
+def test_wrap_angle_maps_a_rounding_to_two_pi_onto_zero():
+    assert wrap_angle(-1e-17) == 0.0  # np.mod(-1e-17, 2π) rounds to 2π itself
+    np.testing.assert_array_equal(wrap_angle(np.array([-1e-17, 0.5])), [0.0, 0.5])
+
+
+def test_sector_input_errors_name_the_problem():
+    (sector,) = make_sectors((0.0, 0.0), 1)
+    with pytest.raises(ValueError, match=r"points must be \(M, 2\), got shape \(1, 3\)"):
+        sector.contains(np.zeros((1, 3)))
+    with pytest.raises(ValueError, match="sector has no owner to record in a history"):
+        sector.history_entry()
+    with pytest.raises(ValueError, match="2 robots but only 1 sectors"):
+        assign_sectors((0.0, 0.0), [sector], np.array([[1.0, 0.0], [0.0, 1.0]]), np.zeros(2))

@@ -129,3 +129,23 @@ def test_timing_and_many_robot_rows(tmp_path):
     rows = store.robot_coverages(hashes)
     assert len(rows) == 2 * len(hashes) and {r[0] for r in rows} == set(hashes)
     store.close()
+
+
+def test_store_targets_judged_before_any_write(tmp_path):
+    empty = tmp_path / "empty.db"
+    empty.write_bytes(b"")
+    assert Store.check(empty) is False  # an empty file is a database to be made
+    short = tmp_path / "short.db"
+    short.write_bytes(b"SQLite format 3\x00" + bytes(20))  # the magic, but no full header
+    with pytest.raises(InputError, match=rf"^--db {short}: not an SQLite database"):
+        Store.check(short)
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    with pytest.raises(
+        InputError, match=rf"^--db {blocker}/r.db: cannot create the database there$"
+    ):
+        Store.check(blocker / "r.db")
+    missing = tmp_path / "missing.db"
+    with pytest.raises(InputError, match=rf"^--db {missing}: no such database"):
+        Store.open(missing, readonly=True)
+    assert short.read_bytes() == b"SQLite format 3\x00" + bytes(20) and not missing.exists()

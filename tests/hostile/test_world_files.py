@@ -147,3 +147,31 @@ def test_world_from_dict_rejects_non_plain_python_values():
     for bad in ({**data, "cell_m": object()}, {**data, "size_m": {24, 30}}, [data], None):
         with pytest.raises(InputError):
             world_from_dict(bad, "bad")
+
+
+def _nested(levels: int) -> str:
+    return "[" * levels + "1" + "]" * levels
+
+
+def test_nesting_limit_is_exact_and_counted_per_branch(tmp_path):
+    from bullet_search.world.loader import read_plain_yaml
+
+    ok = tmp_path / "ok.yaml"
+    ok.write_text(f"a: {_nested(MAX_DEPTH - 1)}\n")  # the mapping + MAX_DEPTH - 1 lists
+    assert read_plain_yaml(ok, "ok.yaml") == {"a": [[[[[[[1]]]]]]]}
+    # closed siblings give their depth back one level each, no more
+    deep = tmp_path / "deep.yaml"
+    deep.write_text("a: " + "[[1], " * 3 + "[]" + "]" * 3 + f"\nb: {_nested(MAX_DEPTH)}\n")
+    with pytest.raises(
+        InputError, match=rf"deep.yaml: nested deeper than {MAX_DEPTH} levels \(line 2\)"
+    ):
+        read_plain_yaml(deep, "deep.yaml")
+
+
+def test_a_cylinder_below_the_bottom_edge_is_outside():
+    import yaml
+
+    data = yaml.safe_load(VALID)
+    data["cylinders"] = [{"center_m": [18.0, 0.3], "radius_m": 0.6}]  # y from -0.3 to 0.9
+    with pytest.raises(InputError, match=r"cylinders\[0\].*outside.*y -0\.300\.\.0\.900"):
+        world_from_dict(data, "x")

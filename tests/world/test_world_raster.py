@@ -135,3 +135,13 @@ def test_inflate_border_option():
 def test_inflate_rejects_negative_radius():
     with pytest.raises(ValueError):
         inflate(np.zeros((3, 3), dtype=bool), -1)
+
+
+def test_inflate_by_one_cell_grows_a_point_into_the_radius_one_disk():
+    grid = np.zeros((5, 5), dtype=bool)
+    grid[2, 2] = True
+    grown = inflate(grid, 1)
+    np.testing.assert_array_equal(grown[1:4, 1:4], disk_kernel(1).astype(bool))
+    assert grown.sum() == disk_kernel(1).sum() > 1
+    with pytest.raises(ValueError, match="radius_cells must be >= 0, got -1"):
+        inflate(grid, -1)
