@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import errno
 import json
+from pathlib import Path
 
 import pytest
 
@@ -158,3 +159,42 @@ def test_a_video_inside_the_run_folder_is_refused(capsys, tmp_path):
     code, err = cli(capsys, "run", *TINY_RUN, "--out", str(out), "--video", str(out / "v.mp4"))
     assert code == 2 and "inside the run folder" in err and err.count("\n") == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_missing_parents_are_made_and_removed_again_on_failure(tmp_path):
+    out = tmp_path / "a" / "b" / "run"
+
+    def full_disk(folder: Path) -> None:
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    with pytest.raises(OSError, match="No space left"):
+        publish_folder(out, full_disk)
+    assert list(tmp_path.iterdir()) == []  # a/ and a/b/ were made for the run, and undone
+    assert publish_folder(out, lambda folder: (folder / "result.json").write_text("{}")) == out
+    assert (out / "result.json").read_text() == "{}"
+
+
+def test_run_data_calls_before_result_before_writing_result_json(tmp_path):
+    from bullet_search.config import RunConfig
+    from bullet_search.simulation.outputs import write_run_data
+    from bullet_search.simulation.run import run
+    from bullet_search.world import rasterize_obstacles
+    from tests.conftest import make_tiny_world
+
+    world = make_tiny_world()
+    result = run(RunConfig(world="tiny", backend="grid", robots=1, steps=3), world=world)
+    seen: list[list[str]] = []
+
+    def plots(folder: Path) -> None:
+        seen.append(sorted(p.name for p in folder.iterdir()))
+        (folder / "plot.png").write_bytes(b"png")
+
+    out = write_run_data(result, tmp_path / "run", rasterize_obstacles(world), world.cell_m, plots)
+    assert seen == [["config.json", "explored.npz", "series.csv"]]  # result.json comes last
+    assert sorted(p.name for p in out.iterdir()) == [
+        "config.json",
+        "explored.npz",
+        "plot.png",
+        "result.json",
+        "series.csv",
+    ]
