@@ -39,8 +39,8 @@ def test_tracker_starts_empty_with_exact_types():
     tracker = CoverageTracker(free, 3)
     assert tracker.first_by.shape == (4, 5) and tracker.first_by.dtype == np.int16
     assert (tracker.first_by == -1).all()
-    assert tracker.sensed.shape == (3, 4, 5) and tracker.sensed.dtype == bool
-    assert not tracker.sensed.any()
+    assert tracker.sensed_any.shape == (3, 4, 5) and tracker.sensed_any.dtype == bool
+    assert not tracker.sensed_any.any()
     for counts in (tracker.coverage_cells, tracker.sensed_cells):
         assert counts.dtype == np.int64 and counts.tolist() == [0, 0, 0]
     assert tracker.union_cells == 0 and isinstance(tracker.union_cells, int)
