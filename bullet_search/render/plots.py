@@ -12,12 +12,12 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from matplotlib.lines import Line2D
+from matplotlib.offsetbox import AnchoredOffsetbox, AuxTransformBox, TextArea, VPacker
 from matplotlib.patches import Patch, Polygon, Rectangle
-from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
 from bullet_search.render import figstyle, style
 from bullet_search.render.overlays import Overlays, parse_overlays, sector_polygon_m
@@ -26,6 +26,7 @@ from bullet_search.simulation.result import Result
 DPI = figstyle.DPI
 INTERRUPTED_LABEL = "interrupted (meeting / rendezvous)"
 RUN_FORMATS = (".png",)  # a run folder's plots: PNG only, to keep runs cheap (report: + SVG)
+RUN_PNG_LEVEL = 1  # zlib level of a run folder's PNGs: 3x faster to encode than 6, same pixels
 
 
 def _title(result: Result) -> str:
@@ -56,7 +57,9 @@ def coverage_figure(result: Result) -> Any:
 def plot_coverage(result: Result, path: Path, formats: Sequence[str] = RUN_FORMATS) -> list[Path]:
     """coverage.png (and .svg): see ``coverage_figure``."""
     with figstyle.context():
-        return figstyle.save(coverage_figure(result), path, formats)
+        return figstyle.save(
+            coverage_figure(result), path, formats, png_compress_level=RUN_PNG_LEVEL
+        )
 
 
 def interrupted_strip(ax: Any, interrupted: np.ndarray) -> None:
@@ -119,23 +122,27 @@ def progress_figure(result: Result) -> Any:
 def plot_progress(result: Result, path: Path, formats: Sequence[str] = RUN_FORMATS) -> list[Path]:
     """progress.png (and .svg): see ``progress_figure``."""
     with figstyle.context():
-        return figstyle.save(progress_figure(result), path, formats)
+        return figstyle.save(
+            progress_figure(result), path, formats, png_compress_level=RUN_PNG_LEVEL
+        )
 
 
 def add_scale_bar(ax: Any, width_m: float) -> None:
     """The same round-length bar as the video's map panel, bottom-left on a white box."""
+    # mpl_toolkits' AnchoredSizeBar, built from its parts (importing axes_grid1 costs ~60 ms)
     length = style.scale_bar_length_m(width_m)
-    bar = AnchoredSizeBar(
-        ax.transData,
-        length,
+    fontproperties = cast(Any, {"size": 7})  # matplotlib takes a dict (its stubs say not)
+    size_bar = AuxTransformBox(ax.transData)
+    size_bar.add_artist(
+        Rectangle((0, 0), length, length / 25.0, fill=True, facecolor="black", edgecolor="black")
+    )
+    label = TextArea(
         style.format_length(length),
-        "lower left",
-        pad=0.4,
-        borderpad=0.5,
-        sep=3,
-        size_vertical=length / 25.0,
-        frameon=True,
-        fontproperties={"size": 7},
+        textprops={"color": "black", "fontproperties": fontproperties},
+    )
+    box = VPacker(children=[size_bar, label], align="center", pad=0, sep=3)
+    bar = AnchoredOffsetbox(
+        "lower left", pad=0.4, borderpad=0.5, child=box, prop=fontproperties, frameon=True
     )
     bar.patch.set_alpha(0.75)
     bar.patch.set_edgecolor("none")
@@ -319,6 +326,14 @@ def overlay_handles(kinds: set[str]) -> list[Any]:
     return [entries[k] for k, _ in LEGEND_ORDER if k in shown]
 
 
+def _opaque_rgba(rgb: np.ndarray) -> np.ndarray:
+    """``rgb`` (uint8) with an opaque alpha channel: matplotlib resamples it as it does the
+    RGB image (x / 255 in float32, alpha 1) but without its float64 copies of the whole map."""
+    rgba = np.full((*rgb.shape[:2], 4), 0xFF, np.uint8)
+    rgba[..., :3] = rgb
+    return rgba
+
+
 def trajectories_figure(result: Result, obstacles: np.ndarray, cell_m: float) -> Any:
     """The world, explored cells coloured per robot, the paths, starts and overlays."""
     rows, cols = obstacles.shape
@@ -332,7 +347,13 @@ def trajectories_figure(result: Result, obstacles: np.ndarray, cell_m: float) ->
     img = style.owner_image(owner, obstacles, n_robots=max(n, 1))
     fig_w = 7.2
     fig, ax = figstyle.subplots(figsize=(fig_w, min((fig_w - 1.8) * h_m / w_m + 1.2, 12.0)))
-    ax.imshow(img, origin="lower", extent=(0, w_m, 0, h_m), interpolation="nearest", zorder=0)
+    ax.imshow(
+        _opaque_rgba(img),
+        origin="lower",
+        extent=(0, w_m, 0, h_m),
+        interpolation="nearest",
+        zorder=0,
+    )
     ov = parse_overlays(result.strategy_outputs, result.meetings)
     draw_parsed_overlays(ax, ov, 2.0 * math.hypot(w_m, h_m))
     poses = result.series.poses
@@ -375,4 +396,9 @@ def plot_trajectories(
 ) -> list[Path]:
     """trajectories.png (and .svg): see ``trajectories_figure``."""
     with figstyle.context():
-        return figstyle.save(trajectories_figure(result, obstacles, cell_m), path, formats)
+        return figstyle.save(
+            trajectories_figure(result, obstacles, cell_m),
+            path,
+            formats,
+            png_compress_level=RUN_PNG_LEVEL,
+        )
