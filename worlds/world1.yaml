@@ -1,4 +1,4 @@
-# world1: one of the three unstructured worlds (SPEC section 4), 24 m x 30 m, 0.05 m cells.
+# world1: one of the three unstructured worlds (paper section IV), 24 m x 30 m, 0.05 m cells.
 # Made with generate_world(seed=13, name="world1", start_center_m=(12.0, 15.0)) and then frozen:
 # this file, not the generator, is the world of record. Schema: worlds/README.md.
 name: world1

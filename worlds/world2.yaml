@@ -1,4 +1,4 @@
-# world2: one of the three unstructured worlds (SPEC section 4), 24 m x 30 m, 0.05 m cells.
+# world2: one of the three unstructured worlds (paper section IV), 24 m x 30 m, 0.05 m cells.
 # Made with generate_world(seed=22, name="world2", start_center_m=(12.0, 1.5)) and then frozen:
 # this file, not the generator, is the world of record. Schema: worlds/README.md.
 name: world2
