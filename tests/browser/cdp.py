@@ -10,10 +10,12 @@ from __future__ import annotations
 
 import asyncio
 import base64
+import contextlib
 import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import tempfile
 import threading
@@ -187,7 +189,12 @@ async def _inspect(port: int, url: str, screenshot: Path, width_px: int) -> Page
 def inspect_page(html: Path, screenshot: Path, width_px: int = 1200) -> PageReport:
     """Load ``html`` in headless Chromium; write a full-page PNG to ``screenshot``."""
     exe = chromium_path()
-    with tempfile.TemporaryDirectory(prefix="bullet-search-chromium-") as profile:
+    # chromium's helper processes (renderer, crash handler) may still write to the profile for a
+    # moment after the browser process dies: kill the whole process group, and do not fail the
+    # check on a late file left in the temporary profile
+    with tempfile.TemporaryDirectory(
+        prefix="bullet-search-chromium-", ignore_cleanup_errors=True
+    ) as profile:
         proc = subprocess.Popen(
             [
                 exe,
@@ -196,6 +203,10 @@ def inspect_page(html: Path, screenshot: Path, width_px: int = 1200) -> PageRepo
                 "--disable-gpu",
                 "--no-first-run",
                 "--no-default-browser-check",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                "--disable-quic",
                 "--mute-audio",
                 "--autoplay-policy=no-user-gesture-required",
                 "--remote-debugging-port=0",
@@ -206,6 +217,7 @@ def inspect_page(html: Path, screenshot: Path, width_px: int = 1200) -> PageRepo
             stdout=subprocess.DEVNULL,
             stderr=subprocess.PIPE,
             env={**os.environ, "DBUS_SESSION_BUS_ADDRESS": "disabled:"},
+            start_new_session=True,
         )
         try:
             port = _devtools_port(proc)
@@ -213,5 +225,6 @@ def inspect_page(html: Path, screenshot: Path, width_px: int = 1200) -> PageRepo
             threading.Thread(target=proc.stderr.read, daemon=True).start()  # type: ignore[union-attr]
             return asyncio.run(_inspect(port, Path(html).resolve().as_uri(), screenshot, width_px))
         finally:
-            proc.kill()
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
