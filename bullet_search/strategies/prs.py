@@ -88,6 +88,7 @@ from bullet_search.strategies.base import (
 )
 from bullet_search.strategies.frontier import FrontierAgent, FrontierParams
 from bullet_search.strategies.params import param
+from bullet_search.strategies.prs_sectors import prospect_offset
 
 FIRST_A_STEPS = 50  # the paper's a for the first rendezvous (section IV-A)
 
@@ -103,6 +104,9 @@ class PRSParams(FrontierParams):
     )
     margin_steps: int = param(10, ge=0, doc="safety margin of the turn-back rule, steps")
     margin_rel: float = param(0.1, ge=0, doc="... plus this share of the estimated driving time")
+    return_unknown_cost: float = param(
+        4.0, ge=0, doc="extra metres a metre through unknown cells costs on the way back"
+    )
     refresh_steps: int = param(
         20, ge=0, doc="re-run Dijkstra from the point at most this often while exploring"
     )
@@ -116,6 +120,15 @@ class PRSParams(FrontierParams):
         True, doc="sectors at a rendezvous share the unknown within reach evenly"
     )
     balance_offsets: int = param(72, ge=1, doc="rotations of the sector boundaries tried")
+    balance_last: bool = param(
+        False, doc="after the last rendezvous, sectors share what each robot can explore to τ"
+    )
+    balance_by: str = param(
+        "unknown",
+        choices=("prospect", "unknown"),
+        doc="balance what each robot can explore in the time (also after the last "
+        "rendezvous), or only the unknown within reach",
+    )
 
 
 DEFAULTS: dict[str, Any] = PRSParams().to_dict()  # the defaults as a plain dict (read-only use)
@@ -304,11 +317,13 @@ class PRSAgent(FrontierAgent):
         self.arrived_steps: list[int] = []
         self.drops: list[dict[str, int]] = []  # schedules it gave up on: {"index", "step"}
         self.outbound_steps = 0  # steps driven out from a point before sensing anything new
+        self.stuck_replans = 0  # return paths re-planned after a step without progress
         self._outbound_rev: int | None = None
         self._outbound = False
         self._field: ShortestPaths | None = None
         self._field_key: tuple | None = None
         self._field_rev = -1
+        self._field_map_rev = -1
         self._field_step = -(10**9)
         self._return_rev = -1
         self._mask_key: tuple | None = None
@@ -358,12 +373,28 @@ class PRSAgent(FrontierAgent):
     def _refresh_field(self, view: RobotView) -> ShortestPaths:
         rv = self.rendezvous
         assert rv is not None
-        grid = self.nav_grid(view)
+        cost = float(self.params["return_unknown_cost"])
+        if cost > 0:
+            # the way back runs over known ground where it can: a path through unknown cells
+            # may end at a wall found on the way, too late (world3, N = 2, seed 8: 3 m of
+            # detour found while returning, the robot came after t_r + grace, the team broke up)
+            cells = view.map.cells
+            grid = NavGrid.from_map(
+                cells,
+                self.ctx.cell_m,
+                int(self.params["block_cells"]),
+                self.ctx.inflate_cells,
+                soft_mask=cells == UNKNOWN,
+                soft_cost=cost,
+            )
+        else:
+            grid = self.nav_grid(view)
         if self.lattice is None or self.lattice.shape != grid.shape:
             self.lattice = Lattice(grid.shape)
         self._field = shortest_paths(grid, np.asarray(rv.point_m), self.lattice)
         self._field_key = (rv.index, rv.point_m)
         self._field_rev = view.map.obstacle_revision
+        self._field_map_rev = view.map.revision
         self._field_step = view.step
         return self._field
 
@@ -403,14 +434,23 @@ class PRSAgent(FrontierAgent):
             field = self._refresh_field(view)
         assert field is not None
         dist, _ = self._lookup(field, view.xy_m)
-        if not stale and view.map.obstacle_revision != self._field_rev:
-            # obstacles only lengthen paths (the stale distance is a lower bound): refresh when
-            # the field is old, or every refresh/4 steps once the turn-back may be near
+        soft = float(self.params["return_unknown_cost"]) > 0
+        changed = view.map.obstacle_revision != self._field_rev or (
+            soft and view.map.revision != self._field_map_rev
+        )
+        if not stale and changed:
+            # obstacles lengthen paths, newly known cells (with the unknown's extra cost)
+            # shorten them: refresh when the field is old, or every refresh/4 steps once the
+            # turn-back may be near, and (extra cost) before the rule fires on a stale field
             left = rv.step - view.step
             need = self.steps_needed(dist)
             refresh = int(self.params["refresh_steps"])
             age = view.step - self._field_step
-            if age >= refresh or (need + refresh >= left and age >= max(refresh // 4, 1)):
+            if (
+                age >= refresh
+                or (need + refresh >= left and age >= max(refresh // 4, 1))
+                or (soft and need >= left and age > 0)
+            ):
                 field = self._refresh_field(view)
                 dist, _ = self._lookup(field, view.xy_m)
         elif not math.isfinite(dist) and self._field_step != view.step:
@@ -448,6 +488,13 @@ class PRSAgent(FrontierAgent):
         ):
             field = self._refresh_field(view)
         _, node = self._lookup(field, view.xy_m)
+        if self._stalled_steps >= 2:
+            # stuck (e.g. the straight stretch to a neighbouring block cuts an obstacle's
+            # corner): go through the centre of the robot's own block, as FrontierAgent does
+            row, col = field.grid.node_of(view.xy_m)
+            own = row * field.grid.shape[1] + col
+            if math.isfinite(float(field.dist[own])):
+                node = own
         if node < 0:
             return np.asarray([rv.point_m], dtype=float)  # unknown way: head straight for it
         return np.ascontiguousarray(field.path_m(node, drop_first=False)[::-1])
@@ -480,13 +527,22 @@ class PRSAgent(FrontierAgent):
             self._outbound = False
             self.turned_back_steps.append(int(view.step))
             self.follower.clear()
+            self._last_xy = None
         if self.mode == RETURNING:
             if float(np.hypot(*(view.xy_m - np.asarray(rv.point_m)))) <= self.arrive_m:
                 self.mode = WAITING
                 self.arrived_steps.append(int(view.step))
+                self._last_xy = None
             else:
+                # the first step without progress re-plans, the second starts from the own
+                # block's centre (a robot stood 171 steps against a corner, missed the
+                # rendezvous and broke up its team: world3, N = 2, seed 4)
+                self._track_progress(view)
+                self._last_xy = view.pose.copy()
                 self.follower.advance(view.xy_m)
-                replan = self.follower.done
+                replan = self.follower.done or self._stalled_steps > 0
+                if replan:
+                    self.stuck_replans += int(self._stalled_steps > 0)
                 if not replan and view.map.obstacle_revision != self._return_rev:
                     replan = path_blocked(self.nav_grid(view), self.follower.path_m)
                 self._return_rev = view.map.obstacle_revision
@@ -651,7 +707,29 @@ class PRSStrategy(Strategy):
         else:
             team_ids = tuple(sorted(team))
         apex = tuple(float(v) for v in (positions.mean(axis=0) if point is None else point))
-        if bool(self.params["balance_sectors"]) and point is not None and rendezvous is not None:
+        balance = bool(self.params["balance_sectors"])
+        last = rendezvous is None and point is not None and bool(self.params["balance_last"])
+        if balance and (last or rendezvous is not None and self.params["balance_by"] == "prospect"):
+            # after the last rendezvous the robots explore to τ (no way back)
+            budget = (t_r if rendezvous is not None else self.ctx.tau_steps) - start
+            offset = prospect_offset(
+                fused_map,
+                self.ctx.cell_m,
+                np.asarray(apex, dtype=float),
+                len(ids),
+                float(budget),
+                self.ctx.max_speed_mps * self.ctx.dt_s,
+                float(self.ctx.r_cells),
+                float(self.ctx.gamma),
+                rendezvous is not None,
+                int(self.params["block_cells"]),
+                self.ctx.inflate_cells,
+                int(self.params["balance_offsets"]),
+            )
+            made = make_sectors(apex, len(ids), offset, now)
+            order = assign_sectors(apex, made, positions, headings)
+            sectors = {i: replace(made[k], owner=i) for i, k in zip(ids, order, strict=True)}
+        elif bool(self.params["balance_sectors"]) and point is not None and rendezvous is not None:
             # reach: half the time to t_r driven out (then back), plus the sensing range
             reach_m = 0.5 * (t_r - start) * self.ctx.max_speed_mps * self.ctx.dt_s + self.ctx.r_m
             offset = balanced_offset(
@@ -693,7 +771,7 @@ class PRSStrategy(Strategy):
         sectors = []
         outbound = {}
         drops = []
-        turn_backs = outside = 0
+        turn_backs = outside = stuck = 0
         for i in sorted(agents):
             a = agents[i]
             if isinstance(a, PRSAgent):
@@ -703,6 +781,7 @@ class PRSStrategy(Strategy):
                 drops += [{"robot": i, **d} for d in a.drops]
                 turn_backs += len(a.turned_back_steps)
                 outside += a.plans_outside_preferred
+                stuck += a.stuck_replans
         held = [e for e in self.log if e.get("held_step") is not None]
         delta = int(self.ctx.meeting_steps)
         return {
@@ -722,6 +801,7 @@ class PRSStrategy(Strategy):
                 "turn_backs": turn_backs,
                 "first_a_used": self.first_a_used,
                 "plans_outside_sector": outside,
+                "return_stuck_replans": stuck,
             },
             "a_steps": [int(e["a_steps"]) for e in self.log],
             "interval_steps": [int(e["step"]) - int(e["scheduled_at"]) - delta for e in self.log],

@@ -23,7 +23,8 @@ stepping a ``Simulation`` exactly as ``simulation.run.run`` builds it, and raise
    step cap), with one recorded state per step.
 5. Progress: no robot stands still (moves less than 5 % of γ cells and turns less than half
    the turn rate allows) for more than ``still_steps`` consecutive steps while it is commanded
-   a FollowPath that is not an interruption (it has a goal and is not waiting).
+   a FollowPath, interrupted or not (it has a goal and is not waiting: travel to a rendezvous
+   point counts, standing at it is an ``Idle``).
 6. Losses: each robot's ``losses`` (docs/metrics.md) add up to A(τ) to 1e-6 cells, ``covered``
    is its coverage, ``covered`` + ``obstacle`` its explored cells, and every bucket that cannot
    be negative (all but ``shadow`` and ``slack``) is >= -1e-6.
@@ -252,7 +253,9 @@ class _Checker:
             a = snap.actions[i]
             moved = float(np.hypot(*(poses[i, :2] - self.prev_pose[i, :2])))
             turn = abs((poses[i, 2] - self.prev_pose[i, 2] + math.pi) % (2 * math.pi) - math.pi)
-            has_goal = isinstance(a, FollowPath) and not a.interrupted
+            # an interrupted FollowPath (e.g. PRS driving back to the rendezvous point) has a
+            # goal too: a robot stuck on its way there must not hide in the interrupted time
+            has_goal = isinstance(a, FollowPath)
             if has_goal and moved < move_limit_m and turn < turn_limit:
                 self.still[i] += 1
             else:

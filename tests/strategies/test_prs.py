@@ -397,3 +397,25 @@ def test_balanced_offset_shares_the_unknown_within_reach_evenly():
     cells[:, :100] = UNKNOWN  # the west half: a boundary along the x axis halves it
     assert balanced_offset(cells, 0.05, apex, 2, reach_m=4.0) == pytest.approx(0.0)
     assert balanced_offset(cells, 0.05, apex, 1, reach_m=4.0) == 0.0
+
+
+def test_a_robot_stuck_on_its_way_back_replans_from_its_own_block():
+    # returning west to the point (1.1, 3.1) from x = 4.53 (block [4.4, 4.6), centre 4.5): the
+    # cheapest way back starts at the western neighbour's centre (4.3, 3.1); if the robot makes
+    # no progress (a corner the straight stretch cuts, world3 N = 2 seed 4 stood 171 steps),
+    # the first still step re-plans and the second goes through its own block's centre
+    strategy = PRSStrategy(_ctx(2), np.random.default_rng(0))
+    agent = strategy.make_agent(0)
+    assert isinstance(agent, PRSAgent)
+    cells = OccupancyMap(SHAPE, CELL_M)
+    cells.cells[:] = FREE
+    agent.assign(Rendezvous(0, (1.1, 3.1), 100, (0, 1), 0, 0, 0, 0), (0, 1), None, fresh=True)
+    agent.mode = "returning"
+    firsts = []
+    for step in (90, 91, 92, 93):
+        action = agent.act(_view(0, step, (4.53, 3.1), cells, yaw=math.pi))
+        assert isinstance(action, FollowPath) and action.reason == "rendezvous_travel"
+        firsts.append(tuple(np.round(action.waypoints_m[0], 6)))
+    assert firsts[:2] == [(4.3, 3.1), (4.3, 3.1)]
+    assert firsts[2:] == [(4.5, 3.1), (4.5, 3.1)]
+    assert strategy.outputs({0: agent})["counts"]["return_stuck_replans"] == 3
