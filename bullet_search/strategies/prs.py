@@ -26,7 +26,12 @@ the time to t_r driven out, plus r) and assigned to the members by bearing (Hung
 the path distance from the point to every block of its own map
 (Dijkstra from the point, refreshed as obstacles appear) and turns back as soon as
 ``ceil(d / v (1 + margin_rel)) + margin_steps >= t_r - t`` (``return_steps_needed``), d its
-path distance to within ``arrive_m`` of the point, v the distance it drives per step.
+path distance to within ``arrive_m`` of the point, v the distance it drives per step. The way
+back prefers known ground: a metre through unknown cells counts ``1 + return_unknown_cost``
+(4) metres, for a way planned through the unknown can end at a wall found too late to arrive
+by t_r + grace (measured on world1-3, N = 2, seeds 0-9, with the stuck re-plan below: two of
+30 teams broke up that way before; none after). A robot making no progress on its way back
+re-plans at once and, still stuck, starts from the centre of its own block.
 Driving back is interrupted time (``FollowPath(..., interrupted=True,
 reason="rendezvous_travel")``), so is standing at the point until the team meets
 (``Idle(interrupted=True, reason="rendezvous_wait")``): a robot has arrived when within half
@@ -88,7 +93,6 @@ from bullet_search.strategies.base import (
 )
 from bullet_search.strategies.frontier import FrontierAgent, FrontierParams
 from bullet_search.strategies.params import param
-from bullet_search.strategies.prs_sectors import prospect_offset
 
 FIRST_A_STEPS = 50  # the paper's a for the first rendezvous (section IV-A)
 
@@ -120,15 +124,6 @@ class PRSParams(FrontierParams):
         True, doc="sectors at a rendezvous share the unknown within reach evenly"
     )
     balance_offsets: int = param(72, ge=1, doc="rotations of the sector boundaries tried")
-    balance_last: bool = param(
-        False, doc="after the last rendezvous, sectors share what each robot can explore to τ"
-    )
-    balance_by: str = param(
-        "unknown",
-        choices=("prospect", "unknown"),
-        doc="balance what each robot can explore in the time (also after the last "
-        "rendezvous), or only the unknown within reach",
-    )
 
 
 DEFAULTS: dict[str, Any] = PRSParams().to_dict()  # the defaults as a plain dict (read-only use)
@@ -425,7 +420,8 @@ class PRSAgent(FrontierAgent):
         return best, best_node
 
     def distance_back_m(self, view: RobotView) -> float:
-        """Path distance from the robot to the rendezvous point on its own map (metres)."""
+        """Path distance from the robot to the rendezvous point on its own map (metres; a
+        metre through unknown cells counts 1 + ``return_unknown_cost``)."""
         rv = self.rendezvous
         assert rv is not None
         field = self._field
@@ -707,29 +703,7 @@ class PRSStrategy(Strategy):
         else:
             team_ids = tuple(sorted(team))
         apex = tuple(float(v) for v in (positions.mean(axis=0) if point is None else point))
-        balance = bool(self.params["balance_sectors"])
-        last = rendezvous is None and point is not None and bool(self.params["balance_last"])
-        if balance and (last or rendezvous is not None and self.params["balance_by"] == "prospect"):
-            # after the last rendezvous the robots explore to τ (no way back)
-            budget = (t_r if rendezvous is not None else self.ctx.tau_steps) - start
-            offset = prospect_offset(
-                fused_map,
-                self.ctx.cell_m,
-                np.asarray(apex, dtype=float),
-                len(ids),
-                float(budget),
-                self.ctx.max_speed_mps * self.ctx.dt_s,
-                float(self.ctx.r_cells),
-                float(self.ctx.gamma),
-                rendezvous is not None,
-                int(self.params["block_cells"]),
-                self.ctx.inflate_cells,
-                int(self.params["balance_offsets"]),
-            )
-            made = make_sectors(apex, len(ids), offset, now)
-            order = assign_sectors(apex, made, positions, headings)
-            sectors = {i: replace(made[k], owner=i) for i, k in zip(ids, order, strict=True)}
-        elif bool(self.params["balance_sectors"]) and point is not None and rendezvous is not None:
+        if bool(self.params["balance_sectors"]) and point is not None and rendezvous is not None:
             # reach: half the time to t_r driven out (then back), plus the sensing range
             reach_m = 0.5 * (t_r - start) * self.ctx.max_speed_mps * self.ctx.dt_s + self.ctx.r_m
             offset = balanced_offset(

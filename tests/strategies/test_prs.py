@@ -13,7 +13,7 @@ from bullet_search.config import RunConfig
 from bullet_search.coordination.fusion import History
 from bullet_search.coordination.meetings import Meeting
 from bullet_search.coordination.sectors import Sector
-from bullet_search.maps.cells import FREE, OCCUPIED
+from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.navigation.planner import NavGrid, shortest_paths
 from bullet_search.simulation.loop import Simulation
@@ -419,3 +419,25 @@ def test_a_robot_stuck_on_its_way_back_replans_from_its_own_block():
     assert firsts[:2] == [(4.3, 3.1), (4.3, 3.1)]
     assert firsts[2:] == [(4.5, 3.1), (4.5, 3.1)]
     assert strategy.outputs({0: agent})["counts"]["return_stuck_replans"] == 3
+
+
+@pytest.mark.parametrize(("unknown_cost", "through_unknown"), [(4.0, False), (0.0, True)])
+def test_the_way_back_prefers_known_ground(unknown_cost, through_unknown):
+    # a 2 m band of unknown cells (x in [1.6, 3.6), y >= 1) between the robot and the point;
+    # known ground runs round it below y = 1: straight 3.4 m + 2 m x 4 extra = 11.4 m > the
+    # detour's 6.9 m (octile), so with the extra cost the way back goes round; without, across
+    strategy = PRSStrategy(_ctx(2, return_unknown_cost=unknown_cost), np.random.default_rng(0))
+    agent = strategy.make_agent(0)
+    assert isinstance(agent, PRSAgent)
+    cells = OccupancyMap(SHAPE, CELL_M)
+    cells.cells[:] = FREE
+    cells.cells[20:, 32:72] = UNKNOWN
+    agent.assign(Rendezvous(0, (1.1, 3.1), 200, (0, 1), 0, 0, 0, 0), (0, 1), None, fresh=True)
+    agent.mode = "returning"
+    action = agent.act(_view(0, 10, (4.5, 3.1), cells, yaw=math.pi))
+    assert isinstance(action, FollowPath) and action.reason == "rendezvous_travel"
+    wp = action.waypoints_m
+    crosses = bool(((wp[:, 0] > 1.6) & (wp[:, 0] < 3.6) & (wp[:, 1] > 1.0)).any())
+    assert crosses == through_unknown
+    d = agent.distance_back_m(_view(0, 10, (4.5, 3.1), cells))
+    assert d == pytest.approx(3.4 if through_unknown else 6.86, abs=0.05)
