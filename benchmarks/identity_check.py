@@ -1,0 +1,156 @@
+"""Behaviour identity of two checkouts: the same runs must give the same results, bit for bit.
+
+    python benchmarks/identity_check.py --baseline DIR [--steps 300] [--quick]
+
+Speed work must not change what a run does. This script runs a fixed set of runs with
+``PYTHONPATH=DIR`` (the baseline, e.g. a copy of main) and with this checkout, each checkout in
+one worker process (``--worker``: every run in turn, in-process, so imports are paid once),
+and compares per run ``Result.to_dict()`` without ``timing`` and ``provenance`` plus a
+sha256 of the per-step series (poses, coverage, sensed cells, interrupted flags, union) and
+of the coverage-owner grid -- so a single robot step that differs anywhere shows.
+
+The set: grid backend, strategies sos, ars, prs, frontier x worlds world1-3 and open x N = 2, 8
+x seeds 0, 1, each for ``--steps`` steps (default 300); the design card on the grid backend
+(``--world world2 --strategy sos``, 3 robots, full tau); and the full default bullet runs of
+sos and ars on world2 (``--quick`` leaves out the bullet runs). Exit status 1 on any
+difference (the differing keys are printed).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+HERE = Path(__file__).resolve().parents[1]
+STRATEGIES = ("sos", "ars", "prs", "frontier")
+WORLDS = ("world1", "world2", "world3", "open")
+
+
+def run_set(steps: int, quick: bool) -> list[dict[str, Any]]:
+    """The runs to compare, as RunConfig keyword arguments."""
+    runs: list[dict[str, Any]] = []
+    for strategy in STRATEGIES:
+        for world in WORLDS:
+            for robots in (2, 8):
+                for seed in (0, 1):
+                    runs.append(
+                        dict(
+                            world=world,
+                            strategy=strategy,
+                            robots=robots,
+                            seed=seed,
+                            backend="grid",
+                            steps=steps,
+                        )
+                    )
+    runs.append(dict(world="world2", strategy="sos", backend="grid"))
+    if not quick:
+        runs.append(dict(world="world2", strategy="sos", backend="bullet"))
+        runs.append(dict(world="world2", strategy="ars", backend="bullet"))
+    return runs
+
+
+def _digest(*arrays: Any) -> str:
+    import numpy as np
+
+    h = hashlib.sha256()
+    for a in arrays:
+        if a is None:
+            h.update(b"none")
+            continue
+        a = np.ascontiguousarray(a)
+        h.update(str(a.dtype).encode() + str(a.shape).encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
+def worker(out: Path, steps: int, quick: bool) -> None:
+    """Run the set in this process (whatever ``bullet_search`` PYTHONPATH imports)."""
+    from bullet_search.config import RunConfig
+    from bullet_search.simulation.run import run
+
+    records = []
+    for kwargs in run_set(steps, quick):
+        result = run(RunConfig(**kwargs))
+        d = result.to_dict()
+        d.pop("timing", None)
+        d.pop("provenance", None)
+        s = result.series
+        d["series_sha256"] = _digest(
+            s.coverage_cells, s.sensed_cells, s.poses, s.interrupted, s.union_cells
+        )
+        d["owner_sha256"] = _digest(result.coverage_owner)
+        records.append({"run": kwargs, "result": d, "phases_s": result.timing.get("phases_s")})
+        print(json.dumps(kwargs), flush=True)
+    out.write_text(json.dumps(records, sort_keys=True, default=str))
+
+
+def _diff(a: Any, b: Any, path: str = "") -> list[str]:
+    if isinstance(a, dict) and isinstance(b, dict):
+        out = []
+        for k in sorted(set(a) | set(b)):
+            if k not in a or k not in b:
+                out.append(f"{path}/{k}: only in {'after' if k not in a else 'before'}")
+            else:
+                out.extend(_diff(a[k], b[k], f"{path}/{k}"))
+        return out
+    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        return [
+            d
+            for i, (x, y) in enumerate(zip(a, b, strict=True))
+            for d in _diff(x, y, f"{path}[{i}]")
+        ]
+    return [] if a == b else [f"{path}: {a!r} != {b!r}"[:300]]
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--baseline", type=Path, help="checkout to compare against (PYTHONPATH)")
+    ap.add_argument("--steps", type=int, default=300, help="steps of the matrix runs")
+    ap.add_argument("--quick", action="store_true", help="leave out the bullet runs")
+    ap.add_argument("--worker", type=Path, help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.worker is not None:
+        worker(args.worker, args.steps, args.quick)
+        return 0
+    if args.baseline is None:
+        ap.error("--baseline DIR is required")
+    results = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, code in (("before", args.baseline.resolve()), ("after", HERE)):
+            out = Path(tmp) / f"{name}.json"
+            cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", str(out)]
+            cmd += ["--steps", str(args.steps)] + (["--quick"] if args.quick else [])
+            env = {**os.environ, "PYTHONPATH": str(code)}
+            print(f"{name}: PYTHONPATH={code}", flush=True)
+            subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL, cwd=tmp)
+            results[name] = json.loads(out.read_text())
+    before, after = results["before"], results["after"]
+    bad = 0
+    decide = {"before": 0.0, "after": 0.0}
+    for b, a in zip(before, after, strict=True):
+        diffs = _diff(b["result"], a["result"])
+        label = " ".join(f"{k}={v}" for k, v in b["run"].items())
+        for name, rec in (("before", b), ("after", a)):
+            decide[name] += float((rec["phases_s"] or {}).get("decide", 0.0))
+        if diffs:
+            bad += 1
+            print(f"DIFFERENT {label}")
+            for d in diffs[:10]:
+                print(f"    {d}")
+    print(
+        f"{len(before) - bad} of {len(before)} runs identical; decide phase summed over the "
+        f"set: before {decide['before']:.2f} s, after {decide['after']:.2f} s"
+    )
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
