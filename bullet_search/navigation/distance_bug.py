@@ -38,14 +38,14 @@ import numpy as np
 import shapely.geometry
 
 from bullet_search.navigation.grid import (
+    first_blocked_t,
     polyline_blocked_m,
-    traverse_cells,
     xy_to_cells,
 )
 
 _EPS = 1e-9
 _SAMPLE = 0.25  # ray-march step, in cells
-_NEAR = np.array([0.35, 0.7, 1.0])  # sample distances (cells) of the quick F < 1 test
+_NEAR_F = (0.35, 0.7, 1.0)  # sample distances (cells) of the quick F < 1 test
 # (d_row, d_col) for headings k * 45 degrees counter-clockwise from +x
 _DIRS = ((0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1))
 # turn preference relative to the heading: obstacle on the left -> try left first
@@ -70,16 +70,22 @@ class BugResult:
 
 
 class _Grid:
-    """Blocked-cell lookups and ray marching, in cell units (x = col, y = row, continuous)."""
+    """Blocked-cell lookups and ray marching, in cell units (x = col, y = row, continuous).
+
+    Single-cell lookups read a bytes copy of the mask (one byte per cell, row-major): the
+    boundary tracer makes thousands per run, and indexing bytes costs a fraction of a numpy
+    scalar index (measured ~ 40 ns against ~ 150 ns with ``bool()``).
+    """
 
     def __init__(self, blocked: np.ndarray, outside_blocked: bool) -> None:
         self.blocked = np.asarray(blocked, dtype=bool)
         self.rows, self.cols = self.blocked.shape
         self.outside_blocked = outside_blocked
+        self._bytes = np.ascontiguousarray(self.blocked).tobytes()
 
     def cell_blocked(self, row: int, col: int) -> bool:
         if 0 <= row < self.rows and 0 <= col < self.cols:
-            return bool(self.blocked[row, col])
+            return self._bytes[row * self.cols + col] != 0
         return self.outside_blocked
 
     def points_blocked(self, pts: np.ndarray) -> np.ndarray:
@@ -95,19 +101,20 @@ class _Grid:
 
         Exact grid traversal; stops a hair short of the blocked cell's edge.
         """
-        dist = float(np.hypot(*(g - p)))
+        return self.free_range_xy(float(p[0]), float(p[1]), float(g[0]), float(g[1]), max_len)
+
+    def free_range_xy(self, px: float, py: float, gx: float, gy: float, max_len: float) -> float:
+        """``free_range`` on Python floats (the same operations, walked by ``first_blocked_t``)."""
+        dx, dy = gx - px, gy - py
+        dist = float(np.hypot(dx, dy))
         length = min(max_len, dist)
         if length <= _EPS:
             return 0.0
-        q = p + (g - p) * (length / dist)
-        rows, cols, t_enter, _ = traverse_cells(p, q)
-        inside = (rows >= 0) & (rows < self.rows) & (cols >= 0) & (cols < self.cols)
-        hit = np.full(len(rows), self.outside_blocked)
-        hit[inside] = self.blocked[rows[inside], cols[inside]]
-        idx = np.flatnonzero(hit)
-        if idx.size == 0:
-            return length
-        return max(0.0, float(t_enter[idx[0]]) - 1e-6)
+        scale = length / dist
+        t = first_blocked_t(
+            px, py, px + dx * scale, py + dy * scale, self.blocked, self.outside_blocked
+        )
+        return length if t is None else max(0.0, t - 1e-6)
 
 
 def _center(cell: tuple[int, int]) -> np.ndarray:
@@ -122,7 +129,7 @@ def _cell_of(p: np.ndarray) -> tuple[int, int]:
 class _Trace:
     """Outcome of one boundary following."""
 
-    points: list[np.ndarray]
+    points: list[tuple[float, float]]  # cell centres (x, y), cell units
     leave: np.ndarray | None
     reason: str
     d_min: float
@@ -141,6 +148,7 @@ class _DistanceBug:
     ) -> None:
         self.grid = grid
         self.goal = goal
+        self._gx, self._gy = float(goal[0]), float(goal[1])
         self.sensor_range = sensor_range
         self.goal_tol = goal_tol
         self.lookahead = lookahead
@@ -179,34 +187,41 @@ class _DistanceBug:
                 break
         return (kb - 2) % 8 if side == "left" else (kb + 2) % 8
 
-    def _blocked_within_one_cell(self, x: np.ndarray, d: float) -> bool:
-        """Cheap filter: a sample within one cell towards the goal is blocked (so F < 1)."""
-        u = (self.goal - x) / d
-        return bool(self.grid.points_blocked(x + _NEAR[:, None] * u).any())
+    def _blocked_within_one_cell(self, x: float, y: float, d: float) -> bool:
+        """Cheap filter: a sample within one cell towards the goal is blocked (so F < 1).
+
+        The samples at ``_NEAR_F`` (0.35, 0.7, 1 cell) along the unit vector to the goal, on
+        Python floats (the same operations as the array form ``x + near[:, None] * u``)."""
+        ux = (self._gx - x) / d
+        uy = (self._gy - y) / d
+        blocked = self.grid.cell_blocked
+        return any(blocked(math.floor(y + s * uy), math.floor(x + s * ux)) for s in _NEAR_F)
 
     def _trace(self, cell: tuple[int, int], side: str, d_min: float, limit: int) -> _Trace:
         heading = self._initial_heading(cell, side)
         seen: set[tuple[int, int, int]] = set()
-        points: list[np.ndarray] = []
+        points: list[tuple[float, float]] = []
+        gx, gy = self._gx, self._gy
+        row, col = cell
         for step in range(1, limit + 1):
-            k = self._next_heading(cell, heading, side)
+            k = self._next_heading((row, col), heading, side)
             if k is None:
                 return _Trace(points, None, "enclosed", d_min, step)
-            cell = (cell[0] + _DIRS[k][0], cell[1] + _DIRS[k][1])
+            row, col = row + _DIRS[k][0], col + _DIRS[k][1]
             heading = k
-            state = (cell[0], cell[1], heading)
+            state = (row, col, heading)
             if state in seen:
                 return _Trace(points, None, "unreachable", d_min, step)
             seen.add(state)
-            x = _center(cell)
-            points.append(x)
-            d = float(np.hypot(*(self.goal - x)))
+            x, y = col + 0.5, row + 0.5
+            points.append((x, y))
+            d = float(np.hypot(gx - x, gy - y))
             d_min = min(d_min, d)
-            if d > 1.0 and self._blocked_within_one_cell(x, d):
+            if d > 1.0 and self._blocked_within_one_cell(x, y, d):
                 continue  # F < 1: no leave condition can hold (it needs F >= 1)
-            free = self.grid.free_range(x, self.goal, min(self.sensor_range, d))
+            free = self.grid.free_range_xy(x, y, gx, gy, min(self.sensor_range, d))
             if free >= d - _EPS or d - free <= d_min - 1.0:
-                return _Trace(points, x, "leave", d_min, step)
+                return _Trace(points, np.array([x, y]), "leave", d_min, step)
         return _Trace(points, None, "limit", d_min, limit)
 
     def _obstacle_label(self, cell: tuple[int, int]) -> int:
@@ -256,9 +271,11 @@ class _DistanceBug:
         return min(("left", "right"), key=lambda s: score(trials[s]))
 
     # main loop -------------------------------------------------------------------------
-    def run(self, start: np.ndarray, max_steps: int) -> tuple[list[np.ndarray], bool, int, str]:
+    def run(
+        self, start: np.ndarray, max_steps: int
+    ) -> tuple[list[np.ndarray | tuple[float, float]], bool, int, str]:
         p = start.copy()
-        path = [p.copy()]
+        path: list[np.ndarray | tuple[float, float]] = [p.copy()]
         g = self.goal
         grid = self.grid
         # leave a blocked start cell along the line to the goal

@@ -23,6 +23,7 @@ __all__ = [
     "UNKNOWN",
     "inflate",
     "polyline_blocked_m",
+    "first_blocked_t",
     "segment_blocked_m",
     "traverse_cells",
     "xy_to_cell",
@@ -166,16 +167,60 @@ def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cel
     """True when the segment a-b (metres) passes through a blocked cell of the grid.
 
     First the segment's bounding box of cells (a hair wider than the segment): with no blocked
-    cell in it, the segment cannot pass through one and the exact traversal is skipped.
+    cell in it, the segment cannot pass through one and the exact traversal is skipped. The
+    traversal itself is ``first_blocked_t``: the cells of ``traverse_cells`` in order, stopping
+    at the first blocked one (no arrays built; most calls are short).
     """
     ax, ay = float(a_m[0]) / cell_m, float(a_m[1]) / cell_m
     bx, by = float(b_m[0]) / cell_m, float(b_m[1]) / cell_m
-    n_rows, n_cols = blocked.shape
     if not _box_has_blocked(blocked, min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)):
         return False
-    rows, cols, _, _ = traverse_cells((ax, ay), (bx, by))
-    inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
-    return bool(blocked[rows[inside], cols[inside]].any())
+    return first_blocked_t(ax, ay, bx, by, blocked, False) is not None
+
+
+def first_blocked_t(
+    px: float, py: float, qx: float, qy: float, blocked: np.ndarray, outside_blocked: bool
+) -> float | None:
+    """Where the segment p-q (cell units) enters its first blocked cell, or None.
+
+    The same cells, in the same order and with the same entry distances as
+    ``traverse_cells(p, q)`` (the same float operations: crossings with the grid lines, sorted,
+    clipped to [0, length], zero-length pieces dropped, each cell from its midpoint), walked
+    lazily on Python floats and stopped at the first cell that is blocked (cells outside the
+    grid are ``outside_blocked``). Measured: ``traverse_cells`` plus a fancy-indexed lookup cost
+    ~ 15-25 us per call, dominated by building the arrays; the walk stops early.
+    """
+    n_rows, n_cols = blocked.shape
+    dx, dy = qx - px, qy - py
+    length = math.hypot(dx, dy)
+    if length <= 1e-12:
+        row, col = math.floor(py), math.floor(px)
+        inside = 0 <= row < n_rows and 0 <= col < n_cols
+        hit = bool(blocked[row, col]) if inside else outside_blocked
+        return 0.0 if hit else None
+    ux, uy = dx / length, dy / length
+    t = [0.0, length]
+    if abs(ux) > 1e-12:
+        lo, hi = (px, qx) if px <= qx else (qx, px)
+        t += [(a - px) / ux for a in range(math.floor(lo) + 1, math.ceil(hi))]
+    if abs(uy) > 1e-12:
+        lo, hi = (py, qy) if py <= qy else (qy, py)
+        t += [(a - py) / uy for a in range(math.floor(lo) + 1, math.ceil(hi))]
+    t.sort()
+    prev = min(max(t[0], 0.0), length)
+    for x in t[1:]:
+        x = min(max(x, 0.0), length)
+        if x - prev > 1e-9:
+            mid = (prev + x) / 2.0
+            row = math.floor(py + mid * uy)
+            col = math.floor(px + mid * ux)
+            if 0 <= row < n_rows and 0 <= col < n_cols:
+                if blocked[row, col]:
+                    return prev
+            elif outside_blocked:
+                return prev
+        prev = x
+    return None
 
 
 def _box_has_blocked(blocked: np.ndarray, x0: float, x1: float, y0: float, y1: float) -> bool:

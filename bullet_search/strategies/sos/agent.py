@@ -353,7 +353,7 @@ class SOSAgent(Agent):
             # not yet sensed), once clipped into the world, runs through that obstacle: the
             # robot would push against it until stuck_steps (seen: world1, N = 2, seed 0, an
             # obstacle touching the south edge held a robot still for 47 % of tau)
-            if not np.allclose(clipped, path) and polyline_blocked_m(
+            if not _allclose(clipped, path) and polyline_blocked_m(
                 clipped, self.masks.hard(view.map.cells, view.map.obstacle_revision), self.cell_m
             ):
                 cov.skip_current()
@@ -585,3 +585,15 @@ class SOSAgent(Agent):
             "phase": self.phase,
             "region": None if self.region is None else self.region.to_dict(),
         }
+
+
+def _allclose(a: np.ndarray, b: np.ndarray) -> bool:
+    """``np.allclose(a, b)`` for two small (k, 2) arrays of finite floats, on Python floats:
+    ``|a - b| <= 1e-8 + 1e-5 |b|`` everywhere (numpy's default tolerances and formula; the
+    numpy call costs ~ 40 us here, mostly its generality, and runs on every coverer step)."""
+    if a.shape != b.shape:
+        return bool(np.allclose(a, b))
+    return all(
+        abs(x - y) <= 1e-8 + 1e-5 * abs(y)
+        for x, y in zip(a.ravel().tolist(), b.ravel().tolist(), strict=True)
+    )
