@@ -184,11 +184,12 @@ def first_blocked_t(
     """Where the segment p-q (cell units) enters its first blocked cell, or None.
 
     The same cells, in the same order and with the same entry distances as
-    ``traverse_cells(p, q)`` (the same float operations: crossings with the grid lines, sorted,
-    clipped to [0, length], zero-length pieces dropped, each cell from its midpoint), walked
-    lazily on Python floats and stopped at the first cell that is blocked (cells outside the
-    grid are ``outside_blocked``). Measured: ``traverse_cells`` plus a fancy-indexed lookup cost
-    ~ 15-25 us per call, dominated by building the arrays; the walk stops early.
+    ``traverse_cells(p, q)`` (the same float operations: crossings with the grid lines in
+    order, clipped to [0, length], zero-length pieces dropped, each cell from its midpoint);
+    cells outside the grid are ``outside_blocked``. The first ``LAZY_PIECES`` cells are walked
+    on Python floats, merging the x and y crossings as they come (most checks stop early or
+    are short), the rest of a longer segment with arrays. Measured: ``traverse_cells`` plus a
+    fancy-indexed lookup cost ~ 15-25 us per call, mostly building the arrays.
     """
     n_rows, n_cols = blocked.shape
     dx, dy = qx - px, qy - py
@@ -199,18 +200,44 @@ def first_blocked_t(
         hit = bool(blocked[row, col]) if inside else outside_blocked
         return 0.0 if hit else None
     ux, uy = dx / length, dy / length
-    t = [0.0, length]
+    inf = math.inf
+    # the next x line and y line crossed, and where (inf: none left); lines strictly between
+    # floor(lo) and ceil(hi), in the direction of travel
     if abs(ux) > 1e-12:
-        lo, hi = (px, qx) if px <= qx else (qx, px)
-        t += [(a - px) / ux for a in range(math.floor(lo) + 1, math.ceil(hi))]
+        ax, ax_stop, sx = (
+            (math.floor(px) + 1, math.ceil(qx), 1)
+            if px <= qx
+            else (math.ceil(px) - 1, math.floor(qx), -1)
+        )
+        tx = (ax - px) / ux if (ax - ax_stop) * sx < 0 else inf
+    else:
+        ax = ax_stop = sx = 0
+        tx = inf
     if abs(uy) > 1e-12:
-        lo, hi = (py, qy) if py <= qy else (qy, py)
-        t += [(a - py) / uy for a in range(math.floor(lo) + 1, math.ceil(hi))]
-    t.sort()
-    prev = min(max(t[0], 0.0), length)
-    for x in t[1:]:
+        ay, ay_stop, sy = (
+            (math.floor(py) + 1, math.ceil(qy), 1)
+            if py <= qy
+            else (math.ceil(py) - 1, math.floor(qy), -1)
+        )
+        ty = (ay - py) / uy if (ay - ay_stop) * sy < 0 else inf
+    else:
+        ay = ay_stop = sy = 0
+        ty = inf
+    prev = 0.0
+    for _ in range(LAZY_PIECES):
+        if tx <= ty:
+            if tx == inf:
+                x = length
+            else:
+                x = tx
+                ax += sx
+                tx = (ax - px) / ux if (ax - ax_stop) * sx < 0 else inf
+        else:
+            x = ty
+            ay += sy
+            ty = (ay - py) / uy if (ay - ay_stop) * sy < 0 else inf
         x = min(max(x, 0.0), length)
-        if x - prev > 1e-9:
+        if x - prev > 1e-9:  # drops repeated crossings (grid corners) and zero-length ends
             mid = (prev + x) / 2.0
             row = math.floor(py + mid * uy)
             col = math.floor(px + mid * ux)
@@ -220,7 +247,19 @@ def first_blocked_t(
             elif outside_blocked:
                 return prev
         prev = x
-    return None
+        if tx == inf and ty == inf and x == length:
+            return None
+    rows, cols, t_enter, _ = traverse_cells((px, py), (qx, qy))
+    inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
+    hit = np.full(len(rows), outside_blocked)
+    hit[inside] = blocked[rows[inside], cols[inside]]
+    idx = np.flatnonzero(hit)
+    return None if idx.size == 0 else float(t_enter[idx[0]])
+
+
+LAZY_PIECES = 24
+"""``first_blocked_t`` walks this many pieces of a segment on Python floats before handing
+the rest to arrays (where numpy's per-call overhead pays off)."""
 
 
 def _box_has_blocked(blocked: np.ndarray, x0: float, x1: float, y0: float, y1: float) -> bool:

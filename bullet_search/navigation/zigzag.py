@@ -38,10 +38,10 @@ from bullet_search.navigation.distance_bug import distance_bug_path
 from bullet_search.navigation.grid import (
     OCCUPIED,
     UNKNOWN,
+    first_blocked_t,
     inflate,
     polyline_blocked_m,
     segment_blocked_m,
-    traverse_cells,
     xy_to_cell,
     xy_to_cells,
 )
@@ -398,9 +398,10 @@ class ZigzagCoverer:
         if n_in <= 1:
             return target.reshape(1, 2)
         end = pts[n_in - 1]
-        rows, cols, t_enter, length = traverse_cells(pts[0] / self.cell_m, end / self.cell_m)
-        hit = np.flatnonzero(blocked[rows, cols])
-        reach = length * self.cell_m if hit.size == 0 else float(t_enter[hit[0]]) * self.cell_m
+        (px, py), (qx, qy) = (pts[0] / self.cell_m).tolist(), (end / self.cell_m).tolist()
+        t_hit = first_blocked_t(px, py, qx, qy, blocked, False)  # the lane lies in the grid
+        length = math.hypot(qx - px, qy - py)  # traverse_cells' length of the same segment
+        reach = length * self.cell_m if t_hit is None else t_hit * self.cell_m
         reach -= _EPS
         along = np.hypot(*(pts[:n_in] - pts[0]).T)
         last = int(np.flatnonzero(along <= reach)[-1])

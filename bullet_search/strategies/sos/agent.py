@@ -458,9 +458,10 @@ class SOSAgent(Agent):
             self.remnants = self.remnants[cells[rows, cols] == UNKNOWN]
             if len(self.remnants) == 0:
                 break
-            if self.remnant_target is None or not any(
-                np.array_equal(self.remnant_target, q) for q in self.remnants
-            ):
+            if (
+                self.remnant_target is None
+                or not (self.remnants == self.remnant_target).all(axis=1).any()
+            ):  # np.array_equal(target, q) for any q, in one array operation
                 d = np.hypot(*(self.remnants - view.xy_m).T)
                 self.remnant_target = self.remnants[int(np.argmin(d))].copy()
             action = self._follow(view, self.remnant_target)

@@ -159,8 +159,7 @@ class AgentMasks:
             new = occ & ~self._occ[w0:w1, v0:v1]
             rows, cols = np.flatnonzero(new.any(axis=1)), np.flatnonzero(new.any(axis=0))
             if len(rows):
-                self._occ = self._occ.copy()
-                self._occ[w0:w1, v0:v1] |= occ
+                self._occ[w0:w1, v0:v1] |= occ  # private: updated in place
                 pad = radii[1]
                 r0, r1 = max(rows[0] + w0 - pad, 0), min(rows[-1] + w0 + pad + 1, rows_all)
                 c0, c1 = max(cols[0] + v0 - pad, 0), min(cols[-1] + v0 + pad + 1, cols_all)
@@ -172,8 +171,9 @@ class AgentMasks:
                 ]
                 self._hard = self._hard.copy()
                 self._hard[r0:r1, c0:c1] |= inflate(window, radii[0])
-                self._clear = self._clear.copy()
-                self._clear[r0:r1, c0:c1] |= inflate(window, radii[1])
+                if self.ctx.inflate_cells > 0:  # else ``clear`` and ``labels`` read ``_hard``
+                    self._clear = self._clear.copy()
+                    self._clear[r0:r1, c0:c1] |= inflate(window, radii[1])
                 self._labels = None
         self._hard_key = obstacle_revision
 
