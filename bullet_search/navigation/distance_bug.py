@@ -103,8 +103,20 @@ class _Grid:
         """
         return self.free_range_xy(float(p[0]), float(p[1]), float(g[0]), float(g[1]), max_len)
 
-    def free_range_xy(self, px: float, py: float, gx: float, gy: float, max_len: float) -> float:
-        """``free_range`` on Python floats (the same operations, walked by ``first_blocked_t``)."""
+    def free_range_xy(
+        self,
+        px: float,
+        py: float,
+        gx: float,
+        gy: float,
+        max_len: float,
+        enough: float = math.inf,
+    ) -> float:
+        """``free_range`` on Python floats (the same operations, walked by ``first_blocked_t``).
+
+        ``enough``: ``math.inf`` instead of the range once the line is known clear for at least
+        ``enough`` - 1e-6 (the walk stops there: callers that compare the range with a
+        threshold below that need not trace the rest of a long line)."""
         dx, dy = gx - px, gy - py
         dist = float(np.hypot(dx, dy))
         length = min(max_len, dist)
@@ -112,9 +124,11 @@ class _Grid:
             return 0.0
         scale = length / dist
         t = first_blocked_t(
-            px, py, px + dx * scale, py + dy * scale, self.blocked, self.outside_blocked
+            px, py, px + dx * scale, py + dy * scale, self.blocked, self.outside_blocked, enough
         )
-        return length if t is None else max(0.0, t - 1e-6)
+        if t is None:
+            return length
+        return math.inf if t == math.inf else max(0.0, t - 1e-6)
 
 
 def _center(cell: tuple[int, int]) -> np.ndarray:
@@ -219,8 +233,11 @@ class _DistanceBug:
             d_min = min(d_min, d)
             if d > 1.0 and self._blocked_within_one_cell(x, y, d):
                 continue  # F < 1: no leave condition can hold (it needs F >= 1)
-            free = self.grid.free_range_xy(x, y, gx, gy, min(self.sensor_range, d))
-            if free >= d - _EPS or d - free <= d_min - 1.0:
+            # the leave condition holds once F reaches the smaller threshold; past it (with a
+            # margin of 1e-5 cells, far above rounding) the rest of the line need not be traced
+            enough = min(d - _EPS, d - d_min + 1.0) + 1e-5
+            free = self.grid.free_range_xy(x, y, gx, gy, min(self.sensor_range, d), enough)
+            if free == math.inf or free >= d - _EPS or d - free <= d_min - 1.0:
                 return _Trace(points, np.array([x, y]), "leave", d_min, step)
         return _Trace(points, None, "limit", d_min, limit)
 

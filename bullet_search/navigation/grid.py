@@ -179,9 +179,19 @@ def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cel
 
 
 def first_blocked_t(
-    px: float, py: float, qx: float, qy: float, blocked: np.ndarray, outside_blocked: bool
+    px: float,
+    py: float,
+    qx: float,
+    qy: float,
+    blocked: np.ndarray,
+    outside_blocked: bool,
+    stop_t: float = math.inf,
 ) -> float | None:
     """Where the segment p-q (cell units) enters its first blocked cell, or None.
+
+    With ``stop_t``: ``math.inf`` as soon as the walk has passed ``stop_t`` without a blocked
+    cell (the first one, if any, is entered at ``stop_t`` or later) -- for callers that only
+    need to know whether the segment is clear that far.
 
     The same cells, in the same order and with the same entry distances as
     ``traverse_cells(p, q)`` (the same float operations: crossings with the grid lines in
@@ -225,6 +235,8 @@ def first_blocked_t(
         ty = inf
     prev = 0.0
     for _ in range(LAZY_PIECES):
+        if prev >= stop_t:
+            return inf
         if tx <= ty:
             if tx == inf:
                 x = length
