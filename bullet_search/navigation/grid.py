@@ -196,10 +196,12 @@ def first_blocked_t(
     The same cells, in the same order and with the same entry distances as
     ``traverse_cells(p, q)`` (the same float operations: crossings with the grid lines in
     order, clipped to [0, length], zero-length pieces dropped, each cell from its midpoint);
-    cells outside the grid are ``outside_blocked``. The first ``LAZY_PIECES`` cells are walked
-    on Python floats, merging the x and y crossings as they come (most checks stop early or
-    are short), the rest of a longer segment with arrays. Measured: ``traverse_cells`` plus a
-    fancy-indexed lookup cost ~ 15-25 us per call, mostly building the arrays.
+    cells outside the grid are ``outside_blocked``. Walked on Python floats, merging the x and
+    y crossings as they come, and stopped at the first blocked cell; stretches whose cells'
+    bounding box holds no blocked cell are skipped whole (``SKIP_CELLS`` long at first,
+    doubling while clear), jumping the crossings to the end of the stretch. Measured:
+    ``traverse_cells`` plus a fancy-indexed lookup cost ~ 15-40 us per call, mostly building
+    arrays; most checks here are short, stop early or cross open space.
     """
     n_rows, n_cols = blocked.shape
     dx, dy = qx - px, qy - py
@@ -234,9 +236,35 @@ def first_blocked_t(
         ay = ay_stop = sy = 0
         ty = inf
     prev = 0.0
-    for _ in range(LAZY_PIECES):
+    chunk = SKIP_CELLS
+    next_skip = 0.0
+    while True:
         if prev >= stop_t:
             return inf
+        if prev >= next_skip:
+            # every piece still to come with its midpoint in [prev, b] lies in this box
+            b = min(prev + chunk, length)
+            xa, xb = px + prev * ux, px + b * ux
+            ya, yb = py + prev * uy, py + b * uy
+            c0, c1 = math.floor(min(xa, xb)) - 1, math.floor(max(xa, xb)) + 2
+            r0, r1 = math.floor(min(ya, yb)) - 1, math.floor(max(ya, yb)) + 2
+            inside = c0 >= 0 and r0 >= 0 and c1 <= n_cols and r1 <= n_rows
+            if (inside or not outside_blocked) and not (
+                blocked[max(r0, 0) : r1, max(c0, 0) : c1].any()
+            ):
+                if b >= length:
+                    return None
+                ax, last_x = _skip_lines(ax, ax_stop, sx, px, ux, b)
+                ay, last_y = _skip_lines(ay, ay_stop, sy, py, uy, b)
+                tx = (ax - px) / ux if (ax - ax_stop) * sx < 0 else inf
+                ty = (ay - py) / uy if (ay - ay_stop) * sy < 0 else inf
+                for last in (last_x, last_y):  # prev: the last crossing passed, clipped
+                    prev = max(prev, min(max(last, 0.0), length))
+                chunk *= 2.0
+                next_skip = prev
+                continue
+            chunk = SKIP_CELLS
+            next_skip = b
         if tx <= ty:
             if tx == inf:
                 x = length
@@ -261,17 +289,28 @@ def first_blocked_t(
         prev = x
         if tx == inf and ty == inf and x == length:
             return None
-    rows, cols, t_enter, _ = traverse_cells((px, py), (qx, qy))
-    inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
-    hit = np.full(len(rows), outside_blocked)
-    hit[inside] = blocked[rows[inside], cols[inside]]
-    idx = np.flatnonzero(hit)
-    return None if idx.size == 0 else float(t_enter[idx[0]])
 
 
-LAZY_PIECES = 24
-"""``first_blocked_t`` walks this many pieces of a segment on Python floats before handing
-the rest to arrays (where numpy's per-call overhead pays off)."""
+SKIP_CELLS = 8.0
+"""``first_blocked_t`` first tries to skip this many cells of a segment in one box check."""
+
+
+def _skip_lines(a: int, stop: int, s: int, p: float, u: float, b: float) -> tuple[int, float]:
+    """Pass the grid lines a, a + s, ... (before ``stop``) crossed at t = (line - p) / u <= b:
+    the first line left and the last crossing passed (-inf when none)."""
+    if s == 0 or (a - stop) * s >= 0 or (a - p) / u > b:
+        return a, -math.inf
+    last = stop - s
+    est = math.floor(p + b * u) if s > 0 else math.ceil(p + b * u)
+    if (est - a) * s < 0:
+        est = a
+    if (est - last) * s > 0:
+        est = last
+    while (est - a) * s > 0 and (est - p) / u > b:
+        est -= s
+    while (est - last) * s < 0 and (est + s - p) / u <= b:
+        est += s
+    return est + s, (est - p) / u
 
 
 def _box_has_blocked(blocked: np.ndarray, x0: float, x1: float, y0: float, y1: float) -> bool:
