@@ -265,16 +265,17 @@ def shortest_paths(
     f = free.ravel()
     ok = f[lattice.src] & f[lattice.dst] & f[lattice.c1] & f[lattice.c2]
     src = lattice.src[ok]
+    dst = lattice.dst[ok]  # selected once (it was twice: ~ 0.1 ms of a ~ 1-6 ms call)
     w = lattice.length[ok] * grid.block_m
     if grid.extra_cost is not None:
         e = grid.extra_cost.ravel()
-        w = w + 0.5 * (e[src] + e[lattice.dst[ok]]) * w
+        w = w + 0.5 * (e[src] + e[dst]) * w
     from scipy.sparse import csr_matrix  # lazy: scipy costs ~0.2 s to import, only when planning
     from scipy.sparse.csgraph import dijkstra
 
     indptr = np.zeros(lattice.n + 1, dtype=np.int64)
     np.cumsum(np.bincount(src, minlength=lattice.n), out=indptr[1:])
-    graph = csr_matrix((w, lattice.dst[ok], indptr), shape=(lattice.n, lattice.n))
+    graph = csr_matrix((w, dst, indptr), shape=(lattice.n, lattice.n))
     source = int(start[0] * grid.shape[1] + start[1])
     dist, pred = dijkstra(
         graph, directed=True, indices=source, return_predecessors=True, limit=limit_m

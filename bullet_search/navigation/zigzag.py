@@ -407,7 +407,7 @@ class ZigzagCoverer:
         last = int(np.flatnonzero(along <= reach)[-1])
         if last == 0:
             return target.reshape(1, 2)
-        return np.stack([target, pts[last]])
+        return np.array([target, pts[last]])
 
 
 def path_progress(path: np.ndarray, pos: np.ndarray, start: int) -> int:

@@ -160,6 +160,7 @@ class SOSCoverer:
         self.near = False  # the robot is at the region: the coverer's own paths (else travel)
         self._run_key: tuple[int, int, int] | None = None
         self._run: np.ndarray | None = None
+        self._units: dict[int, np.ndarray] = {}  # lane index -> unit vector along the lane
 
     @property
     def region(self) -> Region:
@@ -222,7 +223,10 @@ class SOSCoverer:
             lane = zz.lanes[zz.lane_index]
             if len(lane) < 2:
                 return
-            unit = (lane[-1] - lane[0]) / max(float(np.hypot(*(lane[-1] - lane[0]))), 1e-12)
+            unit = self._units.get(zz.lane_index)
+            if unit is None:  # a lane's direction, once per lane (was once per step)
+                unit = (lane[-1] - lane[0]) / max(float(np.hypot(*(lane[-1] - lane[0]))), 1e-12)
+                self._units[zz.lane_index] = unit
             rel = pos - lane[zz.point_index]
             lateral = abs(rel[0] * unit[1] - rel[1] * unit[0])
             if lateral > lateral_m or float(rel @ unit) < 0.0:
