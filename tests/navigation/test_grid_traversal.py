@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from bullet_search.navigation.grid import (
+    first_blocked_t,
     inflate,
     polyline_blocked_m,
     segment_blocked_m,
@@ -109,6 +110,35 @@ def test_segment_blocked_equals_reference(seed: int) -> None:
         assert got == reference_blocked(a_m, b_m, blocked, cell_m), (a_m, b_m)
         verdicts.append(got)
     assert 0.1 < np.mean(verdicts) < 0.9  # both verdicts exercised
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.parametrize("density", [0.002, 0.05])
+def test_first_blocked_t_equals_reference(seed: int, density: float) -> None:
+    """Entry distance of the first blocked cell (cells outside blocked or not), exactly; with
+    ``stop_t``, inf only when no blocked cell is entered before it."""
+    rng = np.random.default_rng(seed)
+    blocked = rng.random((60, 80)) < density
+    hits = stops = 0
+    for i, (p, q) in enumerate(random_segments(rng, 1200, 80.0)):
+        outside_blocked = i % 4 == 0
+        rows, cols, t_enter, _ = reference_traverse(p, q)
+        inside = (rows >= 0) & (rows < 60) & (cols >= 0) & (cols < 80)
+        hit = np.full(len(rows), outside_blocked)
+        hit[inside] = blocked[rows[inside], cols[inside]]
+        idx = np.flatnonzero(hit)
+        want = None if idx.size == 0 else float(t_enter[idx[0]])
+        args = (float(p[0]), float(p[1]), float(q[0]), float(q[1]), blocked, outside_blocked)
+        assert first_blocked_t(*args) == want, (p, q, outside_blocked)
+        stop_t = float(rng.uniform(0.0, 40.0))
+        got = first_blocked_t(*args, stop_t)
+        if got == math.inf:
+            stops += 1
+            assert want is None or want >= stop_t
+        else:
+            assert got == want
+        hits += want is not None
+    assert 100 < hits < 1100 and stops > 50  # hits, clear lines and early stops all exercised
 
 
 def test_segment_blocked_skips_clear_box_and_sees_a_single_cell() -> None:
