@@ -146,7 +146,9 @@ class AgentMasks:
         radii = (self.ctx.inflate_cells, self.ctx.inflate_cells + CLEAR_EXTRA_CELLS)
         if self._occ is None or self._hard is None or self._clear is None:
             self._occ = cells == OCCUPIED
-            self._hard, self._clear = (inflate(self._occ, k) for k in radii)
+            self._hard = inflate(self._occ, radii[0])
+            # without a body (grid) ``clear`` is ``hard``: no second full-size mask per agent
+            self._clear = inflate(self._occ, radii[1]) if self.ctx.inflate_cells > 0 else self._hard
         else:
             rows_all, cols_all = cells.shape
             if self._focus is None:
@@ -174,6 +176,8 @@ class AgentMasks:
                 if self.ctx.inflate_cells > 0:  # else ``clear`` and ``labels`` read ``_hard``
                     self._clear = self._clear.copy()
                     self._clear[r0:r1, c0:c1] |= inflate(window, radii[1])
+                else:
+                    self._clear = self._hard
                 self._labels = None
         self._hard_key = obstacle_revision
 
