@@ -23,6 +23,7 @@ __all__ = [
     "UNKNOWN",
     "inflate",
     "polyline_blocked_m",
+    "first_blocked_t",
     "segment_blocked_m",
     "traverse_cells",
     "xy_to_cell",
@@ -166,16 +167,150 @@ def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cel
     """True when the segment a-b (metres) passes through a blocked cell of the grid.
 
     First the segment's bounding box of cells (a hair wider than the segment): with no blocked
-    cell in it, the segment cannot pass through one and the exact traversal is skipped.
+    cell in it, the segment cannot pass through one and the exact traversal is skipped. The
+    traversal itself is ``first_blocked_t``: the cells of ``traverse_cells`` in order, stopping
+    at the first blocked one (no arrays built; most calls are short).
     """
     ax, ay = float(a_m[0]) / cell_m, float(a_m[1]) / cell_m
     bx, by = float(b_m[0]) / cell_m, float(b_m[1]) / cell_m
-    n_rows, n_cols = blocked.shape
     if not _box_has_blocked(blocked, min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)):
         return False
-    rows, cols, _, _ = traverse_cells((ax, ay), (bx, by))
-    inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
-    return bool(blocked[rows[inside], cols[inside]].any())
+    return first_blocked_t(ax, ay, bx, by, blocked, False) is not None
+
+
+def first_blocked_t(
+    px: float,
+    py: float,
+    qx: float,
+    qy: float,
+    blocked: np.ndarray,
+    outside_blocked: bool,
+    stop_t: float = math.inf,
+) -> float | None:
+    """Where the segment p-q (cell units) enters its first blocked cell, or None.
+
+    With ``stop_t``: ``math.inf`` as soon as the walk has passed ``stop_t`` without a blocked
+    cell (the first one, if any, is entered at ``stop_t`` or later) -- for callers that only
+    need to know whether the segment is clear that far.
+
+    The same cells, in the same order and with the same entry distances as
+    ``traverse_cells(p, q)`` (the same float operations: crossings with the grid lines in
+    order, clipped to [0, length], zero-length pieces dropped, each cell from its midpoint);
+    cells outside the grid are ``outside_blocked``. Walked on Python floats, merging the x and
+    y crossings as they come, and stopped at the first blocked cell; stretches whose cells'
+    bounding box holds no blocked cell are skipped whole (``SKIP_CELLS`` long at first,
+    doubling while clear), jumping the crossings to the end of the stretch. Measured:
+    ``traverse_cells`` plus a fancy-indexed lookup cost ~ 15-40 us per call, mostly building
+    arrays; most checks here are short, stop early or cross open space.
+    """
+    n_rows, n_cols = blocked.shape
+    dx, dy = qx - px, qy - py
+    length = math.hypot(dx, dy)
+    if length <= 1e-12:
+        row, col = math.floor(py), math.floor(px)
+        inside = 0 <= row < n_rows and 0 <= col < n_cols
+        hit = bool(blocked[row, col]) if inside else outside_blocked
+        return 0.0 if hit else None
+    ux, uy = dx / length, dy / length
+    inf = math.inf
+    # the next x line and y line crossed, and where (inf: none left); lines strictly between
+    # floor(lo) and ceil(hi), in the direction of travel
+    if abs(ux) > 1e-12:
+        ax, ax_stop, sx = (
+            (math.floor(px) + 1, math.ceil(qx), 1)
+            if px <= qx
+            else (math.ceil(px) - 1, math.floor(qx), -1)
+        )
+        tx = (ax - px) / ux if (ax - ax_stop) * sx < 0 else inf
+    else:
+        ax = ax_stop = sx = 0
+        tx = inf
+    if abs(uy) > 1e-12:
+        ay, ay_stop, sy = (
+            (math.floor(py) + 1, math.ceil(qy), 1)
+            if py <= qy
+            else (math.ceil(py) - 1, math.floor(qy), -1)
+        )
+        ty = (ay - py) / uy if (ay - ay_stop) * sy < 0 else inf
+    else:
+        ay = ay_stop = sy = 0
+        ty = inf
+    prev = 0.0
+    chunk = SKIP_CELLS
+    next_skip = 0.0
+    while True:
+        if prev >= stop_t:
+            return inf
+        if prev >= next_skip:
+            # every piece still to come with its midpoint in [prev, b] lies in this box
+            b = min(prev + chunk, length)
+            xa, xb = px + prev * ux, px + b * ux
+            ya, yb = py + prev * uy, py + b * uy
+            c0, c1 = math.floor(min(xa, xb)) - 1, math.floor(max(xa, xb)) + 2
+            r0, r1 = math.floor(min(ya, yb)) - 1, math.floor(max(ya, yb)) + 2
+            inside = c0 >= 0 and r0 >= 0 and c1 <= n_cols and r1 <= n_rows
+            if (inside or not outside_blocked) and not (
+                blocked[max(r0, 0) : r1, max(c0, 0) : c1].any()
+            ):
+                if b >= length:
+                    return None
+                ax, last_x = _skip_lines(ax, ax_stop, sx, px, ux, b)
+                ay, last_y = _skip_lines(ay, ay_stop, sy, py, uy, b)
+                tx = (ax - px) / ux if (ax - ax_stop) * sx < 0 else inf
+                ty = (ay - py) / uy if (ay - ay_stop) * sy < 0 else inf
+                for last in (last_x, last_y):  # prev: the last crossing passed, clipped
+                    prev = max(prev, min(max(last, 0.0), length))
+                chunk *= 2.0
+                next_skip = prev
+                continue
+            chunk = SKIP_CELLS
+            next_skip = b
+        if tx <= ty:
+            if tx == inf:
+                x = length
+            else:
+                x = tx
+                ax += sx
+                tx = (ax - px) / ux if (ax - ax_stop) * sx < 0 else inf
+        else:
+            x = ty
+            ay += sy
+            ty = (ay - py) / uy if (ay - ay_stop) * sy < 0 else inf
+        x = min(max(x, 0.0), length)
+        if x - prev > 1e-9:  # drops repeated crossings (grid corners) and zero-length ends
+            mid = (prev + x) / 2.0
+            row = math.floor(py + mid * uy)
+            col = math.floor(px + mid * ux)
+            if 0 <= row < n_rows and 0 <= col < n_cols:
+                if blocked[row, col]:
+                    return prev
+            elif outside_blocked:
+                return prev
+        prev = x
+        if tx == inf and ty == inf and x == length:
+            return None
+
+
+SKIP_CELLS = 8.0
+"""``first_blocked_t`` first tries to skip this many cells of a segment in one box check."""
+
+
+def _skip_lines(a: int, stop: int, s: int, p: float, u: float, b: float) -> tuple[int, float]:
+    """Pass the grid lines a, a + s, ... (before ``stop``) crossed at t = (line - p) / u <= b:
+    the first line left and the last crossing passed (-inf when none)."""
+    if s == 0 or (a - stop) * s >= 0 or (a - p) / u > b:
+        return a, -math.inf
+    last = stop - s
+    est = math.floor(p + b * u) if s > 0 else math.ceil(p + b * u)
+    if (est - a) * s < 0:
+        est = a
+    if (est - last) * s > 0:
+        est = last
+    while (est - a) * s > 0 and (est - p) / u > b:
+        est -= s
+    while (est - last) * s < 0 and (est + s - p) / u <= b:
+        est += s
+    return est + s, (est - p) / u
 
 
 def _box_has_blocked(blocked: np.ndarray, x0: float, x1: float, y0: float, y1: float) -> bool:

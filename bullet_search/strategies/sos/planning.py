@@ -48,12 +48,23 @@ def world_inset_m(ctx: StrategyContext) -> float:
     return (ctx.inflate_cells + 0.5) * ctx.cell_m
 
 
+_SHORT_CLIP = 32  # up to this many points clip_to_world works on Python floats
+
+
 def clip_to_world(
     points_m: np.ndarray, shape: tuple[int, int], cell_m: float, inset_m: float
 ) -> np.ndarray:
     """(k, 2) points clipped into [inset, W - inset] x [inset, H - inset] (a new array)."""
     pts = np.asarray(points_m, dtype=float).reshape(-1, 2)
     width_m, height_m = shape[1] * cell_m, shape[0] * cell_m
+    if len(pts) <= _SHORT_CLIP:
+        # min(max(.)) is np.clip's maximum-then-minimum on Python floats: the same values,
+        # without two numpy calls (measured: ~ 1.5 us against ~ 9 us for a 2-point path)
+        x_hi, y_hi = width_m - inset_m, height_m - inset_m
+        return np.array(
+            [(min(max(x, inset_m), x_hi), min(max(y, inset_m), y_hi)) for x, y in pts.tolist()],
+            dtype=float,
+        ).reshape(-1, 2)
     out = np.empty_like(pts)
     out[:, 0] = np.clip(pts[:, 0], inset_m, width_m - inset_m)
     out[:, 1] = np.clip(pts[:, 1], inset_m, height_m - inset_m)
@@ -135,7 +146,9 @@ class AgentMasks:
         radii = (self.ctx.inflate_cells, self.ctx.inflate_cells + CLEAR_EXTRA_CELLS)
         if self._occ is None or self._hard is None or self._clear is None:
             self._occ = cells == OCCUPIED
-            self._hard, self._clear = (inflate(self._occ, k) for k in radii)
+            self._hard = inflate(self._occ, radii[0])
+            # without a body (grid) ``clear`` is ``hard``: no second full-size mask per agent
+            self._clear = inflate(self._occ, radii[1]) if self.ctx.inflate_cells > 0 else self._hard
         else:
             rows_all, cols_all = cells.shape
             if self._focus is None:
@@ -148,8 +161,7 @@ class AgentMasks:
             new = occ & ~self._occ[w0:w1, v0:v1]
             rows, cols = np.flatnonzero(new.any(axis=1)), np.flatnonzero(new.any(axis=0))
             if len(rows):
-                self._occ = self._occ.copy()
-                self._occ[w0:w1, v0:v1] |= occ
+                self._occ[w0:w1, v0:v1] |= occ  # private: updated in place
                 pad = radii[1]
                 r0, r1 = max(rows[0] + w0 - pad, 0), min(rows[-1] + w0 + pad + 1, rows_all)
                 c0, c1 = max(cols[0] + v0 - pad, 0), min(cols[-1] + v0 + pad + 1, cols_all)
@@ -161,8 +173,11 @@ class AgentMasks:
                 ]
                 self._hard = self._hard.copy()
                 self._hard[r0:r1, c0:c1] |= inflate(window, radii[0])
-                self._clear = self._clear.copy()
-                self._clear[r0:r1, c0:c1] |= inflate(window, radii[1])
+                if self.ctx.inflate_cells > 0:  # else ``clear`` and ``labels`` read ``_hard``
+                    self._clear = self._clear.copy()
+                    self._clear[r0:r1, c0:c1] |= inflate(window, radii[1])
+                else:
+                    self._clear = self._hard
                 self._labels = None
         self._hard_key = obstacle_revision
 
