@@ -116,8 +116,8 @@ class Simulation:
         self.last_actions: dict[int, Action] = {}
         t0 = time.perf_counter()
         self.backend.reset(world, self.truth_occupied, starts, self.params)
+        self._sense_and_update()  # step 0's sensing: its phase time is part of setup_s
         self.setup_s = time.perf_counter() - t0
-        self._sense_and_update()
         self._record(0)
 
     # --- phases -----------------------------------------------------------------------------
