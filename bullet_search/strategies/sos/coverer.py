@@ -18,6 +18,8 @@ obstacles (their revision) change, and counts as done the lane points a body dro
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from bullet_search.navigation.distance_bug import Side, distance_bug_path
@@ -25,6 +27,9 @@ from bullet_search.navigation.grid import segment_blocked_m, xy_to_cell
 from bullet_search.navigation.zigzag import ZigzagCoverer, path_progress
 from bullet_search.strategies.sos.planning import AgentMasks, string_pull
 from bullet_search.strategies.sos.region import Region
+
+_EPS = 1e-9
+WALL_OVERLAP_CELLS = 2  # a lane r inside a wall, less this: its disk senses the wall's cells
 
 
 class AgentObstacles:
@@ -128,6 +133,57 @@ class SideKeepingDetour:
         return path[1:] if len(path) > 1 else path
 
 
+def fit_lanes_to_sides(
+    zz: ZigzagCoverer, sides: tuple[bool, bool, bool, bool], shape: tuple[int, int]
+) -> bool:
+    """Move the pending lanes off the sensed sides of the world: r inside a known wall.
+
+    A lane (or the part of one) that runs closer than r to a side the robot has sensed, or
+    beyond it, would sense the world's outside (``outside`` loss, docs/metrics.md); it is
+    moved to r inside that side, where its sensing disk just reaches the wall. A lane beyond a
+    side by more than 3r/4 of its neighbour's reach is left to be skipped as outside (its
+    neighbour already senses to within r/4 of the wall). Returns whether a lane point moved.
+    Measured: open, N = 2, seed 0, the ``outside`` bucket 6.1 -> see docs/paper-map.md.
+    """
+    half = zz.lane_spacing_m / 2.0
+    reach = half - WALL_OVERLAP_CELLS * zz.cell_m  # the disk just over the wall's cells
+    rows, cols = shape
+    size = (cols * zz.cell_m, rows * zz.cell_m)
+    south, north, west, east = sides
+    lows = (reach if west else -math.inf, reach if south else -math.inf)
+    highs = (size[0] - reach if east else math.inf, size[1] - reach if north else math.inf)
+    moved = False
+    for k in range(zz.lane_index, len(zz.lanes)):
+        lane = zz.lanes[k]
+        if len(lane) < 1:
+            continue
+        across = 1 if len(lane) < 2 or abs(lane[-1, 1] - lane[0, 1]) < _EPS else 0
+        along = 1 - across
+        c = float(lane[0, across])
+        lo, hi = lows[across], highs[across]
+        if c > hi + _EPS:
+            if c >= hi + 1.25 * half:  # beyond the wall: skipped as outside
+                continue
+            lane[:, across] = hi
+            moved = True
+        elif c < lo - _EPS:
+            if c <= lo - 1.25 * half:
+                continue
+            lane[:, across] = lo
+            moved = True
+        a = np.clip(lane[:, along], lows[along], highs[along])
+        if not np.array_equal(a, lane[:, along]):
+            lane[:, along] = a
+            moved = True
+        if moved:  # points pushed onto one another: keep one of each
+            start = zz.point_index if k == zz.lane_index else 0
+            rest = lane[start:]
+            keep = np.ones(len(rest), dtype=bool)
+            keep[1:] = np.hypot(*np.diff(rest, axis=0).T) > _EPS
+            zz.lanes[k] = np.concatenate([lane[:start], rest[keep]])
+    return moved
+
+
 class SOSCoverer:
     """A zigzag over one region on the agent's masks (module docstring)."""
 
@@ -177,7 +233,10 @@ class SOSCoverer:
         """This step's obstacle mask (by revision) and sensed sides."""
         self.obstacles.mask = self.masks.clear(cells, obstacle_revision)
         self.obstacles.revision = obstacle_revision
-        self.outside.sides = sides
+        if sides != self.outside.sides:
+            self.outside.sides = sides
+            if fit_lanes_to_sides(self.zigzag, sides, cells.shape):
+                self.invalidate()
 
     def invalidate(self) -> None:
         """Forget the cached lane run and detour: the next call plans afresh."""
