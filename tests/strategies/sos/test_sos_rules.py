@@ -242,3 +242,30 @@ def test_the_lane_run_is_rebuilt_when_the_obstacles_change():
     cov.use(cells, 1, (False,) * 4)
     rebuilt = cov.next_path(pos, cells)
     assert rebuilt is not run and rebuilt[-1][0] < 6.0  # stops short of the post
+
+
+def test_lanes_are_moved_r_inside_a_sensed_side_and_lanes_beyond_it_are_left():
+    """A region sticking out of the world (10 m x 15 m grid, r = 1 m): once the east and north
+    sides are sensed, the lane beyond the north wall by less than 5r/4 runs r inside it (less
+    two cells), lane ends beyond the east wall stop r inside it, and the lane far beyond the
+    wall keeps its place (it is skipped as outside)."""
+    ctx = _ctx()
+    masks = AgentMasks(ctx)
+    region = Region(10.0, 5.0, 8.0, 6.0, owner=0)  # x 10-18 (world 15 wide), y 5-11 (10 high)
+    cov = SOSCoverer(region, 2.0, CELL, np.array([10.0, 5.0]), masks)
+    lanes_y = [float(lane[0, 1]) for lane in cov.zigzag.lanes]
+    assert lanes_y == pytest.approx([6.0, 8.0, 10.0])
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    cov.use(cells, 0, (False,) * 4)  # nothing sensed yet: the lanes stay
+    assert [float(lane[0, 1]) for lane in cov.zigzag.lanes] == pytest.approx(lanes_y)
+    cov.use(cells, 0, (False, True, False, True))  # north and east sensed
+    reach = 1.0 - 2 * CELL
+    lanes = cov.zigzag.lanes
+    assert float(lanes[0][0, 1]) == pytest.approx(6.0) and float(lanes[1][0, 1]) == 8.0
+    assert np.allclose(lanes[2][:, 1], 10.0 - reach)  # 10 m lane: 0 m beyond, moved in
+    for lane in lanes:
+        assert lane[:, 0].max() == pytest.approx(15.0 - reach)  # ends r inside the east wall
+        assert (np.hypot(*np.diff(lane, axis=0).T) > 0).all()  # no repeated points
+    far = SOSCoverer(Region(2.0, 9.0, 8.0, 4.0, owner=0), 2.0, CELL, np.array([2.0, 9.0]), masks)
+    far.use(cells, 0, (False, True, False, False))
+    assert [float(lane[0, 1]) for lane in far.zigzag.lanes] == pytest.approx([10.0 - reach, 12.0])
