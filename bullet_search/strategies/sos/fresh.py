@@ -132,7 +132,7 @@ class FreshPlanner:
                 return None
 
         region = place(strip_steps)
-        if region is not None and p["sizing"] == "travel":  # variant: minus the way there
+        if region is not None and p["sizing"] != "eq7":  # eq. 7 after the way there
             region = place(strip_steps + region.distance_to_m(view.xy_m) / self.step_m)
         if region is None:
             return None

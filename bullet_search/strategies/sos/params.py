@@ -9,8 +9,10 @@ departure this code once made is a named *variant* that a run switches on with `
 - ``fresh_reach_share``: paper ``1.0``; variant ``0.5`` (refuse a fresh region beyond half
   the time left)
 - ``margin_layout``: paper ``own``; variant ``shared`` (neighbours share one margin: m apart)
-- ``sizing``: paper ``eq7`` (area pi r^2 + 2 gamma r (tau - t - Delta T)); variant ``travel``
-  (the time to reach the region taken off first, so a far region is smaller)
+- ``sizing``: ``travel`` (eq. 7's pi r^2 + 2 gamma r (tau - t - Delta T) with t the time the
+  robot reaches its region: each region trimmed to its robot's own way, issue #15); variants
+  ``eq7`` (t the meeting's time, no allowance for the way) and ``mean`` (one area for all,
+  after the mean way)
 
 Where the paper is silent the choice is written down here and in ``docs/paper-map.md``:
 ``world_extent="sensed"`` follows "boundaries can be detected when encountered" (a side is known
@@ -66,9 +68,9 @@ class SOSParams(FrontierParams):
         doc='"own": each region its own margin, 2m apart (eq. 10); "shared": m apart',
     )
     sizing: str = param(
-        "eq7",
-        choices=("eq7", "travel"),
-        doc='"eq7": area of eq. 7 (paper); "travel": eq. 7 after the way to the region',
+        "travel",
+        choices=("travel", "eq7", "mean"),
+        doc='eq. 7 after "travel": each robot\'s own way; "eq7": none; "mean": the mean way',
     )
     # --- sizes and rules the paper leaves open ---------------------------------------------
     margin_cells: float | None = param(None, gt=0, doc="margin width m, cells; None: 2r")

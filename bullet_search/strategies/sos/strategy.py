@@ -173,15 +173,55 @@ class SOSStrategy(Strategy):
             return regions, assign_regions(positions, regions)
 
         regions, choice = place(area_m2)
-        if self.params["sizing"] == "travel":  # variant: eq. 7 minus the way to the region
-            travel = float(
-                np.mean([regions[choice[k]].distance_to_m(p) for k, p in enumerate(positions)])
-            ) / (c.gamma * c.cell_m)
-            t = step + travel
-            regions, choice = place(
-                region_area_cells(c.r_cells, c.gamma, c.tau_steps, t, c.meeting_steps) * c.cell_m**2
-            )
+        if self.params["sizing"] != "eq7":  # eq. 7 at the time the robots arrive
+            regions, choice = self._sized_for_travel(place, positions, regions, choice, step)
         return {i: regions[choice[k]].assigned(i, step) for k, i in enumerate(ids)}
+
+    def _sized_for_travel(
+        self,
+        place: Any,
+        positions: np.ndarray,
+        regions: list[Region],
+        choice: list[int],
+        step: int,
+    ) -> tuple[list[Region], list[int]]:
+        """Regions of eq. 7's area at the time each robot reaches its region (issue #15).
+
+        ``regions`` / ``choice`` are the placement of eq. 7's area at the meeting's time. With
+        ``sizing="travel"`` (default) the regions are placed again with the area left after the
+        shortest straight-line way of that placement, and each is then trimmed (``trimmed``)
+        to the area its own robot has left after its own way: t of eq. 7 is the time the robot
+        arrives. With the variant ``"mean"`` every region gets the area after the mean way,
+        placed again (not trimmed). Measured (grid, N = 8, seeds 0-4, coverage % of A(tau),
+        lanes fitted to sensed walls): eq7 / mean / travel on world1 62.9 / 68.1 / 66.7,
+        world2 55.7 / 51.6 / 55.5, world3 49.4 / 50.6 / 51.8, open 68.2 / 83.0 / 82.7.
+        (Re-measuring the mean way on each new placement, three damped rounds, measured no
+        better: open 81.6.)
+        """
+        c = self.ctx
+
+        def ways(regs: list[Region], ch: list[int]) -> np.ndarray:
+            dist = [regs[ch[k]].distance_to_m(p) for k, p in enumerate(positions)]
+            return np.asarray(dist) / (c.gamma * c.cell_m)
+
+        def area_m2(after_steps: float) -> float:
+            left = step + after_steps
+            return region_area_cells(c.r_cells, c.gamma, c.tau_steps, left, c.meeting_steps) * (
+                c.cell_m**2
+            )
+
+        travel = ways(regions, choice)
+        mean = self.params["sizing"] == "mean"
+        result: tuple[list[Region], list[int]] = place(
+            area_m2(float(np.mean(travel) if mean else np.min(travel)))
+        )
+        if mean:
+            return result
+        regions, choice = list(result[0]), result[1]
+        travel = ways(regions, choice)
+        for k, p in enumerate(positions):
+            regions[choice[k]] = trimmed(regions[choice[k]], area_m2(float(travel[k])), p)
+        return regions, choice
 
     def coordinate(
         self,
@@ -254,6 +294,22 @@ class SOSStrategy(Strategy):
             "intrusion_steps": total["intrusion_steps"],
             "robots": per_robot,
         }
+
+
+def trimmed(region: Region, area_m2: float, robot_xy_m: np.ndarray) -> Region:
+    """``region`` shortened along its long side to ``area_m2`` (never grown), keeping the end
+    nearest the robot (where its zigzag starts) and the short side (whole lanes)."""
+    if area_m2 >= region.area_m2 - 1e-9:
+        return region
+    if region.width_m >= region.height_m:
+        width = max(area_m2 / region.height_m, region.height_m)
+        near_low = abs(robot_xy_m[0] - region.x_m) <= abs(robot_xy_m[0] - region.x2_m)
+        x = region.x_m if near_low else region.x2_m - width
+        return Region(x, region.y_m, width, region.height_m, region.owner, region.assigned_step)
+    height = max(area_m2 / region.width_m, region.width_m)
+    near_low = abs(robot_xy_m[1] - region.y_m) <= abs(robot_xy_m[1] - region.y2_m)
+    y = region.y_m if near_low else region.y2_m - height
+    return Region(region.x_m, y, region.width_m, height, region.owner, region.assigned_step)
 
 
 class SOSPlusStrategy(SOSStrategy):
