@@ -84,7 +84,7 @@ def test_margin_below_2r_is_rejected_at_construction():
         ("aspects", [0.5], r"'aspects' must be a non-empty list of numbers, each >= 1"),
         ("seeds", 0, r"'seeds' must be an integer >= 1"),
         ("seeds", 2.5, r"'seeds' must be an integer >= 1, got 2.5"),
-        ("sizing", "area", r"'sizing' must be one of eq7, travel"),
+        ("sizing", "area", r"'sizing' must be one of travel, eq7, mean"),
     ],
 )
 def test_bad_parameters_are_rejected(key, value, message):
@@ -96,7 +96,9 @@ def test_bad_parameters_are_rejected(key, value, message):
 
 
 def test_coordinate_assigns_by_the_hungarian_optimum_and_writes_the_history():
-    strategy = SOSStrategy(_ctx(4), np.random.default_rng(0))
+    # sizing="eq7": every region eq. 7's area at the meeting (the default trims each to its
+    # robot's way after the assignment: test_regions_are_sized_for_the_time_left_after_...)
+    strategy = SOSStrategy(_ctx(4, sizing="eq7"), np.random.default_rng(0))
     # four robots around a meeting point in the middle of the world, spread out so that
     # their distances to the regions differ
     positions = {0: (11.0, 15.0), 1: (13.0, 15.0), 2: (12.0, 16.2), 3: (12.0, 13.8)}
@@ -248,3 +250,43 @@ def test_outputs_list_every_region_and_margin_for_the_plots():
     assert out["soft_crossings"] == 0 and out["intrusion_steps"] == 0
     overlays = parse_overlays(out)
     assert len(overlays.regions) == 2 and math.isclose(overlays.regions[1].x_m, 10.0)
+
+
+# --- sizing: eq. 7 at the time each robot reaches its region (issue #15) -----------------------
+
+
+def test_trimmed_shortens_the_long_side_keeping_the_end_nearest_the_robot():
+    from bullet_search.strategies.sos.strategy import trimmed
+
+    region = Region(2.0, 4.0, 10.0, 4.0, owner=3, assigned_step=7)
+    near_right = trimmed(region, 24.0, np.array([13.0, 5.0]))
+    assert near_right.bounds_m == pytest.approx((6.0, 4.0, 12.0, 8.0))  # 6 m x 4 m, east end kept
+    assert (near_right.owner, near_right.assigned_step) == (3, 7)
+    tall = Region(2.0, 4.0, 4.0, 10.0)
+    assert trimmed(tall, 24.0, np.array([3.0, 0.0])).bounds_m == pytest.approx(
+        (2.0, 4.0, 6.0, 10.0)
+    )
+    assert trimmed(region, 60.0, np.array([0.0, 0.0])) is region  # never grown
+    assert trimmed(region, 4.0, np.array([0.0, 0.0])).width_m == pytest.approx(4.0)  # a square
+
+
+def test_regions_are_sized_for_the_time_left_after_each_robots_way():
+    # two robots 8 m apart at a meeting: by default (sizing="travel") each region has eq. 7's
+    # area with t the step its robot reaches it (straight line at gamma cells per step); the
+    # variant "eq7" gives both the area at the meeting's step
+    positions = {0: (6.0, 15.0), 1: (14.0, 15.0)}
+    ctx = _ctx(2)
+    agents = _plan(SOSStrategy(ctx, np.random.default_rng(0)), positions, History())
+    ways: list[float] = []
+    for i, xy in positions.items():
+        region = agents[i].region
+        way_steps = region.distance_to_m(xy) / CELL_M  # gamma = 1 cell per step
+        want = region_area_cells(20, 1, 521, 1 + way_steps, ctx.meeting_steps) * CELL_M**2
+        assert region.area_m2 == pytest.approx(max(want, region.short_side_m**2), rel=1e-6)
+        ways.append(way_steps)
+    assert min(ways) == 0.0 and max(ways) > 20.0  # one starts inside its region, one travels
+    paper = _plan(
+        SOSStrategy(_ctx(2, sizing="eq7"), np.random.default_rng(0)), positions, History()
+    )
+    eq7 = region_area_cells(20, 1, 521, 1, ctx.meeting_steps) * CELL_M**2
+    assert all(a.region.area_m2 == pytest.approx(eq7, rel=1e-3) for a in paper.values())
