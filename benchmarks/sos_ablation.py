@@ -13,7 +13,10 @@ trapped crossings, regions kept / reassigned, roaming starts) with the robots' t
 Variants (``strategies/sos/params.py``): ``paper`` (the defaults), ``map``
 (``world_extent=map``), ``keep`` (``reassign=keep``), ``dijkstra`` (``travel=dijkstra``),
 ``reach`` (``fresh_reach_share=0.5``), ``shared`` (``margin_layout=shared``), ``sizing``
-(``sizing=travel``), ``plus`` (the ``sos-plus`` bundle), and ``ars`` (ARS defaults).
+(``sizing=mean``: recorded as ``sizing=travel`` before issue #15 made each region's own way the
+default), ``eq7`` (``sizing=eq7``), ``plus`` (the ``sos-plus`` bundle), and ``ars`` (ARS
+defaults). The ``paper`` rows of the committed ``.jsonl`` files predate issue #15 (they are
+today's ``eq7`` without the lanes fitted to sensed walls).
 """
 
 from __future__ import annotations
@@ -36,7 +39,8 @@ VARIANTS: dict[str, tuple[str, dict]] = {
     "dijkstra": ("sos", {"travel": "dijkstra"}),
     "reach": ("sos", {"fresh_reach_share": 0.5}),
     "shared": ("sos", {"margin_layout": "shared"}),
-    "sizing": ("sos", {"sizing": "travel"}),
+    "sizing": ("sos", {"sizing": "mean"}),
+    "eq7": ("sos", {"sizing": "eq7"}),
     "plus": ("sos-plus", {}),
     "ars": ("ars", {}),
 }

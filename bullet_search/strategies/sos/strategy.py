@@ -4,7 +4,9 @@ Robots (``SOSAgent``) zigzag over rectangular exploration regions sized by what 
 sense (eq. 7). At a meeting, after the shared machinery elected the leader and fused maps and
 histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algorithm 2):
 
-1. **Area**: every member gets a region of area pi r^2 + 2 gamma r (tau - t - Delta T).
+1. **Area**: every member gets a region of area pi r^2 + 2 gamma r (tau - t - Delta T), t
+   the step at which it reaches the region (``sizing="travel"``, ``_sized_for_travel``; the
+   variant ``"eq7"`` takes t at the meeting, ``"mean"`` one area after the mean way).
 2. **Soft obstacles of the group**: B = C U Z with C the fused explored map and Z every region
    the group knows to be assigned (all region entries of the fused history, every member's
    accumulated Z, and the members' own earlier regions) -- a region stays forbidden whatever
