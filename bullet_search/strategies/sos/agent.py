@@ -142,6 +142,7 @@ class SOSAgent(Agent):
         self._replanned = False  # re-planned since the robot last made progress
         self.phase_steps: dict[str, int] = {}  # steps decided per phase ("travel": to a region)
         self._anchor = (np.zeros(2), 0)
+        self._target: tuple[object, float, int] = (None, math.inf, 0)  # lane point, best, step
         self._last_pos = np.full(2, np.inf)
         self._followed = False
         self._begun_step = -1
@@ -261,6 +262,30 @@ class SOSAgent(Agent):
             self._replan()
         elif view.step - anchor_step >= int(self.params["stuck_steps"]):
             self._anchor = (pos.copy(), view.step)
+            self.stuck += 1
+            self._on_stuck()
+        self._watch_target(view)
+
+    def _watch_target(self, view: RobotView) -> None:
+        """Give up a lane point the robot gets no nearer to for 4 x ``stuck_steps``.
+
+        A robot can move without progress: detours round a thin wall planned through a
+        diagonal gap between its cells, alternating sides, kept a robot swinging 4 m to and fro
+        above the wall for 1,500 steps (world3, N = 2, seed 3: ``own`` 66 % of A(tau)).
+        """
+        cov = self.margin_coverer if self.phase == "margin" else self.coverer
+        if self.phase not in ("cover", "margin") or cov is None or cov.zigzag.done:
+            self._target = (None, math.inf, view.step)
+            return
+        point = cov.zigzag.current_point
+        assert point is not None
+        key = (id(cov), cov.zigzag.key)
+        gap = math.dist(view.xy_m, point)
+        last_key, best, since = self._target
+        if key != last_key or gap < best - 2 * self.cell_m:
+            self._target = (key, gap, view.step)
+        elif view.step - since >= 4 * int(self.params["stuck_steps"]):
+            self._target = (None, math.inf, view.step)
             self.stuck += 1
             self._on_stuck()
 
