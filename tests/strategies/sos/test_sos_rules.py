@@ -269,3 +269,25 @@ def test_lanes_are_moved_r_inside_a_sensed_side_and_lanes_beyond_it_are_left():
     far = SOSCoverer(Region(2.0, 9.0, 8.0, 4.0, owner=0), 2.0, CELL, np.array([2.0, 9.0]), masks)
     far.use(cells, 0, (False, True, False, False))
     assert [float(lane[0, 1]) for lane in far.zigzag.lanes] == pytest.approx([10.0 - reach, 12.0])
+
+
+def test_a_lane_point_not_approached_for_four_stuck_periods_is_given_up():
+    # the robot swings 1 m to and fro (it moves, so the no-progress rule never fires) and gets
+    # no nearer to its pending lane point: after 4 x stuck_steps = 40 steps the point is skipped
+    agent = _agent([], stuck_steps=10)
+    occ = OccupancyMap(SHAPE, CELL)
+    occ.replace(np.full(SHAPE, UNKNOWN, dtype=np.uint8))
+    pose = np.array([2.0, 5.0, 0.0])
+    agent.act(RobotView(0, 0, pose, occ))
+    agent.phase = "cover"
+    assert agent.coverer is not None
+    key = agent.coverer.zigzag.key
+    point = agent.coverer.zigzag.current_point.copy()
+    far = point + np.array([0.0, 3.0])  # 3 m from the point, swinging along x
+    for step in range(1, 45):
+        xy = far + np.array([0.5 if step % 2 else -0.5, 0.0])
+        agent.phase = "cover"
+        agent._watch_target(RobotView(0, step, np.array([xy[0], xy[1], 0.0]), occ))
+        if step < 41:
+            assert agent.coverer.zigzag.key == key and agent.stuck == 0, step
+    assert agent.stuck == 1 and agent.coverer.zigzag.key != key
