@@ -143,7 +143,7 @@ def fit_lanes_to_sides(
     moved to r inside that side, where its sensing disk just reaches the wall. A lane beyond a
     side by more than 3r/4 of its neighbour's reach is left to be skipped as outside (its
     neighbour already senses to within r/4 of the wall). Returns whether a lane point moved.
-    Measured: open, N = 2, seed 0, the ``outside`` bucket 6.1 -> see docs/paper-map.md.
+    Measured (open, N = 2, seeds 0-4): the ``outside`` bucket 6.6 -> 1.9 points of A(tau).
     """
     half = zz.lane_spacing_m / 2.0
     reach = half - WALL_OVERLAP_CELLS * zz.cell_m  # the disk just over the wall's cells
