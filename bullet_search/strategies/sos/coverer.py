@@ -237,6 +237,7 @@ class SOSCoverer:
         if sides != self.outside.sides:
             self.outside.sides = sides
             if fit_lanes_to_sides(self.zigzag, sides, cells.shape):
+                self._units.clear()  # moved lanes: their directions are computed afresh
                 self.invalidate()
 
     def invalidate(self) -> None:
