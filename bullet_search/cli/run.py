@@ -259,6 +259,7 @@ def losses_table(result: Any) -> str:
 
 
 def handle(args: argparse.Namespace) -> int:
+    from bullet_search.render.plotworker import PlotWorker
     from bullet_search.render.runfolder import default_run_dir, prepare_out_dir, write_run_folder
     from bullet_search.simulation.run import run
     from bullet_search.strategies.registry import default_registry
@@ -283,7 +284,14 @@ def handle(args: argparse.Namespace) -> int:
             f"--video {args.video}: inside the run folder {out}, which is replaced as a whole "
             "when the run is written; put the video beside it"
         )
-    recorder = open_recorder(args, config, world)  # video encoder checked before simulating
+    # the PNGs' matplotlib is imported by a forked child while the run simulates
+    plot_worker = None if args.no_plots or args.gui else PlotWorker.start()
+    try:
+        recorder = open_recorder(args, config, world)  # video encoder checked before simulating
+    except BaseException:
+        if plot_worker is not None:
+            plot_worker.close()
+        raise
     observer: Any = recorder
     if args.gui:
         from bullet_search.render.live import LiveObserver, chain
@@ -298,13 +306,21 @@ def handle(args: argparse.Namespace) -> int:
         finally:
             progress.close()
         write_run_folder(
-            result, out, rasterize_obstacles(world), world.cell_m, plots=not args.no_plots
+            result,
+            out,
+            rasterize_obstacles(world),
+            world.cell_m,
+            plots=not args.no_plots,
+            plot_worker=plot_worker,
         )
         video = recorder.finish() if recorder is not None else None
     except BaseException:
         if recorder is not None:
             recorder.abort()  # no half-written video under the requested name
         raise
+    finally:
+        if plot_worker is not None:
+            plot_worker.close()
     if not args.quiet:
         print(results_table(result))
         print(f"run folder: {out}")

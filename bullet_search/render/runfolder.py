@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from bullet_search.render.plotworker import PlotWorker
 from bullet_search.simulation.outputs import (
     default_run_dir,
     prepare_out_dir,
@@ -40,16 +41,24 @@ def write_run_folder(
     cell_m: float,
     plots: bool = True,
     extra_json: dict[str, Any] | None = None,
+    plot_worker: PlotWorker | None = None,
 ) -> None:
     """Write everything (the plots unless ``plots`` is False, and ``extra_json``'s files, e.g.
     ``{"env.json": {...}}``); result.json last. The folder takes the name ``out`` only when
-    complete (``simulation.outputs.publish_folder``)."""
+    complete (``simulation.outputs.publish_folder``). ``plot_worker`` (``render.plotworker``,
+    started before the run) draws the PNGs when given; if it fails they are drawn here."""
 
     def _before_result(folder: Path) -> None:
         for name, data in (extra_json or {}).items():
             write_json_atomic(folder / name, data)
-        if plots:  # matplotlib costs ~1 s to import: only when plotting
-            write_run_plots(result, folder, obstacles, cell_m)
+        if not plots:
+            if plot_worker is not None:
+                plot_worker.close()
+            return
+        if plot_worker is not None and plot_worker.collect(result, folder, obstacles, cell_m):
+            return
+        # matplotlib costs ~0.5 s CPU to import: only when plotting
+        write_run_plots(result, folder, obstacles, cell_m)
 
     write_run_data(result, out, obstacles, cell_m, before_result=_before_result)
 

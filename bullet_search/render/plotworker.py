@@ -1,0 +1,119 @@
+"""A run folder's PNGs drawn by a forked child that imported matplotlib while the run simulated.
+
+matplotlib's import and first draw (font cache, Agg, the artists' generated docstrings) cost
+~0.5 s CPU in a process that draws three small figures (``benchmarks/plot_cost.py``: 0.92 s for
+the first ``write_run_plots`` of a design-card run, 0.42 s for each further one). A simulation
+runs on one core; ``PlotWorker.start()`` forks before the run, the child imports matplotlib and
+draws a warm-up figure on the other core, then waits on a pipe. When the run is done the parent
+sends the pickled result and the child writes the same PNGs (``write_run_plots``, the same
+code, so the same pixels) into the run folder; the parent waits for it. The CPU seconds are
+the same as drawing in-process; the wall time of the import leaves the critical path, and the
+parent never holds matplotlib (~30 MiB).
+
+Where ``os.fork`` is missing, or the child fails in any way, the parent draws the plots itself
+(``collect`` returns False), so a run folder never lacks its PNGs.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import pickle
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bullet_search.simulation.result import Result
+
+
+class PlotWorker:
+    """One forked child that draws one run folder's PNGs (see the module docstring)."""
+
+    def __init__(self, pid: int, write_fd: int) -> None:
+        self.pid = pid
+        self._write_fd: int | None = write_fd
+
+    @classmethod
+    def start(cls) -> PlotWorker | None:
+        """Fork the child now (before the physics server starts); None where fork is missing."""
+        if not hasattr(os, "fork"):
+            return None
+        sys.stdout.flush()
+        sys.stderr.flush()
+        read_fd, write_fd = os.pipe()
+        pid = os.fork()
+        if pid == 0:  # the child: never returns
+            os.close(write_fd)
+            _child(read_fd)
+        os.close(read_fd)
+        return cls(pid, write_fd)
+
+    def collect(self, result: Result, folder: Path, obstacles: np.ndarray, cell_m: float) -> bool:
+        """Have the child write the PNGs into ``folder``; True when it did (all three)."""
+        fd, self._write_fd = self._write_fd, None
+        if fd is None:
+            return False
+        payload = pickle.dumps((result, str(folder), obstacles, cell_m), pickle.HIGHEST_PROTOCOL)
+        try:
+            with os.fdopen(fd, "wb") as pipe:
+                pipe.write(payload)
+        except OSError:  # the child died early (closed its end)
+            pass
+        return self._wait() == 0
+
+    def close(self) -> None:
+        """Let the child exit without drawing (closing the pipe) and reap it; idempotent."""
+        fd, self._write_fd = self._write_fd, None
+        if fd is not None:
+            os.close(fd)
+            self._wait()
+
+    def _wait(self) -> int:
+        try:
+            _, status = os.waitpid(self.pid, 0)
+        except ChildProcessError:
+            return -1
+        self.pid = -1
+        return os.waitstatus_to_exitcode(status)
+
+    def __enter__(self) -> PlotWorker:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _child(read_fd: int) -> None:
+    """Import and warm matplotlib, read one job, draw it; exit without the parent's cleanups."""
+    code = 1
+    try:
+        from bullet_search.render import figstyle
+        from bullet_search.render.runfolder import write_run_plots
+
+        _warm_up(figstyle)
+        with os.fdopen(read_fd, "rb") as pipe:
+            payload = pipe.read()
+        if not payload:  # the parent closed the pipe: nothing to draw
+            code = 0
+        else:
+            result, folder, obstacles, cell_m = pickle.loads(payload)
+            write_run_plots(result, Path(folder), obstacles, cell_m)
+            code = 0
+    except BaseException:  # noqa: BLE001 - any failure: the parent draws instead
+        code = 1
+    finally:
+        with contextlib.suppress(Exception):
+            sys.stdout.flush()
+            sys.stderr.flush()
+        os._exit(code)
+
+
+def _warm_up(figstyle: Any) -> None:
+    """One small figure with text, drawn on Agg: loads the font cache and the glyph renderer."""
+    with figstyle.context():
+        fig, ax = figstyle.subplots(figsize=(1.0, 1.0))
+        ax.set_title("warm-up")
+        ax.plot([0, 1], [0, 1])
+        fig.canvas.draw()
