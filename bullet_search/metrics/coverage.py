@@ -6,13 +6,75 @@ sensed first of the team, ``explored_i`` every world cell, free or occupied, rob
 first (the area that A(τ) bounds). ``sensed_i`` is the number of distinct truly free cells
 robot i sensed itself. When several robots sense a new cell in the same step, the lowest id is
 credited (deterministic).
+
+Each robot's own sensed set is one bit per cell (``SensedBits``): 64 robots on a 1920 x 2400
+grid take 37 MB instead of the 295 MB of an (N, rows, cols) bool array.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from bullet_search.world.footprint import Footprint
+
+
+def _word_dtype(n_robots: int) -> type[np.unsignedinteger]:
+    """The smallest unsigned word holding ``n_robots`` bits (uint64 words beyond 64 robots)."""
+    for bits, dtype in ((8, np.uint8), (16, np.uint16), (32, np.uint32)):
+        if n_robots <= bits:
+            return dtype
+    return np.uint64
+
+
+class SensedBits:
+    """Every robot's set of sensed cells as bits: robot i is bit ``i % B`` of word ``i // B``.
+
+    The words are a (W, rows, cols) array of B-bit unsigned integers, W = ceil(N / B), with B
+    the smallest of 8, 16, 32, 64 that holds N (so one word per cell up to 64 robots).
+    """
+
+    def __init__(self, shape: tuple[int, int], n_robots: int) -> None:
+        dtype = _word_dtype(n_robots)
+        self.bits_per_word = np.dtype(dtype).itemsize * 8
+        self.n_robots = n_robots
+        words = max(1, math.ceil(n_robots / self.bits_per_word))
+        self.words = np.zeros((words, *shape), dtype=dtype)
+        self._bit = [dtype(1 << (i % self.bits_per_word)) for i in range(n_robots)]
+
+    def window(self, i: int, rows: slice, cols: slice) -> np.ndarray:
+        """Bool (h, w): the cells of the window robot ``i`` has sensed."""
+        words = self.words[i // self.bits_per_word, rows, cols]
+        return np.bitwise_and(words, self._bit[i]) != 0
+
+    def add(self, i: int, rows: slice, cols: slice, cells: np.ndarray) -> None:
+        """Mark ``cells`` (bool, the window's shape) sensed by robot ``i``."""
+        words = self.words[i // self.bits_per_word, rows, cols]
+        np.bitwise_or(words, self._bit[i], out=words, where=cells)
+
+    def robot(self, i: int) -> RobotSensed:
+        """Robot ``i``'s set, indexable by a window ``[rows, cols]`` (see ``RobotSensed``)."""
+        return RobotSensed(self, i)
+
+    def dense(self) -> np.ndarray:
+        """(N, rows, cols) bool: every robot's set (a new array)."""
+        shape = self.words.shape[1:]
+        out = np.zeros((self.n_robots, *shape), dtype=bool)
+        for i in range(self.n_robots):
+            out[i] = self.window(i, slice(None), slice(None))
+        return out
+
+
+class RobotSensed:
+    """One robot's sensed set: ``view[rows, cols]`` is the bool window (a new array)."""
+
+    def __init__(self, bits: SensedBits, i: int) -> None:
+        self._bits = bits
+        self._i = i
+
+    def __getitem__(self, key: tuple[slice, slice]) -> np.ndarray:
+        return self._bits.window(self._i, key[0], key[1])
 
 
 class CoverageTracker:
@@ -21,12 +83,17 @@ class CoverageTracker:
     def __init__(self, truth_free: np.ndarray, n_robots: int) -> None:
         self.truth_free = truth_free
         self.first_any = np.full(truth_free.shape, -1, dtype=np.int16)
-        self.sensed_any = np.zeros((n_robots, *truth_free.shape), dtype=bool)
+        self.sensed_bits = SensedBits(truth_free.shape, n_robots)
         self.coverage_cells = np.zeros(n_robots, dtype=np.int64)
         self.explored_cells = np.zeros(n_robots, dtype=np.int64)
         self.sensed_cells = np.zeros(n_robots, dtype=np.int64)
         self.last_split = np.zeros((n_robots, 3), dtype=np.int64)
         """The last update's new-to-self cells per robot: covered, obstacle, others."""
+
+    @property
+    def sensed_any(self) -> np.ndarray:
+        """(N, rows, cols) bool: the cells each robot sensed itself (a new array, for reading)."""
+        return self.sensed_bits.dense()
 
     @property
     def first_by(self) -> np.ndarray:
@@ -36,12 +103,13 @@ class CoverageTracker:
     def update(self, footprints: list[Footprint]) -> np.ndarray:
         """Add one step's footprints; return each robot's newly first-sensed free cell count."""
         gained = np.zeros(len(footprints), dtype=np.int64)
+        bits = self.sensed_bits
         for i, fp in enumerate(footprints):
             sl = fp.slices
             free_truth = self.truth_free[sl]
-            mine = self.sensed_any[i][sl]
-            new = (fp.free | fp.occupied) & ~mine
-            mine[new] = True
+            new = fp.free | fp.occupied
+            new &= ~bits.window(i, *sl)
+            bits.add(i, *sl, new)
             first = self.first_any[sl]
             new_first = new & (first < 0)
             first[new_first] = i

@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bullet_search.metrics.coverage import RobotSensed, SensedBits
 from bullet_search.world.footprint import Footprint
 
 BUCKETS = (
@@ -101,29 +102,38 @@ def disk_window(
     return (rows[:, None] ** 2 + cols[None, :] ** 2) <= r_cells**2 + 1e-9
 
 
-def crescent_counts(
-    centre: tuple[float, float],
-    previous: tuple[float, float] | None,
-    r_cells: float,
-    grid_shape: tuple[int, int],
-    sensed_before: np.ndarray,
-    footprint: Footprint,
-    cache: dict[tuple, np.ndarray] | None = None,
-) -> tuple[int, int, int, int, int]:
-    """(|C|, outside, own, unsensed, new) of the crescent C = D(centre) \\ D(previous).
-
-    ``sensed_before`` is the robot's own (rows, cols) set of cells sensed before this step;
-    ``unsensed`` counts crescent cells in the world neither sensed before nor now, ``new`` the
-    crescent cells sensed now for the first time. ``previous`` None: C is the whole disk.
-    ``cache`` (optional) keeps crescent masks by the centres' offsets in their window: on the
-    grid the centres are cell centres, so a run needs only a handful of distinct masks.
-    """
+def crescent_window(
+    centre: tuple[float, float], previous: tuple[float, float] | None, r_cells: float
+) -> tuple[int, int, int, int]:
+    """(row0, row1, col0, col1): the window of both disks with a one-cell margin."""
     xs = [centre[0]] + ([] if previous is None else [previous[0]])
     ys = [centre[1]] + ([] if previous is None else [previous[1]])
     row0 = int(math.floor(min(ys) - r_cells)) - 1
     col0 = int(math.floor(min(xs) - r_cells)) - 1
     row1 = int(math.ceil(max(ys) + r_cells)) + 1
     col1 = int(math.ceil(max(xs) + r_cells)) + 1
+    return row0, row1, col0, col1
+
+
+def crescent_counts(
+    centre: tuple[float, float],
+    previous: tuple[float, float] | None,
+    r_cells: float,
+    grid_shape: tuple[int, int],
+    sensed_before: np.ndarray | RobotSensed,
+    footprint: Footprint,
+    cache: dict[tuple, np.ndarray] | None = None,
+) -> tuple[int, int, int, int, int]:
+    """(|C|, outside, own, unsensed, new) of the crescent C = D(centre) \\ D(previous).
+
+    ``sensed_before`` is the robot's own (rows, cols) set of cells sensed before this step (a
+    bool array, or the tracker's bits of that robot: only a window of it is read);
+    ``unsensed`` counts crescent cells in the world neither sensed before nor now, ``new`` the
+    crescent cells sensed now for the first time. ``previous`` None: C is the whole disk.
+    ``cache`` (optional) keeps crescent masks by the centres' offsets in their window: on the
+    grid the centres are cell centres, so a run needs only a handful of distinct masks.
+    """
+    row0, row1, col0, col1 = crescent_window(centre, previous, r_cells)
     shape = (row1 - row0, col1 - col0)
     key = (
         round(centre[0] - col0, 9),
@@ -139,25 +149,99 @@ def crescent_counts(
         if cache is not None:
             cache[key] = crescent
     total = int(np.count_nonzero(crescent))
+    return _split(crescent, total, (row0, row1, col0, col1), grid_shape, sensed_before, footprint)
+
+
+def crescent_counts_many(
+    centres: list[tuple[float, float]],
+    previous: list[tuple[float, float] | None],
+    r_cells: float,
+    grid_shape: tuple[int, int],
+    sensed_before: list[np.ndarray | RobotSensed],
+    footprints: list[Footprint],
+) -> list[tuple[int, int, int, int, int]]:
+    """``crescent_counts`` of several robots (no cache), the disks of all of them in one pass.
+
+    Each robot's window is padded to the largest one; the padding lies outside both of its
+    disks (the window has a one-cell margin round them), so it adds no crescent cell, and
+    every cell's distance is computed as ``disk_window`` computes it: the same counts, with
+    one set of numpy calls for the N disks instead of N (the per-step cost of the bullet
+    backend's exact sensing centres, which the mask cache cannot serve).
+    """
+    if not centres:
+        return []
+    windows = [crescent_window(c, p, r_cells) for c, p in zip(centres, previous, strict=True)]
+    bounds = np.array(windows, dtype=np.int64)  # (K, 4): row0, row1, col0, col1
+    h = int((bounds[:, 1] - bounds[:, 0]).max())
+    w = int((bounds[:, 3] - bounds[:, 2]).max())
+    limit = r_cells**2 + 1e-9
+    base_r = bounds[:, 0, None] + np.arange(h) + 0.5
+    base_c = bounds[:, 2, None] + np.arange(w) + 0.5
+    c = np.asarray(centres, dtype=float).reshape(-1, 2)
+
+    def disks(xy: np.ndarray, rows0: np.ndarray, cols0: np.ndarray) -> np.ndarray:
+        rows = rows0 - xy[:, 1, None]
+        cols = cols0 - xy[:, 0, None]
+        out: np.ndarray = (rows[:, :, None] ** 2 + cols[:, None, :] ** 2) <= limit
+        return out
+
+    crescent = disks(c, base_r, base_c)
+    has_prev = np.array([p is not None for p in previous])
+    if has_prev.all():
+        crescent &= ~disks(np.asarray(previous, dtype=float), base_r, base_c)
+    elif has_prev.any():
+        p = np.array([q for q in previous if q is not None], dtype=float)
+        crescent[has_prev] &= ~disks(p, base_r[has_prev], base_c[has_prev])
+    totals = np.count_nonzero(crescent, axis=(1, 2)).tolist()
+    out = []
+    for k, (row0, row1, col0, col1) in enumerate(windows):
+        mask = crescent[k, : row1 - row0, : col1 - col0]
+        out.append(
+            _split(
+                mask,
+                int(totals[k]),
+                (row0, row1, col0, col1),
+                grid_shape,
+                sensed_before[k],
+                footprints[k],
+            )
+        )
+    return out
+
+
+def _split(
+    crescent: np.ndarray,
+    total: int,
+    window: tuple[int, int, int, int],
+    grid_shape: tuple[int, int],
+    sensed_before: np.ndarray | RobotSensed,
+    footprint: Footprint,
+) -> tuple[int, int, int, int, int]:
+    """(|C|, outside, own, unsensed, new) of a crescent mask on its window (row0, row1, ...)."""
+    row0, row1, col0, col1 = window
     rows, cols = grid_shape
     r_lo, r_hi = max(row0, 0), min(row1, rows)
     c_lo, c_hi = max(col0, 0), min(col1, cols)
     if r_lo >= r_hi or c_lo >= c_hi:
         return total, total, 0, 0, 0
     inside = crescent[r_lo - row0 : r_hi - row0, c_lo - col0 : c_hi - col0]
-    n_inside = int(np.count_nonzero(inside))
-    before = sensed_before[r_lo:r_hi, c_lo:c_hi]
-    now = np.zeros(inside.shape, dtype=bool)
+    n_inside = total if inside.shape == crescent.shape else int(np.count_nonzero(inside))
+    # own: sensed before; the rest of the crescent in the world (inside and not mine) is new
+    # where the footprint sensed it now, else unsensed
+    mine = sensed_before[r_lo:r_hi, c_lo:c_hi] & inside
+    own = int(np.count_nonzero(mine))
+    new = 0
     sl = footprint.slices
     fr0, fc0 = max(sl[0].start, r_lo), max(sl[1].start, c_lo)
     fr1, fc1 = min(sl[0].stop, r_hi), min(sl[1].stop, c_hi)
-    if fr0 < fr1 and fc0 < fc1:
-        fp_any = footprint.free | footprint.occupied
-        now[fr0 - r_lo : fr1 - r_lo, fc0 - c_lo : fc1 - c_lo] = fp_any[
-            fr0 - sl[0].start : fr1 - sl[0].start, fc0 - sl[1].start : fc1 - sl[1].start
-        ]
-    own = int(np.count_nonzero(inside & before))
-    new = int(np.count_nonzero(inside & ~before & now))
+    if fr0 < fr1 and fc0 < fc1 and own < n_inside:
+        fp_rows = slice(fr0 - sl[0].start, fr1 - sl[0].start)
+        fp_cols = slice(fc0 - sl[1].start, fc1 - sl[1].start)
+        win = (slice(fr0 - r_lo, fr1 - r_lo), slice(fc0 - c_lo, fc1 - c_lo))
+        now = footprint.free[fp_rows, fp_cols] | footprint.occupied[fp_rows, fp_cols]
+        now &= inside[win]
+        now &= ~mine[win]
+        new = int(np.count_nonzero(now))
     unsensed = n_inside - own - new
     return total, total - n_inside, own, unsensed, new
 
@@ -190,18 +274,20 @@ class LossLedger:
         self,
         motions: list[StepMotion],
         footprints: list[Footprint],
-        sensed_before: np.ndarray,
+        sensed_before: np.ndarray | SensedBits,
         max_turn_rad: float,
         initial: bool = False,
     ) -> None:
         """Account this step's geometry; call before the tracker adds ``footprints``.
 
-        ``sensed_before`` is (N, rows, cols): each robot's own cells sensed so far (free or
-        occupied). The credit of the gained cells follows in ``credit``.
+        ``sensed_before`` is each robot's own cells sensed so far (free or occupied): an
+        (N, rows, cols) bool array or the tracker's ``SensedBits``. The credit of the gained
+        cells follows in ``credit``.
         """
         if not initial:
             self.steps += 1
-        for i, (motion, fp) in enumerate(zip(motions, footprints, strict=True)):
+        todo: list[tuple[int, tuple[float, float] | None]] = []  # robots with a crescent
+        for i, motion in enumerate(motions):
             potential = math.pi * self.r**2 if initial else self.step_potential
             self._pending_potential[i] = potential
             self._pending_new_in_crescent[i] = 0
@@ -216,25 +302,46 @@ class LossLedger:
                 self._pending_shortfall_bucket[i] = "turning" if turning else "idle"
                 continue
             self._pending_shortfall_bucket[i] = None
-            centres = [motion.centre_cells] + ([] if previous is None else [previous])
-            snapped = all(abs(v % 1.0 - 0.5) < 1e-9 for c in centres for v in c)
-            total, outside, own, unsensed, new = crescent_counts(
-                motion.centre_cells,
-                previous,
-                self.r,
-                self.grid_shape,
-                sensed_before[i],
-                fp,
-                self._masks if snapped else None,
-            )
+            todo.append((i, previous))
+        if len(footprints) != len(motions):
+            raise ValueError(f"{len(motions)} motions but {len(footprints)} footprints")
+
+        def before(i: int) -> np.ndarray | RobotSensed:
+            if isinstance(sensed_before, SensedBits):
+                return sensed_before.robot(i)
+            robot: np.ndarray = sensed_before[i]
+            return robot
+
+        counts: dict[int, tuple[int, int, int, int, int]] = {}
+        exact = []  # off-centre sensing centres (bullet): all disks in one numpy pass
+        for i, previous in todo:
+            centre = motions[i].centre_cells
+            centres = [centre] + ([] if previous is None else [previous])
+            if all(abs(v % 1.0 - 0.5) < 1e-9 for c in centres for v in c):  # grid: cached
+                counts[i] = crescent_counts(
+                    centre, previous, self.r, self.grid_shape, before(i), footprints[i], self._masks
+                )
+            else:
+                exact.append((i, previous))
+        many = crescent_counts_many(
+            [motions[i].centre_cells for i, _ in exact],
+            [previous for _, previous in exact],
+            self.r,
+            self.grid_shape,
+            [before(i) for i, _ in exact],
+            [footprints[i] for i, _ in exact],
+        )
+        counts.update(zip((i for i, _ in exact), many, strict=True))
+        for i, _ in todo:
+            total, outside, own, unsensed, new = counts[i]
             self._add(i, "outside", outside)
             self._add(i, "own", own)
             self._add(i, "shadow", unsensed)
             self._pending_new_in_crescent[i] = new
             if initial:
-                self._add(i, "slack", potential - total)
+                self._add(i, "slack", self._pending_potential[i] - total)
             else:
-                d = min(motion.moved_cells, self.gamma)
+                d = min(motions[i].moved_cells, self.gamma)
                 self._add(i, "slow", 2.0 * self.r * (self.gamma - d))
                 self._add(i, "slack", 2.0 * self.r * d - total)
 

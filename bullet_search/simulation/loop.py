@@ -154,7 +154,7 @@ class Simulation:
         motions = step_motions(previous_poses, poses, reasons or {}, self.world.cell_m, snap)
         max_turn_rad = self.params.max_turn_rps * self.params.dt_s
         self.ledger.observe(
-            motions, footprints, self.tracker.sensed_any, max_turn_rad, previous_poses is None
+            motions, footprints, self.tracker.sensed_bits, max_turn_rad, previous_poses is None
         )
         self.tracker.update(footprints)
         self.ledger.credit(self.tracker.last_split)

@@ -10,12 +10,13 @@ import pytest
 from bullet_search.backends.base import BackendParams, Footprint
 from bullet_search.backends.grid import GridBackend, disk_mask
 from bullet_search.metrics.budget import max_area_cells
-from bullet_search.metrics.coverage import CoverageTracker
+from bullet_search.metrics.coverage import CoverageTracker, SensedBits
 from bullet_search.metrics.losses import (
     BUCKETS,
     LossLedger,
     StepMotion,
     crescent_counts,
+    crescent_counts_many,
     interruption_bucket,
     step_motions,
 )
@@ -162,3 +163,46 @@ def test_the_mask_cache_changes_nothing():
         plain = crescent_counts(centre, previous, R, shape, before, fp)
         assert crescent_counts(centre, previous, R, shape, before, fp, cache) == plain
     assert len(cache) == 2  # one mask per distinct move
+
+
+def test_the_batched_crescents_equal_one_at_a_time():
+    """Off-centre disks (bullet), on and off the grid's edges, first steps included."""
+    shape = (40, 60)
+    rng = np.random.default_rng(5)
+    bits = SensedBits(shape, 9)
+    for i in range(9):
+        bits.add(i, slice(0, 40), slice(0, 60), rng.random(shape) < 0.4)
+    for trial in range(40):
+        n = int(rng.integers(1, 10))
+        centres = [(float(rng.uniform(-8, 68)), float(rng.uniform(-8, 48))) for _ in range(n)]
+        previous: list[tuple[float, float] | None] = []
+        for k, (x, y) in enumerate(centres):
+            step = rng.uniform(0.0, 1.5, 2) * rng.choice([-1, 1], 2)
+            previous.append(None if (trial + k) % 5 == 0 else (x + step[0], y + step[1]))
+        footprints = []
+        for x, y in centres:  # footprints are clipped to the grid, as the backends clip them
+            r0, c0 = min(max(int(y) - 6, 0), 40), min(max(int(x) - 6, 0), 60)
+            h, w = min(r0 + 13, 40) - r0, min(c0 + 13, 60) - c0
+            free = rng.random((h, w)) < 0.7
+            footprints.append(Footprint(r0, c0, free, ~free & (rng.random((h, w)) < 0.2)))
+        robots = [bits.robot(int(i)) for i in rng.integers(0, 9, n)]
+        many = crescent_counts_many(centres, previous, R, shape, robots, footprints)
+        one = [
+            crescent_counts(c, p, R, shape, b, fp)
+            for c, p, b, fp in zip(centres, previous, robots, footprints, strict=True)
+        ]
+        assert many == one
+
+
+def test_sensed_bits_hold_each_robot_apart():
+    for n in (3, 8, 9, 33, 70):
+        bits = SensedBits((4, 5), n)
+        dense = np.zeros((n, 4, 5), bool)
+        rng = np.random.default_rng(n)
+        for _ in range(3 * n):
+            i = int(rng.integers(n))
+            cells = rng.random((2, 3)) < 0.5
+            bits.add(i, slice(1, 3), slice(2, 5), cells)
+            dense[i, 1:3, 2:5] |= cells
+        assert np.array_equal(bits.dense(), dense)
+        assert np.array_equal(bits.robot(n - 1)[0:4, 0:5], dense[n - 1])
