@@ -1,10 +1,12 @@
 """Alternating before/after timing of whole `bullet-search run` processes.
 
-    python benchmarks/before_after.py --baseline DIR [--repeat 3]
+    python benchmarks/before_after.py --baseline DIR [--repeat 3] [--only WORD ...]
 
 Each configuration runs ``--repeat`` times per checkout, before and after alternating
 (PYTHONPATH=DIR, then this checkout), each a fresh process under ``/usr/bin/time``-like
-accounting (``os.wait4``: the child's user + system CPU seconds and its max RSS). Prints a
+accounting (``os.wait4``: the child's user + system CPU seconds, its own and its reaped
+children's, and the largest max RSS among them). ``--only`` keeps the runs whose name contains
+one of the words. Prints a
 markdown table of medians: wall s, CPU s, peak MiB, with the load average at start and end.
 """
 
@@ -24,6 +26,7 @@ RUNS = {
     "sos bullet (design card, plots)": ["--strategy", "sos"],
     "frontier bullet (plots)": ["--strategy", "frontier"],
     "frontier bullet --steps 1 (fixed cost, plots)": ["--strategy", "frontier", "--steps", "1"],
+    "sos bullet 16 robots (plots)": ["--strategy", "sos", "--robots", "16"],
     "sos grid --no-plots": ["--strategy", "sos", "--backend", "grid", "--no-plots"],
     "frontier grid --no-plots": ["--strategy", "frontier", "--backend", "grid", "--no-plots"],
     "frontier grid --steps 1 --no-plots": [
@@ -51,10 +54,13 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--baseline", type=Path, required=True)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--only", nargs="*", default=None, help="run names containing a word")
     args = ap.parse_args()
     load0 = os.getloadavg()
     rows = []
     for name, run_args in RUNS.items():
+        if args.only and not any(word in name for word in args.only):
+            continue
         got: dict[str, list[tuple[float, float, float]]] = {"before": [], "after": []}
         for _ in range(args.repeat):
             got["before"].append(one(args.baseline, run_args))

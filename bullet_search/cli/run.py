@@ -260,6 +260,19 @@ def losses_table(result: Any) -> str:
 
 def handle(args: argparse.Namespace) -> int:
     from bullet_search.render.plotworker import PlotWorker
+
+    # The PNGs' matplotlib is imported by a forked child while the run simulates; forked
+    # first, while this process is small (each page the parent writes after the fork is
+    # copied: ~0.1 s of system time when forked after the strategy and physics imports).
+    plot_worker = None if args.no_plots or args.gui else PlotWorker.start()
+    try:
+        return _handle(args, plot_worker)
+    finally:
+        if plot_worker is not None:
+            plot_worker.close()
+
+
+def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
     from bullet_search.render.runfolder import default_run_dir, prepare_out_dir, write_run_folder
     from bullet_search.simulation.run import run
     from bullet_search.strategies.registry import default_registry
@@ -284,14 +297,7 @@ def handle(args: argparse.Namespace) -> int:
             f"--video {args.video}: inside the run folder {out}, which is replaced as a whole "
             "when the run is written; put the video beside it"
         )
-    # the PNGs' matplotlib is imported by a forked child while the run simulates
-    plot_worker = None if args.no_plots or args.gui else PlotWorker.start()
-    try:
-        recorder = open_recorder(args, config, world)  # video encoder checked before simulating
-    except BaseException:
-        if plot_worker is not None:
-            plot_worker.close()
-        raise
+    recorder = open_recorder(args, config, world)  # video encoder checked before simulating
     observer: Any = recorder
     if args.gui:
         from bullet_search.render.live import LiveObserver, chain
@@ -318,9 +324,6 @@ def handle(args: argparse.Namespace) -> int:
         if recorder is not None:
             recorder.abort()  # no half-written video under the requested name
         raise
-    finally:
-        if plot_worker is not None:
-            plot_worker.close()
     if not args.quiet:
         print(results_table(result))
         print(f"run folder: {out}")

@@ -10,8 +10,9 @@ code, so the same pixels) into the run folder; the parent waits for it. The CPU 
 the same as drawing in-process; the wall time of the import leaves the critical path, and the
 parent never holds matplotlib (~30 MiB).
 
-Where ``os.fork`` is missing, or the child fails in any way, the parent draws the plots itself
-(``collect`` returns False), so a run folder never lacks its PNGs.
+Where ``os.fork`` is missing, with ``BULLET_SEARCH_PLOT_WORKER=0`` in the environment, or when
+the child fails in any way, the parent draws the plots itself (``collect`` returns False), so a
+run folder never lacks its PNGs.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ class PlotWorker:
     @classmethod
     def start(cls) -> PlotWorker | None:
         """Fork the child now (before the physics server starts); None where fork is missing."""
-        if not hasattr(os, "fork"):
+        if not hasattr(os, "fork") or os.environ.get("BULLET_SEARCH_PLOT_WORKER") == "0":
             return None
         sys.stdout.flush()
         sys.stderr.flush()
