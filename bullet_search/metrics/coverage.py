@@ -7,8 +7,8 @@ first (the area that A(τ) bounds). ``sensed_i`` is the number of distinct truly
 robot i sensed itself. When several robots sense a new cell in the same step, the lowest id is
 credited (deterministic).
 
-Each robot's own sensed set is one bit per cell (``SensedBits``): 64 robots on a 1920 x 2400
-grid take 37 MB instead of the 295 MB of an (N, rows, cols) bool array.
+Each robot's own sensed set is one byte per cell, or one bit in large runs (``SensedBits``): 64
+robots on a 1920 x 2400 grid take 37 MB instead of the 295 MB of an (N, rows, cols) bool array.
 """
 
 from __future__ import annotations
@@ -28,37 +28,64 @@ def _word_dtype(n_robots: int) -> type[np.unsignedinteger]:
     return np.uint64
 
 
-class SensedBits:
-    """Every robot's set of sensed cells as bits: robot i is bit ``i % B`` of word ``i // B``.
+DENSE_LIMIT_BYTES = 64 * 2**20
+"""Up to this many robot-cells, one bool per robot-cell (reads are views, the fastest);
+beyond, one bit (``SensedBits``)."""
 
-    The words are a (W, rows, cols) array of B-bit unsigned integers, W = ceil(N / B), with B
-    the smallest of 8, 16, 32, 64 that holds N (so one word per cell up to 64 robots).
+
+class SensedBits:
+    """Every robot's set of sensed cells, packed when large.
+
+    Small (N x rows x cols <= ``DENSE_LIMIT_BYTES``): an (N, rows, cols) bool array. Large:
+    robot i is bit ``i % B`` of word ``i // B`` of a (W, rows, cols) array of B-bit unsigned
+    words, W = ceil(N / B), B the smallest of 8, 16, 32, 64 that holds N (so one word per cell
+    up to 64 robots: 64 robots on a 1920 x 2400 grid take 37 MB instead of 295 MB).
     """
 
-    def __init__(self, shape: tuple[int, int], n_robots: int) -> None:
+    def __init__(self, shape: tuple[int, int], n_robots: int, packed: bool | None = None) -> None:
+        self.n_robots = n_robots
+        if packed is None:
+            packed = n_robots * shape[0] * shape[1] > DENSE_LIMIT_BYTES
+        self.packed = packed
+        if not packed:
+            self.bits_per_word = 1
+            self.words = np.zeros((n_robots, *shape), dtype=bool)
+            self._bit: list[np.unsignedinteger] = []
+            return
         dtype = _word_dtype(n_robots)
         self.bits_per_word = np.dtype(dtype).itemsize * 8
-        self.n_robots = n_robots
         words = max(1, math.ceil(n_robots / self.bits_per_word))
         self.words = np.zeros((words, *shape), dtype=dtype)
         self._bit = [dtype(1 << (i % self.bits_per_word)) for i in range(n_robots)]
 
     def window(self, i: int, rows: slice, cols: slice) -> np.ndarray:
-        """Bool (h, w): the cells of the window robot ``i`` has sensed."""
+        """Bool (h, w): the cells of the window robot ``i`` has sensed (do not write to it)."""
+        if not self.packed:
+            view: np.ndarray = self.words[i, rows, cols]
+            return view
         words = self.words[i // self.bits_per_word, rows, cols]
         return np.bitwise_and(words, self._bit[i]) != 0
 
     def add(self, i: int, rows: slice, cols: slice, cells: np.ndarray) -> None:
         """Mark ``cells`` (bool, the window's shape) sensed by robot ``i``."""
+        if not self.packed:
+            self.words[i, rows, cols] |= cells
+            return
         words = self.words[i // self.bits_per_word, rows, cols]
         np.bitwise_or(words, self._bit[i], out=words, where=cells)
 
-    def robot(self, i: int) -> RobotSensed:
-        """Robot ``i``'s set, indexable by a window ``[rows, cols]`` (see ``RobotSensed``)."""
+    def robot(self, i: int) -> np.ndarray | RobotSensed:
+        """Robot ``i``'s set, indexable by a window ``[rows, cols]``: its bool plane, or a
+        ``RobotSensed`` when packed (read only)."""
+        if not self.packed:
+            plane: np.ndarray = self.words[i]
+            return plane
         return RobotSensed(self, i)
 
     def dense(self) -> np.ndarray:
         """(N, rows, cols) bool: every robot's set (a new array)."""
+        if not self.packed:
+            return self.words.copy()
         shape = self.words.shape[1:]
         out = np.zeros((self.n_robots, *shape), dtype=bool)
         for i in range(self.n_robots):
@@ -67,7 +94,7 @@ class SensedBits:
 
 
 class RobotSensed:
-    """One robot's sensed set: ``view[rows, cols]`` is the bool window (a new array)."""
+    """One robot's sensed set: ``view[rows, cols]`` is the bool window (read only)."""
 
     def __init__(self, bits: SensedBits, i: int) -> None:
         self._bits = bits

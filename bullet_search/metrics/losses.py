@@ -122,7 +122,7 @@ def crescent_counts(
     grid_shape: tuple[int, int],
     sensed_before: np.ndarray | RobotSensed,
     footprint: Footprint,
-    cache: dict[tuple, np.ndarray] | None = None,
+    cache: dict[tuple, tuple[np.ndarray, int]] | None = None,
 ) -> tuple[int, int, int, int, int]:
     """(|C|, outside, own, unsensed, new) of the crescent C = D(centre) \\ D(previous).
 
@@ -130,8 +130,8 @@ def crescent_counts(
     bool array, or the tracker's bits of that robot: only a window of it is read);
     ``unsensed`` counts crescent cells in the world neither sensed before nor now, ``new`` the
     crescent cells sensed now for the first time. ``previous`` None: C is the whole disk.
-    ``cache`` (optional) keeps crescent masks by the centres' offsets in their window: on the
-    grid the centres are cell centres, so a run needs only a handful of distinct masks.
+    ``cache`` (optional) keeps crescent masks and their sizes by the centres' offsets in their
+    window: on the grid the centres are cell centres, so a run needs only a handful of them.
     """
     row0, row1, col0, col1 = crescent_window(centre, previous, r_cells)
     shape = (row1 - row0, col1 - col0)
@@ -141,14 +141,15 @@ def crescent_counts(
         None if previous is None else (round(previous[0] - col0, 9), round(previous[1] - row0, 9)),
         shape,
     )
-    crescent = None if cache is None else cache.get(key)
-    if crescent is None:
+    cached = None if cache is None else cache.get(key)
+    if cached is None:
         crescent = disk_window(centre, r_cells, row0, col0, shape)
         if previous is not None:
             crescent &= ~disk_window(previous, r_cells, row0, col0, shape)
+        cached = (crescent, int(np.count_nonzero(crescent)))
         if cache is not None:
-            cache[key] = crescent
-    total = int(np.count_nonzero(crescent))
+            cache[key] = cached
+    crescent, total = cached
     return _split(crescent, total, (row0, row1, col0, col1), grid_shape, sensed_before, footprint)
 
 
@@ -259,7 +260,9 @@ class LossLedger:
         self._pending_new_in_crescent = np.zeros(n_robots, dtype=np.int64)
         self._pending_shortfall_bucket: list[str | None] = [None] * n_robots
         self._pending_potential = np.zeros(n_robots)
-        self._masks: dict[tuple, np.ndarray] = {}  # crescents of cell-centred disks (grid)
+        self._masks: dict[
+            tuple, tuple[np.ndarray, int]
+        ] = {}  # crescents of cell-centred disks (grid)
         self.steps = 0
 
     @property
@@ -286,7 +289,9 @@ class LossLedger:
         """
         if not initial:
             self.steps += 1
-        todo: list[tuple[int, tuple[float, float] | None]] = []  # robots with a crescent
+        if len(footprints) != len(motions):
+            raise ValueError(f"{len(motions)} motions but {len(footprints)} footprints")
+        exact = []  # off-centre sensing centres (bullet): all their disks in one numpy pass
         for i, motion in enumerate(motions):
             potential = math.pi * self.r**2 if initial else self.step_potential
             self._pending_potential[i] = potential
@@ -302,48 +307,55 @@ class LossLedger:
                 self._pending_shortfall_bucket[i] = "turning" if turning else "idle"
                 continue
             self._pending_shortfall_bucket[i] = None
-            todo.append((i, previous))
-        if len(footprints) != len(motions):
-            raise ValueError(f"{len(motions)} motions but {len(footprints)} footprints")
-
-        def before(i: int) -> np.ndarray | RobotSensed:
-            if isinstance(sensed_before, SensedBits):
-                return sensed_before.robot(i)
-            robot: np.ndarray = sensed_before[i]
-            return robot
-
-        counts: dict[int, tuple[int, int, int, int, int]] = {}
-        exact = []  # off-centre sensing centres (bullet): all disks in one numpy pass
-        for i, previous in todo:
-            centre = motions[i].centre_cells
-            centres = [centre] + ([] if previous is None else [previous])
-            if all(abs(v % 1.0 - 0.5) < 1e-9 for c in centres for v in c):  # grid: cached
-                counts[i] = crescent_counts(
-                    centre, previous, self.r, self.grid_shape, before(i), footprints[i], self._masks
-                )
-            else:
-                exact.append((i, previous))
+            before = (
+                sensed_before.robot(i)
+                if isinstance(sensed_before, SensedBits)
+                else sensed_before[i]
+            )
+            centres = [motion.centre_cells] + ([] if previous is None else [previous])
+            if not all(abs(v % 1.0 - 0.5) < 1e-9 for c in centres for v in c):
+                exact.append((i, previous, before))
+                continue
+            counts = crescent_counts(
+                motion.centre_cells,
+                previous,
+                self.r,
+                self.grid_shape,
+                before,
+                footprints[i],
+                self._masks,  # grid: cell-centred disks, a handful of distinct crescents
+            )
+            self._book(i, motion, counts, initial)
         many = crescent_counts_many(
-            [motions[i].centre_cells for i, _ in exact],
-            [previous for _, previous in exact],
+            [motions[i].centre_cells for i, _, _ in exact],
+            [previous for _, previous, _ in exact],
             self.r,
             self.grid_shape,
-            [before(i) for i, _ in exact],
-            [footprints[i] for i, _ in exact],
+            [before for _, _, before in exact],
+            [footprints[i] for i, _, _ in exact],
         )
-        counts.update(zip((i for i, _ in exact), many, strict=True))
-        for i, _ in todo:
-            total, outside, own, unsensed, new = counts[i]
-            self._add(i, "outside", outside)
-            self._add(i, "own", own)
-            self._add(i, "shadow", unsensed)
-            self._pending_new_in_crescent[i] = new
-            if initial:
-                self._add(i, "slack", self._pending_potential[i] - total)
-            else:
-                d = min(motions[i].moved_cells, self.gamma)
-                self._add(i, "slow", 2.0 * self.r * (self.gamma - d))
-                self._add(i, "slack", 2.0 * self.r * d - total)
+        for (i, _, _), counts in zip(exact, many, strict=True):
+            self._book(i, motions[i], counts, initial)
+
+    def _book(
+        self,
+        i: int,
+        motion: StepMotion,
+        counts: tuple[int, int, int, int, int],
+        initial: bool,
+    ) -> None:
+        """Book one robot's crescent counts (``observe``)."""
+        total, outside, own, unsensed, new = counts
+        self._add(i, "outside", outside)
+        self._add(i, "own", own)
+        self._add(i, "shadow", unsensed)
+        self._pending_new_in_crescent[i] = new
+        if initial:
+            self._add(i, "slack", math.pi * self.r**2 - total)
+        else:
+            d = min(motion.moved_cells, self.gamma)
+            self._add(i, "slow", 2.0 * self.r * (self.gamma - d))
+            self._add(i, "slack", 2.0 * self.r * d - total)
 
     def credit(self, split: np.ndarray) -> None:
         """Add the gained cells: ``split`` (N, 3) = new-to-self covered, obstacle, others."""

@@ -169,7 +169,7 @@ def test_the_batched_crescents_equal_one_at_a_time():
     """Off-centre disks (bullet), on and off the grid's edges, first steps included."""
     shape = (40, 60)
     rng = np.random.default_rng(5)
-    bits = SensedBits(shape, 9)
+    bits = SensedBits(shape, 9, packed=True)
     for i in range(9):
         bits.add(i, slice(0, 40), slice(0, 60), rng.random(shape) < 0.4)
     for trial in range(40):
@@ -185,7 +185,7 @@ def test_the_batched_crescents_equal_one_at_a_time():
             h, w = min(r0 + 13, 40) - r0, min(c0 + 13, 60) - c0
             free = rng.random((h, w)) < 0.7
             footprints.append(Footprint(r0, c0, free, ~free & (rng.random((h, w)) < 0.2)))
-        robots = [bits.robot(int(i)) for i in rng.integers(0, 9, n)]
+        robots = [bits.robot(int(i)) for i in rng.integers(0, 9, n)]  # packed windows
         many = crescent_counts_many(centres, previous, R, shape, robots, footprints)
         one = [
             crescent_counts(c, p, R, shape, b, fp)
@@ -195,8 +195,8 @@ def test_the_batched_crescents_equal_one_at_a_time():
 
 
 def test_sensed_bits_hold_each_robot_apart():
-    for n in (3, 8, 9, 33, 70):
-        bits = SensedBits((4, 5), n)
+    for n, packed in ((3, False), (3, True), (8, True), (9, True), (33, True), (70, True)):
+        bits = SensedBits((4, 5), n, packed)
         dense = np.zeros((n, 4, 5), bool)
         rng = np.random.default_rng(n)
         for _ in range(3 * n):
@@ -206,3 +206,5 @@ def test_sensed_bits_hold_each_robot_apart():
             dense[i, 1:3, 2:5] |= cells
         assert np.array_equal(bits.dense(), dense)
         assert np.array_equal(bits.robot(n - 1)[0:4, 0:5], dense[n - 1])
+    assert not SensedBits((480, 600), 16).packed  # the default run: one byte per robot-cell
+    assert SensedBits((1920, 2400), 64).packed  # 64 robots in 96 x 120 m: bits
