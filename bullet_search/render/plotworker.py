@@ -10,9 +10,12 @@ code, so the same pixels) into the run folder; the parent waits for it. The CPU 
 the same as drawing in-process; the wall time of the import leaves the critical path, and the
 parent never holds matplotlib (~30 MiB).
 
-Where ``os.fork`` is missing, with ``BULLET_SEARCH_PLOT_WORKER=0`` in the environment, or when
-the child fails in any way, the parent draws the plots itself (``collect`` returns False), so a
-run folder never lacks its PNGs.
+The child costs ~0.1-0.2 s of CPU more than drawing in-process (measured: a 300-step frontier
+run, 2.96 -> 3.12 s CPU at load 6 on 2 cores), which only pays off when a core is idle; so
+``start`` forks only while the 1-minute load average leaves a core free (< CPUs - 0.5). Where
+``os.fork`` is missing, with ``BULLET_SEARCH_PLOT_WORKER=0`` in the environment, on a busy
+machine, or when the child fails in any way, the parent draws the plots itself (``collect``
+returns False), so a run folder never lacks its PNGs.
 """
 
 from __future__ import annotations
@@ -22,7 +25,6 @@ import os
 import pickle
 import sys
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -37,9 +39,12 @@ class PlotWorker:
         self._write_fd: int | None = write_fd
 
     @classmethod
-    def start(cls) -> PlotWorker | None:
-        """Fork the child now (before the physics server starts); None where fork is missing."""
+    def start(cls, force: bool = False) -> PlotWorker | None:
+        """Fork the child now (before the physics server starts); None where fork is missing,
+        when disabled, or (unless ``force``) when no core is idle."""
         if not hasattr(os, "fork") or os.environ.get("BULLET_SEARCH_PLOT_WORKER") == "0":
+            return None
+        if not force and not _core_free():
             return None
         sys.stdout.flush()
         sys.stderr.flush()
@@ -86,14 +91,23 @@ class PlotWorker:
         self.close()
 
 
+def _core_free() -> bool:
+    """Whether the 1-minute load average leaves one core idle for the child."""
+    try:
+        load = os.getloadavg()[0]
+    except OSError:
+        return False
+    return load < (os.cpu_count() or 1) - 0.5
+
+
 def _child(read_fd: int) -> None:
-    """Import and warm matplotlib, read one job, draw it; exit without the parent's cleanups."""
+    """Import matplotlib and the plots, read one job, draw it; exit without the parent's
+    cleanups (a warm-up figure was measured: it moves only ~0.02 s off the critical path)."""
     code = 1
     try:
-        from bullet_search.render import figstyle
+        from bullet_search.render import plots  # noqa: F401 - matplotlib, the slow part
         from bullet_search.render.runfolder import write_run_plots
 
-        _warm_up(figstyle)
         with os.fdopen(read_fd, "rb") as pipe:
             payload = pipe.read()
         if not payload:  # the parent closed the pipe: nothing to draw
@@ -109,12 +123,3 @@ def _child(read_fd: int) -> None:
             sys.stdout.flush()
             sys.stderr.flush()
         os._exit(code)
-
-
-def _warm_up(figstyle: Any) -> None:
-    """One small figure with text, drawn on Agg: loads the font cache and the glyph renderer."""
-    with figstyle.context():
-        fig, ax = figstyle.subplots(figsize=(1.0, 1.0))
-        ax.set_title("warm-up")
-        ax.plot([0, 1], [0, 1])
-        fig.canvas.draw()

@@ -28,7 +28,7 @@ def test_the_child_draws_the_same_pixels_as_the_parent(tmp_path, tiny_world):
     here, there = tmp_path / "here", tmp_path / "there"
     here.mkdir()
     there.mkdir()
-    worker = PlotWorker.start()
+    worker = PlotWorker.start(force=True)
     assert worker is not None
     assert worker.collect(result, there, obstacles, tiny_world.cell_m)
     write_run_plots(result, here, obstacles, tiny_world.cell_m)
@@ -40,11 +40,11 @@ def test_the_child_draws_the_same_pixels_as_the_parent(tmp_path, tiny_world):
 def test_a_failed_child_is_reported_and_the_folder_still_gets_its_plots(tmp_path, tiny_world):
     result = run(RunConfig(world="tiny", backend="grid", steps=10), world=tiny_world)
     obstacles = rasterize_obstacles(tiny_world)
-    worker = PlotWorker.start()
+    worker = PlotWorker.start(force=True)
     assert worker is not None
     assert not worker.collect(result, tmp_path / "missing", obstacles, tiny_world.cell_m)
     assert not (tmp_path / "missing").exists()
-    failing = PlotWorker.start()
+    failing = PlotWorker.start(force=True)
     assert failing is not None
     failing.close()  # the child has exited: collect cannot succeed, the parent draws
     assert not failing.collect(result, tmp_path, obstacles, tiny_world.cell_m)
@@ -54,7 +54,7 @@ def test_a_failed_child_is_reported_and_the_folder_still_gets_its_plots(tmp_path
 
 
 def test_closing_without_a_job_reaps_the_child(tmp_path):
-    worker = PlotWorker.start()
+    worker = PlotWorker.start(force=True)
     assert worker is not None
     pid = worker.pid
     worker.close()
