@@ -259,6 +259,20 @@ def losses_table(result: Any) -> str:
 
 
 def handle(args: argparse.Namespace) -> int:
+    from bullet_search.render.plotworker import PlotWorker
+
+    # The PNGs' matplotlib is imported by a forked child while the run simulates; forked
+    # first, while this process is small (each page the parent writes after the fork is
+    # copied: ~0.1 s of system time when forked after the strategy and physics imports).
+    plot_worker = None if args.no_plots or args.gui else PlotWorker.start()
+    try:
+        return _handle(args, plot_worker)
+    finally:
+        if plot_worker is not None:
+            plot_worker.close()
+
+
+def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
     from bullet_search.render.runfolder import default_run_dir, prepare_out_dir, write_run_folder
     from bullet_search.simulation.run import run
     from bullet_search.strategies.registry import default_registry
@@ -298,7 +312,12 @@ def handle(args: argparse.Namespace) -> int:
         finally:
             progress.close()
         write_run_folder(
-            result, out, rasterize_obstacles(world), world.cell_m, plots=not args.no_plots
+            result,
+            out,
+            rasterize_obstacles(world),
+            world.cell_m,
+            plots=not args.no_plots,
+            plot_worker=plot_worker,
         )
         video = recorder.finish() if recorder is not None else None
     except BaseException:
