@@ -19,9 +19,8 @@ from bullet_search.navigation.planner import NavGrid, shortest_paths
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.run import run
 from bullet_search.strategies.base import FollowPath, Idle, RobotView, StrategyContext
-from bullet_search.strategies.prs import (
-    PRSAgent,
-    PRSStrategy,
+from bullet_search.strategies.prs import PRSAgent, PRSStrategy
+from bullet_search.strategies.prs_schedule import (
     Rendezvous,
     rendezvous_interval_steps,
     rendezvous_point,
@@ -385,7 +384,7 @@ def test_a_goal_outside_the_sector_is_counted(east_edge_m, outside):
 
 def test_balanced_offset_shares_the_unknown_within_reach_evenly():
     from bullet_search.maps.cells import UNKNOWN
-    from bullet_search.strategies.prs import balanced_offset
+    from bullet_search.strategies.prs_schedule import balanced_offset
 
     cells = np.full((200, 200), FREE, dtype=np.uint8)  # 10 m x 10 m, apex in the middle
     cells[100:, :100] = UNKNOWN  # only the north-west quadrant is unknown
