@@ -254,7 +254,12 @@ class SOSAgent(Agent):
         if not self._followed or math.dist(pos, anchor_pos) > 2 * self.cell_m:
             self._anchor = (pos.copy(), view.step)
             self._replanned = False
-        elif not self._replanned and math.dist(pos, self._last_pos) < 0.25 * self.step_m:
+            self._watch_target(view)
+            return
+        stalled = math.dist(pos, self._last_pos) < 0.25 * self.step_m
+        if not stalled:  # it moved: its next stall re-plans at once too (issue #15)
+            self._replanned = False
+        if stalled and not self._replanned:
             # the first step without progress: re-plan from here (the path may lead into cells
             # sensed as an obstacle since, e.g. a thin wall); give up only after stuck_steps
             self._replanned = True

@@ -71,12 +71,22 @@ def clip_to_world(
     return out
 
 
-def drop_passed(path_m: np.ndarray, xy_m: np.ndarray, near_m: float = 0.3) -> np.ndarray:
+def drop_passed(
+    path_m: np.ndarray,
+    xy_m: np.ndarray,
+    near_m: float = 0.3,
+    blocked: np.ndarray | None = None,
+    cell_m: float = 0.0,
+) -> np.ndarray:
     """The path without the leading waypoints the robot has already passed.
 
     A body that cuts corners (bullet: pure pursuit, lookahead 0.3 m) never gets within the
     waypoint tolerance of some corners; w0 counts as passed when the robot is within ``near_m``
     of the next leg w0-w1 and projects onto it past w0. Keeps re-plan checks looking ahead.
+    With ``blocked`` (cells, ``cell_m``) a corner is kept when the straight line from the robot
+    to w1 is blocked: a robot 0.29 m below the end of a wall, its path turning round that end,
+    had the corner dropped and was handed a leg straight into the wall -- on the grid backend it
+    stood still for 25 % of A(tau) (world2, N = 8, seed 7, robot 6; issue #15).
     """
     pos = np.asarray(xy_m, dtype=float)
     k = 0
@@ -89,6 +99,8 @@ def drop_passed(path_m: np.ndarray, xy_m: np.ndarray, near_m: float = 0.3) -> np
             continue
         t = float((pos - a) @ ab) / denom
         if t <= 0.0 or np.hypot(*(pos - (a + min(t, 1.0) * ab))) > near_m:
+            break
+        if blocked is not None and segment_blocked_m(pos, b, blocked, cell_m):
             break
         k += 1
     return path_m[k:]

@@ -12,9 +12,12 @@ trapped"); each such plan counts in ``trapped_crossings``. With the variant
 ``travel="dijkstra"`` it plans with ``planning.Traveller`` (shortest path with Z costs, its own
 trapped rule). It plans when
 the goal is new, when the path ran out short of it, or when a newly sensed obstacle blocks the
-path within twice the sensing range of the robot, and otherwise just trims the waypoints the
-robot has reached or passed. Every plan's crossings of others' regions are reported to the
-robot's ``Interference``. ``step_out`` gets a robot out of an obstacle's clearance (bullet).
+path within twice the sensing range of the robot, or when the leg from the robot to its next
+waypoint runs into a known obstacle (a plan that cannot be driven is never handed out: issue
+#15), and otherwise just trims the waypoints the robot has reached or passed (a corner is not
+passed while the short cut past it is blocked). Every plan's crossings of others' regions
+are reported to the robot's ``Interference``. ``step_out`` gets a robot out of an obstacle's
+clearance (bullet).
 """
 
 from __future__ import annotations
@@ -93,12 +96,36 @@ class Navigator:
             self._goal_plans = 0
             self.follower.clear()
         self.follower.advance(view.xy_m)
-        self.follower.set(drop_passed(self.follower.path_m, view.xy_m))
-        if self.follower.done or self._path_invalid(view):
+        line = self._line_mask(view)
+        self.follower.set(
+            drop_passed(self.follower.path_m, view.xy_m, blocked=line, cell_m=self.cell_m)
+        )
+        if self.follower.done or self._path_invalid(view) or self._first_leg_blocked(view, line):
             self._goal_plans += 1
             if self._goal_plans > int(self.params["max_plans"]) or not self._plan_to(view, goal):
                 return None
+            self.follower.set(
+                drop_passed(self.follower.path_m, view.xy_m, blocked=line, cell_m=self.cell_m)
+            )
+            if self._first_leg_blocked(view, line):  # a plan that cannot be driven: none
+                self.follower.clear()
+                return None
         return self.follower.path_m
+
+    def _line_mask(self, view: RobotView) -> np.ndarray:
+        """The cells a leg from the robot must not cross: the known obstacles with their
+        inflation, or (robot inside that inflation, bullet) the obstacle cells themselves."""
+        hard = self._hard(view)
+        row, col = xy_to_cell(view.xy_m, self.cell_m)
+        if 0 <= row < hard.shape[0] and 0 <= col < hard.shape[1] and hard[row, col]:
+            return view.map.cells == OCCUPIED
+        return hard
+
+    def _first_leg_blocked(self, view: RobotView, line: np.ndarray) -> bool:
+        """Whether the leg from the robot to the first waypoint runs into a known obstacle: the
+        robot could not drive it (grid backend: it stands still; issue #15)."""
+        path = self.follower.path_m
+        return len(path) > 0 and segment_blocked_m(view.xy_m, path[0], line, self.cell_m)
 
     def _plan_to(self, view: RobotView, goal_m: np.ndarray) -> bool:
         """A soft-aware path to ``goal_m`` (others' regions avoided unless trapped)."""

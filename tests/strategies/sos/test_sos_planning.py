@@ -184,6 +184,18 @@ def test_drop_passed_and_clip_to_world():
     assert clipped.tolist() == [[0.225, 5.0], [14.775, 9.775]]
 
 
+def test_drop_passed_keeps_a_corner_while_the_short_cut_runs_into_a_wall():
+    # a wall x in [9.1, 9.3], y up to 10 m; the path turns round its north end and heads west
+    blocked = np.zeros((240, 300), dtype=bool)
+    blocked[:200, 182:186] = True
+    path = np.array([[9.325, 10.075], [0.025, 9.309]])
+    robot = np.array([9.301, 9.786])  # 0.29 m below the corner: within 0.3 m of the next leg
+    assert len(drop_passed(path, robot)) == 1  # geometry alone drops the corner
+    kept = drop_passed(path, robot, blocked=blocked, cell_m=CELL)
+    assert np.allclose(kept, path)  # the leg robot -> (0.025, 9.309) would enter the wall
+    assert len(drop_passed(path, np.array([9.0, 10.3]), blocked=blocked, cell_m=CELL)) == 1
+
+
 def test_escape_point_is_clear_reachable_and_not_too_near():
     occ = np.zeros(SHAPE, dtype=bool)
     occ[100:140, 100:140] = True  # a 2 m box with its west face at x = 5 m

@@ -128,3 +128,14 @@ def test_fresh_regions_occur_at_n8_with_the_papers_rules():
     assert counts["fresh_regions"] > 0
     assert counts["regions_kept"] == 0 and counts["regions_reassigned"] >= 8  # Algorithm 2
     assert counts["intrusion_steps"] == 0
+
+
+def test_a_travelling_robot_does_not_stand_still_at_the_end_of_a_wall():
+    """Issue #15: on the grid backend robot 6 (world2, N = 8, seed 7) stood still 28 steps at a
+    time at the north end of a wall (steps 182-209): its travel path's corner round the wall's
+    end was dropped as passed and the leg left ran into the wall, re-planned to the same path.
+    Before the fix: ``idle`` 2,200 cells (10.0 % of A(tau)) in the first 240 steps; after: 0."""
+    config = RunConfig(world="world2", strategy="sos", robots=8, seed=7, backend="grid", steps=240)
+    result = run(config).to_dict()
+    assert result["robots"][6]["losses"]["pct"]["idle"] < 1.0
+    assert max(r["losses"]["pct"]["idle"] for r in result["robots"]) < 1.0
