@@ -54,7 +54,8 @@ def timed_run(args: list[str]) -> dict:
 
 
 def world1_wide_start(folder: Path) -> Path:
-    """world1 with a 3 m x 3 m start area (for teams of more than 16)."""
+    """world1 with a 3 m x 3 m start area at its centre (for teams of more than 16), without
+    world1's start zone (a zone drawn for the 2 m area would let the wider one touch a box)."""
     from dataclasses import replace
 
     from bullet_search.world import load_world
@@ -64,7 +65,7 @@ def world1_wide_start(folder: Path) -> Path:
     world = load_world("world1")
     wide = StartArea(center_m=world.start_area.center_m, size_m=(3.0, 3.0))
     path = folder / "world1-start3m.yaml"
-    write_world_yaml(replace(world, name="world1-start3m", start_area=wide), path)
+    write_world_yaml(replace(world, name="world1-start3m", start_area=wide, start_zone=None), path)
     load_world(str(path))  # still valid
     return path
 
