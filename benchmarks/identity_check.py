@@ -57,7 +57,8 @@ def run_set(steps: int, quick: bool) -> list[dict[str, Any]]:
     return runs
 
 
-def _digest(*arrays: Any) -> str:
+def digest(*arrays: Any) -> str:
+    """sha256 over the arrays' dtypes, shapes and bytes (None counts as a marker)."""
     import numpy as np
 
     h = hashlib.sha256()
@@ -83,29 +84,30 @@ def worker(out: Path, steps: int, quick: bool) -> None:
         d.pop("timing", None)
         d.pop("provenance", None)
         s = result.series
-        d["series_sha256"] = _digest(
+        d["series_sha256"] = digest(
             s.coverage_cells, s.sensed_cells, s.poses, s.interrupted, s.union_cells
         )
-        d["owner_sha256"] = _digest(result.coverage_owner)
+        d["owner_sha256"] = digest(result.coverage_owner)
         records.append({"run": kwargs, "result": d, "phases_s": result.timing.get("phases_s")})
         print(json.dumps(kwargs), flush=True)
     out.write_text(json.dumps(records, sort_keys=True, default=str))
 
 
-def _diff(a: Any, b: Any, path: str = "") -> list[str]:
+def diff_records(a: Any, b: Any, path: str = "") -> list[str]:
+    """The paths where two JSON-like records differ, with both values (empty: identical)."""
     if isinstance(a, dict) and isinstance(b, dict):
         out = []
         for k in sorted(set(a) | set(b)):
             if k not in a or k not in b:
                 out.append(f"{path}/{k}: only in {'after' if k not in a else 'before'}")
             else:
-                out.extend(_diff(a[k], b[k], f"{path}/{k}"))
+                out.extend(diff_records(a[k], b[k], f"{path}/{k}"))
         return out
     if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
         return [
             d
             for i, (x, y) in enumerate(zip(a, b, strict=True))
-            for d in _diff(x, y, f"{path}[{i}]")
+            for d in diff_records(x, y, f"{path}[{i}]")
         ]
     return [] if a == b else [f"{path}: {a!r} != {b!r}"[:300]]
 
@@ -136,7 +138,7 @@ def main() -> int:
     bad = 0
     decide = {"before": 0.0, "after": 0.0}
     for b, a in zip(before, after, strict=True):
-        diffs = _diff(b["result"], a["result"])
+        diffs = diff_records(b["result"], a["result"])
         label = " ".join(f"{k}={v}" for k, v in b["run"].items())
         for name, rec in (("before", b), ("after", a)):
             decide[name] += float((rec["phases_s"] or {}).get("decide", 0.0))

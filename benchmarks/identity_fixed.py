@@ -18,7 +18,6 @@ full τ; bullet sos and ars on world2 (3 robots, τ = 1421); bullet sos with 16 
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import os
 import subprocess
@@ -26,6 +25,8 @@ import sys
 import tempfile
 from pathlib import Path
 from typing import Any
+
+from identity_check import diff_records, digest  # same folder: run as a script
 
 HERE = Path(__file__).resolve().parents[1]
 STRATEGIES = ("sos", "ars", "prs", "frontier")
@@ -47,17 +48,6 @@ def run_set(quick: bool) -> list[dict[str, Any]]:
     return runs
 
 
-def _digest(*arrays: Any) -> str:
-    import numpy as np
-
-    h = hashlib.sha256()
-    for a in arrays:
-        a = np.ascontiguousarray(a)
-        h.update(str(a.dtype).encode() + str(a.shape).encode())
-        h.update(a.tobytes())
-    return h.hexdigest()
-
-
 def worker(out: Path, quick: bool) -> None:
     """Run the set in this process (whatever ``bullet_search`` PYTHONPATH imports)."""
     from bullet_search.config import RunConfig
@@ -70,31 +60,13 @@ def worker(out: Path, quick: bool) -> None:
         d.pop("timing", None)
         d.pop("provenance", None)
         s = result.series
-        d["series_sha256"] = _digest(
+        d["series_sha256"] = digest(
             s.coverage_cells, s.sensed_cells, s.poses, s.interrupted, s.union_cells
         )
-        d["owner_sha256"] = _digest(result.coverage_owner)
+        d["owner_sha256"] = digest(result.coverage_owner)
         records.append({"run": kwargs, "result": d})
         print(json.dumps(kwargs), flush=True)
     out.write_text(json.dumps(records, sort_keys=True, default=str))
-
-
-def _diff(a: Any, b: Any, path: str = "") -> list[str]:
-    if isinstance(a, dict) and isinstance(b, dict):
-        out = []
-        for k in sorted(set(a) | set(b)):
-            if k not in a or k not in b:
-                out.append(f"{path}/{k}: only in {'after' if k not in a else 'before'}")
-            else:
-                out.extend(_diff(a[k], b[k], f"{path}/{k}"))
-        return out
-    if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
-        return [
-            d
-            for i, (x, y) in enumerate(zip(a, b, strict=True))
-            for d in _diff(x, y, f"{path}[{i}]")
-        ]
-    return [] if a == b else [f"{path}: {a!r} != {b!r}"[:300]]
 
 
 def _records(code: Path, quick: bool, out: Path) -> list[dict[str, Any]]:
@@ -136,7 +108,7 @@ def main() -> int:
             print(f"NOT IN BASELINE {label}")
             bad += 1
             continue
-        diffs = _diff(by_run[key], rec["result"])
+        diffs = diff_records(by_run[key], rec["result"])
         if diffs:
             bad += 1
             print(f"DIFFERENT {label}")
