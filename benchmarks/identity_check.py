@@ -72,6 +72,20 @@ def digest(*arrays: Any) -> str:
     return h.hexdigest()
 
 
+def comparable(result: Any) -> dict[str, Any]:
+    """A run's result without timing and provenance, plus digests of its per-step series and
+    coverage-owner grid: what two checkouts must agree on bit for bit."""
+    d: dict[str, Any] = result.to_dict()
+    d.pop("timing", None)
+    d.pop("provenance", None)
+    s = result.series
+    d["series_sha256"] = digest(
+        s.coverage_cells, s.sensed_cells, s.poses, s.interrupted, s.union_cells
+    )
+    d["owner_sha256"] = digest(result.coverage_owner)
+    return d
+
+
 def worker(out: Path, steps: int, quick: bool) -> None:
     """Run the set in this process (whatever ``bullet_search`` PYTHONPATH imports)."""
     from bullet_search.config import RunConfig
@@ -80,14 +94,7 @@ def worker(out: Path, steps: int, quick: bool) -> None:
     records = []
     for kwargs in run_set(steps, quick):
         result = run(RunConfig(**kwargs))
-        d = result.to_dict()
-        d.pop("timing", None)
-        d.pop("provenance", None)
-        s = result.series
-        d["series_sha256"] = digest(
-            s.coverage_cells, s.sensed_cells, s.poses, s.interrupted, s.union_cells
-        )
-        d["owner_sha256"] = digest(result.coverage_owner)
+        d = comparable(result)
         records.append({"run": kwargs, "result": d, "phases_s": result.timing.get("phases_s")})
         print(json.dumps(kwargs), flush=True)
     out.write_text(json.dumps(records, sort_keys=True, default=str))

@@ -26,7 +26,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from identity_check import diff_records, digest  # same folder: run as a script
+from identity_check import comparable, diff_records  # same folder: run as a script
 
 HERE = Path(__file__).resolve().parents[1]
 STRATEGIES = ("sos", "ars", "prs", "frontier")
@@ -56,15 +56,7 @@ def worker(out: Path, quick: bool) -> None:
     records = []
     for kwargs in run_set(quick):
         result = run(RunConfig(**kwargs))
-        d = result.to_dict()
-        d.pop("timing", None)
-        d.pop("provenance", None)
-        s = result.series
-        d["series_sha256"] = digest(
-            s.coverage_cells, s.sensed_cells, s.poses, s.interrupted, s.union_cells
-        )
-        d["owner_sha256"] = digest(result.coverage_owner)
-        records.append({"run": kwargs, "result": d})
+        records.append({"run": kwargs, "result": comparable(result)})
         print(json.dumps(kwargs), flush=True)
     out.write_text(json.dumps(records, sort_keys=True, default=str))
 
