@@ -36,13 +36,15 @@ class Observer:
         self._meeting_of: list[tuple[int, tuple[int, ...]] | None] = [None] * n
         self._seen_meetings = 0
         self._pooled: list[PooledMap] = []
-        self._pooled_of: list[tuple[int, int]] = []
+        # (cells array, revision) each pooled map was built from; the array itself, not its id():
+        # a freed array's id is reused by the next one, and a stale pool would go unnoticed
+        self._pooled_of: list[tuple[np.ndarray | None, int]] = []
         scale = options.crop_scale
         if scale > 1:  # scale 1 crops come straight from the maps
             reach = int(math.ceil(sim.config.sensing_range_cells)) + 2  # what a step can change
             pad = options.crop_cells // 2 + 1  # crops are single slices
             self._pooled = [PooledMap(world.shape, scale, reach, pad) for _ in range(n)]
-            self._pooled_of = [(-1, -1)] * n
+            self._pooled_of = [(None, -1)] * n
             self._refresh_pooled(set(range(n)))
 
     def after_step(self) -> None:
@@ -76,8 +78,8 @@ class Observer:
         near: list[tuple[PooledMap, np.ndarray, tuple[int, int]]] = []
         for robot in self.sim.robots:
             i, m = robot.robot_id, robot.map
-            key = (id(m.cells), m.revision)
-            if i in rebuild or key[0] != self._pooled_of[i][0]:
+            key = (m.cells, m.revision)
+            if i in rebuild or key[0] is not self._pooled_of[i][0]:
                 self._pooled[i].rebuild(m.cells)
             elif key[1] != self._pooled_of[i][1]:
                 near.append((self._pooled[i], m.cells, self._cell(robot.pose)))

@@ -284,10 +284,13 @@ class SOSAgent(Agent):
             return
         point = cov.zigzag.current_point
         assert point is not None
-        key = (id(cov), cov.zigzag.key)
+        # the coverer itself, not its id(): a freed coverer's id is reused by the next one, which
+        # made runs differ from process to process (the watch carried over to a new region)
+        key = (cov, cov.zigzag.key)
         gap = math.dist(view.xy_m, point)
         last_key, best, since = self._target
-        if key != last_key or gap < best - 2 * self.cell_m:
+        same = isinstance(last_key, tuple) and last_key[0] is cov and last_key[1] == key[1]
+        if not same or gap < best - 2 * self.cell_m:
             self._target = (key, gap, view.step)
         elif view.step - since >= 4 * int(self.params["stuck_steps"]):
             self._target = (None, math.inf, view.step)
