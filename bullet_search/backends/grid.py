@@ -8,6 +8,8 @@ become known as occupied, the rest as free (no occlusion: location-based sensing
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from bullet_search.backends.base import BackendCapabilities, BackendParams, Camera, Footprint
@@ -54,65 +56,85 @@ class GridBackend:
         self._poses = np.asarray(starts, dtype=float).copy()
         r_cells = params.sensing_range_m / world.cell_m
         self.disk = disk_mask(r_cells)
+        self.disk.flags.writeable = False  # footprints hand out views of it
+        self._rows, self._cols = truth_occupied.shape
+        self._occupied = truth_occupied.astype(bool).tobytes()  # one byte per cell, row-major
+        self._last: list[tuple[int, int, Footprint] | None] = [None] * len(self._poses)
         self.radius = self.disk.shape[0] // 2
         self.step_m = params.max_speed_mps * params.dt_s
 
-    def _free(self, xy: np.ndarray) -> bool:
-        rows, cols = self.truth.shape
-        col = int(np.floor(xy[0] / self.cell_m))
-        row = int(np.floor(xy[1] / self.cell_m))
-        if not (0 <= row < rows and 0 <= col < cols):
+    def _free(self, x: float, y: float) -> bool:
+        col = math.floor(x / self.cell_m)
+        row = math.floor(y / self.cell_m)
+        if not (0 <= row < self._rows and 0 <= col < self._cols):
             return False
-        return not self.truth[row, col]
+        return not self._occupied[row * self._cols + col]
 
-    def _move(self, pose: np.ndarray, path: np.ndarray) -> None:
+    def _move(self, pose: np.ndarray, path: list[list[float]]) -> None:
+        """Move along ``path`` by at most a step's budget, in half-cell sub-steps; Python
+        floats with the same operations, in the same order, as the (x, y) array arithmetic
+        this replaced (np.hypot/np.arctan2 kept), so every pose is bit-identical."""
         budget = self.step_m
-        pos = pose[:2].copy()
+        x, y = float(pose[0]), float(pose[1])
         sub = 0.5 * self.cell_m
-        for target in path:
+        for tx, ty in path:
             if budget <= 1e-12:
                 break
-            delta = target - pos
-            dist = float(np.hypot(*delta))
+            dx, dy = tx - x, ty - y
+            dist = float(np.hypot(dx, dy))
             if dist < 1e-12:
                 continue
             travel = min(dist, budget)
-            direction = delta / dist
-            n_sub = max(1, int(np.ceil(travel / sub)))
+            ux, uy = dx / dist, dy / dist
+            n_sub = max(1, math.ceil(travel / sub))
             moved = 0.0
             for k in range(1, n_sub + 1):
-                cand = pos + direction * (travel * k / n_sub)
-                if not self._free(cand):
+                along = travel * k / n_sub
+                if not self._free(x + ux * along, y + uy * along):
                     budget = 0.0
                     break
-                moved = travel * k / n_sub
-            pose[2] = float(np.arctan2(direction[1], direction[0]))
-            pos = pos + direction * moved
+                moved = along
+            pose[2] = float(np.arctan2(uy, ux))
+            x, y = x + ux * moved, y + uy * moved
             budget -= travel if budget > 0 else 0.0
             if moved < travel:
                 break
-        pose[:2] = pos
+        pose[0], pose[1] = x, y
 
     def drive(self, paths: list[np.ndarray | None]) -> None:
         for i, path in enumerate(paths):
             if path is not None and len(path):
-                self._move(self._poses[i], np.asarray(path, dtype=float))
+                self._move(self._poses[i], np.asarray(path, dtype=float).tolist())
 
     def poses(self) -> np.ndarray:
         return self._poses.copy()
 
     def sense(self) -> list[Footprint]:
-        rows, cols = self.truth.shape
+        """Each robot's disk, clipped to the world. A robot still in the cell of its last
+        footprint gets that footprint again (the world is static: the same cells; its arrays
+        are read-only)."""
+        rows, cols = self._rows, self._cols
         rad = self.radius
         out = []
-        for x, y, _ in self._poses:
-            rc = int(np.floor(y / self.cell_m))
-            cc = int(np.floor(x / self.cell_m))
+        for i, (x, y, _) in enumerate(self._poses.tolist()):
+            rc = math.floor(y / self.cell_m)
+            cc = math.floor(x / self.cell_m)
+            last = self._last[i] if i < len(self._last) else None
+            if last is not None and last[0] == rc and last[1] == cc:
+                out.append(last[2])
+                continue
             r0, r1 = max(rc - rad, 0), min(rc + rad + 1, rows)
             c0, c1 = max(cc - rad, 0), min(cc + rad + 1, cols)
             disk = self.disk[r0 - (rc - rad) : r1 - (rc - rad), c0 - (cc - rad) : c1 - (cc - rad)]
             occ_window = self.truth[r0:r1, c0:c1]
-            out.append(Footprint(r0, c0, disk & ~occ_window, disk & occ_window))
+            free = disk > occ_window  # disk & ~occupied
+            occupied = disk & occ_window
+            free.flags.writeable = False
+            occupied.flags.writeable = False
+            fp = Footprint(r0, c0, free, occupied, sensed_mask=disk)
+            if i < len(self._last):
+                self._last[i] = (rc, cc, fp)
+            out.append(fp)
         return out
 
     def close(self) -> None:

@@ -116,6 +116,13 @@ class CoverageTracker:
         self.sensed_cells = np.zeros(n_robots, dtype=np.int64)
         self.last_split = np.zeros((n_robots, 3), dtype=np.int64)
         """The last update's new-to-self cells per robot: covered, obstacle, others."""
+        self._first_flat = self.first_any.reshape(-1)  # views on the same cells
+        self._free_flat = np.ascontiguousarray(truth_free, dtype=bool).reshape(-1)
+        words = self.sensed_bits.words
+        self._planes = (
+            [] if self.sensed_bits.packed else [words[i].reshape(-1) for i in range(n_robots)]
+        )
+        self._offsets: dict[tuple[int, int], np.ndarray] = {}  # window shape -> flat offsets
 
     @property
     def sensed_any(self) -> np.ndarray:
@@ -128,24 +135,46 @@ class CoverageTracker:
         return np.where(self.truth_free, self.first_any, np.int16(-1)).astype(np.int16)
 
     def update(self, footprints: list[Footprint]) -> np.ndarray:
-        """Add one step's footprints; return each robot's newly first-sensed free cell count."""
-        gained = np.zeros(len(footprints), dtype=np.int64)
+        """Add one step's footprints; return each robot's newly first-sensed free cell count.
+
+        A footprint with nothing new to its robot (a robot that stayed in its cell, or went
+        back over its own cells) costs two numpy calls; the rest only runs on new cells.
+        """
+        n = len(footprints)
+        gained = np.zeros(n, dtype=np.int64)
         bits = self.sensed_bits
+        split = self.last_split
+        split[:] = 0
+        cols = self.truth_free.shape[1]
         for i, fp in enumerate(footprints):
             sl = fp.slices
-            free_truth = self.truth_free[sl]
-            new = fp.free | fp.occupied
-            new &= ~bits.window(i, *sl)
-            bits.add(i, *sl, new)
-            first = self.first_any[sl]
-            new_first = new & (first < 0)
-            first[new_first] = i
-            n_new = int(np.count_nonzero(new))
-            explored = int(np.count_nonzero(new_first))
-            covered = int(np.count_nonzero(new_first & free_truth))
-            self.sensed_cells[i] += int(np.count_nonzero(new & free_truth))
+            new = fp.sensed > bits.window(i, *sl)  # sensed now, not before
+            local = np.flatnonzero(new)
+            n_new = int(local.size)
+            if not n_new:
+                continue
+            # the new cells' flat indices in the world grid: a few gathers instead of
+            # window-sized numpy calls (the new cells are a thin crescent of the window)
+            h, w = new.shape
+            offsets = self._offsets.get((h, w))
+            if offsets is None:
+                offsets = self._offsets[(h, w)] = (
+                    np.arange(h)[:, None] * cols + np.arange(w)[None, :]
+                ).reshape(-1)
+            cells = offsets[local] + (fp.row0 * cols + fp.col0)
+            if bits.packed:
+                bits.add(i, *sl, new)
+            else:
+                self._planes[i][cells] = True
+            fresh = cells[self._first_flat[cells] < 0]
+            explored = int(fresh.size)
+            covered = 0
+            if explored:
+                self._first_flat[fresh] = i
+                covered = int(np.count_nonzero(self._free_flat[fresh]))
+            self.sensed_cells[i] += int(np.count_nonzero(self._free_flat[cells]))
             self.explored_cells[i] += explored
-            self.last_split[i] = (covered, explored - covered, n_new - explored)
+            split[i] = (covered, explored - covered, n_new - explored)
             gained[i] = covered
         self.coverage_cells += gained
         return gained

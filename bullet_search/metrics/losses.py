@@ -36,10 +36,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bullet_search.metrics.cellcrescent import CellCrescents, crescent_window, disk_window
 from bullet_search.metrics.coverage import RobotSensed, SensedBits
 from bullet_search.world.footprint import Footprint
 
-BUCKETS = (
+BUCKETS = (  # the first three in this order: LossLedger.credit adds them as one slice
     "covered",
     "obstacle",
     "others",
@@ -91,28 +92,6 @@ def sensing_centre_cells(x_m: float, y_m: float, cell_m: float, snap: bool) -> t
     if snap:
         return (math.floor(cx) + 0.5, math.floor(cy) + 0.5)
     return (cx, cy)
-
-
-def disk_window(
-    centre: tuple[float, float], r_cells: float, row0: int, col0: int, shape: tuple[int, int]
-) -> np.ndarray:
-    """Bool window: cells (row0.., col0..) whose centre is within ``r_cells`` of ``centre``."""
-    rows = row0 + np.arange(shape[0]) + 0.5 - centre[1]
-    cols = col0 + np.arange(shape[1]) + 0.5 - centre[0]
-    return (rows[:, None] ** 2 + cols[None, :] ** 2) <= r_cells**2 + 1e-9
-
-
-def crescent_window(
-    centre: tuple[float, float], previous: tuple[float, float] | None, r_cells: float
-) -> tuple[int, int, int, int]:
-    """(row0, row1, col0, col1): the window of both disks with a one-cell margin."""
-    xs = [centre[0]] + ([] if previous is None else [previous[0]])
-    ys = [centre[1]] + ([] if previous is None else [previous[1]])
-    row0 = int(math.floor(min(ys) - r_cells)) - 1
-    col0 = int(math.floor(min(xs) - r_cells)) - 1
-    row1 = int(math.ceil(max(ys) + r_cells)) + 1
-    col1 = int(math.ceil(max(xs) + r_cells)) + 1
-    return row0, row1, col0, col1
 
 
 def crescent_counts(
@@ -232,17 +211,15 @@ def _split(
     mine = sensed_before[r_lo:r_hi, c_lo:c_hi] & inside
     own = int(np.count_nonzero(mine))
     new = 0
-    sl = footprint.slices
-    fr0, fc0 = max(sl[0].start, r_lo), max(sl[1].start, c_lo)
-    fr1, fc1 = min(sl[0].stop, r_hi), min(sl[1].stop, c_hi)
+    fp_r0, fp_c0 = footprint.row0, footprint.col0
+    fp_h, fp_w = footprint.free.shape
+    fr0, fc0 = max(fp_r0, r_lo), max(fp_c0, c_lo)
+    fr1, fc1 = min(fp_r0 + fp_h, r_hi), min(fp_c0 + fp_w, c_hi)
     if fr0 < fr1 and fc0 < fc1 and own < n_inside:
-        fp_rows = slice(fr0 - sl[0].start, fr1 - sl[0].start)
-        fp_cols = slice(fc0 - sl[1].start, fc1 - sl[1].start)
+        now = footprint.sensed[fr0 - fp_r0 : fr1 - fp_r0, fc0 - fp_c0 : fc1 - fp_c0]
         win = (slice(fr0 - r_lo, fr1 - r_lo), slice(fc0 - c_lo, fc1 - c_lo))
-        now = footprint.free[fp_rows, fp_cols] | footprint.occupied[fp_rows, fp_cols]
-        now &= inside[win]
-        now &= ~mine[win]
-        new = int(np.count_nonzero(now))
+        not_mine = inside[win] > mine[win]  # inside & ~mine (mine lies inside)
+        new = int(np.count_nonzero(now & not_mine))
     unsensed = n_inside - own - new
     return total, total - n_inside, own, unsensed, new
 
@@ -263,6 +240,7 @@ class LossLedger:
         self._masks: dict[
             tuple, tuple[np.ndarray, int]
         ] = {}  # crescents of cell-centred disks (grid)
+        self._cells = CellCrescents(self.r, grid_shape)  # the same, as cell offsets
         self.steps = 0
 
     @property
@@ -316,6 +294,11 @@ class LossLedger:
             if not all(abs(v % 1.0 - 0.5) < 1e-9 for c in centres for v in c):
                 exact.append((i, previous, before))
                 continue
+            if isinstance(before, np.ndarray) and before.flags.c_contiguous:
+                # flat gathers of the crescent's cells (metrics/cellcrescent.py), same counts
+                counts = self._cells.counts(motion.centre_cells, previous, before, footprints[i])
+                self._book(i, motion, counts, initial)
+                continue
             counts = crescent_counts(
                 motion.centre_cells,
                 previous,
@@ -359,17 +342,17 @@ class LossLedger:
 
     def credit(self, split: np.ndarray) -> None:
         """Add the gained cells: ``split`` (N, 3) = new-to-self covered, obstacle, others."""
-        for i, (covered, obstacle, others) in enumerate(np.asarray(split, dtype=np.int64)):
-            gained = int(covered + obstacle + others)
-            self._add(i, "covered", covered)
-            self._add(i, "obstacle", obstacle)
-            self._add(i, "others", others)
-            bucket = self._pending_shortfall_bucket[i]
+        split = np.asarray(split, dtype=np.int64)
+        k = self._index
+        self.buckets[:, k["covered"] : k["others"] + 1] += split  # BUCKETS' first three
+        gained = split.sum(axis=1).tolist()
+        shadow = k["shadow"]
+        for i, bucket in enumerate(self._pending_shortfall_bucket):
             if bucket is not None:
-                self._add(i, bucket, self._pending_potential[i] - gained)
+                self.buckets[i, k[bucket]] += self._pending_potential[i] - gained[i]
             else:
                 # gains outside the crescent (e.g. an earlier shadow now in view) net off shadow
-                self._add(i, "shadow", -(gained - int(self._pending_new_in_crescent[i])))
+                self.buckets[i, shadow] += -(gained[i] - int(self._pending_new_in_crescent[i]))
 
     def finish(self, tau: int, area_max_cells: int) -> list[dict[str, float]]:
         """Close the books: ``unrun`` steps and the truncation of A(τ); per-robot bucket dicts."""
