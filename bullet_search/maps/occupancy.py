@@ -12,8 +12,6 @@ import numpy as np
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.world.footprint import Footprint
 
-assert UNKNOWN < FREE < OCCUPIED  # integrate() raises cells with np.maximum
-
 
 class OccupancyMap:
     """A uint8 grid (rows, cols) plus a revision counter bumped whenever an obstacle appears."""
@@ -30,23 +28,19 @@ class OccupancyMap:
         return rows, cols
 
     def integrate(self, footprint: Footprint) -> int:
-        """Add one sensed footprint; return how many cells became known.
-
-        With UNKNOWN < FREE < OCCUPIED a reading raises a cell to its code and never lowers
-        it (occupied stays occupied): the window becomes ``max(window, code)``, and the cells
-        that change are those the reading raises (three numpy calls when nothing is new).
-        """
+        """Add one sensed footprint; return how many cells became known."""
         window = self.cells[footprint.slices]
-        code = footprint.free.view(np.uint8) * np.uint8(FREE)
-        np.copyto(code, np.uint8(OCCUPIED), where=footprint.occupied)
-        raised = code > window
-        gained = int(np.count_nonzero(raised))
-        if not gained:
-            return 0
-        if np.any(raised & footprint.occupied):
+        unknown = window == UNKNOWN
+        new_free = footprint.free & unknown
+        new_occ = footprint.occupied & (window != OCCUPIED)
+        window[new_free] = FREE
+        n_occ = int(np.count_nonzero(new_occ))
+        if n_occ:
+            window[new_occ] = OCCUPIED
             self.obstacle_revision += 1
-        np.maximum(window, code, out=window)
-        self.revision += 1
+        gained = int(np.count_nonzero(new_free)) + n_occ
+        if gained:
+            self.revision += 1
         return gained
 
     def replace(self, cells: np.ndarray) -> None:
