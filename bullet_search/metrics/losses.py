@@ -77,6 +77,13 @@ class StepMotion:
     reason: str | None
 
 
+def _cell_centred(centre: tuple[float, float] | None) -> bool:
+    """Whether a sensing centre (x, y in cells) is a cell centre (None: no centre, true)."""
+    if centre is None:
+        return True
+    return abs(centre[0] % 1.0 - 0.5) < 1e-9 and abs(centre[1] % 1.0 - 0.5) < 1e-9
+
+
 def interruption_bucket(reason: str) -> str:
     """The loss bucket of an interruption reason (the loop's breakdown keys)."""
     if reason == "meeting":
@@ -290,8 +297,7 @@ class LossLedger:
                 if isinstance(sensed_before, SensedBits)
                 else sensed_before[i]
             )
-            centres = [motion.centre_cells] + ([] if previous is None else [previous])
-            if not all(abs(v % 1.0 - 0.5) < 1e-9 for c in centres for v in c):
+            if not (_cell_centred(motion.centre_cells) and _cell_centred(previous)):
                 exact.append((i, previous, before))
                 continue
             if isinstance(before, np.ndarray) and before.flags.c_contiguous:
@@ -375,13 +381,15 @@ def step_motions(
 ) -> list[StepMotion]:
     """Each robot's ``StepMotion`` from its poses before and after the step (x_m, y_m, yaw)."""
     out = []
-    for i, pose in enumerate(np.asarray(poses, dtype=float)):
-        centre = sensing_centre_cells(pose[0], pose[1], cell_m, snap_to_cell)
-        if previous_poses is None:
-            out.append(StepMotion(centre, 0.0, 0.0, None))
-            continue
-        prev = previous_poses[i]
-        moved = float(np.hypot(pose[0] - prev[0], pose[1] - prev[1])) / cell_m
-        turn = abs((float(pose[2] - prev[2]) + math.pi) % (2 * math.pi) - math.pi)
+    pose_rows = np.asarray(poses, dtype=float).tolist()  # floats: the same arithmetic, faster
+    if previous_poses is None:
+        for x, y, _ in pose_rows:
+            out.append(StepMotion(sensing_centre_cells(x, y, cell_m, snap_to_cell), 0.0, 0.0, None))
+        return out
+    prev_rows = np.asarray(previous_poses, dtype=float).tolist()
+    for i, ((x, y, yaw), (px, py, pyaw)) in enumerate(zip(pose_rows, prev_rows, strict=True)):
+        centre = sensing_centre_cells(x, y, cell_m, snap_to_cell)
+        moved = float(np.hypot(x - px, y - py)) / cell_m
+        turn = abs((yaw - pyaw + math.pi) % (2 * math.pi) - math.pi)
         out.append(StepMotion(centre, moved, turn, reasons.get(i)))
     return out
