@@ -40,7 +40,7 @@ from bullet_search.metrics.cellcrescent import CellCrescents, crescent_window, d
 from bullet_search.metrics.coverage import RobotSensed, SensedBits
 from bullet_search.world.footprint import Footprint
 
-BUCKETS = (  # the first three in this order: LossLedger.credit adds them as one slice
+BUCKETS = (
     "covered",
     "obstacle",
     "others",
@@ -238,12 +238,14 @@ class LossLedger:
         self.r = float(r_cells)
         self.gamma = float(gamma)
         self.grid_shape = grid_shape
-        self.buckets = np.zeros((n_robots, len(BUCKETS)))
+        # per robot, per bucket: Python floats (the same double additions as a float64
+        # array, without a numpy scalar round trip per booking)
+        self._books = [[0.0] * len(BUCKETS) for _ in range(n_robots)]
         self._index = {name: k for k, name in enumerate(BUCKETS)}
         self._previous: list[tuple[float, float] | None] = [None] * n_robots
-        self._pending_new_in_crescent = np.zeros(n_robots, dtype=np.int64)
+        self._pending_new_in_crescent = [0] * n_robots
         self._pending_shortfall_bucket: list[str | None] = [None] * n_robots
-        self._pending_potential = np.zeros(n_robots)
+        self._pending_potential = [0.0] * n_robots
         self._masks: dict[
             tuple, tuple[np.ndarray, int]
         ] = {}  # crescents of cell-centred disks (grid)
@@ -255,8 +257,13 @@ class LossLedger:
         """2 γ r: what a robot moving γ cells can newly sense per step."""
         return 2.0 * self.gamma * self.r
 
+    @property
+    def buckets(self) -> np.ndarray:
+        """(N, len(BUCKETS)) float: the books so far (a new array)."""
+        return np.array(self._books, dtype=float)
+
     def _add(self, i: int, name: str, value: float) -> None:
-        self.buckets[i, self._index[name]] += value
+        self._books[i][self._index[name]] += value
 
     def observe(
         self,
@@ -348,24 +355,34 @@ class LossLedger:
 
     def credit(self, split: np.ndarray) -> None:
         """Add the gained cells: ``split`` (N, 3) = new-to-self covered, obstacle, others."""
-        split = np.asarray(split, dtype=np.int64)
         k = self._index
-        self.buckets[:, k["covered"] : k["others"] + 1] += split  # BUCKETS' first three
-        gained = split.sum(axis=1).tolist()
-        shadow = k["shadow"]
-        for i, bucket in enumerate(self._pending_shortfall_bucket):
+        covered_k, obstacle_k, others_k, shadow_k = (
+            k["covered"],
+            k["obstacle"],
+            k["others"],
+            k["shadow"],
+        )
+        rows = np.asarray(split, dtype=np.int64).tolist()
+        for i, (covered, obstacle, others) in enumerate(rows):
+            books = self._books[i]
+            gained = covered + obstacle + others
+            books[covered_k] += covered
+            books[obstacle_k] += obstacle
+            books[others_k] += others
+            bucket = self._pending_shortfall_bucket[i]
             if bucket is not None:
-                self.buckets[i, k[bucket]] += self._pending_potential[i] - gained[i]
+                books[k[bucket]] += self._pending_potential[i] - gained
             else:
                 # gains outside the crescent (e.g. an earlier shadow now in view) net off shadow
-                self.buckets[i, shadow] += -(gained[i] - int(self._pending_new_in_crescent[i]))
+                books[shadow_k] += -(gained - self._pending_new_in_crescent[i])
 
     def finish(self, tau: int, area_max_cells: int) -> list[dict[str, float]]:
         """Close the books: ``unrun`` steps and the truncation of A(τ); per-robot bucket dicts."""
         out = []
         continuous = math.pi * self.r**2 + self.step_potential * tau
-        for i in range(self.buckets.shape[0]):
-            row = self.buckets[i].copy()
+        books = self.buckets
+        for i in range(books.shape[0]):
+            row = books[i].copy()
             row[self._index["unrun"]] += self.step_potential * (tau - self.steps)
             row[self._index["slack"]] += area_max_cells - continuous
             out.append({name: round(float(row[k]), 6) for k, name in enumerate(BUCKETS)})
