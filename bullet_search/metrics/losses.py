@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from bullet_search.metrics.cellcrescent import CellCrescents, crescent_window, disk_window
 from bullet_search.metrics.coverage import RobotSensed, SensedBits
 from bullet_search.world.footprint import Footprint
 
@@ -76,6 +77,13 @@ class StepMotion:
     reason: str | None
 
 
+def _cell_centred(centre: tuple[float, float] | None) -> bool:
+    """Whether a sensing centre (x, y in cells) is a cell centre (None: no centre, true)."""
+    if centre is None:
+        return True
+    return abs(centre[0] % 1.0 - 0.5) < 1e-9 and abs(centre[1] % 1.0 - 0.5) < 1e-9
+
+
 def interruption_bucket(reason: str) -> str:
     """The loss bucket of an interruption reason (the loop's breakdown keys)."""
     if reason == "meeting":
@@ -91,28 +99,6 @@ def sensing_centre_cells(x_m: float, y_m: float, cell_m: float, snap: bool) -> t
     if snap:
         return (math.floor(cx) + 0.5, math.floor(cy) + 0.5)
     return (cx, cy)
-
-
-def disk_window(
-    centre: tuple[float, float], r_cells: float, row0: int, col0: int, shape: tuple[int, int]
-) -> np.ndarray:
-    """Bool window: cells (row0.., col0..) whose centre is within ``r_cells`` of ``centre``."""
-    rows = row0 + np.arange(shape[0]) + 0.5 - centre[1]
-    cols = col0 + np.arange(shape[1]) + 0.5 - centre[0]
-    return (rows[:, None] ** 2 + cols[None, :] ** 2) <= r_cells**2 + 1e-9
-
-
-def crescent_window(
-    centre: tuple[float, float], previous: tuple[float, float] | None, r_cells: float
-) -> tuple[int, int, int, int]:
-    """(row0, row1, col0, col1): the window of both disks with a one-cell margin."""
-    xs = [centre[0]] + ([] if previous is None else [previous[0]])
-    ys = [centre[1]] + ([] if previous is None else [previous[1]])
-    row0 = int(math.floor(min(ys) - r_cells)) - 1
-    col0 = int(math.floor(min(xs) - r_cells)) - 1
-    row1 = int(math.ceil(max(ys) + r_cells)) + 1
-    col1 = int(math.ceil(max(xs) + r_cells)) + 1
-    return row0, row1, col0, col1
 
 
 def crescent_counts(
@@ -232,17 +218,15 @@ def _split(
     mine = sensed_before[r_lo:r_hi, c_lo:c_hi] & inside
     own = int(np.count_nonzero(mine))
     new = 0
-    sl = footprint.slices
-    fr0, fc0 = max(sl[0].start, r_lo), max(sl[1].start, c_lo)
-    fr1, fc1 = min(sl[0].stop, r_hi), min(sl[1].stop, c_hi)
+    fp_r0, fp_c0 = footprint.row0, footprint.col0
+    fp_h, fp_w = footprint.free.shape
+    fr0, fc0 = max(fp_r0, r_lo), max(fp_c0, c_lo)
+    fr1, fc1 = min(fp_r0 + fp_h, r_hi), min(fp_c0 + fp_w, c_hi)
     if fr0 < fr1 and fc0 < fc1 and own < n_inside:
-        fp_rows = slice(fr0 - sl[0].start, fr1 - sl[0].start)
-        fp_cols = slice(fc0 - sl[1].start, fc1 - sl[1].start)
+        now = footprint.sensed[fr0 - fp_r0 : fr1 - fp_r0, fc0 - fp_c0 : fc1 - fp_c0]
         win = (slice(fr0 - r_lo, fr1 - r_lo), slice(fc0 - c_lo, fc1 - c_lo))
-        now = footprint.free[fp_rows, fp_cols] | footprint.occupied[fp_rows, fp_cols]
-        now &= inside[win]
-        now &= ~mine[win]
-        new = int(np.count_nonzero(now))
+        not_mine = inside[win] > mine[win]  # inside & ~mine (mine lies inside)
+        new = int(np.count_nonzero(now & not_mine))
     unsensed = n_inside - own - new
     return total, total - n_inside, own, unsensed, new
 
@@ -254,15 +238,18 @@ class LossLedger:
         self.r = float(r_cells)
         self.gamma = float(gamma)
         self.grid_shape = grid_shape
-        self.buckets = np.zeros((n_robots, len(BUCKETS)))
+        # per robot, per bucket: Python floats (the same double additions as a float64
+        # array, without a numpy scalar round trip per booking)
+        self._books = [[0.0] * len(BUCKETS) for _ in range(n_robots)]
         self._index = {name: k for k, name in enumerate(BUCKETS)}
         self._previous: list[tuple[float, float] | None] = [None] * n_robots
-        self._pending_new_in_crescent = np.zeros(n_robots, dtype=np.int64)
+        self._pending_new_in_crescent = [0] * n_robots
         self._pending_shortfall_bucket: list[str | None] = [None] * n_robots
-        self._pending_potential = np.zeros(n_robots)
+        self._pending_potential = [0.0] * n_robots
         self._masks: dict[
             tuple, tuple[np.ndarray, int]
         ] = {}  # crescents of cell-centred disks (grid)
+        self._cells = CellCrescents(self.r, grid_shape)  # the same, as cell offsets
         self.steps = 0
 
     @property
@@ -270,8 +257,13 @@ class LossLedger:
         """2 γ r: what a robot moving γ cells can newly sense per step."""
         return 2.0 * self.gamma * self.r
 
+    @property
+    def buckets(self) -> np.ndarray:
+        """(N, len(BUCKETS)) float: the books so far (a new array)."""
+        return np.array(self._books, dtype=float)
+
     def _add(self, i: int, name: str, value: float) -> None:
-        self.buckets[i, self._index[name]] += value
+        self._books[i][self._index[name]] += value
 
     def observe(
         self,
@@ -312,9 +304,13 @@ class LossLedger:
                 if isinstance(sensed_before, SensedBits)
                 else sensed_before[i]
             )
-            centres = [motion.centre_cells] + ([] if previous is None else [previous])
-            if not all(abs(v % 1.0 - 0.5) < 1e-9 for c in centres for v in c):
+            if not (_cell_centred(motion.centre_cells) and _cell_centred(previous)):
                 exact.append((i, previous, before))
+                continue
+            if isinstance(before, np.ndarray) and before.flags.c_contiguous:
+                # flat gathers of the crescent's cells (metrics/cellcrescent.py), same counts
+                counts = self._cells.counts(motion.centre_cells, previous, before, footprints[i])
+                self._book(i, motion, counts, initial)
                 continue
             counts = crescent_counts(
                 motion.centre_cells,
@@ -359,24 +355,34 @@ class LossLedger:
 
     def credit(self, split: np.ndarray) -> None:
         """Add the gained cells: ``split`` (N, 3) = new-to-self covered, obstacle, others."""
-        for i, (covered, obstacle, others) in enumerate(np.asarray(split, dtype=np.int64)):
-            gained = int(covered + obstacle + others)
-            self._add(i, "covered", covered)
-            self._add(i, "obstacle", obstacle)
-            self._add(i, "others", others)
+        k = self._index
+        covered_k, obstacle_k, others_k, shadow_k = (
+            k["covered"],
+            k["obstacle"],
+            k["others"],
+            k["shadow"],
+        )
+        rows = np.asarray(split, dtype=np.int64).tolist()
+        for i, (covered, obstacle, others) in enumerate(rows):
+            books = self._books[i]
+            gained = covered + obstacle + others
+            books[covered_k] += covered
+            books[obstacle_k] += obstacle
+            books[others_k] += others
             bucket = self._pending_shortfall_bucket[i]
             if bucket is not None:
-                self._add(i, bucket, self._pending_potential[i] - gained)
+                books[k[bucket]] += self._pending_potential[i] - gained
             else:
                 # gains outside the crescent (e.g. an earlier shadow now in view) net off shadow
-                self._add(i, "shadow", -(gained - int(self._pending_new_in_crescent[i])))
+                books[shadow_k] += -(gained - self._pending_new_in_crescent[i])
 
     def finish(self, tau: int, area_max_cells: int) -> list[dict[str, float]]:
         """Close the books: ``unrun`` steps and the truncation of A(τ); per-robot bucket dicts."""
         out = []
         continuous = math.pi * self.r**2 + self.step_potential * tau
-        for i in range(self.buckets.shape[0]):
-            row = self.buckets[i].copy()
+        books = self.buckets
+        for i in range(books.shape[0]):
+            row = books[i].copy()
             row[self._index["unrun"]] += self.step_potential * (tau - self.steps)
             row[self._index["slack"]] += area_max_cells - continuous
             out.append({name: round(float(row[k]), 6) for k, name in enumerate(BUCKETS)})
@@ -392,13 +398,15 @@ def step_motions(
 ) -> list[StepMotion]:
     """Each robot's ``StepMotion`` from its poses before and after the step (x_m, y_m, yaw)."""
     out = []
-    for i, pose in enumerate(np.asarray(poses, dtype=float)):
-        centre = sensing_centre_cells(pose[0], pose[1], cell_m, snap_to_cell)
-        if previous_poses is None:
-            out.append(StepMotion(centre, 0.0, 0.0, None))
-            continue
-        prev = previous_poses[i]
-        moved = float(np.hypot(pose[0] - prev[0], pose[1] - prev[1])) / cell_m
-        turn = abs((float(pose[2] - prev[2]) + math.pi) % (2 * math.pi) - math.pi)
+    pose_rows = np.asarray(poses, dtype=float).tolist()  # floats: the same arithmetic, faster
+    if previous_poses is None:
+        for x, y, _ in pose_rows:
+            out.append(StepMotion(sensing_centre_cells(x, y, cell_m, snap_to_cell), 0.0, 0.0, None))
+        return out
+    prev_rows = np.asarray(previous_poses, dtype=float).tolist()
+    for i, ((x, y, yaw), (px, py, pyaw)) in enumerate(zip(pose_rows, prev_rows, strict=True)):
+        centre = sensing_centre_cells(x, y, cell_m, snap_to_cell)
+        moved = float(np.hypot(x - px, y - py)) / cell_m
+        turn = abs((yaw - pyaw + math.pi) % (2 * math.pi) - math.pi)
         out.append(StepMotion(centre, moved, turn, reasons.get(i)))
     return out
