@@ -273,6 +273,9 @@ class ZigzagCoverer:
         clearance_m: float = 0.0,
         end_inset_m: float | None = None,
         bug_max_steps: int = 20_000,
+        defer_detour_m: float | None = None,
+        defer_passes: int = 3,
+        revisit_deferred: bool = True,
         obstacles: ObstacleSource | None = None,
         outside: OutsidePolicy | None = None,
         reachable: Reachability | None = None,
@@ -294,6 +297,13 @@ class ZigzagCoverer:
         self.lane_index = 0
         self.point_index = 0
         self.skipped: list[np.ndarray] = []
+        self.defer_detour_m = defer_detour_m
+        self.defer_passes = int(defer_passes)
+        self.revisit_deferred = bool(revisit_deferred)
+        self.deferred: list[np.ndarray] = []  # lane pieces behind long detours, for later
+        self.passes = 0  # passes over deferred pieces begun
+        self.deferrals = 0  # lane pieces deferred
+        self._pos = np.zeros(2) if start is None else start.copy()  # the robot when last asked
 
     # state ---------------------------------------------------------------------------
     @property
@@ -321,9 +331,18 @@ class ZigzagCoverer:
         """Count the pending point as done."""
         self.point_index += 1
         if self.point_index >= len(self.lanes[self.lane_index]):
-            self.lane_index += 1
-            self.point_index = 0
+            self._next_lane()
         self.detours.reset()
+
+    def _next_lane(self) -> None:
+        self.lane_index += 1
+        self.point_index = 0
+        if self.done and self.deferred:
+            if self.revisit_deferred:
+                self._begin_pass()
+            else:  # left to the caller (SOS: the remnants, sampled by seeds)
+                self.skipped.extend(p for piece in self.deferred for p in piece)
+                self.deferred = []
 
     def skip_current(self) -> None:
         """Give up the pending point (e.g. the caller found it unreachable in practice)."""
@@ -337,6 +356,7 @@ class ZigzagCoverer:
     ) -> np.ndarray | None:
         """The lane point to head for now, or None when the pattern is finished."""
         pos = np.asarray(position_m, dtype=float).reshape(2)
+        self._pos = pos.copy()
         return self._next_target(pos, known_map, self.obstacles(known_map))
 
     def _next_target(
@@ -376,6 +396,7 @@ class ZigzagCoverer:
         sample). Otherwise a detour to the target (``detours``), kept while it stays clear.
         """
         pos = np.asarray(position_m, dtype=float).reshape(2)
+        self._pos = pos.copy()
         blocked = self.obstacles(known_map)
         for _ in range(4 * sum(len(lane) for lane in self.lanes) + 1):
             target = self._next_target(pos, known_map, blocked)
@@ -385,9 +406,64 @@ class ZigzagCoverer:
                 return self._lane_run(target, blocked)
             path = self.detours.path(pos, target, blocked, self.key)
             if path is not None:
+                if self._defer_long_detour(pos, target, path, blocked):
+                    continue
                 return path
             self.skip_current()
         return None
+
+    # deferral ------------------------------------------------------------------------------
+    def _defer_long_detour(
+        self, pos: np.ndarray, target: np.ndarray, path: np.ndarray, blocked: np.ndarray
+    ) -> bool:
+        """Leave for later the lane points behind a long detour; True when some were deferred.
+
+        A detour longer than the straight line by more than ``defer_detour_m`` (round the end
+        of a wall that cuts the region) re-senses the robot's own cells all the way there and,
+        on the next lane, all the way back: a region cut by a wall would cost that once per
+        lane. Instead the points of this lane from the pending one up to the first point the
+        robot sees in a straight line are deferred; with none such, the rest of the lane is,
+        and the pattern turns onto the next lane on the robot's side. When the lanes are done
+        the deferred pieces are covered as a new pass (``_begin_pass``), at most
+        ``defer_passes`` times; after that a detour is always taken.
+        """
+        if self.defer_detour_m is None or self.passes >= self.defer_passes:
+            return False
+        pts = np.vstack([pos.reshape(1, 2), path])
+        length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+        if length - float(np.hypot(*(target - pos))) <= self.defer_detour_m:
+            return False
+        lane = self.lanes[self.lane_index]
+        j = self.point_index + 1
+        while j < len(lane) and segment_blocked_m(pos, lane[j], blocked, self.cell_m):
+            j += 1
+        self.deferred.append(lane[self.point_index : j].copy())
+        self.deferrals += 1
+        self.detours.reset()
+        if j < len(lane):
+            self.point_index = j
+        else:
+            self._next_lane()
+        return True
+
+    def _begin_pass(self) -> None:
+        """The deferred pieces become the next lanes: nearest end first, from the end of the
+        previous one (the robot is there when it gets to them), each driven from that end."""
+        pieces = self.deferred
+        self.deferred = []
+        self.passes += 1
+        at = self._pos
+        while pieces:
+            starts = np.array([p[0] for p in pieces])
+            ends = np.array([p[-1] for p in pieces])
+            d0 = np.hypot(*(starts - at).T)
+            d1 = np.hypot(*(ends - at).T)
+            k = int(np.argmin(np.minimum(d0, d1)))
+            piece = pieces.pop(k)
+            if d1[k] < d0[k] - _EPS:
+                piece = piece[::-1].copy()
+            self.lanes.append(piece)
+            at = piece[-1]
 
     def _lane_run(self, target: np.ndarray, blocked: np.ndarray) -> np.ndarray:
         """[target, farthest point of the lane reachable along the lane without a block]."""

@@ -142,7 +142,8 @@ class SOSAgent(Agent):
         self._replanned = False  # re-planned since the robot last made progress
         self.phase_steps: dict[str, int] = {}  # steps decided per phase ("travel": to a region)
         self._anchor = (np.zeros(2), 0)
-        self._target: tuple[object, float, int] = (None, math.inf, 0)  # lane point, best, step
+        # lane point, its best gap, the step of that best, extra steps allowed (a detour)
+        self._target: tuple[object, float, int, float] = (None, math.inf, 0, 0.0)
         self._last_pos = np.full(2, np.inf)
         self._followed = False
         self._begun_step = -1
@@ -272,15 +273,20 @@ class SOSAgent(Agent):
         self._watch_target(view)
 
     def _watch_target(self, view: RobotView) -> None:
-        """Give up a lane point the robot gets no nearer to for 4 x ``stuck_steps``.
+        """Give up a lane point the robot gets no nearer to for 4 x ``stuck_steps`` (plus, on a
+        detour, twice the steps the longest plan of that detour takes to drive).
 
         A robot can move without progress: detours round a thin wall planned through a
         diagonal gap between its cells, alternating sides, kept a robot swinging 4 m to and fro
-        above the wall for 1,500 steps (world3, N = 2, seed 3: ``own`` 66 % of A(tau)).
+        above the wall for 1,500 steps (world3, N = 2, seed 3: ``own`` 66 % of A(tau)). A detour
+        round the end of a long wall leads away from the point at first, so it gets its own
+        length as allowance: without it (world1, N = 2, seed 0) a point was given up 0.3 m
+        short of the wall's end, and the next point's detour sent the robot 7 m back the way it
+        came (~270 steps re-sensing its own cells).
         """
         cov = self.margin_coverer if self.phase == "margin" else self.coverer
         if self.phase not in ("cover", "margin") or cov is None or cov.zigzag.done:
-            self._target = (None, math.inf, view.step)
+            self._target = (None, math.inf, view.step, 0.0)
             return
         point = cov.zigzag.current_point
         assert point is not None
@@ -288,14 +294,20 @@ class SOSAgent(Agent):
         # made runs differ from process to process (the watch carried over to a new region)
         key = (cov, cov.zigzag.key)
         gap = math.dist(view.xy_m, point)
-        last_key, best, since = self._target
+        last_key, best, since, allowance = self._target
         same = isinstance(last_key, tuple) and last_key[0] is cov and last_key[1] == key[1]
+        if not same:
+            allowance = 0.0
+        if cov.zigzag.detouring:
+            allowance = max(allowance, 2.0 * cov.detours.remaining_m(view.xy_m) / self.step_m)
         if not same or gap < best - 2 * self.cell_m:
-            self._target = (key, gap, view.step)
-        elif view.step - since >= 4 * int(self.params["stuck_steps"]):
-            self._target = (None, math.inf, view.step)
+            self._target = (key, gap, view.step, allowance)
+        elif view.step - since >= 4 * int(self.params["stuck_steps"]) + allowance:
+            self._target = (None, math.inf, view.step, 0.0)
             self.stuck += 1
             self._on_stuck()
+        else:
+            self._target = (last_key, best, since, allowance)
 
     def _replan(self) -> None:
         """Forget the cached paths (travel, lane run, detour): the next step plans afresh."""

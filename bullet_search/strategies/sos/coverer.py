@@ -30,6 +30,8 @@ from bullet_search.strategies.sos.region import Region
 
 _EPS = 1e-9
 WALL_OVERLAP_CELLS = 2  # a lane r inside a wall, less this: its disk senses the wall's cells
+DEFER_DETOUR_LANES: float | None = 2.0  # a detour this many lane spacings longer: defer
+REVISIT_DEFERRED = True
 
 
 class AgentObstacles:
@@ -104,6 +106,16 @@ class SideKeepingDetour:
 
     def reset(self) -> None:
         self._path, self._key, self._from = None, None, 0
+
+    def remaining_m(self, pos: np.ndarray) -> float:
+        """Length of the cached detour from ``pos`` to its end (inf without one)."""
+        if self._path is None:
+            return math.inf
+        rest = self._path[path_progress(self._path, pos, self._from) + 1 :]
+        if len(rest) == 0:
+            return 0.0
+        legs = np.diff(rest, axis=0)
+        return math.dist(pos, rest[0]) + float(np.hypot(legs[:, 0], legs[:, 1]).sum())
 
     def path(
         self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray, key: tuple[int, int]
@@ -208,6 +220,10 @@ class SOSCoverer:
             cell_m,
             start_xy_m,
             clearance_m=clearance_m,
+            defer_detour_m=None
+            if DEFER_DETOUR_LANES is None
+            else DEFER_DETOUR_LANES * lane_spacing_m,
+            revisit_deferred=REVISIT_DEFERRED,
             obstacles=self.obstacles,
             outside=self.outside,
             reachable=LabelReachability(masks, cell_m),

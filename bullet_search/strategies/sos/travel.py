@@ -25,7 +25,12 @@ from __future__ import annotations
 import numpy as np
 
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
-from bullet_search.navigation.distance_bug import release_components, soft_aware_path
+from bullet_search.navigation.distance_bug import (
+    BugResult,
+    Side,
+    release_components,
+    soft_aware_path,
+)
 from bullet_search.navigation.follower import PathFollower
 from bullet_search.navigation.grid import polyline_blocked_m, segment_blocked_m, xy_to_cell
 from bullet_search.strategies.base import RobotView, StrategyContext
@@ -42,6 +47,10 @@ from bullet_search.strategies.sos.planning import (
     world_inset_m,
 )
 from bullet_search.strategies.sos.region import regions_mask
+
+TRAVEL_SIDES: tuple[Side, ...] = ("auto", "left", "right")  # Distance Bug runs per travel plan
+KEEP_SIDE_FACTOR = 1.25  # a re-plan keeps the goal's side unless another is this much shorter
+KEEP_SIDE_SLACK_M = 2.0  # ... and by this many metres more
 
 
 class Navigator:
@@ -74,6 +83,7 @@ class Navigator:
         self._goal: np.ndarray | None = None
         self._goal_plans = 0
         self._plan_revision = -1
+        self._side: tuple[np.ndarray, Side] | None = None  # the goal and the side it was given
 
     def clear(self) -> None:
         """Drop the path and the goal."""
@@ -166,16 +176,8 @@ class Navigator:
         soft = explored | self._z_without(ends)
         # the grid's edge is the boundary wall: a trace never leaves the world (a robot meets
         # that wall where it would go out, and its map's sides are where the wall stands)
-        result = soft_aware_path(
-            start,
-            goal,
-            clear,
-            soft,
-            self.cell_m,
-            int(self.params["travel_bug_steps"]),
-            outside_blocked=True,
-        )
-        if not result.reached:
+        result = self._shortest_side(start, goal, clear, soft)
+        if result is None:
             return None
         avoid = clear
         if result.crossed_soft:
@@ -188,6 +190,53 @@ class Navigator:
         else:
             path = path.reshape(-1, 2)
         return np.vstack([*lead, path]) if lead else path
+
+    def _shortest_side(
+        self, start: np.ndarray, goal: np.ndarray, clear: np.ndarray, soft: np.ndarray
+    ) -> BugResult | None:
+        """Distance Bug with each following rule of ``TRAVEL_SIDES``; the shortest that
+        reaches the goal without crossing B (else the shortest that crosses it), and on a
+        re-plan for the same goal the side it had unless another is clearly shorter.
+
+        Distance Bug's own choice of side (``"auto"``: a short lookahead at each hit) can send
+        a robot the long way round a wall, and a re-plan from a few metres on can choose the
+        other way: on world3, N = 2, seed 3 a robot on its way to a remnant 10 m off turned
+        back at 8 m, drove 9 m back towards a path round the world and turned again, 360
+        steps re-sensing its own cells. The paper says how the robot travels (Distance Bug
+        round obstacles and B) but not which side it follows.
+        """
+        results: dict[Side, BugResult] = {}
+        for side in TRAVEL_SIDES:
+            result = soft_aware_path(
+                start,
+                goal,
+                clear,
+                soft,
+                self.cell_m,
+                int(self.params["travel_bug_steps"]),
+                outside_blocked=True,
+                side=side,
+            )
+            if result.reached:
+                results[side] = result
+        if not results:
+            return None
+
+        def rank(side: Side) -> tuple[bool, float]:
+            return (results[side].crossed_soft, results[side].length_m)
+
+        best = min(results, key=rank)
+        if self._side is not None and np.array_equal(self._side[0], goal):
+            kept = self._side[1]
+            if (
+                kept in results
+                and results[kept].crossed_soft == results[best].crossed_soft
+                and results[kept].length_m
+                <= KEEP_SIDE_FACTOR * results[best].length_m + KEEP_SIDE_SLACK_M
+            ):
+                best = kept
+        self._side = (goal.copy(), best)
+        return results[best]
 
     def _z_without(self, points: list[np.ndarray]) -> np.ndarray:
         """Z without the regions that hold any of the points (the robot may leave or enter)."""
