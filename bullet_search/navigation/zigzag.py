@@ -344,6 +344,29 @@ class ZigzagCoverer:
                 self.skipped.extend(p for piece in self.deferred for p in piece)
                 self.deferred = []
 
+    def restart_nearest(self, position_m: np.ndarray) -> bool:
+        """Before the pattern has begun: start it at the lane end nearest ``position_m`` (the
+        lanes in reverse order and/or every lane reversed, the pattern kept). For lanes moved
+        after they were laid out (SOS moves them off sensed walls: a region reaching beyond
+        the world); returns whether the order changed."""
+        if self.lane_index or self.point_index or self.passes or self.deferred or not self.lanes:
+            return False
+        pos = np.asarray(position_m, dtype=float).reshape(2)
+        best = (float(np.hypot(*(self.lanes[0][0] - pos))), False, False)
+        for rev in (False, True):
+            for flip in (False, True):
+                first = self.lanes[-1 if rev else 0]
+                d = float(np.hypot(*((first[-1] if flip else first[0]) - pos)))
+                if d < best[0] - _EPS:
+                    best = (d, rev, flip)
+        _, rev, flip = best
+        if not (rev or flip):
+            return False
+        lanes = self.lanes[::-1] if rev else self.lanes
+        self.lanes = [lane[::-1].copy() for lane in lanes] if flip else list(lanes)
+        self.detours.reset()
+        return True
+
     def skip_current(self) -> None:
         """Give up the pending point (e.g. the caller found it unreachable in practice)."""
         if not self.done:

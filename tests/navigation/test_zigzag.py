@@ -58,7 +58,7 @@ def test_lane_offsets_narrow_region_gets_one_central_lane():
     assert lane_offsets_m(5.0, SPACING) == pytest.approx([1.0, 3.0, 4.0])
 
 
-def _simulate(truth, region, start, sense_as_you_go, max_ticks=2000, step_m=0.05):
+def _simulate(truth, region, start, sense_as_you_go, max_ticks=2000, step_m=0.05, **kwargs):
     """Drive a point robot along the coverer's paths, sensing a disk of radius R."""
     rows, cols = truth.shape
     if sense_as_you_go:
@@ -75,7 +75,7 @@ def _simulate(truth, region, start, sense_as_you_go, max_ticks=2000, step_m=0.05
         if sense_as_you_go:
             known[disk] = np.where(truth[disk], OCCUPIED, FREE)
 
-    cov = ZigzagCoverer(region, SPACING, CELL, start)
+    cov = ZigzagCoverer(region, SPACING, CELL, start, **kwargs)
     pos = np.array(start, float)
     traj, targets = [pos.copy()], []
     sense(pos)
@@ -125,6 +125,36 @@ def test_zigzag_around_a_box_keeps_the_pattern_and_rejoins(sense_as_you_go):
     assert any(abs(t[1] - 4.0) < 1e-9 for t, _ in targets)
     free_in_region = region.mask(truth.shape, CELL) & ~truth
     assert (sensed & free_in_region).sum() / free_in_region.sum() >= 0.95
+
+
+@pytest.mark.parametrize(("sense_as_you_go", "shorter_m"), [(False, 20.0), (True, 4.0)])
+def test_zigzag_defers_the_lane_pieces_behind_a_long_wall(sense_as_you_go, shorter_m):
+    truth = np.zeros((240, 240), bool)  # 12 m x 12 m
+    truth[10:230, 100:102] = True  # a thin wall at x = 5 m, y = 0.5 .. 11.5 m
+    region = Region(0.0, 1.0, 10.0, 8.0)  # lanes y = 2, 4, 6, 8: the wall cuts every one
+    runs = {}
+    for defer in (None, 2 * SPACING):
+        cov, traj, _, sensed = _simulate(
+            truth, region, (0.2, 1.2), sense_as_you_go, max_ticks=8000, defer_detour_m=defer
+        )
+        assert cov.done
+        rows = np.floor(traj[:, 1] / CELL).astype(int)
+        cols = np.floor(traj[:, 0] / CELL).astype(int)
+        assert not truth[rows, cols].any()  # never through the wall
+        free = region.mask(truth.shape, CELL) & ~truth
+        assert (sensed & free).sum() / free.sum() >= 0.99  # deferred pieces are covered too
+        side = np.sign(traj[:, 0] - 5.05)
+        crossings = int((np.diff(side[side != 0]) != 0).sum())
+        length = float(np.hypot(*np.diff(traj, axis=0).T).sum())
+        runs[defer] = (cov, crossings, length)
+    always, deferring = runs[None], runs[2 * SPACING]
+    assert always[0].deferrals == 0 and deferring[0].deferrals > 0
+    assert 1 <= deferring[0].passes <= deferring[0].defer_passes
+    # without deferral every lane goes round an end of the wall (measured: 79 m known map,
+    # 88 m sensing as it goes); deferring, fewer times round and a shorter drive (56 m, 83 m)
+    assert always[1] == 4
+    assert deferring[1] < always[1]
+    assert deferring[2] < always[2] - shorter_m
 
 
 def test_zigzag_skips_lane_points_outside_the_world_once_the_edge_is_seen():

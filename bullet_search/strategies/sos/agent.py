@@ -74,11 +74,13 @@ from bullet_search.strategies.sos.planning import (
     world_inset_m,
 )
 from bullet_search.strategies.sos.region import Region, region_entry
+from bullet_search.strategies.sos.remnants import TRIP_SHARE, pocket_cells, worth_the_trip
 from bullet_search.strategies.sos.seeds import sample_seeds, unexplored_estimate, worth_covering
 from bullet_search.strategies.sos.shapes import initial_region
 from bullet_search.strategies.sos.travel import Navigator
 
 REGION_KINDS = ("initial", "meeting", "fresh")
+REMNANT_TRIP_SHARE: float | None = TRIP_SHARE  # None: every remnant seed is visited
 COUNTED = (  # the per-robot counters ``SOSStrategy.outputs`` also sums over the team
     "fresh_regions",
     "margins",
@@ -363,7 +365,7 @@ class SOSAgent(Agent):
         point on a soft-aware path; near it, it follows the coverer's lane runs and detours.
         """
         pos = view.xy_m
-        cov.use(view.map.cells, view.map.obstacle_revision, self.sides)
+        cov.use(view.map.cells, view.map.obstacle_revision, self.sides, pos)
         reach = cov.reach_tol_m
         escape = self.nav.step_out(view)
         if escape is not None:  # inside the clearance of an obstacle: out of it first
@@ -508,6 +510,21 @@ class SOSAgent(Agent):
                 or not (self.remnants == self.remnant_target).all(axis=1).any()
             ):  # np.array_equal(target, q) for any q, in one array operation
                 d = np.hypot(*(self.remnants - view.xy_m).T)
+                if REMNANT_TRIP_SHARE is not None:  # slivers far off are not worth the trip
+                    assert self.region is not None
+                    c = self.ctx
+                    keep = worth_the_trip(
+                        pocket_cells(self.region, cells, self.remnants, self.cell_m),
+                        d,
+                        c.r_m,
+                        c.r_cells,
+                        c.gamma,
+                        self.cell_m,
+                        REMNANT_TRIP_SHARE,
+                    )
+                    self.remnants, d = self.remnants[keep], d[keep]
+                    if len(self.remnants) == 0:
+                        break
                 self.remnant_target = self.remnants[int(np.argmin(d))].copy()
             action = self._follow(view, self.remnant_target)
             if action is not None:

@@ -32,6 +32,7 @@ _EPS = 1e-9
 WALL_OVERLAP_CELLS = 2  # a lane r inside a wall, less this: its disk senses the wall's cells
 DEFER_DETOUR_LANES: float | None = 2.0  # a detour this many lane spacings longer: defer
 REVISIT_DEFERRED = True
+RESTART_AFTER_FIT = True
 
 
 class AgentObstacles:
@@ -245,14 +246,27 @@ class SOSCoverer:
         return self.zigzag.reach_tol_m
 
     def use(
-        self, cells: np.ndarray, obstacle_revision: int, sides: tuple[bool, bool, bool, bool]
+        self,
+        cells: np.ndarray,
+        obstacle_revision: int,
+        sides: tuple[bool, bool, bool, bool],
+        position_m: np.ndarray | None = None,
     ) -> None:
-        """This step's obstacle mask (by revision) and sensed sides."""
+        """This step's obstacle mask (by revision) and sensed sides.
+
+        When the lanes move off a sensed side before the pattern has begun, it starts again at
+        the lane end nearest the robot (``position_m``): the corner was chosen on lanes that ran
+        beyond the wall. Measured (open, N = 2, seed 2): a margin strip reaching 6 m past the
+        east wall had its start chosen at the west end, 6.5 m away through the robot's own
+        lanes, instead of the east end it stood at after the fit.
+        """
         self.obstacles.mask = self.masks.clear(cells, obstacle_revision)
         self.obstacles.revision = obstacle_revision
         if sides != self.outside.sides:
             self.outside.sides = sides
             if fit_lanes_to_sides(self.zigzag, sides, cells.shape):
+                if position_m is not None and RESTART_AFTER_FIT:
+                    self.zigzag.restart_nearest(position_m)
                 self._units.clear()  # moved lanes: their directions are computed afresh
                 self.invalidate()
 

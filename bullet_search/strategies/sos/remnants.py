@@ -1,0 +1,68 @@
+"""Which remnant seeds an SOS robot visits (paper section III-B leaves the visit open).
+
+The paper's seeds estimate how much of a finished region is left and where; the robot then
+visits them (``SOSAgent._remnants``, nearest first). How it visits them is ours: a seed can lie
+in a sliver the zigzag left between two lane ends (the pattern covers 99.9 % of the region, the
+rest is such slivers) or at the world's edge, a few hundred cells, while the trip there crosses
+the region the robot has just covered and re-senses its own cells all the way (the ``own``
+loss, docs/metrics.md). ``worth_the_trip`` keeps a seed only when its unexplored pocket -- the
+8-connected unknown cells of the region around it, on the robot's own map -- holds at least
+``share`` of what the trip's steps could sense, 2 gamma r per step over the distance less r
+(the seed is sensed from r away).
+
+Measured (open world, N = 2, seed 3): a robot crossed its 15 m region twice for two slivers
+at its edges, 230 steps re-sensing its own cells (20.7 % of A(tau) ``own`` for that robot).
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+
+from bullet_search.navigation.grid import UNKNOWN, xy_to_cells
+from bullet_search.strategies.sos.region import Region
+
+TRIP_SHARE = 0.5  # a pocket must hold this share of what the trip's steps could sense
+
+
+def pocket_cells(
+    region: Region, known_map: np.ndarray, points_m: np.ndarray, cell_m: float
+) -> np.ndarray:
+    """For each point, the size (cells) of the 8-connected unknown pocket of the region (on
+    the grid) that holds it; 0 for a point on a known cell or outside that window."""
+    points_m = np.asarray(points_m, dtype=float).reshape(-1, 2)
+    out = np.zeros(len(points_m), dtype=np.int64)
+    if len(points_m) == 0:
+        return out
+    rows, cols = known_map.shape
+    c0 = max(0, math.floor(region.x_m / cell_m))
+    c1 = min(cols, math.ceil(region.x2_m / cell_m))
+    r0 = max(0, math.floor(region.y_m / cell_m))
+    r1 = min(rows, math.ceil(region.y2_m / cell_m))
+    if r0 >= r1 or c0 >= c1:
+        return out
+    unknown = (known_map[r0:r1, c0:c1] == UNKNOWN).astype(np.uint8)
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(unknown, connectivity=8)
+    pr, pc = xy_to_cells(points_m, cell_m)
+    inside = (pr >= r0) & (pr < r1) & (pc >= c0) & (pc < c1)
+    lab = labels[pr[inside] - r0, pc[inside] - c0]
+    sizes = stats[:, cv2.CC_STAT_AREA].astype(np.int64)
+    out[inside] = np.where(lab > 0, sizes[lab], 0)
+    return out
+
+
+def worth_the_trip(
+    pockets_cells: np.ndarray,
+    distances_m: np.ndarray,
+    r_m: float,
+    r_cells: float,
+    gamma: float,
+    cell_m: float,
+    share: float = TRIP_SHARE,
+) -> np.ndarray:
+    """Bool per seed: its pocket >= ``share`` x (2 gamma r cells per step) x the trip's steps,
+    the trip being the straight distance less r at gamma cells per step."""
+    trip_steps = np.maximum(np.asarray(distances_m, dtype=float) - r_m, 0.0) / (gamma * cell_m)
+    return np.asarray(pockets_cells) >= share * 2.0 * gamma * r_cells * trip_steps
