@@ -226,3 +226,19 @@ def test_zigzag_skips_lane_points_sealed_inside_an_obstacle():
     assert np.allclose(skipped[:, 1], 2.0)
     lane_x = np.array([t[0] for t, _ in targets if abs(t[1] - 2.0) < 1e-9])
     assert lane_x.min() < 2.7 and lane_x.max() > 5.5
+
+
+def test_restart_nearest_turns_the_pattern_before_it_begins_only():
+    region = Region(0.0, 0.0, 8.0, 4.0)
+    cov = ZigzagCoverer(region, SPACING, CELL, (0.0, 0.0))
+    first = cov.lanes[0][0].copy()
+    assert first[0] < 1.0 and first[1] == pytest.approx(1.0)
+    assert cov.restart_nearest(np.array([8.0, 4.0]))  # now the upper-right lane end
+    assert cov.lanes[0][0][0] > 7.0 and cov.lanes[0][0][1] == pytest.approx(3.0)
+    # the pattern is kept: lanes alternate direction, 2r apart
+    ys = [lane[0][1] for lane in cov.lanes]
+    assert ys == pytest.approx([3.0, 1.0])
+    assert cov.lanes[1][0][0] < 1.0
+    assert not cov.restart_nearest(np.array([8.0, 4.0]))  # already nearest
+    cov.advance()
+    assert not cov.restart_nearest(np.array([0.0, 0.0]))  # begun: kept

@@ -22,12 +22,15 @@ clearance (bullet).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.navigation.distance_bug import (
     BugResult,
     Side,
+    distance_bug_path,
     release_components,
     soft_aware_path,
 )
@@ -51,6 +54,8 @@ from bullet_search.strategies.sos.region import regions_mask
 TRAVEL_SIDES: tuple[Side, ...] = ("auto", "left", "right")  # Distance Bug runs per travel plan
 KEEP_SIDE_FACTOR = 1.25  # a re-plan keeps the goal's side unless another is this much shorter
 KEEP_SIDE_SLACK_M = 2.0  # ... and by this many metres more
+NEAR_STRAIGHT_FACTOR = 1.5  # the first side's path this close to the straight line: taken
+NEAR_STRAIGHT_M = 2.0
 
 
 class Navigator:
@@ -206,19 +211,33 @@ class Navigator:
         round obstacles and B) but not which side it follows.
         """
         results: dict[Side, BugResult] = {}
-        for side in TRAVEL_SIDES:
-            result = soft_aware_path(
-                start,
-                goal,
-                clear,
-                soft,
-                self.cell_m,
-                int(self.params["travel_bug_steps"]),
-                outside_blocked=True,
-                side=side,
-            )
-            if result.reached:
-                results[side] = result
+        limit = int(self.params["travel_bug_steps"])
+        first = soft_aware_path(
+            start, goal, clear, soft, self.cell_m, limit, outside_blocked=True, side="auto"
+        )
+        if not first.reached:
+            return None
+        results["auto"] = first
+        straight = float(np.hypot(*(goal - start)))
+        if not first.crossed_soft and first.length_m > (
+            NEAR_STRAIGHT_FACTOR * straight + NEAR_STRAIGHT_M
+        ):
+            # a long way round: each fixed side too, avoiding B, traced only as far as it could
+            # be kept (every cell move is at least a cell long), so its cost stays bounded
+            cap_m = KEEP_SIDE_FACTOR * first.length_m + KEEP_SIDE_SLACK_M
+            blocked = clear | release_components(soft, [start, goal], self.cell_m)
+            for side in TRAVEL_SIDES[1:]:
+                result = distance_bug_path(
+                    start,
+                    goal,
+                    blocked,
+                    self.cell_m,
+                    min(limit, math.ceil(cap_m / self.cell_m)),
+                    side=side,
+                    outside_blocked=True,
+                )
+                if result.reached:
+                    results[side] = result
         if not results:
             return None
 

@@ -251,3 +251,35 @@ def test_the_bullet_context_adds_clearance_only_with_a_body():
     assert grid_masks.clear(cells, 1).sum() == 1  # point robots: the cell itself
     body = AgentMasks(replace(_ctx(0), inflate_cells=2))
     assert body.clear(cells, 1).sum() > body.hard(cells, 1).sum() > 1
+
+
+def _navigator(ctx: StrategyContext | None = None):
+    from bullet_search.strategies.sos.params import SOSParams
+    from bullet_search.strategies.sos.travel import Navigator
+
+    ctx = ctx or _ctx()
+    masks = AgentMasks(ctx)
+    return Navigator(ctx, SOSParams(), masks, Interference(0, masks, CELL))
+
+
+def test_travel_takes_the_shorter_way_round_a_wall_and_keeps_it_on_a_re_plan():
+    from bullet_search.navigation.distance_bug import soft_aware_path
+
+    blocked = np.zeros(SHAPE, dtype=bool)
+    blocked[10:180, 100:102] = True  # a wall at x = 5 m from y = 0.5 to 9 m
+    soft = np.zeros(SHAPE, dtype=bool)
+    nav = _navigator()
+    start, goal = np.array([4.0, 2.0]), np.array([6.0, 2.0])  # round the south end: short
+    result = nav._shortest_side(start, goal, blocked, soft)
+    assert result is not None and result.reached
+    lengths = [
+        soft_aware_path(start, goal, blocked, soft, CELL, 12_000, outside_blocked=True, side=s)
+        for s in ("auto", "left", "right")
+    ]
+    assert result.length_m == pytest.approx(min(r.length_m for r in lengths if r.reached))
+    assert result.path_m[:, 1].min() < 0.5 and result.length_m < 6.0  # under the wall's end
+    side = nav._side
+    assert side is not None and np.array_equal(side[0], goal)
+    # a re-plan a little further on keeps that side
+    again = nav._shortest_side(np.array([4.5, 1.0]), goal, blocked, soft)
+    assert again is not None and nav._side is not None and nav._side[1] == side[1]

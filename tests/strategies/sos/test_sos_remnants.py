@@ -1,0 +1,45 @@
+"""Which remnant seeds are worth the trip (strategies/sos/remnants.py) on hand-made maps."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bullet_search.maps.cells import FREE, UNKNOWN
+from bullet_search.strategies.sos.region import Region
+from bullet_search.strategies.sos.remnants import pocket_cells, worth_the_trip
+
+CELL = 0.05
+
+
+def _map() -> tuple[Region, np.ndarray]:
+    cells = np.full((200, 200), UNKNOWN, dtype=np.uint8)  # 10 m x 10 m
+    region = Region(1.0, 1.0, 6.0, 6.0)
+    cells[20:140, 20:140] = FREE  # the region explored ...
+    cells[60:80, 60:80] = UNKNOWN  # ... but a 1 m x 1 m pocket (400 cells)
+    cells[20:24, 136:140] = UNKNOWN  # and a 4 x 4 cell sliver at its edge, open to the east
+    return region, cells
+
+
+def test_pocket_cells_counts_the_unknown_component_inside_the_region_only():
+    region, cells = _map()
+    pts = np.array([[3.5, 3.5], [6.9, 1.1], [2.0, 2.0], [9.0, 9.0]])
+    # the pocket; the sliver (its unknown neighbours east of the region do not count); a
+    # known cell; a point outside the region's window
+    assert pocket_cells(region, cells, pts, CELL).tolist() == [400, 16, 0, 0]
+
+
+def test_worth_the_trip_weighs_the_pocket_against_what_the_trip_could_sense():
+    # r = 1 m = 20 cells, gamma = 1: a step could sense 2 gamma r = 40 cells
+    pockets = np.array([400, 400, 16, 16])
+    dist = np.array([1.0 + 0.05 * 20, 1.0 + 0.05 * 21, 1.0, 1.0 + 0.05 * 2])
+    keep = worth_the_trip(pockets, dist, 1.0, 20.0, 1.0, CELL, share=0.5)
+    # 400 >= 0.5 * 40 * 20 steps; not 21 steps; within r: always; 16 < 0.5 * 40 * 2 steps
+    assert keep.tolist() == [True, False, True, False]
+    assert worth_the_trip(pockets, dist, 1.0, 20.0, 1.0, CELL, share=0.0).all()
+
+
+def test_pocket_cells_of_no_points_and_a_region_off_the_grid():
+    region, cells = _map()
+    assert pocket_cells(region, cells, np.zeros((0, 2)), CELL).shape == (0,)
+    off = Region(20.0, 20.0, 2.0, 2.0)
+    assert pocket_cells(off, cells, np.array([[21.0, 21.0]]), CELL).tolist() == [0]
