@@ -24,6 +24,12 @@ robot's own map, with this rule:
 
 Unknown cells count as passable (optimistic): a point behind unseen obstacles stays a target
 until the robot senses what is in the way.
+
+With ``defer_detour_m`` (SOS: 2 lane spacings) a detour longer than the straight line by more
+than that -- round the end of a wall that cuts the region -- is not driven at once: the lane
+points behind it are deferred and the pattern goes on with the next lane on the robot's side;
+the deferred pieces are covered afterwards as extra lanes, nearest end first
+(``_defer_long_detour``, ``_begin_pass``). The lanes are the same; only their order changes.
 """
 
 from __future__ import annotations

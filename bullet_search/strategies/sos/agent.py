@@ -12,7 +12,10 @@ An ``SOSAgent`` always owns one exploration region X_i and works through phases:
 ``remnants`` when the pattern ends: seeds sampled uniformly over X_i (from the run's
              generator) estimate what is still unexplored and accessible; if it is worth the
              time left (``worth_covering``) the robot visits those seeds, nearest first, then
-             samples again (at most ``seed_rounds`` rounds);
+             samples again (at most ``seed_rounds`` rounds); a seed whose unknown pocket is
+             smaller than half what the trip there could sense is dropped
+             (``remnants.worth_the_trip``: slivers between lane ends are not worth crossing
+             the region for);
 ``margin``   otherwise it picks a fresh region in the direction of the complement of its soft
              obstacles B = C U Z (``fresh_region_direction`` / ``fresh_region``: the X_3 case)
              and, when X_i was partly inaccessible, first explores the strip of its margin
