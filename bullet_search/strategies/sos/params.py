@@ -13,6 +13,10 @@ departure this code once made is a named *variant* that a run switches on with `
   robot reaches its region: each region trimmed to its robot's own way, issue #15); variants
   ``eq7`` (t the meeting's time, no allowance for the way) and ``mean`` (one area for all,
   after the mean way)
+- ``meeting_accept``: ``any`` (a meeting region may be any share explored, obstacle or beyond a
+  sensed side; the leader's cost only weighs that share); variant ``worth`` (none more than
+  1 - ``min_fraction`` of it, the test its robot applies on the way: measured neutral,
+  docs/paper-map.md, "Where `others` comes from")
 
 Where the paper is silent the choice is written down here and in ``docs/paper-map.md``:
 ``world_extent="sensed"`` follows "boundaries can be detected when encountered" (a side is known
@@ -89,6 +93,11 @@ class SOSParams(FrontierParams):
     )
     fresh_range_m: float = param(15.0, gt=0, doc="how far around the robot that area is looked for")
     fresh_min_steps: int = param(40, ge=0, doc="less time left than this: no fresh region, roam")
+    meeting_accept: str = param(
+        "any",
+        choices=("any", "worth"),
+        doc='meeting regions: "worth": none more than 1 - min_fraction explored/outside/obstacle',
+    )
     stuck_steps: int = param(30, ge=1, doc="no progress for this many steps: give up the target")
     keep_share: float = param(
         0.5, ge=0, le=1, doc='reassign="keep": a member keeps its region if this much is left'

@@ -294,6 +294,7 @@ def candidate_regions(
     n_angles: int = 16,
     bounds_m: tuple[float, float, float, float] | None = None,
     max_radius_m: float | None = None,
+    max_bad_share: float = 1.0,
 ) -> list[Region]:
     """The leader's P fresh regions at a meeting (docs/coordination.md), unowned.
 
@@ -330,6 +331,7 @@ def candidate_regions(
         ring_step_m=ring_step_m,
         n_angles=int(n_angles),
         bounds_m=bounds_m,
+        max_bad_share=float(max_bad_share),
     )
     return placement.place(int(count), max_radius_m)
 

@@ -24,7 +24,9 @@ histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algori
    leader's map is the search area's grid), but by default (``"sensed"``) only beyond a side
    the group has sensed -- the paper's robots that do not know the boundaries, which is
    what makes assignments uneven near walls (its X_3). Regions may still stick out of the world
-   when it is full (k = 0.6 with N = 8: regions and margins take about all of it).
+   when it is full (k = 0.6 with N = 8: regions and margins take about all of it). With the
+   variant ``meeting_accept="worth"`` candidates more than 1 - ``min_fraction`` bad are not
+   placed (the robot's own ``SOSAgent._inaccessible`` test).
 4. **Assignment**: the Hungarian algorithm (``linear_sum_assignment``) minimises the total
    distance from each robot to the corner of its region where its zigzag starts.
 5. Each member's region goes into the fused history (kind "region", with the step and
@@ -156,6 +158,8 @@ class SOSStrategy(Strategy):
         known = fused_map != UNKNOWN
         soft = known | regions_mask(forbidden, fused_map.shape, c.cell_m)
         extent = side_known_mask(known, self.params["world_extent"] == "map")
+        worth = self.params["meeting_accept"] == "worth"
+        max_bad = 1.0 - float(self.params["min_fraction"]) if worth else 1.0
 
         def place(area: float) -> tuple[list[Region], list[int]]:
             regions = candidate_regions(
@@ -171,6 +175,7 @@ class SOSStrategy(Strategy):
                 known_mask=extent,
                 aspects=tuple(self.params["aspects"]),
                 lane_spacing_m=2.0 * c.r_m,
+                max_bad_share=max_bad,
             )
             return regions, assign_regions(positions, regions)
 

@@ -16,8 +16,9 @@ from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.strategies.base import FollowPath, RobotView, StrategyContext
 from bullet_search.strategies.registry import default_registry
 from bullet_search.strategies.sos import SOSAgent, SOSStrategy
+from bullet_search.strategies.sos.extent import open_share
 from bullet_search.strategies.sos.formulas import region_area_cells
-from bullet_search.strategies.sos.region import Region, region_from_entry
+from bullet_search.strategies.sos.region import Region, region_entry, region_from_entry
 from tests.strategies.helpers import make_context
 
 CELL_M = 0.05
@@ -290,3 +291,29 @@ def test_regions_are_sized_for_the_time_left_after_each_robots_way():
     )
     eq7 = region_area_cells(20, 1, 521, 1, ctx.meeting_steps) * CELL_M**2
     assert all(a.region.area_m2 == pytest.approx(eq7, rel=1e-3) for a in paper.values())
+
+
+def test_meeting_accept_worth_refuses_regions_their_robot_would_drop_at_once():
+    # a robot 1 m from the south wall late in the run: the south side is known (a strip of the
+    # wall's row explored), another robot's region fills y 2.5-12 m; the cheapest candidate is
+    # a small region beyond the known south side (its share of bad cells costs only area / 2r).
+    # With meeting_accept="worth" no meeting region may be more than 1 - min_fraction bad, the
+    # rule the robot itself applies on the way (``SOSAgent._inaccessible``).
+    fused = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    fused[: int(2.0 / CELL_M), int(6.0 / CELL_M) : int(18.0 / CELL_M)] = FREE
+    sides = (True, False, False, False)
+    other = Region(0.0, 2.5, 24.0, 9.5, owner=9, assigned_step=1)
+    shares = {}
+    for accept in ("any", "worth"):
+        history = History()
+        history.set(region_entry(other, 1, "meeting"))
+        strategy = SOSStrategy(_ctx(2, meeting_accept=accept), np.random.default_rng(0))
+        ids = [0]
+        agents = {0: strategy.make_agent(0)}
+        views = _views({0: (12.0, 1.0)}, step=450)
+        strategy.coordinate(_meeting(ids, step=450), agents, views, fused, history)
+        region = region_from_entry(history.get(0))
+        assert region.separation_m(other) >= strategy.margin_m - 1e-9
+        shares[accept] = open_share(region, fused, CELL_M, sides)
+    assert shares["any"] < 0.1  # beyond the known wall: the robot would drop it on the way
+    assert shares["worth"] >= 0.1
