@@ -211,43 +211,75 @@ def _nearest_free(grid: NavGrid, node: tuple[int, int]) -> tuple[int, int]:
     return int(r), int(c)
 
 
+DIRECTIONS = ((0, 1), (0, -1), (1, 0), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1))
+"""The 8 moves in the order a block's edges are stored (straight ones first)."""
+
+MEMO_ENTRIES = 2
+"""Dijkstra results a ``Lattice`` keeps, keyed by the graph's content and the source."""
+
+
 class Lattice:
-    """All 8-neighbour edges of an (R, C) block grid, both directions, sorted by source.
+    """All 8-neighbour edges of an (R, C) block grid, in the order Dijkstra is given them.
 
     Built once per grid shape (an agent keeps one) so that each plan only masks edges.
-    Diagonal edges carry the two orthogonal blocks they pass so corners are never cut.
+    Node ``i``'s edges come in ``DIRECTIONS`` order, skipping moves off the grid; a diagonal
+    move needs both orthogonal blocks it passes free, so corners are never cut.
+
+    The lattice also remembers its last ``MEMO_ENTRIES`` Dijkstra results keyed by content
+    (free mask, source, limit, extra cost, block size): a robot in open space often plans
+    from the same window with the same free blocks, and the answer is then the same arrays
+    (on world2's ARS design card 472 of 1,585 calls, docs/paper-map.md). A result depends on
+    nothing else, so the memo changes no decision.
     """
 
     def __init__(self, shape: tuple[int, int]) -> None:
         rows, cols = (int(v) for v in shape)
         self.shape = shape
-        self.src, self.dst, self.length, self.c1, self.c2 = _lattice_arrays(rows, cols)
+        self.src, self.dst, self.length = _lattice_arrays(rows, cols)
         self.n = rows * cols
+        self.memo: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
 
 @functools.lru_cache(maxsize=8)
-def _lattice_arrays(rows: int, cols: int) -> tuple[np.ndarray, ...]:
-    """The edge arrays of an (rows, cols) lattice: built once per shape and shared read-only
-    by every agent's ``Lattice`` (a team of N no longer holds N copies). Indices are int32."""
+def _lattice_arrays(rows: int, cols: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per (node, direction) slot, flattened node-major: the node, the neighbour (int32; a
+    move off the grid points back at the node, it is never kept) and the move's length in
+    blocks. Built once per shape and shared read-only by every agent's ``Lattice``."""
     idx = np.arange(rows * cols, dtype=np.int32).reshape(rows, cols)
-    src, dst, length, c1, c2 = [], [], [], [], []
-    for dr, dc in ((0, 1), (0, -1), (1, 0), (-1, 0), (1, 1), (1, -1), (-1, 1), (-1, -1)):
-        r0, r1 = max(0, -dr), rows - max(0, dr)
-        k0, k1 = max(0, -dc), cols - max(0, dc)
-        a = idx[r0:r1, k0:k1]
-        b = idx[r0 + dr : r1 + dr, k0 + dc : k1 + dc]
-        src.append(a.ravel())
-        dst.append(b.ravel())
-        diag = dr != 0 and dc != 0
-        length.append(np.full(a.size, SQRT2 if diag else 1.0))
-        # orthogonal neighbours passed by a diagonal move (self-loops for straight moves)
-        c1.append((idx[r0 + dr : r1 + dr, k0:k1] if diag else a).ravel())
-        c2.append((idx[r0:r1, k0 + dc : k1 + dc] if diag else a).ravel())
-    order = np.argsort(np.concatenate(src), kind="stable")
-    arrays = tuple(np.concatenate(x)[order] for x in (src, dst, length, c1, c2))
+    dst = np.empty((rows, cols, len(DIRECTIONS)), np.int32)
+    length = np.empty((rows, cols, len(DIRECTIONS)), np.float64)
+    for k, (dr, dc) in enumerate(DIRECTIONS):
+        inside = np.zeros((rows, cols), bool)
+        inside[max(0, -dr) : rows - max(0, dr), max(0, -dc) : cols - max(0, dc)] = True
+        rr = np.clip(np.arange(rows) + dr, 0, rows - 1)
+        cc = np.clip(np.arange(cols) + dc, 0, cols - 1)
+        dst[:, :, k] = np.where(inside, idx[rr][:, cc], idx)
+        length[:, :, k] = SQRT2 if dr and dc else 1.0
+    src = np.repeat(idx.ravel(), len(DIRECTIONS))
+    arrays = (src, dst.ravel(), length.ravel())
     for arr in arrays:
         arr.setflags(write=False)
     return arrays
+
+
+def _edge_mask(free: np.ndarray) -> np.ndarray:
+    """Bool (R*C*8,) node-major: the slots whose move stays on free blocks (and, diagonal,
+    passes two free orthogonal blocks). Shifted slices of a padded mask: ~ 0.3 ms on a
+    150 x 120 grid where gathering the four ends of every edge took ~ 3 ms."""
+    rows, cols = free.shape
+    pad = np.zeros((rows + 2, cols + 2), bool)
+    pad[1:-1, 1:-1] = free
+    ok = np.empty((len(DIRECTIONS), rows, cols), bool)
+    straight = {}
+    for k, (dr, dc) in enumerate(DIRECTIONS):
+        nbr = pad[1 + dr : rows + 1 + dr, 1 + dc : cols + 1 + dc]
+        if dr and dc:  # the diagonal passes the straight moves (dr, 0) and (0, dc)
+            np.logical_and(ok[straight[(dr, 0)]], ok[straight[(0, dc)]], out=ok[k])
+            ok[k] &= nbr
+        else:
+            np.logical_and(free, nbr, out=ok[k])
+            straight[(dr, dc)] = k
+    return ok.transpose(1, 2, 0).ravel()
 
 
 def shortest_paths(
@@ -256,30 +288,42 @@ def shortest_paths(
     """Dijkstra from the robot's block (or the nearest unblocked one when it stands in one).
 
     ``limit_m`` stops the search at that path length (blocks beyond stay unreachable).
+    The returned ``dist`` and ``pred`` are read-only (a lattice's memo may share them).
     """
     if lattice is None or lattice.shape != grid.shape:
         lattice = Lattice(grid.shape)
     start = _nearest_free(grid, grid.node_of(start_xy_m))
     free = ~grid.blocked
     free[start] = True
-    f = free.ravel()
-    ok = f[lattice.src] & f[lattice.dst] & f[lattice.c1] & f[lattice.c2]
-    src = lattice.src[ok]
-    dst = lattice.dst[ok]  # selected once (it was twice: ~ 0.1 ms of a ~ 1-6 ms call)
+    source = int(start[0] * grid.shape[1] + start[1])
+    extra = b"" if grid.extra_cost is None else grid.extra_cost.tobytes()
+    head = np.array([source, limit_m, grid.block_m, len(extra)], np.float64).tobytes()
+    key = head + free.tobytes() + extra
+    hit = lattice.memo.get(key)
+    if hit is not None:
+        return ShortestPaths(grid, source, hit[0], hit[1])
+    ok = _edge_mask(free)
+    dst = lattice.dst[ok]
     w = lattice.length[ok] * grid.block_m
     if grid.extra_cost is not None:
         e = grid.extra_cost.ravel()
+        src = lattice.src[ok]
         w = w + 0.5 * (e[src] + e[dst]) * w
     from scipy.sparse import csr_matrix  # lazy: scipy costs ~0.2 s to import, only when planning
     from scipy.sparse.csgraph import dijkstra
 
     indptr = np.zeros(lattice.n + 1, dtype=np.int64)
-    np.cumsum(np.bincount(src, minlength=lattice.n), out=indptr[1:])
+    # 8 bools of a node's slots are one uint64: its set bits count the node's edges
+    np.cumsum(np.bitwise_count(ok.view(np.uint64)), out=indptr[1:])
     graph = csr_matrix((w, dst, indptr), shape=(lattice.n, lattice.n))
-    source = int(start[0] * grid.shape[1] + start[1])
     dist, pred = dijkstra(
         graph, directed=True, indices=source, return_predecessors=True, limit=limit_m
     )
+    dist.setflags(write=False)
+    pred.setflags(write=False)
+    if len(lattice.memo) >= MEMO_ENTRIES:
+        del lattice.memo[next(iter(lattice.memo))]  # the oldest entry
+    lattice.memo[key] = (dist, pred)
     return ShortestPaths(grid, source, dist, pred)
 
 
