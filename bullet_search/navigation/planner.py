@@ -27,8 +27,23 @@ def _disk_kernel(radius_cells: int) -> np.ndarray:
     return cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size))
 
 
+def _quad_rows(mask: np.ndarray, block: int) -> np.ndarray | None:
+    """The bool mask as uint8 (rows/4, 4, cols) when the 4-cell fast paths apply, else None."""
+    rows, cols = mask.shape
+    if block != 4 or rows % 4 or cols % 4 or mask.dtype != bool:
+        return None
+    return np.ascontiguousarray(mask).view(np.uint8).reshape(rows // 4, 4, cols)
+
+
 def _pool_any(mask: np.ndarray, block: int) -> np.ndarray:
-    """Bool (ceil(rows/block), ceil(cols/block)): True where any cell of the block is True."""
+    """Bool (ceil(rows/block), ceil(cols/block)): True where any cell of the block is True.
+
+    4-cell blocks on a map of whole blocks (the default): the max over a block's 4 rows, then
+    a block's 4 bytes read as one uint32 (~ 3 x faster than the dilation, the same mask).
+    """
+    quad = _quad_rows(mask, block)
+    if quad is not None:
+        return quad.max(axis=1).view(np.uint32) != 0
     rows, cols = mask.shape
     pr, pc = -rows % block, -cols % block
     m = mask.astype(np.uint8)
@@ -46,6 +61,16 @@ def _pool_any(mask: np.ndarray, block: int) -> np.ndarray:
 
 
 def _pool_mean(mask: np.ndarray, block: int) -> np.ndarray:
+    """Float32: the share of True cells per block.
+
+    4-cell blocks (the default): count a block's cells as bytes (sum of its 4 rows, then the
+    4 bytes of one uint32 summed by a multiply) and scale by 1/16 -- k/16 is exact in float32,
+    the value ``cv2.resize(INTER_AREA)`` gives bit for bit, ~ 4 x faster.
+    """
+    quad = _quad_rows(mask, block)
+    if quad is not None:
+        counts = quad.sum(axis=1, dtype=np.uint8).view(np.uint32) * np.uint32(0x01010101)
+        return (counts >> np.uint32(24)).astype(np.float32) * np.float32(1.0 / 16.0)
     rows, cols = mask.shape
     if rows % block == 0 and cols % block == 0:
         return cv2.resize(
@@ -81,14 +106,16 @@ class NavGrid:
         soft_cost: float = 0.0,
     ) -> NavGrid:
         """Pool a fine map; ``soft_mask`` (fine bool) adds ``soft_cost`` per metre inside it."""
-        occ = (cells == OCCUPIED).astype(np.uint8)
+        occ = cells == OCCUPIED
         if inflate_cells > 0:
             # the map's edge is the world's edge (boundary walls stand just outside it), so a
             # body of radius > 0 keeps clear of it as of any obstacle
             k = inflate_cells
-            padded = cv2.copyMakeBorder(occ, k, k, k, k, cv2.BORDER_CONSTANT, value=1)
-            occ = cv2.dilate(padded, _disk_kernel(k))[k:-k, k:-k]
-        blocked = _pool_any(occ.astype(bool), block)
+            padded = cv2.copyMakeBorder(
+                occ.view(np.uint8), k, k, k, k, cv2.BORDER_CONSTANT, value=1
+            )
+            occ = cv2.dilate(padded, _disk_kernel(k))[k:-k, k:-k] > 0
+        blocked = _pool_any(occ, block)
         unknown_share = _pool_mean(cells == UNKNOWN, block)
         extra = None
         if soft_mask is not None and soft_cost > 0:
