@@ -84,6 +84,55 @@ def _pool_mean(mask: np.ndarray, block: int) -> np.ndarray:
     return m.reshape(r // block, block, c // block, block).mean(axis=(1, 3))
 
 
+class Inflation:
+    """A robot's known obstacles grown by its body radius (``inflate_cells``, a disk), kept
+    between plans and re-grown only around the cells whose state changed since the last one.
+
+    The map's edge is the world's edge (boundary walls stand just outside it), so a body of
+    radius > 0 keeps clear of it as of any obstacle: the mask is padded with obstacles. A
+    dilation is a local maximum, so re-dilating the changed box plus k cells (from the padded
+    mask plus 2k) gives the same cells as dilating the whole map. A map changes near the robot
+    between two plans; the whole-map dilation cost ~ 0.5 ms a plan on world2 (bullet).
+    """
+
+    def __init__(self, inflate_cells: int) -> None:
+        self.inflate_cells = int(inflate_cells)
+        self._kernel = _disk_kernel(self.inflate_cells)
+        self._occ: np.ndarray | None = None  # bool (rows, cols): the last obstacle mask
+        self._padded: np.ndarray | None = None  # uint8 (rows + 2k, cols + 2k)
+        self._grown: np.ndarray | None = None  # bool (rows, cols): its inflation
+
+    def update(self, occ: np.ndarray) -> np.ndarray:
+        """Bool (rows, cols): ``occ`` (bool) inflated; the returned array is read-only."""
+        k = self.inflate_cells
+        if self._occ is None or self._occ.shape != occ.shape:
+            self._occ = occ.copy()
+            self._padded = cv2.copyMakeBorder(
+                occ.view(np.uint8), k, k, k, k, cv2.BORDER_CONSTANT, value=1
+            )
+            self._grown = cv2.dilate(self._padded, self._kernel)[k:-k, k:-k] > 0
+            self._grown.setflags(write=False)
+            return self._grown
+        assert self._padded is not None and self._grown is not None
+        diff = occ != self._occ
+        rows_hit = np.flatnonzero(diff.any(axis=1))
+        if len(rows_hit) == 0:
+            return self._grown
+        cols_hit = np.flatnonzero(diff.any(axis=0))
+        rows, cols = occ.shape
+        r0, r1 = max(int(rows_hit[0]) - k, 0), min(int(rows_hit[-1]) + 1 + k, rows)
+        c0, c1 = max(int(cols_hit[0]) - k, 0), min(int(cols_hit[-1]) + 1 + k, cols)
+        self._occ = occ.copy()
+        self._padded[k:-k, k:-k] = occ
+        # output cells [r0, r1) x [c0, c1) need padded rows [r0, r1 + 2k), cols [c0, c1 + 2k)
+        grown = cv2.dilate(self._padded[r0 : r1 + 2 * k, c0 : c1 + 2 * k], self._kernel)
+        out = self._grown.copy()
+        out[r0:r1, c0:c1] = grown[k:-k, k:-k] > 0
+        out.setflags(write=False)
+        self._grown = out
+        return out
+
+
 @dataclass
 class NavGrid:
     """The coarse planning grid of one map at one moment."""
@@ -104,17 +153,17 @@ class NavGrid:
         inflate_cells: int = 0,
         soft_mask: np.ndarray | None = None,
         soft_cost: float = 0.0,
+        inflation: Inflation | None = None,
     ) -> NavGrid:
-        """Pool a fine map; ``soft_mask`` (fine bool) adds ``soft_cost`` per metre inside it."""
+        """Pool a fine map; ``soft_mask`` (fine bool) adds ``soft_cost`` per metre inside it.
+
+        ``inflation`` (a robot's own ``Inflation``) re-inflates only where the map changed.
+        """
         occ = cells == OCCUPIED
         if inflate_cells > 0:
-            # the map's edge is the world's edge (boundary walls stand just outside it), so a
-            # body of radius > 0 keeps clear of it as of any obstacle
-            k = inflate_cells
-            padded = cv2.copyMakeBorder(
-                occ.view(np.uint8), k, k, k, k, cv2.BORDER_CONSTANT, value=1
-            )
-            occ = cv2.dilate(padded, _disk_kernel(k))[k:-k, k:-k] > 0
+            if inflation is None or inflation.inflate_cells != inflate_cells:
+                inflation = Inflation(inflate_cells)
+            occ = inflation.update(occ)
         blocked = _pool_any(occ, block)
         unknown_share = _pool_mean(cells == UNKNOWN, block)
         extra = None

@@ -29,6 +29,7 @@ from bullet_search.navigation.frontier import (
     information_gain,
 )
 from bullet_search.navigation.planner import (
+    Inflation,
     Lattice,
     NavGrid,
     crop,
@@ -108,6 +109,8 @@ class FrontierAgent(Agent):
         self.exhausted = False
         self.lattice: Lattice | None = None
         self.window_lattice: Lattice | None = None
+        # obstacles grown by the body radius, re-grown only where the map changed (bullet)
+        self.inflation = Inflation(ctx.inflate_cells) if ctx.inflate_cells > 0 else None
         self._last_xy: np.ndarray | None = None  # the pose when the robot last drove
         self._stalled_steps = 0
         self._goal_was_unknown = False
@@ -121,7 +124,11 @@ class FrontierAgent(Agent):
 
     def nav_grid(self, view: RobotView) -> NavGrid:
         return NavGrid.from_map(
-            view.map.cells, self.ctx.cell_m, int(self.params["block_cells"]), self.ctx.inflate_cells
+            view.map.cells,
+            self.ctx.cell_m,
+            int(self.params["block_cells"]),
+            self.ctx.inflate_cells,
+            inflation=self.inflation,
         )
 
     # --- decision ---------------------------------------------------------------------------

@@ -230,6 +230,7 @@ class PRSAgent(FrontierAgent):
                 self.ctx.inflate_cells,
                 soft_mask=cells == UNKNOWN,
                 soft_cost=cost,
+                inflation=self.inflation,
             )
         else:
             grid = self.nav_grid(view)
