@@ -35,6 +35,10 @@ def frontier_mask(grid: NavGrid, min_region_blocks: int = 2) -> np.ndarray:
     touch[:, 1:] |= unknown[:, :-1]
     touch[:, :-1] |= unknown[:, 1:]
     mask = known_free & touch
+    if min_region_blocks == 2 and mask.any():
+        # a region of one block is a block with none of its 8 neighbours in the mask: the
+        # same blocks as the connected components below drop, without labelling (cheaper)
+        return mask & _has_neighbour(mask)
     if min_region_blocks > 1 and mask.any():
         n, labels, stats, _ = cv2.connectedComponentsWithStats(
             mask.astype(np.uint8), connectivity=8
@@ -43,6 +47,19 @@ def frontier_mask(grid: NavGrid, min_region_blocks: int = 2) -> np.ndarray:
         small[0] = True
         mask = ~small[labels] & mask
     return mask
+
+
+def _has_neighbour(mask: np.ndarray) -> np.ndarray:
+    """Bool (R, C): blocks with at least one of their 8 neighbours in ``mask``."""
+    rows, cols = mask.shape
+    pad = np.zeros((rows + 2, cols + 2), bool)
+    pad[1:-1, 1:-1] = mask
+    out = np.zeros((rows, cols), bool)
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            if dr or dc:
+                out |= pad[1 + dr : rows + 1 + dr, 1 + dc : cols + 1 + dc]
+    return out
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ obstacles.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import cv2
@@ -183,19 +184,18 @@ class NavGrid:
     def node_of(self, xy_m: np.ndarray) -> tuple[int, int]:
         """(row, col) block of a point in this grid, clipped to the grid."""
         rows, cols = self.shape
-        col = int(np.clip(np.floor(xy_m[0] / self.block_m) - self.origin[1], 0, cols - 1))
-        row = int(np.clip(np.floor(xy_m[1] / self.block_m) - self.origin[0], 0, rows - 1))
+        col = _floor_clip(xy_m[0] / self.block_m, self.origin[1], cols - 1)
+        row = _floor_clip(xy_m[1] / self.block_m, self.origin[0], rows - 1)
         return row, col
 
     def centre_m(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
         """(k, 2) metres of block centres (rows, cols in this grid)."""
-        return np.stack(
-            [
-                (cols + self.origin[1] + 0.5) * self.block_m,
-                (rows + self.origin[0] + 0.5) * self.block_m,
-            ],
-            axis=1,
-        )
+        x = (cols + self.origin[1] + 0.5) * self.block_m
+        y = (rows + self.origin[0] + 0.5) * self.block_m
+        out = np.empty((np.size(x), 2), dtype=np.result_type(x, y))
+        out[:, 0] = x
+        out[:, 1] = y
+        return out
 
     def window(self, xy_m: np.ndarray, half_blocks: int) -> tuple[NavGrid, tuple[slice, slice]]:
         """A (2h+1)-square sub-grid centred on a point's block, padded with blocked blocks.
@@ -227,6 +227,13 @@ class NavGrid:
             (self.origin[0] + r0, self.origin[1] + c0),
         )
         return win, (sr, sc, dr, dc)  # type: ignore[return-value]
+
+
+def _floor_clip(v: float, offset: int, hi: int) -> int:
+    """int(clip(floor(v) - offset, 0, hi)) on a scalar, without numpy's scalar overhead
+    (node_of runs ~ 3 times a plan). Infinite v clips to an end; NaN raises, as before."""
+    f = math.floor(v) if math.isfinite(v) else v
+    return int(min(max(f - offset, 0), hi))
 
 
 def crop(mask: np.ndarray, slices: tuple, size: int, fill: bool = False) -> np.ndarray:
