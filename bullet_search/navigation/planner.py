@@ -311,8 +311,8 @@ class Lattice:
     The lattice also remembers its last ``MEMO_ENTRIES`` Dijkstra results keyed by content
     (free mask, source, limit, extra cost, block size): a robot in open space often plans
     from the same window with the same free blocks, and the answer is then the same arrays
-    (on world2's ARS design card 472 of 1,585 calls, docs/paper-map.md). A result depends on
-    nothing else, so the memo changes no decision.
+    (world2, ARS, grid, 3 robots: 503 of 1,585 calls). A result depends on nothing else, so
+    the memo changes no decision.
     """
 
     def __init__(self, shape: tuple[int, int]) -> None:
