@@ -29,13 +29,13 @@ from bullet_search.navigation.frontier import (
     information_gain,
 )
 from bullet_search.navigation.planner import (
-    Inflation,
     Lattice,
     NavGrid,
     crop,
     path_blocked_near,
     shortest_paths,
 )
+from bullet_search.navigation.pooling import Inflation
 from bullet_search.strategies.base import (
     Action,
     Agent,

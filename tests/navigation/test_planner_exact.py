@@ -19,14 +19,11 @@ from bullet_search.navigation import frontier as fr
 from bullet_search.navigation.planner import (
     DIRECTIONS,
     MEMO_ENTRIES,
-    Inflation,
     Lattice,
     NavGrid,
-    _disk_kernel,
-    _pool_any,
-    _pool_mean,
     shortest_paths,
 )
+from bullet_search.navigation.pooling import Inflation, disk_kernel, pool_any, pool_mean
 
 SQRT2 = float(np.sqrt(2.0))
 
@@ -106,8 +103,8 @@ def test_pooling_equals_dilation_and_area_resize(shape):
         pr, pc = -rows % 4, -cols % 4
         m = np.pad(mask.astype(np.uint8), ((0, pr), (0, pc)))
         grown = cv2.dilate(m, np.ones((4, 4), np.uint8), anchor=(0, 0), borderValue=0)
-        assert np.array_equal(_pool_any(mask, 4), grown[::4, ::4] > 0)
-        mean = _pool_mean(mask, 4)
+        assert np.array_equal(pool_any(mask, 4), grown[::4, ::4] > 0)
+        mean = pool_mean(mask, 4)
         if pr == 0 and pc == 0:
             ref = cv2.resize(
                 mask.astype(np.float32), (cols // 4, rows // 4), interpolation=cv2.INTER_AREA
@@ -136,7 +133,7 @@ def test_incremental_inflation_equals_whole_map_dilation():
             padded = cv2.copyMakeBorder(
                 occ.astype(np.uint8), k, k, k, k, cv2.BORDER_CONSTANT, value=1
             )
-            ref = cv2.dilate(padded, _disk_kernel(k))[k:-k, k:-k] > 0
+            ref = cv2.dilate(padded, disk_kernel(k))[k:-k, k:-k] > 0
             assert np.array_equal(inflation.update(occ), ref)
 
 
