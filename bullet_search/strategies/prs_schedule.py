@@ -53,14 +53,51 @@ def balanced_offset(
         return 0.0
     width = 2 * math.pi / P
     best, best_spread = 0.0, math.inf
+    ordered = np.sort(angles)  # counts do not depend on the order
     for k in range(int(candidates)):
         offset = width * k / int(candidates)
-        which = (np.mod(angles - offset, 2 * math.pi) // width).astype(int).clip(0, P - 1)
-        counts = np.bincount(which, minlength=P)
+        counts = _sector_counts(ordered, offset, width, P)
         spread = float(counts.max() - counts.min())
         if spread < best_spread - 1e-9:
             best, best_spread = offset, spread
     return best
+
+
+SECTOR_MARGIN_RAD = 1e-9
+"""Angles this near a sector boundary (or 0, 2π) are put in a sector by the float formula
+itself; the rest by their place among the boundaries, which the formula's rounding (~ 1e-15
+rad) cannot change."""
+
+
+def _sector(angles: np.ndarray, offset: float, width: float, P: int) -> np.ndarray:
+    """The sector (0 … P-1) of each angle: ``floor(((a - offset) mod 2π) / width)``."""
+    return (np.mod(angles - offset, 2 * math.pi) // width).astype(int).clip(0, P - 1)
+
+
+def _sector_counts(ordered: np.ndarray, offset: float, width: float, P: int) -> np.ndarray:
+    """``np.bincount(_sector(ordered, ...), minlength=P)`` for sorted angles in [0, 2π], from
+    P binary searches: sector j holds [offset + j width, offset + (j+1) width), the last one
+    also [0, offset). Only the angles within ``SECTOR_MARGIN_RAD`` of a boundary go through
+    ``_sector`` (72 offsets x every unknown cell in reach cost ~ 0.09 s a meeting; this ~ 5 x
+    less, the same counts; tests/strategies/test_prs_sector_counts.py)."""
+    n = len(ordered)
+    bounds = offset + width * np.arange(P)
+    idx = np.searchsorted(ordered, bounds)
+    counts = np.empty(P, dtype=np.int64)
+    counts[:-1] = np.diff(idx)
+    counts[-1] = n - idx[-1] + idx[0]
+    m = SECTOR_MARGIN_RAD
+    lo = np.searchsorted(ordered, np.concatenate([bounds - m, [-1.0, 2 * math.pi - m]]))
+    hi = np.searchsorted(ordered, np.concatenate([bounds + m, [m, 7.0]]), side="right")
+    near = np.zeros(n + 1, dtype=np.int64)
+    np.add.at(near, lo, 1)
+    np.add.at(near, hi, -1)
+    doubt = np.flatnonzero(np.cumsum(near[:-1]) > 0)
+    if len(doubt):
+        placed = np.searchsorted(idx, doubt, side="right") - 1  # -1: before offset -> last
+        counts -= np.bincount(np.where(placed < 0, P - 1, placed), minlength=P)
+        counts += np.bincount(_sector(ordered[doubt], offset, width, P), minlength=P)
+    return counts
 
 
 # ---------------------------------------------------------------------------------------------
