@@ -45,6 +45,7 @@ from bullet_search.navigation.grid import (
 
 _EPS = 1e-9
 _SAMPLE = 0.25  # ray-march step, in cells
+_DIAGONAL = math.sqrt(2.0)  # a diagonal boundary move, cells
 _NEAR_F = (0.35, 0.7, 1.0)  # sample distances (cells) of the quick F < 1 test
 # (d_row, d_col) for headings k * 45 degrees counter-clockwise from +x
 _DIRS = ((0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1), (-1, 0), (-1, 1))
@@ -148,6 +149,7 @@ class _Trace:
     reason: str
     d_min: float
     steps: int
+    walked: float = 0.0  # path length of the points, cells (counted only under a budget)
 
 
 class _DistanceBug:
@@ -169,6 +171,7 @@ class _DistanceBug:
         self.side = side
         self._labels: np.ndarray | None = None
         self._last: tuple[int, str, tuple[float, float]] | None = None
+        self.max_len = math.inf  # cells: a path longer than this is given up (``max_length_m``)
 
     # boundary following ----------------------------------------------------------------
     def _next_heading(self, cell: tuple[int, int], heading: int, side: str) -> int | None:
@@ -211,8 +214,14 @@ class _DistanceBug:
         blocked = self.grid.cell_blocked
         return any(blocked(math.floor(y + s * uy), math.floor(x + s * ux)) for s in _NEAR_F)
 
-    def _trace(self, cell: tuple[int, int], side: str, d_min: float, limit: int) -> _Trace:
+    def _trace(
+        self, cell: tuple[int, int], side: str, d_min: float, limit: int, budget: float = math.inf
+    ) -> _Trace:
+        """One boundary following; ``budget``: the path length (cells) it may add before it is
+        given up (reason ``"length"``; the boundary moves are 1 or sqrt 2 cells each)."""
         heading = self._initial_heading(cell, side)
+        bounded = budget != math.inf
+        walked = 0.0
         seen: set[tuple[int, int, int]] = set()
         points: list[tuple[float, float]] = []
         gx, gy = self._gx, self._gy
@@ -220,12 +229,16 @@ class _DistanceBug:
         for step in range(1, limit + 1):
             k = self._next_heading((row, col), heading, side)
             if k is None:
-                return _Trace(points, None, "enclosed", d_min, step)
+                return _Trace(points, None, "enclosed", d_min, step, walked)
             row, col = row + _DIRS[k][0], col + _DIRS[k][1]
             heading = k
+            if bounded:
+                walked += _DIAGONAL if k % 2 else 1.0
+                if walked > budget:
+                    return _Trace(points, None, "length", d_min, step, walked)
             state = (row, col, heading)
             if state in seen:
-                return _Trace(points, None, "unreachable", d_min, step)
+                return _Trace(points, None, "unreachable", d_min, step, walked)
             seen.add(state)
             x, y = col + 0.5, row + 0.5
             points.append((x, y))
@@ -238,8 +251,8 @@ class _DistanceBug:
             enough = min(d - _EPS, d - d_min + 1.0) + 1e-5
             free = self.grid.free_range_xy(x, y, gx, gy, min(self.sensor_range, d), enough)
             if free == math.inf or free >= d - _EPS or d - free <= d_min - 1.0:
-                return _Trace(points, np.array([x, y]), "leave", d_min, step)
-        return _Trace(points, None, "limit", d_min, limit)
+                return _Trace(points, np.array([x, y]), "leave", d_min, step, walked)
+        return _Trace(points, None, "limit", d_min, limit, walked)
 
     def _obstacle_label(self, cell: tuple[int, int]) -> int:
         """Label of the obstacle component next to ``cell`` (0 when none is in the grid)."""
@@ -293,6 +306,7 @@ class _DistanceBug:
     ) -> tuple[list[np.ndarray | tuple[float, float]], bool, int, str]:
         p = start.copy()
         path: list[np.ndarray | tuple[float, float]] = [p.copy()]
+        travelled = 0.0  # cells of path so far (only for ``max_len``)
         g = self.goal
         grid = self.grid
         # leave a blocked start cell along the line to the goal
@@ -304,7 +318,9 @@ class _DistanceBug:
                 open_idx = np.flatnonzero(~grid.points_blocked(pts))
                 if open_idx.size == 0:
                     return path, False, 0, "start blocked"
-                p = pts[int(open_idx[0])]
+                moved = pts[int(open_idx[0])]
+                travelled += float(np.hypot(*(moved - p)))
+                p = moved
                 path.append(p.copy())
         hits = 0
         steps = 0
@@ -312,23 +328,30 @@ class _DistanceBug:
         while steps < max_steps:
             d = float(np.hypot(*(g - p)))
             d_min = min(d_min, d)
-            if d <= self.goal_tol:
-                path.append(g.copy())
-                return path, True, hits, "reached"
-            free = grid.free_range(p, g, d)
-            if free >= d - _EPS:
+            free = 0.0 if d <= self.goal_tol else grid.free_range(p, g, d)
+            if d <= self.goal_tol or free >= d - _EPS:
+                if travelled + d > self.max_len:  # the last leg makes it too long
+                    return path, False, hits, "length"
                 path.append(g.copy())
                 return path, True, hits, "reached"
             if free > 0:
-                p = p + free * (g - p) / d
+                moved = p + free * (g - p) / d
+                travelled += float(np.hypot(*(moved - p)))
+                p = moved
                 path.append(p.copy())
                 steps += math.ceil(free)
             d_min = min(d_min, float(np.hypot(*(g - p))))
             hits += 1
             cell = _cell_of(p)
             side = self._choose_side(cell, d_min)
-            trace = self._trace(cell, side, d_min, max(1, max_steps - steps))
-            path.append(_center(cell))
+            centre = _center(cell)
+            travelled += float(np.hypot(*(centre - p)))
+            budget = self.max_len - travelled
+            if budget < 0.0:
+                return path, False, hits, "length"
+            trace = self._trace(cell, side, d_min, max(1, max_steps - steps), budget)
+            path.append(centre)
+            travelled += trace.walked
             path.extend(trace.points)
             steps += trace.steps
             d_min = trace.d_min
@@ -380,12 +403,16 @@ def distance_bug_path(
     goal_tol_m: float | None = None,
     lookahead_m: float = 2.0,
     outside_blocked: bool = False,
+    max_length_m: float = math.inf,
 ) -> BugResult:
     """Distance Bug from start to goal on a bool ``blocked`` grid (see module docstring).
 
     ``sensor_range_m`` caps the free range F used by the leave condition (None: the whole
     known line); ``goal_tol_m`` defaults to half a cell. ``max_steps`` bounds the number of
     cell moves. The path is in metres, simplified (straight runs collapsed).
+    ``max_length_m``: give up (not reached, reason ``"length"``) as soon as the path so far is
+    longer than this (by more than 1e-6 cells, far above rounding) -- for callers that would
+    not keep a longer path; the path is the same as without it whenever one is found.
     """
     if side not in ("left", "right", "auto"):
         raise ValueError(f"side must be 'left', 'right' or 'auto', got {side!r}")
@@ -401,6 +428,8 @@ def distance_bug_path(
         max(1, math.ceil(lookahead_m / cell_m)),
         side,
     )
+    if max_length_m != math.inf:
+        bug.max_len = max_length_m / cell_m + 1e-6
     points, reached, hits, reason = bug.run(start, int(max_steps))
     path = _simplify(np.array(points)) * cell_m
     if reached:

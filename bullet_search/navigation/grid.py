@@ -243,14 +243,24 @@ def first_blocked_t(
             return inf
         if prev >= next_skip:
             # every piece still to come with its midpoint in [prev, b] lies in this box
-            b = min(prev + chunk, length)
+            # (conditional expressions in place of min/max: the same values, no calls)
+            b = prev + chunk
+            b = length if length < b else b
             xa, xb = px + prev * ux, px + b * ux
             ya, yb = py + prev * uy, py + b * uy
-            c0, c1 = math.floor(min(xa, xb)) - 1, math.floor(max(xa, xb)) + 2
-            r0, r1 = math.floor(min(ya, yb)) - 1, math.floor(max(ya, yb)) + 2
+            c0, c1 = (
+                (math.floor(xa) - 1, math.floor(xb) + 2)
+                if not xb < xa
+                else (math.floor(xb) - 1, math.floor(xa) + 2)
+            )
+            r0, r1 = (
+                (math.floor(ya) - 1, math.floor(yb) + 2)
+                if not yb < ya
+                else (math.floor(yb) - 1, math.floor(ya) + 2)
+            )
             inside = c0 >= 0 and r0 >= 0 and c1 <= n_cols and r1 <= n_rows
             if (inside or not outside_blocked) and not (
-                blocked[max(r0, 0) : r1, max(c0, 0) : c1].any()
+                blocked[(r0 if r0 > 0 else 0) : r1, (c0 if c0 > 0 else 0) : c1].any()
             ):
                 if b >= length:
                     return None
@@ -259,7 +269,9 @@ def first_blocked_t(
                 tx = (ax - px) / ux if (ax - ax_stop) * sx < 0 else inf
                 ty = (ay - py) / uy if (ay - ay_stop) * sy < 0 else inf
                 for last in (last_x, last_y):  # prev: the last crossing passed, clipped
-                    prev = max(prev, min(max(last, 0.0), length))
+                    last = 0.0 if last < 0.0 else last
+                    last = length if length < last else last
+                    prev = last if last > prev else prev
                 chunk *= 2.0
                 next_skip = prev
                 continue
@@ -276,7 +288,8 @@ def first_blocked_t(
             x = ty
             ay += sy
             ty = (ay - py) / uy if (ay - ay_stop) * sy < 0 else inf
-        x = min(max(x, 0.0), length)
+        x = 0.0 if x < 0.0 else x
+        x = length if length < x else x
         if x - prev > 1e-9:  # drops repeated crossings (grid corners) and zero-length ends
             mid = (prev + x) / 2.0
             row = math.floor(py + mid * uy)

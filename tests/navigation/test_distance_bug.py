@@ -149,3 +149,25 @@ def test_soft_aware_path_can_leave_the_soft_area_it_stands_in():
     res = soft_aware_path((1.0, 5.0), (9.0, 5.0), hard, soft, CELL)
     assert res.reached and not res.crossed_soft
     assert res.length_m == pytest.approx(8.0)
+
+
+@pytest.mark.parametrize("side", ["left", "right"])
+def test_max_length_gives_up_only_paths_longer_than_it(side):
+    """``max_length_m`` gives a path up once it is longer (the U trap's way out is ~ 16 m):
+    at or above the found path's length the result is the same path, below it none."""
+    blocked = _blocked((240, 240), *U_TRAP)
+    start, goal = (4.0, 5.0), (9.0, 5.0)
+    free = distance_bug_path(start, goal, blocked, CELL, side=side)
+    assert free.reached and free.length_m > 10.0
+    for cap in (free.length_m, free.length_m + 0.5, 1e9):
+        kept = distance_bug_path(start, goal, blocked, CELL, side=side, max_length_m=cap)
+        assert kept.reached and kept.hits == free.hits
+        assert np.array_equal(kept.path_m, free.path_m)
+    for cap in (free.length_m - 0.3, 0.5 * free.length_m):
+        cut = distance_bug_path(start, goal, blocked, CELL, side=side, max_length_m=cap)
+        assert not cut.reached and cut.reason == "length"
+        # stopped along the boundary soon after passing the cap: at most a cell longer
+        assert cut.length_m <= cap + 2 * CELL
+    # a cap below the first straight leg (2 m to the trap's wall): given up at the hit
+    cut = distance_bug_path(start, goal, blocked, CELL, side=side, max_length_m=1.0)
+    assert not cut.reached and cut.reason == "length" and cut.length_m < 2.0

@@ -212,6 +212,9 @@ class Navigator:
         """
         results: dict[Side, BugResult] = {}
         limit = int(self.params["travel_bug_steps"])
+        kept_side: Side | None = None
+        if self._side is not None and np.array_equal(self._side[0], goal):
+            kept_side = self._side[1]
         first = soft_aware_path(
             start, goal, clear, soft, self.cell_m, limit, outside_blocked=True, side="auto"
         )
@@ -223,7 +226,12 @@ class Navigator:
             NEAR_STRAIGHT_FACTOR * straight + NEAR_STRAIGHT_M
         ):
             # a long way round: each fixed side too, avoiding B, traced only as far as it could
-            # be kept (every cell move is at least a cell long), so its cost stays bounded
+            # be kept (every cell move is at least a cell long), so its cost stays bounded.
+            # A trace is also given up once it is longer than it could be and still be taken
+            # (same choice, less work): the goal's kept side up to cap_m (kept within
+            # KEEP_SIDE_FACTOR x best + slack, best <= first), any other only while shorter
+            # than the auto path (ties go to auto). World3, N = 8, seed 0: the fixed-side
+            # traces were half of SOS's travel CPU.
             cap_m = KEEP_SIDE_FACTOR * first.length_m + KEEP_SIDE_SLACK_M
             blocked = clear | release_components(soft, [start, goal], self.cell_m)
             for side in TRAVEL_SIDES[1:]:
@@ -235,6 +243,7 @@ class Navigator:
                     min(limit, math.ceil(cap_m / self.cell_m)),
                     side=side,
                     outside_blocked=True,
+                    max_length_m=cap_m if side == kept_side else first.length_m,
                 )
                 if result.reached:
                     results[side] = result
@@ -245,8 +254,8 @@ class Navigator:
             return (results[side].crossed_soft, results[side].length_m)
 
         best = min(results, key=rank)
-        if self._side is not None and np.array_equal(self._side[0], goal):
-            kept = self._side[1]
+        if kept_side is not None:
+            kept = kept_side
             if (
                 kept in results
                 and results[kept].crossed_soft == results[best].crossed_soft
