@@ -35,6 +35,7 @@ the clearance of an obstacle (bullet) first steps out of it.
 
 Counters (``stats``, summed per run in ``outputs()["counts"]``): ``fresh_regions``,
 ``margins``, ``trapped_crossings`` (travel plans that crossed B because trapped),
+``path_repairs`` (travel paths rerouted round a newly sensed obstacle, ``travel.py``),
 ``roam_starts`` and ``fresh_refused_<reason>``, ``no_progress_replans``, ``travel_steps`` and
 ``idle_steps``; ``soft_crossings`` -- planned paths that entered others' regions (trapped, or
 the Dijkstra variant's trapped rule); ``intrusion_steps`` -- steps the robot stood inside a
@@ -88,6 +89,7 @@ COUNTED = (  # the per-robot counters ``SOSStrategy.outputs`` also sums over the
     "fresh_regions",
     "margins",
     "trapped_crossings",
+    "path_repairs",
     "soft_crossings",
     "intrusion_steps",
     "remnant_rounds",
@@ -634,6 +636,7 @@ class SOSAgent(Agent):
             "fresh_regions": self.fresh_regions,
             "margins": len(self.margin_records),
             "trapped_crossings": self.nav.trapped_crossings,
+            "path_repairs": self.nav.repairs,
             "soft_crossings": k.crossings,
             "intrusion_steps": k.intrusion_steps,
             "excused_steps": k.excused_steps,

@@ -84,6 +84,7 @@ class Navigator:
         )
         self.bug = params["travel"] == "bug"
         self.trapped_crossings = 0  # travel plans that had to cross B (travel="bug")
+        self.repairs = 0  # paths rerouted round a newly sensed obstacle (``_repair``)
         self.follower = PathFollower(ctx.waypoint_tolerance_m)
         self._goal: np.ndarray | None = None
         self._goal_plans = 0
@@ -115,9 +116,14 @@ class Navigator:
         self.follower.set(
             drop_passed(self.follower.path_m, view.xy_m, blocked=line, cell_m=self.cell_m)
         )
-        if self.follower.done or self._path_invalid(view) or self._first_leg_blocked(view, line):
+        done = self.follower.done
+        invalid = not done and self._path_invalid(view)
+        if done or invalid or self._first_leg_blocked(view, line):
             self._goal_plans += 1
-            if self._goal_plans > int(self.params["max_plans"]) or not self._plan_to(view, goal):
+            if self._goal_plans > int(self.params["max_plans"]):
+                return None
+            repaired = invalid and self.bug and self._repair(view, line)
+            if not repaired and not self._plan_to(view, goal):
                 return None
             self.follower.set(
                 drop_passed(self.follower.path_m, view.xy_m, blocked=line, cell_m=self.cell_m)
@@ -161,6 +167,62 @@ class Navigator:
         self.knowledge.note_path(view.xy_m, path)
         self.follower.set(path)
         self._plan_revision = view.map.obstacle_revision
+        return True
+
+    def _repair(self, view: RobotView, line: np.ndarray) -> bool:
+        """Round a newly sensed obstacle back onto the path beyond it (``travel="bug"``).
+
+        Distance Bug is reactive: a robot following a boundary keeps following it when more of
+        the boundary comes into view. Planned again from scratch, it goes back to
+        motion-to-goal, and where the line to the goal leads into a dead end it drives that
+        dead end again at every re-plan: world1, N = 8, seed 31, robot 4 went 330 steps in
+        and out of the wedge between a box and another robot's region, each trip sensing a
+        few more cells of the box's far corner (``own`` 69 % of A(tau)). So the path is
+        repaired instead: Distance Bug from the robot to the first waypoint past the blocked
+        leg that is clear and leads on clear, then the old path from there; unless that way
+        is more than 2r longer than the old one (then the whole way is planned again).
+        """
+        path = self.follower.path_m
+        if len(path) < 2:
+            return False
+        hard = self._hard(view)
+        pts = np.vstack([view.xy_m, path])
+        blocked_leg = next(
+            (
+                i
+                for i in range(len(pts) - 1)
+                if segment_blocked_m(pts[i], pts[i + 1], line if i == 0 else hard, self.cell_m)
+            ),
+            None,
+        )
+        if blocked_leg is None:
+            return False
+        rows, cols = hard.shape
+        rejoin = None
+        for j in range(blocked_leg + 1, len(pts) - 1):  # the goal itself: plan the whole way
+            row, col = xy_to_cell(pts[j], self.cell_m)
+            if not (0 <= row < rows and 0 <= col < cols) or hard[row, col]:
+                continue
+            if not segment_blocked_m(pts[j], pts[j + 1], hard, self.cell_m):
+                rejoin = j
+                break
+        if rejoin is None:
+            return False
+        kept_side = self._side  # the way to the waypoint must not change the goal's side
+        clear = self.masks.clear(view.map.cells, view.map.obstacle_revision)
+        local = self._bug_path(view, pts[rejoin], hard, clear)
+        self._side = kept_side
+        if local is None or len(local) == 0:
+            return False
+        old_m = float(np.hypot(*np.diff(pts[: rejoin + 1], axis=0).T).sum())
+        new_m = float(np.hypot(*np.diff(np.vstack([view.xy_m, local]), axis=0).T).sum())
+        if new_m > old_m + 2.0 * self.ctx.r_m:
+            return False
+        repaired = np.vstack([local, pts[rejoin + 1 :]])
+        self.knowledge.note_path(view.xy_m, repaired)
+        self.follower.set(repaired)
+        self._plan_revision = view.map.obstacle_revision
+        self.repairs += 1
         return True
 
     def _bug_path(

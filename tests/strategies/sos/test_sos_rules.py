@@ -114,6 +114,56 @@ def test_travel_crosses_b_only_when_trapped_and_counts_it():
     assert _length(start, path) == pytest.approx(6.0, abs=0.3)  # straight across
 
 
+def test_travel_repairs_its_path_round_a_newly_sensed_obstacle():
+    # the way round another robot's region, then a box sensed across its first leg: the robot
+    # goes round the box to the path's next corner and keeps the rest of the path (a whole
+    # re-plan would start again with motion-to-goal: Navigator._repair)
+    theirs = Region(6.0, 3.0, 2.0, 4.0, owner=1)
+    agent = _agent([theirs])
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    start, goal = np.array([4.0, 5.0]), np.array([10.0, 5.0])
+    view = _view(start, cells)
+    old = agent.nav.follow(view, goal)
+    assert old is not None and len(old) == 3 and agent.nav.repairs == 0
+    assert polyline_blocked_m(np.vstack([start, old[:1]]), _box_mask(), CELL)  # box on leg 1
+    cells = cells.copy()
+    cells[_box_mask()] = OCCUPIED  # 0.35 m square round (4.99, 3.99), on the first leg
+    view.map.replace(cells)
+    new = agent.nav.follow(view, goal)
+    assert new is not None and agent.nav.repairs == 1
+    assert np.allclose(new[-2:], old[-2:])  # the old path from its corner on
+    hard = agent.masks.hard(view.map.cells, view.map.obstacle_revision)
+    assert not polyline_blocked_m(np.vstack([start, new]), hard, CELL)
+    assert not polyline_blocked_m(np.vstack([start, new]), theirs.mask(SHAPE, CELL), CELL)
+    assert _length(start, new) <= _length(start, old) + 2 * agent.ctx.r_m
+
+
+def test_travel_plans_again_when_the_repair_would_be_a_long_way_round():
+    # a wall sensed across the first leg that reaches far beyond the corner the path led to:
+    # rejoining the old path would take more than 2r extra, so the whole way is planned again
+    theirs = Region(6.0, 3.0, 2.0, 4.0, owner=1)
+    agent = _agent([theirs])
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    start, goal = np.array([4.0, 5.0]), np.array([10.0, 5.0])
+    view = _view(start, cells)
+    old = agent.nav.follow(view, goal)
+    assert old is not None
+    cells = cells.copy()
+    cells[0:150, 95:101] = OCCUPIED  # x 4.75-5.05 m, y 0-7.5 m: the way south is shut
+    view.map.replace(cells)
+    new = agent.nav.follow(view, goal)
+    assert new is not None and agent.nav.repairs == 0
+    hard = agent.masks.hard(view.map.cells, view.map.obstacle_revision)
+    assert not polyline_blocked_m(np.vstack([start, new]), hard, CELL)
+    assert np.allclose(new[-1], goal)
+
+
+def _box_mask() -> np.ndarray:
+    mask = np.zeros(SHAPE, dtype=bool)
+    mask[77:84, 97:104] = True
+    return mask
+
+
 def test_travel_dijkstra_variant_keeps_the_old_planner():
     theirs = Region(6.0, 3.0, 2.0, 4.0, owner=1)
     agent = _agent([theirs], travel="dijkstra")

@@ -139,3 +139,15 @@ def test_a_travelling_robot_does_not_stand_still_at_the_end_of_a_wall():
     result = run(config).to_dict()
     assert result["robots"][6]["losses"]["pct"]["idle"] < 1.0
     assert max(r["losses"]["pct"]["idle"] for r in result["robots"]) < 1.0
+
+
+def test_a_travelling_robot_does_not_drive_a_dead_end_again_at_every_replan():
+    """Issue #15: robot 4 (world1, N = 8, seed 31, grid) drove in and out of the wedge
+    between a box and another robot's region from step 105 on: every newly sensed cell of the
+    box's far corner made it plan again from scratch, and motion-to-goal led into the wedge
+    again. Before the path repair: ``own`` 35.5 % of A(tau) in the first 300 steps (69 % over
+    the whole run); after: 5.2 %."""
+    config = RunConfig(world="world1", strategy="sos", robots=8, seed=31, backend="grid", steps=300)
+    result = run(config).to_dict()
+    assert result["robots"][4]["losses"]["pct"]["own"] < 10.0
+    assert result["strategy_outputs"]["counts"]["path_repairs"] > 0
