@@ -208,15 +208,9 @@ class Navigator:
                 break
         if rejoin is None:
             return False
-        kept_side = self._side  # the way to the waypoint must not change the goal's side
-        clear = self.masks.clear(view.map.cells, view.map.obstacle_revision)
-        local = self._bug_path(view, pts[rejoin], hard, clear)
-        self._side = kept_side
-        if local is None or len(local) == 0:
-            return False
         old_m = float(np.hypot(*np.diff(pts[: rejoin + 1], axis=0).T).sum())
-        new_m = float(np.hypot(*np.diff(np.vstack([view.xy_m, local]), axis=0).T).sum())
-        if new_m > old_m + 2.0 * self.ctx.r_m:
+        local = self._detour(view, pts[rejoin], hard, old_m + 2.0 * self.ctx.r_m)
+        if local is None:
             return False
         repaired = np.vstack([local, pts[rejoin + 1 :]])
         self.knowledge.note_path(view.xy_m, repaired)
@@ -224,6 +218,44 @@ class Navigator:
         self._plan_revision = view.map.obstacle_revision
         self.repairs += 1
         return True
+
+    def _detour(
+        self, view: RobotView, target: np.ndarray, hard: np.ndarray, max_m: float
+    ) -> np.ndarray | None:
+        """The shortest Distance Bug path of ``TRAVEL_SIDES`` from the robot to ``target``
+        round the obstacles and B, each given up once longer than ``max_m`` or than the
+        best so far (a repair costs no more than it could be worth); None when none is found
+        that way, or the robot stands in a clearance."""
+        start = view.xy_m
+        row, col = xy_to_cell(start, self.cell_m)
+        if hard[row, col]:
+            return None
+        clear = self.masks.clear(view.map.cells, view.map.obstacle_revision)
+        ends = [start, target]
+        explored = release_components(view.map.cells != UNKNOWN, ends, self.cell_m)
+        soft = explored | self._z_without(ends)
+        blocked = clear | release_components(soft, ends, self.cell_m)
+        steps = min(int(self.params["travel_bug_steps"]), math.ceil(max_m / self.cell_m))
+        best: BugResult | None = None
+        for side in TRAVEL_SIDES:
+            result = distance_bug_path(
+                start,
+                target,
+                blocked,
+                self.cell_m,
+                steps,
+                side=side,
+                outside_blocked=True,
+                max_length_m=max_m if best is None else best.length_m,
+            )
+            if result.reached and (best is None or result.length_m < best.length_m):
+                best = result
+        if best is None:
+            return None
+        path = best.path_m
+        if len(path) > 1:
+            return string_pull(path[0], path[1:], clear | soft, self.cell_m)
+        return path.reshape(-1, 2)
 
     def _bug_path(
         self, view: RobotView, goal: np.ndarray, hard: np.ndarray, clear: np.ndarray
