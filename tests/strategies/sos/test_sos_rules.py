@@ -118,13 +118,9 @@ def test_travel_repairs_its_path_round_a_newly_sensed_obstacle():
     # the way round another robot's region, then a box sensed across its first leg: the robot
     # goes round the box to the path's next corner and keeps the rest of the path (a whole
     # re-plan would start again with motion-to-goal: Navigator._repair)
-    theirs = Region(6.0, 3.0, 2.0, 4.0, owner=1)
-    agent = _agent([theirs])
-    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
-    start, goal = np.array([4.0, 5.0]), np.array([10.0, 5.0])
-    view = _view(start, cells)
-    old = agent.nav.follow(view, goal)
-    assert old is not None and len(old) == 3 and agent.nav.repairs == 0
+    agent, view, theirs, old = _round_their_region()
+    cells, start, goal = view.map.cells, view.xy_m, np.array([10.0, 5.0])
+    assert len(old) == 3 and agent.nav.repairs == 0
     assert polyline_blocked_m(np.vstack([start, old[:1]]), _box_mask(), CELL)  # box on leg 1
     cells = cells.copy()
     cells[_box_mask()] = OCCUPIED  # 0.35 m square round (4.99, 3.99), on the first leg
@@ -141,14 +137,9 @@ def test_travel_repairs_its_path_round_a_newly_sensed_obstacle():
 def test_travel_plans_again_when_the_repair_would_be_a_long_way_round():
     # a wall sensed across the first leg that reaches far beyond the corner the path led to:
     # rejoining the old path would take more than 2r extra, so the whole way is planned again
-    theirs = Region(6.0, 3.0, 2.0, 4.0, owner=1)
-    agent = _agent([theirs])
-    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
-    start, goal = np.array([4.0, 5.0]), np.array([10.0, 5.0])
-    view = _view(start, cells)
-    old = agent.nav.follow(view, goal)
-    assert old is not None
-    cells = cells.copy()
+    agent, view, _, _ = _round_their_region()
+    start, goal = view.xy_m, np.array([10.0, 5.0])
+    cells = view.map.cells.copy()
     cells[0:150, 95:101] = OCCUPIED  # x 4.75-5.05 m, y 0-7.5 m: the way south is shut
     view.map.replace(cells)
     new = agent.nav.follow(view, goal)
@@ -156,6 +147,16 @@ def test_travel_plans_again_when_the_repair_would_be_a_long_way_round():
     hard = agent.masks.hard(view.map.cells, view.map.obstacle_revision)
     assert not polyline_blocked_m(np.vstack([start, new]), hard, CELL)
     assert np.allclose(new[-1], goal)
+
+
+def _round_their_region():
+    """An agent whose travel from (4, 5) to (10, 5) goes round another robot's region."""
+    theirs = Region(6.0, 3.0, 2.0, 4.0, owner=1)
+    agent = _agent([theirs])
+    view = _view((4.0, 5.0), np.full(SHAPE, UNKNOWN, dtype=np.uint8))
+    old = agent.nav.follow(view, np.array([10.0, 5.0]))
+    assert old is not None
+    return agent, view, theirs, old
 
 
 def _box_mask() -> np.ndarray:
