@@ -12,12 +12,13 @@ trapped"); each such plan counts in ``trapped_crossings``. With the variant
 ``travel="dijkstra"`` it plans with ``planning.Traveller`` (shortest path with Z costs, its own
 trapped rule). It plans when
 the goal is new, when the path ran out short of it, or when a newly sensed obstacle blocks the
-path within twice the sensing range of the robot, or when the leg from the robot to its next
-waypoint runs into a known obstacle (a plan that cannot be driven is never handed out: issue
-#15), and otherwise just trims the waypoints the robot has reached or passed (a corner is not
-passed while the short cut past it is blocked). Every plan's crossings of others' regions
-are reported to the robot's ``Interference``. ``step_out`` gets a robot out of an obstacle's
-clearance (bullet).
+path within twice the sensing range of the robot (with ``travel="bug"`` it first repairs the
+path: round the new obstacle to the path's next clear waypoint, ``Navigator._repair``), or when
+the leg from the robot to its next waypoint runs into a known obstacle (a plan that cannot be
+driven is never handed out: issue #15), and otherwise just trims the waypoints the robot has
+reached or passed (a corner is not passed while the short cut past it is blocked). Every
+plan's crossings of others' regions are reported to the robot's ``Interference``.
+``step_out`` gets a robot out of an obstacle's clearance (bullet).
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from bullet_search.navigation.distance_bug import (
     BugResult,
     Side,
     distance_bug_path,
+    path_length_m,
     release_components,
     soft_aware_path,
 )
@@ -208,7 +210,7 @@ class Navigator:
                 break
         if rejoin is None:
             return False
-        old_m = float(np.hypot(*np.diff(pts[: rejoin + 1], axis=0).T).sum())
+        old_m = path_length_m(pts[: rejoin + 1])
         local = self._detour(view, pts[rejoin], hard, old_m + 2.0 * self.ctx.r_m)
         if local is None:
             return False
