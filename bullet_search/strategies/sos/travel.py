@@ -234,8 +234,7 @@ class Navigator:
             return None
         clear = self.masks.clear(view.map.cells, view.map.obstacle_revision)
         ends = [start, target]
-        explored = release_components(view.map.cells != UNKNOWN, ends, self.cell_m)
-        soft = explored | self._z_without(ends)
+        soft = self._soft(view, ends)
         blocked = clear | release_components(soft, ends, self.cell_m)
         steps = min(int(self.params["travel_bug_steps"]), math.ceil(max_m / self.cell_m))
         best: BugResult | None = None
@@ -272,9 +271,7 @@ class Navigator:
                 return None
             lead, start = [escape], escape
         # B = C U Z; the robot may leave (and enter) the part of C and of Z it stands in
-        ends = [start, goal]
-        explored = release_components(view.map.cells != UNKNOWN, ends, self.cell_m)
-        soft = explored | self._z_without(ends)
+        soft = self._soft(view, [start, goal])
         # the grid's edge is the boundary wall: a trace never leaves the world (a robot meets
         # that wall where it would go out, and its map's sides are where the wall stands)
         result = self._shortest_side(start, goal, clear, soft)
@@ -361,6 +358,12 @@ class Navigator:
                 best = kept
         self._side = (goal.copy(), best)
         return results[best]
+
+    def _soft(self, view: RobotView, ends: list[np.ndarray]) -> np.ndarray:
+        """B = C U Z (eq. 5) without the parts of C and Z that hold an end (the robot may
+        leave and enter those)."""
+        explored = release_components(view.map.cells != UNKNOWN, ends, self.cell_m)
+        return explored | self._z_without(ends)
 
     def _z_without(self, points: list[np.ndarray]) -> np.ndarray:
         """Z without the regions that hold any of the points (the robot may leave or enter)."""
