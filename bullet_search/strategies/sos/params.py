@@ -26,7 +26,11 @@ obstacles" with Distance Bug, B = C U Z crossed "only if it would otherwise be t
 that avoids B exists within ``travel_bug_steps``); ``fresh_reach_share=1.0`` refuses a fresh
 region only when merely reaching it would take all the time left ("based on the remaining search
 time"); ``margin_layout="own"``: every region X_i has its own margin M_i of width m (eq. 10's
-M_i U X_i), so two neighbours are 2m apart.
+M_i U X_i), so two neighbours are 2m apart. Roaming (no fresh region can be placed, or too
+little time is left; a phase the paper does not describe) is frontier exploration with Z counted
+as explored, its goals chosen by information gain and re-planned every 4 steps as ARS's are
+(``selection="gain"``, ``replan_steps=4``; nearest-frontier roaming, ``selection="nearest"``,
+``replan_steps=30``, covered about one point less at N = 8 and 10, docs/paper-map.md).
 
 Validated by ``strategies.params.parse_params``; ``margin_cells`` is checked against the run's
 sensing range by ``sos_params`` (m >= 2r, paper section III-E).
@@ -47,6 +51,13 @@ from bullet_search.strategies.params import param, parse_params
 class SOSParams(FrontierParams):
     """Parameters of the soft obstacle strategy (besides the frontier ones it shares)."""
 
+    # --- roaming: the frontier explorer's rules (the paper does not describe this phase) ---
+    replan_steps: int = param(4, ge=1, doc="roam: re-plan the frontier goal at least this often")
+    selection: str = param(
+        "gain",
+        choices=("nearest", "gain"),
+        doc="roam: frontier goals by information gain (as ARS) or the nearest frontier",
+    )
     # --- the paper's rules and their variants ---------------------------------------------
     world_extent: str = param(
         "sensed",

@@ -342,3 +342,26 @@ def test_a_lane_point_not_approached_for_four_stuck_periods_is_given_up():
         if step < 41:
             assert agent.coverer.zigzag.key == key and agent.stuck == 0, step
     assert agent.stuck == 1 and agent.coverer.zigzag.key != key
+
+
+# --- roaming (a phase the paper does not describe): frontier goals by information gain ---------
+
+
+def _roam_goal(**params) -> np.ndarray:
+    """The first goal of a roaming robot at (5, 5) facing east: known free ground with a 2 x 2
+    block unknown pocket 0.4-0.8 m to its north-east and the unknown beyond x = 6.2 m."""
+    agent = _agent([], **params)
+    cells = np.full(SHAPE, FREE, dtype=np.uint8)
+    cells[108:116, 108:116] = UNKNOWN  # the pocket: x, y 5.4-5.8 m (64 cells)
+    cells[:, 124:] = UNKNOWN  # the unknown: x >= 6.2 m
+    agent._start_roam()
+    action = agent._roam(_view((5.0, 5.0), cells))
+    assert agent.phase == "roam" and agent.roamer.goal_m is not None, action
+    return agent.roamer.goal_m
+
+
+def test_a_roaming_robot_heads_for_the_most_unknown_not_the_nearest_frontier():
+    goal = _roam_goal()  # the defaults: information gain, as ARS
+    assert goal[0] > 6.2  # into the unknown, past its edge at x = 6.2 m
+    nearest = _roam_goal(selection="nearest", replan_steps=30)
+    assert 5.2 <= nearest[0] <= 6.0 and 5.2 <= nearest[1] <= 6.0  # the pocket's edge
