@@ -53,6 +53,7 @@ import numpy as np
 
 from bullet_search.maps.cells import UNKNOWN
 from bullet_search.navigation.grid import polyline_blocked_m, xy_to_cells
+from bullet_search.navigation.planner import Lattice, NavGrid
 from bullet_search.strategies.base import (
     Action,
     Agent,
@@ -78,7 +79,12 @@ from bullet_search.strategies.sos.planning import (
     world_inset_m,
 )
 from bullet_search.strategies.sos.region import Region, region_entry
-from bullet_search.strategies.sos.remnants import TRIP_SHARE, pocket_cells, worth_the_trip
+from bullet_search.strategies.sos.remnants import (
+    TRIP_SHARE,
+    pocket_cells,
+    trip_lengths_m,
+    worth_the_trip,
+)
 from bullet_search.strategies.sos.seeds import sample_seeds, unexplored_estimate, worth_covering
 from bullet_search.strategies.sos.shapes import initial_region
 from bullet_search.strategies.sos.travel import Navigator
@@ -139,6 +145,7 @@ class SOSAgent(Agent):
         self.fresh = FreshPlanner(ctx, params, margin_m, self.separation_m)
         self.roamer: Roamer | None = None
         self.remnant_rounds = 0
+        self._lattice: Lattice | None = None  # the planning grid's graph (remnant trips)
         self.fresh_regions = 0
         self.stuck = 0
         self.roam_starts = 0
@@ -514,7 +521,7 @@ class SOSAgent(Agent):
                 self.remnant_target is None
                 or not (self.remnants == self.remnant_target).all(axis=1).any()
             ):  # np.array_equal(target, q) for any q, in one array operation
-                d = np.hypot(*(self.remnants - view.xy_m).T)
+                d = self._trip_lengths_m(view, self.remnants)
                 if REMNANT_TRIP_SHARE is not None:  # slivers far off are not worth the trip
                     assert self.region is not None
                     c = self.ctx
@@ -538,6 +545,15 @@ class SOSAgent(Agent):
         self.remnant_target = None
         self._region_done(view)
         return None
+
+    def _trip_lengths_m(self, view: RobotView, points_m: np.ndarray) -> np.ndarray:
+        """The way to each point round the known obstacles (``remnants.trip_lengths_m``)."""
+        grid = NavGrid.from_map(
+            view.map.cells, self.cell_m, int(self.params["block_cells"]), self.ctx.inflate_cells
+        )
+        if self._lattice is None or self._lattice.shape != grid.shape:
+            self._lattice = Lattice(grid.shape)
+        return trip_lengths_m(grid, view.xy_m, points_m, self._lattice)
 
     def _seek_fresh(self, view: RobotView) -> None:
         """A fresh region towards the complement of B = C U Z, through the margin (III-A, E);

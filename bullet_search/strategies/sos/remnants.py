@@ -8,10 +8,14 @@ the region the robot has just covered and re-senses its own cells all the way (t
 loss, docs/metrics.md). ``worth_the_trip`` keeps a seed only when its unexplored pocket -- the
 8-connected unknown cells of the region around it, on the robot's own map -- holds at least
 ``share`` of what the trip's steps could sense, 2 gamma r per step over the distance less r
-(the seed is sensed from r away).
+(the seed is sensed from r away); the distance is the way round the known obstacles
+(``trip_lengths_m``), not the straight line.
 
 Measured (open world, N = 2, seed 3): a robot crossed its 15 m region twice for two slivers
 at its edges, 230 steps re-sensing its own cells (20.7 % of A(tau) ``own`` for that robot).
+Weighed by the straight line, a pocket behind a wall looked close: world1, N = 2, seed 0,
+robot 1 took a strip 2.4 m off in a straight line and 15 m by the way round the wall's end
+(306 remnant steps, ``own`` 23.3 % of A(tau)); by the way, 186 steps and 20.5 %.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ import cv2
 import numpy as np
 
 from bullet_search.navigation.grid import UNKNOWN, xy_to_cells
+from bullet_search.navigation.planner import Lattice, NavGrid, shortest_paths
 from bullet_search.strategies.sos.region import Region
 
 TRIP_SHARE = 0.5  # a pocket must hold this share of what the trip's steps could sense
@@ -66,3 +71,21 @@ def worth_the_trip(
     the trip being the straight distance less r at gamma cells per step."""
     trip_steps = np.maximum(np.asarray(distances_m, dtype=float) - r_m, 0.0) / (gamma * cell_m)
     return np.asarray(pockets_cells) >= share * 2.0 * gamma * r_cells * trip_steps
+
+
+def trip_lengths_m(
+    grid: NavGrid, start_m: np.ndarray, points_m: np.ndarray, lattice: Lattice | None = None
+) -> np.ndarray:
+    """The way from ``start_m`` to each point round the known obstacles (metres, the planning
+    grid's shortest path, never less than the straight line; the straight line where the
+    grid finds no way, e.g. through a gap narrower than a block)."""
+    points_m = np.asarray(points_m, dtype=float).reshape(-1, 2)
+    straight = np.hypot(*(points_m - np.asarray(start_m, dtype=float)[:2]).T)
+    if len(points_m) == 0:
+        return straight
+    paths = shortest_paths(grid, np.asarray(start_m, dtype=float)[:2], lattice)
+    rows, cols = grid.shape
+    br = np.clip((points_m[:, 1] / grid.block_m).astype(np.int64), 0, rows - 1)
+    bc = np.clip((points_m[:, 0] / grid.block_m).astype(np.int64), 0, cols - 1)
+    way = paths.dist[br * cols + bc]
+    return np.where(np.isfinite(way), np.maximum(way, straight), straight)

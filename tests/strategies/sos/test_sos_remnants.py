@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from bullet_search.maps.cells import FREE, UNKNOWN
+from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
+from bullet_search.navigation.planner import NavGrid
 from bullet_search.strategies.sos.region import Region
-from bullet_search.strategies.sos.remnants import pocket_cells, worth_the_trip
+from bullet_search.strategies.sos.remnants import pocket_cells, trip_lengths_m, worth_the_trip
 
 CELL = 0.05
 
@@ -43,3 +45,25 @@ def test_pocket_cells_of_no_points_and_a_region_off_the_grid():
     assert pocket_cells(region, cells, np.zeros((0, 2)), CELL).shape == (0,)
     off = Region(20.0, 20.0, 2.0, 2.0)
     assert pocket_cells(off, cells, np.array([[21.0, 21.0]]), CELL).tolist() == [0]
+
+
+def test_the_trip_to_a_seed_behind_a_wall_is_the_way_round_it():
+    cells = np.full((200, 200), FREE, dtype=np.uint8)  # 10 m x 10 m, known free
+    cells[0:160, 98:102] = OCCUPIED  # a wall at x = 5 m from the south edge to y = 8 m
+    cells[196:200, 196:200] = UNKNOWN
+    grid = NavGrid.from_map(cells, CELL, 4)
+    start = np.array([4.0, 1.0])
+    points = np.array([[6.0, 1.0], [4.0, 5.0], [9.0, 1.0]])
+    way = trip_lengths_m(grid, start, points)
+    # east of the wall: up past its end at y = 8 m and down again (>= 2 x 7 m); west of it:
+    # the straight line (4 m, give or take the 0.2 m blocks' diagonal moves)
+    assert way[0] > 14.0 and way[2] > 15.0
+    assert way[1] == pytest.approx(4.0, abs=0.2)
+    # the straight line is the floor; without points, nothing
+    assert (way >= np.hypot(*(points - start).T) - 1e-9).all()
+    assert trip_lengths_m(grid, start, np.zeros((0, 2))).shape == (0,)
+    # the trip decides: a 3,000-cell pocket 2 m off in a straight line is worth it; the way
+    # round the wall (>= 14 m) could sense more than twice that (r = 20 cells, gamma = 1)
+    pocket = np.array([3000])
+    assert worth_the_trip(pocket, np.array([2.0]), 1.0, 20.0, 1.0, CELL).tolist() == [True]
+    assert worth_the_trip(pocket, way[:1], 1.0, 20.0, 1.0, CELL).tolist() == [False]

@@ -151,3 +151,16 @@ def test_a_travelling_robot_does_not_drive_a_dead_end_again_at_every_replan():
     result = run(config).to_dict()
     assert result["robots"][4]["losses"]["pct"]["own"] < 10.0
     assert result["strategy_outputs"]["counts"]["path_repairs"] > 0
+
+
+def test_a_remnant_pocket_behind_a_wall_is_weighed_by_the_way_round_the_wall():
+    """Issue #15: robot 1 (world1, N = 2, seed 0, grid; the paper's one-shot run) finished
+    its zigzag at step 1735 beside the wall x = 18.7 m, which splits its region; the 1.7 m strip
+    east of the wall (3,900 unknown cells) was 2.4 m off in a straight line but 15 m by the
+    way round the wall's north end. Weighed by the straight line, the trip was taken: 306
+    remnant steps, ``own`` 23.3 % of A(tau), coverage 73.0 %; by the way: 186, 20.5, 75.8."""
+    config = RunConfig(world="world1", strategy="sos", robots=2, seed=0, backend="grid")
+    result = run(config).to_dict()
+    robot = result["strategy_outputs"]["robots"][1]
+    assert robot["phase_steps"]["remnants"] < 250
+    assert result["robots"][1]["losses"]["pct"]["own"] < 22.0
