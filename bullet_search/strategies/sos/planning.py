@@ -77,6 +77,7 @@ def drop_passed(
     near_m: float = 0.3,
     blocked: np.ndarray | None = None,
     cell_m: float = 0.0,
+    soft: np.ndarray | None = None,
 ) -> np.ndarray:
     """The path without the leading waypoints the robot has already passed.
 
@@ -86,9 +87,18 @@ def drop_passed(
     With ``blocked`` (cells, ``cell_m``) a corner is kept when the straight line from the robot
     to w1 is blocked: a robot 0.29 m below the end of a wall, its path turning round that end,
     had the corner dropped and was handed a leg straight into the wall -- on the grid backend it
-    stood still for 25 % of A(tau) (world2, N = 8, seed 7, robot 6; issue #15).
+    stood still for 25 % of A(tau) (world2, N = 8, seed 7, robot 6; issue #15). With ``soft``
+    (others' regions, Z) a corner is kept, too, when that line enters them and the robot does
+    not stand in them: a path round the corner of another robot's region had its corner dropped
+    0.25 m short, and the cut ran 0.2 m inside the region for 73 steps (world3, N = 8, seed 31,
+    robot 7: ``intrusion_steps``).
     """
     pos = np.asarray(xy_m, dtype=float)
+    if soft is not None:
+        row, col = xy_to_cell(pos, cell_m)
+        inside = 0 <= row < soft.shape[0] and 0 <= col < soft.shape[1]
+        if (inside and soft[row, col]) or not soft.any():
+            soft = None  # leaving a region it stands in, or no region known: no soft check
     k = 0
     while k + 1 < len(path_m):
         a, b = path_m[k], path_m[k + 1]
@@ -101,6 +111,8 @@ def drop_passed(
         if t <= 0.0 or np.hypot(*(pos - (a + min(t, 1.0) * ab))) > near_m:
             break
         if blocked is not None and segment_blocked_m(pos, b, blocked, cell_m):
+            break
+        if soft is not None and segment_blocked_m(pos, b, soft, cell_m):
             break
         k += 1
     return path_m[k:]

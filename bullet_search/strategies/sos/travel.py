@@ -115,9 +115,7 @@ class Navigator:
             self.follower.clear()
         self.follower.advance(view.xy_m)
         line = self._line_mask(view)
-        self.follower.set(
-            drop_passed(self.follower.path_m, view.xy_m, blocked=line, cell_m=self.cell_m)
-        )
+        self._drop_passed(view, line)
         done = self.follower.done
         invalid = not done and self._path_invalid(view)
         if done or invalid or self._first_leg_blocked(view, line):
@@ -127,13 +125,19 @@ class Navigator:
             repaired = invalid and self.bug and self._repair(view, line)
             if not repaired and not self._plan_to(view, goal):
                 return None
-            self.follower.set(
-                drop_passed(self.follower.path_m, view.xy_m, blocked=line, cell_m=self.cell_m)
-            )
+            self._drop_passed(view, line)
             if self._first_leg_blocked(view, line):  # a plan that cannot be driven: none
                 self.follower.clear()
                 return None
         return self.follower.path_m
+
+    def _drop_passed(self, view: RobotView, line: np.ndarray) -> None:
+        """Drop the corners passed (``planning.drop_passed``), keeping one while the short cut
+        past it would cross ``line`` or enter others' regions."""
+        path = self.follower.path_m
+        self.follower.set(
+            drop_passed(path, view.xy_m, blocked=line, cell_m=self.cell_m, soft=self.masks.z)
+        )
 
     def _line_mask(self, view: RobotView) -> np.ndarray:
         """The cells a leg from the robot must not cross: the known obstacles with their

@@ -196,6 +196,25 @@ def test_drop_passed_keeps_a_corner_while_the_short_cut_runs_into_a_wall():
     assert len(drop_passed(path, np.array([9.0, 10.3]), blocked=blocked, cell_m=CELL)) == 1
 
 
+def test_drop_passed_keeps_a_corner_while_the_short_cut_enters_another_robots_region():
+    # world3, N = 8, seed 31, robot 7: its path turned round the south-west corner (6.2, 21.5)
+    # of robot 1's region and went north along its west side; 0.25 m short of the corner the
+    # corner was dropped and the cut ran 0.2 m inside the region (73 steps of intrusion)
+    soft = np.zeros((600, 480), dtype=bool)
+    soft[430:510, 124:394] = True  # the region: x 6.2-19.7 m, y 21.5-25.5 m
+    path = np.array([[6.18, 21.48], [6.18, 25.52], [15.71, 29.98]])
+    robot = np.array([6.43, 21.49])  # 0.25 m east of the leg north, just past the corner
+    assert len(drop_passed(path, robot)) == 2  # geometry alone drops the corner
+    free = np.zeros_like(soft)
+    assert len(drop_passed(path, robot, blocked=free, cell_m=CELL, soft=soft)) == 3  # kept
+    # standing inside the region (leaving it, excused) the cut is allowed; so is it with no
+    # region known, and the corner goes once the robot is there
+    inside = np.array([6.25, 21.55])
+    assert len(drop_passed(path, inside, blocked=free, cell_m=CELL, soft=soft)) == 2
+    assert len(drop_passed(path, robot, blocked=free, cell_m=CELL, soft=free)) == 2
+    assert len(drop_passed(path, np.array([6.18, 21.5]), blocked=free, cell_m=CELL, soft=soft)) == 2
+
+
 def test_escape_point_is_clear_reachable_and_not_too_near():
     occ = np.zeros(SHAPE, dtype=bool)
     occ[100:140, 100:140] = True  # a 2 m box with its west face at x = 5 m

@@ -164,3 +164,13 @@ def test_a_remnant_pocket_behind_a_wall_is_weighed_by_the_way_round_the_wall():
     robot = result["strategy_outputs"]["robots"][1]
     assert robot["phase_steps"]["remnants"] < 250
     assert result["robots"][1]["losses"]["pct"]["own"] < 22.0
+
+
+def test_a_robot_travelling_round_another_robots_region_does_not_cut_its_corner():
+    """Issue #15: robot 7 (world3, N = 8, seed 31, grid) travelled round the south-west corner
+    of robot 1's region; 0.25 m short of it the corner was dropped as passed, and the cut ran
+    0.2 m inside the region along its west side: 73 ``intrusion_steps`` (steps inside Z with no
+    excuse, which the paper forbids). With the corner kept while the cut enters Z: 0."""
+    config = RunConfig(world="world3", strategy="sos", robots=8, seed=31, backend="grid", steps=120)
+    result = run(config)
+    assert result.strategy_outputs["counts"]["intrusion_steps"] == 0
