@@ -22,8 +22,9 @@ An ``SOSAgent`` always owns one exploration region X_i and works through phases:
              facing that way (``margins``), budgeting its sweep time (at most tau0, eq. 9)
              before sizing the fresh region (eq. 7);
 ``roam``     when too little time is left for a fresh region, or none can be placed within
-             reach (``fresh_reach_share`` of the time left): the nearest frontier whose unknown
-             side is outside Z (Z counts as explored) -- a phase the paper does not describe;
+             reach (``fresh_reach_share`` of the time left): frontier goals by information
+             gain, with Z counted as explored (``Roamer``) -- a phase the paper does not
+             describe;
 ``done``     nothing accessible is left: stand still.
 
 At start the robot takes an initial region of area A(tau) containing its start and lying ahead

@@ -9,8 +9,9 @@ fresh region by eq. 7 for the time left after it; ``fresh_region`` places it in 
 the direction, at least m from the robot and from every known region (Z and its own).
 
 ``Roamer``: frontier exploration for when no fresh region fits (too little time left, or no
-room within reach): the nearest frontier whose unknown side is outside Z -- Z counts as
-explored, so B = C U Z is what the frontiers avoid -- and paths through Z cost extra.
+room within reach): frontier goals by information gain, as ARS's (``selection="gain"``,
+re-planned every ``replan_steps`` = 4; ``SOSParams``), with Z counted as explored -- so B = C U
+Z is what the frontiers avoid -- and paths through Z costing extra.
 """
 
 from __future__ import annotations
