@@ -68,7 +68,8 @@ def worth_the_trip(
     share: float = TRIP_SHARE,
 ) -> np.ndarray:
     """Bool per seed: its pocket >= ``share`` x (2 gamma r cells per step) x the trip's steps,
-    the trip being the straight distance less r at gamma cells per step."""
+    the trip being the distance given (the way there, ``trip_lengths_m``) less r at gamma cells
+    per step."""
     trip_steps = np.maximum(np.asarray(distances_m, dtype=float) - r_m, 0.0) / (gamma * cell_m)
     return np.asarray(pockets_cells) >= share * 2.0 * gamma * r_cells * trip_steps
 
