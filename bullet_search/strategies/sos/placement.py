@@ -26,10 +26,10 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
+import cv2
 import numpy as np
-from scipy.ndimage import distance_transform_edt
-from scipy.optimize import linear_sum_assignment
 
+from bullet_search.coordination.assignment import min_cost_assignment
 from bullet_search.strategies.sos.formulas import _check_positive
 from bullet_search.strategies.sos.region import Region
 from bullet_search.strategies.sos.shapes import region_dims_m
@@ -339,7 +339,7 @@ def candidate_regions(
 def assign_regions(
     robot_xy_m: np.ndarray | Sequence[Sequence[float]], regions: Sequence[Region]
 ) -> list[int]:
-    """Hungarian assignment of regions to robots (``linear_sum_assignment``).
+    """Hungarian assignment of regions to robots (``coordination/assignment.py``).
 
     Minimises the total straight-line distance from each robot to the *nearest corner* of its
     region -- the corner where its zigzag starts (``zigzag_lanes`` starts at the corner nearest
@@ -352,7 +352,7 @@ def assign_regions(
     corners = np.stack([r.corners_m() for r in regions])  # (R, 4, 2)
     diff = pts[:, None, None, :] - corners[None, :, :, :]
     cost = np.linalg.norm(diff, axis=-1).min(axis=-1)  # (P, R)
-    rows, cols = linear_sum_assignment(cost)
+    rows, cols = min_cost_assignment(cost)
     out = [-1] * len(pts)
     for i, j in zip(rows, cols, strict=True):
         out[int(i)] = int(j)
@@ -392,7 +392,11 @@ def fresh_region_direction(
     ext_bad = _extended_window(bad, known, row0, col0, size, size)
     if not ext_bad.any():
         return np.array([1.0, 0.0])
-    clearance = distance_transform_edt(~ext_bad) * cell_m
+    # exact Euclidean distance to the nearest bad cell (OpenCV's precise mask is
+    # Felzenszwalb's exact transform, as scipy's distance_transform_edt, in float32)
+    open_u8 = (~ext_bad).astype(np.uint8)
+    clearance = cv2.distanceTransform(open_u8, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
+    clearance = clearance.astype(np.float64) * cell_m
     yy, xx = np.mgrid[0:size, 0:size]
     cx = (col0 + xx + 0.5) * cell_m
     cy = (row0 + yy + 0.5) * cell_m

@@ -27,7 +27,7 @@ histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algori
    when it is full (k = 0.6 with N = 8: regions and margins take about all of it). With the
    variant ``meeting_accept="worth"`` candidates more than 1 - ``min_fraction`` bad are not
    placed (the robot's own ``SOSAgent._inaccessible`` test).
-4. **Assignment**: the Hungarian algorithm (``linear_sum_assignment``) minimises the total
+4. **Assignment**: the Hungarian algorithm (``min_cost_assignment``) minimises the total
    distance from each robot to the corner of its region where its zigzag starts.
 5. Each member's region goes into the fused history (kind "region", with the step and
    ``kind="meeting"``), which the coordinator then replies to everyone; each member agent takes
