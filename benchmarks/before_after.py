@@ -21,6 +21,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from bytecode import ensure_bytecode  # benchmarks/ is on sys.path (a folder of scripts)
+
 HERE = Path(__file__).resolve().parents[1]
 RUNS = {
     "sos bullet (design card, plots)": ["--strategy", "sos"],
@@ -56,6 +58,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--only", nargs="*", default=None, help="run names containing a word")
     args = ap.parse_args()
+    ensure_bytecode(args.baseline)
+    ensure_bytecode(HERE)
     load0 = os.getloadavg()
     rows = []
     for name, run_args in RUNS.items():

@@ -19,6 +19,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from bytecode import ensure_bytecode  # benchmarks/ is on sys.path (a folder of scripts)
+
 HERE = Path(__file__).resolve().parents[1]
 
 
@@ -80,6 +82,8 @@ def main() -> int:
         return 0
     if args.baseline is None:
         ap.error("--baseline DIR is required")
+    ensure_bytecode(args.baseline.resolve())
+    ensure_bytecode(HERE)
     runs: dict[str, list[dict[str, float]]] = {"before": [], "after": []}
     for i in range(args.repeat):
         for name, code in (("before", args.baseline.resolve()), ("after", HERE)):

@@ -25,6 +25,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from bytecode import ensure_bytecode  # benchmarks/ is on sys.path (a folder of scripts)
+
 REPO = Path(__file__).resolve().parent.parent
 SEEDS_IN_PROTOCOL = 50
 
@@ -55,6 +57,8 @@ def main() -> int:
     checkouts = [("after", REPO)]
     if args.baseline is not None:
         checkouts.insert(0, ("before", args.baseline.resolve()))
+    for _, path in checkouts:
+        ensure_bytecode(path)
     parts = {}
     for part, robots, seeds in (("one-shot", "2,3,4,7", 1), ("statistics", "8,10", args.seeds)):
         for label, path in checkouts:

@@ -33,6 +33,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from bytecode import ensure_bytecode  # benchmarks/ is on sys.path (a folder of scripts)
+
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
 IRSIM_SPEC = "ir-sim==2.12.*"
@@ -187,6 +189,9 @@ def main() -> int:
     ap.add_argument("--json", type=Path, default=None, help="also write the results here")
     args = ap.parse_args()
     py = ensure_irsim(args.venv)
+    ensure_bytecode(REPO)
+    if args.baseline is not None:
+        ensure_bytecode(args.baseline.resolve())
     configs: list[tuple[str, object]] = [
         ("ours sos bullet", lambda: run_ours(REPO, [])),
         ("ours sos grid --no-plots", lambda: run_ours(REPO, ["--backend", "grid", "--no-plots"])),

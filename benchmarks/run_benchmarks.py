@@ -94,6 +94,11 @@ def main() -> int:
     args = ap.parse_args()
     sys.path.insert(0, str(HERE))  # benchmarks/ is a folder of scripts, not a package
     from bare_loop import bare_loop  # noqa: E402
+    from bytecode import ensure_bytecode  # noqa: E402
+
+    ensure_bytecode(HERE.parent)
+    if args.baseline is not None:
+        ensure_bytecode(args.baseline.resolve())
 
     strategies = registered_strategies()
     counts = [2, 4] if args.quick else [2, 4, 8, 16]
