@@ -363,21 +363,26 @@ class _DistanceBug:
 
 
 def _simplify(path: np.ndarray) -> np.ndarray:
-    """Drop repeated points and interior points of straight runs."""
+    """Drop repeated points and interior points of straight runs.
+
+    Walked on Python floats (the same differences and products as on numpy scalars; a tenth
+    of the cost per point, and a trace has hundreds)."""
     if len(path) <= 2:
         return path
-    keep = [path[0]]
-    for i in range(1, len(path)):
-        if np.hypot(*(path[i] - keep[-1])) > _EPS:
-            keep.append(path[i])
+    pts = path.tolist()
+    keep = [pts[0]]
+    for p in pts[1:]:
+        last = keep[-1]
+        if math.hypot(p[0] - last[0], p[1] - last[1]) > _EPS:
+            keep.append(p)
     if len(keep) <= 2:
         return np.array(keep)
     out = [keep[0]]
     for i in range(1, len(keep) - 1):
         a, b, c = out[-1], keep[i], keep[i + 1]
-        ab, bc = b - a, c - b
-        cross = ab[0] * bc[1] - ab[1] * bc[0]
-        if abs(cross) > 1e-9 or float(ab @ bc) < 0:
+        ab0, ab1, bc0, bc1 = b[0] - a[0], b[1] - a[1], c[0] - b[0], c[1] - b[1]
+        cross = ab0 * bc1 - ab1 * bc0
+        if abs(cross) > 1e-9 or ab0 * bc0 + ab1 * bc1 < 0:
             out.append(b)
     out.append(keep[-1])
     return np.array(out)
@@ -445,13 +450,14 @@ def release_components(
     n, labels = cv2.connectedComponents(soft.astype(np.uint8), connectivity=8)
     if n <= 1:
         return soft.copy()
-    drop = []
+    kept = np.ones(n, dtype=bool)  # per label: does its component stay soft?
     for p in points_m:
         rows, cols = xy_to_cells(np.asarray(p, dtype=float).reshape(1, 2), cell_m)
         r, c = int(rows[0]), int(cols[0])
         if 0 <= r < soft.shape[0] and 0 <= c < soft.shape[1] and labels[r, c] > 0:
-            drop.append(labels[r, c])
-    return soft & ~np.isin(labels, drop) if drop else soft.copy()
+            kept[labels[r, c]] = False
+    # a lookup per cell (labels index ``kept``) in place of ``np.isin``, which sorts
+    return soft & kept[labels] if not kept.all() else soft.copy()
 
 
 def soft_aware_path(

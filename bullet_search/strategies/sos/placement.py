@@ -50,6 +50,23 @@ def _extended_window(
     known (the robot sensed the boundary there); otherwise outside cells are unknown, not bad.
     """
     grid_rows, grid_cols = bad.shape
+    r_lo, r_hi = max(row0, 0), min(row0 + rows, grid_rows)
+    c_lo, c_hi = max(col0, 0), min(col0 + cols, grid_cols)
+    if r_lo < r_hi and c_lo < c_hi:
+        # the window overlaps the grid: clamping indices to the grid is replicating its edge
+        # rows and columns outwards (the same cells as the clipped fancy index, without one)
+        pad = ((r_lo - row0, row0 + rows - r_hi), (c_lo - col0, col0 + cols - c_hi))
+        inner = (
+            slice(pad[0][0], pad[0][0] + r_hi - r_lo),
+            slice(pad[1][0], pad[1][0] + c_hi - c_lo),
+        )
+        ext = np.zeros((rows, cols), dtype=bool)
+        ext[inner] = bad[r_lo:r_hi, c_lo:c_hi]
+        if known is not None and any(pad[0] + pad[1]):
+            edge = np.pad(np.asarray(known[r_lo:r_hi, c_lo:c_hi], dtype=bool), pad, mode="edge")
+            edge[inner] = False
+            ext |= edge
+        return ext
     rr = np.arange(row0, row0 + rows)
     cc = np.arange(col0, col0 + cols)
     rcl = np.clip(rr, 0, grid_rows - 1)
@@ -72,8 +89,8 @@ class _BadCells:
     def __init__(self, bad: np.ndarray, known: np.ndarray | None) -> None:
         self.rows, self.cols = bad.shape
         ext = _extended_window(bad, known, -1, -1, self.rows + 2, self.cols + 2)
-        self.table = np.zeros((self.rows + 3, self.cols + 3), dtype=np.int64)
-        self.table[1:, 1:] = ext.astype(np.int64).cumsum(0).cumsum(1)
+        # the summed-area table with its leading zero row and column (exact integer counts)
+        self.table = cv2.integral(ext.view(np.uint8)).astype(np.int64)
 
     @staticmethod
     def _segments(lo: np.ndarray, hi: np.ndarray, n: int) -> list[tuple[np.ndarray, ...]]:
