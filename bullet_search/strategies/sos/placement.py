@@ -35,6 +35,7 @@ from bullet_search.strategies.sos.region import Region
 from bullet_search.strategies.sos.shapes import region_dims_m
 
 _EPS = 1e-9
+FRACTION_CHUNK = 16_384  # candidate boxes scored at a time (``_BadCells.fractions``)
 
 
 class PlacementError(Exception):
@@ -116,7 +117,18 @@ class _BadCells:
         return total
 
     def fractions(self, boxes: np.ndarray, cell_m: float) -> np.ndarray:
-        """Bad fraction of each (x1, y1, x2, y2) box (cells whose centres lie inside)."""
+        """Bad fraction of each (x1, y1, x2, y2) box (cells whose centres lie inside).
+
+        In chunks of ``FRACTION_CHUNK`` boxes: each box's count is its own, and the count's
+        temporaries (nine table lookups per box) for the ~390,000 candidates of a 16-robot
+        meeting were 115 MiB, the run's peak memory."""
+        if len(boxes) > FRACTION_CHUNK:
+            return np.concatenate(
+                [
+                    self.fractions(boxes[i : i + FRACTION_CHUNK], cell_m)
+                    for i in range(0, len(boxes), FRACTION_CHUNK)
+                ]
+            )
         c0 = np.ceil(boxes[:, 0] / cell_m - 0.5 - _EPS).astype(np.int64)
         c1 = np.floor(boxes[:, 2] / cell_m - 0.5 + _EPS).astype(np.int64) + 1
         r0 = np.ceil(boxes[:, 1] / cell_m - 0.5 - _EPS).astype(np.int64)
@@ -414,19 +426,20 @@ def fresh_region_direction(
     open_u8 = (~ext_bad).astype(np.uint8)
     clearance = cv2.distanceTransform(open_u8, cv2.DIST_L2, cv2.DIST_MASK_PRECISE)
     clearance = clearance.astype(np.float64) * cell_m
-    yy, xx = np.mgrid[0:size, 0:size]
-    cx = (col0 + xx + 0.5) * cell_m
-    cy = (row0 + yy + 0.5) * cell_m
-    dist = np.hypot(cx - pos[0], cy - pos[1])
+    # cell centres per column and per row, broadcast (a full grid of each is 3 MiB of the
+    # default window's 601 x 601 cells, the run's peak memory)
+    cx = (col0 + np.arange(size) + 0.5) * cell_m
+    cy = (row0 + np.arange(size) + 0.5) * cell_m
+    dist = np.hypot(cx[None, :] - pos[0], cy[:, None] - pos[1])
     good = clearance >= min_clearance_m - _EPS
     if not good.any():
         good = clearance >= clearance.max() - _EPS
-    dist_good = np.where(good, dist, np.inf)
-    idx = np.unravel_index(int(np.argmin(dist_good)), dist_good.shape)
-    vec = np.array([cx[idx] - pos[0], cy[idx] - pos[1]])
+    dist[~good] = np.inf
+    idx = np.unravel_index(int(np.argmin(dist)), dist.shape)
+    vec = np.array([cx[idx[1]] - pos[0], cy[idx[0]] - pos[1]])
     if np.hypot(*vec) < cell_m:
         by, bx = np.nonzero(ext_bad)
-        vec = pos - np.array([cx[by, bx].mean(), cy[by, bx].mean()])
+        vec = pos - np.array([cx[bx].mean(), cy[by].mean()])
         if np.hypot(*vec) < _EPS:
             return np.array([1.0, 0.0])
     return vec / np.hypot(*vec)

@@ -41,3 +41,18 @@ def test_bad_cells_counts_a_rectangle_reaching_beyond_a_known_edge() -> None:
     # rows 0-3, cols -2..2: the bad cell (1, 2), plus 4 rows x 2 columns beyond the west edge
     count = cells.counts(np.array([0]), np.array([4]), np.array([-2]), np.array([3]))
     assert count.tolist() == [1 + 8]
+
+
+def test_fractions_scored_in_chunks_are_the_fractions_scored_at_once(monkeypatch) -> None:
+    from bullet_search.strategies.sos import placement
+
+    rng = np.random.default_rng(5)
+    bad = rng.random((40, 50)) < 0.2
+    cells = _BadCells(bad, rng.random((40, 50)) < 0.5)
+    xy = rng.uniform(-1.0, 6.0, (1000, 2))
+    boxes = np.concatenate([xy, xy + rng.uniform(0.05, 2.0, (1000, 2))], axis=1)
+    whole = cells.fractions(boxes, 0.1)
+    monkeypatch.setattr(placement, "FRACTION_CHUNK", 7)
+    chunked = cells.fractions(boxes, 0.1)
+    assert np.array_equal(whole, chunked)
+    assert 0.0 < whole.mean() < 1.0
