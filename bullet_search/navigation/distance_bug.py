@@ -38,6 +38,7 @@ import numpy as np
 import shapely.geometry
 
 from bullet_search.navigation.grid import (
+    LONG_WALK_PIECES,
     first_blocked_t,
     polyline_blocked_m,
     xy_to_cells,
@@ -125,7 +126,14 @@ class _Grid:
             return 0.0
         scale = length / dist
         t = first_blocked_t(
-            px, py, px + dx * scale, py + dy * scale, self.blocked, self.outside_blocked, enough
+            px,
+            py,
+            px + dx * scale,
+            py + dy * scale,
+            self.blocked,
+            self.outside_blocked,
+            enough,
+            LONG_WALK_PIECES,
         )
         if t is None:
             return length

@@ -186,6 +186,7 @@ def first_blocked_t(
     blocked: np.ndarray,
     outside_blocked: bool,
     stop_t: float = math.inf,
+    max_pieces: int = 0,
 ) -> float | None:
     """Where the segment p-q (cell units) enters its first blocked cell, or None.
 
@@ -202,6 +203,13 @@ def first_blocked_t(
     doubling while clear), jumping the crossings to the end of the stretch. Measured:
     ``traverse_cells`` plus a fancy-indexed lookup cost ~ 15-40 us per call, mostly building
     arrays; most checks here are short, stop early or cross open space.
+
+    ``max_pieces`` (0: no limit): after that many cells walked one by one without an answer,
+    the rest is read from ``traverse_cells``'s arrays (the same cells and entry distances), at
+    ~0.02 us a cell against ~0.4 on floats. Then a first blocked cell at ``stop_t`` or later
+    gives ``math.inf`` and none at all ``None``, both within the ``stop_t`` contract above.
+    Distance Bug's long free-range rays (``distance_bug._Grid.free_range_xy``, up to the goal
+    on a 96 x 120 m map) were 77 % of a 64-robot run's CPU walked one by one.
     """
     n_rows, n_cols = blocked.shape
     dx, dy = qx - px, qy - py
@@ -238,9 +246,14 @@ def first_blocked_t(
     prev = 0.0
     chunk = SKIP_CELLS
     next_skip = 0.0
+    pieces = 0
     while True:
         if prev >= stop_t:
             return inf
+        if max_pieces:
+            pieces += 1
+            if pieces > max_pieces:
+                return _first_blocked_by_arrays(px, py, qx, qy, blocked, outside_blocked, stop_t)
         if prev >= next_skip:
             # every piece still to come with its midpoint in [prev, b] lies in this box
             # (conditional expressions in place of min/max: the same values, no calls)
@@ -303,6 +316,31 @@ def first_blocked_t(
         if tx == inf and ty == inf and x == length:
             return None
 
+
+def _first_blocked_by_arrays(
+    px: float,
+    py: float,
+    qx: float,
+    qy: float,
+    blocked: np.ndarray,
+    outside_blocked: bool,
+    stop_t: float,
+) -> float | None:
+    """``first_blocked_t``'s answer from ``traverse_cells`` (see its ``max_pieces``)."""
+    rows, cols, t_enter, _ = traverse_cells((px, py), (qx, qy))
+    n_rows, n_cols = blocked.shape
+    inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
+    hit = np.full(len(rows), outside_blocked)
+    hit[inside] = blocked[rows[inside], cols[inside]]
+    if not hit.any():
+        return None
+    t = float(t_enter[int(hit.argmax())])
+    return t if t < stop_t else math.inf
+
+
+LONG_WALK_PIECES = 64
+"""Cells ``first_blocked_t`` walks one by one before it reads the rest from arrays, where a
+caller asks (``max_pieces``): Distance Bug's free-range rays."""
 
 SKIP_CELLS = 8.0
 """``first_blocked_t`` first tries to skip this many cells of a segment in one box check."""

@@ -141,6 +141,28 @@ def test_first_blocked_t_equals_reference(seed: int, density: float) -> None:
     assert 100 < hits < 1100 and stops > 50  # hits, clear lines and early stops all exercised
 
 
+@pytest.mark.parametrize("max_pieces", [1, 3, 16])
+def test_first_blocked_t_reading_the_rest_from_arrays_keeps_the_contract(max_pieces: int) -> None:
+    """With ``max_pieces`` the walk hands over to ``traverse_cells``: without ``stop_t`` the
+    same entry distance; with it the same distance before ``stop_t``, else inf or None."""
+    rng = np.random.default_rng(7)
+    blocked = rng.random((60, 80)) < 0.01
+    handed_over = 0
+    for i, (p, q) in enumerate(random_segments(rng, 1200, 80.0)):
+        outside_blocked = i % 3 == 0
+        args = (float(p[0]), float(p[1]), float(q[0]), float(q[1]), blocked, outside_blocked)
+        want = first_blocked_t(*args)
+        assert first_blocked_t(*args, math.inf, max_pieces) == want, (p, q)
+        stop_t = float(rng.uniform(0.0, 40.0))
+        got = first_blocked_t(*args, stop_t, max_pieces)
+        if want is not None and want < stop_t:
+            assert got == want
+        else:
+            assert got in (None, math.inf) and (got is None) <= (want is None)
+        handed_over += abs(q[0] - p[0]) + abs(q[1] - p[1]) > 2 * max_pieces
+    assert handed_over > 100  # long segments that the arrays finished were exercised
+
+
 def test_segment_blocked_skips_clear_box_and_sees_a_single_cell() -> None:
     blocked = np.zeros((10, 10), dtype=bool)
     blocked[5, 5] = True
