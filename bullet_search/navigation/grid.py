@@ -253,7 +253,9 @@ def first_blocked_t(
         if max_pieces:
             pieces += 1
             if pieces > max_pieces:
-                return _first_blocked_by_arrays(px, py, qx, qy, blocked, outside_blocked, stop_t)
+                return _first_blocked_by_arrays(
+                    (px, py), (qx, qy), blocked, outside_blocked, stop_t
+                )
         if prev >= next_skip:
             # every piece still to come with its midpoint in [prev, b] lies in this box
             # (conditional expressions in place of min/max: the same values, no calls)
@@ -318,19 +320,17 @@ def first_blocked_t(
 
 
 def _first_blocked_by_arrays(
-    px: float,
-    py: float,
-    qx: float,
-    qy: float,
+    p: tuple[float, float],
+    q: tuple[float, float],
     blocked: np.ndarray,
-    outside_blocked: bool,
+    outside: bool,
     stop_t: float,
 ) -> float | None:
     """``first_blocked_t``'s answer from ``traverse_cells`` (see its ``max_pieces``)."""
-    rows, cols, t_enter, _ = traverse_cells((px, py), (qx, qy))
+    rows, cols, t_enter, _ = traverse_cells(p, q)
     n_rows, n_cols = blocked.shape
     inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
-    hit = np.full(len(rows), outside_blocked)
+    hit = np.full(len(rows), outside)
     hit[inside] = blocked[rows[inside], cols[inside]]
     if not hit.any():
         return None
