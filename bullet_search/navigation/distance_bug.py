@@ -39,6 +39,7 @@ import shapely.geometry
 
 from bullet_search.navigation.grid import (
     LONG_WALK_PIECES,
+    cells_blocked,
     first_blocked_t,
     polyline_blocked_m,
     xy_to_cells,
@@ -93,10 +94,7 @@ class _Grid:
     def points_blocked(self, pts: np.ndarray) -> np.ndarray:
         rows = np.floor(pts[:, 1]).astype(np.int64)
         cols = np.floor(pts[:, 0]).astype(np.int64)
-        inside = (rows >= 0) & (rows < self.rows) & (cols >= 0) & (cols < self.cols)
-        out = np.full(len(pts), self.outside_blocked)
-        out[inside] = self.blocked[rows[inside], cols[inside]]
-        return out
+        return cells_blocked(rows, cols, self.blocked, self.outside_blocked)
 
     def free_range(self, p: np.ndarray, g: np.ndarray, max_len: float) -> float:
         """Distance one can move from p straight towards g before a blocked cell (<= max_len).

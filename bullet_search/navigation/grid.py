@@ -21,6 +21,7 @@ __all__ = [
     "FREE",
     "OCCUPIED",
     "UNKNOWN",
+    "cells_blocked",
     "inflate",
     "polyline_blocked_m",
     "first_blocked_t",
@@ -320,6 +321,17 @@ def first_blocked_t(
             return None
 
 
+def cells_blocked(
+    rows: np.ndarray, cols: np.ndarray, blocked: np.ndarray, outside: bool
+) -> np.ndarray:
+    """Per (row, col), the cell's ``blocked`` value; ``outside`` for a cell beyond the grid."""
+    n_rows, n_cols = blocked.shape
+    inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
+    out = np.full(len(rows), outside)
+    out[inside] = blocked[rows[inside], cols[inside]]
+    return out
+
+
 def _first_blocked_by_arrays(
     p: tuple[float, float],
     q: tuple[float, float],
@@ -329,10 +341,7 @@ def _first_blocked_by_arrays(
 ) -> float | None:
     """``first_blocked_t``'s answer from ``traverse_cells`` (see its ``max_pieces``)."""
     rows, cols, t_enter, _ = traverse_cells(p, q)
-    n_rows, n_cols = blocked.shape
-    inside = (rows >= 0) & (rows < n_rows) & (cols >= 0) & (cols < n_cols)
-    hit = np.full(len(rows), outside)
-    hit[inside] = blocked[rows[inside], cols[inside]]
+    hit = cells_blocked(rows, cols, blocked, outside)
     if not hit.any():
         return None
     t = float(t_enter[int(hit.argmax())])
