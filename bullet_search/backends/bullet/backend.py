@@ -169,10 +169,18 @@ class BulletBackend:
             if path is None or len(path) == 0:
                 v, omega = 0.0, 0.0
             else:
-                v, omega = pursuit_command(poses[i], path, self.pursuit)
+                v, omega = pursuit_command(poses[i], path, self.pursuit, self._touching(robot))
             self.last_commands[i] = (v, omega)
             robot.command(v, omega)
         self._step_physics()
+
+    def _touching(self, robot: DiffDriveRobot) -> bool:
+        """Whether the robot's body is in contact with anything but the floor (after the last
+        physics step): the follower then turns in place rather than push on along an arc."""
+        client = self._client()
+        plane = self.scene_bodies.plane
+        contacts = client.pb.getContactPoints(bodyA=robot.body_id, physicsClientId=client.id)
+        return any(c[2] != plane for c in contacts)
 
     def command_velocities(self, commands: np.ndarray) -> None:
         """One control step with raw (v, ω) per robot, (N, 2): for tests and benchmarks."""

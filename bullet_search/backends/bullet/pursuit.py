@@ -4,9 +4,24 @@ The caller (navigation) removes the waypoints it counts as reached; on top of th
 skips the leading waypoints the robot has already passed (``passed_waypoints``), so it does not
 turn back for a corner it cut, and corners are cut by at most the lookahead.
 The target is the point one lookahead further along the polyline robot -> w0 -> w1 -> ...;
-pure pursuit steers along the arc through it (curvature κ = 2 sin α / ℓ). With a large heading
-error the robot turns in place; it slows down before the final waypoint and stops within
-the goal tolerance.
+pure pursuit steers along the arc through it (curvature κ = 2 sin α / ℓ), at full speed
+unless the turn-rate limit asks for less (v = ω_max / κ). Only a target more than
+``turn_in_place_rad`` (80 degrees) off the heading is turned to in place; it slows down before
+the final waypoint and stops within the goal tolerance. A body that touches an obstacle or
+another robot (``touching``) turns in place until it faces the target within
+``contact_turn_in_place_rad`` (0.3 rad) and slows by cos α: an arc would push it into what
+it touches.
+
+Measured (SOS, ARS, PRS; world1-3, N = 8, seeds 0-9, bullet): the follower that turned in
+place beyond 0.8 rad and slowed by cos α everywhere left the robots standing or creeping at
+each lane end and path corner (SOS: `turning` 5.4 and `slow` 2.9 % of A(τ)). Arcs up to 80
+degrees everywhere halved `turning` but left robots pressed against walls: a robot facing
+into a wall pushed on along an arc (PRS: `idle` 0.1 → 2.2 %, one robot standing for half of
+τ), hence the rule for a touching body. Its 0.3 rad: a robot pressed against a wall beside a
+path that leaves the wall (``tests/backends/bullet/test_follow.py``) stays pinned there --
+the wheel that sticks out of the chassis scrapes the wall -- when it turns in place only
+beyond 0.8 or 0.5 rad, whichever way it faces, and drives off at 0.3. Figures:
+``docs/physics.md``.
 """
 
 from __future__ import annotations
@@ -26,7 +41,8 @@ class PursuitParams:
     max_turn_rps: float
     lookahead_m: float = 0.3
     goal_tolerance_m: float = 0.05
-    turn_in_place_rad: float = 0.8
+    turn_in_place_rad: float = 1.4  # 80 degrees: beyond it the pursuit arc would loop
+    contact_turn_in_place_rad: float = 0.3  # touching something: face the target first
     turn_gain_per_s: float = 3.0
     approach_gain_per_s: float = 2.0
     search_segments: int = 8
@@ -95,10 +111,14 @@ def _path_length_m(xy_m: Sequence[float], path_m: Sequence[Sequence[float]]) -> 
 
 
 def pursuit_command(
-    pose: Sequence[float], waypoints_m: np.ndarray, params: PursuitParams
+    pose: Sequence[float],
+    waypoints_m: np.ndarray,
+    params: PursuitParams,
+    touching: bool = False,
 ) -> tuple[float, float]:
     """(v_mps, ω_rps) that take a robot at ``pose`` (x, y, yaw) along ``waypoints_m`` (k, 2).
 
+    ``touching``: the body is in contact with an obstacle or another robot (module docstring).
     Returns (0, 0) for an empty path or once the final waypoint is within the goal tolerance.
     Always ``0 <= v <= max_speed_mps`` and ``|ω| <= max_turn_rps``.
     """
@@ -118,13 +138,15 @@ def pursuit_command(
         return 0.0, 0.0
     alpha = _wrap_rad(math.atan2(dy, dx) - yaw)
     turn_max = params.max_turn_rps
-    if abs(alpha) > params.turn_in_place_rad:
+    turn_in_place = params.contact_turn_in_place_rad if touching else params.turn_in_place_rad
+    if abs(alpha) > turn_in_place:
         return 0.0, min(max(params.turn_gain_per_s * alpha, -turn_max), turn_max)
     v = params.max_speed_mps
     if params.approach_gain_per_s * goal_dist_m < v:  # near the goal: slow down (path >= chord)
         remaining_m = goal_dist_m if len(path) == 1 else _path_length_m((x, y), path)
         v = min(v, params.approach_gain_per_s * remaining_m)
-    v *= math.cos(alpha)  # slow down while the heading error is still large
+    if touching:
+        v *= math.cos(alpha)  # in contact: slow down while the heading error is still large
     curvature = 2.0 * math.sin(alpha) / dist_m
     omega = v * curvature
     if abs(omega) > turn_max:

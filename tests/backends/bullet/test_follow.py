@@ -45,6 +45,40 @@ def test_keeps_within_the_lookahead_of_a_polyline(backend):
     assert np.hypot(*(poses[-1, :2] - path[-1])) <= 0.06
 
 
+def test_drives_a_zigzag_lane_end_without_standing_still(backend):
+    """A lane end of the zigzag (two right angles 2 m apart) is driven on arcs: the robot moves
+    at least 1.5 cm in every control step (a third of full speed) and stays within the
+    lookahead of the path. The follower that turned in place beyond 0.8 rad stood for 3
+    steps at each corner (measured here: 6 steps under 1.5 cm, arriving at step 157; now
+    none, at step 153)."""
+    reset(backend, make_world(), [(1.0, 1.0, 0.0)])
+    path = np.array([[4.0, 1.0], [4.0, 3.0], [1.0, 3.0]])
+    poses = follow(backend, path, 180)
+    moved = np.hypot(*np.diff(poses[:, :2], axis=0).T)
+    arrived = int(np.flatnonzero(np.hypot(*(poses[:, :2] - path[-1]).T) <= 0.3)[0])
+    assert moved[:arrived].min() >= 0.015
+    assert arrived <= 8.6 / 0.05  # 8 m of path: close to full speed all the way
+    line = LineString([(1.0, 1.0), *map(tuple, path)])
+    assert max(line.distance(Point(x, y)) for x, y, _ in poses) <= backend.pursuit.lookahead_m
+
+
+@pytest.mark.parametrize("facing_rad", [-1.4, -0.6, 0.0])
+def test_a_robot_facing_into_a_wall_turns_off_it_and_drives_on(backend, facing_rad):
+    """Pressed against the south wall (as a robot ends up after cutting a corner), with a path
+    that leaves the wall: it turns in place to face the path and drives on. Measured: arcs up
+    to 80 degrees push it into the wall for good (a PRS robot stood so for half of tau), and so
+    does turning in place only beyond 0.8 rad (the old rule, even facing along the wall) or
+    0.5 rad: a wheel scrapes the wall and the arc turns the robot back."""
+    reset(backend, make_world(), [(2.0, 0.16, facing_rad)])
+    for _ in range(5):  # settle against the wall
+        backend.command_velocities(np.array([[0.3, 0.0]]))
+    path = np.array([[2.2, 0.3], [5.0, 0.3]])
+    poses = follow(backend, path, 80)
+    assert poses[-1, 0] >= 4.5  # 2.5 m along the wall in 8 s at 0.5 m/s
+    wall = box_polygon(Box((4.0, -0.05), (8.0, 0.1), 0.0))
+    assert min(wall.distance(Point(x, y)) for x, y, _ in poses) >= 0.15 - 0.01
+
+
 @pytest.mark.parametrize(
     "obstacle",
     [Wall((3.0, 1.0), (3.0, 5.0), 0.2), Box((3.3, 3.0), (0.6, 1.0), 0.0)],

@@ -50,6 +50,45 @@ def test_large_heading_error_turns_in_place_towards_the_goal():
     assert v == 0.0 and omega == pytest.approx(2.0)
 
 
+def test_an_arc_within_the_turn_rate_is_driven_at_full_speed():
+    # target 0.2 m off a 3 m line: kappa * v_max is far below 2 rad/s, so no slowing down
+    v, omega = pursuit_command(np.array([0.0, 0.0, 0.0]), np.array([[3.0, 0.2]]), PARAMS)
+    assert v == pytest.approx(PARAMS.max_speed_mps)
+    assert 0.0 < omega < PARAMS.max_turn_rps
+
+
+@pytest.mark.parametrize("alpha", [0.5, 1.0, 1.3])
+def test_a_sharp_target_is_driven_to_on_the_tightest_arc_not_in_place(alpha):
+    """Up to 80 degrees off the heading the robot keeps moving on the pure-pursuit arc (kappa =
+    2 sin a / l): at full speed, or at v = omega_max / kappa where the turn rate limits it."""
+    far = 3.0 * np.array([[math.cos(alpha), math.sin(alpha)]])
+    v, omega = pursuit_command(np.array([0.0, 0.0, 0.0]), far, PARAMS)
+    kappa = 2.0 * math.sin(alpha) / PARAMS.lookahead_m
+    assert v == pytest.approx(min(PARAMS.max_speed_mps, PARAMS.max_turn_rps / kappa))
+    assert omega == pytest.approx(min(PARAMS.max_speed_mps * kappa, PARAMS.max_turn_rps))
+    assert v > 0.2
+
+
+def test_beyond_eighty_degrees_the_robot_turns_in_place():
+    alpha = PARAMS.turn_in_place_rad + 0.02
+    v, omega = pursuit_command(
+        np.array([0.0, 0.0, 0.0]), np.array([[3 * math.cos(alpha), -3 * math.sin(alpha)]]), PARAMS
+    )
+    assert v == 0.0 and omega == pytest.approx(-PARAMS.max_turn_rps)
+    assert PARAMS.turn_in_place_rad == pytest.approx(math.radians(80.0), abs=0.01)
+
+
+def test_a_touching_body_turns_in_place_beyond_0_3_rad_and_slows_by_cos_alpha():
+    far = np.array([[3 * math.cos(0.5), 3 * math.sin(0.5)]])  # 0.5 rad off: an arc when free
+    assert pursuit_command(np.array([0.0, 0.0, 0.0]), far, PARAMS)[0] > 0.2
+    v, omega = pursuit_command(np.array([0.0, 0.0, 0.0]), far, PARAMS, touching=True)
+    assert v == 0.0 and omega == pytest.approx(PARAMS.turn_gain_per_s * 0.5)
+    near = np.array([[3 * math.cos(0.25), 3 * math.sin(0.25)]])
+    v_free, _ = pursuit_command(np.array([0.0, 0.0, 0.0]), near, PARAMS)
+    v_touch, _ = pursuit_command(np.array([0.0, 0.0, 0.0]), near, PARAMS, touching=True)
+    assert v_touch == pytest.approx(v_free * math.cos(0.25))
+
+
 def test_stops_within_tolerance_and_slows_before_the_goal():
     goal = np.array([[1.0, 0.0]])
     assert pursuit_command(np.array([0.97, 0.0, 0.0]), goal, PARAMS) == (0.0, 0.0)
