@@ -31,6 +31,8 @@ are clipped into the world rectangle inset by the inflation (``clip_to_world``).
 
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 
@@ -386,11 +388,18 @@ def escape_point(
     cell_m: float,
     radius_cells: int = 16,
     min_m: float = 0.0,
+    heading_rad: float | None = None,
 ) -> np.ndarray | None:
     """The nearest cell centre, within ``radius_cells``, that is clear of ``hard`` (and lies in
     an unblocked block of ``grid`` when given) and is reachable on a straight line that touches
     no ``occupied`` cell: where a robot standing against an obstacle steps to first. Points
-    nearer than ``min_m`` come last (a follower would count them as reached at once)."""
+    nearer than ``min_m`` come last (a follower would count them as reached at once).
+
+    With ``heading_rad`` the points ahead of the robot (within 90 degrees of its heading) come
+    before those behind it. A body that cut a corner of a detour into the clearance was sent
+    to the nearest clear cell, mostly behind it: it turned round, stepped back, turned again
+    and cut the same corner (bullet, SOS, world1-3, N = 8, seeds 0-4: `turning` 2.7 -> 1.4 %
+    of A(tau), coverage 57.6 -> 58.9 %; ``docs/physics.md``)."""
     row, col = xy_to_cell(start_m, cell_m)
     rows, cols = hard.shape
     r0, r1 = max(row - radius_cells, 0), min(row + radius_cells + 1, rows)
@@ -403,8 +412,13 @@ def escape_point(
     if len(cand) == 0:
         return None
     pts = np.stack([(cand[:, 1] + c0 + 0.5) * cell_m, (cand[:, 0] + r0 + 0.5) * cell_m], axis=1)
-    dist = np.hypot(*(pts - start_m).T)
-    order = np.argsort(np.where(dist >= min_m, dist, dist + 1e3), kind="stable")
+    offsets = pts - start_m
+    dist = np.hypot(*offsets.T)
+    cost = np.where(dist >= min_m, dist, dist + 1e3)
+    if heading_rad is not None:
+        ahead = offsets @ np.array([math.cos(heading_rad), math.sin(heading_rad)]) >= 0.0
+        cost = cost + np.where(ahead, 0.0, 1e4)
+    order = np.argsort(cost, kind="stable")
     for k in order[:200]:
         if not segment_blocked_m(start_m, pts[k], occupied, cell_m):
             return pts[k]

@@ -410,8 +410,9 @@ class Navigator:
 
     def step_out(self, view: RobotView) -> np.ndarray | None:
         """Where to step to when the robot stands in the clearance of an obstacle (bullet: the
-        body radius plus ``CLEAR_EXTRA_CELLS``), else None. The coverer cannot plan from there
-        (its Distance Bug would walk along the line to its goal, into the obstacle)."""
+        body radius plus ``CLEAR_EXTRA_CELLS``), else None: the nearest clear point ahead of
+        it when there is one (``escape_point``). The coverer cannot plan from there (its
+        Distance Bug would walk along the line to its goal, into the obstacle)."""
         clear = self.masks.clear(view.map.cells, view.map.obstacle_revision)
         row, col = xy_to_cell(view.xy_m, self.cell_m)
         if not (0 <= row < clear.shape[0] and 0 <= col < clear.shape[1] and clear[row, col]):
@@ -419,5 +420,11 @@ class Navigator:
         hard = self._hard(view)
         line = hard if not hard[row, col] else view.map.cells == OCCUPIED
         return escape_point(
-            view.xy_m, None, line, clear, self.cell_m, min_m=3.0 * self.ctx.waypoint_tolerance_m
+            view.xy_m,
+            None,
+            line,
+            clear,
+            self.cell_m,
+            min_m=3.0 * self.ctx.waypoint_tolerance_m,
+            heading_rad=float(view.pose[2]),
         )

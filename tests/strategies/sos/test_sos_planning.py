@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -226,6 +227,28 @@ def test_escape_point_is_clear_reachable_and_not_too_near():
         and point[0] < 4.7
         and not clear[int(point[1] / CELL), int(point[0] / CELL)]
     )
+
+
+def test_escape_point_ahead_of_the_robot_comes_first():
+    occ = np.zeros(SHAPE, dtype=bool)
+    occ[100:140, 100:140] = True  # the 2 m box, west face at x = 5 m, south face at y = 5 m
+    clear = inflate(occ, 6)
+    start = np.array([4.8, 4.92])  # in the clearance by the box's south-west corner
+    behind = escape_point(start, None, occ, clear, CELL, min_m=0.075)
+    assert behind is not None
+    for heading in (math.pi / 2, -math.pi / 2, math.pi):  # north, south, west
+        point = escape_point(start, None, occ, clear, CELL, min_m=0.075, heading_rad=heading)
+        assert point is not None and not clear[int(point[1] / CELL), int(point[0] / CELL)]
+        forward = (point - start) @ np.array([math.cos(heading), math.sin(heading)])
+        assert forward >= 0.0
+    # facing the west face, nothing within reach ahead is clear: a point behind after all
+    facing = escape_point(
+        np.array([4.85, 6.0]), None, occ, clear, CELL, min_m=0.075, heading_rad=0.0
+    )
+    assert facing is not None and facing[0] < 4.7
+    # without a heading the nearest clear point, wherever it lies
+    nearest = escape_point(start, None, occ, clear, CELL, min_m=0.075)
+    assert np.allclose(nearest, behind)
 
 
 # --- margins and extent ---------------------------------------------------------------------------
