@@ -152,7 +152,9 @@ class BulletBackend:
             height_m=self.geometry.lidar_height_m,
         )
         self.pursuit = PursuitParams(
-            max_speed_mps=params.max_speed_mps, max_turn_rps=params.max_turn_rps
+            max_speed_mps=params.max_speed_mps,
+            max_turn_rps=params.max_turn_rps,
+            approach_gain_per_s=1.0 / params.dt_s,  # full speed until the last step (pursuit.py)
         )
         self.last_commands = np.zeros((len(self.robots), 2))
         self._poses = None

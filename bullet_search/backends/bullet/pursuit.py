@@ -12,6 +12,14 @@ another robot (``touching``) turns in place until it faces the target within
 ``contact_turn_in_place_rad`` (0.3 rad) and slows by cos α: an arc would push it into what
 it touches.
 
+Before the final waypoint the speed is at most ``approach_gain_per_s`` times the way left: the
+backend sets the gain to 1 / dt, so the robot keeps full speed until its last control step
+before the goal (the wheels reach 95 % of a new rate in 0.07 s, ``docs/physics.md``). With a
+gain of 2 / s it slowed over the last 0.25 m of every path: PRS's frontier explorer, which
+hands out goals 0.8 m ahead, crept a third of the time (`slow` 8.4 % of A(τ); 3.8 with the
+gain of 1 / dt; world1-3, N = 8, seeds 0-1, coverage 32.2 → 34.2 %). ARS's runs are the same
+to the digit (it re-plans before it comes near its goals), SOS's `slow` 2.5 → 2.1.
+
 Measured (SOS, ARS, PRS; world1-3, N = 8, seeds 0-9, bullet): the follower that turned in
 place beyond 0.8 rad and slowed by cos α everywhere left the robots standing or creeping at
 each lane end and path corner (SOS: `turning` 5.4 and `slow` 2.9 % of A(τ)). Arcs up to 80
@@ -44,7 +52,7 @@ class PursuitParams:
     turn_in_place_rad: float = 1.4  # 80 degrees: beyond it the pursuit arc would loop
     contact_turn_in_place_rad: float = 0.3  # touching something: face the target first
     turn_gain_per_s: float = 3.0
-    approach_gain_per_s: float = 2.0
+    approach_gain_per_s: float = 10.0  # 1 / the control step: brake in the last step only
     search_segments: int = 8
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -92,8 +93,12 @@ def test_a_touching_body_turns_in_place_beyond_0_3_rad_and_slows_by_cos_alpha():
 def test_stops_within_tolerance_and_slows_before_the_goal():
     goal = np.array([[1.0, 0.0]])
     assert pursuit_command(np.array([0.97, 0.0, 0.0]), goal, PARAMS) == (0.0, 0.0)
-    v_near, _ = pursuit_command(np.array([0.9, 0.0, 0.0]), goal, PARAMS)
-    assert v_near == pytest.approx(PARAMS.approach_gain_per_s * 0.1)
+    v_near, _ = pursuit_command(
+        np.array([0.97, 0.0, 0.0]), goal, replace(PARAMS, goal_tolerance_m=0.02)
+    )
+    assert v_near == pytest.approx(PARAMS.approach_gain_per_s * 0.03)  # 0.3 m/s: there in 0.1 s
+    v_step, _ = pursuit_command(np.array([0.95, 0.0, 0.0]), goal, PARAMS)
+    assert v_step == pytest.approx(PARAMS.max_speed_mps)  # one full step away: no slowing yet
     assert pursuit_command(np.array([0.0, 0.0, 0.0]), np.zeros((0, 2)), PARAMS) == (0.0, 0.0)
 
 
