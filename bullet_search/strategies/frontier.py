@@ -213,10 +213,49 @@ class FrontierAgent(Agent):
             ):
                 return choice
         assert self.lattice is not None
-        paths = shortest_paths(grid, view.xy_m, self.lattice)
         candidates = gain_candidates(grid, frontier_mask(grid), depth_m)
         gain = information_gain(grid, r_m)
+        limit_m = np.inf
+        if choice is not None and (preferred is None or choice.preferred):
+            limit_m = self._search_limit_m(grid, view, choice, half, win_gain, candidates, gain)
+        paths = shortest_paths(grid, view.xy_m, self.lattice, limit_m=limit_m)
         return choose_by_gain(paths, candidates, gain, cells_per_m, preferred, view.pose, turn)
+
+    def _search_limit_m(
+        self,
+        grid: NavGrid,
+        view: RobotView,
+        choice: FrontierChoice,
+        half: int,
+        win_gain: np.ndarray,
+        candidates: np.ndarray,
+        gain: np.ndarray,
+    ) -> float:
+        """How far the whole-map search for a better goal than the window's choice need go.
+
+        The window's goal is a goal of the whole map too (a candidate, preferred when the
+        choice was), reached at most as far (the window is a crop of the map), so its utility
+        there is at least the window's plus the gain the crop hid. A goal farther than
+        (largest gain - that utility) / cost per metre cannot beat it: the search stops there
+        and chooses the same goal (argmax ties stay with the lowest index, the limit only
+        drops strictly worse goals). Measured: ARS on world2, N = 3 spent 1.2 s of its 3.6 s
+        run in 426 whole-map searches. Returns inf when the window's goal is no candidate of
+        the map (a crop's edge).
+        """
+        size = 2 * half + 1
+        wr, wc = divmod(int(choice.node), size)
+        row, col = grid.node_of(view.xy_m)
+        r, c = int(row) - half + wr, int(col) - half + wc
+        if not (0 <= r < grid.shape[0] and 0 <= c < grid.shape[1]) or not candidates[r, c]:
+            return float(np.inf)
+        if gain[r, c] < 1.0:  # choose_by_gain's min_gain_cells
+            return float(np.inf)
+        utility = choice.utility + float(gain[r, c]) - float(win_gain[wr, wc])
+        best_gain = float(gain[candidates].max())
+        cells_per_m = (
+            float(self.params["gain_path_cost"]) * 2.0 * self.ctx.r_cells / self.ctx.cell_m
+        )
+        return max((best_gain - utility) / cells_per_m, 0.0) * (1.0 + 1e-9) + 1e-6
 
     def plan(self, view: RobotView) -> None:
         grid = self.nav_grid(view)
