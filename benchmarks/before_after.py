@@ -31,6 +31,9 @@ RUNS = {
     "sos bullet 16 robots (plots)": ["--strategy", "sos", "--robots", "16"],
     "sos grid --no-plots": ["--strategy", "sos", "--backend", "grid", "--no-plots"],
     "frontier grid --no-plots": ["--strategy", "frontier", "--backend", "grid", "--no-plots"],
+    "ars bullet (plots)": ["--strategy", "ars"],
+    "ars grid --no-plots": ["--strategy", "ars", "--backend", "grid", "--no-plots"],
+    "prs grid --no-plots": ["--strategy", "prs", "--backend", "grid", "--no-plots"],
     "frontier grid --steps 1 --no-plots": [
         *("--strategy", "frontier", "--backend", "grid", "--steps", "1", "--no-plots"),
     ],
