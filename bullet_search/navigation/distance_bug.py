@@ -402,6 +402,24 @@ def path_length_m(path_m: np.ndarray) -> float:
     return float(np.hypot(*np.diff(path_m, axis=0).T).sum())
 
 
+def _goal_enclosed(grid: _Grid, goal: np.ndarray, tol: float) -> bool:
+    """Whether every cell that comes within ``tol`` of the goal (cell units) is blocked.
+
+    The tracer stands only in free cells (or on their edges), so then it can never come
+    within the goal tolerance: the goal is unreachable, known without a trace. A failed plan
+    to such a goal traced both sides of every obstacle in the way first (0.3-0.6 s each;
+    the design card's remnant phase spent 2.1 s in one step on four such seeds).
+    """
+    gx, gy = float(goal[0]), float(goal[1])
+    for row in range(math.floor(gy - tol) - 1, math.floor(gy + tol) + 2):
+        dy = max(row - gy, 0.0, gy - (row + 1))
+        for col in range(math.floor(gx - tol) - 1, math.floor(gx + tol) + 2):
+            dx = max(col - gx, 0.0, gx - (col + 1))
+            if math.hypot(dx, dy) <= tol + _EPS and not grid.cell_blocked(row, col):
+                return False
+    return True
+
+
 def distance_bug_path(
     start_xy_m: Sequence[float] | np.ndarray,
     goal_xy_m: Sequence[float] | np.ndarray,
@@ -431,11 +449,16 @@ def distance_bug_path(
         raise ValueError(f"cell_m must be positive, got {cell_m!r}")
     start = np.asarray(start_xy_m, dtype=float).reshape(2) / cell_m
     goal = np.asarray(goal_xy_m, dtype=float).reshape(2) / cell_m
+    grid = _Grid(blocked, outside_blocked)
+    goal_tol = 0.5 if goal_tol_m is None else goal_tol_m / cell_m
+    if _goal_enclosed(grid, goal, goal_tol):
+        here = np.asarray(start_xy_m, dtype=float).reshape(1, 2)
+        return BugResult(here, False, 0, 0.0, False, "goal blocked")
     bug = _DistanceBug(
-        _Grid(blocked, outside_blocked),
+        grid,
         goal,
         math.inf if sensor_range_m is None else sensor_range_m / cell_m,
-        0.5 if goal_tol_m is None else goal_tol_m / cell_m,
+        goal_tol,
         max(1, math.ceil(lookahead_m / cell_m)),
         side,
     )

@@ -107,7 +107,39 @@ def test_sealed_trap_is_reported_unreachable(side):
 def test_goal_inside_an_obstacle_is_unreachable():
     blocked = _blocked((100, 100), (2.0, 2.0, 3.0, 3.0))
     res = distance_bug_path((0.5, 0.5), (2.5, 2.5), blocked, CELL)
+    assert not res.reached and res.reason == "goal blocked"  # known without a trace
+    # just inside the obstacle's edge a free cell is within the goal tolerance: traced
+    res = distance_bug_path((0.5, 0.5), (2.01, 2.5), blocked, CELL)
     assert not res.reached and res.reason == "unreachable"
+
+
+def test_a_goal_known_unreachable_without_a_trace_is_unreachable_by_the_trace_too():
+    """The early answer for an enclosed goal (every cell within the goal tolerance blocked)
+    is the tracer's: on random maps and goals next to and inside obstacles, ``reached`` is
+    the same as that of the full trace, for both sides and the automatic one."""
+    from bullet_search.navigation.distance_bug import _DistanceBug, _goal_enclosed, _Grid
+
+    rng = np.random.default_rng(11)
+    enclosed = 0
+    for trial in range(150):
+        blocked = np.zeros((60, 60), bool)
+        for _ in range(int(rng.integers(1, 6))):
+            r, c = rng.integers(0, 55, 2)
+            blocked[r : r + rng.integers(2, 15), c : c + rng.integers(2, 15)] = True
+        start = rng.uniform(0.2, 2.8, 2)
+        if blocked[int(start[1] / CELL), int(start[0] / CELL)]:
+            continue
+        cells = np.argwhere(blocked)
+        r, c = cells[rng.integers(len(cells))]
+        goal = (np.array([c, r]) + rng.uniform(0.0, 1.0, 2)) * CELL  # in an obstacle cell
+        side = ("left", "right", "auto")[trial % 3]
+        res = distance_bug_path(start, goal, blocked, CELL, 20_000, side=side)
+        grid = _Grid(blocked, False)
+        bug = _DistanceBug(grid, goal / CELL, math.inf, 0.5, 40, side)
+        _, reached, _, _ = bug.run(start / CELL, 20_000)
+        assert res.reached == reached, (trial, start, goal, side)
+        enclosed += _goal_enclosed(grid, goal / CELL, 0.5)
+    assert enclosed >= 30  # the early answer was given often enough to be tested
 
 
 def test_round_obstacle():
