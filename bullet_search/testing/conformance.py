@@ -24,7 +24,10 @@ stepping a ``Simulation`` exactly as ``simulation.run.run`` builds it, and raise
 5. Progress: no robot stands still (moves less than 5 % of γ cells and turns less than half
    the turn rate allows) for more than ``still_steps`` consecutive steps while it is commanded
    a FollowPath, interrupted or not (it has a goal and is not waiting: travel to a rendezvous
-   point counts, standing at it is an ``Idle``).
+   point counts, standing at it is an ``Idle``). Nor does it stay on the spot, turning or not,
+   for longer than a half turn at the turn rate plus ``still_steps``: a robot pinned against a
+   wall turns to and fro without getting anywhere (seen on bullet, a follower that drove arcs
+   into the wall it touched: one PRS robot for half of τ).
 6. Losses: each robot's ``losses`` (docs/metrics.md) add up to A(τ) to 1e-6 cells, ``covered``
    is its coverage, ``covered`` + ``obstacle`` its explored cells, and every bucket that cannot
    be negative (all but ``shadow`` and ``slack``) is >= -1e-6.
@@ -110,6 +113,7 @@ class ConformanceReport:
     idle_actions: int
     max_sensed_ratio: float  # max over robots and steps of sensed / bound
     max_still_steps: int  # longest stretch a robot with a goal stood still
+    max_on_spot_steps: int  # longest stretch a robot with a goal stayed on the spot, turning or not
     result: dict[str, Any] = field(repr=False, default_factory=dict)
 
 
@@ -176,6 +180,8 @@ class _Checker:
         self.max_ratio = 0.0
         self.still = [0] * n
         self.max_still = 0
+        self.on_spot = [0] * n  # steps with a path and without moving, turning or not
+        self.max_on_spot = 0
         self.check_state(0)
 
     # --- actions ------------------------------------------------------------------------------
@@ -244,6 +250,12 @@ class _Checker:
         self.prev_meeting_count = [b.get("meeting", 0) for b in snap.breakdown]
 
     # --- progress -----------------------------------------------------------------------------
+    @property
+    def on_spot_limit(self) -> int:
+        """Steps a robot with a path may stay on the spot: a half turn, plus ``still_steps``."""
+        cfg = self.snap.config
+        return math.ceil(math.pi / (cfg.max_turn_rps * cfg.dt_s)) + self.tol.still_steps
+
     def check_progress(self, step: int, poses: np.ndarray) -> None:
         snap = self.snap
         cfg = snap.config
@@ -268,6 +280,17 @@ class _Checker:
                     i,
                     f"stood still {self.still[i]} steps at {poses[i, :2].round(3).tolist()} "
                     f"while commanded a path (limit {self.tol.still_steps})",
+                )
+            self.on_spot[i] = self.on_spot[i] + 1 if has_goal and moved < move_limit_m else 0
+            self.max_on_spot = max(self.max_on_spot, self.on_spot[i])
+            if self.on_spot[i] > self.on_spot_limit:
+                raise _fail(
+                    "progress",
+                    step,
+                    i,
+                    f"stayed on the spot {self.on_spot[i]} steps at "
+                    f"{poses[i, :2].round(3).tolist()} while commanded a path, turning or not "
+                    f"(limit {self.on_spot_limit}: a half turn plus {self.tol.still_steps})",
                 )
 
     # --- invariants ---------------------------------------------------------------------------
@@ -454,5 +477,6 @@ def check_strategy(
         idle_actions=checker.idle,
         max_sensed_ratio=checker.max_ratio,
         max_still_steps=checker.max_still,
+        max_on_spot_steps=checker.max_on_spot,
         result=first_dict,
     )

@@ -124,3 +124,35 @@ def test_kit_rejects_a_body_in_an_obstacle():
         check_strategy(
             "east", "grid", world=world, steps=5, registry=_registry(_strategy("east", _east))
         )
+
+
+def test_kit_rejects_a_robot_pushing_into_a_wall():
+    """Grid: a robot whose path runs into the world's west wall stands there (the old rule)."""
+
+    def west(agent, view):
+        return FollowPath(np.array([[0.01, view.xy_m[1]], [0.02, view.xy_m[1]]]))
+
+    world = replace(conformance_world(), walls=(), boxes=(), cylinders=())
+    with pytest.raises(ConformanceError, match=r"\[progress\].*stood still"):
+        check_strategy(
+            "west", "grid", world=world, steps=173, registry=_registry(_strategy("west", west))
+        )
+
+
+def test_kit_rejects_a_robot_that_turns_to_and_fro_on_the_spot():
+    """Bullet: targets left and right of the robot in turn keep it turning in place, never
+    still by the turn rule; staying on the spot longer than a half turn plus ``still_steps``
+    is caught all the same (a robot pinned against a wall turned so)."""
+    pytest.importorskip("pybullet")
+
+    def dither(agent, view):
+        x, y, yaw = view.pose
+        sign = 1.0 if view.step % 2 == 0 else -1.0
+        left = np.array([-np.sin(yaw), np.cos(yaw)]) * sign
+        return FollowPath(np.array([[x + left[0], y + left[1]]]))
+
+    report_limit = 21  # ceil(pi / (2 rad/s x 0.1 s)) + 5
+    with pytest.raises(ConformanceError, match=rf"\[progress\].*on the spot {report_limit + 1}"):
+        check_strategy(
+            "dither", "bullet", steps=60, registry=_registry(_strategy("dither", dither))
+        )
