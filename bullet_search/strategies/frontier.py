@@ -217,7 +217,9 @@ class FrontierAgent(Agent):
         gain = information_gain(grid, r_m)
         limit_m = np.inf
         if choice is not None and (preferred is None or choice.preferred):
-            limit_m = self._search_limit_m(grid, view, choice, half, win_gain, candidates, gain)
+            limit_m = self._search_limit_m(
+                grid, view, choice, half, win_gain, candidates, gain, cells_per_m
+            )
         paths = shortest_paths(grid, view.xy_m, self.lattice, limit_m=limit_m)
         return choose_by_gain(paths, candidates, gain, cells_per_m, preferred, view.pose, turn)
 
@@ -230,6 +232,7 @@ class FrontierAgent(Agent):
         win_gain: np.ndarray,
         candidates: np.ndarray,
         gain: np.ndarray,
+        cells_per_m: float,
     ) -> float:
         """How far the whole-map search for a better goal than the window's choice need go.
 
@@ -252,9 +255,6 @@ class FrontierAgent(Agent):
             return float(np.inf)
         utility = choice.utility + float(gain[r, c]) - float(win_gain[wr, wc])
         best_gain = float(gain[candidates].max())
-        cells_per_m = (
-            float(self.params["gain_path_cost"]) * 2.0 * self.ctx.r_cells / self.ctx.cell_m
-        )
         return max((best_gain - utility) / cells_per_m, 0.0) * (1.0 + 1e-9) + 1e-6
 
     def plan(self, view: RobotView) -> None:

@@ -182,6 +182,9 @@ class _Checker:
         self.max_still = 0
         self.on_spot = [0] * n  # steps with a path and without moving, turning or not
         self.max_on_spot = 0
+        # a robot with a path may stay on the spot for a half turn, plus ``still_steps``
+        cfg = snap.config
+        self.on_spot_limit = math.ceil(math.pi / (cfg.max_turn_rps * cfg.dt_s)) + tol.still_steps
         self.check_state(0)
 
     # --- actions ------------------------------------------------------------------------------
@@ -250,12 +253,6 @@ class _Checker:
         self.prev_meeting_count = [b.get("meeting", 0) for b in snap.breakdown]
 
     # --- progress -----------------------------------------------------------------------------
-    @property
-    def on_spot_limit(self) -> int:
-        """Steps a robot with a path may stay on the spot: a half turn, plus ``still_steps``."""
-        cfg = self.snap.config
-        return math.ceil(math.pi / (cfg.max_turn_rps * cfg.dt_s)) + self.tol.still_steps
-
     def check_progress(self, step: int, poses: np.ndarray) -> None:
         snap = self.snap
         cfg = snap.config
