@@ -10,7 +10,8 @@ stepping a ``Simulation`` exactly as ``simulation.run.run`` builds it, and raise
 2. Meetings: a robot standing in a meeting (frozen) is commanded ``Idle(interrupted=True)``,
    its step is counted as interrupted "meeting" time, and it does not move: displacement
    <= ``frozen_step_m`` per frozen step, except the first step of a frozen stretch on bullet,
-   where the wheels brake from full speed (<= ``brake_m``).
+   where the wheels brake from full speed, and <= ``brake_m`` over the whole stretch (a robot
+   shoved by another fails one or the other).
 3. Determinism: a second run of the same config through ``run()`` gives the identical result
    dict (``timing`` aside) and identical pose series.
 4. docs/design.md invariants, every step: no robot leaves the world or enters an obstacle —
@@ -37,7 +38,10 @@ cells wide, so a one-cell move can reveal 2r + 1 (not 2 r) cells: (2r+1)/(2r) = 
 r = 20; bullet the same 2.5 % plus half a disk, for the lidar polygon's rasterisation (cells
 the rim touches) at the start. Measured on the conformance world: grid <= 1.008 A(t)
 (early steps), bullet <= 0.99 A(t). Bullet motion slack, measured: braking into a meeting
-moves a robot <= 15 mm, later frozen steps <= 0.4 mm; bodies touch obstacles within 1 mm.
+moves a robot <= 15 mm, later frozen steps <= 0.4 mm on the conformance world; a robot that
+braked from a sharp turn settles on its casters by up to 2.1 mm a step for a few steps (world1
+and world2, 8 ARS robots, seed 3), 5 mm on the whole stretch; bodies touch obstacles within
+1 mm. A robot pushed at even 0.1 m/s moves 10 mm a step.
 
 A plug-in author calls ``check_strategy(name, backend)`` after ``register_strategy`` (see the
 README); the project's ``tests/strategies/test_conformance.py`` parametrises over
@@ -94,7 +98,7 @@ TOLERANCES = {
         point_bodies=True,
     ),
     "bullet": Tolerances(
-        frozen_step_m=0.002, brake_m=0.03, penetration_m=0.01, sensed_rel=0.025, sensed_disks=0.5
+        frozen_step_m=0.005, brake_m=0.03, penetration_m=0.01, sensed_rel=0.025, sensed_disks=0.5
     ),
 }
 
@@ -172,6 +176,7 @@ class _Checker:
         self.prev_pose = snap.poses.copy()
         self.frozen_next = list(snap.frozen)
         self.was_frozen = [False] * n
+        self.frozen_from = snap.poses[:, :2].copy()  # where each frozen stretch began
         self.prev_meeting_count = [0] * n
         self.callbacks = 0
         self.frozen_robot_steps = 0
@@ -243,11 +248,21 @@ class _Checker:
                 raise _fail("meeting", step, i, "a frozen step was not counted as meeting time")
             if not snap.interrupted_series[step + 1, i]:
                 raise _fail("meeting", step, i, "a frozen step is not flagged interrupted")
+            if not self.was_frozen[i]:
+                self.frozen_from[i] = self.prev_pose[i, :2]
             moved = float(np.hypot(*(poses[i, :2] - self.prev_pose[i, :2])))
             limit = self.tol.frozen_step_m if self.was_frozen[i] else self.tol.brake_m
             if moved > limit:
                 raise _fail(
                     "meeting", step, i, f"moved {moved:.6f} m while frozen (limit {limit} m)"
+                )
+            drift = float(np.hypot(*(poses[i, :2] - self.frozen_from[i])))
+            if drift > self.tol.brake_m:
+                raise _fail(
+                    "meeting",
+                    step,
+                    i,
+                    f"moved {drift:.6f} m since it froze (limit {self.tol.brake_m} m)",
                 )
             self.was_frozen[i] = True
         self.prev_meeting_count = [b.get("meeting", 0) for b in snap.breakdown]

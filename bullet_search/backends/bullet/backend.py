@@ -19,6 +19,7 @@ from bullet_search.backends.base import (
     Footprint,
     body_inflation_cells,
 )
+from bullet_search.backends.bullet.avoidance import AvoidanceParams, RobotAvoidance
 from bullet_search.backends.bullet.camera import TopDownCamera
 from bullet_search.backends.bullet.client import PhysicsClient
 from bullet_search.backends.bullet.footprint import scan_footprints
@@ -32,6 +33,12 @@ from bullet_search.world.model import World
 
 LIDAR_START_FRACTION = 0.5
 """Rays start at this fraction of the robot radius from its centre (see ``lidar`` module)."""
+
+ROBOT_CLEARANCE_M = 0.1
+"""Gap the avoidance filter keeps between two robots' radii where it can (``avoidance``)."""
+
+ROBOT_CONTACT_MARGIN_M = 0.03
+"""Gap between two robots' radii the avoidance filter never closes (``avoidance``)."""
 
 
 def _check_params(params: BackendParams, world: World, geometry: DiffDriveGeometry) -> None:
@@ -156,6 +163,16 @@ class BulletBackend:
             max_turn_rps=params.max_turn_rps,
             approach_gain_per_s=1.0 / params.dt_s,  # full speed until the last step (pursuit.py)
         )
+        self.avoidance = RobotAvoidance(
+            len(self.robots),
+            AvoidanceParams(
+                touch_m=2.0 * params.robot_radius_m + ROBOT_CONTACT_MARGIN_M,
+                keep_apart_m=2.0 * params.robot_radius_m + ROBOT_CLEARANCE_M,
+                max_speed_mps=params.max_speed_mps,
+                max_turn_rps=params.max_turn_rps,
+                dt_s=params.dt_s,
+            ),
+        )
         self.last_commands = np.zeros((len(self.robots), 2))
         self._poses = None
 
@@ -167,13 +184,13 @@ class BulletBackend:
         if len(paths) != len(self.robots):
             raise ValueError(f"drive needs {len(self.robots)} paths, got {len(paths)}")
         poses = self.poses()
+        wanted = np.zeros((len(self.robots), 2))
         for i, (robot, path) in enumerate(zip(self.robots, paths, strict=True)):
-            if path is None or len(path) == 0:
-                v, omega = 0.0, 0.0
-            else:
-                v, omega = pursuit_command(poses[i], path, self.pursuit, self._touching(robot))
-            self.last_commands[i] = (v, omega)
-            robot.command(v, omega)
+            if path is not None and len(path) > 0:
+                wanted[i] = pursuit_command(poses[i], path, self.pursuit, self._touching(robot))
+        self.last_commands = self.avoidance.filter(poses, wanted)  # robots keep apart
+        for robot, (v, omega) in zip(self.robots, self.last_commands, strict=True):
+            robot.command(float(v), float(omega))
         self._step_physics()
 
     def _touching(self, robot: DiffDriveRobot) -> bool:

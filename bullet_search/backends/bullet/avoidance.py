@@ -1,0 +1,227 @@
+"""Robots keep apart: a velocity filter between the follower and the wheels (no physics engine).
+
+The planners see walls and obstacles but not the other robots: the lidar's rays pass above the
+robots' bodies, and on the grid backend robots share cells as in the paper's gridworld. Without
+this filter two wheeled robots whose paths cross simply collide, and a robot standing in a
+meeting is shoved by those that drive into it (world2, 8 PRS robots, seed 0: robots touched
+another robot in 21 % of their steps, and a robot frozen in a meeting was pushed 3.5 cm).
+
+Each control step, every robot that is to drive forward checks its command against the others
+in the manner of the dynamic window approach (Fox, Burgard and Thrun, "The dynamic window
+approach to collision avoidance", IEEE RAM 1997): candidate (v, ω) pairs round the follower's
+command are rolled out as exact unicycle arcs, and the cheapest safe one is driven. Safe: no
+centre distance falls below ``touch_m`` (two radii and a contact margin; a pair already closer
+may not close further) — over ``horizon_s`` against a robot that drives, over the
+``safety_horizon_s`` it takes to stop against one that stands. Cost: slowing down, steering
+away from the command (a right turn a little less than a left one, so robots meeting head on
+both swerve right), and coming within ``keep_apart_m`` of another over ``horizon_s``.
+
+Robots decide one after another, the longest held up first; each checks against the commands
+already chosen and against the undecided standing where they are. Every pair is so checked by
+its later robot against the earlier one's real command: the team stays apart, and no two
+robots freeze because each expects the other to drive into it (seen with 1 s checks against
+the wanted commands: two frontier robots with one goal stood face to face for 20 steps).
+
+A robot with no safe candidate turns right in place (always safe) and then steps aside,
+straight on at ``sidestep_mps`` for ``sidestep_steps`` steps, before its follower takes over
+again: the follower would steer it straight back at a robot standing on its path, and turning
+alone left it rocking to and fro on the spot (world2, 8 PRS robots, seed 0: 22 steps after a
+rendezvous). Measured on world1-3, 8 robots, seeds 0 and 1, every strategy: robots touched
+(centre distance < 2 r + 5 mm) in 0-6 of 4176 robot-steps, against up to 880 without the filter.
+
+Neighbours come from all pairs below ``KD_TREE_MIN_ROBOTS`` robots and from a k-d tree
+(``scipy.spatial.cKDTree``) above, so a step costs O(N log N + E), not N².
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+KD_TREE_MIN_ROBOTS = 16
+"""From this many robots on, neighbour pairs come from a k-d tree rather than all pairs."""
+
+
+@dataclass(frozen=True)
+class AvoidanceParams:
+    """Limits of the filter (metres, seconds, radians)."""
+
+    touch_m: float  # centre distance never entered: two radii and a contact margin
+    keep_apart_m: float  # centre distance kept when it costs little: two radii and a clearance
+    max_speed_mps: float
+    max_turn_rps: float
+    dt_s: float
+    horizon_s: float = 1.0  # crowding is costed over this look-ahead
+    safety_horizon_s: float = 0.3  # touch_m is enforced over this one: a robot stops in a step
+    speed_fractions: tuple[float, ...] = (1.0, 0.6, 0.3, 0.0)
+    turn_offsets: tuple[float, ...] = (0.0, -0.5, 0.5, -1.0, 1.0)  # × max_turn_rps
+    slow_cost: float = 2.0  # per unit of speed fraction given up
+    turn_cost: float = 1.0  # per max_turn_rps of steering away from the command
+    left_cost: float = 0.1  # steering left rather than right
+    crowd_cost: float = 2.0  # at touch_m; falls linearly to 0 at keep_apart_m
+    sidestep_mps: float = 0.15  # a held robot, once turned right, drives on straight ...
+    sidestep_steps: int = 4  # ... for this many steps, unless held again
+
+    @property
+    def reach_m(self) -> float:
+        """Centre distance beyond which two robots cannot come within ``keep_apart_m``."""
+        return self.keep_apart_m + 2.0 * self.max_speed_mps * self.horizon_s
+
+
+def unicycle_rollout(
+    pose: np.ndarray, v_mps: np.ndarray, omega_rps: np.ndarray, times_s: np.ndarray
+) -> np.ndarray:
+    """(C, K, 2) positions of a unicycle at ``pose`` driving each (v, ω) for each time.
+
+    Exact arcs: x(t) = x0 + v/ω (sin(θ0 + ωt) − sin θ0), y(t) = y0 − v/ω (cos(θ0 + ωt) −
+    cos θ0), and the straight line where ω = 0.
+    """
+    x0, y0, th0 = float(pose[0]), float(pose[1]), float(pose[2])
+    v = np.asarray(v_mps, dtype=float)[:, None]
+    w = np.asarray(omega_rps, dtype=float)[:, None]
+    t = np.asarray(times_s, dtype=float)[None, :]
+    straight = np.abs(w) < 1e-9
+    safe_w = np.where(straight, 1.0, w)
+    th = th0 + w * t
+    arc_x = (np.sin(th) - np.sin(th0)) / safe_w
+    arc_y = -(np.cos(th) - np.cos(th0)) / safe_w
+    line = t * np.ones_like(w)
+    x = x0 + v * np.where(straight, line * np.cos(th0), arc_x)
+    y = y0 + v * np.where(straight, line * np.sin(th0), arc_y)
+    return np.stack([x, y], axis=-1)
+
+
+def neighbour_lists(positions_m: np.ndarray, reach_m: float) -> list[list[int]]:
+    """For every robot, the others within ``reach_m`` (centre distance)."""
+    n = len(positions_m)
+    out: list[list[int]] = [[] for _ in range(n)]
+    if n < 2:
+        return out
+    if n < KD_TREE_MIN_ROBOTS:
+        d = positions_m[:, None, :] - positions_m[None, :, :]
+        close = np.hypot(d[..., 0], d[..., 1]) <= reach_m
+        np.fill_diagonal(close, False)
+        pairs = np.argwhere(np.triu(close))
+    else:
+        from scipy.spatial import cKDTree  # lazy: only teams this large need it
+
+        pairs = cKDTree(positions_m).query_pairs(reach_m, output_type="ndarray")
+    for i, j in pairs.tolist():
+        out[i].append(j)
+        out[j].append(i)
+    return out
+
+
+class RobotAvoidance:
+    """The filter with its one piece of state: how long each robot has been held up."""
+
+    def __init__(self, n_robots: int, params: AvoidanceParams) -> None:
+        self.params = params
+        self.held_steps = np.zeros(n_robots, dtype=np.int64)
+        self.sidestep_steps = np.zeros(n_robots, dtype=np.int64)  # left of the current sidestep
+        self.prev_xy: np.ndarray | None = None  # positions at the last call: speeds driven
+        steps = max(int(round(params.horizon_s / params.dt_s)), 1)
+        self.times_s = params.dt_s * np.arange(1, steps + 1)
+        self._safety_steps = min(max(int(round(params.safety_horizon_s / params.dt_s)), 1), steps)
+        fractions = np.asarray(params.speed_fractions, dtype=float)
+        offsets = np.asarray(params.turn_offsets, dtype=float)
+        self._fractions = np.repeat(fractions, len(offsets))
+        self._offsets = np.tile(offsets, len(fractions))
+
+    def filter(self, poses: np.ndarray, commands: np.ndarray) -> np.ndarray:
+        """(N, 2) commands to drive, from the follower's (N, 2) (v, ω) at ``poses`` (N, 3)."""
+        p = self.params
+        poses = np.asarray(poses, dtype=float)
+        wanted = np.asarray(commands, dtype=float)
+        out = wanted.copy()
+        xy = poses[:, :2]
+        neighbours = neighbour_lists(xy, p.reach_m)
+        # robots decide one after another, the longest held first; each checks its candidates
+        # against those already decided along their chosen commands and against the rest
+        # standing where they are. Every pair is then checked by its later robot against the
+        # earlier one's real command, so the team stays apart and no pair deadlocks by each
+        # expecting the other to drive into it.
+        order = np.argsort(-self.held_steps, kind="stable")
+        planned = np.zeros_like(out)
+        # the wheels take a few steps to reach a commanded speed: another robot is predicted at
+        # the lesser of its command and the speed it drove last step (8 frontier robots,
+        # world3, seed 0: a robot behind one that sped up from 0.15 m/s closed to 0.299 m)
+        if self.prev_xy is None or len(self.prev_xy) != len(xy):
+            speed_mps = np.full(len(xy), np.inf)
+        else:
+            speed_mps = np.hypot(*(xy - self.prev_xy).T) / p.dt_s
+        self.prev_xy = xy.copy()
+        for i in order.tolist():
+            near = neighbours[i]
+            v_i, w_i = float(wanted[i, 0]), float(wanted[i, 1])
+            if v_i == 0.0 and w_i == 0.0:
+                self.held_steps[i] = self.sidestep_steps[i] = 0  # no path: nothing to hold up
+                continue
+            if self.sidestep_steps[i] > 0 and near:  # held, turned right: now step aside
+                self.sidestep_steps[i] -= 1
+                v_i, w_i = p.sidestep_mps, 0.0
+            if v_i <= 0.0 or not near:
+                planned[i] = out[i]
+                continue  # turning in place, or nobody near: as the follower wants
+            paths = [
+                unicycle_rollout(
+                    poses[j],
+                    np.minimum(planned[j : j + 1, 0], speed_mps[j]),
+                    planned[j : j + 1, 1],
+                    self.times_s,
+                )[0]
+                for j in near
+            ]
+            driving = planned[near, 0] != 0.0
+            chosen = self._choose(poses[i], v_i, w_i, xy[near], paths, driving)
+            if chosen is None:  # nothing safe moves: turn right in place (always safe)
+                self.held_steps[i] += 1
+                self.sidestep_steps[i] = p.sidestep_steps
+                out[i] = (0.0, -p.max_turn_rps)
+            else:
+                self.held_steps[i] = 0
+                out[i] = chosen
+            planned[i] = out[i]
+        return out
+
+    def _choose(
+        self,
+        pose: np.ndarray,
+        v_mps: float,
+        omega_rps: float,
+        others_xy: np.ndarray,
+        others_paths: list[np.ndarray],
+        others_driving: np.ndarray,
+    ) -> tuple[float, float] | None:
+        """The cheapest safe moving candidate, or None (see the module docstring)."""
+        p = self.params
+        v = v_mps * self._fractions
+        w = np.clip(omega_rps + p.max_turn_rps * self._offsets, -p.max_turn_rps, p.max_turn_rps)
+        moving = v > 0.0
+        v, w = v[moving], w[moving]
+        fractions = self._fractions[moving]
+        mine = unicycle_rollout(pose, v, w, self.times_s)  # (C, K, 2)
+        theirs = np.stack(others_paths)  # (M, K, 2)
+        gap = mine[:, None, :, :] - theirs[None, :, :, :]  # (C, M, K, 2)
+        dist_k = np.hypot(gap[..., 0], gap[..., 1])  # (C, M, K)
+        dist = dist_k.min(axis=2)  # (C, M)
+        # clear of a driving robot over the whole horizon, of a standing one over the next steps
+        near_now = np.where(
+            others_driving[None, :], dist, dist_k[:, :, : self._safety_steps].min(axis=2)
+        )
+        now = np.hypot(*(others_xy - pose[:2]).T)  # (M,)
+        allowed = np.where(now >= p.touch_m, p.touch_m, now - 1e-3)  # closer: no closer
+        safe = np.all(near_now >= allowed[None, :], axis=1)
+        if not safe.any():
+            return None
+        crowding = np.clip((p.keep_apart_m - dist) / (p.keep_apart_m - p.touch_m), 0.0, 1.0)
+        cost = (
+            p.slow_cost * (1.0 - fractions)
+            + p.turn_cost * np.abs(w - omega_rps) / p.max_turn_rps
+            + p.left_cost * (w > omega_rps)
+            + p.crowd_cost * crowding.max(axis=1)
+        )
+        cost[~safe] = np.inf
+        k = int(np.argmin(cost))
+        return float(v[k]), float(w[k])
