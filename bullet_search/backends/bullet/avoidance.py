@@ -99,10 +99,12 @@ def neighbour_lists(positions_m: np.ndarray, reach_m: float) -> list[list[int]]:
     if n < 2:
         return out
     if n < KD_TREE_MIN_ROBOTS:
-        d = positions_m[:, None, :] - positions_m[None, :, :]
-        close = np.hypot(d[..., 0], d[..., 1]) <= reach_m
-        np.fill_diagonal(close, False)
-        pairs = np.argwhere(np.triu(close))
+        rows, cols = np.triu_indices(n, 1)
+        gap = positions_m[rows] - positions_m[cols]
+        close = np.einsum("ij,ij->i", gap, gap) <= reach_m * reach_m
+        if not close.any():
+            return out  # most steps: nobody near anybody
+        pairs = np.stack([rows[close], cols[close]], axis=1)
     else:
         from scipy.spatial import cKDTree  # lazy: only teams this large need it
 
@@ -137,13 +139,6 @@ class RobotAvoidance:
         out = wanted.copy()
         xy = poses[:, :2]
         neighbours = neighbour_lists(xy, p.reach_m)
-        # robots decide one after another, the longest held first; each checks its candidates
-        # against those already decided along their chosen commands and against the rest
-        # standing where they are. Every pair is then checked by its later robot against the
-        # earlier one's real command, so the team stays apart and no pair deadlocks by each
-        # expecting the other to drive into it.
-        order = np.argsort(-self.held_steps, kind="stable")
-        planned = np.zeros_like(out)
         # the wheels take a few steps to reach a commanded speed: another robot is predicted at
         # the lesser of its command and the speed it drove last step (8 frontier robots,
         # world3, seed 0: a robot behind one that sped up from 0.15 m/s closed to 0.299 m)
@@ -152,37 +147,47 @@ class RobotAvoidance:
         else:
             speed_mps = np.hypot(*(xy - self.prev_xy).T) / p.dt_s
         self.prev_xy = xy.copy()
+        if not any(neighbours):
+            idle = (wanted[:, 0] == 0.0) & (wanted[:, 1] == 0.0)
+            self.held_steps[idle] = self.sidestep_steps[idle] = 0  # no path: nothing held up
+            return out  # nobody near anybody: every robot as its follower wants
+        # robots decide one after another, the longest held first; each checks its candidates
+        # against those already decided along their chosen commands and against the rest
+        # standing where they are. Every pair is then checked by its later robot against the
+        # earlier one's real command, so the team stays apart and no pair deadlocks by each
+        # expecting the other to drive into it.
+        order = np.argsort(-self.held_steps, kind="stable")
+        k = len(self.times_s)
+        paths = np.repeat(xy[:, None, :], k, axis=1)  # (N, K, 2): undecided robots stand
+        driving = np.zeros(len(xy), dtype=bool)
         for i in order.tolist():
             near = neighbours[i]
             v_i, w_i = float(wanted[i, 0]), float(wanted[i, 1])
             if v_i == 0.0 and w_i == 0.0:
                 self.held_steps[i] = self.sidestep_steps[i] = 0  # no path: nothing to hold up
                 continue
-            if self.sidestep_steps[i] > 0 and near:  # held, turned right: now step aside
+            if not near:
+                continue  # nobody near: as the follower wants
+            if self.sidestep_steps[i] > 0:  # held, turned right: now step aside
                 self.sidestep_steps[i] -= 1
                 v_i, w_i = p.sidestep_mps, 0.0
-            if v_i <= 0.0 or not near:
-                planned[i] = out[i]
-                continue  # turning in place, or nobody near: as the follower wants
-            paths = [
-                unicycle_rollout(
-                    poses[j],
-                    np.minimum(planned[j : j + 1, 0], speed_mps[j]),
-                    planned[j : j + 1, 1],
+            if v_i > 0.0:
+                chosen = self._choose(poses[i], v_i, w_i, xy[near], paths[near], driving[near])
+                if chosen is None:  # nothing safe moves: turn right in place (always safe)
+                    self.held_steps[i] += 1
+                    self.sidestep_steps[i] = p.sidestep_steps
+                    out[i] = (0.0, -p.max_turn_rps)
+                else:
+                    self.held_steps[i] = 0
+                    out[i] = chosen
+            if out[i, 0] != 0.0:  # those deciding later see this command
+                driving[i] = True
+                paths[i] = unicycle_rollout(
+                    poses[i],
+                    np.minimum(out[i : i + 1, 0], speed_mps[i]),
+                    out[i : i + 1, 1],
                     self.times_s,
                 )[0]
-                for j in near
-            ]
-            driving = planned[near, 0] != 0.0
-            chosen = self._choose(poses[i], v_i, w_i, xy[near], paths, driving)
-            if chosen is None:  # nothing safe moves: turn right in place (always safe)
-                self.held_steps[i] += 1
-                self.sidestep_steps[i] = p.sidestep_steps
-                out[i] = (0.0, -p.max_turn_rps)
-            else:
-                self.held_steps[i] = 0
-                out[i] = chosen
-            planned[i] = out[i]
         return out
 
     def _choose(
@@ -191,27 +196,32 @@ class RobotAvoidance:
         v_mps: float,
         omega_rps: float,
         others_xy: np.ndarray,
-        others_paths: list[np.ndarray],
+        others_paths: np.ndarray,
         others_driving: np.ndarray,
     ) -> tuple[float, float] | None:
-        """The cheapest safe moving candidate, or None (see the module docstring)."""
+        """The cheapest safe moving candidate, or None (see the module docstring).
+
+        ``others_paths`` (M, K, 2): the others' predicted positions at ``times_s``. The
+        follower's own command costs nothing when it is safe and clear of ``keep_apart_m``, so
+        it is tried alone first (most steps with a robot near).
+        """
         p = self.params
+        now = np.hypot(*(others_xy - pose[:2]).T)  # (M,)
+        allowed = np.where(now >= p.touch_m, p.touch_m, now - 1e-3)  # closer: no closer
+        own = self._distances(pose, np.array([v_mps]), np.array([omega_rps]), others_paths)
+        if np.all(own >= p.keep_apart_m):
+            return v_mps, omega_rps
         v = v_mps * self._fractions
         w = np.clip(omega_rps + p.max_turn_rps * self._offsets, -p.max_turn_rps, p.max_turn_rps)
         moving = v > 0.0
         v, w = v[moving], w[moving]
         fractions = self._fractions[moving]
-        mine = unicycle_rollout(pose, v, w, self.times_s)  # (C, K, 2)
-        theirs = np.stack(others_paths)  # (M, K, 2)
-        gap = mine[:, None, :, :] - theirs[None, :, :, :]  # (C, M, K, 2)
-        dist_k = np.hypot(gap[..., 0], gap[..., 1])  # (C, M, K)
+        dist_k = self._distances(pose, v, w, others_paths)  # (C, M, K)
         dist = dist_k.min(axis=2)  # (C, M)
         # clear of a driving robot over the whole horizon, of a standing one over the next steps
         near_now = np.where(
             others_driving[None, :], dist, dist_k[:, :, : self._safety_steps].min(axis=2)
         )
-        now = np.hypot(*(others_xy - pose[:2]).T)  # (M,)
-        allowed = np.where(now >= p.touch_m, p.touch_m, now - 1e-3)  # closer: no closer
         safe = np.all(near_now >= allowed[None, :], axis=1)
         if not safe.any():
             return None
@@ -225,3 +235,11 @@ class RobotAvoidance:
         cost[~safe] = np.inf
         k = int(np.argmin(cost))
         return float(v[k]), float(w[k])
+
+    def _distances(
+        self, pose: np.ndarray, v_mps: np.ndarray, omega_rps: np.ndarray, others_paths: np.ndarray
+    ) -> np.ndarray:
+        """(C, M, K) centre distances between candidate arcs and the others' predictions."""
+        mine = unicycle_rollout(pose, v_mps, omega_rps, self.times_s)  # (C, K, 2)
+        gap = mine[:, None, :, :] - others_paths[None, :, :, :]
+        return np.hypot(gap[..., 0], gap[..., 1])
