@@ -74,32 +74,39 @@ def unicycle_rollout(
 ) -> np.ndarray:
     """(C, K, 2) positions of a unicycle at ``pose`` driving each (v, ω) for each time.
 
-    Exact arcs: x(t) = x0 + v/ω (sin(θ0 + ωt) − sin θ0), y(t) = y0 − v/ω (cos(θ0 + ωt) −
-    cos θ0), and the straight line where ω = 0.
+    Exact arcs, as chords: after t the unicycle is v t sinc(ω t / 2) away in the direction
+    θ0 + ω t / 2 (the same as x0 + v/ω (sin(θ0 + ωt) − sin θ0), y0 − v/ω (cos(θ0 + ωt) −
+    cos θ0), and the straight line where ω = 0, without a branch).
     """
-    x0, y0, th0 = float(pose[0]), float(pose[1]), float(pose[2])
     v = np.asarray(v_mps, dtype=float)[:, None]
-    w = np.asarray(omega_rps, dtype=float)[:, None]
-    t = np.asarray(times_s, dtype=float)[None, :]
-    straight = np.abs(w) < 1e-9
-    safe_w = np.where(straight, 1.0, w)
-    th = th0 + w * t
-    arc_x = (np.sin(th) - np.sin(th0)) / safe_w
-    arc_y = -(np.cos(th) - np.cos(th0)) / safe_w
-    line = t * np.ones_like(w)
-    x = x0 + v * np.where(straight, line * np.cos(th0), arc_x)
-    y = y0 + v * np.where(straight, line * np.sin(th0), arc_y)
-    return np.stack([x, y], axis=-1)
+    half = 0.5 * np.asarray(omega_rps, dtype=float)[:, None] * times_s[None, :]
+    reach = v * times_s[None, :] * np.sinc(half / np.pi)  # numpy's sinc is sin(πx) / (πx)
+    heading = pose[2] + half
+    out = np.empty(reach.shape + (2,))
+    out[..., 0] = pose[0] + reach * np.cos(heading)
+    out[..., 1] = pose[1] + reach * np.sin(heading)
+    return out
 
 
-def neighbour_lists(positions_m: np.ndarray, reach_m: float) -> list[list[int]]:
-    """For every robot, the others within ``reach_m`` (centre distance)."""
+def neighbour_lists(
+    positions_m: np.ndarray,
+    reach_m: float,
+    all_pairs: tuple[np.ndarray, np.ndarray] | None = None,
+) -> list[list[int]]:
+    """For every robot, the others within ``reach_m`` (centre distance).
+
+    ``all_pairs``: ``np.triu_indices(n, 1)``, when the caller keeps it (it costs more than the
+    distances for a few robots).
+    """
     n = len(positions_m)
     out: list[list[int]] = [[] for _ in range(n)]
     if n < 2:
         return out
     if n < KD_TREE_MIN_ROBOTS:
-        rows, cols = np.triu_indices(n, 1)
+        if all_pairs is not None and len(all_pairs[0]) == n * (n - 1) // 2:
+            rows, cols = all_pairs
+        else:
+            rows, cols = np.triu_indices(n, 1)
         gap = positions_m[rows] - positions_m[cols]
         close = np.einsum("ij,ij->i", gap, gap) <= reach_m * reach_m
         if not close.any():
@@ -130,6 +137,7 @@ class RobotAvoidance:
         offsets = np.asarray(params.turn_offsets, dtype=float)
         self._fractions = np.repeat(fractions, len(offsets))
         self._offsets = np.tile(offsets, len(fractions))
+        self._all_pairs = np.triu_indices(n_robots, 1)
 
     def filter(self, poses: np.ndarray, commands: np.ndarray) -> np.ndarray:
         """(N, 2) commands to drive, from the follower's (N, 2) (v, ω) at ``poses`` (N, 3)."""
@@ -138,7 +146,7 @@ class RobotAvoidance:
         wanted = np.asarray(commands, dtype=float)
         out = wanted.copy()
         xy = poses[:, :2]
-        neighbours = neighbour_lists(xy, p.reach_m)
+        neighbours = neighbour_lists(xy, p.reach_m, self._all_pairs)
         # the wheels take a few steps to reach a commanded speed: another robot is predicted at
         # the lesser of its command and the speed it drove last step (8 frontier robots,
         # world3, seed 0: a robot behind one that sped up from 0.15 m/s closed to 0.299 m)
