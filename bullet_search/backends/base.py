@@ -39,12 +39,15 @@ class BackendCapabilities:
 
     ``inflate_cells``: planners keep this many cells off known obstacles (the body's size);
     ``waypoint_tolerance_m``: a waypoint counts as reached within this distance; ``camera``:
-    whether ``make_camera`` renders the scene (a video's camera panel).
+    whether ``make_camera`` renders the scene (a video's camera panel); ``robots_yield``:
+    whether the backend may hold a robot back for another robot, and so implements
+    ``YieldingBackend.yielded`` (the loss accounting's ``yielding``, docs/metrics.md).
     """
 
     inflate_cells: int
     waypoint_tolerance_m: float
     camera: bool
+    robots_yield: bool = False
 
 
 def body_inflation_cells(robot_radius_m: float, cell_m: float) -> int:
@@ -85,6 +88,14 @@ class WindowBackend(Protocol):
         explored_shape: tuple[int, int] | None,
     ) -> Window:
         """The live window of the reset scene; ``explored_shape``: the overlay's pixels."""
+        ...
+
+
+class YieldingBackend(Protocol):
+    """A backend that declares ``robots_yield``: it can say whom its last drive held back."""
+
+    def yielded(self) -> np.ndarray:
+        """(N,) bool: the robots the last ``drive`` slowed, turned or stopped for another."""
         ...
 
 

@@ -12,15 +12,17 @@ split into buckets that say what it became:
 
   * an interrupted step (the strategy or a meeting stopped the robot): ``meeting``,
     ``rendezvous`` (PRS travel and wait) or ``interrupted`` (any other reason);
-  * a step without progress (moved less than ``PROGRESS_SHARE`` of γ): ``turning`` when the
-    heading changed by at least half the turn rate allows, else ``idle``;
+  * a step without progress (moved less than ``PROGRESS_SHARE`` of γ): ``yielding`` when the
+    backend held the robot back for another robot (bullet's avoidance filter), else
+    ``turning`` when the heading changed by at least half the turn rate allows, else ``idle``;
   * a moving step: the *crescent* ``C`` (the cells whose centre is within r of the new sensing
     centre and not of the previous one) is split into ``outside`` (beyond the world), ``own``
     (cells the robot had sensed before), ``shadow`` (inside the world, never sensed by it and
     not sensed now: behind obstacles, lidar occlusion; minus any new cells sensed outside the
     crescent, e.g. a shadow seen from a new angle), and the newly sensed crescent cells (part of
     ``gained``). What remains, ``P - |C|``, is ``slow`` = 2 r (γ - d) for a move of d < γ cells
-    (arriving, being blocked, turning on the way) and ``slack`` = 2 r d - |C|, the difference
+    (arriving, being blocked, turning on the way; ``yielding`` instead when the backend slowed
+    or turned the robot for another robot) and ``slack`` = 2 r d - |C|, the difference
     between the continuous crescent and its cells (rasterisation; slightly negative on the grid,
     whose disk is 2r + 1 cells wide).
 
@@ -50,6 +52,7 @@ BUCKETS = (
     "slow",
     "turning",
     "idle",
+    "yielding",
     "meeting",
     "rendezvous",
     "interrupted",
@@ -68,13 +71,16 @@ class StepMotion:
 
     ``centre_cells`` is the sensing centre (x, y) in cell units (column, row; cell (r, c) has
     its centre at (c + 0.5, r + 0.5)); ``moved_cells`` the distance the robot moved this step;
-    ``turn_rad`` the absolute heading change; ``reason`` the interruption reason or None.
+    ``turn_rad`` the absolute heading change; ``reason`` the interruption reason or None;
+    ``yielded`` whether the backend held the robot back for another robot (slowed, turned or
+    stopped it against its follower's command).
     """
 
     centre_cells: tuple[float, float]
     moved_cells: float
     turn_rad: float
     reason: str | None
+    yielded: bool = False
 
 
 def _cell_centred(centre: tuple[float, float] | None) -> bool:
@@ -296,7 +302,9 @@ class LossLedger:
                 continue
             if no_progress and not initial:
                 turning = motion.turn_rad >= 0.5 * max_turn_rad
-                self._pending_shortfall_bucket[i] = "turning" if turning else "idle"
+                self._pending_shortfall_bucket[i] = (
+                    "yielding" if motion.yielded else "turning" if turning else "idle"
+                )
                 continue
             self._pending_shortfall_bucket[i] = None
             before = (
@@ -350,7 +358,7 @@ class LossLedger:
             self._add(i, "slack", math.pi * self.r**2 - total)
         else:
             d = min(motion.moved_cells, self.gamma)
-            self._add(i, "slow", 2.0 * self.r * (self.gamma - d))
+            self._add(i, "yielding" if motion.yielded else "slow", 2.0 * self.r * (self.gamma - d))
             self._add(i, "slack", 2.0 * self.r * d - total)
 
     def credit(self, split: np.ndarray) -> None:
@@ -395,8 +403,12 @@ def step_motions(
     reasons: dict[int, str],
     cell_m: float,
     snap_to_cell: bool,
+    yielded: np.ndarray | None = None,
 ) -> list[StepMotion]:
-    """Each robot's ``StepMotion`` from its poses before and after the step (x_m, y_m, yaw)."""
+    """Each robot's ``StepMotion`` from its poses before and after the step (x_m, y_m, yaw).
+
+    ``yielded``: per robot, whether the backend held it back for another robot this step.
+    """
     out = []
     pose_rows = np.asarray(poses, dtype=float).tolist()  # floats: the same arithmetic, faster
     if previous_poses is None:
@@ -408,5 +420,6 @@ def step_motions(
         centre = sensing_centre_cells(x, y, cell_m, snap_to_cell)
         moved = float(np.hypot(x - px, y - py)) / cell_m
         turn = abs((yaw - pyaw + math.pi) % (2 * math.pi) - math.pi)
-        out.append(StepMotion(centre, moved, turn, reasons.get(i)))
+        held = bool(yielded[i]) if yielded is not None else False
+        out.append(StepMotion(centre, moved, turn, reasons.get(i), held))
     return out

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Mapping
+from typing import cast
 
 import numpy as np
 
-from bullet_search.backends.base import Backend, BackendParams
+from bullet_search.backends.base import Backend, BackendParams, YieldingBackend
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 from bullet_search.maps.occupancy import OccupancyMap
@@ -142,7 +143,10 @@ class Simulation:
         return actions
 
     def _sense_and_update(
-        self, previous_poses: np.ndarray | None = None, reasons: dict[int, str] | None = None
+        self,
+        previous_poses: np.ndarray | None = None,
+        reasons: dict[int, str] | None = None,
+        yielded: np.ndarray | None = None,
     ) -> None:
         t0 = time.perf_counter()
         footprints = self.backend.sense()
@@ -151,7 +155,9 @@ class Simulation:
             robot.map.integrate(fp)
         poses = np.stack([r.pose for r in self.robots])
         snap = self.backend.sensing_centre == "cell"
-        motions = step_motions(previous_poses, poses, reasons or {}, self.world.cell_m, snap)
+        motions = step_motions(
+            previous_poses, poses, reasons or {}, self.world.cell_m, snap, yielded
+        )
         max_turn_rad = self.params.max_turn_rps * self.params.dt_s
         self.ledger.observe(
             motions, footprints, self.tracker.sensed_bits, max_turn_rad, previous_poses is None
@@ -191,6 +197,11 @@ class Simulation:
         t1 = time.perf_counter()
         self.backend.drive(paths)
         poses = self.backend.poses()
+        yielded = (
+            cast(YieldingBackend, self.backend).yielded()
+            if self.capabilities.robots_yield
+            else None
+        )
         t2 = time.perf_counter()
         self.phase_s["decide"] += t1 - t0
         self.phase_s["drive"] += t2 - t1
@@ -205,7 +216,7 @@ class Simulation:
                 reason = "meeting" if self.robots[i].frozen(self.step_index) else action.reason
                 self.count_interruption(i, reason)
                 reasons[i] = reason
-        self._sense_and_update(previous_poses, reasons)
+        self._sense_and_update(previous_poses, reasons, yielded)
         t3 = time.perf_counter()
         if self.coordinator is not None:
             self.coordinator.after_step(self.step_index)

@@ -152,6 +152,42 @@ def test_turning_in_place_and_interruption_reasons():
     ]
 
 
+def test_steps_held_back_for_another_robot_are_yielding():
+    ledger = LossLedger(1, R, 1.0, (40, 80))
+    empty = Footprint(0, 0, np.zeros((1, 1), bool), np.zeros((1, 1), bool))
+    before = np.zeros((1, 40, 80), bool)
+    ledger.observe([StepMotion((10.5, 10.5), 0.0, 0.0, None)], [empty], before, 0.2, True)
+    ledger.credit(np.zeros((1, 3)))
+    # held on the spot turning (not ``turning``), held standing (not ``idle``), then slowed to
+    # 0.4 of γ: its shortfall 2 r (γ - d) is ``yielding``, not ``slow``
+    for centre, moved, turn in (((10.5, 10.5), 0.0, 0.2), ((10.5, 10.5), 0.0, 0.0)):
+        ledger.observe([StepMotion(centre, moved, turn, None, True)], [empty], before, 0.2)
+        ledger.credit(np.zeros((1, 3)))
+    ledger.observe([StepMotion((10.9, 10.5), 0.4, 0.0, None, True)], [empty], before, 0.2)
+    ledger.credit(np.zeros((1, 3)))
+    (books,) = ledger.finish(3, max_area_cells(R, 1.0, 3))
+    step = 2 * R
+    assert books["yielding"] == pytest.approx(2 * step + step * 0.6)
+    assert books["turning"] == books["idle"] == books["slow"] == 0
+    assert sum(books.values()) == pytest.approx(max_area_cells(R, 1.0, 3), abs=1e-9)
+    # an interruption outranks a yield: a robot frozen in a meeting is in ``meeting``
+    ledger = LossLedger(1, R, 1.0, (40, 80))
+    ledger.observe([StepMotion((10.5, 10.5), 0.0, 0.0, None)], [empty], before, 0.2, True)
+    ledger.credit(np.zeros((1, 3)))
+    ledger.observe([StepMotion((10.5, 10.5), 0.0, 0.0, "meeting", True)], [empty], before, 0.2)
+    ledger.credit(np.zeros((1, 3)))
+    (books,) = ledger.finish(1, max_area_cells(R, 1.0, 1))
+    assert books["meeting"] == step and books["yielding"] == 0
+
+
+def test_step_motions_carry_the_backends_yields():
+    prev = np.array([[1.0, 1.0, 0.0], [2.0, 1.0, 0.0]])
+    now = prev + [[0.05, 0.0, 0.0], [0.0, 0.0, 0.1]]
+    flags = [m.yielded for m in step_motions(prev, now, {}, CELL, False, np.array([False, True]))]
+    assert flags == [False, True]
+    assert [m.yielded for m in step_motions(prev, now, {}, CELL, False)] == [False, False]
+
+
 def test_the_mask_cache_changes_nothing():
     shape = (40, 80)
     rng = np.random.default_rng(3)

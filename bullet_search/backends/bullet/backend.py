@@ -84,15 +84,18 @@ class BulletBackend:
         self.robots: list[DiffDriveRobot] = []
         self._poses: np.ndarray | None = None
         self.last_commands = np.zeros((0, 2))
+        self._yielded = np.zeros(0, dtype=bool)
 
     # --- Backend protocol ---------------------------------------------------------------------
     @classmethod
     def capabilities(cls, params: BackendParams, cell_m: float) -> BackendCapabilities:
-        """Bodies of ``robot_radius_m`` (planners inflate obstacles), a top-down camera."""
+        """Bodies of ``robot_radius_m`` (planners inflate obstacles), a top-down camera, robots
+        that yield to one another (``avoidance``)."""
         return BackendCapabilities(
             inflate_cells=body_inflation_cells(params.robot_radius_m, cell_m),
             waypoint_tolerance_m=max(params.robot_radius_m * 0.5, 0.06),
             camera=cls.has_camera,
+            robots_yield=True,
         )
 
     def make_camera(self, size_px: tuple[int, int]) -> TopDownCamera:
@@ -174,6 +177,7 @@ class BulletBackend:
             ),
         )
         self.last_commands = np.zeros((len(self.robots), 2))
+        self._yielded = np.zeros(len(self.robots), dtype=bool)
         self._poses = None
 
     def drive(self, paths: list[np.ndarray | None]) -> None:
@@ -189,9 +193,14 @@ class BulletBackend:
             if path is not None and len(path) > 0:
                 wanted[i] = pursuit_command(poses[i], path, self.pursuit, self._touching(robot))
         self.last_commands = self.avoidance.filter(poses, wanted)  # robots keep apart
+        self._yielded = np.any(self.last_commands != wanted, axis=1)
         for robot, (v, omega) in zip(self.robots, self.last_commands, strict=True):
             robot.command(float(v), float(omega))
         self._step_physics()
+
+    def yielded(self) -> np.ndarray:
+        """(N,) bool: the robots whose command the avoidance filter changed in the last drive."""
+        return self._yielded.copy()
 
     def _touching(self, robot: DiffDriveRobot) -> bool:
         """Whether the robot's body is in contact with anything but the floor (after the last

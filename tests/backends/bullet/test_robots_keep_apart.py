@@ -25,3 +25,13 @@ def test_eight_robots_never_touch(strategy: str, steps: int) -> None:
     gap = np.hypot(*(xy[:, :, None, :] - xy[:, None, :, :]).transpose(3, 0, 1, 2))
     gap[:, np.arange(8), np.arange(8)] = np.inf
     assert gap.min() >= 2 * RADIUS_M + 0.005  # never touching, at every step of the series
+
+
+def test_the_time_robots_give_way_is_booked_as_yielding() -> None:
+    res = run(RunConfig(world="world2", strategy="prs", robots=8, seed=0, steps=400)).to_dict()
+    robots = res["robots"]
+    yielding = [r["losses"]["cells"]["yielding"] for r in robots]
+    assert min(yielding) >= 0.0 and sum(yielding) > 0.0  # PRS robots meet and part in a crowd
+    for r in robots:  # and the books still add up to A(τ)
+        # result.json rounds each bucket to 1e-6 cells
+        assert sum(r["losses"]["cells"].values()) == pytest.approx(res["area_max_cells"], abs=1e-4)
