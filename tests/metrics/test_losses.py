@@ -132,15 +132,29 @@ def test_crescent_counts_own_and_unsensed_cells():
     assert crescent_counts((11.5, 20.5), (10.5, 20.5), R, shape, before, fp)[2] == 11
 
 
-def test_turning_in_place_and_interruption_reasons():
+_EMPTY = Footprint(0, 0, np.zeros((1, 1), bool), np.zeros((1, 1), bool))
+_BEFORE = np.zeros((1, 40, 80), bool)
+
+
+def _one_robot_ledger(*motions: StepMotion) -> LossLedger:
+    """A one-robot ledger after a first sensing at (10.5, 10.5) and then ``motions``, each a
+    step that senses nothing."""
     ledger = LossLedger(1, R, 1.0, (40, 80))
-    empty = Footprint(0, 0, np.zeros((1, 1), bool), np.zeros((1, 1), bool))
-    before = np.zeros((1, 40, 80), bool)
-    ledger.observe([StepMotion((10.5, 10.5), 0.0, 0.0, None)], [empty], before, 0.2, True)
+    ledger.observe([StepMotion((10.5, 10.5), 0.0, 0.0, None)], [_EMPTY], _BEFORE, 0.2, True)
     ledger.credit(np.zeros((1, 3)))
-    for turn, reason in ((0.2, None), (0.05, None), (0.0, "rendezvous_wait"), (0.0, "strategy")):
-        ledger.observe([StepMotion((10.5, 10.5), 0.0, turn, reason)], [empty], before, 0.2)
+    for motion in motions:
+        ledger.observe([motion], [_EMPTY], _BEFORE, 0.2)
         ledger.credit(np.zeros((1, 3)))
+    return ledger
+
+
+def test_turning_in_place_and_interruption_reasons():
+    ledger = _one_robot_ledger(
+        *(
+            StepMotion((10.5, 10.5), 0.0, turn, reason)
+            for turn, reason in ((0.2, None), (0.05, None), (0.0, "rendezvous_wait"), (0.0, "x"))
+        )
+    )
     (books,) = ledger.finish(4, max_area_cells(R, 1.0, 4))
     step = 2 * R
     assert (books["turning"], books["idle"]) == (step, step)
@@ -153,29 +167,20 @@ def test_turning_in_place_and_interruption_reasons():
 
 
 def test_steps_held_back_for_another_robot_are_yielding():
-    ledger = LossLedger(1, R, 1.0, (40, 80))
-    empty = Footprint(0, 0, np.zeros((1, 1), bool), np.zeros((1, 1), bool))
-    before = np.zeros((1, 40, 80), bool)
-    ledger.observe([StepMotion((10.5, 10.5), 0.0, 0.0, None)], [empty], before, 0.2, True)
-    ledger.credit(np.zeros((1, 3)))
     # held on the spot turning (not ``turning``), held standing (not ``idle``), then slowed to
     # 0.4 of γ: its shortfall 2 r (γ - d) is ``yielding``, not ``slow``
-    for centre, moved, turn in (((10.5, 10.5), 0.0, 0.2), ((10.5, 10.5), 0.0, 0.0)):
-        ledger.observe([StepMotion(centre, moved, turn, None, True)], [empty], before, 0.2)
-        ledger.credit(np.zeros((1, 3)))
-    ledger.observe([StepMotion((10.9, 10.5), 0.4, 0.0, None, True)], [empty], before, 0.2)
-    ledger.credit(np.zeros((1, 3)))
+    ledger = _one_robot_ledger(
+        StepMotion((10.5, 10.5), 0.0, 0.2, None, True),
+        StepMotion((10.5, 10.5), 0.0, 0.0, None, True),
+        StepMotion((10.9, 10.5), 0.4, 0.0, None, True),
+    )
     (books,) = ledger.finish(3, max_area_cells(R, 1.0, 3))
     step = 2 * R
     assert books["yielding"] == pytest.approx(2 * step + step * 0.6)
     assert books["turning"] == books["idle"] == books["slow"] == 0
     assert sum(books.values()) == pytest.approx(max_area_cells(R, 1.0, 3), abs=1e-9)
     # an interruption outranks a yield: a robot frozen in a meeting is in ``meeting``
-    ledger = LossLedger(1, R, 1.0, (40, 80))
-    ledger.observe([StepMotion((10.5, 10.5), 0.0, 0.0, None)], [empty], before, 0.2, True)
-    ledger.credit(np.zeros((1, 3)))
-    ledger.observe([StepMotion((10.5, 10.5), 0.0, 0.0, "meeting", True)], [empty], before, 0.2)
-    ledger.credit(np.zeros((1, 3)))
+    ledger = _one_robot_ledger(StepMotion((10.5, 10.5), 0.0, 0.0, "meeting", True))
     (books,) = ledger.finish(1, max_area_cells(R, 1.0, 1))
     assert books["meeting"] == step and books["yielding"] == 0
 
