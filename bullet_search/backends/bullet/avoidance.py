@@ -79,8 +79,9 @@ def unicycle_rollout(
     cos θ0), and the straight line where ω = 0, without a branch).
     """
     v = np.asarray(v_mps, dtype=float)[:, None]
-    half = 0.5 * np.asarray(omega_rps, dtype=float)[:, None] * times_s[None, :]
-    reach = v * times_s[None, :] * np.sinc(half / np.pi)  # numpy's sinc is sin(πx) / (πx)
+    half = 0.5 * np.asarray(omega_rps, dtype=float)[:, None] * times_s
+    sinc = np.divide(np.sin(half), half, out=np.ones_like(half), where=half != 0.0)
+    reach = v * times_s * sinc
     heading = pose[2] + half
     out = np.empty(reach.shape + (2,))
     out[..., 0] = pose[0] + reach * np.cos(heading)
@@ -168,6 +169,9 @@ class RobotAvoidance:
         k = len(self.times_s)
         paths = np.repeat(xy[:, None, :], k, axis=1)  # (N, K, 2): undecided robots stand
         driving = np.zeros(len(xy), dtype=bool)
+        pred_speed = np.zeros(len(xy))  # the speed each decided robot is predicted at
+        stale = np.zeros(len(xy), dtype=bool)  # decided to drive, prediction not rolled out yet
+        horizon_s = float(self.times_s[-1])
         for i in order.tolist():
             near = neighbours[i]
             v_i, w_i = float(wanted[i, 0]), float(wanted[i, 1])
@@ -180,7 +184,18 @@ class RobotAvoidance:
                 self.sidestep_steps[i] -= 1
                 v_i, w_i = p.sidestep_mps, 0.0
             if v_i > 0.0:
-                chosen = self._choose(poses[i], v_i, w_i, xy[near], paths[near], driving[near])
+                gaps = np.hypot(*(xy[near] - xy[i]).T)
+                if np.all(gaps - (v_i + pred_speed[near]) * horizon_s >= p.keep_apart_m):
+                    # no arc of either can close the gap to keep_apart_m within the horizon
+                    # (a chord is no longer than its arc): the command is the free choice
+                    chosen: tuple[float, float] | None = (v_i, w_i)
+                else:
+                    for j in (j for j in near if stale[j]):
+                        paths[j] = unicycle_rollout(
+                            poses[j], pred_speed[j : j + 1], out[j : j + 1, 1], self.times_s
+                        )[0]
+                        stale[j] = False
+                    chosen = self._choose(poses[i], v_i, w_i, xy[near], paths[near], driving[near])
                 if chosen is None:  # nothing safe moves: turn right in place (always safe)
                     self.held_steps[i] += 1
                     self.sidestep_steps[i] = p.sidestep_steps
@@ -190,12 +205,8 @@ class RobotAvoidance:
                     out[i] = chosen
             if out[i, 0] != 0.0:  # those deciding later see this command
                 driving[i] = True
-                paths[i] = unicycle_rollout(
-                    poses[i],
-                    np.minimum(out[i : i + 1, 0], speed_mps[i]),
-                    out[i : i + 1, 1],
-                    self.times_s,
-                )[0]
+                pred_speed[i] = min(float(out[i, 0]), float(speed_mps[i]))
+                stale[i] = True
         return out
 
     def _choose(
@@ -210,15 +221,10 @@ class RobotAvoidance:
         """The cheapest safe moving candidate, or None (see the module docstring).
 
         ``others_paths`` (M, K, 2): the others' predicted positions at ``times_s``. The
-        follower's own command costs nothing when it is safe and clear of ``keep_apart_m``, so
-        it is tried alone first (most steps with a robot near).
+        follower's own command (candidate 0) costs nothing when it keeps clear of
+        ``keep_apart_m``, so it is then taken at once.
         """
         p = self.params
-        now = np.hypot(*(others_xy - pose[:2]).T)  # (M,)
-        allowed = np.where(now >= p.touch_m, p.touch_m, now - 1e-3)  # closer: no closer
-        own = self._distances(pose, np.array([v_mps]), np.array([omega_rps]), others_paths)
-        if np.all(own >= p.keep_apart_m):
-            return v_mps, omega_rps
         v = v_mps * self._fractions
         w = np.clip(omega_rps + p.max_turn_rps * self._offsets, -p.max_turn_rps, p.max_turn_rps)
         moving = v > 0.0
@@ -226,6 +232,10 @@ class RobotAvoidance:
         fractions = self._fractions[moving]
         dist_k = self._distances(pose, v, w, others_paths)  # (C, M, K)
         dist = dist_k.min(axis=2)  # (C, M)
+        if dist[0].min() >= p.keep_apart_m:
+            return v_mps, omega_rps
+        now = np.hypot(*(others_xy - pose[:2]).T)  # (M,)
+        allowed = np.where(now >= p.touch_m, p.touch_m, now - 1e-3)  # closer: no closer
         # clear of a driving robot over the whole horizon, of a standing one over the next steps
         near_now = np.where(
             others_driving[None, :], dist, dist_k[:, :, : self._safety_steps].min(axis=2)
