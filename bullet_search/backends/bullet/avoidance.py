@@ -4,7 +4,7 @@ The planners see walls and obstacles but not the other robots: the lidar's rays 
 robots' bodies, and on the grid backend robots share cells as in the paper's gridworld. Without
 this filter two wheeled robots whose paths cross simply collide, and a robot standing in a
 meeting is shoved by those that drive into it (world2, 8 PRS robots, seed 0: robots touched
-another robot in 21 % of their steps, and a robot frozen in a meeting was pushed 3.5 cm).
+another robot in 13 % of their steps, and a robot frozen in a meeting was pushed 3.5 cm).
 
 Each control step, every robot that is to drive forward checks its command against the others
 in the manner of the dynamic window approach (Fox, Burgard and Thrun, "The dynamic window
@@ -27,7 +27,8 @@ straight on at ``sidestep_mps`` for ``sidestep_steps`` steps, before its followe
 again: the follower would steer it straight back at a robot standing on its path, and turning
 alone left it rocking to and fro on the spot (world2, 8 PRS robots, seed 0: 22 steps after a
 rendezvous). Measured on world1-3, 8 robots, seeds 0 and 1, every strategy: robots touched
-(centre distance < 2 r + 5 mm) in 0-6 of 4176 robot-steps, against up to 880 without the filter.
+(centre distance < 2 r + 5 mm) in 4 of 100,224 robot-steps, against 7,667 without the filter
+(``benchmarks/robot_contacts.py``).
 
 Neighbours come from all pairs below ``KD_TREE_MIN_ROBOTS`` robots and from a k-d tree
 (``scipy.spatial.cKDTree``) above, so a step costs O(N log N + E), not N².
