@@ -55,7 +55,7 @@ class AvoidanceParams:
     dt_s: float
     horizon_s: float = 1.0  # crowding is costed over this look-ahead
     safety_horizon_s: float = 0.3  # touch_m is enforced over this one: a robot stops in a step
-    speed_fractions: tuple[float, ...] = (1.0, 0.6, 0.3, 0.0)
+    speed_fractions: tuple[float, ...] = (1.0, 0.6, 0.3)  # of the command; stopping is not one
     turn_offsets: tuple[float, ...] = (0.0, -0.5, 0.5, -1.0, 1.0)  # × max_turn_rps
     slow_cost: float = 2.0  # per unit of speed fraction given up
     turn_cost: float = 1.0  # per max_turn_rps of steering away from the command
@@ -125,7 +125,8 @@ def neighbour_lists(
 
 
 class RobotAvoidance:
-    """The filter with its one piece of state: how long each robot has been held up."""
+    """The filter and its state: how long each robot has been held up, what is left of its
+    side step, and where the robots were at the last call (the speeds they drove)."""
 
     def __init__(self, n_robots: int, params: AvoidanceParams) -> None:
         self.params = params
@@ -226,11 +227,9 @@ class RobotAvoidance:
         ``keep_apart_m``, so it is then taken at once.
         """
         p = self.params
-        v = v_mps * self._fractions
+        fractions = self._fractions
+        v = v_mps * fractions  # v_mps > 0: every candidate moves
         w = np.clip(omega_rps + p.max_turn_rps * self._offsets, -p.max_turn_rps, p.max_turn_rps)
-        moving = v > 0.0
-        v, w = v[moving], w[moving]
-        fractions = self._fractions[moving]
         dist_k = self._distances(pose, v, w, others_paths)  # (C, M, K)
         dist = dist_k.min(axis=2)  # (C, M)
         if dist[0].min() >= p.keep_apart_m:
