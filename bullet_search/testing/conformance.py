@@ -21,7 +21,8 @@ stepping a ``Simulation`` exactly as ``simulation.run.run`` builds it, and raise
    slop). Each robot's sensed cells after t steps <= A(t) (1 + ``sensed_rel``) +
    ``sensed_disks`` π r², A(t) = π r² + 2 γ r t (equation 3; A(τ) at the end). Team union <=
    the free cells; coverage credits partition the union. The run ends exactly at τ (or the
-   step cap), with one recorded state per step.
+   step cap), with one recorded state per step. Bodies (bullet) do not overlap one another:
+   every two centres at least 2 (``robot_radius_m`` - ``penetration_m``) apart.
 5. Progress: no robot stands still (moves less than 5 % of γ cells and turns less than half
    the turn rate allows) for more than ``still_steps`` consecutive steps while it is commanded
    a FollowPath, interrupted or not (it has a goal and is not waiting: travel to a rendezvous
@@ -52,6 +53,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -60,6 +62,7 @@ import shapely
 from shapely.geometry import LineString, Point
 
 from bullet_search.backends import make_backend
+from bullet_search.backends.base import Backend
 from bullet_search.config import RunConfig
 from bullet_search.metrics.budget import max_area_cells
 from bullet_search.simulation.loop import Simulation
@@ -118,6 +121,7 @@ class ConformanceReport:
     max_sensed_ratio: float  # max over robots and steps of sensed / bound
     max_still_steps: int  # longest stretch a robot with a goal stood still
     max_on_spot_steps: int  # longest stretch a robot with a goal stayed on the spot, turning or not
+    min_robot_gap_m: float  # closest two robot centres (inf for point bodies or one robot)
     result: dict[str, Any] = field(repr=False, default_factory=dict)
 
 
@@ -185,6 +189,7 @@ class _Checker:
         self.max_ratio = 0.0
         self.still = [0] * n
         self.max_still = 0
+        self.min_gap_m = math.inf  # closest two robot centres seen (bodies, not points)
         self.on_spot = [0] * n  # steps with a path and without moving, turning or not
         self.max_on_spot = 0
         # a robot with a path may stay on the spot for a half turn, plus ``still_steps``
@@ -351,6 +356,28 @@ class _Checker:
                     f"body passes {clearance:.4f} m from an obstacle (radius "
                     f"{self.radius_m} m, slack {slack} m)",
                 )
+        if not self.tol.point_bodies and len(poses) > 1:
+            self.check_apart(step, poses)
+
+    def check_apart(self, step: int, poses: np.ndarray) -> None:
+        """Bodies do not overlap: centres at least two radii apart, less the contact slop of
+        both (robots that drive into one another, or a backend that lets them pass)."""
+        xy = poses[:, :2]
+        gap = np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1))
+        np.fill_diagonal(gap, np.inf)
+        i, j = np.unravel_index(int(np.argmin(gap)), gap.shape)
+        closest = float(gap[i, j])
+        self.min_gap_m = min(self.min_gap_m, closest)
+        limit = 2.0 * (self.radius_m - self.tol.penetration_m)
+        if closest < limit:
+            lo, hi = sorted((int(i), int(j)))
+            raise _fail(
+                "world",
+                step,
+                lo,
+                f"body overlaps robot {hi}'s: centres {closest:.4f} m apart (radius "
+                f"{self.radius_m} m, slack {self.tol.penetration_m} m each)",
+            )
 
     def check_state(self, step: int) -> None:
         snap = self.snap
@@ -438,17 +465,21 @@ def check_strategy(
     steps: int | None = None,
     registry: StrategyRegistry | None = None,
     tolerances: Tolerances | None = None,
+    backend_factory: Callable[[], Backend] | None = None,
     **config_overrides: Any,
 ) -> ConformanceReport:
     """Run strategy ``name`` on ``backend`` and check every rule above; return what was seen.
 
     ``world`` defaults to ``conformance_world()``; ``steps`` caps the run (None: run to τ).
+    ``backend_factory`` builds the checked run's backend instead of ``make_backend(backend)``
+    (``backend`` still names the tolerances and the config): the kit's own tests use it for
+    backend doubles that break a rule on purpose. The determinism rerun goes through ``run()``.
     """
     world = world if world is not None else conformance_world()
     registry = registry or default_registry()
     tol = tolerances or TOLERANCES[backend]
     config = conformance_config(name, backend, robots, k, seed, steps=steps, **config_overrides)
-    be = make_backend(backend)
+    be = backend_factory() if backend_factory is not None else make_backend(backend)
     try:
         sim = Simulation(config, world, be, registry)  # exactly as run() builds it
         checker = _Checker(sim.snapshot(), tol)  # observers see snapshots, not the Simulation
@@ -490,5 +521,6 @@ def check_strategy(
         max_sensed_ratio=checker.max_ratio,
         max_still_steps=checker.max_still,
         max_on_spot_steps=checker.max_on_spot,
+        min_robot_gap_m=checker.min_gap_m,
         result=first_dict,
     )

@@ -156,3 +156,73 @@ def test_kit_rejects_a_robot_that_turns_to_and_fro_on_the_spot():
         check_strategy(
             "dither", "bullet", steps=60, registry=_registry(_strategy("dither", dither))
         )
+
+
+# --- backend doubles: the rules a strategy cannot break by itself ---------------------------
+
+
+def _shoving_grid():
+    """A grid backend that shoves every robot without a path 2 cm east each step -- a robot
+    standing in a meeting is pushed, as a robot driving into it would push it on bullet."""
+    from bullet_search.backends.grid import GridBackend
+
+    class Shoving(GridBackend):
+        def drive(self, paths):
+            super().drive(paths)
+            for i, path in enumerate(paths):
+                if path is None:
+                    self._poses[i, 0] += 0.02
+
+    return Shoving()
+
+
+def test_kit_rejects_a_frozen_robot_that_is_shoved():
+    # SOS robots meet at step 1 (0.45 m apart, r = 1 m) and stand still for ΔT = 10 steps
+    with pytest.raises(ConformanceError, match=r"\[meeting\] step \d+ robot \d: moved 0\.0200"):
+        check_strategy("sos", "grid", steps=20, backend_factory=_shoving_grid)
+
+
+def test_kit_accepts_the_grid_backend_through_a_factory():
+    from bullet_search.backends.grid import GridBackend
+
+    report = check_strategy("sos", "grid", steps=20, backend_factory=GridBackend)
+    assert report.frozen_robot_steps >= 3 * 10  # the meeting at step 1, every robot frozen
+    assert report.min_robot_gap_m == float("inf")  # grid robots are points: not checked
+
+
+def test_kit_rejects_bodies_that_overlap():
+    """Bullet: a backend that lets robot 1 pass into robot 0 (reported 0.2 m east of it from
+    the third step on, where two radii are 0.3 m) fails the bodies rule."""
+    pytest.importorskip("pybullet")
+    from bullet_search.backends.bullet.backend import BulletBackend
+
+    class Passing(BulletBackend):
+        calls = 0
+
+        def drive(self, paths):
+            super().drive(paths)
+            self.calls += 1
+
+        def poses(self):
+            out = super().poses()
+            if self.calls >= 3:
+                out[1, :2] = out[0, :2] + (0.2, 0.0)
+            return out
+
+    with pytest.raises(ConformanceError, match=r"\[world\] step 3 robot 0: body overlaps robot 1"):
+        check_strategy(
+            "east",
+            "bullet",
+            steps=10,
+            registry=_registry(_strategy("east", _east)),
+            backend_factory=Passing,
+        )
+
+
+def test_bullet_bodies_stay_apart_in_a_meeting_crowd():
+    """The bodies rule holds with room to spare where 8 PRS robots meet and leave together."""
+    pytest.importorskip("pybullet")
+    report = check_strategy("prs", "bullet", robots=8, steps=120)
+    assert report.meetings >= 1
+    # the limit is two radii (0.3 m) less the slack of both (10 mm each); the filter keeps 2r + 3 cm
+    assert report.min_robot_gap_m >= 0.3  # not even touching
