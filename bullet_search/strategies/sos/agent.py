@@ -52,9 +52,7 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.maps.cells import UNKNOWN
 from bullet_search.navigation.grid import polyline_blocked_m, xy_to_cells
-from bullet_search.navigation.planner import Lattice, NavGrid
 from bullet_search.strategies.base import (
     Action,
     Agent,
@@ -80,15 +78,11 @@ from bullet_search.strategies.sos.planning import (
     world_inset_m,
 )
 from bullet_search.strategies.sos.region import Region, region_entry
-from bullet_search.strategies.sos.remnants import (
-    TRIP_SHARE,
-    pocket_cells,
-    trip_lengths_m,
-    worth_the_trip,
-)
+from bullet_search.strategies.sos.remnants import TRIP_SHARE, RemnantVisits
 from bullet_search.strategies.sos.seeds import sample_seeds, unexplored_estimate, worth_covering
 from bullet_search.strategies.sos.shapes import initial_region
 from bullet_search.strategies.sos.travel import Navigator
+from bullet_search.strategies.sos.watch import ProgressWatch
 
 REGION_KINDS = ("initial", "meeting", "fresh")
 REMNANT_TRIP_SHARE: float | None = TRIP_SHARE  # None: every remnant seed is visited
@@ -137,8 +131,7 @@ class SOSAgent(Agent):
         self.region: Region | None = None
         self.coverer: SOSCoverer | None = None
         self.margin_coverer: SOSCoverer | None = None
-        self.remnants = np.zeros((0, 2))
-        self.remnant_target: np.ndarray | None = None
+        self.visits = RemnantVisits(ctx, int(params["block_cells"]), REMNANT_TRIP_SHARE)
         self.seed_rounds = 0
         self.own_regions: list[Region] = []  # non-initial regions of this robot (never dropped)
         self.records: list[dict] = []
@@ -146,19 +139,15 @@ class SOSAgent(Agent):
         self.fresh = FreshPlanner(ctx, params, margin_m, self.separation_m)
         self.roamer: Roamer | None = None
         self.remnant_rounds = 0
-        self._lattice: Lattice | None = None  # the planning grid's graph (remnant trips)
         self.fresh_regions = 0
-        self.stuck = 0
         self.roam_starts = 0
         self.fresh_refused: dict[str, int] = {}  # why no fresh region was taken, by reason
-        self.no_progress_replans = 0
         self.travel_steps = 0  # steps travelling to a region (farther than r/2 from it)
         self.idle_steps = 0  # steps with no path to follow
-        self._replanned = False  # re-planned since the robot last made progress
         self.phase_steps: dict[str, int] = {}  # steps decided per phase ("travel": to a region)
-        self._anchor = (np.zeros(2), 0)
-        # lane point, its best gap, the step of that best, extra steps allowed (a detour)
-        self._target: tuple[object, float, int, float] = (None, math.inf, 0, 0.0)
+        self.watch = ProgressWatch(
+            self.cell_m, self.step_m, int(params["stuck_steps"]), self._replan, self._on_stuck
+        )
         self._last_pos = np.full(2, np.inf)
         self._followed = False
         self._begun_step = -1
@@ -180,8 +169,7 @@ class SOSAgent(Agent):
             self.history.set(region_entry(region, step, kind))
         self.coverer = None
         self.margin_coverer = None
-        self.remnants = np.zeros((0, 2))
-        self.remnant_target = None
+        self.visits.start(np.zeros((0, 2)))
         self.seed_rounds = 0
         self.nav.clear()
         self.phase = "begin"
@@ -258,7 +246,7 @@ class SOSAgent(Agent):
         self.assign(region, "initial", view.step)
 
     def _watch(self, view: RobotView) -> None:
-        """Keep Z's masks current, count steps inside others' regions, detect being stuck."""
+        """Keep Z's masks current, count steps inside others' regions, watch for progress."""
         pos = view.xy_m
         self.masks.hard(view.map.cells, view.map.obstacle_revision)  # catch up, then track
         self.masks.focus(pos)  # from now on the map changes only around the robot
@@ -266,63 +254,23 @@ class SOSAgent(Agent):
         self.extent = (True,) * 4 if self.params["world_extent"] == "map" else self.sides
         self.knowledge.refresh(pos)
         self.knowledge.count(pos)
-        anchor_pos, anchor_step = self._anchor
-        if not self._followed or math.dist(pos, anchor_pos) > 2 * self.cell_m:
-            self._anchor = (pos.copy(), view.step)
-            self._replanned = False
-            self._watch_target(view)
-            return
-        stalled = math.dist(pos, self._last_pos) < 0.25 * self.step_m
-        if not stalled:  # it moved: its next stall re-plans at once too (issue #15)
-            self._replanned = False
-        if stalled and not self._replanned:
-            # the first step without progress: re-plan from here (the path may lead into cells
-            # sensed as an obstacle since, e.g. a thin wall); give up only after stuck_steps
-            self._replanned = True
-            self.no_progress_replans += 1
-            self._replan()
-        elif view.step - anchor_step >= int(self.params["stuck_steps"]):
-            self._anchor = (pos.copy(), view.step)
-            self.stuck += 1
-            self._on_stuck()
-        self._watch_target(view)
+        self.watch.observe(view, self._followed, self._last_pos, self._lane_coverer())
 
-    def _watch_target(self, view: RobotView) -> None:
-        """Give up a lane point the robot gets no nearer to for 4 x ``stuck_steps`` (plus, on a
-        detour, twice the steps the longest plan of that detour takes to drive).
+    def _lane_coverer(self) -> SOSCoverer | None:
+        """The coverer whose lane points the robot works through (cover and margin phases)."""
+        if self.phase == "margin":
+            return self.margin_coverer
+        return self.coverer if self.phase == "cover" else None
 
-        A robot can move without progress: detours round a thin wall planned through a
-        diagonal gap between its cells, alternating sides, kept a robot swinging 4 m to and fro
-        above the wall for 1,500 steps (world3, N = 2, seed 3: ``own`` 66 % of A(tau)). A detour
-        round the end of a long wall leads away from the point at first, so it gets its own
-        length as allowance: without it (world1, N = 2, seed 0) a point was given up 0.3 m
-        short of the wall's end, and the next point's detour sent the robot 7 m back the way it
-        came (~270 steps re-sensing its own cells).
-        """
-        cov = self.margin_coverer if self.phase == "margin" else self.coverer
-        if self.phase not in ("cover", "margin") or cov is None or cov.zigzag.done:
-            self._target = (None, math.inf, view.step, 0.0)
-            return
-        point = cov.zigzag.current_point
-        assert point is not None
-        # the coverer itself, not its id(): a freed coverer's id is reused by the next one, which
-        # made runs differ from process to process (the watch carried over to a new region)
-        key = (cov, cov.zigzag.key)
-        gap = math.dist(view.xy_m, point)
-        last_key, best, since, allowance = self._target
-        same = isinstance(last_key, tuple) and last_key[0] is cov and last_key[1] == key[1]
-        if not same:
-            allowance = 0.0
-        if cov.zigzag.detouring:
-            allowance = max(allowance, 2.0 * cov.detours.remaining_m(view.xy_m) / self.step_m)
-        if not same or gap < best - 2 * self.cell_m:
-            self._target = (key, gap, view.step, allowance)
-        elif view.step - since >= 4 * int(self.params["stuck_steps"]) + allowance:
-            self._target = (None, math.inf, view.step, 0.0)
-            self.stuck += 1
-            self._on_stuck()
-        else:
-            self._target = (last_key, best, since, allowance)
+    @property
+    def stuck(self) -> int:
+        """Targets given up for lack of progress (``watch.ProgressWatch``)."""
+        return self.watch.stuck
+
+    @property
+    def no_progress_replans(self) -> int:
+        """Re-plans on a first step without progress (``watch.ProgressWatch``)."""
+        return self.watch.no_progress_replans
 
     def _replan(self) -> None:
         """Forget the cached paths (travel, lane run, detour): the next step plans afresh."""
@@ -340,7 +288,7 @@ class SOSAgent(Agent):
             self.coverer.skip_current()
         elif self.phase == "margin" and self.margin_coverer is not None:
             self.margin_coverer.skip_current()
-        elif self.phase == "remnants" and len(self.remnants):
+        elif self.phase == "remnants" and len(self.visits.points):
             self._drop_remnant()
         elif self.phase == "roam" and self.roamer is not None:
             self.roamer.follower.clear()
@@ -494,67 +442,30 @@ class SOSAgent(Agent):
             ):
                 self.seed_rounds += 1
                 self.remnant_rounds += 1
-                self.remnants = points
-                self.remnant_target = None
+                self.visits.start(points)
                 self.nav.clear()
                 self.phase = "remnants"
                 return
         self._seek_fresh(view)
 
     def _drop_remnant(self) -> None:
-        if self.remnant_target is not None and len(self.remnants):
-            d = np.hypot(*(self.remnants - self.remnant_target).T)
-            self.remnants = self.remnants[d > 1e-9]
-        self.remnant_target = None
+        self.visits.drop_target()
         self.nav.clear()
 
     def _remnants(self, view: RobotView) -> Action | None:
         """Visit the unexplored accessible seeds, nearest first, until each one is sensed."""
-        cells = view.map.cells
-        for _ in range(len(self.remnants) + 1):
-            if len(self.remnants) == 0:
+        assert self.region is not None
+        for _ in range(len(self.visits.points) + 1):
+            target = self.visits.next_target(view, self.region)
+            if target is None:
                 break
-            rows, cols = xy_to_cells(self.remnants, self.cell_m)
-            self.remnants = self.remnants[cells[rows, cols] == UNKNOWN]
-            if len(self.remnants) == 0:
-                break
-            if (
-                self.remnant_target is None
-                or not (self.remnants == self.remnant_target).all(axis=1).any()
-            ):  # np.array_equal(target, q) for any q, in one array operation
-                d = self._trip_lengths_m(view, self.remnants)
-                if REMNANT_TRIP_SHARE is not None:  # slivers far off are not worth the trip
-                    assert self.region is not None
-                    c = self.ctx
-                    keep = worth_the_trip(
-                        pocket_cells(self.region, cells, self.remnants, self.cell_m),
-                        d,
-                        c.r_m,
-                        c.r_cells,
-                        c.gamma,
-                        self.cell_m,
-                        REMNANT_TRIP_SHARE,
-                    )
-                    self.remnants, d = self.remnants[keep], d[keep]
-                    if len(self.remnants) == 0:
-                        break
-                self.remnant_target = self.remnants[int(np.argmin(d))].copy()
-            action = self._follow(view, self.remnant_target)
+            action = self._follow(view, target)
             if action is not None:
                 return action
             self._drop_remnant()
-        self.remnant_target = None
+        self.visits.target = None
         self._region_done(view)
         return None
-
-    def _trip_lengths_m(self, view: RobotView, points_m: np.ndarray) -> np.ndarray:
-        """The way to each point round the known obstacles (``remnants.trip_lengths_m``)."""
-        grid = NavGrid.from_map(
-            view.map.cells, self.cell_m, int(self.params["block_cells"]), self.ctx.inflate_cells
-        )
-        if self._lattice is None or self._lattice.shape != grid.shape:
-            self._lattice = Lattice(grid.shape)
-        return trip_lengths_m(grid, view.xy_m, points_m, self._lattice)
 
     def _seek_fresh(self, view: RobotView) -> None:
         """A fresh region towards the complement of B = C U Z, through the margin (III-A, E);

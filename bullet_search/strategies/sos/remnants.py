@@ -1,7 +1,7 @@
 """Which remnant seeds an SOS robot visits (paper section III-B leaves the visit open).
 
 The paper's seeds estimate how much of a finished region is left and where; the robot then
-visits them (``SOSAgent._remnants``, nearest first). How it visits them is ours: a seed can lie
+visits them (``RemnantVisits``, nearest first). How it visits them is ours: a seed can lie
 in a sliver the zigzag left between two lane ends (the pattern covers 99.9 % of the region, the
 rest is such slivers) or at the world's edge, a few hundred cells, while the trip there crosses
 the region the robot has just covered and re-senses its own cells all the way (the ``own``
@@ -27,6 +27,7 @@ import numpy as np
 
 from bullet_search.navigation.grid import UNKNOWN, xy_to_cells
 from bullet_search.navigation.planner import Lattice, NavGrid, shortest_paths
+from bullet_search.strategies.base import RobotView, StrategyContext
 from bullet_search.strategies.sos.region import Region
 
 TRIP_SHARE = 0.5  # a pocket must hold this share of what the trip's steps could sense
@@ -90,3 +91,73 @@ def trip_lengths_m(
     bc = np.clip((points_m[:, 0] / grid.block_m).astype(np.int64), 0, cols - 1)
     way = paths.dist[br * cols + bc]
     return np.where(np.isfinite(way), np.maximum(way, straight), straight)
+
+
+class RemnantVisits:
+    """One robot's remnant round: the seeds still to visit and the one it heads for.
+
+    ``next_target`` drops the seeds sensed since (their cell is known), and when the target is
+    gone chooses the nearest seed by the way round the known obstacles (``trip_lengths_m``),
+    first dropping those not ``worth_the_trip`` (``trip_share`` None: every seed is visited).
+    """
+
+    def __init__(
+        self, ctx: StrategyContext, block_cells: int, trip_share: float | None = TRIP_SHARE
+    ) -> None:
+        self.ctx = ctx
+        self.block_cells = int(block_cells)
+        self.trip_share = trip_share
+        self.points = np.zeros((0, 2))
+        self.target: np.ndarray | None = None
+        self._lattice: Lattice | None = None  # the planning grid's graph, kept between trips
+
+    def start(self, points_m: np.ndarray) -> None:
+        """A new round over these seeds."""
+        self.points = points_m
+        self.target = None
+
+    def drop_target(self) -> None:
+        """Give the seed headed for up (no way there, or no progress)."""
+        if self.target is not None and len(self.points):
+            d = np.hypot(*(self.points - self.target).T)
+            self.points = self.points[d > 1e-9]
+        self.target = None
+
+    def next_target(self, view: RobotView, region: Region) -> np.ndarray | None:
+        """The seed to head for now, or None when none is left worth the trip."""
+        cells = view.map.cells
+        cell_m = self.ctx.cell_m
+        if len(self.points) == 0:
+            return None
+        rows, cols = xy_to_cells(self.points, cell_m)
+        self.points = self.points[cells[rows, cols] == UNKNOWN]
+        if len(self.points) == 0:
+            return None
+        if self.target is None or not (self.points == self.target).all(axis=1).any():
+            # (the target still among the seeds: np.array_equal(target, q) for any q, at once)
+            d = self.trip_lengths_m(view, self.points)
+            if self.trip_share is not None:  # slivers far off are not worth the trip
+                c = self.ctx
+                keep = worth_the_trip(
+                    pocket_cells(region, cells, self.points, cell_m),
+                    d,
+                    c.r_m,
+                    c.r_cells,
+                    c.gamma,
+                    cell_m,
+                    self.trip_share,
+                )
+                self.points, d = self.points[keep], d[keep]
+                if len(self.points) == 0:
+                    return None
+            self.target = self.points[int(np.argmin(d))].copy()
+        return self.target
+
+    def trip_lengths_m(self, view: RobotView, points_m: np.ndarray) -> np.ndarray:
+        """The way from the robot to each point round the known obstacles."""
+        grid = NavGrid.from_map(
+            view.map.cells, self.ctx.cell_m, self.block_cells, self.ctx.inflate_cells
+        )
+        if self._lattice is None or self._lattice.shape != grid.shape:
+            self._lattice = Lattice(grid.shape)
+        return trip_lengths_m(grid, view.xy_m, points_m, self._lattice)

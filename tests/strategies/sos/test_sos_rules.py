@@ -338,7 +338,9 @@ def test_a_lane_point_not_approached_for_four_stuck_periods_is_given_up():
     for step in range(1, 45):
         xy = far + np.array([0.5 if step % 2 else -0.5, 0.0])
         agent.phase = "cover"
-        agent._watch_target(RobotView(0, step, np.array([xy[0], xy[1], 0.0]), occ))
+        agent.watch.watch_target(
+            RobotView(0, step, np.array([xy[0], xy[1], 0.0]), occ), agent.coverer
+        )
         if step < 41:
             assert agent.coverer.zigzag.key == key and agent.stuck == 0, step
     assert agent.stuck == 1 and agent.coverer.zigzag.key != key
