@@ -34,12 +34,10 @@ import difflib
 import math
 import os
 import re
-import stat
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import yaml
 from shapely.geometry import Point as ShapelyPoint
 from shapely.geometry import box as shapely_box
 
@@ -48,6 +46,7 @@ from bullet_search.paths import WORLDS_DIR
 from bullet_search.world.geometry import box_polygon, wall_polygon
 from bullet_search.world.model import Box, Cylinder, StartArea, Wall, World
 from bullet_search.world.robot import ROBOT_RADIUS_M, START_MARGIN_M
+from bullet_search.world.safe_yaml import read_plain_yaml
 
 TOP_KEYS = (
     "name",
@@ -65,40 +64,10 @@ TOP_KEYS = (
 REQUIRED_TOP_KEYS = ("size_m", "cell_m", "start_area")
 MAX_CELLS = 50_000_000
 """Largest grid a world may ask for (rows x cols), so a typo in cell_m cannot exhaust memory."""
-MAX_FILE_BYTES = 1_000_000
-"""Largest world file read (a shipped world is ~2 kB)."""
-MAX_DEPTH = 8
-"""Deepest nesting of mappings and lists a world file may use (the schema needs 3)."""
-MAX_EVENTS = 200_000
 MAX_OBSTACLES = 5_000
 MIN_START_SIDE_M = 2.0 * START_MARGIN_M
 EDGE_TOLERANCE_M = 1e-9
 NAME_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
-
-
-_SafeBase: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser when built
-
-
-class _UniqueKeyLoader(_SafeBase):
-    """A safe YAML loader that refuses duplicate keys instead of keeping the last one."""
-
-
-def _construct_unique_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -> dict:
-    loader.flatten_mapping(node)
-    seen: set[Any] = set()
-    for key_node, _ in node.value:
-        key = loader.construct_object(key_node, deep=True)
-        if isinstance(key, str | int | float | bool) and key in seen:
-            raise yaml.constructor.ConstructorError(
-                None, None, f"duplicate key {key!r}", key_node.start_mark
-            )
-        seen.add(key)
-    return loader.construct_mapping(node, deep=True)
-
-
-_UniqueKeyLoader.add_constructor(
-    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping
-)
 
 
 class _Fields:
@@ -473,131 +442,9 @@ def is_world_path(name_or_path: str | Path) -> bool:
     return _is_path(name_or_path)
 
 
-def read_regular_file(path: Path, source: str) -> bytes:
-    """The bytes of a regular file of at most MAX_FILE_BYTES, never blocking (FIFOs, devices).
-
-    Every problem (missing, a directory, a FIFO, a symlink loop, too large) is a one-line
-    InputError prefixed by ``source``.
-    """
-    try:
-        info = path.stat()  # follows symlinks; a loop fails here with ELOOP
-    except FileNotFoundError:
-        raise InputError(f"{source}: no such file") from None
-    except OSError as exc:
-        raise InputError(f"{source}: cannot read ({exc.strerror or exc})") from None
-    if stat.S_ISDIR(info.st_mode):
-        raise InputError(f"{source}: is a directory, not a YAML file")
-    if not stat.S_ISREG(info.st_mode):
-        raise InputError(f"{source}: not a regular file (a FIFO, socket or device?)")
-    if info.st_size > MAX_FILE_BYTES:
-        raise InputError(
-            f"{source}: too large for a world file ({info.st_size} bytes, at most {MAX_FILE_BYTES})"
-        )
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-        with os.fdopen(fd, "rb") as fh:
-            if not stat.S_ISREG(os.fstat(fh.fileno()).st_mode):  # swapped since stat()
-                raise InputError(f"{source}: not a regular file")
-            raw = fh.read(MAX_FILE_BYTES + 1)
-    except OSError as exc:
-        raise InputError(f"{source}: cannot read ({exc.strerror or exc})") from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise InputError(f"{source}: too large for a world file (at most {MAX_FILE_BYTES} bytes)")
-    return raw
-
-
-def _read_text(path: Path, source: str) -> str:
-    """The file's text (see :func:`read_regular_file`), UTF-8."""
-    raw = read_regular_file(path, source)
-    try:
-        return raw.decode("utf-8-sig")
-    except UnicodeDecodeError:
-        raise InputError(f"{source}: not valid YAML (not UTF-8 text)") from None
-
-
-def _check_events(text: str, source: str) -> None:
-    """Only plain YAML: no anchors, aliases, tags or merge keys; bounded nesting and size."""
-    depth = 0
-    try:
-        for count, event in enumerate(yaml.parse(text, Loader=_SafeBase)):
-            if count > MAX_EVENTS:
-                raise InputError(f"{source}: too many YAML items (at most {MAX_EVENTS})")
-            where = _event_where(event)
-            if isinstance(event, yaml.AliasEvent):
-                raise InputError(f"{source}: YAML aliases (*name) are not allowed{where}")
-            if getattr(event, "anchor", None) is not None:
-                raise InputError(f"{source}: YAML anchors (&name) are not allowed{where}")
-            tag = getattr(event, "tag", None)
-            if tag is not None:
-                raise InputError(f"{source}: YAML tags ({tag}) are not allowed{where}")
-            if isinstance(event, yaml.ScalarEvent) and event.value == "<<" and not event.style:
-                raise InputError(f"{source}: YAML merge keys (<<) are not allowed{where}")
-            if isinstance(event, yaml.MappingStartEvent | yaml.SequenceStartEvent):
-                depth += 1
-                if depth > MAX_DEPTH:
-                    raise InputError(f"{source}: nested deeper than {MAX_DEPTH} levels{where}")
-            elif isinstance(event, yaml.MappingEndEvent | yaml.SequenceEndEvent):
-                depth -= 1
-    except yaml.YAMLError as exc:
-        raise InputError(f"{source}: not valid YAML ({_yaml_problem(exc)})") from None
-
-
-def _event_where(event: Any) -> str:
-    mark = getattr(event, "start_mark", None)
-    return f" (line {mark.line + 1})" if mark is not None else ""
-
-
-def _check_plain(value: Any, source: str, depth: int = 0) -> None:
-    """The parsed data holds only mappings, lists, strings, numbers, booleans and null."""
-    if depth > MAX_DEPTH:
-        raise InputError(f"{source}: nested deeper than {MAX_DEPTH} levels")
-    if isinstance(value, dict):
-        for key, item in value.items():
-            _check_plain(key, source, depth + 1)
-            _check_plain(item, source, depth + 1)
-    elif isinstance(value, list):
-        for item in value:
-            _check_plain(item, source, depth + 1)
-    elif value is not None and not isinstance(value, str | int | float | bool):
-        raise InputError(
-            f"{source}: only mappings, lists, strings, numbers, booleans and null are "
-            f"allowed, got a {type(value).__name__}"
-        )
-
-
-def read_plain_yaml(path: Path, source: str) -> Any:
-    """A YAML (or JSON) file parsed safely: plain mappings, lists and scalars only (see
-    :func:`_check_events`); every failure is a one-line InputError prefixed by ``source``."""
-    return _read_yaml(path, source)
-
-
-def _read_yaml(path: Path, source: str) -> Any:
-    """Parse a world file safely, turning every failure into a one-line InputError."""
-    text = _read_text(path, source)
-    _check_events(text, source)
-    try:
-        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
-    except yaml.YAMLError as exc:
-        raise InputError(f"{source}: not valid YAML ({_yaml_problem(exc)})") from None
-    except (ValueError, RecursionError, OverflowError) as exc:  # e.g. a 5000-digit integer
-        raise InputError(f"{source}: not valid YAML ({type(exc).__name__}: {exc})") from None
-    if data is None:
-        raise InputError(f"{source}: is empty")
-    _check_plain(data, source)
-    return data
-
-
-def _yaml_problem(exc: yaml.YAMLError) -> str:
-    """One line from a PyYAML error: its problem and line number."""
-    problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-    mark = getattr(exc, "problem_mark", None)
-    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-    return " ".join(f"{problem}{where}".split())
-
-
 def load_world(name_or_path: str | Path) -> World:
     """Load a world by shipped name (``world2``) or by path to a YAML file, fully validated."""
     path = _resolve(name_or_path)
     source = f"world file {_display(path)}"
-    data = _read_yaml(path, source)
+    data = read_plain_yaml(path, source)
     return world_from_dict(data, path.stem, source=source)

@@ -20,12 +20,8 @@ from typing import Any
 
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
-from bullet_search.world.loader import (
-    is_world_path,
-    read_plain_yaml,
-    read_regular_file,
-    world_file,
-)
+from bullet_search.world.loader import is_world_path, world_file
+from bullet_search.world.safe_yaml import read_plain_yaml, read_regular_file
 
 
 def file_sha256(path: Path) -> str:

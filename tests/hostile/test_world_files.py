@@ -10,13 +10,8 @@ from pathlib import Path
 import pytest
 
 from bullet_search.errors import InputError
-from bullet_search.world.loader import (
-    MAX_DEPTH,
-    MAX_FILE_BYTES,
-    MAX_OBSTACLES,
-    load_world,
-    world_from_dict,
-)
+from bullet_search.world.loader import MAX_OBSTACLES, load_world, world_from_dict
+from bullet_search.world.safe_yaml import MAX_DEPTH, MAX_FILE_BYTES
 
 HERE = Path(__file__).resolve().parent
 VALID = (HERE.parent / "world" / "minimal_valid.yaml").read_text()
@@ -61,6 +56,10 @@ HOSTILE_TEXT = {
     "bool_size": (VALID.replace("[24.0, 30.0]", "[true, 30.0]"), "number"),
     "null_start": (VALID.replace("start_area: {", "start_area: null\nx: {"), "start_area"),
     "key_not_string": (VALID + "1: 2\n", "must be a string"),
+    # a mapping or a list as a key (found by the fuzz test: a TypeError, not one line)
+    "mapping_key": ("{}:\n", "a key must be a string or a number"),
+    "list_key": (VALID + "[1, 2]: 3\n", "a key must be a string or a number"),
+    "nested_mapping_key": (VALID + "extra:\n  - {? {a: 1} : 2}\n", "a key must be"),
     "zero_wall_thickness": (VALID.replace("thickness_m: 0.15", "thickness_m: 0"), "positive"),
     "negative_wall_thickness": (
         VALID.replace("thickness_m: 0.15", "thickness_m: -0.15"),
@@ -154,7 +153,7 @@ def _nested(levels: int) -> str:
 
 
 def test_nesting_limit_is_exact_and_counted_per_branch(tmp_path):
-    from bullet_search.world.loader import read_plain_yaml
+    from bullet_search.world.safe_yaml import read_plain_yaml
 
     ok = tmp_path / "ok.yaml"
     ok.write_text(f"a: {_nested(MAX_DEPTH - 1)}\n")  # the mapping + MAX_DEPTH - 1 lists
