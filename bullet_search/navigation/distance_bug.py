@@ -30,19 +30,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
-from typing import Any, Literal
+from dataclasses import dataclass
+from typing import Literal
 
 import cv2
 import numpy as np
-import shapely.geometry
 
 from bullet_search.navigation.grid import (
     LONG_WALK_PIECES,
     cells_blocked,
     first_blocked_t,
-    polyline_blocked_m,
-    xy_to_cells,
 )
 
 _EPS = 1e-9
@@ -469,108 +466,3 @@ def distance_bug_path(
     if reached:
         path[-1] = np.asarray(goal_xy_m, dtype=float).reshape(2)
     return BugResult(path, reached, hits, path_length_m(path), False, reason)
-
-
-def release_components(
-    soft: np.ndarray, points_m: Sequence[np.ndarray], cell_m: float
-) -> np.ndarray:
-    """Soft mask without the 8-connected soft components that contain any of the points."""
-    soft = np.asarray(soft, dtype=bool)
-    n, labels = cv2.connectedComponents(soft.astype(np.uint8), connectivity=8)
-    if n <= 1:
-        return soft.copy()
-    kept = np.ones(n, dtype=bool)  # per label: does its component stay soft?
-    for p in points_m:
-        rows, cols = xy_to_cells(np.asarray(p, dtype=float).reshape(1, 2), cell_m)
-        r, c = int(rows[0]), int(cols[0])
-        if 0 <= r < soft.shape[0] and 0 <= c < soft.shape[1] and labels[r, c] > 0:
-            kept[labels[r, c]] = False
-    # a lookup per cell (labels index ``kept``) in place of ``np.isin``, which sorts
-    return soft & kept[labels] if not kept.all() else soft.copy()
-
-
-def soft_aware_path(
-    start_xy_m: Sequence[float] | np.ndarray,
-    goal_xy_m: Sequence[float] | np.ndarray,
-    hard_blocked: np.ndarray,
-    soft_blocked: np.ndarray,
-    cell_m: float,
-    max_steps: int = 50_000,
-    **kwargs: Any,
-) -> BugResult:
-    """Distance Bug that avoids soft obstacles unless trapped (paper section III-A).
-
-    First attempt: hard and soft obstacles both block -- except the soft components that
-    contain the start or the goal, which the robot must be able to leave or enter (a robot
-    stands in its own explored area). If that does not reach the goal, retry with hard
-    obstacles only; the result then says ``crossed_soft=True`` when its path goes through a
-    soft cell. Extra keyword arguments go to ``distance_bug_path``.
-    """
-    hard = np.asarray(hard_blocked, dtype=bool)
-    soft = np.asarray(soft_blocked, dtype=bool)
-    if hard.shape != soft.shape:
-        raise ValueError(f"hard mask shape {hard.shape} differs from soft mask {soft.shape}")
-    start = np.asarray(start_xy_m, dtype=float).reshape(2)
-    goal = np.asarray(goal_xy_m, dtype=float).reshape(2)
-    soft_here = release_components(soft, [start, goal], cell_m)
-    first = distance_bug_path(start, goal, hard | soft_here, cell_m, max_steps, **kwargs)
-    if first.reached:
-        return first
-    second = distance_bug_path(start, goal, hard, cell_m, max_steps, **kwargs)
-    return replace(second, crossed_soft=polyline_blocked_m(second.path_m, soft_here, cell_m))
-
-
-# ----------------------------------------------------------------------------- bounds
-
-
-def _delta(start: Sequence[float], goal: Sequence[float]) -> float:
-    return float(math.hypot(goal[0] - start[0], goal[1] - start[1]))
-
-
-def bug1_bound_m(
-    start_xy_m: Sequence[float], goal_xy_m: Sequence[float], obstacle_perimeters_m: Sequence[float]
-) -> float:
-    """Bug 1 worst case, eq. 2: delta + 3/2 sum p_j."""
-    return _delta(start_xy_m, goal_xy_m) + 1.5 * float(sum(obstacle_perimeters_m))
-
-
-def bug2_bound_m(
-    start_xy_m: Sequence[float],
-    goal_xy_m: Sequence[float],
-    obstacle_perimeters_m: Sequence[float],
-    crossings: Sequence[int],
-) -> float:
-    """Bug 2 worst case, eq. 3: delta + 1/2 sum n_j p_j."""
-    return _delta(start_xy_m, goal_xy_m) + 0.5 * _weighted(obstacle_perimeters_m, crossings)
-
-
-def distance_bug_bound_m(
-    start_xy_m: Sequence[float],
-    goal_xy_m: Sequence[float],
-    obstacle_perimeters_m: Sequence[float],
-    crossings: Sequence[int],
-) -> float:
-    """The paper's Distance Bug bound, eq. 4: delta + 1/3 sum n_j p_j.
-
-    n_j: times obstacle j's boundary crosses the start-goal segment (``line_crossings``).
-    """
-    return _delta(start_xy_m, goal_xy_m) + _weighted(obstacle_perimeters_m, crossings) / 3.0
-
-
-def _weighted(perimeters: Sequence[float], crossings: Sequence[int]) -> float:
-    if len(perimeters) != len(crossings):
-        raise ValueError(f"{len(perimeters)} perimeters but {len(crossings)} crossing counts")
-    return float(sum(n * p for n, p in zip(crossings, perimeters, strict=True)))
-
-
-def line_crossings(
-    start_xy_m: Sequence[float], goal_xy_m: Sequence[float], obstacle: shapely.geometry.Polygon
-) -> int:
-    """Number of points where the start-goal segment crosses the obstacle's boundary."""
-    seg = shapely.geometry.LineString([tuple(start_xy_m), tuple(goal_xy_m)])
-    inter = seg.intersection(obstacle.exterior)
-    if inter.is_empty:
-        return 0
-    if inter.geom_type == "Point":
-        return 1
-    return len(getattr(inter, "geoms", [inter]))

@@ -6,15 +6,15 @@ import numpy as np
 import pytest
 import shapely.geometry
 
-from bullet_search.navigation.distance_bug import (
+from bullet_search.navigation.bug_bounds import (
     bug1_bound_m,
     bug2_bound_m,
     distance_bug_bound_m,
-    distance_bug_path,
     line_crossings,
-    soft_aware_path,
 )
+from bullet_search.navigation.distance_bug import distance_bug_path
 from bullet_search.navigation.grid import polyline_blocked_m
+from bullet_search.navigation.soft_bug import soft_aware_path
 
 CELL = 0.05
 

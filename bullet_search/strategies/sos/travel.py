@@ -33,11 +33,10 @@ from bullet_search.navigation.distance_bug import (
     Side,
     distance_bug_path,
     path_length_m,
-    release_components,
-    soft_aware_path,
 )
 from bullet_search.navigation.follower import PathFollower
 from bullet_search.navigation.grid import polyline_blocked_m, segment_blocked_m, xy_to_cell
+from bullet_search.navigation.soft_bug import release_components, soft_aware_path
 from bullet_search.strategies.base import RobotView, StrategyContext
 from bullet_search.strategies.sos.knowledge import Interference
 from bullet_search.strategies.sos.params import SOSParams

@@ -305,7 +305,7 @@ def _navigator(ctx: StrategyContext | None = None):
 
 
 def test_travel_takes_the_shorter_way_round_a_wall_and_keeps_it_on_a_re_plan():
-    from bullet_search.navigation.distance_bug import soft_aware_path
+    from bullet_search.navigation.soft_bug import soft_aware_path
 
     blocked = np.zeros(SHAPE, dtype=bool)
     blocked[10:180, 100:102] = True  # a wall at x = 5 m from y = 0.5 to 9 m
