@@ -1,6 +1,7 @@
 """The sweep result store: one SQLite file, one row per run keyed by its config hash.
 
-Tables (schema version 1):
+Tables (schema version 2; the SQL is ``store_file.SCHEMA``, a file is opened and checked by
+``store_file``):
 
 - ``meta(key, value)``: ``magic = bullet-search-sweep-store``, ``schema_version``, ``created_at``;
   the file also carries ``PRAGMA application_id`` = 0x42535357 ("BSSW"). A file without both
@@ -26,11 +27,9 @@ overwritten: if two sweeps finish the same run, the first one stored wins.
 from __future__ import annotations
 
 import json
-import os
 import sqlite3
 from collections.abc import Iterator
 from dataclasses import dataclass
-from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -42,71 +41,14 @@ from bullet_search.experiments.codec import (
     decode_explored,
     decode_series,
 )
+from bullet_search.experiments.store_file import (
+    check_path,
+    open_connection,
+)
 from bullet_search.simulation.result import Result
 
-APPLICATION_ID = 0x42535357  # "BSSW": bullet-search sweep
-MAGIC = "bullet-search-sweep-store"
-SCHEMA_VERSION = 2  # 2: robots.explored_pct, robots.losses_json (docs/metrics.md)
-BUSY_TIMEOUT_S = 30.0
-LOCK_PROBE_S = 5.0
-"""How long opening for writing waits for another process's lock before giving up."""
 DEFAULT_DB = Path("runs/sweep.db")
 AXES = ("world", "strategy", "robots", "seed", "backend")
-
-SCHEMA = """
-CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE runs (
-    hash TEXT PRIMARY KEY,
-    config_json TEXT NOT NULL,
-    world TEXT NOT NULL,
-    strategy TEXT NOT NULL,
-    n_robots INTEGER NOT NULL,
-    seed INTEGER NOT NULL,
-    backend TEXT NOT NULL,
-    k REAL NOT NULL,
-    variant TEXT NOT NULL,
-    status TEXT NOT NULL CHECK (status IN ('ok', 'failed')),
-    error TEXT,
-    tau INTEGER,
-    area_max_cells INTEGER,
-    free_cells INTEGER,
-    steps_run INTEGER,
-    coverage_mean_pct REAL,
-    coverage_std_pct REAL,
-    interrupted_mean_pct REAL,
-    union_cells INTEGER,
-    union_pct_of_free REAL,
-    distance_total_m REAL,
-    result_json TEXT,
-    series BLOB,
-    explored BLOB,
-    timing_json TEXT,
-    versions_json TEXT,
-    started_at TEXT,
-    finished_at TEXT,
-    wall_s REAL,
-    cpu_s REAL,
-    host TEXT,
-    pid INTEGER,
-    attempts INTEGER NOT NULL DEFAULT 1
-);
-CREATE INDEX runs_cell ON runs (world, strategy, n_robots, backend, variant);
-CREATE TABLE robots (
-    hash TEXT NOT NULL REFERENCES runs (hash) ON DELETE CASCADE,
-    robot_id INTEGER NOT NULL,
-    coverage_pct REAL NOT NULL,
-    coverage_cells INTEGER NOT NULL,
-    sensed_pct REAL NOT NULL,
-    sensed_cells INTEGER NOT NULL,
-    interrupted_pct REAL NOT NULL,
-    interrupted_steps INTEGER NOT NULL,
-    distance_m REAL NOT NULL,
-    interrupted_breakdown_json TEXT,
-    explored_pct REAL,
-    losses_json TEXT,
-    PRIMARY KEY (hash, robot_id)
-);
-"""
 
 RUN_COLUMNS = (
     "hash",
@@ -183,10 +125,6 @@ class RunRow:
     attempts: int
 
 
-def _describe(path: Path) -> str:
-    return f"--db {path}"
-
-
 class Store:
     """An open result store. Use ``Store.open(path)``; close with ``close()`` or ``with``."""
 
@@ -202,162 +140,13 @@ class Store:
 
         Raises InputError for a foreign, corrupt or unreadable file, or an unwritable place.
         """
-        if not str(path).strip():
-            raise InputError("--db is empty: give a database file")
-        path = Path(path)
-        if path.exists() and not path.is_file():
-            raise InputError(f"{_describe(path)}: not a file")
-        if path.exists() and path.stat().st_size > 0:
-            cls._validate_file(path)
-            return True
-        parent = path.parent if str(path.parent) else Path(".")
-        probe = parent
-        while not probe.exists() and probe != probe.parent:
-            probe = probe.parent
-        if not probe.is_dir() or not _writable(probe):
-            raise InputError(f"{_describe(path)}: cannot create the database there")
-        if _read_only_fs(probe):
-            raise InputError(f"{_describe(path)}: {probe} is on a read-only file system")
-        return False
+        return check_path(path)
 
     @classmethod
     def open(cls, path: Path, readonly: bool = False) -> Store:
         """Open (or, unless ``readonly``, create) a store; refuse anything that is not one."""
         path = Path(path)
-        if readonly:
-            if not path.is_file():
-                raise InputError(f"{_describe(path)}: no such database (run `bullet-search sweep`)")
-            if path.stat().st_size == 0:
-                raise InputError(f"{_describe(path)}: empty file, not a sweep database")
-        exists = cls.check(path)
-        if exists and not readonly and _read_only_fs(path.parent):
-            raise InputError(f"{_describe(path)}: the database is on a read-only file system")
-        if not exists:
-            path.parent.mkdir(parents=True, exist_ok=True)
-        conn = cls._connect(path, readonly=readonly)
-        try:
-            if exists:
-                cls._validate(conn, path, thorough=False)  # check() ran the integrity check
-            else:
-                cls._create(conn)
-            if not readonly:
-                conn.execute("PRAGMA journal_mode = WAL")
-                conn.execute("PRAGMA synchronous = FULL")
-                cls._probe_write(conn, path)
-            conn.execute("PRAGMA foreign_keys = ON")
-        except sqlite3.Error as exc:
-            conn.close()
-            raise InputError(f"{_describe(path)}: {_sqlite_problem(exc)}") from None
-        except BaseException:
-            conn.close()
-            raise
-        return cls(conn, path, readonly)
-
-    @staticmethod
-    def _probe_write(conn: sqlite3.Connection, path: Path) -> None:
-        """Fail now, before any run, if the store cannot be written (read-only, locked)."""
-        conn.execute(f"PRAGMA busy_timeout = {int(LOCK_PROBE_S * 1000)}")
-        try:
-            conn.execute("BEGIN IMMEDIATE")
-            try:
-                conn.execute("UPDATE meta SET value = value WHERE key = 'magic'")
-            finally:
-                conn.execute("ROLLBACK")
-        except sqlite3.Error as exc:
-            raise InputError(f"{_describe(path)}: {_sqlite_problem(exc)}") from None
-        conn.execute(f"PRAGMA busy_timeout = {int(BUSY_TIMEOUT_S * 1000)}")
-
-    @classmethod
-    def _validate_file(cls, path: Path) -> None:
-        """Read the SQLite header (no connection, nothing written), then check the content."""
-        try:
-            with path.open("rb") as fh:
-                header = fh.read(100)
-        except OSError as exc:
-            raise InputError(f"{_describe(path)}: cannot read ({exc.strerror or exc})") from None
-        if len(header) < 100 or not header.startswith(b"SQLite format 3\x00"):
-            raise InputError(f"{_describe(path)}: not an SQLite database; refusing to touch it")
-        app_id = int.from_bytes(header[68:72], "big")
-        if app_id != APPLICATION_ID:
-            raise InputError(
-                f"{_describe(path)}: not a bullet-search sweep database "
-                f"(SQLite application id {app_id:#x}); refusing to touch it"
-            )
-        conn = cls._connect(path, readonly=not _writable(path))
-        conn.execute(f"PRAGMA busy_timeout = {int(LOCK_PROBE_S * 1000)}")
-        try:
-            cls._validate(conn, path)
-        finally:
-            conn.close()
-
-    @staticmethod
-    def _connect(path: Path, readonly: bool) -> sqlite3.Connection:
-        mode = "ro" if readonly else "rwc"
-        if readonly and _read_only_fs(path.parent):
-            mode += "&immutable=1"  # WAL needs a writable -shm file; nothing can change here
-        try:
-            conn = sqlite3.connect(
-                f"{path.resolve().as_uri()}?mode={mode}",
-                uri=True,
-                timeout=BUSY_TIMEOUT_S,
-                isolation_level=None,
-            )
-        except sqlite3.Error as exc:
-            raise InputError(f"{_describe(path)}: cannot open ({exc})") from None
-        conn.execute(f"PRAGMA busy_timeout = {int(BUSY_TIMEOUT_S * 1000)}")
-        return conn
-
-    @staticmethod
-    def _validate(conn: sqlite3.Connection, path: Path, thorough: bool = True) -> None:
-        try:
-            app_id = conn.execute("PRAGMA application_id").fetchone()[0]
-            if app_id != APPLICATION_ID:
-                raise InputError(
-                    f"{_describe(path)}: not a bullet-search sweep database "
-                    f"(application id {app_id:#x}); refusing to touch it"
-                )
-            rows = conn.execute("PRAGMA quick_check(3)").fetchall() if thorough else [("ok",)]
-            check = "; ".join(" ".join(str(r[0]).split()) for r in rows)
-            if check != "ok":
-                raise InputError(
-                    f"{_describe(path)}: the database is damaged ({check[:200]}); "
-                    f"restore a copy or start a new --db"
-                )
-            meta = dict(conn.execute("SELECT key, value FROM meta").fetchall())
-        except sqlite3.DatabaseError as exc:
-            raise InputError(f"{_describe(path)}: {_sqlite_problem(exc)}") from None
-        if meta.get("magic") != MAGIC:
-            raise InputError(f"{_describe(path)}: not a bullet-search sweep database")
-        version = int(meta.get("schema_version", "0"))
-        if version != SCHEMA_VERSION:
-            raise InputError(
-                f"{_describe(path)}: schema version {version}, this bullet-search "
-                f"reads version {SCHEMA_VERSION}"
-            )
-
-    @staticmethod
-    def _create(conn: sqlite3.Connection) -> None:
-        conn.execute("BEGIN IMMEDIATE")
-        try:
-            if conn.execute("PRAGMA application_id").fetchone()[0] == APPLICATION_ID:
-                conn.execute("ROLLBACK")  # another process made it a moment ago
-                return
-            for statement in SCHEMA.strip().split(";"):
-                if statement.strip():
-                    conn.execute(statement)
-            conn.executemany(
-                "INSERT INTO meta (key, value) VALUES (?, ?)",
-                [
-                    ("magic", MAGIC),
-                    ("schema_version", str(SCHEMA_VERSION)),
-                    ("created_at", datetime.now(UTC).isoformat(timespec="seconds")),
-                ],
-            )
-            conn.execute(f"PRAGMA application_id = {APPLICATION_ID}")
-            conn.execute("COMMIT")
-        except BaseException:
-            conn.execute("ROLLBACK")
-            raise
+        return cls(open_connection(path, readonly), path, readonly)
 
     def close(self) -> None:
         self.conn.close()
@@ -549,32 +338,3 @@ class Store:
             "GROUP BY world, strategy, n_robots, backend, variant "
             "ORDER BY backend, variant, n_robots, strategy, world"
         ).fetchall()
-
-
-def _sqlite_problem(exc: BaseException) -> str:
-    """One line saying what SQLite refused, in the user's terms."""
-    text = " ".join(str(exc).split())
-    low = text.lower()
-    if "locked" in low or "busy" in low:
-        return (
-            f"the database is locked by another process (waited {LOCK_PROBE_S:g} s); "
-            f"retry when it is done"
-        )
-    if "readonly" in low or "read-only" in low or "read only" in low:
-        return "the database is read-only here (file or folder permissions, or the file system)"
-    if "malformed" in low or "not a database" in low or "corrupt" in low:
-        return f"the database is damaged ({text})"
-    return f"cannot use the database ({text})"
-
-
-def _read_only_fs(path: Path) -> bool:
-    """True when ``path`` lies on a file system mounted read-only."""
-    try:
-        return bool(os.statvfs(path).f_flag & os.ST_RDONLY)
-    except (OSError, AttributeError):
-        return False
-
-
-def _writable(path: Path) -> bool:
-    """A directory we can create files in, or a file we can write."""
-    return os.access(path, os.W_OK | os.X_OK if path.is_dir() else os.W_OK)

@@ -11,7 +11,8 @@ from sweep_helpers import fake_payload
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 from bullet_search.experiments.codec import config_hash, encode_explored
-from bullet_search.experiments.store import BUSY_TIMEOUT_S, Store
+from bullet_search.experiments.store import Store
+from bullet_search.experiments.store_file import BUSY_TIMEOUT_S
 
 
 def stored(tmp_path, **changes):

@@ -15,7 +15,8 @@ from sweep_helpers import fake_payload, subprocess_env
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 from bullet_search.experiments.codec import canonical_config, config_hash, decode_series
-from bullet_search.experiments.store import APPLICATION_ID, Store, variant_of
+from bullet_search.experiments.store import Store, variant_of
+from bullet_search.experiments.store_file import APPLICATION_ID
 from bullet_search.experiments.worker import execute_run
 
 TINY = RunConfig(

@@ -8,7 +8,7 @@ import pytest
 
 from bullet_search.cli.main import main
 from bullet_search.errors import InputError
-from bullet_search.experiments import store as store_module
+from bullet_search.experiments import store_file as store_module
 from bullet_search.experiments.store import Store
 
 SWEEP = ["sweep", "--strategies", "frontier", "--seeds", "2", "--steps", "3", "--quiet"]
@@ -39,7 +39,7 @@ def test_a_read_only_database_is_refused_before_any_run(capsys, tmp_path, monkey
     Store.open(db).close()
     monkeypatch.setattr("bullet_search.experiments.sweep.Runner.run_local", never_run)
     # Root ignores file modes, so the read-only file system is what is simulated here.
-    monkeypatch.setattr(store_module, "_read_only_fs", lambda path: True)
+    monkeypatch.setattr(store_module, "read_only_fs", lambda path: True)
     assert main([*SWEEP, "--db", str(db)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "read-only" in err
@@ -51,7 +51,7 @@ def test_the_write_probe_reports_sqlite_refusals_in_one_line(tmp_path):
     Store.open(db).close()
     conn = sqlite3.connect(f"{db.resolve().as_uri()}?mode=ro", uri=True, isolation_level=None)
     with pytest.raises(InputError, match="read-only"):
-        Store._probe_write(conn, db)
+        store_module.probe_write(conn, db)
     conn.close()
 
 
@@ -65,12 +65,12 @@ def test_the_write_probe_reports_sqlite_refusals_in_one_line(tmp_path):
     ],
 )
 def test_sqlite_problems_are_named_in_one_line(text, needle):
-    message = store_module._sqlite_problem(sqlite3.OperationalError(text))
+    message = store_module.sqlite_problem(sqlite3.OperationalError(text))
     assert needle in message and "\n" not in message
 
 
 def test_a_new_database_on_a_read_only_file_system(tmp_path, monkeypatch):
-    monkeypatch.setattr(store_module, "_read_only_fs", lambda path: True)
+    monkeypatch.setattr(store_module, "read_only_fs", lambda path: True)
     with pytest.raises(InputError, match="read-only file system"):
         Store.check(tmp_path / "new.db")
     assert list(tmp_path.iterdir()) == []
