@@ -64,25 +64,11 @@ from bullet_search.config import RunConfig
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.run import collect_result, run
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
-from bullet_search.testing.checks import (
-    TOLERANCES,
-    ConformanceError,
-    StepChecker,
-    Tolerances,
-    check_losses,
-    fail,
-)
+from bullet_search.testing.checks import TOLERANCES as TOLERANCES  # re-exported: the kit's API
+from bullet_search.testing.checks import ConformanceError as ConformanceError
+from bullet_search.testing.checks import StepChecker, check_losses, fail
+from bullet_search.testing.checks import Tolerances as Tolerances
 from bullet_search.world.model import Box, Cylinder, StartArea, Wall, World
-
-__all__ = [
-    "TOLERANCES",
-    "ConformanceError",
-    "ConformanceReport",
-    "Tolerances",
-    "check_strategy",
-    "conformance_config",
-    "conformance_world",
-]
 
 
 @dataclass
