@@ -3,7 +3,9 @@
 Strategies report them through ``Strategy.outputs`` (saved as ``result.json``'s
 ``strategy_outputs``) and the coordinator through ``meetings_dicts()``. The plots and the video
 both draw from the dataclasses here, so they show the same things the same way. Entries
-missing a field they need are skipped (an overlay is decoration, never a reason to fail).
+missing a field they need, or holding something other than finite numbers of a sane size
+(``MAX_ABS_M``) and whole steps and owners, are skipped, as are lists that are not lists (an
+overlay is decoration, never a reason to fail; a replayed result.json may hold anything).
 
 Keys read (the contract with the strategies):
 
@@ -86,12 +88,27 @@ class Overlays:
         )
 
 
+MAX_ABS_M = 1e6
+"""Coordinates and sizes beyond this (metres) are not drawn: no map is that large."""
+
+
+def _num(value: Any) -> float | None:
+    """A finite number no larger than ``MAX_ABS_M`` in size, else None (bools are not numbers)."""
+    if isinstance(value, bool):
+        return None
+    try:
+        v = float(value)
+    except (TypeError, ValueError, OverflowError):
+        return None
+    return v if math.isfinite(v) and abs(v) <= MAX_ABS_M else None
+
+
 def _xy(value: Any) -> tuple[float, float] | None:
     try:
-        x, y = value[0], value[1]
-        return float(x), float(y)
-    except (TypeError, IndexError, KeyError, ValueError):
+        x, y = _num(value[0]), _num(value[1])
+    except (TypeError, IndexError, KeyError):
         return None
+    return None if x is None or y is None else (x, y)
 
 
 def _first(entry: dict[str, Any], *keys: str) -> Any:
@@ -101,32 +118,33 @@ def _first(entry: dict[str, Any], *keys: str) -> Any:
     return None
 
 
+def _whole(value: Any) -> int | None:
+    """A whole number >= 0 (a step, a robot id), else None."""
+    v = _num(value)
+    return int(v) if v is not None and v >= 0 and v == int(v) else None
+
+
 def _step(entry: dict[str, Any]) -> int | None:
     step = _first(entry, "step", "assigned_step")
-    try:
-        return None if step is None else int(step)
-    except (TypeError, ValueError):
-        return None
+    return None if step is None else _whole(step)
 
 
 def _owner(entry: dict[str, Any]) -> int | None:
     owner = entry.get("owner")
-    try:
-        return None if owner is None else int(owner)
-    except (TypeError, ValueError):
-        return None
+    return None if owner is None else _whole(owner)
 
 
 def parse_sector(entry: dict[str, Any]) -> SectorMark | None:
     apex = _xy(_first(entry, "apex_m", "apex"))
-    start, end = _first(entry, "start_rad", "start_angle"), _first(entry, "end_rad", "end_angle")
+    start = _num(_first(entry, "start_rad", "start_angle"))
+    end = _num(_first(entry, "end_rad", "end_angle"))
     owner = _owner(entry)
     if apex is None or start is None or end is None or owner is None:
         return None
-    width = float(end) - float(start)
+    width = end - start
     if width <= 0:
         width = math.fmod(width, TWO_PI) + TWO_PI
-    return SectorMark(owner, apex, float(start), min(width, TWO_PI), _step(entry))
+    return SectorMark(owner, apex, start, min(width, TWO_PI), _step(entry))
 
 
 def parse_rect(entry: dict[str, Any]) -> RectMark | None:
@@ -136,11 +154,8 @@ def parse_rect(entry: dict[str, Any]) -> RectMark | None:
         else _xy((entry.get("x_m"), entry.get("y_m")))
     )
     owner = _owner(entry)
-    try:
-        w, h = float(entry["width_m"]), float(entry["height_m"])
-    except (KeyError, TypeError, ValueError):
-        return None
-    if ll is None or owner is None or not (w > 0 and h > 0):
+    w, h = _num(entry.get("width_m")), _num(entry.get("height_m"))
+    if ll is None or owner is None or w is None or h is None or not (w > 0 and h > 0):
         return None
     return RectMark(owner, ll[0], ll[1], w, h, _step(entry))
 
@@ -153,8 +168,10 @@ def parse_point(entry: dict[str, Any], key: str) -> PointMark | None:
 
 
 def _parsed(items: Iterable[Any], parse: Any) -> list[Any]:
-    out = []
-    for item in items or []:
+    out: list[Any] = []
+    if not isinstance(items, (list, tuple)):
+        return out
+    for item in items:
         mark = parse(item) if isinstance(item, dict) else None
         if mark is not None:
             out.append(mark)
@@ -165,7 +182,7 @@ def parse_overlays(
     outputs: dict[str, Any] | None, meetings: list[dict[str, Any]] | None = None
 ) -> Overlays:
     """Overlays from a strategy's ``outputs`` dict and the coordinator's meeting dicts."""
-    outputs = outputs or {}
+    outputs = outputs if isinstance(outputs, dict) else {}
     return Overlays(
         sectors=_parsed(outputs.get("sectors", []), parse_sector),
         regions=_parsed(outputs.get("regions", []), parse_rect),

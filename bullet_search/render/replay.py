@@ -24,23 +24,18 @@ carry (a replay knows only the final regions/sectors, not ones that were later r
 
 from __future__ import annotations
 
-import json
-import math
-import zipfile
 from collections.abc import Iterator
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from bullet_search.backends.grid import disk_mask
-from bullet_search.config import default_of
 from bullet_search.errors import InputError
 from bullet_search.render.info import InfoColumn
-from bullet_search.render.overlays import Overlays, parse_overlays
 from bullet_search.render.panel import FrameLayout, FrameState, MapPanel, compose
 from bullet_search.render.recorder import run_title
+from bullet_search.render.saved_run import SavedRun, load_saved_run
 from bullet_search.render.video import (
     VideoFile,
     VideoOptions,
@@ -48,86 +43,6 @@ from bullet_search.render.video import (
     check_video_path,
     frame_steps,
 )
-from bullet_search.validation import MAX_RANGE_CELLS, check_float
-
-RUN_FILES = ("config.json", "result.json", "series.csv", "explored.npz")
-
-
-@dataclass
-class SavedRun:
-    """What ``render`` needs from a run folder."""
-
-    run_dir: Path
-    config: dict[str, Any]
-    result: dict[str, Any]
-    poses: np.ndarray  # (T+1, N, 3)
-    coverage_cells: np.ndarray  # (T+1, N)
-    owner: np.ndarray  # (rows, cols) int16
-    obstacles: np.ndarray  # (rows, cols) bool
-    cell_m: float
-
-    @property
-    def steps_total(self) -> int:
-        return int(self.poses.shape[0] - 1)
-
-    @property
-    def n_robots(self) -> int:
-        return int(self.poses.shape[1])
-
-    @property
-    def backend(self) -> str:
-        return str(self.result.get("backend", self.config.get("backend", "grid")))
-
-    @property
-    def r_cells(self) -> float:
-        """The grid backend's disk radius, computed exactly as ``GridBackend.reset`` does."""
-        r = float(self.config.get("sensing_range_cells", default_of("sensing_range_cells")))
-        return (r * self.cell_m) / self.cell_m
-
-    def overlays(self) -> Overlays:
-        return parse_overlays(self.result.get("strategy_outputs"), self.result.get("meetings"))
-
-
-MAX_NPZ_BYTES = 200_000_000
-"""Largest uncompressed array in explored.npz (a 50-million-cell grid is 100 MB as int16)."""
-
-
-def load_saved_run(run_dir: Path) -> SavedRun:
-    """Read a finished run folder; InputError naming what is missing or unreadable."""
-    from bullet_search.simulation.outputs import read_series_csv
-
-    run_dir = Path(run_dir)
-    if not run_dir.is_dir():
-        raise InputError(f"run folder {run_dir}: not a directory")
-    missing = [name for name in RUN_FILES if not (run_dir / name).is_file()]
-    if missing:
-        hint = " (unfinished run?)" if "result.json" in missing else ""
-        raise InputError(f"run folder {run_dir}: missing {', '.join(missing)}{hint}")
-    try:
-        config = json.loads((run_dir / "config.json").read_text())
-        result = json.loads((run_dir / "result.json").read_text())
-        series = read_series_csv(run_dir / "series.csv")
-        with np.load(run_dir / "explored.npz") as npz:
-            if any(i.file_size > MAX_NPZ_BYTES for i in npz.zip.infolist()):
-                raise InputError(f"run folder {run_dir}: explored.npz is too large")
-            owner = np.asarray(npz["coverage_owner"]).astype(np.int16)
-            obstacles = np.asarray(npz["obstacles"]).astype(bool)
-            cell_m = float(npz["cell_m"])
-    except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile) as exc:
-        raise InputError(f"run folder {run_dir}: cannot read it ({exc})") from None
-    if not isinstance(config, dict) or not isinstance(result, dict):
-        raise InputError(f"run folder {run_dir}: config.json and result.json must hold mappings")
-    if owner.ndim != 2 or owner.shape != obstacles.shape:
-        raise InputError(f"run folder {run_dir}: explored.npz grids differ in shape")
-    try:
-        check_float("sensing_range_cells", config.get("sensing_range_cells", 20.0), MAX_RANGE_CELLS)
-    except InputError as exc:
-        raise InputError(f"run folder {run_dir}: config.json: {exc}") from None
-    if not np.all(np.isfinite(series["poses"])) or not (math.isfinite(cell_m) and cell_m > 0):
-        raise InputError(f"run folder {run_dir}: series.csv or explored.npz holds non-numbers")
-    return SavedRun(
-        run_dir, config, result, series["poses"], series["coverage_cells"], owner, obstacles, cell_m
-    )
 
 
 def first_sensed(

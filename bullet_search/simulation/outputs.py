@@ -185,24 +185,26 @@ def write_json_atomic(path: Path, data: Any) -> None:
         raise
 
 
+SERIES_COLUMNS = (
+    "step",
+    "robot",
+    "coverage_cells",
+    "sensed_cells",
+    "x_m",
+    "y_m",
+    "yaw_rad",
+    "interrupted",
+)
+"""series.csv's header, in the order ``write_series_csv`` writes it."""
+
+
 def write_series_csv(result: Result, path: Path) -> None:
     """One row per step and robot: cumulative coverage and sensed cells, pose, interrupted."""
     s = result.series
     T1, N = s.coverage_cells.shape
     with path.open("w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(
-            [
-                "step",
-                "robot",
-                "coverage_cells",
-                "sensed_cells",
-                "x_m",
-                "y_m",
-                "yaw_rad",
-                "interrupted",
-            ]
-        )
+        w.writerow(SERIES_COLUMNS)
         for t in range(T1):
             for i in range(N):
                 x, y, yaw = s.poses[t, i]
@@ -221,15 +223,44 @@ def write_series_csv(result: Result, path: Path) -> None:
 
 
 def read_series_csv(path: Path) -> dict[str, np.ndarray]:
-    """Read series.csv back as arrays shaped (T+1, N[, 3])."""
-    data = np.genfromtxt(path, delimiter=",", names=True)
-    steps = data["step"].astype(int)
-    robots = data["robot"].astype(int)
-    T1, N = steps.max() + 1, robots.max() + 1
+    """Read series.csv back as arrays shaped (T+1, N[, 3]).
 
-    def grid(col: str) -> np.ndarray:
+    Strict, because the file may come from anywhere: the header must be ``SERIES_COLUMNS``,
+    every value a finite number, step and robot whole numbers, and the rows exactly one per
+    step 0..T and robot 0..N-1 (any order) -- a truncated, padded or edited file is refused
+    with ``InputError`` (``ValueError`` from the parser for rows it cannot read), before any
+    array of the claimed size is made.
+    """
+    with path.open() as fh:
+        header = fh.readline().strip().split(",")
+    if tuple(header) != SERIES_COLUMNS:
+        raise InputError(f"series.csv: header must be {','.join(SERIES_COLUMNS)}")
+    data = np.atleast_2d(np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2))
+    if data.size == 0:
+        raise InputError("series.csv: no rows")
+    if data.shape[1] != len(SERIES_COLUMNS):
+        raise InputError(f"series.csv: rows must have {len(SERIES_COLUMNS)} values")
+    if not np.all(np.isfinite(data)):
+        raise InputError("series.csv: holds values that are not finite numbers")
+    col = {name: data[:, k] for k, name in enumerate(SERIES_COLUMNS)}
+    for name in ("step", "robot", "coverage_cells", "sensed_cells", "interrupted"):
+        v = col[name]
+        if np.any(v < 0) or np.any(v != np.floor(v)) or np.any(v > 2**53):
+            raise InputError(f"series.csv: {name} must hold whole numbers >= 0")
+    if np.any(col["interrupted"] > 1):
+        raise InputError("series.csv: interrupted must be 0 or 1")
+    steps = col["step"].astype(np.int64)
+    robots = col["robot"].astype(np.int64)
+    T1, N = int(steps.max()) + 1, int(robots.max()) + 1
+    if len(data) != T1 * N or len(np.unique(steps * N + robots)) != len(data):
+        raise InputError(
+            f"series.csv: {len(data)} rows, expected one per step 0..{T1 - 1} and robot "
+            f"0..{N - 1} ({T1 * N}): truncated or edited?"
+        )
+
+    def grid(name: str) -> np.ndarray:
         out = np.zeros((T1, N))
-        out[steps, robots] = data[col]
+        out[steps, robots] = col[name]
         return out
 
     poses = np.stack([grid("x_m"), grid("y_m"), grid("yaw_rad")], axis=2)

@@ -124,17 +124,100 @@ def test_two_seeds_give_different_runs_and_one_seed_the_same():
     assert (a.series.poses == a2.series.poses).all()
 
 
+def _edit_json(name: str, change):
+    def damage(d: Path) -> None:
+        data = json.loads((d / name).read_text())
+        change(data)
+        (d / name).write_text(json.dumps(data))
+
+    return damage
+
+
+def _edit_series(change):
+    def damage(d: Path) -> None:
+        lines = (d / "series.csv").read_text().splitlines()
+        (d / "series.csv").write_text("\n".join(change(lines)) + "\n")
+
+    return damage
+
+
+def _edit_npz(**changes):
+    import numpy as np
+
+    def damage(d: Path) -> None:
+        with np.load(d / "explored.npz") as npz:
+            arrays = {k: npz[k] for k in npz.files}
+        arrays.update({k: f(arrays[k]) for k, f in changes.items()})
+        np.savez_compressed(d / "explored.npz", **arrays)
+
+    return damage
+
+
+def _set_pose(lines: list[str], column: int, value: str) -> list[str]:
+    row = lines[2].split(",")
+    row[column] = value
+    return [*lines[:2], ",".join(row), *lines[3:]]
+
+
 DAMAGE = {
     "no result.json": (lambda d: (d / "result.json").unlink(), "missing result.json"),
     "config not json": (lambda d: (d / "config.json").write_text("{"), "cannot read it"),
     "config a list": (lambda d: (d / "config.json").write_text("[]"), "must hold mappings"),
-    "series garbage": (lambda d: (d / "series.csv").write_text("a,b\n1,2\n"), "cannot read it"),
+    "config empty": (lambda d: (d / "config.json").write_text("{}"), "config.json: missing"),
+    "config dt a word": (_edit_json("config.json", lambda c: c.update(dt_s="fast")), "dt_s"),
+    "config unknown key": (_edit_json("config.json", lambda c: c.update(spead=2)), "spead"),
+    "config other strategy": (
+        _edit_json("config.json", lambda c: c.update(strategy="sos")),
+        "disagree on strategy",
+    ),
+    "result robots": (_edit_json("result.json", lambda r: r.update(n_robots=50)), "robots"),
+    "result area a word": (
+        _edit_json("result.json", lambda r: r.update(area_max_cells="x")),
+        "area_max_cells",
+    ),
+    "result outputs a list": (
+        _edit_json("result.json", lambda r: r.update(strategy_outputs=[1, 2])),
+        "strategy_outputs must be a mapping",
+    ),
+    "result meetings a word": (
+        _edit_json("result.json", lambda r: r.update(meetings="zz")),
+        "meetings must be a list",
+    ),
+    "series garbage": (lambda d: (d / "series.csv").write_text("a,b\n1,2\n"), "header"),
+    "series header only": (_edit_series(lambda lines: lines[:1]), "no rows"),
+    "series cut mid-row": (_edit_series(lambda lines: [*lines[:-1], lines[-1][:5]]), "cannot"),
+    "series last row gone": (_edit_series(lambda lines: lines[:-1]), "truncated or edited"),
+    "series last step gone": (_edit_series(lambda lines: lines[:-3]), "result.json says"),
+    "series duplicate row": (
+        _edit_series(lambda lines: [*lines[:-1], lines[-2]]),
+        "truncated or edited",
+    ),
+    "series step 10^12": (  # would allocate terabytes if believed
+        _edit_series(lambda lines: [*lines, "1000000000000,0,1,1,1.0,1.0,0.0,0"]),
+        "truncated or edited",
+    ),
+    "series nan pose": (_edit_series(lambda lines: _set_pose(lines, 4, "nan")), "not finite"),
+    "series far pose": (_edit_series(lambda lines: _set_pose(lines, 5, "1e300")), "outside"),
+    "series fractional step": (
+        _edit_series(lambda lines: [lines[0], "0.5" + lines[1][1:], *lines[2:]]),
+        "whole numbers",
+    ),
     "npz truncated": (
         lambda d: (d / "explored.npz").write_bytes((d / "explored.npz").read_bytes()[:100]),
         "cannot read it",
     ),
+    "npz owner beyond the robots": (
+        _edit_npz(coverage_owner=lambda a: a * 0 + 7),
+        "robot ids",
+    ),
+    "npz owner fractions": (
+        _edit_npz(coverage_owner=lambda a: a.astype(float) + 0.5),
+        "whole numbers",
+    ),
+    "npz shapes differ": (_edit_npz(obstacles=lambda a: a[:-1]), "differ in shape"),
+    "npz cell size zero": (_edit_npz(cell_m=lambda a: a * 0), "cell_m"),
     "huge range": (
-        lambda d: (d / "config.json").write_text('{"sensing_range_cells": 1e9}'),
+        _edit_json("config.json", lambda c: c.update(sensing_range_cells=1e9)),
         "sensing_range_cells",
     ),
 }
@@ -198,3 +281,23 @@ def test_run_data_calls_before_result_before_writing_result_json(tmp_path):
         "result.json",
         "series.csv",
     ]
+
+
+def test_render_draws_a_run_whose_overlays_are_garbage(capsys, tmp_path):
+    """Overlays are decoration: broken entries are skipped and the video is still written."""
+    out = tmp_path / "run"
+    assert cli(capsys, "run", *TINY_RUN, "--out", str(out))[0] == 0
+    garbage = {
+        "regions": [{"owner": 0, "lower_left_m": [1e300, "x"], "width_m": -1, "height_m": 1}],
+        "sectors": [{"owner": "a", "apex_m": [0, 0], "start_rad": float("inf"), "end_rad": 1}],
+        "margins": "zz",
+    }
+    text = (out / "result.json").read_text()
+    data = json.loads(text)
+    data["strategy_outputs"] = garbage
+    data["meetings"] = [{"step": "a", "position_m": [0, float("nan")]}, 7]
+    (out / "result.json").write_text(json.dumps(data))
+    video = tmp_path / "v.mp4"
+    code, err = cli(capsys, "render", str(out), "--out", str(video), "--quiet")
+    assert code == 0, err
+    assert video.stat().st_size > 1000

@@ -168,3 +168,26 @@ def test_info_column_legend_grows_with_overlays_and_compose_stacks():
     assert "meetings" in info.legend_kinds
     frame = compose([np.zeros((240, 10, 3), np.uint8), a])
     assert frame.shape == (240, 10 + SEPARATOR_PX + 220, 3)
+
+
+def test_overlays_skip_what_is_not_a_finite_sane_number():
+    """A replayed result.json may hold anything: entries with non-numbers, non-finite or
+    absurd sizes, fractional or negative owners and steps are dropped, never drawn or raised."""
+    bad_numbers = ["x", None, True, math.inf, -math.nan, 1e300, [1], {"a": 1}]
+    regions = [
+        {"owner": 0, "lower_left_m": [v, 1], "width_m": 1, "height_m": 1} for v in bad_numbers
+    ]
+    regions += [
+        {"owner": 0, "lower_left_m": [1, 1], "width_m": v, "height_m": 1} for v in bad_numbers
+    ]
+    regions += [
+        {"owner": v, "lower_left_m": [1, 1], "width_m": 1, "height_m": 1}
+        for v in (-1, 0.5, "a", True, math.inf)
+    ]
+    regions.append({"owner": 1, "lower_left_m": [1, 1], "width_m": 2, "height_m": 1, "step": "s"})
+    sectors = [{"owner": 0, "apex_m": [0, 0], "start_rad": v, "end_rad": 1} for v in bad_numbers]
+    outputs = {"regions": regions, "sectors": sectors, "margins": "not a list", "rendezvous": 5}
+    ov = parse_overlays(outputs, [{"position_m": [math.nan, 0]}, "meeting", 3])
+    assert [(r.owner, r.width_m, r.step) for r in ov.regions] == [(1, 2.0, None)]
+    assert ov.sectors == [] and ov.margins == [] and ov.rendezvous == [] and ov.meetings == []
+    assert parse_overlays([1, 2], "zz").kinds() == set()  # type: ignore[arg-type]

@@ -91,5 +91,5 @@ def test_load_saved_run_names_what_is_missing(tmp_path, grid_run_folder):
     with pytest.raises(InputError, match="not a directory"):
         load_saved_run(tmp_path / "nope")
     (folder / "series.csv").write_text("garbage")
-    with pytest.raises(InputError, match="cannot read"):
+    with pytest.raises(InputError, match="series.csv: header must be"):
         load_saved_run(folder)
