@@ -27,6 +27,7 @@ from bullet_search.experiments.figures import (
 )
 from bullet_search.experiments.losses import losses_section
 from bullet_search.experiments.store import Store
+from bullet_search.experiments.store_check import check_store_rows
 from bullet_search.experiments.summary import (
     PAPER_COVERAGE,
     PAPER_EXPERIMENT,
@@ -226,6 +227,7 @@ def write_run_video(store: Store, run_hash: str, path: Path) -> Path:
 
 def build_report(store: Store, out: Path, runs: Sequence[str] = (), videos: bool = True) -> Report:
     """Write the figures, videos, report.md and report.html for everything ok in the store."""
+    check_store_rows(store)  # a damaged row is one line before anything is written
     stats = group_stats(store)
     if not stats:
         raise InputError(f"--db {store.path}: no finished runs to report")
@@ -233,8 +235,11 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = (), videos: bool
     for h in chosen:
         if store.status_of(h) != "ok":
             raise InputError(f"--run {h[:12]}: that run failed, it has no trajectories")
-    report = Report(prepare_out(out))
     reps = representative_runs(store)
+    for h in dict.fromkeys([*chosen, *reps.values()]):  # the runs drawn: their blobs unpack
+        store.load_result(h)
+        store.explored(h)
+    report = Report(prepare_out(out))
     failed = [r for r in store.rows(status="failed")]
     doc = Document("bullet-search report")
     total_ok = sum(1 for _ in store.conn.execute("SELECT 1 FROM runs WHERE status = 'ok'"))

@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import json
 import sqlite3
+import zipfile
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,6 +49,8 @@ from bullet_search.experiments.store_file import (
 from bullet_search.simulation.result import Result
 
 DEFAULT_DB = Path("runs/sweep.db")
+BLOB_ERRORS = (ValueError, KeyError, TypeError, OSError, EOFError, zipfile.BadZipFile)
+"""What unpacking a damaged series or explored blob raises (numpy's npz reader)."""
 AXES = ("world", "strategy", "robots", "seed", "backend")
 
 RUN_COLUMNS = (
@@ -262,9 +265,13 @@ class Store:
         sql += " ORDER BY backend, variant, n_robots, strategy, world, seed"
         args = params + ((status,) if status else ())
         for row in self.conn.execute(sql, args):
+            config = self.decode_json(row[0], "config_json", row[1])
+            result = self.decode_json(row[0], "result_json", row[11]) if row[11] else None
+            if not isinstance(config, dict) or not (result is None or isinstance(result, dict)):
+                raise self.damaged(row[0], "config_json or result_json is not a mapping")
             yield RunRow(
                 row[0],
-                json.loads(row[1]),
+                config,
                 row[2],
                 row[3],
                 row[4],
@@ -274,12 +281,23 @@ class Store:
                 row[8],
                 row[9],
                 row[10],
-                json.loads(row[11]) if row[11] else None,
+                result,
                 row[12],
                 row[13],
                 row[14],
                 row[15],
             )
+
+    def damaged(self, run_hash: str, what: str) -> InputError:
+        """The one-line error for a stored row that cannot be what this code wrote."""
+        return InputError(f"--db {self.path}: run {str(run_hash)[:12]} is damaged ({what})")
+
+    def decode_json(self, run_hash: str, column: str, text: Any) -> Any:
+        """A JSON column of a row; a damaged one is one ``InputError`` line."""
+        try:
+            return json.loads(text)
+        except (TypeError, ValueError, RecursionError) as exc:
+            raise self.damaged(run_hash, f"{column}: {exc}") from None
 
     def robot_coverages(self, hashes: list[str]) -> list[tuple[str, int, float, float]]:
         """(hash, robot_id, coverage_pct, interrupted_pct) for the robots of these runs."""
@@ -321,14 +339,33 @@ class Store:
             raise InputError(f"run {run_hash}: not in {self.path}")
         if row[4] != "ok":
             raise InputError(f"run {run_hash[:12]}: failed, it has no result")
-        config, data = json.loads(row[0]), json.loads(row[1])
-        owner = decode_explored(row[3])[0] if row[3] is not None else None
-        return Result.from_dict(data, config, decode_series(row[2]), owner)
+        from bullet_search.experiments.store_check import check_result_dict
+
+        config = self.decode_json(run_hash, "config_json", row[0])
+        data = self.decode_json(run_hash, "result_json", row[1])
+        check_result_dict(self, run_hash, config, data)
+        try:
+            series = decode_series(row[2])
+        except BLOB_ERRORS as exc:
+            raise self.damaged(run_hash, f"series blob: {exc}") from None
+        explored = self.explored(run_hash) if row[3] is not None else None
+        owner = None if explored is None else explored[0]
+        n_robots = len(data["robots"])
+        if series.poses.shape[:2] != (data["steps_run"] + 1, n_robots):
+            raise self.damaged(run_hash, "series of another length or team than result_json")
+        if owner is not None and int(owner.max()) >= n_robots:
+            raise self.damaged(run_hash, "explored map owned by robots the run did not have")
+        return Result.from_dict(data, config, series, owner)
 
     def explored(self, run_hash: str) -> tuple[Any, Any, float] | None:
         """(coverage_owner, obstacles, cell_m) of a run, or None when not stored."""
         row = self.conn.execute("SELECT explored FROM runs WHERE hash = ?", (run_hash,)).fetchone()
-        return decode_explored(row[0]) if row and row[0] is not None else None
+        if not row or row[0] is None:
+            return None
+        try:
+            return decode_explored(row[0])
+        except BLOB_ERRORS as exc:
+            raise self.damaged(run_hash, f"explored blob: {exc}") from None
 
     def cell_counts(self) -> list[tuple[str, str, int, str, str, int, int]]:
         """(world, strategy, N, backend, variant, ok, failed) per cell of the cross."""
