@@ -55,14 +55,18 @@ STILL_TURN_RAD = 0.05
 class FrontierParams(StrategyParams):
     """Parameters of frontier exploration (shared by ARS, PRS and SOS)."""
 
-    replan_steps: int = param(30, ge=1, doc="re-plan at least this often")
-    block_cells: int = param(4, ge=1, doc="planning-grid block, in map cells (4 x 5 cm = 0.2 m)")
-    min_frontier_m: float = param(
-        0.0, ge=0, doc="ignore frontiers nearer than this when farther ones exist"
+    replan_steps: int = param(30, ge=1, le=10_000_000, doc="re-plan at least this often")
+    block_cells: int = param(
+        4, ge=1, le=64, doc="planning-grid block, in map cells (4 x 5 cm = 0.2 m)"
     )
-    near_m: float = param(6.0, gt=0, doc="first search radius for the nearest frontier (speed)")
+    min_frontier_m: float = param(
+        0.0, ge=0, le=100, doc="ignore frontiers nearer than this when farther ones exist"
+    )
+    near_m: float = param(
+        6.0, gt=0, le=1000, doc="first search radius for the nearest frontier (speed)"
+    )
     turn_cost_m: float = param(
-        1.5, ge=0, doc="metres of path a half-turn is worth when choosing a frontier"
+        1.5, ge=0, le=1000, doc="metres of path a half-turn is worth when choosing a frontier"
     )
     selection: str = param(
         "nearest",
@@ -70,11 +74,16 @@ class FrontierParams(StrategyParams):
         doc="nearest frontier (Yamauchi) or information gain (unknown within r vs path cost)",
     )
     gain_path_cost: float = param(
-        1.0, ge=0, doc="gain: a path metre costs this x 2r cells per cell (what it could sense)"
+        1.0,
+        ge=0,
+        le=1000,
+        doc="gain: a path metre costs this x 2r cells per cell (what it could sense)",
     )
-    goal_depth_r: float = param(1.0, ge=0, doc="gain: goals up to this many r inside the unknown")
+    goal_depth_r: float = param(
+        1.0, ge=0, le=20, doc="gain: goals up to this many r inside the unknown"
+    )
     gain_window_r: float = param(
-        2.5, gt=0, doc="gain: first search a window this many r around the robot (speed)"
+        2.5, gt=0, le=20, doc="gain: first search a window this many r around the robot (speed)"
     )
 
 
@@ -82,7 +91,7 @@ class FrontierParams(StrategyParams):
 class GainFrontierParams(FrontierParams):
     """Frontier parameters with goals by information gain, re-planned often (ARS)."""
 
-    replan_steps: int = param(4, ge=1, doc="re-plan at least this often")
+    replan_steps: int = param(4, ge=1, le=10_000_000, doc="re-plan at least this often")
     selection: str = param(
         "gain",
         choices=("nearest", "gain"),

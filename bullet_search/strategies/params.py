@@ -2,10 +2,13 @@
 
 Each strategy declares its parameters as a frozen dataclass deriving from ``StrategyParams``:
 every field has a type (``int``, ``float``, ``bool``, ``str``, ``X | None`` or
-``tuple[float, ...]``), a default and, where it matters, a declared range (``param(ge=1)``,
-``param(gt=0)``, ``param(choices=(...))``). ``parse_params`` turns a user's mapping (from
-``--param``, a config file or ``RunConfig(strategy_params=...)``) into that dataclass or raises
-a one-line ``InputError`` naming the key, the expected type and range, and the valid keys.
+``tuple[float, ...]``), a default and a declared range (``param(ge=1, le=64)``,
+``param(gt=0, le=100)``, ``param(choices=(...))``): every number has an upper bound, so no
+value can ask a run for unbounded memory or time (``tests/strategies/test_params.py`` checks
+that every built-in parameter declares one), and a list holds at most ``MAX_ITEMS`` values.
+``parse_params`` turns a user's mapping (from ``--param``, a config file or
+``RunConfig(strategy_params=...)``) into that dataclass or raises a one-line ``InputError``
+naming the key, the expected type and range, and the valid keys.
 Booleans are not numbers, integers are not booleans, numbers are finite.
 
 A ``StrategyParams`` is also a read-only mapping (``params["block_cells"]``), so code written
@@ -26,6 +29,8 @@ from bullet_search.config import did_you_mean
 from bullet_search.errors import InputError
 
 P = TypeVar("P", bound="StrategyParams")
+MAX_ITEMS = 16
+"""Most values a list parameter (``tuple[float, ...]``) may hold."""
 _FIELD_NAMES: dict[type, tuple[str, ...]] = {}
 
 
@@ -87,7 +92,12 @@ _NAMES = {int: "integer", float: "number", bool: "true or false", str: "string"}
 
 def _bounds(meta: Mapping[str, Any]) -> str:
     ops = (("ge", ">="), ("gt", ">"), ("le", "<="))
-    return " and ".join(f"{op} {meta[k]:g}" for k, op in ops if meta.get(k) is not None)
+    return " and ".join(f"{op} {_number(meta[k])}" for k, op in ops if meta.get(k) is not None)
+
+
+def _number(value: float) -> str:
+    """10000000 rather than 1e+07 for whole bounds; 0.5 as 0.5."""
+    return str(int(value)) if float(value).is_integer() else f"{value:g}"
 
 
 def _describe(kind: Any, meta: Mapping[str, Any]) -> str:
@@ -99,7 +109,8 @@ def _describe(kind: Any, meta: Mapping[str, Any]) -> str:
     bounds = _bounds(meta)
     if origin is tuple:
         item = _NAMES[typing.get_args(kind)[0]]
-        return f"a non-empty list of {item}s" + (f", each {bounds}" if bounds else "")
+        head = f"a non-empty list of at most {MAX_ITEMS} {item}s"
+        return head + (f", each {bounds}" if bounds else "")
     if meta.get("choices"):
         return "one of " + ", ".join(str(c) for c in meta["choices"])
     if kind is bool:
@@ -129,7 +140,7 @@ def _coerce(kind: Any, value: Any, meta: Mapping[str, Any]) -> tuple[bool, Any]:
         inner = [a for a in typing.get_args(kind) if a is not type(None)]
         return _coerce(inner[0], value, meta)
     if origin is tuple:
-        if not isinstance(value, list | tuple) or not value:
+        if not isinstance(value, list | tuple) or not value or len(value) > MAX_ITEMS:
             return False, value
         item = typing.get_args(kind)[0]
         out = []

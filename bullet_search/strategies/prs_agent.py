@@ -46,18 +46,28 @@ from bullet_search.strategies.prs_schedule import (
 class PRSParams(FrontierParams):
     """Parameters of periodic rendezvous (besides the frontier ones)."""
 
-    b_steps: int = param(100, ge=0, doc="exploration allowance b of t_r = 2a + b")
-    first_a_steps: int = param(FIRST_A_STEPS, ge=0, doc="a for the first rendezvous")
+    b_steps: int = param(100, ge=0, le=10_000_000, doc="exploration allowance b of t_r = 2a + b")
+    first_a_steps: int = param(FIRST_A_STEPS, ge=0, le=10_000_000, doc="a for the first rendezvous")
     grace_steps: int = param(
-        30, ge=0, doc="how long the team waits at the point for a late member after t_r"
+        30,
+        ge=0,
+        le=10_000_000,
+        doc="how long the team waits at the point for a late member after t_r",
     )
-    margin_steps: int = param(10, ge=0, doc="safety margin of the turn-back rule, steps")
-    margin_rel: float = param(0.1, ge=0, doc="... plus this share of the estimated driving time")
+    margin_steps: int = param(
+        10, ge=0, le=10_000_000, doc="safety margin of the turn-back rule, steps"
+    )
+    margin_rel: float = param(
+        0.1, ge=0, le=100, doc="... plus this share of the estimated driving time"
+    )
     return_unknown_cost: float = param(
-        4.0, ge=0, doc="extra metres a metre through unknown cells costs on the way back"
+        4.0, ge=0, le=1000, doc="extra metres a metre through unknown cells costs on the way back"
     )
     refresh_steps: int = param(
-        20, ge=0, doc="re-run Dijkstra from the point at most this often while exploring"
+        20,
+        ge=0,
+        le=10_000_000,
+        doc="re-run Dijkstra from the point at most this often while exploring",
     )
     outbound_interrupted: bool = param(
         False, doc="also count the drive out from the point as travel"
@@ -68,7 +78,7 @@ class PRSParams(FrontierParams):
     balance_sectors: bool = param(
         True, doc="sectors at a rendezvous share the unknown within reach evenly"
     )
-    balance_offsets: int = param(72, ge=1, doc="rotations of the sector boundaries tried")
+    balance_offsets: int = param(72, ge=1, le=3600, doc="rotations of the sector boundaries tried")
 
 
 DEFAULTS: dict[str, Any] = PRSParams().to_dict()  # the defaults as a plain dict (read-only use)

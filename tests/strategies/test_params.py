@@ -61,7 +61,11 @@ def test_defaults_and_overrides_become_the_declared_types():
         ("flag", 1, "got 1"),  # an integer is not a bool
         ("mode", "c", "'mode' must be one of a, b, got 'c'"),
         ("width", 0, "'width' must be a number > 0 or null, got 0"),
-        ("shapes", [], "'shapes' must be a non-empty list of numbers, each >= 1, got []"),
+        (
+            "shapes",
+            [],
+            "'shapes' must be a non-empty list of at most 16 numbers, each >= 1, got []",
+        ),
         ("shapes", [0.5], "got [0.5]"),
     ],
 )
@@ -90,7 +94,7 @@ def test_not_a_mapping():
 def test_describe_lists_every_key_with_its_type_and_default():
     rows = describe_params(Demo)
     assert rows[0] == ("count", "an integer >= 1", 3)
-    assert ("shapes", "a non-empty list of numbers, each >= 1", [1.0]) in rows
+    assert ("shapes", "a non-empty list of at most 16 numbers, each >= 1", [1.0]) in rows
 
 
 def test_built_in_strategies_declare_their_parameters():
@@ -112,12 +116,12 @@ def test_built_in_strategies_declare_their_parameters():
     "strategy,params,needle",
     [
         ("frontier", {"replan_steps": "abc"}, "'replan_steps' must be an integer >= 1"),
-        ("frontier", {"block_cells": 0}, "'block_cells' must be an integer >= 1, got 0"),
+        ("frontier", {"block_cells": 0}, "'block_cells' must be an integer >= 1 and <= 64, got 0"),
         ("prs", {"serendipity": "maybe"}, "'serendipity' must be true or false"),
         ("prs", {"replan_steps": -5}, "got -5"),
-        ("ars", {"near_m": math.nan}, "'near_m' must be a number > 0, got nan"),
+        ("ars", {"near_m": math.nan}, "'near_m' must be a number > 0 and <= 1000, got nan"),
         ("sos", {"world_extent": "all"}, "'world_extent' must be one of sensed, map"),
-        ("sos", {"seeds": True}, "'seeds' must be an integer >= 1, got True"),
+        ("sos", {"seeds": True}, "'seeds' must be an integer >= 1 and <= 100000, got True"),
         ("sos", {"replan_stesp": 3}, "did you mean 'replan_steps'?"),
     ],
 )
@@ -173,3 +177,62 @@ def test_a_valid_override_reaches_the_strategy(tiny_world):
 def test_run_config_rejects_booleans_as_numbers(field, value):
     with pytest.raises(InputError, match=field.split("_")[0]):
         RunConfig(**{field: value})
+
+
+def _numeric_fields(params_type):
+    import dataclasses
+    import typing
+
+    hints = typing.get_type_hints(params_type)
+    for f in dataclasses.fields(params_type):
+        kind = hints[f.name]
+        if kind in (bool, str) or f.metadata.get("choices"):
+            continue
+        yield f.name, kind, f.metadata
+
+
+def test_every_built_in_number_has_an_upper_bound():
+    """No parameter value may ask a run for unbounded time or memory (a 10^9-rotation sector
+    balance hung PRS, a 100 km fresh-region window or gain window ran out of memory)."""
+    registry = default_registry()
+    checked = 0
+    for name in registry.names():
+        params_type = registry.get(name).params_type
+        assert params_type is not None, name
+        for key, kind, meta in _numeric_fields(params_type):
+            assert meta.get("le") is not None, f"{name}: {key} ({kind}) declares no upper bound"
+            assert meta.get("ge") is not None or meta.get("gt") is not None, (name, key)
+            checked += 1
+    assert checked >= 80  # 8 frontier numbers in each of five strategies, PRS 8, SOS 20 twice
+
+
+@pytest.mark.parametrize(
+    "strategy,key,value",
+    [
+        ("prs", "balance_offsets", 10**9),
+        ("ars", "gain_window_r", 1e5),
+        ("sos", "fresh_range_m", 1e5),
+        ("sos", "seeds", 10**8),
+        ("sos", "bug_max_steps", 10**12),
+        ("frontier", "block_cells", 10**6),
+    ],
+)
+def test_values_that_hung_or_ran_out_of_memory_are_refused_before_any_work(strategy, key, value):
+    with pytest.raises(InputError, match=f"'{key}' must be .* and <= "):
+        run(
+            RunConfig(
+                world="world2",
+                strategy=strategy,
+                backend="grid",
+                steps=2,
+                strategy_params={key: value},
+            )
+        )
+
+
+def test_lists_hold_at_most_max_items():
+    from bullet_search.strategies.params import MAX_ITEMS
+
+    assert parse_params(Demo, {"shapes": [1.0] * MAX_ITEMS}).shapes == (1.0,) * MAX_ITEMS
+    with pytest.raises(InputError, match=f"at most {MAX_ITEMS} numbers"):
+        parse_params(Demo, {"shapes": [1.0] * (MAX_ITEMS + 1)})

@@ -52,7 +52,9 @@ class SOSParams(FrontierParams):
     """Parameters of the soft obstacle strategy (besides the frontier ones it shares)."""
 
     # --- roaming: the frontier explorer's rules (the paper does not describe this phase) ---
-    replan_steps: int = param(4, ge=1, doc="roam: re-plan the frontier goal at least this often")
+    replan_steps: int = param(
+        4, ge=1, le=10_000_000, doc="roam: re-plan the frontier goal at least this often"
+    )
     selection: str = param(
         "gain",
         choices=("nearest", "gain"),
@@ -88,45 +90,61 @@ class SOSParams(FrontierParams):
         doc='eq. 7 after "travel": each robot\'s own way; "eq7": none; "mean": the mean way',
     )
     # --- sizes and rules the paper leaves open ---------------------------------------------
-    margin_cells: float | None = param(None, gt=0, doc="margin width m, cells; None: 2r")
+    margin_cells: float | None = param(None, gt=0, le=2000, doc="margin width m, cells; None: 2r")
     aspects: tuple[float, ...] = param(
-        (1.0, 2.0), ge=1, doc="region shapes tried at meetings and for fresh regions"
+        (1.0, 2.0), ge=1, le=100, doc="region shapes tried at meetings and for fresh regions"
     )
-    initial_aspect: float = param(1.0, ge=1, doc="shape of each robot's first region")
-    seeds: int = param(64, ge=1, doc="seeds sampled over a region when its pattern ends")
-    seed_rounds: int = param(2, ge=0, doc="at most this many remnant rounds per region")
+    initial_aspect: float = param(1.0, ge=1, le=100, doc="shape of each robot's first region")
+    seeds: int = param(
+        64, ge=1, le=100_000, doc="seeds sampled over a region when its pattern ends"
+    )
+    seed_rounds: int = param(2, ge=0, le=1000, doc="at most this many remnant rounds per region")
     min_fraction: float = param(
         0.1, ge=0, le=1, doc="worth covering: remnants >= this share of what a fresh region gives"
     )
-    fresh_cone_deg: float = param(45.0, gt=0, doc="cone of directions a fresh region heads in")
-    fresh_clearance_m: float = param(
-        1.5, ge=0, doc="the open area a fresh region heads for is this clear of B"
+    fresh_cone_deg: float = param(
+        45.0, gt=0, le=180, doc="cone of directions a fresh region heads in"
     )
-    fresh_range_m: float = param(15.0, gt=0, doc="how far around the robot that area is looked for")
-    fresh_min_steps: int = param(40, ge=0, doc="less time left than this: no fresh region, roam")
+    fresh_clearance_m: float = param(
+        1.5, ge=0, le=100, doc="the open area a fresh region heads for is this clear of B"
+    )
+    fresh_range_m: float = param(
+        15.0, gt=0, le=60, doc="how far around the robot that area is looked for"
+    )
+    fresh_min_steps: int = param(
+        40, ge=0, le=10_000_000, doc="less time left than this: no fresh region, roam"
+    )
     meeting_accept: str = param(
         "any",
         choices=("any", "worth"),
         doc='meeting regions: "worth": none more than 1 - min_fraction explored/outside/obstacle',
     )
-    stuck_steps: int = param(30, ge=1, doc="no progress for this many steps: give up the target")
+    stuck_steps: int = param(
+        30, ge=1, le=10_000_000, doc="no progress for this many steps: give up the target"
+    )
     keep_share: float = param(
         0.5, ge=0, le=1, doc='reassign="keep": a member keeps its region if this much is left'
     )
-    max_plans: int = param(40, ge=1, doc="re-plans of one travel goal before it is given up")
+    max_plans: int = param(
+        40, ge=1, le=1_000_000, doc="re-plans of one travel goal before it is given up"
+    )
     bug_max_steps: int = param(
-        3_000, ge=1, doc="Distance Bug cell moves per zigzag detour (150 m of boundary)"
+        3_000, ge=1, le=200_000, doc="Distance Bug cell moves per zigzag detour (150 m of boundary)"
     )
     travel_bug_steps: int = param(
-        12_000, ge=1, doc='travel="bug": cell moves before the robot counts as trapped'
+        12_000, ge=1, le=200_000, doc='travel="bug": cell moves before the robot counts as trapped'
     )
     # --- travel="dijkstra" only ------------------------------------------------------------
-    soft_cost: float = param(40.0, ge=0, doc="extra metres per metre inside Z on a path avoiding Z")
-    trap_factor: float = param(
-        1.5, gt=0, doc="trapped: the Z-avoiding path is longer than this x the shortest ..."
+    soft_cost: float = param(
+        40.0, ge=0, le=10_000, doc="extra metres per metre inside Z on a path avoiding Z"
     )
-    trap_slack_m: float = param(5.0, ge=0, doc="... plus this: then cross Z, at trap_cost")
-    trap_cost: float = param(3.0, ge=0, doc="extra metres per metre inside Z when trapped")
+    trap_factor: float = param(
+        1.5, gt=0, le=100, doc="trapped: the Z-avoiding path is longer than this x the shortest ..."
+    )
+    trap_slack_m: float = param(5.0, ge=0, le=1000, doc="... plus this: then cross Z, at trap_cost")
+    trap_cost: float = param(
+        3.0, ge=0, le=10_000, doc="extra metres per metre inside Z when trapped"
+    )
 
 
 def sos_params(
