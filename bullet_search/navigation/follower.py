@@ -1,8 +1,10 @@
-"""Keeping a path: drop the waypoints a robot has reached."""
+"""Keeping a path: drop the waypoints a robot has reached, find how far along it a robot is."""
 
 from __future__ import annotations
 
 import numpy as np
+
+_EPS = 1e-9
 
 
 class PathFollower:
@@ -30,3 +32,15 @@ class PathFollower:
             if len(reached):
                 self.path_m = self.path_m[reached[-1] + 1 :]
         return self.path_m
+
+
+def path_progress(path: np.ndarray, pos: np.ndarray, start: int) -> int:
+    """Index of the segment of ``path`` nearest to ``pos``, searching forward from ``start``."""
+    a, b = path[start:-1], path[start + 1 :]
+    if len(a) == 0:
+        return start
+    ab = b - a
+    denom = np.maximum((ab * ab).sum(axis=1), _EPS)
+    t = np.clip(((pos - a) * ab).sum(axis=1) / denom, 0.0, 1.0)
+    d = np.hypot(*(a + t[:, None] * ab - pos).T)
+    return start + int(np.argmin(d))

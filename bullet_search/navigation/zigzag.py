@@ -1,12 +1,7 @@
 """Zigzag (boustrophedon) coverage of a rectangular exploration region (paper section III-F).
 
-Lanes run along the region's longer side, ``lane_spacing_m`` apart (the sensor footprint's
-width, 2r); the first lane is half a spacing (r) in from the edge and the last lane is clamped
-to half a spacing in from the opposite edge, so ``ceil(short / spacing)`` lanes cover the short
-side. Lanes stop ``end_inset_m`` short of the region's ends; the default (1 - 1/sqrt 2) r
-(0.29 m for r = 1 m) keeps the swept disks covering 99.9 % of the region while keeping lane ends
-off a wall that may run along the region's edge (0 reaches the corners exactly). The pattern
-starts at the corner nearest the robot.
+The lanes (``navigation/lanes.py``: 2r apart along the longer side, from the corner nearest
+the robot) are walked by ``ZigzagCoverer``.
 
 Around obstacles (section III-B, "keeps the pattern to the extent possible"): each lane is
 sampled into points ``point_step_m`` apart. ``ZigzagCoverer`` walks them in order, on the
@@ -35,225 +30,28 @@ the deferred pieces are covered afterwards as extra lanes, nearest end first
 from __future__ import annotations
 
 import math
-from typing import Protocol
 
-import cv2
 import numpy as np
 
-from bullet_search.navigation.distance_bug import distance_bug_path
 from bullet_search.navigation.grid import (
-    OCCUPIED,
-    UNKNOWN,
     first_blocked_t,
-    inflate,
-    polyline_blocked_m,
     segment_blocked_m,
     xy_to_cell,
     xy_to_cells,
 )
+from bullet_search.navigation.lanes import Rect, lane_segments, sample_lane
+from bullet_search.navigation.zigzag_hooks import (
+    BugDetour,
+    ConnectedComponents,
+    DetourPlanner,
+    EdgeCellKnown,
+    InflatedObstacles,
+    ObstacleSource,
+    OutsidePolicy,
+    Reachability,
+)
 
 _EPS = 1e-9
-DEFAULT_END_INSET = 1.0 - 1.0 / math.sqrt(2.0)  # times r = lane_spacing / 2
-
-
-class Rect(Protocol):
-    """An axis-aligned rectangle in metres (an SOS exploration region is one)."""
-
-    @property
-    def x_m(self) -> float: ...
-    @property
-    def y_m(self) -> float: ...
-    @property
-    def x2_m(self) -> float: ...
-    @property
-    def y2_m(self) -> float: ...
-    @property
-    def width_m(self) -> float: ...
-    @property
-    def height_m(self) -> float: ...
-
-
-# --------------------------------------------------------------------- collaborators
-
-
-class ObstacleSource(Protocol):
-    """The mask of cells a robot may not enter, from its map."""
-
-    def __call__(self, known_map: np.ndarray) -> np.ndarray: ...
-
-
-class OutsidePolicy(Protocol):
-    """None for a point in the grid; else whether it is known to be outside the world."""
-
-    def __call__(self, point_m: np.ndarray, known_map: np.ndarray) -> bool | None: ...
-
-
-class Reachability(Protocol):
-    """Whether ``point_m`` can be reached from ``position_m`` around ``blocked`` cells."""
-
-    def __call__(
-        self, position_m: np.ndarray, point_m: np.ndarray, blocked: np.ndarray
-    ) -> bool: ...
-
-
-class DetourPlanner(Protocol):
-    """Waypoints round obstacles to a lane point; keeps its own cache per target ``key``."""
-
-    def path(
-        self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray, key: tuple[int, int]
-    ) -> np.ndarray | None: ...
-
-    def active_for(self, key: tuple[int, int]) -> bool: ...
-
-    def reset(self) -> None: ...
-
-
-class InflatedObstacles:
-    """OCCUPIED cells grown by ``clearance_cells`` (recomputed on every call)."""
-
-    def __init__(self, clearance_cells: int) -> None:
-        self.clearance_cells = int(clearance_cells)
-
-    def __call__(self, known_map: np.ndarray) -> np.ndarray:
-        return inflate(known_map == OCCUPIED, self.clearance_cells)
-
-
-class EdgeCellKnown:
-    """Outside the grid: known outside when the grid's edge cell next to the point is known."""
-
-    def __init__(self, cell_m: float) -> None:
-        self.cell_m = float(cell_m)
-
-    def __call__(self, point_m: np.ndarray, known_map: np.ndarray) -> bool | None:
-        row, col = xy_to_cell(point_m, self.cell_m)
-        rows, cols = known_map.shape
-        if 0 <= row < rows and 0 <= col < cols:
-            return None
-        edge = known_map[min(max(row, 0), rows - 1), min(max(col, 0), cols - 1)]
-        return bool(edge != UNKNOWN)
-
-
-class ConnectedComponents:
-    """Same 8-connected component of non-blocked cells (unknown counts as passable)."""
-
-    def __init__(self, cell_m: float) -> None:
-        self.cell_m = float(cell_m)
-
-    def __call__(self, position_m: np.ndarray, point_m: np.ndarray, blocked: np.ndarray) -> bool:
-        prow, pcol = xy_to_cell(position_m, self.cell_m)
-        trow, tcol = xy_to_cell(point_m, self.cell_m)
-        rows, cols = blocked.shape
-        if not (0 <= prow < rows and 0 <= pcol < cols) or blocked[prow, pcol]:
-            return True  # robot off-grid or in a clearance zone: cannot judge, assume yes
-        _, labels = cv2.connectedComponents((~blocked).astype(np.uint8), connectivity=8)
-        return bool(labels[prow, pcol] == labels[trow, tcol])
-
-
-class BugDetour:
-    """Distance Bug detours, the remaining legs kept while the whole rest stays clear."""
-
-    def __init__(self, cell_m: float, max_steps: int = 20_000) -> None:
-        self.cell_m = float(cell_m)
-        self.max_steps = int(max_steps)
-        self._path: np.ndarray | None = None
-        self._key: tuple[int, int] | None = None
-        self._from = 0
-
-    def active_for(self, key: tuple[int, int]) -> bool:
-        return self._path is not None and self._key == key
-
-    def reset(self) -> None:
-        self._path, self._key, self._from = None, None, 0
-
-    def path(
-        self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray, key: tuple[int, int]
-    ) -> np.ndarray | None:
-        if self._path is not None and self._key == key:
-            self._from = path_progress(self._path, pos, self._from)
-            rest = self._path[self._from + 1 :]
-            if len(rest) and not polyline_blocked_m(np.vstack([pos, rest]), blocked, self.cell_m):
-                return rest
-        result = distance_bug_path(pos, target, blocked, self.cell_m, self.max_steps)
-        if not result.reached:
-            self.reset()
-            return None
-        self._path, self._key, self._from = result.path_m, key, 0
-        return result.path_m[1:] if len(result.path_m) > 1 else result.path_m
-
-
-def lane_offsets_m(short_m: float, lane_spacing_m: float) -> np.ndarray:
-    """Cross-lane positions, from 0 at one long edge: r, 3r, ..., last clamped to short - r.
-
-    ``ceil(short / spacing)`` lanes; a region narrower than one spacing gets one central lane.
-    """
-    if lane_spacing_m <= 0:
-        raise ValueError(f"lane spacing must be positive, got {lane_spacing_m!r}")
-    half = lane_spacing_m / 2.0
-    if short_m <= lane_spacing_m + _EPS:
-        return np.array([short_m / 2.0])
-    n = math.ceil(short_m / lane_spacing_m - _EPS)
-    offsets = half + lane_spacing_m * np.arange(n)
-    offsets[-1] = min(offsets[-1], short_m - half)
-    return offsets
-
-
-def _lane_segments(
-    region: Rect,
-    lane_spacing_m: float,
-    start_xy_m: np.ndarray | None,
-    end_inset_m: float | None,
-) -> list[np.ndarray]:
-    """Each lane as a (2, 2) array [begin, end] in travel order, from the nearest corner."""
-    if end_inset_m is None:
-        end_inset_m = DEFAULT_END_INSET * lane_spacing_m / 2.0
-    along_x = region.width_m >= region.height_m
-    if along_x:
-        lo, hi, cross0, short = region.x_m, region.x2_m, region.y_m, region.height_m
-    else:
-        lo, hi, cross0, short = region.y_m, region.y2_m, region.x_m, region.width_m
-    inset = min(max(end_inset_m, 0.0), (hi - lo) / 2.0)
-    a, b = lo + inset, hi - inset
-    cross = cross0 + lane_offsets_m(short, lane_spacing_m)
-    best: list[np.ndarray] | None = None
-    best_d = math.inf
-    for lanes_reversed in (False, True):
-        cs = cross[::-1] if lanes_reversed else cross
-        for first_forward in (True, False):
-            lanes = []
-            for k, c in enumerate(cs):
-                forward = first_forward == (k % 2 == 0)
-                s, e = (a, b) if forward else (b, a)
-                seg = np.array([[s, c], [e, c]]) if along_x else np.array([[c, s], [c, e]])
-                lanes.append(seg)
-            d = 0.0 if start_xy_m is None else float(np.hypot(*(lanes[0][0] - start_xy_m)))
-            if d < best_d - _EPS:
-                best, best_d = lanes, d
-    assert best is not None
-    return best
-
-
-def zigzag_lanes(
-    region: Rect,
-    lane_spacing_m: float,
-    start_xy_m: np.ndarray | tuple[float, float] | None = None,
-    *,
-    end_inset_m: float | None = None,
-) -> np.ndarray:
-    """(2k, 2) waypoints of the boustrophedon over ``region``: begin and end of each lane.
-
-    Starts at the corner nearest ``start_xy_m`` (lower-left when None); see the module
-    docstring for lane placement.
-    """
-    start = None if start_xy_m is None else np.asarray(start_xy_m, dtype=float).reshape(2)
-    return np.concatenate(_lane_segments(region, lane_spacing_m, start, end_inset_m), axis=0)
-
-
-def _sample_lane(seg: np.ndarray, step_m: float) -> np.ndarray:
-    """Points from seg[0] to seg[1] inclusive, at most ``step_m`` apart."""
-    length = float(np.hypot(*(seg[1] - seg[0])))
-    n = max(1, math.ceil(length / step_m - _EPS))
-    t = np.linspace(0.0, 1.0, n + 1)[:, None]
-    return seg[0] + t * (seg[1] - seg[0])
 
 
 class ZigzagCoverer:
@@ -298,8 +96,8 @@ class ZigzagCoverer:
         self.reachable: Reachability = reachable or ConnectedComponents(cell_m)
         self.detours: DetourPlanner = detours or BugDetour(cell_m, bug_max_steps)
         start = None if start_xy_m is None else np.asarray(start_xy_m, dtype=float).reshape(2)
-        segs = _lane_segments(region, lane_spacing_m, start, end_inset_m)
-        self.lanes: list[np.ndarray] = [_sample_lane(s, self.point_step_m) for s in segs]
+        segs = lane_segments(region, lane_spacing_m, start, end_inset_m)
+        self.lanes: list[np.ndarray] = [sample_lane(s, self.point_step_m) for s in segs]
         self.lane_index = 0
         self.point_index = 0
         self.skipped: list[np.ndarray] = []
@@ -513,15 +311,3 @@ class ZigzagCoverer:
         if last == 0:
             return target.reshape(1, 2)
         return np.array([target, pts[last]])
-
-
-def path_progress(path: np.ndarray, pos: np.ndarray, start: int) -> int:
-    """Index of the segment of ``path`` nearest to ``pos``, searching forward from ``start``."""
-    a, b = path[start:-1], path[start + 1 :]
-    if len(a) == 0:
-        return start
-    ab = b - a
-    denom = np.maximum((ab * ab).sum(axis=1), _EPS)
-    t = np.clip(((pos - a) * ab).sum(axis=1) / denom, 0.0, 1.0)
-    d = np.hypot(*(a + t[:, None] * ab - pos).T)
-    return start + int(np.argmin(d))

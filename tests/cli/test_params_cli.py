@@ -21,21 +21,26 @@ def run_cli(capsys, *argv):
     return code, out, err
 
 
+REPLAN_RANGE = "an integer >= 1 and <= 10000000"
 PARAMS = [
-    ("frontier", "replan_steps=abc", "'replan_steps' must be an integer >= 1 and <= 10000000, got 'abc'"),
-    ("frontier", "replan_steps=NaN", "'replan_steps' must be an integer >= 1 and <= 10000000, got nan"),
+    ("frontier", "replan_steps=abc", f"'replan_steps' must be {REPLAN_RANGE}, got 'abc'"),
+    ("frontier", "replan_steps=NaN", f"'replan_steps' must be {REPLAN_RANGE}, got nan"),
     ("frontier", "replan_steps=[1,2]", "got [1, 2]"),
     ("frontier", "replan_steps=null", "got None"),
     ("frontier", "replan_steps=-5", "got -5"),
     ("frontier", "block_cells=0", "'block_cells' must be an integer >= 1 and <= 64, got 0"),
     ("prs", "serendipity=maybe", "'serendipity' must be true or false, got 'maybe'"),
-    ("prs", "grace_steps=1e999", "'grace_steps' must be an integer >= 0 and <= 10000000, got inf"),
+    (
+        "prs",
+        "grace_steps=1e999",
+        ("'grace_steps' must be an integer >= 0 and <= 10000000, got inf"),
+    ),
     (
         "ars",
         "replan_step=5",
         "(did you mean 'replan_steps'?) of strategy 'ars'; valid keys: replan_steps,",
     ),
-    ("sos", "aspects=[0.5]", "'aspects' must be a non-empty list of at most 16 numbers, each >= 1 and <= 100"),
+    ("sos", "aspects=[0.5]", "'aspects' must be a non-empty list of at most 16 numbers, each >= 1"),
 ]
 
 
@@ -120,7 +125,8 @@ def test_installed_command_exit_status(tmp_path):
     )
     assert proc.returncode == 2
     assert proc.stderr.strip().splitlines() == [
-        "bullet-search: error: strategy parameter 'block_cells' must be an integer >= 1 and <= 64, got 0"
+        "bullet-search: error: strategy parameter 'block_cells' must be an integer "
+        ">= 1 and <= 64, got 0"
     ]
 
 

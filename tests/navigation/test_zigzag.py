@@ -7,11 +7,8 @@ import pytest
 import shapely.geometry
 
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
-from bullet_search.navigation.zigzag import (
-    ZigzagCoverer,
-    lane_offsets_m,
-    zigzag_lanes,
-)
+from bullet_search.navigation.lanes import lane_offsets_m, zigzag_lanes
+from bullet_search.navigation.zigzag import ZigzagCoverer
 from bullet_search.strategies.sos.region import Region
 from bullet_search.strategies.sos.seeds import sample_seeds, unexplored_estimate, worth_covering
 

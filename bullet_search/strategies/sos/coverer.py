@@ -23,8 +23,9 @@ import math
 import numpy as np
 
 from bullet_search.navigation.distance_bug import Side, distance_bug_path
+from bullet_search.navigation.follower import path_progress
 from bullet_search.navigation.grid import segment_blocked_m, xy_to_cell
-from bullet_search.navigation.zigzag import ZigzagCoverer, path_progress
+from bullet_search.navigation.zigzag import ZigzagCoverer
 from bullet_search.strategies.sos.planning import AgentMasks, string_pull
 from bullet_search.strategies.sos.region import Region
 

@@ -82,7 +82,7 @@ def test_margin_below_2r_is_rejected_at_construction():
         ("travel", "astar", r"'travel' must be one of bug, dijkstra"),
         ("margin_layout", 2, r"'margin_layout' must be one of own, shared"),
         ("fresh_reach_share", 1.5, r"'fresh_reach_share' must be a number > 0 and <= 1, got 1.5"),
-        ("aspects", [0.5], r"'aspects' must be a non-empty list of at most 16 numbers, each >= 1 and <= 100"),
+        ("aspects", [0.5], r"'aspects' must be a non-empty list of at most 16 numbers, each >= 1"),
         ("seeds", 0, r"'seeds' must be an integer >= 1"),
         ("seeds", 2.5, r"'seeds' must be an integer >= 1 and <= 100000, got 2.5"),
         ("sizing", "area", r"'sizing' must be one of travel, eq7, mean"),
