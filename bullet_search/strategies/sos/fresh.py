@@ -25,12 +25,12 @@ from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.navigation.planner import NavGrid
 from bullet_search.strategies.base import RobotView, StrategyContext
 from bullet_search.strategies.frontier import FrontierAgent
+from bullet_search.strategies.sos.candidates import PlacementError
 from bullet_search.strategies.sos.extent import side_known_mask, unknown_fraction
 from bullet_search.strategies.sos.formulas import margin_time_steps, region_area_cells
 from bullet_search.strategies.sos.margins import facing_side, margin_strip, strip_sweep_steps
 from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.placement import (
-    PlacementError,
     fresh_region,
     fresh_region_direction,
 )

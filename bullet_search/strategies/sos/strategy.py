@@ -54,11 +54,11 @@ from bullet_search.coordination.meetings import Meeting
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
 from bullet_search.strategies.sos.agent import COUNTED, SOSAgent
+from bullet_search.strategies.sos.candidates import PlacementError
 from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
 from bullet_search.strategies.sos.formulas import region_area_cells
 from bullet_search.strategies.sos.params import SOSParams, sos_params
 from bullet_search.strategies.sos.placement import (
-    PlacementError,
     assign_regions,
     candidate_regions,
 )

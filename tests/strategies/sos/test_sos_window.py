@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from bullet_search.strategies.sos.placement import _BadCells, _extended_window
+from bullet_search.strategies.sos.candidates import BadCells, extended_window
 
 
 def _by_definition(bad, known, row0, col0, rows, cols) -> np.ndarray:
@@ -28,7 +28,7 @@ def test_the_window_is_its_definition_inside_across_and_beyond_the_edges(seed: i
     known = None if seed % 4 == 0 else rng.random((grid_rows, grid_cols)) < 0.5
     row0, col0 = (int(v) for v in rng.integers(-20, 20, 2))
     rows, cols = (int(v) for v in rng.integers(1, 25, 2))
-    got = _extended_window(bad, known, row0, col0, rows, cols)
+    got = extended_window(bad, known, row0, col0, rows, cols)
     assert np.array_equal(got, _by_definition(bad, known, row0, col0, rows, cols))
 
 
@@ -37,22 +37,22 @@ def test_bad_cells_counts_a_rectangle_reaching_beyond_a_known_edge() -> None:
     bad[1, 2] = True
     known = np.zeros((4, 5), dtype=bool)
     known[:, 0] = True  # the west edge was sensed: beyond it is bad
-    cells = _BadCells(bad, known)
+    cells = BadCells(bad, known)
     # rows 0-3, cols -2..2: the bad cell (1, 2), plus 4 rows x 2 columns beyond the west edge
     count = cells.counts(np.array([0]), np.array([4]), np.array([-2]), np.array([3]))
     assert count.tolist() == [1 + 8]
 
 
 def test_fractions_scored_in_chunks_are_the_fractions_scored_at_once(monkeypatch) -> None:
-    from bullet_search.strategies.sos import placement
+    from bullet_search.strategies.sos import candidates
 
     rng = np.random.default_rng(5)
     bad = rng.random((40, 50)) < 0.2
-    cells = _BadCells(bad, rng.random((40, 50)) < 0.5)
+    cells = BadCells(bad, rng.random((40, 50)) < 0.5)
     xy = rng.uniform(-1.0, 6.0, (1000, 2))
     boxes = np.concatenate([xy, xy + rng.uniform(0.05, 2.0, (1000, 2))], axis=1)
     whole = cells.fractions(boxes, 0.1)
-    monkeypatch.setattr(placement, "FRACTION_CHUNK", 7)
+    monkeypatch.setattr(candidates, "FRACTION_CHUNK", 7)
     chunked = cells.fractions(boxes, 0.1)
     assert np.array_equal(whole, chunked)
     assert 0.0 < whole.mean() < 1.0
