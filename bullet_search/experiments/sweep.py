@@ -287,6 +287,8 @@ def check_scheduler_address(address: str) -> str:
             host, port = parse_host_port(location)
             if not host or port is None:
                 raise ValueError("no host or port")
+            if not 1 <= int(port) <= 65535:
+                raise ValueError(f"port {port} is not in 1..65535")
     except InputError:
         raise
     except (ValueError, TypeError) as exc:

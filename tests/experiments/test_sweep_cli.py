@@ -115,6 +115,8 @@ BAD = [
     (["--set", "bogus=3"], "unknown config key 'bogus'"),
     (["--jobs", "0"], "--jobs must be >= 1"),
     (["--scheduler", "tcp://127.0.0.1:9", "--scheduler-timeout", "0.5"], "cannot connect"),
+    (["--scheduler", "tcp://10.0.0.5:99999"], "port 99999 is not in 1..65535"),
+    (["--scheduler", "tcp://10.0.0.5:0"], "port 0 is not in 1..65535"),
 ]
 
 
