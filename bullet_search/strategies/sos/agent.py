@@ -47,12 +47,10 @@ up after no progress for ``stuck_steps``.
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
-from bullet_search.navigation.grid import polyline_blocked_m, xy_to_cells
 from bullet_search.strategies.base import (
     Action,
     Agent,
@@ -62,6 +60,7 @@ from bullet_search.strategies.base import (
     StrategyContext,
 )
 from bullet_search.strategies.sos.coverer import SOSCoverer
+from bullet_search.strategies.sos.drive import PatternDriver
 from bullet_search.strategies.sos.extent import open_share, sides_of
 from bullet_search.strategies.sos.formulas import (
     augmented_area_cells,
@@ -78,8 +77,7 @@ from bullet_search.strategies.sos.planning import (
     world_inset_m,
 )
 from bullet_search.strategies.sos.region import Region, region_entry
-from bullet_search.strategies.sos.remnants import TRIP_SHARE, RemnantVisits
-from bullet_search.strategies.sos.seeds import sample_seeds, unexplored_estimate, worth_covering
+from bullet_search.strategies.sos.remnants import TRIP_SHARE, RemnantVisits, remnant_seeds
 from bullet_search.strategies.sos.shapes import initial_region
 from bullet_search.strategies.sos.travel import Navigator
 from bullet_search.strategies.sos.watch import ProgressWatch
@@ -127,6 +125,7 @@ class SOSAgent(Agent):
         self.masks = AgentMasks(ctx)
         self.knowledge = Interference(robot_id, self.masks, ctx.cell_m)  # Z_i (eq. 6)
         self.nav = Navigator(ctx, params, self.masks, self.knowledge)
+        self.driver = PatternDriver(ctx, self.nav, self.masks, self.inset_m)
         self.phase = "start"
         self.region: Region | None = None
         self.coverer: SOSCoverer | None = None
@@ -319,56 +318,6 @@ class SOSAgent(Agent):
             bug_max_steps=int(self.params["bug_max_steps"]),
         )
 
-    def _coverer_path(self, view: RobotView, cov: SOSCoverer) -> Action | None:
-        """The zigzag's next path; None when the pattern is finished.
-
-        Away from the region (farther than r from it) the robot travels to the pattern's next
-        point on a soft-aware path; near it, it follows the coverer's lane runs and detours.
-        """
-        pos = view.xy_m
-        cov.use(view.map.cells, view.map.obstacle_revision, self.sides, pos)
-        reach = cov.reach_tol_m
-        escape = self.nav.step_out(view)
-        if escape is not None:  # inside the clearance of an obstacle: out of it first
-            return FollowPath(escape.reshape(1, 2))
-        # hysteresis: switch to the coverer within r/2 of the region, back beyond 2r
-        gap = cov.region.distance_to_m(pos)
-        if gap <= self.ctx.r_m / 2.0:
-            cov.near = True
-        elif gap > 2.0 * self.ctx.r_m:
-            cov.near = False
-        away = not cov.near
-        for _ in range(64):
-            if away:
-                target = cov.next_target(pos, view.map.cells)
-                if target is None:
-                    return None
-                action = self._follow(view, target)
-                if action is not None:
-                    return action
-                cov.skip_current()  # no path known to that point
-                continue
-            self.nav.forget_goal()
-            path = cov.next_path(pos, view.map.cells)
-            if path is None:
-                return None
-            clipped = clip_to_world(path, self.ctx.grid_shape, self.cell_m, self.inset_m)
-            # a lane point beyond the inset band cannot be reached: the clipped one stands in
-            if math.dist(clipped[0], pos) <= reach and math.dist(path[0], pos) > reach:
-                cov.skip_current()
-                continue
-            # a detour planned round an obstacle through cells beyond the world's edge (edges
-            # not yet sensed), once clipped into the world, runs through that obstacle: the
-            # robot would push against it until stuck_steps (seen: world1, N = 2, seed 0, an
-            # obstacle touching the south edge held a robot still for 47 % of tau)
-            if not _allclose(clipped, path) and polyline_blocked_m(
-                clipped, self.masks.hard(view.map.cells, view.map.obstacle_revision), self.cell_m
-            ):
-                cov.skip_current()
-                continue
-            return FollowPath(clipped)
-        return Idle()
-
     def _out_of_reach(self, region: Region, view: RobotView) -> bool:
         """Whether merely getting to the region would take more than ``fresh_reach_share`` of
         the time left (straight-line distance at full speed): then it is not worth the trip."""
@@ -397,14 +346,14 @@ class SOSAgent(Agent):
             self.nav.clear()
             self._region_done(view, seeds=False)
             return None
-        action = self._coverer_path(view, self.coverer)
+        action = self.driver.path(view, self.coverer, self.sides)
         if action is None:
             self._region_done(view)
         return action
 
     def _margin(self, view: RobotView) -> Action | None:
         assert self.margin_coverer is not None
-        action = self._coverer_path(view, self.margin_coverer)
+        action = self.driver.path(view, self.margin_coverer, self.sides)
         if action is None:
             self.margin_coverer = None
             self.phase = "begin"
@@ -422,24 +371,19 @@ class SOSAgent(Agent):
         assert self.region is not None
         p = self.params
         if seeds and self.seed_rounds < int(p["seed_rounds"]):
-            samples = sample_seeds(self.region, int(p["seeds"]), self.rng)
-            _, points = unexplored_estimate(
-                self.region, view.map.cells, samples, self.cell_m, from_xy_m=view.xy_m
-            )
-            if len(points):
-                rows, cols = xy_to_cells(points, self.cell_m)
-                points = points[~self.masks.z[rows, cols]]
-            fraction = len(points) / int(p["seeds"])
-            overhead = 2.0 * self.margin_m / self.step_m
-            if worth_covering(
-                fraction,
-                self.region.area_m2,
-                self._time_left(view.step),
-                lane_width_m=self.lane_m,
-                step_m=self.step_m,
+            points = remnant_seeds(
+                self.region,
+                view,
+                self.rng,
+                self.masks.z,
+                seeds=int(p["seeds"]),
                 min_fraction=float(p["min_fraction"]),
-                fresh_overhead_steps=overhead,
-            ):
+                time_left=self._time_left(view.step),
+                lane_m=self.lane_m,
+                step_m=self.step_m,
+                fresh_overhead_steps=2.0 * self.margin_m / self.step_m,
+            )
+            if points is not None:
                 self.seed_rounds += 1
                 self.remnant_rounds += 1
                 self.visits.start(points)
@@ -582,15 +526,3 @@ class SOSAgent(Agent):
             "phase": self.phase,
             "region": None if self.region is None else self.region.to_dict(),
         }
-
-
-def _allclose(a: np.ndarray, b: np.ndarray) -> bool:
-    """``np.allclose(a, b)`` for two small (k, 2) arrays of finite floats, on Python floats:
-    ``|a - b| <= 1e-8 + 1e-5 |b|`` everywhere (numpy's default tolerances and formula; the
-    numpy call costs ~ 40 us here, mostly its generality, and runs on every coverer step)."""
-    if a.shape != b.shape:
-        return bool(np.allclose(a, b))
-    return all(
-        abs(x - y) <= 1e-8 + 1e-5 * abs(y)
-        for x, y in zip(a.ravel().tolist(), b.ravel().tolist(), strict=True)
-    )

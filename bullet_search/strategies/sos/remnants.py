@@ -29,8 +29,48 @@ from bullet_search.navigation.grid import UNKNOWN, xy_to_cells
 from bullet_search.navigation.planner import Lattice, NavGrid, shortest_paths
 from bullet_search.strategies.base import RobotView, StrategyContext
 from bullet_search.strategies.sos.region import Region
+from bullet_search.strategies.sos.seeds import sample_seeds, unexplored_estimate, worth_covering
 
 TRIP_SHARE = 0.5  # a pocket must hold this share of what the trip's steps could sense
+
+
+def remnant_seeds(
+    region: Region,
+    view: RobotView,
+    rng: np.random.Generator,
+    z_mask: np.ndarray,
+    *,
+    seeds: int,
+    min_fraction: float,
+    time_left: float,
+    lane_m: float,
+    step_m: float,
+    fresh_overhead_steps: float,
+) -> np.ndarray | None:
+    """The seeds left to visit when a region's pattern ends (section III-B), or None.
+
+    ``seeds`` points uniform over the region (from the run's generator) estimate what is
+    still unexplored and accessible on the robot's map (``seeds.unexplored_estimate``); those
+    in Z (others' regions) are left out. When that share is worth the time left against a
+    fresh region (``seeds.worth_covering``) the remaining points are returned, else None.
+    """
+    cell_m = view.map.cell_m
+    samples = sample_seeds(region, seeds, rng)
+    _, points = unexplored_estimate(region, view.map.cells, samples, cell_m, from_xy_m=view.xy_m)
+    if len(points):
+        rows, cols = xy_to_cells(points, cell_m)
+        points = points[~z_mask[rows, cols]]
+    if worth_covering(
+        len(points) / seeds,
+        region.area_m2,
+        time_left,
+        lane_width_m=lane_m,
+        step_m=step_m,
+        min_fraction=min_fraction,
+        fresh_overhead_steps=fresh_overhead_steps,
+    ):
+        return points
+    return None
 
 
 def pocket_cells(

@@ -67,3 +67,34 @@ def test_the_trip_to_a_seed_behind_a_wall_is_the_way_round_it():
     pocket = np.array([3000])
     assert worth_the_trip(pocket, np.array([2.0]), 1.0, 20.0, 1.0, CELL).tolist() == [True]
     assert worth_the_trip(pocket, way[:1], 1.0, 20.0, 1.0, CELL).tolist() == [False]
+
+
+def test_remnant_seeds_returns_the_unexplored_seeds_outside_z_when_worth_it():
+    """The III-B decision on a hand-made map: the 1 m pocket of a 6 m region holds 1/36 of
+    it; seeds there are returned while the time left makes it worth it (U >= 0.1 * min(A,
+    2r step t)), dropped when they lie in Z, and none at all for a fully explored region."""
+    from bullet_search.maps.occupancy import OccupancyMap
+    from bullet_search.strategies.base import RobotView
+    from bullet_search.strategies.sos.remnants import remnant_seeds
+
+    region, cells = _map()
+    cells[20:24, 136:140] = FREE  # only the 1 m x 1 m pocket is left
+    grid = OccupancyMap(cells.shape, CELL)
+    grid.cells[:] = cells
+    view = RobotView(0, 100, np.array([2.0, 2.0, 0.0]), grid)
+    args = dict(seeds=2000, lane_m=2.0, step_m=0.05, fresh_overhead_steps=20.0)
+    no_z = np.zeros(cells.shape, bool)
+    late = dict(min_fraction=0.1, time_left=60)
+    pts = remnant_seeds(region, view, np.random.default_rng(1), no_z, **late, **args)
+    assert pts is not None and len(pts) > 0
+    assert np.all((pts >= 3.0) & (pts <= 4.0))  # every seed returned lies in the pocket
+    # the pocket (1 m^2, about 56 of the 2000 seeds) against 0.1 * min(36 m^2, 2 * 0.05 * 5000
+    # m^2) = 3.6 m^2 early on: not worth it; late, 0.1 * 2 * 0.05 * 60 = 0.6 m^2: worth it
+    early = dict(min_fraction=0.1, time_left=5000)
+    assert remnant_seeds(region, view, np.random.default_rng(1), no_z, **early, **args) is None
+    assert remnant_seeds(region, view, np.random.default_rng(1), no_z, **late, **args) is not None
+    z = no_z.copy()
+    z[60:80, 60:80] = True  # the pocket is another robot's region: nothing left to visit
+    assert remnant_seeds(region, view, np.random.default_rng(1), z, **late, **args) is None
+    grid.cells[60:80, 60:80] = FREE
+    assert remnant_seeds(region, view, np.random.default_rng(1), no_z, **late, **args) is None
