@@ -261,7 +261,7 @@ class SOSStrategy(Strategy):
         except PlacementError:
             self.placement_failures += 1
             return  # no room for the separated regions: everyone keeps its region
-        self.reassigned += len(plan)  # no room for the separated regions: everyone keeps its region
+        self.reassigned += len(plan)
         for i, region in plan.items():
             fused_history.set(region_entry(region, int(meeting.step), "meeting"))
             agent = agents[i]
