@@ -24,7 +24,7 @@ from bullet_search.experiments.store import Store
 from bullet_search.experiments.store_check import check_store_rows
 from bullet_search.experiments.summary import group_stats, representative_runs
 from bullet_search.render.replay import load_saved_run, replay_states
-from tests.hostile.fuzzing import fuzz, plain_values
+from tests.hostile.fuzzing import CLI_WORDS, fuzz, plain_values
 from tests.hostile.helpers import TINY_RUN
 
 RESULT_KEYS = (
@@ -129,6 +129,41 @@ def test_overlay_entries_of_any_shape_are_drawn_or_skipped(run_folder, kind, mar
         for state in replay_states(run, stride=run.steps_total):
             assert panel.draw(state).shape[2] == 3
         event(f"{len(run.overlays().kinds())} overlay kinds drawn")
+
+
+@fuzz(120)
+@given(
+    st.integers(0, 10_000),
+    st.integers(0, 9),
+    st.one_of(CLI_WORDS, st.sampled_from(["<delete>", "<duplicate>", "<append>"])),
+)
+def test_a_run_folders_series_replays_or_fails_in_one_line(run_folder, row, column, word):
+    """One cell of series.csv replaced (or a row deleted, duplicated, appended): the replay is
+    drawn only from a complete, finite series; anything else is one line."""
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp) / "run"
+        shutil.copytree(run_folder, folder)
+        lines = (folder / "series.csv").read_text().splitlines()
+        k = row % len(lines)
+        if word == "<delete>":
+            del lines[k]
+        elif word == "<duplicate>":
+            lines.insert(k, lines[k])
+        elif word == "<append>":
+            lines.append(lines[k])
+        else:
+            cells = lines[k].split(",")
+            cells[column % len(cells)] = word
+            lines[k] = ",".join(cells)
+        (folder / "series.csv").write_text("\n".join(lines) + "\n")
+        try:
+            run = load_saved_run(folder)
+        except InputError as exc:
+            event("refused")
+            assert "\n" not in str(exc) and str(folder) in str(exc)
+            return
+        event("replayed")
+        assert list(replay_states(run, stride=run.steps_total))[-1].step == run.steps_total
 
 
 @fuzz(80)
