@@ -3,9 +3,9 @@
 Robots do not know the world's extent (paper section III-A: a region may lie partly outside the
 environment, which the robot is not aware of at the start); the environment is bounded by
 straight walls and "boundaries can be detected when encountered", so a robot that has sensed a
-piece of one side of the grid knows that side (``known_sides``). With the strategy parameter
-``world_extent="map"`` (the default) a robot plans with all four sides known: its map is the
-search area's grid, as in the paper's gridworld.
+piece of one side of the grid knows that side (``known_sides``): the default,
+``world_extent="sensed"``. With the variant ``world_extent="map"`` a robot plans with all four
+sides known from the start (its map is the search area's grid).
 """
 
 from __future__ import annotations
