@@ -87,6 +87,19 @@ def _edit(path: Path, key: str | None, value: object) -> None:
     path.write_text(json.dumps(data))
 
 
+def _replays_or_refuses(folder: Path) -> None:
+    """The folder's replay is drawn to its last frame, or refused in one line naming it."""
+    try:
+        run = load_saved_run(folder)
+    except InputError as exc:
+        event("refused")
+        assert "\n" not in str(exc) and str(folder) in str(exc)
+        return
+    event("replayed")
+    frames = list(replay_states(run, stride=run.steps_total))  # first and last frame
+    assert frames[-1].step == run.steps_total
+
+
 @fuzz(120)
 @given(
     st.sampled_from(["result.json", "config.json"]),
@@ -98,15 +111,7 @@ def test_a_run_folders_json_replays_or_fails_in_one_line(run_folder, name, key, 
         folder = Path(tmp) / "run"
         shutil.copytree(run_folder, folder)
         _edit(folder / name, key, value)
-        try:
-            run = load_saved_run(folder)
-        except InputError as exc:
-            event("refused")
-            assert "\n" not in str(exc) and str(folder) in str(exc)
-            return
-        event("replayed")
-        frames = list(replay_states(run, stride=run.steps_total))  # first and last frame
-        assert frames[-1].step == run.steps_total
+        _replays_or_refuses(folder)
 
 
 @fuzz(120)
@@ -156,14 +161,7 @@ def test_a_run_folders_series_replays_or_fails_in_one_line(run_folder, row, colu
             cells[column % len(cells)] = word
             lines[k] = ",".join(cells)
         (folder / "series.csv").write_text("\n".join(lines) + "\n")
-        try:
-            run = load_saved_run(folder)
-        except InputError as exc:
-            event("refused")
-            assert "\n" not in str(exc) and str(folder) in str(exc)
-            return
-        event("replayed")
-        assert list(replay_states(run, stride=run.steps_total))[-1].step == run.steps_total
+        _replays_or_refuses(folder)
 
 
 @fuzz(80)
