@@ -14,6 +14,7 @@ from typing import Any
 from bullet_search.cli.progress import StepProgress
 from bullet_search.errors import InputError
 from bullet_search.experiments.table import format_table
+from bullet_search.world.safe_yaml import MAX_DEPTH, check_plain
 
 
 class HelpFormatter(argparse.HelpFormatter):
@@ -51,17 +52,22 @@ def path_arg(text: str) -> Path:
     return Path(text)
 
 
-def parse_params(items: list[str] | None) -> dict[str, Any]:
-    """``["a=1", "b=x"]`` -> {"a": 1, "b": "x"} (values parsed as JSON when they can be)."""
+def parse_params(items: list[str] | None, flag: str = "--param") -> dict[str, Any]:
+    """``["a=1", "b=x"]`` -> {"a": 1, "b": "x"} (values parsed as JSON when they can be,
+    nested at most ``MAX_DEPTH`` levels as in world and config files)."""
     out: dict[str, Any] = {}
     for item in items or []:
         key, sep, raw = item.partition("=")
         if not sep or not key:
-            raise InputError(f"--param {item!r}: expected KEY=VALUE")
+            raise InputError(f"{flag} {item!r}: expected KEY=VALUE")
         try:
-            out[key] = json.loads(raw)
+            value = json.loads(raw)
         except json.JSONDecodeError:
-            out[key] = raw
+            value = raw
+        except RecursionError:  # json's own limit, far beyond check_plain's
+            raise InputError(f"{flag} {key}: nested deeper than {MAX_DEPTH} levels") from None
+        check_plain(value, f"{flag} {key}")
+        out[key] = value
     return out
 
 

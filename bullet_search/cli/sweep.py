@@ -135,7 +135,7 @@ def plan_from_args(args: argparse.Namespace, backends: tuple[str, ...] | None = 
         validate,
     )
 
-    base = parse_params(args.settings)
+    base = parse_params(args.settings, "--set")
     for key in base:
         if key in AXIS_KEYS:
             raise InputError(f"--set {key}=...: use the sweep's own option for {key}")

@@ -72,9 +72,7 @@ def read_regular_file(path: Path, source: str) -> bytes:
     if not stat.S_ISREG(info.st_mode):
         raise InputError(f"{source}: not a regular file (a FIFO, socket or device?)")
     if info.st_size > MAX_FILE_BYTES:
-        raise InputError(
-            f"{source}: too large for a world file ({info.st_size} bytes, at most {MAX_FILE_BYTES})"
-        )
+        raise InputError(f"{source}: too large ({info.st_size} bytes, at most {MAX_FILE_BYTES})")
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
         with os.fdopen(fd, "rb") as fh:
@@ -84,7 +82,7 @@ def read_regular_file(path: Path, source: str) -> bytes:
     except OSError as exc:
         raise InputError(f"{source}: cannot read ({exc.strerror or exc})") from None
     if len(raw) > MAX_FILE_BYTES:
-        raise InputError(f"{source}: too large for a world file (at most {MAX_FILE_BYTES} bytes)")
+        raise InputError(f"{source}: too large (at most {MAX_FILE_BYTES} bytes)")
     return raw
 
 
@@ -129,17 +127,17 @@ def _event_where(event: Any) -> str:
     return f" (line {mark.line + 1})" if mark is not None else ""
 
 
-def _check_plain(value: Any, source: str, depth: int = 0) -> None:
+def check_plain(value: Any, source: str, depth: int = 0) -> None:
     """The parsed data holds only mappings, lists, strings, numbers, booleans and null."""
     if depth > MAX_DEPTH:
         raise InputError(f"{source}: nested deeper than {MAX_DEPTH} levels")
     if isinstance(value, dict):
         for key, item in value.items():
-            _check_plain(key, source, depth + 1)
-            _check_plain(item, source, depth + 1)
+            check_plain(key, source, depth + 1)
+            check_plain(item, source, depth + 1)
     elif isinstance(value, list):
         for item in value:
-            _check_plain(item, source, depth + 1)
+            check_plain(item, source, depth + 1)
     elif value is not None and not isinstance(value, str | int | float | bool):
         raise InputError(
             f"{source}: only mappings, lists, strings, numbers, booleans and null are "
@@ -160,7 +158,7 @@ def read_plain_yaml(path: Path, source: str) -> Any:
         raise InputError(f"{source}: not valid YAML ({type(exc).__name__}: {exc})") from None
     if data is None:
         raise InputError(f"{source}: is empty")
-    _check_plain(data, source)
+    check_plain(data, source)
     return data
 
 

@@ -41,6 +41,10 @@ PARAMS = [
         "(did you mean 'replan_steps'?) of strategy 'ars'; valid keys: replan_steps,",
     ),
     ("sos", "aspects=[0.5]", "'aspects' must be a non-empty list of at most 16 numbers, each >= 1"),
+    # JSON nested past json's recursion limit raised RecursionError (exit 1), and nine levels
+    # past the world files' limit of eight
+    ("sos", "aspects=" + "[" * 5000 + "]" * 5000, "--param aspects: nested deeper than 8 levels"),
+    ("sos", "aspects=" + "[" * 9 + "1" + "]" * 9, "--param aspects: nested deeper than 8 levels"),
 ]
 
 

@@ -117,6 +117,8 @@ BAD = [
     (["--scheduler", "tcp://127.0.0.1:9", "--scheduler-timeout", "0.5"], "cannot connect"),
     (["--scheduler", "tcp://10.0.0.5:99999"], "port 99999 is not in 1..65535"),
     (["--scheduler", "tcp://10.0.0.5:0"], "port 0 is not in 1..65535"),
+    (["--set", "strategy_params=" + '{"a":' * 3000 + "1" + "}" * 3000], "nested deeper than 8"),
+    (["--set", "novalue"], "--set 'novalue': expected KEY=VALUE"),
 ]
 
 
