@@ -69,8 +69,40 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _on_sigterm(signum: int, frame: Any) -> None:
-    raise Terminated()
+class StopSignals:
+    """SIGTERM, and Ctrl-C unless it is ignored (a background job), stop the command once.
+
+    The first raises ``Terminated`` (exit 143) or ``KeyboardInterrupt`` (130) in the main
+    thread, so the cleanup runs (no temporary folder, no worker left); from then on both are
+    ignored until the process exits -- a repeat (``timeout`` and systemd together, a second
+    Ctrl-C) used to break the cleanup into a traceback, or kill the exiting process by the
+    signal. Without a stop, ``restore`` puts the previous handlers back (in-process callers).
+    """
+
+    def __init__(self) -> None:
+        self.previous: dict[int, Any] = {}
+        self.stopping = False
+
+    def install(self) -> None:
+        try:
+            self.previous[signal.SIGTERM] = signal.signal(signal.SIGTERM, self._stop)
+            if signal.getsignal(signal.SIGINT) is signal.default_int_handler:
+                self.previous[signal.SIGINT] = signal.signal(signal.SIGINT, self._stop)
+        except ValueError:  # not the main thread: leave signals alone
+            self.previous.clear()
+
+    def restore(self) -> None:
+        if not self.stopping:
+            for signum, handler in self.previous.items():
+                signal.signal(signum, handler)
+
+    def _stop(self, signum: int, frame: Any) -> None:
+        self.stopping = True
+        for other in self.previous:
+            signal.signal(other, signal.SIG_IGN)
+        if signum == signal.SIGTERM:
+            raise Terminated()
+        raise KeyboardInterrupt
 
 
 def _error_handler() -> logging.Handler:
@@ -104,16 +136,12 @@ def main(argv: list[str] | None = None) -> int:
     log.addHandler(handler)
     log.propagate = False
     log.setLevel(_level(None))  # until the options are parsed: argparse's errors
-    previous = None
-    try:
-        previous = signal.signal(signal.SIGTERM, _on_sigterm)
-    except ValueError:  # not the main thread: leave signals alone
-        previous = None
+    signals = StopSignals()
+    signals.install()
     try:
         return _main(argv)
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        signals.restore()
         log.removeHandler(handler)
 
 

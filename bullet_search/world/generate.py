@@ -20,7 +20,7 @@ import math
 import os
 import tempfile
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TypeVar
 
@@ -94,8 +94,10 @@ def _spec(size_m: tuple[float, float] | None, density: float | None) -> _Spec:
         cover = ((density, density), (max(0.0, density - 0.02), density + 0.02))
         boxes *= density / 0.11
 
-    # the start area grows with the world's side (so a larger world holds a larger team)
+    # the start area grows with the world's side (so a larger world holds a larger team), up
+    # to half the shorter side (an 8 m x 5000 m world drew a 15 m start area and crashed)
     start_side_m = _snap(max(START_SIZE_M[0], START_SIZE_M[0] * math.sqrt(area)), 0.5)
+    start_side_m = min(start_side_m, max(START_SIZE_M[0], _snap(min(width_m, height_m) / 2, 0.5)))
 
     def scaled(lo: int, hi: int, factor: float) -> tuple[int, int]:
         return max(1, round(lo * factor)), max(2, round(hi * factor))
@@ -135,6 +137,25 @@ class _Layout:
     placed: list[Polygon]
     width_m: float = WIDTH_M
     height_m: float = HEIGHT_M
+    bounds: list[tuple[float, float, float, float]] = field(default_factory=list)  # of placed
+    area_m2: float = 0.0  # their areas summed (they are disjoint: GAP_M apart)
+
+    def add(self, polygon: Polygon) -> None:
+        self.placed.append(polygon)
+        self.bounds.append(polygon.bounds)
+        self.area_m2 += float(polygon.area)
+
+    def cover_at_least(self, world: World, target: float) -> bool:
+        """``obstacle_area_fraction(world) >= target`` for the world of the placed obstacles.
+
+        From the running sum of their areas: they are pairwise GAP_M apart, so their union's
+        area is that sum up to rounding; the union itself (whose cost grows with every
+        obstacle: 7 of the 12 s of a 70 m x 70 m world at density 0.18) is computed only when
+        the sum lies within 1e-9 of the target, so every decision is the union's."""
+        approx = self.area_m2 / (self.width_m * self.height_m)
+        if abs(approx - target) > 1e-9:
+            return approx >= target
+        return obstacle_area_fraction(world) >= target
 
     def fits(self, polygon: Polygon, anchored: bool = False) -> bool:
         """Inside the world (GAP_M from its edges unless anchored), clear of start and others."""
@@ -152,8 +173,8 @@ class _Layout:
         near = (x0 - GAP_M, y0 - GAP_M, x1 + GAP_M, y1 + GAP_M)  # closer than GAP_M
         return all(
             polygon.distance(other) >= GAP_M
-            for other in self.placed
-            if _boxes_overlap(near, other.bounds)
+            for other, box in zip(self.placed, self.bounds, strict=True)
+            if _boxes_overlap(near, box)
         )
 
 
@@ -178,8 +199,10 @@ def _random_wall(rng: np.random.Generator, spec: _Spec) -> tuple[Wall, Polygon, 
     )
     if anchored:  # starts on a boundary wall and runs inwards, perpendicular to it
         a0, a1 = (0.0, length) if rng.integers(2) else (along_max, along_max - length)
-    else:
-        a0 = _snap(rng.uniform(GAP_M, along_max - GAP_M - length))
+    else:  # free-standing: GAP_M clear of both boundary walls (a side of 8-9.6 m is shorter
+        # than the longest wall and both gaps: that wall is shortened to fit)
+        length = min(length, _snap(along_max - 2 * GAP_M))
+        a0 = _snap(rng.uniform(GAP_M, max(GAP_M, along_max - GAP_M - length)))
         a1 = round(a0 + length, 3)
     across = _snap(rng.uniform(GAP_M + 0.5, across_max - GAP_M - 0.5))
     if horizontal:
@@ -210,7 +233,7 @@ def _place(layout: _Layout, make: Callable[[], tuple[T, Polygon, bool]]) -> T | 
     for _ in range(PLACEMENT_TRIES):
         item, polygon, anchored = make()
         if layout.fits(polygon, anchored):
-            layout.placed.append(polygon)
+            layout.add(polygon)
             return item
     return None
 
@@ -236,7 +259,7 @@ def _attempt(rng: np.random.Generator, base: World, spec: _Spec) -> World | None
     target = rng.uniform(*spec.cover_target)
     boxes: list[Box] = []
     while len(boxes) < spec.boxes[1]:
-        if len(boxes) >= spec.boxes[0] and obstacle_area_fraction(world) >= target:
+        if len(boxes) >= spec.boxes[0] and layout.cover_at_least(world, target):
             break
         box = _place(layout, lambda: _random_box(rng, spec))
         if box is None:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import signal
 import subprocess
+import time
 
 import pytest
 
@@ -122,8 +123,9 @@ def test_traceback_only_at_debug_level(tmp_path):
     assert "Traceback" not in quiet.stderr and "Traceback" in loud.stderr
 
 
-def _interrupt(sig: int, tmp_path) -> subprocess.CompletedProcess:
-    """Start a long grid run into an existing finished run folder and send it ``sig``."""
+def _interrupt(sig: int, tmp_path, repeats: int = 1) -> subprocess.CompletedProcess:
+    """Start a long grid run into an existing finished run folder and send it ``sig``
+    (``repeats`` times, 20 ms apart: an impatient user, or ``timeout`` and systemd together)."""
     out = tmp_path / "run"
     first = bullet_search("run", *TINY_RUN, "--out", str(out), cwd=tmp_path)
     assert first.returncode == 0, first.stderr
@@ -159,15 +161,27 @@ def _interrupt(sig: int, tmp_path) -> subprocess.CompletedProcess:
         char = proc.stderr.read(1)
         assert char, "the run ended before it could be interrupted"
         seen += char
-    proc.send_signal(sig)
+    for k in range(repeats):
+        if k:
+            time.sleep(0.02)
+        if proc.poll() is None:
+            proc.send_signal(sig)
     _, err = proc.communicate(timeout=120)
     assert (out / "result.json").read_bytes() == before  # the old result is intact
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no temporary folder left
     return subprocess.CompletedProcess(proc.args, proc.returncode, "", err)
 
 
-@pytest.mark.parametrize("sig,status", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_interrupting_a_rerun_keeps_the_old_result(tmp_path, sig, status):
-    proc = _interrupt(sig, tmp_path)
+@pytest.mark.parametrize(
+    "sig,status,repeats",
+    [
+        (signal.SIGINT, 130, 1),
+        (signal.SIGTERM, 143, 1),
+        (signal.SIGINT, 130, 6),
+        (signal.SIGTERM, 143, 6),
+    ],
+)
+def test_interrupting_a_rerun_keeps_the_old_result(tmp_path, sig, status, repeats):
+    proc = _interrupt(sig, tmp_path, repeats)
     assert proc.returncode == status, proc.stderr
-    assert "Traceback" not in proc.stderr
+    assert "Traceback" not in proc.stderr and proc.stderr.count("bullet-search: ") == 1

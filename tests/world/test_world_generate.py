@@ -131,3 +131,27 @@ def test_density_sets_the_obstacle_cover(density):
 def test_bad_size_and_density_are_input_errors(kwargs, message):
     with pytest.raises(InputError, match=message):
         generate_world(1, **kwargs)
+
+
+@pytest.mark.parametrize(
+    ("size", "density"),
+    [((8.0, 8.0), None), ((8.0, 9.0), None), ((9.0, 8.0), None), ((8.0, 2000.0), 0.01)],
+)
+def test_the_smallest_and_the_thinnest_sizes_generate(size, density):
+    """8 m sides crashed (a free-standing 8 m wall and its gaps did not fit: numpy's 'high -
+    low < 0'), as did an 8 m x 2000 m world (its start area was drawn 10 m wide). Now walls
+    fit the side and the start area is at most half the shorter side; most seeds give a world,
+    the rest the generator's own one-line error."""
+    made = 0
+    for seed in range(6):
+        try:
+            world = generate_world(seed, size_m=size, density=density)
+        except InputError as exc:
+            assert "no valid world found" in str(exc)
+            continue
+        made += 1
+        assert (world.width_m, world.height_m) == size
+        assert max(world.start_area.size_m) <= max(2.0, min(size) / 2)
+        assert world_from_dict(world_to_dict(world), world.name) == world  # the loader's checks
+        assert sealed_free_cells(world) <= 4
+    assert made >= 4
