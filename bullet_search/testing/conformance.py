@@ -150,8 +150,8 @@ def check_strategy(
     """
     world = world if world is not None else conformance_world()
     registry = registry or default_registry()
-    tol = tolerances or TOLERANCES[backend]
     config = conformance_config(name, backend, robots, k, seed, steps=steps, **config_overrides)
+    tol = tolerances or TOLERANCES[backend]  # after the config: it names a bad backend
     be = backend_factory() if backend_factory is not None else make_backend(backend)
     try:
         sim = Simulation(config, world, be, registry)  # exactly as run() builds it

@@ -226,3 +226,13 @@ def test_bullet_bodies_stay_apart_in_a_meeting_crowd():
     assert report.meetings >= 1
     # the limit is two radii (0.3 m) less the slack of both (10 mm each); the filter keeps 2r + 3 cm
     assert report.min_robot_gap_m >= 0.3  # not even touching
+
+
+def test_bad_kit_arguments_are_one_line_input_errors() -> None:
+    """A plug-in author's typo: a misspelt backend was a KeyError from the tolerance table."""
+    from bullet_search.errors import InputError
+
+    with pytest.raises(InputError, match="unknown backend 'gird' \\(did you mean 'grid'\\?\\)"):
+        check_strategy("sos", "gird")
+    with pytest.raises(InputError, match="unknown strategy 'sso'"):
+        check_strategy("sso", "grid")
