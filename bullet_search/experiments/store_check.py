@@ -14,10 +14,13 @@ run when it is drawn (``codec.decode_series``, ``decode_explored``). Every probl
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
+
+if TYPE_CHECKING:  # store.py imports this module when it loads a run
+    from bullet_search.experiments.store import Store
 
 _NUMBER = "typeof({c}) IN ('integer', 'real') AND abs({c}) <= 1e9"
 
@@ -70,7 +73,7 @@ def _finite(value: Any) -> bool:
     )
 
 
-def check_result_dict(store: Any, run_hash: str, config: Any, data: Any) -> None:
+def check_result_dict(store: Store, run_hash: str, config: Any, data: Any) -> None:
     """config_json and result_json of one run: a valid config, a result with typed fields."""
     if not isinstance(config, dict):
         raise store.damaged(run_hash, "config_json is not a mapping")
@@ -93,7 +96,7 @@ def check_result_dict(store: Any, run_hash: str, config: Any, data: Any) -> None
         raise store.damaged(run_hash, "result_json and config_json count different robots")
 
 
-def check_store_rows(store: Any) -> None:
+def check_store_rows(store: Store) -> None:
     """Every ok run's columns and JSON that ``report`` reads (module docstring)."""
     conn = store.conn
     for sql, what in (
