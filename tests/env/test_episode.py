@@ -36,6 +36,10 @@ def test_write_run_folder_has_the_cli_files(tmp_path: Path) -> None:
     series = (folder / "series.csv").read_text().splitlines()
     assert len(series) == 1 + 41 * 3  # header + (steps + 1) x robots
     assert json.loads((folder / "env.json").read_text())["env_options"]["action_mode"] == "heading"
+    # and `render` (which checks a folder against config.json and result.json) replays it
+    video = tmp_path / "replay.mp4"
+    assert main(["render", str(folder), "--out", str(video), "--quiet"]) == 0
+    assert video.stat().st_size > 1000
 
 
 def test_recorded_episodes_appear_in_report(tmp_path: Path, capsys) -> None:
