@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from bullet_search.config import RunConfig
+from bullet_search.simulation.npz import load_npz, read_explored
 from bullet_search.simulation.result import Series
 
 FLOAT_FIELDS = frozenset(f.name for f in dataclasses.fields(RunConfig) if "float" in str(f.type))
@@ -62,22 +63,6 @@ def _npz(**arrays: Any) -> bytes:
     return buf.getvalue()
 
 
-MAX_ARRAY_BYTES = 500_000_000
-"""Largest array a blob may unpack to (a 64-robot, 10^5-step series' poses are ~ 77 MB)."""
-
-
-def _load_npz(blob: bytes) -> dict[str, np.ndarray]:
-    """The arrays of an npz blob; ValueError for anything else (or one that unpacks too big)."""
-    if not isinstance(blob, bytes):
-        raise ValueError(f"not a blob but {type(blob).__name__}")
-    with np.load(io.BytesIO(blob), allow_pickle=False) as data:
-        if not hasattr(data, "files"):
-            raise ValueError("not an npz archive")
-        if any(i.file_size > MAX_ARRAY_BYTES for i in data.zip.infolist()):
-            raise ValueError(f"an array unpacks to more than {MAX_ARRAY_BYTES:,} bytes")
-        return {name: data[name] for name in data.files}
-
-
 def encode_series(series: Series) -> bytes:
     """Pack a run's per-step series (coverage, sensed, union, interrupted, poses)."""
     return _npz(
@@ -92,7 +77,7 @@ def encode_series(series: Series) -> bytes:
 def decode_series(blob: bytes) -> Series:
     """Unpack ``encode_series`` (integers back to int64, poses to float64); ValueError or
     KeyError when the blob is not one (arrays missing, of other shapes, non-finite poses)."""
-    d = _load_npz(blob)
+    d = load_npz(blob)
     poses = d["poses"]
     if poses.ndim != 3 or poses.shape[2] != 3 or poses.shape[0] < 1 or poses.shape[1] < 1:
         raise ValueError(f"series: poses of shape {poses.shape}, expected (T+1, N, 3)")
@@ -122,16 +107,6 @@ def encode_explored(coverage_owner: np.ndarray, obstacles: np.ndarray, cell_m: f
 
 
 def decode_explored(blob: bytes) -> tuple[np.ndarray, np.ndarray, float]:
-    """``(coverage_owner, obstacles, cell_m)`` from ``encode_explored``; ValueError or KeyError
-    when the blob is not one (grids of two shapes or not whole numbers, no positive cell size)."""
-    d = _load_npz(blob)
-    owner, obstacles, cell_m = d["coverage_owner"], d["obstacles"], float(d["cell_m"])
-    if owner.ndim != 2 or owner.shape != obstacles.shape or owner.size == 0:
-        raise ValueError("explored: grids of different shapes")
-    if owner.dtype.kind not in "iu" or obstacles.dtype.kind not in "iub":
-        raise ValueError("explored: grids that are not whole numbers")
-    if int(owner.min()) < -1 or int(owner.max()) > np.iinfo(np.int16).max:
-        raise ValueError("explored: owners that are not -1 or a robot id")
-    if not (np.isfinite(cell_m) and cell_m > 0):
-        raise ValueError(f"explored: cell_m {cell_m!r} is not a positive number")
-    return owner.astype(np.int16), obstacles.astype(bool), cell_m
+    """``(coverage_owner, obstacles, cell_m)`` from ``encode_explored``: the run folder's
+    explored.npz layout, read and checked by ``simulation.npz.read_explored``."""
+    return read_explored(blob)

@@ -42,6 +42,7 @@ from bullet_search.experiments.codec import (
     decode_explored,
     decode_series,
 )
+from bullet_search.experiments.store_check import check_result_dict
 from bullet_search.experiments.store_file import (
     check_path,
     open_connection,
@@ -339,8 +340,6 @@ class Store:
             raise InputError(f"run {run_hash}: not in {self.path}")
         if row[4] != "ok":
             raise InputError(f"run {run_hash[:12]}: failed, it has no result")
-        from bullet_search.experiments.store_check import check_result_dict
-
         config = self.decode_json(run_hash, "config_json", row[0])
         data = self.decode_json(run_hash, "result_json", row[1])
         check_result_dict(self, run_hash, config, data)

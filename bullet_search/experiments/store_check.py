@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 
-if TYPE_CHECKING:  # store.py imports this module when it loads a run
+if TYPE_CHECKING:  # store.py imports this module
     from bullet_search.experiments.store import Store
 
 _NUMBER = "typeof({c}) IN ('integer', 'real') AND abs({c}) <= 1e9"

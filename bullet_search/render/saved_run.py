@@ -7,13 +7,13 @@ A run folder may come from anywhere (another machine, an older version, a hand e
 agreeing with config.json (strategy, backend, robots, seed); series.csv one row per step and
 robot, exactly as many as result.json's ``steps_run`` and ``n_robots`` say
 (``simulation.outputs.read_series_csv``), every pose inside the map's rectangle (give or take
-a metre); explored.npz two grids of one shape, the owner grid holding robot ids or -1.
+a metre); explored.npz two grids of one shape, the owner grid holding robot ids or -1
+(``simulation.npz.read_explored``, which also reads the sweep store's explored blobs).
 """
 
 from __future__ import annotations
 
 import json
-import math
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,11 +24,9 @@ import numpy as np
 from bullet_search.config import BACKENDS, RunConfig, default_of
 from bullet_search.errors import InputError
 from bullet_search.render.overlays import Overlays, parse_overlays
+from bullet_search.simulation.npz import read_explored
 
 RUN_FILES = ("config.json", "result.json", "series.csv", "explored.npz")
-
-MAX_NPZ_BYTES = 200_000_000
-"""Largest uncompressed array in explored.npz (a 50-million-cell grid is 100 MB as int16)."""
 
 POSE_SLACK_M = 1.0
 """How far outside the map's rectangle a saved pose may lie (robots stay inside the walls)."""
@@ -108,22 +106,6 @@ def check_result(result: dict[str, Any], config: RunConfig) -> None:
             )
 
 
-def check_grids(owner: np.ndarray, obstacles: np.ndarray, cell_m: float, n_robots: int) -> None:
-    """explored.npz: two grids of one shape, owners -1 or a robot id, a positive cell size."""
-    if owner.ndim != 2 or owner.shape != obstacles.shape or owner.size == 0:
-        raise InputError("explored.npz: grids differ in shape")
-    if owner.dtype.kind not in "iub" or obstacles.dtype.kind not in "iub":
-        raise InputError("explored.npz: grids must hold whole numbers")
-    if owner.size and (int(owner.min()) < -1 or int(owner.max()) >= n_robots):
-        raise InputError(
-            f"explored.npz: coverage_owner must hold -1 or robot ids 0..{n_robots - 1}"
-        )
-    if obstacles.size and (int(obstacles.min()) < 0 or int(obstacles.max()) > 1):
-        raise InputError("explored.npz: obstacles must hold 0 or 1")
-    if not (math.isfinite(cell_m) and cell_m > 0):
-        raise InputError(f"explored.npz: cell_m must be a positive number, got {cell_m!r}")
-
-
 def check_series(series: dict[str, np.ndarray], result: dict[str, Any], extent_m: tuple) -> None:
     """series.csv's steps and robots as result.json counts them; poses inside the map."""
     poses = series["poses"]
@@ -158,12 +140,7 @@ def load_saved_run(run_dir: Path) -> SavedRun:
             config = json.loads((run_dir / "config.json").read_text())
             result = json.loads((run_dir / "result.json").read_text())
             series = read_series_csv(run_dir / "series.csv")
-            with np.load(run_dir / "explored.npz") as npz:
-                if any(i.file_size > MAX_NPZ_BYTES for i in npz.zip.infolist()):
-                    raise InputError("explored.npz is too large")
-                owner = np.asarray(npz["coverage_owner"])
-                obstacles = np.asarray(npz["obstacles"])
-                cell_m = float(npz["cell_m"])
+            owner, obstacles, cell_m = read_explored(run_dir / "explored.npz")
         except InputError:
             raise
         except (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile) as exc:
@@ -178,7 +155,8 @@ def load_saved_run(run_dir: Path) -> SavedRun:
         if absent:
             raise InputError(f"config.json: missing {', '.join(absent)}")
         check_result(result, run_config)
-        check_grids(owner, obstacles, cell_m, result["n_robots"])
+        if int(owner.max()) >= result["n_robots"]:
+            raise InputError(f"explored.npz: owners beyond robot ids 0..{result['n_robots'] - 1}")
         rows, cols = owner.shape
         check_series(series, result, (cols * cell_m, rows * cell_m))
     except InputError as exc:
@@ -189,7 +167,7 @@ def load_saved_run(run_dir: Path) -> SavedRun:
         result,
         series["poses"],
         series["coverage_cells"],
-        owner.astype(np.int16),
-        obstacles.astype(bool),
+        owner,
+        obstacles,
         cell_m,
     )

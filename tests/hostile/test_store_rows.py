@@ -105,9 +105,9 @@ def test_the_undamaged_store_reports_and_loads(capsys, tmp_path, good_db):
 
 
 def test_a_blob_that_unpacks_too_big_is_refused(capsys, tmp_path, good_db, monkeypatch):
-    from bullet_search.experiments import codec
+    from bullet_search.simulation import npz
 
-    monkeypatch.setattr(codec, "MAX_ARRAY_BYTES", 100)  # the runs' poses are 13 x 3 x 3 x 4 bytes
+    monkeypatch.setattr(npz, "MAX_ARRAY_BYTES", 100)  # the runs' poses are 13 x 3 x 3 x 4 bytes
     out = tmp_path / "report"
     assert main(["report", "--db", str(good_db), "--out", str(out), "--no-videos", "-q"]) == 2
     err = capsys.readouterr().err
