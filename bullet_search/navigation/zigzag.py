@@ -307,7 +307,10 @@ class ZigzagCoverer:
         reach = length * self.cell_m if t_hit is None else t_hit * self.cell_m
         reach -= _EPS
         along = np.hypot(*(pts[:n_in] - pts[0]).T)
-        last = int(np.flatnonzero(along <= reach)[-1])
+        # none within reach: the lane enters a blocked cell at once (its first point lies on
+        # the edge of that cell, whose neighbour holds the point: world1, N = 10, seed 0)
+        within = np.flatnonzero(along <= reach)
+        last = int(within[-1]) if within.size else 0
         if last == 0:
             return target.reshape(1, 2)
         return np.array([target, pts[last]])

@@ -239,3 +239,15 @@ def test_restart_nearest_turns_the_pattern_before_it_begins_only():
     assert not cov.restart_nearest(np.array([8.0, 4.0]))  # already nearest
     cov.advance()
     assert not cov.restart_nearest(np.array([0.0, 0.0]))  # begun: kept
+
+
+def test_lane_run_from_a_point_on_a_cell_edge_next_to_a_blocked_cell():
+    """A lane point exactly on a cell edge, the lane heading into a blocked cell at once: the
+    run is the point alone (it raised IndexError: world1, N = 10, seed 0, one placement)."""
+    known = np.full((40, 80), FREE, dtype=np.uint8)
+    known[20, 39] = OCCUPIED  # x 1.95-2.00 m, y 1.00-1.05 m: just left of the point
+    cov = ZigzagCoverer(Region(0.5, 0.5, 3.0, 1.0), SPACING, CELL, (3.0, 1.0))
+    cov.lanes = [np.array([[2.0, 1.0], [1.99, 1.0], [1.8, 1.0], [1.6, 1.0]])]
+    path = cov.next_path((2.2, 1.0), known)
+    assert path is not None and path.shape == (1, 2)
+    assert path[0] == pytest.approx([2.0, 1.0])
