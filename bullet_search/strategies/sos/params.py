@@ -114,6 +114,12 @@ class SOSParams(FrontierParams):
     fresh_min_steps: int = param(
         40, ge=0, le=10_000_000, doc="less time left than this: no fresh region, roam"
     )
+    way_overlap: float = param(
+        1.0,
+        ge=0,
+        le=100,
+        doc="meeting regions: cost per metre of a way in the swath of another's way (0: none)",
+    )
     meeting_accept: str = param(
         "any",
         choices=("any", "worth"),

@@ -50,6 +50,7 @@ def candidate_regions(
     bounds_m: tuple[float, float, float, float] | None = None,
     max_radius_m: float | None = None,
     max_bad_share: float = 1.0,
+    way_overlap: float = 0.0,
 ) -> list[Region]:
     """The leader's P fresh regions at a meeting (docs/coordination.md), unowned.
 
@@ -60,9 +61,11 @@ def candidate_regions(
     within the margin m of a ``forbidden`` region (the history: regions assigned to others);
     the rest are ranked by the module's driving cost (distance from the meeting point + bad
     fraction * area / 2r, see the module docstring) and picked greedily, each pick rejecting
-    the candidates within m of it. The search radius starts at
-    (long side + m) * (1 + ceil(sqrt(P))) and doubles (up to twice) until P regions fit;
-    ``max_radius_m`` fixes it. Deterministic: ties keep the generation order.
+    the candidates within m of it and, with ``way_overlap`` w > 0, adding to every candidate's
+    cost w x the metres its straight way from the meeting point runs in the swath of the
+    pick's way (``candidates.shared_way_m``: robots leaving together in convoy). The search
+    radius starts at (long side + m) * (1 + ceil(sqrt(P))) and doubles (up to twice) until P
+    regions fit; ``max_radius_m`` fixes it. Deterministic: ties keep the generation order.
 
     ``bounds_m`` (xmin, ymin, xmax, ymax) optionally confines regions to a known box; robots
     normally do not know the world's extent, so it defaults to None and regions may extend
@@ -87,6 +90,7 @@ def candidate_regions(
         n_angles=int(n_angles),
         bounds_m=bounds_m,
         max_bad_share=float(max_bad_share),
+        way_overlap=float(way_overlap),
     )
     return placement.place(int(count), max_radius_m)
 

@@ -176,6 +176,7 @@ class SOSStrategy(Strategy):
                 aspects=tuple(self.params["aspects"]),
                 lane_spacing_m=2.0 * c.r_m,
                 max_bad_share=max_bad,
+                way_overlap=float(self.params["way_overlap"]),
             )
             return regions, assign_regions(positions, regions)
 

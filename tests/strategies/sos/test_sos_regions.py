@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from bullet_search.strategies.sos.candidates import shared_way_m
 from bullet_search.strategies.sos.formulas import (
     augmented_area_cells,
     margin_time_steps,
@@ -168,12 +169,15 @@ def _random_setting(seed):
     return meeting, soft, obstacles, forbidden
 
 
+@pytest.mark.parametrize("way_overlap", [0.0, 1.0])
 @pytest.mark.parametrize("seed", [0, 1, 2, 3, 4])
-def test_candidate_regions_never_overlap_each_other_or_history(seed):
+def test_candidate_regions_never_overlap_each_other_or_history(seed, way_overlap):
     meeting, soft, obstacles, forbidden = _random_setting(seed)
     area = 21696.637 * CELL**2
     margin = 2.0
-    regions = candidate_regions(meeting, 8, area, margin, 1.0, soft, obstacles, forbidden, CELL)
+    regions = candidate_regions(
+        meeting, 8, area, margin, 1.0, soft, obstacles, forbidden, CELL, way_overlap=way_overlap
+    )
     assert len(regions) == 8
     for i, a in enumerate(regions):
         assert a.area_m2 == pytest.approx(area)
@@ -191,6 +195,44 @@ def test_candidate_regions_avoid_soft_obstacles():
     assert regions[0].x_m >= 5.0 - 1e-9  # lies entirely in the unexplored east half
     assert regions[0].x_m <= 5.0 + 2 * CELL  # and as near as it can be
     assert soft[regions[0].mask(shape, CELL)].sum() == 0
+
+
+def test_shared_way_is_the_swath_overlap_in_metres_of_driving():
+    """L = min(a, b, w / sin theta) ahead of the start; L - L^2 sin theta / (2w) metres."""
+    w = 2.0
+    ways = np.array([[10.0, 0.0], [0.0, 7.0], [-3.0, 0.5], [0.0, 0.0], [10.0 * 0.75**0.5, 5.0]])
+    shared = shared_way_m(ways, np.array([4.0, 0.0]), w)
+    # collinear: the whole shorter way; a right angle or more: nothing; no way: nothing
+    assert shared[:4] == pytest.approx([4.0, 0.0, 0.0, 0.0])
+    # 30 degrees (sin 1/2) against a 10 m way at 0 degrees: closer than w for 4 m, 4 - 16 / 8
+    assert shared_way_m(ways[4:], np.array([10.0, 0.0]), w) == pytest.approx([2.0])
+    assert shared_way_m(ways, np.zeros(2), w) == pytest.approx(np.zeros(5))
+
+
+def _ways_from(anchor, regions):
+    a = np.asarray(anchor, dtype=float)
+    near = [np.clip(a, [r.x_m, r.y_m], [r.x2_m, r.y2_m]) for r in regions]
+    return np.array(near) - a
+
+
+def test_way_overlap_spreads_the_ways_of_a_meeting_at_a_wall():
+    """Robots met 2 m from the south wall and explored 2 m round: with the convoy term the
+    eight regions' ways from the meeting point share fewer metres, margins kept."""
+    rows, cols = np.mgrid[0:600, 0:480]
+    soft = (cols * CELL - 12.0) ** 2 + (rows * CELL - 2.0) ** 2 <= 4.0
+    totals = {}
+    for w in (0.0, 1.0):
+        regions = candidate_regions(
+            (12.0, 2.0), 8, 45.0, 2.0, 1.0, soft, None, [], CELL, way_overlap=w
+        )
+        assert len(regions) == 8
+        for i, a in enumerate(regions):
+            assert all(a.separation_m(b) >= 2.0 - 1e-9 for b in regions[i + 1 :])
+        ways = _ways_from((12.0, 2.0), regions)
+        totals[w] = sum(
+            shared_way_m(ways[j : j + 1], ways[i], 2.0)[0] for i in range(8) for j in range(i)
+        )
+    assert totals[1.0] < totals[0.0] - 1.0
 
 
 def test_candidate_regions_margin_must_be_at_least_2r():
