@@ -8,10 +8,12 @@ candidate rectangle by an *equivalent driving cost in metres*::
 where ``bad_fraction`` is the fraction of the rectangle's cells that are soft obstacles or known
 obstacles and ``lane_width = 2 r``: zigzagging over a wasted area A_w with lanes 2r apart costs
 A_w / (2r) metres of driving (eq. 7), so both terms are metres a robot spends without sensing new
-cells. Robots do not know the world's extent: a cell outside the grid counts as unknown (not
-bad), unless a ``known_mask`` is given, in which case an outside cell counts as bad when the
-grid edge cell next to it is known -- the robot has been close enough to sense the boundary wall
-there ("boundaries can be detected when encountered").
+cells. At a meeting each pick adds a third, ``way_overlap`` x ``shared_way_m``: the metres a
+candidate's straight way from the anchor would run in the swath of the pick's way (robots that
+leave together must not travel in convoy). Robots do not know the world's extent: a cell
+outside the grid counts as unknown (not bad), unless a ``known_mask`` is given, in which case an
+outside cell counts as bad when the grid edge cell next to it is known -- the robot has been
+close enough to sense the boundary wall there ("boundaries can be detected when encountered").
 """
 
 from __future__ import annotations

@@ -21,16 +21,20 @@ departure this code once made is a named *variant* that a run switches on with `
 Where the paper is silent the choice is written down here and in ``docs/paper-map.md``:
 ``world_extent="sensed"`` follows "boundaries can be detected when encountered" (a side is known
 once any cell of it was sensed); ``reassign="fresh"`` is Algorithm 2 ("gets the exploration
-region X_j" for every member); ``travel="bug"`` is "straight lines ... avoiding obstacles or soft
-obstacles" with Distance Bug, B = C U Z crossed "only if it would otherwise be trapped" (no path
-that avoids B exists within ``travel_bug_steps``); ``fresh_reach_share=1.0`` refuses a fresh
-region only when merely reaching it would take all the time left ("based on the remaining search
-time"); ``margin_layout="own"``: every region X_i has its own margin M_i of width m (eq. 10's
-M_i U X_i), so two neighbours are 2m apart. Roaming (no fresh region can be placed, or too
-little time is left; a phase the paper does not describe) is frontier exploration with Z counted
-as explored, its goals chosen by information gain and re-planned every 4 steps as ARS's are
-(``selection="gain"``, ``replan_steps=4``; nearest-frontier roaming, ``selection="nearest"``,
-``replan_steps=30``, covered about one point less at N = 8 and 10, docs/paper-map.md).
+region X_j" for every member); ``travel="bug"`` is "straight lines ... avoiding obstacles or
+soft obstacles" with Distance Bug, B = C U Z crossed "only if it would otherwise be trapped" (no
+path that avoids B exists within ``travel_bug_steps``); ``fresh_reach_share=1.0`` refuses a
+fresh region only when merely reaching it would take all the time left ("based on the remaining
+search time"); ``margin_layout="own"``: every region X_i has its own margin M_i of width m (eq.
+10's M_i U X_i), so two neighbours are 2m apart; ``way_overlap=1``: the leader's greedy
+placement prices, in the driving metres of its cost, the stretch of each region's straight way
+from the meeting point that runs in the swath of an already placed region's way, so the members
+do not leave in convoy (``candidates.shared_way_m``; 0 is the placement by distance alone).
+Roaming (no fresh region can be placed, or too little time is left; a phase the paper does not
+describe) is frontier exploration with Z counted as explored, its goals chosen by information
+gain and re-planned every 4 steps as ARS's are (``selection="gain"``, ``replan_steps=4``;
+nearest-frontier roaming, ``selection="nearest"``, ``replan_steps=30``, covered about one point
+less at N = 8 and 10, docs/paper-map.md).
 
 Validated by ``strategies.params.parse_params``; ``margin_cells`` is checked against the run's
 sensing range by ``sos_params`` (m >= 2r, paper section III-E).
