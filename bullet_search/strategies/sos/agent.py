@@ -9,22 +9,13 @@ An ``SOSAgent`` always owns one exploration region X_i and works through phases:
              Distance Bug round obstacles and B = C U Z, crossed only when trapped); a region that
              turns out inaccessible on the way (beyond a wall, explored, obstacles) is given up
              before arriving;
-``remnants`` when the pattern ends: seeds sampled uniformly over X_i (from the run's
-             generator) estimate what is still unexplored and accessible; if it is worth the
-             time left (``worth_covering``) the robot visits those seeds, nearest first, then
-             samples again (at most ``seed_rounds`` rounds); a seed whose unknown pocket is
-             smaller than half what the trip there could sense is dropped
-             (``remnants.worth_the_trip``: slivers between lane ends are not worth crossing
-             the region for);
-``margin``   otherwise it picks a fresh region in the direction of the complement of its soft
-             obstacles B = C U Z (``fresh_region_direction`` / ``fresh_region``: the X_3 case)
-             and, when X_i was partly inaccessible, first explores the strip of its margin
-             facing that way (``margins``), budgeting its sweep time (at most tau0, eq. 9)
-             before sizing the fresh region (eq. 7);
-``roam``     when too little time is left for a fresh region, or none can be placed within
-             reach (``fresh_reach_share`` of the time left): frontier goals by information
-             gain, with Z counted as explored (``Roamer``) -- a phase the paper does not
-             describe;
+``remnants`` when the pattern ends, seeds sampled over X_i show what is still unexplored and
+             accessible; the robot visits those worth the trip, nearest first (``remnants``);
+``margin``   else a fresh region towards the complement of B = C U Z (the X_3 case), through
+             the strip of its margin facing it when X_i was partly inaccessible (``fresh``);
+``roam``     else (too little time, no room within reach): frontier goals by information gain
+             with Z counted as explored (``Roamer``), a phase the paper does not describe.
+             Which of the three follows a region, and why: ``succession``;
 ``done``     nothing accessible is left: stand still.
 
 At start the robot takes an initial region of area A(tau) containing its start and lying ahead
@@ -61,13 +52,13 @@ from bullet_search.strategies.base import (
 )
 from bullet_search.strategies.sos.coverer import SOSCoverer
 from bullet_search.strategies.sos.drive import PatternDriver
-from bullet_search.strategies.sos.extent import open_share, sides_of
+from bullet_search.strategies.sos.extent import sides_of
 from bullet_search.strategies.sos.formulas import (
     augmented_area_cells,
     margin_time_steps,
     region_area_cells,
 )
-from bullet_search.strategies.sos.fresh import FreshPlanner, Roamer
+from bullet_search.strategies.sos.fresh import FreshPlan, Roamer
 from bullet_search.strategies.sos.knowledge import Interference
 from bullet_search.strategies.sos.margins import rect_dict
 from bullet_search.strategies.sos.params import SOSParams
@@ -77,27 +68,14 @@ from bullet_search.strategies.sos.planning import (
     world_inset_m,
 )
 from bullet_search.strategies.sos.region import Region, region_entry
-from bullet_search.strategies.sos.remnants import TRIP_SHARE, RemnantVisits, remnant_seeds
+from bullet_search.strategies.sos.remnants import TRIP_SHARE, RemnantVisits
 from bullet_search.strategies.sos.shapes import initial_region
+from bullet_search.strategies.sos.succession import Fresh, Remnants, Succession, inaccessible
 from bullet_search.strategies.sos.travel import Navigator
 from bullet_search.strategies.sos.watch import ProgressWatch
 
 REGION_KINDS = ("initial", "meeting", "fresh")
 REMNANT_TRIP_SHARE: float | None = TRIP_SHARE  # None: every remnant seed is visited
-COUNTED = (  # the per-robot counters ``SOSStrategy.outputs`` also sums over the team
-    "fresh_regions",
-    "margins",
-    "trapped_crossings",
-    "path_repairs",
-    "soft_crossings",
-    "intrusion_steps",
-    "remnant_rounds",
-    "roam_starts",
-    "stuck",
-    "no_progress_replans",
-    "travel_steps",
-    "idle_steps",
-)
 
 
 class SOSAgent(Agent):
@@ -131,16 +109,12 @@ class SOSAgent(Agent):
         self.coverer: SOSCoverer | None = None
         self.margin_coverer: SOSCoverer | None = None
         self.visits = RemnantVisits(ctx, int(params["block_cells"]), REMNANT_TRIP_SHARE)
-        self.seed_rounds = 0
+        self.succession = Succession(robot_id, ctx, rng, params, margin_m, self.separation_m)
         self.own_regions: list[Region] = []  # non-initial regions of this robot (never dropped)
         self.records: list[dict] = []
         self.margin_records: list[dict] = []
-        self.fresh = FreshPlanner(ctx, params, margin_m, self.separation_m)
         self.roamer: Roamer | None = None
-        self.remnant_rounds = 0
-        self.fresh_regions = 0
         self.roam_starts = 0
-        self.fresh_refused: dict[str, int] = {}  # why no fresh region was taken, by reason
         self.travel_steps = 0  # steps travelling to a region (farther than r/2 from it)
         self.idle_steps = 0  # steps with no path to follow
         self.phase_steps: dict[str, int] = {}  # steps decided per phase ("travel": to a region)
@@ -150,7 +124,6 @@ class SOSAgent(Agent):
         self._last_pos = np.full(2, np.inf)
         self._followed = False
         self._begun_step = -1
-        self._fresh_step = -1
         self.sides = (False, False, False, False)  # world edges sensed (planning.known_sides)
         self.extent = self.sides  # edges the robot plans with (all four: world_extent "map")
 
@@ -169,7 +142,7 @@ class SOSAgent(Agent):
         self.coverer = None
         self.margin_coverer = None
         self.visits.start(np.zeros((0, 2)))
-        self.seed_rounds = 0
+        self.succession.new_region()
         self.nav.clear()
         self.phase = "begin"
 
@@ -318,18 +291,6 @@ class SOSAgent(Agent):
             bug_max_steps=int(self.params["bug_max_steps"]),
         )
 
-    def _out_of_reach(self, region: Region, view: RobotView) -> bool:
-        """Whether merely getting to the region would take more than ``fresh_reach_share`` of
-        the time left (straight-line distance at full speed): then it is not worth the trip."""
-        steps = region.distance_to_m(view.xy_m) / self.step_m
-        return steps > float(self.params["fresh_reach_share"]) * self._time_left(view.step)
-
-    def _inaccessible(self, region: Region, view: RobotView) -> bool:
-        """Inaccessible after all: beyond a sensed wall, explored by others or obstacles, less
-        than ``min_fraction`` of it left to cover."""
-        share = open_share(region, view.map.cells, self.cell_m, self.extent)
-        return share < float(self.params["min_fraction"])
-
     def _travelling_to_nothing(self, view: RobotView) -> bool:
         """On the way to the region (at its start and every 10 steps): is it still worth it?
         If not, it is done without the trip."""
@@ -338,7 +299,9 @@ class SOSAgent(Agent):
             return False
         if view.step % 10 and view.step != self._begun_step:
             return False
-        return self._inaccessible(region, view)
+        return inaccessible(
+            region, view, self.cell_m, self.extent, float(self.params["min_fraction"])
+        )
 
     def _cover(self, view: RobotView) -> Action | None:
         assert self.coverer is not None
@@ -359,38 +322,30 @@ class SOSAgent(Agent):
             self.phase = "begin"
         return action
 
-    def _time_left(self, step: int) -> float:
-        return float(self.ctx.tau_steps - step)
-
     def _region_done(self, view: RobotView, seeds: bool = True) -> None:
-        """The pattern ended: seeds decide between the remnants and a fresh region (III-B).
+        """The pattern ended: its remnants, a fresh region or roaming (``succession.py``).
 
-        ``seeds=False``: the region turned out inaccessible before the robot got there: straight
-        to a fresh one.
+        ``seeds=False``: the region turned out inaccessible before the robot got there.
         """
         assert self.region is not None
-        p = self.params
-        if seeds and self.seed_rounds < int(p["seed_rounds"]):
-            points = remnant_seeds(
-                self.region,
-                view,
-                self.rng,
-                self.masks.z,
-                seeds=int(p["seeds"]),
-                min_fraction=float(p["min_fraction"]),
-                time_left=self._time_left(view.step),
-                lane_m=self.lane_m,
-                step_m=self.step_m,
-                fresh_overhead_steps=2.0 * self.margin_m / self.step_m,
-            )
-            if points is not None:
-                self.seed_rounds += 1
-                self.remnant_rounds += 1
-                self.visits.start(points)
-                self.nav.clear()
-                self.phase = "remnants"
-                return
-        self._seek_fresh(view)
+        outcome = self.succession.after(
+            view,
+            self.region,
+            self.coverer,
+            self.masks,
+            list(self.knowledge.regions.values()),
+            self.own_regions,
+            self.extent,
+            seeds,
+        )
+        if isinstance(outcome, Remnants):
+            self.visits.start(outcome.points)
+            self.nav.clear()
+            self.phase = "remnants"
+        elif isinstance(outcome, Fresh):
+            self._take_fresh(outcome.plan, view)
+        else:
+            self._start_roam()
 
     def _drop_remnant(self) -> None:
         self.visits.drop_target()
@@ -411,38 +366,9 @@ class SOSAgent(Agent):
         self._region_done(view)
         return None
 
-    def _seek_fresh(self, view: RobotView) -> None:
-        """A fresh region towards the complement of B = C U Z, through the margin (III-A, E);
-        roaming instead when too little time is left or no region fits within reach."""
+    def _take_fresh(self, plan: FreshPlan, view: RobotView) -> None:
+        """Make the fresh region X_i; first the margin strip facing it, if the plan has one."""
         step = view.step
-        if self._time_left(step) < float(self.params["fresh_min_steps"]) or (
-            self._fresh_step == step
-        ):
-            self._refuse("time" if self._fresh_step != step else "again")
-            return
-        self._fresh_step = step
-        plan = self.fresh.plan(
-            view,
-            self.robot_id,
-            self.region,
-            list(self.knowledge.regions.values()),
-            self.own_regions,
-            self.masks,
-            self._partly_inaccessible(view),
-        )
-        reason = (
-            "no_room"
-            if plan is None
-            else "inaccessible"
-            if self._inaccessible(plan.region, view)
-            else "out_of_reach"
-            if self._out_of_reach(plan.region, view)
-            else None
-        )
-        if reason is not None or plan is None:
-            self._refuse(reason or "no_room")  # no room near enough: explore what is left
-            return
-        self.fresh_regions += 1
         self.assign(plan.region, "fresh", step, margin_m=self.margin_m)
         if plan.strip is not None:
             self.margin_records.append(
@@ -456,27 +382,6 @@ class SOSAgent(Agent):
             )
             self.margin_coverer = self._coverer(plan.strip, view.xy_m)
             self.phase = "margin"
-
-    def _partly_inaccessible(self, view: RobotView) -> bool:
-        """Whether X_i turned out partly inaccessible (section III-A): it reaches beyond the
-        grid, or its zigzag skipped lane points (obstacles, outside, enclosed)."""
-        region = self.region
-        if region is None:
-            return False
-        rows, cols = view.map.cells.shape
-        outside = (
-            region.x_m < 0.0
-            or region.y_m < 0.0
-            or region.x2_m > cols * self.cell_m
-            or region.y2_m > rows * self.cell_m
-        )
-        skipped = self.coverer is not None and len(self.coverer.zigzag.skipped) > 0
-        return outside or skipped
-
-    def _refuse(self, reason: str) -> None:
-        """No fresh region (``reason``): roam instead; counted per reason."""
-        self.fresh_refused[reason] = self.fresh_refused.get(reason, 0) + 1
-        self._start_roam()
 
     def _start_roam(self) -> None:
         if self.roamer is None:
@@ -504,21 +409,22 @@ class SOSAgent(Agent):
     def stats(self) -> dict[str, int]:
         """The counters reported in ``outputs`` (module docstring)."""
         k = self.knowledge
+        succ = self.succession
         return {
-            "fresh_regions": self.fresh_regions,
+            "fresh_regions": succ.fresh_regions,
             "margins": len(self.margin_records),
             "trapped_crossings": self.nav.trapped_crossings,
             "path_repairs": self.nav.repairs,
             "soft_crossings": k.crossings,
             "intrusion_steps": k.intrusion_steps,
             "excused_steps": k.excused_steps,
-            "remnant_rounds": self.remnant_rounds,
+            "remnant_rounds": succ.remnant_rounds,
             "roam_starts": self.roam_starts,
             "stuck": self.stuck,
             "no_progress_replans": self.no_progress_replans,
             "travel_steps": self.travel_steps,
             "idle_steps": self.idle_steps,
-            **{f"fresh_refused_{k}": v for k, v in sorted(self.fresh_refused.items())},
+            **{f"fresh_refused_{r}": v for r, v in sorted(succ.refused.items())},
         }
 
     def snapshot(self) -> dict[str, Any]:

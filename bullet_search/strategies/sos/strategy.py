@@ -26,7 +26,7 @@ histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algori
    what makes assignments uneven near walls (its X_3). Regions may still stick out of the world
    when it is full (k = 0.6 with N = 8: regions and margins take about all of it). With the
    variant ``meeting_accept="worth"`` candidates more than 1 - ``min_fraction`` bad are not
-   placed (the robot's own ``SOSAgent._inaccessible`` test).
+   placed (the robot's own ``succession.inaccessible`` test).
 4. **Assignment**: the Hungarian algorithm (``min_cost_assignment``) minimises the total
    distance from each robot to the corner of its region where its zigzag starts.
 5. Each member's region goes into the fused history (kind "region", with the step and
@@ -53,7 +53,7 @@ from bullet_search.coordination.fusion import History
 from bullet_search.coordination.meetings import Meeting
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
-from bullet_search.strategies.sos.agent import COUNTED, SOSAgent
+from bullet_search.strategies.sos.agent import SOSAgent
 from bullet_search.strategies.sos.candidates import PlacementError
 from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
 from bullet_search.strategies.sos.formulas import region_area_cells
@@ -78,6 +78,21 @@ PLUS: tuple[tuple[str, Any], ...] = (  # sos-plus: the variants that helped (doc
     ("reassign", "keep"),
     ("travel", "dijkstra"),
     ("margin_layout", "shared"),
+)
+
+COUNTED = (  # the per-robot counters (``SOSAgent.stats``) ``outputs`` also sums over the team
+    "fresh_regions",
+    "margins",
+    "trapped_crossings",
+    "path_repairs",
+    "soft_crossings",
+    "intrusion_steps",
+    "remnant_rounds",
+    "roam_starts",
+    "stuck",
+    "no_progress_replans",
+    "travel_steps",
+    "idle_steps",
 )
 
 

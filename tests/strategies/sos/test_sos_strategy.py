@@ -298,7 +298,7 @@ def test_meeting_accept_worth_refuses_regions_their_robot_would_drop_at_once():
     # wall's row explored), another robot's region fills y 2.5-12 m; the cheapest candidate is
     # a small region beyond the known south side (its share of bad cells costs only area / 2r).
     # With meeting_accept="worth" no meeting region may be more than 1 - min_fraction bad, the
-    # rule the robot itself applies on the way (``SOSAgent._inaccessible``).
+    # rule the robot itself applies on the way (``succession.inaccessible``).
     fused = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
     fused[: int(2.0 / CELL_M), int(6.0 / CELL_M) : int(18.0 / CELL_M)] = FREE
     sides = (True, False, False, False)

@@ -1,0 +1,201 @@
+"""What follows a region whose pattern ended: its remnants, a fresh region, or roaming (III-B, E).
+
+When the zigzag over X_i ends (or X_i turns out inaccessible on the way), ``Succession.after``
+decides, for one robot:
+
+1. **Remnants** -- seeds sampled uniformly over X_i from the run's generator estimate what is
+   still unexplored and accessible (``remnants.remnant_seeds``); when it is worth the time left
+   the robot visits them (at most ``seed_rounds`` rounds per region);
+2. otherwise a **fresh region** towards the complement of B = C U Z (``fresh.FreshPlanner``:
+   through the strip of its margin facing that way when X_i was partly inaccessible);
+3. **roaming** when no fresh region is taken, for a reason counted in ``refused``: ``time``
+   (fewer than ``fresh_min_steps`` left), ``again`` (one was refused this very step),
+   ``no_room``, ``inaccessible`` (beyond a sensed side, explored or obstacle: less than
+   ``min_fraction`` of it left) or ``out_of_reach`` (getting there takes more than
+   ``fresh_reach_share`` of the time left).
+
+The decision is returned, not applied: ``SOSAgent._region_done`` starts the remnant visits,
+assigns the fresh region or roams. The counters (``remnant_rounds``, ``fresh_regions``,
+``refused``) are reported in the agent's ``stats``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from bullet_search.strategies.base import RobotView, StrategyContext
+from bullet_search.strategies.sos.coverer import SOSCoverer
+from bullet_search.strategies.sos.extent import open_share
+from bullet_search.strategies.sos.fresh import FreshPlan, FreshPlanner
+from bullet_search.strategies.sos.params import SOSParams
+from bullet_search.strategies.sos.planning import AgentMasks
+from bullet_search.strategies.sos.region import Region
+from bullet_search.strategies.sos.remnants import remnant_seeds
+
+
+@dataclass(frozen=True)
+class Remnants:
+    """Visit these seeds of X_i (metres, nearest first is the visitor's rule)."""
+
+    points: np.ndarray
+
+
+@dataclass(frozen=True)
+class Fresh:
+    """Take this fresh region (and its margin strip, if any)."""
+
+    plan: FreshPlan
+
+
+@dataclass(frozen=True)
+class Roam:
+    """No fresh region, for ``reason`` (module docstring): roam."""
+
+    reason: str
+
+
+Outcome = Remnants | Fresh | Roam
+
+
+def inaccessible(
+    region: Region,
+    view: RobotView,
+    cell_m: float,
+    extent: tuple[bool, bool, bool, bool],
+    min_fraction: float,
+) -> bool:
+    """Inaccessible after all: beyond a sensed wall, explored by others or obstacles, less than
+    ``min_fraction`` of it left to cover."""
+    return open_share(region, view.map.cells, cell_m, extent) < min_fraction
+
+
+class Succession:
+    """One robot's choice of what follows each region (module docstring)."""
+
+    def __init__(
+        self,
+        robot_id: int,
+        ctx: StrategyContext,
+        rng: np.random.Generator,
+        params: SOSParams,
+        margin_m: float,
+        separation_m: float,
+    ) -> None:
+        self.robot_id = robot_id
+        self.ctx = ctx
+        self.rng = rng
+        self.params = params
+        self.margin_m = margin_m
+        self.lane_m = 2.0 * ctx.r_m
+        self.step_m = ctx.gamma * ctx.cell_m
+        self.fresh = FreshPlanner(ctx, params, margin_m, separation_m)
+        self.seed_rounds = 0  # remnant rounds on the current region
+        self.remnant_rounds = 0
+        self.fresh_regions = 0
+        self.refused: dict[str, int] = {}  # why no fresh region was taken, by reason
+        self._fresh_step = -1
+
+    def new_region(self) -> None:
+        """A region was assigned: its remnant rounds start again."""
+        self.seed_rounds = 0
+
+    def time_left(self, step: int) -> float:
+        return float(self.ctx.tau_steps - step)
+
+    def after(
+        self,
+        view: RobotView,
+        region: Region,
+        coverer: SOSCoverer | None,
+        masks: AgentMasks,
+        known_regions: list[Region],
+        own_regions: list[Region],
+        extent: tuple[bool, bool, bool, bool],
+        seeds: bool = True,
+    ) -> Outcome:
+        """What follows ``region`` (module docstring). ``seeds=False``: it turned out
+        inaccessible before the robot got there, so no remnants: a fresh region or roaming."""
+        p = self.params
+        if seeds and self.seed_rounds < int(p["seed_rounds"]):
+            points = remnant_seeds(
+                region,
+                view,
+                self.rng,
+                masks.z,
+                seeds=int(p["seeds"]),
+                min_fraction=float(p["min_fraction"]),
+                time_left=self.time_left(view.step),
+                lane_m=self.lane_m,
+                step_m=self.step_m,
+                fresh_overhead_steps=2.0 * self.margin_m / self.step_m,
+            )
+            if points is not None:
+                self.seed_rounds += 1
+                self.remnant_rounds += 1
+                return Remnants(points)
+        return self._fresh(view, region, coverer, masks, known_regions, own_regions, extent)
+
+    def _fresh(
+        self,
+        view: RobotView,
+        region: Region,
+        coverer: SOSCoverer | None,
+        masks: AgentMasks,
+        known_regions: list[Region],
+        own_regions: list[Region],
+        extent: tuple[bool, bool, bool, bool],
+    ) -> Fresh | Roam:
+        """A fresh region towards the complement of B = C U Z, through the margin (III-A, E);
+        roaming instead when too little time is left or no region fits within reach."""
+        step = view.step
+        if self.time_left(step) < float(self.params["fresh_min_steps"]) or (
+            self._fresh_step == step
+        ):
+            return self._refuse("time" if self._fresh_step != step else "again")
+        self._fresh_step = step
+        plan = self.fresh.plan(
+            view,
+            self.robot_id,
+            region,
+            known_regions,
+            own_regions,
+            masks,
+            self._partly_inaccessible(view, region, coverer),
+        )
+        min_fraction = float(self.params["min_fraction"])
+        if plan is None:
+            return self._refuse("no_room")
+        if inaccessible(plan.region, view, self.ctx.cell_m, extent, min_fraction):
+            return self._refuse("inaccessible")
+        if self._out_of_reach(plan.region, view):
+            return self._refuse("out_of_reach")
+        self.fresh_regions += 1
+        return Fresh(plan)
+
+    def _refuse(self, reason: str) -> Roam:
+        self.refused[reason] = self.refused.get(reason, 0) + 1
+        return Roam(reason)
+
+    def _out_of_reach(self, region: Region, view: RobotView) -> bool:
+        """Whether merely getting to the region would take more than ``fresh_reach_share`` of
+        the time left (straight-line distance at full speed): then it is not worth the trip."""
+        steps = region.distance_to_m(view.xy_m) / self.step_m
+        return steps > float(self.params["fresh_reach_share"]) * self.time_left(view.step)
+
+    def _partly_inaccessible(
+        self, view: RobotView, region: Region, coverer: SOSCoverer | None
+    ) -> bool:
+        """Whether X_i turned out partly inaccessible (section III-A): it reaches beyond the
+        grid, or its zigzag skipped lane points (obstacles, outside, enclosed)."""
+        rows, cols = view.map.cells.shape
+        cell_m = self.ctx.cell_m
+        outside = (
+            region.x_m < 0.0
+            or region.y_m < 0.0
+            or region.x2_m > cols * cell_m
+            or region.y2_m > rows * cell_m
+        )
+        skipped = coverer is not None and len(coverer.zigzag.skipped) > 0
+        return outside or skipped
