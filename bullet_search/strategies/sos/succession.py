@@ -71,6 +71,22 @@ def inaccessible(
     return open_share(region, view.map.cells, cell_m, extent) < min_fraction
 
 
+def partly_inaccessible(
+    region: Region, coverer: SOSCoverer | None, grid_shape: tuple[int, int], cell_m: float
+) -> bool:
+    """Whether X_i turned out partly inaccessible (section III-A): it reaches beyond the
+    grid, or its zigzag skipped lane points (obstacles, outside, enclosed)."""
+    rows, cols = grid_shape
+    outside = (
+        region.x_m < 0.0
+        or region.y_m < 0.0
+        or region.x2_m > cols * cell_m
+        or region.y2_m > rows * cell_m
+    )
+    skipped = coverer is not None and len(coverer.zigzag.skipped) > 0
+    return outside or skipped
+
+
 class Succession:
     """One robot's choice of what follows each region (module docstring)."""
 
@@ -162,7 +178,7 @@ class Succession:
             known_regions,
             own_regions,
             masks,
-            self._partly_inaccessible(view, region, coverer),
+            partly_inaccessible(region, coverer, view.map.cells.shape, self.ctx.cell_m),
         )
         min_fraction = float(self.params["min_fraction"])
         if plan is None:
@@ -183,19 +199,3 @@ class Succession:
         the time left (straight-line distance at full speed): then it is not worth the trip."""
         steps = region.distance_to_m(view.xy_m) / self.step_m
         return steps > float(self.params["fresh_reach_share"]) * self.time_left(view.step)
-
-    def _partly_inaccessible(
-        self, view: RobotView, region: Region, coverer: SOSCoverer | None
-    ) -> bool:
-        """Whether X_i turned out partly inaccessible (section III-A): it reaches beyond the
-        grid, or its zigzag skipped lane points (obstacles, outside, enclosed)."""
-        rows, cols = view.map.cells.shape
-        cell_m = self.ctx.cell_m
-        outside = (
-            region.x_m < 0.0
-            or region.y_m < 0.0
-            or region.x2_m > cols * cell_m
-            or region.y2_m > rows * cell_m
-        )
-        skipped = coverer is not None and len(coverer.zigzag.skipped) > 0
-        return outside or skipped
