@@ -70,7 +70,13 @@ from bullet_search.strategies.sos.planning import (
 from bullet_search.strategies.sos.region import Region, region_entry
 from bullet_search.strategies.sos.remnants import TRIP_SHARE, RemnantVisits
 from bullet_search.strategies.sos.shapes import initial_region
-from bullet_search.strategies.sos.succession import Fresh, Remnants, Succession, inaccessible
+from bullet_search.strategies.sos.succession import (
+    Fresh,
+    RegionEnd,
+    Remnants,
+    Succession,
+    inaccessible,
+)
 from bullet_search.strategies.sos.travel import Navigator
 from bullet_search.strategies.sos.watch import ProgressWatch
 
@@ -328,7 +334,7 @@ class SOSAgent(Agent):
         ``seeds=False``: the region turned out inaccessible before the robot got there.
         """
         assert self.region is not None
-        outcome = self.succession.after(
+        end = RegionEnd(
             view,
             self.region,
             self.coverer,
@@ -336,8 +342,8 @@ class SOSAgent(Agent):
             list(self.knowledge.regions.values()),
             self.own_regions,
             self.extent,
-            seeds,
         )
+        outcome = self.succession.after(end, seeds)
         if isinstance(outcome, Remnants):
             self.visits.start(outcome.points)
             self.nav.clear()

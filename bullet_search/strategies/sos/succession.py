@@ -59,6 +59,19 @@ class Roam:
 Outcome = Remnants | Fresh | Roam
 
 
+@dataclass(frozen=True)
+class RegionEnd:
+    """A robot at the end of its region X_i: what ``Succession.after`` decides from."""
+
+    view: RobotView
+    region: Region
+    coverer: SOSCoverer | None  # the pattern that ended (None: never begun)
+    masks: AgentMasks
+    known_regions: list[Region]  # the others' regions the robot knows (Z)
+    own_regions: list[Region]
+    extent: tuple[bool, bool, bool, bool]  # the world's sides the robot plans with
+
+
 def inaccessible(
     region: Region,
     view: RobotView,
@@ -120,26 +133,17 @@ class Succession:
     def time_left(self, step: int) -> float:
         return float(self.ctx.tau_steps - step)
 
-    def after(
-        self,
-        view: RobotView,
-        region: Region,
-        coverer: SOSCoverer | None,
-        masks: AgentMasks,
-        known_regions: list[Region],
-        own_regions: list[Region],
-        extent: tuple[bool, bool, bool, bool],
-        seeds: bool = True,
-    ) -> Outcome:
-        """What follows ``region`` (module docstring). ``seeds=False``: it turned out
+    def after(self, end: RegionEnd, seeds: bool = True) -> Outcome:
+        """What follows ``end.region`` (module docstring). ``seeds=False``: it turned out
         inaccessible before the robot got there, so no remnants: a fresh region or roaming."""
         p = self.params
+        view = end.view
         if seeds and self.seed_rounds < int(p["seed_rounds"]):
             points = remnant_seeds(
-                region,
+                end.region,
                 view,
                 self.rng,
-                masks.z,
+                end.masks.z,
                 seeds=int(p["seeds"]),
                 min_fraction=float(p["min_fraction"]),
                 time_left=self.time_left(view.step),
@@ -151,21 +155,12 @@ class Succession:
                 self.seed_rounds += 1
                 self.remnant_rounds += 1
                 return Remnants(points)
-        return self._fresh(view, region, coverer, masks, known_regions, own_regions, extent)
+        return self._fresh(end)
 
-    def _fresh(
-        self,
-        view: RobotView,
-        region: Region,
-        coverer: SOSCoverer | None,
-        masks: AgentMasks,
-        known_regions: list[Region],
-        own_regions: list[Region],
-        extent: tuple[bool, bool, bool, bool],
-    ) -> Fresh | Roam:
+    def _fresh(self, end: RegionEnd) -> Fresh | Roam:
         """A fresh region towards the complement of B = C U Z, through the margin (III-A, E);
         roaming instead when too little time is left or no region fits within reach."""
-        step = view.step
+        view, step = end.view, end.view.step
         if self.time_left(step) < float(self.params["fresh_min_steps"]) or (
             self._fresh_step == step
         ):
@@ -174,16 +169,16 @@ class Succession:
         plan = self.fresh.plan(
             view,
             self.robot_id,
-            region,
-            known_regions,
-            own_regions,
-            masks,
-            partly_inaccessible(region, coverer, view.map.cells.shape, self.ctx.cell_m),
+            end.region,
+            end.known_regions,
+            end.own_regions,
+            end.masks,
+            partly_inaccessible(end.region, end.coverer, view.map.cells.shape, self.ctx.cell_m),
         )
         min_fraction = float(self.params["min_fraction"])
         if plan is None:
             return self._refuse("no_room")
-        if inaccessible(plan.region, view, self.ctx.cell_m, extent, min_fraction):
+        if inaccessible(plan.region, view, self.ctx.cell_m, end.extent, min_fraction):
             return self._refuse("inaccessible")
         if self._out_of_reach(plan.region, view):
             return self._refuse("out_of_reach")

@@ -13,6 +13,7 @@ from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
 from bullet_search.strategies.sos.succession import (
     Fresh,
+    RegionEnd,
     Remnants,
     Roam,
     Succession,
@@ -50,12 +51,12 @@ def test_too_little_time_left_roams_and_a_second_try_in_the_same_step_is_counted
     cells = _explored(2.0, 2.0, 5.0, 5.0)  # the region done: no remnants either way
     late = _view((3.5, 3.5), cells, step=TAU - 30)  # fewer than fresh_min_steps = 40 left
     masks = AgentMasks(ctx)
-    out = succ.after(late, region, None, masks, [], [], OPEN, seeds=False)
+    out = succ.after(RegionEnd(late, region, None, masks, [], [], OPEN), seeds=False)
     assert out == Roam("time") and succ.refused == {"time": 1} and succ.fresh_regions == 0
     early = _view((3.5, 3.5), cells, step=100)
-    first = succ.after(early, region, None, masks, [], [], OPEN, seeds=False)
+    first = succ.after(RegionEnd(early, region, None, masks, [], [], OPEN), seeds=False)
     assert isinstance(first, Fresh) and succ.fresh_regions == 1
-    again = succ.after(early, region, None, masks, [], [], OPEN, seeds=False)
+    again = succ.after(RegionEnd(early, region, None, masks, [], [], OPEN), seeds=False)
     assert again == Roam("again") and succ.refused == {"time": 1, "again": 1}
 
 
@@ -63,7 +64,8 @@ def test_a_fresh_region_lies_beyond_the_explored_region():
     ctx, succ = _succession()
     region = Region(2.0, 2.0, 3.0, 3.0, owner=0)
     view = _view((4.5, 3.5), _explored(0.0, 0.0, 5.0, 10.0), step=100)  # the west third known
-    out = succ.after(view, region, None, AgentMasks(ctx), [], [region], OPEN, seeds=False)
+    end = RegionEnd(view, region, None, AgentMasks(ctx), [], [region], OPEN)
+    out = succ.after(end, seeds=False)
     assert isinstance(out, Fresh)
     fresh = out.plan.region
     assert fresh.x_m >= 5.0 - 1e-9  # in the unexplored part: the complement of B
@@ -77,14 +79,15 @@ def test_remnants_first_then_at_most_seed_rounds_rounds_per_region():
     cells[40:80, 80:120] = UNKNOWN  # its north-east quarter (x 4-6, y 2-4 m) still unknown
     view = _view((3.0, 5.0), cells, step=50)
     masks = AgentMasks(ctx)
-    out = succ.after(view, region, None, masks, [], [region], OPEN)
+    out = succ.after(RegionEnd(view, region, None, masks, [], [region], OPEN))
     assert isinstance(out, Remnants) and len(out.points) > 0
     assert (out.points[:, 0] >= 4.0 - 1e-9).all() and (out.points[:, 1] <= 4.0 + 1e-9).all()
     assert succ.remnant_rounds == 1
-    second = succ.after(view, region, None, masks, [], [region], OPEN)
+    second = succ.after(RegionEnd(view, region, None, masks, [], [region], OPEN))
     assert not isinstance(second, Remnants)  # one round only: a fresh region or roaming now
     succ.new_region()
-    third = succ.after(_view((3.0, 5.0), cells, step=51), region, None, masks, [], [region], OPEN)
+    later = _view((3.0, 5.0), cells, step=51)
+    third = succ.after(RegionEnd(later, region, None, masks, [], [region], OPEN))
     assert isinstance(third, Remnants) and succ.remnant_rounds == 2
 
 
