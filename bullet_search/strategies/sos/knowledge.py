@@ -7,8 +7,8 @@ that robot is replaced by a newer one.
 
 The robot must not stand inside a region of Z, except with an excuse: it stood there when it
 learnt of the region (it is leaving), or the path it follows had to cross the region because it
-was trapped (``planning.Traveller``'s rule). ``Interference`` keeps those excuses and counts the
-steps spent inside Z with and without one.
+was trapped (``dijkstra_travel.Traveller``'s rule). ``Interference`` keeps those excuses and
+counts the steps spent inside Z with and without one.
 """
 
 from __future__ import annotations

@@ -9,8 +9,8 @@ cell-by-cell trace into straight legs. Only when that finds no way (within ``tra
 cell moves) is the robot trapped: it then runs Distance Bug on the obstacles alone and crosses
 B (paper section III: "a robot can move through soft obstacles if it would otherwise be
 trapped"); each such plan counts in ``trapped_crossings``. With the variant
-``travel="dijkstra"`` it plans with ``planning.Traveller`` (shortest path with Z costs, its own
-trapped rule). It plans when
+``travel="dijkstra"`` it plans with ``dijkstra_travel.Traveller`` (shortest path with Z costs,
+its own trapped rule). It plans when
 the goal is new, when the path ran out short of it, or when a newly sensed obstacle blocks the
 path within twice the sensing range of the robot (with ``travel="bug"`` it first repairs the
 path: round the new obstacle to the path's next clear waypoint, ``Navigator._repair``), or when
@@ -38,11 +38,11 @@ from bullet_search.navigation.follower import PathFollower
 from bullet_search.navigation.grid import polyline_blocked_m, segment_blocked_m, xy_to_cell
 from bullet_search.navigation.soft_bug import release_components, soft_aware_path
 from bullet_search.strategies.base import RobotView, StrategyContext
+from bullet_search.strategies.sos.dijkstra_travel import Traveller
 from bullet_search.strategies.sos.knowledge import Interference
 from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.planning import (
     AgentMasks,
-    Traveller,
     clip_to_world,
     drop_passed,
     escape_point,

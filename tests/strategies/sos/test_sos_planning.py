@@ -12,13 +12,13 @@ from bullet_search.coordination.fusion import History, HistoryEntry
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.navigation.grid import inflate, segment_blocked_m
 from bullet_search.strategies.base import StrategyContext
+from bullet_search.strategies.sos.dijkstra_travel import Traveller
 from bullet_search.strategies.sos.extent import known_sides, open_share, side_known_mask
 from bullet_search.strategies.sos.knowledge import Interference
 from bullet_search.strategies.sos.margins import facing_side, margin_strip, strip_sweep_steps
 from bullet_search.strategies.sos.planning import (
     CLEAR_EXTRA_CELLS,
     AgentMasks,
-    Traveller,
     clip_to_world,
     drop_passed,
     escape_point,
