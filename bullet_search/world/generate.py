@@ -37,9 +37,10 @@ from bullet_search.world.geometry import (
     obstacle_area_fraction,
     wall_polygon,
 )
-from bullet_search.world.loader import world_from_dict, world_to_dict
+from bullet_search.world.loader import world_from_dict
 from bullet_search.world.model import Box, Cylinder, StartArea, Wall, World
 from bullet_search.world.raster import rasterize_obstacles
+from bullet_search.world.writer import world_to_dict
 
 WIDTH_M, HEIGHT_M, CELL_M = 24.0, 30.0, 0.05
 START_SIZE_M = (2.0, 2.0)

@@ -345,54 +345,6 @@ def world_from_dict(data: Any, name: str, *, source: str | None = None) -> World
     return world
 
 
-def _pair_out(pair: tuple[float, float]) -> list[float]:
-    return [float(pair[0]), float(pair[1])]
-
-
-def world_to_dict(world: World) -> dict[str, Any]:
-    """The world as a dict in the file schema; ``world_from_dict`` reads it back unchanged."""
-    out = _world_dict(world)
-    if world.start_zone is not None:
-        zone = world.start_zone
-        out["start_zone"] = {"center_m": _pair_out(zone.center_m), "size_m": _pair_out(zone.size_m)}
-    return out
-
-
-def _world_dict(world: World) -> dict[str, Any]:
-    return {
-        "name": world.name,
-        "description": world.description,
-        "size_m": [float(world.width_m), float(world.height_m)],
-        "cell_m": float(world.cell_m),
-        "boundary_wall": {"thickness_m": float(world.boundary_wall_thickness_m)},
-        "obstacle_height_m": float(world.obstacle_height_m),
-        "start_area": {
-            "center_m": _pair_out(world.start_area.center_m),
-            "size_m": _pair_out(world.start_area.size_m),
-        },
-        "boxes": [
-            {
-                "center_m": _pair_out(b.center_m),
-                "size_m": _pair_out(b.size_m),
-                "yaw_deg": round(math.degrees(b.yaw_rad), 9),
-            }
-            for b in world.boxes
-        ],
-        "cylinders": [
-            {"center_m": _pair_out(c.center_m), "radius_m": float(c.radius_m)}
-            for c in world.cylinders
-        ],
-        "walls": [
-            {
-                "from_m": _pair_out(w.start_m),
-                "to_m": _pair_out(w.end_m),
-                "thickness_m": float(w.thickness_m),
-            }
-            for w in world.walls
-        ],
-    }
-
-
 def list_worlds() -> list[str]:
     """Names of the worlds shipped in ``worlds/`` (``*.yaml``), sorted."""
     if not WORLDS_DIR.is_dir():

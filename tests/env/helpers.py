@@ -8,8 +8,8 @@ from typing import Any
 import yaml
 
 from bullet_search.testing.conformance import conformance_world
-from bullet_search.world.loader import world_to_dict
 from bullet_search.world.model import World
+from bullet_search.world.writer import world_to_dict
 
 
 def small_world(name: str = "envtest") -> World:

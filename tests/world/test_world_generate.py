@@ -18,8 +18,9 @@ from bullet_search.world.generate import (
     write_world_yaml,
 )
 from bullet_search.world.geometry import labelled_obstacles, obstacle_area_fraction
-from bullet_search.world.loader import world_from_dict, world_to_dict
+from bullet_search.world.loader import world_from_dict
 from bullet_search.world.model import Box, StartArea, Wall, World
+from bullet_search.world.writer import world_to_dict
 
 
 def test_same_seed_same_world_different_seed_different_world():

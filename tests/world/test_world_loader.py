@@ -11,8 +11,9 @@ import yaml
 from bullet_search.errors import InputError
 from bullet_search.paths import WORLDS_DIR
 from bullet_search.world import list_worlds, load_world
-from bullet_search.world.loader import world_from_dict, world_to_dict
+from bullet_search.world.loader import world_from_dict
 from bullet_search.world.model import Box, Cylinder, StartArea, Wall
+from bullet_search.world.writer import world_to_dict
 
 HERE = Path(__file__).resolve().parent
 BROKEN = sorted((HERE / "broken").glob("*.yaml"))

@@ -8,7 +8,8 @@ from scipy.spatial.distance import pdist
 
 from bullet_search.errors import InputError
 from bullet_search.world import start_poses
-from bullet_search.world.loader import world_from_dict, world_to_dict
+from bullet_search.world.loader import world_from_dict
+from bullet_search.world.writer import world_to_dict
 
 BASE = {
     "size_m": [24.0, 30.0],
