@@ -239,8 +239,9 @@ def _place(layout: _Layout, make: Callable[[], tuple[T, Polygon, bool]]) -> T | 
     return None
 
 
-def _attempt(rng: np.random.Generator, base: World, spec: _Spec) -> World | None:
-    """One try at a world around ``base``'s start area; None when it misses the targets."""
+def _attempt(rng: np.random.Generator, base: World, spec: _Spec) -> tuple[World | None, float]:
+    """One try at a world around ``base``'s start area, and the obstacle cover it reached
+    (nan before any box); the world is None when it misses the targets."""
     keep_out = shapely_box(*base.start_area.bounds_m).buffer(START_CLEARANCE_M)
     layout = _Layout(keep_out=keep_out, placed=[], width_m=spec.width_m, height_m=spec.height_m)
     walls = [
@@ -256,7 +257,7 @@ def _attempt(rng: np.random.Generator, base: World, spec: _Spec) -> World | None
         cylinders=tuple(c for c in cylinders if c is not None),
     )
     if not world.cylinders:
-        return None
+        return None, math.nan
     target = rng.uniform(*spec.cover_target)
     boxes: list[Box] = []
     while len(boxes) < spec.boxes[1]:
@@ -270,10 +271,10 @@ def _attempt(rng: np.random.Generator, base: World, spec: _Spec) -> World | None
     cover = obstacle_area_fraction(world)
     low, high = spec.cover_accepted
     if len(boxes) < spec.boxes[0] or not low <= cover <= high:
-        return None
+        return None, cover
     if sealed_free_cells(world) > MAX_POCKET_CELLS:
-        return None
-    return world
+        return None, cover
+    return world, cover
 
 
 def generate_world(
@@ -310,13 +311,23 @@ def generate_world(
         ),
     )
     world_from_dict(world_to_dict(base), name)  # a bad name or start area fails here, clearly
+    reached = 0.0  # the most obstacle cover any try fitted
     for _ in range(WORLD_TRIES):
-        world = _attempt(rng, base, spec)
+        world, cover = _attempt(rng, base, spec)
         if world is not None:
             return world_from_dict(world_to_dict(world), name, source=f"generated world {name}")
+        reached = max(reached, cover) if math.isfinite(cover) else reached
+    low, high = spec.cover_accepted
+    if reached < low:  # the obstacles, kept apart and off the start area, do not fit
+        raise InputError(
+            f"generate: no valid world found for seed {seed} in {WORLD_TRIES} tries: at most "
+            f"{reached:.1%} obstacle cover fits in {spec.width_m:g} x {spec.height_m:g} m with "
+            f"the start area kept clear, {low:.0%}-{high:.0%} asked; use a lower --density or "
+            "a larger --size"
+        )
     raise InputError(
-        f"generate: no valid world found for seed {seed} in {WORLD_TRIES} tries "
-        "(is the start area too close to the middle of everything?)"
+        f"generate: no valid world found for seed {seed} in {WORLD_TRIES} tries (each missed "
+        "the cover asked or sealed off free space; try another --seed)"
     )
 
 

@@ -134,6 +134,18 @@ def test_bad_size_and_density_are_input_errors(kwargs, message):
         generate_world(1, **kwargs)
 
 
+def test_a_density_that_cannot_fit_names_the_cover_that_did():
+    """10 x 12 m at 18 %: boxes kept apart and off the start area fit 14 % at most, every
+    seed. The error said "is the start area too close to the middle of everything?"."""
+    with pytest.raises(InputError) as err:
+        generate_world(301, size_m=(10.0, 12.0), density=0.18)
+    message = str(err.value)
+    assert "obstacle cover fits in 10 x 12 m" in message and "16%-20% asked" in message
+    reached = float(message.split("at most ")[1].split("%")[0]) / 100
+    assert 0.05 < reached < 0.16
+    assert "lower --density or a larger --size" in message
+
+
 @pytest.mark.parametrize(
     ("size", "density"),
     [((8.0, 8.0), None), ((8.0, 9.0), None), ((9.0, 8.0), None), ((8.0, 2000.0), 0.01)],
