@@ -1,6 +1,6 @@
 """The loss ledger's crescent counts for cell-centred sensing (the grid), on flat cell indices.
 
-``losses.crescent_counts`` builds the crescent C = D(centre) \\ D(previous) as a mask over a
+``crescent.crescent_counts`` builds the crescent C = D(centre) \\ D(previous) as a mask over a
 window and intersects it with windows of the robot's sensed set and footprint: a dozen numpy
 calls over ~1 900 cells per robot and step, most of a grid run's update phase (docs/metrics.md).
 When both centres are cell centres the crescent is the same set of cell *offsets* from the
@@ -66,7 +66,7 @@ class CellCrescents:
 
     def _offsets(self, move: tuple[int, int] | None) -> _Offsets:
         """The crescent of a move (previous cell minus centre cell; None: the whole disk),
-        as ``losses.crescent_counts`` draws it around the centre cell (0, 0)."""
+        as ``crescent.crescent_counts`` draws it around the centre cell (0, 0)."""
         centre = (0.5, 0.5)
         previous = None if move is None else (0.5 + move[1], 0.5 + move[0])
         row0, row1, col0, col1 = crescent_window(centre, previous, self.r)
@@ -84,7 +84,7 @@ class CellCrescents:
         sensed_before: np.ndarray,
         footprint: Footprint,
     ) -> tuple[int, int, int, int, int]:
-        """(|C|, outside, own, unsensed, new), as ``losses.crescent_counts``; ``centre`` and
+        """(|C|, outside, own, unsensed, new), as ``crescent.crescent_counts``; ``centre`` and
         ``previous`` are cell centres (x, y), ``sensed_before`` the robot's own contiguous
         (rows, cols) bool plane."""
         crow, ccol = math.floor(centre[1]), math.floor(centre[0])

@@ -36,13 +36,17 @@ from typing import Literal
 import cv2
 import numpy as np
 
-from bullet_search.navigation.grid import (
-    LONG_WALK_PIECES,
-    cells_blocked,
-    first_blocked_t,
+from bullet_search.navigation.bug_grid import (
+    BugGrid,
+    cell_centre,
+    cell_of,
+    goal_enclosed,
+    path_length_m,
+    simplify_path,
 )
 
 _EPS = 1e-9
+__all__ = ["BugResult", "Side", "distance_bug_path", "path_length_m"]
 _SAMPLE = 0.25  # ray-march step, in cells
 _DIAGONAL = math.sqrt(2.0)  # a diagonal boundary move, cells
 _NEAR_F = (0.35, 0.7, 1.0)  # sample distances (cells) of the quick F < 1 test
@@ -69,80 +73,6 @@ class BugResult:
     reason: str = ""
 
 
-class _Grid:
-    """Blocked-cell lookups and ray marching, in cell units (x = col, y = row, continuous).
-
-    Single-cell lookups read a bytes copy of the mask (one byte per cell, row-major): the
-    boundary tracer makes thousands per run, and indexing bytes costs a fraction of a numpy
-    scalar index (measured ~ 40 ns against ~ 150 ns with ``bool()``).
-    """
-
-    def __init__(self, blocked: np.ndarray, outside_blocked: bool) -> None:
-        self.blocked = np.asarray(blocked, dtype=bool)
-        self.rows, self.cols = self.blocked.shape
-        self.outside_blocked = outside_blocked
-        self._bytes = np.ascontiguousarray(self.blocked).tobytes()
-
-    def cell_blocked(self, row: int, col: int) -> bool:
-        if 0 <= row < self.rows and 0 <= col < self.cols:
-            return self._bytes[row * self.cols + col] != 0
-        return self.outside_blocked
-
-    def points_blocked(self, pts: np.ndarray) -> np.ndarray:
-        rows = np.floor(pts[:, 1]).astype(np.int64)
-        cols = np.floor(pts[:, 0]).astype(np.int64)
-        return cells_blocked(rows, cols, self.blocked, self.outside_blocked)
-
-    def free_range(self, p: np.ndarray, g: np.ndarray, max_len: float) -> float:
-        """Distance one can move from p straight towards g before a blocked cell (<= max_len).
-
-        Exact grid traversal; stops a hair short of the blocked cell's edge.
-        """
-        return self.free_range_xy(float(p[0]), float(p[1]), float(g[0]), float(g[1]), max_len)
-
-    def free_range_xy(
-        self,
-        px: float,
-        py: float,
-        gx: float,
-        gy: float,
-        max_len: float,
-        enough: float = math.inf,
-    ) -> float:
-        """``free_range`` on Python floats (the same operations, walked by ``first_blocked_t``).
-
-        ``enough``: ``math.inf`` instead of the range once the line is known clear for at least
-        ``enough`` - 1e-6 (the walk stops there: callers that compare the range with a
-        threshold below that need not trace the rest of a long line)."""
-        dx, dy = gx - px, gy - py
-        dist = float(np.hypot(dx, dy))
-        length = min(max_len, dist)
-        if length <= _EPS:
-            return 0.0
-        scale = length / dist
-        t = first_blocked_t(
-            px,
-            py,
-            px + dx * scale,
-            py + dy * scale,
-            self.blocked,
-            self.outside_blocked,
-            enough,
-            LONG_WALK_PIECES,
-        )
-        if t is None:
-            return length
-        return math.inf if t == math.inf else max(0.0, t - 1e-6)
-
-
-def _center(cell: tuple[int, int]) -> np.ndarray:
-    return np.array([cell[1] + 0.5, cell[0] + 0.5])
-
-
-def _cell_of(p: np.ndarray) -> tuple[int, int]:
-    return (math.floor(p[1]), math.floor(p[0]))
-
-
 @dataclass
 class _Trace:
     """Outcome of one boundary following."""
@@ -158,7 +88,7 @@ class _Trace:
 class _DistanceBug:
     def __init__(
         self,
-        grid: _Grid,
+        grid: BugGrid,
         goal: np.ndarray,
         sensor_range: float,
         goal_tol: float,
@@ -195,7 +125,7 @@ class _DistanceBug:
 
     def _initial_heading(self, cell: tuple[int, int], side: str) -> int:
         """Heading that puts the blocked neighbour nearest the goal direction on ``side``."""
-        c = _center(cell)
+        c = cell_centre(cell)
         ang = math.atan2(self.goal[1] - c[1], self.goal[0] - c[0])
         kg = round(ang / (math.pi / 4)) % 8
         kb = kg
@@ -279,7 +209,7 @@ class _DistanceBug:
             last is not None
             and label
             and last[0] == label
-            and math.dist(last[2], _center(cell)) <= self.lookahead / 2.0
+            and math.dist(last[2], cell_centre(cell)) <= self.lookahead / 2.0
         ):
             return last[1]
         return self._lookahead_side(cell, d_min)
@@ -293,7 +223,7 @@ class _DistanceBug:
         trials = {s: self._trace(cell, s, d_min, self.lookahead) for s in ("left", "right")}
 
         def score(tr: _Trace) -> tuple[int, float]:
-            end = tr.points[-1] if tr.points else _center(cell)
+            end = tr.points[-1] if tr.points else cell_centre(cell)
             dist = float(np.hypot(*(self.goal - end)))
             if tr.reason == "leave":
                 return (0, tr.steps + dist)
@@ -313,7 +243,7 @@ class _DistanceBug:
         g = self.goal
         grid = self.grid
         # leave a blocked start cell along the line to the goal
-        if grid.cell_blocked(*_cell_of(p)):
+        if grid.cell_blocked(*cell_of(p)):
             dist = float(np.hypot(*(g - p)))
             if dist > _EPS:
                 t = np.arange(_SAMPLE, dist + _SAMPLE, _SAMPLE)
@@ -345,9 +275,9 @@ class _DistanceBug:
                 steps += math.ceil(free)
             d_min = min(d_min, float(np.hypot(*(g - p))))
             hits += 1
-            cell = _cell_of(p)
+            cell = cell_of(p)
             side = self._choose_side(cell, d_min)
-            centre = _center(cell)
+            centre = cell_centre(cell)
             travelled += float(np.hypot(*(centre - p)))
             budget = self.max_len - travelled
             if budget < 0.0:
@@ -363,58 +293,6 @@ class _DistanceBug:
             self._remember(cell, side, trace.leave)
             p = trace.leave.copy()
         return path, False, hits, "max_steps"
-
-
-def _simplify(path: np.ndarray) -> np.ndarray:
-    """Drop repeated points and interior points of straight runs.
-
-    Walked on Python floats (the same differences and products as on numpy scalars; a tenth
-    of the cost per point, and a trace has hundreds)."""
-    if len(path) <= 2:
-        return path
-    pts = path.tolist()
-    keep = [pts[0]]
-    for p in pts[1:]:
-        last = keep[-1]
-        if math.hypot(p[0] - last[0], p[1] - last[1]) > _EPS:
-            keep.append(p)
-    if len(keep) <= 2:
-        return np.array(keep)
-    out = [keep[0]]
-    for i in range(1, len(keep) - 1):
-        a, b, c = out[-1], keep[i], keep[i + 1]
-        ab0, ab1, bc0, bc1 = b[0] - a[0], b[1] - a[1], c[0] - b[0], c[1] - b[1]
-        cross = ab0 * bc1 - ab1 * bc0
-        if abs(cross) > 1e-9 or ab0 * bc0 + ab1 * bc1 < 0:
-            out.append(b)
-    out.append(keep[-1])
-    return np.array(out)
-
-
-def path_length_m(path_m: np.ndarray) -> float:
-    """Total length of a polyline."""
-    path_m = np.asarray(path_m, dtype=float).reshape(-1, 2)
-    if len(path_m) < 2:
-        return 0.0
-    return float(np.hypot(*np.diff(path_m, axis=0).T).sum())
-
-
-def _goal_enclosed(grid: _Grid, goal: np.ndarray, tol: float) -> bool:
-    """Whether every cell that comes within ``tol`` of the goal (cell units) is blocked.
-
-    The tracer stands only in free cells (or on their edges), so then it can never come
-    within the goal tolerance: the goal is unreachable, known without a trace. A failed plan
-    to such a goal traced both sides of every obstacle in the way first (0.3-0.6 s each;
-    the design card's remnant phase spent 2.1 s in one step on four such seeds).
-    """
-    gx, gy = float(goal[0]), float(goal[1])
-    for row in range(math.floor(gy - tol) - 1, math.floor(gy + tol) + 2):
-        dy = max(row - gy, 0.0, gy - (row + 1))
-        for col in range(math.floor(gx - tol) - 1, math.floor(gx + tol) + 2):
-            dx = max(col - gx, 0.0, gx - (col + 1))
-            if math.hypot(dx, dy) <= tol + _EPS and not grid.cell_blocked(row, col):
-                return False
-    return True
 
 
 def distance_bug_path(
@@ -446,9 +324,9 @@ def distance_bug_path(
         raise ValueError(f"cell_m must be positive, got {cell_m!r}")
     start = np.asarray(start_xy_m, dtype=float).reshape(2) / cell_m
     goal = np.asarray(goal_xy_m, dtype=float).reshape(2) / cell_m
-    grid = _Grid(blocked, outside_blocked)
+    grid = BugGrid(blocked, outside_blocked)
     goal_tol = 0.5 if goal_tol_m is None else goal_tol_m / cell_m
-    if _goal_enclosed(grid, goal, goal_tol):
+    if goal_enclosed(grid, goal, goal_tol):
         here = np.asarray(start_xy_m, dtype=float).reshape(1, 2)
         return BugResult(here, False, 0, 0.0, False, "goal blocked")
     bug = _DistanceBug(
@@ -462,7 +340,7 @@ def distance_bug_path(
     if max_length_m != math.inf:
         bug.max_len = max_length_m / cell_m + 1e-6
     points, reached, hits, reason = bug.run(start, int(max_steps))
-    path = _simplify(np.array(points)) * cell_m
+    path = simplify_path(np.array(points)) * cell_m
     if reached:
         path[-1] = np.asarray(goal_xy_m, dtype=float).reshape(2)
     return BugResult(path, reached, hits, path_length_m(path), False, reason)

@@ -210,7 +210,7 @@ def first_blocked_t(
     600-cell rays on a 1000 x 1200 grid with 0.05-0.2 % of cells blocked cost 135-119 us
     against 184-143 walked one by one. Then a first blocked cell at ``stop_t`` or later
     gives ``math.inf`` and none at all ``None``, both within the ``stop_t`` contract above.
-    Distance Bug's long free-range rays (``distance_bug._Grid.free_range_xy``, up to the goal
+    Distance Bug's long free-range rays (``bug_grid.BugGrid.free_range_xy``, up to the goal
     on a 96 x 120 m map) were 77 % of a 64-robot run's CPU walked one by one.
     """
     n_rows, n_cols = blocked.shape

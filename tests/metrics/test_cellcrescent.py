@@ -7,7 +7,7 @@ import numpy as np
 from bullet_search.backends.grid import disk_mask
 from bullet_search.metrics.cellcrescent import CellCrescents
 from bullet_search.metrics.coverage import CoverageTracker, SensedBits
-from bullet_search.metrics.losses import crescent_counts
+from bullet_search.metrics.crescent import crescent_counts
 from bullet_search.world.footprint import Footprint
 
 

@@ -11,12 +11,11 @@ from bullet_search.backends.base import BackendParams, Footprint
 from bullet_search.backends.grid import GridBackend, disk_mask
 from bullet_search.metrics.budget import max_area_cells
 from bullet_search.metrics.coverage import CoverageTracker, SensedBits
+from bullet_search.metrics.crescent import crescent_counts, crescent_counts_many
 from bullet_search.metrics.losses import (
     BUCKETS,
     LossLedger,
     StepMotion,
-    crescent_counts,
-    crescent_counts_many,
     interruption_bucket,
     step_motions,
 )

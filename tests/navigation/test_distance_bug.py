@@ -117,7 +117,8 @@ def test_a_goal_known_unreachable_without_a_trace_is_unreachable_by_the_trace_to
     """The early answer for an enclosed goal (every cell within the goal tolerance blocked)
     is the tracer's: on random maps and goals next to and inside obstacles, ``reached`` is
     the same as that of the full trace, for both sides and the automatic one."""
-    from bullet_search.navigation.distance_bug import _DistanceBug, _goal_enclosed, _Grid
+    from bullet_search.navigation.bug_grid import BugGrid, goal_enclosed
+    from bullet_search.navigation.distance_bug import _DistanceBug
 
     rng = np.random.default_rng(11)
     enclosed = 0
@@ -134,11 +135,11 @@ def test_a_goal_known_unreachable_without_a_trace_is_unreachable_by_the_trace_to
         goal = (np.array([c, r]) + rng.uniform(0.0, 1.0, 2)) * CELL  # in an obstacle cell
         side = ("left", "right", "auto")[trial % 3]
         res = distance_bug_path(start, goal, blocked, CELL, 20_000, side=side)
-        grid = _Grid(blocked, False)
+        grid = BugGrid(blocked, False)
         bug = _DistanceBug(grid, goal / CELL, math.inf, 0.5, 40, side)
         _, reached, _, _ = bug.run(start / CELL, 20_000)
         assert res.reached == reached, (trial, start, goal, side)
-        enclosed += _goal_enclosed(grid, goal / CELL, 0.5)
+        enclosed += goal_enclosed(grid, goal / CELL, 0.5)
     assert enclosed >= 30  # the early answer was given often enough to be tested
 
 

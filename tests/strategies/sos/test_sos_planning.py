@@ -312,7 +312,7 @@ def test_travel_takes_the_shorter_way_round_a_wall_and_keeps_it_on_a_re_plan():
     soft = np.zeros(SHAPE, dtype=bool)
     nav = _navigator()
     start, goal = np.array([4.0, 2.0]), np.array([6.0, 2.0])  # round the south end: short
-    result = nav._shortest_side(start, goal, blocked, soft)
+    result = nav.sides.shortest(start, goal, blocked, soft)
     assert result is not None and result.reached
     lengths = [
         soft_aware_path(start, goal, blocked, soft, CELL, 12_000, outside_blocked=True, side=s)
@@ -320,8 +320,8 @@ def test_travel_takes_the_shorter_way_round_a_wall_and_keeps_it_on_a_re_plan():
     ]
     assert result.length_m == pytest.approx(min(r.length_m for r in lengths if r.reached))
     assert result.path_m[:, 1].min() < 0.5 and result.length_m < 6.0  # under the wall's end
-    side = nav._side
+    side = nav.sides.last
     assert side is not None and np.array_equal(side[0], goal)
     # a re-plan a little further on keeps that side
-    again = nav._shortest_side(np.array([4.5, 1.0]), goal, blocked, soft)
-    assert again is not None and nav._side is not None and nav._side[1] == side[1]
+    again = nav.sides.shortest(np.array([4.5, 1.0]), goal, blocked, soft)
+    assert again is not None and nav.sides.last is not None and nav.sides.last[1] == side[1]
