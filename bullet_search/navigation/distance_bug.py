@@ -45,8 +45,9 @@ from bullet_search.navigation.bug_grid import (
     simplify_path,
 )
 
-_EPS = 1e-9
 __all__ = ["BugResult", "Side", "distance_bug_path", "path_length_m"]
+
+_EPS = 1e-9
 _SAMPLE = 0.25  # ray-march step, in cells
 _DIAGONAL = math.sqrt(2.0)  # a diagonal boundary move, cells
 _NEAR_F = (0.35, 0.7, 1.0)  # sample distances (cells) of the quick F < 1 test

@@ -28,11 +28,8 @@ import math
 import numpy as np
 
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
-from bullet_search.navigation.distance_bug import (
-    BugResult,
-    distance_bug_path,
-    path_length_m,
-)
+from bullet_search.navigation.bug_grid import path_length_m
+from bullet_search.navigation.distance_bug import BugResult, distance_bug_path
 from bullet_search.navigation.follower import PathFollower
 from bullet_search.navigation.grid import polyline_blocked_m, segment_blocked_m, xy_to_cell
 from bullet_search.navigation.soft_bug import release_components
