@@ -49,7 +49,7 @@ def handle(args: argparse.Namespace) -> int:
     configs = plan_from_args(args, backends=("grid", "bullet"))
     Store.check(args.db)
     if args.out is not None:
-        prepare_out(args.out)
+        prepare_out(args.out, "compare")
     store, todo, outcome = execute(configs, args, label="compare")
     try:
         comparison = compare(store, {config_hash(c) for c in configs})

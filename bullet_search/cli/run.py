@@ -273,11 +273,12 @@ def handle(args: argparse.Namespace) -> int:
 
 
 def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
-    from bullet_search.render.runfolder import default_run_dir, prepare_out_dir, write_run_folder
+    from bullet_search.render.runfolder import check_out_dir, default_run_dir, write_run_folder
     from bullet_search.simulation.run import run
     from bullet_search.strategies.registry import default_registry
     from bullet_search.validation import check_run_size
     from bullet_search.world import load_world, rasterize_obstacles
+    from bullet_search.world.loader import is_world_path
     from bullet_search.world.resolve import resolve_config
 
     config = resolve_config(config_from_args(args))  # config.json: absolute path + sha256
@@ -291,8 +292,12 @@ def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
 
     start_poses(world, config.robots)  # too many robots for the start area -> error now
     check_run_size(config, world)  # empty or oversized time budget, too many cells -> now
-    out = prepare_out_dir(args.out if args.out is not None else default_run_dir(config.to_dict()))
-    if args.video is not None and out.absolute() in Path(args.video).absolute().parents:
+    inputs = [args.config, config.world if is_world_path(config.world) else None]
+    out = check_out_dir(
+        args.out if args.out is not None else default_run_dir(config.to_dict()), inputs
+    )
+    video_path = Path(args.video).absolute() if args.video is not None else None
+    if video_path is not None and out.absolute() in (video_path, *video_path.parents):
         raise InputError(
             f"--video {args.video}: inside the run folder {out}, which is replaced as a whole "
             "when the run is written; put the video beside it"
@@ -318,6 +323,7 @@ def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
             world.cell_m,
             plots=not args.no_plots,
             plot_worker=plot_worker,
+            inputs=inputs,
         )
         video = recorder.finish() if recorder is not None else None
     except BaseException:

@@ -76,9 +76,9 @@ def write_episode(
     plots: bool = True,
 ) -> Path:
     """Write the run folder (config.json, result.json, series.csv, plots) plus env.json."""
-    from bullet_search.render.runfolder import default_run_dir, prepare_out_dir, write_run_folder
+    from bullet_search.render.runfolder import check_out_dir, default_run_dir, write_run_folder
 
-    folder = prepare_out_dir(Path(out) if out is not None else default_run_dir(result.config))
+    folder = check_out_dir(Path(out) if out is not None else default_run_dir(result.config))
     # env.json is written inside the folder before it takes its name (atomic run folders)
     write_run_folder(
         result,

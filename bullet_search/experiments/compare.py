@@ -21,6 +21,7 @@ from bullet_search.experiments.summary import (
     ranking,
     ranking_text,
 )
+from bullet_search.ownership import publish_owned_folder
 
 BACKEND_PAIR = ("grid", "bullet")
 
@@ -137,8 +138,19 @@ def ranking_table(comparison: Comparison) -> list[list[str]]:
 
 
 def write_compare(comparison: Comparison, out: Path, store_path: Path) -> list[Path]:
-    """compare.md, compare.png and compare.svg in ``out``."""
-    out = prepare_out(out)
+    """compare.md, compare.png and compare.svg in the folder ``out`` (written as a whole, see
+    ``ownership.publish_owned_folder``)."""
+    out = prepare_out(out, "compare")
+    written: list[list[Path]] = []
+
+    def fill(folder: Path) -> None:
+        written.append(_write_compare(comparison, folder, store_path))
+
+    publish_owned_folder(out, "compare", fill, ("compare.md", "compare.png", "compare.svg"))
+    return [out / f.name for f in written[0]]
+
+
+def _write_compare(comparison: Comparison, out: Path, store_path: Path) -> list[Path]:
     panels = []
     for r in comparison.rankings:
         rows = [

@@ -10,10 +10,11 @@ from __future__ import annotations
 
 import base64
 import html
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from bullet_search.ownership import HTML_META, replace_file
 
 VIDEO_MIME = {".mp4": "video/mp4", ".webm": "video/webm"}
 
@@ -65,7 +66,7 @@ class Document:
         e = html.escape
         parts = [
             "<!DOCTYPE html>",
-            '<html lang="en"><head><meta charset="utf-8">',
+            f'<html lang="en"><head><meta charset="utf-8">{HTML_META}',
             f"<title>{e(self.title)}</title>",
             "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;"
             "color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}"
@@ -123,6 +124,5 @@ def _inline(text: str) -> str:
 
 
 def write_text_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
+    """``text`` as ``path`` (UTF-8), replacing only a file bullet-search wrote."""
+    replace_file(path, text.encode("utf-8"))

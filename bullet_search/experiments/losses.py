@@ -18,6 +18,7 @@ import numpy as np
 
 from bullet_search.experiments.document import Document
 from bullet_search.metrics.losses import BUCKETS
+from bullet_search.ownership import SIGNATURE
 
 LABELS = {
     "covered": "covered (free, first)",
@@ -170,7 +171,7 @@ def plot_losses(groups: list[LossGroup], title: str, path: Path) -> None:
     ax.set_ylim(min(-5.0, float(negative.min()) - 1.0), max(105.0, float(bottom.max()) + 2.0))
     ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5), frameon=False)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, metadata={"Software": SIGNATURE})
     plt.close(fig)
 
 

@@ -12,6 +12,7 @@ figure is also written as SVG.
 
 from __future__ import annotations
 
+import os
 import re
 from collections import defaultdict
 from collections.abc import Sequence
@@ -40,6 +41,7 @@ from bullet_search.experiments.summary import (
     representative_runs,
     strategy_sort_key,
 )
+from bullet_search.ownership import check_owned_folder, publish_owned_folder
 
 TRAJECTORY_TEAM_SIZES = 2
 """Trajectories are drawn for the representative runs of this many smallest team sizes."""
@@ -145,19 +147,16 @@ def _sections(stats: dict[GroupKey, GroupStats]) -> dict[tuple[str, str], dict[i
     return sections
 
 
-def prepare_out(out: Path) -> Path:
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"--out {out}: cannot write there ({exc.strerror or exc})") from None
-    if not out.is_dir():
-        raise InputError(f"--out {out}: not a directory")
-    probe = out / ".write-probe"
-    try:
-        probe.write_bytes(b"")
-        probe.unlink()
-    except OSError as exc:
-        raise InputError(f"--out {out}: cannot write there ({exc.strerror or exc})") from None
+def prepare_out(out: Path, kind: str = "report") -> Path:
+    """Check, before any work, that ``out`` may become a ``kind`` folder: missing, empty, or
+    one bullet-search wrote and nobody changed (``bullet_search.ownership``); and that a
+    folder can be made beside it. Nothing is written."""
+    out = check_owned_folder(Path(out), kind)
+    probe = out.absolute().parent
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(f"--out {out}: cannot write in {probe}")
     return out
 
 
@@ -239,7 +238,30 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = (), videos: bool
     for h in dict.fromkeys([*chosen, *reps.values()]):  # the runs drawn: their blobs unpack
         store.load_result(h)
         store.explored(h)
-    report = Report(prepare_out(out))
+    prepare_out(out)
+    written: list[Report] = []
+
+    def fill(folder: Path) -> None:
+        written.append(_write_report(store, folder, stats, chosen, reps, videos))
+
+    publish_owned_folder(out, "report", fill, REPORT_FILES)
+    return Report(out, [out / f.name for f in written[0].files], written[0].table)
+
+
+REPORT_FILES = ("report.md", "report.html")
+"""Names every report writes (what an interrupted temporary folder is cleaned of)."""
+
+
+def _write_report(
+    store: Store,
+    folder: Path,
+    stats: dict[GroupKey, GroupStats],
+    chosen: list[str],
+    reps: dict[GroupKey, str],
+    videos: bool,
+) -> Report:
+    """Everything of the report into ``folder`` (a new temporary folder)."""
+    report = Report(folder)
     failed = [r for r in store.rows(status="failed")]
     doc = Document("bullet-search report")
     total_ok = sum(1 for _ in store.conn.execute("SELECT 1 FROM runs WHERE status = 'ok'"))

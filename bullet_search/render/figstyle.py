@@ -15,6 +15,8 @@ from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any, cast
 
+from bullet_search.ownership import SIGNATURE
+
 DPI = 110
 FONT_PT = 8.0
 TITLE_PT = 9.0
@@ -131,12 +133,13 @@ def _save_png(fig: Any, target: Path, compress_level: int) -> None:
         origin="upper",
         dpi=fig.dpi,
         pil_kwargs={"compress_level": compress_level},
+        metadata={"Software": SIGNATURE},
     )
 
 
 def _metadata(suffix: str) -> dict[str, Any] | None:
     if suffix == ".svg":
-        return {"Date": None, "Creator": "bullet-search"}
+        return {"Date": None, "Creator": SIGNATURE}
     if suffix == ".pdf":
-        return {"CreationDate": None, "Creator": "bullet-search"}
+        return {"CreationDate": None, "Creator": SIGNATURE}
     return None

@@ -7,6 +7,7 @@ folder without result.json is an unfinished run.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -14,8 +15,8 @@ import numpy as np
 
 from bullet_search.render.plotworker import PlotWorker
 from bullet_search.simulation.outputs import (
+    check_out_dir,
     default_run_dir,
-    prepare_out_dir,
     read_series_csv,
     write_json_atomic,
     write_run_data,
@@ -42,6 +43,7 @@ def write_run_folder(
     plots: bool = True,
     extra_json: dict[str, Any] | None = None,
     plot_worker: PlotWorker | None = None,
+    inputs: Iterable[Path | str | None] = (),
 ) -> None:
     """Write everything (the plots unless ``plots`` is False, and ``extra_json``'s files, e.g.
     ``{"env.json": {...}}``); result.json last. The folder takes the name ``out`` only when
@@ -60,7 +62,7 @@ def write_run_folder(
         # matplotlib costs ~0.5 s CPU to import: only when plotting
         write_run_plots(result, folder, obstacles, cell_m)
 
-    write_run_data(result, out, obstacles, cell_m, before_result=_before_result)
+    write_run_data(result, out, obstacles, cell_m, before_result=_before_result, inputs=inputs)
 
 
 def save_run(
@@ -74,14 +76,14 @@ def save_run(
     from bullet_search.world import load_world, rasterize_obstacles
 
     world = world if world is not None else load_world(result.config["world"])
-    folder = prepare_out_dir(Path(out))
+    folder = check_out_dir(Path(out))
     write_run_folder(result, folder, rasterize_obstacles(world), world.cell_m, plots=plots)
     return folder
 
 
 __all__ = [
     "default_run_dir",
-    "prepare_out_dir",
+    "check_out_dir",
     "read_series_csv",
     "save_run",
     "write_json_atomic",

@@ -31,6 +31,14 @@ from typing import IO
 import numpy as np
 
 from bullet_search.errors import InputError
+from bullet_search.ownership import (
+    VIDEO_TAG,
+    add_to_marker,
+    check_owned_file,
+    remove_stale_temporaries,
+    sign_gif,
+    temp_name,
+)
 
 DEFAULT_FPS = 10.0
 DEFAULT_PANEL_PX = 480
@@ -55,6 +63,7 @@ FORMATS: dict[str, VideoFormat] = {
         (
             *("-c:v", "libx264", "-pix_fmt", "yuv420p", "-preset", "veryfast", "-crf", "23"),
             *("-movflags", "+faststart"),
+            *("-metadata", VIDEO_TAG),
         ),
     ),
     ".webm": VideoFormat(
@@ -62,6 +71,7 @@ FORMATS: dict[str, VideoFormat] = {
         (
             *("-c:v", "libvpx-vp9", "-pix_fmt", "yuv420p", "-b:v", "0", "-crf", "36"),
             *("-deadline", "realtime", "-cpu-used", "8", "-row-mt", "1"),
+            *("-metadata", VIDEO_TAG),
         ),
     ),
     ".gif": VideoFormat(
@@ -253,7 +263,7 @@ def check_video_path(path: Path) -> Path:
         ) from None
     if path.is_dir():
         raise InputError(f"video {path}: is a directory")
-    return path
+    return check_owned_file(path, flag="video")  # replaced only if we wrote it
 
 
 class VideoFile:
@@ -267,7 +277,8 @@ class VideoFile:
         self.size = (int(size[0]), int(size[1]))
         self.encoded_size = even_size(self.size)
         self.format = format_for(self.path)
-        self.tmp_path = self.path.with_name(f".{self.path.stem}.partial{self.path.suffix}")
+        remove_stale_temporaries(self.path.parent, self.path.name)
+        self.tmp_path = self.path.with_name(temp_name(self.path.name, "partial", self.path.suffix))
         self.frames = 0
         try:
             self._writer = open_writer(self.tmp_path, self.format, fps, self.encoded_size)
@@ -308,7 +319,11 @@ class VideoFile:
             raise
         if not self.tmp_path.exists():
             raise RuntimeError(f"video {self.path}: nothing was written")
+        if self.format.codec == "gif":
+            sign_gif(self.tmp_path)  # mp4 and webm carry ffmpeg's comment tag
+        check_owned_file(self.path, flag="video")  # still missing or ours
         os.replace(self.tmp_path, self.path)
+        add_to_marker(self.path)
         return self.path
 
     def abort(self) -> None:

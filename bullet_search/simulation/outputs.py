@@ -2,21 +2,21 @@
 
 The plots are not the simulation's job: ``render.runfolder.write_run_folder`` adds them.
 
-The folder is written as a temporary sibling (``.NAME.tmp-*``) and renamed to its name only
-when complete, so an existing run folder is replaced only by a finished run and an interrupted
-or failed write (full disk, Ctrl-C) leaves the old one intact and no temporary files behind.
-Inside it ``result.json`` is still written last and atomically.
+The folder is written as a temporary sibling (``.NAME.tmp-<pid>-*``) and renamed to its name
+only when complete, so an existing run folder is replaced only by a finished run and an
+interrupted or failed write (full disk, Ctrl-C) leaves the old one intact. Inside it
+``result.json`` is written after the data, then the marker ``.bullet-search`` listing every
+file with its sha256: only such a folder, unchanged, is ever replaced (``bullet_search.ownership``).
 """
 
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import os
-import secrets
-import shutil
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -24,7 +24,9 @@ from typing import Any
 import numpy as np
 
 from bullet_search.errors import InputError
+from bullet_search.ownership import check_owned_folder, publish_owned_folder, temp_name
 from bullet_search.simulation.result import Result
+from bullet_search.world.loader import is_world_path
 
 
 def default_run_dir(config_dict: dict[str, Any], root: Path = Path("runs")) -> Path:
@@ -57,33 +59,31 @@ RUN_FILES = frozenset(
         "env.json",
     }
 )
-"""What a run folder may hold; an existing folder with anything else is never replaced."""
+"""The files a run folder of ours may hold besides its marker (``ownership.MARKER``)."""
+
+RUN_KIND = "run"
+"""The marker's kind of a run folder."""
 
 
-def check_out_dir(out: Path) -> Path:
+def check_out_dir(out: Path, inputs: Iterable[Path | str | None] = ()) -> Path:
     """Check, without writing anything, that a run can later take the name ``out``.
 
     ``out`` may be missing (its parents are made when the run is written), an empty folder or
-    an earlier run folder (replaced only once the new run is complete).
+    a run folder bullet-search wrote and nobody changed since (``ownership``); ``inputs`` (the
+    world file, the config file, a video path) must not lie inside it. Anything else is an
+    InputError, before any simulation.
     """
     if not str(out).strip():
         raise InputError("--out is empty: give a folder for the run")
     out = Path(out)
+    check_owned_folder(out, RUN_KIND, inputs)
+    if len(os.fsencode(out.name)) > 255:
+        raise InputError(f"--out {out}: the folder name is longer than 255 bytes")
     try:
-        if out.exists() or out.is_symlink():
-            if not out.is_dir() or out.is_symlink():
-                raise InputError(f"--out {out}: exists and is not a folder")
-            names = {p.name for p in out.iterdir()}
-            foreign = sorted(n for n in names if n not in RUN_FILES and not n.startswith("."))
-            if foreign:
-                raise InputError(
-                    f"--out {out}: a folder that is not a run folder (it holds "
-                    f"{foreign[0]!r}); give a new or empty folder"
-                )
-            if out.resolve() == Path.cwd().resolve():
-                raise InputError(f"--out {out}: the current folder; give a new folder")
         probe = out.absolute().parent
         while not probe.exists():
+            if probe.is_symlink():
+                raise InputError(f"--out {out}: {probe} is a dangling symbolic link")
             if probe == probe.parent:
                 break
             probe = probe.parent
@@ -97,86 +97,28 @@ def check_out_dir(out: Path) -> Path:
     return out
 
 
-def prepare_out_dir(out: Path) -> Path:
-    """Check ``out`` (see :func:`check_out_dir`); nothing is created until the run is written."""
-    return check_out_dir(out)
-
-
-def _remove_tree(path: Path) -> None:
-    shutil.rmtree(path, ignore_errors=True)
-
-
-def _make_parents(folder: Path) -> list[Path]:
-    """mkdir -p ``folder``; return the folders made, deepest first (to undo on failure)."""
-    made: list[Path] = []
-    probe = folder
-    while not probe.exists():
-        made.append(probe)
-        if probe == probe.parent:
-            break
-        probe = probe.parent
-    folder.mkdir(parents=True, exist_ok=True)
-    return made
-
-
-def _undo_parents(made: list[Path]) -> None:
-    for folder in made:
-        try:
-            folder.rmdir()
-        except OSError:
-            return
-
-
-def _new_sibling(parent: Path, prefix: str) -> Path:
-    """A new empty folder ``parent/prefix<random>`` with the usual permissions (umask)."""
-    while True:
-        folder = parent / f"{prefix}{secrets.token_hex(4)}"
-        try:
-            folder.mkdir()
-        except FileExistsError:
-            continue
-        return folder
-
-
-def publish_folder(out: Path, fill: Callable[[Path], None]) -> Path:
-    """Write a folder atomically: ``fill(tmp)`` a temporary sibling, then give it the name.
-
-    An existing ``out`` is replaced only after ``fill`` succeeded; on any error (full disk,
-    interrupt) the temporary folder is removed and ``out`` is left as it was.
+def publish_folder(
+    out: Path,
+    fill: Callable[[Path], None],
+    inputs: Iterable[Path | str | None] = (),
+    marker: dict[str, Any] | None = None,
+) -> Path:
+    """Write a run folder atomically (``ownership.publish_owned_folder``): ``fill(tmp)`` a
+    temporary sibling, mark it, give it the name; an old run folder of ours is removed by name.
     """
-    out = check_out_dir(Path(out))
-    parent = out.absolute().parent
-    made = _make_parents(parent)
-    tmp = _new_sibling(parent, f".{out.name}.tmp-")
-    old: Path | None = None
+    out = check_out_dir(Path(out), inputs)
     try:
-        fill(tmp)
-        if out.exists():
-            old = _new_sibling(parent, f".{out.name}.old-")
-            os.replace(out, old / "run")
-        try:
-            os.replace(tmp, out)
-        except BaseException:
-            if old is not None:
-                os.replace(old / "run", out)
-            raise
-    except BaseException as exc:
-        _remove_tree(tmp)
-        if old is not None:
-            _remove_tree(old)
-        _undo_parents(made)
-        if isinstance(exc, OSError) and exc.errno is not None:
+        return publish_owned_folder(out, RUN_KIND, fill, RUN_FILES, inputs, marker)
+    except OSError as exc:
+        if exc.errno is not None:
             raise OSError(exc.errno, exc.strerror, str(out)) from exc  # name the run folder
         raise
-    if old is not None:
-        _remove_tree(old)
-    return out
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
     """JSON (strict: no NaN/inf) via a temporary file and a rename; no temp file left behind."""
     text = json.dumps(data, indent=2, sort_keys=False, allow_nan=False) + "\n"
-    tmp = path.with_name(f".{path.name}.tmp")
+    tmp = path.with_name(temp_name(path.name, "tmp"))
     try:
         tmp.write_text(text)
         os.replace(tmp, path)
@@ -278,14 +220,21 @@ def write_run_data(
     obstacles: np.ndarray,
     cell_m: float,
     before_result: Callable[[Path], None] | None = None,
+    inputs: Iterable[Path | str | None] = (),
 ) -> Path:
     """Write the run folder atomically (see :func:`publish_folder`): the data files, then
-    ``before_result(folder)`` (e.g. the plots), then result.json last."""
+    ``before_result(folder)`` (e.g. the plots), then result.json, then the marker naming them
+    with the config's sha256. ``inputs`` (the run's world file, ...) may not lie in ``out``."""
 
     def fill(folder: Path) -> None:
         _fill_run_data(result, folder, obstacles, cell_m, before_result)
 
-    return publish_folder(out, fill)
+    world = result.config.get("world") if isinstance(result.config, dict) else None
+    if not (isinstance(world, str) and is_world_path(world)):
+        world = None  # a shipped world's name is not a path
+    canonical = json.dumps(result.config, sort_keys=True, separators=(",", ":"), default=str)
+    marker = {"config_sha256": hashlib.sha256(canonical.encode("utf-8")).hexdigest()}
+    return publish_folder(out, fill, [world, *inputs], marker)
 
 
 def _fill_run_data(

@@ -7,8 +7,7 @@ walls black, the start area hatched green with a legend, and the world's name as
 
 from __future__ import annotations
 
-import os
-import tempfile
+import io
 from pathlib import Path
 
 from matplotlib.axes import Axes
@@ -18,6 +17,7 @@ from matplotlib.patches import Circle, Patch, Rectangle
 from matplotlib.patches import Polygon as PolygonPatch
 
 from bullet_search.errors import InputError
+from bullet_search.ownership import SIGNATURE, check_owned_file, replace_file
 from bullet_search.world.geometry import wall_corners_m
 from bullet_search.world.model import World
 
@@ -127,18 +127,10 @@ def world_figure(world: World, dpi: int = 100) -> Figure:
 
 
 def draw_world_png(world: World, path: str | Path, dpi: int = 100) -> Path:
-    """Write the world's picture as a PNG (atomically); an unwritable path is an InputError."""
-    path = Path(path)
+    """Write the world's picture as a PNG (atomically; an existing file only if bullet-search
+    wrote it, ``ownership.replace_file``); an unwritable path is an InputError."""
+    path = check_owned_file(Path(path))  # before drawing
     figure = world_figure(world, dpi)
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".png", dir=path.parent)
-    except OSError as exc:
-        raise InputError(f"--out {path}: cannot write there ({exc.strerror or exc})") from None
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            figure.savefig(handle, format="png", dpi=dpi)
-        os.replace(tmp, path)
-    except OSError as exc:
-        Path(tmp).unlink(missing_ok=True)
-        raise InputError(f"--out {path}: cannot write there ({exc.strerror or exc})") from None
-    return path
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=dpi, metadata={"Software": SIGNATURE})
+    return replace_file(path, buffer.getvalue())

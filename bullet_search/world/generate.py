@@ -17,8 +17,6 @@ from ``np.random.default_rng(seed)``: the same seed gives the same world.
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -31,6 +29,7 @@ from shapely.geometry import Polygon
 from shapely.geometry import box as shapely_box
 
 from bullet_search.errors import InputError
+from bullet_search.ownership import YAML_STAMP, replace_file
 from bullet_search.world.geometry import (
     box_polygon,
     cylinder_polygon,
@@ -355,18 +354,7 @@ def world_yaml_text(world: World, header: str = "") -> str:
 
 
 def write_world_yaml(world: World, path: str | Path, header: str = "") -> Path:
-    """Write the world as a YAML file (atomically: a temp file renamed into place)."""
-    path = Path(path)
-    text = world_yaml_text(world, header)
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    except OSError as exc:
-        raise InputError(f"--out {path}: cannot write there ({exc.strerror or exc})") from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-        os.replace(tmp, path)
-    except OSError as exc:
-        Path(tmp).unlink(missing_ok=True)
-        raise InputError(f"--out {path}: cannot write there ({exc.strerror or exc})") from None
-    return path
+    """Write the world as a YAML file (atomically; an existing file only if bullet-search
+    wrote it: its leading comments end with ``ownership.YAML_STAMP``)."""
+    text = world_yaml_text(world, f"{header}\n{YAML_STAMP[2:]}" if header else YAML_STAMP[2:])
+    return replace_file(Path(path), text.encode("utf-8"))

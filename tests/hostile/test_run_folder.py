@@ -66,8 +66,7 @@ def test_strict_json_and_no_temp_file_on_error(tmp_path):
 
 def test_publish_on_interrupt_keeps_the_old_folder(tmp_path):
     out = tmp_path / "run"
-    out.mkdir()
-    (out / "result.json").write_text("old")
+    publish_folder(out, lambda folder: (folder / "result.json").write_text("old"))
 
     def interrupted(folder):
         (folder / "result.json").write_text("new")
@@ -88,7 +87,7 @@ def test_publish_on_interrupt_keeps_the_old_folder(tmp_path):
     "make,needle",
     [
         (lambda p: p.write_text("x"), "not a folder"),
-        (lambda p: (p.mkdir(), (p / "thesis.tex").write_text("x")), "not a run folder"),
+        (lambda p: (p.mkdir(), (p / "thesis.tex").write_text("x")), "did not write"),
     ],
 )
 def test_targets_that_must_not_be_replaced(tmp_path, make, needle):
@@ -102,8 +101,10 @@ def test_out_empty_and_current_folder_are_refused(tmp_path, monkeypatch):
     with pytest.raises(InputError, match="empty"):
         check_out_dir("")  # type: ignore[arg-type]
     monkeypatch.chdir(tmp_path)
-    with pytest.raises(InputError, match="current folder"):
+    with pytest.raises(InputError, match="working folder"):
         check_out_dir(tmp_path)
+    with pytest.raises(InputError, match="working folder or one of its parents"):
+        check_out_dir(tmp_path.parent)
 
 
 def test_rejected_runs_make_no_folder(capsys, tmp_path, monkeypatch):
@@ -275,6 +276,7 @@ def test_run_data_calls_before_result_before_writing_result_json(tmp_path):
     out = write_run_data(result, tmp_path / "run", rasterize_obstacles(world), world.cell_m, plots)
     assert seen == [["config.json", "explored.npz", "series.csv"]]  # result.json comes last
     assert sorted(p.name for p in out.iterdir()) == [
+        ".bullet-search",
         "config.json",
         "explored.npz",
         "plot.png",

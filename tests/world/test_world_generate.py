@@ -79,8 +79,8 @@ def test_yaml_text_round_trips_through_a_file(tmp_path):
     world = generate_world(11, "written")
     path = write_world_yaml(world, tmp_path / "w.yaml", header="line one\nline two")
     text = path.read_text()
-    assert text.startswith("# line one\n# line two\nname: written\n")
-    assert text == world_yaml_text(world, "line one\nline two")
+    assert text.startswith("# line one\n# line two\n# written by bullet-search\nname: written\n")
+    assert text == world_yaml_text(world, "line one\nline two\nwritten by bullet-search")
     assert load_world(path) == world
     assert [p.name for p in tmp_path.iterdir()] == ["w.yaml"]  # no temp file left behind
 
