@@ -44,13 +44,20 @@ INT_FIELDS: dict[str, tuple[str, int, int]] = {
     "meeting_steps": ("--meeting-steps", 0, MAX_MEETING_STEPS),
     "steps": ("--steps", 1, MAX_STEPS),
 }
-FLOAT_FIELDS: dict[str, tuple[str, float]] = {
-    "sensing_range_cells": ("--range", MAX_RANGE_CELLS),
-    "comm_range_cells": ("--comm-range", 1e9),
-    "motion_scale": ("motion_scale", MAX_MOTION_SCALE),
-    "dt_s": ("dt_s", MAX_DT_S),
-    "robot_radius_m": ("robot_radius_m", MAX_ROBOT_RADIUS_M),
-    "max_turn_rps": ("max_turn_rps", MAX_TURN_RPS),
+MIN_RANGE_CELLS = 1.0
+"""A sensing range below one cell senses nothing but the robot's own cell."""
+MIN_MOTION_SCALE = 1e-3
+"""γ below a thousandth of a cell per step makes τ (Table II) astronomically long."""
+MAX_TAU_STEPS = 2**53
+"""τ beyond this is not a time budget (A(τ) and the stored integers would overflow)."""
+FLOAT_FIELDS: dict[str, tuple[str, float, float]] = {
+    # field -> (flag, upper bound, lower bound: inclusive when > 0, else the value must be > 0)
+    "sensing_range_cells": ("--range", MAX_RANGE_CELLS, MIN_RANGE_CELLS),
+    "comm_range_cells": ("--comm-range", 1e9, 0.0),
+    "motion_scale": ("motion_scale", MAX_MOTION_SCALE, MIN_MOTION_SCALE),
+    "dt_s": ("dt_s", MAX_DT_S, 0.0),
+    "robot_radius_m": ("robot_radius_m", MAX_ROBOT_RADIUS_M, 0.0),
+    "max_turn_rps": ("max_turn_rps", MAX_TURN_RPS, 0.0),
 }
 OPTIONAL_FIELDS = frozenset({"steps", "comm_range_cells"})
 
@@ -148,11 +155,15 @@ def check_config_values(config: Any) -> None:
         if value is None and name in OPTIONAL_FIELDS:
             continue
         check_int(name, value, low, high, flag)
-    for name, (flag, ceiling) in FLOAT_FIELDS.items():
+    for name, (flag, ceiling, floor) in FLOAT_FIELDS.items():
         number = getattr(config, name)
         if number is None and name in OPTIONAL_FIELDS:
             continue
-        check_float(name, number, ceiling, flag)
+        number = check_float(name, number, ceiling, flag)
+        if number < floor:
+            raise InputError(
+                f"{_label(name, flag)} must be in [{floor:g}, {ceiling:g}], got {_shown(number)}"
+            )
     k = config.k
     check_float("k", k, 1.0, "--k")
     params = config.strategy_params
@@ -166,12 +177,17 @@ def time_budget_steps(config: Any, cols: int, rows: int) -> int:
     """τ of a run (Table II) without overflow; InputError if it is empty or beyond the limit."""
     r, gamma, n, k = config.sensing_range_cells, config.motion_scale, config.robots, config.k
     tau = k * (cols * rows / (2.0 * gamma * r * n) - math.pi * r / (2.0 * gamma))
-    if not math.isfinite(tau) or tau >= MAX_STEPS + 1 and config.steps is None:
+    if not math.isfinite(tau) or tau > MAX_TAU_STEPS:
+        raise InputError(
+            f"the time budget is out of range: tau = {tau:.3g} steps for a {cols} x {rows} "
+            f"cell world, range {r:g} cells, motion_scale {gamma:g}, {n} robots, k = {k:g}"
+        )
+    if tau >= MAX_STEPS + 1 and config.steps is None:
         raise InputError(
             f"the time budget is too long: tau = {tau:.3g} steps (at most {MAX_STEPS}); "
             f"lower --k or give --steps"
         )
-    steps = int(math.floor(tau)) if math.isfinite(tau) else MAX_STEPS + 1
+    steps = int(math.floor(tau))
     if steps < 1:
         raise InputError(
             f"the time budget is empty: tau = {max(steps, 0)} steps for {n} robots, k = {k}"

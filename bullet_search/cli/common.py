@@ -14,7 +14,7 @@ from typing import Any
 from bullet_search.cli.progress import StepProgress
 from bullet_search.errors import InputError
 from bullet_search.experiments.table import format_table
-from bullet_search.world.safe_yaml import MAX_DEPTH, check_plain
+from bullet_search.world.safe_yaml import check_plain, loads_strict_json
 
 
 class HelpFormatter(argparse.HelpFormatter):
@@ -61,11 +61,9 @@ def parse_params(items: list[str] | None, flag: str = "--param") -> dict[str, An
         if not sep or not key:
             raise InputError(f"{flag} {item!r}: expected KEY=VALUE")
         try:
-            value = json.loads(raw)
+            value = loads_strict_json(raw, f"{flag} {key}")
         except json.JSONDecodeError:
             value = raw
-        except RecursionError:  # json's own limit, far beyond check_plain's
-            raise InputError(f"{flag} {key}: nested deeper than {MAX_DEPTH} levels") from None
         check_plain(value, f"{flag} {key}")
         out[key] = value
     return out

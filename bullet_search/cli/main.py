@@ -10,6 +10,8 @@ log level options.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import logging
 import os
 import signal
@@ -130,8 +132,18 @@ def one_blas_thread() -> None:
         os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
+def printable_streams() -> None:
+    """Characters the terminal's encoding lacks (τ, Δ, ± on an ASCII locale) are escaped
+    instead of failing with UnicodeEncodeError."""
+    for stream in (sys.stdout, sys.stderr):
+        if isinstance(stream, io.TextIOWrapper):  # not a test's or a notebook's stand-in
+            with contextlib.suppress(ValueError, OSError):
+                stream.reconfigure(errors="backslashreplace")
+
+
 def main(argv: list[str] | None = None) -> int:
     one_blas_thread()
+    printable_streams()
     handler = _error_handler()
     log.addHandler(handler)
     log.propagate = False

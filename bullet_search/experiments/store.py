@@ -26,6 +26,7 @@ overwritten: if two sweeps finish the same run, the first one stored wins.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import sqlite3
 import zipfile
@@ -163,7 +164,26 @@ class Store:
 
     # --- writing ----------------------------------------------------------------------------
     def record(self, run_hash: str, payload: dict[str, Any]) -> bool:
-        """Commit one finished run (ok or failed) at once. False if an ok row already existed."""
+        """Commit one finished run (ok or failed) at once. False if an ok row already existed.
+
+        A finished run whose values SQLite cannot hold (an integer beyond 64 bits, ...) is
+        stored as failed with that reason instead of being dropped.
+        """
+        try:
+            return self._record(run_hash, payload)
+        except (OverflowError, sqlite3.InterfaceError, sqlite3.DataError, TypeError) as exc:
+            if payload.get("status") != "ok":
+                raise
+            failed = {
+                key: payload.get(key)
+                for key in ("config", "versions", "started_at", "finished_at", "wall_s")
+            }
+            failed.update(cpu_s=payload.get("cpu_s"), host=payload.get("host"))
+            failed.update(pid=payload.get("pid"), status="failed")
+            failed["error"] = f"the finished run could not be stored: {type(exc).__name__}: {exc}"
+            return self._record(run_hash, failed)
+
+    def _record(self, run_hash: str, payload: dict[str, Any]) -> bool:
         config = canonical_config(payload["config"]) if payload.get("config") else None
         if config is None:
             raise ValueError("payload without config")
@@ -239,7 +259,11 @@ class Store:
                     )
             conn.execute("COMMIT")
         except BaseException:
-            conn.execute("ROLLBACK")
+            # SQLite may have rolled back itself (a full disk, an interrupt): never mask the
+            # cause with "cannot rollback - no transaction is active"
+            if conn.in_transaction:
+                with contextlib.suppress(sqlite3.Error):
+                    conn.execute("ROLLBACK")
             raise
         return stored
 

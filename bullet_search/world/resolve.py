@@ -21,7 +21,7 @@ from typing import Any
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 from bullet_search.world.loader import is_world_path, world_file
-from bullet_search.world.safe_yaml import read_plain_yaml, read_regular_file
+from bullet_search.world.safe_yaml import loads_strict_json, read_plain_yaml, read_regular_file
 
 
 def file_sha256(path: Path) -> str:
@@ -47,16 +47,11 @@ def resolve_config(config: RunConfig) -> RunConfig:
 def _read_json(path: Path, source: str) -> Any:
     """Strict JSON (no NaN/Infinity) from a bounded regular file; a one-line InputError else."""
 
-    def no_constants(name: str) -> Any:
-        raise InputError(f"{source}: {name} is not a finite number")
-
     try:
-        return json.loads(
-            read_regular_file(path, source).decode("utf-8-sig"), parse_constant=no_constants
-        )
+        return loads_strict_json(read_regular_file(path, source).decode("utf-8-sig"), source)
     except UnicodeDecodeError:
         raise InputError(f"{source}: not valid JSON (not UTF-8 text)") from None
-    except (json.JSONDecodeError, RecursionError) as exc:
+    except json.JSONDecodeError as exc:
         problem = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise InputError(f"{source}: not valid JSON ({problem})") from None
 

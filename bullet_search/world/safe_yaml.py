@@ -10,7 +10,10 @@ line prefixed by the caller's ``source`` (``tests/hostile/test_world_files.py``)
 
 from __future__ import annotations
 
+import json
+import math
 import os
+import re
 import stat
 from pathlib import Path
 from typing import Any
@@ -53,6 +56,65 @@ def _construct_unique_mapping(loader: yaml.SafeLoader, node: yaml.MappingNode) -
 _UniqueKeyLoader.add_constructor(
     yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping
 )
+
+MAX_NUMBER_CHARS = 400
+"""Longest number read (a float64 needs fewer than 30 characters; Python refuses 4300 digits)."""
+
+# YAML 1.2's core schema, not PyYAML's YAML 1.1: ``8:00`` stays a string (1.1: 480, base 60),
+# ``030`` is 30 (1.1: octal 24), ``yes``/``on`` stay strings, a date stays a string.
+_CORE_TAGS = {
+    "tag:yaml.org,2002:bool",
+    "tag:yaml.org,2002:int",
+    "tag:yaml.org,2002:float",
+    "tag:yaml.org,2002:null",
+    "tag:yaml.org,2002:timestamp",
+}
+_UniqueKeyLoader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag not in _CORE_TAGS]
+    for first, resolvers in _SafeBase.yaml_implicit_resolvers.items()
+}
+_CORE_RESOLVERS = [
+    ("tag:yaml.org,2002:null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""]),
+    ("tag:yaml.org,2002:bool", r"^(?:true|True|TRUE|false|False|FALSE)$", list("tTfF")),
+    (
+        "tag:yaml.org,2002:int",
+        r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$",
+        list("-+0123456789"),
+    ),
+    (
+        "tag:yaml.org,2002:float",
+        r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
+        r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$",
+        list("-+.0123456789"),
+    ),
+]
+for _tag, _pattern, _first in _CORE_RESOLVERS:
+    _UniqueKeyLoader.add_implicit_resolver(_tag, re.compile(_pattern), _first)
+
+
+def _core_number_text(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> str:
+    text = str(loader.construct_scalar(node))
+    if len(text) > MAX_NUMBER_CHARS:
+        raise yaml.constructor.ConstructorError(
+            None, None, f"a number of {len(text)} characters", node.start_mark
+        )
+    return text
+
+
+def _construct_core_int(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> int:
+    text = _core_number_text(loader, node)
+    if text.startswith(("0o", "0x")):
+        return int(text[2:], 8 if text[1] == "o" else 16)
+    return int(text, 10)
+
+
+def _construct_core_float(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> float:
+    text = _core_number_text(loader, node).lower()
+    return float(text.replace(".inf", "inf").replace(".nan", "nan"))
+
+
+_UniqueKeyLoader.add_constructor("tag:yaml.org,2002:int", _construct_core_int)
+_UniqueKeyLoader.add_constructor("tag:yaml.org,2002:float", _construct_core_float)
 
 
 def read_regular_file(path: Path, source: str) -> bytes:
@@ -168,3 +230,42 @@ def _yaml_problem(exc: yaml.YAMLError) -> str:
     mark = getattr(exc, "problem_mark", None)
     where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
     return " ".join(f"{problem}{where}".split())
+
+
+def loads_strict_json(text: str, source: str) -> Any:
+    """JSON as the run's files and options take it: no duplicate keys, no NaN/Infinity, no
+    number of more than ``MAX_NUMBER_CHARS`` characters, no float that overflows to inf;
+    ``json.JSONDecodeError`` for text that is not JSON, InputError for the rest."""
+
+    def pairs(items: list[tuple[str, Any]]) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key, value in items:
+            if key in out:
+                raise InputError(f"{source}: duplicate key {key!r}")
+            out[key] = value
+        return out
+
+    def number(kind: type[int] | type[float]) -> Any:
+        def parse(digits: str) -> int | float:
+            if len(digits) > MAX_NUMBER_CHARS:
+                raise InputError(f"{source}: a number of {len(digits)} characters")
+            value = kind(digits)
+            if isinstance(value, float) and not math.isfinite(value):
+                raise InputError(f"{source}: {digits} is not a finite number")
+            return value
+
+        return parse
+
+    def constant(name: str) -> Any:
+        raise InputError(f"{source}: {name} is not a finite number")
+
+    try:
+        return json.loads(
+            text,
+            object_pairs_hook=pairs,
+            parse_int=number(int),
+            parse_float=number(float),
+            parse_constant=constant,
+        )
+    except RecursionError:
+        raise InputError(f"{source}: nested deeper than {MAX_DEPTH} levels") from None

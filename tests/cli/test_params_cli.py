@@ -24,7 +24,7 @@ def run_cli(capsys, *argv):
 REPLAN_RANGE = "an integer >= 1 and <= 10000000"
 PARAMS = [
     ("frontier", "replan_steps=abc", f"'replan_steps' must be {REPLAN_RANGE}, got 'abc'"),
-    ("frontier", "replan_steps=NaN", f"'replan_steps' must be {REPLAN_RANGE}, got nan"),
+    ("frontier", "replan_steps=NaN", "--param replan_steps: NaN is not a finite number"),
     ("frontier", "replan_steps=[1,2]", "got [1, 2]"),
     ("frontier", "replan_steps=null", "got None"),
     ("frontier", "replan_steps=-5", "got -5"),
@@ -33,7 +33,7 @@ PARAMS = [
     (
         "prs",
         "grace_steps=1e999",
-        ("'grace_steps' must be an integer >= 0 and <= 10000000, got inf"),
+        "--param grace_steps: 1e999 is not a finite number",
     ),
     (
         "ars",
@@ -146,7 +146,7 @@ def test_installed_command_exit_status(tmp_path):
             "'block_cells' must be an integer >= 1 and <= 64, got 0",
         ),
         ("robots: true\nbackend: grid\n", "--robots must be an integer >= 1, got True"),
-        ("meeting_steps: yes\nbackend: grid\n", "meeting_steps must be an integer >= 0, got True"),
+        ("meeting_steps: true\nbackend: grid\n", "meeting_steps must be an integer >= 0, got True"),
     ],
 )
 def test_bad_config_file_one_line_exit_2(capsys, tmp_path, text, needle):

@@ -166,10 +166,12 @@ def test_a_budget_of_one_step_is_accepted():
 
 
 def test_overlong_and_oversized_runs_are_rejected_before_allocating():
-    slow = RunConfig(motion_scale=1e-6)
+    slow = RunConfig(motion_scale=1e-3)
     with pytest.raises(InputError, match="too long"):
-        check_run_size(slow, _world(400, 400))
-    assert check_run_size(slow.replace(steps=10), _world(400, 400)) > MAX_STEPS
+        check_run_size(slow, _world(4000, 4000))
+    assert check_run_size(slow.replace(steps=10), _world(4000, 4000)) > MAX_STEPS
+    with pytest.raises(InputError, match="out of range"):  # beyond any budget, --steps or not
+        check_run_size(slow.replace(steps=10), _world(10**9, 10**9))
     big = RunConfig(robots=200, k=1.0, steps=10)
     with pytest.raises(InputError, match="too large"):
         check_run_size(big, _world(5000, 5000))

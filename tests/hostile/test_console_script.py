@@ -67,7 +67,7 @@ def test_bad_subcommands_and_values_exit_2(tmp_path):
         (["sweep", "--seeds", "99999999999999999999999", "--dry-run"], "--seeds"),
         (["sweep", "--seeds", "9223372036854775807-9223372036854775808", "--dry-run"], "64-bit"),
         (["sweep", "--set", "meeting_steps=true", "--dry-run"], "meeting_steps"),
-        (["sweep", "--set", "comm_range_cells=Infinity", "--dry-run"], "--comm-range"),
+        (["sweep", "--set", "comm_range_cells=Infinity", "--dry-run"], "comm_range_cells"),
         (["sweep", "--scheduler", "foo://bar"], "--scheduler"),
         (["sweep", "--scheduler", "tcp://nohost"], "--scheduler"),
         (["sweep", "--scheduler", ""], "--scheduler"),

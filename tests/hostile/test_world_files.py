@@ -39,7 +39,7 @@ HOSTILE_TEXT = {
     "set": ("boxes: !!set {a, b}\n", "tags"),
     "local_tag": ("size_m: !mine [1, 2]\n", "tags"),
     "str_tag": ("cell_m: !!str 0.05\n", "tags"),
-    "timestamp": (VALID.replace("cell_m: 0.05", "cell_m: 2001-12-14"), "date"),
+    "timestamp": (VALID.replace("cell_m: 0.05", "cell_m: 2001-12-14"), "2001-12-14"),
     "merge_key": ("<<: {size_m: [24, 30]}\ncell_m: 0.05\n", "merge"),
     "deep_list": ("size_m: " + "[" * 5000 + "]" * 5000 + "\n", "nested deeper"),
     "deep_map": ("a: " + "{b: " * (MAX_DEPTH + 2) + "1" + "}" * (MAX_DEPTH + 2) + "\n", "nested"),

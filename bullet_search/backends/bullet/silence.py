@@ -10,6 +10,7 @@ import contextlib
 import ctypes
 import os
 import sys
+import threading
 from collections.abc import Iterator
 
 
@@ -19,28 +20,66 @@ def _flush_c_stdio() -> None:
         ctypes.CDLL(None).fflush(None)
 
 
+class _DescriptorRedirect:
+    """Descriptors 1 and 2 to /dev/null while any thread is inside a silenced block.
+
+    File descriptors belong to the process, not to a thread, so this is one object per
+    process (``_PROCESS``): the first thread in saves the real descriptors and redirects, the
+    last one out restores them. Two threads each saving and restoring on their own (two
+    ``run()`` calls on the bullet backend at once) used to leave 1 and 2 on /dev/null for good.
+    """
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._depth = 0
+        self._saved: list[int] = []
+
+    def enter(self) -> bool:
+        """Redirect (or count one more user); False if there is nothing to redirect."""
+        with self._lock:
+            if self._depth == 0:
+                for stream in (sys.stdout, sys.stderr):
+                    with contextlib.suppress(AttributeError, ValueError, OSError):
+                        stream.flush()
+                try:
+                    saved = [os.dup(1), os.dup(2)]
+                except OSError:  # no usable descriptors (an embedded interpreter)
+                    return False
+                devnull = os.open(os.devnull, os.O_WRONLY)
+                try:
+                    os.dup2(devnull, 1)
+                    os.dup2(devnull, 2)
+                finally:
+                    os.close(devnull)
+                self._saved = saved
+            self._depth += 1
+            return True
+
+    def leave(self) -> None:
+        with self._lock:
+            self._depth -= 1
+            if self._depth == 0:
+                _flush_c_stdio()
+                os.dup2(self._saved[0], 1)
+                os.dup2(self._saved[1], 2)
+                for fd in self._saved:
+                    os.close(fd)
+                self._saved = []
+
+
+_PROCESS = _DescriptorRedirect()
+
+
 @contextlib.contextmanager
 def silenced_c_output() -> Iterator[None]:
-    """Redirect file descriptors 1 and 2 to /dev/null for the duration of the block."""
-    for stream in (sys.stdout, sys.stderr):
-        with contextlib.suppress(AttributeError, ValueError, OSError):
-            stream.flush()
+    """Redirect file descriptors 1 and 2 to /dev/null for the duration of the block
+    (thread-safe: the descriptors are restored when the last silenced block ends)."""
+    entered = _PROCESS.enter()
     try:
-        saved = [os.dup(1), os.dup(2)]
-    except OSError:  # no usable descriptors (an embedded interpreter): nothing to silence
-        yield
-        return
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    try:
-        os.dup2(devnull, 1)
-        os.dup2(devnull, 2)
         yield
     finally:
-        _flush_c_stdio()
-        os.dup2(saved[0], 1)
-        os.dup2(saved[1], 2)
-        for fd in (*saved, devnull):
-            os.close(fd)
+        if entered:
+            _PROCESS.leave()
 
 
 class COutputToNull:

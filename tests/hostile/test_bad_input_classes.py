@@ -1,0 +1,197 @@
+"""Classes of bad input that used to run silently, fail late or fail with an internal name.
+
+Each class is tested with several members, through the console script or ``main`` as a user
+would meet it: one line, exit 2, before any work; nothing written.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from pathlib import Path
+
+import pytest
+
+from bullet_search.cli.main import main
+from bullet_search.config import RunConfig
+from bullet_search.errors import InputError
+from bullet_search.experiments.store import Store
+from bullet_search.world.safe_yaml import loads_strict_json, read_plain_yaml
+from tests.hostile.helpers import TINY_RUN, bullet_search
+
+
+def one_line_exit_2(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.count("\n") == 1 and "Error:" not in err.split("error:", 1)[-1][:40], err
+    return err
+
+
+@pytest.mark.parametrize(
+    "text,value",
+    [
+        ("a: 8:00", "8:00"),  # YAML 1.1: 480 (base 60)
+        ("a: 1:30", "1:30"),
+        ("a: 030", 30),  # YAML 1.1: octal 24
+        ("a: 0o30", 24),
+        ("a: 0x1f", 31),
+        ("a: yes", "yes"),  # YAML 1.1: True
+        ("a: off", "off"),
+        ("a: 2026-12-25", "2026-12-25"),  # YAML 1.1: a date
+        ("a: 1_000", "1_000"),
+        ("a: 1e3", 1000.0),
+        ("a: -.inf", float("-inf")),
+        ("a: ~", None),
+        ("a: FALSE", False),
+    ],
+)
+def test_yaml_numbers_are_read_as_yaml_1_2_core(tmp_path, text, value):
+    path = tmp_path / "c.yaml"
+    path.write_text(text + "\n")
+    got = read_plain_yaml(path, "c.yaml")["a"]
+    assert got == value and type(got) is type(value)
+
+
+@pytest.mark.parametrize("line", ["steps: 8:00", "seed: 1:30", "robots: yes"])
+def test_yaml_1_1_readings_in_a_run_config_are_refused(capsys, tmp_path, line):
+    config = tmp_path / "c.yaml"
+    config.write_text(f"world: world2\nbackend: grid\n{line}\n")
+    err = one_line_exit_2(capsys, ["run", "--config", str(config), "--out", str(tmp_path / "o")])
+    assert line.split(":")[0] in err
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize(
+    "text,needle",
+    [
+        ('{"steps": 5, "steps": 7}', "duplicate key 'steps'"),
+        ('{"strategy_params": {"a": 1, "a": 2}}', "duplicate key 'a'"),
+        ('{"seed": 1' + "0" * 5000 + "}", "a number of 5001 characters"),
+        ('{"k": 1e999}', "not a finite number"),
+        ('{"k": NaN}', "not a finite number"),
+        ('{"k": -Infinity}', "not a finite number"),
+    ],
+)
+def test_json_configs_refuse_duplicates_huge_and_infinite_numbers(capsys, tmp_path, text, needle):
+    config = tmp_path / "c.json"
+    config.write_text(text)
+    err = one_line_exit_2(capsys, ["run", "--config", str(config), *TINY_RUN])
+    assert needle in err
+
+
+@pytest.mark.parametrize(
+    "param,needle",
+    [
+        ("block_cells=1" + "0" * 5000, "a number of 5001 characters"),
+        ("block_cells=1e999", "not a finite number"),
+        ('selection={"a": 1, "a": 2}', "duplicate key 'a'"),
+        ("a=" + "[" * 100000 + "]" * 100000, "nested deeper"),
+    ],
+)
+def test_strategy_params_refuse_huge_infinite_and_duplicated_values(capsys, param, needle):
+    err = one_line_exit_2(
+        capsys, ["run", "--world", "world2", "--strategy", "sos", "--param", param, *TINY_RUN]
+    )
+    assert needle in err
+
+
+def test_loads_strict_json_keeps_plain_json():
+    assert loads_strict_json('{"a": [1, 2.5, "x", null, true]}', "t") == {
+        "a": [1, 2.5, "x", None, True]
+    }
+    with pytest.raises(json.JSONDecodeError):
+        loads_strict_json("not json", "t")
+
+
+@pytest.mark.parametrize("value", ["0.0001", "0.99", "0"])
+def test_a_range_below_one_cell_is_refused(capsys, value):
+    err = one_line_exit_2(capsys, ["run", "--world", "world2", "--range", value, *TINY_RUN])
+    assert "range" in err
+
+
+@pytest.mark.parametrize(
+    "values",
+    [
+        {"motion_scale": 1e-300},
+        {"motion_scale": 1e-4},
+        {"sensing_range_cells": 1e-9},
+        {"sensing_range_cells": 0.5, "steps": 5},
+    ],
+)
+def test_the_api_refuses_the_same_values(values):
+    with pytest.raises(InputError):
+        RunConfig(world="world2", backend="grid", **values)
+
+
+def test_sweep_set_motion_scale_tiny_is_refused_before_running(capsys, tmp_path):
+    db = tmp_path / "s.db"
+    argv = ["sweep", "--db", str(db), "--worlds", "world2", "--strategies", "frontier"]
+    argv += ["--robots", "2", "--seeds", "1", "--backend", "grid", "--steps", "5"]
+    err = one_line_exit_2(capsys, [*argv, "--set", "motion_scale=1e-300"])
+    assert "motion_scale" in err and not db.exists()
+
+
+def test_a_finished_run_sqlite_cannot_hold_is_stored_as_failed(tmp_path):
+    store = Store.open(tmp_path / "s.db")
+    config = RunConfig(world="world2", backend="grid", steps=3).to_dict()
+    payload = {
+        "config": config,
+        "status": "ok",
+        "result": {"tau": 10**30, "team": {}, "robots": [], "timing": {}},
+    }
+    assert store.record("ab" * 32, payload) is True
+    row = store.conn.execute("SELECT status, error FROM runs").fetchone()
+    assert row[0] == "failed" and "could not be stored" in row[1] and "OverflowError" in row[1]
+    store.close()
+
+
+def test_a_rollback_sqlite_already_made_does_not_mask_the_cause(tmp_path, monkeypatch):
+    store = Store.open(tmp_path / "s.db")
+    config = RunConfig(world="world2", backend="grid", steps=3).to_dict()
+    real = store.conn
+
+    class Interrupting:
+        """A connection whose first INSERT is interrupted after SQLite rolled back."""
+
+        in_transaction = False
+
+        def execute(self, sql: str, *args: object):
+            if sql.startswith("INSERT"):
+                real.execute("ROLLBACK")
+                raise KeyboardInterrupt
+            return real.execute(sql, *args)
+
+    monkeypatch.setattr(store, "conn", Interrupting())
+    with pytest.raises(KeyboardInterrupt):
+        store.record("cd" * 32, {"config": config, "status": "failed", "error": "x"})
+    monkeypatch.setattr(store, "conn", real)
+    assert real.execute("SELECT COUNT(*) FROM runs").fetchone() == (0,)
+    store.close()
+
+
+def test_help_on_an_ascii_terminal_is_printed_not_a_unicode_error(tmp_path):
+    for argv in (["--help"], ["run", "--help"], ["sweep", "--help"], ["report", "--help"]):
+        done = bullet_search(*argv, cwd=tmp_path, PYTHONIOENCODING="ascii", HOME=str(tmp_path))
+        assert done.returncode == 0, done.stderr
+        assert "UnicodeEncodeError" not in done.stderr and "usage:" in done.stdout
+
+
+def test_a_budget_out_of_range_is_named_by_its_inputs_not_give_steps():
+    from bullet_search.validation import time_budget_steps
+
+    config = RunConfig(world="world2", backend="grid", steps=5, motion_scale=1e-3)
+    with pytest.raises(InputError) as info:
+        time_budget_steps(config, 10**9, 10**9)  # tau ~ 1e17 steps: no --steps makes it a run
+    assert "give --steps" not in str(info.value) and "motion_scale 0.001" in str(info.value)
+
+
+def test_store_check_of_a_database_that_is_not_ours(tmp_path):
+    path = tmp_path / "x.db"
+    conn = sqlite3.connect(path)
+    conn.execute("CREATE TABLE runs (x)")
+    conn.commit()
+    conn.close()
+    with pytest.raises(InputError):
+        Store.check(path)
+    assert Path(path).read_bytes()[:16] == b"SQLite format 3\x00"
