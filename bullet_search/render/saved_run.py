@@ -13,7 +13,6 @@ a metre); explored.npz two grids of one shape, the owner grid holding robot ids 
 
 from __future__ import annotations
 
-import json
 import zipfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +24,7 @@ from bullet_search.config import BACKENDS, RunConfig, default_of
 from bullet_search.errors import InputError
 from bullet_search.render.overlays import Overlays, parse_overlays
 from bullet_search.simulation.npz import read_explored
+from bullet_search.world.safe_yaml import loads_strict_json, read_regular_file
 
 RUN_FILES = ("config.json", "result.json", "series.csv", "explored.npz")
 
@@ -79,7 +79,7 @@ def check_result(result: dict[str, Any], config: RunConfig) -> None:
             raise InputError(f"result.json: {key} must be a name, got {result.get(key)!r:.40}")
     if result["backend"] not in BACKENDS:
         raise InputError(f"result.json: unknown backend {result['backend']!r:.40}")
-    for key, low in (("n_robots", 1), ("steps_run", 0), ("area_max_cells", 1)):
+    for key, low in (("n_robots", 1), ("steps_run", 0), ("area_max_cells", 1), ("tau", 1)):
         if not _whole(result.get(key), low):
             raise InputError(
                 f"result.json: {key} must be a whole number >= {low}, got {result.get(key)!r:.40}"
@@ -88,8 +88,22 @@ def check_result(result: dict[str, Any], config: RunConfig) -> None:
         raise InputError("result.json: free_cells must be a whole number >= 1")
     if result.get("seed") is not None and not _whole(result["seed"], 0):
         raise InputError("result.json: seed must be a whole number >= 0 or null")
-    if not isinstance(result.get("meetings", []), list):
+    if result["steps_run"] > result["tau"]:
+        raise InputError(
+            f"result.json: steps_run {result['steps_run']} is beyond tau {result['tau']}"
+        )
+    robots = result.get("robots")
+    if robots is not None and (not isinstance(robots, list) or len(robots) != result["n_robots"]):
+        raise InputError(f"result.json: robots must list the {result['n_robots']} robots")
+    meetings = result.get("meetings", [])
+    if not isinstance(meetings, list):
         raise InputError("result.json: meetings must be a list")
+    most = (result["steps_run"] + 1) * max(1, result["n_robots"] // 2)
+    if len(meetings) > most:  # each robot is in at most one meeting a step
+        raise InputError(
+            f"result.json: {len(meetings)} meetings in {result['steps_run']} steps of "
+            f"{result['n_robots']} robots (at most {most})"
+        )
     if not isinstance(result.get("strategy_outputs") or {}, dict):
         raise InputError("result.json: strategy_outputs must be a mapping")
     pairs = (
@@ -124,6 +138,19 @@ def check_series(series: dict[str, np.ndarray], result: dict[str, Any], extent_m
         )
 
 
+MAX_JSON_BYTES = 256 * 2**20
+"""Largest config.json or result.json read back (a 64-robot run's result.json is < 5 MB)."""
+MAX_EXTENT_M = 1e12
+"""A saved map wider than this is not a run's (a world file is at most 50 million cells)."""
+
+
+def _read_json(path: Path) -> Any:
+    """A run folder's JSON, strictly (``world.safe_yaml.loads_strict_json``): no NaN, no
+    duplicate keys, bounded numbers and nesting, a regular file of bounded size."""
+    text = read_regular_file(path, path.name, MAX_JSON_BYTES).decode("utf-8")
+    return loads_strict_json(text, path.name)
+
+
 def load_saved_run(run_dir: Path) -> SavedRun:
     """Read and check a finished run folder; InputError naming what is missing or wrong."""
     from bullet_search.simulation.outputs import read_series_csv
@@ -137,8 +164,8 @@ def load_saved_run(run_dir: Path) -> SavedRun:
         raise InputError(f"run folder {run_dir}: missing {', '.join(missing)}{hint}")
     try:
         try:
-            config = json.loads((run_dir / "config.json").read_text())
-            result = json.loads((run_dir / "result.json").read_text())
+            config = _read_json(run_dir / "config.json")
+            result = _read_json(run_dir / "result.json")
             series = read_series_csv(run_dir / "series.csv")
             owner, obstacles, cell_m = read_explored(run_dir / "explored.npz")
         except InputError:
@@ -158,6 +185,10 @@ def load_saved_run(run_dir: Path) -> SavedRun:
         if int(owner.max()) >= result["n_robots"]:
             raise InputError(f"explored.npz: owners beyond robot ids 0..{result['n_robots'] - 1}")
         rows, cols = owner.shape
+        if not max(rows, cols) * cell_m <= MAX_EXTENT_M:
+            raise InputError(
+                f"explored.npz: cell_m {cell_m:g} makes a map beyond {MAX_EXTENT_M:g} m"
+            )
         check_series(series, result, (cols * cell_m, rows * cell_m))
     except InputError as exc:
         raise InputError(f"run folder {run_dir}: {exc}") from None

@@ -117,8 +117,8 @@ _UniqueKeyLoader.add_constructor("tag:yaml.org,2002:int", _construct_core_int)
 _UniqueKeyLoader.add_constructor("tag:yaml.org,2002:float", _construct_core_float)
 
 
-def read_regular_file(path: Path, source: str) -> bytes:
-    """The bytes of a regular file of at most MAX_FILE_BYTES, never blocking (FIFOs, devices).
+def read_regular_file(path: Path, source: str, max_bytes: int = MAX_FILE_BYTES) -> bytes:
+    """The bytes of a regular file of at most ``max_bytes``, never blocking (FIFOs, devices).
 
     Every problem (missing, a directory, a FIFO, a symlink loop, too large) is a one-line
     InputError prefixed by ``source``.
@@ -133,18 +133,18 @@ def read_regular_file(path: Path, source: str) -> bytes:
         raise InputError(f"{source}: is a directory, not a YAML file")
     if not stat.S_ISREG(info.st_mode):
         raise InputError(f"{source}: not a regular file (a FIFO, socket or device?)")
-    if info.st_size > MAX_FILE_BYTES:
-        raise InputError(f"{source}: too large ({info.st_size} bytes, at most {MAX_FILE_BYTES})")
+    if info.st_size > max_bytes:
+        raise InputError(f"{source}: too large ({info.st_size} bytes, at most {max_bytes})")
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
         with os.fdopen(fd, "rb") as fh:
             if not stat.S_ISREG(os.fstat(fh.fileno()).st_mode):  # swapped since stat()
                 raise InputError(f"{source}: not a regular file")
-            raw = fh.read(MAX_FILE_BYTES + 1)
+            raw = fh.read(max_bytes + 1)
     except OSError as exc:
         raise InputError(f"{source}: cannot read ({exc.strerror or exc})") from None
-    if len(raw) > MAX_FILE_BYTES:
-        raise InputError(f"{source}: too large (at most {MAX_FILE_BYTES} bytes)")
+    if len(raw) > max_bytes:
+        raise InputError(f"{source}: too large (at most {max_bytes} bytes)")
     return raw
 
 
@@ -268,4 +268,4 @@ def loads_strict_json(text: str, source: str) -> Any:
             parse_constant=constant,
         )
     except RecursionError:
-        raise InputError(f"{source}: nested deeper than {MAX_DEPTH} levels") from None
+        raise InputError(f"{source}: nested too deeply") from None

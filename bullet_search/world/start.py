@@ -33,6 +33,16 @@ def _lattice_count(side_m: float) -> int:
     return int(math.floor(usable_m / START_SPACING_M + 1e-9)) + 1
 
 
+def _central_indices(count: int, n: int) -> np.ndarray:
+    """The lattice indices along one side that can hold one of the ``n`` points nearest the
+    centre: those within ``n // 2 + 1`` steps of it (along one axis alone there are already
+    ``n`` points that close), so a start area of a kilometre costs what one of metres does."""
+    half = (count - 1) / 2.0
+    reach = n // 2 + 1
+    low, high = max(0, math.floor(half - reach)), min(count - 1, math.ceil(half + reach))
+    return np.arange(low, high + 1)
+
+
 def start_capacity(world: World) -> int:
     """How many robots the start area holds."""
     sx, sy = world.start_area.size_m
@@ -61,8 +71,8 @@ def start_poses(world: World, n: int, rng: np.random.Generator | None = None) ->
     if world.start_zone is not None and rng is not None:
         x0, y0, x1, y1 = world.start_zone.bounds_m
         cx, cy = float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1))
-    xs = cx + (np.arange(nx) - (nx - 1) / 2.0) * START_SPACING_M
-    ys = cy + (np.arange(ny) - (ny - 1) / 2.0) * START_SPACING_M
+    xs = cx + (_central_indices(nx, n) - (nx - 1) / 2.0) * START_SPACING_M
+    ys = cy + (_central_indices(ny, n) - (ny - 1) / 2.0) * START_SPACING_M
     grid_x, grid_y = np.meshgrid(xs, ys)  # row-major: y outer, x inner
     points = np.column_stack([grid_x.ravel(), grid_y.ravel()])
     distance = np.hypot(points[:, 0] - cx, points[:, 1] - cy)

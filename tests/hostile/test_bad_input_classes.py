@@ -86,7 +86,7 @@ def test_json_configs_refuse_duplicates_huge_and_infinite_numbers(capsys, tmp_pa
         ("block_cells=1" + "0" * 5000, "a number of 5001 characters"),
         ("block_cells=1e999", "not a finite number"),
         ('selection={"a": 1, "a": 2}', "duplicate key 'a'"),
-        ("a=" + "[" * 100000 + "]" * 100000, "nested deeper"),
+        ("a=" + "[" * 100000 + "]" * 100000, "nested too deeply"),
     ],
 )
 def test_strategy_params_refuse_huge_infinite_and_duplicated_values(capsys, param, needle):
@@ -195,3 +195,86 @@ def test_store_check_of_a_database_that_is_not_ours(tmp_path):
     with pytest.raises(InputError):
         Store.check(path)
     assert Path(path).read_bytes()[:16] == b"SQLite format 3\x00"
+
+
+def _damaged_copy(run: Path, dest: Path, change) -> Path:
+    import shutil
+
+    shutil.copytree(run, dest)
+    change(dest)
+    return dest
+
+
+def _set_result(**fields):
+    def change(folder: Path) -> None:
+        data = json.loads((folder / "result.json").read_text())
+        data.update(fields)
+        (folder / "result.json").write_text(json.dumps(data))
+
+    return change
+
+
+def _raw_result(text: str):
+    return lambda folder: (folder / "result.json").write_text(text)
+
+
+def _cell_m(value: float):
+    def change(folder: Path) -> None:
+        import numpy as np
+
+        data = dict(np.load(folder / "explored.npz"))
+        data["cell_m"] = np.float64(value)
+        np.savez_compressed(folder / "explored.npz", **data)
+
+    return change
+
+
+RENDER_DAMAGE = {
+    "tau NaN": (_set_result(tau=float("nan")), "not a finite number"),
+    "tau 0": (_set_result(tau=0), "tau must be a whole number >= 1"),
+    "tau negative": (_set_result(tau=-5), "tau must be a whole number >= 1"),
+    "tau below steps_run": (_set_result(tau=2), "beyond tau"),
+    "no robots": (_set_result(robots=[]), "robots must list"),
+    "100000 meetings": (
+        _set_result(meetings=[{"step": 1, "robots": [0, 1], "leader": 0}] * 100_000),
+        "100000 meetings",
+    ),
+    "100000-deep JSON": (_raw_result("[" * 100_000 + "]" * 100_000), "nested too deeply"),
+    "duplicate keys": (_raw_result('{"tau": 1, "tau": 2}'), "duplicate key 'tau'"),
+    "cell_m 1e300": (_cell_m(1e300), "cell_m 1e+300"),
+    "cell_m inf": (_cell_m(float("inf")), "cell_m"),
+}
+
+
+@pytest.fixture(scope="module")
+def finished_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("finished") / "r"
+    assert (
+        main(
+            [
+                "run",
+                "--world",
+                "world2",
+                "--backend",
+                "grid",
+                "--steps",
+                "20",
+                "-q",
+                "--no-plots",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    return out
+
+
+@pytest.mark.parametrize("damage,needle", RENDER_DAMAGE.values(), ids=RENDER_DAMAGE.keys())
+def test_render_refuses_a_result_that_cannot_be_a_run(
+    capsys, tmp_path, finished_run, damage, needle
+):
+    folder = _damaged_copy(finished_run, tmp_path / "d", damage)
+    err = one_line_exit_2(capsys, ["render", str(folder), "--out", str(tmp_path / "v.mp4")])
+    assert needle in err
+    assert not (tmp_path / "v.mp4").exists()

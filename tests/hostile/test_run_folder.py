@@ -291,13 +291,13 @@ def test_render_draws_a_run_whose_overlays_are_garbage(capsys, tmp_path):
     assert cli(capsys, "run", *TINY_RUN, "--out", str(out))[0] == 0
     garbage = {
         "regions": [{"owner": 0, "lower_left_m": [1e300, "x"], "width_m": -1, "height_m": 1}],
-        "sectors": [{"owner": "a", "apex_m": [0, 0], "start_rad": float("inf"), "end_rad": 1}],
+        "sectors": [{"owner": "a", "apex_m": [0, 0], "start_rad": 1e308, "end_rad": 1}],
         "margins": "zz",
     }
     text = (out / "result.json").read_text()
     data = json.loads(text)
     data["strategy_outputs"] = garbage
-    data["meetings"] = [{"step": "a", "position_m": [0, float("nan")]}, 7]
+    data["meetings"] = [{"step": "a", "position_m": [0, -1e308]}, 7]  # (NaN: not JSON, refused)
     (out / "result.json").write_text(json.dumps(data))
     video = tmp_path / "v.mp4"
     code, err = cli(capsys, "render", str(out), "--out", str(video), "--quiet")
