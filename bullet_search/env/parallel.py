@@ -255,7 +255,7 @@ def parallel_env(
                 f"policy_name '{strategy_name}' is a registered strategy; pass strategy="
                 f"'{strategy_name}' to run it, or choose another policy_name"
             )
-        registry.register(policy_strategy_class(strategy_name, env_options.meetings))
+        registry.register(policy_strategy_class(strategy_name, env_options.meetings), replace=True)
     config = RunConfig(
         world=world.name if isinstance(world, World) else str(world),
         strategy=strategy_name,

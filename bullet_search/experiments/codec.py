@@ -25,8 +25,10 @@ from typing import Any
 import numpy as np
 
 from bullet_search.config import RunConfig
+from bullet_search.errors import InputError
 from bullet_search.simulation.npz import load_npz, read_explored
 from bullet_search.simulation.result import Series
+from bullet_search.strategies.registry import default_registry
 
 FLOAT_FIELDS = frozenset(f.name for f in dataclasses.fields(RunConfig) if "float" in str(f.type))
 
@@ -53,8 +55,20 @@ def canonical_json(data: Any) -> str:
 
 
 def config_hash(config: RunConfig | dict[str, Any]) -> str:
-    """sha256 (hex) of the canonical JSON of the resolved config: the run's key in the store."""
-    return hashlib.sha256(canonical_json(canonical_config(config)).encode("ascii")).hexdigest()
+    """sha256 (hex) of the canonical JSON of the resolved config: the run's key in the store.
+
+    A strategy the project does not ship under that name (a plug-in, one registered with
+    ``replace=True``) adds its implementation's identity (``module:Class``, a plug-in file's
+    sha256), so a look-alike never serves or overwrites the built-in's stored runs.
+    """
+    data = canonical_config(config)
+    try:
+        implementation = default_registry().implementation_id(str(data.get("strategy")))
+    except InputError:  # a strategy this process cannot find: the key is the config's
+        implementation = None
+    if implementation is not None:
+        data = {**data, "strategy_implementation": implementation}
+    return hashlib.sha256(canonical_json(data).encode("ascii")).hexdigest()
 
 
 def _npz(**arrays: Any) -> bytes:

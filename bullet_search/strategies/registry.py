@@ -15,6 +15,7 @@ A user adds a strategy without editing the core in one of three ways:
 from __future__ import annotations
 
 import functools
+import hashlib
 import importlib.util
 import os
 import sys
@@ -85,24 +86,57 @@ class StrategyRegistry:
             self._lazy.setdefault(ep.name, ep.value)
         self._from_env: dict[str, type[Strategy]] = {}  # spec -> class, imported once
 
-    def register(self, cls: S) -> S:
-        """Add ``cls`` under ``cls.name`` (replacing any strategy of that name); returns it."""
+    def register(self, cls: S, replace: bool = False) -> S:
+        """Add ``cls`` under ``cls.name``; returns it. A name already taken by another class
+        (a built-in such as ``sos`` included) is an InputError unless ``replace`` is True."""
         if not (isinstance(cls, type) and issubclass(cls, Strategy)):
             raise TypeError(f"{cls!r} is not a subclass of bullet_search.Strategy")
         if not cls.name:
             raise ValueError("a strategy class needs a non-empty `name`")
+        taken = self._taken_by(cls.name)
+        if taken is not None and taken != class_spec(cls) and not replace:
+            raise InputError(
+                f"strategy name '{cls.name}' is taken by {taken}; give your strategy another "
+                "name, or register it with replace=True"
+            )
         self._classes[cls.name] = cls
         return cls
 
+    def _taken_by(self, name: str) -> str | None:
+        if name in self._classes:
+            return class_spec(self._classes[name])
+        return self._lazy.get(name)
+
     def _environment(self) -> dict[str, type[Strategy]]:
-        """The classes ``BULLET_SEARCH_EXTRA_STRATEGIES`` names right now, by strategy name."""
+        """The classes ``BULLET_SEARCH_EXTRA_STRATEGIES`` names right now, by strategy name;
+        one named like a built-in or an entry point is an InputError (it would shadow it)."""
         out: dict[str, type[Strategy]] = {}
         for spec in filter(None, (s.strip() for s in os.environ.get(EXTRA_ENV, "").split(","))):
             if spec not in self._from_env:
                 self._from_env[spec] = load_strategy_class(spec)
             cls = self._from_env[spec]
+            if cls.name in self._lazy:
+                raise InputError(
+                    f"{EXTRA_ENV}: '{spec}' is named '{cls.name}', which is taken by "
+                    f"{self._lazy[cls.name]}; give the plug-in another name"
+                )
             out[cls.name] = cls
         return out
+
+    def implementation_id(self, name: str) -> str | None:
+        """What implements ``name``, for the sweep store's key: None for the project's own
+        strategy of that name (its key is the config's alone), else ``module:Class`` and, for
+        a plug-in loaded from a ``.py`` file, that file's sha256."""
+        cls = self.get(name)
+        spec = class_spec(cls)
+        if BUILTIN.get(name) == spec:
+            return None
+        module = sys.modules.get(cls.__module__)
+        path = getattr(module, "__file__", None) if module is not None else None
+        if cls.__module__.startswith("bullet_search_plugin_") and path:
+            digest = hashlib.sha256(Path(path).read_bytes()).hexdigest()
+            return f"{spec}@sha256:{digest}"
+        return spec
 
     def names(self) -> list[str]:
         return sorted(set(self._classes) | set(self._environment()) | set(self._lazy))
@@ -135,10 +169,16 @@ def default_registry() -> StrategyRegistry:
     return StrategyRegistry()
 
 
-def register_strategy(cls: S) -> S:
+def register_strategy(cls: S, replace: bool = False) -> S:
     """Register a Strategy subclass in the default registry under ``cls.name``; returns ``cls``.
 
+    A name already taken (``sos``, another plug-in's) is refused unless ``replace`` is True.
     Usable as a class decorator. The CLI and sweep workers are other processes: there, name the
     class in ``BULLET_SEARCH_EXTRA_STRATEGIES`` or declare an entry point (module docstring).
     """
-    return default_registry().register(cls)
+    return default_registry().register(cls, replace=replace)
+
+
+def class_spec(cls: type) -> str:
+    """``module:QualifiedName`` of a class (how BUILTIN and entry points name theirs)."""
+    return f"{cls.__module__}:{cls.__qualname__}"
