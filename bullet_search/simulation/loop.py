@@ -139,7 +139,14 @@ class Simulation:
             elif external is not None and i in external:
                 actions[i] = external[i]  # supplied from outside (bullet_search.env)
             else:
-                actions[i] = self.agents[i].act(views[i])
+                action = self.agents[i].act(views[i])
+                if not isinstance(action, Idle | FollowPath):  # the closed Action union
+                    raise TypeError(
+                        f"strategy '{self.config.strategy}': robot {i}'s act() at step "
+                        f"{self.step_index} returned {action!r:.60} ({type(action).__name__}), "
+                        "not an Action (Idle or FollowPath)"
+                    )
+                actions[i] = action
         return actions
 
     def _sense_and_update(

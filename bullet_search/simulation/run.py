@@ -9,6 +9,7 @@ from collections.abc import Callable
 from bullet_search.backends import make_backend
 from bullet_search.backends.base import WindowBackend
 from bullet_search.config import RunConfig
+from bullet_search.errors import InputError
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.provenance import provenance
 from bullet_search.simulation.result import Result, Series, robot_metrics, team_metrics
@@ -44,6 +45,8 @@ def run(
     if world is None:
         config = resolve_config(config)
         world = load_world(config.world)
+    elif not _names_world(config.world, world):  # label the result with the world it ran in
+        config = config.replace(world=world.name, world_sha256=None)
     check_run_size(config, world)  # an empty or oversized run fails before any allocation
     backend = make_backend(config.backend, gui=gui)
     window = backend.make_window if gui and isinstance(backend, WindowBackend) else None
@@ -69,6 +72,14 @@ def run(
     finally:
         backend.close()
     return collect_result(sim, world, time.perf_counter() - t_start, loop_s)
+
+
+def _names_world(name: str, world: World) -> bool:
+    """Whether ``name`` (a shipped world or a file) is ``world`` itself."""
+    try:
+        return load_world(name) == world
+    except InputError:
+        return False
 
 
 def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) -> Result:

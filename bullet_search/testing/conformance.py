@@ -156,7 +156,14 @@ def check_strategy(
     try:
         sim = Simulation(config, world, be, registry)  # exactly as run() builds it
         checker = StepChecker(sim.snapshot(), tol)  # observers see snapshots, not the Simulation
-        sim.run(lambda t, total: checker.after_step(t, total, sim.snapshot()))
+        try:
+            sim.run(lambda t, total: checker.after_step(t, total, sim.snapshot()))
+        except TypeError as exc:  # the loop refuses what is not an Action (simulation/loop.py)
+            if "not an Action" not in str(exc):
+                raise
+            raise fail(
+                "actions", sim.step_index, None, f"{exc}: neither Idle nor FollowPath"
+            ) from exc
     finally:
         be.close()
     expected = sim.tau if steps is None else min(steps, sim.tau)

@@ -278,3 +278,42 @@ def test_render_refuses_a_result_that_cannot_be_a_run(
     err = one_line_exit_2(capsys, ["render", str(folder), "--out", str(tmp_path / "v.mp4")])
     assert needle in err
     assert not (tmp_path / "v.mp4").exists()
+
+
+@pytest.mark.parametrize("returned", [None, 42, "east", [1.0, 2.0]])
+def test_a_plugin_act_that_returns_no_action_is_an_error_naming_robot_step_value(returned):
+    from bullet_search.simulation.run import run
+    from bullet_search.strategies.base import Agent, Idle, Strategy
+    from bullet_search.strategies.registry import StrategyRegistry
+
+    class Broken(Agent):
+        def act(self, view):
+            return returned if view.step >= 2 else Idle()
+
+    class BrokenStrategy(Strategy):
+        name = "broken"
+
+        def make_agent(self, robot_id):
+            return Broken(robot_id, self.ctx, self.rng.spawn(1)[0])
+
+    registry = StrategyRegistry()
+    registry.register(BrokenStrategy)
+    config = RunConfig(world="world2", strategy="broken", backend="grid", robots=2, steps=5)
+    with pytest.raises(TypeError) as info:
+        run(config, registry=registry)
+    message = str(info.value)
+    assert "robot 0's act() at step 2" in message and repr(returned)[:10] in message
+
+
+def test_run_with_another_world_is_labelled_with_the_world_it_ran_in():
+    from bullet_search.simulation.run import run
+    from bullet_search.world import load_world
+
+    world3 = load_world("world3")
+    result = run(RunConfig(world="world2", backend="grid", robots=2, steps=3), world=world3)
+    assert result.world == "world3" and result.config["world"] == "world3"
+    assert result.config["world_sha256"] is None
+    same = run(
+        RunConfig(world="world2", backend="grid", robots=2, steps=3), world=load_world("world2")
+    )
+    assert same.config["world"] == "world2"
