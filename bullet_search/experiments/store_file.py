@@ -9,6 +9,7 @@ first (``probe_write``), so a sweep fails before its first run, not after it.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sqlite3
 from datetime import UTC, datetime
@@ -215,12 +216,44 @@ def validate(conn: sqlite3.Connection, path: Path, thorough: bool = True) -> Non
         raise InputError(f"{describe(path)}: {sqlite_problem(exc)}") from None
     if meta.get("magic") != MAGIC:
         raise InputError(f"{describe(path)}: not a bullet-search sweep database")
-    version = int(meta.get("schema_version", "0"))
+    text = str(meta.get("schema_version", "0"))
+    if not (text.isascii() and text.isdigit() and len(text) <= 6):
+        raise InputError(f"{describe(path)}: its schema version {text!r:.20} is not a number")
+    version = int(text)
     if version != SCHEMA_VERSION:
         raise InputError(
             f"{describe(path)}: schema version {version}, this bullet-search "
             f"reads version {SCHEMA_VERSION}"
         )
+    missing = _missing_columns(conn)
+    if missing:
+        raise InputError(
+            f"{describe(path)}: the database lacks {', '.join(missing[:4])} (dropped or "
+            "altered); restore a copy or start a new --db"
+        )
+
+
+def _expected_columns() -> dict[str, list[str]]:
+    """Each table's columns as SCHEMA makes them (built once in memory)."""
+    memory = sqlite3.connect(":memory:")
+    try:
+        memory.executescript(SCHEMA)
+        tables = [r[0] for r in memory.execute("SELECT name FROM sqlite_master WHERE type='table'")]
+        return {t: [r[1] for r in memory.execute(f"PRAGMA table_info({t})")] for t in tables}
+    finally:
+        memory.close()
+
+
+def _missing_columns(conn: sqlite3.Connection) -> list[str]:
+    """The tables (``runs``) and columns (``runs.status``) of SCHEMA that ``conn`` lacks."""
+    missing: list[str] = []
+    for table, columns in _expected_columns().items():
+        have = {r[1] for r in conn.execute(f"PRAGMA table_info({table})")}
+        if not have:
+            missing.append(f"the {table} table")
+        else:
+            missing += [f"{table}.{c}" for c in columns if c not in have]
+    return missing
 
 
 def create(conn: sqlite3.Connection) -> None:
@@ -243,7 +276,9 @@ def create(conn: sqlite3.Connection) -> None:
         conn.execute(f"PRAGMA application_id = {APPLICATION_ID}")
         conn.execute("COMMIT")
     except BaseException:
-        conn.execute("ROLLBACK")
+        if conn.in_transaction:  # SQLite may have rolled back itself: keep the real cause
+            with contextlib.suppress(sqlite3.Error):
+                conn.execute("ROLLBACK")
         raise
 
 

@@ -317,3 +317,36 @@ def test_run_with_another_world_is_labelled_with_the_world_it_ran_in():
         RunConfig(world="world2", backend="grid", robots=2, steps=3), world=load_world("world2")
     )
     assert same.config["world"] == "world2"
+
+
+def _stored(tmp_path: Path) -> Path:
+    db = tmp_path / "s.db"
+    argv = ["sweep", "--db", str(db), "--worlds", "world2", "--strategies", "frontier"]
+    assert (
+        main([*argv, "--robots", "2", "--seeds", "1", "--backend", "grid", "--steps", "3", "-q"])
+        == 0
+    )
+    return db
+
+
+@pytest.mark.parametrize(
+    "damage,needle",
+    [
+        ("UPDATE meta SET value = 'two' WHERE key = 'schema_version'", "is not a number"),
+        (
+            "UPDATE meta SET value = '9" + "9" * 5000 + "' WHERE key = 'schema_version'",
+            "not a number",
+        ),
+        ("DROP TABLE runs", "lacks the runs table"),
+        ("DROP TABLE robots", "lacks the robots table"),
+        ("ALTER TABLE runs DROP COLUMN wall_s", "lacks runs.wall_s"),
+    ],
+)
+def test_a_damaged_store_is_one_line_for_every_command(capsys, tmp_path, damage, needle):
+    db = _stored(tmp_path)
+    conn = sqlite3.connect(db)
+    conn.execute(damage)
+    conn.commit()
+    conn.close()
+    for argv in (["report", "--db", str(db)], ["sweep", "--db", str(db), "--list"]):
+        assert needle in one_line_exit_2(capsys, argv)
