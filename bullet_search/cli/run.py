@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import argparse
+import logging
 from pathlib import Path
 from typing import Any
 
 from bullet_search.cli.common import HelpFormatter, format_table, parse_params, path_arg
 from bullet_search.cli.progress import StepProgress
-from bullet_search.config import BACKENDS, RunConfig
+from bullet_search.config import BACKENDS, RunConfig, default_of
 from bullet_search.errors import InputError
+
+log = logging.getLogger("bullet_search.cli")
 
 DEFAULTS = RunConfig()
 
@@ -205,7 +208,17 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     params = parse_params(args.param)
     if params:
         changes["strategy_params"] = {**config.strategy_params, **params}
-    return config.replace(**changes) if changes else config
+    config = config.replace(**changes) if changes else config
+    if config.backend == "grid":
+        for name, flag in BULLET_ONLY.items():
+            if name in changes:  # given for this run: say so, and record the default instead
+                log.warning("%s is for the bullet backend; the grid backend ignores it", flag)
+                config = config.replace(**{name: default_of(name)})
+    return config
+
+
+BULLET_ONLY = {"physics_substeps": "--physics-substeps", "lidar_beams": "--lidar-beams"}
+"""Options only the physics backend reads (config.json records them only there)."""
 
 
 def results_table(result: Any) -> str:
@@ -289,8 +302,17 @@ def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
     default_registry().get(config.strategy).parse_params(config.strategy_params)
     world = load_world(config.world)
     from bullet_search.world import start_poses
+    from bullet_search.world.pocket import POCKET_WARN_SHARE, start_reach_share
 
     start_poses(world, config.robots)  # too many robots for the start area -> error now
+    reach = start_reach_share(world)
+    if reach < POCKET_WARN_SHARE:
+        log.warning(
+            "the start area of %s reaches only %.1f %% of the free space (walled in): "
+            "coverage is bounded by that pocket",
+            world.name,
+            100.0 * reach,
+        )
     check_run_size(config, world)  # empty or oversized time budget, too many cells -> now
     inputs = [args.config, config.world if is_world_path(config.world) else None]
     out = check_out_dir(

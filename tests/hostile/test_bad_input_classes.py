@@ -350,3 +350,39 @@ def test_a_damaged_store_is_one_line_for_every_command(capsys, tmp_path, damage,
     conn.close()
     for argv in (["report", "--db", str(db)], ["sweep", "--db", str(db), "--list"]):
         assert needle in one_line_exit_2(capsys, argv)
+
+
+WALLED_IN = """name: pocket
+size_m: [10.0, 10.0]
+cell_m: 0.05
+start_area: {center_m: [2.0, 2.0], size_m: [1.0, 1.0]}
+walls:
+  - {from_m: [0.0, 4.0], to_m: [4.0, 4.0], thickness_m: 0.2}
+  - {from_m: [4.0, 0.0], to_m: [4.0, 4.0], thickness_m: 0.2}
+"""
+
+
+def test_a_walled_in_start_area_is_said_with_the_share_it_reaches(capsys, tmp_path):
+    from bullet_search.world import load_world
+    from bullet_search.world.pocket import start_reach_share
+
+    path = tmp_path / "pocket.yaml"
+    path.write_text(WALLED_IN)
+    share = start_reach_share(load_world(path))
+    assert 0.12 < share < 0.16  # the 3.9 m square pocket of a 10 m square world
+    code = main(["run", "--world", str(path), *TINY_RUN[:-1], "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 0 and f"reaches only {100 * share:.1f} % of the free space" in err
+    for shipped in ("open", "world1", "world2", "world3"):
+        assert start_reach_share(load_world(shipped)) == 1.0
+
+
+@pytest.mark.parametrize(
+    "option,name", [("--physics-substeps", "physics_substeps"), ("--lidar-beams", "lidar_beams")]
+)
+def test_bullet_only_options_on_the_grid_are_said_and_not_recorded(capsys, tmp_path, option, name):
+    out = tmp_path / "o"
+    code = main(["run", "--world", "world2", *TINY_RUN[:-1], option, "77", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 0 and f"{option} is for the bullet backend" in err
+    assert json.loads((out / "config.json").read_text())[name] == RunConfig().__getattribute__(name)
