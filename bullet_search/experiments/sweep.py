@@ -12,6 +12,7 @@ import math
 import multiprocessing
 import os
 import sys
+import threading
 import time
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
@@ -305,15 +306,33 @@ def connect_dask(address: str, timeout_s: float = 10.0) -> Any:
         raise InputError(f"--scheduler-timeout must be in (0, 3600] seconds, got {timeout_s}")
     from distributed import Client
 
-    message = ""
-    try:
-        client = Client(address, timeout=timeout_s, set_as_default=False)
-    except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, TLS TypeError, ...
-        message = f"--scheduler {address}: cannot connect ({type(exc).__name__}: {exc})"
-    if message:  # outside the except block, so the half-made Client can be collected now
-        _collect_quietly()  # its __del__ would otherwise print a traceback at exit
-        raise InputError(message)
-    return client
+    # Client's own timeout bounds the TCP connect, not the handshake after it: a server that
+    # accepts and never answers held it for good. The whole connect runs in a daemon thread
+    # with one deadline; a thread still waiting then is left to the process's exit.
+    outcome: dict[str, Any] = {}
+
+    def connect() -> None:
+        try:
+            outcome["client"] = Client(address, timeout=timeout_s, set_as_default=False)
+        except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, TLS TypeError, ...
+            outcome["error"] = f"{type(exc).__name__}: {exc}"
+
+    thread = threading.Thread(target=connect, name="bullet-search-dask-connect", daemon=True)
+    thread.start()
+    thread.join(timeout_s + HANDSHAKE_SLACK_S)
+    if thread.is_alive():
+        raise InputError(
+            f"--scheduler {address}: no answer from a Dask scheduler within {timeout_s:g} s "
+            "(connected, but it never completed the handshake)"
+        )
+    if "error" in outcome:
+        _collect_quietly()  # the half-made Client's __del__ would print a traceback at exit
+        raise InputError(f"--scheduler {address}: cannot connect ({outcome['error']})")
+    return outcome["client"]
+
+
+HANDSHAKE_SLACK_S = 2.0
+"""Beyond the scheduler timeout, how long the connecting thread may still take."""
 
 
 def _collect_quietly() -> None:
