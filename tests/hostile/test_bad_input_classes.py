@@ -386,3 +386,42 @@ def test_bullet_only_options_on_the_grid_are_said_and_not_recorded(capsys, tmp_p
     err = capsys.readouterr().err
     assert code == 0 and f"{option} is for the bullet backend" in err
     assert json.loads((out / "config.json").read_text())[name] == RunConfig().__getattribute__(name)
+
+
+def test_a_file_size_limit_during_a_sweep_names_its_cause_and_the_store_resumes(tmp_path):
+    import resource
+    import subprocess
+
+    from tests.hostile.helpers import cli_env, console_script
+
+    db = tmp_path / "f.db"
+    argv = [*console_script(), "sweep", "--db", str(db), "--worlds", "world2", "--strategies"]
+    argv += ["frontier", "--robots", "2", "--seeds", "0-5", "--backend", "grid", "--steps"]
+    argv += ["60", "-q", "--jobs", "1"]
+
+    def limit() -> None:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (120 * 1024, 120 * 1024))
+
+    done = subprocess.run(
+        argv,
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=cli_env(HOME=str(tmp_path)),
+        preexec_fn=limit,
+        timeout=600,
+    )
+    lines = [line for line in done.stderr.splitlines() if line.strip()]
+    assert done.returncode == 1 and len(lines) == 1, done.stderr
+    assert "cannot rollback" not in lines[0] and "error" in lines[0]
+    again = subprocess.run(
+        argv,
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=cli_env(HOME=str(tmp_path)),
+        timeout=600,
+    )
+    assert again.returncode == 0, again.stderr
+    with Store.open(db, readonly=True) as store:
+        assert sorted(store.statuses().values()) == ["ok"] * 6
