@@ -146,7 +146,8 @@ def check_plain_json(where: str, value: Any, depth: int = 0, finite: bool = True
 
 
 def check_config_values(config: Any) -> None:
-    """Type and range of every RunConfig field (runs before the config's own checks)."""
+    """Type and range of every RunConfig field (``RunConfig.validate`` calls it last, after
+    its own checks)."""
     check_text("world", config.world, "--world")
     check_text("strategy", config.strategy, "--strategy")
     check_text("backend", config.backend, "--backend")

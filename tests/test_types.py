@@ -1,8 +1,5 @@
-"""The package type-checks under the mypy configuration in pyproject.toml ([tool.mypy]).
-
-Excluded there, and only there: the SOS modules being rewritten (``strategies/sos/*``,
-``navigation/zigzag.py``, ``navigation/distance_bug.py``).
-"""
+"""The whole package type-checks under the mypy configuration in pyproject.toml ([tool.mypy]);
+no module is excluded."""
 
 from __future__ import annotations
 

@@ -3,8 +3,9 @@
 matplotlib's import and first draw (font cache, Agg, the artists' generated docstrings) cost
 ~0.5 s CPU in a process that draws three small figures (``benchmarks/plot_cost.py``: 0.92 s for
 the first ``write_run_plots`` of a design-card run, 0.42 s for each further one). A simulation
-runs on one core; ``PlotWorker.start()`` forks before the run, the child imports matplotlib and
-draws a warm-up figure on the other core, then waits on a pipe. When the run is done the parent
+runs on one core; ``PlotWorker.start()`` forks before the run, the child imports matplotlib on
+the other core (no warm-up figure: one moved only ~0.02 s off the critical path), then waits
+on a pipe. When the run is done the parent
 sends the pickled result and the child writes the same PNGs (``write_run_plots``, the same
 code, so the same pixels) into the run folder; the parent waits for it. The CPU seconds are
 the same as drawing in-process; the wall time of the import leaves the critical path, and the

@@ -1,8 +1,9 @@
 """One run's tick loop, in explicit phases (docs/design.md, "The tick").
 
-Each control step: (1) agents decide from what they know, (2) actions become waypoints,
-(3) the backend drives every robot one control step, (4) every robot senses, (5) maps and
-ground-truth metrics update, (6) meetings are detected and coordinations run
+Each control step runs the five phases of ``PHASES``, each timed: (1) decide -- agents decide
+from what they know and their actions become waypoints, (2) drive -- the backend drives every
+robot one control step, (3) sense -- every robot senses, (4) update -- maps and ground-truth
+metrics update, (5) coordinate -- meetings are detected and coordinations run
 (``simulation.coordinator``). Nothing here knows which backend it drives: what differs is
 declared by the backend's ``capabilities``.
 """
