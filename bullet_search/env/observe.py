@@ -24,10 +24,17 @@ from bullet_search.simulation.result import robot_metrics
 class Observer:
     """Observations and infos of one episode (call ``after_step`` after every step)."""
 
-    def __init__(self, sim: Simulation, options: EnvOptions, agent_index: dict[str, int]) -> None:
+    def __init__(
+        self,
+        sim: Simulation,
+        options: EnvOptions,
+        agent_index: dict[str, int],
+        n_actions: int | None = None,
+    ) -> None:
         self.sim = sim
         self.options = options
         self.agent_index = agent_index
+        self.n_actions = n_actions  # heading mode with action_mask: the Discrete space's size
         world = sim.world
         n = len(sim.robots)
         self.width_m, self.height_m = world.width_m, world.height_m
@@ -117,7 +124,7 @@ class Observer:
         near = self._neighbours()
         steps_left = np.full((n, 1), sim.steps_total - t, dtype=np.int64)
         time_left = np.full((n, 1), (sim.tau - t) / sim.tau, dtype=np.float32)
-        return {
+        out = {
             agent: {
                 "pose": poses[i],
                 "steps_left": steps_left[i],
@@ -129,6 +136,21 @@ class Observer:
             }
             for agent, i in self.agent_index.items()
         }
+        if self.n_actions is not None:
+            masks = self.action_masks(held[:, 0] > 0)
+            for agent, i in self.agent_index.items():
+                out[agent]["action_mask"] = masks[i]
+        return out
+
+    def action_masks(self, frozen: np.ndarray | None = None) -> np.ndarray:
+        """(N, n_actions) int8: 1 for the actions carried out (only "stay" while meeting)."""
+        assert self.n_actions is not None
+        sim = self.sim
+        if frozen is None:
+            frozen = np.array([r.frozen(sim.step_index) for r in sim.robots], dtype=bool)
+        masks = np.ones((len(sim.robots), self.n_actions), dtype=np.int8)
+        masks[frozen, :-1] = 0
+        return masks
 
     def _neighbours(self) -> np.ndarray:
         """(N, N) int8: 1 for robots i != j within communication range (``proximity_graph``)."""
@@ -144,7 +166,22 @@ class Observer:
                     near[i, j] = near[j, i] = 1
         return near
 
-    def infos(self) -> dict[str, dict[str, Any]]:
+    def infos(self, full: bool = True) -> dict[str, dict[str, Any]]:
+        """Per robot: its entry of result.json as it stands now and the step (``full``), and
+        the action mask (heading mode with ``action_mask``)."""
+        if self.n_actions is not None:
+            masks = self.action_masks()
+            mask_of = {agent: {"action_mask": masks[i]} for agent, i in self.agent_index.items()}
+        else:
+            mask_of = {agent: {} for agent in self.agent_index}
+        if not full:
+            return mask_of
+        infos = self.metrics()
+        for agent, extra in mask_of.items():
+            infos[agent].update(extra)
+        return infos
+
+    def metrics(self) -> dict[str, dict[str, Any]]:
         """Per robot: its entry of result.json as it stands now, plus the step."""
         sim = self.sim
         coverage = sim.tracker.coverage_cells.tolist()

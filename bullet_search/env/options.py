@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -16,6 +17,8 @@ from bullet_search.config import RunConfig, did_you_mean
 from bullet_search.errors import InputError
 
 ACTION_MODES = ("heading", "velocity")
+OBSERVATIONS = ("dict", "flat", "image")
+INFOS = ("step", "end")
 
 
 @dataclass(frozen=True)
@@ -31,6 +34,13 @@ class EnvOptions:
     covered_channel: bool = False  # add a channel: cells credited to this robot (its coverage)
     meetings: bool = True  # meetings fuse maps and hold robots ΔT steps (the paper); no strategy
     overlap_penalty: float = 0.0  # reward -= this x (cells I sensed that others covered first)
+    team_weight: float = 0.0  # reward = (1 - w) x own new cells + w x the team's new cells
+    step_cost: float = 0.0  # reward -= this, every step, for every robot
+    reward_fn: Callable[..., Any] | None = None  # replaces the formula: fn(StepCounts) -> (N,)
+    observation: str = "dict"  # "dict", "flat" (one float32 Box) or "image" (uint8 C x S x S)
+    action_mask: bool = True  # heading mode: "action_mask" in the dict observation and infos
+    infos: str = "step"  # "step": result.json entries every step; "end": at the last step only
+    state_cells: int = 64  # state(): the team's fused map pooled into state_cells x state_cells
     strategy: str | None = None  # a registered strategy runs the meetings (StrategyPolicy)
     policy_name: str = "policy"  # the "strategy" name in result.json without ``strategy``
 
@@ -49,9 +59,31 @@ class EnvOptions:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise InputError(f"{name} must be a positive number, got {value!r}")
-        p = self.overlap_penalty
-        if not (isinstance(p, int | float) and math.isfinite(p) and p >= 0):
-            raise InputError(f"overlap_penalty must be a number >= 0, got {p!r}")
+        for name in ("overlap_penalty", "step_cost"):
+            p = getattr(self, name)
+            if isinstance(p, bool) or not (
+                isinstance(p, int | float) and math.isfinite(p) and p >= 0
+            ):
+                raise InputError(f"{name} must be a number >= 0, got {p!r}")
+        w = self.team_weight
+        if isinstance(w, bool) or not (isinstance(w, int | float) and 0 <= w <= 1):
+            raise InputError(f"team_weight must be a number in [0, 1], got {w!r}")
+        if self.reward_fn is not None and not callable(self.reward_fn):
+            raise InputError(
+                f"reward_fn must be callable (StepCounts -> N rewards), got {self.reward_fn!r}"
+            )
+        for name, allowed in (("observation", OBSERVATIONS), ("infos", INFOS)):
+            value = getattr(self, name)
+            if value not in allowed:
+                raise InputError(
+                    f"{name} must be one of {', '.join(allowed)}, got {value!r}"
+                    f"{did_you_mean(str(value), allowed)}"
+                )
+        if not isinstance(self.action_mask, bool):
+            raise InputError(f"action_mask must be True or False, got {self.action_mask!r}")
+        s = self.state_cells
+        if isinstance(s, bool) or not isinstance(s, int) or not 4 <= s <= 1024:
+            raise InputError(f"state_cells must be an integer in 4..1024, got {s!r}")
         if self.strategy is not None and not isinstance(self.strategy, str):
             raise InputError(f"strategy must be a strategy name, got {self.strategy!r}")
         if self.strategy is not None and not self.meetings:
@@ -60,7 +92,12 @@ class EnvOptions:
             raise InputError(f"policy_name must be a non-empty string, got {self.policy_name!r}")
 
     def to_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self)
+        """The options as JSON values (a reward function by its qualified name)."""
+        out = dataclasses.asdict(self)
+        fn = self.reward_fn
+        if fn is not None:
+            out["reward_fn"] = f"{getattr(fn, '__module__', '?')}.{getattr(fn, '__qualname__', fn)}"
+        return out
 
 
 ENV_FIELDS = tuple(f.name for f in dataclasses.fields(EnvOptions))

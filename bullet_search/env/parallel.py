@@ -15,10 +15,11 @@ from typing import Any
 
 import numpy as np
 from pettingzoo import ParallelEnv
-from pettingzoo.utils.conversions import parallel_to_aec
+from pettingzoo.utils.conversions import parallel_to_aec, parallel_to_aec_wrapper
 
 from bullet_search.backends import make_backend
-from bullet_search.config import RunConfig
+from bullet_search.backends.base import WindowBackend
+from bullet_search.config import RunConfig, did_you_mean
 from bullet_search.env.episode import (
     EpisodeClock,
     EpisodeVideo,
@@ -26,9 +27,14 @@ from bullet_search.env.episode import (
     record_episode,
     write_episode,
 )
+from bullet_search.env.flat import flat_space, image_space, to_flat, to_image
 from bullet_search.env.observe import Observer
 from bullet_search.env.options import EnvOptions, split_options
+from bullet_search.env.render import RENDER_MODES, EpisodeRenderer
+from bullet_search.env.rewards import StepCounts, formula_rewards, user_rewards
+from bullet_search.env.seeding import SeedStream, check_seed
 from bullet_search.env.spaces import ActionConverter, action_space, observation_space
+from bullet_search.env.state import state_space, state_vector
 from bullet_search.env.strategy import PolicyStrategy, policy_strategy_class
 from bullet_search.errors import InputError
 from bullet_search.metrics.budget import search_time_steps
@@ -45,7 +51,12 @@ from bullet_search.world.start import start_poses
 class SearchParallelEnv(ParallelEnv):
     """N searching robots ("robot_0".."robot_{N-1}") acting simultaneously each control step."""
 
-    metadata = {"name": "bullet_search_v0", "render_modes": [], "is_parallelizable": True}
+    metadata = {
+        "name": "bullet_search_v0",
+        "render_modes": RENDER_MODES,
+        "render_fps": 10,
+        "is_parallelizable": True,
+    }
 
     def __init__(
         self,
@@ -54,13 +65,14 @@ class SearchParallelEnv(ParallelEnv):
         options: EnvOptions,
         registry: StrategyRegistry,
         video: Path | None = None,
+        render_mode: str | None = None,
     ) -> None:
         self.world = world
         self.config = config
         self.options = options
         self.registry = registry
         self.video_path = video
-        self.render_mode = None
+        self.render_mode = render_mode
         n = config.robots
         self.possible_agents = [f"robot_{i}" for i in range(n)]
         self.agent_index = {a: i for i, a in enumerate(self.possible_agents)}
@@ -73,18 +85,27 @@ class SearchParallelEnv(ParallelEnv):
             )
         self.steps_total = self.tau if config.steps is None else min(config.steps, self.tau)
         max_speed = gamma * world.cell_m / config.dt_s
-        self.observation_spaces = {
-            a: observation_space(
-                world.width_m,
-                world.height_m,
-                n,
-                self.steps_total,
-                config.meeting_steps,
-                options.crop_cells,
-                options.covered_channel,
-            )
-            for a in self.possible_agents
-        }
+        masked = options.action_mask and options.action_mode == "heading"
+        self.n_actions = options.n_headings + 1 if masked else None
+        dict_space = observation_space(
+            world.width_m,
+            world.height_m,
+            n,
+            self.steps_total,
+            config.meeting_steps,
+            options.crop_cells,
+            options.covered_channel,
+            self.n_actions if options.observation == "dict" else None,
+        )
+        self.dict_space = dict_space
+        convert = {"dict": None, "flat": to_flat, "image": to_image}[options.observation]
+        self._convert = convert
+        if options.observation == "flat":
+            dict_space = flat_space(dict_space)
+        elif options.observation == "image":
+            dict_space = image_space(dict_space)
+        self.observation_spaces = {a: dict_space for a in self.possible_agents}
+        self.state_space = state_space(world.width_m, world.height_m, n, options.state_cells)
         self.action_spaces = {
             a: action_space(options.action_mode, options.n_headings, max_speed, config.max_turn_rps)
             for a in self.possible_agents
@@ -98,10 +119,13 @@ class SearchParallelEnv(ParallelEnv):
             world.height_m,
             margin_m=0.5 * world.cell_m,
         )
-        self.backend = make_backend(config.backend)
+        gui = render_mode == "human"
+        self.backend = make_backend(config.backend, gui=gui)
+        self.renderer = EpisodeRenderer(
+            render_mode, live_window=gui and isinstance(self.backend, WindowBackend)
+        )
         self.simulation: Simulation | None = None
-        self._seed = config.seed
-        self._episodes = 0
+        self.seeds = SeedStream(config.seed)
         self.observer: Observer | None = None
         self._prev_cov = np.zeros(n, dtype=np.int64)
         self._prev_sensed = np.zeros(n, dtype=np.int64)
@@ -121,28 +145,33 @@ class SearchParallelEnv(ParallelEnv):
         """Start an episode: a fresh ``Simulation`` seeded with ``seed``.
 
         Without ``seed`` the first episode uses the constructor's seed and each later one the
-        previous seed + 1 (so episodes differ but a run of resets is reproducible). ``options``
+        previous seed + 1 (so episodes differ but a run of resets is reproducible); a copy of
+        the env draws its own seeds (``bullet_search.env.seeding``). A seed that is not an
+        integer in 0..2**63 - 1 is an InputError, and the env stays as it was. ``options``
         is accepted for the API and ignored.
         """
         if seed is not None:
-            self._seed = int(seed)
-        elif self._episodes:
-            self._seed += 1
-        self._episodes += 1
+            episode_seed = self.seeds.explicit(check_seed(seed))
+        else:
+            episode_seed = self.seeds.next()
         if self.video is not None:
             self.video.finish(abort=True)
-        config = self.config.replace(seed=self._seed)
+        config = self.config.replace(seed=episode_seed)
         self.clock = EpisodeClock()
         self.simulation = Simulation(config, self.world, self.backend, self.registry)
         sim = self.simulation
-        self.observer = Observer(sim, self.options, self.agent_index)
+        self.observer = Observer(sim, self.options, self.agent_index, self.n_actions)
         self._prev_cov = sim.tracker.coverage_cells.copy()
         self._prev_sensed = sim.tracker.sensed_cells.copy()
+        self._prev_moved = np.array([r.distance_m for r in sim.robots])
+        self._prev_held = np.array([r.interrupted_steps for r in sim.robots])
         self.agents = list(self.possible_agents)
         if self.video_path is not None:
             self.video = EpisodeVideo(self.video_path, self.world, config)
             self.video.observe(sim)
-        return self.observer.observations(), self.observer.infos()
+        self.renderer.start(sim, self.backend)
+        infos = self.observer.infos(full=self.options.infos == "step")
+        return self._observations(self.observer), infos
 
     def step(self, actions: dict[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         """One control step of the tick loop with these actions (see the module docstring)."""
@@ -159,34 +188,55 @@ class SearchParallelEnv(ParallelEnv):
         sim.step(external)
         observer = self._observer()
         observer.after_step()
-        cov, sensed = sim.tracker.coverage_cells, sim.tracker.sensed_cells
-        gained = cov - self._prev_cov
-        overlap = (sensed - self._prev_sensed) - gained
-        self._prev_cov, self._prev_sensed = cov.copy(), sensed.copy()
-        values = (gained - self.options.overlap_penalty * overlap).tolist()
-        rewards = {a: float(values[i]) for a, i in self.agent_index.items()}
+        values = self._rewards(sim)
+        rewards = {a: values[i] for a, i in self.agent_index.items()}
         done = sim.step_index >= sim.steps_total
         at_tau = done and sim.steps_total == sim.tau
         terminations = dict.fromkeys(self.agents, at_tau)
         truncations = dict.fromkeys(self.agents, done and not at_tau)
-        observations, infos = observer.observations(), observer.infos()
+        observations = self._observations(observer)
+        infos = observer.infos(full=done or self.options.infos == "step")
         if self.video is not None:
             self.video.observe(sim)
             if done:
                 self.video.finish()
+        self.renderer.after_step()
         self.clock.add_step(time.perf_counter() - t0)
         if done:
             self.agents = []
         return observations, rewards, terminations, truncations, infos
 
-    def render(self) -> None:
-        """No interactive rendering: pass ``video=`` for an episode video (docs/env.md)."""
-        return None
+    def render(self) -> np.ndarray | None:
+        """``rgb_array``: the video's frame of the current step; ``human``: draw the window."""
+        if self.simulation is None:
+            raise RuntimeError("render() before reset()")
+        return self.renderer.render()
+
+    def state(self) -> np.ndarray:
+        """The global state (``bullet_search.env.state``): team map, all poses, time left."""
+        sim = self._sim()
+        t = sim.step_index
+        return state_vector(
+            sim.tracker.first_any,
+            sim.truth_occupied,
+            [r.pose for r in sim.robots],
+            self.world.width_m,
+            self.world.height_m,
+            (sim.tau - t) / sim.tau,
+            self.options.state_cells,
+        )
 
     def close(self) -> None:
         if self.video is not None:
             self.video.finish(abort=True)
+        self.renderer.close()
         self.backend.close()
+
+    def __getstate__(self) -> dict[str, Any]:
+        """A copy (deepcopy, pickle) draws its own episode seeds (``env.seeding``)."""
+        state = self.__dict__.copy()
+        state["seeds"] = self.seeds.spawn()
+        return state
 
     # --- the episode as a run ---------------------------------------------------------------
     def result(self) -> Result:
@@ -214,6 +264,36 @@ class SearchParallelEnv(ParallelEnv):
         return RobotView(robot.robot_id, sim.step_index, robot.pose.copy(), robot.map)
 
     # --- internals --------------------------------------------------------------------------
+    def _observations(self, observer: Observer) -> dict[str, Any]:
+        obs = observer.observations()
+        if self._convert is None:
+            return obs
+        return {agent: self._convert(o) for agent, o in obs.items()}
+
+    def _rewards(self, sim: Simulation) -> list[float]:
+        """This step's rewards (``bullet_search.env.rewards``)."""
+        cov, sensed = sim.tracker.coverage_cells, sim.tracker.sensed_cells
+        gained = cov - self._prev_cov
+        new_sensed = sensed - self._prev_sensed
+        self._prev_cov, self._prev_sensed = cov.copy(), sensed.copy()
+        opts = self.options
+        if opts.reward_fn is not None:
+            moved = np.array([r.distance_m for r in sim.robots])
+            held = np.array([r.interrupted_steps for r in sim.robots])
+            counts = StepCounts(
+                coverage_cells=gained,
+                sensed_cells=new_sensed,
+                overlap_cells=new_sensed - gained,
+                moved_m=moved - self._prev_moved,
+                interrupted=held > self._prev_held,
+                team_coverage_cells=int(gained.sum()),
+                step=sim.step_index,
+                steps_total=sim.steps_total,
+            )
+            self._prev_moved, self._prev_held = moved, held
+            return user_rewards(opts.reward_fn, counts)
+        return formula_rewards(gained, new_sensed - gained, opts)
+
     def _sim(self) -> Simulation:
         if self.simulation is None:
             raise RuntimeError("reset() has not been called")
@@ -232,6 +312,8 @@ def parallel_env(
     k: float = 0.6,
     seed: int = 0,
     video: str | Path | None = None,
+    render_mode: str | None = None,
+    max_cycles: int | None = None,
     **options: Any,
 ) -> SearchParallelEnv:
     """A PettingZoo ParallelEnv over a world (a name, a YAML path or a ``World``).
@@ -239,8 +321,21 @@ def parallel_env(
     ``options``: the ``EnvOptions`` fields (action_mode, crop_cells, strategy, ...) and any
     ``RunConfig`` field (steps, sensing_range_cells, meeting_steps, strategy_params, ...).
     ``video``: write each episode's video there (.mp4/.webm, as ``bullet-search run --video``).
-    Bad values raise ``InputError`` before anything is built.
+    ``render_mode``: None, "rgb_array" or "human" (``bullet_search.env.render``).
+    ``max_cycles``: PettingZoo's name for ``steps`` (the episode ends after that many steps,
+    or at τ if sooner). Bad values raise ``InputError`` before anything is built.
     """
+    if render_mode is not None and render_mode not in RENDER_MODES:
+        raise InputError(
+            f"render_mode must be None or one of {', '.join(RENDER_MODES)}, got {render_mode!r}"
+            f"{did_you_mean(str(render_mode), RENDER_MODES)}"
+        )
+    if max_cycles is not None:
+        if "steps" in options and options["steps"] != max_cycles:
+            raise InputError(
+                f"max_cycles={max_cycles!r} and steps={options['steps']!r} disagree: give one"
+            )
+        options["steps"] = max_cycles
     env_options, run_kw = split_options(options)
     registry = default_registry()
     if env_options.strategy is not None:
@@ -278,9 +373,17 @@ def parallel_env(
 
         video_path = check_video_path(Path(video))
         check_encoder(video_path.suffix.lower(), DEFAULT_FPS)
-    return SearchParallelEnv(world_obj, config, env_options, registry, video_path)
+    return SearchParallelEnv(world_obj, config, env_options, registry, video_path, render_mode)
 
 
-def aec_env(**kwargs: Any) -> Any:
-    """The same env as an AEC env, through PettingZoo's own ``parallel_to_aec``."""
+def env(**kwargs: Any) -> Any:
+    """PettingZoo's ``env()``: the AEC env (``parallel_to_aec``, order enforced)."""
     return parallel_to_aec(parallel_env(**kwargs))
+
+
+def raw_env(**kwargs: Any) -> Any:
+    """PettingZoo's ``raw_env()``: the AEC env without PettingZoo's order-enforcing wrapper."""
+    return parallel_to_aec_wrapper(parallel_env(**kwargs))
+
+
+aec_env = env  # the name docs/env.md used first

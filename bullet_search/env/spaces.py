@@ -14,6 +14,9 @@ Observation of robot i (a ``gymnasium.spaces.Dict``; docs/env.md has the table):
 - ``meeting`` int8 (N,): 1 for the other members of the meeting robot i stands in now.
 - ``meeting_steps_left`` int64 (1,): steps until robot i is free again (0 when not meeting).
 - ``neighbours`` int8 (N,): 1 for the other robots within communication range now.
+- ``action_mask`` int8 (n_headings + 1,) (heading mode, ``action_mask=True``): 1 for the
+  actions the simulator will carry out: all of them, or only "stay" (the last) while the
+  robot stands in a meeting (PettingZoo's convention; also in the infos).
 """
 
 from __future__ import annotations
@@ -39,13 +42,15 @@ def observation_space(
     meeting_steps: int,
     crop_cells: int,
     covered_channel: bool,
+    n_actions: int | None = None,
 ) -> spaces.Dict:
-    """The Dict space of one robot's observation."""
+    """The Dict space of one robot's observation (``n_actions``: with an action mask)."""
     channels = 2 if covered_channel else 1
     high_map = np.full((channels, crop_cells, crop_cells), OCCUPIED, dtype=np.uint8)
     if covered_channel:
         high_map[1] = 1
     pi = np.float32(math.pi)
+    mask = {} if n_actions is None else {"action_mask": spaces.MultiBinary(n_actions)}
     return spaces.Dict(
         {
             "pose": spaces.Box(
@@ -59,6 +64,7 @@ def observation_space(
             "meeting": spaces.MultiBinary(n_robots),
             "meeting_steps_left": spaces.Box(0, meeting_steps, shape=(1,), dtype=np.int64),
             "neighbours": spaces.MultiBinary(n_robots),
+            **mask,
         }
     )
 
@@ -122,7 +128,7 @@ class ActionConverter:
         if isinstance(action, Idle | FollowPath):
             return action
         if self.mode == "heading":
-            a = int(np.asarray(action).reshape(()))
+            a = discrete_action(action)
             if not 0 <= a <= self.n_headings:
                 raise ValueError(f"heading action must be in 0..{self.n_headings}, got {a}")
             if a == self.n_headings:
@@ -135,6 +141,17 @@ class ActionConverter:
         if v * self.horizon_s < 1e-9:
             return Idle()
         return self._path(pose[:2] + arc_displacement(float(pose[2]), v, omega, self.horizon_s))
+
+
+def discrete_action(action: Any) -> int:
+    """A Discrete action as an int: an integer, or a whole number (1.5, "1", True refused)."""
+    value = np.asarray(action)
+    if value.size != 1 or value.dtype.kind not in "iuf":
+        raise ValueError(f"heading action must be an integer, got {action!r}")
+    x = value.reshape(()).item()
+    if value.dtype.kind == "f" and not (math.isfinite(x) and float(x).is_integer()):
+        raise ValueError(f"heading action must be an integer, got {action!r}")
+    return int(x)
 
 
 def arc_displacement(yaw: float, v: float, omega: float, t_s: float) -> np.ndarray:
