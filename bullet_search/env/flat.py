@@ -2,15 +2,18 @@
 
 SuperSuit's observation wrappers (``flatten_v0``, ``dtype_v0``, ``normalize_obs_v0``,
 ``frame_stack_v1``, ``agent_indicator_v0``, ``black_death_v3``) and Stable-Baselines3's
-policies take a single Box. In both options the map channel is grey levels 0-255
-(``MAP_LEVELS``: unknown 0, free 128, occupied 255; the covered channel 0 or 255), so a CNN
-policy sees an image:
+policies take a single Box. In both options every entry is in [0, 255] and the map channel is
+grey levels (``MAP_LEVELS``: unknown 0, free 128, occupied 255; the covered channel 0 or 255):
 
-- ``"flat"``: float32 (C·S·S + 7 + 2N,): the map pixels row by row, then ``pose`` (3),
+- ``"flat"``: float32 (C·S·S + 6 + 2N,): the map pixels row by row, then ``pose`` (3),
   ``steps_left``, ``time_left``, ``meeting`` (N), ``meeting_steps_left``, ``neighbours`` (N),
-  each within the Dict space's bounds (so ``normalize_obs_v0`` maps it to [0, 1]).
-- ``"image"``: uint8 (C + 1, S, S): the map channels, then one plane of 255 · time_left.
-  SB3's ``CnnPolicy`` takes it as a channels-first image.
+  each scaled linearly from its Dict bounds to [0, 255] (x_m / width · 255, (yaw + π) / 2π ·
+  255, a binary 0 or 255, ...). One range for every entry: ``normalize_obs_v0`` maps it to
+  [0, 1], and ``agent_indicator_v0`` (which pads the space with the *smallest* upper bound and
+  the observation with the *largest*) stays within its space.
+- ``"image"``: uint8 (S, S, C + 1), channels last like PettingZoo's image envs (SuperSuit's
+  ``frame_stack_v1`` and ``agent_indicator_v0`` add channels on the last axis; SB3 transposes
+  such images for its ``CnnPolicy``): the map channels, then one plane of 255 · time_left.
 
 The action mask, which PettingZoo puts in a Dict observation, is then in the infos only.
 """
@@ -45,40 +48,41 @@ def _bounds(space: Any) -> tuple[np.ndarray, np.ndarray]:
     )
 
 
-def flat_space(dict_space: spaces.Dict) -> spaces.Box:
-    """The float32 Box of the ``"flat"`` observation of a robot with this Dict space."""
-    map_shape = dict_space["map"].shape
-    lows = [np.zeros(int(np.prod(map_shape)))]
-    highs = [np.full(int(np.prod(map_shape)), 255.0)]
-    for key in SCALAR_KEYS:
-        low, high = _bounds(dict_space[key])
-        lows.append(low)
-        highs.append(high)
-    return spaces.Box(
-        np.concatenate(lows).astype(np.float32),
-        np.concatenate(highs).astype(np.float32),
-        dtype=np.float32,
-    )
+class FlatView:
+    """The ``"flat"`` vector of a robot with this Dict space (``to_flat``) and its Box."""
+
+    def __init__(self, dict_space: spaces.Dict) -> None:
+        lows, highs = zip(*(_bounds(dict_space[key]) for key in SCALAR_KEYS), strict=True)
+        low, high = np.concatenate(lows), np.concatenate(highs)
+        span = high - low
+        self.low = low
+        self.gain = np.divide(255.0, span, out=np.zeros_like(span), where=span > 0)
+        self.map_size = int(np.prod(dict_space["map"].shape))
+        n = self.map_size + low.size
+        self.space = spaces.Box(0.0, 255.0, shape=(n,), dtype=np.float32)
+
+    def __call__(self, obs: dict[str, np.ndarray]) -> np.ndarray:
+        out = np.empty(self.space.shape, dtype=np.float32)
+        out[: self.map_size] = map_levels(obs["map"]).reshape(-1)
+        raw = np.concatenate(
+            [np.asarray(obs[key], dtype=np.float64).reshape(-1) for key in SCALAR_KEYS]
+        )
+        np.clip((raw - self.low) * self.gain, 0.0, 255.0, out=raw)
+        out[self.map_size :] = raw
+        return out
 
 
 def image_space(dict_space: spaces.Dict) -> spaces.Box:
-    """The uint8 Box (C + 1, S, S) of the ``"image"`` observation."""
+    """The uint8 Box (S, S, C + 1) of the ``"image"`` observation."""
     c, s, _ = dict_space["map"].shape
-    return spaces.Box(0, 255, shape=(c + 1, s, s), dtype=np.uint8)
-
-
-def to_flat(obs: dict[str, np.ndarray]) -> np.ndarray:
-    """One robot's Dict observation as its ``"flat"`` vector."""
-    parts = [map_levels(obs["map"]).reshape(-1)]
-    parts.extend(np.asarray(obs[key]).reshape(-1) for key in SCALAR_KEYS)
-    return np.concatenate(parts).astype(np.float32)
+    return spaces.Box(0, 255, shape=(s, s, c + 1), dtype=np.uint8)
 
 
 def to_image(obs: dict[str, np.ndarray]) -> np.ndarray:
     """One robot's Dict observation as its ``"image"`` array."""
     crop = obs["map"]
     c, s, _ = crop.shape
-    out = np.empty((c + 1, s, s), dtype=np.uint8)
-    out[:c] = map_levels(crop)
-    out[c] = np.uint8(round(255.0 * float(obs["time_left"][0])))
+    out = np.empty((s, s, c + 1), dtype=np.uint8)
+    out[..., :c] = map_levels(crop).transpose(1, 2, 0)
+    out[..., c] = np.uint8(round(255.0 * float(obs["time_left"][0])))
     return out

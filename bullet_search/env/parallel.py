@@ -27,7 +27,7 @@ from bullet_search.env.episode import (
     record_episode,
     write_episode,
 )
-from bullet_search.env.flat import flat_space, image_space, to_flat, to_image
+from bullet_search.env.flat import FlatView, image_space, to_image
 from bullet_search.env.observe import Observer
 from bullet_search.env.options import EnvOptions, split_options
 from bullet_search.env.render import RENDER_MODES, EpisodeRenderer
@@ -98,13 +98,14 @@ class SearchParallelEnv(ParallelEnv):
             self.n_actions if options.observation == "dict" else None,
         )
         self.dict_space = dict_space
-        convert = {"dict": None, "flat": to_flat, "image": to_image}[options.observation]
-        self._convert = convert
+        space: Any = dict_space
+        self._convert: Any = None
         if options.observation == "flat":
-            dict_space = flat_space(dict_space)
+            flat = FlatView(dict_space)
+            space, self._convert = flat.space, flat
         elif options.observation == "image":
-            dict_space = image_space(dict_space)
-        self.observation_spaces = {a: dict_space for a in self.possible_agents}
+            space, self._convert = image_space(dict_space), to_image
+        self.observation_spaces = {a: space for a in self.possible_agents}
         self.state_space = state_space(world.width_m, world.height_m, n, options.state_cells)
         self.action_spaces = {
             a: action_space(options.action_mode, options.n_headings, max_speed, config.max_turn_rps)

@@ -22,7 +22,11 @@ def main() -> None:
     world = conformance_world("envtest")
     report: dict[str, object] = {}
     for backend in ("grid", "bullet"):
-        render_test(lambda render_mode, b=backend: env(world=world, backend=b, steps=20, render_mode=render_mode))
+        render_test(
+            lambda render_mode, b=backend: env(
+                world=world, backend=b, steps=20, render_mode=render_mode
+            )
+        )
         report[backend] = "render_test passed"
     par = parallel_env(world=world, backend="grid", steps=5, render_mode="human")
     par.reset(seed=0)

@@ -1,13 +1,28 @@
-"""PettingZoo's own API and seed tests on both backends, the AEC conversion, spaces, seeds."""
+"""PettingZoo's own API, seed, max_cycles and state tests on both backends (its render_test:
+test_render.py), the AEC conversion, spaces, seeds."""
 
 from __future__ import annotations
+
+import functools
+import types
 
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import data_equivalence
-from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
+from pettingzoo.test import (
+    api_test,
+    max_cycles_test,
+    parallel_api_test,
+    parallel_seed_test,
+    seed_test,
+    state_test,
+)
+from pettingzoo.utils.conversions import parallel_to_aec_wrapper
+from pettingzoo.utils.wrappers import OrderEnforcingWrapper
 
+import bullet_search.env as env_module
 from bullet_search.env import aec_env, parallel_env
+from bullet_search.errors import InputError
 
 from .helpers import small_world
 
@@ -35,10 +50,46 @@ def test_parallel_seed_test_passes(backend: str) -> None:
     parallel_seed_test(lambda: make(backend), num_cycles=500)
 
 
-def test_aec_env_passes_api_test() -> None:
-    env = aec_env(world=small_world(), robots=3, backend="grid", seed=1, steps=15)
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_aec_env_passes_api_and_seed_tests(backend: str) -> None:
+    env = env_module.env(world=small_world(), robots=3, backend=backend, seed=1, steps=15)
     api_test(env, num_cycles=100)
     env.close()
+    seed_test(
+        lambda: env_module.env(world=small_world(), backend=backend, steps=15), num_cycles=100
+    )
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_max_cycles_test_passes(backend: str) -> None:
+    """The module conventions: ``env``, ``parallel_env`` taking ``max_cycles``."""
+    module = types.SimpleNamespace(
+        env=functools.partial(env_module.env, world=small_world(), backend=backend),
+        parallel_env=functools.partial(
+            env_module.parallel_env, world=small_world(), backend=backend
+        ),
+    )
+    max_cycles_test(module)
+    par = parallel_env(world=small_world(), backend="grid", max_cycles=7)
+    assert par.steps_total == 7 and par.config.steps == 7
+    with pytest.raises(InputError, match="max_cycles=7 and steps=8 disagree"):
+        parallel_env(world=small_world(), backend="grid", max_cycles=7, steps=8)
+
+
+def test_the_package_is_a_pettingzoo_module() -> None:
+    """``env`` is order-enforced AEC, ``raw_env`` the bare AEC, ``aec_env`` an alias of env."""
+    kw = {"world": small_world(), "backend": "grid", "steps": 5}
+    assert isinstance(env_module.env(**kw), OrderEnforcingWrapper)
+    raw = env_module.raw_env(**kw)
+    assert isinstance(raw, parallel_to_aec_wrapper) and not isinstance(raw, OrderEnforcingWrapper)
+    assert aec_env is env_module.env
+    assert parallel_env(**kw).metadata["render_modes"] == ["human", "rgb_array"]
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_state_test_passes(backend: str) -> None:
+    aec = env_module.env(world=small_world(), backend=backend, seed=2, steps=12)
+    state_test(aec, make(backend, steps=12), num_cycles=10)
 
 
 @pytest.mark.parametrize(
