@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -40,3 +41,15 @@ def test_policy_gradient_learns_to_head_for_the_unknown(tmp_path: Path) -> None:
     assert len(curve) == 4 and all(c > 0 for c in curve)
     assert theta[0] > 0  # the weight of "unknown cells ahead" grew from 0
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_ppo_example_learns_above_random() -> None:
+    """SB3 PPO through SuperSuit (the [rl] extra, and torch): a short seeded training run."""
+    pytest.importorskip("torch", reason="torch is not installed (a CPU build; see the example)")
+    pytest.importorskip("stable_baselines3", reason="the [rl] extra is not installed")
+    pytest.importorskip("supersuit", reason="the [rl] extra is not installed")
+    example = load("env_train_ppo")
+    out = example.main(["--timesteps", "3000", "--eval-seeds", "1000-1002"])
+    assert len(out["ppo"]) == len(out["random"]) == 3
+    # measured: PPO 4-5 %, random 1.6 % of A(tau) on these seeds after 3000 robot-steps
+    assert np.mean(out["ppo"]) > 1.5 * np.mean(out["random"])

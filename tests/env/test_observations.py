@@ -159,7 +159,7 @@ def test_rewards_are_coverage_increments_minus_the_overlap_penalty(penalty: floa
         d_sensed = infos[a]["sensed_cells"] - infos0[a]["sensed_cells"]
         overlap_seen += d_sensed - d_cov
         assert total[a] == pytest.approx(d_cov - penalty * (d_sensed - d_cov))
-        info = {k: v for k, v in infos[a].items() if k != "step"}
+        info = {k: v for k, v in infos[a].items() if k not in ("step", "action_mask")}
         assert info == result["robots"][i]  # infos carry the robots' result.json entries
     assert overlap_seen > 0  # the robots started together: they sensed each other's cells
     assert result["meetings"] == [] and result["team"]["interrupted_mean_pct"] == 0.0
