@@ -35,6 +35,7 @@ class Observer:
         self.options = options
         self.agent_index = agent_index
         self.n_actions = n_actions  # heading mode with action_mask: the Discrete space's size
+        self._masks: tuple[int, np.ndarray] | None = None  # (step, masks) made this step
         world = sim.world
         n = len(sim.robots)
         self.width_m, self.height_m = world.width_m, world.height_m
@@ -136,20 +137,26 @@ class Observer:
             }
             for agent, i in self.agent_index.items()
         }
-        if self.n_actions is not None:
+        if self.n_actions is not None and self.options.observation == "dict":
             masks = self.action_masks(held[:, 0] > 0)
             for agent, i in self.agent_index.items():
                 out[agent]["action_mask"] = masks[i]
         return out
 
     def action_masks(self, frozen: np.ndarray | None = None) -> np.ndarray:
-        """(N, n_actions) int8: 1 for the actions carried out (only "stay" while meeting)."""
+        """(N, n_actions) int8: 1 for the actions carried out (only "stay" while meeting).
+
+        Made once per step: the observations' and the infos' masks are the same rows.
+        """
         assert self.n_actions is not None
         sim = self.sim
+        if self._masks is not None and self._masks[0] == sim.step_index:
+            return self._masks[1]
         if frozen is None:
             frozen = np.array([r.frozen(sim.step_index) for r in sim.robots], dtype=bool)
         masks = np.ones((len(sim.robots), self.n_actions), dtype=np.int8)
         masks[frozen, :-1] = 0
+        self._masks = (sim.step_index, masks)
         return masks
 
     def _neighbours(self) -> np.ndarray:

@@ -117,11 +117,21 @@ class ActionConverter:
         self.horizon_s = horizon_s
         self.low = np.array([margin_m, margin_m])
         self.high = np.array([width_m - margin_m, height_m - margin_m])
+        self._box = (margin_m, width_m - margin_m, margin_m, height_m - margin_m)
         angles = 2.0 * np.pi * np.arange(n_headings) / n_headings
         self.unit = np.stack([np.cos(angles), np.sin(angles)], axis=1)
+        self._step = [(waypoint_m * c, waypoint_m * s) for c, s in self.unit.tolist()]
 
     def _path(self, target: np.ndarray) -> FollowPath:
         return FollowPath(np.clip(target, self.low, self.high).reshape(1, 2))
+
+    def _heading_path(self, pose: np.ndarray, a: int) -> FollowPath:
+        """``_path(pose[:2] + waypoint_m · unit[a])`` in Python floats (the same values)."""
+        x0, x1, y0, y1 = self._box
+        dx, dy = self._step[a]
+        x = float(pose[0]) + dx
+        y = float(pose[1]) + dy
+        return FollowPath(np.array([[min(max(x, x0), x1), min(max(y, y0), y1)]]))
 
     def convert(self, action: Any, pose: np.ndarray) -> Action:
         """A native Idle/FollowPath passes through; a space element becomes a waypoint."""
@@ -133,7 +143,7 @@ class ActionConverter:
                 raise ValueError(f"heading action must be in 0..{self.n_headings}, got {a}")
             if a == self.n_headings:
                 return Idle()
-            return self._path(pose[:2] + self.waypoint_m * self.unit[a])
+            return self._heading_path(pose, a)
         v, omega = (float(x) for x in np.asarray(action, dtype=float).reshape(2))
         if not (math.isfinite(v) and math.isfinite(omega)):
             raise ValueError(f"velocity action must be finite, got {(v, omega)}")
@@ -145,6 +155,8 @@ class ActionConverter:
 
 def discrete_action(action: Any) -> int:
     """A Discrete action as an int: an integer, or a whole number (1.5, "1", True refused)."""
+    if type(action) is int or isinstance(action, np.integer):
+        return int(action)
     value = np.asarray(action)
     if value.size != 1 or value.dtype.kind not in "iuf":
         raise ValueError(f"heading action must be an integer, got {action!r}")
