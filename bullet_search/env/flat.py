@@ -57,19 +57,37 @@ class FlatView:
         span = high - low
         self.low = low
         self.gain = np.divide(255.0, span, out=np.zeros_like(span), where=span > 0)
-        self.map_size = int(np.prod(dict_space["map"].shape))
+        c, side, _ = dict_space["map"].shape
+        self.map_size = c * side * side
+        self.levels_size = side * side  # the occupancy channel (the covered one follows)
         n = self.map_size + low.size
         self.space = spaces.Box(0.0, 255.0, shape=(n,), dtype=np.float32)
 
     def __call__(self, obs: dict[str, np.ndarray]) -> np.ndarray:
-        out = np.empty(self.space.shape, dtype=np.float32)
-        out[: self.map_size] = map_levels(obs["map"]).reshape(-1)
+        """One robot's Dict observation as its vector."""
+        return self.many({"one": obs})["one"]
+
+    def many(self, obs: dict[str, dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+        """Every robot's vector, made in one batch (one array, a row per robot)."""
+        agents = list(obs)
+        out = np.empty((len(agents), self.space.shape[0]), dtype=np.float32)
+        maps = np.stack([obs[a]["map"] for a in agents]).reshape(len(agents), -1)
+        covered = maps.shape[1] > self.levels_size
+        np.multiply(maps, np.float32(128.0), out=out[:, : self.map_size])
+        np.minimum(out[:, : self.map_size], 255.0, out=out[:, : self.map_size])  # 0, 128, 255
+        if covered:  # the covered channel: 0 or 1 -> 0 or 255
+            out[:, self.levels_size : self.map_size] *= np.float32(255.0 / 128.0)
         raw = np.concatenate(
-            [np.asarray(obs[key], dtype=np.float64).reshape(-1) for key in SCALAR_KEYS]
+            [
+                np.stack([obs[a][key] for a in agents]).reshape(len(agents), -1)
+                for key in SCALAR_KEYS
+            ],
+            axis=1,
+            dtype=np.float64,
         )
         np.clip((raw - self.low) * self.gain, 0.0, 255.0, out=raw)
-        out[self.map_size :] = raw
-        return out
+        out[:, self.map_size :] = raw
+        return dict(zip(agents, out, strict=True))
 
 
 def image_space(dict_space: spaces.Dict) -> spaces.Box:
@@ -86,3 +104,8 @@ def to_image(obs: dict[str, np.ndarray]) -> np.ndarray:
     out[..., :c] = map_levels(crop).transpose(1, 2, 0)
     out[..., c] = np.uint8(round(255.0 * float(obs["time_left"][0])))
     return out
+
+
+def to_images(obs: dict[str, dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    """Every robot's ``"image"`` array."""
+    return {agent: to_image(o) for agent, o in obs.items()}

@@ -9,6 +9,7 @@ reward, episodes and the StrategyPolicy equivalence: docs/env.md.
 
 from __future__ import annotations
 
+import copy
 import time
 from pathlib import Path
 from typing import Any
@@ -27,11 +28,11 @@ from bullet_search.env.episode import (
     record_episode,
     write_episode,
 )
-from bullet_search.env.flat import FlatView, image_space, to_image
+from bullet_search.env.flat import FlatView, image_space, to_images
 from bullet_search.env.observe import Observer
 from bullet_search.env.options import EnvOptions, split_options
 from bullet_search.env.render import RENDER_MODES, EpisodeRenderer
-from bullet_search.env.rewards import StepCounts, formula_rewards, user_rewards
+from bullet_search.env.rewards import StepRewards
 from bullet_search.env.seeding import SeedStream, check_seed
 from bullet_search.env.spaces import ActionConverter, action_space, observation_space
 from bullet_search.env.state import state_space, state_vector
@@ -102,10 +103,11 @@ class SearchParallelEnv(ParallelEnv):
         self._convert: Any = None
         if options.observation == "flat":
             flat = FlatView(dict_space)
-            space, self._convert = flat.space, flat
+            space, self._convert = flat.space, flat.many
         elif options.observation == "image":
-            space, self._convert = image_space(dict_space), to_image
-        self.observation_spaces = {a: space for a in self.possible_agents}
+            space, self._convert = image_space(dict_space), to_images
+        # one space object per agent: seeding one agent's space leaves the others' alone
+        self.observation_spaces = {a: copy.deepcopy(space) for a in self.possible_agents}
         self.state_space = state_space(world.width_m, world.height_m, n, options.state_cells)
         self.action_spaces = {
             a: action_space(options.action_mode, options.n_headings, max_speed, config.max_turn_rps)
@@ -128,8 +130,7 @@ class SearchParallelEnv(ParallelEnv):
         self.simulation: Simulation | None = None
         self.seeds = SeedStream(config.seed)
         self.observer: Observer | None = None
-        self._prev_cov = np.zeros(n, dtype=np.int64)
-        self._prev_sensed = np.zeros(n, dtype=np.int64)
+        self.rewarder: StepRewards | None = None
         self.clock = EpisodeClock()
         self.video: EpisodeVideo | None = None
 
@@ -162,10 +163,7 @@ class SearchParallelEnv(ParallelEnv):
         self.simulation = Simulation(config, self.world, self.backend, self.registry)
         sim = self.simulation
         self.observer = Observer(sim, self.options, self.agent_index, self.n_actions)
-        self._prev_cov = sim.tracker.coverage_cells.copy()
-        self._prev_sensed = sim.tracker.sensed_cells.copy()
-        self._prev_moved = np.array([r.distance_m for r in sim.robots])
-        self._prev_held = np.array([r.interrupted_steps for r in sim.robots])
+        self.rewarder = StepRewards(sim, self.options)
         self.agents = list(self.possible_agents)
         if self.video_path is not None:
             self.video = EpisodeVideo(self.video_path, self.world, config)
@@ -189,7 +187,8 @@ class SearchParallelEnv(ParallelEnv):
         sim.step(external)
         observer = self._observer()
         observer.after_step()
-        values = self._rewards(sim)
+        assert self.rewarder is not None
+        values = self.rewarder.step()
         rewards = {a: values[i] for a, i in self.agent_index.items()}
         done = sim.step_index >= sim.steps_total
         at_tau = done and sim.steps_total == sim.tau
@@ -269,31 +268,7 @@ class SearchParallelEnv(ParallelEnv):
         obs = observer.observations()
         if self._convert is None:
             return obs
-        return {agent: self._convert(o) for agent, o in obs.items()}
-
-    def _rewards(self, sim: Simulation) -> list[float]:
-        """This step's rewards (``bullet_search.env.rewards``)."""
-        cov, sensed = sim.tracker.coverage_cells, sim.tracker.sensed_cells
-        gained = cov - self._prev_cov
-        new_sensed = sensed - self._prev_sensed
-        self._prev_cov, self._prev_sensed = cov.copy(), sensed.copy()
-        opts = self.options
-        if opts.reward_fn is not None:
-            moved = np.array([r.distance_m for r in sim.robots])
-            held = np.array([r.interrupted_steps for r in sim.robots])
-            counts = StepCounts(
-                coverage_cells=gained,
-                sensed_cells=new_sensed,
-                overlap_cells=new_sensed - gained,
-                moved_m=moved - self._prev_moved,
-                interrupted=held > self._prev_held,
-                team_coverage_cells=int(gained.sum()),
-                step=sim.step_index,
-                steps_total=sim.steps_total,
-            )
-            self._prev_moved, self._prev_held = moved, held
-            return user_rewards(opts.reward_fn, counts)
-        return formula_rewards(gained, new_sensed - gained, opts)
+        return self._convert(obs)
 
     def _sim(self) -> Simulation:
         if self.simulation is None:

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from bullet_search.env.options import EnvOptions
+from bullet_search.simulation.loop import Simulation
 
 
 @dataclass(frozen=True)
@@ -69,3 +70,39 @@ def user_rewards(fn: Callable[[StepCounts], Any], counts: StepCounts) -> list[fl
     if len(values) != n or not all(math.isfinite(v) for v in values):
         raise ValueError(f"reward_fn must return {n} finite numbers, got {out!r}")
     return values
+
+
+class StepRewards:
+    """The rewards of one episode's steps: call ``step()`` after every ``Simulation.step``."""
+
+    def __init__(self, sim: Simulation, options: EnvOptions) -> None:
+        self.sim = sim
+        self.options = options
+        self.coverage = sim.tracker.coverage_cells.copy()
+        self.sensed = sim.tracker.sensed_cells.copy()
+        self.moved = np.array([r.distance_m for r in sim.robots])
+        self.held = np.array([r.interrupted_steps for r in sim.robots])
+
+    def step(self) -> list[float]:
+        """Each robot's reward for the step just simulated."""
+        sim, opts = self.sim, self.options
+        cov, sensed = sim.tracker.coverage_cells, sim.tracker.sensed_cells
+        gained = cov - self.coverage
+        new_sensed = sensed - self.sensed
+        self.coverage, self.sensed = cov.copy(), sensed.copy()
+        if opts.reward_fn is None:
+            return formula_rewards(gained, new_sensed - gained, opts)
+        moved = np.array([r.distance_m for r in sim.robots])
+        held = np.array([r.interrupted_steps for r in sim.robots])
+        counts = StepCounts(
+            coverage_cells=gained,
+            sensed_cells=new_sensed,
+            overlap_cells=new_sensed - gained,
+            moved_m=moved - self.moved,
+            interrupted=held > self.held,
+            team_coverage_cells=int(gained.sum()),
+            step=sim.step_index,
+            steps_total=sim.steps_total,
+        )
+        self.moved, self.held = moved, held
+        return user_rewards(opts.reward_fn, counts)
