@@ -1,7 +1,7 @@
 """Env steps per second versus PettingZoo MPE's simple_spread: `python benchmarks/env_vs_mpe.py`.
 
 Issue 31, target 5: the PettingZoo env on the grid backend with random actions steps at least
-as fast as ``mpe2``'s ``simple_spread_v3`` (the usual multi-agent yardstick), at N = 3 and
+as fast as ``mpe2``'s ``simple_spread_v4`` (the usual multi-agent yardstick), at N = 3 and
 N = 8 robots/agents, both measured in the same run. One *step* is one ``parallel_env.step``
 with an action for every agent (N agent-steps); episodes of ``--episode-steps`` steps are
 reset when they end (the reset counted in the time, as a training loop pays it). Actions are
@@ -13,7 +13,8 @@ adds time). Ours is world2 (24 m x 30 m, 0.05 m cells), observation and infos op
 named in the table (``dict``: the default Dict observation; infos ``step``: the result.json
 entries every step, ``end``: only at the episode's end).
 
-Needs ``pip install mpe2`` (its ``simple_spread_v3``, continuous_actions=False).
+Needs ``pip install mpe2==1.2.0`` (its ``simple_spread_v4``, discrete actions, N agents and N
+landmarks; the issue named ``simple_spread``, which mpe2 1.2 ships as v4).
 """
 
 from __future__ import annotations
@@ -26,9 +27,9 @@ from typing import Any
 
 
 def mpe_env(n: int, steps: int) -> Any:
-    from mpe2 import simple_spread_v3
+    from mpe2 import simple_spread_v4
 
-    return simple_spread_v3.parallel_env(N=n, max_cycles=steps, continuous_actions=False)
+    return simple_spread_v4.parallel_env(N=n, max_cycles=steps, continuous_actions=False)
 
 
 def our_env(n: int, steps: int, **options: Any) -> Any:
@@ -65,7 +66,7 @@ def main(argv: list[str] | None = None) -> list[dict[str, Any]]:
     args = p.parse_args(argv)
 
     variants: dict[str, Callable[[int], Any]] = {
-        "mpe2 simple_spread_v3": lambda n: mpe_env(n, args.episode_steps),
+        "mpe2 simple_spread_v4": lambda n: mpe_env(n, args.episode_steps),
         "ours: dict, infos step": lambda n: our_env(n, args.episode_steps),
         "ours: dict, infos end": lambda n: our_env(n, args.episode_steps, infos="end"),
         "ours: flat, infos end": lambda n: our_env(
@@ -79,7 +80,7 @@ def main(argv: list[str] | None = None) -> list[dict[str, Any]]:
             for name, make in variants.items():
                 rate = steps_per_cpu_s(lambda make=make, n=n: make(n), args.steps, args.seed + r)
                 best[name] = max(best[name], rate)
-        mpe = best["mpe2 simple_spread_v3"]
+        mpe = best["mpe2 simple_spread_v4"]
         for name, rate in best.items():
             rows.append({"N": n, "env": name, "steps_per_cpu_s": rate, "vs_mpe": rate / mpe})
     print(f"python {platform.python_version()}, {args.steps} steps x {args.rounds} rounds")
