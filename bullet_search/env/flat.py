@@ -65,29 +65,24 @@ class FlatView:
 
     def __call__(self, obs: dict[str, np.ndarray]) -> np.ndarray:
         """One robot's Dict observation as its vector."""
-        return self.many({"one": obs})["one"]
+        return self.rows({key: np.asarray(obs[key])[None] for key in ("map", *SCALAR_KEYS)})[0]
 
-    def many(self, obs: dict[str, dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
-        """Every robot's vector, made in one batch (one array, a row per robot)."""
-        agents = list(obs)
-        out = np.empty((len(agents), self.space.shape[0]), dtype=np.float32)
-        maps = np.stack([obs[a]["map"] for a in agents]).reshape(len(agents), -1)
-        covered = maps.shape[1] > self.levels_size
-        np.multiply(maps, np.float32(128.0), out=out[:, : self.map_size])
-        np.minimum(out[:, : self.map_size], 255.0, out=out[:, : self.map_size])  # 0, 128, 255
-        if covered:  # the covered channel: 0 or 1 -> 0 or 255
+    def rows(self, batch: dict[str, np.ndarray]) -> np.ndarray:
+        """(N, size) float32: every robot's vector from the batch arrays (``Observer.arrays``)."""
+        maps = batch["map"]
+        n = maps.shape[0]
+        out = np.empty((n, self.space.shape[0]), dtype=np.float32)
+        levels = out[:, : self.map_size]
+        np.multiply(maps.reshape(n, -1), np.float32(128.0), out=levels)
+        np.minimum(levels, 255.0, out=levels)  # 0, 1, 2 -> 0, 128, 255
+        if self.map_size > self.levels_size:  # the covered channel: 0 or 1 -> 0 or 255
             out[:, self.levels_size : self.map_size] *= np.float32(255.0 / 128.0)
         raw = np.concatenate(
-            [
-                np.stack([obs[a][key] for a in agents]).reshape(len(agents), -1)
-                for key in SCALAR_KEYS
-            ],
-            axis=1,
-            dtype=np.float64,
+            [batch[key].reshape(n, -1) for key in SCALAR_KEYS], axis=1, dtype=np.float64
         )
         np.clip((raw - self.low) * self.gain, 0.0, 255.0, out=raw)
         out[:, self.map_size :] = raw
-        return dict(zip(agents, out, strict=True))
+        return out
 
 
 def image_space(dict_space: spaces.Dict) -> spaces.Box:

@@ -98,6 +98,14 @@ class Observer:
 
     def observations(self) -> dict[str, dict[str, np.ndarray]]:
         """Every robot's observation now (each entry a row of one array made per step)."""
+        batch = self.arrays()
+        return {
+            agent: {key: array[i] for key, array in batch.items()}
+            for agent, i in self.agent_index.items()
+        }
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        """The observations of all robots now, by key: one array each, a row per robot."""
         sim = self.sim
         opts = self.options
         t = sim.step_index
@@ -126,21 +134,16 @@ class Observer:
         steps_left = np.full((n, 1), sim.steps_total - t, dtype=np.int64)
         time_left = np.full((n, 1), (sim.tau - t) / sim.tau, dtype=np.float32)
         out = {
-            agent: {
-                "pose": poses[i],
-                "steps_left": steps_left[i],
-                "time_left": time_left[i],
-                "map": maps[i],
-                "meeting": meeting[i],
-                "meeting_steps_left": held[i],
-                "neighbours": near[i],
-            }
-            for agent, i in self.agent_index.items()
+            "pose": poses,
+            "steps_left": steps_left,
+            "time_left": time_left,
+            "map": maps,
+            "meeting": meeting,
+            "meeting_steps_left": held,
+            "neighbours": near,
         }
         if self.n_actions is not None and self.options.observation == "dict":
-            masks = self.action_masks(held[:, 0] > 0)
-            for agent, i in self.agent_index.items():
-                out[agent]["action_mask"] = masks[i]
+            out["action_mask"] = self.action_masks(held[:, 0] > 0)
         return out
 
     def action_masks(self, frozen: np.ndarray | None = None) -> np.ndarray:

@@ -100,12 +100,12 @@ class SearchParallelEnv(ParallelEnv):
         )
         self.dict_space = dict_space
         space: Any = dict_space
-        self._convert: Any = None
+        self.flat: FlatView | None = None
         if options.observation == "flat":
-            flat = FlatView(dict_space)
-            space, self._convert = flat.space, flat.many
+            self.flat = FlatView(dict_space)
+            space = self.flat.space
         elif options.observation == "image":
-            space, self._convert = image_space(dict_space), to_images
+            space = image_space(dict_space)
         # one space object per agent: seeding one agent's space leaves the others' alone
         self.observation_spaces = {a: copy.deepcopy(space) for a in self.possible_agents}
         self.state_space = state_space(world.width_m, world.height_m, n, options.state_cells)
@@ -265,10 +265,13 @@ class SearchParallelEnv(ParallelEnv):
 
     # --- internals --------------------------------------------------------------------------
     def _observations(self, observer: Observer) -> dict[str, Any]:
+        if self.flat is not None:
+            rows = self.flat.rows(observer.arrays())
+            return {agent: rows[i] for agent, i in self.agent_index.items()}
         obs = observer.observations()
-        if self._convert is None:
-            return obs
-        return self._convert(obs)
+        if self.options.observation == "image":
+            return to_images(obs)
+        return obs
 
     def _sim(self) -> Simulation:
         if self.simulation is None:
