@@ -48,6 +48,12 @@ def _bounds(space: Any) -> tuple[np.ndarray, np.ndarray]:
     )
 
 
+def _map_shape(dict_space: spaces.Dict) -> tuple[int, ...]:
+    box = dict_space["map"]
+    assert isinstance(box, spaces.Box)
+    return box.shape
+
+
 class FlatView:
     """The ``"flat"`` vector of a robot with this Dict space (``to_flat``) and its Box."""
 
@@ -57,7 +63,7 @@ class FlatView:
         span = high - low
         self.low = low
         self.gain = np.divide(255.0, span, out=np.zeros_like(span), where=span > 0)
-        c, side, _ = dict_space["map"].shape
+        c, side, _ = _map_shape(dict_space)
         self.map_size = c * side * side
         self.levels_size = side * side  # the occupancy channel (the covered one follows)
         n = self.map_size + low.size
@@ -87,7 +93,7 @@ class FlatView:
 
 def image_space(dict_space: spaces.Dict) -> spaces.Box:
     """The uint8 Box (S, S, C + 1) of the ``"image"`` observation."""
-    c, s, _ = dict_space["map"].shape
+    c, s, _ = _map_shape(dict_space)
     return spaces.Box(0, 255, shape=(s, s, c + 1), dtype=np.uint8)
 
 

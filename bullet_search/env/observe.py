@@ -133,7 +133,7 @@ class Observer:
         near = self._neighbours()
         steps_left = np.full((n, 1), sim.steps_total - t, dtype=np.int64)
         time_left = np.full((n, 1), (sim.tau - t) / sim.tau, dtype=np.float32)
-        out = {
+        out: dict[str, np.ndarray] = {
             "pose": poses,
             "steps_left": steps_left,
             "time_left": time_left,
