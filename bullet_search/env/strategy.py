@@ -49,8 +49,33 @@ class SoloPolicyStrategy(PolicyStrategy):
     description = "actions from a learned policy (bullet_search.env); no meetings"
 
 
+_MADE: dict[str, type[Strategy]] = {}
+
+
 def policy_strategy_class(name: str, meetings: bool) -> type[Strategy]:
-    """A policy strategy class registered under ``name`` (the result.json "strategy")."""
+    """A policy strategy class registered under ``name`` (the result.json "strategy").
+
+    The class is this module's attribute ``PolicyStrategy_<name>`` (or
+    ``SoloPolicyStrategy_<name>``), made again on demand by the module's ``__getattr__``,
+    so that an env holding it pickles with the standard pickle too (multiprocessing).
+    """
     base: type[PolicyStrategy] = PolicyStrategy if meetings else SoloPolicyStrategy
-    attrs: dict[str, Any] = {"name": name, "__doc__": base.__doc__}
-    return type(f"{base.__name__}_{name}", (base,), attrs)
+    cls_name = f"{base.__name__}_{name}"
+    made = _MADE.get(cls_name)
+    if made is None:
+        attrs: dict[str, Any] = {
+            "name": name,
+            "__doc__": base.__doc__,
+            "__module__": __name__,
+            "__qualname__": cls_name,
+        }
+        made = _MADE[cls_name] = type(cls_name, (base,), attrs)
+    return made
+
+
+def __getattr__(attr: str) -> type[Strategy]:
+    """``PolicyStrategy_<name>`` / ``SoloPolicyStrategy_<name>``: the class for an unpickler."""
+    for prefix, meetings in (("SoloPolicyStrategy_", False), ("PolicyStrategy_", True)):
+        if attr.startswith(prefix):
+            return policy_strategy_class(attr[len(prefix) :], meetings)
+    raise AttributeError(f"module {__name__!r} has no attribute {attr!r}")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -127,6 +128,16 @@ def test_copies_draw_their_own_seeds() -> None:
     assert len({c.simulation.config.seed for c in copies} | set(seeds)) == 6
     copies[0].reset(seed=9)
     assert copies[0].simulation.config.seed == 9
+
+
+def test_standard_pickle_copies_work_and_diverge() -> None:
+    """multiprocessing pickles with the standard pickle: the policy strategy class too."""
+    env = make(steps=3, meetings=False, policy_name="pg")
+    copies = [pickle.loads(pickle.dumps(env)) for _ in range(2)]
+    starts = [c.reset()[0]["robot_0"]["pose"].tolist() for c in copies]
+    assert starts[0] != starts[1]
+    assert copies[0].simulation.strategy.name == "pg"
+    assert type(copies[0].simulation.strategy).__name__ == "SoloPolicyStrategy_pg"
 
 
 def test_concat_vec_env_copies_diverge_through_auto_resets() -> None:
