@@ -529,10 +529,10 @@ def publish_owned_folder(
                 old = None
             raise
     except BaseException:
-        names = set(known)
+        written = set(known)
         with contextlib.suppress(OSError):
-            names |= {p.name for p in tmp.iterdir()}  # all written by fill, into our new folder
-        remove_unfinished_folder(tmp, names)
+            written |= {p.name for p in tmp.iterdir()}  # all written by fill, in our new folder
+        remove_unfinished_folder(tmp, written)
         _undo_parents(made)
         raise
     if old is not None:

@@ -10,6 +10,7 @@ from importlib import import_module
 from typing import Any
 
 from bullet_search.backends.base import (
+    BACKEND_OPTIONS,
     Backend,
     BackendCapabilities,
     BackendParams,
@@ -50,6 +51,11 @@ def has_camera(name: str) -> bool:
     return bool(backend_class(name).has_camera)
 
 
+def reads_option(name: str, option: str) -> bool:
+    """Whether backend ``name`` reads the backend-specific RunConfig field ``option``."""
+    return option in backend_class(name).config_options
+
+
 def sensing_slack_cells(name: str) -> float:
     """How far (cells) beyond the sensing range backend ``name`` may mark cells as sensed."""
     return float(backend_class(name).sensing_slack_cells)
@@ -66,6 +72,7 @@ def check_gui(name: str) -> None:
 
 __all__ = [
     "BACKENDS",
+    "BACKEND_OPTIONS",
     "Backend",
     "BackendCapabilities",
     "BackendParams",
@@ -75,5 +82,6 @@ __all__ = [
     "check_gui",
     "has_camera",
     "make_backend",
+    "reads_option",
     "sensing_slack_cells",
 ]

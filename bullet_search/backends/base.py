@@ -99,6 +99,10 @@ class YieldingBackend(Protocol):
         ...
 
 
+BACKEND_OPTIONS = ("physics_substeps", "lidar_beams")
+"""RunConfig fields only some backends read; each backend declares which (``config_options``)."""
+
+
 class Backend(Protocol):
     """What the simulation loop needs from a backend (docs/design.md, "Backends")."""
 
@@ -107,6 +111,8 @@ class Backend(Protocol):
     """Where the sensing disk is centred: "cell" (the robot's cell centre) or "exact"."""
     has_camera: bool
     sensing_slack_cells: float
+    config_options: tuple[str, ...]
+    """Which of ``BACKEND_OPTIONS`` this backend reads (the others it ignores)."""
 
     def capabilities(self, params: BackendParams, cell_m: float) -> BackendCapabilities:
         """What this backend declares for a run with ``params`` on a grid of ``cell_m``."""

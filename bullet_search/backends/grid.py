@@ -29,6 +29,7 @@ class GridBackend:
     name = "grid"
     sensing_centre = "cell"  # the disk is centred on the robot's cell (see sense)
     has_camera = False
+    config_options: tuple[str, ...] = ()  # of the backend-specific RunConfig fields
     sensing_slack_cells = 0.0  # the disk of radius r, exactly
 
     def __init__(self) -> None:

@@ -209,16 +209,15 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     if params:
         changes["strategy_params"] = {**config.strategy_params, **params}
     config = config.replace(**changes) if changes else config
-    if config.backend == "grid":
-        for name, flag in BULLET_ONLY.items():
-            if name in changes:  # given for this run: say so, and record the default instead
-                log.warning("%s is for the bullet backend; the grid backend ignores it", flag)
-                config = config.replace(**{name: default_of(name)})
+    from bullet_search.backends import BACKEND_OPTIONS, reads_option
+
+    for name in BACKEND_OPTIONS:
+        if name in changes and not reads_option(config.backend, name):
+            # given for this run: say so, and record the default instead
+            flag = "--" + name.replace("_", "-")
+            log.warning("%s: the %s backend ignores it", flag, config.backend)
+            config = config.replace(**{name: default_of(name)})
     return config
-
-
-BULLET_ONLY = {"physics_substeps": "--physics-substeps", "lidar_beams": "--lidar-beams"}
-"""Options only the physics backend reads (config.json records them only there)."""
 
 
 def results_table(result: Any) -> str:

@@ -268,4 +268,4 @@ def loads_strict_json(text: str, source: str) -> Any:
             parse_constant=constant,
         )
     except RecursionError:
-        raise InputError(f"{source}: nested too deeply") from None
+        raise InputError(f"{source}: nested deeper than {MAX_DEPTH} levels") from None

@@ -86,7 +86,7 @@ def test_json_configs_refuse_duplicates_huge_and_infinite_numbers(capsys, tmp_pa
         ("block_cells=1" + "0" * 5000, "a number of 5001 characters"),
         ("block_cells=1e999", "not a finite number"),
         ('selection={"a": 1, "a": 2}', "duplicate key 'a'"),
-        ("a=" + "[" * 100000 + "]" * 100000, "nested too deeply"),
+        ("a=" + "[" * 100000 + "]" * 100000, "nested deeper than 8 levels"),
     ],
 )
 def test_strategy_params_refuse_huge_infinite_and_duplicated_values(capsys, param, needle):
@@ -239,7 +239,7 @@ RENDER_DAMAGE = {
         _set_result(meetings=[{"step": 1, "robots": [0, 1], "leader": 0}] * 100_000),
         "100000 meetings",
     ),
-    "100000-deep JSON": (_raw_result("[" * 100_000 + "]" * 100_000), "nested too deeply"),
+    "100000-deep JSON": (_raw_result("[" * 100_000 + "]" * 100_000), "nested deeper than 8 levels"),
     "duplicate keys": (_raw_result('{"tau": 1, "tau": 2}'), "duplicate key 'tau'"),
     "cell_m 1e300": (_cell_m(1e300), "cell_m 1e+300"),
     "cell_m inf": (_cell_m(float("inf")), "cell_m"),
@@ -384,7 +384,7 @@ def test_bullet_only_options_on_the_grid_are_said_and_not_recorded(capsys, tmp_p
     out = tmp_path / "o"
     code = main(["run", "--world", "world2", *TINY_RUN[:-1], option, "77", "--out", str(out)])
     err = capsys.readouterr().err
-    assert code == 0 and f"{option} is for the bullet backend" in err
+    assert code == 0 and f"{option}: the grid backend ignores it" in err
     assert json.loads((out / "config.json").read_text())[name] == RunConfig().__getattribute__(name)
 
 

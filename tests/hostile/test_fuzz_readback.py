@@ -129,6 +129,12 @@ def test_overlay_entries_of_any_shape_are_drawn_or_skipped(run_folder, kind, mar
         else:
             data["strategy_outputs"][kind] = marks
         (folder / "result.json").write_text(json.dumps(data))
+        try:
+            json.dumps(data, allow_nan=False)
+        except ValueError:  # NaN or Infinity: not JSON, never written by a run, one line
+            with pytest.raises(InputError, match="is not a finite number"):
+                load_saved_run(folder)
+            return
         run = load_saved_run(folder)
         panel = MapPanel(run.obstacles, run.cell_m, 120, run.n_robots)
         for state in replay_states(run, stride=run.steps_total):

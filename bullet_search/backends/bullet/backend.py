@@ -14,6 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from bullet_search.backends.base import (
+    BACKEND_OPTIONS,
     BackendCapabilities,
     BackendParams,
     Footprint,
@@ -74,6 +75,7 @@ class BulletBackend:
     name = "bullet"
     sensing_centre = "exact"  # the lidar scans from the robot's position
     has_camera = True
+    config_options: tuple[str, ...] = BACKEND_OPTIONS  # the physics and the lidar read them
     sensing_slack_cells = 1.0  # the lidar polygon marks the cells its rim touches
 
     def __init__(self, gui: bool = False, geometry: DiffDriveGeometry | None = None) -> None:
