@@ -11,7 +11,10 @@ Obstacles keep ``GAP_M`` from each other and from the boundary (walls anchored o
 the boundary excepted), so every gap is wide enough for a robot and the free space is
 connected; they keep ``START_CLEARANCE_M`` from the start area. Every world is re-validated by
 the loader and its free space checked with ``cv2.connectedComponents``. All randomness comes
-from ``np.random.default_rng(seed)``: the same seed gives the same world.
+from ``np.random.default_rng(seed)``: the same seed gives the same world. ``start`` (a
+``start_place.StartPlace``: centre, wall, corner or X,Y) puts the start area there with a
+``start_zone`` around it, and obstacles keep clear of the whole zone; ``density = 0`` is a
+world of boundary walls only (like worlds/open.yaml).
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ from bullet_search.world.geometry import (
 from bullet_search.world.loader import world_from_dict
 from bullet_search.world.model import Box, Cylinder, StartArea, Wall, World
 from bullet_search.world.raster import rasterize_obstacles
+from bullet_search.world.start_place import StartPlace, start_zone_for
 from bullet_search.world.writer import world_to_dict
 
 WIDTH_M, HEIGHT_M, CELL_M = 24.0, 30.0, 0.05
@@ -53,7 +57,8 @@ BOX_SIDE_M = (0.5, 3.0)
 COVER_TARGET = (0.09, 0.13)
 COVER_ACCEPTED = (0.08, 0.15)
 DENSITY_RANGE = (0.01, 0.18)
-"""Obstacle cover fractions ``--density`` accepts (denser packings rarely keep every GAP_M)."""
+"""Obstacle cover fractions ``--density`` accepts besides 0 (denser packings rarely keep every
+GAP_M; below 1 % the box counts round to none)."""
 MAX_POCKET_CELLS = 4
 """Free cells allowed outside the main free component (cv2 slivers at touching corners)."""
 PLACEMENT_TRIES = 300
@@ -88,9 +93,10 @@ def _spec(size_m: tuple[float, float] | None, density: float | None) -> _Spec:
     cover = (COVER_TARGET, COVER_ACCEPTED)
     boxes = float(area)
     if density is not None:
-        if not DENSITY_RANGE[0] <= density <= DENSITY_RANGE[1]:
+        if not (density == 0.0 or DENSITY_RANGE[0] <= density <= DENSITY_RANGE[1]):
             raise InputError(
-                f"--density {density:g}: must be between {DENSITY_RANGE[0]} and {DENSITY_RANGE[1]}"
+                f"--density {density:g}: must be 0 (no obstacles) or between "
+                f"{DENSITY_RANGE[0]} and {DENSITY_RANGE[1]}"
             )
         cover = ((density, density), (max(0.0, density - 0.02), density + 0.02))
         boxes *= density / 0.11
@@ -242,7 +248,7 @@ def _place(layout: _Layout, make: Callable[[], tuple[T, Polygon, bool]]) -> T | 
 def _attempt(rng: np.random.Generator, base: World, spec: _Spec) -> tuple[World | None, float]:
     """One try at a world around ``base``'s start area, and the obstacle cover it reached
     (nan before any box); the world is None when it misses the targets."""
-    keep_out = shapely_box(*base.start_area.bounds_m).buffer(START_CLEARANCE_M)
+    keep_out = shapely_box(*base.start_bounds_m).buffer(START_CLEARANCE_M)  # the whole zone
     layout = _Layout(keep_out=keep_out, placed=[], width_m=spec.width_m, height_m=spec.height_m)
     walls = [
         _place(layout, lambda: _random_wall(rng, spec)) for _ in range(rng.integers(*spec.walls))
@@ -285,32 +291,44 @@ def generate_world(
     description: str | None = None,
     size_m: tuple[float, float] | None = None,
     density: float | None = None,
+    start: StartPlace | None = None,
 ) -> World:
     """A random valid world drawn from ``np.random.default_rng(seed)`` (see module doc).
 
     ``name`` defaults to ``random-SEED``; ``start_center_m`` fixes the start area's centre
-    (otherwise it is drawn too); ``size_m`` = (width, height) in metres (default 24 x 30);
-    ``density`` = the obstacle cover fraction to aim for (default: drawn from 9-13 %).
+    (otherwise it is drawn too); ``start`` instead puts it at a place with a start zone
+    around it (``start_place``); ``size_m`` = (width, height) in metres (default 24 x 30);
+    ``density`` = the obstacle cover fraction to aim for (default: drawn from 9-13 %; 0: none).
     """
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise InputError(f"--seed {seed}: must be a whole number >= 0")
+    if start is not None and start_center_m is not None:
+        raise InputError("generate: give a start place or a start centre, not both")
     spec = _spec(size_m, density)
     name = f"random-{seed}" if name is None else name
     rng = np.random.default_rng(seed)
-    center = start_center_m if start_center_m is not None else _random_start(rng, spec)
+    zone: StartArea | None = None
+    if start is not None:
+        center, zone = start_zone_for(start, spec.width_m, spec.height_m, spec.start_size_m[0])
+    else:
+        center = start_center_m if start_center_m is not None else _random_start(rng, spec)
+    where = "" if start is None else f", start={start.label}"
     base = World(
         name=name,
         description=description
         if description is not None
-        else f"random unstructured world, generate_world(seed={seed})",
+        else f"random unstructured world, generate_world(seed={seed}{where})",
         width_m=spec.width_m,
         height_m=spec.height_m,
         cell_m=CELL_M,
         start_area=StartArea(
             center_m=(float(center[0]), float(center[1])), size_m=spec.start_size_m
         ),
+        start_zone=zone,
     )
     world_from_dict(world_to_dict(base), name)  # a bad name or start area fails here, clearly
+    if density == 0.0:  # boundary walls only
+        return world_from_dict(world_to_dict(base), name, source=f"generated world {name}")
     reached = 0.0  # the most obstacle cover any try fitted
     for _ in range(WORLD_TRIES):
         world, cover = _attempt(rng, base, spec)

@@ -19,10 +19,15 @@ def _pair_out(pair: tuple[float, float]) -> list[float]:
 
 def world_to_dict(world: World) -> dict[str, Any]:
     """The world as a dict in the file schema; ``world_from_dict`` reads it back unchanged."""
-    out = _world_dict(world)
-    if world.start_zone is not None:
-        zone = world.start_zone
-        out["start_zone"] = {"center_m": _pair_out(zone.center_m), "size_m": _pair_out(zone.size_m)}
+    out: dict[str, Any] = {}
+    for key, value in _world_dict(world).items():
+        out[key] = value
+        if key == "start_area" and world.start_zone is not None:  # beside it, as worlds/*.yaml
+            zone = world.start_zone
+            out["start_zone"] = {
+                "center_m": _pair_out(zone.center_m),
+                "size_m": _pair_out(zone.size_m),
+            }
     return out
 
 

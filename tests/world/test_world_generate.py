@@ -126,7 +126,7 @@ def test_density_sets_the_obstacle_cover(density):
     [
         ({"size_m": (5.0, 30.0)}, "--size 5x30: both sides must be at least 8 m"),
         ({"size_m": (300.0, 300.0)}, "at most 40000"),
-        ({"density": 0.5}, "--density 0.5: must be between"),
+        ({"density": 0.5}, "--density 0.5: must be 0 \\(no obstacles\\) or between"),
     ],
 )
 def test_bad_size_and_density_are_input_errors(kwargs, message):
