@@ -22,6 +22,10 @@ The paper preset (--preset paper): world1-3 x sos,ars,prs x N = 8, 10 x seeds 0-
 statistics) plus one-shot runs (world1, seed 0) for N = 2, 3, 4, 7; k = 0.6. Given --worlds,
 --strategies and --seeds replace the preset's, --robots keeps only those team sizes.
 
+The conditions preset (--preset conditions): start centre, wall, corner x obstacle cover 0, 3,
+6, 9, 12 % x N = 2, 8 x sos,ars,prs, three generated worlds per cell x seeds 0-9 (2,700 runs);
+its worlds are written into conditions-worlds/ beside --db (never over a file that differs).
+
 Each run is committed to the database as it finishes; run the same command again to finish an
 interrupted sweep (only missing runs run). Exit status: 0 all ran, 1 some runs failed (stored
 with their traceback; see --list, rerun with --retry-failed), 2 bad input.
@@ -30,7 +34,9 @@ Docs: docs/experiments.md."""
 
 def add_cross_arguments(p: argparse.ArgumentParser, backend: bool = True) -> None:
     """The options that define a cross (shared by sweep and compare)."""
-    p.add_argument("--preset", default=None, help="a named protocol: paper (see below)")
+    p.add_argument(
+        "--preset", default=None, help="a named protocol: paper or conditions (see below)"
+    )
     p.add_argument(
         "--worlds", default=None, help="comma-separated world names or files (default: world2)"
     )
@@ -133,6 +139,7 @@ def plan_from_args(args: argparse.Namespace, backends: tuple[str, ...] | None = 
         parse_robots,
         parse_seeds,
         validate,
+        write_pending,
     )
 
     base = parse_params(args.settings, "--set")
@@ -155,12 +162,20 @@ def plan_from_args(args: argparse.Namespace, backends: tuple[str, ...] | None = 
         seeds=parse_seeds(args.seeds) if args.seeds is not None else None,
         backends=backends or (parse_backends(given_backend) if given_backend is not None else None),
         base=base,
+        db=args.db,
     )
     crosses = validate(build_plan(args.preset, axes))
     check_backends_available(b for c in crosses for b in c.backends)
     configs = expand(crosses)
     if not configs:
         raise InputError("the sweep is empty: no runs")
+    if not getattr(args, "dry_run", False):  # every check passed: the preset's worlds
+        from bullet_search.experiments.store import Store
+
+        Store.check(args.db)  # a bad --db is one line before any world is written
+        written = write_pending(crosses)
+        if written and not getattr(args, "quiet", False):
+            print(f"wrote {written} generated worlds beside {args.db}", file=sys.stderr)
     return configs
 
 

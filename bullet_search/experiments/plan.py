@@ -1,7 +1,8 @@
 """What a sweep runs: the cross product of worlds x strategies x N x seeds x backends.
 
 A ``Cross`` is one product; a plan is a list of crosses (the paper preset is two: the 150-run
-statistics and the one-shot runs), expanded to ``RunConfig``s without duplicates, in order.
+statistics and the one-shot runs; the conditions preset one per start and obstacle cover,
+``experiments/conditions.py``), expanded to ``RunConfig``s without duplicates, in order.
 Everything is validated here, before anything is written: empty axes, unknown worlds and
 strategies, robot counts the start area cannot hold, an empty time budget.
 """
@@ -16,6 +17,7 @@ from typing import Any
 from bullet_search.config import BACKENDS, RunConfig, did_you_mean
 from bullet_search.errors import InputError
 from bullet_search.experiments.codec import config_hash
+from bullet_search.experiments.conditions import ConditionWorld
 from bullet_search.validation import MAX_SEED
 
 PAPER_STRATEGIES = ("sos", "ars", "prs")
@@ -24,7 +26,7 @@ PAPER_STATS_ROBOTS = (8, 10)
 PAPER_ONE_SHOT_ROBOTS = (2, 3, 4, 7)
 PAPER_SEEDS = tuple(range(50))
 PAPER_K = 0.6
-PRESETS = ("paper",)
+PRESETS = ("paper", "conditions")
 
 
 @dataclass(frozen=True)
@@ -37,6 +39,8 @@ class Cross:
     seeds: tuple[int, ...]
     backends: tuple[str, ...]
     base: dict[str, Any] = field(default_factory=dict)
+    pending: dict[str, ConditionWorld] = field(default_factory=dict, compare=False)
+    """Generated worlds not written yet (``--dry-run``), by absolute path: hashed in memory."""
 
     def configs(self) -> list[RunConfig]:
         """Every combination, in the order backend, world, N, strategy, seed.
@@ -46,8 +50,13 @@ class Cross:
         """
         from bullet_search.world.resolve import resolve_config
 
+        def resolved(config: RunConfig) -> RunConfig:
+            if config.world in self.pending:  # what resolve_config gives once it is written
+                return config.replace(world_sha256=self.pending[config.world].sha256)
+            return resolve_config(config)
+
         return [
-            resolve_config(
+            resolved(
                 RunConfig.from_dict(
                     {**self.base, "world": w, "strategy": s, "robots": n, "seed": seed}
                     | {"backend": b}
@@ -182,6 +191,7 @@ class Axes:
     seeds: tuple[int, ...] | None = None
     backends: tuple[str, ...] | None = None
     base: dict[str, Any] = field(default_factory=dict)
+    db: Path | None = None  # the store: the conditions preset's worlds live beside it
 
 
 DEFAULTS = Cross(
@@ -239,11 +249,63 @@ def paper_plan(axes: Axes) -> list[Cross]:
     return crosses
 
 
+def conditions_plan(axes: Axes) -> list[Cross]:
+    """The conditions study (``experiments/conditions.py``), one cross per start and cover.
+
+    Its worlds are generated in memory; those not yet beside ``axes.db`` ride in the crosses'
+    ``pending`` until ``write_pending`` writes them (a differing file there is an error, never
+    replaced). Given strategies and seeds
+    replace the preset's, given robot counts keep only those team sizes (2 and 8); the
+    worlds are the study's own, so ``--worlds`` is refused. k defaults to 0.6.
+    """
+    from bullet_search.experiments import conditions as study
+
+    if axes.worlds is not None:
+        raise InputError(
+            "--worlds: the conditions preset generates its own worlds (see docs/experiments.md)"
+        )
+    if axes.robots is not None:
+        foreign = [n for n in axes.robots if n not in study.ROBOTS]
+        if foreign:
+            raise InputError(
+                f"--robots {','.join(map(str, foreign))}: the conditions preset has "
+                f"N = {', '.join(map(str, study.ROBOTS))}"
+            )
+    folder = study.worlds_folder(axes.db if axes.db is not None else Path("runs/sweep.db"))
+    worlds = study.study_worlds(folder)
+    waiting = {str(w.path): w for w in study.check_existing(worlds)}
+    robots = tuple(n for n in study.ROBOTS if axes.robots is None or n in axes.robots)
+    strategies = axes.strategies or study.STRATEGIES
+    seeds = axes.seeds or study.SEEDS
+    backends = axes.backends or DEFAULTS.backends
+    base = {"k": study.K, **axes.base}
+    crosses = []
+    for start in study.START_PLACES:
+        for cover in study.COVERS_PCT:
+            cell = [w for w in worlds if (w.start, w.cover_pct) == (start, cover)]
+            paths = tuple(str(w.path) for w in cell)
+            cell_seeds = seeds if len(cell) > 1 else study.shifted_seeds(seeds, 3)
+            mine = {p: waiting[p] for p in paths if p in waiting}
+            crosses.append(Cross(paths, strategies, robots, cell_seeds, backends, base, mine))
+    return crosses
+
+
+def write_pending(crosses: Sequence[Cross]) -> int:
+    """Write the generated worlds the crosses still wait for (after every check passed); the
+    configs keep their keys, which hashed the same text. Returns how many files were written."""
+    from bullet_search.experiments.conditions import write_worlds
+
+    waiting = {p: w for c in crosses for p, w in c.pending.items()}
+    return write_worlds(list(waiting.values()))
+
+
 def build_plan(preset: str | None, axes: Axes) -> list[Cross]:
     if preset is None:
         return plain_plan(axes)
     if preset == "paper":
         return paper_plan(axes)
+    if preset == "conditions":
+        return conditions_plan(axes)
     raise InputError(
         f"unknown preset '{preset}'{did_you_mean(preset, PRESETS)}; "
         f"choose from {', '.join(PRESETS)}"
@@ -290,7 +352,8 @@ def validate(crosses: Sequence[Cross], registry: Any | None = None) -> list[Cros
         resolved = []
         for name in cross.worlds:
             if name not in worlds:
-                worlds[name] = load_world(name)
+                waiting = cross.pending.get(name)
+                worlds[name] = load_world(name) if waiting is None else waiting.world
             resolved.append(resolve_world(name))
         probe = RunConfig.from_dict(
             {
@@ -329,6 +392,7 @@ def validate(crosses: Sequence[Cross], registry: Any | None = None) -> list[Cros
                 cross.seeds,
                 cross.backends,
                 dict(cross.base),
+                cross.pending,
             )
         )
     return out
