@@ -55,6 +55,8 @@ def handle(args: argparse.Namespace) -> int:
             return 0
         report = build_report(store, args.out, args.run, videos=not args.no_videos)
     print(format_table(TABLE_HEADERS, report.table))
+    for title, headers, rows in report.extra:  # the conditions study's tables
+        print(f"\n{title}\n{format_table(headers, rows)}")
     print(
         f"report: {len(report.files)} files in {report.out} "
         f"({report.out / 'report.md'}, {report.out / 'report.html'})"

@@ -6,8 +6,10 @@ trajectories of the representative runs of the two smallest teams (and of any ``
 short H.264 video of the representative run of each strategy (smallest team; replayed from the
 stored poses, see ``render.replay``), then ``report.md`` and ``report.html`` (images and
 videos embedded) with the table of mean ± std coverage, sustainability and interruptibility
-beside the paper's numbers, the same table per world, and the paper's claims checked. Every
-figure is also written as SVG.
+beside the paper's numbers, the same table per world, and the paper's claims checked; with runs
+on the conditions study's worlds, its figures and claims per condition, and beside the
+protocol's rows the nearest condition of the study (``conditions_report``). Every figure is
+also written as SVG.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from bullet_search.errors import InputError
+from bullet_search.experiments.conditions_report import conditions_section, explain_section
 from bullet_search.experiments.document import Document, write_text_atomic
 from bullet_search.experiments.figures import (
     plot_error_bars,
@@ -68,6 +71,8 @@ class Report:
     out: Path
     files: list[Path] = field(default_factory=list)
     table: list[list[str]] = field(default_factory=list)
+    extra: list[tuple[str, list[str], list[list[str]]]] = field(default_factory=list)
+    """The conditions tables (title, headers, rows), also printed by ``report``."""
 
 
 TABLE_HEADERS = [
@@ -259,6 +264,7 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = (), videos: bool
             "the paper (e.g. a smaller k): their Δ is not a comparison with it."
         )
     doc.table(TABLE_HEADERS, report.table)
+    report.extra += explain_section(doc, store)  # each row beside the study's condition
     doc.heading("Coverage per world")
     doc.paragraph("The table above, split by world (its rows pool the worlds).")
     doc.table(WORLD_HEADERS, world_rows(store))
@@ -282,6 +288,9 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = (), videos: bool
     if claims_rows:
         doc.heading("The paper's claims")
         doc.table(["backend", "variant", "N", "claim", "holds here"], claims_rows)
+    study_files, study_tables = conditions_section(doc, store, report.out)
+    report.files += study_files
+    report.extra = study_tables + report.extra
     report.files += losses_section(doc, store, report.out)  # experiments/losses.py
 
     for (backend, variant), per_n in sections.items():
