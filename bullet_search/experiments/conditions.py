@@ -139,7 +139,8 @@ def write_worlds(worlds: Sequence[ConditionWorld]) -> int:
             w.path.parent.mkdir(parents=True, exist_ok=True)
             fd, tmp = tempfile.mkstemp(prefix=f".{w.path.name}.", dir=w.path.parent)
         except OSError as exc:
-            raise InputError(f"{w.path.parent}: cannot write there ({exc.strerror or exc})") from None
+            problem = exc.strerror or exc
+            raise InputError(f"{w.path.parent}: cannot write there ({problem})") from None
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as handle:
                 handle.write(w.text)
