@@ -13,7 +13,7 @@ from the shipped summary of a measured study (``conditions_measured``).
 The nearest condition: the cover closest to the world's obstacle cover, and the start whose
 *inside share* is closest to the world's: the share of a disc of ``PROFILE_RADIUS_M`` around
 the centre of every place the start area can take that lies inside the world (centre 1.00,
-wall 0.70, corner 0.45 in a 24 m x 30 m world; world1 1.00, world2 0.70, world3 0.80). A
+wall 0.70, corner 0.48 in a 24 m x 30 m world; world1 1.00, world2 0.70, world3 0.82). A
 start against a wall loses the part of the nearby space beyond it: the regions SOS assigns
 first lie partly outside the world (worlds/README.md).
 """
@@ -150,25 +150,31 @@ EXPLAIN_HEADERS = [
 ]
 
 
-def _study(
-    cells: dict[CellKey, Cell],
-    backend: str,
-    variant: str,
-    n: int,
-    start: str,
-    cover: int,
-    strategy: str,
-    here: bool,
-) -> str:
-    cell = cells.get(CellKey(backend, variant, n, start, cover, strategy))
+def _pm(cell: Cell | None, here: bool) -> str:
     if cell is None:
         return "—"
-    mark = "" if here else " †"
-    return f"{cell.coverage_mean_pct:.1f} ± {cell.coverage_std_pct:.1f}{mark}"
+    return f"{cell.coverage_mean_pct:.1f} ± {cell.coverage_std_pct:.1f}{'' if here else ' †'}"
 
 
-def explain_rows(store: Store, cells: dict[CellKey, Cell], held: set[tuple]) -> list[list[str]]:
-    """One row per (world, backend, variant, N, strategy) of the runs on non-study worlds."""
+def _note(world: str, n: int, mine: float, where: str, there: Cell, centred: Cell) -> str:
+    """One sentence: SOS here, at the nearest condition, centred, and the paper."""
+    paper = PAPER_COVERAGE[(n, "sos")][0]
+    gap = paper - mine
+    start_pts = centred.coverage_mean_pct - there.coverage_mean_pct
+    return (
+        f"{world}, N = {n}: SOS covers {mine:.1f} % here against the paper's {paper:.1f} "
+        f"(a gap of {gap:.1f} points); the study gives {there.coverage_mean_pct:.1f} at its "
+        f"nearest condition ({where}) and {centred.coverage_mean_pct:.1f} with a centred start "
+        f"at the same cover: the start alone is worth {start_pts:+.1f} points."
+    )
+
+
+def explain_rows(
+    store: Store, cells: dict[CellKey, Cell], held: set[tuple], notes: list[str] | None = None
+) -> list[list[str]]:
+    """One row per (world, backend, variant, N, strategy) of the runs on non-study worlds;
+    ``notes`` gets a sentence per SOS row whose study numbers are known."""
+    from bullet_search.errors import InputError
     from bullet_search.experiments.losses import loss_groups
     from bullet_search.world import load_world
 
@@ -185,17 +191,22 @@ def explain_rows(store: Store, cells: dict[CellKey, Cell], held: set[tuple]) -> 
         try:
             start, cover, share = nearest_condition(load_world(name))
             where = f"{start}, {cover} % (share {share:.2f})"
-        except Exception:  # noqa: BLE001 - a world file gone since: no geometry, no condition
+        except InputError:  # a world file gone since: no geometry, no condition
             start, cover, where = "", -1, "— (world not found)"
+        label = Path(name).stem if "/" in name else name
         for key, s in group_stats(store, by_world[name]).items():
             paper = PAPER_COVERAGE.get((key.n_robots, key.strategy))
             pct = losses.get((name, key.backend, key.variant, key.n_robots, key.strategy), {})
             lost = sorted(((v, b) for b, v in pct.items() if b != "covered"), reverse=True)
             here = (key.backend, key.variant, key.n_robots) in held
-            args = (cells, key.backend, key.variant, key.n_robots)
+            group = (key.backend, key.variant, key.n_robots)
+            there = cells.get(CellKey(*group, start, cover, key.strategy)) if start else None
+            centred = cells.get(CellKey(*group, "centre", cover, key.strategy)) if start else None
+            if notes is not None and key.strategy == "sos" and there and centred and paper:
+                notes.append(_note(label, key.n_robots, s.coverage_mean_pct, where, there, centred))
             rows.append(
                 [
-                    Path(name).stem if "/" in name else name,
+                    label,
                     key.backend + (f" ({key.variant})" if key.variant else ""),
                     str(key.n_robots),
                     key.strategy,
@@ -203,8 +214,8 @@ def explain_rows(store: Store, cells: dict[CellKey, Cell], held: set[tuple]) -> 
                     f"{s.coverage_mean_pct:.1f} ± {s.coverage_std_pct:.1f}",
                     f"{paper[0]:.1f} ± {paper[1]:.1f}" if paper else "—",
                     where,
-                    _study(*args, start, cover, key.strategy, here) if start else "—",
-                    _study(*args, "centre", cover, key.strategy, here) if start else "—",
+                    _pm(there, here),
+                    _pm(centred, here),
                     ", ".join(f"{b} {v:.1f}" for v, b in lost[:LOSS_SHOWN]) or "—",
                 ]
             )
@@ -216,23 +227,28 @@ def explain_section(doc: Document, store: Store) -> Tables:
     store_cells = condition_stats(store)
     cells, source = reference_cells(store_cells)
     held = {(k.backend, k.variant, k.n_robots) for k in store_cells}
-    rows = explain_rows(store, cells, held)
+    notes: list[str] = []
+    rows = explain_rows(store, cells, held, notes)
     if not rows:
         return []
     doc.heading("The protocol beside the conditions study")
+    shipped = any("†" in r[8] + r[9] for r in rows)
     doc.paragraph(
         "Each world of these runs placed in the conditions study: the obstacle cover "
         "nearest its own, and the start whose share of a "
         f"{PROFILE_RADIUS_M:g} m disc around the start lies inside the world like its own "
-        "(centre 1.00, wall 0.70, corner 0.45). The study's mean ± std there, and with a "
-        "centred start at the same cover, say how much of the gap to the paper the start "
-        'explains; the losses say where the rest of A(τ) went (section "Where A(τ) goes"). '
-        + ("" if all(r[8] == "—" or "†" not in r[8] for r in rows) else f"† {source}")
+        f"({shares_text()}). The study's mean ± std there, and with a centred start at the "
+        "same cover, say how much of the gap to the paper the start explains; the losses say "
+        'where the rest of A(τ) went (section "Where A(τ) goes").'
+        + (f" † not in this store: {source}" if shipped else "")
     )
+    for note in notes:
+        doc.paragraph(note)
     doc.table(EXPLAIN_HEADERS, rows)
-    return [("the protocol beside the conditions study", EXPLAIN_HEADERS, rows)]
+    title = "\n".join(["the protocol beside the conditions study", *notes])
+    return [(title, EXPLAIN_HEADERS, rows)]
 
 
 def shares_text() -> str:
-    """``centre 1.00, wall 0.70, corner 0.45`` (what the docstrings quote)."""
+    """``centre 1.00, wall 0.70, corner 0.48``: each study start's inside share."""
     return ", ".join(f"{p} {v:.2f}" for p, v in place_shares().items())

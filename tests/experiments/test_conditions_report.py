@@ -174,6 +174,12 @@ def test_report_of_a_study(study, capsys):
     assert "The protocol beside the conditions study" in md
     assert "| world2 | grid (k=0.05, steps=4) | 8 | sos |" in md
     assert "the protocol beside the conditions study" in printed
+    sos = next(r for r in rows if r[3] == "sos")
+    there = cells[CellKey("grid", "k=0.05, steps=4", 8, "wall", 9, "sos")].coverage_mean_pct
+    centred = cells[CellKey("grid", "k=0.05, steps=4", 8, "centre", 9, "sos")]
+    note = f"world2, N = 8: SOS covers {sos[5].split(' ± ')[0]} % here against the paper's 83.1"
+    assert note in md and note in printed
+    assert f"the start alone is worth {centred.coverage_mean_pct - there:+.1f} points" in md
 
 
 def test_conditions_report_in_headless_chromium(study):
