@@ -1,12 +1,108 @@
 """A measured conditions study, shipped so that a report explains the protocol without it.
 
 Written by ``python benchmarks/conditions_summary.py --db STORE`` from a store of
-``sweep --preset conditions``; ``SOURCE`` says which runs (command, seeds, code).
+``sweep --preset conditions``; ``SOURCE`` says which runs (command, seeds, code). Measured
+numbers, not targets: nothing in the code reads them but the report's explanation.
 """
 
 from __future__ import annotations
 
 from bullet_search.experiments.conditions_stats import Cell, CellKey
 
-SOURCE = "no measured study shipped"
-MEASURED: dict[CellKey, Cell] = {}
+SOURCE = (
+    "bullet-search sweep --preset conditions --seeds 2 --jobs 2 (540 runs: seeds 0-1 per "
+    "world, 0-5 at 0 % cover; grid; code 3623c0e, the ARS/SOS defaults before issue #34 "
+    "points 1-2; benchmarks/results-conditions.md). Not the full 10-seed study."
+)
+MEASURED: dict[CellKey, Cell] = {
+    CellKey("grid", "", 2, "centre", 0, "sos"): Cell(88.965, 3.985, 6, 1),
+    CellKey("grid", "", 2, "centre", 0, "ars"): Cell(85.99, 7.517, 6, 1),
+    CellKey("grid", "", 2, "centre", 0, "prs"): Cell(42.008, 2.436, 6, 1),
+    CellKey("grid", "", 8, "centre", 0, "sos"): Cell(84.796, 8.877, 6, 1),
+    CellKey("grid", "", 8, "centre", 0, "ars"): Cell(77.251, 8.741, 6, 1),
+    CellKey("grid", "", 8, "centre", 0, "prs"): Cell(52.687, 6.714, 6, 1),
+    CellKey("grid", "", 2, "centre", 3, "sos"): Cell(84.755, 4.327, 6, 3),
+    CellKey("grid", "", 2, "centre", 3, "ars"): Cell(85.013, 6.062, 6, 3),
+    CellKey("grid", "", 2, "centre", 3, "prs"): Cell(40.674, 2.155, 6, 3),
+    CellKey("grid", "", 8, "centre", 3, "sos"): Cell(81.683, 9.265, 6, 3),
+    CellKey("grid", "", 8, "centre", 3, "ars"): Cell(76.564, 9.111, 6, 3),
+    CellKey("grid", "", 8, "centre", 3, "prs"): Cell(49.847, 8.103, 6, 3),
+    CellKey("grid", "", 2, "centre", 6, "sos"): Cell(80.634, 5.399, 6, 3),
+    CellKey("grid", "", 2, "centre", 6, "ars"): Cell(82.502, 6.022, 6, 3),
+    CellKey("grid", "", 2, "centre", 6, "prs"): Cell(39.772, 2.285, 6, 3),
+    CellKey("grid", "", 8, "centre", 6, "sos"): Cell(78.893, 9.634, 6, 3),
+    CellKey("grid", "", 8, "centre", 6, "ars"): Cell(75.348, 9.873, 6, 3),
+    CellKey("grid", "", 8, "centre", 6, "prs"): Cell(50.039, 6.383, 6, 3),
+    CellKey("grid", "", 2, "centre", 9, "sos"): Cell(76.557, 5.445, 6, 3),
+    CellKey("grid", "", 2, "centre", 9, "ars"): Cell(79.225, 5.831, 6, 3),
+    CellKey("grid", "", 2, "centre", 9, "prs"): Cell(39.462, 3.271, 6, 3),
+    CellKey("grid", "", 8, "centre", 9, "sos"): Cell(75.43, 8.894, 6, 3),
+    CellKey("grid", "", 8, "centre", 9, "ars"): Cell(73.955, 11.233, 6, 3),
+    CellKey("grid", "", 8, "centre", 9, "prs"): Cell(48.02, 5.652, 6, 3),
+    CellKey("grid", "", 2, "centre", 12, "sos"): Cell(75.124, 4.678, 6, 3),
+    CellKey("grid", "", 2, "centre", 12, "ars"): Cell(79.094, 6.007, 6, 3),
+    CellKey("grid", "", 2, "centre", 12, "prs"): Cell(37.069, 2.659, 6, 3),
+    CellKey("grid", "", 8, "centre", 12, "sos"): Cell(73.515, 8.569, 6, 3),
+    CellKey("grid", "", 8, "centre", 12, "ars"): Cell(72.114, 12.51, 6, 3),
+    CellKey("grid", "", 8, "centre", 12, "prs"): Cell(48.428, 5.393, 6, 3),
+    CellKey("grid", "", 2, "wall", 0, "sos"): Cell(94.128, 3.502, 6, 1),
+    CellKey("grid", "", 2, "wall", 0, "ars"): Cell(88.886, 7.275, 6, 1),
+    CellKey("grid", "", 2, "wall", 0, "prs"): Cell(41.69, 2.546, 6, 1),
+    CellKey("grid", "", 8, "wall", 0, "sos"): Cell(72.197, 14.743, 6, 1),
+    CellKey("grid", "", 8, "wall", 0, "ars"): Cell(60.566, 17.205, 6, 1),
+    CellKey("grid", "", 8, "wall", 0, "prs"): Cell(39.219, 14.908, 6, 1),
+    CellKey("grid", "", 2, "wall", 3, "sos"): Cell(83.704, 8.358, 6, 3),
+    CellKey("grid", "", 2, "wall", 3, "ars"): Cell(88.741, 6.007, 6, 3),
+    CellKey("grid", "", 2, "wall", 3, "prs"): Cell(39.267, 1.682, 6, 3),
+    CellKey("grid", "", 8, "wall", 3, "sos"): Cell(66.358, 16.876, 6, 3),
+    CellKey("grid", "", 8, "wall", 3, "ars"): Cell(59.586, 19.457, 6, 3),
+    CellKey("grid", "", 8, "wall", 3, "prs"): Cell(37.138, 14.114, 6, 3),
+    CellKey("grid", "", 2, "wall", 6, "sos"): Cell(80.667, 7.458, 6, 3),
+    CellKey("grid", "", 2, "wall", 6, "ars"): Cell(84.561, 6.934, 6, 3),
+    CellKey("grid", "", 2, "wall", 6, "prs"): Cell(38.999, 2.225, 6, 3),
+    CellKey("grid", "", 8, "wall", 6, "sos"): Cell(64.38, 16.539, 6, 3),
+    CellKey("grid", "", 8, "wall", 6, "ars"): Cell(58.695, 19.506, 6, 3),
+    CellKey("grid", "", 8, "wall", 6, "prs"): Cell(35.532, 13.398, 6, 3),
+    CellKey("grid", "", 2, "wall", 9, "sos"): Cell(75.445, 8.124, 6, 3),
+    CellKey("grid", "", 2, "wall", 9, "ars"): Cell(77.508, 9.728, 6, 3),
+    CellKey("grid", "", 2, "wall", 9, "prs"): Cell(36.925, 3.13, 6, 3),
+    CellKey("grid", "", 8, "wall", 9, "sos"): Cell(62.2, 16.003, 6, 3),
+    CellKey("grid", "", 8, "wall", 9, "ars"): Cell(58.388, 19.567, 6, 3),
+    CellKey("grid", "", 8, "wall", 9, "prs"): Cell(35.86, 11.111, 6, 3),
+    CellKey("grid", "", 2, "wall", 12, "sos"): Cell(72.333, 6.621, 6, 3),
+    CellKey("grid", "", 2, "wall", 12, "ars"): Cell(77.509, 6.016, 6, 3),
+    CellKey("grid", "", 2, "wall", 12, "prs"): Cell(36.894, 3.189, 6, 3),
+    CellKey("grid", "", 8, "wall", 12, "sos"): Cell(60.695, 15.173, 6, 3),
+    CellKey("grid", "", 8, "wall", 12, "ars"): Cell(54.436, 18.535, 6, 3),
+    CellKey("grid", "", 8, "wall", 12, "prs"): Cell(35.317, 11.174, 6, 3),
+    CellKey("grid", "", 2, "corner", 0, "sos"): Cell(91.099, 6.803, 6, 1),
+    CellKey("grid", "", 2, "corner", 0, "ars"): Cell(74.597, 12.181, 6, 1),
+    CellKey("grid", "", 2, "corner", 0, "prs"): Cell(43.259, 2.072, 6, 1),
+    CellKey("grid", "", 8, "corner", 0, "sos"): Cell(58.565, 26.562, 6, 1),
+    CellKey("grid", "", 8, "corner", 0, "ars"): Cell(53.906, 29.16, 6, 1),
+    CellKey("grid", "", 8, "corner", 0, "prs"): Cell(33.748, 14.396, 6, 1),
+    CellKey("grid", "", 2, "corner", 3, "sos"): Cell(82.207, 8.859, 6, 3),
+    CellKey("grid", "", 2, "corner", 3, "ars"): Cell(73.764, 11.694, 6, 3),
+    CellKey("grid", "", 2, "corner", 3, "prs"): Cell(41.917, 1.711, 6, 3),
+    CellKey("grid", "", 8, "corner", 3, "sos"): Cell(57.22, 26.187, 6, 3),
+    CellKey("grid", "", 8, "corner", 3, "ars"): Cell(53.301, 30.432, 6, 3),
+    CellKey("grid", "", 8, "corner", 3, "prs"): Cell(30.794, 15.915, 6, 3),
+    CellKey("grid", "", 2, "corner", 6, "sos"): Cell(78.649, 8.625, 6, 3),
+    CellKey("grid", "", 2, "corner", 6, "ars"): Cell(69.37, 15.25, 6, 3),
+    CellKey("grid", "", 2, "corner", 6, "prs"): Cell(37.344, 1.922, 6, 3),
+    CellKey("grid", "", 8, "corner", 6, "sos"): Cell(55.617, 25.96, 6, 3),
+    CellKey("grid", "", 8, "corner", 6, "ars"): Cell(49.522, 30.241, 6, 3),
+    CellKey("grid", "", 8, "corner", 6, "prs"): Cell(27.058, 14.824, 6, 3),
+    CellKey("grid", "", 2, "corner", 9, "sos"): Cell(75.639, 8.555, 6, 3),
+    CellKey("grid", "", 2, "corner", 9, "ars"): Cell(70.857, 15.646, 6, 3),
+    CellKey("grid", "", 2, "corner", 9, "prs"): Cell(36.125, 2.706, 6, 3),
+    CellKey("grid", "", 8, "corner", 9, "sos"): Cell(53.284, 25.421, 6, 3),
+    CellKey("grid", "", 8, "corner", 9, "ars"): Cell(47.279, 29.644, 6, 3),
+    CellKey("grid", "", 8, "corner", 9, "prs"): Cell(26.264, 14.139, 6, 3),
+    CellKey("grid", "", 2, "corner", 12, "sos"): Cell(73.075, 7.819, 6, 3),
+    CellKey("grid", "", 2, "corner", 12, "ars"): Cell(69.901, 13.327, 6, 3),
+    CellKey("grid", "", 2, "corner", 12, "prs"): Cell(35.261, 2.615, 6, 3),
+    CellKey("grid", "", 8, "corner", 12, "sos"): Cell(50.462, 25.305, 6, 3),
+    CellKey("grid", "", 8, "corner", 12, "ars"): Cell(44.368, 28.989, 6, 3),
+    CellKey("grid", "", 8, "corner", 12, "prs"): Cell(27.774, 14.026, 6, 3),
+}

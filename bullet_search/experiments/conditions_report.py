@@ -159,13 +159,13 @@ def _pm(cell: Cell | None, here: bool) -> str:
 def _note(world: str, n: int, mine: float, where: str, there: Cell, centred: Cell) -> str:
     """One sentence: SOS here, at the nearest condition, centred, and the paper."""
     paper = PAPER_COVERAGE[(n, "sos")][0]
-    gap = paper - mine
     start_pts = centred.coverage_mean_pct - there.coverage_mean_pct
     return (
         f"{world}, N = {n}: SOS covers {mine:.1f} % here against the paper's {paper:.1f} "
-        f"(a gap of {gap:.1f} points); the study gives {there.coverage_mean_pct:.1f} at its "
-        f"nearest condition ({where}) and {centred.coverage_mean_pct:.1f} with a centred start "
-        f"at the same cover: the start alone is worth {start_pts:+.1f} points."
+        f"(a gap of {paper - mine:.1f} points); the study gives {there.coverage_mean_pct:.1f} "
+        f"at its nearest condition ({where}) and {centred.coverage_mean_pct:.1f} with a "
+        f"centred start at the same cover: the start is worth {start_pts:+.1f} points, and "
+        f"the centred start still lies {paper - centred.coverage_mean_pct:.1f} below the paper."
     )
 
 
@@ -190,9 +190,9 @@ def explain_rows(
     for name in sorted(by_world):
         try:
             start, cover, share = nearest_condition(load_world(name))
-            where = f"{start}, {cover} % (share {share:.2f})"
+            where = f"{start}, {cover} %"
         except InputError:  # a world file gone since: no geometry, no condition
-            start, cover, where = "", -1, "— (world not found)"
+            start, cover, share, where = "", -1, 0.0, "— (world not found)"
         label = Path(name).stem if "/" in name else name
         for key, s in group_stats(store, by_world[name]).items():
             paper = PAPER_COVERAGE.get((key.n_robots, key.strategy))
@@ -203,7 +203,8 @@ def explain_rows(
             there = cells.get(CellKey(*group, start, cover, key.strategy)) if start else None
             centred = cells.get(CellKey(*group, "centre", cover, key.strategy)) if start else None
             if notes is not None and key.strategy == "sos" and there and centred and paper:
-                notes.append(_note(label, key.n_robots, s.coverage_mean_pct, where, there, centred))
+                mine = s.coverage_mean_pct
+                notes.append(_note(label, key.n_robots, mine, where, there, centred))
             rows.append(
                 [
                     label,
@@ -213,7 +214,7 @@ def explain_rows(
                     str(s.runs),
                     f"{s.coverage_mean_pct:.1f} ± {s.coverage_std_pct:.1f}",
                     f"{paper[0]:.1f} ± {paper[1]:.1f}" if paper else "—",
-                    where,
+                    f"{where} (share {share:.2f})" if start else where,
                     _pm(there, here),
                     _pm(centred, here),
                     ", ".join(f"{b} {v:.1f}" for v, b in lost[:LOSS_SHOWN]) or "—",

@@ -179,7 +179,7 @@ def test_report_of_a_study(study, capsys):
     centred = cells[CellKey("grid", "k=0.05, steps=4", 8, "centre", 9, "sos")]
     note = f"world2, N = 8: SOS covers {sos[5].split(' ± ')[0]} % here against the paper's 83.1"
     assert note in md and note in printed
-    assert f"the start alone is worth {centred.coverage_mean_pct - there:+.1f} points" in md
+    assert f"the start is worth {centred.coverage_mean_pct - there:+.1f} points" in md
 
 
 def test_conditions_report_in_headless_chromium(study):
