@@ -250,9 +250,7 @@ def build_report(store: Store, out: Path, runs: Sequence[str] = (), videos: bool
         written.append(_write_report(store, folder, stats, chosen, reps, videos))
 
     publish_owned_folder(out, "report", fill, REPORT_FILES)
-    return Report(
-        out, [out / f.name for f in written[0].files], written[0].table, written[0].extra
-    )
+    return Report(out, [out / f.name for f in written[0].files], written[0].table, written[0].extra)
 
 
 REPORT_FILES = ("report.md", "report.html")
