@@ -1,8 +1,9 @@
 """One run's tick loop, in explicit phases (docs/design.md, "The tick").
 
-Each control step: (1) agents decide from what they know, (2) actions become waypoints,
-(3) the backend drives every robot one control step, (4) every robot senses, (5) maps and
-ground-truth metrics update, (6) meetings are detected and coordinations run
+Each control step runs the five phases of ``PHASES``, each timed: (1) decide -- agents decide
+from what they know and their actions become waypoints, (2) drive -- the backend drives every
+robot one control step, (3) sense -- every robot senses, (4) update -- maps and ground-truth
+metrics update, (5) coordinate -- meetings are detected and coordinations run
 (``simulation.coordinator``). Nothing here knows which backend it drives: what differs is
 declared by the backend's ``capabilities``.
 """
@@ -139,7 +140,14 @@ class Simulation:
             elif external is not None and i in external:
                 actions[i] = external[i]  # supplied from outside (bullet_search.env)
             else:
-                actions[i] = self.agents[i].act(views[i])
+                action = self.agents[i].act(views[i])
+                if not isinstance(action, Idle | FollowPath):  # the closed Action union
+                    raise TypeError(
+                        f"strategy '{self.config.strategy}': robot {i}'s act() at step "
+                        f"{self.step_index} returned {action!r:.60} ({type(action).__name__}), "
+                        "not an Action (Idle or FollowPath)"
+                    )
+                actions[i] = action
         return actions
 
     def _sense_and_update(

@@ -278,3 +278,150 @@ def test_render_refuses_a_result_that_cannot_be_a_run(
     err = one_line_exit_2(capsys, ["render", str(folder), "--out", str(tmp_path / "v.mp4")])
     assert needle in err
     assert not (tmp_path / "v.mp4").exists()
+
+
+@pytest.mark.parametrize("returned", [None, 42, "east", [1.0, 2.0]])
+def test_a_plugin_act_that_returns_no_action_is_an_error_naming_robot_step_value(returned):
+    from bullet_search.simulation.run import run
+    from bullet_search.strategies.base import Agent, Idle, Strategy
+    from bullet_search.strategies.registry import StrategyRegistry
+
+    class Broken(Agent):
+        def act(self, view):
+            return returned if view.step >= 2 else Idle()
+
+    class BrokenStrategy(Strategy):
+        name = "broken"
+
+        def make_agent(self, robot_id):
+            return Broken(robot_id, self.ctx, self.rng.spawn(1)[0])
+
+    registry = StrategyRegistry()
+    registry.register(BrokenStrategy)
+    config = RunConfig(world="world2", strategy="broken", backend="grid", robots=2, steps=5)
+    with pytest.raises(TypeError) as info:
+        run(config, registry=registry)
+    message = str(info.value)
+    assert "robot 0's act() at step 2" in message and repr(returned)[:10] in message
+
+
+def test_run_with_another_world_is_labelled_with_the_world_it_ran_in():
+    from bullet_search.simulation.run import run
+    from bullet_search.world import load_world
+
+    world3 = load_world("world3")
+    result = run(RunConfig(world="world2", backend="grid", robots=2, steps=3), world=world3)
+    assert result.world == "world3" and result.config["world"] == "world3"
+    assert result.config["world_sha256"] is None
+    same = run(
+        RunConfig(world="world2", backend="grid", robots=2, steps=3), world=load_world("world2")
+    )
+    assert same.config["world"] == "world2"
+
+
+def _stored(tmp_path: Path) -> Path:
+    db = tmp_path / "s.db"
+    argv = ["sweep", "--db", str(db), "--worlds", "world2", "--strategies", "frontier"]
+    assert (
+        main([*argv, "--robots", "2", "--seeds", "1", "--backend", "grid", "--steps", "3", "-q"])
+        == 0
+    )
+    return db
+
+
+@pytest.mark.parametrize(
+    "damage,needle",
+    [
+        ("UPDATE meta SET value = 'two' WHERE key = 'schema_version'", "is not a number"),
+        (
+            "UPDATE meta SET value = '9" + "9" * 5000 + "' WHERE key = 'schema_version'",
+            "not a number",
+        ),
+        ("DROP TABLE runs", "lacks the runs table"),
+        ("DROP TABLE robots", "lacks the robots table"),
+        ("ALTER TABLE runs DROP COLUMN wall_s", "lacks runs.wall_s"),
+    ],
+)
+def test_a_damaged_store_is_one_line_for_every_command(capsys, tmp_path, damage, needle):
+    db = _stored(tmp_path)
+    conn = sqlite3.connect(db)
+    conn.execute(damage)
+    conn.commit()
+    conn.close()
+    for argv in (["report", "--db", str(db)], ["sweep", "--db", str(db), "--list"]):
+        assert needle in one_line_exit_2(capsys, argv)
+
+
+WALLED_IN = """name: pocket
+size_m: [10.0, 10.0]
+cell_m: 0.05
+start_area: {center_m: [2.0, 2.0], size_m: [1.0, 1.0]}
+walls:
+  - {from_m: [0.0, 4.0], to_m: [4.0, 4.0], thickness_m: 0.2}
+  - {from_m: [4.0, 0.0], to_m: [4.0, 4.0], thickness_m: 0.2}
+"""
+
+
+def test_a_walled_in_start_area_is_said_with_the_share_it_reaches(capsys, tmp_path):
+    from bullet_search.world import load_world
+    from bullet_search.world.pocket import start_reach_share
+
+    path = tmp_path / "pocket.yaml"
+    path.write_text(WALLED_IN)
+    share = start_reach_share(load_world(path))
+    assert 0.12 < share < 0.16  # the 3.9 m square pocket of a 10 m square world
+    code = main(["run", "--world", str(path), *TINY_RUN[:-1], "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert code == 0 and f"reaches only {100 * share:.1f} % of the free space" in err
+    for shipped in ("open", "world1", "world2", "world3"):
+        assert start_reach_share(load_world(shipped)) == 1.0
+
+
+@pytest.mark.parametrize(
+    "option,name", [("--physics-substeps", "physics_substeps"), ("--lidar-beams", "lidar_beams")]
+)
+def test_bullet_only_options_on_the_grid_are_said_and_not_recorded(capsys, tmp_path, option, name):
+    out = tmp_path / "o"
+    code = main(["run", "--world", "world2", *TINY_RUN[:-1], option, "77", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 0 and f"{option} is for the bullet backend" in err
+    assert json.loads((out / "config.json").read_text())[name] == RunConfig().__getattribute__(name)
+
+
+def test_a_file_size_limit_during_a_sweep_names_its_cause_and_the_store_resumes(tmp_path):
+    import resource
+    import subprocess
+
+    from tests.hostile.helpers import cli_env, console_script
+
+    db = tmp_path / "f.db"
+    argv = [*console_script(), "sweep", "--db", str(db), "--worlds", "world2", "--strategies"]
+    argv += ["frontier", "--robots", "2", "--seeds", "0-5", "--backend", "grid", "--steps"]
+    argv += ["60", "-q", "--jobs", "1"]
+
+    def limit() -> None:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (120 * 1024, 120 * 1024))
+
+    done = subprocess.run(
+        argv,
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=cli_env(HOME=str(tmp_path)),
+        preexec_fn=limit,
+        timeout=600,
+    )
+    lines = [line for line in done.stderr.splitlines() if line.strip()]
+    assert done.returncode == 1 and len(lines) == 1, done.stderr
+    assert "cannot rollback" not in lines[0] and "error" in lines[0]
+    again = subprocess.run(
+        argv,
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=cli_env(HOME=str(tmp_path)),
+        timeout=600,
+    )
+    assert again.returncode == 0, again.stderr
+    with Store.open(db, readonly=True) as store:
+        assert sorted(store.statuses().values()) == ["ok"] * 6
