@@ -37,10 +37,16 @@ def did_you_mean(key: str, choices: list[str] | tuple[str, ...]) -> str:
 
 @dataclass(frozen=True)
 class RunConfig:
-    """One run. Defaults are the paper's parameters with the project's units (docs/design.md)."""
+    """One run. Defaults are the paper's parameters with the project's units (docs/design.md).
+
+    The default strategy is the paper's subject, ``sos``. The default backend is ``bullet``
+    (one run is the physics run: wheels, lidar); ``bullet-search sweep`` / ``compare`` and
+    the PettingZoo env default to ``grid`` instead, the paper's own gridworld, where a run
+    takes about a second rather than half a minute (docs/experiments.md).
+    """
 
     world: str = "world2"
-    strategy: str = "frontier"
+    strategy: str = "sos"
     robots: int = 3
     seed: int = 0
     k: float = 0.6

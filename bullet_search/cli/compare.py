@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import logging
+import sys
 from typing import Any
 
-from bullet_search.cli.common import format_table, path_arg
+from bullet_search.cli.common import path_arg
+from bullet_search.cli.output import add_format_option, machine_format, print_tables
 from bullet_search.cli.sweep import (
     EPILOG,
     add_cross_arguments,
@@ -13,6 +16,9 @@ from bullet_search.cli.sweep import (
     plan_from_args,
     print_outcome,
 )
+from bullet_search.experiments.table import Table
+
+log = logging.getLogger("bullet_search.cli")
 
 
 def register(sub: Any) -> None:
@@ -30,6 +36,7 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--out", type=path_arg, default=None, help="folder for compare.md and compare.png"
     )
+    add_format_option(p)
     p.set_defaults(func=handle)
 
 
@@ -55,13 +62,24 @@ def handle(args: argparse.Namespace) -> int:
         comparison = compare(store, {config_hash(c) for c in configs})
     finally:
         store.close()
-    print_outcome("compare", todo, outcome, args.db)
+    print_outcome("compare", todo, outcome, args.db, args.quiet, _closing(args))
     if outcome.failed:
-        print("compare: failed runs are left out of the comparison (see sweep --list)")
-    print(format_table(HEADERS, table(comparison)))
-    print()
-    print(format_table(RANK_HEADERS, ranking_table(comparison)))
-    if args.out is not None:
-        files = write_compare(comparison, args.out, args.db)
-        print(f"compare: wrote {', '.join(str(f) for f in files)}")
+        log.warning("compare: failed runs are left out of the comparison (see sweep --list)")
+    if not args.quiet:
+        print_tables(
+            [
+                Table("coverage", HEADERS, table(comparison), keys=3),
+                Table("ranking", RANK_HEADERS, ranking_table(comparison), keys=2),
+            ],
+            args.format,
+        )
+    files = write_compare(comparison, args.out, args.db) if args.out is not None else []
+    if args.quiet:
+        print(args.out if args.out is not None else args.db)
+    elif files:
+        print(f"compare: wrote {', '.join(str(f) for f in files)}", file=_closing(args))
     return 1 if outcome.failed else 0
+
+
+def _closing(args: argparse.Namespace) -> Any:
+    return sys.stderr if machine_format(args) else sys.stdout

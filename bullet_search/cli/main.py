@@ -10,11 +10,15 @@ log level options.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import difflib
 import logging
 import os
+import re
 import signal
 import sqlite3
 import sys
+from collections.abc import Sequence
 from typing import Any, NoReturn
 
 from bullet_search._version import __version__
@@ -26,23 +30,79 @@ EXIT_INPUT = 2
 EXIT_FAILURE = 1
 EXIT_SIGINT = 130
 EXIT_SIGTERM = 143
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, as a shell reports a process killed by it
 
 
 class OneLineParser(argparse.ArgumentParser):
-    """An ArgumentParser whose errors are one line (and exit 2) instead of usage + error."""
+    """An ArgumentParser whose errors are one line (and exit 2) instead of usage + error.
+
+    No abbreviations (``--strat`` is not ``--strategy``: a typo must not run something else),
+    on every parser: subcommands are made by this class too. An unknown option is reported by
+    the subcommand that was given it, with the nearest option it has
+    (``bullet-search: error: run: unrecognized argument --stratgy (did you mean --strategy?)``);
+    the program is named once.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs["allow_abbrev"] = False
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> NoReturn:
-        log.error("bullet-search: error: %s: %s", self.prog, one_line(message))
+        where = self.prog.removeprefix("bullet-search").strip()
+        head = f"{where}: " if where else ""
+        log.error("bullet-search: error: %s%s", head, one_line(self._hint(message)))
         self.exit(EXIT_INPUT)
 
+    def parse_known_args(  # type: ignore[override]
+        self, args: Sequence[str] | None = None, namespace: argparse.Namespace | None = None
+    ) -> tuple[argparse.Namespace, list[str]]:
+        parsed, extras = super().parse_known_args(args, namespace)
+        if extras and not self._has_subcommands():
+            self.error(self._unrecognized(extras))
+        return parsed, extras
 
-def one_line(text: object) -> str:
+    def _has_subcommands(self) -> bool:
+        return any(isinstance(a, argparse._SubParsersAction) for a in self._actions)
+
+    def _unrecognized(self, extras: list[str]) -> str:
+        """'unrecognized argument --stratgy (did you mean --strategy?)': the unknown options
+        (the value after an unknown option is no news), else the stray words."""
+        options = [o for a in self._actions for o in a.option_strings if o.startswith("--")]
+        flags = [e for e in extras if e.startswith("-") and e != "-"] or extras
+        parts = []
+        for extra in flags:
+            hint = ""
+            if extra.startswith("-"):
+                name = extra.partition("=")[0]
+                close = difflib.get_close_matches(name, options, n=1, cutoff=0.75)
+                hint = f" (did you mean {close[0]}?)" if close else ""
+            parts.append(f"{extra}{hint}")
+        noun = "argument" if len(flags) == 1 else "arguments"
+        return f"unrecognized {noun} " + ", ".join(parts)
+
+    def _hint(self, message: str) -> str:
+        """argparse's "invalid choice: 'rn' (choose from ...)" gains a did-you-mean."""
+        found = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
+        if found:
+            choices = re.findall(r"'?([^',\s]+)'?", found.group(2))
+            close = difflib.get_close_matches(found.group(1), choices, n=1)
+            if close:
+                return f"{message} (did you mean {close[0]}?)"
+        return message
+
+
+def one_line(text: object, limit: int = 400) -> str:
     """Collapse a message to one line (a damaged database may report many lines)."""
     lines = [ln.strip() for ln in str(text).splitlines() if ln.strip()]
     if not lines:
         return ""
-    first = lines[0] if len(lines[0]) <= 400 else lines[0][:397] + "..."
+    first = lines[0] if len(lines[0]) <= limit else lines[0][: limit - 3] + "..."
     return first + (f" (and {len(lines) - 1} more lines)" if len(lines) > 1 else "")
+
+
+INPUT_ERROR_LIMIT = 4000
+"""An InputError is ours and already one line (a user's value in it is shortened where it is
+quoted): it is printed whole up to this length, so a list of valid keys is never cut."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -162,8 +222,13 @@ def _main(argv: list[str] | None) -> int:
         return int(args.func(args) or 0)
     except InputError as exc:
         log.debug("details", exc_info=True)
-        log.error("bullet-search: error: %s", one_line(exc))
+        log.error("bullet-search: error: %s", one_line(exc, INPUT_ERROR_LIMIT))
         return EXIT_INPUT
+    except BrokenPipeError:  # `bullet-search ... | head`: the reader left, nothing to say
+        with contextlib.suppress(OSError):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())  # no second error when Python flushes stdout
+        return EXIT_BROKEN_PIPE
     except KeyboardInterrupt:
         log.error("bullet-search: interrupted")
         return EXIT_SIGINT

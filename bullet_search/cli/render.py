@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from bullet_search.cli.common import HelpFormatter, path_arg
+from bullet_search.cli.output import print_result
 
 
 def register(sub: Any) -> None:
@@ -31,7 +32,8 @@ def register(sub: Any) -> None:
         type=path_arg,
         default=None,
         metavar="FILE",
-        help="video to write, .mp4 or .webm (default: RUN_DIR/replay.mp4)",
+        help="video to write: .mp4 (H.264), .webm (VP9) or .gif (a small loop) "
+        "(default: RUN_DIR/replay.mp4)",
     )
     add_video_options(p, with_file=False)
     p.set_defaults(func=handle)
@@ -44,9 +46,9 @@ def handle(args: argparse.Namespace) -> int:
     options = video_options_from_args(args)
     out = args.out if args.out is not None else args.run_dir / "replay.mp4"
     path, frames, stride = render_saved_run(args.run_dir, out, options)
-    if not args.quiet:
-        print(
-            f"video: {path} ({frames} frames, one every {stride} steps, "
-            f"{frames / options.fps:.1f} s at {options.fps:g} fps)"
-        )
+    line = (
+        f"video: {path} ({frames} frames, one every {stride} steps, "
+        f"{frames / options.fps:.1f} s at {options.fps:g} fps)"
+    )
+    print_result(args, line, path)
     return 0

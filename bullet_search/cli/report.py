@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import HelpFormatter, format_table, path_arg
+from bullet_search.cli.common import HelpFormatter, path_arg
+from bullet_search.cli.output import add_format_option, machine_format, print_result, print_tables
+from bullet_search.experiments.table import Table
 
 
 def register(sub: Any) -> None:
@@ -17,7 +20,8 @@ def register(sub: Any) -> None:
         "coverage and progress panels, trajectories, and a table of mean ± std coverage, "
         "sustainability and interruptibility beside the paper's numbers (report.md, "
         "report.html with the images and one short video per strategy embedded). Without "
-        "--out, print what the database holds.",
+        "--out, print what the database holds (a listing: -q does not hide it); with --out "
+        "and -q, print only the report folder.",
         formatter_class=HelpFormatter,
     )
     p.add_argument("--db", type=path_arg, default=Path("runs/sweep.db"), help="the sweep database")
@@ -35,28 +39,34 @@ def register(sub: Any) -> None:
         action="store_true",
         help="leave out the short H.264 video of each strategy's representative run",
     )
+    add_format_option(p)
     p.set_defaults(func=handle)
 
 
 def handle(args: argparse.Namespace) -> int:
     from bullet_search.experiments.report import TABLE_HEADERS, build_report, table_rows
     from bullet_search.experiments.store import Store
-    from bullet_search.experiments.summary import group_stats, store_summary
+    from bullet_search.experiments.summary import group_stats, store_table
 
     with Store.open(args.db, readonly=True) as store:
-        if args.out is None:
+        if args.out is None:  # a listing: printed even with -q
             for h in args.run:
                 store.resolve_hash(h)
-            print(store_summary(store))
-            rows = table_rows(group_stats(store))
-            if rows:
-                print()
-                print(format_table(TABLE_HEADERS, rows))
+            held = store_table(store)
+            coverage = Table("coverage", TABLE_HEADERS, table_rows(group_stats(store)), keys=4)
+            if not held.rows and not machine_format(args):
+                print(held.title)
+            print_tables([held, coverage], args.format)
             return 0
         report = build_report(store, args.out, args.run, videos=not args.no_videos)
-    print(format_table(TABLE_HEADERS, report.table))
-    print(
+    if not args.quiet:
+        print_tables([Table("coverage", TABLE_HEADERS, report.table, keys=4)], args.format)
+    line = (
         f"report: {len(report.files)} files in {report.out} "
         f"({report.out / 'report.md'}, {report.out / 'report.html'})"
     )
+    if machine_format(args) and not args.quiet:
+        print(line, file=sys.stderr)
+    else:
+        print_result(args, line, report.out)
     return 0

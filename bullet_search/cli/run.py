@@ -3,13 +3,18 @@
 from __future__ import annotations
 
 import argparse
+import math
+import sys
 from pathlib import Path
 from typing import Any
 
-from bullet_search.cli.common import HelpFormatter, format_table, parse_params, path_arg
+from bullet_search.cli.common import HelpFormatter, parse_params, path_arg
+from bullet_search.cli.output import add_format_option, machine_format, print_tables
 from bullet_search.cli.progress import StepProgress
 from bullet_search.config import BACKENDS, RunConfig
 from bullet_search.errors import InputError
+from bullet_search.experiments.table import Num, PlusMinus, Table
+from bullet_search.metrics.bonus import BONUS_NOTE, split_bonus
 
 DEFAULTS = RunConfig()
 
@@ -39,8 +44,8 @@ def register(sub: Any) -> None:
     )
     p.add_argument(
         "--strategy",
-        help="strategy name (frontier, ars, sos, prs, or a registered plug-in) "
-        f"(default: {DEFAULTS.strategy})",
+        help="strategy name: sos, ars, prs, frontier, sos-plus or a registered plug-in "
+        f"(`bullet-search strategies` lists them) (default: {DEFAULTS.strategy}, the paper's)",
     )
     p.add_argument("--robots", type=int, help=f"number of robots N (default: {DEFAULTS.robots})")
     p.add_argument(
@@ -55,8 +60,9 @@ def register(sub: Any) -> None:
     p.add_argument(
         "--backend",
         choices=list(BACKENDS),
-        help="bullet: PyBullet physics, wheels and lidar; grid: the paper's gridworld "
-        f"(default: {DEFAULTS.backend})",
+        help="bullet: PyBullet physics, wheels and lidar; grid: the paper's gridworld, "
+        f"2-3x faster (default: {DEFAULTS.backend}: one run is the physics run; sweep and "
+        "the PettingZoo env default to grid, where the paper's experiments are)",
     )
     p.add_argument(
         "--out",
@@ -117,6 +123,7 @@ def register(sub: Any) -> None:
         "bullet backend only; keys in the README)",
     )
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    add_format_option(p)
     add_video_options(p)
     p.set_defaults(func=handle)
 
@@ -208,15 +215,16 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     return config.replace(**changes) if changes else config
 
 
-def results_table(result: Any) -> str:
-    rows = [
+def results_tables(result: Any) -> list[Table]:
+    """Per robot and team ("robots"), and where each robot's A(τ) went ("losses")."""
+    rows: list[list[Any]] = [
         [
             f"R{r['id']}",
-            f"{r['coverage_pct']:.2f}",
-            f"{r.get('explored_pct', float('nan')):.2f}",
-            f"{r['sensed_pct']:.2f}",
-            f"{r['interrupted_pct']:.2f}",
-            f"{r['distance_m']:.1f}",
+            Num(r["coverage_pct"]),
+            Num(r.get("explored_pct")),
+            Num(r["sensed_pct"]),
+            Num(r["interrupted_pct"]),
+            Num(r["distance_m"], 1),
         ]
         for r in result.robots
     ]
@@ -224,12 +232,11 @@ def results_table(result: Any) -> str:
     rows.append(
         [
             "team",
-            f"{t['coverage_mean_pct']:.2f} ± {t['coverage_std_pct']:.2f}",
-            f"{t.get('explored_mean_pct', float('nan')):.2f} ± "
-            f"{t.get('explored_std_pct', float('nan')):.2f}",
+            PlusMinus(t["coverage_mean_pct"], t["coverage_std_pct"], 2),
+            PlusMinus(t.get("explored_mean_pct", math.nan), t.get("explored_std_pct", math.nan), 2),
             "",
-            f"{t['interrupted_mean_pct']:.2f}",
-            f"{t['distance_total_m']:.1f}",
+            Num(t["interrupted_mean_pct"]),
+            Num(t["distance_total_m"], 1),
         ]
     )
     head = (
@@ -238,24 +245,41 @@ def results_table(result: Any) -> str:
         f"{result.area_max_cells} cells, union = {t['union_cells']} cells "
         f"({t['union_pct_of_free']:.1f} % of free), wall {result.timing['wall_s']:.2f} s"
     )
-    table = format_table(
-        ["robot", "coverage %", "explored %", "sensed %", "interrupted %", "distance m"], rows
-    )
-    return head + "\n" + table + losses_table(result)
+    headers = ["robot", "coverage %", "explored %", "sensed %", "interrupted %", "distance m"]
+    tables = [Table("robots", headers, rows, title=head)]
+    losses = losses_table(result)
+    return tables + ([losses] if losses is not None else [])
 
 
-def losses_table(result: Any) -> str:
-    """Where each robot's A(τ) went, % of A(τ) (docs/metrics.md); buckets all zero omitted."""
+def losses_table(result: Any) -> Table | None:
+    """Where each robot's A(τ) went, % of A(τ) (docs/metrics.md); buckets all zero omitted.
+
+    The lane bonus (negative slack or shadow: cells beyond A(τ)'s count) is a column of its own,
+    so every loss shown is >= 0 (metrics/bonus.py)."""
     if not all("losses" in r for r in result.robots):
-        return ""
-    pct = [r["losses"]["pct"] for r in result.robots]
+        return None
+    split = [split_bonus(r["losses"]["pct"]) for r in result.robots]
+    pct = [p for p, _ in split]
+    bonus = [b for _, b in split]
     names = [k for k in pct[0] if any(abs(p[k]) >= 0.005 for p in pct)]
-    rows = [
-        [f"R{r['id']}"] + [f"{p[k]:.2f}" for k in names]
-        for r, p in zip(result.robots, pct, strict=True)
+    with_bonus = any(b >= 0.005 for b in bonus)
+    rows: list[list[Any]] = [
+        [f"R{r['id']}", *(Num(p[k]) for k in names), *([Num(b)] if with_bonus else [])]
+        for r, p, b in zip(result.robots, pct, bonus, strict=True)
     ]
-    rows.append(["mean"] + [f"{sum(p[k] for p in pct) / len(pct):.2f}" for k in names])
-    return "\nwhere A(tau) went, % (they add up to 100):\n" + format_table(["robot", *names], rows)
+    n = len(pct)
+    rows.append(
+        [
+            "mean",
+            *(Num(sum(p[k] for p in pct) / n) for k in names),
+            *([Num(sum(bonus) / n)] if with_bonus else []),
+        ]
+    )
+    headers = ["robot", *names, *(["bonus"] if with_bonus else [])]
+    title = "where A(tau) went, % of A(tau)" + (
+        " (the losses add up to 100 + bonus):" if with_bonus else " (they add up to 100):"
+    )
+    return Table("losses", headers, rows, title=title, notes=[BONUS_NOTE] if with_bonus else [])
 
 
 def handle(args: argparse.Namespace) -> int:
@@ -324,11 +348,14 @@ def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
         if recorder is not None:
             recorder.abort()  # no half-written video under the requested name
         raise
-    if not args.quiet:
-        print(results_table(result))
-        print(f"run folder: {out}")
-        if video is not None:
-            print(recorder.summary())
+    if args.quiet:
+        print(out)
+        return 0
+    print_tables(results_tables(result), args.format)
+    closing = sys.stderr if machine_format(args) else sys.stdout  # csv/json: tables alone
+    print(f"run folder: {out}", file=closing)
+    if video is not None:
+        print(recorder.summary(), file=closing)
     return 0
 
 

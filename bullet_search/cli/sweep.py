@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import argparse
+import logging
 import sys
 from pathlib import Path
 from typing import Any
 
 from bullet_search.cli.common import parse_params, path_arg
+from bullet_search.cli.output import add_format_option, machine_format, print_tables
 from bullet_search.errors import InputError, Terminated
+
+log = logging.getLogger("bullet_search.cli")
 
 MAX_JOBS = 256
 """Most local worker processes one sweep may start."""
@@ -45,7 +49,9 @@ def add_cross_arguments(p: argparse.ArgumentParser, backend: bool = True) -> Non
         p.add_argument(
             "--backend",
             default=None,
-            help="grid, bullet or both (default: grid, the paper's gridworld)",
+            help="grid, bullet or both (default: grid, the paper's gridworld, where its "
+            "experiments are, 2-3x faster per run than bullet; `bullet-search run` defaults "
+            "to bullet, the physics run)",
         )
     p.add_argument(
         "--k",
@@ -113,6 +119,7 @@ def register(sub: Any) -> None:
         action="store_true",
         help="print what the database holds (runs per cell, failures) and exit",
     )
+    add_format_option(p)
     p.add_argument(
         "--dry-run",
         action="store_true",
@@ -231,35 +238,45 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
     return store, todo, outcome
 
 
-def print_outcome(label: str, todo: Any, outcome: Any, db: Path) -> None:
+def print_outcome(
+    label: str, todo: Any, outcome: Any, db: Path, quiet: bool = False, file: Any = None
+) -> None:
+    """The closing line on stdout, or ``file`` (with ``quiet``, none: the caller prints the one
+    line a script needs); failures as warnings."""
     skipped = (
         f"; {todo.failed_skipped} failed before, skipped (--retry-failed runs them)"
         if todo.failed_skipped
         else ""
     )
-    print(
+    line = (
         f"{label}: ran {outcome.ran} ({outcome.ok} ok, {outcome.failed} failed) in "
         f"{outcome.wall_s:.1f} s; {todo.ok + outcome.skipped_meanwhile} were already stored"
         f"{skipped}; db {db}"
     )
+    if not quiet:
+        print(line, file=file)
     if outcome.duplicates:
-        print(
-            f"  {outcome.duplicates} of these had been stored meanwhile by another sweep on "
-            f"the same database (the first result is kept)"
+        log.info(
+            "  %d of these had been stored meanwhile by another sweep on the same database "
+            "(the first result is kept)",
+            outcome.duplicates,
         )
-    for h, line in outcome.failures[:5]:
-        print(f"  failed {h[:12]}: {line}")
+    for h, failure in outcome.failures[:5]:
+        log.warning("  failed %s: %s", h[:12], failure)
     if len(outcome.failures) > 5:
-        print(f"  ... and {len(outcome.failures) - 5} more (bullet-search sweep --list)")
+        log.warning("  ... and %d more (bullet-search sweep --list)", len(outcome.failures) - 5)
 
 
 def handle(args: argparse.Namespace) -> int:
     from bullet_search.experiments.store import Store
-    from bullet_search.experiments.summary import store_summary
+    from bullet_search.experiments.summary import store_table
 
-    if args.list:
+    if args.list:  # a listing: printed even with -q
         with Store.open(args.db, readonly=True) as store:
-            print(store_summary(store))
+            held = store_table(store)
+        if not held.rows and not machine_format(args):
+            print(held.title)
+        print_tables([held], args.format)
         return 0
     configs = plan_from_args(args)
     if args.dry_run:
@@ -278,5 +295,7 @@ def handle(args: argparse.Namespace) -> int:
         return 0
     store, todo, outcome = execute(configs, args)
     store.close()
-    print_outcome("sweep", todo, outcome, args.db)
+    print_outcome("sweep", todo, outcome, args.db, args.quiet)
+    if args.quiet:
+        print(args.db)
     return 1 if outcome.failed else 0

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from bullet_search.experiments.document import Document, write_text_atomic
 from bullet_search.experiments.figures import plot_compare
@@ -21,6 +22,7 @@ from bullet_search.experiments.summary import (
     ranking,
     ranking_text,
 )
+from bullet_search.experiments.table import Num, PlusMinus
 
 BACKEND_PAIR = ("grid", "bullet")
 
@@ -98,11 +100,11 @@ HEADERS = [
 ]
 
 
-def _pm(s: GroupStats | None) -> str:
+def _pm(s: GroupStats | None) -> PlusMinus | str:
     return fmt_pm(s.coverage_mean_pct, s.coverage_std_pct) if s is not None else "—"
 
 
-def table(comparison: Comparison) -> list[list[str]]:
+def table(comparison: Comparison) -> list[list[Any]]:
     return [
         [
             variant_label(r.variant),
@@ -111,8 +113,8 @@ def table(comparison: Comparison) -> list[list[str]]:
             f"{r.grid.runs if r.grid else 0}/{r.bullet.runs if r.bullet else 0}",
             _pm(r.grid),
             _pm(r.bullet),
-            f"{r.diff_mean:+.3f}" if r.diff_mean is not None else "—",
-            f"{r.diff_std:+.3f}" if r.diff_std is not None else "—",
+            Num(r.diff_mean, 3, signed=True),
+            Num(r.diff_std, 3, signed=True),
             fmt_explored(r.grid) if r.grid else "—",
             fmt_explored(r.bullet) if r.bullet else "—",
         ]

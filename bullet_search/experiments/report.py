@@ -17,6 +17,7 @@ from collections import defaultdict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from bullet_search.errors import InputError
 from bullet_search.experiments.document import Document, write_text_atomic
@@ -40,6 +41,7 @@ from bullet_search.experiments.summary import (
     representative_runs,
     strategy_sort_key,
 )
+from bullet_search.experiments.table import Num, PlusMinus
 
 TRAJECTORY_TEAM_SIZES = 2
 """Trajectories are drawn for the representative runs of this many smallest team sizes."""
@@ -57,8 +59,9 @@ def variant_label(variant: str) -> str:
     return variant if variant else "paper defaults"
 
 
-def fmt_pm(mean: float, std: float) -> str:
-    return f"{mean:.3f} ± {std:.3f}"
+def fmt_pm(mean: float, std: float) -> PlusMinus:
+    """``78.473 ± 2.673`` as text; two numbers in CSV and JSON (experiments/table.py)."""
+    return PlusMinus(mean, std, 3)
 
 
 @dataclass
@@ -67,7 +70,7 @@ class Report:
 
     out: Path
     files: list[Path] = field(default_factory=list)
-    table: list[list[str]] = field(default_factory=list)
+    table: list[list[Any]] = field(default_factory=list)
 
 
 TABLE_HEADERS = [
@@ -87,7 +90,7 @@ TABLE_HEADERS = [
 ]
 
 
-def table_rows(stats: dict[GroupKey, GroupStats]) -> list[list[str]]:
+def table_rows(stats: dict[GroupKey, GroupStats]) -> list[list[Any]]:
     """The report's main table, one row per (backend, variant, N, strategy)."""
     rows = []
     for key, s in stats.items():
@@ -99,23 +102,23 @@ def table_rows(stats: dict[GroupKey, GroupStats]) -> list[list[str]]:
             [
                 key.backend,
                 variant_label(key.variant),
-                str(key.n_robots),
+                key.n_robots,
                 key.strategy,
-                str(s.runs),
-                str(s.robots),
+                s.runs,
+                s.robots,
                 "/".join(map(str, s.taus)),
                 fmt_pm(s.coverage_mean_pct, s.coverage_std_pct),
                 fmt_explored(s),
-                f"{s.coverage_std_pct:.3f}",
-                f"{s.interrupted_mean_pct:.3f}",
+                Num(s.coverage_std_pct, 3),
+                Num(s.interrupted_mean_pct, 3),
                 paper_text,
-                f"{s.coverage_mean_pct - paper[0]:+.3f}" if paper else "—",
+                Num(s.coverage_mean_pct - paper[0] if paper else None, 3, signed=True),
             ]
         )
     return rows
 
 
-def fmt_explored(s: GroupStats) -> str:
+def fmt_explored(s: GroupStats) -> PlusMinus | str:
     """Explored % of A(τ) (free and occupied cells first sensed), mean ± std, or —."""
     if s.explored_mean_pct is None or s.explored_std_pct is None:
         return "—"
@@ -186,7 +189,7 @@ WORLD_HEADERS = [
 ]
 
 
-def world_rows(store: Store) -> list[list[str]]:
+def world_rows(store: Store) -> list[list[Any]]:
     """The main table split by world: one row per (world, backend, variant, N, strategy)."""
     by_world: dict[str, set[str]] = defaultdict(set)
     for row in store.rows(status="ok"):

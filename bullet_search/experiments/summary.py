@@ -10,11 +10,15 @@ from __future__ import annotations
 
 from collections import defaultdict
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from bullet_search.experiments.store import Store
 from bullet_search.simulation.result import _r
+
+if TYPE_CHECKING:
+    from bullet_search.experiments.table import Table
 
 PAPER_COVERAGE: dict[tuple[int, str], tuple[float, float]] = {
     (2, "sos"): (87.857, 0.437),
@@ -196,19 +200,28 @@ def representative_runs(store: Store) -> dict[GroupKey, str]:
     return {key: h for key, (_, h) in best.items()}
 
 
-def store_summary(store: Store) -> str:
-    """What a store holds: counts per cell (world x strategy x N x backend x variant)."""
-    from bullet_search.experiments.table import format_table
+def store_table(store: Store) -> Table:
+    """What a store holds: runs per cell (backend x variant x N x strategy x world)."""
+    from bullet_search.experiments.table import Table
 
     cells = store.cell_counts()
-    if not cells:
-        return f"{store.path}: empty store (0 runs)"
-    rows = [[b, v or "-", n, s, w, ok, failed] for w, s, n, b, v, ok, failed in cells]
+    rows: list[list[Any]] = [
+        [b, v or "-", n, s, w, ok, failed] for w, s, n, b, v, ok, failed in cells
+    ]
     total_ok = sum(c[5] for c in cells)
     total_failed = sum(c[6] for c in cells)
     head = f"{store.path}: {total_ok + total_failed} runs ({total_ok} ok, {total_failed} failed)"
-    return (
-        head
-        + "\n"
-        + format_table(["backend", "variant", "N", "strategy", "world", "ok", "failed"], rows)
+    headers = ["backend", "variant", "N", "strategy", "world", "ok", "failed"]
+    return Table(
+        "runs", headers, rows, title=head if cells else f"{store.path}: empty store (0 runs)"
     )
+
+
+def store_summary(store: Store) -> str:
+    """``store_table`` as text."""
+    from bullet_search.experiments.table import format_table
+
+    table = store_table(store)
+    if not table.rows:
+        return table.title
+    return table.title + "\n" + format_table(table.headers, table.rows)
