@@ -116,6 +116,7 @@ def build_parser() -> argparse.ArgumentParser:
     from bullet_search.cli import render as render_cmd
     from bullet_search.cli import report as report_cmd
     from bullet_search.cli import run as run_cmd
+    from bullet_search.cli import strategies as strategies_cmd
     from bullet_search.cli import sweep as sweep_cmd
     from bullet_search.cli import worlds as worlds_cmd
 
@@ -125,6 +126,7 @@ def build_parser() -> argparse.ArgumentParser:
     report_cmd.register(sub)
     compare_cmd.register(sub)
     render_cmd.register(sub)
+    strategies_cmd.register(sub)
     add_to_every_command(parser)
     return parser
 

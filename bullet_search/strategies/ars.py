@@ -113,6 +113,7 @@ class ARSStrategy(Strategy):
     coordinates = True
     description = "accidental rendezvous: frontiers, sectors assigned at meetings (Wellman 2011)"
     params_type = GainFrontierParams
+    paper_section = "II, Fig. 1"
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)

@@ -110,6 +110,11 @@ class Strategy(ABC):
     # The declared parameters (a StrategyParams dataclass). None: undeclared, ``ctx.params``
     # is passed through unchecked (plug-ins written before parameters were declared).
     params_type: ClassVar[type[StrategyParams] | None] = None
+    # The paper's section the strategy follows ("" when not the paper's, e.g. a baseline),
+    # and parameters whose default a bundle such as sos-plus sets first (listed by
+    # ``bullet-search strategies``).
+    paper_section: ClassVar[str] = ""
+    variant_defaults: ClassVar[tuple[tuple[str, Any], ...]] = ()
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         self.ctx = ctx

@@ -23,7 +23,7 @@ import types
 import typing
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import Any, TypeVar, Union
+from typing import Any, ClassVar, TypeVar, Union
 
 from bullet_search.config import did_you_mean
 from bullet_search.errors import InputError
@@ -52,7 +52,14 @@ def param(
 
 @dataclass(frozen=True)
 class StrategyParams(Mapping[str, Any]):
-    """Base of every strategy's parameter dataclass (read-only mapping of field -> value)."""
+    """Base of every strategy's parameter dataclass (read-only mapping of field -> value).
+
+    ``paper_sections`` (a class attribute, merged over the bases) names the paper's section
+    that each parameter belongs to; ``bullet-search strategies NAME`` lists it beside the
+    field's ``doc``. A parameter the paper does not have is left out or given as "".
+    """
+
+    paper_sections: ClassVar[Mapping[str, str]] = {}
 
     def __getitem__(self, key: str) -> Any:
         if key not in self._names():
@@ -196,6 +203,65 @@ def parse_params(params_type: type[P], raw: Mapping[str, Any] | None, strategy: 
             )
         values[key] = converted
     return params_type(**values)
+
+
+@dataclass(frozen=True)
+class ParamInfo:
+    """One declared parameter, as ``bullet-search strategies NAME`` lists it."""
+
+    key: str
+    kind: str  # "integer", "number", "true or false", "string", "list of numbers", "... or null"
+    default: Any
+    bounds: str  # ">= 1 and <= 64", "one of nearest, gain" or ""
+    meaning: str  # the field's ``doc``
+    section: str  # the paper's section (``paper_sections``), "" when the paper has none
+
+
+def _kind(kind: Any) -> str:
+    origin = typing.get_origin(kind)
+    if origin in (Union, types.UnionType):
+        inner = [a for a in typing.get_args(kind) if a is not type(None)]
+        return f"{_kind(inner[0])} or null"
+    if origin is tuple:
+        return f"list of {_NAMES[typing.get_args(kind)[0]]}s"
+    return _NAMES[kind]
+
+
+def _range(meta: Mapping[str, Any]) -> str:
+    if meta.get("choices"):
+        return "one of " + ", ".join(str(c) for c in meta["choices"])
+    return _bounds(meta)
+
+
+def paper_sections(params_type: type[StrategyParams]) -> dict[str, str]:
+    """Parameter -> paper section, from the ``paper_sections`` of the class and its bases."""
+    out: dict[str, str] = {}
+    for cls in reversed(params_type.__mro__):
+        out.update(cls.__dict__.get("paper_sections", {}))
+    return out
+
+
+def param_info(
+    params_type: type[StrategyParams],
+    defaults: Mapping[str, Any] | None = None,
+    section: str = "",
+) -> list[ParamInfo]:
+    """Every declared parameter: type, default (``defaults`` override), range, meaning and
+    paper section (``section``, the strategy's, for a parameter ``paper_sections`` omits)."""
+    hints = typing.get_type_hints(params_type)
+    sections = paper_sections(params_type)
+    overrides = dict(defaults or {})
+    return [
+        ParamInfo(
+            f.name,
+            _kind(hints[f.name]),
+            _plain(overrides.get(f.name, f.default)),
+            _range(f.metadata),
+            str(f.metadata.get("doc", "")),
+            sections.get(f.name, section),
+        )
+        for f in dataclasses.fields(params_type)
+    ]
 
 
 def describe_params(params_type: type[StrategyParams]) -> list[tuple[str, str, Any]]:

@@ -102,6 +102,7 @@ class PRSStrategy(Strategy):
     coordinates = True
     description = "periodic rendezvous: teams meet every t_r = 2a + b (Hourani et al. 2013)"
     params_type = PRSParams
+    paper_section = "II"
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)

@@ -46,6 +46,8 @@ from bullet_search.strategies.prs_schedule import (
 class PRSParams(FrontierParams):
     """Parameters of periodic rendezvous (besides the frontier ones)."""
 
+    paper_sections = {"b_steps": "II: t_r = 2a + b", "first_a_steps": "II: t_r = 2a + b"}
+
     b_steps: int = param(100, ge=0, le=10_000_000, doc="exploration allowance b of t_r = 2a + b")
     first_a_steps: int = param(FIRST_A_STEPS, ge=0, le=10_000_000, doc="a for the first rendezvous")
     grace_steps: int = param(

@@ -55,6 +55,37 @@ from bullet_search.strategies.params import param, parse_params
 class SOSParams(FrontierParams):
     """Parameters of the soft obstacle strategy (besides the frontier ones it shares)."""
 
+    paper_sections = {  # "": the paper is silent (roaming, the code's own limits, variants)
+        **dict.fromkeys(FrontierParams.__dataclass_fields__, ""),  # roaming: frontier rules
+        "world_extent": "III, eq. 1",
+        "reassign": "III-D, Alg. 2",
+        "travel": "III-C/D (Distance Bug)",
+        "fresh_reach_share": "III-D (fresh region)",
+        "margin_layout": "III-E, eq. 10",
+        "sizing": "III-D, eq. 7",
+        "margin_cells": "III-E, eq. 9",
+        "aspects": "Alg. 3 (shape left open)",
+        "initial_aspect": "Alg. 3 (shape left open)",
+        "seeds": "III-B (seeds)",
+        "seed_rounds": "III-B (seeds)",
+        "min_fraction": "III-B (seeds)",
+        "fresh_cone_deg": "III-D (fresh region)",
+        "fresh_clearance_m": "III-D (fresh region)",
+        "fresh_range_m": "III-D (fresh region)",
+        "fresh_min_steps": "III-D (fresh region)",
+        "way_overlap": "III-D, Alg. 2 (placement)",
+        "meeting_accept": "III-D, Alg. 2 (placement)",
+        "bug_max_steps": "III-F (zigzag round obstacles)",
+        "travel_bug_steps": "III-C/D (trapped)",
+        "stuck_steps": "",
+        "keep_share": "",
+        "max_plans": "",
+        "soft_cost": "",
+        "trap_factor": "",
+        "trap_slack_m": "",
+        "trap_cost": "",
+    }
+
     # --- roaming: the frontier explorer's rules (the paper does not describe this phase) ---
     replan_steps: int = param(
         4, ge=1, le=10_000_000, doc="roam: re-plan the frontier goal at least this often"

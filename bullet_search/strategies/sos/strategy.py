@@ -103,7 +103,7 @@ class SOSStrategy(Strategy):
     coordinates = True
     description = "soft obstacle strategy: bounded regions, margins, zigzag (the paper's)"
     params_type = SOSParams
-    variant_defaults: tuple[tuple[str, Any], ...] = ()  # parameters a bundle sets first
+    paper_section = "III"
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
