@@ -113,6 +113,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"bullet-search {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     from bullet_search.cli import compare as compare_cmd
+    from bullet_search.cli import export as export_cmd
     from bullet_search.cli import render as render_cmd
     from bullet_search.cli import report as report_cmd
     from bullet_search.cli import run as run_cmd
@@ -127,6 +128,7 @@ def build_parser() -> argparse.ArgumentParser:
     compare_cmd.register(sub)
     render_cmd.register(sub)
     strategies_cmd.register(sub)
+    export_cmd.register(sub)
     add_to_every_command(parser)
     return parser
 
