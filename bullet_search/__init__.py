@@ -9,7 +9,9 @@ The public API (everything else is internal and may change)::
     save_run(result, "runs/mine")  # config.json, result.json, series.csv, explored.npz, plots
 
 - ``run(config) -> Result`` simulates one run; ``RunConfig`` holds every setting;
-  ``save_run`` writes its run folder.
+  ``save_run`` writes its run folder. ``simulate(config) -> SteppedRun`` is a run you step
+  yourself (``step()``, a read-only ``StepSnapshot``, ``result()``); a ``Result`` gives
+  ``robots_frame()`` / ``team_frame()`` (pandas) and displays itself in a notebook.
 - ``load_world(name_or_path) -> World`` and ``list_worlds()`` for the shipped and your worlds.
 - ``Strategy``, ``Agent``, ``RobotView``, ``FollowPath``, ``Idle`` to write a strategy, and
   ``register_strategy`` to make it runnable by name (``bullet_search.testing`` checks it).
@@ -29,6 +31,9 @@ _EXPORTS = {
     "RunConfig": "bullet_search.config",
     "InputError": "bullet_search.errors",
     "run": "bullet_search.simulation.run",
+    "simulate": "bullet_search.simulation.stepper",
+    "SteppedRun": "bullet_search.simulation.stepper",
+    "StepSnapshot": "bullet_search.simulation.snapshot",
     "Result": "bullet_search.simulation.result",
     "save_run": "bullet_search.render.runfolder",
     "World": "bullet_search.world.model",
@@ -50,6 +55,8 @@ __all__ = [
     "Result",
     "RobotView",
     "RunConfig",
+    "StepSnapshot",
+    "SteppedRun",
     "Strategy",
     "World",
     "__version__",
@@ -58,6 +65,7 @@ __all__ = [
     "register_strategy",
     "run",
     "save_run",
+    "simulate",
 ]
 
 if TYPE_CHECKING:
@@ -66,6 +74,8 @@ if TYPE_CHECKING:
     from bullet_search.render.runfolder import save_run
     from bullet_search.simulation.result import Result
     from bullet_search.simulation.run import run
+    from bullet_search.simulation.snapshot import StepSnapshot
+    from bullet_search.simulation.stepper import SteppedRun, simulate
     from bullet_search.strategies.base import Agent, FollowPath, Idle, RobotView, Strategy
     from bullet_search.strategies.registry import register_strategy
     from bullet_search.world.loader import list_worlds, load_world

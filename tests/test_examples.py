@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
-OURS = ("custom_strategy.py", "sweep_from_python.py", "results_with_pandas.py")
+OURS = ("custom_strategy.py", "sweep_from_python.py", "results_with_pandas.py", "step_a_run.py")
 
 
 def _run(cwd: Path, script: str, *args: str) -> str:
@@ -41,6 +41,21 @@ def test_sweep_from_python_then_pandas(tmp_path: Path) -> None:
     rows = re.findall(r"(ars|sos)\s+3\s+(\d+)\s+(\d+\.\d+)", table)
     assert sorted((s, int(n)) for s, n, _ in rows) == [("ars", 2), ("sos", 2)]
     assert re.search(r"best robot: (sos|ars) seed [01] robot [012], \d+\.\d\d %", table)
+
+
+def test_step_a_run_prints_growing_coverage_and_the_same_final_numbers(tmp_path: Path) -> None:
+    out = _run(tmp_path, "step_a_run.py", "--steps", "120", "--every", "40")
+    steps = [int(s) for s in re.findall(r"^step +(\d+):", out, re.M)]
+    assert steps == [40, 80, 120]
+    lines = re.findall(r"^step +\d+: coverage (.*) %$", out, re.M)
+    series = [[float(x) for x in line.split()] for line in lines]
+    assert all(b >= a for first, then in zip(series, series[1:]) for a, b in zip(first, then))
+    assert "tau = 1421 steps, 120 run" in out
+    frame = re.findall(r"^([012]) +(\d+\.\d+) +\d+\.\d+ +\d+\.\d+$", out, re.M)
+    assert [round(float(c), 2) for _, c in frame] == series[-1]  # the frame is the last step
+    mean = sum(series[-1]) / 3
+    team = float(re.search(r"^team: (\d+\.\d+) ±", out, re.M).group(1))
+    assert abs(team - mean) < 0.01
 
 
 def test_every_example_is_tested() -> None:

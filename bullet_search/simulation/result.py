@@ -44,6 +44,24 @@ class Result:
     extras: dict[str, Any] = field(default_factory=dict)
     coverage_owner: np.ndarray | None = None  # (rows, cols) int16: first robot to sense, -1 none
 
+    def robots_frame(self) -> Any:
+        """One row per robot as a pandas DataFrame (needs pandas; ``simulation/frames.py``)."""
+        from bullet_search.simulation.frames import robots_frame
+
+        return robots_frame(self)
+
+    def team_frame(self) -> Any:
+        """The team's metrics as a one-row pandas DataFrame (needs pandas)."""
+        from bullet_search.simulation.frames import team_frame
+
+        return team_frame(self)
+
+    def _repr_html_(self) -> str:
+        """The run's table, for a notebook (Jupyter calls this to display a Result)."""
+        from bullet_search.simulation.frames import result_html
+
+        return result_html(self)
+
     def to_dict(self) -> dict[str, Any]:
         return {
             "world": self.world,
