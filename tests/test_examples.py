@@ -49,7 +49,8 @@ def test_step_a_run_prints_growing_coverage_and_the_same_final_numbers(tmp_path:
     assert steps == [40, 80, 120]
     lines = re.findall(r"^step +\d+: coverage (.*) %$", out, re.M)
     series = [[float(x) for x in line.split()] for line in lines]
-    assert all(b >= a for first, then in zip(series, series[1:]) for a, b in zip(first, then))
+    pairs = zip(series, series[1:], strict=False)
+    assert all(b >= a for first, then in pairs for a, b in zip(first, then, strict=True))
     assert "tau = 1421 steps, 120 run" in out
     frame = re.findall(r"^([012]) +(\d+\.\d+) +\d+\.\d+ +\d+\.\d+$", out, re.M)
     assert [round(float(c), 2) for _, c in frame] == series[-1]  # the frame is the last step

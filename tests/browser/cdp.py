@@ -14,7 +14,6 @@ import contextlib
 import json
 import os
 import re
-import shutil
 import signal
 import subprocess
 import tempfile
@@ -24,6 +23,8 @@ import urllib.request
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from tests.tools import need_tool
 
 PROBE_JS = """
 (async () => {
@@ -50,12 +51,9 @@ PROBE_JS = """
 
 
 def chromium_path() -> str:
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        found = shutil.which(name)
-        if found:
-            return found
-    raise AssertionError(
-        "headless Chromium is needed for this test: apt-get install -y chromium (.ci/run does)"
+    """Chromium's path; without it the test is skipped (a failure under CI, tests/tools.py)."""
+    return need_tool(
+        "chromium", "chromium-browser", "google-chrome", install="apt-get install -y chromium"
     )
 
 

@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 
 from bullet_search.cli.main import main
-from tests.browser.cdp import inspect_page
+from tests.browser.cdp import chromium_path, inspect_page
 from tests.render.conftest import probe_video
 
 STRATEGIES = ("sos", "ars", "prs")
@@ -39,7 +39,13 @@ def test_report_videos_are_h264_one_per_strategy(report_dir):
         assert meta["size"][0] % 2 == 0 and meta["size"][1] % 2 == 0
 
 
-def test_report_in_headless_chromium(report_dir):
+@pytest.fixture(scope="module")
+def chromium():
+    """Chromium on PATH, checked before the report is built (else skipped, tests/tools.py)."""
+    return chromium_path()
+
+
+def test_report_in_headless_chromium(chromium, report_dir):
     page = report_dir / "report.html"
     html = page.read_text()
     assert html.count("<video") == len(STRATEGIES)

@@ -1,5 +1,7 @@
 """A private X server (Debian's ``xvfb``; ``.ci/run`` installs it) whose screen is a file.
 
+Without Xvfb on PATH the test is skipped with the reason (a failure under CI, tests/tools.py).
+
 ``Xvfb -fbdir DIR`` keeps its framebuffer in ``DIR/Xvfb_screen0`` as an XWD image, so a
 screenshot of whatever is on the screen is reading that file (``read_xwd``), no extra tools.
 """
@@ -7,7 +9,6 @@ screenshot of whatever is on the screen is reading that file (``read_xwd``), no 
 from __future__ import annotations
 
 import contextlib
-import shutil
 import struct
 import subprocess
 import time
@@ -15,6 +16,8 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
+
+from tests.tools import need_tool
 
 
 def read_xwd(path: Path) -> np.ndarray:
@@ -57,9 +60,7 @@ def accepts_clients(display: str) -> bool:
 @contextlib.contextmanager
 def virtual_display(fbdir: Path, size: tuple[int, int] = (1024, 768)) -> Iterator[str]:
     """Start Xvfb on a free display number; yields the DISPLAY value."""
-    exe = shutil.which("Xvfb")
-    if exe is None:
-        raise AssertionError("this test needs Xvfb: apt-get install -y xvfb (.ci/run does)")
+    exe = need_tool("Xvfb", install="apt-get install -y xvfb")  # else skipped (tests/tools.py)
     fbdir.mkdir(parents=True, exist_ok=True)
     for number in range(91, 140):
         if Path(f"/tmp/.X11-unix/X{number}").exists() or Path(f"/tmp/.X{number}-lock").exists():
