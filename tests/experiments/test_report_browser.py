@@ -49,7 +49,7 @@ def test_report_in_headless_chromium(chromium, report_dir):
     page = report_dir / "report.html"
     html = page.read_text()
     assert html.count("<video") == len(STRATEGIES)
-    assert "Coverage per world" in html and "<td>world1</td>" in html
+    assert "Coverage per world" in html and ">world1</td>" in html
     shot = report_dir / "screenshot.png"
     seen = inspect_page(page, shot)
     assert seen.console_errors == []

@@ -152,7 +152,7 @@ def test_paper_preset_names_the_missing_strategies(capsys, tmp_path, monkeypatch
         "2",
         "--dry-run",
     )
-    assert code == 0 and "sweep: 1 runs, none stored" in out
+    assert code == 0 and "sweep: 1 run, none stored" in out
 
 
 def test_paper_preset_dry_run_counts(capsys, tmp_path):
