@@ -62,7 +62,7 @@ def register(sub: Any) -> None:
         choices=list(BACKENDS),
         help="bullet: PyBullet physics, wheels and lidar; grid: the paper's gridworld, "
         f"2-3x faster (default: {DEFAULTS.backend}: one run is the physics run; sweep and "
-        "the PettingZoo env default to grid, where the paper's experiments are)",
+        "the PettingZoo env use grid, where the paper's experiments are)",
     )
     p.add_argument(
         "--out",

@@ -11,6 +11,7 @@ from typing import Any
 from bullet_search.cli.common import parse_params, path_arg
 from bullet_search.cli.output import add_format_option, machine_format, print_tables
 from bullet_search.errors import InputError, Terminated
+from bullet_search.experiments.table import counted
 
 log = logging.getLogger("bullet_search.cli")
 
@@ -50,7 +51,7 @@ def add_cross_arguments(p: argparse.ArgumentParser, backend: bool = True) -> Non
             "--backend",
             default=None,
             help="grid, bullet or both (default: grid, the paper's gridworld, where its "
-            "experiments are, 2-3x faster per run than bullet; `bullet-search run` defaults "
+            "experiments are, 2-3x faster per run than bullet; `bullet-search run` uses "
             "to bullet, the physics run)",
         )
     p.add_argument(
@@ -206,7 +207,7 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
         )
         if not args.quiet:
             print(
-                f"{label}: {len(configs)} runs, {todo.ok} already stored{skipped}; "
+                f"{label}: {counted(len(configs), 'run')}, {todo.ok} already stored{skipped}; "
                 f"running {todo.total} on {where}; db {args.db}",
                 file=sys.stderr,
             )
@@ -287,11 +288,13 @@ def handle(args: argparse.Namespace) -> int:
                 todo = missing_runs(configs, store, args.retry_failed)
             failed = todo.failed_skipped + todo.retry
             print(
-                f"sweep: {len(configs)} runs, {todo.ok} stored ok, {failed} stored failed, "
-                f"{todo.total} to run"
+                f"sweep: {counted(len(configs), 'run')}, {todo.ok} stored ok, "
+                f"{failed} stored failed, {todo.total} to run"
             )
         else:
-            print(f"sweep: {len(configs)} runs, none stored ({args.db} does not exist yet)")
+            print(
+                f"sweep: {counted(len(configs), 'run')}, none stored ({args.db} does not exist yet)"
+            )
         return 0
     store, todo, outcome = execute(configs, args)
     store.close()

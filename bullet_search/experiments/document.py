@@ -74,13 +74,32 @@ class Document:
             "figure{display:inline-block;margin:0.5em;vertical-align:top}"
             "img,video{max-width:100%;border:1px solid #ddd}"
             "figcaption{font-size:0.85em;color:#555;max-width:60em}"
-            "code{background:#f4f4f4}</style></head><body>",
+            "code{background:#f4f4f4}td.n{white-space:nowrap}"
+            "summary{cursor:pointer}summary h2{display:inline}"
+            "nav ol{columns:2;font-size:0.9em}</style></head><body>",
             f"<h1>{e(self.title)}</h1>",
         ]
+        sections = [v[1] for k, v in self.blocks if k == "heading" and v[0] == 2]
+        if len(sections) > 1:  # a long page: contents, and each section folds
+            parts.append(
+                "<nav><strong>Contents</strong> (each section folds: click its title)<ol>"
+                + "".join(f'<li><a href="#s{i}">{e(t)}</a></li>' for i, t in enumerate(sections))
+                + "</ol></nav>"
+            )
+        open_section = False
         for kind, value in self.blocks:
             if kind == "heading":
                 level, text = value
-                parts.append(f"<h{level}>{e(text)}</h{level}>")
+                if level == 2 and len(sections) > 1:
+                    if open_section:
+                        parts.append("</details>")
+                    index = sections.index(text) if text in sections else 0
+                    parts.append(
+                        f'<details open id="s{index}"><summary><h2>{e(text)}</h2></summary>'
+                    )
+                    open_section = True
+                else:
+                    parts.append(f"<h{level}>{e(text)}</h{level}>")
             elif kind == "paragraph":
                 parts.append(f"<p>{_inline(value)}</p>")
             elif kind == "table":
@@ -90,7 +109,7 @@ class Document:
                     + "".join(f"<th>{e(h)}</th>" for h in headers)
                     + "</tr></thead><tbody>"
                 )
-                parts += ["<tr>" + "".join(f"<td>{e(c)}</td>" for c in r) + "</tr>" for r in rows]
+                parts += ["<tr>" + "".join(_cell(c) for c in r) + "</tr>" for r in rows]
                 parts.append("</tbody></table>")
             elif kind == "image":
                 path, caption = value
@@ -108,8 +127,20 @@ class Document:
                     f'title="{e(caption)}" src="data:{mime};base64,{data}"></video>'
                     f"<figcaption>{e(caption)}</figcaption></figure>"
                 )
+        if open_section:
+            parts.append("</details>")
         parts.append("</body></html>")
         return "\n".join(parts) + "\n"
+
+
+NOWRAP_CHARS = 40
+"""Cells up to this long stay on one line ("78.473 ± 2.673" never breaks at the ±)."""
+
+
+def _cell(value: Any) -> str:
+    text = str(value)
+    cls = ' class="n"' if len(text) <= NOWRAP_CHARS else ""
+    return f"<td{cls}>{html.escape(text)}</td>"
 
 
 def _inline(text: str) -> str:

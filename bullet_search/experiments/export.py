@@ -20,6 +20,7 @@ from typing import Any
 from bullet_search.errors import InputError
 from bullet_search.experiments.store import Store
 from bullet_search.metrics.losses import BUCKETS
+from bullet_search.world.files import usual_mode
 
 SUFFIXES = (".csv", ".json", ".parquet")
 RUN_COLUMNS = (
@@ -147,15 +148,9 @@ def export(store: Store, out: Path, robots: bool = False) -> int:
                 else:
                     json.dump(data, f, indent=1, allow_nan=False)
                     f.write("\n")
-        os.chmod(tmp, 0o666 & ~_umask())
+        usual_mode(tmp)  # 0644, not mkstemp's 0600
         os.replace(tmp, out)
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
     return len(data)
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask

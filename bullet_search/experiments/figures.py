@@ -109,7 +109,7 @@ def one_shot_coverage_figure(results: Sequence[Result], title: str) -> Any:
     handles: list[Any] = [Patch(color=style.robot_rgb01(i), label=f"R{i}") for i in range(n)]
     handles.append(Line2D([], [], color="k", lw=1, ls="--", label="team mean (± std below)"))
     fig.suptitle(figstyle.wrap(title, width))
-    figstyle.legend_outside(fig, handles, loc="outside lower center", ncol=min(len(handles), 8))
+    figstyle.legend_rows(fig, handles)
     return fig
 
 
@@ -154,7 +154,7 @@ def one_shot_progress_figure(results: Sequence[Result], title: str) -> Any:
     handles = [Patch(color=style.robot_rgb01(i), label=f"R{i}") for i in range(n)]
     handles.append(Patch(color="0.45", label=INTERRUPTED_LABEL + " (lower strips)"))
     fig.suptitle(figstyle.wrap(title, width))
-    figstyle.legend_outside(fig, handles, loc="outside lower center", ncol=min(len(handles), 8))
+    figstyle.legend_rows(fig, handles)
     return fig
 
 

@@ -35,7 +35,22 @@ def put_text(
     colour_rgb: tuple[int, int, int] = style.TEXT_RGB,
     thickness: int = 1,
 ) -> None:
-    cv2.putText(img, text, org, FONT, scale, style.bgr(colour_rgb), thickness, cv2.LINE_AA)
+    if "±" not in text:  # OpenCV's Hershey fonts have no ±: drawn as + over a bar
+        cv2.putText(img, text, org, FONT, scale, style.bgr(colour_rgb), thickness, cv2.LINE_AA)
+        return
+    x, y = org
+    colour = style.bgr(colour_rgb)
+    for k, part in enumerate(text.split("±")):
+        if k:
+            (pw, ph), _ = cv2.getTextSize("+", FONT, scale, thickness)
+            cv2.putText(
+                img, "+", (x, y - max(1, ph // 5)), FONT, scale, colour, thickness, cv2.LINE_AA
+            )
+            cv2.line(img, (x + 1, y), (x + pw - 1, y), colour, thickness, cv2.LINE_AA)
+            x += pw
+        if part:
+            cv2.putText(img, part, (x, y), FONT, scale, colour, thickness, cv2.LINE_AA)
+            x += cv2.getTextSize(part, FONT, scale, thickness)[0][0]
 
 
 def label_box(img: np.ndarray, text: str, org: tuple[int, int], scale: float) -> None:

@@ -10,6 +10,7 @@ text). matplotlib is imported only when a figure is drawn.
 from __future__ import annotations
 
 import contextlib
+import math
 import textwrap
 from collections.abc import Iterator, Sequence
 from pathlib import Path
@@ -91,6 +92,24 @@ def legend_outside(
 ) -> Any:
     """A figure legend outside the axes (constrained layout makes room for it)."""
     return fig.legend(handles=list(handles), loc=loc, **kw)
+
+
+def legend_rows(
+    fig: Any, handles: Sequence[Any], max_cols: int = 8, loc: str = "outside lower center"
+) -> Any:
+    """A figure legend in balanced rows read left to right (R0 R1 R2 / R3 R4 team mean).
+
+    Matplotlib fills a legend column by column, so 9 entries in 8 columns left one entry alone
+    on the second row; here the rows are as even as they can be, in reading order.
+    """
+    items = list(handles)
+    rows = max(1, math.ceil(len(items) / max_cols))
+    ncol = max(1, math.ceil(len(items) / rows))
+    from matplotlib.patches import Patch
+
+    items += [Patch(visible=False, label=" ")] * (rows * ncol - len(items))
+    ordered = [items[r * ncol + c] for c in range(ncol) for r in range(rows)]
+    return fig.legend(handles=ordered, loc=loc, ncol=ncol)
 
 
 def save(

@@ -117,7 +117,7 @@ class InfoColumn:
         y += line
         cov = np.asarray(state.coverage_pct, dtype=float)
         mean, std = (float(cov.mean()), float(cov.std())) if cov.size else (0.0, 0.0)
-        put_text(img, f"team coverage {mean:.1f} +/- {std:.1f} %", (pad, y), s, thickness=2)
+        put_text(img, f"team coverage {mean:.1f} ± {std:.1f} %", (pad, y), s, thickness=2)
         y += line
         put_text(
             img,

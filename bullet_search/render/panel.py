@@ -271,9 +271,26 @@ def annotate_camera(
         c = (int(px * one), int(py * one))
         cv2.circle(img_bgr, c, int(radius_px * 2.2 * one), (255, 255, 255), 3, cv2.LINE_AA, SHIFT)
         cv2.circle(img_bgr, c, int(radius_px * 2.2 * one), colour, 2, cv2.LINE_AA, SHIFT)
-        org = (int(px + radius_px * 2.2 + 2), int(py - radius_px * 2.2))
+        org = label_origin(img_bgr.shape, f"R{i}", (px, py), radius_px * 2.2, scale)
         cv2.putText(img_bgr, f"R{i}", org, FONT, scale, (255, 255, 255), 3, cv2.LINE_AA)
         cv2.putText(img_bgr, f"R{i}", org, FONT, scale, colour, 1, cv2.LINE_AA)
+
+
+def label_origin(
+    shape: tuple[int, ...], text: str, centre_px: tuple[float, float], ring_px: float, scale: float
+) -> tuple[int, int]:
+    """Where a robot's label goes: up and right of its ring, or mirrored to the left / below
+    when it would leave the image there (a robot by the east or north wall)."""
+    (tw, th), base = cv2.getTextSize(text, FONT, scale, 3)
+    height, width = shape[:2]
+    px, py = centre_px
+    x = px + ring_px + 2
+    if x + tw > width - 1:
+        x = px - ring_px - 2 - tw
+    y = py - ring_px
+    if y - th < 1:
+        y = py + ring_px + th
+    return int(min(max(x, 1), max(width - tw - 1, 1))), int(min(max(y, th + 1), height - base - 1))
 
 
 def compose(panels: list[np.ndarray]) -> np.ndarray:

@@ -115,7 +115,7 @@ def progress_figure(result: Result) -> Any:
     else:
         ax.set_xlabel("step")
     fig.suptitle(figstyle.wrap(_title(result), 6.4))
-    figstyle.legend_outside(fig, handles, loc="outside lower center", ncol=min(len(handles), 6))
+    figstyle.legend_rows(fig, handles, max_cols=6)
     return fig
 
 

@@ -18,6 +18,7 @@ from matplotlib.patches import Circle, Patch, Rectangle
 from matplotlib.patches import Polygon as PolygonPatch
 
 from bullet_search.errors import InputError
+from bullet_search.world.files import usual_mode
 from bullet_search.world.geometry import wall_corners_m
 from bullet_search.world.model import World
 
@@ -109,7 +110,14 @@ def world_figure(world: World, dpi: int = 100) -> Figure:
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    counts = f"{len(world.boxes)} boxes, {len(world.cylinders)} cylinders, {len(world.walls)} walls"
+    counts = ", ".join(
+        f"{n} {noun if n == 1 else plural}"
+        for n, noun, plural in (
+            (len(world.boxes), "box", "boxes"),
+            (len(world.cylinders), "cylinder", "cylinders"),
+            (len(world.walls), "wall", "walls"),
+        )
+    )
     ax.set_title(f"{world.name}: {world.width_m:g} m x {world.height_m:g} m, {counts}", fontsize=10)
     ax.legend(
         handles=[
@@ -137,6 +145,7 @@ def draw_world_png(world: World, path: str | Path, dpi: int = 100) -> Path:
     try:
         with os.fdopen(fd, "wb") as handle:
             figure.savefig(handle, format="png", dpi=dpi)
+        usual_mode(tmp)  # 0644, not mkstemp's 0600
         os.replace(tmp, path)
     except OSError as exc:
         Path(tmp).unlink(missing_ok=True)

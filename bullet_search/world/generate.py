@@ -31,6 +31,7 @@ from shapely.geometry import Polygon
 from shapely.geometry import box as shapely_box
 
 from bullet_search.errors import InputError
+from bullet_search.world.files import usual_mode
 from bullet_search.world.geometry import (
     box_polygon,
     cylinder_polygon,
@@ -365,6 +366,7 @@ def write_world_yaml(world: World, path: str | Path, header: str = "") -> Path:
     try:
         with os.fdopen(fd, "w", encoding="utf-8") as handle:
             handle.write(text)
+        usual_mode(tmp)  # 0644, not mkstemp's 0600
         os.replace(tmp, path)
     except OSError as exc:
         Path(tmp).unlink(missing_ok=True)

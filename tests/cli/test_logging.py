@@ -26,13 +26,14 @@ def test_redirected_run_logs_a_line_per_tenth_and_no_carriage_returns(capsys, tm
     out, err = capsys.readouterr()
     assert "\r" not in err
     lines = err.strip().splitlines()
-    assert lines == [f"frontier/grid: {10 * k} % ({5 * k}/50 steps)" for k in range(1, 11)]
+    assert lines == [f"sos/grid: {10 * k} % ({5 * k}/50 steps)" for k in range(1, 11)]  # sos:
+    # the default strategy
     assert "run folder:" in out and "team" in out
 
 
-def test_quiet_prints_nothing_and_warning_level_keeps_the_table(capsys, tmp_path):
+def test_quiet_prints_the_run_folder_alone_and_warning_level_keeps_the_table(capsys, tmp_path):
     assert main(grid_run(tmp_path, "-q")) == 0
-    assert capsys.readouterr() == ("", "")
+    assert capsys.readouterr() == (f"{tmp_path / 'out'}\n", "")  # the one line a script needs
     assert main(grid_run(tmp_path, "--log-level", "WARNING")) == 0
     out, err = capsys.readouterr()
     assert err == "" and "run folder:" in out

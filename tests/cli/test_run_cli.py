@@ -73,8 +73,9 @@ def test_unwritable_out(capsys, tmp_path):
     assert code == 2 and "--out" in err and len(err.strip().splitlines()) == 1
 
 
-def test_short_grid_run_writes_the_run_folder(capsys, tmp_path):
+def test_short_grid_run_writes_the_run_folder(capsys, tmp_path, monkeypatch):
     out_dir = tmp_path / "run"
+    monkeypatch.setenv("COLUMNS", "200")  # the tables at full width
     code, out, err = run_cli(
         capsys,
         "run",
@@ -113,13 +114,17 @@ def test_short_grid_run_writes_the_run_folder(capsys, tmp_path):
     lines = out.splitlines()
     head = lines.index(next(ln for ln in lines if ln.startswith("where A(tau) went"))) + 1
     names = lines[head].split()[1:]
+    assert names[-1] == "bonus"  # the grid's lane bonus, apart from the losses
     for robot, line in zip(result["robots"], lines[head + 2 : head + 5], strict=True):
         cells = line.split()
         assert cells[0] == f"R{robot['id']}"
-        assert float(cells[1 + names.index("covered")]) == pytest.approx(
-            robot["coverage_pct"], abs=0.006
-        )
-        assert sum(map(float, cells[1:])) == pytest.approx(100.0, abs=0.01 * len(names))
+        values = [float(c) for c in cells[1:]]
+        assert min(values) >= 0  # no negative "loss"
+        assert values[names.index("covered")] == pytest.approx(robot["coverage_pct"], abs=0.006)
+        pct = robot["losses"]["pct"]
+        bonus = -sum(min(pct[k], 0.0) for k in ("slack", "shadow"))
+        assert values[-1] == pytest.approx(bonus, abs=0.006) and bonus > 0
+        assert sum(values[:-1]) - values[-1] == pytest.approx(100.0, abs=0.01 * len(names))
     assert "timing" in result
     rows = (out_dir / "series.csv").read_text().splitlines()
     assert len(rows) == 1 + (118 + 1) * 3

@@ -84,7 +84,7 @@ def test_recorded_episodes_appear_in_compare(tmp_path: Path, monkeypatch, capsys
         env.record(db)
         env.close()
     argv = ["compare", "--worlds", "world2", "--strategies", "policy", "--seeds", "0-0"]
-    assert main([*argv, "--steps", "10", "--db", str(db), "--quiet"]) == 0
+    assert main([*argv, "--steps", "10", "--db", str(db)]) == 0  # -q: the database alone
     out = capsys.readouterr().out
     assert "ran 0" in out and "2 were already stored" in out
     row = next(line for line in out.splitlines() if " policy " in line and "steps=10" in line)

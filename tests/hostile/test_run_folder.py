@@ -167,7 +167,7 @@ DAMAGE = {
     "config dt a word": (_edit_json("config.json", lambda c: c.update(dt_s="fast")), "dt_s"),
     "config unknown key": (_edit_json("config.json", lambda c: c.update(spead=2)), "spead"),
     "config other strategy": (
-        _edit_json("config.json", lambda c: c.update(strategy="sos")),
+        _edit_json("config.json", lambda c: c.update(strategy="frontier")),
         "disagree on strategy",
     ),
     "result robots": (_edit_json("result.json", lambda r: r.update(n_robots=50)), "robots"),

@@ -36,6 +36,8 @@ def video_run(
         "run",
         "--world",
         world,
+        "--strategy",
+        "frontier",  # it never stops to meet: every frame moves
         "--backend",
         backend,
         "--steps",

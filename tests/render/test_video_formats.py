@@ -71,7 +71,7 @@ def test_run_writes_a_small_gif(capfd, tmp_path, tiny_world_file):
         ]
     )
     out, err = capfd.readouterr()
-    assert code == 0 and out == "" and err == "", err
+    assert code == 0 and out == f"{tmp_path / 'out'}\n" and err == "", err  # -q: the folder
     meta, frames = probe_video(gif)
     assert meta["codec"] == "gif"
     tau = json.loads((tmp_path / "out" / "result.json").read_text())["tau"]

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import json
 import os
+import stat
 from pathlib import Path
 
 import pytest
@@ -15,13 +17,50 @@ PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 HERE = Path(__file__).resolve().parent
 
 
-def test_worlds_list(capsys):
+def test_worlds_list(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "200")  # one line per world
     assert main(["worlds", "list"]) == 0
     lines = capsys.readouterr().out.splitlines()
     assert [line.split()[0] for line in lines] == ["open", "world1", "world2", "world3"]
     world2 = load_world("world2")
     assert f"{len(world2.boxes)} boxes" in lines[2]
     assert "start area at (12, 1.5) m" in lines[2]
+
+
+def test_worlds_list_fits_a_narrow_terminal_and_takes_formats(capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "60")
+    assert main(["worlds", "list"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert max(map(len, lines)) <= 60 and len(lines) > 4  # wrapped, not cut
+    assert [ln.split()[0] for ln in lines if not ln.startswith(" ")] == [
+        "open",
+        "world1",
+        "world2",
+        "world3",
+    ]
+    assert "0 boxes  0 cylinders  0 walls" in lines[0]
+    assert main(["worlds", "list", "--format", "json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["worlds"]
+    world2 = load_world("world2")
+    assert [r["world"] for r in rows] == ["open", "world1", "world2", "world3"]
+    assert rows[2]["boxes"] == len(world2.boxes) and rows[2]["width m"] == world2.width_m
+    assert main(["worlds", "list", "--format", "csv"]) == 0
+    csv_lines = capsys.readouterr().out.splitlines()
+    assert csv_lines[0].startswith("world,width m,height m,boxes,cylinders,walls")
+    assert len(csv_lines) == 5
+
+
+def test_worlds_show_and_generate_write_0644_files_and_print_the_path_with_q(tmp_path, capsys):
+    old = os.umask(0o022)
+    try:
+        png, yaml_file = tmp_path / "w.png", tmp_path / "g.yaml"
+        assert main(["worlds", "show", "world1", "--out", str(png), "--dpi", "20", "-q"]) == 0
+        assert main(["worlds", "generate", "--seed", "3", "--out", str(yaml_file), "-q"]) == 0
+    finally:
+        os.umask(old)
+    assert capsys.readouterr().out.splitlines() == [str(png), str(yaml_file)]
+    for path in (png, yaml_file):
+        assert stat.S_IMODE(path.stat().st_mode) == 0o644, path
 
 
 def test_worlds_show_writes_a_png(tmp_path, capsys):
