@@ -8,6 +8,7 @@ the strategy's ``paper_section``), and a bundle's ``variant_defaults`` (sos-plus
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import textwrap
 from typing import Any
@@ -45,7 +46,7 @@ def strategies_table() -> Table:
     rows: list[list[Any]] = []
     for name in registry.names():
         cls = registry.get(name)
-        count = 0 if cls.params_type is None else len(cls.params_type.__dataclass_fields__)
+        count = 0 if cls.params_type is None else len(dataclasses.fields(cls.params_type))
         rows.append([name, cls.paper_section, count, cls.description])
     return Table("strategies", ["strategy", "paper section", "parameters", "about"], rows)
 

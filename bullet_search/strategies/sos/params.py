@@ -42,7 +42,7 @@ sensing range by ``sos_params`` (m >= 2r, paper section III-E).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from typing import Any
 
 from bullet_search.errors import InputError
@@ -56,7 +56,7 @@ class SOSParams(FrontierParams):
     """Parameters of the soft obstacle strategy (besides the frontier ones it shares)."""
 
     paper_sections = {  # "": the paper is silent (roaming, the code's own limits, variants)
-        **dict.fromkeys(FrontierParams.__dataclass_fields__, ""),  # roaming: frontier rules
+        **{f.name: "" for f in fields(FrontierParams)},  # roaming: the frontier rules
         "world_extent": "III, eq. 1",
         "reassign": "III-D, Alg. 2",
         "travel": "III-C/D (Distance Bug)",

@@ -1,0 +1,31 @@
+"""The lane bonus: the negative parts of slack and shadow, shown apart from the losses."""
+
+from __future__ import annotations
+
+import pytest
+
+from bullet_search import RunConfig, run
+from bullet_search.metrics.bonus import split_bonus
+
+
+def test_negative_buckets_become_the_bonus_and_the_sum_is_kept():
+    pct = {"covered": 60.0, "others": 20.0, "shadow": -1.5, "slack": -2.5, "unrun": 24.0}
+    losses, bonus = split_bonus(pct)
+    assert bonus == 4.0
+    assert losses == {"covered": 60.0, "others": 20.0, "shadow": 0.0, "slack": 0.0, "unrun": 24.0}
+    assert sum(losses.values()) - bonus == sum(pct.values()) == 100.0
+    assert split_bonus({"covered": 90.0, "slack": 10.0}) == ({"covered": 90.0, "slack": 10.0}, 0)
+
+
+def test_a_grid_robot_gains_at_most_one_extra_lane_cell_per_step(tiny_world):
+    steps = 40
+    config = RunConfig(world="tiny", strategy="frontier", backend="grid", robots=1, steps=steps)
+    result = run(config, world=tiny_world)
+    robot = result.robots[0]
+    losses, bonus = split_bonus(robot["losses"]["pct"])
+    assert min(losses.values()) >= 0 and bonus > 0
+    assert sum(losses.values()) - bonus == pytest.approx(100.0, abs=1e-3)
+    # a one-cell move reveals at most 2r + 1 cells where A(tau) counts 2 gamma r = 2r, and the
+    # first disk of radius r holds a few cells more than pi r^2 (and A(tau) is truncated)
+    bonus_cells = bonus / 100.0 * result.area_max_cells
+    assert bonus_cells <= steps + 10
