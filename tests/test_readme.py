@@ -64,3 +64,39 @@ def test_readme_plugin_recipe_from_python_and_the_command_line(tmp_path: Path) -
     result = json.loads((folder / "result.json").read_text())
     assert (result["strategy"], result["steps_run"], result["n_robots"]) == ("wander", 100, 3)
     assert "wander on world2 (grid)" in done.stdout  # the results table
+
+
+def test_readme_simulate_block_steps_and_prints_a_frame(tmp_path: Path) -> None:
+    code = _block("python", "simulate(RunConfig(")
+    out = _python(code, tmp_path).splitlines()
+    steps = [line.split(" ", 1) for line in out[:3]]
+    assert [int(s) for s, _ in steps] == [50, 100, 150]
+    series = [[float(x) for x in rest.strip("[]").split()] for _, rest in steps]
+    assert all(len(row) == 3 for row in series)
+    assert all(
+        b >= a
+        for first, then in zip(series, series[1:], strict=False)
+        for a, b in zip(first, then, strict=True)
+    )  # coverage only grows
+    frame = [line.split() for line in out[-3:]]
+    assert [row[0] for row in frame] == ["0", "1", "2"]  # robot ids, then coverage_pct
+    assert [round(float(row[1]), 2) for row in frame] == series[-1]
+
+
+def test_readme_export_and_strategies_commands_run(tmp_path: Path) -> None:
+    for needle in ("bullet-search export", "bullet-search strategies sos"):
+        command = _block("sh", needle)
+        done = subprocess.run(
+            ["bash", "-e", "-c", command], cwd=tmp_path, env=_env(), capture_output=True, text=True
+        )
+        assert done.returncode == 0, done.stderr
+    runs = (tmp_path / "runs" / "small-runs.csv").read_text().splitlines()
+    assert runs[0].startswith("hash,world,strategy,n_robots,seed,backend") and len(runs) == 5
+    robots = json.loads((tmp_path / "runs" / "small-robots.json").read_text())
+    assert len(robots) == 8 and "loss_covered_pct" in robots[0]
+    table = (tmp_path / "runs" / "small-table.csv").read_text().split("\n\n")
+    assert table[1].startswith("backend,variant,N,strategy,runs,robots,τ,coverage % mean")
+    assert "margin_cells = null  (number or null, > 0 and <= 2000)  [paper III-E, eq. 9]" in (
+        done.stdout.replace("\n    ", " ")  # sos's parameters, wrapped to the terminal
+    )
+    assert "| b_steps | integer | 100 | >= 0 and <= 10000000 |" in done.stdout  # prs, Markdown
