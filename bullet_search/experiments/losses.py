@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from bullet_search.experiments.document import Document
+from bullet_search.metrics.bonus import split_bonus
 from bullet_search.metrics.losses import BUCKETS
 
 LABELS = {
@@ -101,12 +102,16 @@ def shown_buckets(groups: list[LossGroup], at_least_pct: float = 0.005) -> list[
 
 
 def loss_table(groups: list[LossGroup]) -> tuple[list[str], list[list[str]]]:
-    """Headers and rows: one row per group, one column per shown bucket (% of A(τ))."""
-    buckets = shown_buckets(groups)
+    """Headers and rows: one row per group, one column per shown bucket (% of A(τ)); the
+    lane bonus (negative slack or shadow, ``metrics/bonus.py``) in a column of its own."""
+    split = [split_bonus(g.pct) for g in groups]
+    buckets = [b for b in shown_buckets(groups) if any(abs(p[b]) >= 0.005 for p, _ in split)]
+    with_bonus = any(bonus >= 0.005 for _, bonus in split)
     with_world = any(g.world for g in groups)
     headers = ["backend", "N", "strategy", *(["world"] if with_world else []), "runs", *buckets]
+    headers += ["bonus"] if with_bonus else []
     rows = []
-    for g in groups:
+    for g, (pct, bonus) in zip(groups, split, strict=True):
         rows.append(
             [
                 g.backend + (f" ({g.variant})" if g.variant else ""),
@@ -114,7 +119,8 @@ def loss_table(groups: list[LossGroup]) -> tuple[list[str], list[list[str]]]:
                 g.strategy,
                 *([g.world] if with_world else []),
                 str(g.runs),
-                *(f"{g.pct[b]:.2f}" for b in buckets),
+                *(f"{pct[b]:.2f}" for b in buckets),
+                *([f"{bonus:.2f}"] if with_bonus else []),
             ]
         )
     return headers, rows
@@ -186,7 +192,9 @@ def losses_section(doc: Document, store: Any, out: Path) -> list[Path]:
         "what it covered first (free cells; obstacle cells first sensed make the explored "
         "reading), what others sensed before it, what it sensed again, what fell beyond the "
         "world, steps it moved less than γ, stood still, met, or travelled to a rendezvous. "
-        "Mean over the robots of all runs of a bar; slack is the rasterisation difference."
+        "Mean over the robots of all runs of a bar; slack is the rasterisation difference. "
+        "In the tables, bonus is the grid's lane bonus (cells beyond A(τ)'s count: its "
+        "sensing disk is 2r + 1 cells wide), so the losses there add up to 100 % + bonus."
     )
     files = []
     for backend, variant in sorted({(g.backend, g.variant) for g in pooled}):

@@ -29,3 +29,14 @@ def test_a_grid_robot_gains_at_most_one_extra_lane_cell_per_step(tiny_world):
     # first disk of radius r holds a few cells more than pi r^2 (and A(tau) is truncated)
     bonus_cells = bonus / 100.0 * result.area_max_cells
     assert bonus_cells <= steps + 10
+
+
+def test_the_reports_loss_table_shows_the_bonus_apart():
+    from bullet_search.experiments.losses import LossGroup, loss_table
+    from bullet_search.metrics.losses import BUCKETS
+
+    pct = dict.fromkeys(BUCKETS, 0.0)
+    pct.update(covered=60.0, others=40.0, slack=-2.5, unrun=2.5)
+    headers, rows = loss_table([LossGroup("grid", "", 2, "sos", "", 3, 6, pct)])
+    assert headers == ["backend", "N", "strategy", "runs", "covered", "others", "unrun", "bonus"]
+    assert rows == [["grid", "2", "sos", "3", "60.00", "40.00", "2.50", "2.50"]]
