@@ -125,9 +125,9 @@ def fmt_explored(s: GroupStats) -> PlusMinus | str:
     return fmt_pm(s.explored_mean_pct, s.explored_std_pct)
 
 
-def paper_rows() -> list[list[str]]:
+def paper_rows() -> list[list[Any]]:
     """The paper's coverage table (docs/paper-map.md), % of A(τ), mean ± std over robots."""
-    rows = []
+    rows: list[list[Any]] = []
     for n in sorted(PAPER_EXPERIMENT):
         rows.append(
             [f"N = {n}, {PAPER_EXPERIMENT[n]}"]
