@@ -128,7 +128,7 @@ def test_edited_world_is_swept_again(
     db = tmp_path / "s.db"
     argv = ["sweep", "--worlds", str(own_world), "--strategies", "frontier", "--robots", "2"]
     argv += ["--seeds", "1", "--backend", "grid", "--db", str(db), "--jobs", "1"]
-    argv += ["--steps", "4", "--k", "0.05", "--quiet"]
+    argv += ["--steps", "4", "--k", "0.05"]  # not -q: that prints the database alone
     assert main(argv) == 0
     assert "ran 1 (1 ok, 0 failed)" in capsys.readouterr().out
     assert main(argv) == 0

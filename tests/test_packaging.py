@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -20,6 +21,20 @@ from pathlib import Path
 
 import pytest
 import yaml
+
+
+def _head() -> str | None:
+    """The checkout's commit, which a wheel built from it records (None: no git or checkout)."""
+    repo = Path(__file__).resolve().parent.parent
+    if shutil.which("git") is None or not (repo / ".git").exists():
+        return None
+    done = subprocess.run(
+        ["git", "-C", str(repo), "rev-parse", "HEAD"], capture_output=True, text=True
+    )
+    return done.stdout.strip() if done.returncode == 0 else None
+
+
+BUILT_FROM = _head()
 
 REPO = Path(__file__).resolve().parent.parent
 SHIPPED = {"worlds/world1.yaml", "worlds/world2.yaml", "worlds/world3.yaml", "urdf/robot.urdf"}
@@ -111,7 +126,9 @@ def test_worlds_list_and_runs_from_another_directory(wheel_venv: Path, tmp_path:
         result = json.loads((out / "result.json").read_text())
         assert (result["world"], result["backend"], result["steps_run"]) == ("world2", backend, 50)
         assert result["team"]["union_cells"] > 0
-        assert result["provenance"]["source_revision"] is None  # not a checkout
+        # not a checkout: the commit the wheel was built from (hatch_build.py), if any
+        assert result["provenance"]["source_revision"] == BUILT_FROM
+        assert done.stdout == f"{out}\n"  # -q: the run folder alone
         config = json.loads((out / "config.json").read_text())
         assert config["world"] == "world2" and len(config["world_sha256"]) == 64
 

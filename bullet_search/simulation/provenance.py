@@ -2,10 +2,11 @@
 
 Versions are read from the installed distributions' metadata (nothing is imported, so a grid
 run never loads pybullet). The source revision is ``git rev-parse HEAD`` of the checkout the
-package runs from, when it runs from one (an installed wheel has none: ``null``). The same
-machine and checkout give the same provenance, so two identical runs still have identical
-``result.json`` files apart from ``timing``. It is read once per process (the code a process
-runs is the code it imported) and copied out.
+package runs from, when it runs from one; an installed wheel has the commit it was built from
+when it was built from a checkout (``pip install .`` from a clone; ``hatch_build.py``), else
+``null``. The same machine and checkout give the same provenance, so two identical runs still
+have identical ``result.json`` files apart from ``timing``. It is read once per process (the
+code a process runs is the code it imported) and copied out.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import functools
 import platform
 import shutil
 import subprocess
+from importlib import resources
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as dist_version
 from typing import Any
@@ -34,10 +36,11 @@ def _version(dist: str) -> str | None:
 
 
 def source_revision() -> str | None:
-    """The commit of the checkout holding the package, or None (not a checkout, no git)."""
+    """The commit of the checkout holding the package, else the commit an installed wheel was
+    built from (``_revision.txt``, written by ``hatch_build.py``), else None."""
     git = shutil.which("git")
     if git is None or not (REPO_ROOT / ".git").exists() or not (REPO_ROOT / "worlds").is_dir():
-        return None
+        return built_revision()
     try:
         done = subprocess.run(
             [git, "-C", str(REPO_ROOT), "rev-parse", "HEAD"],
@@ -50,6 +53,17 @@ def source_revision() -> str | None:
         return None
     revision = done.stdout.strip()
     return revision if done.returncode == 0 and revision else None
+
+
+def built_revision() -> str | None:
+    """The commit recorded in the wheel at build time, or None (built without git)."""
+    try:
+        text = resources.files("bullet_search").joinpath("_revision.txt").read_text("ascii")
+    except (OSError, UnicodeDecodeError):
+        return None
+    revision = text.strip()
+    is_hex = len(revision) == 40 and all(c in "0123456789abcdef" for c in revision)
+    return revision if is_hex else None
 
 
 def provenance() -> dict[str, Any]:

@@ -79,7 +79,8 @@ def test_killed_sweep_resumes_without_repeating_or_losing_runs(tmp_path, capsys)
     after_kill = ok_stamps(db)
     assert set(before) <= set(after_kill) and len(after_kill) < 20
 
-    assert main([*ARGS, "--db", str(db)]) == 0
+    loud = [a for a in ARGS if a != "--quiet"]  # -q would print the database alone
+    assert main([*loud, "--db", str(db)]) == 0
     out = capsys.readouterr().out
     assert f"ran {20 - len(after_kill)} ({20 - len(after_kill)} ok, 0 failed)" in out
     final = ok_stamps(db)
