@@ -2,7 +2,8 @@
 
 Results (tables, "run folder: ...") go to stdout with ``print``; everything else (progress,
 notices) is a ``logging`` record of the ``bullet_search`` logger, written to stderr. Levels:
-``-q`` warnings and errors only, default info, ``-v`` debug. Warnings from libraries (Python
+``-q`` warnings and errors only (and on stdout only the one line a script needs, cli/output.py),
+default info, ``-v`` debug. Warnings from libraries (Python
 ``warnings``, matplotlib, dask/distributed, OpenCV's C++ log) are kept out of the terminal
 unless ``-v`` or ``--log-level debug`` asks for them.
 """
@@ -36,7 +37,8 @@ def add_logging_options(parser: argparse.ArgumentParser) -> None:
         "-q",
         "--quiet",
         action="store_true",
-        help="only warnings and errors: no progress, no tables",
+        help="print only the one line a script needs (the run folder, the database, the file "
+        "written; a listing whole), then warnings and errors: no progress, no tables",
     )
     group.add_argument(
         "-v",

@@ -205,12 +205,16 @@ def execute(configs: list, args: argparse.Namespace, label: str = "sweep") -> An
             if todo.failed_skipped
             else ""
         )
-        if not args.quiet:
-            print(
-                f"{label}: {counted(len(configs), 'run')}, {todo.ok} already stored{skipped}; "
-                f"running {todo.total} on {where}; db {args.db}",
-                file=sys.stderr,
-            )
+        log.info(  # a notice: stderr, hidden by -q
+            "%s: %s, %d already stored%s; running %d on %s; db %s",
+            label,
+            counted(len(configs), "run"),
+            todo.ok,
+            skipped,
+            todo.total,
+            where,
+            args.db,
+        )
         bar: Progress | None = Progress(
             todo.total, label, "run", enabled=not (args.quiet or todo.total == 0), smoothing=0.05
         )

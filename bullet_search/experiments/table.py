@@ -221,10 +221,8 @@ def render(tables: Sequence[Table], fmt: str, width: int | None = None) -> str:
             notes = "\n\n".join(table.notes)
         else:
             text = text_table(table, width)
-            if table.title:
-                text = "\n".join(textwrap.wrap(table.title, width) if width else [table.title]) + (
-                    "\n" + text
-                )
+            if table.title:  # one line, as written (a terminal folds it; grep still finds it)
+                text = f"{table.title}\n{text}"
             notes = "\n".join(
                 line for n in table.notes for line in (textwrap.wrap(n, width) if width else [n])
             )

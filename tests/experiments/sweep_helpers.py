@@ -16,7 +16,7 @@ from bullet_search.simulation.result import Series, robot_metrics, team_metrics
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 EXTRA = "sweep_test_strategies:ExplodingStrategy,sweep_test_strategies:CrashingStrategy"
-TINY = ["--steps", "4", "--k", "0.05", "--quiet"]
+TINY = ["--steps", "4", "--k", "0.05", "--log-level", "warning"]  # no progress; the result line
 """Options that make every run of a test sweep take a fraction of a second on the grid."""
 
 

@@ -55,7 +55,7 @@ def test_a_failing_run_is_stored_with_its_error_and_the_rest_complete(
     code, out, err = sweep(capsys, db, "--strategies", "explode,frontier", "--seeds", "2")
     assert code == 1
     assert "ran 4 (2 ok, 2 failed)" in out
-    assert "RuntimeError: injected failure for the sweep tests" in out
+    assert "RuntimeError: injected failure for the sweep tests" in err  # a warning: stderr
     assert "Traceback" not in out + err
     with Store.open(db, readonly=True) as store:
         rows = {(r.strategy, r.seed): r for r in store.rows()}

@@ -59,7 +59,8 @@ def test_compare_rows_and_rankings_from_stored_runs(tmp_path):
     assert all(r.bullet is None and r.diff_mean is None for r in only_grid.rows)
 
 
-def test_compare_runs_both_backends_through_the_store(capsys, tmp_path):
+def test_compare_runs_both_backends_through_the_store(capsys, tmp_path, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "250")  # the tables at full width, headers on one line
     db, out = tmp_path / "s.db", tmp_path / "cmp"
     argv = [
         "compare",

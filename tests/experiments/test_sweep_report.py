@@ -95,9 +95,12 @@ def test_report_writes_figures_markdown_and_self_contained_html(capsys, tmp_path
     assert [ln.split(" | ")[2] for ln in losses] == ["ars", "frontier"]
     header = next(ln for ln in md.splitlines() if ln.startswith("| backend | N | strategy | runs"))
     cols = [c.strip() for c in header.strip("|").split("|")]
-    for ln in losses:  # every row's buckets add up to 100 % of A(τ) (to the table's rounding)
+    assert cols[-1] == "bonus"  # the grid's lane bonus, apart from the losses
+    for ln in losses:  # every row's losses add up to 100 % of A(τ) + bonus (to the rounding)
         cells = [c.strip() for c in ln.strip("|").split("|")]
-        assert sum(float(v) for v in cells[4:]) == pytest.approx(100.0, abs=0.01 * len(cols))
+        values = [float(v) for v in cells[4:]]
+        assert min(values) >= 0
+        assert sum(values[:-1]) - values[-1] == pytest.approx(100.0, abs=0.01 * len(cols))
         assert "unrun" in cols and float(cells[cols.index("unrun")]) > 50  # 4 steps of τ
     assert set(re.findall(r"!\[[^]]*\]\(([^)]+)\)", md)) == set(pngs)
     page = (out / "report.html").read_text()

@@ -100,7 +100,8 @@ def test_gui_run_prints_only_the_projects_output(tmp_path):
             text=True,
             timeout=300,
         )
-    assert quiet.returncode == 0 and (quiet.stdout, quiet.stderr) == ("", "")
+    assert quiet.returncode == 0  # -q: the run folder, and nothing from PyBullet
+    assert (quiet.stdout, quiet.stderr) == (f"{tmp_path / 'a'}\n", "")
     assert loud.returncode == 0
     assert all(line.startswith("sos/bullet: ") for line in loud.stderr.splitlines())
     assert loud.stdout.startswith("sos on world2 (bullet)") and "Mesa" not in loud.stdout
