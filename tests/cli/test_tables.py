@@ -100,8 +100,11 @@ def test_run_tables_in_each_format_agree_with_result_json(capsys, tmp_path, monk
     monkeypatch.setenv("COLUMNS", "50")
     assert main([*RUN, "--out", str(out)]) == 0
     text = capsys.readouterr().out
-    *tables_text, closing = text.splitlines()
-    assert max(map(len, tables_text)) <= 50 and closing == f"run folder: {out}"
+    title, *tables_text, closing = text.splitlines()
+    assert title.startswith("sos on world2 (grid), N = 2")  # prose: the terminal folds it
+    assert closing == f"run folder: {out}"
+    rows = [ln for ln in tables_text if not ln.startswith("where A(tau) went")]  # its title
+    assert max(map(len, rows)) <= 50 and sum(ln.lstrip().startswith("R1") for ln in rows) >= 3
     assert main([*RUN, "--out", str(out), "--format", "csv"]) == 0
     first = capsys.readouterr().out.split("\n\n")[0]
     assert first.splitlines()[0].startswith("robot,coverage % mean,coverage % std,")
