@@ -109,7 +109,14 @@ def world_figure(world: World, dpi: int = 100) -> Figure:
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
-    counts = f"{len(world.boxes)} boxes, {len(world.cylinders)} cylinders, {len(world.walls)} walls"
+    counts = ", ".join(
+        f"{n} {noun if n == 1 else plural}"
+        for n, noun, plural in (
+            (len(world.boxes), "box", "boxes"),
+            (len(world.cylinders), "cylinder", "cylinders"),
+            (len(world.walls), "wall", "walls"),
+        )
+    )
     ax.set_title(f"{world.name}: {world.width_m:g} m x {world.height_m:g} m, {counts}", fontsize=10)
     ax.legend(
         handles=[
