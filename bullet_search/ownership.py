@@ -364,6 +364,8 @@ def carries_signature(path: Path) -> bool:
             return _contains(path, MD_STAMP.encode("ascii"))
         if suffix in (".db", ".sqlite", ".sqlite3"):
             return _sqlite_store(path)
+        if suffix == ".parquet":  # pyarrow keeps the schema's metadata in the footer
+            return _contains(path, SIGNATURE.encode("ascii"))
     except OSError:
         return False
     return False
@@ -400,10 +402,19 @@ def check_owned_file(
         return path
     if carries_signature(path):
         return path
+    if path.suffix.lower() in UNSIGNED_SUFFIXES:
+        raise InputError(
+            f"{flag} {path}: exists; a {path.suffix} file carries no mark of who wrote it, so "
+            "bullet-search never replaces one: remove it yourself or give another name"
+        )
     raise InputError(
         f"{flag} {path}: exists and bullet-search did not write it; "
         "remove it yourself or give another name"
     )
+
+
+UNSIGNED_SUFFIXES = (".csv", ".json", ".txt")
+"""Formats with no place for a signature: an existing file of these is never replaced."""
 
 
 # --------------------------------------------------------------------------- temporaries

@@ -20,6 +20,7 @@ from typing import Any
 from bullet_search.errors import InputError
 from bullet_search.experiments.store import Store
 from bullet_search.metrics.losses import BUCKETS
+from bullet_search.ownership import SIGNATURE, check_owned_file
 from bullet_search.world.files import usual_mode
 
 SUFFIXES = (".csv", ".json", ".parquet")
@@ -76,6 +77,7 @@ def check_out(out: Path) -> str:
         raise InputError(f"--out {out}: folder {parent} does not exist")
     if not os.access(parent, os.W_OK):
         raise InputError(f"--out {out}: cannot write in {parent}")
+    check_owned_file(out)  # an existing file only if bullet-search provably wrote it
     if suffix == ".parquet":
         try:
             import pyarrow  # noqa: F401
@@ -138,6 +140,7 @@ def export(store: Store, out: Path, robots: bool = False) -> int:
             import pyarrow.parquet as pq
 
             table = pa.table({n: [r[n] for r in data] for n in names})
+            table = table.replace_schema_metadata({"written_by": SIGNATURE})
             pq.write_table(table, tmp)
         else:
             with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
@@ -149,6 +152,7 @@ def export(store: Store, out: Path, robots: bool = False) -> int:
                     json.dump(data, f, indent=1, allow_nan=False)
                     f.write("\n")
         usual_mode(tmp)  # 0644, not mkstemp's 0600
+        check_owned_file(out)  # still missing or ours
         os.replace(tmp, out)
     except BaseException:
         tmp.unlink(missing_ok=True)

@@ -305,3 +305,17 @@ def test_signatures_are_read_from_the_files_own_format(tmp_path, a_run):
     assert not ownership.carries_signature(yaml_file)  # only in the leading comments
     yaml_file.write_text("# a header\n# written by bullet-search\nname: w\n")
     assert ownership.carries_signature(yaml_file)
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".json"])
+def test_export_never_replaces_a_file_it_cannot_prove_it_wrote(capsys, user_tree, a_store, suffix):
+    home = home_like(user_tree)
+    mine = home / f"runs{suffix}"
+    mine.write_text("the user's own table")
+    err = refused(capsys, ["export", "--db", str(a_store), "--out", str(mine)], user_tree)
+    assert "carries no mark" in err
+    fresh = user_tree / f"fresh{suffix}"
+    assert main(["export", "--db", str(a_store), "--out", str(fresh), "-q"]) == 0
+    assert "carries no mark" in refused(
+        capsys, ["export", "--db", str(a_store), "--out", str(fresh)], user_tree
+    )
