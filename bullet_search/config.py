@@ -14,19 +14,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from bullet_search.errors import InputError
-from bullet_search.validation import check_config_values
+from bullet_search.validation import check_config_values, is_int, is_number
 
 BACKENDS = ("bullet", "grid")
-
-
-def _is_int(value: Any) -> bool:
-    """An integer that is not a bool (``True`` is not a robot count)."""
-    return isinstance(value, int) and not isinstance(value, bool)
-
-
-def _is_number(value: Any) -> bool:
-    """An int or float that is not a bool."""
-    return isinstance(value, int | float) and not isinstance(value, bool)
 
 
 def did_you_mean(key: str, choices: list[str] | tuple[str, ...]) -> str:
@@ -72,11 +62,11 @@ class RunConfig:
 
     def validate(self) -> None:
         """Raise InputError for any out-of-range value."""
-        if not _is_int(self.robots) or self.robots < 1:
+        if not is_int(self.robots) or self.robots < 1:
             raise InputError(f"--robots must be an integer >= 1, got {self.robots!r}")
-        if not _is_int(self.seed) or self.seed < 0:
+        if not is_int(self.seed) or self.seed < 0:
             raise InputError(f"--seed must be an integer >= 0, got {self.seed!r}")
-        if not (_is_number(self.k) and math.isfinite(self.k) and 0 < self.k <= 1):
+        if not (is_number(self.k) and math.isfinite(self.k) and 0 < self.k <= 1):
             raise InputError(f"--k must be in (0, 1], got {self.k!r}")
         if self.backend not in BACKENDS:
             raise InputError(
@@ -91,21 +81,21 @@ class RunConfig:
             "max_turn_rps",
         ):
             value = getattr(self, name)
-            if not (_is_number(value) and math.isfinite(value) and value > 0):
+            if not (is_number(value) and math.isfinite(value) and value > 0):
                 raise InputError(f"{name} must be a positive number, got {value!r}")
-        if not _is_int(self.physics_substeps) or self.physics_substeps < 1:
+        if not is_int(self.physics_substeps) or self.physics_substeps < 1:
             raise InputError(
                 f"physics_substeps must be an integer >= 1, got {self.physics_substeps!r}"
             )
-        if not _is_int(self.lidar_beams) or self.lidar_beams < 8:
+        if not is_int(self.lidar_beams) or self.lidar_beams < 8:
             raise InputError(f"lidar_beams must be an integer >= 8, got {self.lidar_beams!r}")
         if self.comm_range_cells is not None and not (
-            _is_number(self.comm_range_cells) and self.comm_range_cells > 0
+            is_number(self.comm_range_cells) and self.comm_range_cells > 0
         ):
             raise InputError(f"--comm-range must be positive, got {self.comm_range_cells!r}")
-        if not _is_int(self.meeting_steps) or self.meeting_steps < 0:
+        if not is_int(self.meeting_steps) or self.meeting_steps < 0:
             raise InputError(f"meeting_steps must be an integer >= 0, got {self.meeting_steps!r}")
-        if self.steps is not None and (not _is_int(self.steps) or self.steps < 1):
+        if self.steps is not None and (not is_int(self.steps) or self.steps < 1):
             raise InputError(f"--steps must be an integer >= 1, got {self.steps!r}")
         if not isinstance(self.strategy, str) or not self.strategy:
             raise InputError(f"strategy must be a name, got {self.strategy!r}")

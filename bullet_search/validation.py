@@ -72,6 +72,11 @@ def _shown(value: Any) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
+def is_int(value: Any) -> bool:
+    """An integer that is not a bool (``True`` is not a robot count)."""
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
 def is_number(value: Any) -> bool:
     """A real int or float, not a bool."""
     return isinstance(value, int | float) and not isinstance(value, bool)
