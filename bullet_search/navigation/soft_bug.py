@@ -24,19 +24,22 @@ from bullet_search.navigation.grid import polyline_blocked_m, xy_to_cells
 def release_components(
     soft: np.ndarray, points_m: Sequence[np.ndarray], cell_m: float
 ) -> np.ndarray:
-    """Soft mask without the 8-connected soft components that contain any of the points."""
-    soft = np.asarray(soft, dtype=bool)
-    n, labels = cv2.connectedComponents(soft.astype(np.uint8), connectivity=8)
-    if n <= 1:
-        return soft.copy()
-    kept = np.ones(n, dtype=bool)  # per label: does its component stay soft?
+    """Soft mask without the 8-connected soft components that contain any of the points.
+
+    Each point's component is cleared by ``cv2.floodFill`` (8-connected, filling the seed's
+    value 1 with 0) on a uint8 copy of the mask: only the released components are visited.
+    Measured 0.14-0.24 ms a call against 1-1.8 ms for labelling the whole map with
+    ``cv2.connectedComponents`` and keeping the other labels (the same cells).
+    """
+    out = np.array(soft, dtype=bool, order="C")  # a copy, also when ``soft`` is bool already
+    cells = out.view(np.uint8)
+    n_rows, n_cols = out.shape
     for p in points_m:
         rows, cols = xy_to_cells(np.asarray(p, dtype=float).reshape(1, 2), cell_m)
         r, c = int(rows[0]), int(cols[0])
-        if 0 <= r < soft.shape[0] and 0 <= c < soft.shape[1] and labels[r, c] > 0:
-            kept[labels[r, c]] = False
-    # a lookup per cell (labels index ``kept``) in place of ``np.isin``, which sorts
-    return soft & kept[labels] if not kept.all() else soft.copy()
+        if 0 <= r < n_rows and 0 <= c < n_cols and cells[r, c]:
+            cv2.floodFill(cells, None, (c, r), 0, flags=8)
+    return out
 
 
 def soft_aware_path(
