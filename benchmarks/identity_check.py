@@ -1,6 +1,7 @@
 """Behaviour identity of two checkouts: the same runs must give the same results, bit for bit.
 
     python benchmarks/identity_check.py --baseline DIR [--steps 300] [--quick]
+    python benchmarks/identity_check.py --kernels [--steps 300] [--quick]
 
 Speed work must not change what a run does. This script runs a fixed set of runs with
 ``PYTHONPATH=DIR`` (the baseline, e.g. a copy of main) and with this checkout, each checkout in
@@ -14,6 +15,10 @@ x seeds 0, 1, each for ``--steps`` steps (default 300); the design card on the g
 (``--world world2 --strategy sos``, 3 robots, full tau); and the full default bullet runs of
 sos and ars on world2 (``--quick`` leaves out the bullet runs). Exit status 1 on any
 difference (the differing keys are printed).
+
+``--kernels`` compares this checkout with itself: the pure-Python reference
+(``BULLET_SEARCH_KERNELS=0``, "before") against the compiled kernels ("after"); exit status 1
+also when the kernels are not built (the comparison would be Python against Python).
 """
 
 from __future__ import annotations
@@ -91,7 +96,15 @@ def worker(out: Path, steps: int, quick: bool) -> None:
     from bullet_search.config import RunConfig
     from bullet_search.simulation.run import run
 
-    records = []
+    import bullet_search
+
+    if (Path(bullet_search.__file__).parent / "kernels.py").is_file():
+        from bullet_search.kernels import describe
+
+        path = describe()
+    else:  # a checkout from before the kernels
+        path = "pure Python: no kernels in this checkout"
+    records: list[dict[str, Any]] = [{"kernels": path}]
     for kwargs in run_set(steps, quick):
         result = run(RunConfig(**kwargs))
         d = comparable(result)
@@ -124,23 +137,40 @@ def main() -> int:
     ap.add_argument("--baseline", type=Path, help="checkout to compare against (PYTHONPATH)")
     ap.add_argument("--steps", type=int, default=300, help="steps of the matrix runs")
     ap.add_argument("--quick", action="store_true", help="leave out the bullet runs")
+    ap.add_argument(
+        "--kernels",
+        action="store_true",
+        help="this checkout in pure Python (before) against its compiled kernels (after)",
+    )
     ap.add_argument("--worker", type=Path, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.worker is not None:
         worker(args.worker, args.steps, args.quick)
         return 0
-    if args.baseline is None:
-        ap.error("--baseline DIR is required")
+    if args.kernels == (args.baseline is not None):
+        ap.error("give either --baseline DIR or --kernels")
+    sides = (
+        [("before", HERE, "0"), ("after", HERE, "1")]
+        if args.kernels
+        else [("before", args.baseline.resolve(), None), ("after", HERE, None)]
+    )
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
-        for name, code in (("before", args.baseline.resolve()), ("after", HERE)):
+        for name, code, switch in sides:
             out = Path(tmp) / f"{name}.json"
             cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", str(out)]
             cmd += ["--steps", str(args.steps)] + (["--quick"] if args.quick else [])
             env = {**os.environ, "PYTHONPATH": str(code)}
-            print(f"{name}: PYTHONPATH={code}", flush=True)
+            if switch is not None:
+                env["BULLET_SEARCH_KERNELS"] = switch
             subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL, cwd=tmp)
-            results[name] = json.loads(out.read_text())
+            records = json.loads(out.read_text())
+            path = records.pop(0)["kernels"]
+            print(f"{name}: PYTHONPATH={code} ({path})", flush=True)
+            results[name] = records
+            if args.kernels and switch == "1" and not path.startswith("compiled"):
+                print(f"the compiled kernels are not in use ({path}): nothing to compare")
+                return 1
     before, after = results["before"], results["after"]
     bad = 0
     decide = {"before": 0.0, "after": 0.0}

@@ -1,11 +1,12 @@
 """The built wheel carries its worlds and robot: installed outside the checkout, it runs.
 
-The wheel is built from this checkout (``pip wheel``, no build isolation: hatchling comes with
-the ``test`` extra, so nothing is downloaded) and installed without dependencies into a fresh
-virtual environment that reuses this environment's installed packages through a ``.pth`` line
-(fast and offline; a ``.pth`` inside a path added that way is not processed, so this
-environment's editable install of the checkout stays invisible). Every command then runs from
-another directory with ``PYTHONPATH`` unset, so only the wheel's files can be found.
+The wheel is built from this checkout (``pip wheel``, no build isolation: setuptools, the
+build backend, comes with the ``test`` extra, so nothing is downloaded) and installed without
+dependencies into a fresh virtual environment that reuses this environment's installed
+packages through a ``.pth`` line (fast and offline; a ``.pth`` inside a path added that way is
+not processed, so this environment's editable install of the checkout stays invisible). Every
+command then runs from another directory with ``PYTHONPATH`` unset, so only the wheel's files
+can be found. A second wheel is built with ``CC=/bin/false``: no C compiler, pure Python.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import subprocess
 import sys
 import sysconfig
 import tarfile
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -33,15 +35,15 @@ def _clean_env(venv: Path) -> dict[str, str]:
     return env
 
 
-@pytest.fixture(scope="module")
-def wheel_venv(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A fresh venv outside the checkout with the freshly built wheel installed."""
-    base = tmp_path_factory.mktemp("wheel")
+def _venv_with_wheel(base: Path, env: dict[str, str] | None = None) -> Path:
+    """Build the checkout's wheel into ``base`` (``env``: the build's environment) and
+    install it into a fresh venv there that reuses this environment's packages."""
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "--no-input"]
     subprocess.run(
         [*pip, "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(base), str(REPO)],
         check=True,
         capture_output=True,
+        env=env,
     )
     (wheel,) = base.glob("bullet_search-*.whl")
     venv = base / "venv"
@@ -65,6 +67,12 @@ def wheel_venv(tmp_path_factory: pytest.TempPathFactory) -> Path:
         capture_output=True,
     )
     return venv
+
+
+@pytest.fixture(scope="module")
+def wheel_venv(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A fresh venv outside the checkout with the freshly built wheel installed."""
+    return _venv_with_wheel(tmp_path_factory.mktemp("wheel"))
 
 
 def _cli(venv: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess[str]:
@@ -142,16 +150,72 @@ def test_wheel_metadata_licence_and_citation(wheel_venv: Path, tmp_path: Path) -
     assert (REPO / "LICENSE").read_text().startswith("MIT License")
 
 
+def test_wheel_carries_the_compiled_kernels(wheel_venv: Path, tmp_path: Path) -> None:
+    """Built with this machine's C compiler: the extension is in the wheel and used."""
+    version = _cli(wheel_venv, tmp_path, "--version")
+    assert version.returncode == 0, version.stderr
+    assert version.stdout.strip() == "bullet-search 0.1.0 (compiled C kernels)"
+    off = subprocess.run(
+        [str(wheel_venv / "bin" / "bullet-search"), "--version"],
+        cwd=tmp_path,
+        env={**_clean_env(wheel_venv), "BULLET_SEARCH_KERNELS": "0"},
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert off.stdout.strip() == "bullet-search 0.1.0 (pure Python: BULLET_SEARCH_KERNELS=0)"
+
+
+def test_wheel_builds_and_runs_without_a_c_compiler(
+    tmp_path_factory: pytest.TempPathFactory, tmp_path: Path
+) -> None:
+    """``CC=/bin/false``: the build goes on without the kernels (one line on its log), the
+    wheel holds no extension, and the install runs in pure Python and says so."""
+    base = tmp_path_factory.mktemp("nocc")
+    env = {**os.environ, "CC": "/bin/false", "LDSHARED": "/bin/false"}
+    venv = _venv_with_wheel(base, env)
+    (wheel,) = base.glob("bullet_search-*.whl")
+    with zipfile.ZipFile(wheel) as archive:
+        names = archive.namelist()
+    assert not any(n.endswith((".so", ".pyd")) for n in names)
+    assert "bullet_search/data/worlds/world2.yaml" in names
+    version = _cli(venv, tmp_path, "--version")
+    assert version.stdout.strip() == (
+        "bullet-search 0.1.0 (pure Python: the C kernels were not built)"
+    ), version.stdout + version.stderr
+    out = tmp_path / "run"
+    done = _cli(
+        venv,
+        tmp_path,
+        "run",
+        "--steps",
+        "20",
+        "-q",
+        "--no-plots",
+        "--backend",
+        "grid",
+        "--world",
+        "world2",
+        "--strategy",
+        "sos",
+        "--out",
+        str(out),
+    )
+    assert done.returncode == 0, done.stderr
+    assert json.loads((out / "result.json").read_text())["steps_run"] == 20
+
+
 def test_sdist_carries_the_data_folders(tmp_path: Path) -> None:
-    from hatchling.build import build_sdist
+    from setuptools import build_meta
 
     cwd = Path.cwd()
     os.chdir(REPO)
     try:
-        name = build_sdist(str(tmp_path))
+        name = build_meta.build_sdist(str(tmp_path))
     finally:
         os.chdir(cwd)
     with tarfile.open(tmp_path / name) as tar:
         members = {m.split("/", 1)[1] for m in tar.getnames() if "/" in m}
     assert members >= SHIPPED | {"pyproject.toml", "LICENSE", "bullet_search/py.typed"}
-    assert not any(m.startswith((".venv/", "runs/")) for m in members)
+    assert members >= {"setup.py", "csrc/_kernels.c", "constraints.txt", "MANIFEST.in"}
+    assert not any(m.startswith((".venv/", "runs/")) or m.endswith(".so") for m in members)

@@ -50,7 +50,10 @@ def build_parser() -> argparse.ArgumentParser:
         prog="bullet-search",
         description="Multi-robot search by solitary robots (SOS, ARS, PRS), PyBullet and grid.",
     )
-    parser.add_argument("--version", action="version", version=f"bullet-search {__version__}")
+    from bullet_search.kernels import describe as kernels_path
+
+    version = f"bullet-search {__version__} ({kernels_path()})"
+    parser.add_argument("--version", action="version", version=version)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     from bullet_search.cli import compare as compare_cmd
     from bullet_search.cli import render as render_cmd

@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import Protocol
 
 import cv2
 import numpy as np
 
+from bullet_search import kernels
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 
 __all__ = [
@@ -25,6 +27,7 @@ __all__ = [
     "inflate",
     "polyline_blocked_m",
     "first_blocked_t",
+    "first_blocked_t_reference",
     "segment_blocked_m",
     "traverse_cells",
     "xy_to_cell",
@@ -179,7 +182,7 @@ def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cel
     return first_blocked_t(ax, ay, bx, by, blocked, False) is not None
 
 
-def first_blocked_t(
+def first_blocked_t_reference(
     px: float,
     py: float,
     qx: float,
@@ -212,6 +215,10 @@ def first_blocked_t(
     gives ``math.inf`` and none at all ``None``, both within the ``stop_t`` contract above.
     Distance Bug's long free-range rays (``bug_grid.BugGrid.free_range_xy``, up to the goal
     on a 96 x 120 m map) were 77 % of a 64-robot run's CPU walked one by one.
+
+    This is the pure-Python reference (``first_blocked_t_reference``); with the compiled
+    kernels (``bullet_search.kernels``) the name is bound to its C port, positional arguments
+    only: the same operations, 10-16 -> 0.6-0.7 us a call.
     """
     n_rows, n_cols = blocked.shape
     dx, dy = qx - px, qy - py
@@ -319,6 +326,28 @@ def first_blocked_t(
         prev = x
         if tx == inf and ty == inf and x == length:
             return None
+
+
+class _FirstBlocked(Protocol):
+    def __call__(
+        self,
+        px: float,
+        py: float,
+        qx: float,
+        qy: float,
+        blocked: np.ndarray,
+        outside_blocked: bool,
+        stop_t: float = ...,
+        max_pieces: int = ...,
+        /,
+    ) -> float | None: ...
+
+
+first_blocked_t: _FirstBlocked = first_blocked_t_reference
+"""``first_blocked_t_reference``, or its C port (positional arguments) with the kernels."""
+if kernels.compiled is not None:
+    kernels.compiled._set_reference(first_blocked_t_reference)
+    first_blocked_t = kernels.compiled.first_blocked_t
 
 
 def cells_blocked(
