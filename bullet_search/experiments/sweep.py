@@ -274,7 +274,9 @@ def check_scheduler_address(address: str) -> str:
         from distributed.comm import registry
         from distributed.comm.addressing import parse_address, parse_host_port
     except ImportError as exc:
-        raise InputError(f"--scheduler needs dask[distributed] ({exc})") from None
+        raise InputError(
+            f"--scheduler needs Dask: pip install 'bullet-search[cluster]' ({exc})"
+        ) from None
     try:
         scheme, location = parse_address(text)
         known = sorted(set(registry.backends) & NETWORK_SCHEMES)
