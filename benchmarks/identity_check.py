@@ -93,10 +93,9 @@ def comparable(result: Any) -> dict[str, Any]:
 
 def worker(out: Path, steps: int, quick: bool) -> None:
     """Run the set in this process (whatever ``bullet_search`` PYTHONPATH imports)."""
+    import bullet_search
     from bullet_search.config import RunConfig
     from bullet_search.simulation.run import run
-
-    import bullet_search
 
     if (Path(bullet_search.__file__).parent / "kernels.py").is_file():
         from bullet_search.kernels import describe
