@@ -30,6 +30,9 @@ RUNS = {
     "frontier bullet --steps 1 (fixed cost, plots)": ["--strategy", "frontier", "--steps", "1"],
     "sos bullet 16 robots (plots)": ["--strategy", "sos", "--robots", "16"],
     "sos grid --no-plots": ["--strategy", "sos", "--backend", "grid", "--no-plots"],
+    "sos grid 8 robots --no-plots": [
+        *("--strategy", "sos", "--backend", "grid", "--robots", "8", "--no-plots"),
+    ],
     "frontier grid --no-plots": ["--strategy", "frontier", "--backend", "grid", "--no-plots"],
     "ars bullet (plots)": ["--strategy", "ars"],
     "ars grid --no-plots": ["--strategy", "ars", "--backend", "grid", "--no-plots"],

@@ -11,6 +11,12 @@
  *
  *   first_blocked_t(px, py, qx, qy, blocked, outside_blocked, stop_t=inf, max_pieces=0)
  *       bullet_search.navigation.grid.first_blocked_t (positional arguments only).
+ *   segment_blocked_m(a_m, b_m, blocked, cell_m)
+ *       bullet_search.navigation.grid.segment_blocked_m (its box check, then the walk).
+ *   boundary_trace(blocked, outside_blocked, row, col, heading, left, gx, gy, d_min, limit,
+ *                  budget, sensor_range)
+ *       the loop of bullet_search.navigation.distance_bug._DistanceBug._trace_reference: one
+ *       boundary following -> (points, leave (x, y) or None, reason, d_min, steps, walked).
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
@@ -20,6 +26,7 @@
 #define COORD_LIMIT 1e15
 
 static PyObject *first_blocked_reference = NULL; /* set by _set_reference */
+static PyObject *segment_blocked_reference = NULL;
 static PyObject *hypot_func = NULL;              /* math.hypot: the reference's own length */
 
 typedef struct {
@@ -311,13 +318,40 @@ static inline int plain_coord(PyObject *o, double *v)
     return isfinite(*v) && fabs(*v) <= COORD_LIMIT;
 }
 
-static PyObject *defer(PyObject *const *args, Py_ssize_t nargs)
+/* The reference's length: math.hypot(dx, dy) on the same doubles (CPython's own algorithm,
+ * which need not round as the C library's hypot does). 0 or -1 with an exception set. */
+static int py_hypot(double dx, double dy, double *out)
 {
-    if (first_blocked_reference == NULL) {
-        PyErr_SetString(PyExc_RuntimeError, "first_blocked_t: no reference set");
+    PyObject *hx = PyFloat_FromDouble(dx), *hy = hx ? PyFloat_FromDouble(dy) : NULL;
+    if (hy == NULL) {
+        Py_XDECREF(hx);
+        return -1;
+    }
+    PyObject *hargs[2] = {hx, hy};
+    PyObject *hres = PyObject_Vectorcall(hypot_func, hargs, 2, NULL);
+    Py_DECREF(hx);
+    Py_DECREF(hy);
+    if (hres == NULL) {
+        return -1;
+    }
+    *out = PyFloat_AsDouble(hres);
+    Py_DECREF(hres);
+    return 0;
+}
+
+static PyObject *call_reference(PyObject *func, const char *name, PyObject *const *args,
+                                Py_ssize_t nargs)
+{
+    if (func == NULL) {
+        PyErr_Format(PyExc_RuntimeError, "%s: no reference set", name);
         return NULL;
     }
-    return PyObject_Vectorcall(first_blocked_reference, args, (size_t)nargs, NULL);
+    return PyObject_Vectorcall(func, args, (size_t)nargs, NULL);
+}
+
+static PyObject *defer(PyObject *const *args, Py_ssize_t nargs)
+{
+    return call_reference(first_blocked_reference, "first_blocked_t", args, nargs);
 }
 
 static PyObject *py_first_blocked_t(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
@@ -354,21 +388,10 @@ static PyObject *py_first_blocked_t(PyObject *self, PyObject *const *args, Py_ss
         PyErr_Clear();
         return defer(args, nargs);
     }
-    /* the reference's length: math.hypot(qx - px, qy - py) on the same doubles */
-    PyObject *hx = PyFloat_FromDouble(qx - px), *hy = hx ? PyFloat_FromDouble(qy - py) : NULL;
-    if (hy == NULL) {
-        Py_XDECREF(hx);
+    double length;
+    if (py_hypot(qx - px, qy - py, &length) < 0) {
         return NULL;
     }
-    PyObject *hargs[2] = {hx, hy};
-    PyObject *hres = PyObject_Vectorcall(hypot_func, hargs, 2, NULL);
-    Py_DECREF(hx);
-    Py_DECREF(hy);
-    if (hres == NULL) {
-        return NULL;
-    }
-    double length = PyFloat_AsDouble(hres);
-    Py_DECREF(hres);
     Py_buffer view;
     Grid g;
     if (!get_grid(args[4], &view, &g)) {
@@ -384,15 +407,335 @@ static PyObject *py_first_blocked_t(PyObject *self, PyObject *const *args, Py_ss
     return PyFloat_FromDouble(t);
 }
 
-static PyObject *py_set_reference(PyObject *self, PyObject *func)
+/* float(seq[i]) / cell_m as the reference computes it; 0 when not plain (error cleared). */
+static int coord_of(PyObject *seq, Py_ssize_t i, double cell_m, double *v)
+{
+    PyObject *item = PySequence_GetItem(seq, i);
+    if (item == NULL) {
+        PyErr_Clear();
+        return 0;
+    }
+    double x = PyFloat_AsDouble(item);
+    Py_DECREF(item);
+    if (x == -1.0 && PyErr_Occurred()) {
+        PyErr_Clear();
+        return 0;
+    }
+    *v = x / cell_m;
+    return isfinite(x) && isfinite(*v) && fabs(*v) <= COORD_LIMIT;
+}
+
+/* navigation/grid.py _box_has_blocked. */
+static int box_has_blocked(const Grid *g, double x0, double x1, double y0, double y1)
+{
+    long long r0 = (long long)floor(y0 - 1e-9), r1 = (long long)floor(y1 + 1e-9) + 1;
+    long long c0 = (long long)floor(x0 - 1e-9), c1 = (long long)floor(x1 + 1e-9) + 1;
+    r0 = r0 > 0 ? r0 : 0;
+    c0 = c0 > 0 ? c0 : 0;
+    r1 = r1 < g->rows ? r1 : g->rows;
+    c1 = c1 < g->cols ? c1 : g->cols;
+    return r0 < r1 && c0 < c1 && box_any(g, r0, r1, c0, c1);
+}
+
+static PyObject *py_segment_blocked_m(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     (void)self;
-    if (!PyCallable_Check(func)) {
-        PyErr_SetString(PyExc_TypeError, "_set_reference: a callable is needed");
+    PyObject *ref = segment_blocked_reference;
+    if (nargs != 4) {
+        return call_reference(ref, "segment_blocked_m", args, nargs);
+    }
+    double cell_m = PyFloat_AsDouble(args[3]);
+    if (cell_m == -1.0 && PyErr_Occurred()) {
+        PyErr_Clear();
+        return call_reference(ref, "segment_blocked_m", args, nargs);
+    }
+    double ax, ay, bx, by;
+    if (cell_m == 0.0 || !isfinite(cell_m) || !coord_of(args[0], 0, cell_m, &ax)
+        || !coord_of(args[0], 1, cell_m, &ay) || !coord_of(args[1], 0, cell_m, &bx)
+        || !coord_of(args[1], 1, cell_m, &by)) {
+        return call_reference(ref, "segment_blocked_m", args, nargs);
+    }
+    Py_buffer view;
+    Grid g;
+    if (!get_grid(args[2], &view, &g)) {
+        return call_reference(ref, "segment_blocked_m", args, nargs);
+    }
+    /* min / max as Python's: the first argument unless the second is smaller (larger) */
+    double xlo = bx < ax ? bx : ax, xhi = bx > ax ? bx : ax;
+    double ylo = by < ay ? by : ay, yhi = by > ay ? by : ay;
+    int blocked = 0;
+    if (box_has_blocked(&g, xlo, xhi, ylo, yhi)) {
+        double length, t = 0.0;
+        if (py_hypot(bx - ax, by - ay, &length) < 0) {
+            PyBuffer_Release(&view);
+            return NULL;
+        }
+        blocked = first_blocked(&g, ax, ay, bx, by, length, 0, INFINITY, 0, &t) == ANSWER_T;
+    }
+    PyBuffer_Release(&view);
+    return PyBool_FromLong(blocked);
+}
+
+/* ---- Distance Bug's boundary following (navigation/distance_bug.py) ------------------- */
+
+static const int DIRS[8][2] = {{0, 1}, {1, 1}, {1, 0}, {1, -1}, {0, -1}, {-1, -1}, {-1, 0}, {-1, 1}};
+static const int ORDER_LEFT[8] = {2, 1, 0, -1, -2, -3, 4, 3};
+static const int ORDER_RIGHT[8] = {-2, -1, 0, 1, 2, 3, 4, -3};
+static const double NEAR_F[3] = {0.35, 0.7, 1.0};
+#define BUG_EPS 1e-9
+
+/* BugGrid.cell_blocked */
+static inline int bug_blocked(const Grid *g, long long r, long long c, int outside_blocked)
+{
+    if (0 <= r && r < g->rows && 0 <= c && c < g->cols) {
+        return cell_set(g, r, c);
+    }
+    return outside_blocked;
+}
+
+static inline long long floor_ll(double v) { return (long long)floor(v); }
+
+/* _next_heading: -1 when enclosed */
+static int next_heading(const Grid *g, int ob, long long row, long long col, int heading,
+                        const int *order)
+{
+    for (int i = 0; i < 8; i++) {
+        int k = ((heading + order[i]) % 8 + 8) % 8;
+        int dr = DIRS[k][0], dc = DIRS[k][1];
+        if (bug_blocked(g, row + dr, col + dc, ob)) {
+            continue;
+        }
+        if (dr && dc && (bug_blocked(g, row + dr, col, ob) || bug_blocked(g, row, col + dc, ob))) {
+            continue;
+        }
+        return k;
+    }
+    return -1;
+}
+
+/* BugGrid.free_range_xy; 0 or -1 with an exception set. */
+static int free_range_xy(const Grid *g, int ob, double px, double py, double gx, double gy,
+                         double max_len, double enough, double *out)
+{
+    double dx = gx - px, dy = gy - py;
+    double dist = hypot(dx, dy); /* np.hypot: the C library's */
+    double length = dist < max_len ? dist : max_len;
+    if (length <= BUG_EPS) {
+        *out = 0.0;
+        return 0;
+    }
+    double scale = length / dist;
+    double qx = px + dx * scale, qy = py + dy * scale, seg, t = 0.0;
+    if (py_hypot(qx - px, qy - py, &seg) < 0) {
+        return -1;
+    }
+    int answer = first_blocked(g, px, py, qx, qy, seg, ob, enough, 64 /* LONG_WALK_PIECES */, &t);
+    if (answer == ANSWER_NONE) {
+        *out = length;
+    }
+    else if (t == INFINITY) {
+        *out = INFINITY;
+    }
+    else {
+        double v = t - 1e-6;
+        *out = v > 0.0 ? v : 0.0;
+    }
+    return 0;
+}
+
+/* The states (row, col, heading) one following has been in: open addressing, grown at half. */
+typedef struct {
+    long long r, c;
+    int h; /* -1: empty */
+} State;
+
+typedef struct {
+    State *slots;
+    size_t cap, n;
+} Seen;
+
+static inline size_t state_hash(long long r, long long c, int h)
+{
+    unsigned long long x = (unsigned long long)r * 0x9E3779B97F4A7C15ULL;
+    x ^= (unsigned long long)c * 0xC2B2AE3D27D4EB4FULL + (unsigned long long)h;
+    x ^= x >> 29;
+    x *= 0xBF58476D1CE4E5B9ULL;
+    return (size_t)(x ^ (x >> 32));
+}
+
+/* 1: added, 0: was there, -1: no memory */
+static int seen_add(Seen *S, long long r, long long c, int h)
+{
+    if (2 * (S->n + 1) > S->cap) {
+        size_t cap = S->cap ? 2 * S->cap : 256;
+        State *slots = PyMem_Malloc(cap * sizeof(State));
+        if (slots == NULL) {
+            return -1;
+        }
+        for (size_t i = 0; i < cap; i++) {
+            slots[i].h = -1;
+        }
+        for (size_t i = 0; i < S->cap; i++) {
+            if (S->slots[i].h >= 0) {
+                size_t j = state_hash(S->slots[i].r, S->slots[i].c, S->slots[i].h) & (cap - 1);
+                while (slots[j].h >= 0) {
+                    j = (j + 1) & (cap - 1);
+                }
+                slots[j] = S->slots[i];
+            }
+        }
+        PyMem_Free(S->slots);
+        S->slots = slots;
+        S->cap = cap;
+    }
+    size_t j = state_hash(r, c, h) & (S->cap - 1);
+    while (S->slots[j].h >= 0) {
+        if (S->slots[j].r == r && S->slots[j].c == c && S->slots[j].h == h) {
+            return 0;
+        }
+        j = (j + 1) & (S->cap - 1);
+    }
+    S->slots[j].r = r;
+    S->slots[j].c = c;
+    S->slots[j].h = h;
+    S->n++;
+    return 1;
+}
+
+static PyObject *trace_result(PyObject *points, PyObject *leave, const char *reason,
+                              double d_min, long long steps, double walked)
+{
+    PyObject *out = Py_BuildValue("(OOsdLd)", points, leave, reason, d_min, steps, walked);
+    Py_DECREF(points);
+    Py_DECREF(leave);
+    return out;
+}
+
+static PyObject *py_boundary_trace(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *blocked_obj;
+    int ob, left;
+    long long row, col, limit;
+    int heading;
+    double gx, gy, d_min, budget, sensor_range;
+    if (!PyArg_ParseTuple(args, "OpLLipdddLdd", &blocked_obj, &ob, &row, &col, &heading, &left,
+                          &gx, &gy, &d_min, &limit, &budget, &sensor_range)) {
         return NULL;
     }
-    Py_INCREF(func);
-    Py_XSETREF(first_blocked_reference, func);
+    Py_buffer view;
+    Grid g;
+    if (!get_grid(blocked_obj, &view, &g)) {
+        PyErr_SetString(PyExc_TypeError, "boundary_trace: a 2-d array of bool or integer cells");
+        return NULL;
+    }
+    const int *order = left ? ORDER_LEFT : ORDER_RIGHT;
+    int bounded = budget != INFINITY;
+    double walked = 0.0, diagonal = sqrt(2.0);
+    Seen seen = {NULL, 0, 0};
+    PyObject *points = PyList_New(0), *leave = NULL;
+    const char *reason = "limit";
+    long long step, steps = limit;
+    if (points == NULL) {
+        goto fail;
+    }
+    for (step = 1; step <= limit; step++) {
+        int k = next_heading(&g, ob, row, col, heading, order);
+        if (k < 0) {
+            reason = "enclosed";
+            steps = step;
+            break;
+        }
+        row += DIRS[k][0];
+        col += DIRS[k][1];
+        heading = k;
+        if (bounded) {
+            walked += k % 2 ? diagonal : 1.0;
+            if (walked > budget) {
+                reason = "length";
+                steps = step;
+                break;
+            }
+        }
+        int added = seen_add(&seen, row, col, heading);
+        if (added < 0) {
+            PyErr_NoMemory();
+            goto fail;
+        }
+        if (added == 0) {
+            reason = "unreachable";
+            steps = step;
+            break;
+        }
+        double x = (double)col + 0.5, y = (double)row + 0.5;
+        PyObject *pt = Py_BuildValue("(dd)", x, y);
+        if (pt == NULL || PyList_Append(points, pt) < 0) {
+            Py_XDECREF(pt);
+            goto fail;
+        }
+        Py_DECREF(pt);
+        double d = hypot(gx - x, gy - y); /* np.hypot */
+        d_min = d < d_min ? d : d_min;
+        if (d > 1.0) {
+            double ux = (gx - x) / d, uy = (gy - y) / d;
+            int near = 0;
+            for (int i = 0; i < 3 && !near; i++) {
+                double s = NEAR_F[i];
+                near = bug_blocked(&g, floor_ll(y + s * uy), floor_ll(x + s * ux), ob);
+            }
+            if (near) {
+                continue;
+            }
+        }
+        double a = d - BUG_EPS, b = d - d_min + 1.0;
+        double enough = (b < a ? b : a) + 1e-5;
+        double max_len = d < sensor_range ? d : sensor_range, free;
+        if (free_range_xy(&g, ob, x, y, gx, gy, max_len, enough, &free) < 0) {
+            goto fail;
+        }
+        if (free == INFINITY || free >= d - BUG_EPS || d - free <= d_min - 1.0) {
+            leave = Py_BuildValue("(dd)", x, y);
+            if (leave == NULL) {
+                goto fail;
+            }
+            reason = "leave";
+            steps = step;
+            break;
+        }
+    }
+    PyMem_Free(seen.slots);
+    PyBuffer_Release(&view);
+    if (leave == NULL) {
+        leave = Py_NewRef(Py_None);
+    }
+    return trace_result(points, leave, reason, d_min, steps, walked);
+fail:
+    PyMem_Free(seen.slots);
+    PyBuffer_Release(&view);
+    Py_XDECREF(points);
+    return NULL;
+}
+
+static PyObject *py_set_reference(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    (void)self;
+    if (nargs != 2 || !PyUnicode_Check(args[0]) || !PyCallable_Check(args[1])) {
+        PyErr_SetString(PyExc_TypeError, "_set_reference(name, function)");
+        return NULL;
+    }
+    PyObject **slot = NULL;
+    if (PyUnicode_CompareWithASCIIString(args[0], "first_blocked_t") == 0) {
+        slot = &first_blocked_reference;
+    }
+    else if (PyUnicode_CompareWithASCIIString(args[0], "segment_blocked_m") == 0) {
+        slot = &segment_blocked_reference;
+    }
+    else {
+        PyErr_SetString(PyExc_ValueError, "_set_reference: no such kernel");
+        return NULL;
+    }
+    Py_INCREF(args[1]);
+    Py_XSETREF(*slot, args[1]);
     Py_RETURN_NONE;
 }
 
@@ -401,14 +744,24 @@ static PyMethodDef methods[] = {
      "first_blocked_t(px, py, qx, qy, blocked, outside_blocked, stop_t=inf, max_pieces=0)\n"
      "--\n\n"
      "bullet_search.navigation.grid.first_blocked_t, compiled (positional arguments)."},
-    {"_set_reference", py_set_reference, METH_O,
-     "The pure-Python first_blocked_t, called for inputs this kernel does not handle."},
+    {"segment_blocked_m", (PyCFunction)(void (*)(void))py_segment_blocked_m, METH_FASTCALL,
+     "segment_blocked_m(a_m, b_m, blocked, cell_m)\n--\n\n"
+     "bullet_search.navigation.grid.segment_blocked_m, compiled (positional arguments)."},
+    {"boundary_trace", py_boundary_trace, METH_VARARGS,
+     "boundary_trace(blocked, outside_blocked, row, col, heading, left, gx, gy, d_min, limit, "
+     "budget, sensor_range)\n--\n\n"
+     "Distance Bug's boundary following, compiled: (points, leave, reason, d_min, steps, "
+     "walked)."},
+    {"_set_reference", (PyCFunction)(void (*)(void))py_set_reference, METH_FASTCALL,
+     "_set_reference(name, function): the pure-Python function a kernel hands the inputs "
+     "it does not handle to."},
     {NULL, NULL, 0, NULL},
 };
 
 static struct PyModuleDef module = {
     PyModuleDef_HEAD_INIT, "_kernels",
     "Compiled kernels of bullet-search; pure-Python references in the package.", -1, methods,
+    NULL, NULL, NULL, NULL,
 };
 
 PyMODINIT_FUNC PyInit__kernels(void)

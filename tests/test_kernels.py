@@ -21,7 +21,12 @@ import pytest
 
 from bullet_search import kernels
 from bullet_search.maps.cells import UNKNOWN
-from bullet_search.navigation.grid import first_blocked_t, first_blocked_t_reference, xy_to_cells
+from bullet_search.navigation.grid import (
+    first_blocked_t,
+    first_blocked_t_reference,
+    segment_blocked_m_reference,
+    xy_to_cells,
+)
 from bullet_search.navigation.soft_bug import release_components
 from bullet_search.strategies.sos.extent import known_sides, sides_of
 
@@ -61,7 +66,7 @@ def test_first_blocked_t_port_equals_the_reference(seed: int) -> None:
     """Every argument form (6, 7, 8 arguments), inside and outside the grid, zero-length,
     axis-parallel and integer-cornered segments, early stops and array hand-overs."""
     ext = _extension()
-    ext._set_reference(first_blocked_t_reference)
+    ext._set_reference("first_blocked_t", first_blocked_t_reference)
     rng = np.random.default_rng(seed)
     answers = {"none": 0, "t": 0, "inf": 0}
     for trial in range(120):
@@ -92,7 +97,7 @@ def test_first_blocked_t_port_hands_what_it_does_not_handle_to_the_reference() -
     """Masks of floats, of the wrong rank or not arrays, and non-finite points: the
     reference's answer or the reference's own error."""
     ext = _extension()
-    ext._set_reference(first_blocked_t_reference)
+    ext._set_reference("first_blocked_t", first_blocked_t_reference)
     grid = np.zeros((4, 4))
     grid[1, 2] = 1.0
     assert ext.first_blocked_t(0.5, 1.5, 3.5, 1.5, grid, False) == 1.5  # float cells
@@ -103,6 +108,77 @@ def test_first_blocked_t_port_hands_what_it_does_not_handle_to_the_reference() -
     with pytest.raises(AttributeError):
         ext.first_blocked_t(0.5, 0.5, 2.5, 1.5, [[0, 1], [1, 0]], False)
     assert first_blocked_t(0.5, 1.5, 3.5, 1.5, grid.astype(bool), False) == 1.5
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_segment_blocked_m_port_equals_the_reference(seed: int) -> None:
+    """Points as arrays and as tuples, several cell sizes, segments in and beyond the grid."""
+    ext = _extension()
+    ext._set_reference("segment_blocked_m", segment_blocked_m_reference)
+    rng = np.random.default_rng(10 + seed)
+    verdicts = []
+    for trial in range(150):
+        blocked = _masks(rng, trial)
+        cell_m = float(rng.choice([0.05, 0.1, 0.5, 1.0]))
+        size_m = max(blocked.shape) * cell_m
+        for k in range(150):
+            a = rng.uniform(-3.0, size_m + 3.0, 2)
+            b = a + rng.normal(0.0, float(rng.choice([0.1, 1.0, 10.0])), 2)
+            if k % 9 == 0:
+                b = a.copy()
+            points = (tuple(a.tolist()), tuple(b.tolist())) if k % 7 == 0 else (a, b)
+            want = segment_blocked_m_reference(*points, blocked, cell_m)
+            assert ext.segment_blocked_m(*points, blocked, cell_m) is want, (points, cell_m)
+            verdicts.append(want)
+    assert 0.05 < np.mean(verdicts) < 0.95  # both verdicts exercised, thousands of each
+    with pytest.raises(ZeroDivisionError):  # the reference's own error
+        ext.segment_blocked_m((0.0, 0.0), (1.0, 1.0), np.zeros((3, 3), bool), 0.0)
+    assert ext.segment_blocked_m(("0.05", 0.05), (0.25, 0.05), np.ones((3, 3)), 0.1)
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_boundary_trace_port_equals_the_reference(seed: int) -> None:
+    """Distance Bug's boundary following on random maps: every field of the outcome (points,
+    leave point, reason, d_min, steps, walked), both sides, with and without a budget, a
+    sensor range and blocked outside cells."""
+    from bullet_search.navigation.bug_grid import BugGrid
+    from bullet_search.navigation.distance_bug import _DistanceBug
+
+    _extension()
+    if kernels.compiled is None:
+        pytest.skip("this process runs the reference (BULLET_SEARCH_KERNELS=0)")
+    rng = np.random.default_rng(20 + seed)
+    reasons: dict[str, int] = {}
+    for trial in range(150):
+        blocked = _masks(rng, trial).astype(bool)
+        if trial % 3 == 0:  # blobs: boundaries worth following
+            blocked = cv2.dilate(blocked.view(np.uint8), np.ones((3, 3), np.uint8)).view(bool)
+        grid = BugGrid(blocked, outside_blocked=trial % 4 == 0)
+        rows, cols = blocked.shape
+        for k in range(20):
+            goal = rng.uniform(-3.0, max(rows, cols) + 3.0, 2)
+            sensor = float(rng.choice([math.inf, 3.0, 12.0]))
+            bug = _DistanceBug(grid, goal, sensor, 0.5, 30, "auto")
+            cell = (int(rng.integers(-1, rows + 1)), int(rng.integers(-1, cols + 1)))
+            side = "left" if k % 2 else "right"
+            limit = int(rng.choice([0, 5, 60, 400]))
+            budget = float(rng.choice([math.inf, 4.0, 25.0]))
+            d_min = float(rng.uniform(0.0, 40.0))
+            want = bug._trace_reference(cell, side, d_min, limit, budget)
+            got = bug._trace(cell, side, d_min, limit, budget)
+            assert got.points == want.points, (trial, k)
+            assert (got.reason, got.d_min, got.steps, got.walked) == (
+                want.reason,
+                want.d_min,
+                want.steps,
+                want.walked,
+            ), (trial, k)
+            if want.leave is None:
+                assert got.leave is None
+            else:
+                assert got.leave is not None and got.leave.tolist() == want.leave.tolist()
+            reasons[want.reason] = reasons.get(want.reason, 0) + 1
+    assert set(reasons) == {"leave", "enclosed", "unreachable", "length", "limit"}, reasons
 
 
 def _release_by_labels(soft: np.ndarray, points_m: list, cell_m: float) -> np.ndarray:

@@ -184,25 +184,15 @@ def test_wheel_builds_and_runs_without_a_c_compiler(
         "bullet-search 0.1.0 (pure Python: the C kernels were not built)"
     ), version.stdout + version.stderr
     out = tmp_path / "run"
-    done = _cli(
-        venv,
-        tmp_path,
-        "run",
-        "--steps",
-        "20",
-        "-q",
-        "--no-plots",
-        "--backend",
-        "grid",
-        "--world",
-        "world2",
-        "--strategy",
-        "sos",
-        "--out",
-        str(out),
-    )
+    args = ["--steps", "20", "--no-plots", "--backend", "grid", "--world", "world2"]
+    args += ["--strategy", "sos"]
+    done = _cli(venv, tmp_path, "run", *args, "-q", "--out", str(out))
     assert done.returncode == 0, done.stderr
     assert json.loads((out / "result.json").read_text())["steps_run"] == 20
+    debug = _cli(venv, tmp_path, "run", *args, "-v", "--out", str(tmp_path / "run-v"))
+    assert debug.returncode == 0, debug.stderr
+    said = [ln for ln in debug.stderr.splitlines() if "compiled kernels not available" in ln]
+    assert len(said) == 1, debug.stderr[-2000:]  # one debug line names the pure-Python path
 
 
 def test_sdist_carries_the_data_folders(tmp_path: Path) -> None:

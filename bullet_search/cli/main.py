@@ -45,15 +45,25 @@ def one_line(text: object) -> str:
     return first + (f" (and {len(lines) - 1} more lines)" if len(lines) > 1 else "")
 
 
+class VersionAction(argparse.Action):
+    """``--version``: the version and which path the kernels took (``bullet_search.kernels``),
+    imported only when asked, so the kernels' debug line reaches a configured log."""
+
+    def __call__(self, parser: argparse.ArgumentParser, *_: Any) -> NoReturn:
+        from bullet_search.kernels import describe
+
+        print(f"bullet-search {__version__} ({describe()})")
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
         prog="bullet-search",
         description="Multi-robot search by solitary robots (SOS, ARS, PRS), PyBullet and grid.",
     )
-    from bullet_search.kernels import describe as kernels_path
-
-    version = f"bullet-search {__version__} ({kernels_path()})"
-    parser.add_argument("--version", action="version", version=version)
+    parser.add_argument(
+        "--version", action=VersionAction, nargs=0, help="show the version and the kernels' path"
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     from bullet_search.cli import compare as compare_cmd
     from bullet_search.cli import render as render_cmd

@@ -36,6 +36,7 @@ from typing import Literal
 import cv2
 import numpy as np
 
+from bullet_search import kernels
 from bullet_search.navigation.bug_grid import (
     BugGrid,
     cell_centre,
@@ -152,7 +153,26 @@ class _DistanceBug:
         self, cell: tuple[int, int], side: str, d_min: float, limit: int, budget: float = math.inf
     ) -> _Trace:
         """One boundary following; ``budget``: the path length (cells) it may add before it is
-        given up (reason ``"length"``; the boundary moves are 1 or sqrt 2 cells each)."""
+        given up (reason ``"length"``; the boundary moves are 1 or sqrt 2 cells each).
+
+        ``_trace_reference``, or with the compiled kernels (``bullet_search.kernels``) its loop
+        in C: the same moves, distances and leave test on the same doubles."""
+        if kernels.compiled is None:
+            return self._trace_reference(cell, side, d_min, limit, budget)
+        heading = self._initial_heading(cell, side)
+        g = self.grid
+        points, leave, reason, d_min, steps, walked = kernels.compiled.boundary_trace(
+            g.blocked, g.outside_blocked, cell[0], cell[1], heading, side == "left",
+            self._gx, self._gy, d_min, limit, budget, self.sensor_range,
+        )  # fmt: skip
+        return _Trace(
+            points, None if leave is None else np.array(leave), reason, d_min, steps, walked
+        )
+
+    def _trace_reference(
+        self, cell: tuple[int, int], side: str, d_min: float, limit: int, budget: float = math.inf
+    ) -> _Trace:
+        """``_trace`` in pure Python (the reference of the C port)."""
         heading = self._initial_heading(cell, side)
         bounded = budget != math.inf
         walked = 0.0

@@ -29,6 +29,7 @@ __all__ = [
     "first_blocked_t",
     "first_blocked_t_reference",
     "segment_blocked_m",
+    "segment_blocked_m_reference",
     "traverse_cells",
     "xy_to_cell",
     "xy_to_cells",
@@ -167,13 +168,18 @@ def _crossings(a: float, b: float, u: float) -> np.ndarray | None:
     return (np.arange(first, stop) - a) / u
 
 
-def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
+def segment_blocked_m_reference(
+    a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cell_m: float
+) -> bool:
     """True when the segment a-b (metres) passes through a blocked cell of the grid.
 
     First the segment's bounding box of cells (a hair wider than the segment): with no blocked
     cell in it, the segment cannot pass through one and the exact traversal is skipped. The
     traversal itself is ``first_blocked_t``: the cells of ``traverse_cells`` in order, stopping
     at the first blocked one (no arrays built; most calls are short).
+
+    The pure-Python reference; ``segment_blocked_m`` is its C port with the compiled kernels
+    (``bullet_search.kernels``; measured ~ 15-20 -> ~ 1 us a call).
     """
     ax, ay = float(a_m[0]) / cell_m, float(a_m[1]) / cell_m
     bx, by = float(b_m[0]) / cell_m, float(b_m[1]) / cell_m
@@ -343,11 +349,21 @@ class _FirstBlocked(Protocol):
     ) -> float | None: ...
 
 
+class _SegmentBlocked(Protocol):
+    def __call__(
+        self, a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cell_m: float, /
+    ) -> bool: ...
+
+
 first_blocked_t: _FirstBlocked = first_blocked_t_reference
 """``first_blocked_t_reference``, or its C port (positional arguments) with the kernels."""
+segment_blocked_m: _SegmentBlocked = segment_blocked_m_reference
+"""``segment_blocked_m_reference``, or its C port (positional arguments) with the kernels."""
 if kernels.compiled is not None:
-    kernels.compiled._set_reference(first_blocked_t_reference)
+    kernels.compiled._set_reference("first_blocked_t", first_blocked_t_reference)
+    kernels.compiled._set_reference("segment_blocked_m", segment_blocked_m_reference)
     first_blocked_t = kernels.compiled.first_blocked_t
+    segment_blocked_m = kernels.compiled.segment_blocked_m
 
 
 def cells_blocked(
