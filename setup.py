@@ -69,9 +69,10 @@ class BuildPyWithData(build_py):
         for name in DATA_FOLDERS:
             source = HERE / name
             target = Path(self.build_lib) / "bullet_search" / "data" / name
-            if target.exists():
-                shutil.rmtree(target)
-            shutil.copytree(source, target, ignore=shutil.ignore_patterns("__pycache__"))
+            shutil.rmtree(target, ignore_errors=True)  # no stale file from an earlier build
+            shutil.copytree(
+                source, target, ignore=shutil.ignore_patterns("__pycache__"), dirs_exist_ok=True
+            )
 
 
 setup(
