@@ -144,9 +144,7 @@ def test_boundary_trace_port_equals_the_reference(seed: int) -> None:
     from bullet_search.navigation.bug_grid import BugGrid
     from bullet_search.navigation.distance_bug import _DistanceBug
 
-    _extension()
-    if kernels.compiled is None:
-        pytest.skip("this process runs the reference (BULLET_SEARCH_KERNELS=0)")
+    ext = _extension()
     rng = np.random.default_rng(20 + seed)
     reasons: dict[str, int] = {}
     for trial in range(150):
@@ -165,7 +163,9 @@ def test_boundary_trace_port_equals_the_reference(seed: int) -> None:
             budget = float(rng.choice([math.inf, 4.0, 25.0]))
             d_min = float(rng.uniform(0.0, 40.0))
             want = bug._trace_reference(cell, side, d_min, limit, budget)
-            got = bug._trace(cell, side, d_min, limit, budget)
+            with pytest.MonkeyPatch.context() as mp:  # the port, also under KERNELS=0
+                mp.setattr(kernels, "compiled", ext)
+                got = bug._trace(cell, side, d_min, limit, budget)
             assert got.points == want.points, (trial, k)
             assert (got.reason, got.d_min, got.steps, got.walked) == (
                 want.reason,
