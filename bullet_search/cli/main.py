@@ -106,12 +106,25 @@ INPUT_ERROR_LIMIT = 4000
 quoted): it is printed whole up to this length, so a list of valid keys is never cut."""
 
 
+class VersionAction(argparse.Action):
+    """``--version``: the version and which path the kernels took (``bullet_search.kernels``),
+    imported only when asked, so the kernels' debug line reaches a configured log."""
+
+    def __call__(self, parser: argparse.ArgumentParser, *_: Any) -> NoReturn:
+        from bullet_search.kernels import describe
+
+        print(f"bullet-search {__version__} ({describe()})")
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(
         prog="bullet-search",
         description="Multi-robot search by solitary robots (SOS, ARS, PRS), PyBullet and grid.",
     )
-    parser.add_argument("--version", action="version", version=f"bullet-search {__version__}")
+    parser.add_argument(
+        "--version", action=VersionAction, nargs=0, help="show the version and the kernels' path"
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     from bullet_search.cli import compare as compare_cmd
     from bullet_search.cli import export as export_cmd

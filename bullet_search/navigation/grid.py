@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import Protocol
 
 import cv2
 import numpy as np
 
+from bullet_search import kernels
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 
 __all__ = [
@@ -25,7 +27,9 @@ __all__ = [
     "inflate",
     "polyline_blocked_m",
     "first_blocked_t",
+    "first_blocked_t_reference",
     "segment_blocked_m",
+    "segment_blocked_m_reference",
     "traverse_cells",
     "xy_to_cell",
     "xy_to_cells",
@@ -164,13 +168,18 @@ def _crossings(a: float, b: float, u: float) -> np.ndarray | None:
     return (np.arange(first, stop) - a) / u
 
 
-def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cell_m: float) -> bool:
+def segment_blocked_m_reference(
+    a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cell_m: float
+) -> bool:
     """True when the segment a-b (metres) passes through a blocked cell of the grid.
 
     First the segment's bounding box of cells (a hair wider than the segment): with no blocked
     cell in it, the segment cannot pass through one and the exact traversal is skipped. The
     traversal itself is ``first_blocked_t``: the cells of ``traverse_cells`` in order, stopping
     at the first blocked one (no arrays built; most calls are short).
+
+    The pure-Python reference; ``segment_blocked_m`` is its C port with the compiled kernels
+    (``bullet_search.kernels``; measured ~ 15-20 -> ~ 1 us a call).
     """
     ax, ay = float(a_m[0]) / cell_m, float(a_m[1]) / cell_m
     bx, by = float(b_m[0]) / cell_m, float(b_m[1]) / cell_m
@@ -179,7 +188,7 @@ def segment_blocked_m(a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cel
     return first_blocked_t(ax, ay, bx, by, blocked, False) is not None
 
 
-def first_blocked_t(
+def first_blocked_t_reference(
     px: float,
     py: float,
     qx: float,
@@ -212,6 +221,10 @@ def first_blocked_t(
     gives ``math.inf`` and none at all ``None``, both within the ``stop_t`` contract above.
     Distance Bug's long free-range rays (``bug_grid.BugGrid.free_range_xy``, up to the goal
     on a 96 x 120 m map) were 77 % of a 64-robot run's CPU walked one by one.
+
+    This is the pure-Python reference (``first_blocked_t_reference``); with the compiled
+    kernels (``bullet_search.kernels``) the name is bound to its C port, positional arguments
+    only: the same operations, 10-16 -> 0.6-0.7 us a call.
     """
     n_rows, n_cols = blocked.shape
     dx, dy = qx - px, qy - py
@@ -319,6 +332,38 @@ def first_blocked_t(
         prev = x
         if tx == inf and ty == inf and x == length:
             return None
+
+
+class _FirstBlocked(Protocol):
+    def __call__(
+        self,
+        px: float,
+        py: float,
+        qx: float,
+        qy: float,
+        blocked: np.ndarray,
+        outside_blocked: bool,
+        stop_t: float = ...,
+        max_pieces: int = ...,
+        /,
+    ) -> float | None: ...
+
+
+class _SegmentBlocked(Protocol):
+    def __call__(
+        self, a_m: np.ndarray, b_m: np.ndarray, blocked: np.ndarray, cell_m: float, /
+    ) -> bool: ...
+
+
+first_blocked_t: _FirstBlocked = first_blocked_t_reference
+"""``first_blocked_t_reference``, or its C port (positional arguments) with the kernels."""
+segment_blocked_m: _SegmentBlocked = segment_blocked_m_reference
+"""``segment_blocked_m_reference``, or its C port (positional arguments) with the kernels."""
+if kernels.compiled is not None:
+    kernels.compiled._set_reference("first_blocked_t", first_blocked_t_reference)
+    kernels.compiled._set_reference("segment_blocked_m", segment_blocked_m_reference)
+    first_blocked_t = kernels.compiled.first_blocked_t
+    segment_blocked_m = kernels.compiled.segment_blocked_m
 
 
 def cells_blocked(

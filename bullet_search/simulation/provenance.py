@@ -3,7 +3,7 @@
 Versions are read from the installed distributions' metadata (nothing is imported, so a grid
 run never loads pybullet). The source revision is ``git rev-parse HEAD`` of the checkout the
 package runs from, when it runs from one; an installed wheel has the commit it was built from
-when it was built from a checkout (``pip install .`` from a clone; ``hatch_build.py``), else
+when it was built from a checkout (``pip install .`` from a clone; ``setup.py``'s build step), else
 ``null``. The same machine and checkout give the same provenance, so two identical runs still
 have identical ``result.json`` files apart from ``timing``. It is read once per process (the
 code a process runs is the code it imported) and copied out.
@@ -37,7 +37,7 @@ def _version(dist: str) -> str | None:
 
 def source_revision() -> str | None:
     """The commit of the checkout holding the package, else the commit an installed wheel was
-    built from (``_revision.txt``, written by ``hatch_build.py``), else None."""
+    built from (``_revision.txt``, written by ``setup.py``'s build step), else None."""
     git = shutil.which("git")
     if git is None or not (REPO_ROOT / ".git").exists() or not (REPO_ROOT / "worlds").is_dir():
         return built_revision()
