@@ -2,7 +2,7 @@
 
 In the repository both folders sit at the top, beside the package. A built wheel carries them
 inside the package as ``bullet_search/data/worlds`` and ``bullet_search/data/urdf`` (the build
-backend's include mapping in ``pyproject.toml``), found here with ``importlib.resources``; an
+build step in ``setup.py``), found here with ``importlib.resources``; an
 editable install or a checkout on ``PYTHONPATH`` has no ``data/`` and uses the repository's
 folders. ``asset(...)`` names a missing file in one line instead of a raw ``FileNotFoundError``.
 """
@@ -24,7 +24,9 @@ def data_dir(name: str) -> Path:
     An installed wheel keeps its files on disk, so the resource is a real folder (a package
     imported from a zip archive is not supported: its data files are reported missing).
     """
-    packaged = files("bullet_search").joinpath("data", name)
+    # one segment at a time: an editable install's namespace path (a leftover
+    # site-packages/bullet_search/ beside the checkout) joins one name per call
+    packaged = files("bullet_search").joinpath("data").joinpath(name)
     if isinstance(packaged, Path) and packaged.is_dir():
         return packaged
     return REPO_ROOT / name
