@@ -30,6 +30,7 @@ import numpy as np
 import yaml
 from shapely.geometry import Polygon
 from shapely.geometry import box as shapely_box
+from shapely.ops import unary_union
 
 from bullet_search.errors import InputError
 from bullet_search.ownership import YAML_STAMP, replace_file
@@ -41,8 +42,9 @@ from bullet_search.world.geometry import (
 )
 from bullet_search.world.loader import world_from_dict
 from bullet_search.world.model import Box, Cylinder, StartArea, Wall, World
-from bullet_search.world.raster import rasterize_obstacles
-from bullet_search.world.start_place import StartPlace, start_zone_for
+from bullet_search.world.raster import obstacle_polygons, rasterize_obstacles
+from bullet_search.world.robot import ROBOT_RADIUS_M
+from bullet_search.world.start_place import EDGE_MARGIN_M, StartPlace, start_zone_for
 from bullet_search.world.writer import world_to_dict
 
 WIDTH_M, HEIGHT_M, CELL_M = 24.0, 30.0, 0.05
@@ -282,6 +284,41 @@ def _attempt(rng: np.random.Generator, base: World, spec: _Spec) -> tuple[World 
     return world, cover
 
 
+ZONE_STEP_M = 0.05
+"""The grid of the drawn start's zone: half-sides grown in steps of one cell."""
+
+
+def _finished(world: World, name: str, drawn_start: bool) -> World:
+    """The checked world; a drawn start gets a ``start_zone`` as the shipped worlds have one:
+    the largest square around it (half-side at most half the start area's side) in which the
+    start area stays a robot radius clear of every obstacle (as the world loader asks) and
+    0.5 m inside the boundary (the obstacles are
+    the ones drawn: the zone is found afterwards, so a seed keeps its world)."""
+    if drawn_start:
+        world = replace(world, start_zone=_clear_zone(world))
+    return world_from_dict(world_to_dict(world), name, source=f"generated world {name}")
+
+
+def _clear_zone(world: World) -> StartArea | None:
+    (cx, cy), (sx, sy) = world.start_area.center_m, world.start_area.size_m
+    blocked = unary_union(obstacle_polygons(world)).buffer(ROBOT_RADIUS_M + ZONE_STEP_M / 5.0)
+    edge = EDGE_MARGIN_M
+    steps = int(round(min(sx, sy) / 2.0 / ZONE_STEP_M))
+    for k in range(steps, 0, -1):
+        h = k * ZONE_STEP_M
+        x0, y0 = cx - h - sx / 2.0, cy - h - sy / 2.0
+        x1, y1 = cx + h + sx / 2.0, cy + h + sy / 2.0
+        inside = x0 >= edge and y0 >= edge and x1 <= world.width_m - edge
+        if (
+            inside
+            and y1 <= world.height_m - edge
+            and not blocked.intersects(shapely_box(x0, y0, x1, y1))
+        ):
+            side = round(2.0 * h, 3)
+            return StartArea(center_m=(round(cx, 3), round(cy, 3)), size_m=(side, side))
+    return None
+
+
 def generate_world(
     seed: int,
     name: str | None = None,
@@ -327,12 +364,12 @@ def generate_world(
     )
     world_from_dict(world_to_dict(base), name)  # a bad name or start area fails here, clearly
     if density == 0.0:  # boundary walls only
-        return world_from_dict(world_to_dict(base), name, source=f"generated world {name}")
+        return _finished(base, name, start is None and start_center_m is None)
     reached = 0.0  # the most obstacle cover any try fitted
     for _ in range(WORLD_TRIES):
         world, cover = _attempt(rng, base, spec)
         if world is not None:
-            return world_from_dict(world_to_dict(world), name, source=f"generated world {name}")
+            return _finished(world, name, start is None and start_center_m is None)
         reached = max(reached, cover) if math.isfinite(cover) else reached
     low, high = spec.cover_accepted
     if reached < low:  # the obstacles, kept apart and off the start area, do not fit
