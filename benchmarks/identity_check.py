@@ -14,6 +14,12 @@ x seeds 0, 1, each for ``--steps`` steps (default 300); the design card on the g
 (``--world world2 --strategy sos``, 3 robots, full tau); and the full default bullet runs of
 sos and ars on world2 (``--quick`` leaves out the bullet runs). Exit status 1 on any
 difference (the differing keys are printed).
+
+A changed default kept as a named variant is checked with ``--after-params
+STRATEGY=JSON`` (repeatable): this checkout's runs of that strategy get those parameters (the
+old defaults, e.g. ``ars='{"selection": "gain", "replan": "periodic", "replan_steps": 4}'``),
+``config.strategy_params`` is left out of the comparison, and ``--new-keys-ok`` does not count
+keys only this checkout writes (new counters) as differences.
 """
 
 from __future__ import annotations
@@ -86,35 +92,42 @@ def comparable(result: Any) -> dict[str, Any]:
     return d
 
 
-def worker(out: Path, steps: int, quick: bool) -> None:
+def worker(out: Path, steps: int, quick: bool, params: dict[str, Any] | None = None) -> None:
     """Run the set in this process (whatever ``bullet_search`` PYTHONPATH imports)."""
     from bullet_search.config import RunConfig
     from bullet_search.simulation.run import run
 
     records = []
     for kwargs in run_set(steps, quick):
-        result = run(RunConfig(**kwargs))
+        extra = (params or {}).get(str(kwargs["strategy"]))
+        config = RunConfig(**kwargs)
+        if extra:
+            config = config.replace(strategy_params=extra)
+        result = run(config)
         d = comparable(result)
         records.append({"run": kwargs, "result": d, "phases_s": result.timing.get("phases_s")})
         print(json.dumps(kwargs), flush=True)
     out.write_text(json.dumps(records, sort_keys=True, default=str))
 
 
-def diff_records(a: Any, b: Any, path: str = "") -> list[str]:
-    """The paths where two JSON-like records differ, with both values (empty: identical)."""
+def diff_records(a: Any, b: Any, path: str = "", new_ok: bool = False) -> list[str]:
+    """The paths where two JSON-like records differ, with both values (empty: identical).
+    ``new_ok``: keys only in ``b`` (after) are not differences."""
     if isinstance(a, dict) and isinstance(b, dict):
         out = []
         for k in sorted(set(a) | set(b)):
+            if k not in a and new_ok:
+                continue
             if k not in a or k not in b:
                 out.append(f"{path}/{k}: only in {'after' if k not in a else 'before'}")
             else:
-                out.extend(diff_records(a[k], b[k], f"{path}/{k}"))
+                out.extend(diff_records(a[k], b[k], f"{path}/{k}", new_ok))
         return out
     if isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
         return [
             d
             for i, (x, y) in enumerate(zip(a, b, strict=True))
-            for d in diff_records(x, y, f"{path}[{i}]")
+            for d in diff_records(x, y, f"{path}[{i}]", new_ok)
         ]
     return [] if a == b else [f"{path}: {a!r} != {b!r}"[:300]]
 
@@ -125,10 +138,25 @@ def main() -> int:
     ap.add_argument("--steps", type=int, default=300, help="steps of the matrix runs")
     ap.add_argument("--quick", action="store_true", help="leave out the bullet runs")
     ap.add_argument("--worker", type=Path, help=argparse.SUPPRESS)
+    ap.add_argument(
+        "--after-params",
+        action="append",
+        default=[],
+        metavar="STRATEGY=JSON",
+        help="this checkout's runs of STRATEGY get these parameters (a default kept as a variant)",
+    )
+    ap.add_argument("--new-keys-ok", action="store_true", help="keys only after are no difference")
+    ap.add_argument("--params-json", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.worker is not None:
-        worker(args.worker, args.steps, args.quick)
+        worker(args.worker, args.steps, args.quick, json.loads(args.params_json or "{}"))
         return 0
+    after_params: dict[str, Any] = {}
+    for item in args.after_params:
+        name, sep, text = item.partition("=")
+        if not sep:
+            ap.error(f"--after-params {item!r}: expected STRATEGY=JSON")
+        after_params[name] = json.loads(text)
     if args.baseline is None:
         ap.error("--baseline DIR is required")
     results = {}
@@ -137,6 +165,8 @@ def main() -> int:
             out = Path(tmp) / f"{name}.json"
             cmd = [sys.executable, str(Path(__file__).resolve()), "--worker", str(out)]
             cmd += ["--steps", str(args.steps)] + (["--quick"] if args.quick else [])
+            if name == "after" and after_params:
+                cmd += ["--params-json", json.dumps(after_params)]
             env = {**os.environ, "PYTHONPATH": str(code)}
             print(f"{name}: PYTHONPATH={code}", flush=True)
             subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL, cwd=tmp)
@@ -145,7 +175,10 @@ def main() -> int:
     bad = 0
     decide = {"before": 0.0, "after": 0.0}
     for b, a in zip(before, after, strict=True):
-        diffs = diff_records(b["result"], a["result"])
+        if after_params:
+            for rec in (a, b):
+                rec["result"].get("config", {}).pop("strategy_params", None)
+        diffs = diff_records(b["result"], a["result"], new_ok=args.new_keys_ok)
         label = " ".join(f"{k}={v}" for k, v in b["run"].items())
         for name, rec in (("before", b), ("after", a)):
             decide[name] += float((rec["phases_s"] or {}).get("decide", 0.0))

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.navigation.planner import NavGrid, ShortestPaths
 
 UNKNOWN_BLOCK = 0.5  # a block is "unknown" when more than half its cells are unknown
@@ -47,6 +48,31 @@ def frontier_mask(grid: NavGrid, min_region_blocks: int = 2) -> np.ndarray:
         small[0] = True
         mask = ~small[labels] & mask
     return mask
+
+
+def goal_still_frontier(cells: np.ndarray, block: int, row: int, col: int) -> bool:
+    """Is block (``row``, ``col``) of the planning grid still a frontier of the fine map ``cells``?
+
+    ``frontier_mask``'s test on one block, read from the fine cells around it (cheap enough
+    for every step, Yamauchi's "goal no longer a frontier" event): the block is mostly known,
+    holds no known obstacle, and one of its 4 neighbours inside the map is mostly unknown.
+    (Inflation and the one-block speckle rule are left to the next plan.)
+    """
+    rows, cols = -(-cells.shape[0] // block), -(-cells.shape[1] // block)
+
+    def share_unknown(r: int, c: int) -> float:  # as pool_mean: a partial block pads known
+        win = cells[r * block : (r + 1) * block, c * block : (c + 1) * block]
+        return float(np.count_nonzero(win == UNKNOWN)) / float(block * block)
+
+    if not (0 <= row < rows and 0 <= col < cols) or share_unknown(row, col) > UNKNOWN_BLOCK:
+        return False
+    own = cells[row * block : (row + 1) * block, col * block : (col + 1) * block]
+    if bool(np.any(own == OCCUPIED)):
+        return False
+    for r, c in ((row - 1, col), (row + 1, col), (row, col - 1), (row, col + 1)):
+        if 0 <= r < rows and 0 <= c < cols and share_unknown(r, c) > UNKNOWN_BLOCK:
+            return True
+    return False
 
 
 def _has_neighbour(mask: np.ndarray) -> np.ndarray:

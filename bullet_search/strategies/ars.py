@@ -1,8 +1,8 @@
 """The accidental rendezvous strategy, ARS (after Wellman et al. 2011; docs/coordination.md).
 
-Frontier exploration (``FrontierAgent``, Yamauchi 1997; goals selected by information gain,
-``selection = "gain"``, which the paper allows: "frontiers differ in how they are selected")
-plus sectors: robots meet only by
+Frontier exploration as the paper cites it (``FrontierAgent``, Yamauchi 1997: the nearest
+frontier by path distance, re-planned on Yamauchi's events -- goal reached, goal no longer a
+frontier, no progress; ``ARSParams``) plus sectors: robots meet only by
 accident; at each meeting the leader divides the plane around the meeting point into P
 unbounded angular sectors of width 2π/P, one per member (``coordination.sectors.plan_sectors``:
 boundaries put between the robots, then the Hungarian algorithm keeps each robot in the sector
@@ -30,6 +30,7 @@ eligible pair. A meeting lasts ΔT = ``meeting_steps`` steps, during which membe
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -39,7 +40,18 @@ from bullet_search.coordination.meetings import Meeting
 from bullet_search.coordination.sectors import Sector, plan_sectors
 from bullet_search.navigation.planner import NavGrid
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
-from bullet_search.strategies.frontier import FrontierAgent, GainFrontierParams
+from bullet_search.strategies.frontier import REPLAN_REASONS, FrontierAgent, FrontierParams
+
+
+@dataclass(frozen=True)
+class ARSParams(FrontierParams):
+    """ARS's parameters: the frontier explorer's, with Yamauchi's rules as the defaults.
+
+    ``selection="nearest"``, ``replan="events"`` (issue 34). Named variants, measured in
+    docs/paper-map.md ("ARS: where the paper is silent, and departures"): ``selection=gain``
+    (information gain against path cost) and ``replan=periodic`` (also every
+    ``replan_steps``); ``selection=gain replan=periodic replan_steps=4`` is ARS before issue 34.
+    """
 
 
 def sector_of(history: History, robot_id: int) -> Sector | None:
@@ -112,7 +124,7 @@ class ARSStrategy(Strategy):
     name = "ars"
     coordinates = True
     description = "accidental rendezvous: frontiers, sectors assigned at meetings (Wellman 2011)"
-    params_type = GainFrontierParams
+    params_type = ARSParams
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
@@ -150,7 +162,8 @@ class ARSStrategy(Strategy):
         ``counts``: ``sector_plans`` (meetings whose leader divided the plane),
         ``sectors_assigned`` (members given a sector), ``sector_reassignments`` (members that
         had one already), ``plans_outside_sector`` (frontier goals taken outside the robot's
-        own sector because none was reachable inside it); per robot in ``robots``.
+        own sector because none was reachable inside it), ``replans_<reason>`` (frontier plans
+        by the event that asked for them: ``frontier.REPLAN_REASONS``); per robot in ``robots``.
         """
         sectors = []
         robots = []
@@ -162,6 +175,7 @@ class ARSStrategy(Strategy):
             if isinstance(agent, ARSAgent):
                 robots.append(
                     {"robot_id": i, "plans_outside_sector": agent.plans_outside_preferred}
+                    | {f"replans_{k}": agent.replans.get(k, 0) for k in REPLAN_REASONS}
                 )
         return {
             "sectors": sectors,
@@ -170,6 +184,7 @@ class ARSStrategy(Strategy):
                 "sectors_assigned": self.sectors_assigned,
                 "sector_reassignments": self.sector_reassignments,
                 "plans_outside_sector": sum(r["plans_outside_sector"] for r in robots),
-            },
+            }
+            | {f"replans_{k}": sum(r[f"replans_{k}"] for r in robots) for k in REPLAN_REASONS},
             "robots": robots,
         }

@@ -1,12 +1,19 @@
 """Frontier-based exploration without coordination (Yamauchi 1997): the no-coordination baseline.
 
-Each robot explores alone: it goes to the nearest frontier of its own map by path distance,
-re-planning when it reaches it, when a newly seen obstacle blocks its path, on the first step
-it made no progress along its path, or every ``replan_steps`` steps. ARS and PRS build on
-``FrontierAgent`` by overriding ``preferred_blocks`` (frontiers inside the robot's sector) and
-select their goals by information gain (``selection = "gain"``,
-``navigation.frontier.choose_by_gain``): unknown cells within r of the goal against the path
-cost, goals up to about r inside the unknown, re-planned as soon as the goal is sensed.
+Each robot explores alone: it goes to the nearest frontier of its own map by path distance
+(``selection = "nearest"``) and re-plans on Yamauchi's events only (``replan = "events"``):
+the goal is reached, the goal is no longer a frontier (``goal_still_frontier``), or the robot
+made no progress -- on the first step without progress along its path, or when a newly sensed
+obstacle blocks the path near the robot (it could make none along it). ARS and PRS build on
+``FrontierAgent`` by overriding ``preferred_blocks`` (frontiers inside the robot's sector).
+
+Named variants (docs/paper-map.md, "ARS: where the paper is silent, and departures"):
+``replan = "periodic"`` also re-plans every ``replan_steps`` steps (and, with the nearest
+frontier, does not watch the goal); ``selection = "gain"`` weighs information gain
+(``navigation.frontier.choose_by_gain``): unknown cells within r of the goal against the path
+cost, goals up to about r inside the unknown, re-planned as soon as the goal is sensed (the
+gain goal's "no longer a frontier"). ARS's rule before issue 34 was ``selection=gain
+replan=periodic replan_steps=4``; SOS's roaming keeps it (``SOSParams``).
 """
 
 from __future__ import annotations
@@ -26,6 +33,7 @@ from bullet_search.navigation.frontier import (
     choose_frontier,
     frontier_mask,
     gain_candidates,
+    goal_still_frontier,
     information_gain,
 )
 from bullet_search.navigation.planner import (
@@ -47,6 +55,11 @@ from bullet_search.strategies.base import (
 )
 from bullet_search.strategies.params import StrategyParams, param
 
+REPLAN_REASONS = ("reached", "period", "no_progress", "not_frontier", "blocked")
+"""Why a frontier robot re-plans (``FrontierAgent.replans``): goal reached (or none),
+``replan_steps`` passed (``replan="periodic"`` only), a step without progress, the goal no
+longer a frontier (the gain goal: sensed), a newly sensed obstacle on the path near the robot."""
+
 STILL_TURN_RAD = 0.05
 """A step turning less than this (and moving < 5 % of γ) made no progress."""
 
@@ -55,7 +68,15 @@ STILL_TURN_RAD = 0.05
 class FrontierParams(StrategyParams):
     """Parameters of frontier exploration (shared by ARS, PRS and SOS)."""
 
-    replan_steps: int = param(30, ge=1, le=10_000_000, doc="re-plan at least this often")
+    replan: str = param(
+        "events",
+        choices=("events", "periodic"),
+        doc="re-plan on Yamauchi's events (goal reached / no longer a frontier, no progress)"
+        " or also every replan_steps",
+    )
+    replan_steps: int = param(
+        30, ge=1, le=10_000_000, doc='replan="periodic": re-plan at least this often'
+    )
     block_cells: int = param(
         4, ge=1, le=64, doc="planning-grid block, in map cells (4 x 5 cm = 0.2 m)"
     )
@@ -89,9 +110,21 @@ class FrontierParams(StrategyParams):
 
 @dataclass(frozen=True)
 class GainFrontierParams(FrontierParams):
-    """Frontier parameters with goals by information gain, re-planned often (ARS)."""
+    """Frontier parameters with goals by information gain, re-planned every 4 steps.
 
-    replan_steps: int = param(4, ge=1, le=10_000_000, doc="re-plan at least this often")
+    ARS's defaults before issue 34 (now its named variant ``--param selection=gain
+    replan=periodic replan_steps=4``); the base of SOS's roaming parameters.
+    """
+
+    replan: str = param(
+        "periodic",
+        choices=("events", "periodic"),
+        doc="re-plan on Yamauchi's events (goal reached / no longer a frontier, no progress)"
+        " or also every replan_steps",
+    )
+    replan_steps: int = param(
+        4, ge=1, le=10_000_000, doc='replan="periodic": re-plan at least this often'
+    )
     selection: str = param(
         "gain",
         choices=("nearest", "gain"),
@@ -125,6 +158,8 @@ class FrontierAgent(Agent):
         self._goal_was_unknown = False
         self._preferring = False  # the last plan had preferred blocks (a sector)
         self.plans_outside_preferred = 0  # goals taken outside them: none reachable inside
+        self.replan_reason: str | None = None  # why the last needs_plan asked for a plan
+        self.replans: dict[str, int] = {}  # plans made, by reason (REPLAN_REASONS)
 
     # --- hooks for derived strategies -------------------------------------------------------
     def preferred_blocks(self, view: RobotView, grid: NavGrid) -> np.ndarray | None:
@@ -142,14 +177,42 @@ class FrontierAgent(Agent):
 
     # --- decision ---------------------------------------------------------------------------
     def needs_plan(self, view: RobotView) -> bool:
+        """Re-plan now? Goal reached, goal no longer a frontier, no progress (Yamauchi's
+        events); with ``replan="periodic"`` also every ``replan_steps`` steps."""
+        self.replan_reason = self._replan_reason(view)
+        if self.replan_reason is None:
+            return False
+        self.replans[self.replan_reason] = self.replans.get(self.replan_reason, 0) + 1
+        return True
+
+    def _replan_reason(self, view: RobotView) -> str | None:
+        periodic = self.params.get("replan", "events") == "periodic"
         if self.follower.done:
-            return True
-        if view.step - self.last_plan_step >= int(self.params["replan_steps"]):
-            return True
+            return "reached"
+        if periodic and view.step - self.last_plan_step >= int(self.params["replan_steps"]):
+            return "period"
         if self._stalled_steps > 0:  # the first step without progress along the path
+            return "no_progress"
+        if self.params.get("selection") == "gain":
+            if self._goal_sensed(view):
+                return "not_frontier"
+        elif not periodic and not self._goal_still_frontier(view):
+            return "not_frontier"
+        if self._path_blocked(view):
+            return "blocked"
+        return None
+
+    def _goal_still_frontier(self, view: RobotView) -> bool:
+        """Is the nearest-frontier goal's block still a frontier of the robot's map?"""
+        if self.goal_m is None:
             return True
-        if self.params.get("selection") == "gain" and self._goal_sensed(view):
-            return True
+        block = int(self.params["block_cells"])
+        row = int(self.goal_m[1] / self.ctx.cell_m) // block
+        col = int(self.goal_m[0] / self.ctx.cell_m) // block
+        return goal_still_frontier(view.map.cells, block, row, col)
+
+    def _path_blocked(self, view: RobotView) -> bool:
+        """A newly sensed obstacle blocks the path near the robot (no progress along it)."""
         if view.map.obstacle_revision != self.planned_obstacle_revision:
             self.planned_obstacle_revision = view.map.obstacle_revision
             block = int(self.params["block_cells"])

@@ -38,7 +38,7 @@ PARAMS = [
     (
         "ars",
         "replan_step=5",
-        "(did you mean 'replan_steps'?) of strategy 'ars'; valid keys: replan_steps,",
+        "(did you mean 'replan_steps'?) of strategy 'ars'; valid keys: replan, replan_steps,",
     ),
     ("sos", "aspects=[0.5]", "'aspects' must be a non-empty list of at most 16 numbers, each >= 1"),
     # JSON nested past json's recursion limit raised RecursionError (exit 1), and nine levels

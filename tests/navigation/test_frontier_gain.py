@@ -63,7 +63,7 @@ def test_choose_by_gain_drives_into_the_unknown_not_along_its_edge():
     assert choose_by_gain(paths, np.zeros_like(cand), gain, 800.0) is None
 
 
-def test_ars_gain_selection_covers_more_than_nearest_frontier_in_an_open_room():
+def test_ars_gain_variant_covers_more_than_periodic_nearest_frontier_in_an_open_room():
     world = World(
         name="room",
         width_m=8.0,
@@ -72,8 +72,8 @@ def test_ars_gain_selection_covers_more_than_nearest_frontier_in_an_open_room():
         start_area=StartArea((4.0, 3.0), (1.0, 1.0)),
     )
     base = RunConfig(world="room", strategy="ars", robots=2, backend="grid", seed=1)
-    gain = run(base, world=world).team["coverage_mean_pct"]
-    nearest = run(
-        base.replace(strategy_params={"selection": "nearest", "replan_steps": 30}), world=world
-    ).team["coverage_mean_pct"]
+    gain_variant = {"selection": "gain", "replan": "periodic", "replan_steps": 4}
+    gain = run(base.replace(strategy_params=gain_variant), world=world).team["coverage_mean_pct"]
+    periodic = {"selection": "nearest", "replan": "periodic", "replan_steps": 30}
+    nearest = run(base.replace(strategy_params=periodic), world=world).team["coverage_mean_pct"]
     assert gain > nearest + 5.0

@@ -10,7 +10,8 @@ import pytest
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
 from bullet_search.simulation.run import run
-from bullet_search.strategies.frontier import FrontierParams, GainFrontierParams
+from bullet_search.strategies.ars import ARSParams
+from bullet_search.strategies.frontier import FrontierParams
 from bullet_search.strategies.params import (
     StrategyParams,
     describe_params,
@@ -102,7 +103,7 @@ def test_built_in_strategies_declare_their_parameters():
     declared = {name: registry.get(name).params_type for name in ("frontier", "ars", "prs", "sos")}
     assert declared == {
         "frontier": FrontierParams,
-        "ars": GainFrontierParams,  # frontier goals by information gain
+        "ars": ARSParams,  # Yamauchi's nearest frontier, re-planned on events
         "prs": PRSParams,
         "sos": SOSParams,
     }
@@ -110,6 +111,8 @@ def test_built_in_strategies_declare_their_parameters():
         assert parse_params(cls, cls().to_dict()) == cls()
     assert PRSParams().serendipity is False and PRSParams().b_steps == 100
     assert SOSParams().aspects == (1.0, 2.0) and SOSParams().world_extent == "sensed"
+    assert (ARSParams().selection, ARSParams().replan) == ("nearest", "events")
+    assert (SOSParams().selection, SOSParams().replan) == ("gain", "periodic")  # roaming
 
 
 @pytest.mark.parametrize(
