@@ -118,7 +118,9 @@ class SOSAgent(Agent):
         self.succession = Succession(robot_id, ctx, rng, params, margin_m, self.separation_m)
         self.own_regions: list[Region] = []  # non-initial regions of this robot (never dropped)
         self.records: list[dict] = []
-        self.margin_records: list[dict] = []
+        self.margin_records: list[dict] = []  # one per piece of a margin swept
+        self.margins_swept = 0  # margins (rings, or strips) the robot went into
+        self.margin_queue: list[Region] = []  # the margin's pieces after the current one
         self.roamer: Roamer | None = None
         self.roam_starts = 0
         self.travel_steps = 0  # steps travelling to a region (farther than r/2 from it)
@@ -132,6 +134,7 @@ class SOSAgent(Agent):
         self._begun_step = -1
         self.sides = (False, False, False, False)  # world edges sensed (planning.known_sides)
         self.extent = self.sides  # edges the robot plans with (all four: world_extent "map")
+        self.edge_extent = self.extent  # ... for clipping lane points (all four: edges "grid")
 
     # --- assignments -------------------------------------------------------------------------
     def assign(self, region: Region, kind: str, step: int, **extra: Any) -> None:
@@ -147,6 +150,7 @@ class SOSAgent(Agent):
             self.history.set(region_entry(region, step, kind))
         self.coverer = None
         self.margin_coverer = None
+        self.margin_queue = []
         self.visits.start(np.zeros((0, 2)))
         self.succession.new_region()
         self.nav.clear()
@@ -200,6 +204,9 @@ class SOSAgent(Agent):
             self._count_step("travel")
         else:
             self._count_step(self.phase)
+        # the action contract (docs/design.md, the conformance kit): waypoints lie in the world.
+        # This is the boundary stopping the robot, not knowledge it plans with: decisions use
+        # only the sides it sensed (``self.extent``: drive.py, succession.partly_inaccessible)
         waypoints = clip_to_world(
             action.waypoints_m, self.ctx.grid_shape, self.cell_m, self.inset_m
         )
@@ -230,6 +237,7 @@ class SOSAgent(Agent):
         self.masks.focus(pos)  # from now on the map changes only around the robot
         self.sides = sides_of(view.map.cells)
         self.extent = (True,) * 4 if self.params["world_extent"] == "map" else self.sides
+        self.edge_extent = (True,) * 4 if self.params["edges"] == "grid" else self.extent
         self.knowledge.refresh(pos)
         self.knowledge.count(pos)
         self.watch.observe(view, self._followed, self._last_pos, self._lane_coverer())
@@ -315,14 +323,18 @@ class SOSAgent(Agent):
             self.nav.clear()
             self._region_done(view, seeds=False)
             return None
-        action = self.driver.path(view, self.coverer, self.sides)
+        action = self.driver.path(view, self.coverer, self.sides, self.edge_extent)
         if action is None:
             self._region_done(view)
         return action
 
     def _margin(self, view: RobotView) -> Action | None:
+        """Sweep the margin's pieces in turn (section III-E), then travel to the fresh region."""
         assert self.margin_coverer is not None
-        action = self.driver.path(view, self.margin_coverer, self.sides)
+        action = self.driver.path(view, self.margin_coverer, self.sides, self.edge_extent)
+        while action is None and self.margin_queue:
+            self.margin_coverer = self._coverer(self.margin_queue.pop(0), view.xy_m)
+            action = self.driver.path(view, self.margin_coverer, self.sides, self.edge_extent)
         if action is None:
             self.margin_coverer = None
             self.phase = "begin"
@@ -373,20 +385,23 @@ class SOSAgent(Agent):
         return None
 
     def _take_fresh(self, plan: FreshPlan, view: RobotView) -> None:
-        """Make the fresh region X_i; first the margin strip facing it, if the plan has one."""
+        """Make the fresh region X_i; first the margin's pieces, if the plan has any."""
         step = view.step
         self.assign(plan.region, "fresh", step, margin_m=self.margin_m)
-        if plan.strip is not None:
-            self.margin_records.append(
-                rect_dict(
-                    plan.strip,
-                    "margin",
-                    step,
-                    tau0_steps=plan.tau0_steps,
-                    budget_steps=plan.strip_steps,
+        if plan.strips:
+            self.margins_swept += 1
+            for strip in plan.strips:
+                self.margin_records.append(
+                    rect_dict(
+                        strip,
+                        "margin",
+                        step,
+                        tau0_steps=plan.tau0_steps,
+                        budget_steps=plan.strip_steps,
+                    )
                 )
-            )
-            self.margin_coverer = self._coverer(plan.strip, view.xy_m)
+            self.margin_coverer = self._coverer(plan.strips[0], view.xy_m)
+            self.margin_queue = list(plan.strips[1:])
             self.phase = "margin"
 
     def _start_roam(self) -> None:
@@ -418,7 +433,7 @@ class SOSAgent(Agent):
         succ = self.succession
         return {
             "fresh_regions": succ.fresh_regions,
-            "margins": len(self.margin_records),
+            "margins": self.margins_swept,
             "trapped_crossings": self.nav.trapped_crossings,
             "path_repairs": self.nav.repairs,
             "soft_crossings": k.crossings,

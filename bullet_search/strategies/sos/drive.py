@@ -33,13 +33,20 @@ class PatternDriver:
         self.inset_m = inset_m
 
     def path(
-        self, view: RobotView, cov: SOSCoverer, sides: tuple[bool, bool, bool, bool]
+        self,
+        view: RobotView,
+        cov: SOSCoverer,
+        sides: tuple[bool, bool, bool, bool],
+        extent: tuple[bool, bool, bool, bool] | None = None,
     ) -> Action | None:
         """The zigzag's next path; None when the pattern is finished.
 
         Away from the region (farther than r from it) the robot travels to the pattern's next
         point on a soft-aware path; near it, it follows the coverer's lane runs and detours.
+        ``sides``: the world's sides sensed; ``extent``: those the robot plans with (lane
+        points are clipped into the world along these only; default ``sides``).
         """
+        extent = sides if extent is None else extent
         pos = view.xy_m
         cov.use(view.map.cells, view.map.obstacle_revision, sides, pos)
         reach = cov.reach_tol_m
@@ -67,7 +74,9 @@ class PatternDriver:
             path = cov.next_path(pos, view.map.cells)
             if path is None:
                 return None
-            clipped = clip_to_world(path, self.ctx.grid_shape, self.ctx.cell_m, self.inset_m)
+            clipped = clip_to_world(
+                path, self.ctx.grid_shape, self.ctx.cell_m, self.inset_m, extent
+            )
             # a lane point beyond the inset band cannot be reached: the clipped one stands in
             if math.dist(clipped[0], pos) <= reach and math.dist(path[0], pos) > reach:
                 cov.skip_current()

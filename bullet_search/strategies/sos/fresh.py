@@ -2,11 +2,15 @@
 
 ``FreshPlanner.plan``: when the accessible part of X_i is done, the robot "follows a direction
 leading to the complement of the soft obstacles" B = C U Z (``fresh_region_direction``: the
-nearest open area at least ``fresh_clearance_m`` clear of B, within ``fresh_range_m``), takes
-the strip of its margin facing that way if it is near, unexplored and clear of Z
-(``margins.margin_strip``), budgets the strip's sweep time (at most tau0, eq. 9) and sizes the
-fresh region by eq. 7 for the time left after it; ``fresh_region`` places it in a cone around
-the direction, at least m from the robot and from every known region (Z and its own).
+nearest open area at least ``fresh_clearance_m`` clear of B, within ``fresh_range_m``); when
+X_i was partly inaccessible it first explores its margin M_i entirely (``margin_sweep="ring"``,
+section III-E: the ring's pieces that are unexplored and clear of Z, ``margins.margin_ring``,
+ending with the side facing the fresh region; the variant ``"strip"`` sweeps only that side,
+``margins.margin_strip``). The fresh region has eq. 7's area with t the time already spent
+(``sizing="eq7"``; eq. 10 adds the margin's tau0 on top: M_i U X_i); the variant
+``sizing="travel"`` sizes it for the time left after the margin and the way there.
+``fresh_region`` places it in a cone around the direction, at least m from the robot and from
+every known region (Z and its own).
 
 ``Roamer``: frontier exploration for when no fresh region fits (too little time left, or no
 room within reach): frontier goals by information gain, as ARS's (``selection="gain"``,
@@ -28,7 +32,13 @@ from bullet_search.strategies.frontier import FrontierAgent
 from bullet_search.strategies.sos.candidates import PlacementError
 from bullet_search.strategies.sos.extent import side_known_mask, unknown_fraction
 from bullet_search.strategies.sos.formulas import margin_time_steps, region_area_cells
-from bullet_search.strategies.sos.margins import facing_side, margin_strip, strip_sweep_steps
+from bullet_search.strategies.sos.margins import (
+    facing_side,
+    margin_ring,
+    margin_strip,
+    ring_order,
+    strip_sweep_steps,
+)
 from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.placement import (
     fresh_region,
@@ -40,11 +50,11 @@ from bullet_search.strategies.sos.region import Region, regions_mask
 
 @dataclass(frozen=True)
 class FreshPlan:
-    """A fresh region and the margin strip explored on the way (None: straight there)."""
+    """A fresh region and the margin pieces explored first, in order (none: straight there)."""
 
     region: Region
-    strip: Region | None
-    strip_steps: float  # the strip's time budget (<= tau0)
+    strips: tuple[Region, ...]
+    strip_steps: float  # the margin's sweep time (<= tau0)
     tau0_steps: float  # eq. 9 at this time
 
 
@@ -99,9 +109,10 @@ class FreshPlanner:
             min_clearance_m=float(p["fresh_clearance_m"]),
             max_range_m=float(p["fresh_range_m"]),
         )
-        strip, strip_steps = self.margin_for(
+        strips, strip_steps = self.margin_for(
             view, robot_id, current, direction, others, partly_inaccessible
         )
+        travel = p["sizing"] != "eq7"  # eq. 7 after the margin and the way (variants)
 
         def place(after_steps: float) -> Region | None:
             area_m2 = (
@@ -132,12 +143,12 @@ class FreshPlanner:
             except PlacementError:
                 return None
 
-        region = place(strip_steps)
-        if region is not None and p["sizing"] != "eq7":  # eq. 7 after the way there
+        region = place(strip_steps if travel else 0.0)
+        if region is not None and travel:  # eq. 7 after the way there
             region = place(strip_steps + region.distance_to_m(view.xy_m) / self.step_m)
         if region is None:
             return None
-        return FreshPlan(region, strip, strip_steps, self.tau0(view.step))
+        return FreshPlan(region, strips, strip_steps, self.tau0(view.step))
 
     def margin_for(
         self,
@@ -147,28 +158,43 @@ class FreshPlanner:
         direction: np.ndarray,
         others: list[Region],
         partly_inaccessible: bool = True,
-    ) -> tuple[Region | None, float]:
-        """The strip of the current region's margin facing ``direction`` and its time budget.
+    ) -> tuple[tuple[Region, ...], float]:
+        """The pieces of the current region's margin to explore, in order, and their time.
 
         Section III-E: margins "are to be used by robots whose exploration regions are partly
-        inaccessible" and "a margin is a path from the current location of the robot to its new
-        exploration region": so only when ``partly_inaccessible``, and only when the robot is
-        at most the region's long side plus m from the strip (it is on the way), the strip
-        enters no region of Z and at least a quarter of it is unexplored. The budget is its
-        sweep time plus the way there, capped by tau0 of eq. 9.
+        inaccessible"; "once in a margin, the robot ... explores it entirely before moving to
+        its fresh exploration region"; "a margin is a path from the current location of the
+        robot to its new exploration region". So only when ``partly_inaccessible``, and only
+        when the robot is at most the region's long side plus m from the margin (it is in it,
+        or on the way). ``margin_sweep="ring"``: every piece of the ring (``margin_ring``)
+        that enters no region of Z and is at least a quarter unexplored, ending with the side
+        facing ``direction``; ``"strip"``: that side only. The time is the pieces' sweep time
+        plus the way to the first, capped by tau0 of eq. 9.
         """
         if current is None or not partly_inaccessible:
-            return None, 0.0
-        strip = margin_strip(current, facing_side(direction), self.margin_m)
-        strip = strip.assigned(robot_id, view.step)
-        reach_m = strip.distance_to_m(view.xy_m)
-        if reach_m > current.long_side_m + self.margin_m or any(strip.overlaps(z) for z in others):
-            return None, 0.0
-        share = unknown_fraction(strip, view.map.cells, self.ctx.cell_m)
-        if share < 0.25:
-            return None, 0.0
-        steps = strip_sweep_steps(strip, share, self.lane_m, self.step_m) + reach_m / self.step_m
-        return strip, min(steps, self.tau0(view.step))
+            return (), 0.0
+        last = facing_side(direction)
+        if self.params["margin_sweep"] == "strip":
+            pieces = {last: margin_strip(current, last, self.margin_m)}
+        else:
+            pieces = margin_ring(current, self.margin_m)
+        cells = view.map.cells
+        shares: dict[str, float] = {}
+        for side, piece in pieces.items():
+            share = unknown_fraction(piece, cells, self.ctx.cell_m)
+            if share >= 0.25 and not any(piece.overlaps(z) for z in others):
+                shares[side] = share
+        kept = {s: pieces[s].assigned(robot_id, view.step) for s in shares}
+        if not kept:
+            return (), 0.0
+        order = ring_order(kept, view.xy_m, last)
+        reach_m = kept[order[0]].distance_to_m(view.xy_m)
+        if reach_m > current.long_side_m + self.margin_m:
+            return (), 0.0
+        steps = reach_m / self.step_m + sum(
+            strip_sweep_steps(kept[s], shares[s], self.lane_m, self.step_m) for s in order
+        )
+        return tuple(kept[s] for s in order), min(steps, self.tau0(view.step))
 
 
 class Roamer(FrontierAgent):

@@ -9,10 +9,19 @@ departure this code once made is a named *variant* that a run switches on with `
 - ``fresh_reach_share``: paper ``1.0``; variant ``0.5`` (refuse a fresh region beyond half
   the time left)
 - ``margin_layout``: paper ``own``; variant ``shared`` (neighbours share one margin: m apart)
-- ``sizing``: ``travel`` (eq. 7's pi r^2 + 2 gamma r (tau - t - Delta T) with t the time the
-  robot reaches its region: each region trimmed to its robot's own way, issue #15); variants
-  ``eq7`` (t the meeting's time, no allowance for the way) and ``mean`` (one area for all,
-  after the mean way)
+- ``sizing``: paper ``eq7`` (eq. 7's pi r^2 + 2 gamma r (tau - t - Delta T) with t the time
+  already spent -- the meeting's time, which the - Delta T term implies; for a fresh region the
+  time it is planned, eq. 10 adding the margin's tau0 on top; issue 34); variants ``travel``
+  (t the time the robot reaches its region: each meeting region trimmed to its robot's own way,
+  a fresh region sized after its margin and way; the default of issue #15) and ``mean`` (one
+  area for all, after the mean way)
+- ``edges``: paper ``sensed`` (robots know the boundary only where they sensed it: a region
+  counts as partly inaccessible for reaching beyond a side, and lane points are clipped at a
+  side, only once that side was sensed); variant ``grid`` (both read the grid's size, as before
+  issue 34; the waypoints of every action stay clipped into the world, the backend's contract)
+- ``margin_sweep``: paper ``ring`` (a robot in its margin "explores it entirely", III-E: the
+  whole ring M_i, piece by piece, ending with the side facing its fresh region); variant
+  ``strip`` (only that side)
 - ``meeting_accept``: ``any`` (a meeting region may be any share explored, obstacle or beyond a
   sensed side; the leader's cost only weighs that share); variant ``worth`` (none more than
   1 - ``min_fraction`` of it, the test its robot applies on the way: measured neutral,
@@ -56,6 +65,11 @@ class SOSParams(FrontierParams):
     """Parameters of the soft obstacle strategy (besides the frontier ones it shares)."""
 
     # --- roaming: the frontier explorer's rules (the paper does not describe this phase) ---
+    replan: str = param(
+        "periodic",
+        choices=("events", "periodic"),
+        doc='roam: "periodic" every replan_steps (and on events), or on the events only',
+    )
     replan_steps: int = param(
         4, ge=1, le=10_000_000, doc="roam: re-plan the frontier goal at least this often"
     )
@@ -89,9 +103,21 @@ class SOSParams(FrontierParams):
         doc='"own": each region its own margin, 2m apart (eq. 10); "shared": m apart',
     )
     sizing: str = param(
-        "travel",
-        choices=("travel", "eq7", "mean"),
-        doc='eq. 7 after "travel": each robot\'s own way; "eq7": none; "mean": the mean way',
+        "eq7",
+        choices=("eq7", "travel", "mean"),
+        doc='eq. 7 with t "eq7": the time spent (paper); after "travel": each robot\'s own way'
+        ' (and a margin); "mean": the mean way',
+    )
+    edges: str = param(
+        "sensed",
+        choices=("sensed", "grid"),
+        doc='"sensed": a region beyond / a lane point clipped at a world side only once sensed;'
+        ' "grid": the grid\'s size (before issue 34)',
+    )
+    margin_sweep: str = param(
+        "ring",
+        choices=("ring", "strip"),
+        doc='a margin explored entirely ("ring", III-E) or only its side facing the fresh region',
     )
     # --- sizes and rules the paper leaves open ---------------------------------------------
     margin_cells: float | None = param(None, gt=0, le=2000, doc="margin width m, cells; None: 2r")

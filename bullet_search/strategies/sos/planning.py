@@ -41,22 +41,31 @@ _SHORT_CLIP = 32  # up to this many points clip_to_world works on Python floats
 
 
 def clip_to_world(
-    points_m: np.ndarray, shape: tuple[int, int], cell_m: float, inset_m: float
+    points_m: np.ndarray,
+    shape: tuple[int, int],
+    cell_m: float,
+    inset_m: float,
+    sides: tuple[bool, bool, bool, bool] = (True, True, True, True),
 ) -> np.ndarray:
-    """(k, 2) points clipped into [inset, W - inset] x [inset, H - inset] (a new array)."""
+    """(k, 2) points clipped into [inset, W - inset] x [inset, H - inset] (a new array), along
+    the ``sides`` (south, north, west, east) the robot knows only: a boundary is known where
+    it was sensed (issue 34), so a point beyond an unsensed side is left as it is."""
     pts = np.asarray(points_m, dtype=float).reshape(-1, 2)
     width_m, height_m = shape[1] * cell_m, shape[0] * cell_m
+    south, north, west, east = sides
+    inf = float("inf")
+    x_lo, x_hi = (inset_m if west else -inf), (width_m - inset_m if east else inf)
+    y_lo, y_hi = (inset_m if south else -inf), (height_m - inset_m if north else inf)
     if len(pts) <= _SHORT_CLIP:
         # min(max(.)) is np.clip's maximum-then-minimum on Python floats: the same values,
         # without two numpy calls (measured: ~ 1.5 us against ~ 9 us for a 2-point path)
-        x_hi, y_hi = width_m - inset_m, height_m - inset_m
         return np.array(
-            [(min(max(x, inset_m), x_hi), min(max(y, inset_m), y_hi)) for x, y in pts.tolist()],
+            [(min(max(x, x_lo), x_hi), min(max(y, y_lo), y_hi)) for x, y in pts.tolist()],
             dtype=float,
         ).reshape(-1, 2)
     out = np.empty_like(pts)
-    out[:, 0] = np.clip(pts[:, 0], inset_m, width_m - inset_m)
-    out[:, 1] = np.clip(pts[:, 1], inset_m, height_m - inset_m)
+    out[:, 0] = np.clip(pts[:, 0], x_lo, x_hi)
+    out[:, 1] = np.clip(pts[:, 1], y_lo, y_hi)
     return out
 
 

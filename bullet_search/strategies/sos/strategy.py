@@ -5,8 +5,10 @@ sense (eq. 7). At a meeting, after the shared machinery elected the leader and f
 histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algorithm 2):
 
 1. **Area**: every member gets a region of area pi r^2 + 2 gamma r (tau - t - Delta T), t
-   the step at which it reaches the region (``sizing="travel"``, ``_sized_for_travel``; the
-   variant ``"eq7"`` takes t at the meeting, ``"mean"`` one area after the mean way).
+   the time already spent, the meeting's step (``sizing="eq7"``, issue 34: the - Delta T
+   term is the meeting the robots are in); the variant ``"travel"`` takes t the step at which
+   each robot reaches its region (``_sized_for_travel``), ``"mean"`` one area after the mean
+   way.
 2. **Soft obstacles of the group**: B = C U Z with C the fused explored map and Z every region
    the group knows to be assigned (all region entries of the fused history, every member's
    accumulated Z, and the members' own earlier regions) -- a region stays forbidden whatever
@@ -78,6 +80,8 @@ PLUS: tuple[tuple[str, Any], ...] = (  # sos-plus: the variants that helped (doc
     ("reassign", "keep"),
     ("travel", "dijkstra"),
     ("margin_layout", "shared"),
+    ("sizing", "travel"),  # the defaults before issue 34, kept so sos-plus is what it was
+    ("margin_sweep", "strip"),
 )
 
 COUNTED = (  # the per-robot counters (``SOSAgent.stats``) ``outputs`` also sums over the team
@@ -211,7 +215,7 @@ class SOSStrategy(Strategy):
         """Regions of eq. 7's area at the time each robot reaches its region (issue #15).
 
         ``regions`` / ``choice`` are the placement of eq. 7's area at the meeting's time. With
-        ``sizing="travel"`` (default) the regions are placed again with the area left after the
+        the variant ``sizing="travel"`` the regions are placed again with the area left after the
         shortest straight-line way of that placement, and each is then trimmed (``trimmed``)
         to the area its own robot has left after its own way: t of eq. 7 is the time the robot
         arrives. With the variant ``"mean"`` every region gets the area after the mean way,

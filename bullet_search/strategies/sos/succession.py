@@ -85,16 +85,23 @@ def inaccessible(
 
 
 def partly_inaccessible(
-    region: Region, coverer: SOSCoverer | None, grid_shape: tuple[int, int], cell_m: float
+    region: Region,
+    coverer: SOSCoverer | None,
+    grid_shape: tuple[int, int],
+    cell_m: float,
+    extent: tuple[bool, bool, bool, bool] = (True, True, True, True),
 ) -> bool:
-    """Whether X_i turned out partly inaccessible (section III-A): it reaches beyond the
-    grid, or its zigzag skipped lane points (obstacles, outside, enclosed)."""
+    """Whether X_i turned out partly inaccessible (section III-A): it reaches beyond a side of
+    the world the robot knows (``extent``: south, north, west, east, as ``extent.sides_of``;
+    a robot knows the boundary only where it sensed it, issue 34), or its zigzag skipped lane
+    points (obstacles, outside, enclosed)."""
     rows, cols = grid_shape
+    south, north, west, east = extent
     outside = (
-        region.x_m < 0.0
-        or region.y_m < 0.0
-        or region.x2_m > cols * cell_m
-        or region.y2_m > rows * cell_m
+        (west and region.x_m < 0.0)
+        or (south and region.y_m < 0.0)
+        or (east and region.x2_m > cols * cell_m)
+        or (north and region.y2_m > rows * cell_m)
     )
     skipped = coverer is not None and len(coverer.zigzag.skipped) > 0
     return outside or skipped
@@ -173,7 +180,13 @@ class Succession:
             end.known_regions,
             end.own_regions,
             end.masks,
-            partly_inaccessible(end.region, end.coverer, view.map.cells.shape, self.ctx.cell_m),
+            partly_inaccessible(
+                end.region,
+                end.coverer,
+                view.map.cells.shape,
+                self.ctx.cell_m,
+                (True,) * 4 if self.params["edges"] == "grid" else end.extent,
+            ),
         )
         min_fraction = float(self.params["min_fraction"])
         if plan is None:

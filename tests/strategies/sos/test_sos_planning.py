@@ -183,6 +183,12 @@ def test_drop_passed_and_clip_to_world():
     assert len(drop_passed(path, np.array([3.0, 0.5]))) == 3  # far off the next leg
     clipped = clip_to_world(np.array([[-1.0, 5.0], [20.0, 12.0]]), SHAPE, CELL, 0.225)
     assert clipped.tolist() == [[0.225, 5.0], [14.775, 9.775]]
+    # only along the sides the robot has sensed (south, north, west, east): here west, north
+    pts = np.array([[-1.0, -2.0], [20.0, 12.0]])
+    some = clip_to_world(pts, SHAPE, CELL, 0.225, (False, True, True, False))
+    assert some.tolist() == [[0.225, -2.0], [20.0, 9.775]]
+    many = clip_to_world(np.repeat(pts, 20, axis=0), SHAPE, CELL, 0.225, (False, True, True, False))
+    assert many[::20].tolist() == some.tolist()  # the long-path branch: the same values
 
 
 def test_drop_passed_keeps_a_corner_while_the_short_cut_runs_into_a_wall():

@@ -257,11 +257,38 @@ def test_the_margin_is_explored_only_when_the_region_was_partly_inaccessible():
     cells[40:120, 40:120] = FREE  # the region explored; its margins still unknown
     view = _view((5.5, 4.0), cells)
     east = np.array([1.0, 0.0])
-    strip, steps = planner.margin_for(view, 0, region, east, [], partly_inaccessible=True)
-    assert strip is not None and strip.x_m == pytest.approx(6.0)  # the east side, width m
-    assert strip.width_m == pytest.approx(margin_m) and 0 < steps <= planner.tau0(5) + 1e-9
+    strips, steps = planner.margin_for(view, 0, region, east, [], partly_inaccessible=True)
+    # the whole ring (III-E "explores it entirely"), ending with the east side facing the
+    # fresh region; the robot at (5.5, 4) is nearest the east piece, so it starts beside it
+    sides = [(s.x_m, s.y_m, s.width_m, s.height_m) for s in strips]
+    m = margin_m
+    assert sides == [
+        pytest.approx((2.0, 6.0, 4.0, m)),  # north
+        pytest.approx((2.0 - m, 2.0 - m, m, 4.0 + 2 * m)),  # west
+        pytest.approx((2.0, 2.0 - m, 4.0, m)),  # south
+        pytest.approx((6.0, 2.0 - m, m, 4.0 + 2 * m)),  # east, facing the fresh region
+    ]
+    assert 0 < steps <= planner.tau0(5) + 1e-9
     none, zero = planner.margin_for(view, 0, region, east, [], partly_inaccessible=False)
-    assert none is None and zero == 0.0
+    assert none == () and zero == 0.0
+    # a region of Z over the west piece: that piece is left out, the rest kept in ring order
+    z = Region(2.0 - m - 1.0, 3.0, 1.5, 1.0, owner=1)
+    strips, _ = planner.margin_for(view, 0, region, east, [z], partly_inaccessible=True)
+    assert [s.x_m for s in strips] == pytest.approx([2.0, 2.0, 6.0])  # north, south, east
+
+
+def test_the_strip_variant_explores_only_the_side_facing_the_fresh_region():
+    ctx = _ctx(margin_sweep="strip")
+    params, margin_m = sos_params(ctx)
+    planner = FreshPlanner(ctx, params, margin_m, 2 * margin_m)
+    region = Region(2.0, 2.0, 4.0, 4.0, owner=0)
+    cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
+    cells[40:120, 40:120] = FREE
+    view = _view((5.5, 4.0), cells)
+    strips, steps = planner.margin_for(view, 0, region, np.array([1.0, 0.0]), [], True)
+    assert len(strips) == 1 and strips[0].x_m == pytest.approx(6.0)  # the east side, width m
+    assert strips[0].width_m == pytest.approx(margin_m) and strips[0].height_m == 4.0
+    assert 0 < steps <= planner.tau0(5) + 1e-9
 
 
 # --- sos-plus: the variants bundled, still overridable ------------------------------------------

@@ -76,7 +76,11 @@ def test_margin_below_2r_is_rejected_at_construction():
 @pytest.mark.parametrize(
     ("key", "value", "message"),
     [
-        ("margins", 40, r"unknown strategy parameter 'margins' \(did you mean 'margin_cells'\?\)"),
+        (
+            "margin_cell",
+            40,
+            r"unknown strategy parameter 'margin_cell' \(did you mean 'margin_cells'\?\)",
+        ),
         ("world_extent", "globe", r"'world_extent' must be one of sensed, map, got 'globe'"),
         ("reassign", "swap", r"'reassign' must be one of fresh, keep"),
         ("travel", "astar", r"'travel' must be one of bug, dijkstra"),
@@ -85,7 +89,8 @@ def test_margin_below_2r_is_rejected_at_construction():
         ("aspects", [0.5], r"'aspects' must be a non-empty list of at most 16 numbers, each >= 1"),
         ("seeds", 0, r"'seeds' must be an integer >= 1"),
         ("seeds", 2.5, r"'seeds' must be an integer >= 1 and <= 100000, got 2.5"),
-        ("sizing", "area", r"'sizing' must be one of travel, eq7, mean"),
+        ("sizing", "area", r"'sizing' must be one of eq7, travel, mean"),
+        ("margin_sweep", "half", r"'margin_sweep' must be one of ring, strip"),
     ],
 )
 def test_bad_parameters_are_rejected(key, value, message):
@@ -272,11 +277,11 @@ def test_trimmed_shortens_the_long_side_keeping_the_end_nearest_the_robot():
 
 
 def test_regions_are_sized_for_the_time_left_after_each_robots_way():
-    # two robots 8 m apart at a meeting: by default (sizing="travel") each region has eq. 7's
-    # area with t the step its robot reaches it (straight line at gamma cells per step); the
-    # variant "eq7" gives both the area at the meeting's step
+    # two robots 8 m apart at a meeting: with the variant sizing="travel" each region has eq.
+    # 7's area with t the step its robot reaches it (straight line at gamma cells per step);
+    # by default ("eq7", the paper: t the time already spent) both the area at the meeting's
     positions = {0: (6.0, 15.0), 1: (14.0, 15.0)}
-    ctx = _ctx(2)
+    ctx = _ctx(2, sizing="travel")
     agents = _plan(SOSStrategy(ctx, np.random.default_rng(0)), positions, History())
     ways: list[float] = []
     for i, xy in positions.items():
@@ -286,9 +291,7 @@ def test_regions_are_sized_for_the_time_left_after_each_robots_way():
         assert region.area_m2 == pytest.approx(max(want, region.short_side_m**2), rel=1e-6)
         ways.append(way_steps)
     assert min(ways) == 0.0 and max(ways) > 20.0  # one starts inside its region, one travels
-    paper = _plan(
-        SOSStrategy(_ctx(2, sizing="eq7"), np.random.default_rng(0)), positions, History()
-    )
+    paper = _plan(SOSStrategy(_ctx(2), np.random.default_rng(0)), positions, History())
     eq7 = region_area_cells(20, 1, 521, 1, ctx.meeting_steps) * CELL_M**2
     assert all(a.region.area_m2 == pytest.approx(eq7, rel=1e-3) for a in paper.values())
 

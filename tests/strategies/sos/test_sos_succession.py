@@ -8,6 +8,7 @@ import pytest
 from bullet_search.maps.cells import FREE, UNKNOWN
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.strategies.base import RobotView
+from bullet_search.strategies.sos.formulas import region_area_cells
 from bullet_search.strategies.sos.params import sos_params
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
@@ -68,8 +69,13 @@ def test_a_fresh_region_lies_beyond_the_explored_region():
     out = succ.after(end, seeds=False)
     assert isinstance(out, Fresh)
     fresh = out.plan.region
-    assert fresh.x_m >= 5.0 - 1e-9  # in the unexplored part: the complement of B
+    # in the unexplored part, the complement of B (placed on a continuous ring: within a cell)
+    assert fresh.x_m >= 5.0 - CELL
     assert fresh.separation_m(region) >= 2.0 - 1e-9  # a margin m from the robot's own region
+    # eq. 7 with t the time spent (step 100 of tau; sizing="eq7"), not after the way there
+    c = ctx
+    area = region_area_cells(c.r_cells, c.gamma, c.tau_steps, 100) * c.cell_m**2
+    assert fresh.area_m2 == pytest.approx(area, rel=1e-6)
 
 
 def test_remnants_first_then_at_most_seed_rounds_rounds_per_region():
@@ -97,3 +103,11 @@ def test_remnants_first_then_at_most_seed_rounds_rounds_per_region():
 )
 def test_a_region_reaching_beyond_the_grid_is_partly_inaccessible(region, expected):
     assert partly_inaccessible(region, None, SHAPE, CELL) is expected  # the grid is 15 x 10 m
+
+
+def test_beyond_an_unsensed_side_a_region_is_not_known_to_be_partly_inaccessible():
+    # the region sticks out 1 m east of the 15 m grid: known only once the east side was sensed
+    region = Region(13.0, 2.0, 3.0, 3.0)
+    south_north_west = (True, True, True, False)
+    assert partly_inaccessible(region, None, SHAPE, CELL, south_north_west) is False
+    assert partly_inaccessible(region, None, SHAPE, CELL, (False, False, False, True)) is True
