@@ -282,6 +282,30 @@ def _check_members_have(
         raise ValueError(f"no map or history for robots {missing}")
 
 
+def fuse_along_tree(
+    members: Sequence[int],
+    adjacency: np.ndarray,
+    leader: int,
+    maps: Mapping[int, np.ndarray],
+    histories: Mapping[int, History],
+) -> tuple[dict[int, np.ndarray], History]:
+    """Run Algorithm 1 along ``fusion_schedule``: every member's map after it, and the
+    leader's fused history.
+
+    Works on copies: the inputs are not modified. Each transfer (s, r) sets
+    C_r <- C_r ∪ C_s and H_r <- H_r ∪ H_s, so the leader ends with the union of all members',
+    a robot inside the tree with the union of its subtree, and a leaf with its own map.
+    """
+    ids = _check_group(members, adjacency, leader)
+    _check_members_have(ids, maps, histories)
+    work_maps = {i: np.array(maps[i], copy=True) for i in ids}
+    work_hist = {i: histories[i].copy() for i in ids}
+    for sender, receiver in fusion_schedule(ids, adjacency, leader):
+        work_maps[receiver] = merge_maps(work_maps[receiver], work_maps[sender])
+        work_hist[receiver].merge(work_hist[sender])
+    return work_maps, work_hist[leader]
+
+
 def fuse_group(
     members: Sequence[int],
     adjacency: np.ndarray,
@@ -291,17 +315,34 @@ def fuse_group(
 ) -> tuple[np.ndarray, History]:
     """Run Algorithm 1 along ``fusion_schedule`` and return the leader's fused map and history.
 
-    Works on copies: the inputs are not modified. Each transfer (s, r) sets
-    C_r <- C_r ∪ C_s and H_r <- H_r ∪ H_s, so the leader ends with the union of all members'.
+    Works on copies: the inputs are not modified (``fuse_along_tree``)."""
+    work_maps, history = fuse_along_tree(members, adjacency, leader, maps, histories)
+    return work_maps[int(leader)], history
+
+
+def reply(
+    members: Sequence[int],
+    tree_maps: Mapping[int, np.ndarray],
+    fused_history: History,
+    maps: Mapping[int, np.ndarray],
+    histories: Mapping[int, History],
+) -> None:
+    """Algorithm 2's reply as the paper writes it: H, the frame and X_j -- not the map.
+
+    Every member gets the leader's (planned) history; its map is what Algorithm 1 left it
+    (``tree_maps`` from ``fuse_along_tree``: a leaf keeps its own, a robot inside the tree has
+    its subtree's, the leader all). Written in place as ``broadcast`` does; the frame is the
+    identity (all robots share the world frame).
     """
-    ids = _check_group(members, adjacency, leader)
+    ids = [int(m) for m in members]
     _check_members_have(ids, maps, histories)
-    work_maps = {i: np.array(maps[i], copy=True) for i in ids}
-    work_hist = {i: histories[i].copy() for i in ids}
-    for sender, receiver in fusion_schedule(ids, adjacency, leader):
-        work_maps[receiver] = merge_maps(work_maps[receiver], work_maps[sender])
-        work_hist[receiver].merge(work_hist[sender])
-    return work_maps[leader], work_hist[leader]
+    for i in ids:
+        if maps[i].shape != tree_maps[i].shape:
+            raise ValueError(
+                f"map of robot {i} has shape {maps[i].shape}, fused {tree_maps[i].shape}"
+            )
+        np.copyto(maps[i], tree_maps[i])
+        histories[i].assign(fused_history)
 
 
 def broadcast(
@@ -311,7 +352,8 @@ def broadcast(
     maps: Mapping[int, np.ndarray],
     histories: Mapping[int, History],
 ) -> None:
-    """Algorithm 2's result: every member gets the fused map and the leader's (planned) history.
+    """Every member gets the leader's fused map and (planned) history (the variant
+    ``map_reply="broadcast"``; the paper's reply, ``reply``, carries no map).
 
     Writes in place — ``np.copyto`` into each member's existing map array and
     ``History.assign`` on each member's existing History — so references held elsewhere (e.g.

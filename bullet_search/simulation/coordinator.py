@@ -2,12 +2,14 @@
 
 For each meeting (the paper's Algorithms 1 and 2; docs/design.md, "The tick"): the leader is
 elected by closeness centrality (``coordination.meetings``), maps C and histories H flow to the
-leader (``coordination.fusion.fuse_group``), the strategy's ``coordinate`` plans with the
-leader's fused knowledge and writes each member's new assignment into the fused history, the
-result is replied to every member (``broadcast``), and the members stand still for ΔT steps
-(``meeting_steps``), which counts as interrupted time. Frame unification is the identity:
-robots share the world frame. The pure parts live in ``coordination/``; this module applies
-them to the simulation's state.
+leader along the fusion tree (``coordination.fusion.fuse_along_tree``), the strategy's
+``coordinate`` plans with the leader's fused knowledge and writes each member's new assignment
+into the fused history, the plan is replied to every member (``reply``: H and X_j; each member
+keeps the map Algorithm 1 left it; with a strategy's variant ``map_reply="broadcast"``,
+``Strategy.replies_fused_map``, the leader's fused map too: ``broadcast``), and the members
+stand still for ΔT steps (``meeting_steps``), which counts as interrupted time. Frame
+unification is the identity: robots share the world frame. The pure parts live in
+``coordination/``; this module applies them to the simulation's state.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from bullet_search.coordination.fusion import broadcast, fuse_group
+from bullet_search.coordination.fusion import broadcast, fuse_along_tree, reply
 from bullet_search.coordination.meetings import (
     COOLDOWN_STEPS,
     Meeting,
@@ -94,14 +96,20 @@ class Coordinator:
         leader = int(meeting.leader) if meeting.leader is not None else members[0]
         maps = {i: self.robots[i].map.cells for i in members}
         histories = {i: self.agents[i].history for i in members}
-        fused_map, fused_history = fuse_group(members, meeting.adjacency, leader, maps, histories)
+        tree_maps, fused_history = fuse_along_tree(
+            members, meeting.adjacency, leader, maps, histories
+        )
+        fused_map = tree_maps[leader]
         views = {i: v for i, v in self.views().items() if i in members}
         for i in members:
             views[i].step = now
         self.strategy.coordinate(
             meeting, {i: self.agents[i] for i in members}, views, fused_map, fused_history
         )
-        broadcast(members, fused_map, fused_history, maps, histories)
+        if self.strategy.replies_fused_map():
+            broadcast(members, fused_map, fused_history, maps, histories)
+        else:
+            reply(members, tree_maps, fused_history, maps, histories)
         for i in members:
             robot = self.robots[i]
             robot.map.replace(robot.map.cells)

@@ -40,11 +40,11 @@ from bullet_search.coordination.meetings import Meeting
 from bullet_search.coordination.sectors import Sector, plan_sectors
 from bullet_search.navigation.planner import NavGrid
 from bullet_search.strategies.base import Agent, RobotView, Strategy, StrategyContext
-from bullet_search.strategies.frontier import REPLAN_REASONS, FrontierAgent, FrontierParams
+from bullet_search.strategies.frontier import REPLAN_REASONS, FrontierAgent, MeetingFrontierParams
 
 
 @dataclass(frozen=True)
-class ARSParams(FrontierParams):
+class ARSParams(MeetingFrontierParams):
     """ARS's parameters: the frontier explorer's, with Yamauchi's rules as the defaults.
 
     ``selection="nearest"``, ``replan="events"`` (issue 34). Named variants, measured in
@@ -135,6 +135,9 @@ class ARSStrategy(Strategy):
 
     def make_agent(self, robot_id: int) -> Agent:
         return ARSAgent(robot_id, self.ctx, self.rng, self.params)
+
+    def replies_fused_map(self) -> bool:
+        return bool(self.params.replies_fused_map())
 
     def coordinate(
         self,

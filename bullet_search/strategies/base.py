@@ -140,6 +140,15 @@ class Strategy(ABC):
         member) and set the members' agents' plans. Default: nothing.
         """
 
+    def replies_fused_map(self) -> bool:
+        """Does the leader's reply (Algorithm 2) carry its fused map to every member?
+
+        Default False: the paper's reply carries H, the frame and X_j, and each member keeps
+        the map Algorithm 1 left it (fused along the tree towards the leader). A strategy with
+        the variant ``map_reply="broadcast"`` returns True.
+        """
+        return False
+
     def scheduled_meetings(
         self, step: int, agents: dict[int, Agent], positions_m: np.ndarray, active: np.ndarray
     ) -> Sequence[Sequence[int]]:

@@ -109,6 +109,22 @@ class FrontierParams(StrategyParams):
 
 
 @dataclass(frozen=True)
+class MeetingFrontierParams(FrontierParams):
+    """Frontier parameters of a strategy that coordinates at meetings (ARS, PRS, SOS)."""
+
+    map_reply: str = param(
+        "tree",
+        choices=("tree", "broadcast"),
+        doc='Alg. 2\'s reply: "tree" H and X_j, maps as Alg. 1 fused them; "broadcast" the'
+        " leader's fused map to all",
+    )
+
+    def replies_fused_map(self) -> bool:
+        """The variant ``map_reply="broadcast"`` (``Strategy.replies_fused_map``)."""
+        return self.map_reply == "broadcast"
+
+
+@dataclass(frozen=True)
 class GainFrontierParams(FrontierParams):
     """Frontier parameters with goals by information gain, re-planned every 4 steps.
 

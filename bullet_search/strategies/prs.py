@@ -112,6 +112,9 @@ class PRSStrategy(Strategy):
     def make_agent(self, robot_id: int) -> Agent:
         return PRSAgent(robot_id, self.ctx, self.rng, self.params)
 
+    def replies_fused_map(self) -> bool:
+        return bool(self.params.replies_fused_map())
+
     # --- scheduled meetings (called by the coordinator every step) --------------------------
     def scheduled_meetings(
         self, step: int, agents: dict[int, Agent], positions_m: np.ndarray, active: np.ndarray

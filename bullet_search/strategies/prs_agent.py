@@ -33,7 +33,7 @@ from bullet_search.strategies.base import (
     RobotView,
     StrategyContext,
 )
-from bullet_search.strategies.frontier import FrontierAgent, FrontierParams
+from bullet_search.strategies.frontier import FrontierAgent, MeetingFrontierParams
 from bullet_search.strategies.params import param
 from bullet_search.strategies.prs_schedule import (
     FIRST_A_STEPS,
@@ -43,7 +43,7 @@ from bullet_search.strategies.prs_schedule import (
 
 
 @dataclass(frozen=True)
-class PRSParams(FrontierParams):
+class PRSParams(MeetingFrontierParams):
     """Parameters of periodic rendezvous (besides the frontier ones)."""
 
     b_steps: int = param(100, ge=0, le=10_000_000, doc="exploration allowance b of t_r = 2a + b")

@@ -9,10 +9,12 @@ from bullet_search.coordination.fusion import (
     History,
     HistoryEntry,
     broadcast,
+    fuse_along_tree,
     fuse_group,
     fusion_schedule,
     fusion_tree,
     merge_maps,
+    reply,
     reply_schedule,
 )
 from bullet_search.coordination.leader import elect_leader
@@ -125,6 +127,36 @@ def test_broadcast_in_place():
         assert histories[k].get(0).step == 9 and histories[k].get(2).step == 1
     histories[0].set(region(1, 20))  # members' histories are independent afterwards
     assert 1 not in histories[2]
+
+
+def test_reply_carries_the_history_and_leaves_the_maps_of_algorithm_1():
+    # chain 0 - 1 - 2 - 3, leader 1: 3 sends to 2, then 0 and 2 to 1. After Algorithm 1 the
+    # leaf 0 and the leaf 3 hold their own maps, robot 2 its own and 3's, the leader all four
+    # (its reply, Algorithm 2, carries H, the frame and X_j, not the map)
+    chain = graph(4, [(0, 1), (1, 2), (2, 3)])
+    maps = {
+        0: np.array([[F, U, U, U]], dtype=np.uint8),
+        1: np.array([[U, F, U, U]], dtype=np.uint8),
+        2: np.array([[U, U, F, U]], dtype=np.uint8),
+        3: np.array([[U, U, U, O]], dtype=np.uint8),
+    }
+    refs = {k: v for k, v in maps.items()}
+    before = {k: v.copy() for k, v in maps.items()}
+    histories = {k: History([region(k, k)]) for k in maps}
+    tree, hist = fuse_along_tree([0, 1, 2, 3], chain, 1, maps, histories)
+    for k in maps:  # the inputs untouched
+        np.testing.assert_array_equal(maps[k], before[k])
+    hist.set(region(3, 9, x0=4.0))  # the leader's plan for robot 3
+    reply([0, 1, 2, 3], tree, hist, maps, histories)
+    np.testing.assert_array_equal(maps[0], [[F, U, U, U]])
+    np.testing.assert_array_equal(maps[3], [[U, U, U, O]])
+    np.testing.assert_array_equal(maps[2], [[U, U, F, O]])
+    np.testing.assert_array_equal(maps[1], [[F, F, F, O]])
+    for k in maps:
+        assert maps[k] is refs[k]  # written in place
+        assert histories[k] == hist and histories[k].get(3).step == 9
+    fused, _ = fuse_group([0, 1, 2, 3], chain, 1, before, histories)
+    np.testing.assert_array_equal(fused, maps[1])  # the leader's map is the fused one
 
 
 def test_history_merge_keeps_newest_per_robot():

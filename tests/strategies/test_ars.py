@@ -176,8 +176,21 @@ def test_members_end_with_the_same_history_and_their_own_sector():
         assert sim.agents[i].sector == sector_of(histories[0], i)
         assert sim.agents[i].sector.owner == i
         assert sim.robots[i].frozen(1) and sim.robots[i].frozen(10) and not sim.robots[i].frozen(11)
+    # the reply carries H, not the map (Algorithm 2): the three stand within range of each
+    # other, so both others send to the leader directly and keep their own maps; the leader
+    # holds the union
+    maps = [sim.robots[i].map.cells.copy() for i in range(3)]
+    leader = int(meetings[0][0].leader)
+    union = np.maximum.reduce(maps)  # known beats unknown, occupied beats free
+    assert np.array_equal(maps[leader], union)
+    assert not all(np.array_equal(maps[leader], maps[i]) for i in range(3))
+    # the variant map_reply=broadcast replies the fused map to every member too
+    config = config.replace(strategy_params={"map_reply": "broadcast"})
+    sim = Simulation(config, _open_world(), make_backend("grid"), default_registry())
+    sim.step()
     maps = [sim.robots[i].map.cells for i in range(3)]
-    assert all(np.array_equal(maps[0], m) for m in maps[1:])  # fused maps replied to all
+    assert all(np.array_equal(maps[0], m) for m in maps[1:])
+    assert np.array_equal(maps[0], union)
 
 
 def test_two_robots_meet_and_split_seeded_grid_run():

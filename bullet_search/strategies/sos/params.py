@@ -56,12 +56,12 @@ from typing import Any
 
 from bullet_search.errors import InputError
 from bullet_search.strategies.base import StrategyContext
-from bullet_search.strategies.frontier import FrontierParams
+from bullet_search.strategies.frontier import MeetingFrontierParams
 from bullet_search.strategies.params import param, parse_params
 
 
 @dataclass(frozen=True)
-class SOSParams(FrontierParams):
+class SOSParams(MeetingFrontierParams):
     """Parameters of the soft obstacle strategy (besides the frontier ones it shares)."""
 
     # --- roaming: the frontier explorer's rules (the paper does not describe this phase) ---

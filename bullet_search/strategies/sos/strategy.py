@@ -121,6 +121,9 @@ class SOSStrategy(Strategy):
     def make_agent(self, robot_id: int) -> Agent:
         return SOSAgent(robot_id, self.ctx, self.rng, self.params, self.margin_m, self.separation_m)
 
+    def replies_fused_map(self) -> bool:
+        return bool(self.params.replies_fused_map())
+
     # --- meetings ----------------------------------------------------------------------------
     def forbidden_regions(self, fused_history: History, agents: dict[int, Agent]) -> list[Region]:
         """Every region the group knows to be assigned (deduplicated, deterministic order)."""

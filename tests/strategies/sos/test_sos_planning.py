@@ -15,7 +15,13 @@ from bullet_search.strategies.base import StrategyContext
 from bullet_search.strategies.sos.dijkstra_travel import Traveller
 from bullet_search.strategies.sos.extent import known_sides, open_share, side_known_mask
 from bullet_search.strategies.sos.knowledge import Interference
-from bullet_search.strategies.sos.margins import facing_side, margin_strip, strip_sweep_steps
+from bullet_search.strategies.sos.margins import (
+    facing_side,
+    margin_ring,
+    margin_strip,
+    ring_order,
+    strip_sweep_steps,
+)
 from bullet_search.strategies.sos.planning import (
     CLEAR_EXTRA_CELLS,
     AgentMasks,
@@ -270,6 +276,28 @@ def test_margin_strip_faces_the_direction_and_has_width_m():
     assert south.bounds_m == (2.0, 1.0, 8.0, 3.0)
     # sweeping 8 m² with lanes 2 m apart at 0.05 m per step: 80 steps, half of it unknown: 40
     assert strip_sweep_steps(east, 0.5, 2.0, 0.05) == pytest.approx(40.0)
+
+
+def test_margin_ring_tiles_the_grown_region_and_is_swept_round_to_the_facing_side():
+    region = Region(2.0, 3.0, 6.0, 4.0, owner=3, assigned_step=10)
+    ring = margin_ring(region, 2.0)
+    assert ring["east"].bounds_m == (8.0, 1.0, 10.0, 9.0)  # corners in the east and west pieces
+    assert ring["west"].bounds_m == (0.0, 1.0, 2.0, 9.0)
+    assert ring["north"].bounds_m == (2.0, 7.0, 8.0, 9.0)
+    assert ring["south"].bounds_m == (2.0, 1.0, 8.0, 3.0)
+    # eq. 10's M_i: (w + 2m)(h + 2m) - w h, no piece overlapping another
+    assert sum(p.area_m2 for p in ring.values()) == pytest.approx(10.0 * 8.0 - 6.0 * 4.0)
+    assert all(p.owner == 3 and p.assigned_step == 10 for p in ring.values())
+    # a robot at the region's north-west corner, fresh region to the east: from the nearest
+    # piece (north: 0 m, before west by the sides' order) round the way that ends in the east
+    assert ring_order(ring, np.array([2.0, 7.0]), "east") == ["north", "west", "south", "east"]
+    # near the south-east corner, heading north: east first, on round to the north
+    assert ring_order(ring, np.array([8.5, 2.5]), "north") == ["east", "south", "west", "north"]
+    # nearest piece opposite the facing side: the nearer of the two others next, then it
+    assert ring_order(ring, np.array([9.0, 5.0]), "west") == ["east", "north", "south", "west"]
+    # pieces left out (e.g. under another robot's region) are skipped in the same order
+    three = {k: v for k, v in ring.items() if k != "west"}
+    assert ring_order(three, np.array([2.0, 7.0]), "east") == ["north", "south", "east"]
 
 
 def test_known_sides_and_the_side_mask():
