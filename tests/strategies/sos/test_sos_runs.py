@@ -158,8 +158,17 @@ def test_a_remnant_pocket_behind_a_wall_is_weighed_by_the_way_round_the_wall():
     its zigzag at step 1735 beside the wall x = 18.7 m, which splits its region; the 1.7 m strip
     east of the wall (3,900 unknown cells) was 2.4 m off in a straight line but 15 m by the
     way round the wall's north end. Weighed by the straight line, the trip was taken: 306
-    remnant steps, ``own`` 23.3 % of A(tau), coverage 73.0 %; by the way: 186, 20.5, 75.8."""
-    config = RunConfig(world="world1", strategy="sos", robots=2, seed=0, backend="grid")
+    remnant steps, ``own`` 23.3 % of A(tau), coverage 73.0 %; by the way: 186, 20.5, 75.8.
+    Run with the rules of the time (issue 34 made them variants: the case is theirs)."""
+    before_34 = {"sizing": "travel", "margin_sweep": "strip", "edges": "grid"}
+    config = RunConfig(
+        world="world1",
+        strategy="sos",
+        robots=2,
+        seed=0,
+        backend="grid",
+        strategy_params={**before_34, "map_reply": "broadcast"},
+    )
     result = run(config).to_dict()
     robot = result["strategy_outputs"]["robots"][1]
     assert robot["phase_steps"]["remnants"] < 250
