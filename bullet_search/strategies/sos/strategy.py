@@ -82,6 +82,7 @@ PLUS: tuple[tuple[str, Any], ...] = (  # sos-plus: the variants that helped (doc
     ("margin_layout", "shared"),
     ("sizing", "travel"),  # the defaults before issue 34, kept so sos-plus is what it was
     ("margin_sweep", "strip"),
+    ("map_reply", "broadcast"),
 )
 
 COUNTED = (  # the per-robot counters (``SOSAgent.stats``) ``outputs`` also sums over the team
