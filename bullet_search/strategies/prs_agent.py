@@ -33,7 +33,7 @@ from bullet_search.strategies.base import (
     RobotView,
     StrategyContext,
 )
-from bullet_search.strategies.frontier import FrontierAgent, FrontierParams
+from bullet_search.strategies.frontier import FrontierAgent, MeetingFrontierParams
 from bullet_search.strategies.params import param
 from bullet_search.strategies.prs_schedule import (
     FIRST_A_STEPS,
@@ -43,7 +43,7 @@ from bullet_search.strategies.prs_schedule import (
 
 
 @dataclass(frozen=True)
-class PRSParams(FrontierParams):
+class PRSParams(MeetingFrontierParams):
     """Parameters of periodic rendezvous (besides the frontier ones)."""
 
     paper_sections = {"b_steps": "II: t_r = 2a + b", "first_a_steps": "II: t_r = 2a + b"}
