@@ -129,7 +129,7 @@ class StrategyRegistry:
         a plug-in loaded from a ``.py`` file, that file's sha256."""
         cls = self.get(name)
         spec = class_spec(cls)
-        if BUILTIN.get(name) == spec:
+        if name in BUILTIN and cls is _builtin_class(name):
             return None
         module = sys.modules.get(cls.__module__)
         path = getattr(module, "__file__", None) if module is not None else None
@@ -151,8 +151,7 @@ class StrategyRegistry:
         if name in self._lazy:
             spec = self._lazy[name]
             if BUILTIN.get(name) == spec:  # the project's own: an import error is a bug, raised
-                module, _, attr = spec.partition(":")
-                return getattr(import_module(module), attr)
+                return _builtin_class(name)
             return load_strategy_class(spec, source=f"entry point '{name}'")
         raise InputError(
             f"unknown strategy '{name}'{did_you_mean(name, self.names())}; "
@@ -177,6 +176,15 @@ def register_strategy(cls: S, replace: bool = False) -> S:
     class in ``BULLET_SEARCH_EXTRA_STRATEGIES`` or declare an entry point (module docstring).
     """
     return default_registry().register(cls, replace=replace)
+
+
+def _builtin_class(name: str) -> type:
+    """The project's own class for ``name``, by identity: a package may re-export it
+    (``strategies.sos`` re-exports ``strategies.sos.strategy``'s), so its spec string need
+    not be the class's ``module:QualifiedName``."""
+    module, _, attr = BUILTIN[name].partition(":")
+    found: type = getattr(import_module(module), attr)
+    return found
 
 
 def class_spec(cls: type) -> str:

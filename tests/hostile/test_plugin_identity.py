@@ -105,3 +105,18 @@ def test_a_replaced_builtin_gets_its_own_store_key(tmp_path):
         registry._classes.pop("sos")
     assert registry.get("sos") is original and config_hash(config) == before
     assert Path(tmp_path).is_dir()
+
+
+@pytest.mark.parametrize("name", ["frontier", "ars", "prs", "sos", "sos-plus"])
+def test_every_builtin_is_keyed_by_its_config_alone(name):
+    """The project's own strategies carry no implementation in their store key, so a store
+    from before a module moved still resumes (SOS is re-exported by its package: its key once
+    carried ``strategies.sos.strategy:SOSStrategy`` because the spec strings differed)."""
+    import hashlib
+
+    from bullet_search.experiments.codec import canonical_config, canonical_json
+
+    assert default_registry().implementation_id(name) is None
+    config = RunConfig(world="world2", strategy=name, backend="grid", steps=3).to_dict()
+    alone = hashlib.sha256(canonical_json(canonical_config(config)).encode("ascii")).hexdigest()
+    assert config_hash(config) == alone
