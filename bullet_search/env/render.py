@@ -14,15 +14,12 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-import cv2
 import numpy as np
 
 from bullet_search.backends import has_camera
-from bullet_search.render.draw import label_box, line_px, text_scale
 from bullet_search.render.info import InfoColumn
-from bullet_search.render.overlays import parse_overlays
-from bullet_search.render.panel import FrameLayout, FrameState, MapPanel, annotate_camera, compose
-from bullet_search.render.recorder import run_title
+from bullet_search.render.panel import FrameLayout, FrameState, MapPanel, compose
+from bullet_search.render.recorder import camera_panel, frame_state, run_title
 from bullet_search.render.video import DEFAULT_PANEL_PX
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.snapshot import StepSnapshot
@@ -53,31 +50,14 @@ class FrameDrawer:
             self.camera = snap.make_camera(self.layout.map.size)
 
     def state(self, snap: StepSnapshot) -> FrameState:
-        t = snap.step
-        return FrameState(
-            step=t,
-            steps_total=snap.steps_total,
-            dt_s=snap.config.dt_s,
-            owner=snap.owner,
-            trails_m=snap.pose_series[: t + 1, :, :2],
-            poses=snap.pose_series[t],
-            coverage_pct=100.0 * snap.coverage_series[t] / snap.area_max_cells,
-            union_pct_of_free=100.0 * float(snap.union_series[t]) / max(snap.free_cells, 1),
-            overlays=parse_overlays(snap.strategy_outputs(), snap.meetings()),
-            title=self.title,
-            coverage_history_pct=100.0 * snap.coverage_series[: t + 1] / snap.area_max_cells,
-        )
+        return frame_state(snap, self.title)
 
     def frame_rgb(self, snap: StepSnapshot) -> np.ndarray:
         """(H, W, 3) RGB uint8: the composed frame of the snapshot's step."""
         state = self.state(snap)
         panels = []
         if self.camera is not None:
-            g = self.layout.map
-            img = cv2.cvtColor(self.camera.frame(state.poses[:, :2]), cv2.COLOR_RGB2BGR)
-            annotate_camera(img, state.poses, g, max(3.5, self.robot_radius_m * g.px_per_m))
-            label_box(img, "PyBullet camera", (6, line_px(g.height_px)), text_scale(g.height_px))
-            panels.append(img)
+            panels.append(camera_panel(self.camera, self.layout, state.poses, self.robot_radius_m))
         panels.append(self.map_panel.draw(state))
         panels.append(self.info.draw(state))
         return np.ascontiguousarray(compose(panels)[..., ::-1])

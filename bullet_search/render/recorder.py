@@ -54,6 +54,35 @@ def run_title(strategy: str, world: str, backend: str, n_robots: int, seed: Any)
     return f"{strategy} on {world}\n{backend}, N = {n_robots}, seed {seed}"
 
 
+def frame_state(snap: StepSnapshot, title: str) -> FrameState:
+    """What one frame shows of the snapshot's step (the video's and the env's frames)."""
+    t = snap.step
+    return FrameState(
+        step=t,
+        steps_total=snap.steps_total,
+        dt_s=snap.config.dt_s,
+        owner=snap.owner,
+        trails_m=snap.pose_series[: t + 1, :, :2],
+        poses=snap.pose_series[t],
+        coverage_pct=100.0 * snap.coverage_series[t] / snap.area_max_cells,
+        union_pct_of_free=100.0 * float(snap.union_series[t]) / max(snap.free_cells, 1),
+        overlays=parse_overlays(snap.strategy_outputs(), snap.meetings()),
+        title=title,
+        coverage_history_pct=100.0 * snap.coverage_series[: t + 1] / snap.area_max_cells,
+    )
+
+
+def camera_panel(
+    camera: Any, layout: FrameLayout, poses: np.ndarray, robot_radius_m: float
+) -> np.ndarray:
+    """The PyBullet top-down camera's panel (BGR), robots annotated and labelled."""
+    g = layout.map
+    img = cv2.cvtColor(camera.frame(poses[:, :2]), cv2.COLOR_RGB2BGR)
+    annotate_camera(img, poses, g, max(3.5, robot_radius_m * g.px_per_m))
+    label_box(img, "PyBullet camera", (6, line_px(g.height_px)), text_scale(g.height_px))
+    return img
+
+
 class VideoRecorder:
     """Writes one frame every ``stride`` steps (and at the last step) of a run to ``path``."""
 
@@ -111,20 +140,7 @@ class VideoRecorder:
         self.frame_s += time.perf_counter() - t0
 
     def state(self, snap: StepSnapshot) -> FrameState:
-        t = snap.step
-        return FrameState(
-            step=t,
-            steps_total=snap.steps_total,
-            dt_s=snap.config.dt_s,
-            owner=snap.owner,
-            trails_m=snap.pose_series[: t + 1, :, :2],
-            poses=snap.pose_series[t],
-            coverage_pct=100.0 * snap.coverage_series[t] / snap.area_max_cells,
-            union_pct_of_free=100.0 * float(snap.union_series[t]) / max(snap.free_cells, 1),
-            overlays=parse_overlays(snap.strategy_outputs(), snap.meetings()),
-            title=self.title,
-            coverage_history_pct=100.0 * snap.coverage_series[: t + 1] / snap.area_max_cells,
-        )
+        return frame_state(snap, self.title)
 
     def frame(self, snap: StepSnapshot) -> np.ndarray:
         """The composed BGR frame of the run's current step."""
@@ -138,11 +154,7 @@ class VideoRecorder:
         return compose(panels)
 
     def camera_panel(self, state: FrameState) -> np.ndarray:
-        g = self.layout.map
-        img = cv2.cvtColor(self.camera.frame(state.poses[:, :2]), cv2.COLOR_RGB2BGR)
-        annotate_camera(img, state.poses, g, max(3.5, self.robot_radius_m * g.px_per_m))
-        label_box(img, "PyBullet camera", (6, line_px(g.height_px)), text_scale(g.height_px))
-        return img
+        return camera_panel(self.camera, self.layout, state.poses, self.robot_radius_m)
 
     # --- end ------------------------------------------------------------------------------------
     def summary(self) -> str:
