@@ -181,7 +181,10 @@ def _check_events(text: str, source: str) -> None:
             elif isinstance(event, yaml.MappingEndEvent | yaml.SequenceEndEvent):
                 depth -= 1
     except yaml.YAMLError as exc:
-        raise InputError(f"{source}: not valid YAML ({_yaml_problem(exc)})") from None
+        problem = _yaml_problem(exc)
+        if "nesting depth" in problem:  # libyaml >= 0.2.5 (PyYAML 6.0.5's wheels) scans ahead
+            raise InputError(f"{source}: nested deeper than {MAX_DEPTH} levels") from None
+        raise InputError(f"{source}: not valid YAML ({problem})") from None
 
 
 def _event_where(event: Any) -> str:
