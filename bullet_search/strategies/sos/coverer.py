@@ -7,10 +7,12 @@
 * ``SensedSides`` -- a lane point outside the grid is skipped once the robot has sensed that
   side of the world (``extent.sides_of``);
 * ``LabelReachability`` -- the connected components the agent's masks already keep;
-* ``SideKeepingDetour`` -- Distance Bug detours that keep the following side chosen for a
-  target (the shorter of both sides the first time), so a re-plan after newly sensed obstacle
-  cells does not turn the robot round; the leg being driven is checked on every call (a leg
-  planned across then-unknown cells of a thin wall is re-planned as soon as the wall is seen).
+* ``SOS_DETOUR`` -- the rules of the navigation's one detour planner (``zigzag_hooks.BugDetour``)
+  for SOS: Distance Bug detours that keep the following side chosen for a target (the shorter
+  of both sides the first time), so a re-plan after newly sensed obstacle cells does not turn
+  the robot round; the leg being driven is checked on every call (a leg planned across
+  then-unknown cells of a thin wall is re-planned as soon as the wall is seen); traced paths
+  pulled straight (``planning.string_pull``).
 
 The wrapper also caches the straight lane runs until the pending lane point or the known
 obstacles (their revision) change, and counts as done the lane points a body drove past.
@@ -22,10 +24,9 @@ import math
 
 import numpy as np
 
-from bullet_search.navigation.distance_bug import Side, distance_bug_path
-from bullet_search.navigation.follower import path_progress
-from bullet_search.navigation.grid import segment_blocked_m, xy_to_cell
+from bullet_search.navigation.grid import xy_to_cell
 from bullet_search.navigation.zigzag import ZigzagCoverer
+from bullet_search.navigation.zigzag_hooks import BugDetour, DetourRules
 from bullet_search.strategies.sos.planning import AgentMasks, string_pull
 from bullet_search.strategies.sos.region import Region
 
@@ -34,6 +35,7 @@ WALL_OVERLAP_CELLS = 2  # a lane r inside a wall, less this: its disk senses the
 DEFER_DETOUR_LANES: float | None = 2.0  # a detour this many lane spacings longer: defer
 REVISIT_DEFERRED = True
 RESTART_AFTER_FIT = True
+SOS_DETOUR = DetourRules(sides="shorter", keep_while="leg", pull=string_pull)  # module docstring
 
 
 class AgentObstacles:
@@ -83,68 +85,6 @@ class LabelReachability:
             return True
         labels = self.masks.labels()
         return bool(labels[prow, pcol] == labels[trow, tcol])
-
-
-class SideKeepingDetour:
-    """``DetourPlanner``: Distance Bug with the following side kept per target, pulled straight.
-
-    For a new target both sides are traced and the shorter path wins; re-plans for the same
-    target keep that side. The cached rest is handed back only while the leg from the robot to
-    its next waypoint is clear (later legs are checked when they become the current one:
-    obstacles are sensed on the way).
-    """
-
-    def __init__(self, cell_m: float, max_steps: int) -> None:
-        self.cell_m = cell_m
-        self.max_steps = max_steps
-        self._path: np.ndarray | None = None
-        self._key: tuple[int, int] | None = None
-        self._from = 0
-        self._side: tuple[tuple[int, int], Side] | None = None
-        self.replans = 0  # detours re-planned because the driven leg became blocked
-
-    def active_for(self, key: tuple[int, int]) -> bool:
-        return self._path is not None and self._key == key
-
-    def reset(self) -> None:
-        self._path, self._key, self._from = None, None, 0
-
-    def remaining_m(self, pos: np.ndarray) -> float:
-        """Length of the cached detour from ``pos`` to its end (inf without one)."""
-        if self._path is None:
-            return math.inf
-        rest = self._path[path_progress(self._path, pos, self._from) + 1 :]
-        if len(rest) == 0:
-            return 0.0
-        legs = np.diff(rest, axis=0)
-        return math.dist(pos, rest[0]) + float(np.hypot(legs[:, 0], legs[:, 1]).sum())
-
-    def path(
-        self, pos: np.ndarray, target: np.ndarray, blocked: np.ndarray, key: tuple[int, int]
-    ) -> np.ndarray | None:
-        if self._path is not None and self._key == key:
-            self._from = path_progress(self._path, pos, self._from)
-            rest = self._path[self._from + 1 :]
-            if len(rest) and not segment_blocked_m(pos, rest[0], blocked, self.cell_m):
-                return rest
-            self.replans += 1
-        sides: list[Side] = (
-            [self._side[1]] if self._side and self._side[0] == key else ["left", "right"]
-        )
-        best: tuple[float, Side, np.ndarray] | None = None
-        for side in sides:
-            result = distance_bug_path(pos, target, blocked, self.cell_m, self.max_steps, side=side)
-            if result.reached and (best is None or result.length_m < best[0]):
-                best = (result.length_m, side, result.path_m)
-        if best is None:
-            self.reset()
-            return None
-        self._side = (key, best[1])
-        path = best[2]
-        if len(path) > 2:  # boundary tracing moves cell by cell: pull it straight
-            path = np.vstack([path[:1], string_pull(path[0], path[1:], blocked, self.cell_m)])
-        self._path, self._key, self._from = path, key, 0
-        return path[1:] if len(path) > 1 else path
 
 
 def fit_lanes_to_sides(
@@ -214,7 +154,7 @@ class SOSCoverer:
     ) -> None:
         self.obstacles = AgentObstacles(masks.shape)
         self.outside = SensedSides(cell_m)
-        self.detours = SideKeepingDetour(cell_m, bug_max_steps)
+        self.detours = BugDetour(cell_m, bug_max_steps, SOS_DETOUR)
         self.masks = masks
         self.zigzag = ZigzagCoverer(
             region,

@@ -8,10 +8,11 @@ import pytest
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.navigation.grid import polyline_blocked_m
+from bullet_search.navigation.zigzag_hooks import BugDetour
 from bullet_search.strategies.base import RobotView
 from bullet_search.strategies.registry import default_registry
 from bullet_search.strategies.sos import SOSPlusStrategy, SOSStrategy
-from bullet_search.strategies.sos.coverer import SideKeepingDetour, SOSCoverer
+from bullet_search.strategies.sos.coverer import SOS_DETOUR, SOSCoverer
 from bullet_search.strategies.sos.fresh import FreshPlanner
 from bullet_search.strategies.sos.params import SOSParams, sos_params
 from bullet_search.strategies.sos.placement import fresh_region
@@ -179,7 +180,7 @@ def test_travel_dijkstra_variant_keeps_the_old_planner():
 def test_a_cached_detour_leg_blocked_by_a_newly_sensed_wall_is_replanned():
     blocked = np.zeros(SHAPE, dtype=bool)
     blocked[80:120, 100:104] = True  # a box between robot and target
-    detour = SideKeepingDetour(CELL, 3_000)
+    detour = BugDetour(CELL, 3_000, SOS_DETOUR)
     pos, target = np.array([3.0, 5.0]), np.array([8.0, 5.0])
     first = detour.path(pos, target, blocked, (0, 0))
     assert first is not None and detour.active_for((0, 0))
