@@ -1,6 +1,7 @@
 """One robot's side of the soft obstacle strategy (paper Algorithm 3, section III).
 
-An ``SOSAgent`` always owns one exploration region X_i and works through phases:
+An ``SOSAgent`` always owns one exploration region X_i and works through phases
+(``phases.Phase``, each with its handler in ``SOSAgent.HANDLERS``):
 
 ``cover``    the zigzag over X_i from its corner nearest the robot (``ZigzagCoverer``: keeps
              the pattern around obstacles with Distance Bug detours, skips lane points outside
@@ -38,18 +39,12 @@ up after no progress for ``stuck_steps``.
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable
+from typing import Any, ClassVar
 
 import numpy as np
 
-from bullet_search.strategies.base import (
-    Action,
-    Agent,
-    FollowPath,
-    Idle,
-    RobotView,
-    StrategyContext,
-)
+from bullet_search.strategies.base import Action, Agent, FollowPath, Idle, RobotView
 from bullet_search.strategies.sos.coverer import SOSCoverer
 from bullet_search.strategies.sos.drive import PatternDriver
 from bullet_search.strategies.sos.extent import sides_of
@@ -61,7 +56,7 @@ from bullet_search.strategies.sos.formulas import (
 from bullet_search.strategies.sos.fresh import FreshPlan, Roamer
 from bullet_search.strategies.sos.knowledge import Interference
 from bullet_search.strategies.sos.margins import rect_dict
-from bullet_search.strategies.sos.params import SOSParams
+from bullet_search.strategies.sos.phases import PHASE_CALLS_PER_ACT, Phase
 from bullet_search.strategies.sos.planning import (
     AgentMasks,
     clip_to_world,
@@ -69,6 +64,7 @@ from bullet_search.strategies.sos.planning import (
 )
 from bullet_search.strategies.sos.region import Region, region_entry
 from bullet_search.strategies.sos.remnants import TRIP_SHARE, RemnantVisits
+from bullet_search.strategies.sos.robot_setup import RobotSetup
 from bullet_search.strategies.sos.shapes import initial_region
 from bullet_search.strategies.sos.succession import (
     Fresh,
@@ -87,21 +83,14 @@ REMNANT_TRIP_SHARE: float | None = TRIP_SHARE  # None: every remnant seed is vis
 class SOSAgent(Agent):
     """A robot running the soft obstacle strategy (see the module docstring)."""
 
-    WORKING = ("begin", "cover", "remnants")  # phases still on the current region
+    HANDLERS: ClassVar[dict[Phase, Callable[[SOSAgent, RobotView], Action | None]]]
 
-    def __init__(
-        self,
-        robot_id: int,
-        ctx: StrategyContext,
-        rng: np.random.Generator,
-        params: SOSParams,
-        margin_m: float,
-        separation_m: float | None = None,
-    ) -> None:
+    def __init__(self, setup: RobotSetup) -> None:
+        robot_id, ctx, rng, params = setup.robot_id, setup.ctx, setup.rng, setup.params
         super().__init__(robot_id, ctx, rng)
+        self.setup = setup
         self.params = params
-        self.margin_m = margin_m
-        self.separation_m = margin_m if separation_m is None else separation_m
+        self.margin_m = setup.margin_m
         self.cell_m = ctx.cell_m
         self.lane_m = 2.0 * ctx.r_m
         self.step_m = ctx.gamma * ctx.cell_m
@@ -110,12 +99,12 @@ class SOSAgent(Agent):
         self.knowledge = Interference(robot_id, self.masks, ctx.cell_m)  # Z_i (eq. 6)
         self.nav = Navigator(ctx, params, self.masks, self.knowledge)
         self.driver = PatternDriver(ctx, self.nav, self.masks, self.inset_m)
-        self.phase = "start"
+        self.phase = Phase.START
         self.region: Region | None = None
         self.coverer: SOSCoverer | None = None
         self.margin_coverer: SOSCoverer | None = None
         self.visits = RemnantVisits(ctx, int(params["block_cells"]), REMNANT_TRIP_SHARE)
-        self.succession = Succession(robot_id, ctx, rng, params, margin_m, self.separation_m)
+        self.succession = Succession(setup)
         self.own_regions: list[Region] = []  # non-initial regions of this robot (never dropped)
         self.records: list[dict] = []
         self.margin_records: list[dict] = []  # one per piece of a margin swept
@@ -154,7 +143,7 @@ class SOSAgent(Agent):
         self.visits.start(np.zeros((0, 2)))
         self.succession.new_region()
         self.nav.clear()
-        self.phase = "begin"
+        self.phase = Phase.BEGIN
 
     def assign_from_meeting(self, region: Region, step: int) -> None:
         """The leader's plan for this robot (Algorithm 2: "gets the exploration region X_j").
@@ -183,27 +172,29 @@ class SOSAgent(Agent):
 
     # --- the step ----------------------------------------------------------------------------
     def act(self, view: RobotView) -> Action:
-        if self.phase == "start":
+        """The current phase's handler (``HANDLERS``), and the next one's while a handler
+        changes the phase without acting, at most ``phases.PHASE_CALLS_PER_ACT`` of them."""
+        if self.phase is Phase.START:
             self._start(view)
         self._watch(view)
         action: Action | None = None
-        for _ in range(8):
-            action = getattr(self, "_" + self.phase)(view)
+        for _ in range(PHASE_CALLS_PER_ACT):
+            action = self.HANDLERS[self.phase](self, view)
             if action is not None:
                 break
         self._last_pos = view.xy_m.copy()
         if not isinstance(action, FollowPath):
             self._followed = False
-            if self.phase != "done":
+            if self.phase is not Phase.DONE:
                 self.idle_steps += 1
-            self._count_step("idle" if self.phase != "done" else "done")
+            self._count_step("idle" if self.phase is not Phase.DONE else Phase.DONE.value)
             return Idle()
-        cov = self.margin_coverer if self.phase == "margin" else self.coverer
-        if self.phase in ("cover", "margin") and cov is not None and not cov.near:
+        cov = self.margin_coverer if self.phase is Phase.MARGIN else self.coverer
+        if self.phase in (Phase.COVER, Phase.MARGIN) and cov is not None and not cov.near:
             self.travel_steps += 1
             self._count_step("travel")
         else:
-            self._count_step(self.phase)
+            self._count_step(self.phase.value)
         # the action contract (docs/design.md, the conformance kit): waypoints lie in the world.
         # This is the boundary stopping the robot, not knowledge it plans with: decisions use
         # only the sides it sensed (``self.extent``: drive.py, succession.partly_inaccessible)
@@ -244,9 +235,9 @@ class SOSAgent(Agent):
 
     def _lane_coverer(self) -> SOSCoverer | None:
         """The coverer whose lane points the robot works through (cover and margin phases)."""
-        if self.phase == "margin":
+        if self.phase is Phase.MARGIN:
             return self.margin_coverer
-        return self.coverer if self.phase == "cover" else None
+        return self.coverer if self.phase is Phase.COVER else None
 
     @property
     def stuck(self) -> int:
@@ -270,13 +261,13 @@ class SOSAgent(Agent):
     def _on_stuck(self) -> None:
         """No progress for ``stuck_steps``: give up the current target."""
         self.nav.clear()
-        if self.phase == "cover" and self.coverer is not None:
+        if self.phase is Phase.COVER and self.coverer is not None:
             self.coverer.skip_current()
-        elif self.phase == "margin" and self.margin_coverer is not None:
+        elif self.phase is Phase.MARGIN and self.margin_coverer is not None:
             self.margin_coverer.skip_current()
-        elif self.phase == "remnants" and len(self.visits.points):
+        elif self.phase is Phase.REMNANTS and len(self.visits.points):
             self._drop_remnant()
-        elif self.phase == "roam" and self.roamer is not None:
+        elif self.phase is Phase.ROAM and self.roamer is not None:
             self.roamer.follower.clear()
 
     # --- travel ------------------------------------------------------------------------------
@@ -291,7 +282,7 @@ class SOSAgent(Agent):
         self.coverer = self._coverer(self.region, view.xy_m)
         self.nav.clear()
         self._begun_step = view.step
-        self.phase = "cover"
+        self.phase = Phase.COVER
         return None
 
     def _coverer(self, region: Region, start_m: np.ndarray) -> SOSCoverer:
@@ -337,7 +328,7 @@ class SOSAgent(Agent):
             action = self.driver.path(view, self.margin_coverer, self.sides, self.edge_extent)
         if action is None:
             self.margin_coverer = None
-            self.phase = "begin"
+            self.phase = Phase.BEGIN
         return action
 
     def _region_done(self, view: RobotView, seeds: bool = True) -> None:
@@ -359,7 +350,7 @@ class SOSAgent(Agent):
         if isinstance(outcome, Remnants):
             self.visits.start(outcome.points)
             self.nav.clear()
-            self.phase = "remnants"
+            self.phase = Phase.REMNANTS
         elif isinstance(outcome, Fresh):
             self._take_fresh(outcome.plan, view)
         else:
@@ -402,24 +393,22 @@ class SOSAgent(Agent):
                 )
             self.margin_coverer = self._coverer(plan.strips[0], view.xy_m)
             self.margin_queue = list(plan.strips[1:])
-            self.phase = "margin"
+            self.phase = Phase.MARGIN
 
     def _start_roam(self) -> None:
         if self.roamer is None:
-            self.roamer = Roamer(
-                self.robot_id, self.ctx, self.rng, self.params, self.masks, self.knowledge.note_path
-            )
+            self.roamer = Roamer(self.setup, self.masks, self.knowledge.note_path)
         self.roamer.follower.clear()
         self.nav.clear()
-        if self.phase != "roam":
+        if self.phase is not Phase.ROAM:
             self.roam_starts += 1
-        self.phase = "roam"
+        self.phase = Phase.ROAM
 
     def _roam(self, view: RobotView) -> Action | None:
         assert self.roamer is not None
         action = self.roamer.explore(view)
         if isinstance(action, Idle) and self.roamer.exhausted:
-            self.phase = "done"
+            self.phase = Phase.DONE
         return action
 
     def _done(self, view: RobotView) -> Action | None:
@@ -450,6 +439,16 @@ class SOSAgent(Agent):
 
     def snapshot(self) -> dict[str, Any]:
         return {
-            "phase": self.phase,
+            "phase": self.phase.value,
             "region": None if self.region is None else self.region.to_dict(),
         }
+
+
+SOSAgent.HANDLERS = {  # the phase table, built once: each phase but START to its handler
+    Phase.BEGIN: SOSAgent._begin,
+    Phase.COVER: SOSAgent._cover,
+    Phase.REMNANTS: SOSAgent._remnants,
+    Phase.MARGIN: SOSAgent._margin,
+    Phase.ROAM: SOSAgent._roam,
+    Phase.DONE: SOSAgent._done,
+}

@@ -27,7 +27,7 @@ import numpy as np
 
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.navigation.planner import NavGrid
-from bullet_search.strategies.base import RobotView, StrategyContext
+from bullet_search.strategies.base import RobotView
 from bullet_search.strategies.frontier import FrontierAgent
 from bullet_search.strategies.sos.candidates import PlacementError
 from bullet_search.strategies.sos.extent import side_known_mask, unknown_fraction
@@ -39,13 +39,13 @@ from bullet_search.strategies.sos.margins import (
     ring_order,
     strip_sweep_steps,
 )
-from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.placement import (
     fresh_region,
     fresh_region_direction,
 )
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region, regions_mask
+from bullet_search.strategies.sos.robot_setup import RobotSetup
 
 
 @dataclass(frozen=True)
@@ -61,17 +61,12 @@ class FreshPlan:
 class FreshPlanner:
     """Places a robot's fresh region (module docstring)."""
 
-    def __init__(
-        self,
-        ctx: StrategyContext,
-        params: SOSParams,
-        margin_m: float,
-        separation_m: float | None = None,
-    ) -> None:
+    def __init__(self, setup: RobotSetup) -> None:
+        ctx = setup.ctx
         self.ctx = ctx
-        self.params = params
-        self.margin_m = margin_m
-        self.separation_m = margin_m if separation_m is None else separation_m
+        self.params = setup.params
+        self.margin_m = setup.margin_m
+        self.separation_m = setup.separation_m
         self.lane_m = 2.0 * ctx.r_m
         self.step_m = ctx.gamma * ctx.cell_m
 
@@ -202,14 +197,11 @@ class Roamer(FrontierAgent):
 
     def __init__(
         self,
-        robot_id: int,
-        ctx: StrategyContext,
-        rng: np.random.Generator,
-        params: SOSParams,
+        setup: RobotSetup,
         masks: AgentMasks,
         on_path: Callable[[np.ndarray, np.ndarray], None],
     ) -> None:
-        super().__init__(robot_id, ctx, rng, params)
+        super().__init__(setup.robot_id, setup.ctx, setup.rng, setup.params)
         self.masks = masks
         self.on_path = on_path
 

@@ -60,6 +60,7 @@ from bullet_search.strategies.sos.candidates import PlacementError
 from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
 from bullet_search.strategies.sos.formulas import region_area_cells
 from bullet_search.strategies.sos.params import SOSParams, sos_params
+from bullet_search.strategies.sos.phases import WORKING
 from bullet_search.strategies.sos.placement import (
     assign_regions,
     candidate_regions,
@@ -71,6 +72,7 @@ from bullet_search.strategies.sos.region import (
     region_key,
     regions_mask,
 )
+from bullet_search.strategies.sos.robot_setup import RobotSetup
 
 __all__ = ["DEFAULTS", "PLUS", "SOSPlusStrategy", "SOSStrategy", "sos_params"]
 
@@ -119,8 +121,14 @@ class SOSStrategy(Strategy):
         self.reassigned = 0  # members given a fresh region at a meeting
         self.placement_failures = 0  # meetings where the regions could not be placed
 
+    def robot_setup(self, robot_id: int) -> RobotSetup:
+        """What robot ``robot_id``'s agent and its parts are built from."""
+        return RobotSetup(
+            robot_id, self.ctx, self.rng, self.params, self.margin_m, self.separation_m
+        )
+
     def make_agent(self, robot_id: int) -> Agent:
-        return SOSAgent(robot_id, self.ctx, self.rng, self.params, self.margin_m, self.separation_m)
+        return SOSAgent(self.robot_setup(robot_id))
 
     def replies_fused_map(self) -> bool:
         return bool(self.params.replies_fused_map())
@@ -154,7 +162,7 @@ class SOSStrategy(Strategy):
         if not isinstance(agent, SOSAgent) or agent.region is None or not agent.own_regions:
             return False
         region = agent.region
-        if region is not agent.own_regions[-1] or agent.phase not in SOSAgent.WORKING:
+        if region is not agent.own_regions[-1] or agent.phase not in WORKING:
             return False
         if any(f.owner != agent.robot_id and region.overlaps(f) for f in forbidden):
             return False
@@ -301,7 +309,12 @@ class SOSStrategy(Strategy):
             (r for a in sos for r in a.margin_records), key=lambda d: (d["step"], d["owner"])
         )
         per_robot = [
-            {"robot_id": a.robot_id, "phase": a.phase, **a.stats, "phase_steps": a.phase_steps}
+            {
+                "robot_id": a.robot_id,
+                "phase": a.phase.value,
+                **a.stats,
+                "phase_steps": a.phase_steps,
+            }
             for a in sos
         ]
         phase_steps: dict[str, int] = {}

@@ -25,14 +25,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from bullet_search.strategies.base import RobotView, StrategyContext
+from bullet_search.strategies.base import RobotView
 from bullet_search.strategies.sos.coverer import SOSCoverer
 from bullet_search.strategies.sos.extent import open_share
 from bullet_search.strategies.sos.fresh import FreshPlan, FreshPlanner
-from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
 from bullet_search.strategies.sos.remnants import remnant_seeds
+from bullet_search.strategies.sos.robot_setup import RobotSetup
 
 
 @dataclass(frozen=True)
@@ -110,23 +110,16 @@ def partly_inaccessible(
 class Succession:
     """One robot's choice of what follows each region (module docstring)."""
 
-    def __init__(
-        self,
-        robot_id: int,
-        ctx: StrategyContext,
-        rng: np.random.Generator,
-        params: SOSParams,
-        margin_m: float,
-        separation_m: float,
-    ) -> None:
-        self.robot_id = robot_id
+    def __init__(self, setup: RobotSetup) -> None:
+        ctx = setup.ctx
+        self.robot_id = setup.robot_id
         self.ctx = ctx
-        self.rng = rng
-        self.params = params
-        self.margin_m = margin_m
+        self.rng = setup.rng
+        self.params = setup.params
+        self.margin_m = setup.margin_m
         self.lane_m = 2.0 * ctx.r_m
         self.step_m = ctx.gamma * ctx.cell_m
-        self.fresh = FreshPlanner(ctx, params, margin_m, separation_m)
+        self.fresh = FreshPlanner(setup)
         self.seed_rounds = 0  # remnant rounds on the current region
         self.remnant_rounds = 0
         self.fresh_regions = 0

@@ -15,6 +15,7 @@ from bullet_search.strategies.sos import SOSPlusStrategy, SOSStrategy
 from bullet_search.strategies.sos.coverer import SOS_DETOUR, SOSCoverer
 from bullet_search.strategies.sos.fresh import FreshPlanner
 from bullet_search.strategies.sos.params import SOSParams, sos_params
+from bullet_search.strategies.sos.phases import Phase
 from bullet_search.strategies.sos.placement import fresh_region
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
@@ -251,8 +252,8 @@ def test_a_fresh_region_is_one_margin_from_the_robots_own_region_two_from_others
 
 def test_the_margin_is_explored_only_when_the_region_was_partly_inaccessible():
     ctx = _ctx()
-    params, margin_m = sos_params(ctx)
-    planner = FreshPlanner(ctx, params, margin_m, 2 * margin_m)
+    planner = FreshPlanner(SOSStrategy(ctx, np.random.default_rng(0)).robot_setup(0))
+    margin_m = planner.margin_m
     region = Region(2.0, 2.0, 4.0, 4.0, owner=0)
     cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
     cells[40:120, 40:120] = FREE  # the region explored; its margins still unknown
@@ -280,8 +281,8 @@ def test_the_margin_is_explored_only_when_the_region_was_partly_inaccessible():
 
 def test_the_strip_variant_explores_only_the_side_facing_the_fresh_region():
     ctx = _ctx(margin_sweep="strip")
-    params, margin_m = sos_params(ctx)
-    planner = FreshPlanner(ctx, params, margin_m, 2 * margin_m)
+    planner = FreshPlanner(SOSStrategy(ctx, np.random.default_rng(0)).robot_setup(0))
+    margin_m = planner.margin_m
     region = Region(2.0, 2.0, 4.0, 4.0, owner=0)
     cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
     cells[40:120, 40:120] = FREE
@@ -358,14 +359,14 @@ def test_a_lane_point_not_approached_for_four_stuck_periods_is_given_up():
     occ.replace(np.full(SHAPE, UNKNOWN, dtype=np.uint8))
     pose = np.array([2.0, 5.0, 0.0])
     agent.act(RobotView(0, 0, pose, occ))
-    agent.phase = "cover"
+    agent.phase = Phase.COVER
     assert agent.coverer is not None
     key = agent.coverer.zigzag.key
     point = agent.coverer.zigzag.current_point.copy()
     far = point + np.array([0.0, 3.0])  # 3 m from the point, swinging along x
     for step in range(1, 45):
         xy = far + np.array([0.5 if step % 2 else -0.5, 0.0])
-        agent.phase = "cover"
+        agent.phase = Phase.COVER
         agent.watch.watch_target(
             RobotView(0, step, np.array([xy[0], xy[1], 0.0]), occ), agent.coverer
         )
@@ -386,7 +387,7 @@ def _roam_goal(**params) -> np.ndarray:
     cells[:, 124:] = UNKNOWN  # the unknown: x >= 6.2 m
     agent._start_roam()
     action = agent._roam(_view((5.0, 5.0), cells))
-    assert agent.phase == "roam" and agent.roamer.goal_m is not None, action
+    assert agent.phase is Phase.ROAM and agent.roamer.goal_m is not None, action
     return agent.roamer.goal_m
 
 

@@ -18,6 +18,7 @@ from bullet_search.strategies.registry import default_registry
 from bullet_search.strategies.sos import SOSAgent, SOSStrategy
 from bullet_search.strategies.sos.extent import open_share
 from bullet_search.strategies.sos.formulas import region_area_cells
+from bullet_search.strategies.sos.phases import Phase
 from bullet_search.strategies.sos.region import Region, region_entry, region_from_entry
 from tests.strategies.helpers import make_context
 
@@ -174,7 +175,7 @@ def test_a_member_with_a_valid_region_keeps_it():
     agents = {i: strategy.make_agent(i) for i in (0, 1)}
     mine = Region(2.0, 2.0, 6.0, 9.0)
     agents[0].assign(mine, "fresh", 50)
-    agents[0].phase = "cover"
+    agents[0].phase = Phase.COVER
     history = History()
     for agent in agents.values():
         history.merge(agent.history)
@@ -194,7 +195,7 @@ def test_by_default_every_member_gets_a_fresh_region_with_its_own_margin():
     agents = {i: strategy.make_agent(i) for i in (0, 1)}
     mine = Region(2.0, 2.0, 6.0, 9.0)
     agents[0].assign(mine, "fresh", 50)
-    agents[0].phase = "cover"
+    agents[0].phase = Phase.COVER
     history = History()
     for agent in agents.values():
         history.merge(agent.history)

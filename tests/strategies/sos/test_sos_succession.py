@@ -12,6 +12,7 @@ from bullet_search.strategies.sos.formulas import region_area_cells
 from bullet_search.strategies.sos.params import sos_params
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
+from bullet_search.strategies.sos.robot_setup import RobotSetup
 from bullet_search.strategies.sos.succession import (
     Fresh,
     RegionEnd,
@@ -31,7 +32,7 @@ OPEN = (False, False, False, False)  # no side of the world sensed
 def _succession(**params):
     ctx = make_context(SHAPE, 2, TAU, 13256, CELL, **params)
     p, margin_m = sos_params(ctx)
-    return ctx, Succession(0, ctx, np.random.default_rng(0), p, margin_m, 2 * margin_m)
+    return ctx, Succession(RobotSetup(0, ctx, np.random.default_rng(0), p, margin_m, 2 * margin_m))
 
 
 def _view(xy, cells: np.ndarray, step: int) -> RobotView:
