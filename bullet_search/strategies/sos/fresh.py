@@ -40,6 +40,7 @@ from bullet_search.strategies.sos.margins import (
     strip_sweep_steps,
 )
 from bullet_search.strategies.sos.placement import (
+    PlacementRequest,
     fresh_region,
     fresh_region_direction,
 )
@@ -116,14 +117,16 @@ class FreshPlanner:
             )
             try:
                 return fresh_region(
-                    view.xy_m,
-                    area_m2,
-                    self.separation_m,
-                    c.r_m,
-                    soft,
-                    occupied,
-                    others,
-                    c.cell_m,
+                    PlacementRequest(
+                        view.xy_m,
+                        area_m2,
+                        self.separation_m,
+                        c.r_m,
+                        soft,
+                        occupied,
+                        others,
+                        c.cell_m,
+                    ),
                     direction=direction,
                     known_mask=known,
                     cone_deg=float(p["fresh_cone_deg"]),

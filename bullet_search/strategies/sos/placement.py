@@ -4,15 +4,17 @@ Paper section III-C/D: the leader separates the members' regions by margins of w
 from the group's soft obstacles; a robot whose region is done places a fresh one towards the
 complement of its soft obstacles (Fig. 1's X_3). Geometry is in metres of the world frame;
 soft-obstacle and obstacle masks are bool grids indexed [row, col] like the maps. A placement
-that finds no room raises ``PlacementError`` (a planning outcome, not bad input). The
-candidates, their driving-cost score and the greedy pick: ``candidates.py``.
+that finds no room raises ``PlacementError`` (a planning outcome, not bad input). What both
+placements are asked is one ``PlacementRequest``. The candidates, their driving-cost score and
+the greedy pick: ``candidates.py``.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from typing import Any
 
 import cv2
 import numpy as np
@@ -31,16 +33,45 @@ def _check_margin(margin_m: float, r_m: float) -> None:
         raise ValueError(f"margin m must be >= 2r = {2 * r_m:g} m, got {margin_m!r}")
 
 
+@dataclass(frozen=True)
+class PlacementRequest:
+    """What both placements are asked (``candidate_regions``, ``fresh_region``): regions of
+    ``area_m2`` near ``anchor_m`` (the meeting point, or the robot), ``margin_m`` from every
+    ``forbidden`` region, for lanes 2 ``r_m`` apart, on the ``soft_mask`` and ``obstacle_mask``
+    cells (bool, [row, col]) of a grid of ``cell_m``. Raises ValueError when m < 2r."""
+
+    anchor_m: Sequence[float] | np.ndarray
+    area_m2: float
+    margin_m: float
+    r_m: float
+    soft_mask: np.ndarray
+    obstacle_mask: np.ndarray | None
+    forbidden: Sequence[Region]
+    cell_m: float
+
+    def __post_init__(self) -> None:
+        _check_margin(self.margin_m, self.r_m)
+
+    def placement(
+        self, known_mask: np.ndarray | None, forbidden: tuple[Region, ...], **options: Any
+    ) -> Placement:
+        """The ``Placement`` of this request, ``forbidden`` and the other ``options`` given."""
+        return Placement(
+            anchor=np.asarray(self.anchor_m, dtype=float).reshape(2),
+            area_m2=float(self.area_m2),
+            margin_m=float(self.margin_m),
+            lane_width_m=2.0 * self.r_m,
+            bad=bad_mask(self.soft_mask, self.obstacle_mask),
+            known=None if known_mask is None else np.asarray(known_mask, dtype=bool),
+            forbidden=forbidden,
+            cell_m=float(self.cell_m),
+            **options,
+        )
+
+
 def candidate_regions(
-    meeting_xy_m: Sequence[float] | np.ndarray,
+    request: PlacementRequest,
     count: int,
-    area_m2: float,
-    margin_m: float,
-    r_m: float,
-    soft_mask: np.ndarray,
-    obstacle_mask: np.ndarray | None,
-    forbidden: Sequence[Region],
-    cell_m: float,
     *,
     known_mask: np.ndarray | None = None,
     aspects: Sequence[float] = (1.0, 2.0),
@@ -69,21 +100,14 @@ def candidate_regions(
 
     ``bounds_m`` (xmin, ymin, xmax, ymax) optionally confines regions to a known box; robots
     normally do not know the world's extent, so it defaults to None and regions may extend
-    outside the world. Raises ValueError when m < 2r, PlacementError when the regions
+    outside the world. Raises ValueError when count < 1, PlacementError when the regions
     cannot be placed.
     """
-    _check_margin(margin_m, r_m)
     if count < 1:
         raise ValueError(f"count must be >= 1, got {count!r}")
-    placement = Placement(
-        anchor=np.asarray(meeting_xy_m, dtype=float).reshape(2),
-        area_m2=float(area_m2),
-        margin_m=float(margin_m),
-        lane_width_m=2.0 * r_m,
-        bad=bad_mask(soft_mask, obstacle_mask),
-        known=None if known_mask is None else np.asarray(known_mask, dtype=bool),
-        forbidden=tuple(forbidden),
-        cell_m=float(cell_m),
+    placement = request.placement(
+        known_mask,
+        tuple(request.forbidden),
         aspects=tuple(aspects),
         lane_spacing_m=lane_spacing_m,
         ring_step_m=ring_step_m,
@@ -176,14 +200,7 @@ def fresh_region_direction(
 
 
 def fresh_region(
-    position_m: Sequence[float] | np.ndarray,
-    area_m2: float,
-    margin_m: float,
-    r_m: float,
-    soft_mask: np.ndarray,
-    obstacle_mask: np.ndarray | None,
-    forbidden: Sequence[Region],
-    cell_m: float,
+    request: PlacementRequest,
     *,
     direction: np.ndarray | None = None,
     known_mask: np.ndarray | None = None,
@@ -208,16 +225,15 @@ def fresh_region(
     candidate by the module's driving cost wins; candidates more than ``max_bad_share`` soft or
     obstacle are not fresh (the fresh region lies in "the complement of the soft obstacles").
     The robot's ``own`` earlier regions need only ``own_gap_m`` (default m): one margin.
-    Raises ValueError if m < 2r, PlacementError when nothing fits.
+    Raises ValueError for a zero ``direction``, PlacementError when nothing fits.
     """
-    _check_margin(margin_m, r_m)
-    pos = np.asarray(position_m, dtype=float).reshape(2)
+    margin_m = request.margin_m
     if direction is None:
         direction = fresh_region_direction(
-            pos,
-            soft_mask,
-            obstacle_mask,
-            cell_m,
+            request.anchor_m,
+            request.soft_mask,
+            request.obstacle_mask,
+            request.cell_m,
             known_mask=known_mask,
             min_clearance_m=margin_m / 2.0 if min_clearance_m is None else min_clearance_m,
         )
@@ -225,17 +241,11 @@ def fresh_region(
     norm = float(np.hypot(*direction))
     if norm < _EPS:
         raise ValueError("fresh region direction must be a non-zero vector")
-    placement = Placement(
-        anchor=pos,
-        area_m2=float(area_m2),
-        margin_m=float(margin_m),
-        lane_width_m=2.0 * r_m,
-        bad=bad_mask(soft_mask, obstacle_mask),
-        known=None if known_mask is None else np.asarray(known_mask, dtype=bool),
-        forbidden=(*forbidden, *own),
-        gaps_m=(float(margin_m),) * len(forbidden)
+    placement = request.placement(
+        known_mask,
+        (*request.forbidden, *own),
+        gaps_m=(float(margin_m),) * len(request.forbidden)
         + (float(margin_m if own_gap_m is None else own_gap_m),) * len(own),
-        cell_m=float(cell_m),
         aspects=tuple(aspects),
         lane_spacing_m=lane_spacing_m,
         ring_step_m=ring_step_m,

@@ -13,7 +13,7 @@ histories (Algorithm 1), ``SOSStrategy.coordinate`` is the leader's plan (Algori
    the group knows to be assigned (all region entries of the fused history, every member's
    accumulated Z, and the members' own earlier regions) -- a region stays forbidden whatever
    became of it. Known obstacles (fused OCCUPIED cells) are bad too.
-3. **Candidate placement** (``regions.candidate_regions``): rectangles of the required area in
+3. **Candidate placement** (``placement.candidate_regions``): rectangles of the required area in
    the shapes ``aspects`` (long / short side, both orientations, the short side rounded down to
    whole zigzag lanes of 2r) are centred on rings around the members' centroid (ring step a
    quarter of the short side, centres at most that far apart along each ring). A candidate
@@ -62,6 +62,7 @@ from bullet_search.strategies.sos.formulas import region_area_cells
 from bullet_search.strategies.sos.params import SOSParams, sos_params
 from bullet_search.strategies.sos.phases import WORKING
 from bullet_search.strategies.sos.placement import (
+    PlacementRequest,
     assign_regions,
     candidate_regions,
 )
@@ -194,15 +195,17 @@ class SOSStrategy(Strategy):
 
         def place(area: float) -> tuple[list[Region], list[int]]:
             regions = candidate_regions(
-                positions.mean(axis=0),
+                PlacementRequest(
+                    positions.mean(axis=0),
+                    area,
+                    self.separation_m,
+                    c.r_m,
+                    soft,
+                    fused_map == OCCUPIED,
+                    forbidden,
+                    c.cell_m,
+                ),
                 len(ids),
-                area,
-                self.separation_m,
-                c.r_m,
-                soft,
-                fused_map == OCCUPIED,
-                forbidden,
-                c.cell_m,
                 known_mask=extent,
                 aspects=tuple(self.params["aspects"]),
                 lane_spacing_m=2.0 * c.r_m,

@@ -12,6 +12,7 @@ from bullet_search.strategies.sos.formulas import (
     region_area_cells,
 )
 from bullet_search.strategies.sos.placement import (
+    PlacementRequest,
     assign_regions,
     candidate_regions,
     fresh_region,
@@ -175,9 +176,8 @@ def test_candidate_regions_never_overlap_each_other_or_history(seed, way_overlap
     meeting, soft, obstacles, forbidden = _random_setting(seed)
     area = 21696.637 * CELL**2
     margin = 2.0
-    regions = candidate_regions(
-        meeting, 8, area, margin, 1.0, soft, obstacles, forbidden, CELL, way_overlap=way_overlap
-    )
+    ask = PlacementRequest(meeting, area, margin, 1.0, soft, obstacles, forbidden, CELL)
+    regions = candidate_regions(ask, 8, way_overlap=way_overlap)
     assert len(regions) == 8
     for i, a in enumerate(regions):
         assert a.area_m2 == pytest.approx(area)
@@ -191,7 +191,9 @@ def test_candidate_regions_avoid_soft_obstacles():
     shape = (200, 200)  # 10 m x 10 m
     soft = np.zeros(shape, bool)
     soft[:, :100] = True  # the west half is explored
-    regions = candidate_regions((5.0, 5.0), 1, 4.0, 2.0, 1.0, soft, None, [], CELL)
+    regions = candidate_regions(
+        PlacementRequest((5.0, 5.0), 4.0, 2.0, 1.0, soft, None, [], CELL), 1
+    )
     assert regions[0].x_m >= 5.0 - 1e-9  # lies entirely in the unexplored east half
     assert regions[0].x_m <= 5.0 + 2 * CELL  # and as near as it can be
     assert soft[regions[0].mask(shape, CELL)].sum() == 0
@@ -222,9 +224,8 @@ def test_way_overlap_spreads_the_ways_of_a_meeting_at_a_wall():
     soft = (cols * CELL - 12.0) ** 2 + (rows * CELL - 2.0) ** 2 <= 4.0
     totals = {}
     for w in (0.0, 1.0):
-        regions = candidate_regions(
-            (12.0, 2.0), 8, 45.0, 2.0, 1.0, soft, None, [], CELL, way_overlap=w
-        )
+        ask = PlacementRequest((12.0, 2.0), 45.0, 2.0, 1.0, soft, None, [], CELL)
+        regions = candidate_regions(ask, 8, way_overlap=w)
         assert len(regions) == 8
         for i, a in enumerate(regions):
             assert all(a.separation_m(b) >= 2.0 - 1e-9 for b in regions[i + 1 :])
@@ -238,7 +239,7 @@ def test_way_overlap_spreads_the_ways_of_a_meeting_at_a_wall():
 def test_candidate_regions_margin_must_be_at_least_2r():
     soft = np.zeros((10, 10), bool)
     with pytest.raises(ValueError, match="2r"):
-        candidate_regions((0, 0), 2, 4.0, 1.9, 1.0, soft, None, [], CELL)
+        PlacementRequest((0, 0), 4.0, 1.9, 1.0, soft, None, [], CELL)  # m < 2r
 
 
 def test_assignment_beats_greedy_on_a_known_case():
@@ -276,7 +277,9 @@ def test_fresh_region_is_beyond_the_margin_and_off_forbidden_regions():
     other = Region(12.0, 2.0, 6.0, 6.0, owner=1)
     soft = regions_mask([own, other], shape, CELL)
     robot = (9.5, 9.5)
-    reg = fresh_region(robot, 36.0, 2.0, 1.0, soft, None, [own, other], CELL, owner=0)
+    reg = fresh_region(
+        PlacementRequest(robot, 36.0, 2.0, 1.0, soft, None, [own, other], CELL), owner=0
+    )
     assert reg.area_m2 == pytest.approx(36.0)
     assert reg.owner == 0
     assert reg.distance_to_m(robot) >= 2.0 - 1e-9
@@ -289,9 +292,10 @@ def test_candidate_regions_stay_in_the_world_only_where_its_edge_was_seen():
     shape = (200, 200)  # 10 m x 10 m, nothing explored or soft
     soft = np.zeros(shape, bool)
     meeting = (1.0, 5.0)  # 1 m from the west edge
-    blind = candidate_regions(meeting, 1, 16.0, 2.0, 1.0, soft, None, [], CELL)[0]
+    ask = PlacementRequest(meeting, 16.0, 2.0, 1.0, soft, None, [], CELL)
+    blind = candidate_regions(ask, 1)[0]
     assert blind.contains(meeting) and blind.x_m < -0.5  # robots do not know the world ends
     seen = np.ones(shape, bool)  # ... unless they have sensed the edge
-    aware = candidate_regions(meeting, 1, 16.0, 2.0, 1.0, soft, None, [], CELL, known_mask=seen)[0]
+    aware = candidate_regions(ask, 1, known_mask=seen)[0]
     outside = max(0.0, -aware.x_m) * aware.height_m / aware.area_m2
     assert outside < 0.05

@@ -16,7 +16,7 @@ from bullet_search.strategies.sos.coverer import SOS_DETOUR, SOSCoverer
 from bullet_search.strategies.sos.fresh import FreshPlanner
 from bullet_search.strategies.sos.params import SOSParams, sos_params
 from bullet_search.strategies.sos.phases import Phase
-from bullet_search.strategies.sos.placement import fresh_region
+from bullet_search.strategies.sos.placement import PlacementRequest, fresh_region
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
 from tests.strategies.helpers import make_context
@@ -220,10 +220,9 @@ def test_a_fresh_region_lies_in_the_complement_of_b():
     soft = np.zeros(SHAPE, dtype=bool)
     soft[:, :160] = True
     robot = np.array([7.5, 5.0])
-    near = fresh_region(robot, 4.0, 2.0, 1.0, soft, None, [], CELL, direction=np.array([1.0, 0]))
-    clean = fresh_region(
-        robot, 4.0, 2.0, 1.0, soft, None, [], CELL, direction=np.array([1.0, 0]), max_bad_share=0.1
-    )
+    ask = PlacementRequest(robot, 4.0, 2.0, 1.0, soft, None, [], CELL)
+    near = fresh_region(ask, direction=np.array([1.0, 0]))
+    clean = fresh_region(ask, direction=np.array([1.0, 0]), max_bad_share=0.1)
     assert soft[clean.mask(SHAPE, CELL)].mean() <= 0.1 + 1e-9
     assert clean.x_m >= near.x_m
 
@@ -234,14 +233,8 @@ def test_a_fresh_region_is_one_margin_from_the_robots_own_region_two_from_others
     other = Region(2.0, 0.0, 4.0, 1.0, owner=1)
     robot = np.array([5.5, 5.0])
     reg = fresh_region(
-        robot,
-        4.0,
-        4.0,  # separation 2m from others (margin_layout="own")
-        1.0,
-        soft,
-        None,
-        [other],
-        CELL,
+        # separation 2m = 4 m from others (margin_layout="own")
+        PlacementRequest(robot, 4.0, 4.0, 1.0, soft, None, [other], CELL),
         direction=np.array([1.0, 0.0]),
         own=[own],
         own_gap_m=2.0,
