@@ -62,7 +62,8 @@ class ZigzagCoverer:
     The rule is in the module docstring. Its collaborators come through the constructor:
     ``obstacles`` (what blocks, default the OCCUPIED cells grown by ``clearance_m``),
     ``outside`` (which points are known to lie outside the world, default ``EdgeCellKnown``),
-    ``reachable`` (default ``ConnectedComponents``) and ``detours`` (default ``BugDetour``).
+    ``reachable`` (default ``ConnectedComponents``) and ``detours`` (default ``BugDetour`` with
+    the default ``DetourRules``; SOS declares its own, ``strategies/sos/coverer.py``).
     """
 
     def __init__(

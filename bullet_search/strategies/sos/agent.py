@@ -99,7 +99,7 @@ class SOSAgent(Agent):
         self.knowledge = Interference(robot_id, self.masks, ctx.cell_m)  # Z_i (eq. 6)
         self.nav = Navigator(ctx, params, self.masks, self.knowledge)
         self.driver = PatternDriver(ctx, self.nav, self.masks, self.inset_m)
-        self.phase = Phase.START
+        self.phase: Phase = Phase.START
         self.region: Region | None = None
         self.coverer: SOSCoverer | None = None
         self.margin_coverer: SOSCoverer | None = None
