@@ -86,10 +86,15 @@ class EdgeCellKnown:
 
 
 class ConnectedComponents:
-    """Same 8-connected component of non-blocked cells (unknown counts as passable)."""
+    """Same 8-connected component of non-blocked cells (unknown counts as passable).
 
-    def __init__(self, cell_m: float) -> None:
+    The components are labelled from ``blocked`` on every call, or taken from ``labels`` when
+    the caller keeps them already (SOS: ``AgentMasks.labels``, by obstacle revision).
+    """
+
+    def __init__(self, cell_m: float, labels: Callable[[], np.ndarray] | None = None) -> None:
         self.cell_m = float(cell_m)
+        self.labels = labels
 
     def __call__(self, position_m: np.ndarray, point_m: np.ndarray, blocked: np.ndarray) -> bool:
         prow, pcol = xy_to_cell(position_m, self.cell_m)
@@ -97,7 +102,10 @@ class ConnectedComponents:
         rows, cols = blocked.shape
         if not (0 <= prow < rows and 0 <= pcol < cols) or blocked[prow, pcol]:
             return True  # robot off-grid or in a clearance zone: cannot judge, assume yes
-        _, labels = cv2.connectedComponents((~blocked).astype(np.uint8), connectivity=8)
+        if self.labels is not None:
+            labels = self.labels()
+        else:
+            _, labels = cv2.connectedComponents((~blocked).astype(np.uint8), connectivity=8)
         return bool(labels[prow, pcol] == labels[trow, tcol])
 
 

@@ -9,6 +9,7 @@ import shapely.geometry
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.navigation.lanes import lane_offsets_m, zigzag_lanes
 from bullet_search.navigation.zigzag import ZigzagCoverer
+from bullet_search.navigation.zigzag_hooks import ConnectedComponents
 from bullet_search.strategies.sos.region import Region
 from bullet_search.strategies.sos.seeds import sample_seeds, unexplored_estimate, worth_covering
 
@@ -251,3 +252,15 @@ def test_lane_run_from_a_point_on_a_cell_edge_next_to_a_blocked_cell():
     path = cov.next_path((2.2, 1.0), known)
     assert path is not None and path.shape == (1, 2)
     assert path[0] == pytest.approx([2.0, 1.0])
+
+
+def test_connected_components_labels_blocked_cells_or_takes_the_callers_labels():
+    blocked = np.zeros((40, 40), bool)
+    blocked[:, 20] = True  # a wall at x = 1.0 m, top to bottom: two components
+    here, there, same_side = np.array([0.5, 1.0]), np.array([1.5, 1.0]), np.array([0.5, 1.8])
+    own = ConnectedComponents(CELL)
+    assert own(here, same_side, blocked) and not own(here, there, blocked)
+    one_label = np.ones((40, 40), np.int32)  # a caller whose labels say all is one component
+    kept = ConnectedComponents(CELL, lambda: one_label)
+    assert kept(here, there, blocked)
+    assert ConnectedComponents(CELL, lambda: one_label)(np.array([1.02, 1.0]), there, blocked)

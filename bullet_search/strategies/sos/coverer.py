@@ -6,7 +6,8 @@
   bullet) instead of inflating the whole map at each call;
 * ``SensedSides`` -- a lane point outside the grid is skipped once the robot has sensed that
   side of the world (``extent.sides_of``);
-* ``LabelReachability`` -- the connected components the agent's masks already keep;
+* ``ConnectedComponents`` (``zigzag_hooks``) on the connected components the agent's masks
+  already keep (``AgentMasks.labels``);
 * ``SOS_DETOUR`` -- the rules of the navigation's one detour planner (``zigzag_hooks.BugDetour``)
   for SOS: Distance Bug detours that keep the following side chosen for a target (the shorter
   of both sides the first time), so a re-plan after newly sensed obstacle cells does not turn
@@ -26,7 +27,7 @@ import numpy as np
 
 from bullet_search.navigation.grid import xy_to_cell
 from bullet_search.navigation.zigzag import ZigzagCoverer
-from bullet_search.navigation.zigzag_hooks import BugDetour, DetourRules
+from bullet_search.navigation.zigzag_hooks import BugDetour, ConnectedComponents, DetourRules
 from bullet_search.strategies.sos.planning import AgentMasks, string_pull
 from bullet_search.strategies.sos.region import Region
 
@@ -68,23 +69,6 @@ class SensedSides:
             or (col < 0 and west)
             or (col >= cols and east)
         )
-
-
-class LabelReachability:
-    """``Reachability`` from the connected components of the agent's masks."""
-
-    def __init__(self, masks: AgentMasks, cell_m: float) -> None:
-        self.masks = masks
-        self.cell_m = cell_m
-
-    def __call__(self, position_m: np.ndarray, point_m: np.ndarray, blocked: np.ndarray) -> bool:
-        prow, pcol = xy_to_cell(position_m, self.cell_m)
-        trow, tcol = xy_to_cell(point_m, self.cell_m)
-        rows, cols = blocked.shape
-        if not (0 <= prow < rows and 0 <= pcol < cols) or blocked[prow, pcol]:
-            return True
-        labels = self.masks.labels()
-        return bool(labels[prow, pcol] == labels[trow, tcol])
 
 
 def fit_lanes_to_sides(
@@ -168,7 +152,7 @@ class SOSCoverer:
             revisit_deferred=REVISIT_DEFERRED,
             obstacles=self.obstacles,
             outside=self.outside,
-            reachable=LabelReachability(masks, cell_m),
+            reachable=ConnectedComponents(cell_m, masks.labels),
             detours=self.detours,
         )
         self.near = False  # the robot is at the region: the coverer's own paths (else travel)
