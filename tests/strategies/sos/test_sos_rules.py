@@ -8,13 +8,15 @@ import pytest
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.navigation.grid import polyline_blocked_m
+from bullet_search.navigation.zigzag_hooks import BugDetour
 from bullet_search.strategies.base import RobotView
 from bullet_search.strategies.registry import default_registry
 from bullet_search.strategies.sos import SOSPlusStrategy, SOSStrategy
-from bullet_search.strategies.sos.coverer import SideKeepingDetour, SOSCoverer
+from bullet_search.strategies.sos.coverer import SOS_DETOUR, SOSCoverer
 from bullet_search.strategies.sos.fresh import FreshPlanner
 from bullet_search.strategies.sos.params import SOSParams, sos_params
-from bullet_search.strategies.sos.placement import fresh_region
+from bullet_search.strategies.sos.phases import Phase
+from bullet_search.strategies.sos.placement import PlacementRequest, fresh_region
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
 from tests.strategies.helpers import make_context
@@ -179,7 +181,7 @@ def test_travel_dijkstra_variant_keeps_the_old_planner():
 def test_a_cached_detour_leg_blocked_by_a_newly_sensed_wall_is_replanned():
     blocked = np.zeros(SHAPE, dtype=bool)
     blocked[80:120, 100:104] = True  # a box between robot and target
-    detour = SideKeepingDetour(CELL, 3_000)
+    detour = BugDetour(CELL, 3_000, SOS_DETOUR)
     pos, target = np.array([3.0, 5.0]), np.array([8.0, 5.0])
     first = detour.path(pos, target, blocked, (0, 0))
     assert first is not None and detour.active_for((0, 0))
@@ -218,10 +220,9 @@ def test_a_fresh_region_lies_in_the_complement_of_b():
     soft = np.zeros(SHAPE, dtype=bool)
     soft[:, :160] = True
     robot = np.array([7.5, 5.0])
-    near = fresh_region(robot, 4.0, 2.0, 1.0, soft, None, [], CELL, direction=np.array([1.0, 0]))
-    clean = fresh_region(
-        robot, 4.0, 2.0, 1.0, soft, None, [], CELL, direction=np.array([1.0, 0]), max_bad_share=0.1
-    )
+    ask = PlacementRequest(robot, 4.0, 2.0, 1.0, soft, None, [], CELL)
+    near = fresh_region(ask, direction=np.array([1.0, 0]))
+    clean = fresh_region(ask, direction=np.array([1.0, 0]), max_bad_share=0.1)
     assert soft[clean.mask(SHAPE, CELL)].mean() <= 0.1 + 1e-9
     assert clean.x_m >= near.x_m
 
@@ -232,14 +233,8 @@ def test_a_fresh_region_is_one_margin_from_the_robots_own_region_two_from_others
     other = Region(2.0, 0.0, 4.0, 1.0, owner=1)
     robot = np.array([5.5, 5.0])
     reg = fresh_region(
-        robot,
-        4.0,
-        4.0,  # separation 2m from others (margin_layout="own")
-        1.0,
-        soft,
-        None,
-        [other],
-        CELL,
+        # separation 2m = 4 m from others (margin_layout="own")
+        PlacementRequest(robot, 4.0, 4.0, 1.0, soft, None, [other], CELL),
         direction=np.array([1.0, 0.0]),
         own=[own],
         own_gap_m=2.0,
@@ -250,8 +245,8 @@ def test_a_fresh_region_is_one_margin_from_the_robots_own_region_two_from_others
 
 def test_the_margin_is_explored_only_when_the_region_was_partly_inaccessible():
     ctx = _ctx()
-    params, margin_m = sos_params(ctx)
-    planner = FreshPlanner(ctx, params, margin_m, 2 * margin_m)
+    planner = FreshPlanner(SOSStrategy(ctx, np.random.default_rng(0)).robot_setup(0))
+    margin_m = planner.margin_m
     region = Region(2.0, 2.0, 4.0, 4.0, owner=0)
     cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
     cells[40:120, 40:120] = FREE  # the region explored; its margins still unknown
@@ -279,8 +274,8 @@ def test_the_margin_is_explored_only_when_the_region_was_partly_inaccessible():
 
 def test_the_strip_variant_explores_only_the_side_facing_the_fresh_region():
     ctx = _ctx(margin_sweep="strip")
-    params, margin_m = sos_params(ctx)
-    planner = FreshPlanner(ctx, params, margin_m, 2 * margin_m)
+    planner = FreshPlanner(SOSStrategy(ctx, np.random.default_rng(0)).robot_setup(0))
+    margin_m = planner.margin_m
     region = Region(2.0, 2.0, 4.0, 4.0, owner=0)
     cells = np.full(SHAPE, UNKNOWN, dtype=np.uint8)
     cells[40:120, 40:120] = FREE
@@ -357,14 +352,14 @@ def test_a_lane_point_not_approached_for_four_stuck_periods_is_given_up():
     occ.replace(np.full(SHAPE, UNKNOWN, dtype=np.uint8))
     pose = np.array([2.0, 5.0, 0.0])
     agent.act(RobotView(0, 0, pose, occ))
-    agent.phase = "cover"
+    agent.phase = Phase.COVER
     assert agent.coverer is not None
     key = agent.coverer.zigzag.key
     point = agent.coverer.zigzag.current_point.copy()
     far = point + np.array([0.0, 3.0])  # 3 m from the point, swinging along x
     for step in range(1, 45):
         xy = far + np.array([0.5 if step % 2 else -0.5, 0.0])
-        agent.phase = "cover"
+        agent.phase = Phase.COVER
         agent.watch.watch_target(
             RobotView(0, step, np.array([xy[0], xy[1], 0.0]), occ), agent.coverer
         )
@@ -385,7 +380,7 @@ def _roam_goal(**params) -> np.ndarray:
     cells[:, 124:] = UNKNOWN  # the unknown: x >= 6.2 m
     agent._start_roam()
     action = agent._roam(_view((5.0, 5.0), cells))
-    assert agent.phase == "roam" and agent.roamer.goal_m is not None, action
+    assert agent.phase is Phase.ROAM and agent.roamer.goal_m is not None, action
     return agent.roamer.goal_m
 
 
