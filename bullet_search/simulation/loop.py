@@ -71,6 +71,7 @@ class Simulation:
             lidar_beams=config.lidar_beams,
         )
         self.capabilities = backend.capabilities(self.params, cell_m)
+        strategy_cls = registry.get(config.strategy)
         self.ctx = StrategyContext(
             n_robots=n,
             cell_m=cell_m,
@@ -86,9 +87,9 @@ class Simulation:
             waypoint_tolerance_m=self.capabilities.waypoint_tolerance_m,
             meeting_steps=config.meeting_steps,
             comm_range_m=config.comm_range * cell_m,
-            params=dict(config.strategy_params),
+            params=strategy_cls.parse_params(config.strategy_params),
         )
-        self.strategy = registry.get(config.strategy)(self.ctx, self.rng)
+        self.strategy = strategy_cls(self.ctx, self.rng)
         self.agents = {i: self.strategy.make_agent(i) for i in range(n)}
         self.robots = [
             RobotState(i, starts[i].copy(), OccupancyMap(world.shape, cell_m)) for i in range(n)

@@ -29,7 +29,6 @@ eligible pair. A meeting lasts ΔT = ``meeting_steps`` steps, during which membe
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -79,7 +78,7 @@ class ARSAgent(FrontierAgent):
         robot_id: int,
         ctx: StrategyContext,
         rng: np.random.Generator,
-        params: Mapping[str, Any],
+        params: ARSParams,
     ) -> None:
         super().__init__(robot_id, ctx, rng, params)
         self._mask_key: tuple | None = None
@@ -129,7 +128,7 @@ class ARSStrategy(Strategy):
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params = self.parse_params(ctx.params)
+        self.params = ctx.params_as(ARSParams)
         self.sector_plans = 0  # meetings at which the leader divided the plane
         self.sectors_assigned = 0  # members given a sector (first or new)
         self.sector_reassignments = 0  # ... of them, members that already had one

@@ -9,16 +9,19 @@ maps (docs/design.md, "The tick"). Agents never see the simulator's ground truth
 
 from __future__ import annotations
 
+import dataclasses
 from abc import ABC, abstractmethod
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
 from bullet_search.coordination.fusion import History
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.strategies.params import StrategyParams, parse_params
+
+P = TypeVar("P", bound=StrategyParams)
 
 
 @dataclass(frozen=True)
@@ -39,11 +42,22 @@ class StrategyContext:
     waypoint_tolerance_m: float
     meeting_steps: int
     comm_range_m: float
-    params: dict[str, Any] = field(default_factory=dict)
+    # The strategy's parameters, parsed once (``Strategy.parse_params``): its ``params_type``
+    # dataclass, or the plain dict a strategy without one (``params_type = None``) was given.
+    params: StrategyParams | dict[str, Any] = field(default_factory=dict)
 
     @property
     def r_m(self) -> float:
         return self.r_cells * self.cell_m
+
+    def params_as(self, params_type: type[P]) -> P:
+        """``params``, which must be a ``params_type`` (a TypeError names what it is instead)."""
+        if not isinstance(self.params, params_type):
+            raise TypeError(
+                f"the context's strategy parameters are a {type(self.params).__name__}, not a "
+                f"{params_type.__name__}: make them with the strategy's parse_params"
+            )
+        return self.params
 
 
 @dataclass
@@ -108,7 +122,7 @@ class Strategy(ABC):
     coordinates: ClassVar[bool] = False
     description: ClassVar[str] = ""
     # The declared parameters (a StrategyParams dataclass). None: undeclared, ``ctx.params``
-    # is passed through unchecked (plug-ins written before parameters were declared).
+    # is the plain dict given, unchecked (plug-ins written before parameters were declared).
     params_type: ClassVar[type[StrategyParams] | None] = None
     # The paper's section the strategy follows ("" when not the paper's, e.g. a baseline),
     # and parameters whose default a bundle such as sos-plus sets first (listed by
@@ -121,11 +135,18 @@ class Strategy(ABC):
         self.rng = rng
 
     @classmethod
-    def parse_params(cls, raw: Mapping[str, Any] | None) -> Any:
-        """This strategy's validated parameters (``params_type``), InputError on a bad entry."""
+    def parse_params(cls, raw: Mapping[str, Any] | None) -> StrategyParams | dict[str, Any]:
+        """This strategy's validated parameters (``params_type``), InputError on a bad entry.
+
+        ``variant_defaults`` are set first, for the keys ``raw`` does not give. The simulation
+        calls this once per run and puts the result in ``StrategyContext.params``.
+        """
         if cls.params_type is None:
             return dict(raw or {})
-        return parse_params(cls.params_type, raw, cls.name)
+        params = parse_params(cls.params_type, raw, cls.name)
+        given = set(raw or {})
+        bundle = {k: v for k, v in cls.variant_defaults if k not in given}
+        return dataclasses.replace(params, **bundle) if bundle else params
 
     @abstractmethod
     def make_agent(self, robot_id: int) -> Agent:

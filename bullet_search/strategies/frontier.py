@@ -18,7 +18,6 @@ replan=periodic replan_steps=4``; SOS's roaming keeps it (``SOSParams``).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -156,7 +155,7 @@ class FrontierAgent(Agent):
         robot_id: int,
         ctx: StrategyContext,
         rng: np.random.Generator,
-        params: Mapping[str, Any],
+        params: FrontierParams,
     ) -> None:
         super().__init__(robot_id, ctx, rng)
         self.params = params
@@ -186,7 +185,7 @@ class FrontierAgent(Agent):
         return NavGrid.from_map(
             view.map.cells,
             self.ctx.cell_m,
-            int(self.params["block_cells"]),
+            self.params.block_cells,
             self.ctx.inflate_cells,
             inflation=self.inflation,
         )
@@ -202,14 +201,14 @@ class FrontierAgent(Agent):
         return True
 
     def _replan_reason(self, view: RobotView) -> str | None:
-        periodic = self.params.get("replan", "events") == "periodic"
+        periodic = self.params.replan == "periodic"
         if self.follower.done:
             return "reached"
-        if periodic and view.step - self.last_plan_step >= int(self.params["replan_steps"]):
+        if periodic and view.step - self.last_plan_step >= self.params.replan_steps:
             return "period"
         if self._stalled_steps > 0:  # the first step without progress along the path
             return "no_progress"
-        if self.params.get("selection") == "gain":
+        if self.params.selection == "gain":
             if self._goal_sensed(view):
                 return "not_frontier"
         elif not periodic and not self._goal_still_frontier(view):
@@ -222,7 +221,7 @@ class FrontierAgent(Agent):
         """Is the nearest-frontier goal's block still a frontier of the robot's map?"""
         if self.goal_m is None:
             return True
-        block = int(self.params["block_cells"])
+        block = self.params.block_cells
         row = int(self.goal_m[1] / self.ctx.cell_m) // block
         col = int(self.goal_m[0] / self.ctx.cell_m) // block
         return goal_still_frontier(view.map.cells, block, row, col)
@@ -231,7 +230,7 @@ class FrontierAgent(Agent):
         """A newly sensed obstacle blocks the path near the robot (no progress along it)."""
         if view.map.obstacle_revision != self.planned_obstacle_revision:
             self.planned_obstacle_revision = view.map.obstacle_revision
-            block = int(self.params["block_cells"])
+            block = self.params.block_cells
             return path_blocked_near(
                 view.map.cells,
                 self.ctx.cell_m,
@@ -251,7 +250,7 @@ class FrontierAgent(Agent):
     def _goal_known(self, view: RobotView) -> bool:
         if self.goal_m is None:
             return True
-        block = int(self.params["block_cells"])
+        block = self.params.block_cells
         cells = view.map.cells
         col = int(self.goal_m[0] / self.ctx.cell_m) // block * block
         row = int(self.goal_m[1] / self.ctx.cell_m) // block * block
@@ -269,12 +268,10 @@ class FrontierAgent(Agent):
         window's edge); otherwise the whole map is searched.
         """
         r_m = self.ctx.r_m
-        depth_m = float(self.params["goal_depth_r"]) * r_m
-        cells_per_m = (
-            float(self.params["gain_path_cost"]) * 2.0 * self.ctx.r_cells / self.ctx.cell_m
-        )
-        turn = float(self.params["turn_cost_m"])
-        half = max(int(float(self.params["gain_window_r"]) * r_m / grid.block_m), 2)
+        depth_m = self.params.goal_depth_r * r_m
+        cells_per_m = self.params.gain_path_cost * 2.0 * self.ctx.r_cells / self.ctx.cell_m
+        turn = self.params.turn_cost_m
+        half = max(int(self.params.gain_window_r * r_m / grid.block_m), 2)
         size = 2 * half + 1
         win, sl = grid.window(view.xy_m, half)
         if self.window_lattice is None or self.window_lattice.shape != win.shape:
@@ -351,18 +348,18 @@ class FrontierAgent(Agent):
             self.lattice = Lattice(grid.shape)
         preferred = self.preferred_blocks(view, grid)
         self._preferring = preferred is not None
-        if self.params.get("selection") == "gain":
+        if self.params.selection == "gain":
             self._adopt(view, self._plan_by_gain(view, grid, preferred), grid)
             return
         frontiers = frontier_mask(grid)
-        min_m = float(self.params["min_frontier_m"])
+        min_m = self.params.min_frontier_m
         # search a window around the robot first (cheap); the whole map only if that fails
-        half = max(int(float(self.params["near_m"]) / grid.block_m), 2)
+        half = max(int(self.params.near_m / grid.block_m), 2)
         size = 2 * half + 1
         win, sl = grid.window(view.xy_m, half)
         if self.window_lattice is None or self.window_lattice.shape != win.shape:
             self.window_lattice = Lattice(win.shape)
-        turn = float(self.params["turn_cost_m"])
+        turn = self.params.turn_cost_m
         near = shortest_paths(win, view.xy_m, self.window_lattice)
         choice = choose_frontier(
             near,
@@ -451,7 +448,7 @@ class FrontierStrategy(Strategy):
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params = self.parse_params(ctx.params)
+        self.params = ctx.params_as(FrontierParams)
 
     def make_agent(self, robot_id: int) -> Agent:
         return FrontierAgent(robot_id, self.ctx, self.rng, self.params)

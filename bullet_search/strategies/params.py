@@ -11,8 +11,9 @@ that every built-in parameter declares one), and a list holds at most ``MAX_ITEM
 naming the key, the expected type and range, and the valid keys.
 Booleans are not numbers, integers are not booleans, numbers are finite.
 
-A ``StrategyParams`` is also a read-only mapping (``params["block_cells"]``), so code written
-against the older plain dicts keeps working.
+Strategies read their parameters as attributes (``params.block_cells``), which the type
+checker sees; the simulation parses them once (``Strategy.parse_params``) and hands them to
+the strategy in ``StrategyContext.params``.
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ import dataclasses
 import math
 import types
 import typing
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar, TypeVar, Union
 
@@ -31,7 +32,6 @@ from bullet_search.errors import InputError
 P = TypeVar("P", bound="StrategyParams")
 MAX_ITEMS = 16
 """Most values a list parameter (``tuple[float, ...]``) may hold."""
-_FIELD_NAMES: dict[type, tuple[str, ...]] = {}
 
 
 def param(
@@ -51,8 +51,8 @@ def param(
 
 
 @dataclass(frozen=True)
-class StrategyParams(Mapping[str, Any]):
-    """Base of every strategy's parameter dataclass (read-only mapping of field -> value).
+class StrategyParams:
+    """Base of every strategy's parameter dataclass (fields read as attributes).
 
     ``paper_sections`` (a class attribute, merged over the bases) names the paper's section
     that each parameter belongs to; ``bullet-search strategies NAME`` lists it beside the
@@ -60,26 +60,6 @@ class StrategyParams(Mapping[str, Any]):
     """
 
     paper_sections: ClassVar[Mapping[str, str]] = {}
-
-    def __getitem__(self, key: str) -> Any:
-        if key not in self._names():
-            raise KeyError(key)
-        return getattr(self, key)
-
-    def __iter__(self) -> Iterator[str]:
-        return iter(self._names())
-
-    def __len__(self) -> int:
-        return len(self._names())
-
-    @classmethod
-    def _names(cls) -> tuple[str, ...]:
-        # cached per class: strategies read parameters every step, and dataclasses.fields
-        # rebuilds its tuple on each call (measured ~ 50 us per lookup for SOS's ~ 40 fields)
-        names = _FIELD_NAMES.get(cls)
-        if names is None:
-            names = _FIELD_NAMES[cls] = tuple(f.name for f in dataclasses.fields(cls))
-        return names
 
     def to_dict(self) -> dict[str, Any]:
         return {k: _plain(v) for k, v in dataclasses.asdict(self).items()}

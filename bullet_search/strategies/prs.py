@@ -106,7 +106,7 @@ class PRSStrategy(Strategy):
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params = self.parse_params(ctx.params)
+        self.params = ctx.params_as(PRSParams)
         self.log: list[dict[str, Any]] = []  # every rendezvous scheduled, with its outcome
         self.first_a_used = 0  # schedules planned with the first rendezvous's a
 
@@ -128,8 +128,8 @@ class PRSStrategy(Strategy):
         t_r + grace with whoever came (>= 2).
         With ``serendipity`` all members there before t_r meet at once.
         """
-        grace = int(self.params["grace_steps"])
-        early = bool(self.params["serendipity"])
+        grace = self.params.grace_steps
+        early = self.params.serendipity
         present: dict[int, list[int]] = {}
         expected: dict[int, set[int]] = {}  # members as the present holders know them
         deadline: dict[int, int] = {}
@@ -171,9 +171,9 @@ class PRSStrategy(Strategy):
         ids = sorted(int(i) for i in meeting.members)
         present = set(ids)
         prs = {i: a for i in ids if isinstance(a := agents[i], PRSAgent)}
-        grace = int(self.params["grace_steps"])
+        grace = self.params.grace_steps
         held = {a.rendezvous.index: a.rendezvous for a in prs.values() if a.rendezvous}
-        early = bool(self.params["serendipity"])
+        early = self.params.serendipity
 
         def holds(rv: Rendezvous) -> bool:
             """Whether this meeting is rv's rendezvous (else rv stays pending)."""
@@ -207,17 +207,17 @@ class PRSStrategy(Strategy):
             fused_map,
             self.ctx.cell_m,
             positions,
-            int(self.params["block_cells"]),
+            self.params.block_cells,
             self.ctx.inflate_cells,
         )
         rendezvous = None
         start = now + self.ctx.meeting_steps
         first = all(a.rendezvous_count == 0 for a in prs.values())
         area = int(np.count_nonzero(fused_map != UNKNOWN))
-        b = int(self.params["b_steps"])
-        a_steps = int(self.params["first_a_steps"]) if first else travel_steps(area, self.ctx.gamma)
+        b = self.params.b_steps
+        a_steps = self.params.first_a_steps if first else travel_steps(area, self.ctx.gamma)
         t_r = rendezvous_time_steps(
-            start, first, area, self.ctx.gamma, b, int(self.params["first_a_steps"])
+            start, first, area, self.ctx.gamma, b, self.params.first_a_steps
         )
         if point is not None and t_r + self.ctx.meeting_steps + b <= self.ctx.tau_steps:
             rendezvous = Rendezvous(
@@ -236,7 +236,7 @@ class PRSStrategy(Strategy):
         else:
             team_ids = tuple(sorted(team))
         apex = tuple(float(v) for v in (positions.mean(axis=0) if point is None else point))
-        if bool(self.params["balance_sectors"]) and point is not None and rendezvous is not None:
+        if self.params.balance_sectors and point is not None and rendezvous is not None:
             # reach: half the time to t_r driven out (then back), plus the sensing range
             reach_m = 0.5 * (t_r - start) * self.ctx.max_speed_mps * self.ctx.dt_s + self.ctx.r_m
             offset = balanced_offset(
@@ -245,7 +245,7 @@ class PRSStrategy(Strategy):
                 np.asarray(point, dtype=float),
                 len(ids),
                 reach_m,
-                int(self.params["balance_offsets"]),
+                self.params.balance_offsets,
             )
             made = make_sectors(apex, len(ids), offset, now)
             order = assign_sectors(apex, made, positions, headings)

@@ -10,7 +10,6 @@ to t_r); the parameters are ``PRSParams`` (the strategy module's docstring gives
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -97,9 +96,10 @@ class PRSAgent(FrontierAgent):
         robot_id: int,
         ctx: StrategyContext,
         rng: np.random.Generator,
-        params: Mapping[str, Any],
+        params: PRSParams,
     ) -> None:
         super().__init__(robot_id, ctx, rng, params)
+        self.params: PRSParams = params
         self.team: tuple[int, ...] = (robot_id,)
         self.rendezvous: Rendezvous | None = None
         self.sector: Sector | None = None
@@ -167,7 +167,7 @@ class PRSAgent(FrontierAgent):
     def _refresh_field(self, view: RobotView) -> ShortestPaths:
         rv = self.rendezvous
         assert rv is not None
-        cost = float(self.params["return_unknown_cost"])
+        cost = self.params.return_unknown_cost
         if cost > 0:
             # the way back runs over known ground where it can: a path through unknown cells
             # may end at a wall found on the way, too late (world3, N = 2, seed 8: 3 m of
@@ -176,7 +176,7 @@ class PRSAgent(FrontierAgent):
             grid = NavGrid.from_map(
                 cells,
                 self.ctx.cell_m,
-                int(self.params["block_cells"]),
+                self.params.block_cells,
                 self.ctx.inflate_cells,
                 soft_mask=cells == UNKNOWN,
                 soft_cost=cost,
@@ -230,7 +230,7 @@ class PRSAgent(FrontierAgent):
             field = self._refresh_field(view)
         assert field is not None
         dist, _ = self._lookup(field, view.xy_m)
-        soft = float(self.params["return_unknown_cost"]) > 0
+        soft = self.params.return_unknown_cost > 0
         changed = view.map.obstacle_revision != self._field_rev or (
             soft and view.map.revision != self._field_map_rev
         )
@@ -240,7 +240,7 @@ class PRSAgent(FrontierAgent):
             # turn-back may be near, and (extra cost) before the rule fires on a stale field
             left = rv.step - view.step
             need = self.steps_needed(dist)
-            refresh = int(self.params["refresh_steps"])
+            refresh = self.params.refresh_steps
             age = view.step - self._field_step
             if (
                 age >= refresh
@@ -259,8 +259,8 @@ class PRSAgent(FrontierAgent):
         return return_steps_needed(
             max(distance_m - self.arrive_m, 0.0),
             self.step_m,
-            int(self.params["margin_steps"]),
-            float(self.params["margin_rel"]),
+            self.params.margin_steps,
+            self.params.margin_rel,
         )
 
     def must_return(self, view: RobotView) -> bool:
@@ -305,13 +305,13 @@ class PRSAgent(FrontierAgent):
                 self._outbound = False
             elif isinstance(action, FollowPath):
                 self.outbound_steps += 1
-                if self.params["outbound_interrupted"]:
+                if self.params.outbound_interrupted:
                     return FollowPath(action.waypoints_m, True, "rendezvous_travel")
         return action
 
     def act(self, view: RobotView) -> Action:
         rv = self.rendezvous
-        if rv is not None and view.step >= rv.step + int(self.params["grace_steps"]):
+        if rv is not None and view.step >= rv.step + self.params.grace_steps:
             self.leave_team(view.step)
             rv = None
         if rv is None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from bullet_search.strategies.base import StrategyContext
+from bullet_search.strategies.base import Strategy, StrategyContext
 
 
 def make_context(
@@ -11,9 +11,13 @@ def make_context(
     tau: int,
     area_max_cells: int,
     cell_m: float = 0.05,
+    strategy: type[Strategy] | None = None,
     **params,
 ) -> StrategyContext:
-    """The paper's r = 20 cells, γ = 1, 0.1 s steps; point robots (no inflation)."""
+    """The paper's r = 20 cells, γ = 1, 0.1 s steps; point robots (no inflation).
+
+    ``params`` are parsed by ``strategy.parse_params`` (as the simulation does, once), so the
+    context holds that strategy's parameters; without a strategy they stay a plain dict."""
     return StrategyContext(
         n_robots=n_robots,
         cell_m=cell_m,
@@ -29,5 +33,5 @@ def make_context(
         waypoint_tolerance_m=0.025,
         meeting_steps=10,
         comm_range_m=1.0,
-        params=params,
+        params=params if strategy is None else strategy.parse_params(params),
     )

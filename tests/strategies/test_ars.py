@@ -26,7 +26,7 @@ SHAPE = (120, 200)  # 6 m x 10 m
 
 
 def _ctx(n_robots: int = 2) -> StrategyContext:
-    return make_context(SHAPE, n_robots, 100, 5257, CELL_M)
+    return make_context(SHAPE, n_robots, 100, 5257, CELL_M, ARSStrategy)
 
 
 def _band_map(x0_m: float, x1_m: float) -> OccupancyMap:

@@ -32,7 +32,7 @@ def _band(x0_m: float, x1_m: float) -> OccupancyMap:
 
 
 def _agent(**params) -> ARSAgent:
-    ctx = make_context(SHAPE, 2, 1000, 5257, CELL_M, **params)
+    ctx = make_context(SHAPE, 2, 1000, 5257, CELL_M, ARSStrategy, **params)
     return ARSAgent(0, ctx, np.random.default_rng(0), ARSStrategy(ctx, None).params)
 
 
@@ -58,7 +58,7 @@ class Driver:
 
 def test_ars_defaults_are_yamauchis_rule():
     params = _agent().params
-    assert (params["selection"], params["replan"]) == ("nearest", "events")
+    assert (params.selection, params.replan) == ("nearest", "events")
 
 
 def test_the_nearest_frontier_is_chosen():

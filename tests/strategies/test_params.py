@@ -37,7 +37,9 @@ def test_defaults_and_overrides_become_the_declared_types():
     p = parse_params(Demo, {"count": 7, "rate": 1, "shapes": [1, 2.5], "width": 2})
     assert p == Demo(count=7, rate=1.0, shapes=(1.0, 2.5), width=2.0)
     assert isinstance(p.rate, float) and isinstance(p.width, float)
-    assert p["count"] == 7 and dict(p)["mode"] == "a" and len(p) == 6
+    assert p.count == 7 and p.to_dict()["mode"] == "a" and len(p.to_dict()) == 6
+    with pytest.raises(TypeError):  # read by attribute (the type checker sees it), not by key
+        p["count"]  # type: ignore[index]
     assert parse_params(Demo, None) == Demo()
     with pytest.raises(FrozenInstanceError):
         p.count = 2  # type: ignore[misc]
@@ -159,7 +161,7 @@ def test_a_valid_override_reaches_the_strategy(tiny_world):
     )
     sim = Simulation(config, tiny_world, make_backend("grid"), default_registry())
     assert sim.strategy.params.serendipity is True
-    assert sim.strategy.params["margin_rel"] == 1.0
+    assert sim.strategy.params.margin_rel == 1.0
     assert isinstance(sim.strategy.params.margin_rel, float)
 
 

@@ -37,7 +37,7 @@ SHAPE = (120, 200)  # 6 m x 10 m
 
 
 def _ctx(n_robots: int = 3, tau: int = 2000, **params) -> StrategyContext:
-    return make_context(SHAPE, n_robots, tau, 5257, CELL_M, **params)
+    return make_context(SHAPE, n_robots, tau, 5257, CELL_M, PRSStrategy, **params)
 
 
 def _view(robot_id: int, step: int, xy, cells: OccupancyMap, yaw: float = 0.0) -> RobotView:
@@ -242,7 +242,7 @@ def test_a_member_that_misses_the_rendezvous_is_dropped_and_explores_alone():
     agents[0].mode = agents[1].mode = "waiting"  # 0 and 1 stand at the point, 2 is far away
     positions = np.array([[2.0, 3.1], [2.3, 3.1], [8.0, 3.0]])
     active = np.ones(3, dtype=bool)
-    grace = strategy.params["grace_steps"]
+    grace = strategy.params.grace_steps
     assert grace == 30
     assert strategy.scheduled_meetings(100, agents, positions, active) == []  # 2 still expected
     assert strategy.scheduled_meetings(100 + grace - 1, agents, positions, active) == []

@@ -114,7 +114,7 @@ class SOSAgent(Agent):
         self.region: Region | None = None
         self.coverer: SOSCoverer | None = None
         self.margin_coverer: SOSCoverer | None = None
-        self.visits = RemnantVisits(ctx, int(params["block_cells"]), REMNANT_TRIP_SHARE)
+        self.visits = RemnantVisits(ctx, params.block_cells, REMNANT_TRIP_SHARE)
         self.succession = Succession(robot_id, ctx, rng, params, margin_m, self.separation_m)
         self.own_regions: list[Region] = []  # non-initial regions of this robot (never dropped)
         self.records: list[dict] = []
@@ -127,7 +127,7 @@ class SOSAgent(Agent):
         self.idle_steps = 0  # steps with no path to follow
         self.phase_steps: dict[str, int] = {}  # steps decided per phase ("travel": to a region)
         self.watch = ProgressWatch(
-            self.cell_m, self.step_m, int(params["stuck_steps"]), self._replan, self._on_stuck
+            self.cell_m, self.step_m, params.stuck_steps, self._replan, self._on_stuck
         )
         self._last_pos = np.full(2, np.inf)
         self._followed = False
@@ -224,7 +224,7 @@ class SOSAgent(Agent):
             view.xy_m,
             area_m2,
             float(view.pose[2]),
-            aspect=float(self.params["initial_aspect"]),
+            aspect=self.params.initial_aspect,
             lane_spacing_m=self.lane_m,
             start_inset_m=c.r_m,
         )
@@ -236,8 +236,8 @@ class SOSAgent(Agent):
         self.masks.hard(view.map.cells, view.map.obstacle_revision)  # catch up, then track
         self.masks.focus(pos)  # from now on the map changes only around the robot
         self.sides = sides_of(view.map.cells)
-        self.extent = (True,) * 4 if self.params["world_extent"] == "map" else self.sides
-        self.edge_extent = (True,) * 4 if self.params["edges"] == "grid" else self.extent
+        self.extent = (True,) * 4 if self.params.world_extent == "map" else self.sides
+        self.edge_extent = (True,) * 4 if self.params.edges == "grid" else self.extent
         self.knowledge.refresh(pos)
         self.knowledge.count(pos)
         self.watch.observe(view, self._followed, self._last_pos, self._lane_coverer())
@@ -302,7 +302,7 @@ class SOSAgent(Agent):
             start_m,
             self.masks,
             clearance_m=self.ctx.inflate_cells * self.cell_m,
-            bug_max_steps=int(self.params["bug_max_steps"]),
+            bug_max_steps=self.params.bug_max_steps,
         )
 
     def _travelling_to_nothing(self, view: RobotView) -> bool:
@@ -313,9 +313,7 @@ class SOSAgent(Agent):
             return False
         if view.step % 10 and view.step != self._begun_step:
             return False
-        return inaccessible(
-            region, view, self.cell_m, self.extent, float(self.params["min_fraction"])
-        )
+        return inaccessible(region, view, self.cell_m, self.extent, self.params.min_fraction)
 
     def _cover(self, view: RobotView) -> Action | None:
         assert self.coverer is not None

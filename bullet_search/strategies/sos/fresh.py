@@ -99,20 +99,20 @@ class FreshPlanner:
         known = cells != UNKNOWN
         occupied = cells == OCCUPIED
         soft = known | masks.z | regions_mask(own, cells.shape, c.cell_m)
-        known = side_known_mask(known, p["world_extent"] == "map")
+        known = side_known_mask(known, p.world_extent == "map")
         direction = fresh_region_direction(
             view.xy_m,
             soft,
             occupied,
             c.cell_m,
             known_mask=known,
-            min_clearance_m=float(p["fresh_clearance_m"]),
-            max_range_m=float(p["fresh_range_m"]),
+            min_clearance_m=p.fresh_clearance_m,
+            max_range_m=p.fresh_range_m,
         )
         strips, strip_steps = self.margin_for(
             view, robot_id, current, direction, others, partly_inaccessible
         )
-        travel = p["sizing"] != "eq7"  # eq. 7 after the margin and the way (variants)
+        travel = p.sizing != "eq7"  # eq. 7 after the margin and the way (variants)
 
         def place(after_steps: float) -> Region | None:
             area_m2 = (
@@ -131,12 +131,12 @@ class FreshPlanner:
                     c.cell_m,
                     direction=direction,
                     known_mask=known,
-                    cone_deg=float(p["fresh_cone_deg"]),
-                    aspects=tuple(p["aspects"]),
+                    cone_deg=p.fresh_cone_deg,
+                    aspects=p.aspects,
                     lane_spacing_m=self.lane_m,
                     owner=robot_id,
                     assigned_step=view.step,
-                    max_bad_share=1.0 - float(p["min_fraction"]),
+                    max_bad_share=1.0 - p.min_fraction,
                     own=own,
                     own_gap_m=self.margin_m,
                 )
@@ -174,7 +174,7 @@ class FreshPlanner:
         if current is None or not partly_inaccessible:
             return (), 0.0
         last = facing_side(direction)
-        if self.params["margin_sweep"] == "strip":
+        if self.params.margin_sweep == "strip":
             pieces = {last: margin_strip(current, last, self.margin_m)}
         else:
             pieces = margin_ring(current, self.margin_m)
@@ -210,6 +210,7 @@ class Roamer(FrontierAgent):
         on_path: Callable[[np.ndarray, np.ndarray], None],
     ) -> None:
         super().__init__(robot_id, ctx, rng, params)
+        self.params: SOSParams = params
         self.masks = masks
         self.on_path = on_path
 
@@ -218,10 +219,10 @@ class Roamer(FrontierAgent):
         grid = NavGrid.from_map(
             view.map.cells,
             self.ctx.cell_m,
-            int(self.params["block_cells"]),
+            self.params.block_cells,
             self.ctx.inflate_cells,
             soft_mask=z if z.any() else None,
-            soft_cost=float(self.params["soft_cost"]),
+            soft_cost=self.params.soft_cost,
         )
         if grid.extra_cost is not None:  # B = C U Z: no frontier towards others' regions
             grid.unknown_share = np.where(grid.extra_cost > 0, 0.0, grid.unknown_share)

@@ -51,13 +51,12 @@ sensing range by ``sos_params`` (m >= 2r, paper section III-E).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, replace
-from typing import Any
+from dataclasses import dataclass, fields
 
 from bullet_search.errors import InputError
 from bullet_search.strategies.base import StrategyContext
 from bullet_search.strategies.frontier import MeetingFrontierParams
-from bullet_search.strategies.params import param, parse_params
+from bullet_search.strategies.params import param
 
 
 @dataclass(frozen=True)
@@ -217,17 +216,10 @@ class SOSParams(MeetingFrontierParams):
     )
 
 
-def sos_params(
-    ctx: StrategyContext, base: dict[str, Any] | None = None, strategy: str = "sos"
-) -> tuple[SOSParams, float]:
-    """Validated parameters and the margin width m in metres (InputError when m < 2r).
-
-    ``base`` overrides the defaults before the run's own ``--param`` values (a bundle such as
-    ``sos-plus``)."""
-    params = parse_params(SOSParams, ctx.params, strategy)
-    if base:
-        given = set(ctx.params or {})
-        params = replace(params, **{k: v for k, v in base.items() if k not in given})
+def sos_params(ctx: StrategyContext) -> tuple[SOSParams, float]:
+    """The run's parameters (parsed once, ``ctx.params``) and the margin width m in metres
+    (InputError when m < 2r)."""
+    params = ctx.params_as(SOSParams)
     m_cells = params.margin_cells
     if m_cells is None:
         m_cells = 2.0 * ctx.r_cells

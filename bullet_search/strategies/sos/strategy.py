@@ -112,8 +112,8 @@ class SOSStrategy(Strategy):
 
     def __init__(self, ctx: StrategyContext, rng: np.random.Generator) -> None:
         super().__init__(ctx, rng)
-        self.params, self.margin_m = sos_params(ctx, dict(self.variant_defaults), self.name)
-        own = self.params["margin_layout"] == "own"
+        self.params, self.margin_m = sos_params(ctx)
+        own = self.params.margin_layout == "own"
         self.separation_m = (2.0 if own else 1.0) * self.margin_m  # between two regions
         self.kept = 0  # members that kept their region at a meeting (reassign="keep")
         self.reassigned = 0  # members given a fresh region at a meeting
@@ -158,9 +158,9 @@ class SOSStrategy(Strategy):
             return False
         if any(f.owner != agent.robot_id and region.overlaps(f) for f in forbidden):
             return False
-        sides = (True,) * 4 if self.params["world_extent"] == "map" else sides_of(fused_map)
+        sides = (True,) * 4 if self.params.world_extent == "map" else sides_of(fused_map)
         share = open_share(region, fused_map, self.ctx.cell_m, sides)
-        return share >= float(self.params["keep_share"])
+        return share >= self.params.keep_share
 
     def plan_regions(
         self,
@@ -180,9 +180,9 @@ class SOSStrategy(Strategy):
         )
         known = fused_map != UNKNOWN
         soft = known | regions_mask(forbidden, fused_map.shape, c.cell_m)
-        extent = side_known_mask(known, self.params["world_extent"] == "map")
-        worth = self.params["meeting_accept"] == "worth"
-        max_bad = 1.0 - float(self.params["min_fraction"]) if worth else 1.0
+        extent = side_known_mask(known, self.params.world_extent == "map")
+        worth = self.params.meeting_accept == "worth"
+        max_bad = 1.0 - self.params.min_fraction if worth else 1.0
 
         def place(area: float) -> tuple[list[Region], list[int]]:
             regions = candidate_regions(
@@ -196,15 +196,15 @@ class SOSStrategy(Strategy):
                 forbidden,
                 c.cell_m,
                 known_mask=extent,
-                aspects=tuple(self.params["aspects"]),
+                aspects=self.params.aspects,
                 lane_spacing_m=2.0 * c.r_m,
                 max_bad_share=max_bad,
-                way_overlap=float(self.params["way_overlap"]),
+                way_overlap=self.params.way_overlap,
             )
             return regions, assign_regions(positions, regions)
 
         regions, choice = place(area_m2)
-        if self.params["sizing"] != "eq7":  # eq. 7 at the time the robots arrive
+        if self.params.sizing != "eq7":  # eq. 7 at the time the robots arrive
             regions, choice = self._sized_for_travel(place, positions, regions, choice, step)
         return {i: regions[choice[k]].assigned(i, step) for k, i in enumerate(ids)}
 
@@ -242,7 +242,7 @@ class SOSStrategy(Strategy):
             )
 
         travel = ways(regions, choice)
-        mean = self.params["sizing"] == "mean"
+        mean = self.params.sizing == "mean"
         result: tuple[list[Region], list[int]] = place(
             area_m2(float(np.mean(travel) if mean else np.min(travel)))
         )
@@ -266,7 +266,7 @@ class SOSStrategy(Strategy):
         forbidden = self.forbidden_regions(fused_history, agents)
         members = {int(i): agents[int(i)] for i in meeting.members}
         keep = []
-        if self.params["reassign"] == "keep":
+        if self.params.reassign == "keep":
             keep = [
                 i for i in sorted(members) if self.keeps_region(members[i], forbidden, fused_map)
             ]

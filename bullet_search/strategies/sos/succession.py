@@ -145,14 +145,14 @@ class Succession:
         inaccessible before the robot got there, so no remnants: a fresh region or roaming."""
         p = self.params
         view = end.view
-        if seeds and self.seed_rounds < int(p["seed_rounds"]):
+        if seeds and self.seed_rounds < p.seed_rounds:
             points = remnant_seeds(
                 end.region,
                 view,
                 self.rng,
                 end.masks.z,
-                seeds=int(p["seeds"]),
-                min_fraction=float(p["min_fraction"]),
+                seeds=p.seeds,
+                min_fraction=p.min_fraction,
                 time_left=self.time_left(view.step),
                 lane_m=self.lane_m,
                 step_m=self.step_m,
@@ -168,9 +168,7 @@ class Succession:
         """A fresh region towards the complement of B = C U Z, through the margin (III-A, E);
         roaming instead when too little time is left or no region fits within reach."""
         view, step = end.view, end.view.step
-        if self.time_left(step) < float(self.params["fresh_min_steps"]) or (
-            self._fresh_step == step
-        ):
+        if self.time_left(step) < self.params.fresh_min_steps or (self._fresh_step == step):
             return self._refuse("time" if self._fresh_step != step else "again")
         self._fresh_step = step
         plan = self.fresh.plan(
@@ -185,10 +183,10 @@ class Succession:
                 end.coverer,
                 view.map.cells.shape,
                 self.ctx.cell_m,
-                (True,) * 4 if self.params["edges"] == "grid" else end.extent,
+                (True,) * 4 if self.params.edges == "grid" else end.extent,
             ),
         )
-        min_fraction = float(self.params["min_fraction"])
+        min_fraction = self.params.min_fraction
         if plan is None:
             return self._refuse("no_room")
         if inaccessible(plan.region, view, self.ctx.cell_m, end.extent, min_fraction):
@@ -206,4 +204,4 @@ class Succession:
         """Whether merely getting to the region would take more than ``fresh_reach_share`` of
         the time left (straight-line distance at full speed): then it is not worth the trip."""
         steps = region.distance_to_m(view.xy_m) / self.step_m
-        return steps > float(self.params["fresh_reach_share"]) * self.time_left(view.step)
+        return steps > self.params.fresh_reach_share * self.time_left(view.step)

@@ -68,20 +68,20 @@ class Navigator:
         self.inset_m = world_inset_m(ctx)
         self.traveller = Traveller(
             ctx,
-            int(params["block_cells"]),
-            float(params["soft_cost"]),
-            float(params["trap_cost"]),
-            float(params["trap_factor"]),
-            float(params["trap_slack_m"]),
+            params.block_cells,
+            params.soft_cost,
+            params.trap_cost,
+            params.trap_factor,
+            params.trap_slack_m,
         )
-        self.bug = params["travel"] == "bug"
+        self.bug = params.travel == "bug"
         self.trapped_crossings = 0  # travel plans that had to cross B (travel="bug")
         self.repairs = 0  # paths rerouted round a newly sensed obstacle (``_repair``)
         self.follower = PathFollower(ctx.waypoint_tolerance_m)
         self._goal: np.ndarray | None = None
         self._goal_plans = 0
         self._plan_revision = -1
-        self.sides = TravelSides(ctx.cell_m, int(params["travel_bug_steps"]))
+        self.sides = TravelSides(ctx.cell_m, params.travel_bug_steps)
 
     def clear(self) -> None:
         """Drop the path and the goal."""
@@ -110,7 +110,7 @@ class Navigator:
         invalid = not done and self._path_invalid(view)
         if done or invalid or self._first_leg_blocked(view, line):
             self._goal_plans += 1
-            if self._goal_plans > int(self.params["max_plans"]):
+            if self._goal_plans > self.params.max_plans:
                 return None
             repaired = invalid and self.bug and self._repair(view, line)
             if not repaired and not self._plan_to(view, goal):
@@ -230,7 +230,7 @@ class Navigator:
         ends = [start, target]
         soft = self._soft(view, ends)
         blocked = clear | release_components(soft, ends, self.cell_m)
-        steps = min(int(self.params["travel_bug_steps"]), math.ceil(max_m / self.cell_m))
+        steps = min(self.params.travel_bug_steps, math.ceil(max_m / self.cell_m))
         best: BugResult | None = None
         for side in TRAVEL_SIDES:
             result = distance_bug_path(

@@ -23,8 +23,8 @@ CELL = 0.05
 SHAPE = (200, 300)  # 10 m x 15 m
 
 
-def _ctx(**params):
-    return make_context(SHAPE, 2, 300, 13256, CELL, **params)
+def _ctx(strategy=SOSStrategy, **params):
+    return make_context(SHAPE, 2, 300, 13256, CELL, strategy, **params)
 
 
 def _view(xy, cells: np.ndarray, step: int = 5) -> RobotView:
@@ -55,7 +55,7 @@ def test_defaults_are_the_papers_rules():
     assert (p.world_extent, p.reassign, p.travel) == ("sensed", "fresh", "bug")
     assert (p.fresh_reach_share, p.margin_layout) == (1.0, "own")
     params, margin_m = sos_params(_ctx())
-    assert params["travel"] == "bug" and margin_m == pytest.approx(2.0)  # m = 2r
+    assert params.travel == "bug" and margin_m == pytest.approx(2.0)  # m = 2r
     assert SOSStrategy(_ctx(), np.random.default_rng(0)).separation_m == pytest.approx(4.0)
     shared = SOSStrategy(_ctx(margin_layout="shared"), np.random.default_rng(0))
     assert shared.separation_m == pytest.approx(2.0)
@@ -296,12 +296,12 @@ def test_the_strip_variant_explores_only_the_side_facing_the_fresh_region():
 
 def test_sos_plus_bundles_the_variants_and_param_still_overrides():
     assert default_registry().get("sos-plus") is SOSPlusStrategy
-    plus = SOSPlusStrategy(_ctx(), np.random.default_rng(0))
-    assert (plus.params["world_extent"], plus.params["reassign"]) == ("map", "keep")
-    assert (plus.params["travel"], plus.params["margin_layout"]) == ("dijkstra", "shared")
+    plus = SOSPlusStrategy(_ctx(SOSPlusStrategy), np.random.default_rng(0))
+    assert (plus.params.world_extent, plus.params.reassign) == ("map", "keep")
+    assert (plus.params.travel, plus.params.margin_layout) == ("dijkstra", "shared")
     assert plus.separation_m == pytest.approx(2.0)
-    mine = SOSPlusStrategy(_ctx(travel="bug"), np.random.default_rng(0))
-    assert mine.params["travel"] == "bug" and mine.params["reassign"] == "keep"
+    mine = SOSPlusStrategy(_ctx(SOSPlusStrategy, travel="bug"), np.random.default_rng(0))
+    assert mine.params.travel == "bug" and mine.params.reassign == "keep"
 
 
 def test_the_lane_run_is_rebuilt_when_the_obstacles_change():

@@ -26,7 +26,7 @@ SHAPE = (600, 480)  # the paper's 24 m x 30 m
 
 
 def _ctx(n_robots: int = 3, tau: int = 521, **params) -> StrategyContext:
-    return make_context(SHAPE, n_robots, tau, 22096, CELL_M, **params)
+    return make_context(SHAPE, n_robots, tau, 22096, CELL_M, SOSStrategy, **params)
 
 
 def _meeting(ids: list[int], step: int = 1) -> Meeting:

@@ -8,6 +8,7 @@ import pytest
 from bullet_search.maps.cells import FREE, UNKNOWN
 from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.strategies.base import RobotView
+from bullet_search.strategies.sos import SOSStrategy
 from bullet_search.strategies.sos.formulas import region_area_cells
 from bullet_search.strategies.sos.params import sos_params
 from bullet_search.strategies.sos.planning import AgentMasks
@@ -29,7 +30,7 @@ OPEN = (False, False, False, False)  # no side of the world sensed
 
 
 def _succession(**params):
-    ctx = make_context(SHAPE, 2, TAU, 13256, CELL, **params)
+    ctx = make_context(SHAPE, 2, TAU, 13256, CELL, SOSStrategy, **params)
     p, margin_m = sos_params(ctx)
     return ctx, Succession(0, ctx, np.random.default_rng(0), p, margin_m, 2 * margin_m)
 
