@@ -53,13 +53,13 @@ def measure(world: World, config: RunConfig) -> dict:
     result = run(config, world=world)
     members = [m["members"] for m in result.meetings]
     return {
-        "coverage": [r["coverage_pct"] for r in result.robots],
-        "interrupted": [r["interrupted_pct"] for r in result.robots],
-        "union_pct": result.team["union_pct_of_free"],
+        "coverage": [r.coverage_pct for r in result.robots],
+        "interrupted": [r.interrupted_pct for r in result.robots],
+        "union_pct": result.team.union_pct_of_free,
         "meetings": len(members),
         "split": len(result.strategy_outputs.get("sectors", [])),
         "tau": result.tau,
-        "signature": tuple(result.robots[i]["coverage_cells"] for i in range(len(result.robots))),
+        "signature": tuple(result.robots[i].coverage_cells for i in range(len(result.robots))),
     }
 
 

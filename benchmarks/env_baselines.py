@@ -50,7 +50,7 @@ def score_random(world: str, steps: int, seeds: list[int]) -> list[float]:
             env.action_space(a).seed(seed * 10 + i)
         while env.agents:
             env.step({a: env.action_space(a).sample() for a in env.agents})
-        out.append(env.result().team["coverage_mean_pct"])
+        out.append(env.result().team.coverage_mean_pct)
     return out
 
 
@@ -64,7 +64,7 @@ def score_strategy(name: str, world: str, steps: int, seeds: list[int]) -> list[
         obs, _ = env.reset(seed=seed)
         while env.agents:
             obs, *_ = env.step(policy(obs))
-        out.append(env.result().team["coverage_mean_pct"])
+        out.append(env.result().team.coverage_mean_pct)
         env.close()
     return out
 

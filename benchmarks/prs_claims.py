@@ -48,7 +48,7 @@ def measure(job: tuple[str, str, int, int, float, dict]) -> dict:
     tau = result.tau
     outbound = result.strategy_outputs.get("outbound_steps", {})
     causes = {
-        c: [100.0 * r.get("interrupted_breakdown_steps", {}).get(c, 0) / tau for r in result.robots]
+        c: [100.0 * (r.interrupted_breakdown_steps or {}).get(c, 0) / tau for r in result.robots]
         for c in CAUSES
     }
     return {
@@ -56,9 +56,9 @@ def measure(job: tuple[str, str, int, int, float, dict]) -> dict:
         "robots": robots,
         "seed": seed,
         "tau": tau,
-        "coverage": [r["coverage_pct"] for r in result.robots],
-        "interrupted": [r["interrupted_pct"] for r in result.robots],
-        "outbound": [100.0 * outbound.get(str(r["id"]), 0) / tau for r in result.robots],
+        "coverage": [r.coverage_pct for r in result.robots],
+        "interrupted": [r.interrupted_pct for r in result.robots],
+        "outbound": [100.0 * outbound.get(str(r.id), 0) / tau for r in result.robots],
         "causes": causes,
         "rendezvous": len(result.strategy_outputs.get("rendezvous", [])),
         "meetings": len(result.meetings),

@@ -74,7 +74,7 @@ def measure(world: str, variant: str, robots: int, seed: int) -> dict:
         "robots": robots,
         "seed": seed,
         "tau": result.tau,
-        "coverage": [r["coverage_pct"] for r in result.robots],
+        "coverage": [r.coverage_pct for r in result.robots],
         "meetings": len(result.meetings),
         "counts": {
             k: counts.get(k)

@@ -5,7 +5,7 @@ The public API (everything else is internal and may change)::
     from bullet_search import RunConfig, run, save_run
 
     result = run(RunConfig(world="world2", strategy="sos", backend="grid", steps=200))
-    print(result.team["coverage_mean_pct"])
+    print(result.team.coverage_mean_pct)
     save_run(result, "runs/mine")  # config.json, result.json, series.csv, explored.npz, plots
 
 - ``run(config) -> Result`` simulates one run; ``RunConfig`` holds every setting;

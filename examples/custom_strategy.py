@@ -97,7 +97,7 @@ def main() -> None:
     config = RunConfig(world="world2", strategy="lanes", backend=args.backend, steps=args.steps)
     result = run(config)
     for robot in result.robots:
-        print(f"robot {robot['id']}: coverage {robot['coverage_pct']:.2f} % of A(tau)")
+        print(f"robot {robot.id}: coverage {robot.coverage_pct:.2f} % of A(tau)")
     print("waypoints done:", result.strategy_outputs["waypoints_done"])
 
 

@@ -51,7 +51,7 @@ def main(argv: list[str] | None = None) -> dict[str, float]:
             )
         team = result.team
         print(
-            f"team: coverage {team['coverage_mean_pct']:.2f} ± {team['coverage_std_pct']:.2f} %,"
+            f"team: coverage {team.coverage_mean_pct:.2f} ± {team.coverage_std_pct:.2f} %,"
             f" {len(result.meetings)} meetings, {result.steps_run} steps"
         )
         if args.out is not None:

@@ -77,7 +77,7 @@ def run_episode(env, theta: np.ndarray, rng: np.random.Generator, seed: int):
         obs, rewards, *_ = env.step(actions)
         for agent, g in grads.items():
             traces[agent].append((g, rewards[agent]))
-    return traces, env.result().team["coverage_mean_pct"]
+    return traces, env.result().team.coverage_mean_pct
 
 
 def reinforce_step(traces, theta, baseline, lr: float, gamma: float) -> np.ndarray:

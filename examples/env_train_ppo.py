@@ -107,7 +107,7 @@ def evaluate(policy: Any, world: str, robots: int, steps: int, seeds: list[int])
             obs, _ = env.reset(seed=seed)
             while env.agents:
                 obs, *_ = env.step(policy(obs))
-            out.append(float(env.unwrapped.result().team["coverage_mean_pct"]))
+            out.append(float(env.unwrapped.result().team.coverage_mean_pct))
     finally:
         env.close()
     return out

@@ -32,8 +32,8 @@ def seed_list(text: str) -> list[int]:
 def one_run(strategy: str, world: str, robots: int, seed: int) -> dict[str, Any]:
     config = RunConfig(world=world, strategy=strategy, robots=robots, backend="grid", seed=seed)
     result = run(resolve_config(config))
-    coverage = [float(r["coverage_pct"]) for r in result.robots]
-    losses = [{k: round(float(v), 2) for k, v in r["losses"]["pct"].items()} for r in result.robots]
+    coverage = [float(r.coverage_pct) for r in result.robots]
+    losses = [{k: round(float(v), 2) for k, v in r.losses.pct.items()} for r in result.robots]
     counts = (result.strategy_outputs or {}).get("counts", {})
     return {
         "strategy": strategy,

@@ -7,7 +7,7 @@ import logging
 import math
 import sys
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from bullet_search.cli.common import HelpFormatter, parse_params, path_arg
 from bullet_search.cli.output import add_format_option, machine_format, print_tables
@@ -16,6 +16,9 @@ from bullet_search.config import BACKENDS, RunConfig, default_of
 from bullet_search.errors import InputError
 from bullet_search.experiments.table import Num, PlusMinus, Table
 from bullet_search.metrics.bonus import BONUS_NOTE, split_bonus
+
+if TYPE_CHECKING:
+    from bullet_search.simulation.result import Result
 
 log = logging.getLogger("bullet_search.cli")
 
@@ -227,16 +230,16 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     return config
 
 
-def results_tables(result: Any) -> list[Table]:
+def results_tables(result: Result) -> list[Table]:
     """Per robot and team ("robots"), and where each robot's A(τ) went ("losses")."""
     rows: list[list[Any]] = [
         [
-            f"R{r['id']}",
-            Num(r["coverage_pct"]),
-            Num(r.get("explored_pct")),
-            Num(r["sensed_pct"]),
-            Num(r["interrupted_pct"]),
-            Num(r["distance_m"], 1),
+            f"R{r.id}",
+            Num(r.coverage_pct),
+            Num(r.explored_pct),
+            Num(r.sensed_pct),
+            Num(r.interrupted_pct),
+            Num(r.distance_m, 1),
         ]
         for r in result.robots
     ]
@@ -244,18 +247,22 @@ def results_tables(result: Any) -> list[Table]:
     rows.append(
         [
             "team",
-            PlusMinus(t["coverage_mean_pct"], t["coverage_std_pct"], 2),
-            PlusMinus(t.get("explored_mean_pct", math.nan), t.get("explored_std_pct", math.nan), 2),
+            PlusMinus(t.coverage_mean_pct, t.coverage_std_pct, 2),
+            PlusMinus(
+                math.nan if t.explored_mean_pct is None else t.explored_mean_pct,
+                math.nan if t.explored_std_pct is None else t.explored_std_pct,
+                2,
+            ),
             "",
-            Num(t["interrupted_mean_pct"]),
-            Num(t["distance_total_m"], 1),
+            Num(t.interrupted_mean_pct),
+            Num(t.distance_total_m, 1),
         ]
     )
     head = (
         f"{result.strategy} on {result.world} ({result.backend}), N = {len(result.robots)}, "
         f"seed {result.config['seed']}: tau = {result.tau} steps, A(tau) = "
-        f"{result.area_max_cells} cells, union = {t['union_cells']} cells "
-        f"({t['union_pct_of_free']:.1f} % of free), wall {result.timing['wall_s']:.2f} s"
+        f"{result.area_max_cells} cells, union = {t.union_cells} cells "
+        f"({t.union_pct_of_free:.1f} % of free), wall {result.timing['wall_s']:.2f} s"
     )
     headers = ["robot", "coverage %", "explored %", "sensed %", "interrupted %", "distance m"]
     tables = [Table("robots", headers, rows, title=head)]
@@ -263,20 +270,21 @@ def results_tables(result: Any) -> list[Table]:
     return tables + ([losses] if losses is not None else [])
 
 
-def losses_table(result: Any) -> Table | None:
+def losses_table(result: Result) -> Table | None:
     """Where each robot's A(τ) went, % of A(τ) (docs/metrics.md); buckets all zero omitted.
 
     The lane bonus (negative slack or shadow: cells beyond A(τ)'s count) is a column of its own,
     so every loss shown is >= 0 (metrics/bonus.py)."""
-    if not all("losses" in r for r in result.robots):
+    losses = [r.losses for r in result.robots]
+    if any(x is None for x in losses):
         return None
-    split = [split_bonus(r["losses"]["pct"]) for r in result.robots]
+    split = [split_bonus(x.pct) for x in losses if x is not None]
     pct = [p for p, _ in split]
     bonus = [b for _, b in split]
     names = [k for k in pct[0] if any(abs(p[k]) >= 0.005 for p in pct)]
     with_bonus = any(b >= 0.005 for b in bonus)
     rows: list[list[Any]] = [
-        [f"R{r['id']}", *(Num(p[k]) for k in names), *([Num(b)] if with_bonus else [])]
+        [f"R{r.id}", *(Num(p[k]) for k in names), *([Num(b)] if with_bonus else [])]
         for r, p, b in zip(result.robots, pct, bonus, strict=True)
     ]
     n = len(pct)

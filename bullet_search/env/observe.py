@@ -212,7 +212,7 @@ class Observer:
                 sim.breakdown[i],
                 explored=explored[i],
                 losses=losses[i],
-            )
+            ).to_dict()
             info["step"] = sim.step_index
             infos[agent] = info
         return infos

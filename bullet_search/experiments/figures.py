@@ -87,19 +87,18 @@ def one_shot_coverage_figure(results: Sequence[Result], title: str) -> Any:
     bar_w = 0.8 / n
     for j, result in enumerate(results):
         for robot in result.robots:
-            i = robot["id"]
+            i = robot.id
             ax.bar(
                 j - 0.4 + bar_w * (i + 0.5),
-                robot["coverage_pct"],
+                robot.coverage_pct,
                 bar_w * 0.95,
                 color=style.robot_rgb01(i),
             )
-        ax.hlines(result.team["coverage_mean_pct"], j - 0.42, j + 0.42, colors="k", lw=1, ls="--")
+        ax.hlines(result.team.coverage_mean_pct, j - 0.42, j + 0.42, colors="k", lw=1, ls="--")
     ax.set_xticks(
         range(len(results)),
         [
-            f"{r.strategy.upper()}\n{r.team['coverage_mean_pct']:.1f} ± "
-            f"{r.team['coverage_std_pct']:.1f}"
+            f"{r.strategy.upper()}\n{r.team.coverage_mean_pct:.1f} ± {r.team.coverage_std_pct:.1f}"
             for r in results
         ],
     )

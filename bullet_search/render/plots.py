@@ -40,11 +40,11 @@ def coverage_figure(result: Result) -> Any:
     """Bars of each robot's final coverage (% of A(τ)); values in the tick labels, the team
     mean ± std as a dashed line named in the legend."""
     fig, ax = figstyle.subplots(figsize=(6.4, 4.0))
-    ids = [r["id"] for r in result.robots]
-    cov = [r["coverage_pct"] for r in result.robots]
+    ids = [r.id for r in result.robots]
+    cov = [r.coverage_pct for r in result.robots]
     ax.bar(range(len(ids)), cov, color=[style.robot_rgb01(i) for i in ids], width=0.7)
     ax.set_xticks(range(len(ids)), [f"R{i}\n{c:.1f} %" for i, c in zip(ids, cov, strict=True)])
-    mean, std = result.team["coverage_mean_pct"], result.team["coverage_std_pct"]
+    mean, std = result.team.coverage_mean_pct, result.team.coverage_std_pct
     line = ax.axhline(mean, color="k", lw=1, ls="--", label=f"team mean {mean:.1f} ± {std:.1f} %")
     ax.set_ylabel("coverage (% of A(τ))")
     ax.set_ylim(0, max(100.0, max(cov, default=0.0) * 1.1))
@@ -363,7 +363,7 @@ def trajectories_figure(result: Result, obstacles: np.ndarray, cell_m: float) ->
         ax.plot(poses[:, i, 0], poses[:, i, 1], color=trail, lw=0.9, zorder=4)
         ax.plot(poses[0, i, 0], poses[0, i, 1], "o", ms=6, mfc="none", mec=trail, mew=1.5, zorder=6)
         ax.plot(poses[-1, i, 0], poses[-1, i, 1], "o", color=c, ms=6, mec="k", mew=0.6, zorder=8)
-        cov = result.robots[i]["coverage_pct"] if i < n else float("nan")
+        cov = result.robots[i].coverage_pct if i < n else float("nan")
         robot_handles.append(Patch(color=c, label=f"R{i}  {cov:.1f} %"))
     ax.set_xlim(0, w_m)
     ax.set_ylim(0, h_m)
@@ -374,8 +374,8 @@ def trajectories_figure(result: Result, obstacles: np.ndarray, cell_m: float) ->
     t = result.team
     fig.suptitle(
         figstyle.wrap(
-            _title(result) + f"\nteam coverage {t['coverage_mean_pct']:.1f} ± "
-            f"{t['coverage_std_pct']:.1f} % of A(τ), union {t['union_pct_of_free']:.1f} % "
+            _title(result) + f"\nteam coverage {t.coverage_mean_pct:.1f} ± "
+            f"{t.coverage_std_pct:.1f} % of A(τ), union {t.union_pct_of_free:.1f} % "
             "of free",
             fig_w,
             figstyle.FONT_PT,

@@ -30,7 +30,7 @@ def robot_records(result: Result) -> list[dict[str, Any]]:
     out = []
     for robot in result.robots:
         row: dict[str, Any] = {}
-        for key, value in robot.items():
+        for key, value in robot.to_dict().items():
             if key == "losses":
                 row.update({f"loss_{b}_pct": v for b, v in value["pct"].items()})
             elif key == "interrupted_breakdown_steps":
@@ -52,7 +52,7 @@ def team_record(result: Result) -> dict[str, Any]:
         "steps_run": result.steps_run,
         "area_max_cells": result.area_max_cells,
     }
-    for key, value in result.team.items():
+    for key, value in result.team.to_dict().items():
         if isinstance(value, dict):
             row.update({f"losses_mean_{b}_pct": v for b, v in value.items()})
         else:
@@ -81,6 +81,10 @@ COLUMNS = (
 )
 
 
+def _or_nan(value: float | None) -> float:
+    return float("nan") if value is None else value
+
+
 def result_html(result: Result) -> str:
     """A small HTML table: the run's heading, a row per robot and the team's mean ± std."""
     t = result.team
@@ -93,17 +97,16 @@ def result_html(result: Result) -> str:
     rows = [f"<tr><th>robot</th>{cells}</tr>"]
     for robot in result.robots:
         values = "".join(
-            f"<td>{robot.get(key, float('nan')):.{1 if key == 'distance_m' else 2}f}</td>"
+            f"<td>{_or_nan(getattr(robot, key)):.{1 if key == 'distance_m' else 2}f}</td>"
             for key, _ in COLUMNS
         )
-        rows.append(f"<tr><td>R{robot['id']}</td>{values}</tr>")
+        rows.append(f"<tr><td>R{robot.id}</td>{values}</tr>")
     team = [
-        f"{t['coverage_mean_pct']:.2f} ± {t['coverage_std_pct']:.2f}",
-        f"{t.get('explored_mean_pct', float('nan')):.2f} ± "
-        f"{t.get('explored_std_pct', float('nan')):.2f}",
+        f"{t.coverage_mean_pct:.2f} ± {t.coverage_std_pct:.2f}",
+        f"{_or_nan(t.explored_mean_pct):.2f} ± {_or_nan(t.explored_std_pct):.2f}",
         "",
-        f"{t['interrupted_mean_pct']:.2f}",
-        f"{t['distance_total_m']:.1f}",
+        f"{t.interrupted_mean_pct:.2f}",
+        f"{t.distance_total_m:.1f}",
     ]
     rows.append("<tr><th>team</th>" + "".join(f"<th>{v}</th>" for v in team) + "</tr>")
     style = ' style="text-align:right; white-space:nowrap"'

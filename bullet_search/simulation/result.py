@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -23,6 +24,87 @@ class Series:
     union_cells: np.ndarray  # (T+1,) int
 
 
+@dataclass(frozen=True)
+class RobotLosses:
+    """Where one robot's A(τ) went, by bucket (``metrics/losses.py``): cells and % of A(τ)."""
+
+    cells: dict[str, float]
+    pct: dict[str, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"cells": self.cells, "pct": self.pct}
+
+
+@dataclass(frozen=True)
+class RobotMetrics:
+    """One robot's metrics (percentages of A(τ) and of τ); ``to_dict`` is its result.json entry.
+
+    The optional fields (None: not measured) are left out of ``to_dict``; the breakdown of the
+    interrupted steps by reason is None when the robot was never interrupted.
+    """
+
+    id: int
+    coverage_pct: float
+    coverage_cells: int
+    sensed_pct: float
+    sensed_cells: int
+    interrupted_pct: float
+    interrupted_steps: int
+    distance_m: float
+    explored_pct: float | None = None
+    explored_cells: int | None = None
+    interrupted_breakdown_steps: dict[str, int] | None = None
+    losses: RobotLosses | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for f in dataclasses.fields(self):
+            value = getattr(self, f.name)
+            if value is not None:
+                out[f.name] = value.to_dict() if isinstance(value, RobotLosses) else value
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> RobotMetrics:
+        """The inverse of ``to_dict`` (a robot's entry of result.json)."""
+        values: dict[str, Any] = {f.name: data.get(f.name) for f in dataclasses.fields(cls)}
+        losses = values.pop("losses")
+        return cls(
+            **values, losses=None if losses is None else RobotLosses(losses["cells"], losses["pct"])
+        )
+
+
+@dataclass(frozen=True)
+class TeamMetrics:
+    """The team's metrics (``team_metrics``); ``to_dict`` is result.json's ``team``.
+
+    The optional fields (None: some robot lacks the measure) are left out of ``to_dict``.
+    """
+
+    coverage_mean_pct: float
+    coverage_std_pct: float
+    interrupted_mean_pct: float
+    union_cells: int
+    union_pct_of_free: float
+    distance_total_m: float
+    explored_mean_pct: float | None = None
+    explored_std_pct: float | None = None
+    losses_mean_pct: dict[str, float] | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            f.name: getattr(self, f.name)
+            for f in dataclasses.fields(self)
+            if getattr(self, f.name) is not None
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TeamMetrics:
+        """The inverse of ``to_dict`` (result.json's ``team``)."""
+        values: dict[str, Any] = {f.name: data.get(f.name) for f in dataclasses.fields(cls)}
+        return cls(**values)
+
+
 @dataclass
 class Result:
     """Everything a run produced; ``to_dict`` is the content of result.json."""
@@ -35,8 +117,8 @@ class Result:
     steps_run: int
     area_max_cells: int
     free_cells: int
-    robots: list[dict[str, Any]]
-    team: dict[str, Any]
+    robots: list[RobotMetrics]
+    team: TeamMetrics
     meetings: list[dict[str, Any]]
     strategy_outputs: dict[str, Any]
     timing: dict[str, Any]
@@ -73,8 +155,8 @@ class Result:
             "steps_run": self.steps_run,
             "area_max_cells": self.area_max_cells,
             "free_cells": self.free_cells,
-            "robots": self.robots,
-            "team": self.team,
+            "robots": [r.to_dict() for r in self.robots],
+            "team": self.team.to_dict(),
             "meetings": self.meetings,
             "strategy_outputs": self.strategy_outputs,
             **self.extras,
@@ -100,8 +182,8 @@ class Result:
             steps_run=data["steps_run"],
             area_max_cells=data["area_max_cells"],
             free_cells=data["free_cells"],
-            robots=data["robots"],
-            team=data["team"],
+            robots=[RobotMetrics.from_dict(r) for r in data["robots"]],
+            team=TeamMetrics.from_dict(data["team"]),
             meetings=data["meetings"],
             strategy_outputs=data["strategy_outputs"],
             timing=data["timing"],
@@ -143,56 +225,59 @@ def robot_metrics(
     breakdown: dict[str, int] | None = None,
     explored: int | None = None,
     losses: dict[str, float] | None = None,
-) -> dict[str, Any]:
-    """One robot's entry of result.json (percentages of A(τ) and of τ).
+) -> RobotMetrics:
+    """One robot's metrics, its entry of result.json (percentages of A(τ) and of τ).
 
     ``explored`` (cells, free or occupied, first sensed by this robot) and ``losses`` (A(τ)
     split into buckets, ``metrics/losses.py``) are added when given (docs/metrics.md).
     """
-    entry: dict[str, Any] = {
-        "id": robot_id,
-        "coverage_pct": _r(100.0 * coverage / area_max),
-        "coverage_cells": int(coverage),
-        "sensed_pct": _r(100.0 * sensed / area_max),
-        "sensed_cells": int(sensed),
-        "interrupted_pct": _r(100.0 * interrupted_steps / max(tau, 1)),
-        "interrupted_steps": int(interrupted_steps),
-        "distance_m": _r(distance_m, 4),
-    }
-    if explored is not None:
-        entry["explored_pct"] = _r(100.0 * explored / area_max)
-        entry["explored_cells"] = int(explored)
-    if breakdown:
-        entry["interrupted_breakdown_steps"] = {k: int(v) for k, v in sorted(breakdown.items())}
-    if losses is not None:
-        entry["losses"] = {
-            "cells": {k: _r(v) for k, v in losses.items()},
-            "pct": {k: _r(100.0 * v / area_max) for k, v in losses.items()},
-        }
-    return entry
+    return RobotMetrics(
+        id=robot_id,
+        coverage_pct=_r(100.0 * coverage / area_max),
+        coverage_cells=int(coverage),
+        sensed_pct=_r(100.0 * sensed / area_max),
+        sensed_cells=int(sensed),
+        interrupted_pct=_r(100.0 * interrupted_steps / max(tau, 1)),
+        interrupted_steps=int(interrupted_steps),
+        distance_m=_r(distance_m, 4),
+        explored_pct=None if explored is None else _r(100.0 * explored / area_max),
+        explored_cells=None if explored is None else int(explored),
+        interrupted_breakdown_steps=(
+            {k: int(v) for k, v in sorted(breakdown.items())} if breakdown else None
+        ),
+        losses=None
+        if losses is None
+        else RobotLosses(
+            cells={k: _r(v) for k, v in losses.items()},
+            pct={k: _r(100.0 * v / area_max) for k, v in losses.items()},
+        ),
+    )
 
 
 def team_metrics(
-    robots: list[dict[str, Any]], union_cells: int, free_cells: int, area_max: int
-) -> dict[str, Any]:
+    robots: list[RobotMetrics], union_cells: int, free_cells: int, area_max: int
+) -> TeamMetrics:
     """Team mean and std (population, ddof=0: the std is the paper's sustainability)."""
-    cov = np.array([r["coverage_cells"] for r in robots], dtype=float) * 100.0 / area_max
-    inter = np.array([r["interrupted_pct"] for r in robots], dtype=float)
-    team: dict[str, Any] = {
-        "coverage_mean_pct": _r(cov.mean()),
-        "coverage_std_pct": _r(cov.std()),
-        "interrupted_mean_pct": _r(inter.mean()),
-        "union_cells": int(union_cells),
-        "union_pct_of_free": _r(100.0 * union_cells / max(free_cells, 1)),
-        "distance_total_m": _r(sum(r["distance_m"] for r in robots), 4),
-    }
-    if all("explored_cells" in r for r in robots):
-        exp = np.array([r["explored_cells"] for r in robots], dtype=float) * 100.0 / area_max
-        team["explored_mean_pct"] = _r(exp.mean())
-        team["explored_std_pct"] = _r(exp.std())
-    if all("losses" in r for r in robots):
-        names = list(robots[0]["losses"]["pct"])
-        team["losses_mean_pct"] = {
-            k: _r(np.mean([r["losses"]["pct"][k] for r in robots])) for k in names
-        }
-    return team
+    cov = np.array([r.coverage_cells for r in robots], dtype=float) * 100.0 / area_max
+    inter = np.array([r.interrupted_pct for r in robots], dtype=float)
+    explored = [r.explored_cells for r in robots]
+    exp_mean = exp_std = None
+    if all(e is not None for e in explored):
+        exp = np.array(explored, dtype=float) * 100.0 / area_max
+        exp_mean, exp_std = _r(exp.mean()), _r(exp.std())
+    split = [r.losses for r in robots]
+    losses_mean = None
+    if all(s is not None for s in split):
+        pcts = [s.pct for s in split if s is not None]
+        losses_mean = {k: _r(float(np.mean([p[k] for p in pcts]))) for k in pcts[0]}
+    return TeamMetrics(
+        coverage_mean_pct=_r(cov.mean()),
+        coverage_std_pct=_r(cov.std()),
+        interrupted_mean_pct=_r(inter.mean()),
+        union_cells=int(union_cells),
+        union_pct_of_free=_r(100.0 * union_cells / max(free_cells, 1)),
+        distance_total_m=_r(sum(r.distance_m for r in robots), 4),
+        explored_mean_pct=exp_mean,
+        explored_std_pct=exp_std,
+        losses_mean_pct=losses_mean,
+    )

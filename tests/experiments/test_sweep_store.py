@@ -82,9 +82,7 @@ def test_round_trip_of_a_real_run(tmp_path):
         robots = store.conn.execute(
             "SELECT robot_id, coverage_cells, interrupted_steps FROM robots ORDER BY robot_id"
         ).fetchall()
-        assert robots == [
-            (r["id"], r["coverage_cells"], r["interrupted_steps"]) for r in direct.robots
-        ]
+        assert robots == [(r.id, r.coverage_cells, r.interrupted_steps) for r in direct.robots]
         versions = json.loads(store.conn.execute("SELECT versions_json FROM runs").fetchone()[0])
         assert set(versions) == {"bullet_search", "python", "numpy", "pybullet"}
 

@@ -97,7 +97,7 @@ def test_robot_and_team_metrics_exact():
     from bullet_search.simulation.result import robot_metrics, team_metrics
 
     r0 = robot_metrics(0, 250, 400, 30, 12.345678, 1000, 200)
-    assert r0 == {
+    assert r0.to_dict() == {
         "id": 0,
         "coverage_pct": 25.0,
         "coverage_cells": 250,
@@ -108,10 +108,10 @@ def test_robot_and_team_metrics_exact():
         "distance_m": 12.3457,
     }
     r1 = robot_metrics(1, 750, 750, 0, 1.000049, 1000, 200, {"meeting": 3, "avoid": 0})
-    assert r1["interrupted_breakdown_steps"] == {"avoid": 0, "meeting": 3}
+    assert r1.interrupted_breakdown_steps == {"avoid": 0, "meeting": 3}
     team = team_metrics([r0, r1], 1000, 2000, 1000)
-    assert team["distance_total_m"] == 13.3457
-    assert team["coverage_mean_pct"] == 50.0 and team["coverage_std_pct"] == 25.0
+    assert team.distance_total_m == 13.3457
+    assert team.coverage_mean_pct == 50.0 and team.coverage_std_pct == 25.0
 
 
 def test_series_csv_round_trip(tmp_path):

@@ -28,7 +28,7 @@ def test_a_grid_robot_gains_at_most_the_lane_cells_its_moves_reveal(tiny_world):
     config = RunConfig(world="tiny", strategy="frontier", backend="grid", robots=1, steps=steps)
     result = run(config, world=tiny_world)
     robot = result.robots[0]
-    losses, bonus = split_bonus(robot["losses"]["pct"])
+    losses, bonus = split_bonus(robot.losses.pct)
     assert min(losses.values()) >= 0 and bonus > 0
     assert sum(losses.values()) - bonus == pytest.approx(100.0, abs=1e-3)
     r = config.sensing_range_cells

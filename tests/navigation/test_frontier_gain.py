@@ -73,7 +73,7 @@ def test_ars_gain_variant_covers_more_than_periodic_nearest_frontier_in_an_open_
     )
     base = RunConfig(world="room", strategy="ars", robots=2, backend="grid", seed=1)
     gain_variant = {"selection": "gain", "replan": "periodic", "replan_steps": 4}
-    gain = run(base.replace(strategy_params=gain_variant), world=world).team["coverage_mean_pct"]
+    gain = run(base.replace(strategy_params=gain_variant), world=world).team.coverage_mean_pct
     periodic = {"selection": "nearest", "replan": "periodic", "replan_steps": 30}
-    nearest = run(base.replace(strategy_params=periodic), world=world).team["coverage_mean_pct"]
+    nearest = run(base.replace(strategy_params=periodic), world=world).team.coverage_mean_pct
     assert gain > nearest + 5.0

@@ -74,9 +74,9 @@ def test_replay_of_a_grid_run_matches_its_saved_maps(grid_run_folder):
     np.testing.assert_array_equal(states[-1].owner, saved.owner)  # the last frame is exact
     explored = [np.count_nonzero(s.owner >= 0) for s in states]
     assert explored == sorted(explored) and explored[0] > 0 and explored[-1] > explored[0]
-    assert explored[-1] == result.team["union_cells"]
+    assert explored[-1] == result.team.union_cells
     np.testing.assert_allclose(
-        states[-1].coverage_pct, [r["coverage_pct"] for r in result.robots], atol=1e-6
+        states[-1].coverage_pct, [r.coverage_pct for r in result.robots], atol=1e-6
     )
     # cells appear no later than the step the run's own series says they were counted
     appear = explored_steps(saved)

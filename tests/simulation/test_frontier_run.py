@@ -20,8 +20,8 @@ def test_frontier_world2_full_run(backend):
     assert result.tau == 1421 and result.steps_run == 1421
     assert result.series.coverage_cells.shape == (1422, 3)
     for robot in result.robots:
-        assert robot["coverage_pct"] > 5.0, robot
-        assert robot["sensed_cells"] <= result.area_max_cells * 1.05
+        assert robot.coverage_pct > 5.0, robot
+        assert robot.sensed_cells <= result.area_max_cells * 1.05
     union = result.series.union_cells
     assert np.all(np.diff(union) >= 0)
     assert union[-1] > 3 * union[len(union) // 10] > 0  # keeps growing after the start

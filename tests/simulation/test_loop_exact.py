@@ -55,7 +55,7 @@ def test_interruptions_are_recorded_at_the_step_they_happen():
         ]
         np.testing.assert_array_equal(inter[after.step], np.array(counted) > 0)
     for i, robot in enumerate(result.robots):
-        assert int(inter[:, i].sum()) == robot["interrupted_steps"]
+        assert int(inter[:, i].sum()) == robot.interrupted_steps
 
 
 def test_timings_are_consistent():

@@ -75,20 +75,20 @@ def test_frames_and_html_of_a_result(tiny_world):
     robots = result.robots_frame()
     assert isinstance(robots, pd.DataFrame) and list(robots.index) == [0, 1]
     for robot in result.robots:
-        row = robots.loc[robot["id"]]
-        assert row["coverage_cells"] == robot["coverage_cells"]
-        assert row["coverage_pct"] == robot["coverage_pct"]
-        buckets = {k: row[f"loss_{k}_pct"] for k in robot["losses"]["pct"]}
-        assert buckets == robot["losses"]["pct"]
+        row = robots.loc[robot.id]
+        assert row["coverage_cells"] == robot.coverage_cells
+        assert row["coverage_pct"] == robot.coverage_pct
+        buckets = {k: row[f"loss_{k}_pct"] for k in robot.losses.pct}
+        assert buckets == robot.losses.pct
         assert sum(buckets.values()) == pytest.approx(100.0, abs=1e-3)
     team = result.team_frame()
     assert len(team) == 1
-    assert team.loc[0, "coverage_mean_pct"] == result.team["coverage_mean_pct"]
+    assert team.loc[0, "coverage_mean_pct"] == result.team.coverage_mean_pct
     assert team.loc[0, "coverage_mean_pct"] == pytest.approx(robots["coverage_pct"].mean())
     assert team.loc[0, "tau"] == result.tau and team.loc[0, "strategy"] == "sos"
     page = result._repr_html_()
     assert page.count("<tr>") == 2 + 2  # the header, two robots, the team
-    mean, std = result.team["coverage_mean_pct"], result.team["coverage_std_pct"]
+    mean, std = result.team.coverage_mean_pct, result.team.coverage_std_pct
     assert f"{mean:.2f} ± {std:.2f}" in page and "<td>R1</td>" in page
 
 

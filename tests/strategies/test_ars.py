@@ -214,7 +214,7 @@ def test_two_robots_meet_and_split_seeded_grid_run():
         s = sectors[i]
         sec = Sector(tuple(s["apex_m"]), s["start_rad"], s["end_rad"], i, s["step"])
         assert sec.contains(means[i])[0]
-    assert result.robots[0]["interrupted_steps"] == config.meeting_steps
+    assert result.robots[0].interrupted_steps == config.meeting_steps
     # meetings only by accident: none scheduled, and each one divides the plane anew
     assert not any(m.get("scheduled") for m in result.meetings)
     counts = result.strategy_outputs["counts"]

@@ -54,7 +54,7 @@ def test_two_bullet_runs_in_threads_leave_stdout_where_it_was():
     def one(seed: int) -> None:
         try:
             config = RunConfig(world="tiny", backend="bullet", robots=1, steps=3, seed=seed)
-            results.append(run(config, world=world).team["coverage_mean_pct"])
+            results.append(run(config, world=world).team.coverage_mean_pct)
         except BaseException as exc:  # reported below
             errors.append(exc)
 

@@ -98,8 +98,8 @@ def test_robots_stay_out_of_others_regions_unless_trapped(robots, seed):
 
 def test_a_team_covers_more_than_it_overlaps():
     result, _ = _run(4, 0, k=0.5)
-    cov = np.array([r["coverage_pct"] for r in result.robots])
-    sensed = np.array([r["sensed_pct"] for r in result.robots])
+    cov = np.array([r.coverage_pct for r in result.robots])
+    sensed = np.array([r.sensed_pct for r in result.robots])
     assert cov.mean() > 50.0  # measured ~75 % of A(τ) on this world
     assert (sensed - cov).mean() < 20.0  # little overlap between robots
 
