@@ -1,1 +1,1 @@
-"""coordination."""
+"""Pure meeting functions (Algorithms 1 and 2): detect, elect, fuse, assign, sectors."""

@@ -1,1 +1,1 @@
-"""render."""
+"""What a run looks like: plots, video, replay, the live window and the run folder."""

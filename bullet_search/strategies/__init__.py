@@ -1,1 +1,1 @@
-"""strategies."""
+"""How robots decide: the Strategy/Agent interface, registry, typed parameters, the strategies."""
