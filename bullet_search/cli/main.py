@@ -200,9 +200,9 @@ def _level(args: argparse.Namespace | None) -> int:
 def one_blas_thread() -> None:
     """Default OpenBLAS (numpy's and scipy's) to one thread, unless the user chose a count.
 
-    Nothing here makes a large BLAS call, and OpenBLAS's idle worker threads spin: about
-    0.3 s of CPU per process, on two cores that sweep workers share. Must run before numpy is
-    imported; the results are the same (tested: byte-identical result.json).
+    Nothing here makes a large BLAS call, and OpenBLAS's idle worker threads spin, taking CPU
+    from the cores that sweep workers share (benchmarks/results-timings.md). Must run before
+    numpy is imported; the results are the same (tested: byte-identical result.json).
     """
     if "OMP_NUM_THREADS" not in os.environ:
         os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")

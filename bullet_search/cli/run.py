@@ -307,7 +307,8 @@ def handle(args: argparse.Namespace) -> int:
 
     # The PNGs' matplotlib is imported by a forked child while the run simulates; forked
     # first, while this process is small (each page the parent writes after the fork is
-    # copied: ~0.1 s of system time when forked after the strategy and physics imports).
+    # copied, measurably so after the strategy and physics imports; see
+    # benchmarks/results-timings.md).
     plot_worker = None if args.no_plots or args.gui else PlotWorker.start()
     try:
         return _handle(args, plot_worker)

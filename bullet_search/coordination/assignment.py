@@ -5,8 +5,8 @@ distance from each robot to its region's nearest corner). Solved with
 ``scipy.sparse.csgraph.min_weight_full_bipartite_matching`` (LAPJVsp, Crouse 2016) on the
 dense cost matrix: the same minimum as ``scipy.optimize.linear_sum_assignment``, and
 ``scipy.sparse`` is imported by every planning run anyway (the grid's Dijkstra,
-``navigation/planner.py``), while ``scipy.optimize`` and ``scipy.ndimage`` cost 0.3 s of import
-per process (``benchmarks/results.md``, "Session of 2026-12-22, third round").
+``navigation/planner.py``), while importing ``scipy.optimize`` and ``scipy.ndimage`` is a cost
+of its own per process (``benchmarks/results-timings.md``).
 
 Where the minimum is not unique the two solvers may pick different minimisers. Distance costs
 almost never tie: over 60 SOS runs (world1-3 and open, N = 2, 8, 10, seeds 3-7) the two agreed

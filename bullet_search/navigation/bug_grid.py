@@ -135,8 +135,8 @@ def goal_enclosed(grid: BugGrid, goal: np.ndarray, tol: float) -> bool:
 
     The tracer stands only in free cells (or on their edges), so then it can never come
     within the goal tolerance: the goal is unreachable, known without a trace. A failed plan
-    to such a goal traced both sides of every obstacle in the way first (0.3-0.6 s each;
-    the design card's remnant phase spent 2.1 s in one step on four such seeds).
+    to such a goal traced both sides of every obstacle in the way first, measured costly
+    (benchmarks/results-timings.md).
     """
     gx, gy = float(goal[0]), float(goal[1])
     for row in range(math.floor(gy - tol) - 1, math.floor(gy + tol) + 2):

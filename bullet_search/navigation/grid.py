@@ -179,7 +179,8 @@ def segment_blocked_m_reference(
     at the first blocked one (no arrays built; most calls are short).
 
     The pure-Python reference; ``segment_blocked_m`` is its C port with the compiled kernels
-    (``bullet_search.kernels``; measured ~ 15-20 -> ~ 1 us a call).
+    (``bullet_search.kernels``), measured an order of magnitude faster (timings:
+    benchmarks/results-timings.md).
     """
     ax, ay = float(a_m[0]) / cell_m, float(a_m[1]) / cell_m
     bx, by = float(b_m[0]) / cell_m, float(b_m[1]) / cell_m
@@ -210,21 +211,19 @@ def first_blocked_t_reference(
     cells outside the grid are ``outside_blocked``. Walked on Python floats, merging the x and
     y crossings as they come, and stopped at the first blocked cell; stretches whose cells'
     bounding box holds no blocked cell are skipped whole (``SKIP_CELLS`` long at first,
-    doubling while clear), jumping the crossings to the end of the stretch. Measured:
-    ``traverse_cells`` plus a fancy-indexed lookup cost ~ 15-40 us per call, mostly building
-    arrays; most checks here are short, stop early or cross open space.
+    doubling while clear), jumping the crossings to the end of the stretch: ``traverse_cells``
+    plus a lookup was measured slower, mostly building arrays, and most checks here are short.
 
     ``max_pieces`` (0: no limit): after that many cells walked one by one without an answer,
-    the rest is read from ``traverse_cells``'s arrays (the same cells and entry distances):
-    600-cell rays on a 1000 x 1200 grid with 0.05-0.2 % of cells blocked cost 135-119 us
-    against 184-143 walked one by one. Then a first blocked cell at ``stop_t`` or later
-    gives ``math.inf`` and none at all ``None``, both within the ``stop_t`` contract above.
-    Distance Bug's long free-range rays (``bug_grid.BugGrid.free_range_xy``, up to the goal
-    on a 96 x 120 m map) were 77 % of a 64-robot run's CPU walked one by one.
+    the rest is read from ``traverse_cells``'s arrays (the same cells and entry distances),
+    measured faster on long rays such as Distance Bug's free-range rays. Then a first blocked
+    cell at ``stop_t`` or later gives ``math.inf`` and none at all ``None``, both within the
+    ``stop_t`` contract above.
 
     This is the pure-Python reference (``first_blocked_t_reference``); with the compiled
     kernels (``bullet_search.kernels``) the name is bound to its C port, positional arguments
-    only: the same operations, 10-16 -> 0.6-0.7 us a call.
+    only: the same operations, measured an order of magnitude faster.
+    Timings of this module: benchmarks/results-timings.md.
     """
     n_rows, n_cols = blocked.shape
     dx, dy = qx - px, qy - py

@@ -236,8 +236,8 @@ def _lattice_arrays(rows: int, cols: int) -> tuple[np.ndarray, np.ndarray, np.nd
 
 def _edge_mask(free: np.ndarray) -> np.ndarray:
     """Bool (R*C*8,) node-major: the slots whose move stays on free blocks (and, diagonal,
-    passes two free orthogonal blocks). Shifted slices of a padded mask: ~ 0.3 ms on a
-    150 x 120 grid where gathering the four ends of every edge took ~ 3 ms."""
+    passes two free orthogonal blocks). Shifted slices of a padded mask, measured faster than
+    gathering the four ends of every edge (benchmarks/results-timings.md)."""
     rows, cols = free.shape
     pad = np.zeros((rows + 2, cols + 2), bool)
     pad[1:-1, 1:-1] = free
@@ -281,7 +281,7 @@ def shortest_paths(
         e = grid.extra_cost.ravel()
         src = lattice.src[ok]
         w = w + 0.5 * (e[src] + e[dst]) * w
-    from scipy.sparse import csr_matrix  # lazy: scipy costs ~0.2 s to import, only when planning
+    from scipy.sparse import csr_matrix  # lazy: a costly import (benchmarks/results-timings.md)
     from scipy.sparse.csgraph import dijkstra
 
     indptr = np.zeros(lattice.n + 1, dtype=np.int64)

@@ -29,7 +29,8 @@ def pool_any(mask: np.ndarray, block: int) -> np.ndarray:
     """Bool (ceil(rows/block), ceil(cols/block)): True where any cell of the block is True.
 
     4-cell blocks on a map of whole blocks (the default): the max over a block's 4 rows, then
-    a block's 4 bytes read as one uint32 (~ 3 x faster than the dilation, the same mask).
+    a block's 4 bytes read as one uint32 (the same mask as the dilation, measured faster:
+    benchmarks/results-timings.md).
     """
     quad = _quad_rows(mask, block)
     if quad is not None:
@@ -55,7 +56,8 @@ def pool_mean(mask: np.ndarray, block: int) -> np.ndarray:
 
     4-cell blocks (the default): count a block's cells as bytes (sum of its 4 rows, then the
     4 bytes of one uint32 summed by a multiply) and scale by 1/16 -- k/16 is exact in float32,
-    the value ``cv2.resize(INTER_AREA)`` gives bit for bit, ~ 4 x faster.
+    the value ``cv2.resize(INTER_AREA)`` gives bit for bit, measured faster
+    (benchmarks/results-timings.md).
     """
     quad = _quad_rows(mask, block)
     if quad is not None:
@@ -82,7 +84,8 @@ class Inflation:
     radius > 0 keeps clear of it as of any obstacle: the mask is padded with obstacles. A
     dilation is a local maximum, so re-dilating the changed box plus k cells (from the padded
     mask plus 2k) gives the same cells as dilating the whole map. A map changes near the robot
-    between two plans; the whole-map dilation cost ~ 0.5 ms a plan on world2 (bullet).
+    between two plans, and the whole-map dilation was measured costly for every plan
+    (benchmarks/results-timings.md).
     """
 
     def __init__(self, inflate_cells: int) -> None:

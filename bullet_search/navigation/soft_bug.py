@@ -28,8 +28,9 @@ def release_components(
 
     Each point's component is cleared by ``cv2.floodFill`` (8-connected, filling the seed's
     value 1 with 0) on a uint8 copy of the mask: only the released components are visited.
-    Measured 0.14-0.24 ms a call against 1-1.8 ms for labelling the whole map with
-    ``cv2.connectedComponents`` and keeping the other labels (the same cells).
+    Measured several times faster than labelling the whole map with
+    ``cv2.connectedComponents`` and keeping the other labels (the same cells;
+    benchmarks/results-timings.md).
     """
     out = np.array(soft, dtype=bool, order="C")  # a copy, also when ``soft`` is bool already
     cells = out.view(np.uint8)

@@ -49,7 +49,7 @@ FORMATS = (".png", ".svg")
 
 
 def pyplot() -> Any:
-    """matplotlib.pyplot on the Agg backend (imported on first use: it costs ~0.3 s)."""
+    """matplotlib.pyplot on the Agg backend (imported on first use: a costly import)."""
     import matplotlib
 
     matplotlib.use("Agg")

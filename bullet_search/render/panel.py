@@ -128,7 +128,7 @@ class MapPanel:
         if n_robots > 250:
             raise ValueError("the map panel draws at most 250 robots")
         # uint8 code per cell: 0 unexplored, 1 + robot id explored, 255 obstacle; one LUT call
-        # turns codes into BGR (about 1 ms per 480 x 600 frame instead of ~10 ms of indexing).
+        # turns codes into BGR (measured faster than indexing: benchmarks/results-timings.md).
         self.obstacle_code = np.where(self.obstacles, 255, 0).astype(np.uint8)
         lut = np.zeros((256, 1, 3), np.uint8)
         lut[: n_robots + 1, 0, :] = style.owner_palette(n_robots)[:, ::-1]

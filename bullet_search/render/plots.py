@@ -26,7 +26,7 @@ from bullet_search.simulation.result import Result
 DPI = figstyle.DPI
 INTERRUPTED_LABEL = "interrupted (meeting / rendezvous)"
 RUN_FORMATS = (".png",)  # a run folder's plots: PNG only, to keep runs cheap (report: + SVG)
-RUN_PNG_LEVEL = 1  # zlib level of a run folder's PNGs: 3x faster to encode than 6, same pixels
+RUN_PNG_LEVEL = 1  # zlib level of a run folder's PNGs: faster to encode than 6, same pixels
 
 
 def _title(result: Result) -> str:
@@ -129,7 +129,7 @@ def plot_progress(result: Result, path: Path, formats: Sequence[str] = RUN_FORMA
 
 def add_scale_bar(ax: Any, width_m: float) -> None:
     """The same round-length bar as the video's map panel, bottom-left on a white box."""
-    # mpl_toolkits' AnchoredSizeBar, built from its parts (importing axes_grid1 costs ~60 ms)
+    # mpl_toolkits' AnchoredSizeBar, built from its parts (importing axes_grid1 is costly)
     length = style.scale_bar_length_m(width_m)
     fontproperties = cast(Any, {"size": 7})  # matplotlib takes a dict (its stubs say not)
     size_bar = AuxTransformBox(ax.transData)

@@ -1,19 +1,18 @@
 """A run folder's PNGs drawn by a forked child that imported matplotlib while the run simulated.
 
-matplotlib's import and first draw (font cache, Agg, the artists' generated docstrings) cost
-~0.5 s CPU in a process that draws three small figures (``benchmarks/plot_cost.py``: 0.92 s for
-the first ``write_run_plots`` of a design-card run, 0.42 s for each further one). A simulation
-runs on one core; ``PlotWorker.start()`` forks before the run, the child imports matplotlib on
-the other core (no warm-up figure: one moved only ~0.02 s off the critical path), then waits
-on a pipe. When the run is done the parent
-sends the pickled result and the child writes the same PNGs (``write_run_plots``, the same
-code, so the same pixels) into the run folder; the parent waits for it. The CPU seconds are
-the same as drawing in-process; the wall time of the import leaves the critical path, and the
-parent never holds matplotlib (~30 MiB).
+matplotlib's import and first draw (font cache, Agg, the artists' generated docstrings) are a
+large share of the CPU of a process that draws three small figures (``benchmarks/plot_cost.py``;
+the figures: benchmarks/results-timings.md). A simulation runs on one core;
+``PlotWorker.start()`` forks before the run, the child imports matplotlib on the other core
+(it draws no warm-up figure: one was measured to move almost nothing off the critical path),
+then waits on a pipe. When the run is done the parent sends the pickled result and the child
+writes the same PNGs (``write_run_plots``, the same code, so the same pixels) into the run
+folder; the parent waits for it. The CPU seconds are the same as drawing in-process; the wall
+time of the import leaves the critical path, and the parent never holds matplotlib.
 
-The child costs ~0.1-0.2 s of CPU more than drawing in-process (measured: a 300-step frontier
-run, 2.96 -> 3.12 s CPU at load 6 on 2 cores), which only pays off when a core is idle; so
-``start`` forks only while the 1-minute load average leaves a core free (< CPUs - 0.5). Where
+The child costs a little more CPU than drawing in-process (measured on a 300-step frontier
+run), which only pays off when a core is idle; so ``start`` forks only while the 1-minute load
+average leaves a core free (< CPUs - 0.5). Where
 ``os.fork`` is missing, with ``BULLET_SEARCH_PLOT_WORKER=0`` in the environment, on a busy
 machine, or when the child fails in any way, the parent draws the plots itself (``collect``
 returns False), so a run folder never lacks its PNGs.
@@ -103,7 +102,7 @@ def _core_free() -> bool:
 
 def _child(read_fd: int) -> None:
     """Import matplotlib and the plots, read one job, draw it; exit without the parent's
-    cleanups (a warm-up figure was measured: it moves only ~0.02 s off the critical path)."""
+    cleanups. No warm-up figure is drawn (measured to gain almost nothing)."""
     code = 1
     try:
         from bullet_search.render import plots  # noqa: F401 - matplotlib, the slow part

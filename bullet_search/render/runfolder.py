@@ -59,7 +59,7 @@ def write_run_folder(
             return
         if plot_worker is not None and plot_worker.collect(result, folder, obstacles, cell_m):
             return
-        # matplotlib costs ~0.5 s CPU to import: only when plotting
+        # matplotlib is a costly import: only when plotting
         write_run_plots(result, folder, obstacles, cell_m)
 
     write_run_data(result, out, obstacles, cell_m, before_result=_before_result, inputs=inputs)

@@ -326,9 +326,9 @@ class FrontierAgent(Agent):
         there is at least the window's plus the gain the crop hid. A goal farther than
         (largest gain - that utility) / cost per metre cannot beat it: the search stops there
         and chooses the same goal (argmax ties stay with the lowest index, the limit only
-        drops strictly worse goals). Measured: ARS on world2, N = 3 spent 1.2 s of its 3.6 s
-        run in 426 whole-map searches. Returns inf when the window's goal is no candidate of
-        the map (a crop's edge).
+        drops strictly worse goals). Without the limit the whole-map searches were a third of
+        an ARS run (benchmarks/results-timings.md). Returns inf when the window's goal is no
+        candidate of the map (a crop's edge).
         """
         size = 2 * half + 1
         wr, wc = divmod(int(choice.node), size)

@@ -78,8 +78,9 @@ def _sector_counts(ordered: np.ndarray, offset: float, width: float, P: int) -> 
     """``np.bincount(_sector(ordered, ...), minlength=P)`` for sorted angles in [0, 2π], from
     P binary searches: sector j holds [offset + j width, offset + (j+1) width), the last one
     also [0, offset). Only the angles within ``SECTOR_MARGIN_RAD`` of a boundary go through
-    ``_sector`` (72 offsets x every unknown cell in reach cost ~ 0.09 s a meeting; this ~ 5 x
-    less, the same counts; tests/strategies/test_prs_sector_counts.py)."""
+    ``_sector`` (72 offsets x every unknown cell in reach was measured costly at every meeting;
+    this costs less, the same counts: tests/strategies/test_prs_sector_counts.py,
+    benchmarks/results-timings.md)."""
     n = len(ordered)
     bounds = offset + width * np.arange(P)
     idx = np.searchsorted(ordered, bounds)

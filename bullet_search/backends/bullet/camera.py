@@ -7,11 +7,11 @@ true orthographic projection matrix, so the camera is a perspective one far abov
 north up: the 0.5 m tall obstacles then lean by under 2 cm at the edges, and the image lines up
 with the map panel pixel for pixel. No shadows and no segmentation mask.
 
-The TINY renderer's cost grows with the pixel count (~0.3 µs per pixel on the 2-core machine:
-~55 ms for 384 x 480, which every 10th step would alone double a run's time). Only the robots
-move, so ``frame`` renders the whole image once and afterwards only a small window around each
-robot's previous and current position (an off-axis frustum covering exactly those pixels,
-~0.6 ms each), pasted into the kept image. Pixels outside the windows cannot have changed, and
+The TINY renderer's cost grows with the pixel count (a full frame every 10th step would alone
+double a run's time: benchmarks/results-timings.md). Only the robots move, so ``frame``
+renders the whole image once and afterwards only a small window around each robot's previous
+and current position (an off-axis frustum covering exactly those pixels), pasted into the kept
+image. Pixels outside the windows cannot have changed, and
 with a plain floor a window's pixels equal a full render's exactly (a test checks it). The
 ground plane's checker texture is therefore replaced by a plain colour when the camera is
 attached to a backend (``plain_floor``): textures are sampled slightly differently through each

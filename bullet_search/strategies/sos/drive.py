@@ -99,7 +99,8 @@ class PatternDriver:
 def _allclose(a: np.ndarray, b: np.ndarray) -> bool:
     """``np.allclose(a, b)`` for two small (k, 2) arrays of finite floats, on Python floats:
     ``|a - b| <= 1e-8 + 1e-5 |b|`` everywhere (numpy's default tolerances and formula; the
-    numpy call costs ~ 40 us here, mostly its generality, and runs on every coverer step)."""
+    numpy call, measured slow here for its generality, would run on every coverer step;
+    benchmarks/results-timings.md)."""
     if a.shape != b.shape:
         return bool(np.allclose(a, b))
     return all(

@@ -35,7 +35,8 @@ def sides_of(cells: np.ndarray) -> tuple[bool, bool, bool, bool]:
     """``known_sides`` of a map (uint8 cells), reading only its four edges.
 
     A uint8 edge is read as bytes: some cell is known when not every byte is ``UNKNOWN``
-    (``bytes.count``; measured 33 -> 10 us a call against four ``(edge != UNKNOWN).any()``).
+    (``bytes.count``; measured faster than four ``(edge != UNKNOWN).any()``,
+    benchmarks/results-timings.md).
     """
     if cells.dtype == np.uint8:
         n_rows, n_cols = cells.shape

@@ -58,7 +58,7 @@ def clip_to_world(
     y_lo, y_hi = (inset_m if south else -inf), (height_m - inset_m if north else inf)
     if len(pts) <= _SHORT_CLIP:
         # min(max(.)) is np.clip's maximum-then-minimum on Python floats: the same values,
-        # without two numpy calls (measured: ~ 1.5 us against ~ 9 us for a 2-point path)
+        # without two numpy calls (measured faster on short paths: benchmarks/results-timings.md)
         return np.array(
             [(min(max(x, x_lo), x_hi), min(max(y, y_lo), y_hi)) for x, y in pts.tolist()],
             dtype=float,
