@@ -57,17 +57,15 @@ class RobotMetrics:
     losses: RobotLosses | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        out: dict[str, Any] = {}
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            if value is not None:
-                out[f.name] = value.to_dict() if isinstance(value, RobotLosses) else value
+        out = _measured(self)
+        if self.losses is not None:  # the last entry
+            out["losses"] = self.losses.to_dict()
         return out
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> RobotMetrics:
         """The inverse of ``to_dict`` (a robot's entry of result.json)."""
-        values: dict[str, Any] = {f.name: data.get(f.name) for f in dataclasses.fields(cls)}
+        values = _field_values(cls, data)
         losses = values.pop("losses")
         return cls(
             **values, losses=None if losses is None else RobotLosses(losses["cells"], losses["pct"])
@@ -92,17 +90,23 @@ class TeamMetrics:
     losses_mean_pct: dict[str, float] | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        return {
-            f.name: getattr(self, f.name)
-            for f in dataclasses.fields(self)
-            if getattr(self, f.name) is not None
-        }
+        return _measured(self)
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> TeamMetrics:
         """The inverse of ``to_dict`` (result.json's ``team``)."""
-        values: dict[str, Any] = {f.name: data.get(f.name) for f in dataclasses.fields(cls)}
-        return cls(**values)
+        return cls(**_field_values(cls, data))
+
+
+def _measured(record: Any) -> dict[str, Any]:
+    """A record's fields that are not None (not measured), in the order they are declared."""
+    values = ((f.name, getattr(record, f.name)) for f in dataclasses.fields(record))
+    return {name: value for name, value in values if value is not None}
+
+
+def _field_values(cls: Any, data: dict[str, Any]) -> dict[str, Any]:
+    """``data``'s value (or None) for each field of the record type ``cls``."""
+    return {f.name: data.get(f.name) for f in dataclasses.fields(cls)}
 
 
 @dataclass
