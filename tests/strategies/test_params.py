@@ -163,6 +163,23 @@ def test_a_valid_override_reaches_the_strategy(tiny_world):
     assert sim.strategy.params.serendipity is True
     assert sim.strategy.params.margin_rel == 1.0
     assert isinstance(sim.strategy.params.margin_rel, float)
+    assert sim.strategy.params is sim.ctx.params  # parsed once, handed over in the context
+
+
+def test_the_context_carries_the_parsed_parameters_bundle_defaults_first(tiny_world):
+    from bullet_search.backends import make_backend
+    from bullet_search.simulation.loop import Simulation
+
+    config = RunConfig(
+        strategy="sos-plus", backend="grid", steps=1, strategy_params={"travel": "bug"}
+    )
+    sim = Simulation(config, tiny_world, make_backend("grid"), default_registry())
+    params = sim.ctx.params
+    assert isinstance(params, SOSParams)
+    assert (params.travel, params.reassign) == ("bug", "keep")  # given beats the bundle's
+    assert sim.ctx.params_as(SOSParams) is params
+    with pytest.raises(TypeError, match="are a SOSParams, not a PRSParams"):
+        sim.ctx.params_as(PRSParams)
 
 
 @pytest.mark.parametrize(
