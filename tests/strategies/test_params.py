@@ -37,7 +37,9 @@ def test_defaults_and_overrides_become_the_declared_types():
     p = parse_params(Demo, {"count": 7, "rate": 1, "shapes": [1, 2.5], "width": 2})
     assert p == Demo(count=7, rate=1.0, shapes=(1.0, 2.5), width=2.0)
     assert isinstance(p.rate, float) and isinstance(p.width, float)
-    assert p["count"] == 7 and dict(p)["mode"] == "a" and len(p) == 6
+    assert p.count == 7 and p.to_dict()["mode"] == "a" and len(p.to_dict()) == 6
+    with pytest.raises(TypeError):  # read by attribute (the type checker sees it), not by key
+        p["count"]  # type: ignore[index]
     assert parse_params(Demo, None) == Demo()
     with pytest.raises(FrozenInstanceError):
         p.count = 2  # type: ignore[misc]
@@ -159,8 +161,25 @@ def test_a_valid_override_reaches_the_strategy(tiny_world):
     )
     sim = Simulation(config, tiny_world, make_backend("grid"), default_registry())
     assert sim.strategy.params.serendipity is True
-    assert sim.strategy.params["margin_rel"] == 1.0
+    assert sim.strategy.params.margin_rel == 1.0
     assert isinstance(sim.strategy.params.margin_rel, float)
+    assert sim.strategy.params is sim.ctx.params  # parsed once, handed over in the context
+
+
+def test_the_context_carries_the_parsed_parameters_bundle_defaults_first(tiny_world):
+    from bullet_search.backends import make_backend
+    from bullet_search.simulation.loop import Simulation
+
+    config = RunConfig(
+        strategy="sos-plus", backend="grid", steps=1, strategy_params={"travel": "bug"}
+    )
+    sim = Simulation(config, tiny_world, make_backend("grid"), default_registry())
+    params = sim.ctx.params
+    assert isinstance(params, SOSParams)
+    assert (params.travel, params.reassign) == ("bug", "keep")  # given beats the bundle's
+    assert sim.ctx.params_as(SOSParams) is params
+    with pytest.raises(TypeError, match="are a SOSParams, not a PRSParams"):
+        sim.ctx.params_as(PRSParams)
 
 
 @pytest.mark.parametrize(
