@@ -20,8 +20,9 @@ Hungarian algorithm. Its modules:
 - after a region: ``seeds`` (what is left of it), ``remnants`` (which remnant seeds to visit),
   ``succession`` (remnants, a fresh region or roaming), ``fresh`` (fresh regions without a
   meeting, roaming);
-- the whole: ``agent`` (one robot's phases) and ``strategy`` (the strategy object and the
-  leader's plan).
+- the whole: ``phases`` (the ``Phase`` enum a robot moves through), ``robot_setup`` (what
+  each part of one robot is built from), ``agent`` (one robot's phases, by a handler table)
+  and ``strategy`` (the strategy object and the leader's plan).
 """
 
 from __future__ import annotations
