@@ -8,21 +8,18 @@ Unknown keys are rejected with a "did you mean" hint. Strategy-specific paramete
 from __future__ import annotations
 
 import dataclasses
-import difflib
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 from bullet_search.errors import InputError
-from bullet_search.validation import check_config_values, is_int, is_number
+from bullet_search.validation import check_config_values
+from bullet_search.validation import did_you_mean as did_you_mean  # the CLI and loaders use it
 
-BACKENDS = ("bullet", "grid")
-
-
-def did_you_mean(key: str, choices: list[str] | tuple[str, ...]) -> str:
-    """A ' (did you mean 'x'?)' suffix, or '' when nothing is close."""
-    close = difflib.get_close_matches(str(key), list(choices), n=1)  # str: a key may be 3
-    return f" (did you mean '{close[0]}'?)" if close else ""
+BACKENDS: dict[str, str] = {
+    "bullet": "bullet_search.backends.bullet:BulletBackend",
+    "grid": "bullet_search.backends.grid:GridBackend",
+}
+"""The backends by name: the module and class ``backends.backend_class`` imports on first use."""
 
 
 @dataclass(frozen=True)
@@ -61,55 +58,8 @@ class RunConfig:
         self.validate()
 
     def validate(self) -> None:
-        """Raise InputError for any out-of-range value."""
-        if not is_int(self.robots) or self.robots < 1:
-            raise InputError(f"--robots must be an integer >= 1, got {self.robots!r}")
-        if not is_int(self.seed) or self.seed < 0:
-            raise InputError(f"--seed must be an integer >= 0, got {self.seed!r}")
-        if not (is_number(self.k) and math.isfinite(self.k) and 0 < self.k <= 1):
-            raise InputError(f"--k must be in (0, 1], got {self.k!r}")
-        if self.backend not in BACKENDS:
-            raise InputError(
-                f"unknown backend '{self.backend}'{did_you_mean(self.backend, BACKENDS)}; "
-                f"choose from {', '.join(BACKENDS)}"
-            )
-        for name in (
-            "sensing_range_cells",
-            "motion_scale",
-            "dt_s",
-            "robot_radius_m",
-            "max_turn_rps",
-        ):
-            value = getattr(self, name)
-            if not (is_number(value) and math.isfinite(value) and value > 0):
-                raise InputError(f"{name} must be a positive number, got {value!r}")
-        if not is_int(self.physics_substeps) or self.physics_substeps < 1:
-            raise InputError(
-                f"physics_substeps must be an integer >= 1, got {self.physics_substeps!r}"
-            )
-        if not is_int(self.lidar_beams) or self.lidar_beams < 8:
-            raise InputError(f"lidar_beams must be an integer >= 8, got {self.lidar_beams!r}")
-        if self.comm_range_cells is not None and not (
-            is_number(self.comm_range_cells) and self.comm_range_cells > 0
-        ):
-            raise InputError(f"--comm-range must be positive, got {self.comm_range_cells!r}")
-        if not is_int(self.meeting_steps) or self.meeting_steps < 0:
-            raise InputError(f"meeting_steps must be an integer >= 0, got {self.meeting_steps!r}")
-        if self.steps is not None and (not is_int(self.steps) or self.steps < 1):
-            raise InputError(f"--steps must be an integer >= 1, got {self.steps!r}")
-        if not isinstance(self.strategy, str) or not self.strategy:
-            raise InputError(f"strategy must be a name, got {self.strategy!r}")
-        if not isinstance(self.strategy_params, dict):
-            raise InputError("strategy_params must be a mapping")
-        if self.world_sha256 is not None and not (
-            isinstance(self.world_sha256, str)
-            and len(self.world_sha256) == 64
-            and all(c in "0123456789abcdef" for c in self.world_sha256)
-        ):
-            raise InputError(
-                f"world_sha256 must be 64 lowercase hex digits, got {self.world_sha256!r}"
-            )
-        check_config_values(self)  # then finiteness, upper limits, text fields (validation.py)
+        """Raise InputError for any out-of-range value (``validation.check_config_values``)."""
+        check_config_values(self, tuple(BACKENDS))
 
     @property
     def comm_range(self) -> float:

@@ -4,14 +4,16 @@ Every ``RunConfig`` field is checked here by type and range before anything is b
 finite numbers only (no inf/NaN, so ``config.json`` is always valid JSON), booleans are not
 numbers, and upper limits keep a typo from reaching numpy as a huge allocation. The limits on a
 run's size that depend on the world (cells x robots, steps) are checked by
-:func:`check_run_size` once the world is loaded, still before any run folder is made.
+``simulation.prepare.check_run_size`` once the world is loaded, still before any run folder
+is made.
 See ``docs/testing.md`` for how these promises are tested.
 """
 
 from __future__ import annotations
 
+import difflib
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from typing import Any
 
 from bullet_search.errors import InputError
@@ -150,12 +152,61 @@ def check_plain_json(where: str, value: Any, depth: int = 0, finite: bool = True
     raise InputError(f"{where}: must be plain data, got a {type(value).__name__}")
 
 
-def check_config_values(config: Any) -> None:
-    """Type and range of every RunConfig field (``RunConfig.validate`` calls it last, after
-    its own checks)."""
+def did_you_mean(key: str, choices: Iterable[str]) -> str:
+    """A ' (did you mean 'x'?)' suffix, or '' when nothing is close."""
+    close = difflib.get_close_matches(str(key), list(choices), n=1)  # str: a key may be 3
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def check_config_values(config: Any, backends: tuple[str, ...]) -> None:
+    """Type and range of every RunConfig field (``RunConfig.validate``): first each field's
+    type and lower bound, then the upper limits and text fields; ``backends``: the names."""
+    _check_types(config, backends)
+    _check_limits(config)
+
+
+def _check_types(config: Any, backends: tuple[str, ...]) -> None:
+    if not is_int(config.robots) or config.robots < 1:
+        raise InputError(f"--robots must be an integer >= 1, got {config.robots!r}")
+    if not is_int(config.seed) or config.seed < 0:
+        raise InputError(f"--seed must be an integer >= 0, got {config.seed!r}")
+    k = config.k
+    if not (is_number(k) and math.isfinite(k) and 0 < k <= 1):
+        raise InputError(f"--k must be in (0, 1], got {k!r}")
+    if config.backend not in backends:
+        raise InputError(
+            f"unknown backend '{config.backend}'{did_you_mean(config.backend, backends)}; "
+            f"choose from {', '.join(backends)}"
+        )
+    for name in ("sensing_range_cells", "motion_scale", "dt_s", "robot_radius_m", "max_turn_rps"):
+        value = getattr(config, name)
+        if not (is_number(value) and math.isfinite(value) and value > 0):
+            raise InputError(f"{name} must be a positive number, got {value!r}")
+    for name, low in (("physics_substeps", 1), ("lidar_beams", MIN_LIDAR_BEAMS)):
+        value = getattr(config, name)
+        if not is_int(value) or value < low:
+            raise InputError(f"{name} must be an integer >= {low}, got {value!r}")
+    comm = config.comm_range_cells
+    if comm is not None and not (is_number(comm) and comm > 0):
+        raise InputError(f"--comm-range must be positive, got {comm!r}")
+    if not is_int(config.meeting_steps) or config.meeting_steps < 0:
+        raise InputError(f"meeting_steps must be an integer >= 0, got {config.meeting_steps!r}")
+    if config.steps is not None and (not is_int(config.steps) or config.steps < 1):
+        raise InputError(f"--steps must be an integer >= 1, got {config.steps!r}")
+    if not isinstance(config.strategy, str) or not config.strategy:
+        raise InputError(f"strategy must be a name, got {config.strategy!r}")
+    if not isinstance(config.strategy_params, dict):
+        raise InputError("strategy_params must be a mapping")
+    sha = config.world_sha256
+    if sha is not None and not (
+        isinstance(sha, str) and len(sha) == 64 and all(c in "0123456789abcdef" for c in sha)
+    ):
+        raise InputError(f"world_sha256 must be 64 lowercase hex digits, got {sha!r}")
+
+
+def _check_limits(config: Any) -> None:
     check_text("world", config.world, "--world")
     check_text("strategy", config.strategy, "--strategy")
-    check_text("backend", config.backend, "--backend")
     for name, (flag, low, high) in INT_FIELDS.items():
         value = getattr(config, name)
         if value is None and name in OPTIONAL_FIELDS:
@@ -170,49 +221,5 @@ def check_config_values(config: Any) -> None:
             raise InputError(
                 f"{_label(name, flag)} must be in [{floor:g}, {ceiling:g}], got {_shown(number)}"
             )
-    k = config.k
-    check_float("k", k, 1.0, "--k")
-    params = config.strategy_params
-    if not isinstance(params, Mapping):
-        raise InputError(f"strategy_params must be a mapping, got {_shown(params)}")
     # plain data; the strategy's declared parameters check the values (finite numbers too)
-    check_plain_json("strategy_params", dict(params), finite=False)
-
-
-def time_budget_steps(config: Any, cols: int, rows: int) -> int:
-    """τ of a run (Table II) without overflow; InputError if it is empty or beyond the limit."""
-    r, gamma, n, k = config.sensing_range_cells, config.motion_scale, config.robots, config.k
-    tau = k * (cols * rows / (2.0 * gamma * r * n) - math.pi * r / (2.0 * gamma))
-    if not math.isfinite(tau) or tau > MAX_TAU_STEPS:
-        raise InputError(
-            f"the time budget is out of range: tau = {tau:.3g} steps for a {cols} x {rows} "
-            f"cell world, range {r:g} cells, motion_scale {gamma:g}, {n} robots, k = {k:g}"
-        )
-    if tau >= MAX_STEPS + 1 and config.steps is None:
-        raise InputError(
-            f"the time budget is too long: tau = {tau:.3g} steps (at most {MAX_STEPS}); "
-            f"lower --k or give --steps"
-        )
-    steps = int(math.floor(tau))
-    if steps < 1:
-        raise InputError(
-            f"the time budget is empty: tau = {max(steps, 0)} steps for {n} robots, k = {k}"
-        )
-    return steps
-
-
-def check_run_size(config: Any, world: Any) -> int:
-    """Check that a run of ``config`` in ``world`` fits the limits before it allocates; → τ."""
-    cols, rows = int(world.cols), int(world.rows)
-    tau = time_budget_steps(config, cols, rows)
-    steps = tau if config.steps is None else min(config.steps, tau)
-    n = config.robots
-    # per-robot sensed map (bool) + occupancy map (~2 bytes) + series (~41 bytes per robot-step)
-    estimate = n * cols * rows * 3 + (steps + 1) * (n * 41 + 8)
-    if estimate > MAX_RUN_BYTES:
-        raise InputError(
-            f"the run is too large: {n} robots x {cols} x {rows} cells x {steps} steps needs "
-            f"about {estimate / 2**30:.1f} GiB (at most {MAX_RUN_BYTES / 2**30:.0f} GiB); "
-            f"use fewer robots, a coarser world or --steps"
-        )
-    return tau
+    check_plain_json("strategy_params", dict(config.strategy_params), finite=False)

@@ -17,15 +17,8 @@ from bullet_search.backends.base import (
     Camera,
     Footprint,
 )
-from bullet_search.config import BACKENDS as BACKEND_NAMES
-from bullet_search.config import did_you_mean
+from bullet_search.config import BACKENDS, did_you_mean
 from bullet_search.errors import InputError
-
-BACKENDS: dict[str, str] = {
-    "grid": "bullet_search.backends.grid:GridBackend",
-    "bullet": "bullet_search.backends.bullet:BulletBackend",
-}
-assert tuple(sorted(BACKENDS)) == tuple(sorted(BACKEND_NAMES))
 
 
 def backend_class(name: str) -> Any:

@@ -310,24 +310,21 @@ def handle(args: argparse.Namespace) -> int:
 
 def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
     from bullet_search.render.runfolder import check_out_dir, default_run_dir, write_run_folder
-    from bullet_search.simulation.run import run
-    from bullet_search.strategies.registry import default_registry
-    from bullet_search.validation import check_run_size
-    from bullet_search.world import load_world, rasterize_obstacles
+    from bullet_search.simulation.prepare import check_run
+    from bullet_search.simulation.run import run_checked
+    from bullet_search.world import rasterize_obstacles
     from bullet_search.world.loader import is_world_path
-    from bullet_search.world.resolve import resolve_config
+    from bullet_search.world.pocket import POCKET_WARN_SHARE, start_reach_share
 
-    config = resolve_config(config_from_args(args))  # config.json: absolute path + sha256
+    config = config_from_args(args)
     if args.gui:
         from bullet_search.backends import check_gui
 
         check_gui(config.backend)
-    default_registry().get(config.strategy).parse_params(config.strategy_params)
-    world = load_world(config.world)
-    from bullet_search.world import start_poses
-    from bullet_search.world.pocket import POCKET_WARN_SHARE, start_reach_share
-
-    start_poses(world, config.robots)  # too many robots for the start area -> error now
+    # the world resolved (config.json: absolute path + sha256), the strategy's parameters, the
+    # start area, the time budget and the run's memory: every check of a run, once
+    checked = check_run(config)
+    config, world = checked.config, checked.world
     reach = start_reach_share(world)
     if reach < POCKET_WARN_SHARE:
         log.warning(
@@ -336,7 +333,6 @@ def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
             world.name,
             100.0 * reach,
         )
-    check_run_size(config, world)  # empty or oversized time budget, too many cells -> now
     inputs = [args.config, config.world if is_world_path(config.world) else None]
     out = check_out_dir(
         args.out if args.out is not None else default_run_dir(config.to_dict()), inputs
@@ -358,7 +354,7 @@ def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
     try:
         progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)
         try:
-            result = run(config, world=world, on_step=progress, gui=args.gui, observer=observer)
+            result = run_checked(checked, on_step=progress, gui=args.gui, observer=observer)
         finally:
             progress.close()
         write_run_folder(

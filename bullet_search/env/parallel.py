@@ -38,15 +38,12 @@ from bullet_search.env.spaces import ActionConverter, action_space, observation_
 from bullet_search.env.state import state_space, state_vector
 from bullet_search.env.strategy import PolicyStrategy, policy_strategy_class
 from bullet_search.errors import InputError
-from bullet_search.metrics.budget import search_time_steps
 from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.prepare import CheckedRun, check_run
 from bullet_search.simulation.result import Result
 from bullet_search.strategies.base import RobotView
-from bullet_search.strategies.registry import StrategyRegistry, default_registry
-from bullet_search.world.loader import load_world
+from bullet_search.strategies.registry import default_registry
 from bullet_search.world.model import World
-from bullet_search.world.resolve import resolve_config
-from bullet_search.world.start import start_poses
 
 
 class SearchParallelEnv(ParallelEnv):
@@ -61,31 +58,25 @@ class SearchParallelEnv(ParallelEnv):
 
     def __init__(
         self,
-        world: World,
-        config: RunConfig,
+        checked: CheckedRun,
         options: EnvOptions,
-        registry: StrategyRegistry,
         video: Path | None = None,
         render_mode: str | None = None,
     ) -> None:
-        self.world = world
-        self.config = config
+        self.checked = checked  # every episode is this run with its own seed
+        self.world = world = checked.world
+        self.config = config = checked.config
         self.options = options
-        self.registry = registry
+        self.registry = checked.registry
         self.video_path = video
         self.render_mode = render_mode
         n = config.robots
         self.possible_agents = [f"robot_{i}" for i in range(n)]
         self.agent_index = {a: i for i, a in enumerate(self.possible_agents)}
         self.agents: list[str] = []
-        r_cells, gamma = config.sensing_range_cells, config.motion_scale
-        self.tau = search_time_steps(world.cols, world.rows, r_cells, gamma, n, config.k)
-        if self.tau < 1:
-            raise InputError(
-                f"the time budget is empty: tau = {self.tau} steps for {n} robots, k = {config.k}"
-            )
+        self.tau = checked.tau
         self.steps_total = self.tau if config.steps is None else min(config.steps, self.tau)
-        max_speed = gamma * world.cell_m / config.dt_s
+        max_speed = config.motion_scale * world.cell_m / config.dt_s
         masked = options.action_mask and options.action_mode == "heading"
         self.n_actions = options.n_headings + 1 if masked else None
         dict_space = observation_space(
@@ -158,9 +149,10 @@ class SearchParallelEnv(ParallelEnv):
             episode_seed = self.seeds.next()
         if self.video is not None:
             self.video.finish(abort=True)
-        config = self.config.replace(seed=episode_seed)
+        checked = self.checked.with_seed(episode_seed)
+        config = checked.config
         self.clock = EpisodeClock()
-        self.simulation = Simulation(config, self.world, self.backend, self.registry)
+        self.simulation = checked.build(self.backend)
         sim = self.simulation
         self.observer = Observer(sim, self.options, self.agent_index, self.n_actions)
         self.rewarder = StepRewards(sim, self.options)
@@ -339,20 +331,16 @@ def parallel_env(
         backend=backend,
         **run_kw,
     )
-    registry.get(strategy_name).parse_params(config.strategy_params)  # bad parameters: now
-    if isinstance(world, World):
-        world_obj = world
-    else:  # as `bullet-search run`: config.json holds the resolved world and its sha256
-        config = resolve_config(config)
-        world_obj = load_world(config.world)
-    start_poses(world_obj, config.robots)  # too many robots for the start area -> error now
+    # as `bullet-search run` (simulation.prepare): config.json holds the resolved world and its
+    # sha256; the strategy's parameters, the start area, τ and the run's memory checked now
+    checked = check_run(config, world if isinstance(world, World) else None, registry)
     video_path = None
     if video is not None:  # a bad file name or a missing encoder fails now, not at reset
         from bullet_search.render.video import DEFAULT_FPS, check_encoder, check_video_path
 
         video_path = check_video_path(Path(video))
         check_encoder(video_path.suffix.lower(), DEFAULT_FPS)
-    return SearchParallelEnv(world_obj, config, env_options, registry, video_path, render_mode)
+    return SearchParallelEnv(checked, env_options, video_path, render_mode)
 
 
 def env(**kwargs: Any) -> Any:

@@ -5,14 +5,21 @@ from __future__ import annotations
 import math
 
 
-def search_time_steps(
+def search_time(
     width_cells: int, height_cells: int, r_cells: float, gamma: float, n_robots: int, k: float
-) -> int:
-    """τ = k (w h / (2 γ r N) − π r / (2 γ)), truncated to whole steps (Table II)."""
-    tau = k * (
+) -> float:
+    """τ = k (w h / (2 γ r N) − π r / (2 γ)), in steps, not yet truncated (Table II)."""
+    return k * (
         width_cells * height_cells / (2.0 * gamma * r_cells * n_robots)
         - math.pi * r_cells / (2.0 * gamma)
     )
+
+
+def search_time_steps(
+    width_cells: int, height_cells: int, r_cells: float, gamma: float, n_robots: int, k: float
+) -> int:
+    """τ (:func:`search_time`) truncated to whole steps, at least 0."""
+    tau = search_time(width_cells, height_cells, r_cells, gamma, n_robots, k)
     return max(int(math.floor(tau)), 0)
 
 

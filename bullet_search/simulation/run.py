@@ -6,19 +6,15 @@ import dataclasses
 import time
 from collections.abc import Callable
 
-from bullet_search.backends import make_backend
-from bullet_search.backends.base import WindowBackend
+from bullet_search.backends.base import Backend, WindowBackend
 from bullet_search.config import RunConfig
-from bullet_search.errors import InputError
 from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.prepare import CheckedRun, check_run
 from bullet_search.simulation.provenance import provenance
 from bullet_search.simulation.result import Result, Series, robot_metrics, team_metrics
 from bullet_search.simulation.snapshot import StepSnapshot
-from bullet_search.strategies.registry import StrategyRegistry, default_registry
-from bullet_search.validation import check_run_size
-from bullet_search.world.loader import load_world
+from bullet_search.strategies.registry import StrategyRegistry
 from bullet_search.world.model import World
-from bullet_search.world.resolve import resolve_config
 
 
 def run(
@@ -28,30 +24,34 @@ def run(
     registry: StrategyRegistry | None = None,
     gui: bool = False,
     observer: Callable[[StepSnapshot], None] | None = None,
+    backend: Backend | None = None,
 ) -> Result:
-    """Simulate one run and return its result.
+    """Simulate one run and return its result: ``simulation.prepare`` checks and builds it.
 
     Without ``world``, ``config.world`` is resolved and pinned first (``resolve_config``: the
     result's config holds the world's absolute path or shipped name and its sha256). ``world``
-    overrides ``config.world`` (tests build tiny worlds in code); ``on_step(t, T)`` reports
-    progress; ``observer(snapshot)`` is called after setup and after every step with a
-    read-only ``StepSnapshot`` (the video recorder; with ``gui`` its ``make_window`` gives the
+    overrides ``config.world`` (tests build tiny worlds in code); ``backend`` replaces a new
+    one of ``config.backend`` (the caller closes it); ``on_step(t, T)`` reports progress;
+    ``observer(snapshot)`` is called after setup and after every step with a read-only
+    ``StepSnapshot`` (the video recorder; with ``gui`` its ``make_window`` gives the
     backend's live window, ``render.live``).
     """
+    return run_checked(check_run(config, world, registry), on_step, gui, observer, backend)
+
+
+def run_checked(
+    checked: CheckedRun,
+    on_step: Callable[[int, int], None] | None = None,
+    gui: bool = False,
+    observer: Callable[[StepSnapshot], None] | None = None,
+    backend: Backend | None = None,
+) -> Result:
+    """``run`` of a run already checked (``check_run``): build it, step it to the end, collect
+    its result. A backend built here is closed at the end, a given one is not."""
     t_start = time.perf_counter()
-    registry = registry or default_registry()
-    # fail fast, before any work, on an unknown strategy or a bad strategy parameter
-    registry.get(config.strategy).parse_params(config.strategy_params)
-    if world is None:
-        config = resolve_config(config)
-        world = load_world(config.world)
-    elif not _names_world(config.world, world):  # label the result with the world it ran in
-        config = config.replace(world=world.name, world_sha256=None)
-    check_run_size(config, world)  # an empty or oversized run fails before any allocation
-    backend = make_backend(config.backend, gui=gui)
-    window = backend.make_window if gui and isinstance(backend, WindowBackend) else None
+    sim = checked.build(backend, gui)
+    window = sim.backend.make_window if gui and isinstance(sim.backend, WindowBackend) else None
     try:
-        sim = Simulation(config, world, backend, registry)
 
         def snapshot() -> StepSnapshot:
             snap = sim.snapshot()
@@ -70,16 +70,10 @@ def run(
         sim.run(_on_step)
         loop_s = time.perf_counter() - t_loop
     finally:
-        backend.close()
-    return collect_result(sim, world, time.perf_counter() - t_start, loop_s)
-
-
-def _names_world(name: str, world: World) -> bool:
-    """Whether ``name`` (a shipped world or a file) is ``world`` itself."""
-    try:
-        return load_world(name) == world
-    except InputError:
-        return False
+        if backend is None:
+            sim.backend.close()
+    wall_s = checked.checks_s + time.perf_counter() - t_start
+    return collect_result(sim, checked.world, wall_s, loop_s)
 
 
 def collect_result(sim: Simulation, world: World, wall_s: float, loop_s: float) -> Result:

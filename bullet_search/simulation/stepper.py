@@ -21,16 +21,12 @@ import time
 from collections.abc import Iterator
 from types import TracebackType
 
-from bullet_search.backends import make_backend
 from bullet_search.config import RunConfig
-from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.prepare import check_run
 from bullet_search.simulation.result import Result
 from bullet_search.simulation.snapshot import StepSnapshot
-from bullet_search.strategies.registry import StrategyRegistry, default_registry
-from bullet_search.validation import check_run_size
-from bullet_search.world.loader import load_world
+from bullet_search.strategies.registry import StrategyRegistry
 from bullet_search.world.model import World
-from bullet_search.world.resolve import resolve_config
 
 
 class SteppedRun:
@@ -43,19 +39,10 @@ class SteppedRun:
         registry: StrategyRegistry | None = None,
     ) -> None:
         self._t_start = time.perf_counter()
-        registry = registry or default_registry()
-        registry.get(config.strategy).parse_params(config.strategy_params)  # fail before work
-        if world is None:
-            config = resolve_config(config)
-            world = load_world(config.world)
-        check_run_size(config, world)
-        self.world = world
-        self._backend = make_backend(config.backend)
-        try:
-            self._sim = Simulation(config, world, self._backend, registry)
-        except BaseException:
-            self._backend.close()
-            raise
+        checked = check_run(config, world, registry)  # every check before any work
+        self.world = checked.world
+        self._sim = checked.build()
+        self._backend = self._sim.backend
         self._loop_s = 0.0
         self._result: Result | None = None
         self._closed = False

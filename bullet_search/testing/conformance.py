@@ -1,8 +1,9 @@
 """Strategy conformance kit (docs/design.md), modelled on PettingZoo's ``api_test``.
 
 ``check_strategy(name, backend)`` runs one registered strategy on a small world built in code,
-stepping a ``Simulation`` exactly as ``simulation.run.run`` builds it, and raises
-``ConformanceError`` (an AssertionError) naming the first broken rule, the step and the robot:
+stepping the ``Simulation`` that ``simulation.prepare`` checks and builds, as for ``run()``,
+and raises ``ConformanceError`` (an AssertionError) naming the first broken rule, the step
+and the robot:
 
 1. Actions: every robot gets exactly one action per step, an ``Idle`` or a ``FollowPath``
    (nothing else); a FollowPath holds a non-empty, finite (k, 2) array of waypoints, every one
@@ -61,7 +62,7 @@ import numpy as np
 from bullet_search.backends import make_backend
 from bullet_search.backends.base import Backend
 from bullet_search.config import RunConfig
-from bullet_search.simulation.loop import Simulation
+from bullet_search.simulation.prepare import prepare
 from bullet_search.simulation.run import collect_result, run
 from bullet_search.strategies.registry import StrategyRegistry, default_registry
 from bullet_search.testing.checks import TOLERANCES as TOLERANCES  # re-exported: the kit's API
@@ -154,7 +155,7 @@ def check_strategy(
     tol = tolerances or TOLERANCES[backend]  # after the config: it names a bad backend
     be = backend_factory() if backend_factory is not None else make_backend(backend)
     try:
-        sim = Simulation(config, world, be, registry)  # exactly as run() builds it
+        sim = prepare(config, world, be, registry=registry)  # checked and built as run() does
         checker = StepChecker(sim.snapshot(), tol)  # observers see snapshots, not the Simulation
         try:
             sim.run(lambda t, total: checker.after_step(t, total, sim.snapshot()))

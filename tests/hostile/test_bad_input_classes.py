@@ -178,7 +178,7 @@ def test_help_on_an_ascii_terminal_is_printed_not_a_unicode_error(tmp_path):
 
 
 def test_a_budget_out_of_range_is_named_by_its_inputs_not_give_steps():
-    from bullet_search.validation import time_budget_steps
+    from bullet_search.simulation.prepare import time_budget_steps
 
     config = RunConfig(world="world2", backend="grid", steps=5, motion_scale=1e-3)
     with pytest.raises(InputError) as info:

@@ -9,14 +9,13 @@ import pytest
 
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
+from bullet_search.simulation.prepare import check_run_size, time_budget_steps
 from bullet_search.validation import (
     MAX_LIDAR_BEAMS,
     MAX_ROBOTS,
     MAX_SEED,
     MAX_STEPS,
     check_plain_json,
-    check_run_size,
-    time_budget_steps,
 )
 from bullet_search.world.model import StartArea, World
 
