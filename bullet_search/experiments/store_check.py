@@ -14,13 +14,23 @@ run when it is drawn (``codec.decode_series``, ``decode_explored``). Every probl
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+import sqlite3
+from typing import Any, Protocol
 
 from bullet_search.config import RunConfig
 from bullet_search.errors import InputError
+from bullet_search.validation import is_number
 
-if TYPE_CHECKING:  # store.py imports this module
-    from bullet_search.experiments.store import Store
+
+class StoreAccess(Protocol):
+    """What the checks need of ``experiments.store.Store`` (which imports this module)."""
+
+    conn: sqlite3.Connection
+
+    def damaged(self, run_hash: str, what: str) -> InputError: ...
+
+    def decode_json(self, run_hash: str, column: str, text: Any) -> Any: ...
+
 
 _NUMBER = "typeof({c}) IN ('integer', 'real') AND abs({c}) <= 1e9"
 
@@ -65,15 +75,10 @@ RESULT_FIELDS: dict[str, type | tuple[type, ...]] = {
 
 
 def _finite(value: Any) -> bool:
-    return (
-        isinstance(value, (int, float))
-        and not isinstance(value, bool)
-        and math.isfinite(value)
-        and abs(value) <= 1e9
-    )
+    return is_number(value) and math.isfinite(value) and abs(value) <= 1e9
 
 
-def check_result_dict(store: Store, run_hash: str, config: Any, data: Any) -> None:
+def check_result_dict(store: StoreAccess, run_hash: str, config: Any, data: Any) -> None:
     """config_json and result_json of one run: a valid config, a result with typed fields."""
     if not isinstance(config, dict):
         raise store.damaged(run_hash, "config_json is not a mapping")
@@ -96,7 +101,7 @@ def check_result_dict(store: Store, run_hash: str, config: Any, data: Any) -> No
         raise store.damaged(run_hash, "result_json and config_json count different robots")
 
 
-def check_store_rows(store: Store) -> None:
+def check_store_rows(store: StoreAccess) -> None:
     """Every ok run's columns and JSON that ``report`` reads (module docstring)."""
     conn = store.conn
     for sql, what in (

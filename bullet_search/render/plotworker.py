@@ -25,11 +25,21 @@ import contextlib
 import os
 import pickle
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from bullet_search.simulation.result import Result
+
+
+def write_run_plots(result: Result, out: Path, obstacles: np.ndarray, cell_m: float) -> None:
+    """coverage.png, progress.png and trajectories.png of one run."""
+    from bullet_search.render.plots import plot_coverage, plot_progress, plot_trajectories
+
+    plot_coverage(result, out / "coverage.png")
+    plot_progress(result, out / "progress.png")
+    plot_trajectories(result, obstacles, cell_m, out / "trajectories.png")
 
 
 class PlotWorker:
@@ -92,6 +102,22 @@ class PlotWorker:
         self.close()
 
 
+@dataclass(frozen=True)
+class RunPlots:
+    """The run folder's PNGs as a ``simulation.outputs.Writer``: drawn by ``worker`` when it
+    is given and succeeds, else here (matplotlib costs ~0.5 s CPU to import: only then)."""
+
+    result: Result
+    obstacles: np.ndarray
+    cell_m: float
+    worker: PlotWorker | None = None
+
+    def __call__(self, folder: Path) -> None:
+        worker = self.worker
+        if worker is None or not worker.collect(self.result, folder, self.obstacles, self.cell_m):
+            write_run_plots(self.result, folder, self.obstacles, self.cell_m)
+
+
 def _core_free() -> bool:
     """Whether the 1-minute load average leaves one core idle for the child."""
     try:
@@ -107,7 +133,6 @@ def _child(read_fd: int) -> None:
     code = 1
     try:
         from bullet_search.render import plots  # noqa: F401 - matplotlib, the slow part
-        from bullet_search.render.runfolder import write_run_plots
 
         with os.fdopen(read_fd, "rb") as pipe:
             payload = pipe.read()

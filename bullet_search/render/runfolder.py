@@ -1,20 +1,23 @@
 """A whole run folder: the simulation's data files plus the PNG plots.
 
 ``write_run_folder`` writes config.json, series.csv, explored.npz (``simulation.outputs``),
-then coverage.png, progress.png and trajectories.png, and result.json last (atomically): a
-folder without result.json is an unfinished run.
+then any extra JSON files and coverage.png, progress.png and trajectories.png
+(``render.plotworker``), and result.json last (atomically): a folder without result.json is an
+unfinished run.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from bullet_search.render.plotworker import PlotWorker
+from bullet_search.render.plotworker import PlotWorker, RunPlots, write_run_plots
 from bullet_search.simulation.outputs import (
+    Writer,
     check_out_dir,
     default_run_dir,
     read_series_csv,
@@ -26,13 +29,15 @@ from bullet_search.simulation.result import Result
 from bullet_search.world.model import World
 
 
-def write_run_plots(result: Result, out: Path, obstacles: np.ndarray, cell_m: float) -> None:
-    """coverage.png, progress.png and trajectories.png of one run."""
-    from bullet_search.render.plots import plot_coverage, plot_progress, plot_trajectories
+@dataclass(frozen=True)
+class JsonFile:
+    """One more JSON file of a run folder (e.g. the env's ``env.json``), as a ``Writer``."""
 
-    plot_coverage(result, out / "coverage.png")
-    plot_progress(result, out / "progress.png")
-    plot_trajectories(result, obstacles, cell_m, out / "trajectories.png")
+    name: str
+    data: Any
+
+    def __call__(self, folder: Path) -> None:
+        write_json_atomic(folder / self.name, self.data)
 
 
 def write_run_folder(
@@ -44,25 +49,18 @@ def write_run_folder(
     extra_json: dict[str, Any] | None = None,
     plot_worker: PlotWorker | None = None,
     inputs: Iterable[Path | str | None] = (),
-) -> None:
+) -> Path:
     """Write everything (the plots unless ``plots`` is False, and ``extra_json``'s files, e.g.
     ``{"env.json": {...}}``); result.json last. The folder takes the name ``out`` only when
-    complete (``simulation.outputs.publish_folder``). ``plot_worker`` (``render.plotworker``,
-    started before the run) draws the PNGs when given; if it fails they are drawn here."""
-
-    def _before_result(folder: Path) -> None:
-        for name, data in (extra_json or {}).items():
-            write_json_atomic(folder / name, data)
-        if not plots:
-            if plot_worker is not None:
-                plot_worker.close()
-            return
-        if plot_worker is not None and plot_worker.collect(result, folder, obstacles, cell_m):
-            return
-        # matplotlib costs ~0.5 s CPU to import: only when plotting
-        write_run_plots(result, folder, obstacles, cell_m)
-
-    write_run_data(result, out, obstacles, cell_m, before_result=_before_result, inputs=inputs)
+    complete (``simulation.outputs.publish_folder``); → its path. ``plot_worker``
+    (``render.plotworker``, started before the run) draws the PNGs when given; if it fails
+    they are drawn here."""
+    writers: list[Writer] = [JsonFile(name, data) for name, data in (extra_json or {}).items()]
+    if plots:
+        writers.append(RunPlots(result, obstacles, cell_m, plot_worker))
+    elif plot_worker is not None:
+        plot_worker.close()
+    return write_run_data(result, out, obstacles, cell_m, *writers, inputs=inputs)
 
 
 def save_run(
@@ -76,9 +74,7 @@ def save_run(
     from bullet_search.world import load_world, rasterize_obstacles
 
     world = world if world is not None else load_world(result.config["world"])
-    folder = check_out_dir(Path(out))
-    write_run_folder(result, folder, rasterize_obstacles(world), world.cell_m, plots=plots)
-    return folder
+    return write_run_folder(result, Path(out), rasterize_obstacles(world), world.cell_m, plots)
 
 
 __all__ = [

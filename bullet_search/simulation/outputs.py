@@ -17,7 +17,9 @@ import json
 import os
 import tempfile
 from collections.abc import Callable, Iterable
+from dataclasses import dataclass
 from datetime import datetime
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -214,45 +216,61 @@ def read_series_csv(path: Path) -> dict[str, np.ndarray]:
     }
 
 
+Writer = Callable[[Path], None]
+"""Writes its file of a run folder into the (temporary) folder it is given."""
+
+
+@dataclass(frozen=True)
+class RunData:
+    """A result's data files, each written by the method of its name (a ``Writer``)."""
+
+    result: Result
+    obstacles: np.ndarray
+    cell_m: float
+
+    def config_json(self, folder: Path) -> None:
+        write_json_atomic(folder / "config.json", self.result.config)
+
+    def series_csv(self, folder: Path) -> None:
+        write_series_csv(self.result, folder / "series.csv")
+
+    def explored_npz(self, folder: Path) -> None:
+        """Who first covered each cell, and the obstacles (none for a result without it)."""
+        if self.result.coverage_owner is not None:
+            np.savez_compressed(
+                folder / "explored.npz",
+                coverage_owner=self.result.coverage_owner,
+                obstacles=self.obstacles,
+                cell_m=np.float64(self.cell_m),
+            )
+
+    def result_json(self, folder: Path) -> None:
+        write_json_atomic(folder / "result.json", self.result.to_dict())
+
+
+def write_each(writers: Iterable[Writer], folder: Path) -> None:
+    """Run ``writers`` in order on ``folder``."""
+    for write in writers:
+        write(folder)
+
+
 def write_run_data(
     result: Result,
     out: Path,
     obstacles: np.ndarray,
     cell_m: float,
-    before_result: Callable[[Path], None] | None = None,
+    *writers: Writer,
     inputs: Iterable[Path | str | None] = (),
 ) -> Path:
-    """Write the run folder atomically (see :func:`publish_folder`): the data files, then
-    ``before_result(folder)`` (e.g. the plots), then result.json, then the marker naming them
-    with the config's sha256. ``inputs`` (the run's world file, ...) may not lie in ``out``."""
-
-    def fill(folder: Path) -> None:
-        _fill_run_data(result, folder, obstacles, cell_m, before_result)
-
+    """Write the run folder atomically (see :func:`publish_folder`): config.json, series.csv,
+    explored.npz, then ``writers`` (the plots, env.json), result.json last, then the marker
+    naming them with the config's sha256. ``inputs`` (the run's world file, ...) may not lie
+    in ``out``."""
+    data = RunData(result, obstacles, cell_m)
+    files = (data.config_json, data.series_csv, data.explored_npz, *writers, data.result_json)
     world = result.config.get("world") if isinstance(result.config, dict) else None
     if not (isinstance(world, str) and is_world_path(world)):
         world = None  # a shipped world's name is not a path
     canonical = json.dumps(result.config, sort_keys=True, separators=(",", ":"), default=str)
     marker = {"config_sha256": hashlib.sha256(canonical.encode("utf-8")).hexdigest()}
-    return publish_folder(out, fill, [world, *inputs], marker)
-
-
-def _fill_run_data(
-    result: Result,
-    out: Path,
-    obstacles: np.ndarray,
-    cell_m: float,
-    before_result: Callable[[Path], None] | None,
-) -> None:
-    write_json_atomic(out / "config.json", result.config)
-    write_series_csv(result, out / "series.csv")
-    if result.coverage_owner is not None:
-        np.savez_compressed(
-            out / "explored.npz",
-            coverage_owner=result.coverage_owner,
-            obstacles=obstacles,
-            cell_m=np.float64(cell_m),
-        )
-    if before_result is not None:
-        before_result(out)
-    write_json_atomic(out / "result.json", result.to_dict())
+    return publish_folder(out, partial(write_each, files), [world, *inputs], marker)
