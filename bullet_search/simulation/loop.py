@@ -1,9 +1,10 @@
 """One run's tick loop, in explicit phases (docs/design.md, "The tick").
 
-Each control step runs the five phases of ``PHASES``, each timed: (1) decide -- agents decide
-from what they know and their actions become waypoints, (2) drive -- the backend drives every
-robot one control step, (3) sense -- every robot senses, (4) update -- maps and ground-truth
-metrics update, (5) coordinate -- meetings are detected and coordinations run
+Each control step runs the five phases of ``PHASES``, each a method timed by ``step``: (1)
+decide -- agents decide from what they know, (2) drive -- their waypoints go to the backend,
+which drives every robot one control step, (3) sense -- every robot senses, (4) update -- the
+robots take their new poses, interrupted steps are counted, maps and ground-truth metrics
+update, (5) coordinate -- meetings are detected and coordinations run
 (``simulation.coordinator``). Nothing here knows which backend it drives: what differs is
 declared by the backend's ``capabilities``.
 """
@@ -12,7 +13,8 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Mapping
-from typing import cast
+from dataclasses import dataclass
+from typing import ParamSpec, TypeVar, cast
 
 import numpy as np
 
@@ -28,11 +30,22 @@ from bullet_search.simulation.snapshot import StepSnapshot, read_only
 from bullet_search.simulation.state import RobotState
 from bullet_search.strategies.base import Action, FollowPath, Idle, RobotView, StrategyContext
 from bullet_search.strategies.registry import StrategyRegistry
+from bullet_search.world.footprint import Footprint
 from bullet_search.world.model import World
 from bullet_search.world.raster import rasterize_obstacles
 from bullet_search.world.start import start_poses
 
 PHASES = ("decide", "drive", "sense", "update", "coordinate")
+P = ParamSpec("P")
+T = TypeVar("T")
+
+
+@dataclass(frozen=True)
+class Moved:
+    """What the drive phase did: every robot's pose after it, and who yielded (or None)."""
+
+    poses: np.ndarray
+    yielded: np.ndarray | None
 
 
 class Simulation:
@@ -118,11 +131,13 @@ class Simulation:
         self.last_actions: dict[int, Action] = {}
         t0 = time.perf_counter()
         self.backend.reset(world, self.truth_occupied, starts, self.params)
-        self._sense_and_update()  # step 0's sensing: its phase time is part of setup_s
+        # step 0's sensing: its phase time is part of setup_s
+        footprints = self._timed("sense", self.backend.sense)
+        self._timed("update", self._update_maps, footprints, None, {}, None)
         self.setup_s = time.perf_counter() - t0
         self._record(0)
 
-    # --- phases -----------------------------------------------------------------------------
+    # --- the step ----------------------------------------------------------------------------
     def views(self) -> dict[int, RobotView]:
         """What each robot knows now: its pose, its own map, the step."""
         return {
@@ -130,7 +145,31 @@ class Simulation:
             for r in self.robots
         }
 
+    def step(self, external: Mapping[int, Action] | None = None) -> None:
+        """Advance one control step through the five phases (``PHASES``), each timed here.
+
+        ``external`` (robot id -> Idle/FollowPath) replaces those robots' own decisions in the
+        decide phase (the PettingZoo env, ``bullet_search.env``); frozen robots still idle.
+        """
+        actions = self._timed("decide", self._decide, external)
+        moved = self._timed("drive", self._drive, actions)
+        footprints = self._timed("sense", self.backend.sense)
+        self._timed("update", self._update, actions, moved, footprints)
+        self._timed("coordinate", self._coordinate)
+        self.step_index += 1
+        self._record(self.step_index)
+
+    def _timed(self, phase: str, run: Callable[P, T], *args: P.args, **kwargs: P.kwargs) -> T:
+        """``run(*args)``, its seconds added to ``phase_s[phase]``."""
+        t0 = time.perf_counter()
+        out = run(*args, **kwargs)
+        self.phase_s[phase] += time.perf_counter() - t0
+        return out
+
+    # --- the phases ---------------------------------------------------------------------------
     def _decide(self, external: Mapping[int, Action] | None = None) -> dict[int, Action]:
+        """Each robot's action: Idle while frozen in a meeting, else ``external``'s or its
+        agent's (which must be an Action: the closed union)."""
         actions: dict[int, Action] = {}
         views = self.views()
         for robot in self.robots:
@@ -148,33 +187,68 @@ class Simulation:
                         "not an Action (Idle or FollowPath)"
                     )
                 actions[i] = action
+        self.last_actions = actions
         return actions
 
-    def _sense_and_update(
-        self,
-        previous_poses: np.ndarray | None = None,
-        reasons: dict[int, str] | None = None,
-        yielded: np.ndarray | None = None,
+    def _drive(self, actions: dict[int, Action]) -> Moved:
+        """The backend drives every robot one control step along its FollowPath's waypoints."""
+        paths = [
+            a.waypoints_m if isinstance(a, FollowPath) else None
+            for a in (actions[i] for i in range(len(self.robots)))
+        ]
+        self.backend.drive(paths)
+        poses = self.backend.poses()
+        yielded = (
+            cast(YieldingBackend, self.backend).yielded()
+            if self.capabilities.robots_yield
+            else None
+        )
+        return Moved(poses, yielded)
+
+    def _update(
+        self, actions: dict[int, Action], moved: Moved, footprints: list[Footprint]
     ) -> None:
-        t0 = time.perf_counter()
-        footprints = self.backend.sense()
-        t1 = time.perf_counter()
+        """The robots take their new poses (and distances), interrupted steps are counted,
+        then maps and metrics take the step's footprints."""
+        previous_poses = np.stack([r.pose for r in self.robots])
+        for robot, pose in zip(self.robots, moved.poses, strict=True):
+            robot.distance_m += float(np.hypot(*(pose[:2] - robot.pose[:2])))
+            robot.pose = pose.copy()
+        reasons: dict[int, str] = {}
+        for i, action in actions.items():
+            # getattr: a malformed action reaches the conformance kit, which names it
+            if getattr(action, "interrupted", False):
+                reason = "meeting" if self.robots[i].frozen(self.step_index) else action.reason
+                self.count_interruption(i, reason)
+                reasons[i] = reason
+        self._update_maps(footprints, previous_poses, reasons, moved.yielded)
+
+    def _update_maps(
+        self,
+        footprints: list[Footprint],
+        previous_poses: np.ndarray | None,
+        reasons: dict[int, str],
+        yielded: np.ndarray | None,
+    ) -> None:
+        """Each robot's map, the ground-truth coverage and the loss ledger (``metrics``)."""
         for robot, fp in zip(self.robots, footprints, strict=True):
             robot.map.integrate(fp)
         poses = np.stack([r.pose for r in self.robots])
         snap = self.backend.sensing_centre == "cell"
-        motions = step_motions(
-            previous_poses, poses, reasons or {}, self.world.cell_m, snap, yielded
-        )
+        motions = step_motions(previous_poses, poses, reasons, self.world.cell_m, snap, yielded)
         max_turn_rad = self.params.max_turn_rps * self.params.dt_s
         self.ledger.observe(
             motions, footprints, self.tracker.sensed_bits, max_turn_rad, previous_poses is None
         )
         self.tracker.update(footprints)
         self.ledger.credit(self.tracker.last_split)
-        self.phase_s["sense"] += t1 - t0
-        self.phase_s["update"] += time.perf_counter() - t1
 
+    def _coordinate(self) -> None:
+        """Meetings detected and coordinations run (``simulation.coordinator``)."""
+        if self.coordinator is not None:
+            self.coordinator.after_step(self.step_index)
+
+    # --- bookkeeping ------------------------------------------------------------------------
     def _record(self, t: int) -> None:
         self.coverage_series[t] = self.tracker.coverage_cells
         self.sensed_series[t] = self.tracker.sensed_cells
@@ -188,49 +262,6 @@ class Simulation:
         b = self.breakdown[robot_id]
         b[reason] = b.get(reason, 0) + 1
         self.interrupted_series[self.step_index + 1, robot_id] = True
-
-    def step(self, external: Mapping[int, Action] | None = None) -> None:
-        """Advance one control step through the phases.
-
-        ``external`` (robot id -> Idle/FollowPath) replaces those robots' own decisions in the
-        decide phase (the PettingZoo env, ``bullet_search.env``); frozen robots still idle.
-        """
-        t0 = time.perf_counter()
-        actions = self._decide(external)
-        self.last_actions = actions
-        paths = [
-            a.waypoints_m if isinstance(a, FollowPath) else None
-            for a in (actions[i] for i in range(len(self.robots)))
-        ]
-        t1 = time.perf_counter()
-        self.backend.drive(paths)
-        poses = self.backend.poses()
-        yielded = (
-            cast(YieldingBackend, self.backend).yielded()
-            if self.capabilities.robots_yield
-            else None
-        )
-        t2 = time.perf_counter()
-        self.phase_s["decide"] += t1 - t0
-        self.phase_s["drive"] += t2 - t1
-        previous_poses = np.stack([r.pose for r in self.robots])
-        reasons: dict[int, str] = {}
-        for robot, pose in zip(self.robots, poses, strict=True):
-            robot.distance_m += float(np.hypot(*(pose[:2] - robot.pose[:2])))
-            robot.pose = pose.copy()
-        for i, action in actions.items():
-            # getattr: a malformed action reaches the conformance kit, which names it
-            if getattr(action, "interrupted", False):
-                reason = "meeting" if self.robots[i].frozen(self.step_index) else action.reason
-                self.count_interruption(i, reason)
-                reasons[i] = reason
-        self._sense_and_update(previous_poses, reasons, yielded)
-        t3 = time.perf_counter()
-        if self.coordinator is not None:
-            self.coordinator.after_step(self.step_index)
-        self.phase_s["coordinate"] += time.perf_counter() - t3
-        self.step_index += 1
-        self._record(self.step_index)
 
     def snapshot(self) -> StepSnapshot:
         """A read-only view of the run as of now (for observers; see ``StepSnapshot``)."""
