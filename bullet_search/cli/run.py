@@ -311,7 +311,7 @@ def handle(args: argparse.Namespace) -> int:
 def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
     from bullet_search.render.runfolder import check_out_dir, default_run_dir, write_run_folder
     from bullet_search.simulation.prepare import check_run
-    from bullet_search.simulation.run import run_checked
+    from bullet_search.simulation.run import run
     from bullet_search.world import rasterize_obstacles
     from bullet_search.world.loader import is_world_path
     from bullet_search.world.pocket import POCKET_WARN_SHARE, start_reach_share
@@ -354,7 +354,7 @@ def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
     try:
         progress = StepProgress(f"{config.strategy}/{config.backend}", args.quiet)
         try:
-            result = run_checked(checked, on_step=progress, gui=args.gui, observer=observer)
+            result = run(checked, on_step=progress, gui=args.gui, observer=observer)
         finally:
             progress.close()
         write_run_folder(

@@ -1,4 +1,8 @@
-"""``run(config) -> Result``: the entry point that the CLI, sweeps and tests all call."""
+"""``run(config) -> Result``: the entry point that the CLI, sweeps and tests all call.
+
+The run is checked and built by ``simulation.prepare``; ``bullet-search run`` checks it first
+(``check_run``), then its run folder and video, and hands ``run`` the checked run.
+"""
 
 from __future__ import annotations
 
@@ -18,7 +22,7 @@ from bullet_search.world.model import World
 
 
 def run(
-    config: RunConfig,
+    config: RunConfig | CheckedRun,
     world: World | None = None,
     on_step: Callable[[int, int], None] | None = None,
     registry: StrategyRegistry | None = None,
@@ -30,24 +34,19 @@ def run(
 
     Without ``world``, ``config.world`` is resolved and pinned first (``resolve_config``: the
     result's config holds the world's absolute path or shipped name and its sha256). ``world``
-    overrides ``config.world`` (tests build tiny worlds in code); ``backend`` replaces a new
-    one of ``config.backend`` (the caller closes it); ``on_step(t, T)`` reports progress;
-    ``observer(snapshot)`` is called after setup and after every step with a read-only
-    ``StepSnapshot`` (the video recorder; with ``gui`` its ``make_window`` gives the
-    backend's live window, ``render.live``).
+    overrides ``config.world`` (tests build tiny worlds in code). ``config`` may be a run
+    already checked (``check_run``: the CLI checks its run folder and video in between), which
+    carries its world and registry. ``backend`` replaces a new one of ``config.backend`` (the
+    caller closes it); ``on_step(t, T)`` reports progress; ``observer(snapshot)`` is called
+    after setup and after every step with a read-only ``StepSnapshot`` (the video recorder;
+    with ``gui`` its ``make_window`` gives the backend's live window, ``render.live``).
     """
-    return run_checked(check_run(config, world, registry), on_step, gui, observer, backend)
-
-
-def run_checked(
-    checked: CheckedRun,
-    on_step: Callable[[int, int], None] | None = None,
-    gui: bool = False,
-    observer: Callable[[StepSnapshot], None] | None = None,
-    backend: Backend | None = None,
-) -> Result:
-    """``run`` of a run already checked (``check_run``): build it, step it to the end, collect
-    its result. A backend built here is closed at the end, a given one is not."""
+    if not isinstance(config, CheckedRun):
+        checked = check_run(config, world, registry)
+    elif world is None and registry is None:
+        checked = config
+    else:
+        raise ValueError("a CheckedRun carries its own world and registry")
     t_start = time.perf_counter()
     sim = checked.build(backend, gui)
     window = sim.backend.make_window if gui and isinstance(sim.backend, WindowBackend) else None
@@ -70,7 +69,7 @@ def run_checked(
         sim.run(_on_step)
         loop_s = time.perf_counter() - t_loop
     finally:
-        if backend is None:
+        if backend is None:  # built here: closed here
             sim.backend.close()
     wall_s = checked.checks_s + time.perf_counter() - t_start
     return collect_result(sim, checked.world, wall_s, loop_s)
