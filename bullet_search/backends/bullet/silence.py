@@ -30,7 +30,9 @@ class _DescriptorRedirect:
     """
 
     def __init__(self) -> None:
-        self._lock = threading.Lock()
+        # reentrant: the garbage collector may run a forgotten backend's __del__ (close(),
+        # silenced) on this thread while it holds the lock; a plain Lock deadlocked there
+        self._lock = threading.RLock()
         self._depth = 0
         self._saved: list[int] = []
 
@@ -57,9 +59,10 @@ class _DescriptorRedirect:
 
     def leave(self) -> None:
         with self._lock:
+            if self._depth == 1:
+                _flush_c_stdio()  # still counted: a nested block (a __del__) only counts
             self._depth -= 1
             if self._depth == 0:
-                _flush_c_stdio()
                 os.dup2(self._saved[0], 1)
                 os.dup2(self._saved[1], 2)
                 for fd in self._saved:

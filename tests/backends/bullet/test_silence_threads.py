@@ -65,3 +65,31 @@ def test_two_bullet_runs_in_threads_leave_stdout_where_it_was():
         t.join(300)
     assert errors == [] and len(results) == 2
     assert (_where(1), _where(2)) == before
+
+
+def test_a_silenced_block_inside_the_last_leave_neither_deadlocks_nor_strands(monkeypatch):
+    """The garbage collector can run a forgotten backend's ``__del__`` (a silenced close())
+    while this thread flushes in ``leave``: the nested block only counts, 1 and 2 come back."""
+    import bullet_search.backends.bullet.silence as silence
+
+    before = (_where(1), _where(2))
+    real_flush = silence._flush_c_stdio
+    nested: list[tuple[int, int]] = []
+
+    def flush_with_a_nested_block() -> None:
+        monkeypatch.setattr(silence, "_flush_c_stdio", real_flush)  # nest once
+        with silenced_c_output():
+            nested.append(_where(1))
+        real_flush()
+
+    def silenced() -> None:
+        monkeypatch.setattr(silence, "_flush_c_stdio", flush_with_a_nested_block)
+        with silenced_c_output():
+            pass
+
+    thread = threading.Thread(target=silenced, daemon=True)
+    thread.start()
+    thread.join(10)
+    assert not thread.is_alive(), "deadlocked in a nested silenced block"
+    assert nested == [_where_path(os.devnull)]
+    assert (_where(1), _where(2)) == before
