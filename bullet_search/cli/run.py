@@ -321,7 +321,7 @@ def _handle(args: argparse.Namespace, plot_worker: Any) -> int:
         from bullet_search.backends import check_gui
 
         check_gui(config.backend)
-    # the world resolved (config.json: absolute path + sha256), the strategy's parameters, the
+    # the strategy's parameters, the world resolved (config.json: absolute path + sha256), the
     # start area, the time budget and the run's memory: every check of a run, once
     checked = check_run(config)
     config, world = checked.config, checked.world

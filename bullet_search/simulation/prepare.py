@@ -2,8 +2,8 @@
 
 The one way into a run: ``run()``, ``simulate()``, ``bullet-search run``, the PettingZoo env
 and the conformance kit all come through here. :func:`check_run` makes the checks, before
-any work: the world (resolved and pinned, or the one given), the strategy and its parameters
-(parsed once), the start area for N robots, τ and the run's memory (:func:`check_run_size`).
+any work: the strategy and its parameters (parsed once), the world (resolved and pinned, or
+the one given), the start area for N robots, τ and the run's memory (:func:`check_run_size`).
 ``CheckedRun.build`` then makes the backend (unless one is given) and the ``Simulation``.
 A caller with checks of its own (the CLI's run folder and video) makes them between the two.
 """
@@ -70,10 +70,9 @@ def check_run(
     """
     started_s = time.perf_counter()
     registry = registry or default_registry()
+    params = registry.get(config.strategy).parse_params(config.strategy_params)  # first
     if world is None:
         config = resolve_config(config)
-    params = registry.get(config.strategy).parse_params(config.strategy_params)
-    if world is None:
         world = load_world(config.world)
     elif not _names_world(config.world, world):  # label the result with the world it ran in
         config = config.replace(world=world.name, world_sha256=None)

@@ -130,12 +130,12 @@ def test_built_in_strategies_declare_their_parameters():
 )
 def test_the_api_rejects_before_any_work(strategy, params, needle, monkeypatch):
     """``run(RunConfig(...))`` checks the parameters before it loads a world or a backend."""
-    from bullet_search.simulation import run as run_module
+    from bullet_search.simulation import prepare as prepare_module
 
     def no_world(*args, **kwargs):
         raise AssertionError("the world was loaded before the parameters were checked")
 
-    monkeypatch.setattr(run_module, "load_world", no_world)
+    monkeypatch.setattr(prepare_module, "load_world", no_world)
     config = RunConfig(strategy=strategy, backend="grid", strategy_params=params)
     with pytest.raises(InputError, match=needle.replace("(", r"\(").replace(")", r"\)")):
         run(config)
