@@ -14,7 +14,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import ParamSpec, TypeVar, cast
+from typing import Any, ParamSpec, TypeVar, cast
 
 import numpy as np
 
@@ -52,8 +52,15 @@ class Simulation:
     """Owns one run's state; ``step()`` advances one control step."""
 
     def __init__(
-        self, config: RunConfig, world: World, backend: Backend, registry: StrategyRegistry
+        self,
+        config: RunConfig,
+        world: World,
+        backend: Backend,
+        registry: StrategyRegistry,
+        params: Any = None,
     ) -> None:
+        """``params``: the strategy's parameters as ``check_run`` parsed them (``prepare``);
+        None parses ``config.strategy_params`` here (a Simulation built by hand)."""
         self.config = config
         self.world = world
         self.backend = backend
@@ -100,7 +107,9 @@ class Simulation:
             waypoint_tolerance_m=self.capabilities.waypoint_tolerance_m,
             meeting_steps=config.meeting_steps,
             comm_range_m=config.comm_range * cell_m,
-            params=strategy_cls.parse_params(config.strategy_params),
+            params=(
+                strategy_cls.parse_params(config.strategy_params) if params is None else params
+            ),
         )
         self.strategy = strategy_cls(self.ctx, self.rng)
         self.agents = {i: self.strategy.make_agent(i) for i in range(n)}

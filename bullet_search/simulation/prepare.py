@@ -52,7 +52,7 @@ class CheckedRun:
         made = backend is None
         backend = make_backend(self.config.backend, gui=gui) if backend is None else backend
         try:
-            return Simulation(self.config, self.world, backend, self.registry)
+            return Simulation(self.config, self.world, backend, self.registry, self.params)
         except BaseException:
             if made:
                 backend.close()

@@ -245,3 +245,24 @@ def test_the_run_folder_is_written_with_result_json_last(tiny_world, tmp_path: P
     ]
     again = write_run_folder(result, tmp_path / "two", rasterize_obstacles(tiny_world), 0.05, False)
     assert again == tmp_path / "two" and (again / "result.json").is_file()
+
+
+@pytest.mark.parametrize("strategy", ["frontier", "ars", "prs", "sos"])
+def test_the_strategys_parameters_are_parsed_once_per_run(strategy, tiny_world, monkeypatch):
+    """``check_run`` parses them; the Simulation it builds takes that object, not a re-parse."""
+    from bullet_search.strategies.registry import default_registry
+
+    cls = default_registry().get(strategy)
+    real = cls.parse_params.__func__  # a classmethod
+    parsed: list[object] = []
+
+    def counted(klass, raw):  # type: ignore[no-untyped-def]
+        parsed.append(real(klass, raw))
+        return parsed[-1]
+
+    monkeypatch.setattr(cls, "parse_params", classmethod(counted))
+    sim = prepare(CONFIG.replace(strategy=strategy, steps=2), world=tiny_world)
+    try:
+        assert len(parsed) == 1 and sim.ctx.params is parsed[0]
+    finally:
+        sim.backend.close()
