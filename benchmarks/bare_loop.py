@@ -16,7 +16,7 @@ import numpy as np
 
 from bullet_search.backends.base import BackendParams
 from bullet_search.backends.bullet import BulletBackend
-from bullet_search.backends.bullet.footprint import scan_footprints
+from bullet_search.backends.bullet.scan_footprint import scan_footprints
 from bullet_search.metrics.budget import search_time_steps
 from bullet_search.world import load_world, rasterize_obstacles, start_poses
 

@@ -10,7 +10,7 @@ there, so an interrupted batch resumes). ``table`` prints, per N and variant, co
 A(tau) as mean +- std pooled over the robots of all runs (the paper's protocol; the std is its
 "sustainability"), per world and pooled, and the SOS counters per run (fresh regions, margins,
 trapped crossings, regions kept / reassigned, roaming starts) with the robots' travel share.
-Variants (``strategies/sos/params.py``): ``paper`` (the defaults), ``map``
+Variants (``strategies/sos/sos_params.py``): ``paper`` (the defaults), ``map``
 (``world_extent=map``), ``keep`` (``reassign=keep``), ``dijkstra`` (``travel=dijkstra``),
 ``reach`` (``fresh_reach_share=0.5``), ``shared`` (``margin_layout=shared``), ``sizing``
 (``sizing=mean``: recorded as ``sizing=travel`` before issue #15 made each region's own way the

@@ -21,7 +21,7 @@ import pytest
 
 from bullet_search import kernels
 from bullet_search.maps.cells import UNKNOWN
-from bullet_search.navigation.grid import (
+from bullet_search.navigation.cell_walks import (
     first_blocked_t,
     first_blocked_t_reference,
     segment_blocked_m_reference,
@@ -238,8 +238,9 @@ def test_environment_variable_selects_the_path(value: str, path: str) -> None:
         _extension()
     env = {**os.environ, kernels.ENV_VAR: value, "PYTHONPATH": str(ROOT)}
     code = (
-        "from bullet_search.navigation import grid; from bullet_search.cli.main import main;"
-        "print(grid.first_blocked_t is grid.first_blocked_t_reference); main(['--version'])"
+        "from bullet_search.navigation import cell_walks as w;"
+        "from bullet_search.cli.main import main;"
+        "print(w.first_blocked_t is w.first_blocked_t_reference); main(['--version'])"
     )
     out = subprocess.run(
         [sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=120

@@ -90,7 +90,7 @@ def _list(args: argparse.Namespace) -> int:
 
 
 def _show(args: argparse.Namespace) -> int:
-    from bullet_search.world.draw import draw_world_png  # matplotlib: only when drawing
+    from bullet_search.world.figure import draw_world_png  # matplotlib: only when drawing
 
     out = _check_out(args.out, (".png",))
     world = load_world(args.world)

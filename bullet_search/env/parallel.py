@@ -29,14 +29,14 @@ from bullet_search.env.episode import (
     write_episode,
 )
 from bullet_search.env.flat import FlatView, image_space, to_images
+from bullet_search.env.global_state import state_space, state_vector
 from bullet_search.env.observe import Observer
 from bullet_search.env.options import EnvOptions, split_options
-from bullet_search.env.render import RENDER_MODES, EpisodeRenderer
+from bullet_search.env.policy_strategy import PolicyStrategy, policy_strategy_class
+from bullet_search.env.render_modes import RENDER_MODES, EpisodeRenderer
 from bullet_search.env.rewards import StepRewards
 from bullet_search.env.seeding import SeedStream, check_seed
 from bullet_search.env.spaces import ActionConverter, action_space, observation_space
-from bullet_search.env.state import state_space, state_vector
-from bullet_search.env.strategy import PolicyStrategy, policy_strategy_class
 from bullet_search.errors import InputError
 from bullet_search.simulation.loop import Simulation
 from bullet_search.simulation.prepare import CheckedRun, check_run
@@ -205,7 +205,7 @@ class SearchParallelEnv(ParallelEnv):
         return self.renderer.render()
 
     def state(self) -> np.ndarray:
-        """The global state (``bullet_search.env.state``): team map, all poses, time left."""
+        """The global state (``bullet_search.env.global_state``): team map, all poses, time left."""
         sim = self._sim()
         t = sim.step_index
         return state_vector(
@@ -292,7 +292,7 @@ def parallel_env(
     ``options``: the ``EnvOptions`` fields (action_mode, crop_cells, strategy, ...) and any
     ``RunConfig`` field (steps, sensing_range_cells, meeting_steps, strategy_params, ...).
     ``video``: write each episode's video there (.mp4/.webm, as ``bullet-search run --video``).
-    ``render_mode``: None, "rgb_array" or "human" (``bullet_search.env.render``).
+    ``render_mode``: None, "rgb_array" or "human" (``bullet_search.env.render_modes``).
     ``max_cycles``: PettingZoo's name for ``steps`` (the episode ends after that many steps,
     or at τ if sooner). Bad values raise ``InputError`` before anything is built.
     """

@@ -175,7 +175,7 @@ def explain_rows(
     """One row per (world, backend, variant, N, strategy) of the runs on non-study worlds;
     ``notes`` gets a sentence per SOS row whose study numbers are known."""
     from bullet_search.errors import InputError
-    from bullet_search.experiments.losses import loss_groups
+    from bullet_search.experiments.loss_tables import loss_groups
     from bullet_search.world import load_world
 
     by_world: dict[str, set[str]] = defaultdict(set)

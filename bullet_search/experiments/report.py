@@ -30,7 +30,7 @@ from bullet_search.experiments.figures import (
     plot_one_shot_coverage,
     plot_one_shot_progress,
 )
-from bullet_search.experiments.losses import losses_section
+from bullet_search.experiments.loss_tables import losses_section
 from bullet_search.experiments.store import Store
 from bullet_search.experiments.store_check import check_store_rows
 from bullet_search.experiments.summary import (
@@ -316,7 +316,7 @@ def _write_report(
     study_files, study_tables = conditions_section(doc, store, report.out)
     report.files += study_files
     report.extra = study_tables + report.extra
-    report.files += losses_section(doc, store, report.out)  # experiments/losses.py
+    report.files += losses_section(doc, store, report.out)  # experiments/loss_tables.py
 
     for (backend, variant), per_n in sections.items():
         tag = slug(backend, variant)

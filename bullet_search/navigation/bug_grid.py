@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from bullet_search.navigation.grid import (
+from bullet_search.navigation.cell_walks import (
     LONG_WALK_PIECES,
     cells_blocked,
     first_blocked_t,

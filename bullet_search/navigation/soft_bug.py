@@ -17,8 +17,8 @@ from typing import Any
 import cv2
 import numpy as np
 
+from bullet_search.navigation.cell_walks import polyline_blocked_m, xy_to_cells
 from bullet_search.navigation.distance_bug import BugResult, distance_bug_path
-from bullet_search.navigation.grid import polyline_blocked_m, xy_to_cells
 
 
 def release_components(

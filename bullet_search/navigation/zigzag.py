@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from bullet_search.navigation.grid import (
+from bullet_search.navigation.cell_walks import (
     first_blocked_t,
     segment_blocked_m,
     xy_to_cell,

@@ -16,9 +16,7 @@ from typing import Literal, Protocol
 import cv2
 import numpy as np
 
-from bullet_search.navigation.distance_bug import Side, distance_bug_path
-from bullet_search.navigation.follower import path_progress
-from bullet_search.navigation.grid import (
+from bullet_search.navigation.cell_walks import (
     OCCUPIED,
     UNKNOWN,
     inflate,
@@ -26,6 +24,8 @@ from bullet_search.navigation.grid import (
     segment_blocked_m,
     xy_to_cell,
 )
+from bullet_search.navigation.distance_bug import Side, distance_bug_path
+from bullet_search.navigation.follower import path_progress
 
 
 class ObstacleSource(Protocol):

@@ -1,7 +1,7 @@
 """The ``--gui`` observer: feeds a run's state to the backend's live window.
 
 Called like the video recorder, with a read-only ``StepSnapshot`` after setup and after every
-step. The window itself (PyBullet's GUI: ``backends.bullet.live``) comes from the snapshot's
+step. The window itself (PyBullet's GUI: ``backends.bullet.gui_window``) comes from the snapshot's
 ``make_window``; this observer turns the state into what it draws: the explored cells tinted
 per robot (``render.style``, the video's colours; one pixel per 2 x 2 cells, every
 ``every_steps`` steps), the paths, and a line with the step, simulated time and coverage.

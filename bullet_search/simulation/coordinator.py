@@ -26,7 +26,7 @@ from bullet_search.coordination.meetings import (
     MeetingDetector,
     group_meetings,
 )
-from bullet_search.simulation.state import RobotState
+from bullet_search.simulation.robot_state import RobotState
 from bullet_search.strategies.base import Agent, RobotView, Strategy
 
 

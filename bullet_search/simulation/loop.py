@@ -26,8 +26,8 @@ from bullet_search.metrics.budget import max_area_cells, search_time_steps
 from bullet_search.metrics.coverage import CoverageTracker
 from bullet_search.metrics.losses import LossLedger, step_motions
 from bullet_search.simulation.coordinator import Coordinator
+from bullet_search.simulation.robot_state import RobotState
 from bullet_search.simulation.snapshot import StepSnapshot, read_only
-from bullet_search.simulation.state import RobotState
 from bullet_search.strategies.base import Action, FollowPath, Idle, RobotView, StrategyContext
 from bullet_search.strategies.registry import StrategyRegistry
 from bullet_search.world.footprint import Footprint

@@ -10,7 +10,7 @@ obstacle blocks the path near the robot (it could make none along it). ARS and P
 Named variants (docs/paper-map.md, "ARS: where the paper is silent, and departures"):
 ``replan = "periodic"`` also re-plans every ``replan_steps`` steps (and, with the nearest
 frontier, does not watch the goal); ``selection = "gain"`` weighs information gain
-(``navigation.frontier.choose_by_gain``): unknown cells within r of the goal against the path
+(``navigation.frontier_cells.choose_by_gain``): unknown cells within r of the goal against the path
 cost, goals up to about r inside the unknown, re-planned as soon as the goal is sensed (the
 gain goal's "no longer a frontier"). ARS's rule before issue 34 was ``selection=gain
 replan=periodic replan_steps=4``; SOS's roaming keeps it (``SOSParams``).
@@ -25,7 +25,7 @@ import numpy as np
 
 from bullet_search.maps.cells import UNKNOWN
 from bullet_search.navigation.follower import PathFollower
-from bullet_search.navigation.frontier import (
+from bullet_search.navigation.frontier_cells import (
     UNKNOWN_BLOCK,
     FrontierChoice,
     choose_by_gain,

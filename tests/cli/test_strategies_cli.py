@@ -9,7 +9,7 @@ import pytest
 
 from bullet_search.cli.main import main
 from bullet_search.strategies.registry import default_registry
-from bullet_search.strategies.sos.params import SOSParams
+from bullet_search.strategies.sos.sos_params import SOSParams
 from bullet_search.strategies.sos.strategy import PLUS
 
 

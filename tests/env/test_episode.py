@@ -75,7 +75,7 @@ def test_video_of_an_episode(tmp_path: Path) -> None:
 def test_recorded_episodes_appear_in_compare(tmp_path: Path, monkeypatch, capsys) -> None:
     """With the policy's name registered, `compare` reuses the stored episodes (runs none)."""
     monkeypatch.setenv(
-        "BULLET_SEARCH_EXTRA_STRATEGIES", "bullet_search.env.strategy:PolicyStrategy"
+        "BULLET_SEARCH_EXTRA_STRATEGIES", "bullet_search.env.policy_strategy:PolicyStrategy"
     )
     db = tmp_path / "sweep.db"
     for backend in ("grid", "bullet"):

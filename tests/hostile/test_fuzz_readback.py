@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from bullet_search.cli.main import main
 from bullet_search.errors import InputError
-from bullet_search.experiments.losses import loss_groups
+from bullet_search.experiments.loss_tables import loss_groups
 from bullet_search.experiments.store import Store
 from bullet_search.experiments.store_check import check_store_rows
 from bullet_search.experiments.summary import group_stats, representative_runs

@@ -40,7 +40,7 @@ def test_a_grid_robot_gains_at_most_the_lane_cells_its_moves_reveal(tiny_world):
 
 
 def test_the_reports_loss_table_shows_the_bonus_apart():
-    from bullet_search.experiments.losses import LossGroup, loss_table
+    from bullet_search.experiments.loss_tables import LossGroup, loss_table
     from bullet_search.metrics.losses import BUCKETS
 
     pct = dict.fromkeys(BUCKETS, 0.0)

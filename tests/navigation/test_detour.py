@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from bullet_search.navigation.cell_walks import polyline_blocked_m
 from bullet_search.navigation.distance_bug import distance_bug_path
-from bullet_search.navigation.grid import polyline_blocked_m
 from bullet_search.navigation.zigzag_hooks import BugDetour, DetourRules
 from bullet_search.strategies.sos.planning import string_pull
 

@@ -12,8 +12,8 @@ from bullet_search.navigation.bug_bounds import (
     distance_bug_bound_m,
     line_crossings,
 )
+from bullet_search.navigation.cell_walks import polyline_blocked_m
 from bullet_search.navigation.distance_bug import distance_bug_path
-from bullet_search.navigation.grid import polyline_blocked_m
 from bullet_search.navigation.soft_bug import soft_aware_path
 
 CELL = 0.05

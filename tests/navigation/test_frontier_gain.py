@@ -1,4 +1,4 @@
-"""Frontier goals by information gain (navigation/frontier.py) on known geometry."""
+"""Frontier goals by information gain (navigation/frontier_cells.py) on known geometry."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import pytest
 
 from bullet_search.config import RunConfig
 from bullet_search.maps.cells import FREE, UNKNOWN
-from bullet_search.navigation.frontier import (
+from bullet_search.navigation.frontier_cells import (
     choose_by_gain,
     frontier_mask,
     gain_candidates,

@@ -2,7 +2,7 @@
 
 The reference is the straightforward formulation (all grid-line crossings concatenated,
 sorted, clipped; the midpoint of each piece names its cell); the fast versions in
-``navigation/grid.py`` must return exactly the same cells, entry distances and verdicts.
+``navigation/cell_walks.py`` must return exactly the same cells, entry distances and verdicts.
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from bullet_search.navigation.grid import (
+from bullet_search.navigation.cell_walks import (
     first_blocked_t,
     inflate,
     polyline_blocked_m,

@@ -1,7 +1,7 @@
 import numpy as np
 
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
-from bullet_search.navigation.frontier import choose_frontier, frontier_mask
+from bullet_search.navigation.frontier_cells import choose_frontier, frontier_mask
 from bullet_search.navigation.planner import NavGrid, path_blocked, shortest_paths
 
 

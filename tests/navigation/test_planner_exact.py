@@ -15,7 +15,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
-from bullet_search.navigation import frontier as fr
+from bullet_search.navigation import frontier_cells as fr
 from bullet_search.navigation.planner import (
     DIRECTIONS,
     MEMO_ENTRIES,

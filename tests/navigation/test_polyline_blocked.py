@@ -1,10 +1,10 @@
-"""``navigation.grid.polyline_blocked_m``: the one polyline-vs-mask check."""
+"""``navigation.cell_walks.polyline_blocked_m``: the one polyline-vs-mask check."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from bullet_search.navigation.grid import polyline_blocked_m
+from bullet_search.navigation.cell_walks import polyline_blocked_m
 
 CELL = 0.1
 

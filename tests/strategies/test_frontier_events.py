@@ -15,7 +15,7 @@ import pytest
 
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.maps.occupancy import OccupancyMap
-from bullet_search.navigation.frontier import goal_still_frontier
+from bullet_search.navigation.frontier_cells import goal_still_frontier
 from bullet_search.strategies.ars import ARSAgent, ARSStrategy
 from bullet_search.strategies.base import RobotView
 from tests.strategies.helpers import make_context

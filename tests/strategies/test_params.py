@@ -20,7 +20,7 @@ from bullet_search.strategies.params import (
 )
 from bullet_search.strategies.prs import PRSParams
 from bullet_search.strategies.registry import default_registry
-from bullet_search.strategies.sos.params import SOSParams
+from bullet_search.strategies.sos.sos_params import SOSParams
 
 
 @dataclass(frozen=True)

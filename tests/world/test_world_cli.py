@@ -11,7 +11,7 @@ import pytest
 
 from bullet_search.cli.main import main
 from bullet_search.world import load_world
-from bullet_search.world.draw import draw_world_png
+from bullet_search.world.figure import draw_world_png
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 HERE = Path(__file__).resolve().parent

@@ -23,11 +23,11 @@ from bullet_search.backends.base import (
 from bullet_search.backends.bullet.avoidance import AvoidanceParams, RobotAvoidance
 from bullet_search.backends.bullet.camera import TopDownCamera
 from bullet_search.backends.bullet.client import PhysicsClient
-from bullet_search.backends.bullet.footprint import scan_footprints
+from bullet_search.backends.bullet.gui_window import LiveView
 from bullet_search.backends.bullet.lidar import BatchedLidar, min_beams
-from bullet_search.backends.bullet.live import LiveView
 from bullet_search.backends.bullet.pursuit import PursuitParams, pursuit_command
-from bullet_search.backends.bullet.robot import DiffDriveGeometry, DiffDriveRobot
+from bullet_search.backends.bullet.robot_body import DiffDriveGeometry, DiffDriveRobot
+from bullet_search.backends.bullet.scan_footprint import scan_footprints
 from bullet_search.backends.bullet.scene import SceneBodies, StaticScene
 from bullet_search.errors import InputError
 from bullet_search.world.model import World
@@ -113,7 +113,7 @@ class BulletBackend:
         robot_rgb01: Sequence[tuple[float, float, float]],
         explored_shape: tuple[int, int] | None,
     ) -> LiveView:
-        """The ``--gui`` window's live view of this (reset) scene (``backends.bullet.live``)."""
+        """The ``--gui`` window's live view of this (reset) scene (``bullet.gui_window``)."""
         client = self._client()
         if not client.gui:
             raise RuntimeError("make_window needs a backend made with gui=True")

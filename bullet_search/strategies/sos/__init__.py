@@ -6,7 +6,7 @@ time left (eqs. 7 and 10); at a meeting the leader places fresh regions separate
 Hungarian algorithm. Its modules:
 
 - the paper's formulas and types: ``formulas`` (eqs. 7, 9, 10), ``region`` (the region type and
-  its history entry, eq. 8), ``shapes`` (dimensions, the initial region), ``params`` (the
+  its history entry, eq. 8), ``shapes`` (dimensions, the initial region), ``sos_params`` (the
   parameters);
 - placing regions: ``placement`` (the leader's regions and fresh regions), ``candidates``
   (candidate regions around an anchor, scored and picked), ``margins`` (margin strips),

@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from bullet_search.navigation.grid import xy_to_cell
+from bullet_search.navigation.cell_walks import xy_to_cell
 from bullet_search.navigation.zigzag import ZigzagCoverer
 from bullet_search.navigation.zigzag_hooks import BugDetour, ConnectedComponents, DetourRules
 from bullet_search.strategies.sos.planning import AgentMasks, string_pull

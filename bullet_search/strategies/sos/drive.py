@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from bullet_search.navigation.grid import polyline_blocked_m
+from bullet_search.navigation.cell_walks import polyline_blocked_m
 from bullet_search.strategies.base import Action, FollowPath, Idle, RobotView, StrategyContext
 from bullet_search.strategies.sos.coverer import SOSCoverer
 from bullet_search.strategies.sos.planning import AgentMasks, clip_to_world

@@ -4,7 +4,7 @@ Eq. 7 (``region_area_cells``): the area a robot can still sense, pi r^2 + 2 gamm
 Delta T); eq. 9 (``margin_time_steps``): the time tau0 to explore a margin of width m; eq. 10
 (``augmented_area_cells``): the area of the augmented region M_i U X_i. Bad arguments are
 programming errors here (``ValueError``); user input is checked where it enters
-(``strategies.sos.params``).
+(``strategies.sos.sos_params``).
 """
 
 from __future__ import annotations

@@ -39,7 +39,6 @@ from bullet_search.strategies.sos.margins import (
     ring_order,
     strip_sweep_steps,
 )
-from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.placement import (
     PlacementRequest,
     fresh_region,
@@ -48,6 +47,7 @@ from bullet_search.strategies.sos.placement import (
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region, regions_mask
 from bullet_search.strategies.sos.robot_setup import RobotSetup
+from bullet_search.strategies.sos.sos_params import SOSParams
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from bullet_search.coordination.fusion import History
-from bullet_search.navigation.grid import polyline_blocked_m, xy_to_cell
+from bullet_search.navigation.cell_walks import polyline_blocked_m, xy_to_cell
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region, region_from_entry, region_key
 

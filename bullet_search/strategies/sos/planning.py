@@ -24,7 +24,7 @@ import cv2
 import numpy as np
 
 from bullet_search.maps.cells import OCCUPIED
-from bullet_search.navigation.grid import inflate, segment_blocked_m, xy_to_cell
+from bullet_search.navigation.cell_walks import inflate, segment_blocked_m, xy_to_cell
 from bullet_search.navigation.planner import NavGrid
 from bullet_search.strategies.base import StrategyContext
 from bullet_search.strategies.sos.region import Region, regions_mask

@@ -25,7 +25,7 @@ import math
 import cv2
 import numpy as np
 
-from bullet_search.navigation.grid import UNKNOWN, xy_to_cells
+from bullet_search.navigation.cell_walks import UNKNOWN, xy_to_cells
 from bullet_search.navigation.planner import Lattice, NavGrid, shortest_paths
 from bullet_search.strategies.base import RobotView, StrategyContext
 from bullet_search.strategies.sos.region import Region

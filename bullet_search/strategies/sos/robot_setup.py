@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bullet_search.strategies.base import StrategyContext
-from bullet_search.strategies.sos.params import SOSParams
+from bullet_search.strategies.sos.sos_params import SOSParams
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from bullet_search.navigation.grid import FREE, OCCUPIED, UNKNOWN, xy_to_cell, xy_to_cells
+from bullet_search.navigation.cell_walks import FREE, OCCUPIED, UNKNOWN, xy_to_cell, xy_to_cells
 from bullet_search.strategies.sos.region import Region
 
 

@@ -41,7 +41,7 @@ is still working on a region it got at a meeting or chose itself, that region ov
 robot's known region and at least ``keep_share`` of it is left to cover. Regions are ``2m``
 apart with ``margin_layout="own"`` (each has its own margin M_i, eq. 10), ``m`` with "shared".
 
-Parameters (``--param KEY=VALUE``, JSON values): ``strategies.sos.params.SOSParams`` and the
+Parameters (``--param KEY=VALUE``, JSON values): ``strategies.sos.sos_params.SOSParams`` and the
 frontier parameters of the roaming phase (``strategies.frontier``).
 """
 
@@ -59,7 +59,6 @@ from bullet_search.strategies.sos.agent import SOSAgent
 from bullet_search.strategies.sos.candidates import PlacementError
 from bullet_search.strategies.sos.extent import open_share, side_known_mask, sides_of
 from bullet_search.strategies.sos.formulas import region_area_cells
-from bullet_search.strategies.sos.params import SOSParams, sos_params
 from bullet_search.strategies.sos.phases import WORKING
 from bullet_search.strategies.sos.placement import (
     PlacementRequest,
@@ -74,6 +73,7 @@ from bullet_search.strategies.sos.region import (
     regions_mask,
 )
 from bullet_search.strategies.sos.robot_setup import RobotSetup
+from bullet_search.strategies.sos.sos_params import SOSParams, sos_params
 
 __all__ = ["DEFAULTS", "PLUS", "SOSPlusStrategy", "SOSStrategy", "sos_params"]
 

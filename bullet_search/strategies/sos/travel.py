@@ -29,14 +29,13 @@ import numpy as np
 
 from bullet_search.maps.cells import OCCUPIED, UNKNOWN
 from bullet_search.navigation.bug_grid import path_length_m
+from bullet_search.navigation.cell_walks import polyline_blocked_m, segment_blocked_m, xy_to_cell
 from bullet_search.navigation.distance_bug import BugResult, distance_bug_path
 from bullet_search.navigation.follower import PathFollower
-from bullet_search.navigation.grid import polyline_blocked_m, segment_blocked_m, xy_to_cell
 from bullet_search.navigation.soft_bug import release_components
 from bullet_search.strategies.base import RobotView, StrategyContext
 from bullet_search.strategies.sos.dijkstra_travel import Traveller
 from bullet_search.strategies.sos.knowledge import Interference
-from bullet_search.strategies.sos.params import SOSParams
 from bullet_search.strategies.sos.planning import (
     AgentMasks,
     clip_to_world,
@@ -47,6 +46,7 @@ from bullet_search.strategies.sos.planning import (
     world_inset_m,
 )
 from bullet_search.strategies.sos.region import regions_mask
+from bullet_search.strategies.sos.sos_params import SOSParams
 from bullet_search.strategies.sos.travel_sides import TRAVEL_SIDES, TravelSides
 
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from matplotlib.path import Path
 
-from bullet_search.backends.bullet.footprint import (
+from bullet_search.backends.bullet.scan_footprint import (
     footprint_window,
     polygon_mask,
     scan_footprint,

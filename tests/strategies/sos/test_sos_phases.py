@@ -18,7 +18,8 @@ SHAPE = (200, 300)  # 10 m x 15 m
 
 
 def _agent_and_view(step: int = 0) -> tuple[SOSStrategy, SOSAgent, RobotView]:
-    strategy = SOSStrategy(make_context(SHAPE, 2, 300, 13256, CELL), np.random.default_rng(0))
+    ctx = make_context(SHAPE, 2, 300, 13256, CELL, SOSStrategy)
+    strategy = SOSStrategy(ctx, np.random.default_rng(0))
     agent = strategy.make_agent(0)
     assert isinstance(agent, SOSAgent)
     occ = OccupancyMap(SHAPE, CELL)

@@ -10,7 +10,7 @@ import pytest
 
 from bullet_search.coordination.fusion import History, HistoryEntry
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
-from bullet_search.navigation.grid import inflate, segment_blocked_m
+from bullet_search.navigation.cell_walks import inflate, segment_blocked_m
 from bullet_search.strategies.base import StrategyContext
 from bullet_search.strategies.sos.dijkstra_travel import Traveller
 from bullet_search.strategies.sos.extent import known_sides, open_share, side_known_mask
@@ -330,7 +330,7 @@ def test_the_bullet_context_adds_clearance_only_with_a_body():
 
 
 def _navigator(ctx: StrategyContext | None = None):
-    from bullet_search.strategies.sos.params import SOSParams
+    from bullet_search.strategies.sos.sos_params import SOSParams
     from bullet_search.strategies.sos.travel import Navigator
 
     ctx = ctx or _ctx()

@@ -7,18 +7,18 @@ import pytest
 
 from bullet_search.maps.cells import FREE, OCCUPIED, UNKNOWN
 from bullet_search.maps.occupancy import OccupancyMap
-from bullet_search.navigation.grid import polyline_blocked_m
+from bullet_search.navigation.cell_walks import polyline_blocked_m
 from bullet_search.navigation.zigzag_hooks import BugDetour
 from bullet_search.strategies.base import RobotView
 from bullet_search.strategies.registry import default_registry
 from bullet_search.strategies.sos import SOSPlusStrategy, SOSStrategy
 from bullet_search.strategies.sos.coverer import SOS_DETOUR, SOSCoverer
 from bullet_search.strategies.sos.fresh import FreshPlanner
-from bullet_search.strategies.sos.params import SOSParams, sos_params
 from bullet_search.strategies.sos.phases import Phase
 from bullet_search.strategies.sos.placement import PlacementRequest, fresh_region
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
+from bullet_search.strategies.sos.sos_params import SOSParams, sos_params
 from tests.strategies.helpers import make_context
 
 CELL = 0.05

@@ -10,10 +10,10 @@ from bullet_search.maps.occupancy import OccupancyMap
 from bullet_search.strategies.base import RobotView
 from bullet_search.strategies.sos import SOSStrategy
 from bullet_search.strategies.sos.formulas import region_area_cells
-from bullet_search.strategies.sos.params import sos_params
 from bullet_search.strategies.sos.planning import AgentMasks
 from bullet_search.strategies.sos.region import Region
 from bullet_search.strategies.sos.robot_setup import RobotSetup
+from bullet_search.strategies.sos.sos_params import sos_params
 from bullet_search.strategies.sos.succession import (
     Fresh,
     RegionEnd,
