@@ -10,9 +10,9 @@
  * the reference's.
  *
  *   first_blocked_t(px, py, qx, qy, blocked, outside_blocked, stop_t=inf, max_pieces=0)
- *       bullet_search.navigation.grid.first_blocked_t (positional arguments only).
+ *       bullet_search.navigation.cell_walks.first_blocked_t (positional arguments only).
  *   segment_blocked_m(a_m, b_m, blocked, cell_m)
- *       bullet_search.navigation.grid.segment_blocked_m (its box check, then the walk).
+ *       bullet_search.navigation.cell_walks.segment_blocked_m (its box check, then the walk).
  *   boundary_trace(blocked, outside_blocked, row, col, heading, left, gx, gy, d_min, limit,
  *                  budget, sensor_range)
  *       the loop of bullet_search.navigation.distance_bug._DistanceBug._trace_reference: one
@@ -22,7 +22,7 @@
 #include <Python.h>
 #include <math.h>
 
-#define SKIP_CELLS 8.0 /* navigation/grid.py SKIP_CELLS */
+#define SKIP_CELLS 8.0 /* navigation/cell_walks.py SKIP_CELLS */
 #define COORD_LIMIT 1e15
 
 static PyObject *first_blocked_reference = NULL; /* set by _set_reference */
@@ -105,7 +105,7 @@ static inline void lines_init(Lines *L, double p, double q, double u)
     }
 }
 
-/* navigation/grid.py _skip_lines: pass the lines crossed at t <= b; the last crossing passed
+/* navigation/cell_walks.py _skip_lines: pass the lines crossed at t <= b; the last crossing passed
  * (-inf when none) in *last_t. */
 static inline void skip_lines(Lines *L, double p, double u, double b, double *last_t)
 {
@@ -193,7 +193,7 @@ static int by_arrays(const Grid *g, double px, double py, double qx, double qy, 
     }
 }
 
-/* navigation/grid.py first_blocked_t, from after its length (math.hypot). */
+/* navigation/cell_walks.py first_blocked_t, from after its length (math.hypot). */
 static int first_blocked(const Grid *g, double px, double py, double qx, double qy,
                          double length, int outside_blocked, double stop_t, long long max_pieces,
                          double *out)
@@ -425,7 +425,7 @@ static int coord_of(PyObject *seq, Py_ssize_t i, double cell_m, double *v)
     return isfinite(x) && isfinite(*v) && fabs(*v) <= COORD_LIMIT;
 }
 
-/* navigation/grid.py _box_has_blocked. */
+/* navigation/cell_walks.py _box_has_blocked. */
 static int box_has_blocked(const Grid *g, double x0, double x1, double y0, double y1)
 {
     long long r0 = (long long)floor(y0 - 1e-9), r1 = (long long)floor(y1 + 1e-9) + 1;
@@ -743,10 +743,10 @@ static PyMethodDef methods[] = {
     {"first_blocked_t", (PyCFunction)(void (*)(void))py_first_blocked_t, METH_FASTCALL,
      "first_blocked_t(px, py, qx, qy, blocked, outside_blocked, stop_t=inf, max_pieces=0)\n"
      "--\n\n"
-     "bullet_search.navigation.grid.first_blocked_t, compiled (positional arguments)."},
+     "bullet_search.navigation.cell_walks.first_blocked_t, compiled (positional arguments)."},
     {"segment_blocked_m", (PyCFunction)(void (*)(void))py_segment_blocked_m, METH_FASTCALL,
      "segment_blocked_m(a_m, b_m, blocked, cell_m)\n--\n\n"
-     "bullet_search.navigation.grid.segment_blocked_m, compiled (positional arguments)."},
+     "bullet_search.navigation.cell_walks.segment_blocked_m, compiled (positional arguments)."},
     {"boundary_trace", py_boundary_trace, METH_VARARGS,
      "boundary_trace(blocked, outside_blocked, row, col, heading, left, gx, gy, d_min, limit, "
      "budget, sensor_range)\n--\n\n"
