@@ -76,19 +76,17 @@ def write_episode(
     plots: bool = True,
 ) -> Path:
     """Write the run folder (config.json, result.json, series.csv, plots) plus env.json."""
-    from bullet_search.render.runfolder import check_out_dir, default_run_dir, write_run_folder
+    from bullet_search.render.runfolder import default_run_dir, write_run_folder
 
-    folder = check_out_dir(Path(out) if out is not None else default_run_dir(result.config))
-    # env.json is written inside the folder before it takes its name (atomic run folders)
-    write_run_folder(
+    # the folder is checked once, when it takes its name; env.json is written inside it before
+    return write_run_folder(
         result,
-        folder,
+        Path(out) if out is not None else default_run_dir(result.config),
         sim.truth_occupied,
         world.cell_m,
         plots=plots,
         extra_json={"env.json": env_options},
     )
-    return folder
 
 
 def record_episode(result: Result, sim: Simulation, world: World, db: Path) -> str:
